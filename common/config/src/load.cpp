@@ -1,0 +1,120 @@
+#include "pivot/config/load.hpp"
+
+namespace pivot {
+
+RobotParameters load_robot_parameters(const YamlReader& r) {
+  r.only_keys({"torso", "femur", "tibia", "hip_half_width", "torque_limit", "gravity"});
+  RobotParameters p;
+  const YamlReader torso = r.child("torso");
+  torso.only_keys({"mass", "box", "com_height"});
+  p.torso_mass = torso.number("mass");
+  p.torso_box = torso.vector("box", 3);
+  p.torso_com_height = torso.number("com_height");
+  p.hip_half_width = r.number("hip_half_width");
+  const YamlReader femur = r.child("femur");
+  femur.only_keys({"mass", "length", "com", "radius"});
+  p.femur_mass = femur.number("mass");
+  p.femur_length = femur.number("length");
+  p.femur_com = femur.number("com");
+  p.femur_radius = femur.number("radius");
+  const YamlReader tibia = r.child("tibia");
+  tibia.only_keys({"mass", "length", "com", "radius"});
+  p.tibia_mass = tibia.number("mass");
+  p.tibia_length = tibia.number("length");
+  p.tibia_com = tibia.number("com");
+  p.tibia_radius = tibia.number("radius");
+  p.torque_limit = r.number("torque_limit");
+  p.gravity = r.number("gravity", p.gravity);
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(r.origin() + ": " + e.what());
+  }
+  return p;
+}
+
+RobotParameters load_robot_parameters(const std::string& path) { return load_robot_parameters(YamlReader::from_file(path)); }
+
+PlantConfig load_plant_config(const YamlReader& r) {
+  r.only_keys({"physics_rate_hz", "impact_substep_s", "friction_coefficient", "lift_height", "scuff_depth",
+               "min_torso_height", "erp", "cfm", "noise"});
+  PlantConfig c;
+  c.physics_rate_hz = r.number("physics_rate_hz", c.physics_rate_hz);
+  c.impact_substep_s = r.number("impact_substep_s", c.impact_substep_s);
+  c.friction_coefficient = r.number("friction_coefficient", c.friction_coefficient);
+  c.lift_height = r.number("lift_height", c.lift_height);
+  c.scuff_depth = r.number("scuff_depth", c.scuff_depth);
+  c.min_torso_height = r.number("min_torso_height", c.min_torso_height);
+  c.erp = r.number("erp", c.erp);
+  c.cfm = r.number("cfm", c.cfm);
+  if (r.has("noise")) {
+    const YamlReader n = r.child("noise");
+    n.only_keys({"encoder_resolution", "encoder_velocity_std", "gyro_std", "gyro_bias", "accel_std", "accel_bias",
+                 "torque_std", "seed"});
+    SensorNoise& s = c.noise;
+    s.encoder_resolution = n.number("encoder_resolution", 0);
+    s.encoder_velocity_std = n.number("encoder_velocity_std", 0);
+    s.gyro_std = n.number("gyro_std", 0);
+    s.gyro_bias = n.number("gyro_bias", 0);
+    s.accel_std = n.number("accel_std", 0);
+    s.accel_bias = n.number("accel_bias", 0);
+    s.torque_std = n.number("torque_std", 0);
+    s.seed = static_cast<std::uint64_t>(n.integer("seed", 1));
+  }
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(r.origin() + ": " + e.what());
+  }
+  return c;
+}
+
+Leg parse_leg(const YamlReader& r, const std::string& key) {
+  const std::string s = r.text(key);
+  if (s == "right") return Leg::Right;
+  if (s == "left") return Leg::Left;
+  r.fail(key, "must be 'right' or 'left', got '" + s + "'");
+}
+
+InitialStates load_initial_states(const YamlReader& r, const BipedModel& model) {
+  r.only_keys({"states"});
+  const YamlReader states = r.child("states");
+  InitialStates out;
+  for (const std::string& name : states.keys()) {
+    const YamlReader s = states.child(name);
+    s.only_keys({"stance", "q", "qd", "post_impact"});
+    InitialState st;
+    st.name = name;
+    st.stance = parse_leg(s, "stance");
+    if (s.has("post_impact")) {
+      if (s.has("q") || s.has("qd")) s.fail("post_impact", "cannot be combined with q/qd");
+      const YamlReader t = s.child("post_impact");
+      t.only_keys({"com", "momentum_per_mass", "com_vertical_velocity", "swing_foot", "swing_foot_velocity", "guess"});
+      PostImpactTargets pt;
+      pt.com = t.vector("com", 3);
+      pt.momentum_per_mass = t.vector("momentum_per_mass", 2);
+      pt.com_vertical_velocity = t.number("com_vertical_velocity", 0);
+      pt.swing_foot = t.vector("swing_foot", 3);
+      pt.swing_foot_velocity = t.vector("swing_foot_velocity", Eigen::VectorXd(Eigen::Vector3d(0, 0, 0.1)));
+      pt.guess = t.vector("guess", kNumQ);
+      try {
+        st.state = solve_post_impact_state(model, pt).state;
+      } catch (const std::runtime_error& e) {
+        s.fail("post_impact", e.what());
+      }
+      st.solved = true;
+    } else {
+      st.state.q = s.vector("q", kNumQ);
+      st.state.qd = s.vector("qd", Eigen::VectorXd(Eigen::VectorXd::Zero(kNumQ)));
+    }
+    out[name] = st;
+  }
+  if (out.empty()) states.fail("", "must define at least one state");
+  return out;
+}
+
+InitialStates load_initial_states(const std::string& path, const BipedModel& model) {
+  return load_initial_states(YamlReader::from_file(path), model);
+}
+
+}  // namespace pivot

@@ -1,0 +1,165 @@
+#pragma once
+// The one place outside services/ and tools that includes Cyclone DDS: RAII wrappers for
+// participants, topics, readers and writers of Pivot's generated C types, the QoS profiles of
+// docs/architecture.md, and the loopback-only default configuration.
+#include <dds/dds.h>
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace pivot::dds {
+
+struct DdsError : std::runtime_error {
+  DdsError(const std::string& what, dds_return_t rc) : std::runtime_error(what + ": " + dds_strretcode(rc)) {}
+};
+
+// Sets CYCLONEDDS_URI to the project's loopback-only config unless the user set it; returns the
+// config in force. Must run before the first participant is created.
+std::string ensure_loopback_config();
+// Domain id from $PIVOT_DOMAIN if set, else `fallback`.
+int domain_from_env(int fallback);
+
+// Owning handle of any DDS entity (deleted with its children).
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t e) : e_(e) {}
+  ~Entity() { reset(); }
+  Entity(Entity&& o) noexcept : e_(std::exchange(o.e_, 0)) {}
+  Entity& operator=(Entity&& o) noexcept {
+    if (this != &o) { reset(); e_ = std::exchange(o.e_, 0); }
+    return *this;
+  }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  dds_entity_t get() const { return e_; }
+  void reset() {
+    if (e_ > 0) dds_delete(e_);
+    e_ = 0;
+  }
+
+ private:
+  dds_entity_t e_ = 0;
+};
+
+// Owning QoS object.
+class Qos {
+ public:
+  Qos() : q_(dds_create_qos()) {}
+  ~Qos() { dds_delete_qos(q_); }
+  Qos(const Qos& o) : q_(dds_create_qos()) { dds_copy_qos(q_, o.q_); }
+  Qos& operator=(const Qos&) = delete;
+  dds_qos_t* get() const { return q_; }
+
+ private:
+  dds_qos_t* q_;
+};
+
+namespace qos {
+// 1 kHz streams (SensorState, GroundTruth, RobotState, JointCommand, ...): reliable on the
+// writer side (lossless on loopback, needed by lockstep), keep-last-1 so a slow reader only
+// ever sees the newest sample and never blocks the writer.
+Qos stream();
+// Best-effort keep-last-1 variant for readers that only monitor a stream (tools, plots).
+Qos monitor();
+// Commands that must not be lost (SimControl, parameter changes): reliable, keep-all.
+Qos command();
+// Heartbeats (ServiceStatus): reliable, keep-last-1 per key, transient-local so a late
+// joiner sees every service's last state.
+Qos status();
+}  // namespace qos
+
+class Participant {
+ public:
+  explicit Participant(int domain);
+  dds_entity_t get() const { return e_.get(); }
+  int domain() const { return domain_; }
+
+ private:
+  Entity e_;
+  int domain_;
+};
+
+// Topic of a generated type T with descriptor desc.
+class Topic {
+ public:
+  Topic(const Participant& p, const dds_topic_descriptor_t* desc, const std::string& name, const Qos& q);
+  dds_entity_t get() const { return e_.get(); }
+  const std::string& name() const { return name_; }
+
+ private:
+  Entity e_;
+  std::string name_;
+};
+
+template <class T> class Writer {
+ public:
+  Writer(const Participant& p, const Topic& t, const Qos& q) : e_(dds_create_writer(p.get(), t.get(), q.get(), nullptr)) {
+    if (e_.get() < 0) throw DdsError("create writer on " + t.name(), e_.get());
+  }
+  void write(const T& sample) const {
+    const dds_return_t rc = dds_write(e_.get(), &sample);
+    if (rc < 0) throw DdsError("write", rc);
+  }
+  // Number of matched readers.
+  std::uint32_t matched() const {
+    dds_publication_matched_status_t s{};
+    dds_get_publication_matched_status(e_.get(), &s);
+    return s.current_count;
+  }
+  dds_entity_t get() const { return e_.get(); }
+
+ private:
+  Entity e_;
+};
+
+template <class T> class Reader {
+ public:
+  Reader(const Participant& p, const Topic& t, const Qos& q) : e_(dds_create_reader(p.get(), t.get(), q.get(), nullptr)) {
+    if (e_.get() < 0) throw DdsError("create reader on " + t.name(), e_.get());
+    waitset_ = Entity(dds_create_waitset(p.get()));
+    const dds_entity_t cond = dds_create_readcondition(e_.get(), DDS_ANY_STATE);
+    dds_waitset_attach(waitset_.get(), cond, 0);  // the condition is a child of the reader
+  }
+  // Takes the next valid sample if any (the types are flat: no loans needed).
+  std::optional<T> take() const {
+    T sample{};
+    void* ptrs[1] = {&sample};
+    dds_sample_info_t info;
+    for (;;) {
+      const dds_return_t n = dds_take(e_.get(), ptrs, &info, 1, 1);
+      if (n < 0) throw DdsError("take", n);
+      if (n == 0) return std::nullopt;
+      if (info.valid_data) return sample;
+    }
+  }
+  // Blocks until data is available or the timeout passes; true if data is available.
+  bool wait(std::chrono::nanoseconds timeout) const;
+  std::uint32_t matched() const {
+    dds_subscription_matched_status_t s{};
+    dds_get_subscription_matched_status(e_.get(), &s);
+    return s.current_count;
+  }
+  dds_entity_t get() const { return e_.get(); }
+
+ private:
+  Entity e_;
+  Entity waitset_;  // triggers while the reader holds any sample
+};
+
+template <class T> bool Reader<T>::wait(std::chrono::nanoseconds timeout) const {
+  return dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count()) > 0;
+}
+
+// Copies a std::string into a bounded IDL string (char[N+1]), truncating.
+template <std::size_t N> void set_string(char (&dst)[N], const std::string& src) {
+  const std::size_t n = std::min(src.size(), N - 1);
+  src.copy(dst, n);
+  dst[n] = '\0';
+}
+
+}  // namespace pivot::dds

@@ -1,0 +1,38 @@
+#pragma once
+// ServiceStatus heartbeat of a service (name-keyed, transient-local).
+#include <chrono>
+#include <string>
+
+#include "ServiceStatus.h"
+#include "pivot/dds/dds.hpp"
+
+namespace pivot::dds {
+
+struct ServiceCounters {
+  std::uint64_t messages_in = 0;
+  std::uint64_t messages_out = 0;
+  std::uint64_t rejected = 0;
+  std::uint64_t deadline_misses = 0;
+  std::uint64_t fallbacks = 0;
+  std::uint64_t loops = 0;  // main loop iterations (for the rate)
+};
+
+class StatusPublisher {
+ public:
+  StatusPublisher(const Participant& p, const std::string& name, double period_s);
+  // Publishes if a period has passed since the last heartbeat (or if forced).
+  void tick(pivot_msg_ServiceState state, const ServiceCounters& c, bool force = false);
+  void set_error(const std::string& e) { last_error_ = e; }
+  const std::string& last_error() const { return last_error_; }
+
+ private:
+  Topic topic_;
+  Writer<pivot_msg_ServiceStatus> writer_;
+  std::string name_;
+  std::chrono::nanoseconds period_;
+  std::chrono::steady_clock::time_point start_, last_;
+  std::uint64_t last_loops_ = 0;
+  std::string last_error_;
+};
+
+}  // namespace pivot::dds

@@ -1,0 +1,76 @@
+#include "pivot/dds/dds.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+
+#ifndef PIVOT_DEFAULT_DDS_CONFIG
+#define PIVOT_DEFAULT_DDS_CONFIG "deploy/dds/loopback.xml"
+#endif
+
+namespace pivot::dds {
+
+std::string ensure_loopback_config() {
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri && *uri) return uri;
+  std::string path = PIVOT_DEFAULT_DDS_CONFIG;
+  if (const char* p = std::getenv("PIVOT_DDS_CONFIG"); p && *p) path = p;
+  if (!std::filesystem::exists(path))
+    throw std::runtime_error("loopback DDS config " + path + " not found; refusing to start DDS with default (multicast) settings");
+  const std::string uri = "file://" + std::filesystem::absolute(path).string();
+  setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  return uri;
+}
+
+int domain_from_env(int fallback) {
+  if (const char* d = std::getenv("PIVOT_DOMAIN"); d && *d) {
+    char* end = nullptr;
+    const long v = std::strtol(d, &end, 10);
+    if (*end != '\0' || v < 0 || v > 232) throw std::runtime_error(std::string("PIVOT_DOMAIN must be 0..232, got '") + d + "'");
+    return static_cast<int>(v);
+  }
+  return fallback;
+}
+
+namespace qos {
+Qos stream() {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+  return q;
+}
+Qos monitor() {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  return q;
+}
+Qos command() {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(500));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+  return q;
+}
+Qos status() {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  return q;
+}
+}  // namespace qos
+
+Participant::Participant(int domain) : domain_(domain) {
+  ensure_loopback_config();
+  const dds_entity_t p = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  if (p < 0) throw DdsError("create participant on domain " + std::to_string(domain), p);
+  e_ = Entity(p);
+}
+
+Topic::Topic(const Participant& p, const dds_topic_descriptor_t* desc, const std::string& name, const Qos& q)
+    : name_(name) {
+  const dds_entity_t t = dds_create_topic(p.get(), desc, name.c_str(), q.get(), nullptr);
+  if (t < 0) throw DdsError("create topic " + name, t);
+  e_ = Entity(t);
+}
+
+}  // namespace pivot::dds

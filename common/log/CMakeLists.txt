@@ -1,0 +1,2 @@
+add_library(pivot_log INTERFACE)
+target_include_directories(pivot_log INTERFACE include)

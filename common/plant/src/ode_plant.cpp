@@ -1,0 +1,291 @@
+#include "pivot/plant/ode_plant.hpp"
+
+#include <ode/ode.h>
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <mutex>
+#include <random>
+
+namespace pivot {
+namespace {
+
+// ODE warns while a universal joint's first axis is set parallel to the other axis's previous
+// value; the final axes are perpendicular, so messages during axis setup are dropped.
+thread_local bool g_setting_axes = false;
+void ode_message(int num, const char* msg, va_list ap) {
+  if (g_setting_axes) return;
+  char buf[512];
+  std::vsnprintf(buf, sizeof buf, msg, ap);
+  std::fprintf(stderr, "ODE message %d: %s\n", num, buf);
+}
+
+void ode_init_once() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    dInitODE2(0);
+    dSetMessageHandler(ode_message);
+  });
+}
+
+void set_universal_axes(dJointID j, const Eigen::Vector3d& a1, const Eigen::Vector3d& a2) {
+  g_setting_axes = true;
+  dJointSetUniversalAxis1(j, a1.x(), a1.y(), a1.z());
+  dJointSetUniversalAxis2(j, a2.x(), a2.y(), a2.z());
+  g_setting_axes = false;
+}
+
+void set_rotation(dBodyID b, const Eigen::Matrix3d& R) {
+  dMatrix3 m;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m[4 * i + j] = R(i, j);
+    m[4 * i + 3] = 0;
+  }
+  dBodySetRotation(b, m);
+}
+Eigen::Matrix3d rotation(dBodyID b) {
+  const dReal* m = dBodyGetRotation(b);
+  Eigen::Matrix3d R;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) R(i, j) = m[4 * i + j];
+  return R;
+}
+Eigen::Vector3d vec(const dReal* v) { return {v[0], v[1], v[2]}; }
+void add_torque(dBodyID b, const Eigen::Vector3d& t) { dBodyAddTorque(b, t.x(), t.y(), t.z()); }
+
+}  // namespace
+
+struct OdePlant::Impl {
+  dWorldID world = nullptr;
+  dBodyID body[kNumLinks] = {};
+  dJointID hip[2] = {};   // universal: torso x (roll), femur y (pitch)
+  dJointID knee[2] = {};  // hinge: femur y
+  dJointID pivot = nullptr;
+  dJointFeedback feedback{};
+  // External push.
+  int push_link = -1;
+  Eigen::Vector3d push_force = Eigen::Vector3d::Zero();
+  double push_remaining = 0;
+  std::mt19937_64 rng{1};
+  ~Impl() { destroy(); }
+  void destroy() {
+    if (world) dWorldDestroy(world);  // destroys bodies and joints too
+    world = nullptr;
+    pivot = nullptr;
+  }
+};
+
+OdePlant::OdePlant(const BipedModel& model, const PlantConfig& config)
+    : model_(model), config_(config), impl_(std::make_unique<Impl>()) {
+  config_.validate();
+  ode_init_once();
+  impl_->rng.seed(config_.noise.seed);
+  reset(StanceFrame{}, Eigen::VectorXd::Zero(kNumQ), Eigen::VectorXd::Zero(kNumQ));
+}
+
+OdePlant::~OdePlant() = default;
+
+void OdePlant::reset(const StanceFrame& frame, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  Impl& m = *impl_;
+  m.destroy();
+  m.world = dWorldCreate();
+  const RobotParameters& p = model_.params();
+  dWorldSetGravity(m.world, 0, 0, -p.gravity);
+  dWorldSetERP(m.world, config_.erp);
+  dWorldSetCFM(m.world, config_.cfm);
+
+  const RobotBodies bodies = bodies_from_state(model_, frame, q, qd);
+  const LinkInertia inertia[kNumLinks] = {p.torso(), p.femur(), p.tibia(), p.femur(), p.tibia()};
+  for (int l = 0; l < kNumLinks; ++l) {
+    dBodyID b = dBodyCreate(m.world);
+    dMass mass;
+    const Eigen::Matrix3d& I = inertia[l].inertia;
+    dMassSetParameters(&mass, inertia[l].mass, 0, 0, 0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
+    dBodySetMass(b, &mass);
+    const BodyState& s = bodies[l];
+    dBodySetPosition(b, s.p.x(), s.p.y(), s.p.z());
+    set_rotation(b, s.R);
+    dBodySetLinearVel(b, s.v.x(), s.v.y(), s.v.z());
+    dBodySetAngularVel(b, s.w.x(), s.w.y(), s.w.z());
+    m.body[l] = b;
+  }
+  const BodyState& torso = bodies[kPhysTorso];
+  const Eigen::Vector3d mid = torso.p - torso.R * Eigen::Vector3d(0, 0, p.torso_com_height);
+  const int femur[2] = {kPhysRightFemur, kPhysLeftFemur}, tibia[2] = {kPhysRightTibia, kPhysLeftTibia};
+  for (int leg = 0; leg < 2; ++leg) {
+    const double side = leg == 0 ? -1.0 : 1.0;  // right hip at -y of the torso, left at +y
+    const Eigen::Vector3d hip = mid + torso.R * Eigen::Vector3d(0, side * p.hip_half_width, 0);
+    const BodyState& f = bodies[femur[leg]];
+    const Eigen::Vector3d a1 = torso.R.col(0), a2 = f.R.col(1);
+    m.hip[leg] = dJointCreateUniversal(m.world, nullptr);
+    dJointAttach(m.hip[leg], m.body[kPhysTorso], m.body[femur[leg]]);
+    dJointSetUniversalAnchor(m.hip[leg], hip.x(), hip.y(), hip.z());
+    set_universal_axes(m.hip[leg], a1, a2);
+    const Eigen::Vector3d knee = f.p - f.R * Eigen::Vector3d(0, 0, p.femur_length - p.femur_com);
+    m.knee[leg] = dJointCreateHinge(m.world, nullptr);
+    dJointAttach(m.knee[leg], m.body[femur[leg]], m.body[tibia[leg]]);
+    dJointSetHingeAnchor(m.knee[leg], knee.x(), knee.y(), knee.z());
+    dJointSetHingeAxis(m.knee[leg], a2.x(), a2.y(), a2.z());
+  }
+  frame_ = frame;
+  attach_pivot(frame.stance);
+  time_ = 0;
+  step_index_ = 0;
+  fall_reason_.clear();
+  swing_max_height_ = foot_position(model_, bodies, other(frame.stance)).z();
+  pivot_force_.setZero();
+  impact_impulse_.setZero();
+  torso_accel_.setZero();
+  applied_torque_.setZero();
+  m.push_remaining = 0;
+}
+
+void OdePlant::attach_pivot(Leg leg) {
+  Impl& m = *impl_;
+  if (m.pivot) dJointDestroy(m.pivot);
+  const RobotBodies b = bodies();
+  dBodyID tib = m.body[leg == Leg::Right ? kPhysRightTibia : kPhysLeftTibia];
+  const Eigen::Vector3d foot = foot_position(model_, b, leg);
+  const Eigen::Vector3d a1 = rotation(tib).col(1);                  // tibia y (q2 axis)
+  const Eigen::Vector3d a2 = frame_.yaw() * Eigen::Vector3d::UnitX();  // stance frame x (q1 axis)
+  m.pivot = dJointCreateUniversal(m.world, nullptr);
+  dJointAttach(m.pivot, tib, nullptr);
+  dJointSetUniversalAnchor(m.pivot, foot.x(), foot.y(), foot.z());
+  set_universal_axes(m.pivot, a1, a2);
+  dJointSetFeedback(m.pivot, &m.feedback);
+}
+
+RobotBodies OdePlant::bodies() const {
+  RobotBodies out;
+  for (int l = 0; l < kNumLinks; ++l) {
+    dBodyID b = impl_->body[l];
+    out[l].R = rotation(b);
+    out[l].p = vec(dBodyGetPosition(b));
+    out[l].v = vec(dBodyGetLinearVel(b));
+    out[l].w = vec(dBodyGetAngularVel(b));
+  }
+  return out;
+}
+
+CanonicalState OdePlant::state() const { return state_from_bodies(frame_, bodies()); }
+
+void OdePlant::push(int physical_link, const Eigen::Vector3d& force, double duration) {
+  impl_->push_link = physical_link;
+  impl_->push_force = force;
+  impl_->push_remaining = duration;
+}
+
+StepEvents OdePlant::step(const JointVector& physical_torque) { return step(physical_torque, config_.dt()); }
+
+StepEvents OdePlant::step(const JointVector& physical_torque, double dt) {
+  StepEvents ev;
+  if (fallen()) {  // stop driving motion until reset
+    ev.fell = true;
+    return ev;
+  }
+  Impl& m = *impl_;
+  const double limit = model_.params().torque_limit;
+  for (int i = 0; i < kNumActuated; ++i) {
+    const double t = physical_torque(i);
+    applied_torque_(i) = std::clamp(t, -limit, limit);
+    if (std::abs(t) > limit) ev.clamped = true;
+  }
+  if (ev.clamped) ++clamped_count_;
+  // Joint torques as equal and opposite body torques about the joint axes.
+  const int femur[2] = {kPhysRightFemur, kPhysLeftFemur}, tibia[2] = {kPhysRightTibia, kPhysLeftTibia};
+  const Eigen::Matrix3d Rt = rotation(m.body[kPhysTorso]);
+  for (int leg = 0; leg < 2; ++leg) {
+    const Eigen::Matrix3d Rf = rotation(m.body[femur[leg]]);
+    const Eigen::Vector3d roll = applied_torque_(3 * leg + 0) * Rt.col(0);
+    const Eigen::Vector3d pitch = applied_torque_(3 * leg + 1) * Rf.col(1);
+    const Eigen::Vector3d knee = applied_torque_(3 * leg + 2) * Rf.col(1);
+    add_torque(m.body[femur[leg]], roll + pitch - knee);
+    add_torque(m.body[kPhysTorso], -(roll + pitch));
+    add_torque(m.body[tibia[leg]], knee);
+  }
+  if (m.push_remaining > 0 && m.push_link >= 0 && m.push_link < kNumLinks) {
+    dBodyAddForce(m.body[m.push_link], m.push_force.x(), m.push_force.y(), m.push_force.z());
+    m.push_remaining -= dt;
+  }
+  const Eigen::Vector3d v_torso = vec(dBodyGetLinearVel(m.body[kPhysTorso]));
+  dWorldStep(m.world, dt);
+  torso_accel_ = (vec(dBodyGetLinearVel(m.body[kPhysTorso])) - v_torso) / dt;
+  pivot_force_ = vec(m.feedback.f1);
+  time_ += dt;
+  check_impact_and_fall(ev);
+  return ev;
+}
+
+void OdePlant::check_impact_and_fall(StepEvents& ev) {
+  const RobotBodies b = bodies();
+  const Leg swing = other(frame_.stance);
+  const Eigen::Vector3d foot = foot_position(model_, b, swing);
+  swing_max_height_ = std::max(swing_max_height_, foot.z());
+  if (swing_max_height_ > config_.lift_height && foot.z() <= 0 && foot_velocity(model_, b, swing).z() < 0) {
+    // Impact: the pivot moves to the swing foot; ODE resolves the inelastic impulse in a
+    // very short step so gravity and torques contribute negligibly (eqs. 4-5).
+    frame_ = frame_at_foot(model_, b, swing);
+    attach_pivot(swing);
+    const double h = config_.impact_substep_s;
+    dWorldStep(impl_->world, h);
+    impact_impulse_ = vec(impl_->feedback.f1) * h;
+    time_ += h;
+    ++step_index_;
+    swing_max_height_ = foot_position(model_, bodies(), other(swing)).z();
+    ev.impact = true;
+    return;
+  }
+  // Falls: anything but the feet on the ground, a foot scuffing deep, the torso too low.
+  const RobotParameters& p = model_.params();
+  const BodyState& torso = b[kPhysTorso];
+  if (torso.p.z() < config_.min_torso_height) fall_reason_ = "torso below min_torso_height";
+  for (int sx = -1; sx <= 1 && fall_reason_.empty(); sx += 2)
+    for (int sy = -1; sy <= 1; sy += 2)
+      for (int sz = -1; sz <= 1; sz += 2) {
+        // The torso box is centred on the torso COM (uniform-solid inertia).
+        const Eigen::Vector3d corner = torso.p + torso.R * (0.5 * p.torso_box.cwiseProduct(Eigen::Vector3d(sx, sy, sz)));
+        if (corner.z() < 0) fall_reason_ = "torso touches the ground";
+      }
+  const int femur[2] = {kPhysRightFemur, kPhysLeftFemur};
+  for (int leg = 0; leg < 2 && fall_reason_.empty(); ++leg) {
+    const BodyState& f = b[femur[leg]];
+    const Eigen::Vector3d knee = f.p - f.R * Eigen::Vector3d(0, 0, p.femur_length - p.femur_com);
+    if (knee.z() < 0) fall_reason_ = std::string(leg == 0 ? "right" : "left") + " knee touches the ground";
+  }
+  if (fall_reason_.empty() && foot.z() < -config_.scuff_depth) fall_reason_ = std::string(leg_name(swing)) + " foot scuffs the ground";
+  if (!fall_reason_.empty()) ev.fell = true;
+}
+
+SensorSample OdePlant::sensors() {
+  const RobotBodies b = bodies();
+  const JointReadings j = joint_readings(b);
+  SensorSample s;
+  s.joint_position = j.position;
+  s.joint_velocity = j.velocity;
+  s.joint_torque = applied_torque_;
+  const BodyState& torso = b[kPhysTorso];
+  s.imu_orientation = Eigen::Quaterniond(torso.R).normalized();
+  s.imu_angular_velocity = torso.R.transpose() * torso.w;
+  s.imu_linear_acceleration = torso.R.transpose() * (torso_accel_ + Eigen::Vector3d(0, 0, model_.params().gravity));
+  const int st = frame_.stance == Leg::Right ? 0 : 1;
+  s.foot_contact[st] = true;
+  s.foot_normal_force[st] = std::max(0.0, pivot_force_.z());
+  const SensorNoise& n = config_.noise;
+  if (n.enabled()) {
+    std::normal_distribution<double> g(0.0, 1.0);
+    auto& r = impl_->rng;
+    for (int i = 0; i < kNumActuated; ++i) {
+      if (n.encoder_resolution > 0) s.joint_position(i) = std::round(s.joint_position(i) / n.encoder_resolution) * n.encoder_resolution;
+      s.joint_velocity(i) += n.encoder_velocity_std * g(r);
+      s.joint_torque(i) += n.torque_std * g(r);
+    }
+    for (int k = 0; k < 3; ++k) {
+      s.imu_angular_velocity(k) += n.gyro_bias + n.gyro_std * g(r);
+      s.imu_linear_acceleration(k) += n.accel_bias + n.accel_std * g(r);
+    }
+  }
+  return s;
+}
+
+}  // namespace pivot

@@ -1,0 +1,443 @@
+// The ODE plant as a DDS service: subscribes JointCommand and SimControl, publishes
+// SensorState, GroundTruth and ServiceStatus (docs/architecture.md, docs/messages.md).
+#include <signal.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "GroundTruth.h"
+#include "JointCommand.h"
+#include "SensorState.h"
+#include "SimControl.h"
+#include "command_check.hpp"
+#include "pivot/config/load.hpp"
+#include "pivot/dds/status.hpp"
+#include "pivot/log.hpp"
+#include "pivot/plant/ode_plant.hpp"
+
+namespace {
+
+using namespace pivot;
+using Clock = std::chrono::steady_clock;
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+enum class ClockMode { Realtime, Lockstep };
+
+struct ServiceConfig {
+  std::string name = "plant";
+  int domain = 0;
+  double status_period_s = 0.5;
+  std::string robot = "robot.yaml";
+  std::string initial_states = "initial_states.yaml";
+  std::string initial_state = "walking";
+  ClockMode clock = ClockMode::Realtime;
+  double command_timeout_s = 0.02;
+  double damping_gain = 10.0;
+  double reject_factor = 4.0;
+  double lockstep_resend_s = 0.05;
+  PlantConfig physics;
+};
+
+ClockMode parse_clock(const std::string& s) {
+  if (s == "realtime") return ClockMode::Realtime;
+  if (s == "lockstep") return ClockMode::Lockstep;
+  throw ConfigError("clock must be 'realtime' or 'lockstep', got '" + s + "'");
+}
+
+ServiceConfig load_service_config(const std::string& path) {
+  const YamlReader r = YamlReader::from_file(path);
+  r.only_keys({"service", "robot", "initial_states", "initial_state", "clock", "command_timeout_s", "damping_gain",
+               "reject_factor", "lockstep_resend_s", "physics"});
+  ServiceConfig c;
+  if (r.has("service")) {
+    const YamlReader s = r.child("service");
+    s.only_keys({"name", "domain", "status_period_s"});
+    c.name = s.text("name", c.name);
+    c.domain = static_cast<int>(s.integer("domain", c.domain));
+    c.status_period_s = s.number("status_period_s", c.status_period_s);
+    if (c.status_period_s <= 0) s.fail("status_period_s", "must be > 0");
+    if (c.domain < 0 || c.domain > 232) s.fail("domain", "must be 0..232");
+  }
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  auto rel = [&](const std::string& p) { return std::filesystem::path(p).is_absolute() ? p : (dir / p).string(); };
+  c.robot = rel(r.text("robot", c.robot));
+  c.initial_states = rel(r.text("initial_states", c.initial_states));
+  c.initial_state = r.text("initial_state", c.initial_state);
+  c.clock = parse_clock(r.text("clock", "realtime"));
+  c.command_timeout_s = r.number("command_timeout_s", c.command_timeout_s);
+  c.damping_gain = r.number("damping_gain", c.damping_gain);
+  c.reject_factor = r.number("reject_factor", c.reject_factor);
+  c.lockstep_resend_s = r.number("lockstep_resend_s", c.lockstep_resend_s);
+  if (c.command_timeout_s <= 0) r.fail("command_timeout_s", "must be > 0");
+  if (c.damping_gain < 0) r.fail("damping_gain", "must be >= 0");
+  if (c.reject_factor < 1) r.fail("reject_factor", "must be >= 1");
+  if (c.lockstep_resend_s <= 0) r.fail("lockstep_resend_s", "must be > 0");
+  if (r.has("physics")) c.physics = load_plant_config(r.child("physics"));
+  return c;
+}
+
+void usage() {
+  std::cerr << "usage: pivot_plant [--config FILE] [--domain N] [--clock realtime|lockstep] [--initial NAME]\n"
+               "                   [--max-seconds S] [--noise-seed N]\n"
+               "  The ODE plant service. Defaults from deploy/config/plant.yaml.\n";
+}
+
+int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+void fill_vec(pivot_msg_Vector3& v, const Eigen::Vector3d& e) { v.x = e.x(); v.y = e.y(); v.z = e.z(); }
+
+class PlantService {
+ public:
+  PlantService(const ServiceConfig& cfg, const BipedModel& model, InitialStates states)
+      : cfg_(cfg), model_(model), states_(std::move(states)), plant_(model, cfg.physics), participant_(cfg.domain),
+        t_sensor_(participant_, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream()),
+        t_truth_(participant_, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream()),
+        t_command_(participant_, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream()),
+        t_control_(participant_, &pivot_msg_SimControl_desc, "SimControl", dds::qos::command()),
+        w_sensor_(participant_, t_sensor_, dds::qos::stream()),
+        w_truth_(participant_, t_truth_, dds::qos::stream()),
+        r_command_(participant_, t_command_, dds::qos::stream()),
+        r_control_(participant_, t_control_, dds::qos::command()),
+        status_(participant_, cfg.name, cfg.status_period_s),
+        clock_(cfg.clock) {
+    reset(cfg.initial_state);
+  }
+
+  int run(double max_seconds) {
+    log::info("running: ", clock_ == ClockMode::Realtime ? "realtime" : "lockstep", " clock, ",
+              cfg_.physics.physics_rate_hz, " Hz, domain ", cfg_.domain, ", initial state '", current_state_, "'");
+    const auto start = Clock::now();
+    const auto dt = std::chrono::nanoseconds(static_cast<long long>(1e9 / cfg_.physics.physics_rate_hz));
+    auto next = Clock::now();
+    last_command_time_ = Clock::now();
+    publish_sample();
+    while (!g_stop) {
+      if (max_seconds > 0 && Clock::now() - start > std::chrono::duration<double>(max_seconds)) break;
+      handle_sim_control();
+      heartbeat();
+      if (paused_) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        next = Clock::now();
+        continue;
+      }
+      JointVector torque;
+      if (clock_ == ClockMode::Lockstep) {
+        if (!wait_lockstep_command(torque)) continue;
+      } else {
+        next += dt;
+        const auto now = Clock::now();
+        if (now > next + dt) {  // woke more than one tick late
+          ++counters_.deadline_misses;
+          next = now;
+        }
+        std::this_thread::sleep_until(next);
+        torque = realtime_torque();
+      }
+      const StepEvents ev = plant_.step(torque);
+      ++counters_.loops;
+      if (ev.clamped) log_rate_limited("torque clamped to the limit");
+      if (ev.impact) log::info("impact: step ", plant_.step_index(), " at t = ", plant_.time(), " s, stance ", leg_name(plant_.frame().stance));
+      if (ev.fell && !fall_reported_) {
+        fall_reported_ = true;
+        status_.set_error("fallen: " + plant_.fall_reason());
+        log::warn("robot fell at t = ", plant_.time(), " s: ", plant_.fall_reason(), " (stopped until SimControl reset)");
+      }
+      ++seq_;
+      publish_sample();
+    }
+    status_.tick(pivot_msg_STATE_STOPPING, counters_, true);
+    log::info("stopped after ", counters_.loops, " steps (", plant_.time(), " s simulated)");
+    return 0;
+  }
+
+ private:
+  void reset(const std::string& name) {
+    const auto it = states_.find(name);
+    if (it == states_.end()) {
+      const std::string err = "unknown initial state '" + name + "'";
+      status_.set_error(err);
+      log::error(err, "; keeping the current state");
+      ++counters_.rejected;
+      return;
+    }
+    StanceFrame f;
+    f.stance = it->second.stance;
+    plant_.reset(f, it->second.state.q, it->second.state.qd);
+    current_state_ = name;
+    fall_reported_ = false;
+    log::info("reset to initial state '", name, "' (stance ", leg_name(f.stance), ")");
+  }
+
+  void log_rate_limited(const std::string& what) {
+    const auto now = Clock::now();
+    if (now - last_warn_ > std::chrono::seconds(1)) {
+      log::warn(what, " (", counters_.rejected, " rejected, ", plant_.clamped_count(), " clamped so far)");
+      last_warn_ = now;
+    }
+  }
+
+  // Reads one command; returns true and sets `out` if it is valid.
+  bool accept(const pivot_msg_JointCommand& c, JointVector& out) {
+    ++counters_.messages_in;
+    const plant::CommandVerdict v = plant::check_command(c, model_.params().torque_limit, cfg_.reject_factor);
+    if (!v.accepted) {
+      ++counters_.rejected;
+      const std::string err = std::string("rejected JointCommand from '") + c.sender + "': " + v.reason;
+      status_.set_error(err);
+      log_rate_limited(err);
+      return false;
+    }
+    const JointReadings j = joint_readings(plant_.bodies());
+    switch (c.mode) {
+      case pivot_msg_MODE_TORQUE: for (int i = 0; i < 6; ++i) out(i) = c.torque[i]; break;
+      case pivot_msg_MODE_DAMPING: out = -(c.damping_gain > 0 ? c.damping_gain : cfg_.damping_gain) * j.velocity; break;
+      default: out.setZero();
+    }
+    return true;
+  }
+
+  JointVector damping() const { return -cfg_.damping_gain * joint_readings(plant_.bodies()).velocity; }
+
+  JointVector realtime_torque() {
+    while (auto c = r_command_.take()) {
+      JointVector t;
+      if (accept(*c, t)) {
+        latest_ = t;
+        have_command_ = true;
+        last_command_time_ = Clock::now();
+      }
+    }
+    const bool stale = !have_command_ || Clock::now() - last_command_time_ > std::chrono::duration<double>(cfg_.command_timeout_s);
+    if (stale) {
+      ++counters_.fallbacks;
+      if (!in_fallback_ && have_command_) log::warn("commands stale for more than ", cfg_.command_timeout_s, " s: damping");
+      in_fallback_ = true;
+      return damping();
+    }
+    if (in_fallback_) log::info("fresh commands again: torque control");
+    in_fallback_ = false;
+    return latest_;
+  }
+
+  // Lockstep: waits for the command answering seq_; re-publishes the sample if unanswered.
+  bool wait_lockstep_command(JointVector& out) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(cfg_.lockstep_resend_s);
+    while (!g_stop) {
+      while (auto c = r_command_.take()) {
+        if (c->sensor_seq != seq_) {  // an answer to an older sample: stale
+          ++counters_.messages_in;
+          ++stale_commands_;
+          continue;
+        }
+        if (!accept(*c, out)) {
+          ++counters_.fallbacks;
+          out = damping();  // the answer for this sample is garbage: safe torque, keep going
+        }
+        return true;
+      }
+      const auto now = Clock::now();
+      if (now >= deadline) {
+        if (++unanswered_ % 20 == 1) log::warn("lockstep: no command for sensor sample ", seq_, " yet; waiting");
+        publish_sample();
+        heartbeat();
+        handle_sim_control();
+        return false;
+      }
+      r_command_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now));
+    }
+    return false;
+  }
+
+  void handle_sim_control() {
+    while (auto c = r_control_.take()) {
+      ++counters_.messages_in;
+      switch (c->command) {
+        case pivot_msg_SIM_RESET:
+          reset(c->initial_state[0] ? std::string(c->initial_state) : current_state_);
+          publish_sample();
+          break;
+        case pivot_msg_SIM_PAUSE: paused_ = true; log::info("paused"); break;
+        case pivot_msg_SIM_RESUME: paused_ = false; log::info("resumed"); break;
+        case pivot_msg_SIM_PUSH: {
+          const Eigen::Vector3d f(c->push_force.x, c->push_force.y, c->push_force.z);
+          if (!f.allFinite() || !std::isfinite(c->push_duration) || c->push_duration < 0 || c->push_duration > 10 ||
+              static_cast<int>(c->push_body) >= kNumLinks) {
+            ++counters_.rejected;
+            status_.set_error("rejected SimControl push: bad force, duration or body");
+            log::warn("rejected SimControl push: bad force, duration or body");
+            break;
+          }
+          plant_.push(static_cast<int>(c->push_body), f, c->push_duration);
+          log::info("push ", f.transpose(), " N on ", physical_link_name(c->push_body), " for ", c->push_duration, " s");
+          break;
+        }
+        case pivot_msg_SIM_SET_CLOCK:
+          if (c->clock_mode == pivot_msg_CLOCK_LOCKSTEP || c->clock_mode == pivot_msg_CLOCK_REALTIME) {
+            clock_ = c->clock_mode == pivot_msg_CLOCK_LOCKSTEP ? ClockMode::Lockstep : ClockMode::Realtime;
+            log::info("clock mode: ", clock_ == ClockMode::Lockstep ? "lockstep" : "realtime");
+            break;
+          }
+          [[fallthrough]];
+        default:
+          ++counters_.rejected;
+          status_.set_error("rejected SimControl: unknown command or clock mode");
+          log::warn("rejected SimControl: unknown command or clock mode");
+      }
+    }
+  }
+
+  void heartbeat() {
+    const pivot_msg_ServiceState s = plant_.fallen() || in_fallback_ ? pivot_msg_STATE_DEGRADED : pivot_msg_STATE_RUNNING;
+    status_.tick(s, counters_);
+  }
+
+  void publish_sample() {
+    const int64_t stamp = wall_ns();
+    const SensorSample s = plant_.sensors();
+    pivot_msg_SensorState m{};
+    m.seq = seq_;
+    m.stamp_ns = stamp;
+    for (int i = 0; i < 6; ++i) {
+      m.joint_position[i] = s.joint_position(i);
+      m.joint_velocity[i] = s.joint_velocity(i);
+      m.joint_torque[i] = s.joint_torque(i);
+    }
+    m.imu_orientation = {s.imu_orientation.w(), s.imu_orientation.x(), s.imu_orientation.y(), s.imu_orientation.z()};
+    fill_vec(m.imu_angular_velocity, s.imu_angular_velocity);
+    fill_vec(m.imu_linear_acceleration, s.imu_linear_acceleration);
+    for (int k = 0; k < 2; ++k) {
+      m.foot_contact[k] = s.foot_contact[k];
+      m.foot_normal_force[k] = s.foot_normal_force[k];
+    }
+    w_sensor_.write(m);
+
+    pivot_msg_GroundTruth g{};
+    g.seq = seq_;
+    g.stamp_ns = stamp;
+    g.sim_time = plant_.time();
+    const StanceFrame& f = plant_.frame();
+    g.stance = f.stance == Leg::Right ? pivot_msg_LEG_RIGHT : pivot_msg_LEG_LEFT;
+    g.step_index = plant_.step_index();
+    const RobotBodies b = plant_.bodies();
+    const CanonicalState cs = state_from_bodies(f, b);
+    for (int i = 0; i < kNumQ; ++i) {
+      g.q[i] = cs.q(i);
+      g.qd[i] = cs.qd(i);
+    }
+    Eigen::Vector3d com = Eigen::Vector3d::Zero(), vcom = Eigen::Vector3d::Zero();
+    const double masses[kNumLinks] = {model_.params().torso_mass, model_.params().femur_mass, model_.params().tibia_mass,
+                                      model_.params().femur_mass, model_.params().tibia_mass};
+    for (int l = 0; l < kNumLinks; ++l) {
+      fill_vec(g.links[l].position, b[l].p);
+      const Eigen::Quaterniond qo(b[l].R);
+      g.links[l].orientation = {qo.w(), qo.x(), qo.y(), qo.z()};
+      com += masses[l] * b[l].p;
+      vcom += masses[l] * b[l].v;
+    }
+    com /= model_.total_mass();
+    vcom /= model_.total_mass();
+    fill_vec(g.pivot_position, f.origin);
+    g.stance_heading = f.heading;
+    fill_vec(g.com_position, com);
+    fill_vec(g.com_velocity, vcom);
+    fill_vec(g.com_stance, f.point_from_world(com));
+    fill_vec(g.com_velocity_stance, f.vector_from_world(vcom));
+    fill_vec(g.angular_momentum, model_.angular_momentum<double>(cs.q, cs.qd));
+    fill_vec(g.pivot_force, f.vector_from_world(plant_.pivot_force()));
+    for (int i = 0; i < 6; ++i) g.applied_torque[i] = plant_.applied_torque()(i);
+    g.clamped_commands = plant_.clamped_count();
+    g.rejected_commands = counters_.rejected;
+    g.fallen = plant_.fallen();
+    dds::set_string(g.fall_reason, plant_.fall_reason());
+    w_truth_.write(g);
+    counters_.messages_out += 2;
+  }
+
+  ServiceConfig cfg_;
+  const BipedModel& model_;
+  InitialStates states_;
+  OdePlant plant_;
+  dds::Participant participant_;
+  dds::Topic t_sensor_, t_truth_, t_command_, t_control_;
+  dds::Writer<pivot_msg_SensorState> w_sensor_;
+  dds::Writer<pivot_msg_GroundTruth> w_truth_;
+  dds::Reader<pivot_msg_JointCommand> r_command_;
+  dds::Reader<pivot_msg_SimControl> r_control_;
+  dds::StatusPublisher status_;
+  dds::ServiceCounters counters_;
+  ClockMode clock_;
+  std::string current_state_;
+  std::uint64_t seq_ = 0;
+  std::uint64_t stale_commands_ = 0;
+  std::uint64_t unanswered_ = 0;
+  bool paused_ = false;
+  bool fall_reported_ = false;
+  bool have_command_ = false;
+  bool in_fallback_ = false;
+  JointVector latest_ = JointVector::Zero();
+  Clock::time_point last_command_time_, last_warn_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pivot;
+  log::service_name() = "plant";
+  std::string config = resolve_config("plant.yaml");
+  std::optional<int> domain;
+  std::optional<std::string> clock, initial;
+  double max_seconds = 0;
+  std::optional<std::uint64_t> noise_seed;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) { std::cerr << "pivot_plant: " << a << " needs a value\n"; std::exit(2); }
+      return argv[++i];
+    };
+    try {
+      if (a == "--config") config = value();
+      else if (a == "--domain") domain = std::stoi(value());
+      else if (a == "--clock") clock = value();
+      else if (a == "--initial") initial = value();
+      else if (a == "--max-seconds") max_seconds = std::stod(value());
+      else if (a == "--noise-seed") noise_seed = std::stoull(value());
+      else if (a == "-h" || a == "--help") { usage(); return 0; }
+      else { std::cerr << "pivot_plant: unknown argument '" << a << "'\n"; usage(); return 2; }
+    } catch (const std::logic_error&) {
+      std::cerr << "pivot_plant: bad value for " << a << "\n";
+      return 2;
+    }
+  }
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  try {
+    ServiceConfig cfg = load_service_config(config);
+    if (domain) cfg.domain = *domain;
+    cfg.domain = dds::domain_from_env(cfg.domain);
+    if (clock) cfg.clock = parse_clock(*clock);
+    if (initial) cfg.initial_state = *initial;
+    if (noise_seed) cfg.physics.noise.seed = *noise_seed;
+    log::service_name() = cfg.name;
+    const BipedModel model(load_robot_parameters(cfg.robot));
+    InitialStates states = load_initial_states(cfg.initial_states, model);
+    if (!states.count(cfg.initial_state)) throw ConfigError("initial_state '" + cfg.initial_state + "' is not defined in " + cfg.initial_states);
+    log::info("DDS config ", dds::ensure_loopback_config());
+    PlantService service(cfg, model, std::move(states));
+    return service.run(max_seconds);
+  } catch (const ConfigError& e) {
+    log::error("configuration error: ", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    log::error("fatal: ", e.what());
+    return 1;
+  }
+}
