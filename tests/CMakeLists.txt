@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(pivot_test_support INTERFACE)
+target_include_directories(pivot_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pivot_test_support INTERFACE pivot_config GTest::gtest GTest::gtest_main)
+
+# Unit tests of the math (no DDS).
+add_executable(model_test model_test.cpp)
+target_link_libraries(model_test PRIVATE pivot_test_support)
+gtest_discover_tests(model_test PROPERTIES LABELS "unit")
+
+# Physics cross-checks: the analytic model against the ODE plant.
+add_executable(ode_physics_test ode_physics_test.cpp)
+target_link_libraries(ode_physics_test PRIVATE pivot_test_support pivot_ode_plant)
+gtest_discover_tests(ode_physics_test PROPERTIES LABELS "physics")

@@ -13,7 +13,7 @@ reject_factor: 4.0            # |torque| > reject_factor * torque_limit: command
 lockstep_resend_s: 0.05       # lockstep: re-publish the sensor sample if unanswered this long
 physics:
   physics_rate_hz: 1000       # physics step and sensor rate
-  impact_substep_s: 1.0e-6    # ODE step that resolves the inelastic impact impulse
+  impact_substep_s: 1.0e-5    # ODE step that resolves the inelastic impact impulse
   friction_coefficient: 0.7
   lift_height: 0.005
   scuff_depth: 0.01

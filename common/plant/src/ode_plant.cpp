@@ -225,12 +225,23 @@ void OdePlant::check_impact_and_fall(StepEvents& ev) {
   if (swing_max_height_ > config_.lift_height && foot.z() <= 0 && foot_velocity(model_, b, swing).z() < 0) {
     // Impact: the pivot moves to the swing foot; ODE resolves the inelastic impulse in a
     // very short step so gravity and torques contribute negligibly (eqs. 4-5).
+    last_impact_.frame_minus = frame_;
+    last_impact_.bodies_minus = b;
+    last_impact_.minus = state_from_bodies(frame_, b);
     frame_ = frame_at_foot(model_, b, swing);
     attach_pivot(swing);
+    // ERP off for this step: with h tiny, ERP * (accumulated joint drift) / h would inject
+    // spurious velocities; the step must be the pure velocity-level (inelastic) constraint.
     const double h = config_.impact_substep_s;
+    dWorldSetERP(impl_->world, 0);
     dWorldStep(impl_->world, h);
+    dWorldSetERP(impl_->world, config_.erp);
     impact_impulse_ = vec(impl_->feedback.f1) * h;
     time_ += h;
+    last_impact_.frame_plus = frame_;
+    last_impact_.bodies_plus = bodies();
+    last_impact_.plus = state_from_bodies(frame_, last_impact_.bodies_plus);
+    last_impact_.time = time_;
     ++step_index_;
     swing_max_height_ = foot_position(model_, bodies(), other(swing)).z();
     ev.impact = true;

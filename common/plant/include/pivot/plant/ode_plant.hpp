@@ -61,6 +61,14 @@ class OdePlant {
   // Impulse of the last impact, world frame [N s].
   const Eigen::Vector3d& last_impact_impulse() const { return impact_impulse_; }
   const JointVector& applied_torque() const { return applied_torque_; }
+  // The last impact: state just before the impulse (old stance frame) and just after (new frame).
+  struct ImpactRecord {
+    StanceFrame frame_minus, frame_plus;
+    CanonicalState minus, plus;
+    RobotBodies bodies_minus, bodies_plus;
+    double time = 0;
+  };
+  const ImpactRecord& last_impact() const { return last_impact_; }
   std::uint64_t clamped_count() const { return clamped_count_; }
 
  private:
@@ -81,6 +89,7 @@ class OdePlant {
   Eigen::Vector3d torso_accel_ = Eigen::Vector3d::Zero();
   JointVector applied_torque_ = JointVector::Zero();
   std::uint64_t clamped_count_ = 0;
+  ImpactRecord last_impact_;
 };
 
 }  // namespace pivot

@@ -22,7 +22,7 @@ struct SensorNoise {
 
 struct PlantConfig {
   double physics_rate_hz = 1000;     // fixed physics step; sensors at the same rate
-  double impact_substep_s = 1e-6;    // ODE step that resolves the inelastic impact impulse
+  double impact_substep_s = 1e-5;    // ODE step that resolves the inelastic impact impulse
   double friction_coefficient = 0.7; // reported ratio |F_t|/F_n is checked against this
   double lift_height = 0.005;        // swing foot must rise above this before an impact counts [m]
   double scuff_depth = 0.01;         // a foot deeper than this below ground (not an impact) is a fall [m]
