@@ -14,3 +14,10 @@ gtest_discover_tests(model_test PROPERTIES LABELS "unit")
 add_executable(ode_physics_test ode_physics_test.cpp)
 target_link_libraries(ode_physics_test PRIVATE pivot_test_support pivot_ode_plant)
 gtest_discover_tests(ode_physics_test PROPERTIES LABELS "physics")
+
+# The plant service over DDS (separate process; each test on its own domain id).
+add_executable(plant_service_test plant_service_test.cpp)
+target_link_libraries(plant_service_test PRIVATE pivot_test_support pivot_dds)
+target_compile_definitions(plant_service_test PRIVATE PIVOT_PLANT_BIN="$<TARGET_FILE:pivot_plant>")
+add_dependencies(plant_service_test pivot_plant)
+gtest_discover_tests(plant_service_test PROPERTIES LABELS "integration;dds" TIMEOUT 120)

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <thread>
 
 #include "GroundTruth.h"
@@ -144,7 +145,7 @@ class PlantService {
       }
       const StepEvents ev = plant_.step(torque);
       ++counters_.loops;
-      if (ev.clamped) log_rate_limited("torque clamped to the limit");
+      if (ev.clamped) log_rate_limited("clamp", "commanded torque beyond the limit: clamped");
       if (ev.impact) log::info("impact: step ", plant_.step_index(), " at t = ", plant_.time(), " s, stance ", leg_name(plant_.frame().stance));
       if (ev.fell && !fall_reported_) {
         fall_reported_ = true;
@@ -177,11 +178,18 @@ class PlantService {
     log::info("reset to initial state '", name, "' (stance ", leg_name(f.stance), ")");
   }
 
-  void log_rate_limited(const std::string& what) {
+  // Logs `what` now if nothing of this kind was logged in the last second, else counts it and
+  // reports the count with the next line of the kind: nothing is dropped silently.
+  void log_rate_limited(const std::string& kind, const std::string& what) {
+    auto& [last, suppressed] = rate_limit_[kind];
     const auto now = Clock::now();
-    if (now - last_warn_ > std::chrono::seconds(1)) {
-      log::warn(what, " (", counters_.rejected, " rejected, ", plant_.clamped_count(), " clamped so far)");
-      last_warn_ = now;
+    if (last == Clock::time_point{} || now - last > std::chrono::seconds(1)) {
+      log::warn(what, suppressed ? log::cat(" (+", suppressed, " similar since the last report)") : std::string(),
+                " [", counters_.rejected, " rejected, ", plant_.clamped_count(), " clamped in total]");
+      last = now;
+      suppressed = 0;
+    } else {
+      ++suppressed;
     }
   }
 
@@ -193,7 +201,7 @@ class PlantService {
       ++counters_.rejected;
       const std::string err = std::string("rejected JointCommand from '") + c.sender + "': " + v.reason;
       status_.set_error(err);
-      log_rate_limited(err);
+      log_rate_limited(v.reason.substr(0, v.reason.find(' ')), err);
       return false;
     }
     const JointReadings j = joint_readings(plant_.bodies());
@@ -384,7 +392,8 @@ class PlantService {
   bool have_command_ = false;
   bool in_fallback_ = false;
   JointVector latest_ = JointVector::Zero();
-  Clock::time_point last_command_time_, last_warn_;
+  Clock::time_point last_command_time_;
+  std::map<std::string, std::pair<Clock::time_point, std::uint64_t>> rate_limit_;
 };
 
 }  // namespace

@@ -38,6 +38,11 @@ Qos stream() {
   dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
   return q;
 }
+Qos stream_history(int depth) {
+  Qos q = stream();
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
+  return q;
+}
 Qos monitor() {
   Qos q;
   dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);

@@ -64,6 +64,8 @@ namespace qos {
 // writer side (lossless on loopback, needed by lockstep), keep-last-1 so a slow reader only
 // ever sees the newest sample and never blocks the writer.
 Qos stream();
+// Reader side of a stream that must see every sample (recorders, tests): keep-last-depth.
+Qos stream_history(int depth);
 // Best-effort keep-last-1 variant for readers that only monitor a stream (tools, plots).
 Qos monitor();
 // Commands that must not be lost (SimControl, parameter changes): reliable, keep-all.
