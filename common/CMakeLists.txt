@@ -1,6 +1,7 @@
 add_subdirectory(log)
 add_subdirectory(model)
 add_subdirectory(initial_state)
+add_subdirectory(controller)
 add_subdirectory(config)
 add_subdirectory(plant)
 add_subdirectory(dds)

@@ -70,6 +70,33 @@ class BipedModel {
     const Vec3<S> r = chain_point(p, kLinkJoint[kSwingTibia], swing_foot_local());
     return (chain_jacobian<S>(pinned_, p, kLinkJoint[kSwingTibia], r) * qd).template head<3>();
   }
+  // Jacobians of the COM and the swing foot (3 x 8) and their velocity-product accelerations
+  // J-dot qd, so that r_ddot = J qdd + J-dot qd exactly.
+  template <class S> Eigen::Matrix<S, 3, Eigen::Dynamic> com_jacobian(const VecX<S>& q) const {
+    const auto p = pose(q);
+    Eigen::Matrix<S, 3, Eigen::Dynamic> J = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, kNumQ);
+    for (std::size_t i = 0; i < pinned_.size(); ++i)
+      if (pinned_[i].mass > 0) J += chain_jacobian<S>(pinned_, p, i, p.com[i]).template topRows<3>() * S(pinned_[i].mass / mass_);
+    return J;
+  }
+  template <class S> Vec3<S> com_bias_acceleration(const VecX<S>& q, const VecX<S>& qd) const {
+    const auto p = pose(q);
+    const auto b = chain_bias_acceleration<S>(pinned_, p, qd);
+    Vec3<S> a = Vec3<S>::Zero();
+    for (std::size_t i = 0; i < pinned_.size(); ++i)
+      if (pinned_[i].mass > 0) a += b.point(p, i, p.com[i]) * S(pinned_[i].mass / mass_);
+    return a;
+  }
+  template <class S> Eigen::Matrix<S, 3, Eigen::Dynamic> swing_foot_jacobian(const VecX<S>& q) const {
+    const auto p = pose(q);
+    const std::size_t l = kLinkJoint[kSwingTibia];
+    return chain_jacobian<S>(pinned_, p, l, chain_point(p, l, swing_foot_local())).template topRows<3>();
+  }
+  template <class S> Vec3<S> swing_foot_bias_acceleration(const VecX<S>& q, const VecX<S>& qd) const {
+    const auto p = pose(q);
+    const std::size_t l = kLinkJoint[kSwingTibia];
+    return chain_bias_acceleration<S>(pinned_, p, qd).point(p, l, chain_point(p, l, swing_foot_local()));
+  }
   // Angular momentum about the stance pivot, eq. (1): L = r_c x m v_c + H.
   template <class S> Vec3<S> angular_momentum(const VecX<S>& q, const VecX<S>& qd) const {
     const auto p = pose(q);

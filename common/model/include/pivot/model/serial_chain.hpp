@@ -116,6 +116,39 @@ ChainVelocity<S> chain_velocity(const SerialChain& chain, const ChainPose<S>& p,
   return v;
 }
 
+// Velocity-product ("J-dot qd") accelerations: with qdd = 0 and no gravity, the angular
+// acceleration of every link and the linear acceleration of every joint origin.
+template <class S> struct ChainBiasAcceleration {
+  std::vector<Vec3<S>> omega, alpha, a_origin;
+  // Acceleration of a point rigidly attached to `link`.
+  Vec3<S> point(const ChainPose<S>& p, std::size_t link, const Vec3<S>& world_point) const {
+    const Vec3<S> r = world_point - p.origin[link];
+    return a_origin[link] + alpha[link].cross(r) + omega[link].cross(omega[link].cross(r));
+  }
+};
+
+template <class S>
+ChainBiasAcceleration<S> chain_bias_acceleration(const SerialChain& chain, const ChainPose<S>& p, const VecX<S>& qd) {
+  const std::size_t n = chain.size();
+  ChainBiasAcceleration<S> b;
+  b.omega.resize(n); b.alpha.resize(n); b.a_origin.resize(n);
+  Vec3<S> w = Vec3<S>::Zero(), dw = Vec3<S>::Zero(), ao = Vec3<S>::Zero(), prev_o = Vec3<S>::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3<S> d = p.origin[i] - prev_o;
+    ao = ao + dw.cross(d) + w.cross(w.cross(d));
+    const Vec3<S>& z = p.axis[i];
+    if (chain[i].kind == JointKind::Revolute) {
+      dw = dw + w.cross(z * qd(i));
+      w = w + z * qd(i);
+    } else {
+      ao = ao + S(2) * w.cross(z * qd(i));
+    }
+    prev_o = p.origin[i];
+    b.omega[i] = w; b.alpha[i] = dw; b.a_origin[i] = ao;
+  }
+  return b;
+}
+
 // Recursive Newton-Euler: generalized forces tau = M(q) qdd + C(q,qd) qd + G(q), and the force
 // the base exerts on link 0 (world frame, at the base origin) in base_force if given.
 // gravity is the magnitude of g along -z (0 turns gravity off).

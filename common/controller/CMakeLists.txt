@@ -1,0 +1,5 @@
+# The walking controller of Secs. III-IV (no DDS): LIP, momentum transfer, gait planner,
+# outputs and Lie derivatives, feedback linearization, MPC.
+add_library(pivot_controller src/gait_planner.cpp src/outputs.cpp src/mpc.cpp src/walking_controller.cpp)
+target_include_directories(pivot_controller PUBLIC include)
+target_link_libraries(pivot_controller PUBLIC pivot_model PRIVATE PkgConfig::IPOPT)

@@ -1,0 +1,84 @@
+#pragma once
+// Model Predictive Control of Sec. IV-E, eqs. (32)-(33): after feedback linearization (31) the
+// outputs are decoupled double integrators eta_i = (y_i, y_i_dot),
+//   eta_{k+1} = F eta_k + G mu_k,  F = [1 dT; 0 1],  G = [0; dT]                       (32)
+// and the QP
+//   min sum_{k=1..N} eta_k' P_eps eta_k + sum_{k=0..N-1} mu_k' R mu_k                  (33)
+//   s.t. |A_0 mu_k + b_0| <= u_max  (torques, A_0 = LgLf^-1, b_0 = -LgLf^-1 Lf2)
+//        y_dot_zc(N) = z_c_dot target of eq. (23), softened by a heavily weighted slack.
+// P_eps = I_eps P I_eps with P the CARE solution of the double integrator (Q = I, R = 1) and
+// I_eps = diag(eps, 1): position errors weighted by eps relative to velocities.
+// The cost separates per output and only the torque bounds couple them: when no bound is
+// active the optimum is the per-output closed-form (KKT) solution; otherwise Ipopt solves the
+// coupled QP, warm-started from that solution.
+#include <chrono>
+#include <map>
+#include <memory>
+
+#include <Eigen/Dense>
+
+namespace pivot {
+
+struct MpcConfig {
+  double dt = 0.02;            // Delta T of eq. (32) [s]
+  double epsilon = 100;        // I_eps = diag(eps, 1)
+  double r = 0.001;            // R = r I
+  int max_horizon = 40;        // cap on N = ceil(T / dT)
+  double slack_weight = 1e8;   // weight of the softened equality (23)
+  int ipopt_max_iter = 50;
+  double bound_tolerance = 1e-6;  // |u| may exceed u_max by this before Ipopt is called [N m]
+  void validate() const;
+};
+
+enum class MpcStatus { ClosedForm, IpoptOptimal, IpoptAcceptable, Fallback };
+const char* mpc_status_name(MpcStatus s);
+
+struct MpcProblem {
+  Eigen::Matrix<double, 6, 1> y = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> y_dot = Eigen::Matrix<double, 6, 1>::Zero();
+  int horizon = 1;                         // N
+  int equality_output = 3;                 // the z_c output carries (23); -1: none
+  double equality_target = 0;              // y_dot of that output at k = N
+  Eigen::Matrix<double, 6, 6> A0 = Eigen::Matrix<double, 6, 6>::Identity();
+  Eigen::Matrix<double, 6, 1> b0 = Eigen::Matrix<double, 6, 1>::Zero();
+  double u_max = 250;
+};
+
+struct MpcSolution {
+  MpcStatus status = MpcStatus::ClosedForm;
+  Eigen::MatrixXd mu;                      // 6 x N: mu_k in column k
+  Eigen::Matrix<double, 6, 1> mu0 = Eigen::Matrix<double, 6, 1>::Zero();
+  int horizon = 0;
+  int iterations = 0;
+  double solve_time_us = 0;
+  double slack = 0;                        // y_dot_zc(N) - target
+  unsigned active_bounds = 0;              // bit i: joint i at its bound at k = 0
+  double cost = 0;
+  double max_abs_torque = 0;               // max_k |A0 mu_k + b0|
+};
+
+class MpcSolver {
+ public:
+  explicit MpcSolver(const MpcConfig& config);
+  ~MpcSolver();
+  MpcSolution solve(const MpcProblem& problem);
+  const MpcConfig& config() const { return config_; }
+  // The terminal/stage weight P_eps (2 x 2).
+  const Eigen::Matrix2d& P_eps() const { return P_eps_; }
+  // Solve the literal dense problem with Ipopt even when no bound is active (benchmarks).
+  MpcSolution solve_with_ipopt(const MpcProblem& problem);
+
+  struct Condensed;  // per-horizon condensed matrices (cached)
+
+ private:
+  const Condensed& condensed(int N);
+  MpcSolution closed_form(const MpcProblem& p, const Condensed& c) const;
+  MpcSolution ipopt(const MpcProblem& p, const Condensed& c, const MpcSolution& start);
+
+  MpcConfig config_;
+  Eigen::Matrix2d P_eps_;
+  std::map<int, std::unique_ptr<Condensed>> cache_;
+  Eigen::MatrixXd last_mu_;
+};
+
+}  // namespace pivot

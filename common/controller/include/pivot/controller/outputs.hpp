@@ -1,0 +1,31 @@
+#pragma once
+// The outputs of eq. (19) and their Lie derivatives along the stance dynamics M qdd + h = B u:
+//   y = [x_s - x_s^d(x_c), y_s - y_s^d(x_c), z_s - z_s^d(x_c), z_c - z_c^d(x_c), q1+q5, q2+q3+q4]
+//   y_ddot = L_f^2 y + L_g L_f y u.
+// The trajectory coefficients are those of the plan passed in, frozen for the tick (what a
+// planner process publishes); the derivatives are exact: J from the chain Jacobians and the
+// velocity-product accelerations J-dot qd from the chain (no finite differences).
+#include "pivot/controller/gait_planner.hpp"
+#include "pivot/model/biped_model.hpp"
+
+namespace pivot {
+
+constexpr int kNumOutputs = 6;
+using OutputVector = Eigen::Matrix<double, kNumOutputs, 1>;
+
+struct OutputDynamics {
+  OutputVector y = OutputVector::Zero();
+  OutputVector y_dot = OutputVector::Zero();
+  Eigen::Matrix<double, kNumOutputs, kNumOutputs> LgLf = Eigen::Matrix<double, kNumOutputs, kNumOutputs>::Zero();
+  OutputVector Lf2 = OutputVector::Zero();
+  Eigen::Matrix<double, kNumOutputs, kNumQ> J = Eigen::Matrix<double, kNumOutputs, kNumQ>::Zero();  // dy/dq
+  OutputVector J_dot_qd = OutputVector::Zero();  // y_ddot at qdd = 0
+};
+
+OutputDynamics output_dynamics(const BipedModel& model, const GaitPlan& plan, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& qd);
+
+// Eq. (31): u = (L_g L_f y)^-1 (-L_f^2 y + mu).
+Eigen::Matrix<double, kNumActuated, 1> feedback_linearization(const OutputDynamics& o, const OutputVector& mu);
+
+}  // namespace pivot

@@ -1,0 +1,55 @@
+#pragma once
+// The mechanics-based walking controller (Sec. IV): gait planner -> outputs (19) ->
+// MPC (32)-(33) -> feedback linearization (31). One implementation, wired either in one process
+// (pivot_sim, Poincare analysis) or across the planner and MPC services.
+#include "pivot/controller/gait_planner.hpp"
+#include "pivot/controller/mpc.hpp"
+#include "pivot/controller/outputs.hpp"
+
+namespace pivot {
+
+struct ControllerConfig {
+  GaitParameters gait;
+  MpcConfig mpc;
+  int qp_period_ticks = 5;     // QP every 5 ticks of 1 ms: 200 Hz; the torque law runs every tick
+  double tick_s = 0.001;
+  void validate() const;
+};
+
+struct ControlStep {
+  Eigen::Matrix<double, kNumActuated, 1> u = Eigen::Matrix<double, kNumActuated, 1>::Zero();  // u1..u6 (q3..q8)
+  GaitPlan plan;
+  OutputDynamics outputs;
+  MpcSolution mpc;             // the latest QP solution
+  OutputVector mu = OutputVector::Zero();  // mu applied this tick
+  bool solved = false;         // a QP was solved this tick
+  bool clamped = false;        // u was clamped to u_max
+};
+
+class WalkingController {
+ public:
+  WalkingController(const BipedModel& model, const ControllerConfig& config);
+  // (q, qd) in the stance frame; step_index increments at every impact.
+  ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  const StepStart& step_start() const { return start_; }
+  const ControllerConfig& config() const { return config_; }
+  void set_gait(const GaitParameters& g) { g.validate(); config_.gait = g; }
+  // The controller's pieces, for wirings that split them across processes.
+  static PlannerState planner_state(const BipedModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  static StepStart step_start_of(const BipedModel& model, const Eigen::VectorXd& q);
+  // MPC problem of the current tick from the outputs and the plan.
+  MpcProblem mpc_problem(const OutputDynamics& o, const GaitPlan& plan) const;
+
+ private:
+  const BipedModel& model_;
+  ControllerConfig config_;
+  MpcSolver mpc_;
+  StepStart start_;
+  bool started_ = false;
+  unsigned step_index_ = 0;
+  long tick_ = 0;
+  double solve_time_ = 0;
+  MpcSolution last_;
+};
+
+}  // namespace pivot

@@ -1,0 +1,292 @@
+#include "pivot/controller/mpc.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pivot {
+
+constexpr int kOut = 6;
+
+void MpcConfig::validate() const {
+  auto check = [](bool ok, const char* name, double v) {
+    if (!ok || !std::isfinite(v)) throw std::invalid_argument(std::string("mpc parameter '") + name + "' out of range: " + std::to_string(v));
+  };
+  check(dt > 0 && dt < 0.2, "dt", dt);
+  check(epsilon > 0, "epsilon", epsilon);
+  check(r > 0, "r", r);
+  check(max_horizon >= 1 && max_horizon <= 200, "max_horizon", max_horizon);
+  check(slack_weight > 0, "slack_weight", slack_weight);
+  check(ipopt_max_iter >= 1, "ipopt_max_iter", ipopt_max_iter);
+  check(bound_tolerance >= 0, "bound_tolerance", bound_tolerance);
+}
+
+const char* mpc_status_name(MpcStatus s) {
+  switch (s) {
+    case MpcStatus::ClosedForm: return "closed_form";
+    case MpcStatus::IpoptOptimal: return "ipopt_optimal";
+    case MpcStatus::IpoptAcceptable: return "ipopt_acceptable";
+    default: return "fallback";
+  }
+}
+
+// Condensed form of one output over N steps: eta_k = E_k eta0 + B_k mu, cost
+// 1/2 mu' H mu + (W eta0)' mu * 2/2 ... (see below).
+struct MpcSolver::Condensed {
+  int N = 0;
+  Eigen::MatrixXd H, H_eq;          // Hessians without / with the softened equality
+  Eigen::MatrixXd W;                // f = 2 W eta0 (N x 2)
+  Eigen::Matrix2d C;                // constant part: eta0' C eta0
+  Eigen::LLT<Eigen::MatrixXd> llt, llt_eq;
+  Eigen::VectorXd e;                // y_dot_N = y_dot_0 + e' mu
+};
+
+MpcSolver::MpcSolver(const MpcConfig& config) : config_(config) {
+  config_.validate();
+  // CARE of the double integrator with Q = I, R = 1: P = [sqrt(3) 1; 1 sqrt(3)].
+  Eigen::Matrix2d P;
+  P << std::sqrt(3.0), 1, 1, std::sqrt(3.0);
+  const Eigen::Matrix2d Ie = Eigen::Vector2d(config_.epsilon, 1).asDiagonal();
+  P_eps_ = Ie * P * Ie;
+}
+
+MpcSolver::~MpcSolver() = default;
+
+const MpcSolver::Condensed& MpcSolver::condensed(int N) {
+  auto it = cache_.find(N);
+  if (it != cache_.end()) return *it->second;
+  auto c = std::make_unique<Condensed>();
+  c->N = N;
+  const double d = config_.dt;
+  c->H = Eigen::MatrixXd::Identity(N, N) * 2 * config_.r;
+  c->W = Eigen::MatrixXd::Zero(N, 2);
+  c->C.setZero();
+  for (int k = 1; k <= N; ++k) {
+    Eigen::MatrixXd Bk = Eigen::MatrixXd::Zero(2, N);
+    for (int j = 0; j < k; ++j) {
+      Bk(0, j) = (k - 1 - j) * d * d;
+      Bk(1, j) = d;
+    }
+    Eigen::Matrix2d Ek;
+    Ek << 1, k * d, 0, 1;
+    c->H += 2 * Bk.transpose() * P_eps_ * Bk;
+    c->W += Bk.transpose() * P_eps_ * Ek;
+    c->C += Ek.transpose() * P_eps_ * Ek;
+  }
+  c->e = Eigen::VectorXd::Constant(N, d);
+  c->H_eq = c->H + 2 * config_.slack_weight * c->e * c->e.transpose();
+  c->llt.compute(c->H);
+  c->llt_eq.compute(c->H_eq);
+  return *(cache_[N] = std::move(c));
+}
+
+namespace {
+
+// Linear term of output i: f = 2 W eta0 (+ 2 w e (y_dot0 - target) with the equality).
+Eigen::VectorXd linear_term(const MpcSolver::Condensed& c, const MpcProblem& p, int i, double w) {
+  Eigen::VectorXd f = 2 * c.W * Eigen::Vector2d(p.y(i), p.y_dot(i));
+  if (i == p.equality_output) f += 2 * w * c.e * (p.y_dot(i) - p.equality_target);
+  return f;
+}
+
+void finish(MpcSolution& s, const MpcProblem& p, const MpcSolver::Condensed& c, double w, const Eigen::Matrix2d&) {
+  s.horizon = c.N;
+  s.mu0 = s.mu.col(0);
+  s.cost = 0;
+  for (int i = 0; i < kOut; ++i) {
+    const Eigen::VectorXd mi = s.mu.row(i).transpose();
+    const Eigen::Vector2d eta0(p.y(i), p.y_dot(i));
+    const Eigen::MatrixXd& H = i == p.equality_output ? c.H_eq : c.H;
+    s.cost += 0.5 * mi.dot(H * mi) + linear_term(c, p, i, w).dot(mi) + eta0.dot(c.C * eta0);
+    if (i == p.equality_output) {
+      s.cost += w * std::pow(p.y_dot(i) - p.equality_target, 2);
+      s.slack = p.y_dot(i) + c.e.dot(mi) - p.equality_target;
+    }
+  }
+  s.max_abs_torque = 0;
+  s.active_bounds = 0;
+  for (int k = 0; k < c.N; ++k) {
+    const Eigen::Matrix<double, 6, 1> u = p.A0 * s.mu.col(k) + p.b0;
+    s.max_abs_torque = std::max(s.max_abs_torque, u.cwiseAbs().maxCoeff());
+    if (k == 0)
+      for (int j = 0; j < 6; ++j)
+        if (std::abs(u(j)) >= p.u_max - 1e-3) s.active_bounds |= 1u << j;
+  }
+}
+
+class CoupledQp : public Ipopt::TNLP {
+ public:
+  CoupledQp(const MpcProblem& p, const MpcSolver::Condensed& c, double w, const Eigen::MatrixXd& start)
+      : p_(p), c_(c), N_(c.N), start_(start), result(start) {
+    for (int i = 0; i < kOut; ++i) f_[i] = linear_term(c, p, i, w);
+  }
+  Eigen::MatrixXd result;  // 6 x N
+  bool ok = false;
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = kOut * N_; m = kOut * N_;
+    nnz_jac = kOut * kOut * N_;
+    nnz_h = kOut * N_ * (N_ + 1) / 2;
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index, Ipopt::Number* gl,
+                       Ipopt::Number* gu) override {
+    for (int i = 0; i < n; ++i) { xl[i] = -2e19; xu[i] = 2e19; }
+    for (int k = 0; k < N_; ++k)
+      for (int j = 0; j < kOut; ++j) {
+        gl[kOut * k + j] = -p_.u_max - p_.b0(j);
+        gu[kOut * k + j] = p_.u_max - p_.b0(j);
+      }
+    return true;
+  }
+  bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
+                          bool, Ipopt::Number*) override {
+    for (int k = 0; k < N_; ++k)
+      for (int i = 0; i < kOut; ++i) x[kOut * k + i] = start_(i, k);
+    return true;
+  }
+  const Eigen::MatrixXd& H(int i) const { return i == p_.equality_output ? c_.H_eq : c_.H; }
+  Eigen::VectorXd mu_of(const Ipopt::Number* x, int i) const {
+    Eigen::VectorXd v(N_);
+    for (int k = 0; k < N_; ++k) v(k) = x[kOut * k + i];
+    return v;
+  }
+  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    f = 0;
+    for (int i = 0; i < kOut; ++i) {
+      const Eigen::VectorXd m = mu_of(x, i);
+      f += 0.5 * m.dot(H(i) * m) + f_[i].dot(m);
+    }
+    return true;
+  }
+  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+    for (int i = 0; i < kOut; ++i) {
+      const Eigen::VectorXd gi = H(i) * mu_of(x, i) + f_[i];
+      for (int k = 0; k < N_; ++k) g[kOut * k + i] = gi(k);
+    }
+    return true;
+  }
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
+    for (int k = 0; k < N_; ++k) {
+      const Eigen::Map<const Eigen::Matrix<double, 6, 1>> mk(x + kOut * k);
+      const Eigen::Matrix<double, 6, 1> a = p_.A0 * mk;
+      for (int j = 0; j < kOut; ++j) g[kOut * k + j] = a(j);
+    }
+    return true;
+  }
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index, Ipopt::Index* rows,
+                  Ipopt::Index* cols, Ipopt::Number* values) override {
+    int n = 0;
+    for (int k = 0; k < N_; ++k)
+      for (int j = 0; j < kOut; ++j)
+        for (int i = 0; i < kOut; ++i, ++n) {
+          if (values) values[n] = p_.A0(j, i);
+          else { rows[n] = kOut * k + j; cols[n] = kOut * k + i; }
+        }
+    return true;
+  }
+  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number obj_factor, Ipopt::Index, const Ipopt::Number*,
+              bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
+    int n = 0;
+    for (int i = 0; i < kOut; ++i)
+      for (int k = 0; k < N_; ++k)
+        for (int l = 0; l <= k; ++l, ++n) {
+          if (values) values[n] = obj_factor * H(i)(k, l);
+          else { rows[n] = kOut * k + i; cols[n] = kOut * l + i; }
+        }
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index, const Ipopt::Number* x, const Ipopt::Number*,
+                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    ok = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
+    for (int k = 0; k < N_; ++k)
+      for (int i = 0; i < kOut; ++i) result(i, k) = x[kOut * k + i];
+  }
+
+ private:
+  const MpcProblem& p_;
+  const MpcSolver::Condensed& c_;
+  int N_;
+  Eigen::MatrixXd start_;
+  Eigen::VectorXd f_[kOut];
+};
+
+}  // namespace
+
+MpcSolution MpcSolver::closed_form(const MpcProblem& p, const Condensed& c) const {
+  MpcSolution s;
+  s.mu.resize(kOut, c.N);
+  for (int i = 0; i < kOut; ++i) {
+    const Eigen::VectorXd f = linear_term(c, p, i, config_.slack_weight);
+    s.mu.row(i) = (i == p.equality_output ? c.llt_eq.solve(-f) : c.llt.solve(-f)).transpose();
+  }
+  s.status = MpcStatus::ClosedForm;
+  finish(s, p, c, config_.slack_weight, P_eps_);
+  return s;
+}
+
+MpcSolution MpcSolver::ipopt(const MpcProblem& p, const Condensed& c, const MpcSolution& start) {
+  Ipopt::SmartPtr<CoupledQp> nlp = new CoupledQp(p, c, config_.slack_weight, start.mu);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  auto& o = *app->Options();
+  o.SetIntegerValue("print_level", 0);
+  o.SetStringValue("sb", "yes");
+  o.SetStringValue("hessian_constant", "yes");
+  o.SetStringValue("jac_c_constant", "yes");
+  o.SetStringValue("jac_d_constant", "yes");
+  o.SetStringValue("mehrotra_algorithm", "yes");
+  o.SetIntegerValue("max_iter", config_.ipopt_max_iter);
+  o.SetNumericValue("tol", 1e-6);
+  o.SetNumericValue("bound_relax_factor", 0);
+  MpcSolution s;
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    s.status = MpcStatus::Fallback;
+  } else {
+    const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+    s.iterations = IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
+    s.status = st == Ipopt::Solve_Succeeded ? MpcStatus::IpoptOptimal
+               : st == Ipopt::Solved_To_Acceptable_Level ? MpcStatus::IpoptAcceptable : MpcStatus::Fallback;
+  }
+  s.mu = nlp->result;
+  if (s.status == MpcStatus::Fallback || !s.mu.allFinite()) {
+    // Bounded fallback: the closed-form first input with its torques clipped to the limit.
+    s.status = MpcStatus::Fallback;
+    s.mu = start.mu;
+    const Eigen::Matrix<double, 6, 1> u = (p.A0 * start.mu.col(0) + p.b0).cwiseMax(-p.u_max).cwiseMin(p.u_max);
+    s.mu.col(0) = p.A0.partialPivLu().solve(u - p.b0);
+  }
+  finish(s, p, c, config_.slack_weight, P_eps_);
+  return s;
+}
+
+MpcSolution MpcSolver::solve(const MpcProblem& problem) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MpcProblem p = problem;
+  p.horizon = std::clamp(p.horizon, 1, config_.max_horizon);
+  const Condensed& c = condensed(p.horizon);
+  MpcSolution s = closed_form(p, c);
+  if (s.max_abs_torque > p.u_max + config_.bound_tolerance) s = ipopt(p, c, s);
+  s.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+MpcSolution MpcSolver::solve_with_ipopt(const MpcProblem& problem) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MpcProblem p = problem;
+  p.horizon = std::clamp(p.horizon, 1, config_.max_horizon);
+  const Condensed& c = condensed(p.horizon);
+  MpcSolution start;
+  start.mu = Eigen::MatrixXd::Zero(kOut, c.N);
+  MpcSolution s = ipopt(p, c, start);
+  s.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+}  // namespace pivot

@@ -1,0 +1,78 @@
+#include "pivot/controller/walking_controller.hpp"
+
+#include <cmath>
+
+namespace pivot {
+
+void ControllerConfig::validate() const {
+  gait.validate();
+  mpc.validate();
+  if (qp_period_ticks < 1) throw std::invalid_argument("controller 'qp_period_ticks' must be >= 1");
+  if (!(tick_s > 0)) throw std::invalid_argument("controller 'tick_s' must be > 0");
+}
+
+WalkingController::WalkingController(const BipedModel& model, const ControllerConfig& config)
+    : model_(model), config_(config), mpc_(config.mpc) {
+  config_.validate();
+}
+
+PlannerState WalkingController::planner_state(const BipedModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  const Eigen::Vector3d c = model.com<double>(q);
+  const Eigen::Vector3d L = model.angular_momentum<double>(q, qd) / model.total_mass();
+  return {c.x(), c.y(), L.x(), L.y()};
+}
+
+StepStart WalkingController::step_start_of(const BipedModel& model, const Eigen::VectorXd& q) {
+  const Eigen::Vector3d c = model.com<double>(q);
+  const Eigen::Vector3d s = model.swing_foot<double>(q);
+  return {c.x(), s.x(), s.y()};
+}
+
+MpcProblem WalkingController::mpc_problem(const OutputDynamics& o, const GaitPlan& plan) const {
+  MpcProblem p;
+  p.y = o.y;
+  p.y_dot = o.y_dot;
+  p.horizon = std::max(1, static_cast<int>(std::ceil(plan.T / config_.mpc.dt)));
+  p.equality_output = 3;
+  p.equality_target = plan.zc_dot_target;
+  // u = A0 mu + b0 from (31).
+  const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(o.LgLf);
+  p.A0 = lu.inverse();
+  p.b0 = -lu.solve(o.Lf2);
+  p.u_max = config_.gait.u_max;
+  return p;
+}
+
+ControlStep WalkingController::update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  if (!started_ || step_index != step_index_) {
+    start_ = step_start_of(model_, q);
+    step_index_ = step_index;
+    started_ = true;
+    tick_ = 0;  // re-plan and re-solve at the first tick of every step
+  }
+  ControlStep out;
+  out.plan = plan_step(config_.gait, model_.params().gravity, start_, planner_state(model_, q, qd));
+  out.outputs = output_dynamics(model_, out.plan, q, qd);
+  if (tick_ % config_.qp_period_ticks == 0) {
+    last_ = mpc_.solve(mpc_problem(out.outputs, out.plan));
+    solve_time_ = time;
+    out.solved = true;
+  }
+  ++tick_;
+  out.mpc = last_;
+  // Hold the QP's input sequence between solves: mu_k for the k-th interval of dT.
+  const int k = std::clamp(static_cast<int>((time - solve_time_) / config_.mpc.dt), 0, static_cast<int>(last_.mu.cols()) - 1);
+  out.mu = last_.mu.col(k);
+  out.u = feedback_linearization(out.outputs, out.mu);
+  const double lim = config_.gait.u_max;
+  if (!out.u.allFinite()) {
+    out.u.setZero();
+    out.clamped = true;
+  } else if (out.u.cwiseAbs().maxCoeff() > lim) {
+    out.u = out.u.cwiseMax(-lim).cwiseMin(lim);
+    out.clamped = true;
+  }
+  return out;
+}
+
+}  // namespace pivot
