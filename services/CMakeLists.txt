@@ -1,1 +1,2 @@
 add_subdirectory(plant)
+add_subdirectory(analysis)

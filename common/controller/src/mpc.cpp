@@ -34,6 +34,29 @@ const char* mpc_status_name(MpcStatus s) {
   }
 }
 
+void MpcProblem::inequalities(Eigen::MatrixXd& G, Eigen::VectorXd& h) const {
+  const int rows = 12 + (contact ? 5 : 0);
+  G.resize(rows, 6);
+  h.resize(rows);
+  G.topRows(6) = A0;
+  h.head(6) = Eigen::VectorXd::Constant(6, u_max) - b0;
+  G.middleRows(6, 6) = -A0;
+  h.segment(6, 6) = Eigen::VectorXd::Constant(6, u_max) + b0;
+  if (contact) {
+    const double c = friction / std::sqrt(2.0);
+    // -f_z <= -fz_min
+    G.row(12) = -F_mu.row(2);
+    h(12) = f_0.z() - fz_min;
+    // +-f_x - c f_z <= 0, +-f_y - c f_z <= 0
+    for (int a = 0; a < 2; ++a)
+      for (int sgn = -1; sgn <= 1; sgn += 2) {
+        const int r = 13 + 2 * a + (sgn > 0);
+        G.row(r) = sgn * F_mu.row(a) - c * F_mu.row(2);
+        h(r) = -(sgn * f_0(a) - c * f_0.z());
+      }
+  }
+}
+
 // Condensed form of one output over N steps: eta_k = E_k eta0 + B_k mu, cost
 // 1/2 mu' H mu + (W eta0)' mu * 2/2 ... (see below).
 struct MpcSolver::Condensed {
@@ -56,32 +79,38 @@ MpcSolver::MpcSolver(const MpcConfig& config) : config_(config) {
 
 MpcSolver::~MpcSolver() = default;
 
-const MpcSolver::Condensed& MpcSolver::condensed(int N) {
-  auto it = cache_.find(N);
+const MpcSolver::Condensed& MpcSolver::condensed(int N, double last_step) {
+  // Intervals d_0..d_{N-1}: dT each, the last one last_step (quantised to 1 ms for the cache).
+  const double d = config_.dt;
+  const int last_ms = std::clamp(static_cast<int>(std::lround((last_step > 0 ? last_step : d) * 1000)), 1,
+                                 static_cast<int>(std::lround(d * 1000)));
+  const long key = static_cast<long>(N) * 100000 + last_ms;
+  auto it = cache_.find(key);
   if (it != cache_.end()) return *it->second;
   auto c = std::make_unique<Condensed>();
   c->N = N;
-  const double d = config_.dt;
+  Eigen::VectorXd dt = Eigen::VectorXd::Constant(N, d);
+  dt(N - 1) = last_ms * 1e-3;
   c->H = Eigen::MatrixXd::Identity(N, N) * 2 * config_.r;
   c->W = Eigen::MatrixXd::Zero(N, 2);
   c->C.setZero();
+  // eta_{k+1} = [1 d_k; 0 1] eta_k + [0; d_k] mu_k (eq. 32 with interval d_k).
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(2, N);
+  Eigen::Matrix2d E = Eigen::Matrix2d::Identity();
   for (int k = 1; k <= N; ++k) {
-    Eigen::MatrixXd Bk = Eigen::MatrixXd::Zero(2, N);
-    for (int j = 0; j < k; ++j) {
-      Bk(0, j) = (k - 1 - j) * d * d;
-      Bk(1, j) = d;
-    }
-    Eigen::Matrix2d Ek;
-    Ek << 1, k * d, 0, 1;
-    c->H += 2 * Bk.transpose() * P_eps_ * Bk;
-    c->W += Bk.transpose() * P_eps_ * Ek;
-    c->C += Ek.transpose() * P_eps_ * Ek;
+    const double dk = dt(k - 1);
+    B.row(0) += dk * B.row(1);  // position integrates the previous velocity
+    B(1, k - 1) = dk;
+    E(0, 1) += dk;
+    c->H += 2 * B.transpose() * P_eps_ * B;
+    c->W += B.transpose() * P_eps_ * E;
+    c->C += E.transpose() * P_eps_ * E;
   }
-  c->e = Eigen::VectorXd::Constant(N, d);
+  c->e = dt;
   c->H_eq = c->H + 2 * config_.slack_weight * c->e * c->e.transpose();
   c->llt.compute(c->H);
   c->llt_eq.compute(c->H_eq);
-  return *(cache_[N] = std::move(c));
+  return *(cache_[key] = std::move(c));
 }
 
 namespace {
@@ -109,28 +138,36 @@ void finish(MpcSolution& s, const MpcProblem& p, const MpcSolver::Condensed& c, 
   }
   s.max_abs_torque = 0;
   s.active_bounds = 0;
+  Eigen::MatrixXd G;
+  Eigen::VectorXd h;
+  p.inequalities(G, h);
+  s.max_violation = -1e300;
   for (int k = 0; k < c.N; ++k) {
     const Eigen::Matrix<double, 6, 1> u = p.A0 * s.mu.col(k) + p.b0;
     s.max_abs_torque = std::max(s.max_abs_torque, u.cwiseAbs().maxCoeff());
+    s.max_violation = std::max(s.max_violation, (G * s.mu.col(k) - h).maxCoeff());
     if (k == 0)
       for (int j = 0; j < 6; ++j)
         if (std::abs(u(j)) >= p.u_max - 1e-3) s.active_bounds |= 1u << j;
   }
+  s.force0 = p.F_mu * s.mu.col(0) + p.f_0;
 }
 
 class CoupledQp : public Ipopt::TNLP {
  public:
   CoupledQp(const MpcProblem& p, const MpcSolver::Condensed& c, double w, const Eigen::MatrixXd& start)
-      : p_(p), c_(c), N_(c.N), start_(start), result(start) {
+      : result(start), p_(p), c_(c), N_(c.N), start_(start) {
     for (int i = 0; i < kOut; ++i) f_[i] = linear_term(c, p, i, w);
+    p.inequalities(G_, h_);
+    R_ = static_cast<int>(G_.rows());
   }
   Eigen::MatrixXd result;  // 6 x N
   bool ok = false;
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
-    n = kOut * N_; m = kOut * N_;
-    nnz_jac = kOut * kOut * N_;
+    n = kOut * N_; m = R_ * N_;
+    nnz_jac = R_ * kOut * N_;
     nnz_h = kOut * N_ * (N_ + 1) / 2;
     style = C_STYLE;
     return true;
@@ -139,9 +176,9 @@ class CoupledQp : public Ipopt::TNLP {
                        Ipopt::Number* gu) override {
     for (int i = 0; i < n; ++i) { xl[i] = -2e19; xu[i] = 2e19; }
     for (int k = 0; k < N_; ++k)
-      for (int j = 0; j < kOut; ++j) {
-        gl[kOut * k + j] = -p_.u_max - p_.b0(j);
-        gu[kOut * k + j] = p_.u_max - p_.b0(j);
+      for (int j = 0; j < R_; ++j) {
+        gl[R_ * k + j] = -2e19;
+        gu[R_ * k + j] = h_(j);
       }
     return true;
   }
@@ -175,8 +212,8 @@ class CoupledQp : public Ipopt::TNLP {
   bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
     for (int k = 0; k < N_; ++k) {
       const Eigen::Map<const Eigen::Matrix<double, 6, 1>> mk(x + kOut * k);
-      const Eigen::Matrix<double, 6, 1> a = p_.A0 * mk;
-      for (int j = 0; j < kOut; ++j) g[kOut * k + j] = a(j);
+      const Eigen::VectorXd a = G_ * mk;
+      for (int j = 0; j < R_; ++j) g[R_ * k + j] = a(j);
     }
     return true;
   }
@@ -184,10 +221,10 @@ class CoupledQp : public Ipopt::TNLP {
                   Ipopt::Index* cols, Ipopt::Number* values) override {
     int n = 0;
     for (int k = 0; k < N_; ++k)
-      for (int j = 0; j < kOut; ++j)
+      for (int j = 0; j < R_; ++j)
         for (int i = 0; i < kOut; ++i, ++n) {
-          if (values) values[n] = p_.A0(j, i);
-          else { rows[n] = kOut * k + j; cols[n] = kOut * k + i; }
+          if (values) values[n] = G_(j, i);
+          else { rows[n] = R_ * k + j; cols[n] = kOut * k + i; }
         }
     return true;
   }
@@ -216,6 +253,9 @@ class CoupledQp : public Ipopt::TNLP {
   int N_;
   Eigen::MatrixXd start_;
   Eigen::VectorXd f_[kOut];
+  Eigen::MatrixXd G_;
+  Eigen::VectorXd h_;
+  int R_ = 0;
 };
 
 }  // namespace
@@ -270,9 +310,9 @@ MpcSolution MpcSolver::solve(const MpcProblem& problem) {
   const auto t0 = std::chrono::steady_clock::now();
   MpcProblem p = problem;
   p.horizon = std::clamp(p.horizon, 1, config_.max_horizon);
-  const Condensed& c = condensed(p.horizon);
+  const Condensed& c = condensed(p.horizon, p.last_step);
   MpcSolution s = closed_form(p, c);
-  if (s.max_abs_torque > p.u_max + config_.bound_tolerance) s = ipopt(p, c, s);
+  if (s.max_violation > config_.bound_tolerance) s = ipopt(p, c, s);
   s.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
@@ -281,7 +321,7 @@ MpcSolution MpcSolver::solve_with_ipopt(const MpcProblem& problem) {
   const auto t0 = std::chrono::steady_clock::now();
   MpcProblem p = problem;
   p.horizon = std::clamp(p.horizon, 1, config_.max_horizon);
-  const Condensed& c = condensed(p.horizon);
+  const Condensed& c = condensed(p.horizon, p.last_step);
   MpcSolution start;
   start.mu = Eigen::MatrixXd::Zero(kOut, c.N);
   MpcSolution s = ipopt(p, c, start);

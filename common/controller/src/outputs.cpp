@@ -51,6 +51,9 @@ OutputDynamics output_dynamics(const BipedModel& model, const GaitPlan& plan, co
   const Eigen::VectorXd Minvh = ldlt.solve(h);
   o.LgLf = o.J * MinvB;
   o.Lf2 = o.J_dot_qd - o.J * Minvh;
+  // Newton for the whole robot: f = m (r_c_ddot + g z), r_c_ddot = J_c qdd + J-dot_c qd.
+  o.F_u = m * Jc * MinvB;
+  o.f_0 = m * (ac - Jc * Minvh + Eigen::Vector3d(0, 0, model.params().gravity));
   return o;
 }
 

@@ -9,6 +9,8 @@ void ControllerConfig::validate() const {
   mpc.validate();
   if (qp_period_ticks < 1) throw std::invalid_argument("controller 'qp_period_ticks' must be >= 1");
   if (!(tick_s > 0)) throw std::invalid_argument("controller 'tick_s' must be > 0");
+  if (!(fz_min >= 0)) throw std::invalid_argument("controller 'fz_min' must be >= 0");
+  if (!(friction > 0)) throw std::invalid_argument("controller 'friction' must be > 0");
 }
 
 WalkingController::WalkingController(const BipedModel& model, const ControllerConfig& config)
@@ -32,7 +34,9 @@ MpcProblem WalkingController::mpc_problem(const OutputDynamics& o, const GaitPla
   MpcProblem p;
   p.y = o.y;
   p.y_dot = o.y_dot;
-  p.horizon = std::max(1, static_cast<int>(std::ceil(plan.T / config_.mpc.dt)));
+  // N = ceil(T / dT); the last interval is shortened so the horizon ends at T exactly.
+  p.horizon = std::max(1, static_cast<int>(std::ceil(plan.T / config_.mpc.dt - 1e-9)));
+  p.last_step = plan.T - (p.horizon - 1) * config_.mpc.dt;
   p.equality_output = 3;
   p.equality_target = plan.zc_dot_target;
   // u = A0 mu + b0 from (31).
@@ -40,6 +44,14 @@ MpcProblem WalkingController::mpc_problem(const OutputDynamics& o, const GaitPla
   p.A0 = lu.inverse();
   p.b0 = -lu.solve(o.Lf2);
   p.u_max = config_.gait.u_max;
+  if (config_.contact_constraints) {
+    // f = F_u u + f_0 with u = A0 mu + b0.
+    p.contact = true;
+    p.F_mu = o.F_u * p.A0;
+    p.f_0 = o.F_u * p.b0 + o.f_0;
+    p.fz_min = config_.fz_min;
+    p.friction = config_.friction;
+  }
   return p;
 }
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "pivot/config/yaml_reader.hpp"
+#include "pivot/controller/walking_controller.hpp"
 #include "pivot/initial_state/initial_state.hpp"
 #include "pivot/plant/plant_config.hpp"
 
@@ -25,5 +26,8 @@ using InitialStates = std::map<std::string, InitialState>;
 InitialStates load_initial_states(const YamlReader& r, const BipedModel& model);
 InitialStates load_initial_states(const std::string& path, const BipedModel& model);
 Leg parse_leg(const YamlReader& r, const std::string& key);
+GaitParameters load_gait_parameters(const YamlReader& r);
+ControllerConfig load_controller_config(const YamlReader& r);
+ControllerConfig load_controller_config(const std::string& path);
 
 }  // namespace pivot

@@ -5,7 +5,10 @@
 // and the QP
 //   min sum_{k=1..N} eta_k' P_eps eta_k + sum_{k=0..N-1} mu_k' R mu_k                  (33)
 //   s.t. |A_0 mu_k + b_0| <= u_max  (torques, A_0 = LgLf^-1, b_0 = -LgLf^-1 Lf2)
-//        y_dot_zc(N) = z_c_dot target of eq. (23), softened by a heavily weighted slack.
+//        y_dot_zc(N) = z_c_dot target of eq. (23), softened by a heavily weighted slack,
+// extended (like the torque bounds, with the current state's matrices at every k) by the
+// contact conditions of the point foot: the ground reaction f = F_mu mu + f_0 must push
+// (f_z >= fz_min) and stay inside the friction pyramid |f_x|, |f_y| <= friction/sqrt(2) f_z.
 // P_eps = I_eps P I_eps with P the CARE solution of the double integrator (Q = I, R = 1) and
 // I_eps = diag(eps, 1): position errors weighted by eps relative to velocities.
 // The cost separates per output and only the torque bounds couple them: when no bound is
@@ -37,11 +40,21 @@ struct MpcProblem {
   Eigen::Matrix<double, 6, 1> y = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> y_dot = Eigen::Matrix<double, 6, 1>::Zero();
   int horizon = 1;                         // N
+  double last_step = 0;                    // length of the last interval (<= dT; 0: dT), so the
+                                           // horizon ends exactly at the predicted impact T
   int equality_output = 3;                 // the z_c output carries (23); -1: none
   double equality_target = 0;              // y_dot of that output at k = N
   Eigen::Matrix<double, 6, 6> A0 = Eigen::Matrix<double, 6, 6>::Identity();
   Eigen::Matrix<double, 6, 1> b0 = Eigen::Matrix<double, 6, 1>::Zero();
   double u_max = 250;
+  // Ground reaction at the pivot as an affine function of mu (stance frame); off if !contact.
+  bool contact = false;
+  Eigen::Matrix<double, 3, 6> F_mu = Eigen::Matrix<double, 3, 6>::Zero();
+  Eigen::Vector3d f_0 = Eigen::Vector3d::Zero();
+  double fz_min = 0;           // [N]
+  double friction = 0.6;       // cone used by the QP (inner pyramid)
+  // All inequalities as G mu_k <= h (torque bounds first: rows 0-11).
+  void inequalities(Eigen::MatrixXd& G, Eigen::VectorXd& h) const;
 };
 
 struct MpcSolution {
@@ -55,6 +68,8 @@ struct MpcSolution {
   unsigned active_bounds = 0;              // bit i: joint i at its bound at k = 0
   double cost = 0;
   double max_abs_torque = 0;               // max_k |A0 mu_k + b0|
+  double max_violation = 0;                // max_k max(G mu_k - h) (<= 0 when feasible)
+  Eigen::Vector3d force0 = Eigen::Vector3d::Zero();  // predicted ground reaction at k = 0
 };
 
 class MpcSolver {
@@ -71,13 +86,13 @@ class MpcSolver {
   struct Condensed;  // per-horizon condensed matrices (cached)
 
  private:
-  const Condensed& condensed(int N);
+  const Condensed& condensed(int N, double last_step);
   MpcSolution closed_form(const MpcProblem& p, const Condensed& c) const;
   MpcSolution ipopt(const MpcProblem& p, const Condensed& c, const MpcSolution& start);
 
   MpcConfig config_;
   Eigen::Matrix2d P_eps_;
-  std::map<int, std::unique_ptr<Condensed>> cache_;
+  std::map<long, std::unique_ptr<Condensed>> cache_;
   Eigen::MatrixXd last_mu_;
 };
 

@@ -20,6 +20,9 @@ struct OutputDynamics {
   OutputVector Lf2 = OutputVector::Zero();
   Eigen::Matrix<double, kNumOutputs, kNumQ> J = Eigen::Matrix<double, kNumOutputs, kNumQ>::Zero();  // dy/dq
   OutputVector J_dot_qd = OutputVector::Zero();  // y_ddot at qdd = 0
+  // Ground reaction on the stance foot, affine in u: f = F_u u + f_0 (stance frame).
+  Eigen::Matrix<double, 3, kNumActuated> F_u = Eigen::Matrix<double, 3, kNumActuated>::Zero();
+  Eigen::Vector3d f_0 = Eigen::Vector3d::Zero();
 };
 
 OutputDynamics output_dynamics(const BipedModel& model, const GaitPlan& plan, const Eigen::VectorXd& q,

@@ -1,0 +1,52 @@
+#pragma once
+// Figures of a walking run for summary.json: torques, contact forces, QP solve times, the
+// step-to-step behaviour of the post-impact state.
+#include <string>
+#include <vector>
+
+#include "pivot/sim/walking_simulation.hpp"
+
+namespace pivot {
+
+struct StepRecord {
+  unsigned index = 0;
+  double t = 0;                 // time of the impact that started the step [s]
+  double xc = 0, yc = 0;        // post-impact COM, stance frame [m]
+  double lx = 0, ly = 0;        // post-impact L/m [m^2/s]
+  double period = 0;            // duration of the previous step [s]
+  double length = 0;            // distance between the last two pivots [m]
+  double max_abs_u = 0;         // over the previous step [N m]
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();  // world
+};
+
+class RunStatistics {
+ public:
+  RunStatistics(const GaitParameters& gait, double friction_coefficient);
+  void add_tick(const TickRecord& r);
+  void add_impact(const OdePlant& plant, const BipedModel& model);
+  const std::vector<StepRecord>& steps() const { return steps_; }
+  // summary.json; wall_seconds for the real-time factor.
+  std::string summary_json(const OdePlant& plant, double wall_seconds, const std::string& extra = "") const;
+  double qp_percentile_ms(double p) const;
+  double max_abs_torque() const { return max_u_; }
+  double min_normal_force() const { return min_fn_; }
+  double max_friction_ratio() const { return max_ratio_; }
+  double step_period_cv(std::size_t last) const;
+  double postimpact_xc_err(std::size_t last) const;
+  double postimpact_ly_err_rel(std::size_t last) const;
+  double qp_slack_max() const { return slack_max_; }
+  double mean_speed() const;
+
+ private:
+  GaitParameters gait_;
+  double mu_;
+  std::vector<StepRecord> steps_;
+  std::vector<double> qp_ms_;
+  double max_u_ = 0, min_fn_ = 1e300, max_ratio_ = 0, slack_max_ = 0, step_max_u_ = 0;
+  std::size_t ipopt_solves_ = 0, fallbacks_ = 0, ticks_ = 0;
+  Eigen::Vector3d com_start_ = Eigen::Vector3d::Zero(), com_end_ = Eigen::Vector3d::Zero();
+  double t_start_ = 0, t_end_ = 0;
+  bool have_start_ = false;
+};
+
+}  // namespace pivot

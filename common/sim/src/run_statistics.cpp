@@ -1,0 +1,133 @@
+#include "pivot/sim/run_statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+namespace pivot {
+
+RunStatistics::RunStatistics(const GaitParameters& gait, double friction_coefficient) : gait_(gait), mu_(friction_coefficient) {}
+
+void RunStatistics::add_tick(const TickRecord& r) {
+  ++ticks_;
+  const double u = r.u.cwiseAbs().maxCoeff();
+  max_u_ = std::max(max_u_, u);
+  step_max_u_ = std::max(step_max_u_, u);
+  const double fn = r.pivot_force.z();
+  if (r.t > 0) {  // the force of the first step is not defined yet
+    min_fn_ = std::min(min_fn_, fn);
+    if (fn > 0) max_ratio_ = std::max(max_ratio_, r.pivot_force.head<2>().norm() / fn);
+  }
+  if (r.control.solved) {
+    qp_ms_.push_back(r.control.mpc.solve_time_us * 1e-3);
+    if (r.control.mpc.status == MpcStatus::Fallback) ++fallbacks_;
+    else if (r.control.mpc.status != MpcStatus::ClosedForm) ++ipopt_solves_;
+    slack_max_ = std::max(slack_max_, std::abs(r.control.mpc.slack));
+  }
+  if (!have_start_) {
+    com_start_ = r.figure[7];
+    t_start_ = r.t;
+    have_start_ = true;
+  }
+  com_end_ = r.figure[7];
+  t_end_ = r.t;
+}
+
+void RunStatistics::add_impact(const OdePlant& plant, const BipedModel& model) {
+  const CanonicalState s = plant.state();
+  StepRecord st;
+  st.index = plant.step_index();
+  st.t = plant.time();
+  const Eigen::Vector3d c = model.com<double>(s.q);
+  const Eigen::Vector3d L = model.angular_momentum<double>(s.q, s.qd) / model.total_mass();
+  st.xc = c.x(); st.yc = c.y(); st.lx = L.x(); st.ly = L.y();
+  st.pivot = plant.frame().origin;
+  st.max_abs_u = step_max_u_;
+  step_max_u_ = 0;
+  if (!steps_.empty()) {
+    st.period = st.t - steps_.back().t;
+    st.length = (st.pivot - steps_.back().pivot).head<2>().norm();
+  }
+  steps_.push_back(st);
+}
+
+namespace {
+template <class F> std::vector<double> last_values(const std::vector<StepRecord>& s, std::size_t n, F f) {
+  std::vector<double> v;
+  for (std::size_t i = s.size() > n ? s.size() - n : 0; i < s.size(); ++i) v.push_back(f(s[i]));
+  return v;
+}
+double mean(const std::vector<double>& v) { return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size(); }
+// The first step has no period or length yet (0): leave it out.
+double mean_nonzero(std::vector<double> v) {
+  v.erase(std::remove(v.begin(), v.end(), 0.0), v.end());
+  return mean(v);
+}
+}  // namespace
+
+double RunStatistics::qp_percentile_ms(double p) const {
+  if (qp_ms_.empty()) return 0;
+  std::vector<double> v = qp_ms_;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(p / 100 * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+double RunStatistics::step_period_cv(std::size_t last) const {
+  std::vector<double> v = last_values(steps_, last, [](const StepRecord& s) { return s.period; });
+  if (!v.empty() && steps_.size() <= last) v.erase(v.begin());  // the first record has no period
+  if (v.size() < 2) return 0;
+  const double m = mean(v);
+  double var = 0;
+  for (double x : v) var += (x - m) * (x - m);
+  return std::sqrt(var / (v.size() - 1)) / m;
+}
+
+double RunStatistics::postimpact_xc_err(std::size_t last) const {
+  return mean(last_values(steps_, last, [&](const StepRecord& s) { return std::abs(s.xc - gait_.x_star); }));
+}
+
+double RunStatistics::postimpact_ly_err_rel(std::size_t last) const {
+  return mean(last_values(steps_, last, [&](const StepRecord& s) { return std::abs(s.ly - gait_.Ly_star) / gait_.Ly_star; }));
+}
+
+double RunStatistics::mean_speed() const {
+  const double dt = t_end_ - t_start_;
+  return dt > 0 ? (com_end_ - com_start_).head<2>().norm() / dt : 0;
+}
+
+std::string RunStatistics::summary_json(const OdePlant& plant, double wall_seconds, const std::string& extra) const {
+  std::ostringstream o;
+  o.precision(6);
+  const unsigned steps = plant.step_index();
+  o << "{\n"
+    << "  \"steps\": " << steps << ",\n"
+    << "  \"sim_seconds\": " << plant.time() << ",\n"
+    << "  \"fallen\": " << (plant.fallen() ? "true" : "false") << ",\n"
+    << "  \"fall_reason\": \"" << plant.fall_reason() << "\",\n"
+    << "  \"mean_speed_mps\": " << mean_speed() << ",\n"
+    << "  \"max_abs_torque_nm\": " << max_u_ << ",\n"
+    << "  \"torque_limit_nm\": " << gait_.u_max << ",\n"
+    << "  \"min_normal_force_n\": " << (min_fn_ < 1e299 ? min_fn_ : 0) << ",\n"
+    << "  \"max_friction_ratio\": " << max_ratio_ << ",\n"
+    << "  \"friction_coefficient\": " << mu_ << ",\n"
+    << "  \"step_period_cv\": " << step_period_cv(50) << ",\n"
+    << "  \"mean_step_period_s\": " << mean_nonzero(last_values(steps_, 50, [](const StepRecord& s) { return s.period; })) << ",\n"
+    << "  \"mean_step_length_m\": " << mean_nonzero(last_values(steps_, 50, [](const StepRecord& s) { return s.length; })) << ",\n"
+    << "  \"postimpact_xc_err_m\": " << postimpact_xc_err(50) << ",\n"
+    << "  \"postimpact_Ly_err_rel\": " << postimpact_ly_err_rel(50) << ",\n"
+    << "  \"qp_solves\": " << qp_ms_.size() << ",\n"
+    << "  \"qp_ipopt_solves\": " << ipopt_solves_ << ",\n"
+    << "  \"qp_fallbacks\": " << fallbacks_ << ",\n"
+    << "  \"qp_solve_ms_p50\": " << qp_percentile_ms(50) << ",\n"
+    << "  \"qp_solve_ms_p99\": " << qp_percentile_ms(99) << ",\n"
+    << "  \"qp_solve_ms_max\": " << qp_percentile_ms(100) << ",\n"
+    << "  \"qp_slack_max\": " << slack_max_ << ",\n"
+    << "  \"clamped_commands\": " << plant.clamped_count() << ",\n"
+    << "  \"real_time_factor\": " << (wall_seconds > 0 ? plant.time() / wall_seconds : 0) << extra << "\n"
+    << "}\n";
+  return o.str();
+}
+
+}  // namespace pivot

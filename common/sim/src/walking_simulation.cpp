@@ -1,0 +1,66 @@
+#include "pivot/sim/walking_simulation.hpp"
+
+namespace pivot {
+
+WalkingSimulation::WalkingSimulation(const BipedModel& model, const PlantConfig& plant, const ControllerConfig& controller)
+    : model_(model), controller_config_(controller), plant_(model, plant),
+      controller_(std::make_unique<WalkingController>(model, controller)) {}
+
+void WalkingSimulation::reset(Leg stance, const CanonicalState& s) {
+  StanceFrame f;
+  f.stance = stance;
+  plant_.reset(f, s.q, s.qd);
+  controller_ = std::make_unique<WalkingController>(model_, controller_config_);
+}
+
+StepEvents WalkingSimulation::tick() {
+  TickRecord& r = last_;
+  r.t = plant_.time();
+  r.step = plant_.step_index();
+  const StanceFrame& f = plant_.frame();
+  r.stance = f.stance;
+  r.state = plant_.state();
+  const Eigen::VectorXd& q = r.state.q;
+  const Eigen::VectorXd& qd = r.state.qd;
+  r.com = model_.com<double>(q);
+  r.com_vel = model_.com_velocity<double>(q, qd);
+  r.L = model_.angular_momentum<double>(q, qd);
+  r.pivot_force = f.vector_from_world(plant_.pivot_force());
+  r.control = controller_->update(r.t, r.step, q, qd);
+  r.u = r.control.u;
+  // Stick figure in the world.
+  const ChainPose<double> p = model_.pose<double>(q);
+  const RobotParameters& rp = model_.params();
+  const Eigen::Vector3d pts[kFigurePoints] = {
+      Eigen::Vector3d::Zero(), p.origin[2], p.origin[3], p.origin[5], p.origin[7],
+      chain_point(p, 7, model_.swing_foot_local()),
+      p.origin[4] + p.R[4] * Eigen::Vector3d(0, rp.hip_half_width, rp.torso_com_height + rp.torso_box.z() / 2), r.com};
+  for (int i = 0; i < kFigurePoints; ++i) r.figure[i] = f.point_to_world(pts[i]);
+  const StepEvents ev = plant_.step(physical_from_actuated(r.u, f.stance));
+  if (on_tick) on_tick(r);
+  return ev;
+}
+
+std::optional<CanonicalState> WalkingSimulation::run_to_impact(double max_seconds) {
+  const double t_end = plant_.time() + max_seconds;
+  while (plant_.time() < t_end) {
+    const StepEvents ev = tick();
+    if (ev.fell) return std::nullopt;
+    if (ev.impact) return plant_.state();
+  }
+  return std::nullopt;
+}
+
+CanonicalState perturbed_state(const CanonicalState& s, std::mt19937& rng, double velocity_fraction, double torso_angle) {
+  std::uniform_real_distribution<double> uv(-velocity_fraction, velocity_fraction), ua(-torso_angle, torso_angle);
+  CanonicalState p = s;
+  for (int i = 0; i < kNumQ; ++i) p.qd(i) *= 1 + uv(rng);
+  const double d_roll = ua(rng), d_pitch = ua(rng);
+  p.q(4) += d_roll;   // theta_x = q1 + q5
+  p.q(5) -= d_roll;   // swing hip roll keeps the swing leg's orientation
+  p.q(3) += d_pitch;  // theta_y = q2 + q3 + q4
+  p.q(6) -= d_pitch;
+  return p;
+}
+
+}  // namespace pivot

@@ -1,0 +1,23 @@
+# The walking controller (common/controller), Powell & Ames Sec. V-A. Momenta per unit mass.
+gait:
+  z0: 0.7            # nominal COM height [m]
+  x_star: -0.18      # desired post-impact x_c [m]
+  yc_d: 0.12         # y_c^d of eq. (34) [m]
+  Ly_star: 0.70      # desired post-impact L_y/m [m^2/s]
+  Ly_minus: 0.75     # pre-impact L_y/m at foot strike [m^2/s]
+  Lx_d: 0.26         # L_x^d/m of eq. (34) [m^2/s]
+  rho: 0.75          # eq. (34) gain
+  zs_max: 0.05       # swing foot apex [m]
+  u_max: 250.0       # torque limit [N m]
+mpc:
+  dt: 0.02           # Delta T of eq. (32) [s]
+  epsilon: 100       # I_eps = diag(eps, 1): position errors weighted by eps
+  r: 0.001           # R = r I
+  max_horizon: 40    # cap on N = ceil(T / dT)
+  slack_weight: 1.0e8  # softened equality (23)
+  ipopt_max_iter: 50
+qp_period_ticks: 5   # QP at 200 Hz; the torque law (31) runs every 1 ms tick
+contact:             # the point foot's unilateral contact and friction as QP constraints
+  enabled: true
+  fz_min: 50.0       # keep at least this normal force [N]
+  friction: 0.6      # friction pyramid used by the QP (the plant's coefficient is 0.7)

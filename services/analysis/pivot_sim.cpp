@@ -1,0 +1,156 @@
+// pivot_sim: the ODE plant and the walking controller in one process (no DDS). Prints one line
+// per step, writes DIR/recording.csv (every tick), DIR/steps.csv and DIR/summary.json.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "pivot/log.hpp"
+#include "pivot/sim/run_statistics.hpp"
+#include "run_options.hpp"
+
+using namespace pivot;
+
+namespace {
+
+void usage() {
+  std::cerr << "usage: pivot_sim [--steps N | --seconds S] [--initial NAME] [--seed N] [--out DIR]\n"
+               "                 [--controller FILE] [--plant FILE] [--quiet] [--no-recording]\n"
+               "  Walks the ODE plant with the mechanics-based controller in one process.\n"
+               "  --seed N perturbs the initial state (joint velocities +-10 %, torso +-0.03 rad).\n";
+}
+
+void write_recording_header(std::ofstream& f) {
+  f << "t,step,stance";
+  for (int i = 1; i <= 8; ++i) f << ",q" << i;
+  for (int i = 1; i <= 8; ++i) f << ",qd" << i;
+  f << ",xc,yc,zc,xc_dot,yc_dot,zc_dot,Lx,Ly,Lz,Fx,Fy,Fz";
+  for (int i = 1; i <= 6; ++i) f << ",u" << i;
+  for (int i = 1; i <= 6; ++i) f << ",y" << i;
+  f << ",T,xL,yL,yc_star,zc_dot_target,qp_solved,qp_ms,qp_status,qp_N,qp_slack";
+  const char* pts[kFigurePoints] = {"stance_foot", "stance_knee", "stance_hip", "swing_hip", "swing_knee", "swing_foot", "torso_top", "com"};
+  for (const char* p : pts) f << ',' << p << "_x," << p << "_y," << p << "_z";
+  f << '\n';
+}
+
+void write_recording_row(std::ofstream& f, const TickRecord& r) {
+  char buf[64];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.7g", v);
+    f << buf;
+  };
+  std::snprintf(buf, sizeof buf, "%.4f,%u,%d", r.t, r.step, r.stance == Leg::Right ? 0 : 1);
+  f << buf;
+  for (int i = 0; i < 8; ++i) put(r.state.q(i));
+  for (int i = 0; i < 8; ++i) put(r.state.qd(i));
+  for (int i = 0; i < 3; ++i) put(r.com(i));
+  for (int i = 0; i < 3; ++i) put(r.com_vel(i));
+  for (int i = 0; i < 3; ++i) put(r.L(i));
+  for (int i = 0; i < 3; ++i) put(r.pivot_force(i));
+  for (int i = 0; i < 6; ++i) put(r.u(i));
+  for (int i = 0; i < 6; ++i) put(r.control.outputs.y(i));
+  const GaitPlan& p = r.control.plan;
+  put(p.T); put(p.xL_minus); put(p.yL_minus); put(p.yc_star); put(p.zc_dot_target);
+  put(r.control.solved); put(r.control.solved ? r.control.mpc.solve_time_us * 1e-3 : 0);
+  put(static_cast<int>(r.control.mpc.status)); put(r.control.mpc.horizon); put(r.control.mpc.slack);
+  for (const auto& pt : r.figure) { put(pt.x()); put(pt.y()); put(pt.z()); }
+  f << '\n';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  log::service_name() = "sim";
+  int steps = 0;
+  double seconds = 0;
+  std::string initial = "walking", out, controller = "controller.yaml", plant_cfg = "plant.yaml";
+  long seed = -1;
+  bool quiet = false, recording = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) { std::cerr << "pivot_sim: " << a << " needs a value\n"; std::exit(2); }
+      return argv[++i];
+    };
+    try {
+      if (a == "--steps") steps = std::stoi(value());
+      else if (a == "--seconds") seconds = std::stod(value());
+      else if (a == "--initial") initial = value();
+      else if (a == "--seed") seed = std::stol(value());
+      else if (a == "--out") out = value();
+      else if (a == "--controller") controller = value();
+      else if (a == "--plant") plant_cfg = value();
+      else if (a == "--quiet") quiet = true;
+      else if (a == "--no-recording") recording = false;
+      else if (a == "-h" || a == "--help") { usage(); return 0; }
+      else { std::cerr << "pivot_sim: unknown argument '" << a << "'\n"; usage(); return 2; }
+    } catch (const std::logic_error&) {
+      std::cerr << "pivot_sim: bad value for " << a << "\n";
+      return 2;
+    }
+  }
+  if (steps <= 0 && seconds <= 0) steps = 200;
+  if (steps < 0 || seconds < 0) { std::cerr << "pivot_sim: --steps and --seconds must be positive\n"; return 2; }
+  if (out.empty()) out = analysis::default_run_dir();
+  try {
+    analysis::Setup setup = analysis::load_setup(controller, plant_cfg);
+    const BipedModel model(setup.robot);
+    const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
+    const auto it = states.find(initial);
+    if (it == states.end()) throw ConfigError("unknown initial state '" + initial + "'");
+    CanonicalState start = it->second.state;
+    if (seed >= 0) {
+      std::mt19937 rng(static_cast<unsigned>(seed));
+      start = perturbed_state(start, rng);
+    }
+    std::filesystem::create_directories(out);
+    std::ofstream rec;
+    if (recording) {
+      rec.open(std::filesystem::path(out) / "recording.csv");
+      write_recording_header(rec);
+    }
+    WalkingSimulation sim(model, setup.plant, setup.controller);
+    RunStatistics stats(setup.controller.gait, setup.plant.friction_coefficient);
+    sim.on_tick = [&](const TickRecord& r) {
+      stats.add_tick(r);
+      if (recording) write_recording_row(rec, r);
+    };
+    sim.reset(it->second.stance, start);
+    std::printf("pivot sim: initial state '%s'%s, %s, output %s\n", initial.c_str(),
+                seed >= 0 ? (" perturbed with seed " + std::to_string(seed)).c_str() : "",
+                steps > 0 ? (std::to_string(steps) + " steps").c_str() : (std::to_string(seconds) + " s").c_str(), out.c_str());
+    if (!quiet) std::printf("%5s %8s %9s %8s %8s %8s %8s %9s\n", "step", "t [s]", "length[m]", "x_c+[m]", "L_y/m", "y_c+[m]", "max|u|", "QP p50 ms");
+    const auto wall0 = std::chrono::steady_clock::now();
+    std::size_t qp_mark = 0;
+    (void)qp_mark;
+    while (!sim.plant().fallen()) {
+      if (steps > 0 && sim.plant().step_index() >= static_cast<unsigned>(steps)) break;
+      if (seconds > 0 && sim.plant().time() >= seconds) break;
+      const StepEvents ev = sim.tick();
+      if (ev.impact) {
+        stats.add_impact(sim.plant(), model);
+        const StepRecord& s = stats.steps().back();
+        if (!quiet)
+          std::printf("%5u %8.3f %9.3f %8.3f %8.3f %8.3f %8.1f %9.3f\n", s.index, s.t, s.length, s.xc, s.ly, s.yc, s.max_abs_u,
+                      stats.qp_percentile_ms(50));
+      }
+      if (ev.fell) std::printf("FELL at t = %.3f s: %s\n", sim.plant().time(), sim.plant().fall_reason().c_str());
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const std::string summary = stats.summary_json(sim.plant(), wall, ",\n  \"initial_state\": \"" + initial + "\",\n  \"seed\": " + std::to_string(seed) +
+                                                                             ",\n  \"qp_rate_hz\": " + std::to_string(1.0 / (setup.controller.qp_period_ticks * setup.controller.tick_s)));
+    std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
+    std::ofstream sf(std::filesystem::path(out) / "steps.csv");
+    sf << "step,t,xc,yc,lx,ly,period,length,max_abs_u,pivot_x,pivot_y,pivot_z\n";
+    for (const StepRecord& s : stats.steps())
+      sf << s.index << ',' << s.t << ',' << s.xc << ',' << s.yc << ',' << s.lx << ',' << s.ly << ',' << s.period << ','
+         << s.length << ',' << s.max_abs_u << ',' << s.pivot.x() << ',' << s.pivot.y() << ',' << s.pivot.z() << '\n';
+    std::printf("\nsummary (%s/summary.json):\n%s", out.c_str(), summary.c_str());
+    return sim.plant().fallen() ? 4 : 0;
+  } catch (const ConfigError& e) {
+    log::error("configuration error: ", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    log::error("fatal: ", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,39 @@
+#pragma once
+// Command-line and config plumbing shared by the one-process analysis tools.
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "pivot/config/load.hpp"
+
+namespace pivot::analysis {
+
+struct Setup {
+  RobotParameters robot;
+  PlantConfig plant;
+  ControllerConfig controller;
+  InitialStates states;
+};
+
+// Loads robot.yaml, the physics section of plant.yaml, controller.yaml, initial_states.yaml.
+inline Setup load_setup(const std::string& controller_path, const std::string& plant_path) {
+  Setup s;
+  s.robot = load_robot_parameters(resolve_config("robot.yaml"));
+  const YamlReader plant = YamlReader::from_file(resolve_config(plant_path));
+  if (plant.has("physics")) s.plant = load_plant_config(plant.child("physics"));
+  s.controller = load_controller_config(resolve_config(controller_path));
+  return s;
+}
+
+inline std::string default_run_dir() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "run/%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+
+}  // namespace pivot::analysis
