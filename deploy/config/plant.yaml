@@ -18,6 +18,7 @@ physics:
   lift_height: 0.005
   scuff_depth: 0.01
   min_torso_height: 0.45
+  exact_impact_time: true     # impact at the instant the swing foot reaches the ground (secant re-stepping)
   erp: 0.2
   cfm: 1.0e-10
   noise:                      # all zero: sensor noise off

@@ -37,7 +37,7 @@ RobotParameters load_robot_parameters(const std::string& path) { return load_rob
 
 PlantConfig load_plant_config(const YamlReader& r) {
   r.only_keys({"physics_rate_hz", "impact_substep_s", "friction_coefficient", "lift_height", "scuff_depth",
-               "min_torso_height", "erp", "cfm", "noise"});
+               "min_torso_height", "exact_impact_time", "erp", "cfm", "noise"});
   PlantConfig c;
   c.physics_rate_hz = r.number("physics_rate_hz", c.physics_rate_hz);
   c.impact_substep_s = r.number("impact_substep_s", c.impact_substep_s);
@@ -45,6 +45,7 @@ PlantConfig load_plant_config(const YamlReader& r) {
   c.lift_height = r.number("lift_height", c.lift_height);
   c.scuff_depth = r.number("scuff_depth", c.scuff_depth);
   c.min_torso_height = r.number("min_torso_height", c.min_torso_height);
+  c.exact_impact_time = r.boolean("exact_impact_time", c.exact_impact_time);
   c.erp = r.number("erp", c.erp);
   c.cfm = r.number("cfm", c.cfm);
   if (r.has("noise")) {

@@ -184,7 +184,6 @@ StepEvents OdePlant::step(const JointVector& physical_torque, double dt) {
     ev.fell = true;
     return ev;
   }
-  Impl& m = *impl_;
   const double limit = model_.params().torque_limit;
   for (int i = 0; i < kNumActuated; ++i) {
     const double t = physical_torque(i);
@@ -192,6 +191,46 @@ StepEvents OdePlant::step(const JointVector& physical_torque, double dt) {
     if (std::abs(t) > limit) ev.clamped = true;
   }
   if (ev.clamped) ++clamped_count_;
+  const RobotBodies before = bodies();
+  world_step(dt);
+  const RobotBodies after = bodies();
+  double z1 = 0;
+  if (impact_condition(after, &z1)) {
+    RobotBodies at_impact = after;
+    double done = dt;
+    if (config_.exact_impact_time) {
+      // Secant search for the fraction of the tick at which the foot reaches z = 0, re-stepping
+      // from the saved state; then the impact, then the rest of the tick.
+      const double z0 = foot_position(model_, before, other(frame_.stance)).z();
+      double lo = 0, hi = dt, zlo = z0, zhi = z1;
+      for (int it = 0; it < 6 && zlo - zhi > 1e-12; ++it) {
+        const double h = std::clamp(lo + (hi - lo) * zlo / (zlo - zhi), lo + 1e-3 * (hi - lo), hi - 1e-3 * (hi - lo));
+        restore(before);
+        world_step(h);
+        const double z = foot_position(model_, bodies(), other(frame_.stance)).z();
+        if (z > 0) { lo = h; zlo = z; } else { hi = h; zhi = z; }
+        done = h;
+        if (std::abs(z) < 1e-9) break;
+      }
+      if (done != hi && done != lo) done = hi;
+      if (std::abs(foot_position(model_, bodies(), other(frame_.stance)).z()) > 1e-6) {  // settle on the bracket end below
+        restore(before);
+        world_step(hi);
+        done = hi;
+      }
+      at_impact = bodies();
+    }
+    do_impact(at_impact, ev);
+    dt = done;  // the tick ends at the impact; the next one starts from the post-impact state
+  }
+  torso_accel_ = (bodies()[kPhysTorso].v - before[kPhysTorso].v) / dt;
+  time_ += dt;
+  check_fall(ev);
+  return ev;
+}
+
+void OdePlant::apply_torques() {
+  Impl& m = *impl_;
   // Joint torques as equal and opposite body torques about the joint axes.
   const int femur[2] = {kPhysRightFemur, kPhysLeftFemur}, tibia[2] = {kPhysRightTibia, kPhysLeftTibia};
   const Eigen::Matrix3d Rt = rotation(m.body[kPhysTorso]);
@@ -204,49 +243,73 @@ StepEvents OdePlant::step(const JointVector& physical_torque, double dt) {
     add_torque(m.body[kPhysTorso], -(roll + pitch));
     add_torque(m.body[tibia[leg]], knee);
   }
-  if (m.push_remaining > 0 && m.push_link >= 0 && m.push_link < kNumLinks) {
+  if (m.push_remaining > 0 && m.push_link >= 0 && m.push_link < kNumLinks)
     dBodyAddForce(m.body[m.push_link], m.push_force.x(), m.push_force.y(), m.push_force.z());
-    m.push_remaining -= dt;
-  }
-  const Eigen::Vector3d v_torso = vec(dBodyGetLinearVel(m.body[kPhysTorso]));
-  dWorldStep(m.world, dt);
-  torso_accel_ = (vec(dBodyGetLinearVel(m.body[kPhysTorso])) - v_torso) / dt;
-  pivot_force_ = vec(m.feedback.f1);
-  time_ += dt;
-  check_impact_and_fall(ev);
-  return ev;
 }
 
-void OdePlant::check_impact_and_fall(StepEvents& ev) {
+void OdePlant::world_step(double dt) {
+  apply_torques();
+  // ODE corrects joint drift with velocity ERP * error / dt; scale ERP with shorter steps so the
+  // correction stays what a full step applies.
+  const double nominal = config_.dt();
+  if (dt < nominal) dWorldSetERP(impl_->world, config_.erp * dt / nominal);
+  dWorldStep(impl_->world, dt);
+  if (dt < nominal) dWorldSetERP(impl_->world, config_.erp);
+  pivot_force_ = vec(impl_->feedback.f1);
+  if (impl_->push_remaining > 0) impl_->push_remaining -= dt;
+}
+
+void OdePlant::restore(const RobotBodies& b) {
+  for (int l = 0; l < kNumLinks; ++l) {
+    dBodyID body = impl_->body[l];
+    dBodySetPosition(body, b[l].p.x(), b[l].p.y(), b[l].p.z());
+    set_rotation(body, b[l].R);
+    dBodySetLinearVel(body, b[l].v.x(), b[l].v.y(), b[l].v.z());
+    dBodySetAngularVel(body, b[l].w.x(), b[l].w.y(), b[l].w.z());
+  }
+}
+
+bool OdePlant::impact_condition(const RobotBodies& b, double* foot_z) const {
+  const Leg swing = other(frame_.stance);
+  const Eigen::Vector3d foot = foot_position(model_, b, swing);
+  if (foot_z) *foot_z = foot.z();
+  const double lifted = std::max(swing_max_height_, foot.z());
+  return lifted > config_.lift_height && foot.z() <= 0 && foot_velocity(model_, b, swing).z() < 0;
+}
+
+void OdePlant::do_impact(const RobotBodies& b, StepEvents& ev) {
+  // The pivot moves to the swing foot; ODE resolves the inelastic impulse in one very short
+  // step so gravity and torques contribute negligibly (eqs. 4-5).
+  const Leg swing = other(frame_.stance);
+  last_impact_.frame_minus = frame_;
+  last_impact_.bodies_minus = b;
+  last_impact_.minus = state_from_bodies(frame_, b);
+  frame_ = frame_at_foot(model_, b, swing);
+  attach_pivot(swing);
+  // ERP off for this step: with h tiny, ERP * (accumulated joint drift) / h would inject
+  // spurious velocities; the step must be the pure velocity-level (inelastic) constraint.
+  const double h = config_.impact_substep_s;
+  const Eigen::Vector3d keep_force = pivot_force_;
+  dWorldSetERP(impl_->world, 0);
+  dWorldStep(impl_->world, h);
+  dWorldSetERP(impl_->world, config_.erp);
+  impact_impulse_ = vec(impl_->feedback.f1) * h;
+  pivot_force_ = keep_force;
+  time_ += h;
+  last_impact_.frame_plus = frame_;
+  last_impact_.bodies_plus = bodies();
+  last_impact_.plus = state_from_bodies(frame_, last_impact_.bodies_plus);
+  last_impact_.time = time_;
+  ++step_index_;
+  swing_max_height_ = foot_position(model_, last_impact_.bodies_plus, other(swing)).z();
+  ev.impact = true;
+}
+
+void OdePlant::check_fall(StepEvents& ev) {
   const RobotBodies b = bodies();
   const Leg swing = other(frame_.stance);
   const Eigen::Vector3d foot = foot_position(model_, b, swing);
   swing_max_height_ = std::max(swing_max_height_, foot.z());
-  if (swing_max_height_ > config_.lift_height && foot.z() <= 0 && foot_velocity(model_, b, swing).z() < 0) {
-    // Impact: the pivot moves to the swing foot; ODE resolves the inelastic impulse in a
-    // very short step so gravity and torques contribute negligibly (eqs. 4-5).
-    last_impact_.frame_minus = frame_;
-    last_impact_.bodies_minus = b;
-    last_impact_.minus = state_from_bodies(frame_, b);
-    frame_ = frame_at_foot(model_, b, swing);
-    attach_pivot(swing);
-    // ERP off for this step: with h tiny, ERP * (accumulated joint drift) / h would inject
-    // spurious velocities; the step must be the pure velocity-level (inelastic) constraint.
-    const double h = config_.impact_substep_s;
-    dWorldSetERP(impl_->world, 0);
-    dWorldStep(impl_->world, h);
-    dWorldSetERP(impl_->world, config_.erp);
-    impact_impulse_ = vec(impl_->feedback.f1) * h;
-    time_ += h;
-    last_impact_.frame_plus = frame_;
-    last_impact_.bodies_plus = bodies();
-    last_impact_.plus = state_from_bodies(frame_, last_impact_.bodies_plus);
-    last_impact_.time = time_;
-    ++step_index_;
-    swing_max_height_ = foot_position(model_, bodies(), other(swing)).z();
-    ev.impact = true;
-    return;
-  }
   // Falls: anything but the feet on the ground, a foot scuffing deep, the torso too low.
   const RobotParameters& p = model_.params();
   const BodyState& torso = b[kPhysTorso];

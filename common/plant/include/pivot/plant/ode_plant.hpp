@@ -74,7 +74,12 @@ class OdePlant {
  private:
   struct Impl;
   void attach_pivot(Leg leg);
-  void check_impact_and_fall(StepEvents& ev);
+  void apply_torques();
+  void world_step(double dt);
+  void restore(const RobotBodies& b);
+  bool impact_condition(const RobotBodies& b, double* foot_z = nullptr) const;
+  void do_impact(const RobotBodies& b, StepEvents& ev);
+  void check_fall(StepEvents& ev);
 
   BipedModel model_;
   PlantConfig config_;

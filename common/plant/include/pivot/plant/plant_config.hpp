@@ -27,6 +27,7 @@ struct PlantConfig {
   double lift_height = 0.005;        // swing foot must rise above this before an impact counts [m]
   double scuff_depth = 0.01;         // a foot deeper than this below ground (not an impact) is a fall [m]
   double min_torso_height = 0.45;    // torso COM below this is a fall [m]
+  bool exact_impact_time = true;     // re-step the tick so the impact happens when the foot reaches z = 0
   double erp = 0.2;                  // ODE error reduction parameter
   double cfm = 1e-10;                // ODE constraint force mixing
   SensorNoise noise;
