@@ -21,3 +21,13 @@ target_link_libraries(plant_service_test PRIVATE pivot_test_support pivot_dds)
 target_compile_definitions(plant_service_test PRIVATE PIVOT_PLANT_BIN="$<TARGET_FILE:pivot_plant>")
 add_dependencies(plant_service_test pivot_plant)
 gtest_discover_tests(plant_service_test PROPERTIES LABELS "integration;dds" TIMEOUT 120)
+
+# The controller's pieces (LIP, momentum transfer, planner, Lie derivatives, FL, MPC).
+add_executable(controller_test controller_test.cpp)
+target_link_libraries(controller_test PRIVATE pivot_test_support pivot_controller pivot_ode_plant)
+gtest_discover_tests(controller_test PROPERTIES LABELS "unit;controller")
+
+# Walking on the ODE plant (run alone with: ctest -L walking).
+add_executable(walking_test walking_test.cpp)
+target_link_libraries(walking_test PRIVATE pivot_test_support pivot_walking_sim)
+gtest_discover_tests(walking_test PROPERTIES LABELS "walking" TIMEOUT 600)

@@ -5,10 +5,16 @@ gait:
   yc_d: 0.12         # y_c^d of eq. (34) [m]
   Ly_star: 0.70      # desired post-impact L_y/m [m^2/s]
   Ly_minus: 0.75     # pre-impact L_y/m at foot strike [m^2/s]
-  Lx_d: 0.26         # L_x^d/m of eq. (34) [m^2/s]
-  rho: 0.75          # eq. (34) gain
+  Lx_d: 0.26         # L_x^d/m of eq. (34) [m^2/s] (lateral_law: paper)
+  rho: 0.75          # eq. (34) gain (lateral_law: paper)
   zs_max: 0.05       # swing foot apex [m]
   u_max: 250.0       # torque limit [N m]
+  # Lateral foot placement: 'paper' is eq. (34) (sign-corrected: the step widens with |L_x-|);
+  # 'capture' places the foot on a symmetric lateral LIP orbit with the width regulated to
+  # yc_d (docs/controller.md). With this robot (34) gives a period-2 gait whose basin misses
+  # 3 of the 5 perturbed starts of the walking test; 'capture' converges from all of them.
+  lateral_law: capture
+  lateral_gain: 0.5  # width regulation of the capture law [m/s]
 mpc:
   dt: 0.02           # Delta T of eq. (32) [s]
   epsilon: 100       # I_eps = diag(eps, 1): position errors weighted by eps

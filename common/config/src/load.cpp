@@ -119,7 +119,7 @@ InitialStates load_initial_states(const std::string& path, const BipedModel& mod
 }
 
 GaitParameters load_gait_parameters(const YamlReader& r) {
-  r.only_keys({"z0", "x_star", "yc_d", "Ly_star", "Ly_minus", "Lx_d", "rho", "zs_max", "u_max"});
+  r.only_keys({"z0", "x_star", "yc_d", "Ly_star", "Ly_minus", "Lx_d", "rho", "zs_max", "u_max", "lateral_law", "lateral_gain"});
   GaitParameters g;
   g.z0 = r.number("z0", g.z0);
   g.x_star = r.number("x_star", g.x_star);
@@ -130,6 +130,11 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
   g.rho = r.number("rho", g.rho);
   g.zs_max = r.number("zs_max", g.zs_max);
   g.u_max = r.number("u_max", g.u_max);
+  g.lateral_gain = r.number("lateral_gain", g.lateral_gain);
+  const std::string law = r.text("lateral_law", "paper");
+  if (law == "paper") g.lateral_law = LateralLaw::Paper;
+  else if (law == "capture") g.lateral_law = LateralLaw::Capture;
+  else r.fail("lateral_law", "must be 'paper' or 'capture', got '" + law + "'");
   try {
     g.validate();
   } catch (const std::invalid_argument& e) {

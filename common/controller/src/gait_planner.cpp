@@ -47,6 +47,20 @@ GaitPlan plan_step(const GaitParameters& p, double gravity, const StepStart& sta
   // step's y_c+ (its own frame) = -(y_c- - y_s-), so y_s- = y_c- + y_c*.
   plan.xs_target = xL - p.x_star;
   plan.ys_target = plan.yL_minus + plan.yc_star;
+  if (p.lateral_law == LateralLaw::Capture) {
+    // LIP capture with width regulation (docs/controller.md). In the next step's frame,
+    // y+ = y_s - y_c- (17) and l_x+ = -(l_x- - y_s z_dot-) (18), so C = l_x+ - z_dot- y+ =
+    // -l_x- + z_dot- y_c- is fixed at impact. A symmetric lateral LIP orbit of the nominal step
+    // time T_n has l_x+ = kappa y+, kappa = lambda z0 tanh(lambda T_n / 2); we ask for
+    // l_x+ - kappa y+ = -gain (yc_d - y+), i.e. y+ = (C + gain yc_d) / (kappa - z_dot- + gain).
+    const double xn = x_at_momentum(lip, p.x_star, p.Ly_star, p.Ly_minus);
+    const double Tn = time_to_impact(lip, p.x_star, p.Ly_star, xn, p.Ly_minus);
+    const double kappa = lip.lambda() * p.z0 * std::tanh(0.5 * lip.lambda() * Tn);
+    const double zd = (p.Ly_star - p.Ly_minus) / (xL - p.x_star);
+    const double C = -plan.lx_minus + zd * plan.yL_minus;
+    plan.yc_star = (C + p.lateral_gain * p.yc_d) / (kappa - zd + p.lateral_gain);
+    plan.ys_target = plan.yc_star + plan.yL_minus;
+  }
   plan.zc_dot_target = (p.Ly_star - p.Ly_minus) / (xL - p.x_star);  // (23)
   // Desired trajectories in x_c from the step's start to the predicted impact.
   const double x0 = start.xc_plus;

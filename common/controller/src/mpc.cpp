@@ -80,17 +80,19 @@ MpcSolver::MpcSolver(const MpcConfig& config) : config_(config) {
 MpcSolver::~MpcSolver() = default;
 
 const MpcSolver::Condensed& MpcSolver::condensed(int N, double last_step) {
-  // Intervals d_0..d_{N-1}: dT each, the last one last_step (quantised to 1 ms for the cache).
+  // Intervals d_0..d_{N-1}: dT each, the last one last_step. Full-length horizons are cached;
+  // a shortened last interval is built exactly (no rounding: the map must stay smooth in T).
   const double d = config_.dt;
-  const int last_ms = std::clamp(static_cast<int>(std::lround((last_step > 0 ? last_step : d) * 1000)), 1,
-                                 static_cast<int>(std::lround(d * 1000)));
-  const long key = static_cast<long>(N) * 100000 + last_ms;
-  auto it = cache_.find(key);
-  if (it != cache_.end()) return *it->second;
+  const double last = (last_step > 0 && last_step < d) ? std::max(last_step, 1e-4) : d;
+  const bool full = last == d;
+  if (full) {
+    auto it = cache_.find(N);
+    if (it != cache_.end()) return *it->second;
+  }
   auto c = std::make_unique<Condensed>();
   c->N = N;
   Eigen::VectorXd dt = Eigen::VectorXd::Constant(N, d);
-  dt(N - 1) = last_ms * 1e-3;
+  dt(N - 1) = last;
   c->H = Eigen::MatrixXd::Identity(N, N) * 2 * config_.r;
   c->W = Eigen::MatrixXd::Zero(N, 2);
   c->C.setZero();
@@ -110,7 +112,9 @@ const MpcSolver::Condensed& MpcSolver::condensed(int N, double last_step) {
   c->H_eq = c->H + 2 * config_.slack_weight * c->e * c->e.transpose();
   c->llt.compute(c->H);
   c->llt_eq.compute(c->H_eq);
-  return *(cache_[key] = std::move(c));
+  if (full) return *(cache_[N] = std::move(c));
+  scratch_ = std::move(c);
+  return *scratch_;
 }
 
 namespace {
@@ -283,7 +287,7 @@ MpcSolution MpcSolver::ipopt(const MpcProblem& p, const Condensed& c, const MpcS
   o.SetStringValue("jac_d_constant", "yes");
   o.SetStringValue("mehrotra_algorithm", "yes");
   o.SetIntegerValue("max_iter", config_.ipopt_max_iter);
-  o.SetNumericValue("tol", 1e-6);
+  o.SetNumericValue("tol", 1e-9);
   o.SetNumericValue("bound_relax_factor", 0);
   MpcSolution s;
   if (app->Initialize() != Ipopt::Solve_Succeeded) {

@@ -5,6 +5,9 @@
 
 namespace pivot {
 
+// Lateral foot placement: the paper's eq. (34), or LIP capture onto a symmetric lateral orbit.
+enum class LateralLaw { Paper, Capture };
+
 struct GaitParameters {
   double z0 = 0.7;         // nominal COM height [m]
   double x_star = -0.18;   // desired post-impact x_c [m]
@@ -15,6 +18,8 @@ struct GaitParameters {
   double rho = 0.75;       // gain of eq. (34) [s^2/m^3]
   double zs_max = 0.05;    // swing foot apex height of eq. (30) [m]
   double u_max = 250;      // torque limit [N m]
+  LateralLaw lateral_law = LateralLaw::Paper;
+  double lateral_gain = 0.5;   // width regulation of the capture law [m/s]
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };

@@ -92,7 +92,8 @@ class MpcSolver {
 
   MpcConfig config_;
   Eigen::Matrix2d P_eps_;
-  std::map<long, std::unique_ptr<Condensed>> cache_;
+  std::map<int, std::unique_ptr<Condensed>> cache_;  // full-length horizons by N
+  std::unique_ptr<Condensed> scratch_;               // the current shortened horizon
   Eigen::MatrixXd last_mu_;
 };
 

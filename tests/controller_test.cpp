@@ -1,0 +1,258 @@
+// The controller's pieces: LIP closed forms (24)-(26) against integration, momentum transfer
+// (13)-(18) against the impact map, the Lie derivatives and feedback linearization (31)
+// against the ODE plant, and the MPC (32)-(33).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "pivot/controller/momentum_transfer.hpp"
+#include "pivot/controller/walking_controller.hpp"
+#include "pivot/model/impact_map.hpp"
+#include "pivot/plant/ode_plant.hpp"
+#include "test_support.hpp"
+
+using namespace pivot;
+using pivot::test::robot;
+
+namespace {
+
+// RK4 of the LIP x_ddot = (g/z0) x.
+std::pair<double, double> integrate_lip(double x, double v, double w2, double T, int n = 20000) {
+  const double h = T / n;
+  for (int i = 0; i < n; ++i) {
+    const double k1x = v, k1v = w2 * x;
+    const double k2x = v + 0.5 * h * k1v, k2v = w2 * (x + 0.5 * h * k1x);
+    const double k3x = v + 0.5 * h * k2v, k3v = w2 * (x + 0.5 * h * k2x);
+    const double k4x = v + h * k3v, k4v = w2 * (x + h * k3x);
+    x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+  }
+  return {x, v};
+}
+
+// A pre-impact state: swing foot on the ground ahead.
+CanonicalState pre_impact_state(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  PostImpactTargets t;
+  t.com = Eigen::Vector3d(0.19 + 0.02 * u(rng), 0.1 + 0.02 * u(rng), 0.69 + 0.01 * u(rng));
+  t.momentum_per_mass = Eigen::Vector2d(-0.2 + 0.05 * u(rng), 0.75 + 0.05 * u(rng));
+  t.com_vertical_velocity = -0.13 + 0.05 * u(rng);
+  t.swing_foot = Eigen::Vector3d(0.38 + 0.02 * u(rng), 0.21 + 0.02 * u(rng), 0.0);
+  t.swing_foot_velocity = Eigen::Vector3d(0.1 * u(rng), 0.1 * u(rng), -0.3 + 0.1 * u(rng));
+  t.guess << 0.0, 0.3, -0.4, 0.1, 0.0, 0.0, -0.5, 0.3;
+  return solve_post_impact_state(robot(), t).state;
+}
+
+GaitPlan nominal_plan(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  GaitParameters g;
+  const StepStart start = WalkingController::step_start_of(robot(), q);
+  return plan_step(g, robot().params().gravity, start, WalkingController::planner_state(robot(), q, qd));
+}
+
+}  // namespace
+
+TEST(Lip, TimeToImpactAndPositionMatchIntegration) {
+  const Lip lip{0.7, 9.81};
+  const double w2 = lip.g / lip.z0;
+  for (double x0 : {-0.2, -0.18, -0.1})
+    for (double ly : {0.6, 0.7, 0.8}) {
+      const double ly_minus = 0.75;
+      const double xm = x_at_momentum(lip, x0, ly, ly_minus);                 // (25)
+      const double T = time_to_impact(lip, x0, ly, xm, ly_minus);           // (24)
+      if (ly * ly - lip.g * lip.z0 * x0 * x0 > ly_minus * ly_minus) {
+        // The momentum never drops to Ly- (it passes over the pivot faster): no impact.
+        EXPECT_TRUE(std::isnan(xm));
+        continue;
+      }
+      ASSERT_TRUE(std::isfinite(T) && T > 0) << x0 << " " << ly;
+      const auto [x, v] = integrate_lip(x0, ly / lip.z0, w2, T);            // l_y = z0 x_dot
+      EXPECT_NEAR(x, xm, 1e-9);
+      EXPECT_NEAR(v * lip.z0, ly_minus, 1e-9);
+      const SagittalLip s = SagittalLip::from(lip, x0, ly);                  // (8)-(11)
+      EXPECT_NEAR(s.x(lip, T), xm, 1e-12);
+      EXPECT_NEAR(s.ly(lip, T), ly_minus, 1e-12);
+    }
+}
+
+TEST(Lip, LateralPredictionMatchesIntegration) {
+  // l_x = -z0 y_dot (eq. 1 at constant height): the corrected eq. (26).
+  const Lip lip{0.7, 9.81};
+  for (double y0 : {0.08, 0.1, 0.12})
+    for (double lx : {0.1, 0.18, 0.25}) {
+      const double T = 0.45;
+      const auto [y, v] = integrate_lip(y0, -lx / lip.z0, lip.g / lip.z0, T);
+      const LateralLip l = LateralLip::from(lip, y0, lx);
+      EXPECT_NEAR(l.y(lip, T), y, 1e-9);
+      EXPECT_NEAR(l.lx(lip, T), -lip.z0 * v, 1e-9);
+    }
+}
+
+TEST(Lip, AngularMomentumSignsFollowEquationOne) {
+  // On the model, at constant height and no centroidal momentum: L_y = m z0 x_dot, L_x = -m z0 y_dot.
+  const Eigen::Vector3d r(0.05, 0.1, 0.7), v(1.0, -0.3, 0.0);
+  const Eigen::Vector3d L = r.cross(v);  // per unit mass
+  EXPECT_NEAR(L.y(), 0.7 * v.x() - r.x() * v.z(), 1e-12);
+  EXPECT_NEAR(L.x(), -0.7 * v.y() + r.y() * v.z(), 1e-12);
+}
+
+TEST(MomentumTransfer, MatchesTheImpactMap) {
+  std::mt19937 rng(31);
+  const double m = robot().total_mass();
+  for (int k = 0; k < 10; ++k) {
+    const CanonicalState pre = pre_impact_state(rng);
+    StanceFrame f;
+    const ImpactResult r = impact(robot(), f, pre.q, pre.qd);
+    const Eigen::Vector3d Lm = robot().angular_momentum<double>(pre.q, pre.qd);
+    const Eigen::Vector3d rc = robot().com<double>(pre.q), vc = robot().com_velocity<double>(pre.q, pre.qd);
+    const Eigen::Vector3d rs = robot().swing_foot<double>(pre.q);
+    const MomentumTransfer mt = momentum_transfer(Lm, rc, vc, rs, m);      // (13)-(14)
+    // The model's post-impact L and r_c in the new frame, expressed in the old frame's axes.
+    const Eigen::Vector3d Lp = f.pseudo_from_world(r.frame.pseudo_to_world(robot().angular_momentum<double>(r.q, r.qd)));
+    const Eigen::Vector3d rcp = f.vector_from_world(r.frame.vector_to_world(robot().com<double>(r.q)));
+    EXPECT_LT((rcp - mt.rc_plus).norm(), 1e-10);
+    // Exact along x and along the new pivot's second axis; the yaw-blocking impulse acts about n.
+    const Eigen::Vector3d a2 = f.vector_from_world(r.frame.vector_to_world(Eigen::Vector3d(0, std::cos(r.q(0)), std::sin(r.q(0)))));
+    EXPECT_NEAR(Lp.x(), mt.L_plus.x(), 1e-9 * m);
+    EXPECT_NEAR(Lp.dot(a2), mt.L_plus.dot(a2), 1e-9 * m);
+    EXPECT_NEAR(Lp.y(), mt.L_plus.y(), 0.01 * std::abs(mt.L_plus.y()));
+    // Planar forms (15)-(18) on flat ground (z_s- = 0).
+    EXPECT_NEAR(xc_plus(rc.x(), rs.x()), mt.rc_plus.x(), 1e-12);
+    EXPECT_NEAR(yc_plus(rc.y(), rs.y()), mt.rc_plus.y(), 1e-12);
+    EXPECT_NEAR(Ly_plus(Lm.y(), rs.x(), vc.z(), m), mt.L_plus.y(), 1e-9 * m);
+    EXPECT_NEAR(Lx_plus(Lm.x(), rs.y(), vc.z(), m), mt.L_plus.x(), 1e-9 * m);
+  }
+}
+
+TEST(GaitPlanner, PaperNumbers) {
+  // Sec. V-A from x_c+ = -0.18, L_y/m = 0.70, y_c = 0.10, L_x/m = 0.18 (the LIP check).
+  GaitParameters g;
+  StepStart start;
+  const GaitPlan p = plan_step(g, 9.81, start, PlannerState{-0.18, 0.10, 0.18, 0.70});
+  EXPECT_TRUE(p.valid) << p.reason;
+  EXPECT_NEAR(p.T, 0.46, 0.01);
+  EXPECT_NEAR(p.xL_minus, 0.207, 0.002);
+  EXPECT_NEAR(p.xs_target, 0.387, 0.003);
+  EXPECT_NEAR(p.zc_dot_target, -0.13, 0.005);
+  EXPECT_NEAR(p.yL_minus, 0.10, 0.01);
+  EXPECT_LT(p.lx_minus, 0);  // moving away from the stance foot at impact
+  // (34) widens the step with |L_x-|.
+  const GaitPlan wider = plan_step(g, 9.81, start, PlannerState{-0.18, 0.10, 0.10, 0.70});
+  EXPECT_GT(std::abs(wider.lx_minus), std::abs(p.lx_minus));
+  EXPECT_GT(wider.yc_star, p.yc_star);
+  // Trajectories: z_s^d zero at both ends, apex zs_max in the middle; x_s^d from start to target.
+  EXPECT_NEAR(p.zs_d.value(start.xc_plus), 0, 1e-12);
+  EXPECT_NEAR(p.zs_d.value(p.xL_minus), 0, 1e-12);
+  EXPECT_NEAR(p.zs_d.value(0.5 * (start.xc_plus + p.xL_minus)), g.zs_max, 1e-12);
+  EXPECT_NEAR(p.xs_d.value(start.xc_plus), start.xs_plus, 1e-12);
+  EXPECT_NEAR(p.xs_d.value(p.xL_minus), p.xs_target, 1e-12);
+  EXPECT_NEAR(p.ys_d.value(p.xL_minus), p.ys_target, 1e-12);
+}
+
+TEST(Outputs, LieDerivativesPredictTheOdePlantsOutputAcceleration) {
+  // y_ddot = Lf2 + LgLf u, measured on ODE by central differences of y_dot = J(q) qd with the
+  // plan frozen, after ODE's constraint stabilisation has settled (see ode_physics_test).
+  std::mt19937 rng(41);
+  OdePlant plant(robot(), PlantConfig{});
+  double worst = 0, worst_fl = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q = test::random_posture(rng, 0.15), qd = test::random_velocity(rng, 0.5);
+    const GaitPlan plan = nominal_plan(q, qd);
+    for (int mode = 0; mode < 2; ++mode) {
+      JointVector u;
+      OutputVector mu = test::random_velocity(rng, 3.0).head(6);
+      if (mode == 0) u = test::random_velocity(rng, 40.0).head(6);
+      else u = feedback_linearization(output_dynamics(robot(), plan, q, qd), mu);  // (31) at the start state
+      plant.reset(StanceFrame{}, q, qd);
+      const double h = 1e-5;
+      for (int i = 0; i < 39; ++i) plant.step(physical_from_actuated(u, Leg::Right), h);
+      const CanonicalState a = plant.state();
+      plant.step(physical_from_actuated(u, Leg::Right), h);
+      const CanonicalState b = plant.state();
+      plant.step(physical_from_actuated(u, Leg::Right), h);
+      const CanonicalState c = plant.state();
+      ASSERT_FALSE(plant.fallen());
+      const OdePlant::ImpactRecord none{};
+      (void)none;
+      const OutputVector yd_a = output_dynamics(robot(), plan, a.q, a.qd).y_dot;
+      const OutputVector yd_c = output_dynamics(robot(), plan, c.q, c.qd).y_dot;
+      const OutputVector ydd_ode = (yd_c - yd_a) / (2 * h);
+      const OutputDynamics o = output_dynamics(robot(), plan, b.q, b.qd);
+      const OutputVector ydd_model = o.Lf2 + o.LgLf * u;
+      const double err = (ydd_ode - ydd_model).norm() / ydd_model.norm();
+      EXPECT_LT(err, 0.01) << "ode   " << ydd_ode.transpose() << "\nmodel " << ydd_model.transpose();
+      worst = std::max(worst, err);
+      if (mode == 1) {
+        // Feedback linearization: the plant's output acceleration is mu (up to the 0.4 ms of
+        // state change since the torque was computed).
+        const OutputVector mu_b = o.Lf2 + o.LgLf * u;
+        const double e2 = (ydd_ode - mu).norm() / mu.norm();
+        EXPECT_LT(e2, 0.05) << "mu " << mu.transpose() << "\nydd " << ydd_ode.transpose() << "\nmodel at b " << mu_b.transpose();
+        worst_fl = std::max(worst_fl, e2);
+      }
+    }
+  }
+  std::printf("[ measured ] output acceleration: Lie derivatives vs ODE %.2e; FL y_ddot vs mu %.2e\n", worst, worst_fl);
+}
+
+TEST(Outputs, FeedbackLinearizationIsExactOnTheModel) {
+  std::mt19937 rng(42);
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd q = test::random_posture(rng, 0.2), qd = test::random_velocity(rng);
+    const GaitPlan plan = nominal_plan(q, qd);
+    const OutputDynamics o = output_dynamics(robot(), plan, q, qd);
+    const OutputVector mu = test::random_velocity(rng, 5.0).head(6);
+    const JointVector u = feedback_linearization(o, mu);
+    const Eigen::VectorXd qdd = robot().forward_dynamics<double>(q, qd, u);
+    EXPECT_LT((o.J * qdd + o.J_dot_qd - mu).norm(), 1e-8 * std::max(1.0, mu.norm()));
+  }
+}
+
+TEST(Mpc, RandomProblemsRespectTorqueBoundsAndTheEquality) {
+  std::mt19937 rng(51);
+  std::uniform_real_distribution<double> u(-1, 1);
+  MpcSolver solver(MpcConfig{});
+  int ipopt_used = 0;
+  for (int k = 0; k < 30; ++k) {
+    MpcProblem p;
+    for (int i = 0; i < 6; ++i) { p.y(i) = 0.02 * u(rng); p.y_dot(i) = 0.2 * u(rng); }
+    p.horizon = 5 + k % 20;
+    p.equality_target = -0.13;
+    Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Random() * 3 + 10 * Eigen::Matrix<double, 6, 6>::Identity();
+    p.A0 = M;
+    for (int i = 0; i < 6; ++i) p.b0(i) = 100 * u(rng);
+    const MpcSolution s = solver.solve(p);
+    ASSERT_TRUE(s.mu.allFinite());
+    EXPECT_LE(s.max_abs_torque, p.u_max + 1e-3) << mpc_status_name(s.status);
+    EXPECT_LT(std::abs(s.slack), 1e-3);
+    if (s.status != MpcStatus::ClosedForm) ++ipopt_used;
+  }
+  EXPECT_GT(ipopt_used, 0) << "the random set should exercise the bounded case";
+}
+
+TEST(Mpc, ClosedFormIsTheQpOptimumWhenNoBoundIsActive) {
+  MpcSolver solver(MpcConfig{});
+  MpcProblem p;
+  p.y << 0.01, -0.005, 0.002, 0.001, 0.003, -0.002;
+  p.y_dot << 0.05, 0.02, -0.1, -0.05, 0.01, 0.0;
+  p.horizon = 20;
+  p.equality_target = -0.1;
+  p.u_max = 1e6;
+  const MpcSolution a = solver.solve(p);
+  ASSERT_EQ(a.status, MpcStatus::ClosedForm);
+  const MpcSolution b = solver.solve_with_ipopt(p);
+  EXPECT_LT((a.mu - b.mu).norm(), 1e-4 * std::max(1.0, a.mu.norm()));
+  EXPECT_NEAR(a.cost, b.cost, 1e-6 * std::abs(a.cost));
+}
+
+TEST(Mpc, InfeasibleEqualityGivesABoundedAnswerWithSlack) {
+  MpcSolver solver(MpcConfig{});
+  MpcProblem p;
+  p.horizon = 1;
+  p.last_step = 0.002;
+  p.equality_target = -50;  // unreachable in 2 ms within the torque bounds
+  p.A0 = Eigen::Matrix<double, 6, 6>::Identity() * 10;
+  const MpcSolution s = solver.solve(p);
+  ASSERT_TRUE(s.mu.allFinite());
+  EXPECT_LE(s.max_abs_torque, p.u_max + 1e-3);
+  EXPECT_GT(std::abs(s.slack), 1.0);
+}
