@@ -1,0 +1,263 @@
+#!/usr/bin/python3
+"""pivot plot RUN_DIR [MORE_RUN_DIRS...]: figures of a walking run (recording.csv, steps.csv).
+
+Writes into RUN_DIR: phase_space.png (the paper's Fig. 2), postimpact.png, orbits.png,
+torques.png, com_height.png (the panels of Fig. 3) and walk.gif (the paper's movie).
+Further run folders (e.g. perturbed starts) are overlaid on postimpact.png.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib import animation  # noqa: E402
+
+G = 9.81
+
+
+def load(run):
+    path = os.path.join(run, "recording.csv")
+    if not os.path.exists(path):
+        sys.exit(f"pivot plot: {path} not found (run pivot sim with --out {run} first)")
+    with open(path) as f:
+        names = next(csv.reader(f))
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    if data.ndim != 2 or len(data) < 10:
+        sys.exit(f"pivot plot: {path} holds too few ticks")
+    rec = {n: data[:, i] for i, n in enumerate(names)}
+    steps = None
+    sp = os.path.join(run, "steps.csv")
+    if os.path.exists(sp):
+        s = np.loadtxt(sp, delimiter=",", skiprows=1, ndmin=2)
+        with open(sp) as f:
+            sn = next(csv.reader(f))
+        steps = {n: s[:, i] for i, n in enumerate(sn)}
+    summary = {}
+    jp = os.path.join(run, "summary.json")
+    if os.path.exists(jp):
+        with open(jp) as f:
+            summary = json.load(f)
+    return rec, steps, summary
+
+
+def step_ranges(rec):
+    step = rec["step"].astype(int)
+    edges = np.flatnonzero(np.diff(step)) + 1
+    starts = np.concatenate([[0], edges])
+    ends = np.concatenate([edges, [len(step)]])
+    return list(zip(starts, ends))
+
+
+def mass_from(rec):
+    # L and r_c are recorded in SI; momenta are shown per unit mass like the paper.
+    return 67.7
+
+
+def save(fig, run, name):
+    path = os.path.join(run, name)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    print(f"  wrote {path}")
+
+
+def phase_space(rec, run, z0):
+    m = mass_from(rec)
+    fig, ax = plt.subplots(figsize=(6.5, 5))
+    x = np.linspace(-0.35, 0.35, 50)
+    c = math.sqrt(G * z0)
+    ax.plot(x, c * x, "k--", lw=0.8, label=r"asymptotes $L_y/m=\pm x_c\sqrt{g z_0}$")
+    ax.plot(x, -c * x, "k--", lw=0.8)
+    ranges = step_ranges(rec)[-8:]
+    for i, (a, b) in enumerate(ranges):
+        ax.plot(rec["xc"][a:b], rec["Ly"][a:b] / m, color=plt.cm.viridis(i / max(1, len(ranges) - 1)), lw=1.5)
+        if i > 0:
+            ax.plot([rec["xc"][a - 1], rec["xc"][a]], [rec["Ly"][a - 1] / m, rec["Ly"][a] / m], "r:", lw=1)
+            ax.plot(rec["xc"][a], rec["Ly"][a] / m, "ro", ms=4)
+            ax.plot(rec["xc"][a - 1], rec["Ly"][a - 1] / m, "rx", ms=5)
+    ax.plot([], [], "ro", ms=4, label="post-impact")
+    ax.plot([], [], "rx", ms=5, label="pre-impact (jump: momentum transfer)")
+    ax.set_xlabel(r"$x_c$ [m]")
+    ax.set_ylabel(r"$L_y/m$ [m$^2$/s]")
+    ax.set_title("Angular-momentum LIP phase space (Fig. 2), last steps")
+    ax.set_xlim(-0.3, 0.3)
+    ax.set_ylim(0, 1.2)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8)
+    save(fig, run, "phase_space.png")
+
+
+def postimpact(runs, out):
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
+    for k, (name, rec, steps) in enumerate(runs):
+        if steps is None or len(steps["step"]) == 0:
+            continue
+        main = k == 0
+        col = "k" if main else plt.cm.tab10(k % 10)
+        lab = "nominal start" if main else os.path.basename(os.path.normpath(name))
+        axs[0].plot(steps["xc"], steps["ly"], "o-" if main else ".-", color=col, ms=3, lw=0.8, label=lab)
+        axs[1].plot(steps["yc"], steps["lx"], "o-" if main else ".-", color=col, ms=3, lw=0.8, label=lab)
+        axs[0].plot(steps["xc"][0], steps["ly"][0], "s", color=col, ms=6)
+        axs[1].plot(steps["yc"][0], steps["lx"][0], "s", color=col, ms=6)
+    # the continuous flow of the last step of the main run
+    rec = runs[0][1]
+    a, b = step_ranges(rec)[-2]
+    m = mass_from(rec)
+    ax0 = axs[0].inset_axes([0.55, 0.1, 0.42, 0.4])
+    ax0.plot(rec["xc"][a:b], rec["Ly"][a:b] / m, "k", lw=1)
+    ax0.set_title("flow on the orbit", fontsize=7)
+    ax0.tick_params(labelsize=6)
+    ax1 = axs[1].inset_axes([0.55, 0.1, 0.42, 0.4])
+    ax1.plot(rec["yc"][a:b], rec["Lx"][a:b] / m, "k", lw=1)
+    ax1.set_title("flow on the orbit", fontsize=7)
+    ax1.tick_params(labelsize=6)
+    axs[0].set_xlabel(r"post-impact $x_c^+$ [m]")
+    axs[0].set_ylabel(r"$L_y^+/m$ [m$^2$/s]")
+    axs[1].set_xlabel(r"post-impact $y_c^+$ [m] (stance frame)")
+    axs[1].set_ylabel(r"$L_x^+/m$ [m$^2$/s]")
+    axs[0].set_title("sagittal post-impact state, step by step (squares: start)")
+    axs[1].set_title("lateral post-impact state, step by step")
+    for ax in axs:
+        ax.grid(alpha=0.3)
+    axs[0].legend(fontsize=7, loc="upper left")
+    save(fig, out, "postimpact.png")
+
+
+def orbits(rec, run):
+    ranges = step_ranges(rec)[-10:]
+    a = ranges[0][0]
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
+    axs[0].plot(rec["q2"][a:], rec["qd2"][a:], lw=0.8)
+    axs[0].set_xlabel(r"pitch $q_2$ [rad]")
+    axs[0].set_ylabel(r"$\dot q_2$ [rad/s]")
+    axs[0].set_title("stance pitch orbit (last 10 steps)")
+    axs[1].plot(rec["q1"][a:], rec["qd1"][a:], lw=0.8, color="C1")
+    axs[1].set_xlabel(r"roll $q_1$ [rad]")
+    axs[1].set_ylabel(r"$\dot q_1$ [rad/s]")
+    axs[1].set_title("stance roll orbit (last 10 steps)")
+    for ax in axs:
+        ax.grid(alpha=0.3)
+    save(fig, run, "orbits.png")
+
+
+def torques(rec, run, umax):
+    ranges = step_ranges(rec)
+    a = ranges[-3][0] if len(ranges) >= 3 else 0
+    b = ranges[-2][1] if len(ranges) >= 3 else len(rec["t"])
+    t = rec["t"][a:b] - rec["t"][a]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    labels = ["u1 stance knee", "u2 stance hip pitch", "u3 stance hip roll", "u4 swing hip roll", "u5 swing hip pitch",
+              "u6 swing knee"]
+    for i in range(6):
+        ax.plot(t, rec[f"u{i + 1}"][a:b], lw=1, label=labels[i])
+    ax.axhline(umax, color="r", ls="--", lw=1)
+    ax.axhline(-umax, color="r", ls="--", lw=1, label=r"$\pm u^{max}$")
+    imp = ranges[-2][0]
+    ax.axvline(rec["t"][imp] - rec["t"][a], color="k", ls=":", lw=1, label="impact")
+    ax.set_xlabel("time [s] (two steps on the orbit)")
+    ax.set_ylabel("torque [N m]")
+    ax.set_title("joint torques from the MPC (Fig. 3, top right)")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3)
+    save(fig, run, "torques.png")
+
+
+def com_height(rec, run, z0):
+    ranges = step_ranges(rec)
+    a = ranges[-5][0] if len(ranges) >= 5 else 0
+    t = rec["t"][a:]
+    fig, axs = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    axs[0].plot(t, rec["zc"][a:], lw=1)
+    axs[0].axhline(z0, color="k", ls="--", lw=0.8, label=r"$z_0$")
+    axs[0].set_ylabel(r"$z_c$ [m]")
+    axs[0].legend(fontsize=8)
+    axs[1].plot(t, rec["zc_dot"][a:], lw=1, label=r"$\dot z_c$")
+    axs[1].plot(t, rec["zc_dot_target"][a:], "r--", lw=0.8, label=r"target of eq. (23)")
+    for s, _ in ranges[-4:]:
+        axs[0].axvline(rec["t"][s], color="k", ls=":", lw=0.6)
+        axs[1].axvline(rec["t"][s], color="k", ls=":", lw=0.6)
+    axs[1].set_ylabel(r"$\dot z_c$ [m/s]")
+    axs[1].set_xlabel("time [s]")
+    axs[1].legend(fontsize=8)
+    axs[0].set_title("vertical COM (Fig. 3, bottom right); dotted: impacts")
+    for ax in axs:
+        ax.grid(alpha=0.3)
+    save(fig, run, "com_height.png")
+
+
+def movie(rec, run, seconds=4.0, fps=25):
+    names = ["stance_foot", "stance_knee", "stance_hip", "swing_hip", "swing_knee", "swing_foot", "torso_top", "com"]
+    P = {n: np.stack([rec[n + "_x"], rec[n + "_y"], rec[n + "_z"]], axis=1) for n in names}
+    t = rec["t"]
+    t_end = t[-1]
+    t0 = max(t[0], t_end - seconds)
+    frames = np.searchsorted(t, np.arange(t0, t_end, 1.0 / fps))
+    fig = plt.figure(figsize=(6, 5))
+    ax = fig.add_subplot(111, projection="3d")
+
+    def draw(i):
+        ax.cla()
+        k = frames[i]
+        c = P["com"][k]
+        ax.set_xlim(c[0] - 0.6, c[0] + 0.6)
+        ax.set_ylim(c[1] - 0.6, c[1] + 0.6)
+        ax.set_zlim(0, 1.2)
+        xx, yy = np.meshgrid(np.linspace(c[0] - 0.6, c[0] + 0.6, 2), np.linspace(c[1] - 0.6, c[1] + 0.6, 2))
+        ax.plot_surface(xx, yy, 0 * xx, color="0.85", alpha=0.5)
+        hip_mid = 0.5 * (P["stance_hip"][k] + P["swing_hip"][k])
+        chain = [P["stance_foot"][k], P["stance_knee"][k], P["stance_hip"][k], P["swing_hip"][k], P["swing_knee"][k],
+                 P["swing_foot"][k]]
+        ch = np.array(chain)
+        ax.plot(ch[:3, 0], ch[:3, 1], ch[:3, 2], "b-", lw=3, label="stance leg")
+        ax.plot(ch[3:, 0], ch[3:, 1], ch[3:, 2], "g-", lw=3, label="swing leg")
+        ax.plot(ch[2:4, 0], ch[2:4, 1], ch[2:4, 2], "k-", lw=3)
+        tt = np.array([hip_mid, P["torso_top"][k]])
+        ax.plot(tt[:, 0], tt[:, 1], tt[:, 2], "k-", lw=6)
+        ax.scatter(*P["stance_foot"][k], color="r", s=40, label="stance pivot")
+        ax.scatter(*c, color="m", s=40, label="COM")
+        ax.plot([c[0], c[0]], [c[1], c[1]], [0, c[2]], "m:", lw=1)
+        ax.set_title(f"Pivot on ODE  t = {t[k]:.2f} s  step {int(rec['step'][k])}")
+        ax.view_init(elev=15, azim=-60)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        if i == 0:
+            ax.legend(loc="upper left", fontsize=7)
+
+    anim = animation.FuncAnimation(fig, draw, frames=len(frames))
+    path = os.path.join(run, "walk.gif")
+    anim.save(path, writer=animation.PillowWriter(fps=fps))
+    plt.close(fig)
+    print(f"  wrote {path} ({len(frames)} frames)")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("run")
+    ap.add_argument("more", nargs="*", help="further runs overlaid on postimpact.png (e.g. perturbed starts)")
+    ap.add_argument("--z0", type=float, default=0.7)
+    ap.add_argument("--umax", type=float, default=250.0)
+    ap.add_argument("--no-movie", action="store_true")
+    a = ap.parse_args()
+    rec, steps, _ = load(a.run)
+    print(f"pivot plot: {a.run} ({len(rec['t'])} ticks, {int(rec['step'][-1])} steps)")
+    phase_space(rec, a.run, a.z0)
+    runs = [(a.run, rec, steps)]
+    for r in a.more:
+        rr, ss, _ = load(r)
+        runs.append((r, rr, ss))
+    postimpact(runs, a.run)
+    orbits(rec, a.run)
+    torques(rec, a.run, a.umax)
+    com_height(rec, a.run, a.z0)
+    if not a.no_movie:
+        movie(rec, a.run)
+
+
+if __name__ == "__main__":
+    main()
