@@ -24,7 +24,7 @@ gtest_discover_tests(plant_service_test PROPERTIES LABELS "integration;dds" TIME
 
 # The controller's pieces (LIP, momentum transfer, planner, Lie derivatives, FL, MPC).
 add_executable(controller_test controller_test.cpp)
-target_link_libraries(controller_test PRIVATE pivot_test_support pivot_controller pivot_ode_plant)
+target_link_libraries(controller_test PRIVATE pivot_test_support pivot_walking_sim)
 gtest_discover_tests(controller_test PROPERTIES LABELS "unit;controller")
 
 # Walking on the ODE plant (run alone with: ctest -L walking).

@@ -9,6 +9,7 @@
 #include "pivot/controller/walking_controller.hpp"
 #include "pivot/model/impact_map.hpp"
 #include "pivot/plant/ode_plant.hpp"
+#include "pivot/sim/walking_simulation.hpp"
 #include "test_support.hpp"
 
 using namespace pivot;
@@ -192,6 +193,48 @@ TEST(Outputs, LieDerivativesPredictTheOdePlantsOutputAcceleration) {
     }
   }
   std::printf("[ measured ] output acceleration: Lie derivatives vs ODE %.2e; FL y_ddot vs mu %.2e\n", worst, worst_fl);
+}
+
+TEST(Outputs, ExactFormDifferentiatesThroughThePlanner) {
+  // With k = k(x_c, y_c, L_x, L_y): y_dot against the time derivative of y along the ODE plant,
+  // and y_ddot = Lf2 + LgLf u (dL/dt from eq. (2)).
+  std::mt19937 rng(43);
+  OdePlant plant(robot(), PlantConfig{});
+  const GaitParameters g;
+  double worst_yd = 0, worst_ydd = 0;
+  // States near the walking orbit (the planner is only meaningful there).
+  const CanonicalState walking = load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking").state;
+  for (int trial = 0; trial < 8; ++trial) {
+    const CanonicalState s0 = perturbed_state(walking, rng);
+    const Eigen::VectorXd q = s0.q, qd = s0.qd;
+    const StepStart start = WalkingController::step_start_of(robot(), q);
+    const JointVector u = test::random_velocity(rng, 40.0).head(6);
+    plant.reset(StanceFrame{}, q, qd);
+    const double h = 1e-5;
+    for (int i = 0; i < 39; ++i) plant.step(physical_from_actuated(u, Leg::Right), h);
+    const CanonicalState a = plant.state();
+    plant.step(physical_from_actuated(u, Leg::Right), h);
+    const CanonicalState b = plant.state();
+    plant.step(physical_from_actuated(u, Leg::Right), h);
+    const CanonicalState c = plant.state();
+    const OutputDynamics oa = output_dynamics_exact(robot(), g, start, a.q, a.qd);
+    const OutputDynamics ob = output_dynamics_exact(robot(), g, start, b.q, b.qd);
+    const OutputDynamics oc = output_dynamics_exact(robot(), g, start, c.q, c.qd);
+    const OutputVector yd_fd = (oc.y - oa.y) / (2 * h);
+    const double e1 = (yd_fd - ob.y_dot).norm() / ob.y_dot.norm();
+    const OutputVector ydd_fd = (oc.y_dot - oa.y_dot) / (2 * h);
+    const OutputVector ydd = ob.Lf2 + ob.LgLf * u;
+    const double e2 = (ydd_fd - ydd).norm() / ydd.norm();
+    EXPECT_LT(e1, 0.01);
+    EXPECT_LT(e2, 0.01) << "fd    " << ydd_fd.transpose() << "\nmodel " << ydd.transpose();
+    worst_yd = std::max(worst_yd, e1);
+    worst_ydd = std::max(worst_ydd, e2);
+    // The frozen form at the same state differs by the planner's motion dk/dt.
+    const GaitPlan plan = plan_step(g, robot().params().gravity, start, WalkingController::planner_state(robot(), b.q, b.qd));
+    const OutputDynamics of = output_dynamics(robot(), plan, b.q, b.qd);
+    EXPECT_LT((of.y - ob.y).norm(), 1e-12);
+  }
+  std::printf("[ measured ] exact form: y_dot vs d/dt y %.2e, y_ddot vs Lf2 + LgLf u %.2e\n", worst_yd, worst_ydd);
 }
 
 TEST(Outputs, FeedbackLinearizationIsExactOnTheModel) {

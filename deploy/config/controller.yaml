@@ -23,6 +23,9 @@ mpc:
   slack_weight: 1.0e8  # softened equality (23)
   ipopt_max_iter: 50
 qp_period_ticks: 5   # QP at 200 Hz; the torque law (31) runs every 1 ms tick
+# Lie derivatives of the outputs (19): 'frozen' holds the planner's coefficients for the tick
+# (what the distributed planner publishes); 'exact' differentiates through k(q, qd) as well.
+lie_derivatives: frozen
 contact:             # the point foot's unilateral contact and friction as QP constraints
   enabled: true
   fz_min: 50.0       # keep at least this normal force [N]

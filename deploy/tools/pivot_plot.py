@@ -101,10 +101,16 @@ def postimpact(runs, out):
         main = k == 0
         col = "k" if main else plt.cm.tab10(k % 10)
         lab = "nominal start" if main else os.path.basename(os.path.normpath(name))
-        axs[0].plot(steps["xc"], steps["ly"], "o-" if main else ".-", color=col, ms=3, lw=0.8, label=lab)
-        axs[1].plot(steps["yc"], steps["lx"], "o-" if main else ".-", color=col, ms=3, lw=0.8, label=lab)
-        axs[0].plot(steps["xc"][0], steps["ly"][0], "s", color=col, ms=6)
-        axs[1].plot(steps["yc"][0], steps["lx"][0], "s", color=col, ms=6)
+        m = mass_from(rec)
+        # The initial state (first recorded tick), then the post-impact state of every step.
+        xc = np.concatenate([[rec["xc"][0]], steps["xc"]])
+        ly = np.concatenate([[rec["Ly"][0] / m], steps["ly"]])
+        yc = np.concatenate([[rec["yc"][0]], steps["yc"]])
+        lx = np.concatenate([[rec["Lx"][0] / m], steps["lx"]])
+        axs[0].plot(xc, ly, "o-" if main else ".-", color=col, ms=3, lw=0.8, label=lab)
+        axs[1].plot(yc, lx, "o-" if main else ".-", color=col, ms=3, lw=0.8, label=lab)
+        axs[0].plot(xc[0], ly[0], "s", color=col, ms=6)
+        axs[1].plot(yc[0], lx[0], "s", color=col, ms=6)
     # the continuous flow of the last step of the main run
     rec = runs[0][1]
     a, b = step_ranges(rec)[-2]
@@ -121,7 +127,8 @@ def postimpact(runs, out):
     axs[0].set_ylabel(r"$L_y^+/m$ [m$^2$/s]")
     axs[1].set_xlabel(r"post-impact $y_c^+$ [m] (stance frame)")
     axs[1].set_ylabel(r"$L_x^+/m$ [m$^2$/s]")
-    axs[0].set_title("sagittal post-impact state, step by step (squares: start)")
+    axs[0].set_title("sagittal post-impact state, step by step (squares: initial state)")
+    axs[0].ticklabel_format(useOffset=False)
     axs[1].set_title("lateral post-impact state, step by step")
     for ax in axs:
         ax.grid(alpha=0.3)
@@ -208,8 +215,11 @@ def movie(rec, run, seconds=4.0, fps=25):
         ax.set_xlim(c[0] - 0.6, c[0] + 0.6)
         ax.set_ylim(c[1] - 0.6, c[1] + 0.6)
         ax.set_zlim(0, 1.2)
-        xx, yy = np.meshgrid(np.linspace(c[0] - 0.6, c[0] + 0.6, 2), np.linspace(c[1] - 0.6, c[1] + 0.6, 2))
-        ax.plot_surface(xx, yy, 0 * xx, color="0.85", alpha=0.5)
+        # Ground as grid lines (matplotlib's 3D surfaces hide lines that are in front of them).
+        for g in np.arange(math.floor((c[0] - 0.6) * 5) / 5, c[0] + 0.6, 0.2):
+            ax.plot([g, g], [c[1] - 0.6, c[1] + 0.6], [0, 0], color="0.75", lw=0.6)
+        for g in np.arange(math.floor((c[1] - 0.6) * 5) / 5, c[1] + 0.6, 0.2):
+            ax.plot([c[0] - 0.6, c[0] + 0.6], [g, g], [0, 0], color="0.75", lw=0.6)
         hip_mid = 0.5 * (P["stance_hip"][k] + P["swing_hip"][k])
         chain = [P["stance_foot"][k], P["stance_knee"][k], P["stance_hip"][k], P["swing_hip"][k], P["swing_knee"][k],
                  P["swing_foot"][k]]
@@ -223,7 +233,8 @@ def movie(rec, run, seconds=4.0, fps=25):
         ax.scatter(*c, color="m", s=40, label="COM")
         ax.plot([c[0], c[0]], [c[1], c[1]], [0, c[2]], "m:", lw=1)
         ax.set_title(f"Pivot on ODE  t = {t[k]:.2f} s  step {int(rec['step'][k])}")
-        ax.view_init(elev=15, azim=-60)
+        ax.scatter(*P["swing_foot"][k], color="g", s=15)
+        ax.view_init(elev=12, azim=-70)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         if i == 0:

@@ -144,7 +144,7 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
 }
 
 ControllerConfig load_controller_config(const YamlReader& r) {
-  r.only_keys({"gait", "mpc", "qp_period_ticks", "contact"});
+  r.only_keys({"gait", "mpc", "qp_period_ticks", "contact", "lie_derivatives"});
   ControllerConfig c;
   if (r.has("gait")) c.gait = load_gait_parameters(r.child("gait"));
   if (r.has("mpc")) {
@@ -158,6 +158,9 @@ ControllerConfig load_controller_config(const YamlReader& r) {
     c.mpc.ipopt_max_iter = static_cast<int>(m.integer("ipopt_max_iter", c.mpc.ipopt_max_iter));
   }
   c.qp_period_ticks = static_cast<int>(r.integer("qp_period_ticks", c.qp_period_ticks));
+  const std::string lie = r.text("lie_derivatives", "frozen");
+  if (lie != "frozen" && lie != "exact") r.fail("lie_derivatives", "must be 'frozen' or 'exact', got '" + lie + "'");
+  c.exact_lie_derivatives = lie == "exact";
   if (r.has("contact")) {
     const YamlReader k = r.child("contact");
     k.only_keys({"enabled", "fz_min", "friction"});

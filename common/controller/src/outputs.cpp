@@ -1,60 +1,144 @@
 #include "pivot/controller/outputs.hpp"
 
+#include <unsupported/Eigen/AutoDiff>
+
+#include <array>
+
 namespace pivot {
 
-OutputDynamics output_dynamics(const BipedModel& model, const GaitPlan& plan, const Eigen::VectorXd& q,
-                               const Eigen::VectorXd& qd) {
-  OutputDynamics o;
+namespace {
+
+// Desired values of outputs 1-4 as functions of p = (x_c, y_c, l_x, l_y): gradient and Hessian.
+struct DesiredDerivatives {
+  Eigen::Vector4d H = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d grad = Eigen::Matrix4d::Zero();       // row i: dH_i/dp
+  std::array<Eigen::Matrix4d, 4> hess{};                 // d2H_i/dp2
+};
+
+// Frozen coefficients: H_i depends on p only through the phase variable x_c.
+DesiredDerivatives frozen_desired(const GaitPlan& plan, double xc) {
+  DesiredDerivatives d;
+  d.H << plan.xs_d.value(xc), plan.ys_d.value(xc), plan.zs_d.value(xc), plan.zc_d.value(xc);
+  d.grad.col(0) << plan.xs_d.d1(xc), plan.ys_d.d1(xc), plan.zs_d.d1(xc), plan.zc_d.d1(xc);
+  for (auto& m : d.hess) m.setZero();
+  d.hess[2](0, 0) = plan.zs_d.d2(xc);
+  d.hess[3](0, 0) = plan.zc_d.d2(xc);
+  return d;
+}
+
+// Exact: the planner's coefficients follow p, differentiated twice by nested AutoDiff.
+DesiredDerivatives exact_desired(const GaitParameters& gait, double g, const StepStart& start, const Eigen::Vector4d& p) {
+  using AD1 = Eigen::AutoDiffScalar<Eigen::Vector4d>;
+  using AD2 = Eigen::AutoDiffScalar<Eigen::Matrix<AD1, 4, 1>>;
+  AD2 x[4];
+  for (int i = 0; i < 4; ++i) {
+    x[i].value() = AD1(p(i), 4, i);
+    x[i].derivatives() = Eigen::Matrix<AD1, 4, 1>::Unit(4, i);
+    for (int j = 0; j < 4; ++j) x[i].derivatives()(j).derivatives() = Eigen::Vector4d::Zero();
+  }
+  PlannerStateT<AD2> s;
+  s.xc = x[0]; s.yc = x[1]; s.lx = x[2]; s.ly = x[3];
+  const GaitPlanT<AD2> plan = plan_step<AD2>(gait, g, start, s);
+  const AD2 H[4] = {plan.xs_d.value(x[0]), plan.ys_d.value(x[0]), plan.zs_d.value(x[0]), plan.zc_d.value(x[0])};
+  DesiredDerivatives d;
+  for (int i = 0; i < 4; ++i) {
+    d.H(i) = H[i].value().value();
+    d.grad.row(i) = H[i].value().derivatives().transpose();
+    for (int j = 0; j < 4; ++j) d.hess[i].row(j) = H[i].derivatives()(j).derivatives().transpose();
+  }
+  return d;
+}
+
+struct Kinematics {
+  Eigen::Vector3d rc, ac, rs, as;  // COM and swing foot, their J-dot qd
+  Eigen::Matrix<double, 3, kNumQ> Jc, Js;
+  Eigen::MatrixXd MinvB;
+  Eigen::VectorXd Minvh;
+  double m = 0;
+};
+
+Kinematics kinematics(const BipedModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  Kinematics k;
   const ChainPose<double> pose = model.pose<double>(q);
   const SerialChain& chain = model.pinned_chain();
-  // COM and swing foot: positions, Jacobians, J-dot qd.
-  const double m = model.total_mass();
-  Eigen::Vector3d rc = Eigen::Vector3d::Zero(), ac = Eigen::Vector3d::Zero();
-  Eigen::Matrix<double, 3, kNumQ> Jc = Eigen::Matrix<double, 3, kNumQ>::Zero();
+  k.m = model.total_mass();
+  k.rc.setZero(); k.ac.setZero(); k.Jc.setZero();
   const ChainBiasAcceleration<double> bias = chain_bias_acceleration<double>(chain, pose, qd);
   for (std::size_t i = 0; i < chain.size(); ++i) {
     if (chain[i].mass == 0) continue;
-    const double w = chain[i].mass / m;
-    rc += w * pose.com[i];
-    Jc += w * chain_jacobian<double>(chain, pose, i, pose.com[i]).topRows<3>();
-    ac += w * bias.point(pose, i, pose.com[i]);
+    const double w = chain[i].mass / k.m;
+    k.rc += w * pose.com[i];
+    k.Jc += w * chain_jacobian<double>(chain, pose, i, pose.com[i]).topRows<3>();
+    k.ac += w * bias.point(pose, i, pose.com[i]);
   }
   const std::size_t st = BipedModel::kLinkJoint[kSwingTibia];
-  const Eigen::Vector3d rs = chain_point(pose, st, model.swing_foot_local());
-  const Eigen::Matrix<double, 3, kNumQ> Js = chain_jacobian<double>(chain, pose, st, rs).topRows<3>();
-  const Eigen::Vector3d as = bias.point(pose, st, rs);
-  const double xc = rc.x(), xc_dot = Jc.row(0).dot(qd);
-
-  // h_d(x_c): slope s and curvature c along x_c for each desired trajectory.
-  const double s_x = plan.xs_d.d1(xc), s_y = plan.ys_d.d1(xc), s_z = plan.zs_d.d1(xc), s_c = plan.zc_d.d1(xc);
-  const double c_z = plan.zs_d.d2(xc), c_c = plan.zc_d.d2(xc);
-  o.y << rs.x() - plan.xs_d.value(xc), rs.y() - plan.ys_d.value(xc), rs.z() - plan.zs_d.value(xc),
-      rc.z() - plan.zc_d.value(xc), q(0) + q(4), q(1) + q(2) + q(3);
-  o.J.row(0) = Js.row(0) - s_x * Jc.row(0);
-  o.J.row(1) = Js.row(1) - s_y * Jc.row(0);
-  o.J.row(2) = Js.row(2) - s_z * Jc.row(0);
-  o.J.row(3) = Jc.row(2) - s_c * Jc.row(0);
-  o.J.row(4).setZero();
-  o.J(4, 0) = o.J(4, 4) = 1;
-  o.J.row(5).setZero();
-  o.J(5, 1) = o.J(5, 2) = o.J(5, 3) = 1;
-  o.y_dot = o.J * qd;
-  // y_ddot = J qdd + J-dot qd, where d2/dt2 h_d(x_c) = h_d' x_c_ddot + h_d'' x_c_dot^2.
-  o.J_dot_qd << as.x() - s_x * ac.x(), as.y() - s_y * ac.x(), as.z() - s_z * ac.x() - c_z * xc_dot * xc_dot,
-      ac.z() - s_c * ac.x() - c_c * xc_dot * xc_dot, 0, 0;
-  // Along qdd = M^-1 (B u - h).
+  k.rs = chain_point(pose, st, model.swing_foot_local());
+  k.Js = chain_jacobian<double>(chain, pose, st, k.rs).topRows<3>();
+  k.as = bias.point(pose, st, k.rs);
   const Eigen::MatrixXd M = chain_mass_matrix<double>(chain, pose);
   const Eigen::VectorXd h =
       chain_inverse_dynamics<double>(chain, pose, qd, Eigen::VectorXd::Zero(kNumQ), model.params().gravity);
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(M);
-  const Eigen::MatrixXd MinvB = ldlt.solve(Eigen::MatrixXd(BipedModel::actuation()));
-  const Eigen::VectorXd Minvh = ldlt.solve(h);
-  o.LgLf = o.J * MinvB;
-  o.Lf2 = o.J_dot_qd - o.J * Minvh;
+  k.MinvB = ldlt.solve(Eigen::MatrixXd(BipedModel::actuation()));
+  k.Minvh = ldlt.solve(h);
+  return k;
+}
+
+// y = h(q) - H(p(q, qd)) with p = (x_c, y_c, l_x, l_y), dp/dt = (x_c_dot, y_c_dot, -g y_c, g x_c)
+// (eq. 2), d2p/dt2 = (x_c_ddot, y_c_ddot, -g y_c_dot, g x_c_dot).
+OutputDynamics assemble(const BipedModel& model, const Kinematics& k, const DesiredDerivatives& d,
+                        const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  OutputDynamics o;
+  const double g = model.params().gravity;
+  const Eigen::Vector3d vc = k.Jc * qd;
+  const Eigen::Vector4d pd(vc.x(), vc.y(), -g * k.rc.y(), g * k.rc.x());
+  // d2p/dt2 = A_p qdd + b_p.
+  Eigen::Matrix<double, 4, kNumQ> Ap = Eigen::Matrix<double, 4, kNumQ>::Zero();
+  Ap.row(0) = k.Jc.row(0);
+  Ap.row(1) = k.Jc.row(1);
+  const Eigen::Vector4d bp(k.ac.x(), k.ac.y(), -g * vc.y(), g * vc.x());
+  const Eigen::Vector3d h_pos(k.rs.x(), k.rs.y(), k.rs.z());
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Matrix<double, 1, kNumQ> Jh = i < 3 ? Eigen::Matrix<double, 1, kNumQ>(k.Js.row(i)) : Eigen::Matrix<double, 1, kNumQ>(k.Jc.row(2));
+    const double hq = i < 3 ? h_pos(i) : k.rc.z();
+    const double hb = i < 3 ? k.as(i) : k.ac.z();
+    o.y(i) = hq - d.H(i);
+    o.y_dot(i) = Jh.dot(qd) - d.grad.row(i).dot(pd);
+    o.J.row(i) = Jh - d.grad.row(i) * Ap;
+    o.J_dot_qd(i) = hb - d.grad.row(i).dot(bp) - pd.dot(d.hess[i] * pd);
+  }
+  o.y(4) = q(0) + q(4);
+  o.y(5) = q(1) + q(2) + q(3);
+  o.J.row(4).setZero();
+  o.J(4, 0) = o.J(4, 4) = 1;
+  o.J.row(5).setZero();
+  o.J(5, 1) = o.J(5, 2) = o.J(5, 3) = 1;
+  o.y_dot(4) = o.J.row(4).dot(qd);
+  o.y_dot(5) = o.J.row(5).dot(qd);
+  o.J_dot_qd(4) = o.J_dot_qd(5) = 0;
+  // Along qdd = M^-1 (B u - h).
+  o.LgLf = o.J * k.MinvB;
+  o.Lf2 = o.J_dot_qd - o.J * k.Minvh;
   // Newton for the whole robot: f = m (r_c_ddot + g z), r_c_ddot = J_c qdd + J-dot_c qd.
-  o.F_u = m * Jc * MinvB;
-  o.f_0 = m * (ac - Jc * Minvh + Eigen::Vector3d(0, 0, model.params().gravity));
+  o.F_u = k.m * k.Jc * k.MinvB;
+  o.f_0 = k.m * (k.ac - k.Jc * k.Minvh + Eigen::Vector3d(0, 0, g));
   return o;
+}
+
+}  // namespace
+
+OutputDynamics output_dynamics(const BipedModel& model, const GaitPlan& plan, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& qd) {
+  const Kinematics k = kinematics(model, q, qd);
+  return assemble(model, k, frozen_desired(plan, k.rc.x()), q, qd);
+}
+
+OutputDynamics output_dynamics_exact(const BipedModel& model, const GaitParameters& gait, const StepStart& start,
+                                     const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  const Kinematics k = kinematics(model, q, qd);
+  const Eigen::Vector3d L = model.angular_momentum<double>(q, qd) / k.m;
+  const Eigen::Vector4d p(k.rc.x(), k.rc.y(), L.x(), L.y());
+  return assemble(model, k, exact_desired(gait, model.params().gravity, start, p), q, qd);
 }
 
 Eigen::Matrix<double, kNumActuated, 1> feedback_linearization(const OutputDynamics& o, const OutputVector& mu) {

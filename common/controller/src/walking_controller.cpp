@@ -64,7 +64,8 @@ ControlStep WalkingController::update(double time, unsigned step_index, const Ei
   }
   ControlStep out;
   out.plan = plan_step(config_.gait, model_.params().gravity, start_, planner_state(model_, q, qd));
-  out.outputs = output_dynamics(model_, out.plan, q, qd);
+  out.outputs = config_.exact_lie_derivatives ? output_dynamics_exact(model_, config_.gait, start_, q, qd)
+                                              : output_dynamics(model_, out.plan, q, qd);
   if (tick_ % config_.qp_period_ticks == 0) {
     last_ = mpc_.solve(mpc_problem(out.outputs, out.plan));
     solve_time_ = time;

@@ -18,41 +18,49 @@ struct StepStart {
 };
 
 // Current state used by the planner, stance frame, momenta per unit mass.
-struct PlannerState {
-  double xc = 0, yc = 0;   // [m]
-  double lx = 0, ly = 0;   // L_x/m, L_y/m [m^2/s]
+template <class S> struct PlannerStateT {
+  S xc = S(0), yc = S(0);   // [m]
+  S lx = S(0), ly = S(0);   // L_x/m, L_y/m [m^2/s]
 };
+using PlannerState = PlannerStateT<double>;
 
 // A polynomial in x_c, highest power first, with its first two derivatives.
-template <int N> struct PhasePolynomial {
-  double k[N] = {};
-  double value(double x) const { double v = 0; for (int i = 0; i < N; ++i) v = v * x + k[i]; return v; }
-  double d1(double x) const { double v = 0; for (int i = 0; i < N - 1; ++i) v = v * x + (N - 1 - i) * k[i]; return v; }
-  double d2(double x) const {
-    double v = 0;
-    for (int i = 0; i < N - 2; ++i) v = v * x + (N - 1 - i) * (N - 2 - i) * k[i];
+template <int N, class S = double> struct PhasePolynomial {
+  S k[N];
+  PhasePolynomial() {
+    for (auto& c : k) c = S(0);  // AutoDiff scalars are not zeroed by value-initialisation
+  }
+  S value(const S& x) const { S v = S(0); for (int i = 0; i < N; ++i) v = v * x + k[i]; return v; }
+  S d1(const S& x) const { S v = S(0); for (int i = 0; i < N - 1; ++i) v = v * x + S(N - 1 - i) * k[i]; return v; }
+  S d2(const S& x) const {
+    S v = S(0);
+    for (int i = 0; i < N - 2; ++i) v = v * x + S((N - 1 - i) * (N - 2 - i)) * k[i];
     return v;
   }
 };
 
-struct GaitPlan {
+template <class S> struct GaitPlanT {
   bool valid = false;
   std::string reason;          // why not valid (the plan then holds the last sensible numbers)
-  double T = 0;                // time to impact, eq. (24) [s]
-  double xL_minus = 0;         // eq. (25) [m]
-  double yL_minus = 0;         // eq. (26), sign-corrected [m]
-  double lx_minus = 0;         // predicted pre-impact L_x/m [m^2/s]
-  double yc_star = 0;          // eq. (34), post-impact y_c of the next step in its own frame [m]
-  double xs_target = 0;        // eq. (20) [m]
-  double ys_target = 0;        // eq. (21) [m]
-  double zc_dot_target = 0;    // eq. (23) [m/s]
+  S T = S(0);                  // time to impact, eq. (24) [s]
+  S xL_minus = S(0);           // eq. (25) [m]
+  S yL_minus = S(0);           // eq. (26), sign-corrected [m]
+  S lx_minus = S(0);           // predicted pre-impact L_x/m [m^2/s]
+  S yc_star = S(0);            // post-impact y_c of the next step in its own frame, eq. (34) [m]
+  S xs_target = S(0);          // eq. (20) [m]
+  S ys_target = S(0);          // eq. (21) [m]
+  S zc_dot_target = S(0);      // eq. (23) [m/s]
   double xc_plus = 0;          // x_c at the start of this step [m]
-  PhasePolynomial<2> xs_d;     // x_s^d(x_c)
-  PhasePolynomial<2> ys_d;     // y_s^d(x_c)
-  PhasePolynomial<3> zs_d;     // z_s^d(x_c), eqs. (27)-(30)
-  PhasePolynomial<4> zc_d;     // z_c^d(x_c) (= z0)
+  PhasePolynomial<2, S> xs_d;  // x_s^d(x_c)
+  PhasePolynomial<2, S> ys_d;  // y_s^d(x_c)
+  PhasePolynomial<3, S> zs_d;  // z_s^d(x_c), eqs. (27)-(30)
+  PhasePolynomial<4, S> zc_d;  // z_c^d(x_c) (= z0)
 };
+using GaitPlan = GaitPlanT<double>;
 
-GaitPlan plan_step(const GaitParameters& p, double gravity, const StepStart& start, const PlannerState& s);
+template <class S>
+GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart& start, const PlannerStateT<S>& s);
 
 }  // namespace pivot
+
+#include "pivot/controller/gait_planner_impl.hpp"

@@ -3,9 +3,15 @@
 // forward-horizon predictions (Sec. IV-B, eqs. 24-26). Momenta are per unit mass (m^2/s):
 // l_y = L_y/m, l_x = L_x/m, with the LIP relations l_y = z0 x_dot and l_x = -z0 y_dot that
 // follow from eq. (1) at constant height (docs/controller.md derives the lateral signs).
+// Templated on the scalar so the planner can be differentiated (exact Lie derivatives).
 #include <cmath>
+#include <limits>
 
 namespace pivot {
+
+// Plain value of a (possibly nested AutoDiff) scalar.
+inline double value_of(double x) { return x; }
+template <class S> double value_of(const S& x) { return value_of(x.value()); }
 
 struct Lip {
   double z0 = 0.7;
@@ -15,53 +21,65 @@ struct Lip {
 };
 
 // Sagittal LIP x(t) = c1 e^{lt} + c2 e^{-lt} with coefficients from (x_c, l_y), eqs. (9)-(10).
-struct SagittalLip {
-  double c1 = 0, c2 = 0;
-  static SagittalLip from(const Lip& lip, double x, double ly) {
-    SagittalLip s;
-    s.c2 = 0.5 * x - ly / (2 * lip.lambda() * lip.z0);  // (9)
-    s.c1 = x - s.c2;                                    // (10)
+template <class S> struct SagittalLipT {
+  S c1 = S(0), c2 = S(0);
+  static SagittalLipT from(const Lip& lip, const S& x, const S& ly) {
+    SagittalLipT s;
+    s.c2 = S(0.5) * x - ly / S(2 * lip.lambda() * lip.z0);  // (9)
+    s.c1 = x - s.c2;                                        // (10)
     return s;
   }
-  double x(const Lip& lip, double t) const { return c1 * std::exp(lip.lambda() * t) + c2 * std::exp(-lip.lambda() * t); }  // (8)
-  double ly(const Lip& lip, double t) const {  // (11)
+  S x(const Lip& lip, const S& t) const {  // (8)
+    using std::exp;
+    return c1 * exp(S(lip.lambda()) * t) + c2 * exp(S(-lip.lambda()) * t);
+  }
+  S ly(const Lip& lip, const S& t) const {  // (11)
+    using std::exp;
     const double l = lip.lambda();
-    return lip.z0 * l * (c1 * std::exp(l * t) - c2 * std::exp(-l * t));
+    return S(lip.z0 * l) * (c1 * exp(S(l) * t) - c2 * exp(S(-l) * t));
   }
 };
+using SagittalLip = SagittalLipT<double>;
 
 // Lateral LIP y(t) with l_x = -z0 y_dot:
 //   y(t) = (y/2 - l_x/(2 lambda z0)) e^{lt} + (y/2 + l_x/(2 lambda z0)) e^{-lt}
 // (eq. (26) with the signs of the l_x terms corrected for l_x = -z0 y_dot).
-struct LateralLip {
-  double a = 0, b = 0;  // y(t) = a e^{lt} + b e^{-lt}
-  static LateralLip from(const Lip& lip, double y, double lx) {
-    LateralLip s;
-    s.a = 0.5 * y - lx / (2 * lip.lambda() * lip.z0);
-    s.b = 0.5 * y + lx / (2 * lip.lambda() * lip.z0);
+template <class S> struct LateralLipT {
+  S a = S(0), b = S(0);  // y(t) = a e^{lt} + b e^{-lt}
+  static LateralLipT from(const Lip& lip, const S& y, const S& lx) {
+    LateralLipT s;
+    s.a = S(0.5) * y - lx / S(2 * lip.lambda() * lip.z0);
+    s.b = S(0.5) * y + lx / S(2 * lip.lambda() * lip.z0);
     return s;
   }
-  double y(const Lip& lip, double t) const { return a * std::exp(lip.lambda() * t) + b * std::exp(-lip.lambda() * t); }
-  double lx(const Lip& lip, double t) const {
+  S y(const Lip& lip, const S& t) const {
+    using std::exp;
+    return a * exp(S(lip.lambda()) * t) + b * exp(S(-lip.lambda()) * t);
+  }
+  S lx(const Lip& lip, const S& t) const {
+    using std::exp;
     const double l = lip.lambda();
-    return -lip.z0 * l * (a * std::exp(l * t) - b * std::exp(-l * t));
+    return S(-lip.z0 * l) * (a * exp(S(l) * t) - b * exp(S(-l) * t));
   }
 };
+using LateralLip = LateralLipT<double>;
 
 // Eq. (25): the COM position at which the LIP reaches momentum ly_minus (orbital energy
 // l_y^2/(g z0) - x^2 is conserved). NaN if the LIP never reaches it ahead of the pivot.
-inline double x_at_momentum(const Lip& lip, double x, double ly, double ly_minus) {
+template <class S> S x_at_momentum(const Lip& lip, const S& x, const S& ly, double ly_minus) {
+  using std::sqrt;
   const double gz0 = lip.g * lip.z0;
-  const double r = (ly_minus * ly_minus - ly * ly) / gz0 + x * x;
-  return r >= 0 ? std::sqrt(r) : std::nan("");
+  const S r = (S(ly_minus * ly_minus) - ly * ly) / S(gz0) + x * x;
+  return value_of(r) >= 0 ? S(sqrt(r)) : S(std::numeric_limits<double>::quiet_NaN());
 }
 
 // Eq. (24): time for the LIP at (x, l_y) to reach (x_minus, ly_minus). NaN if unreachable.
-inline double time_to_impact(const Lip& lip, double x, double ly, double x_minus, double ly_minus) {
-  const double num = x_minus * lip.sqrt_gz0() - ly_minus;
-  const double den = x * lip.sqrt_gz0() - ly;
-  const double ratio = num / den;
-  return ratio > 0 ? -std::log(ratio) / lip.lambda() : std::nan("");
+template <class S> S time_to_impact(const Lip& lip, const S& x, const S& ly, const S& x_minus, double ly_minus) {
+  using std::log;
+  const S num = x_minus * S(lip.sqrt_gz0()) - S(ly_minus);
+  const S den = x * S(lip.sqrt_gz0()) - ly;
+  const S ratio = num / den;
+  return value_of(ratio) > 0 ? S(-log(ratio) / S(lip.lambda())) : S(std::numeric_limits<double>::quiet_NaN());
 }
 
 }  // namespace pivot

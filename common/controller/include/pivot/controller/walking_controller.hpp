@@ -12,6 +12,7 @@ struct ControllerConfig {
   GaitParameters gait;
   MpcConfig mpc;
   int qp_period_ticks = 5;     // QP every 5 ticks of 1 ms: 200 Hz; the torque law runs every tick
+  bool exact_lie_derivatives = false;  // differentiate through the planner's k(q, qd) (outputs.hpp)
   bool contact_constraints = true;  // unilateral contact and friction in the QP
   double fz_min = 50;          // minimum normal force the QP keeps [N]
   double friction = 0.6;       // friction coefficient the QP uses (below the plant's 0.7)
