@@ -31,3 +31,8 @@ gtest_discover_tests(controller_test PROPERTIES LABELS "unit;controller")
 add_executable(walking_test walking_test.cpp)
 target_link_libraries(walking_test PRIVATE pivot_test_support pivot_walking_sim)
 gtest_discover_tests(walking_test PROPERTIES LABELS "walking" TIMEOUT 600)
+
+# The state estimator (sensors only).
+add_executable(estimator_test estimator_test.cpp)
+target_link_libraries(estimator_test PRIVATE pivot_test_support pivot_walking_sim)
+gtest_discover_tests(estimator_test PROPERTIES LABELS "unit;estimator" TIMEOUT 300)

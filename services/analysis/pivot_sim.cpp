@@ -14,9 +14,10 @@ namespace {
 
 void usage() {
   std::cerr << "usage: pivot_sim [--steps N | --seconds S] [--initial NAME] [--seed N] [--out DIR]\n"
-               "                 [--controller FILE] [--plant FILE] [--quiet] [--no-recording]\n"
+               "                 [--controller FILE] [--plant FILE] [--estimator] [--quiet] [--no-recording]\n"
                "  Walks the ODE plant with the mechanics-based controller in one process.\n"
-               "  --seed N perturbs the initial state (joint velocities +-10 %, torso +-0.03 rad).\n";
+               "  --seed N perturbs the initial state (joint velocities +-10 %, torso +-0.03 rad).\n"
+               "  --estimator feeds the controller from the state estimator on the plant's sensors.\n";
 }
 
 void write_recording_header(std::ofstream& f) {
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
   double seconds = 0;
   std::string initial = "walking", out, controller = "controller.yaml", plant_cfg = "plant.yaml";
   long seed = -1;
-  bool quiet = false, recording = true;
+  bool quiet = false, recording = true, estimator = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
       else if (a == "--plant") plant_cfg = value();
       else if (a == "--quiet") quiet = true;
       else if (a == "--no-recording") recording = false;
+      else if (a == "--estimator") estimator = true;
       else if (a == "-h" || a == "--help") { usage(); return 0; }
       else { std::cerr << "pivot_sim: unknown argument '" << a << "'\n"; usage(); return 2; }
     } catch (const std::logic_error&) {
@@ -114,6 +116,7 @@ int main(int argc, char** argv) {
       stats.add_tick(r);
       if (recording) write_recording_row(rec, r);
     };
+    if (estimator) sim.use_estimator(EstimatorConfig{});
     sim.reset(it->second.stance, start);
     std::printf("pivot sim: initial state '%s'%s, %s, output %s\n", initial.c_str(),
                 seed >= 0 ? (" perturbed with seed " + std::to_string(seed)).c_str() : "",

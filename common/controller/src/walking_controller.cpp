@@ -13,9 +13,17 @@ void ControllerConfig::validate() const {
   if (!(friction > 0)) throw std::invalid_argument("controller 'friction' must be > 0");
 }
 
-WalkingController::WalkingController(const BipedModel& model, const ControllerConfig& config)
-    : model_(model), config_(config), mpc_(config.mpc) {
+MpcStage::MpcStage(const BipedModel& model, const ControllerConfig& config) : model_(model), config_(config), mpc_(config.mpc) {
   config_.validate();
+}
+
+GaitPlan GaitPlannerStage::update(unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  if (!started_ || step_index != step_index_) {
+    start_ = WalkingController::step_start_of(model_, q);
+    step_index_ = step_index;
+    started_ = true;
+  }
+  return plan_step(gait_, model_.params().gravity, start_, WalkingController::planner_state(model_, q, qd));
 }
 
 PlannerState WalkingController::planner_state(const BipedModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
@@ -30,7 +38,7 @@ StepStart WalkingController::step_start_of(const BipedModel& model, const Eigen:
   return {c.x(), s.x(), s.y()};
 }
 
-MpcProblem WalkingController::mpc_problem(const OutputDynamics& o, const GaitPlan& plan) const {
+MpcProblem MpcStage::mpc_problem(const OutputDynamics& o, const GaitPlan& plan) const {
   MpcProblem p;
   p.y = o.y;
   p.y_dot = o.y_dot;
@@ -55,16 +63,16 @@ MpcProblem WalkingController::mpc_problem(const OutputDynamics& o, const GaitPla
   return p;
 }
 
-ControlStep WalkingController::update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+ControlStep MpcStage::update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                             const GaitPlan& plan, const StepStart& start) {
   if (!started_ || step_index != step_index_) {
-    start_ = step_start_of(model_, q);
     step_index_ = step_index;
     started_ = true;
-    tick_ = 0;  // re-plan and re-solve at the first tick of every step
+    tick_ = 0;  // re-solve at the first tick of every step
   }
   ControlStep out;
-  out.plan = plan_step(config_.gait, model_.params().gravity, start_, planner_state(model_, q, qd));
-  out.outputs = config_.exact_lie_derivatives ? output_dynamics_exact(model_, config_.gait, start_, q, qd)
+  out.plan = plan;
+  out.outputs = config_.exact_lie_derivatives ? output_dynamics_exact(model_, config_.gait, start, q, qd)
                                               : output_dynamics(model_, out.plan, q, qd);
   if (tick_ % config_.qp_period_ticks == 0) {
     last_ = mpc_.solve(mpc_problem(out.outputs, out.plan));

@@ -11,6 +11,12 @@ void WalkingSimulation::reset(Leg stance, const CanonicalState& s) {
   f.stance = stance;
   plant_.reset(f, s.q, s.qd);
   controller_ = std::make_unique<WalkingController>(model_, controller_config_);
+  if (estimator_config_) estimator_ = std::make_unique<StateEstimator>(model_, *estimator_config_, stance);
+}
+
+void WalkingSimulation::use_estimator(const EstimatorConfig& config) {
+  estimator_config_ = config;
+  estimator_ = std::make_unique<StateEstimator>(model_, config, plant_.frame().stance);
 }
 
 StepEvents WalkingSimulation::tick() {
@@ -20,13 +26,22 @@ StepEvents WalkingSimulation::tick() {
   const StanceFrame& f = plant_.frame();
   r.stance = f.stance;
   r.state = plant_.state();
+  CanonicalState used = r.state;
+  unsigned step = r.step;
+  Leg stance = f.stance;
+  if (estimator_) {
+    const Estimate e = estimator_->update(plant_.sensors());
+    used = e.state;
+    step = e.step_index;
+    stance = e.stance;
+  }
   const Eigen::VectorXd& q = r.state.q;
   const Eigen::VectorXd& qd = r.state.qd;
   r.com = model_.com<double>(q);
   r.com_vel = model_.com_velocity<double>(q, qd);
   r.L = model_.angular_momentum<double>(q, qd);
   r.pivot_force = f.vector_from_world(plant_.pivot_force());
-  r.control = controller_->update(r.t, r.step, q, qd);
+  r.control = controller_->update(r.t, step, used.q, used.qd);
   r.u = r.control.u;
   // Stick figure in the world.
   const ChainPose<double> p = model_.pose<double>(q);
@@ -36,7 +51,7 @@ StepEvents WalkingSimulation::tick() {
       chain_point(p, 7, model_.swing_foot_local()),
       p.origin[4] + p.R[4] * Eigen::Vector3d(0, rp.hip_half_width, rp.torso_com_height + rp.torso_box.z() / 2), r.com};
   for (int i = 0; i < kFigurePoints; ++i) r.figure[i] = f.point_to_world(pts[i]);
-  const StepEvents ev = plant_.step(physical_from_actuated(r.u, f.stance));
+  const StepEvents ev = plant_.step(physical_from_actuated(r.u, stance));
   if (on_tick) on_tick(r);
   return ev;
 }

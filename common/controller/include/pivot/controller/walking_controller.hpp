@@ -30,30 +30,63 @@ struct ControlStep {
   bool clamped = false;        // u was clamped to u_max
 };
 
-class WalkingController {
+// The planner's half: latches the step start at every impact and plans every tick.
+class GaitPlannerStage {
  public:
-  WalkingController(const BipedModel& model, const ControllerConfig& config);
-  // (q, qd) in the stance frame; step_index increments at every impact.
-  ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  GaitPlannerStage(const BipedModel& model, const GaitParameters& gait) : model_(model), gait_(gait) { gait_.validate(); }
+  GaitPlan update(unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
   const StepStart& step_start() const { return start_; }
-  const ControllerConfig& config() const { return config_; }
-  void set_gait(const GaitParameters& g) { g.validate(); config_.gait = g; }
-  // The controller's pieces, for wirings that split them across processes.
-  static PlannerState planner_state(const BipedModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
-  static StepStart step_start_of(const BipedModel& model, const Eigen::VectorXd& q);
+  const GaitParameters& gait() const { return gait_; }
+  void set_gait(const GaitParameters& g) { g.validate(); gait_ = g; }
+
+ private:
+  const BipedModel& model_;
+  GaitParameters gait_;
+  StepStart start_;
+  bool started_ = false;
+  unsigned step_index_ = 0;
+};
+
+// The MPC's half: outputs and Lie derivatives for a plan, the QP on its schedule (every
+// qp_period_ticks and at the first tick of each step), feedback linearization every tick.
+class MpcStage {
+ public:
+  MpcStage(const BipedModel& model, const ControllerConfig& config);
+  ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                     const GaitPlan& plan, const StepStart& start);
   // MPC problem of the current tick from the outputs and the plan.
   MpcProblem mpc_problem(const OutputDynamics& o, const GaitPlan& plan) const;
+  const ControllerConfig& config() const { return config_; }
 
  private:
   const BipedModel& model_;
   ControllerConfig config_;
   MpcSolver mpc_;
-  StepStart start_;
   bool started_ = false;
   unsigned step_index_ = 0;
   long tick_ = 0;
   double solve_time_ = 0;
   MpcSolution last_;
+};
+
+// Both halves in one object (one process).
+class WalkingController {
+ public:
+  WalkingController(const BipedModel& model, const ControllerConfig& config)
+      : planner_(model, config.gait), mpc_(model, config) {}
+  // (q, qd) in the stance frame; step_index increments at every impact.
+  ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+    ControlStep out = mpc_.update(time, step_index, q, qd, planner_.update(step_index, q, qd), planner_.step_start());
+    return out;
+  }
+  const StepStart& step_start() const { return planner_.step_start(); }
+  const ControllerConfig& config() const { return mpc_.config(); }
+  static PlannerState planner_state(const BipedModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  static StepStart step_start_of(const BipedModel& model, const Eigen::VectorXd& q);
+
+ private:
+  GaitPlannerStage planner_;
+  MpcStage mpc_;
 };
 
 }  // namespace pivot

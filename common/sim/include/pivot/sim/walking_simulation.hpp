@@ -6,6 +6,7 @@
 #include <random>
 
 #include "pivot/controller/walking_controller.hpp"
+#include "pivot/estimator/state_estimator.hpp"
 #include "pivot/plant/ode_plant.hpp"
 
 namespace pivot {
@@ -32,6 +33,9 @@ class WalkingSimulation {
  public:
   WalkingSimulation(const BipedModel& model, const PlantConfig& plant, const ControllerConfig& controller);
   void reset(Leg stance, const CanonicalState& s);
+  // Feed the controller from the estimator on the plant's sensors instead of its exact state
+  // (the wiring of the distributed stack, in one process).
+  void use_estimator(const EstimatorConfig& config);
   // One 1 ms tick: controller on the plant's exact state, then one physics step.
   StepEvents tick();
   // Ticks until the next impact; the post-impact state, or nothing on a fall or timeout.
@@ -48,6 +52,8 @@ class WalkingSimulation {
   ControllerConfig controller_config_;
   OdePlant plant_;
   std::unique_ptr<WalkingController> controller_;
+  std::optional<EstimatorConfig> estimator_config_;
+  std::unique_ptr<StateEstimator> estimator_;
   TickRecord last_;
 };
 
