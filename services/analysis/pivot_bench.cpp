@@ -1,0 +1,110 @@
+// pivot_bench: compute costs of the stack's parts on this machine, printed as a table and
+// written to DIR/bench.json: ODE step, estimator, planner, MPC tick, the QP in the formulation
+// in use (closed form / Ipopt) and, on the same problems, the literal dense QP of eq. (33)
+// solved by Ipopt as a baseline. Timing is informative, never a pass/fail criterion.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "pivot/log.hpp"
+#include "pivot/sim/walking_simulation.hpp"
+#include "run_options.hpp"
+
+using namespace pivot;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct Series {
+  std::vector<double> v;
+  void add(double x) { v.push_back(x); }
+  double pct(double p) const {
+    if (v.empty()) return 0;
+    std::vector<double> s = v;
+    std::sort(s.begin(), s.end());
+    return s[std::min(s.size() - 1, static_cast<std::size_t>(p / 100 * (s.size() - 1) + 0.5))];
+  }
+};
+
+double us_since(Clock::time_point t0) { return std::chrono::duration<double, std::micro>(Clock::now() - t0).count(); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  log::service_name() = "bench";
+  std::string out = "run/bench";
+  int steps = 20;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out" && i + 1 < argc) out = argv[++i];
+    else if (a == "--steps" && i + 1 < argc) steps = std::stoi(argv[++i]);
+    else { std::cerr << "usage: pivot_bench [--out DIR] [--steps N]\n"; return 2; }
+  }
+  try {
+    const analysis::Setup setup = analysis::load_setup("controller.yaml", "plant.yaml");
+    const BipedModel model(setup.robot);
+    const CanonicalState start = load_initial_states(resolve_config("initial_states.yaml"), model).at("walking").state;
+    OdePlant plant(model, setup.plant);
+    StanceFrame f;
+    plant.reset(f, start.q, start.qd);
+    StateEstimator estimator(model, EstimatorConfig{}, Leg::Right);
+    GaitPlannerStage planner(model, setup.controller.gait);
+    MpcStage mpc(model, setup.controller);
+    MpcSolver dense(setup.controller.mpc);
+    Series ode, est, plan, tick, qp_used, qp_closed, qp_ipopt, qp_dense, it_ipopt, it_dense, horizon;
+    std::printf("pivot bench: %d walking steps of the one-process wiring (estimator included)\n", steps);
+    int dense_every = 0;
+    while (plant.step_index() < static_cast<unsigned>(steps) && !plant.fallen()) {
+      auto t0 = Clock::now();
+      const Estimate e = estimator.update(plant.sensors());
+      est.add(us_since(t0));
+      t0 = Clock::now();
+      const GaitPlan p = planner.update(e.step_index, e.state.q, e.state.qd);
+      plan.add(us_since(t0));
+      t0 = Clock::now();
+      const ControlStep c = mpc.update(plant.time(), e.step_index, e.state.q, e.state.qd, p, planner.step_start());
+      tick.add(us_since(t0));
+      if (c.solved) {
+        qp_used.add(c.mpc.solve_time_us);
+        horizon.add(c.mpc.horizon);
+        if (c.mpc.status == MpcStatus::ClosedForm) qp_closed.add(c.mpc.solve_time_us);
+        else { qp_ipopt.add(c.mpc.solve_time_us); it_ipopt.add(c.mpc.iterations); }
+        // The literal dense QP of eq. (33) with Ipopt on the same problem (every 10th solve).
+        if (dense_every++ % 10 == 0) {
+          const MpcSolution d = dense.solve_with_ipopt(mpc.mpc_problem(c.outputs, p));
+          qp_dense.add(d.solve_time_us);
+          it_dense.add(d.iterations);
+        }
+      }
+      t0 = Clock::now();
+      plant.step(physical_from_actuated(c.u, e.stance));
+      ode.add(us_since(t0));
+    }
+    struct Row { const char* name; const Series* s; const char* unit; };
+    const Row rows[] = {{"ode_step_us", &ode, "us"}, {"estimator_us", &est, "us"}, {"planner_us", &plan, "us"},
+                        {"mpc_tick_us", &tick, "us"}, {"qp_us", &qp_used, "us"}, {"qp_closed_form_us", &qp_closed, "us"},
+                        {"qp_ipopt_us", &qp_ipopt, "us"}, {"qp_ipopt_iterations", &it_ipopt, ""},
+                        {"qp_dense_ipopt_us", &qp_dense, "us"}, {"qp_dense_ipopt_iterations", &it_dense, ""},
+                        {"qp_horizon_N", &horizon, ""}};
+    std::printf("%-28s %10s %10s %10s %8s\n", "figure", "p50", "p99", "max", "count");
+    std::filesystem::create_directories(out);
+    std::ofstream j(std::filesystem::path(out) / "bench.json");
+    j << "{\n";
+    bool first = true;
+    for (const Row& r : rows) {
+      std::printf("%-28s %10.2f %10.2f %10.2f %8zu\n", r.name, r.s->pct(50), r.s->pct(99), r.s->pct(100), r.s->v.size());
+      j << (first ? "" : ",\n") << "  \"" << r.name << "\": {\"p50\": " << r.s->pct(50) << ", \"p99\": " << r.s->pct(99)
+        << ", \"max\": " << r.s->pct(100) << ", \"count\": " << r.s->v.size() << "}";
+      first = false;
+    }
+    j << ",\n  \"walking_steps\": " << plant.step_index() << ",\n  \"fallen\": " << (plant.fallen() ? "true" : "false") << "\n}\n";
+    std::printf("wrote %s/bench.json\n", out.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    log::error("fatal: ", e.what());
+    return 1;
+  }
+}
