@@ -1,2 +1,5 @@
 add_subdirectory(plant)
+add_subdirectory(estimator)
+add_subdirectory(planner)
+add_subdirectory(mpc)
 add_subdirectory(analysis)

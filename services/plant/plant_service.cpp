@@ -309,7 +309,8 @@ class PlantService {
   }
 
   void publish_sample() {
-    const int64_t stamp = wall_ns();
+    // The plant clock: simulated time (in realtime mode it follows the wall clock).
+    const int64_t stamp = std::llround(plant_.time() * 1e9);
     const SensorSample s = plant_.sensors();
     pivot_msg_SensorState m{};
     m.seq = seq_;

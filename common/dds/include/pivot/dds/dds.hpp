@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace pivot::dds {
 
@@ -156,6 +157,22 @@ template <class T> class Reader {
 template <class T> bool Reader<T>::wait(std::chrono::nanoseconds timeout) const {
   return dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count()) > 0;
 }
+
+// Waits for data on any of several readers.
+class WaitSet {
+ public:
+  explicit WaitSet(const Participant& p) : ws_(dds_create_waitset(p.get())) {}
+  template <class T> void attach(const Reader<T>& r) {
+    const dds_entity_t cond = dds_create_readcondition(r.get(), DDS_ANY_STATE);
+    dds_waitset_attach(ws_.get(), cond, 0);
+    conditions_.emplace_back(cond);
+  }
+  bool wait(std::chrono::nanoseconds timeout) const { return dds_waitset_wait(ws_.get(), nullptr, 0, timeout.count()) > 0; }
+
+ private:
+  Entity ws_;
+  std::vector<Entity> conditions_;
+};
 
 // Copies a std::string into a bounded IDL string (char[N+1]), truncating.
 template <std::size_t N> void set_string(char (&dst)[N], const std::string& src) {

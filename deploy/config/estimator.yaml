@@ -1,0 +1,14 @@
+# The estimator service (services/estimator): SensorState -> RobotState.
+service:
+  name: estimator
+  domain: 0
+  status_period_s: 0.5
+robot: robot.yaml
+estimator:
+  contact_force_on: 30.0      # the swing foot takes stance above this normal force [N]
+  velocity_cutoff_hz: 0.0     # low-pass on qd; 0: off (use e.g. 200 with sensor noise on)
+  sample_rate_hz: 1000.0
+  encoder_resolution: 0.0     # sensor quality, for RobotState.q_std / qd_std
+  encoder_velocity_std: 0.0
+  imu_angle_std: 0.0
+  gyro_std: 0.0

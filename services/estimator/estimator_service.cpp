@@ -1,0 +1,144 @@
+// The estimator service: SensorState -> RobotState (the paper's state from sensors only).
+#include <chrono>
+
+#include "RobotState.h"
+#include "SensorState.h"
+#include "pivot/config/load.hpp"
+#include "pivot/dds/service.hpp"
+#include "pivot/estimator/state_estimator.hpp"
+#include "pivot/log.hpp"
+
+using namespace pivot;
+
+namespace {
+
+EstimatorConfig load_estimator(const YamlReader& r) {
+  r.only_keys({"service", "robot", "estimator"});
+  EstimatorConfig c;
+  if (r.has("estimator")) {
+    const YamlReader e = r.child("estimator");
+    e.only_keys({"contact_force_on", "velocity_cutoff_hz", "sample_rate_hz", "encoder_resolution", "encoder_velocity_std",
+                 "imu_angle_std", "gyro_std"});
+    c.contact_force_on = e.number("contact_force_on", c.contact_force_on);
+    c.velocity_cutoff_hz = e.number("velocity_cutoff_hz", c.velocity_cutoff_hz);
+    c.sample_rate_hz = e.number("sample_rate_hz", c.sample_rate_hz);
+    c.encoder_resolution = e.number("encoder_resolution", c.encoder_resolution);
+    c.encoder_velocity_std = e.number("encoder_velocity_std", c.encoder_velocity_std);
+    c.imu_angle_std = e.number("imu_angle_std", c.imu_angle_std);
+    c.gyro_std = e.number("gyro_std", c.gyro_std);
+  }
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(r.origin() + ": " + e.what());
+  }
+  return c;
+}
+
+SensorSample to_sample(const pivot_msg_SensorState& m) {
+  SensorSample s;
+  for (int i = 0; i < 6; ++i) {
+    s.joint_position(i) = m.joint_position[i];
+    s.joint_velocity(i) = m.joint_velocity[i];
+    s.joint_torque(i) = m.joint_torque[i];
+  }
+  s.imu_orientation = Eigen::Quaterniond(m.imu_orientation.w, m.imu_orientation.x, m.imu_orientation.y, m.imu_orientation.z);
+  s.imu_angular_velocity = {m.imu_angular_velocity.x, m.imu_angular_velocity.y, m.imu_angular_velocity.z};
+  s.imu_linear_acceleration = {m.imu_linear_acceleration.x, m.imu_linear_acceleration.y, m.imu_linear_acceleration.z};
+  for (int k = 0; k < 2; ++k) {
+    s.foot_contact[k] = m.foot_contact[k];
+    s.foot_normal_force[k] = m.foot_normal_force[k];
+  }
+  return s;
+}
+
+void put(pivot_msg_Vector3& v, const Eigen::Vector3d& e) { v = {e.x(), e.y(), e.z()}; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  log::service_name() = "estimator";
+  const dds::ServiceArgs args = dds::parse_service_args(argc, argv, "pivot_estimator", resolve_config("estimator.yaml"));
+  dds::install_stop_handlers();
+  try {
+    const YamlReader cfg = YamlReader::from_file(args.config);
+    const EstimatorConfig ec = load_estimator(cfg);
+    int domain = 0;
+    double status_period = 0.5;
+    if (cfg.has("service")) {
+      const YamlReader s = cfg.child("service");
+      s.only_keys({"name", "domain", "status_period_s"});
+      domain = static_cast<int>(s.integer("domain", 0));
+      status_period = s.number("status_period_s", status_period);
+    }
+    domain = dds::domain_from_env(args.domain.value_or(domain));
+    const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
+    dds::Participant p(domain);
+    dds::Topic t_sensor(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
+    dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+    dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(16));
+    dds::Writer<pivot_msg_RobotState> states(p, t_state, dds::qos::stream());
+    dds::StatusPublisher status(p, "estimator", status_period);
+    dds::ServiceCounters counters;
+    std::optional<StateEstimator> est;
+    std::uint64_t last_seq = 0;
+    bool have_seq = false;
+    log::info("running on domain ", domain, ": SensorState -> RobotState");
+    const auto start = std::chrono::steady_clock::now();
+    while (!dds::stop_requested()) {
+      if (args.max_seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
+      status.tick(est ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY, counters);
+      if (!sensors.wait(std::chrono::milliseconds(50))) continue;
+      while (auto m = sensors.take()) {
+        ++counters.messages_in;
+        if (have_seq && m->seq <= last_seq) continue;  // a re-publication (lockstep) or out of order
+        const SensorSample s = to_sample(*m);
+        if (!est) {  // the initial stance from the contacts
+          if (s.foot_contact[0] == s.foot_contact[1]) {
+            ++counters.rejected;
+            status.set_error("cannot tell the stance leg: both or no foot in contact");
+            continue;
+          }
+          est.emplace(model, ec, s.foot_contact[0] ? Leg::Right : Leg::Left);
+          log::info("initial stance: ", leg_name(s.foot_contact[0] ? Leg::Right : Leg::Left));
+        }
+        const Estimate e = est->update(s);
+        if (!e.valid) {
+          ++counters.rejected;
+          status.set_error("SensorState " + std::to_string(m->seq) + " rejected: " + e.reason);
+          log::warn("SensorState ", m->seq, " rejected: ", e.reason);
+        }
+        if (e.stance_switched) log::info("step ", e.step_index, ": stance ", leg_name(e.stance));
+        pivot_msg_RobotState r{};
+        r.sensor_seq = m->seq;
+        r.stamp_ns = m->stamp_ns;
+        r.stance = e.stance == Leg::Right ? pivot_msg_LEG_RIGHT : pivot_msg_LEG_LEFT;
+        r.step_index = e.step_index;
+        for (int i = 0; i < kNumQ; ++i) {
+          r.q[i] = e.state.q(i);
+          r.qd[i] = e.state.qd(i);
+          r.q_std[i] = e.q_std(i);
+          r.qd_std[i] = e.qd_std(i);
+        }
+        put(r.com_stance, e.com);
+        put(r.com_velocity_stance, e.com_vel);
+        put(r.angular_momentum, e.L);
+        r.valid = e.valid;
+        states.write(r);
+        ++counters.messages_out;
+        ++counters.loops;
+        last_seq = m->seq;
+        have_seq = true;
+      }
+    }
+    status.tick(pivot_msg_STATE_STOPPING, counters, true);
+    log::info("stopped after ", counters.loops, " estimates");
+    return 0;
+  } catch (const ConfigError& e) {
+    log::error("configuration error: ", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    log::error("fatal: ", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,190 @@
+// The MPC service: RobotState + GaitReference -> JointCommand (+ MpcDiagnostics): outputs (19)
+// with the planner's published (frozen) coefficients, the QP (32)-(33), feedback
+// linearization (31). A missing, stale or bad input gives a damping command, never garbage.
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "GaitReference.h"
+#include "JointCommand.h"
+#include "MpcDiagnostics.h"
+#include "RobotState.h"
+#include "pivot/config/load.hpp"
+#include "pivot/dds/service.hpp"
+#include "pivot/log.hpp"
+#include "pivot/model/joint_map.hpp"
+
+using namespace pivot;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+GaitPlan plan_from(const pivot_msg_GaitReference& r) {
+  GaitPlan p;
+  p.valid = true;
+  p.T = r.time_to_impact;
+  p.xL_minus = r.xL_minus;
+  p.yL_minus = r.yL_minus;
+  p.lx_minus = r.Lx_minus;
+  p.yc_star = r.yc_star;
+  p.xs_target = r.xs_target;
+  p.ys_target = r.ys_target;
+  p.zc_dot_target = r.zc_dot_target;
+  p.xc_plus = r.xc_plus;
+  for (int i = 0; i < 2; ++i) { p.xs_d.k[i] = r.kx[i]; p.ys_d.k[i] = r.ky[i]; }
+  for (int i = 0; i < 3; ++i) p.zs_d.k[i] = r.kz[i];
+  for (int i = 0; i < 4; ++i) p.zc_d.k[i] = r.kc[i];
+  return p;
+}
+
+bool reference_ok(const pivot_msg_GaitReference& r) {
+  const double v[] = {r.time_to_impact, r.zc_dot_target, r.kx[0], r.kx[1], r.ky[0], r.ky[1], r.kz[0], r.kz[1], r.kz[2],
+                      r.kc[0], r.kc[1], r.kc[2], r.kc[3]};
+  for (double x : v)
+    if (!std::isfinite(x)) return false;
+  return r.time_to_impact >= 0 && r.time_to_impact < 5;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  log::service_name() = "mpc";
+  const dds::ServiceArgs args = dds::parse_service_args(argc, argv, "pivot_mpc", resolve_config("mpc.yaml"));
+  dds::install_stop_handlers();
+  try {
+    const YamlReader cfg = YamlReader::from_file(args.config);
+    cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain"});
+    int domain = 0;
+    double status_period = 0.5;
+    std::string name = "mpc";
+    if (cfg.has("service")) {
+      const YamlReader s = cfg.child("service");
+      s.only_keys({"name", "domain", "status_period_s"});
+      domain = static_cast<int>(s.integer("domain", 0));
+      status_period = s.number("status_period_s", status_period);
+      name = s.text("name", name);
+    }
+    const double reference_timeout = cfg.number("reference_timeout_s", 0.05);
+    const double damping_gain = cfg.number("damping_gain", 10.0);
+    if (reference_timeout <= 0) cfg.fail("reference_timeout_s", "must be > 0");
+    domain = dds::domain_from_env(args.domain.value_or(domain));
+    const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
+    const ControllerConfig cc = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));
+    if (cc.exact_lie_derivatives) log::warn("controller.yaml asks for exact Lie derivatives; the service uses the planner's published (frozen) coefficients");
+    MpcStage mpc(model, cc);
+    dds::Participant p(domain);
+    dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+    dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
+    dds::Topic t_cmd(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+    dds::Topic t_diag(p, &pivot_msg_MpcDiagnostics_desc, "MpcDiagnostics", dds::qos::stream());
+    dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(16));
+    dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(16));
+    dds::Writer<pivot_msg_JointCommand> commands(p, t_cmd, dds::qos::stream());
+    dds::Writer<pivot_msg_MpcDiagnostics> diags(p, t_diag, dds::qos::stream());
+    dds::WaitSet inputs(p);
+    inputs.attach(states);
+    inputs.attach(refs);
+    dds::StatusPublisher status(p, name, status_period);
+    dds::ServiceCounters counters;
+    std::map<std::uint64_t, pivot_msg_RobotState> pending;   // states waiting for their reference
+    std::map<std::uint64_t, pivot_msg_GaitReference> references;
+    std::map<std::uint64_t, Clock::time_point> arrival;
+    std::uint64_t command_seq = 0;
+    bool degraded = false;
+    log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand");
+
+    auto send = [&](const pivot_msg_RobotState& s, const ControlStep* c, const std::string& why) {
+      pivot_msg_JointCommand cmd{};
+      cmd.seq = command_seq++;
+      cmd.sensor_seq = s.sensor_seq;
+      cmd.stamp_ns = dds::wall_ns();
+      dds::set_string(cmd.sender, name);
+      if (c) {
+        const JointVector u = physical_from_actuated(c->u, s.stance == pivot_msg_LEG_RIGHT ? Leg::Right : Leg::Left);
+        cmd.mode = pivot_msg_MODE_TORQUE;
+        for (int i = 0; i < 6; ++i) cmd.torque[i] = u(i);
+        if (degraded) log::info("inputs valid again: torque control");
+        degraded = false;
+      } else {
+        cmd.mode = pivot_msg_MODE_DAMPING;
+        cmd.damping_gain = damping_gain;
+        ++counters.fallbacks;
+        if (!degraded) log::warn("safe damping command: ", why);
+        status.set_error(why);
+        degraded = true;
+      }
+      commands.write(cmd);
+      ++counters.messages_out;
+    };
+
+    const auto start = Clock::now();
+    while (!dds::stop_requested()) {
+      if (args.max_seconds > 0 && Clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
+      status.tick(degraded ? pivot_msg_STATE_DEGRADED : (counters.loops ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY), counters);
+      inputs.wait(std::chrono::milliseconds(5));
+      while (auto s = states.take()) {
+        ++counters.messages_in;
+        pending[s->sensor_seq] = *s;
+        arrival[s->sensor_seq] = Clock::now();
+      }
+      while (auto r = refs.take()) {
+        ++counters.messages_in;
+        references[r->sensor_seq] = *r;
+      }
+      // Answer every state whose reference is here; states without one get damping after the timeout.
+      for (auto it = pending.begin(); it != pending.end();) {
+        const pivot_msg_RobotState& s = it->second;
+        const auto ref = references.find(s.sensor_seq);
+        const bool timed_out = Clock::now() - arrival[s.sensor_seq] > std::chrono::duration<double>(reference_timeout);
+        if (ref == references.end() && !timed_out) { ++it; continue; }
+        bool finite = s.valid;
+        for (int i = 0; i < kNumQ; ++i) finite = finite && std::isfinite(s.q[i]) && std::isfinite(s.qd[i]);
+        if (!finite) {
+          ++counters.rejected;
+          send(s, nullptr, "RobotState " + std::to_string(s.sensor_seq) + " invalid or non-finite");
+        } else if (ref == references.end()) {
+          send(s, nullptr, "no GaitReference for sensor sample " + std::to_string(s.sensor_seq) + " within the timeout");
+        } else if (!reference_ok(ref->second) || ref->second.step_index != s.step_index || ref->second.stance != s.stance) {
+          ++counters.rejected;
+          send(s, nullptr, "GaitReference " + std::to_string(s.sensor_seq) + " is bad or for another step/stance");
+        } else {
+          const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.q, kNumQ);
+          const Eigen::VectorXd qd = Eigen::Map<const Eigen::VectorXd>(s.qd, kNumQ);
+          const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, q, qd, plan_from(ref->second), StepStart{});
+          send(s, &c, "");
+          if (c.solved) {
+            pivot_msg_MpcDiagnostics d{};
+            d.sensor_seq = s.sensor_seq;
+            d.stamp_ns = dds::wall_ns();
+            d.status = static_cast<pivot_msg_SolveStatus>(static_cast<int>(c.mpc.status));
+            d.solve_time_us = c.mpc.solve_time_us;
+            d.iterations = c.mpc.iterations;
+            d.horizon = c.mpc.horizon;
+            d.slack = std::abs(c.mpc.slack);
+            d.active_bounds = c.mpc.active_bounds;
+            d.cost = c.mpc.cost;
+            for (int i = 0; i < 6; ++i) d.mu[i] = c.mpc.mu0(i);
+            diags.write(d);
+          }
+          ++counters.loops;
+        }
+        arrival.erase(s.sensor_seq);
+        references.erase(s.sensor_seq);
+        it = pending.erase(it);
+      }
+      // Drop references that no state will claim (older than the oldest pending state).
+      const std::uint64_t oldest = pending.empty() ? UINT64_MAX : pending.begin()->first;
+      for (auto it = references.begin(); it != references.end() && it->first < oldest && pending.empty();) it = references.erase(it);
+      while (references.size() > 64) references.erase(references.begin());
+    }
+    status.tick(pivot_msg_STATE_STOPPING, counters, true);
+    log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping)");
+    return 0;
+  } catch (const ConfigError& e) {
+    log::error("configuration error: ", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    log::error("fatal: ", e.what());
+    return 1;
+  }
+}
