@@ -36,3 +36,10 @@ gtest_discover_tests(walking_test PROPERTIES LABELS "walking" TIMEOUT 600)
 add_executable(estimator_test estimator_test.cpp)
 target_link_libraries(estimator_test PRIVATE pivot_test_support pivot_walking_sim)
 gtest_discover_tests(estimator_test PROPERTIES LABELS "unit;estimator" TIMEOUT 300)
+
+# The distributed stack over DDS (separate processes).
+add_executable(stack_test stack_test.cpp)
+target_link_libraries(stack_test PRIVATE pivot_test_support pivot_walking_sim pivot_dds)
+target_compile_definitions(stack_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(stack_test pivot_plant pivot_estimator pivot_planner pivot_mpc)
+gtest_discover_tests(stack_test PROPERTIES LABELS "integration;dds;walking" TIMEOUT 600)

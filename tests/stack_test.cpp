@@ -1,0 +1,111 @@
+// The distributed stack in lockstep: plant, estimator, planner and MPC as separate processes
+// over DDS walk 100 steps within the walking criteria, and the trajectory is the one-process
+// wiring's (estimator included) to numerical noise.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "GroundTruth.h"
+#include "pivot/dds/dds.hpp"
+#include "pivot/sim/walking_simulation.hpp"
+#include "process.hpp"
+#include "test_support.hpp"
+
+using namespace pivot;
+using namespace std::chrono_literals;
+using pivot::test::robot;
+
+namespace {
+
+std::string log_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "pivot_tests";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+struct PostImpact {
+  double t;
+  Eigen::Vector4d s;  // x_c, y_c, L_x/m, L_y/m
+};
+
+Eigen::Vector4d post_state(const CanonicalState& c) {
+  const Eigen::Vector3d r = robot().com<double>(c.q);
+  const Eigen::Vector3d L = robot().angular_momentum<double>(c.q, c.qd) / robot().total_mass();
+  return {r.x(), r.y(), L.x(), L.y()};
+}
+
+}  // namespace
+
+TEST(Stack, LockstepWalksHundredStepsLikeTheOneProcessWiring) {
+  constexpr int kDomain = 140;
+  constexpr unsigned kSteps = 100;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
+  test::ChildProcess est({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d}, log_path("stack_estimator.log"));
+  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("stack_planner.log"));
+  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("stack_mpc.log"));
+  std::this_thread::sleep_for(500ms);
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--initial", "walking"},
+                           log_path("stack_plant.log"));
+  std::vector<PostImpact> dist;
+  double max_u = 0, min_fn = 1e9, max_ratio = 0;
+  std::uint64_t last_seq = 0, gaps = 0;
+  unsigned step = 0;
+  bool fallen = false;
+  const auto deadline = std::chrono::steady_clock::now() + 400s;
+  while (step < kSteps && !fallen && std::chrono::steady_clock::now() < deadline) {
+    truth.wait(100ms);
+    while (auto g = truth.take()) {
+      if (last_seq && g->seq == last_seq) continue;  // lockstep re-publication of an unanswered sample
+      if (last_seq && g->seq != last_seq + 1) ++gaps;
+      last_seq = g->seq;
+      fallen = fallen || g->fallen;
+      for (double u : g->applied_torque) max_u = std::max(max_u, std::abs(u));
+      if (g->seq > 1) {
+        min_fn = std::min(min_fn, g->pivot_force.z);
+        if (g->pivot_force.z > 0) max_ratio = std::max(max_ratio, std::hypot(g->pivot_force.x, g->pivot_force.y) / g->pivot_force.z);
+      }
+      if (g->step_index > step) {
+        step = g->step_index;
+        CanonicalState c;
+        for (int i = 0; i < kNumQ; ++i) { c.q(i) = g->q[i]; c.qd(i) = g->qd[i]; }
+        dist.push_back({g->sim_time, post_state(c)});
+      }
+    }
+  }
+  ASSERT_FALSE(fallen) << plant.log();
+  ASSERT_EQ(step, kSteps) << "the stack did not walk " << kSteps << " steps in time; plant log:\n" << plant.log();
+  EXPECT_EQ(gaps, 0u) << "GroundTruth samples were lost (the comparison below needs all)";
+  EXPECT_LE(max_u, 250 + 1e-9);
+  EXPECT_GT(min_fn, 0);
+  EXPECT_LT(max_ratio, 0.7);
+  EXPECT_EQ(plant.stop(), 0);
+  EXPECT_EQ(mpc.stop(), 0);
+  EXPECT_EQ(planner.stop(), 0);
+  EXPECT_EQ(est.stop(), 0);
+  // The one-process wiring with the estimator, from the same initial state.
+  const PlantConfig pc = load_plant_config(YamlReader::from_file(resolve_config("plant.yaml")).child("physics"));
+  WalkingSimulation sim(robot(), pc, load_controller_config(resolve_config("controller.yaml")));
+  sim.use_estimator(EstimatorConfig{});
+  sim.reset(Leg::Right, load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking").state);
+  std::vector<PostImpact> one;
+  while (sim.plant().step_index() < kSteps && !sim.plant().fallen())
+    if (sim.tick().impact) one.push_back({sim.plant().time(), post_state(sim.plant().state())});
+  ASSERT_EQ(one.size(), dist.size());
+  double worst = 0, worst_t = 0;
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    worst = std::max(worst, (one[k].s - dist[k].s).cwiseAbs().maxCoeff());
+    worst_t = std::max(worst_t, std::abs(one[k].t - dist[k].t));
+  }
+  // GroundTruth carries doubles exactly; the services compute what the one process computes.
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst_t, 1e-6);
+  std::printf("[ measured ] lockstep stack, %u steps: max|u| %.1f, min F_n %.1f N, max ratio %.3f; "
+              "vs one process: post-impact %.2e, impact times %.2e s\n",
+              step, max_u, min_fn, max_ratio, worst, worst_t);
+}
