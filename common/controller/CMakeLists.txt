@@ -2,4 +2,5 @@
 # outputs and Lie derivatives, feedback linearization, MPC.
 add_library(pivot_controller src/gait_planner.cpp src/outputs.cpp src/mpc.cpp src/walking_controller.cpp)
 target_include_directories(pivot_controller PUBLIC include)
-target_link_libraries(pivot_controller PUBLIC pivot_model PRIVATE PkgConfig::IPOPT)
+find_package(Threads REQUIRED)
+target_link_libraries(pivot_controller PUBLIC pivot_model Threads::Threads PRIVATE PkgConfig::IPOPT)

@@ -22,6 +22,11 @@ mpc:
   max_horizon: 40    # cap on N = ceil(T / dT)
   slack_weight: 1.0e8  # softened equality (23)
   ipopt_max_iter: 50
+  # Where the torque and contact inequalities hold: 'first_step' (k = 0, where the input is
+  # applied; the QP reduces exactly to 6 variables, solved in microseconds) or 'all_steps'
+  # (the paper: A_k = A_0 at every k; the coupled QP by Ipopt, ~30 ms). docs/results.md
+  # compares them; 'first_step' is what makes the real-time stack possible.
+  bounds: first_step
 qp_period_ticks: 5   # QP at 200 Hz; the torque law (31) runs every 1 ms tick
 # Lie derivatives of the outputs (19): 'frozen' holds the planner's coefficients for the tick
 # (what the distributed planner publishes); 'exact' differentiates through k(q, qd) as well.

@@ -7,3 +7,4 @@ robot: robot.yaml
 controller: controller.yaml   # mpc section, QP rate, contact constraints
 reference_timeout_s: 0.05     # a state without its GaitReference this long gets a damping command
 damping_gain: 10.0            # of the safe damping command [N m s/rad]
+async_qp: false               # true for real time: closed form at once, Ipopt in a worker thread

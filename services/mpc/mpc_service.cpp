@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   dds::install_stop_handlers();
   try {
     const YamlReader cfg = YamlReader::from_file(args.config);
-    cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain"});
+    cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain", "async_qp"});
     int domain = 0;
     double status_period = 0.5;
     std::string name = "mpc";
@@ -69,7 +69,9 @@ int main(int argc, char** argv) {
     if (reference_timeout <= 0) cfg.fail("reference_timeout_s", "must be > 0");
     domain = dds::domain_from_env(args.domain.value_or(domain));
     const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
-    const ControllerConfig cc = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));
+    ControllerConfig cc = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));
+    cc.async_qp = cfg.boolean("async_qp", cc.async_qp);
+    if (cc.async_qp) log::info("asynchronous QP: closed form at once, Ipopt in a worker thread when a bound binds");
     if (cc.exact_lie_derivatives) log::warn("controller.yaml asks for exact Lie derivatives; the service uses the planner's published (frozen) coefficients");
     MpcStage mpc(model, cc);
     dds::Participant p(domain);

@@ -142,6 +142,11 @@ class PlantService {
         }
         std::this_thread::sleep_until(next);
         torque = realtime_torque();
+        if (!have_command_) {  // hold the initial state until the controller is up
+          ++seq_;
+          publish_sample();
+          continue;
+        }
       }
       const StepEvents ev = plant_.step(torque);
       ++counters_.loops;

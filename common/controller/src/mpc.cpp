@@ -4,6 +4,7 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -30,6 +31,7 @@ const char* mpc_status_name(MpcStatus s) {
     case MpcStatus::ClosedForm: return "closed_form";
     case MpcStatus::IpoptOptimal: return "ipopt_optimal";
     case MpcStatus::IpoptAcceptable: return "ipopt_acceptable";
+    case MpcStatus::FirstStepQp: return "first_step_qp";
     default: return "fallback";
   }
 }
@@ -310,13 +312,86 @@ MpcSolution MpcSolver::ipopt(const MpcProblem& p, const Condensed& c, const MpcS
   return s;
 }
 
+MpcSolution MpcSolver::first_step_qp(const MpcProblem& p, const Condensed& c, const MpcSolution& un) const {
+  // With the inequalities at k = 0 only, minimising each output's cost over mu_1..mu_{N-1}
+  // leaves 1/2 w_i (mu0_i - mu0_i*)^2 with w_i = 1 / (H_i^-1)_00, and the optimum moves along
+  // d_i = H_i^-1 e_0 (exact). The 6-variable QP min 1/2 (x - x*)' W (x - x*), G x <= h is solved
+  // in its dual (lambda >= 0) by Hildreth's coordinate ascent.
+  Eigen::MatrixXd G;
+  Eigen::VectorXd h;
+  p.inequalities(G, h);
+  Eigen::Matrix<double, 6, 1> w, xs = un.mu.col(0);
+  std::array<Eigen::VectorXd, kOut> d;
+  for (int i = 0; i < kOut; ++i) {
+    const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(c.N, 0);
+    d[i] = i == p.equality_output ? c.llt_eq.solve(e0) : c.llt.solve(e0);
+    w(i) = 1 / d[i](0);
+  }
+  const Eigen::MatrixXd GW = G * w.cwiseInverse().asDiagonal();
+  const Eigen::MatrixXd P = GW * G.transpose();
+  const Eigen::VectorXd r = h - G * xs;
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(G.rows());
+  int it = 0;
+  for (; it < config_.dual_max_iterations; ++it) {
+    double change = 0;
+    for (int j = 0; j < G.rows(); ++j) {
+      if (P(j, j) <= 0) continue;
+      const double l = std::max(0.0, lambda(j) - (P.row(j).dot(lambda) + r(j)) / P(j, j));
+      change = std::max(change, std::abs(l - lambda(j)) * P(j, j));
+      lambda(j) = l;
+    }
+    if (change < 1e-10) break;
+  }
+  MpcSolution s = un;
+  const Eigen::Matrix<double, 6, 1> x = xs - GW.transpose() * lambda;
+  for (int i = 0; i < kOut; ++i) s.mu.row(i) += (d[i] * (w(i) * (x(i) - xs(i)))).transpose();
+  s.status = MpcStatus::FirstStepQp;
+  s.iterations = it;
+  finish(s, p, c, config_.slack_weight, P_eps_);
+  // finish() measures every k; only k = 0 is constrained here.
+  s.max_violation = (G * s.mu.col(0) - h).maxCoeff();
+  if (!s.mu.allFinite() || s.max_violation > 1e-3) {  // infeasible: clip the torques
+    s.mu = un.mu;
+    const Eigen::Matrix<double, 6, 1> u = (p.A0 * un.mu.col(0) + p.b0).cwiseMax(-p.u_max).cwiseMin(p.u_max);
+    s.mu.col(0) = p.A0.partialPivLu().solve(u - p.b0);
+    s.status = MpcStatus::Fallback;
+    finish(s, p, c, config_.slack_weight, P_eps_);
+  }
+  return s;
+}
+
 MpcSolution MpcSolver::solve(const MpcProblem& problem) {
   const auto t0 = std::chrono::steady_clock::now();
   MpcProblem p = problem;
   p.horizon = std::clamp(p.horizon, 1, config_.max_horizon);
   const Condensed& c = condensed(p.horizon, p.last_step);
   MpcSolution s = closed_form(p, c);
-  if (s.max_violation > config_.bound_tolerance) s = ipopt(p, c, s);
+  if (!config_.bounds_all_steps) {
+    Eigen::MatrixXd G;
+    Eigen::VectorXd h;
+    p.inequalities(G, h);
+    if ((G * s.mu.col(0) - h).maxCoeff() > config_.bound_tolerance) s = first_step_qp(p, c, s);
+  } else if (s.max_violation > config_.bound_tolerance) {
+    s = ipopt(p, c, s);
+  }
+  s.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+MpcSolution MpcSolver::solve_closed_form(const MpcProblem& problem, bool* needs_ipopt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MpcProblem p = problem;
+  p.horizon = std::clamp(p.horizon, 1, config_.max_horizon);
+  const Condensed& c = condensed(p.horizon, p.last_step);
+  MpcSolution s = closed_form(p, c);
+  *needs_ipopt = s.max_violation > config_.bound_tolerance;
+  if (*needs_ipopt) {
+    // Until Ipopt's answer arrives: the closed-form first input with its torques clipped.
+    const Eigen::Matrix<double, 6, 1> u = (p.A0 * s.mu.col(0) + p.b0).cwiseMax(-p.u_max).cwiseMin(p.u_max);
+    s.mu.col(0) = p.A0.partialPivLu().solve(u - p.b0);
+    s.status = MpcStatus::Fallback;
+    finish(s, p, c, config_.slack_weight, P_eps_);
+  }
   s.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

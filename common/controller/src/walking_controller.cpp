@@ -1,6 +1,9 @@
 #include "pivot/controller/walking_controller.hpp"
 
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 
 namespace pivot {
 
@@ -13,9 +16,67 @@ void ControllerConfig::validate() const {
   if (!(friction > 0)) throw std::invalid_argument("controller 'friction' must be > 0");
 }
 
+struct MpcStage::Worker {
+  explicit Worker(const MpcConfig& c) : solver(c), thread([this] { run(); }) {}
+  ~Worker() {
+    {
+      std::lock_guard<std::mutex> l(m);
+      stop = true;
+    }
+    cv.notify_all();
+    thread.join();
+  }
+  void post(const MpcProblem& p, double time, unsigned step) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      pending = p;
+      pending_time = time;
+      pending_step = step;
+      has_pending = true;
+    }
+    cv.notify_all();
+  }
+  // The newest finished answer (once).
+  bool take(MpcSolution& s, double& time, unsigned& step) {
+    std::lock_guard<std::mutex> l(m);
+    if (!has_result) return false;
+    s = result; time = result_time; step = result_step;
+    has_result = false;
+    return true;
+  }
+  void run() {
+    std::unique_lock<std::mutex> l(m);
+    for (;;) {
+      cv.wait(l, [this] { return stop || has_pending; });
+      if (stop) return;
+      const MpcProblem p = pending;
+      const double t = pending_time;
+      const unsigned st = pending_step;
+      has_pending = false;
+      l.unlock();
+      const MpcSolution s = solver.solve(p);
+      l.lock();
+      result = s; result_time = t; result_step = st;
+      has_result = true;
+    }
+  }
+  MpcSolver solver;
+  std::mutex m;
+  std::condition_variable cv;
+  bool stop = false, has_pending = false, has_result = false;
+  MpcProblem pending;
+  MpcSolution result;
+  double pending_time = 0, result_time = 0;
+  unsigned pending_step = 0, result_step = 0;
+  std::thread thread;
+};
+
 MpcStage::MpcStage(const BipedModel& model, const ControllerConfig& config) : model_(model), config_(config), mpc_(config.mpc) {
   config_.validate();
+  if (config_.async_qp) worker_ = std::make_unique<Worker>(config_.mpc);
 }
+
+MpcStage::~MpcStage() = default;
 
 GaitPlan GaitPlannerStage::update(unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   if (!started_ || step_index != step_index_) {
@@ -74,8 +135,24 @@ ControlStep MpcStage::update(double time, unsigned step_index, const Eigen::Vect
   out.plan = plan;
   out.outputs = config_.exact_lie_derivatives ? output_dynamics_exact(model_, config_.gait, start, q, qd)
                                               : output_dynamics(model_, out.plan, q, qd);
+  if (worker_) {  // a finished Ipopt answer for this step replaces the clipped closed form
+    MpcSolution s;
+    double t;
+    unsigned st;
+    if (worker_->take(s, t, st) && st == step_index_ && t >= solve_time_) {
+      last_ = s;
+      solve_time_ = t;
+    }
+  }
   if (tick_ % config_.qp_period_ticks == 0) {
-    last_ = mpc_.solve(mpc_problem(out.outputs, out.plan));
+    const MpcProblem problem = mpc_problem(out.outputs, out.plan);
+    if (worker_) {
+      bool needs_ipopt = false;
+      last_ = mpc_.solve_closed_form(problem, &needs_ipopt);
+      if (needs_ipopt) worker_->post(problem, time, step_index_);
+    } else {
+      last_ = mpc_.solve(problem);
+    }
     solve_time_ = time;
     out.solved = true;
   }

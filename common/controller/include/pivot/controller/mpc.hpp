@@ -30,10 +30,15 @@ struct MpcConfig {
   double slack_weight = 1e8;   // weight of the softened equality (23)
   int ipopt_max_iter = 50;
   double bound_tolerance = 1e-6;  // |u| may exceed u_max by this before Ipopt is called [N m]
+  // Where the inequalities apply: at every k with A_0, b_0 (the paper; coupled QP by Ipopt), or
+  // at k = 0 only, where the QP reduces exactly to 6 variables (one per output, the others
+  // eliminated) solved by Hildreth's dual coordinate ascent in microseconds.
+  bool bounds_all_steps = true;
+  int dual_max_iterations = 2000;
   void validate() const;
 };
 
-enum class MpcStatus { ClosedForm, IpoptOptimal, IpoptAcceptable, Fallback };
+enum class MpcStatus { ClosedForm, IpoptOptimal, IpoptAcceptable, Fallback, FirstStepQp };
 const char* mpc_status_name(MpcStatus s);
 
 struct MpcProblem {
@@ -80,6 +85,9 @@ class MpcSolver {
   const MpcConfig& config() const { return config_; }
   // The terminal/stage weight P_eps (2 x 2).
   const Eigen::Matrix2d& P_eps() const { return P_eps_; }
+  // Closed form only; if it violates an inequality, *needs_ipopt is set and the first input is
+  // the closed form's with its torques clipped (the asynchronous real-time path).
+  MpcSolution solve_closed_form(const MpcProblem& problem, bool* needs_ipopt);
   // Solve the literal dense problem with Ipopt even when no bound is active (benchmarks).
   MpcSolution solve_with_ipopt(const MpcProblem& problem);
 
@@ -89,6 +97,7 @@ class MpcSolver {
   const Condensed& condensed(int N, double last_step);
   MpcSolution closed_form(const MpcProblem& p, const Condensed& c) const;
   MpcSolution ipopt(const MpcProblem& p, const Condensed& c, const MpcSolution& start);
+  MpcSolution first_step_qp(const MpcProblem& p, const Condensed& c, const MpcSolution& unconstrained) const;
 
   MpcConfig config_;
   Eigen::Matrix2d P_eps_;

@@ -6,12 +6,15 @@
 #include "pivot/controller/mpc.hpp"
 #include "pivot/controller/outputs.hpp"
 
+#include <memory>
+
 namespace pivot {
 
 struct ControllerConfig {
   GaitParameters gait;
   MpcConfig mpc;
   int qp_period_ticks = 5;     // QP every 5 ticks of 1 ms: 200 Hz; the torque law runs every tick
+  bool async_qp = false;       // real time: closed form at once, Ipopt in a worker thread
   bool exact_lie_derivatives = false;  // differentiate through the planner's k(q, qd) (outputs.hpp)
   bool contact_constraints = true;  // unilateral contact and friction in the QP
   double fz_min = 50;          // minimum normal force the QP keeps [N]
@@ -52,6 +55,7 @@ class GaitPlannerStage {
 class MpcStage {
  public:
   MpcStage(const BipedModel& model, const ControllerConfig& config);
+  ~MpcStage();
   ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                      const GaitPlan& plan, const StepStart& start);
   // MPC problem of the current tick from the outputs and the plan.
@@ -67,6 +71,9 @@ class MpcStage {
   long tick_ = 0;
   double solve_time_ = 0;
   MpcSolution last_;
+  // Asynchronous Ipopt (async_qp): the newest problem that needs it, and its answer.
+  struct Worker;
+  std::unique_ptr<Worker> worker_;
 };
 
 // Both halves in one object (one process).
