@@ -9,6 +9,8 @@
 #include <map>
 
 #include "GroundTruth.h"
+#include "JointCommand.h"
+#include "SensorState.h"
 #include "pivot/dds/dds.hpp"
 #include "pivot/sim/walking_simulation.hpp"
 #include "process.hpp"
@@ -108,4 +110,65 @@ TEST(Stack, LockstepWalksHundredStepsLikeTheOneProcessWiring) {
   std::printf("[ measured ] lockstep stack, %u steps: max|u| %.1f, min F_n %.1f N, max ratio %.3f; "
               "vs one process: post-impact %.2e, impact times %.2e s\n",
               step, max_u, min_fn, max_ratio, worst, worst_t);
+}
+
+TEST(Stack, RealtimeWalksTwentySeconds) {
+  // 1 kHz on the wall clock; the plant damps if commands go stale. Rates and the
+  // sensor -> command latency are printed (not asserted: the machine is shared).
+  constexpr int kDomain = 141;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Topic ts(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
+  dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+  dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
+  dds::Reader<pivot_msg_SensorState> sensors(p, ts, dds::qos::stream_history(4096));
+  dds::Reader<pivot_msg_JointCommand> commands(p, tc, dds::qos::stream_history(4096));
+  dds::WaitSet ws(p);
+  ws.attach(truth);
+  ws.attach(sensors);
+  ws.attach(commands);
+  test::ChildProcess est({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d}, log_path("rt_estimator.log"));
+  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("rt_planner.log"));
+  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("rt_mpc.log"));
+  std::this_thread::sleep_for(500ms);
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "realtime", "--initial", "walking"},
+                           log_path("rt_plant.log"));
+  std::map<std::uint64_t, std::chrono::steady_clock::time_point> seen;
+  std::vector<double> latency_us;
+  std::uint64_t commands_seen = 0;
+  double sim_time = 0;
+  unsigned steps = 0;
+  bool fallen = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < 25s && sim_time < 20 && !fallen) {
+    ws.wait(50ms);
+    while (auto s = sensors.take()) seen[s->seq] = std::chrono::steady_clock::now();
+    while (auto c = commands.take()) {
+      ++commands_seen;
+      const auto it = seen.find(c->sensor_seq);
+      if (it != seen.end())
+        latency_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - it->second).count());
+    }
+    while (auto g = truth.take()) {
+      sim_time = g->sim_time;
+      steps = g->step_index;
+      fallen = fallen || g->fallen;
+    }
+    while (seen.size() > 5000) seen.erase(seen.begin());
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(fallen) << plant.log();
+  EXPECT_GE(sim_time, 20.0) << "20 s of walking in real time";
+  EXPECT_GT(steps, 35u);
+  std::sort(latency_us.begin(), latency_us.end());
+  const auto pct = [&](double q) { return latency_us.empty() ? 0.0 : latency_us[static_cast<std::size_t>(q * (latency_us.size() - 1))]; };
+  std::printf("[ measured ] realtime stack: %.1f s simulated in %.1f s, %u steps, command rate %.0f Hz, "
+              "sensor->command latency p50 %.0f us p99 %.0f us max %.0f us\n",
+              sim_time, wall, steps, commands_seen / wall, pct(0.5), pct(0.99), pct(1.0));
+  EXPECT_EQ(plant.stop(), 0);
+  EXPECT_EQ(mpc.stop(), 0);
+  EXPECT_EQ(planner.stop(), 0);
+  EXPECT_EQ(est.stop(), 0);
+  EXPECT_NE(plant.log().find("impact: step 30"), std::string::npos);
 }
