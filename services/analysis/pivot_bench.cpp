@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     struct Row { const char* name; const Series* s; const char* unit; };
     const Row rows[] = {{"ode_step_us", &ode, "us"}, {"estimator_us", &est, "us"}, {"planner_us", &plan, "us"},
                         {"mpc_tick_us", &tick, "us"}, {"qp_us", &qp_used, "us"}, {"qp_closed_form_us", &qp_closed, "us"},
-                        {"qp_ipopt_us", &qp_ipopt, "us"}, {"qp_ipopt_iterations", &it_ipopt, ""},
+                        {"qp_bounded_us", &qp_ipopt, "us"}, {"qp_bounded_iterations", &it_ipopt, ""},
                         {"qp_dense_ipopt_us", &qp_dense, "us"}, {"qp_dense_ipopt_iterations", &it_dense, ""},
                         {"qp_horizon_N", &horizon, ""}};
     std::printf("%-28s %10s %10s %10s %8s\n", "figure", "p50", "p99", "max", "count");
