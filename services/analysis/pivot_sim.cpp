@@ -20,43 +20,6 @@ void usage() {
                "  --estimator feeds the controller from the state estimator on the plant's sensors.\n";
 }
 
-void write_recording_header(std::ofstream& f) {
-  f << "t,step,stance";
-  for (int i = 1; i <= 8; ++i) f << ",q" << i;
-  for (int i = 1; i <= 8; ++i) f << ",qd" << i;
-  f << ",xc,yc,zc,xc_dot,yc_dot,zc_dot,Lx,Ly,Lz,Fx,Fy,Fz";
-  for (int i = 1; i <= 6; ++i) f << ",u" << i;
-  for (int i = 1; i <= 6; ++i) f << ",y" << i;
-  f << ",T,xL,yL,yc_star,zc_dot_target,qp_solved,qp_ms,qp_status,qp_N,qp_slack";
-  const char* pts[kFigurePoints] = {"stance_foot", "stance_knee", "stance_hip", "swing_hip", "swing_knee", "swing_foot", "torso_top", "com"};
-  for (const char* p : pts) f << ',' << p << "_x," << p << "_y," << p << "_z";
-  f << '\n';
-}
-
-void write_recording_row(std::ofstream& f, const TickRecord& r) {
-  char buf[64];
-  auto put = [&](double v) {
-    std::snprintf(buf, sizeof buf, ",%.7g", v);
-    f << buf;
-  };
-  std::snprintf(buf, sizeof buf, "%.4f,%u,%d", r.t, r.step, r.stance == Leg::Right ? 0 : 1);
-  f << buf;
-  for (int i = 0; i < 8; ++i) put(r.state.q(i));
-  for (int i = 0; i < 8; ++i) put(r.state.qd(i));
-  for (int i = 0; i < 3; ++i) put(r.com(i));
-  for (int i = 0; i < 3; ++i) put(r.com_vel(i));
-  for (int i = 0; i < 3; ++i) put(r.L(i));
-  for (int i = 0; i < 3; ++i) put(r.pivot_force(i));
-  for (int i = 0; i < 6; ++i) put(r.u(i));
-  for (int i = 0; i < 6; ++i) put(r.control.outputs.y(i));
-  const GaitPlan& p = r.control.plan;
-  put(p.T); put(p.xL_minus); put(p.yL_minus); put(p.yc_star); put(p.zc_dot_target);
-  put(r.control.solved); put(r.control.solved ? r.control.mpc.solve_time_us * 1e-3 : 0);
-  put(static_cast<int>(r.control.mpc.status)); put(r.control.mpc.horizon); put(r.control.mpc.slack);
-  for (const auto& pt : r.figure) { put(pt.x()); put(pt.y()); put(pt.z()); }
-  f << '\n';
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -139,7 +102,7 @@ int main(int argc, char** argv) {
       if (ev.fell) std::printf("FELL at t = %.3f s: %s\n", sim.plant().time(), sim.plant().fall_reason().c_str());
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    const std::string summary = stats.summary_json(sim.plant(), wall, ",\n  \"initial_state\": \"" + initial + "\",\n  \"seed\": " + std::to_string(seed) +
+    const std::string summary = stats.summary_json(outcome_of(sim.plant()), wall, ",\n  \"initial_state\": \"" + initial + "\",\n  \"seed\": " + std::to_string(seed) +
                                                                              ",\n  \"qp_rate_hz\": " + std::to_string(1.0 / (setup.controller.qp_period_ticks * setup.controller.tick_s)));
     std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
     std::ofstream sf(std::filesystem::path(out) / "steps.csv");

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   const dds::ServiceArgs args = dds::parse_service_args(argc, argv, "pivot_estimator", resolve_config("estimator.yaml"));
   dds::install_stop_handlers();
   try {
-    const YamlReader cfg = YamlReader::from_file(args.config);
+    const YamlReader cfg = YamlReader::from_file(resolve_config(args.config));
     const EstimatorConfig ec = load_estimator(cfg);
     int domain = 0;
     double status_period = 0.5;

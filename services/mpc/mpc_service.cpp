@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   const dds::ServiceArgs args = dds::parse_service_args(argc, argv, "pivot_mpc", resolve_config("mpc.yaml"));
   dds::install_stop_handlers();
   try {
-    const YamlReader cfg = YamlReader::from_file(args.config);
+    const YamlReader cfg = YamlReader::from_file(resolve_config(args.config));
     cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain", "async_qp"});
     int domain = 0;
     double status_period = 0.5;

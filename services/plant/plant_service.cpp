@@ -419,7 +419,7 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--config") config = value();
+      if (a == "--config") config = resolve_config(value());
       else if (a == "--domain") domain = std::stoi(value());
       else if (a == "--clock") clock = value();
       else if (a == "--initial") initial = value();

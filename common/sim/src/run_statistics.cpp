@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <cstdio>
+#include <ostream>
 #include <sstream>
 
 namespace pivot {
@@ -34,15 +36,23 @@ void RunStatistics::add_tick(const TickRecord& r) {
   t_end_ = r.t;
 }
 
+RunOutcome outcome_of(const OdePlant& plant) {
+  return {plant.step_index(), plant.time(), plant.fallen(), plant.fall_reason(), plant.clamped_count()};
+}
+
 void RunStatistics::add_impact(const OdePlant& plant, const BipedModel& model) {
-  const CanonicalState s = plant.state();
+  add_impact(plant.step_index(), plant.time(), plant.state(), plant.frame().origin, model);
+}
+
+void RunStatistics::add_impact(unsigned index, double t, const CanonicalState& s, const Eigen::Vector3d& pivot,
+                               const BipedModel& model) {
   StepRecord st;
-  st.index = plant.step_index();
-  st.t = plant.time();
+  st.index = index;
+  st.t = t;
   const Eigen::Vector3d c = model.com<double>(s.q);
   const Eigen::Vector3d L = model.angular_momentum<double>(s.q, s.qd) / model.total_mass();
   st.xc = c.x(); st.yc = c.y(); st.lx = L.x(); st.ly = L.y();
-  st.pivot = plant.frame().origin;
+  st.pivot = pivot;
   st.max_abs_u = step_max_u_;
   step_max_u_ = 0;
   if (!steps_.empty()) {
@@ -97,15 +107,15 @@ double RunStatistics::mean_speed() const {
   return dt > 0 ? (com_end_ - com_start_).head<2>().norm() / dt : 0;
 }
 
-std::string RunStatistics::summary_json(const OdePlant& plant, double wall_seconds, const std::string& extra) const {
+std::string RunStatistics::summary_json(const RunOutcome& plant, double wall_seconds, const std::string& extra) const {
   std::ostringstream o;
   o.precision(6);
-  const unsigned steps = plant.step_index();
+  const unsigned steps = plant.steps;
   o << "{\n"
     << "  \"steps\": " << steps << ",\n"
-    << "  \"sim_seconds\": " << plant.time() << ",\n"
-    << "  \"fallen\": " << (plant.fallen() ? "true" : "false") << ",\n"
-    << "  \"fall_reason\": \"" << plant.fall_reason() << "\",\n"
+    << "  \"sim_seconds\": " << plant.sim_seconds << ",\n"
+    << "  \"fallen\": " << (plant.fallen ? "true" : "false") << ",\n"
+    << "  \"fall_reason\": \"" << plant.fall_reason << "\",\n"
     << "  \"mean_speed_mps\": " << mean_speed() << ",\n"
     << "  \"max_abs_torque_nm\": " << max_u_ << ",\n"
     << "  \"torque_limit_nm\": " << gait_.u_max << ",\n"
@@ -124,10 +134,60 @@ std::string RunStatistics::summary_json(const OdePlant& plant, double wall_secon
     << "  \"qp_solve_ms_p99\": " << qp_percentile_ms(99) << ",\n"
     << "  \"qp_solve_ms_max\": " << qp_percentile_ms(100) << ",\n"
     << "  \"qp_slack_max\": " << slack_max_ << ",\n"
-    << "  \"clamped_commands\": " << plant.clamped_count() << ",\n"
-    << "  \"real_time_factor\": " << (wall_seconds > 0 ? plant.time() / wall_seconds : 0) << extra << "\n"
+    << "  \"clamped_commands\": " << plant.clamped_commands << ",\n"
+    << "  \"real_time_factor\": " << (wall_seconds > 0 ? plant.sim_seconds / wall_seconds : 0) << extra << "\n"
     << "}\n";
   return o.str();
+}
+
+void write_recording_header(std::ostream& f) {
+  f << "t,step,stance";
+  for (int i = 1; i <= 8; ++i) f << ",q" << i;
+  for (int i = 1; i <= 8; ++i) f << ",qd" << i;
+  f << ",xc,yc,zc,xc_dot,yc_dot,zc_dot,Lx,Ly,Lz,Fx,Fy,Fz";
+  for (int i = 1; i <= 6; ++i) f << ",u" << i;
+  for (int i = 1; i <= 6; ++i) f << ",y" << i;
+  f << ",T,xL,yL,yc_star,zc_dot_target,qp_solved,qp_ms,qp_status,qp_N,qp_slack";
+  const char* pts[kFigurePoints] = {"stance_foot", "stance_knee", "stance_hip", "swing_hip", "swing_knee", "swing_foot", "torso_top", "com"};
+  for (const char* p : pts) f << ',' << p << "_x," << p << "_y," << p << "_z";
+  f << '\n';
+}
+
+void write_recording_row(std::ostream& f, const TickRecord& r) {
+  char buf[64];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.7g", v);
+    f << buf;
+  };
+  std::snprintf(buf, sizeof buf, "%.4f,%u,%d", r.t, r.step, r.stance == Leg::Right ? 0 : 1);
+  f << buf;
+  for (int i = 0; i < 8; ++i) put(r.state.q(i));
+  for (int i = 0; i < 8; ++i) put(r.state.qd(i));
+  for (int i = 0; i < 3; ++i) put(r.com(i));
+  for (int i = 0; i < 3; ++i) put(r.com_vel(i));
+  for (int i = 0; i < 3; ++i) put(r.L(i));
+  for (int i = 0; i < 3; ++i) put(r.pivot_force(i));
+  for (int i = 0; i < 6; ++i) put(r.u(i));
+  for (int i = 0; i < 6; ++i) put(r.control.outputs.y(i));
+  const GaitPlan& p = r.control.plan;
+  put(p.T); put(p.xL_minus); put(p.yL_minus); put(p.yc_star); put(p.zc_dot_target);
+  put(r.control.solved); put(r.control.solved ? r.control.mpc.solve_time_us * 1e-3 : 0);
+  put(static_cast<int>(r.control.mpc.status)); put(r.control.mpc.horizon); put(r.control.mpc.slack);
+  for (const auto& pt : r.figure) { put(pt.x()); put(pt.y()); put(pt.z()); }
+  f << '\n';
+}
+
+std::array<Eigen::Vector3d, kFigurePoints> figure_points(const BipedModel& model, const StanceFrame& f, const Eigen::VectorXd& q) {
+  const ChainPose<double> p = model.pose<double>(q);
+  const RobotParameters& rp = model.params();
+  const Eigen::Vector3d pts[kFigurePoints] = {
+      Eigen::Vector3d::Zero(), p.origin[2], p.origin[3], p.origin[5], p.origin[7],
+      chain_point(p, 7, model.swing_foot_local()),
+      p.origin[4] + p.R[4] * Eigen::Vector3d(0, rp.hip_half_width, rp.torso_com_height + rp.torso_box.z() / 2),
+      model.com<double>(q)};
+  std::array<Eigen::Vector3d, kFigurePoints> out;
+  for (int i = 0; i < kFigurePoints; ++i) out[i] = f.point_to_world(pts[i]);
+  return out;
 }
 
 }  // namespace pivot

@@ -1,5 +1,7 @@
 #include "pivot/sim/walking_simulation.hpp"
 
+#include "pivot/sim/run_statistics.hpp"
+
 namespace pivot {
 
 WalkingSimulation::WalkingSimulation(const BipedModel& model, const PlantConfig& plant, const ControllerConfig& controller)
@@ -43,14 +45,7 @@ StepEvents WalkingSimulation::tick() {
   r.pivot_force = f.vector_from_world(plant_.pivot_force());
   r.control = controller_->update(r.t, step, used.q, used.qd);
   r.u = r.control.u;
-  // Stick figure in the world.
-  const ChainPose<double> p = model_.pose<double>(q);
-  const RobotParameters& rp = model_.params();
-  const Eigen::Vector3d pts[kFigurePoints] = {
-      Eigen::Vector3d::Zero(), p.origin[2], p.origin[3], p.origin[5], p.origin[7],
-      chain_point(p, 7, model_.swing_foot_local()),
-      p.origin[4] + p.R[4] * Eigen::Vector3d(0, rp.hip_half_width, rp.torso_com_height + rp.torso_box.z() / 2), r.com};
-  for (int i = 0; i < kFigurePoints; ++i) r.figure[i] = f.point_to_world(pts[i]);
+  r.figure = figure_points(model_, f, q);
   const StepEvents ev = plant_.step(physical_from_actuated(r.u, stance));
   if (on_tick) on_tick(r);
   return ev;

@@ -6,6 +6,8 @@
 
 #include "pivot/sim/walking_simulation.hpp"
 
+#include <iosfwd>
+
 namespace pivot {
 
 struct StepRecord {
@@ -19,14 +21,25 @@ struct StepRecord {
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();  // world
 };
 
+// How a run ended (from the plant in one process, or from GroundTruth over DDS).
+struct RunOutcome {
+  unsigned steps = 0;
+  double sim_seconds = 0;
+  bool fallen = false;
+  std::string fall_reason;
+  std::uint64_t clamped_commands = 0;
+};
+RunOutcome outcome_of(const OdePlant& plant);
+
 class RunStatistics {
  public:
   RunStatistics(const GaitParameters& gait, double friction_coefficient);
   void add_tick(const TickRecord& r);
   void add_impact(const OdePlant& plant, const BipedModel& model);
+  void add_impact(unsigned index, double t, const CanonicalState& s, const Eigen::Vector3d& pivot, const BipedModel& model);
   const std::vector<StepRecord>& steps() const { return steps_; }
   // summary.json; wall_seconds for the real-time factor.
-  std::string summary_json(const OdePlant& plant, double wall_seconds, const std::string& extra = "") const;
+  std::string summary_json(const RunOutcome& run, double wall_seconds, const std::string& extra = "") const;
   double qp_percentile_ms(double p) const;
   double max_abs_torque() const { return max_u_; }
   double min_normal_force() const { return min_fn_; }
@@ -48,5 +61,11 @@ class RunStatistics {
   double t_start_ = 0, t_end_ = 0;
   bool have_start_ = false;
 };
+
+// recording.csv: one row per tick (pivot sim, pivot walk; read by pivot plot).
+void write_recording_header(std::ostream& f);
+void write_recording_row(std::ostream& f, const TickRecord& r);
+// Stick-figure points of a state (world), as in TickRecord::figure.
+std::array<Eigen::Vector3d, kFigurePoints> figure_points(const BipedModel& model, const StanceFrame& f, const Eigen::VectorXd& q);
 
 }  // namespace pivot

@@ -1,0 +1,23 @@
+# The Pivot stack: started in this order, each waited for until its log shows `ready`.
+# ${clock} is replaced by `pivot up --clock`; services with `role: plant` are left out by
+# `pivot up --plant none` (an external plant, e.g. a hardware driver, is expected then).
+restart:
+  policy: on-failure        # always | on-failure | never
+  max_restarts: 5           # per service, then the supervisor gives up and stops the stack
+  backoff_s: 0.5            # delay before a restart, doubled after each one
+  backoff_max_s: 8.0
+ready_timeout_s: 15
+services:
+  - name: estimator
+    command: [pivot_estimator, --config, estimator.yaml]
+    ready: "running on domain"
+  - name: planner
+    command: [pivot_planner, --config, planner.yaml]
+    ready: "running on domain"
+  - name: mpc
+    command: [pivot_mpc, --config, mpc.yaml]
+    ready: "running on domain"
+  - name: plant
+    role: plant
+    command: [pivot_plant, --clock, "${clock}"]
+    ready: "running:"

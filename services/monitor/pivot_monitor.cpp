@@ -1,0 +1,195 @@
+// pivot_monitor: watches a running stack over DDS (GroundTruth, GaitReference, MpcDiagnostics,
+// SensorState/JointCommand for latency, ServiceStatus), prints one line per step and writes the
+// run folder: summary.json, steps.csv, recording.csv (the format of pivot sim, for pivot plot).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "GaitReference.h"
+#include "GroundTruth.h"
+#include "JointCommand.h"
+#include "MpcDiagnostics.h"
+#include "SensorState.h"
+#include "ServiceStatus.h"
+#include "pivot/config/load.hpp"
+#include "pivot/dds/service.hpp"
+#include "pivot/log.hpp"
+#include "pivot/sim/run_statistics.hpp"
+
+using namespace pivot;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p / 100 * (v.size() - 1) + 0.5))];
+}
+Eigen::Vector3d vec(const pivot_msg_Vector3& v) { return {v.x, v.y, v.z}; }
+// Restarts counted by the supervisor (pivot up writes them to $PIVOT_SUPERVISOR_STATUS).
+std::string supervisor_restarts() {
+  const char* path = std::getenv("PIVOT_SUPERVISOR_STATUS");
+  if (!path) return "null";
+  std::ifstream f(path);
+  std::string key, value;
+  while (f >> key >> value)
+    if (key == "restarts") return value;
+  return "null";
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  log::service_name() = "monitor";
+  std::string out = "run/walk";
+  double seconds = 30, timeout = 60;
+  int domain = dds::domain_from_env(0);
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out" && i + 1 < argc) out = argv[++i];
+    else if (a == "--seconds" && i + 1 < argc) seconds = std::stod(argv[++i]);
+    else if (a == "--timeout" && i + 1 < argc) timeout = std::stod(argv[++i]);
+    else if (a == "--domain" && i + 1 < argc) domain = std::stoi(argv[++i]);
+    else { std::cerr << "usage: pivot_monitor [--out DIR] [--seconds S] [--timeout S] [--domain N]\n"; return 2; }
+  }
+  dds::install_stop_handlers();
+  try {
+    const BipedModel model(load_robot_parameters(resolve_config("robot.yaml")));
+    const ControllerConfig cc = load_controller_config(resolve_config("controller.yaml"));
+    dds::Participant p(domain);
+    dds::Topic t_truth(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+    dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
+    dds::Topic t_diag(p, &pivot_msg_MpcDiagnostics_desc, "MpcDiagnostics", dds::qos::stream());
+    dds::Topic t_sensor(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
+    dds::Topic t_cmd(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+    dds::Topic t_status(p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
+    dds::Reader<pivot_msg_GroundTruth> truth(p, t_truth, dds::qos::stream_history(4096));
+    dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(4096));
+    dds::Reader<pivot_msg_MpcDiagnostics> diags(p, t_diag, dds::qos::stream_history(4096));
+    dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(4096));
+    dds::Reader<pivot_msg_JointCommand> cmds(p, t_cmd, dds::qos::stream_history(4096));
+    dds::Reader<pivot_msg_ServiceStatus> status(p, t_status, dds::qos::status());
+    dds::WaitSet ws(p);
+    ws.attach(truth);
+    ws.attach(sensors);
+    ws.attach(cmds);
+    std::filesystem::create_directories(out);
+    std::ofstream rec(std::filesystem::path(out) / "recording.csv");
+    write_recording_header(rec);
+    RunStatistics stats(cc.gait, 0.7);
+    std::map<std::uint64_t, pivot_msg_GaitReference> ref_by_seq;
+    std::map<std::uint64_t, pivot_msg_MpcDiagnostics> diag_by_seq;
+    std::map<std::uint64_t, Clock::time_point> sensor_seen;
+    std::vector<double> latency, step_latency, step_qp;
+    std::uint64_t commands = 0, deadline_misses = 0;
+    RunOutcome outcome;
+    unsigned step = 0;
+    bool started = false;
+    Clock::time_point first_command{}, last_command{};
+    const auto t0 = Clock::now();
+    std::printf("pivot walk: %5s %8s %9s %8s %8s %8s %9s %10s\n", "step", "t [s]", "speed m/s", "x_c+[m]", "L_y/m", "max|u|",
+                "QP ms p50", "DDS us p50");
+    while (!dds::stop_requested() && outcome.sim_seconds < seconds && !outcome.fallen) {
+      if (Clock::now() - t0 > std::chrono::duration<double>(timeout) && !started) {
+        log::error("no GroundTruth after ", timeout, " s: is the stack up (pivot up) on domain ", domain, "?");
+        return 1;
+      }
+      ws.wait(std::chrono::milliseconds(50));
+      while (auto s = sensors.take()) sensor_seen[s->seq] = Clock::now();
+      while (auto c = cmds.take()) {
+        const auto now = Clock::now();
+        if (!commands++) first_command = now;
+        last_command = now;
+        const auto it = sensor_seen.find(c->sensor_seq);
+        if (it != sensor_seen.end()) {
+          const double us = std::chrono::duration<double, std::micro>(now - it->second).count();
+          latency.push_back(us);
+          step_latency.push_back(us);
+        }
+      }
+      while (sensor_seen.size() > 5000) sensor_seen.erase(sensor_seen.begin());
+      while (auto r = refs.take()) ref_by_seq[r->sensor_seq] = *r;
+      while (auto d = diags.take()) {
+        step_qp.push_back(d->solve_time_us * 1e-3);
+        diag_by_seq[d->sensor_seq] = *d;
+      }
+      while (auto st = status.take())
+        if (std::string(st->name) == "plant") deadline_misses = st->deadline_misses;
+      while (auto g = truth.take()) {
+        started = true;
+        TickRecord r;
+        r.t = g->sim_time;
+        r.step = g->step_index;
+        r.stance = g->stance == pivot_msg_LEG_RIGHT ? Leg::Right : Leg::Left;
+        for (int i = 0; i < kNumQ; ++i) { r.state.q(i) = g->q[i]; r.state.qd(i) = g->qd[i]; }
+        r.com = vec(g->com_stance);
+        r.com_vel = vec(g->com_velocity_stance);
+        r.L = vec(g->angular_momentum);
+        r.pivot_force = vec(g->pivot_force);
+        JointVector phys;
+        for (int i = 0; i < 6; ++i) phys(i) = g->applied_torque[i];
+        r.u = actuated_from_physical(phys, r.stance);
+        const auto ref = ref_by_seq.find(g->seq);
+        if (ref != ref_by_seq.end()) {
+          r.control.plan.T = ref->second.time_to_impact;
+          r.control.plan.xL_minus = ref->second.xL_minus;
+          r.control.plan.yL_minus = ref->second.yL_minus;
+          r.control.plan.yc_star = ref->second.yc_star;
+          r.control.plan.zc_dot_target = ref->second.zc_dot_target;
+        }
+        while (!ref_by_seq.empty() && ref_by_seq.begin()->first + 100 < g->seq) ref_by_seq.erase(ref_by_seq.begin());
+        const auto diag = diag_by_seq.find(g->seq);
+        if (diag != diag_by_seq.end()) {  // the QP solved on this sample
+          r.control.solved = true;
+          r.control.mpc.solve_time_us = diag->second.solve_time_us;
+          r.control.mpc.slack = diag->second.slack;
+          r.control.mpc.status = static_cast<MpcStatus>(static_cast<int>(diag->second.status));
+          r.control.mpc.horizon = static_cast<int>(diag->second.horizon);
+        }
+        while (!diag_by_seq.empty() && diag_by_seq.begin()->first + 100 < g->seq) diag_by_seq.erase(diag_by_seq.begin());
+        StanceFrame f;
+        f.stance = r.stance;
+        f.origin = vec(g->pivot_position);
+        f.heading = g->stance_heading;
+        r.figure = figure_points(model, f, r.state.q);
+        stats.add_tick(r);
+        write_recording_row(rec, r);
+        outcome = {g->step_index, g->sim_time, static_cast<bool>(g->fallen), g->fall_reason, g->clamped_commands};
+        if (g->step_index > step) {
+          step = g->step_index;
+          stats.add_impact(step, g->sim_time, r.state, f.origin, model);
+          const StepRecord& s = stats.steps().back();
+          std::printf("pivot walk: %5u %8.2f %9.3f %8.3f %8.3f %8.1f %9.3f %10.0f\n", s.index, s.t, stats.mean_speed(), s.xc, s.ly,
+                      s.max_abs_u, percentile(step_qp, 50), percentile(step_latency, 50));
+          std::fflush(stdout);
+          step_qp.clear();
+          step_latency.clear();
+        }
+      }
+    }
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double rate = commands > 1 ? (commands - 1) / std::chrono::duration<double>(last_command - first_command).count() : 0;
+    char extra[512];
+    std::snprintf(extra, sizeof extra,
+                  ",\n  \"control_rate_hz\": %.1f,\n  \"latency_us_p50\": %.1f,\n  \"latency_us_p99\": %.1f,\n"
+                  "  \"deadline_misses\": %llu,\n  \"service_restarts\": %s",
+                  rate, percentile(latency, 50), percentile(latency, 99), static_cast<unsigned long long>(deadline_misses),
+                  supervisor_restarts().c_str());
+    const std::string summary = stats.summary_json(outcome, wall, extra);
+    std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
+    std::ofstream sf(std::filesystem::path(out) / "steps.csv");
+    sf << "step,t,xc,yc,lx,ly,period,length,max_abs_u,pivot_x,pivot_y,pivot_z\n";
+    for (const StepRecord& s : stats.steps())
+      sf << s.index << ',' << s.t << ',' << s.xc << ',' << s.yc << ',' << s.lx << ',' << s.ly << ',' << s.period << ','
+         << s.length << ',' << s.max_abs_u << ',' << s.pivot.x() << ',' << s.pivot.y() << ',' << s.pivot.z() << '\n';
+    std::printf("\nsummary (%s/summary.json):\n%s", out.c_str(), summary.c_str());
+    if (outcome.fallen) std::printf("FELL: %s\n", outcome.fall_reason.c_str());
+    return outcome.fallen ? 4 : 0;
+  } catch (const std::exception& e) {
+    log::error("fatal: ", e.what());
+    return 1;
+  }
+}
