@@ -43,3 +43,7 @@ target_link_libraries(stack_test PRIVATE pivot_test_support pivot_walking_sim pi
 target_compile_definitions(stack_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(stack_test pivot_plant pivot_estimator pivot_planner pivot_mpc)
 gtest_discover_tests(stack_test PROPERTIES LABELS "integration;dds;walking" TIMEOUT 600)
+
+# The supervisor (pivot up): bad launch files, restarts, clean stop.
+add_test(NAME Supervisor.LaunchRestartStop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_test.sh)
+set_tests_properties(Supervisor.LaunchRestartStop PROPERTIES LABELS "integration;supervisor" TIMEOUT 120)

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Supervisor (pivot up): a bad launch file is refused with a clear error; a killed service is
+# restarted; SIGTERM stops everything and leaves no process behind. Bounded in time.
+set -u
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+UP="/usr/bin/python3 $ROOT/deploy/tools/pivot_up.py"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; [ -n "${sup:-}" ] && kill -TERM "$sup" 2>/dev/null; exit 1; }
+
+# 1. Bad launch files.
+printf 'services: []\n' > "$tmp/empty.yaml"
+out=$($UP --launch "$tmp/empty.yaml" 2>&1); rc=$?
+[ $rc -eq 3 ] && grep -q "non-empty 'services'" <<<"$out" || fail "empty launch file: rc $rc: $out"
+printf 'services:\n  - name: x\n    command: [no_such_binary]\n' > "$tmp/missing.yaml"
+out=$($UP --launch "$tmp/missing.yaml" 2>&1); rc=$?
+[ $rc -eq 3 ] && grep -q "no_such_binary not found" <<<"$out" || fail "missing binary: rc $rc: $out"
+printf 'services: [\n' > "$tmp/broken.yaml"
+out=$($UP --launch "$tmp/broken.yaml" 2>&1); rc=$?
+[ $rc -eq 3 ] && grep -q "YAML error" <<<"$out" || fail "broken YAML: rc $rc: $out"
+echo "ok: bad launch files are refused"
+
+# 2. A bad service config: the service exits at once, restarts are bounded, the error is shown.
+printf 'restart: {policy: on-failure, max_restarts: 1, backoff_s: 0.1}\nready_timeout_s: 5\nservices:\n  - name: mpc\n    command: [pivot_mpc, --config, %s/bad_mpc.yaml]\n    ready: "running on domain"\n' "$tmp" > "$tmp/badcfg.yaml"
+printf 'reference_timeout_s: -1\n' > "$tmp/bad_mpc.yaml"
+out=$($UP --launch "$tmp/badcfg.yaml" --domain 151 --quiet --log-dir "$tmp/logs_bad" 2>&1); rc=$?
+[ $rc -ne 0 ] && grep -q "reference_timeout_s' must be > 0" <<<"$out" || fail "bad service config: rc $rc: $out"
+echo "ok: a bad service config gives a clear error"
+
+# 3. Restart and clean stop (no plant: estimator, planner, mpc).
+$UP --plant none --domain 150 --quiet --log-dir "$tmp/logs" > "$tmp/up.log" 2>&1 &
+sup=$!
+for _ in $(seq 100); do grep -q "mpc ready" "$tmp/up.log" && break; sleep 0.1; done
+grep -q "mpc ready" "$tmp/up.log" || fail "stack did not come up: $(cat "$tmp/up.log")"
+grep -q "waiting for an external plant" "$tmp/up.log" || fail "--plant none did not say it waits for a plant"
+mpc_pid=$(awk '$1=="mpc"{print $3}' "$tmp/logs/supervisor.status")
+[ -n "$mpc_pid" ] || fail "no mpc pid in the status file"
+kill -KILL "$mpc_pid"
+for _ in $(seq 100); do grep -q "restarted mpc" "$tmp/up.log" && break; sleep 0.1; done
+grep -q "restarted mpc" "$tmp/up.log" || fail "mpc was not restarted: $(cat "$tmp/up.log")"
+grep -q "^restarts 1" "$tmp/logs/supervisor.status" || fail "restart not counted: $(cat "$tmp/logs/supervisor.status")"
+echo "ok: a killed service is restarted and counted"
+children=$(awk 'NF==5{print $3}' "$tmp/logs/supervisor.status")
+kill -TERM "$sup"
+for _ in $(seq 100); do kill -0 "$sup" 2>/dev/null || break; sleep 0.1; done
+kill -0 "$sup" 2>/dev/null && fail "supervisor did not stop on SIGTERM"
+for pid in $children; do
+  kill -0 "$pid" 2>/dev/null && fail "process $pid left behind after the supervisor stopped"
+done
+grep -q "stopped" "$tmp/up.log" || fail "no stop message"
+echo "ok: SIGTERM stops everything, no orphan processes"
+echo "3 passed, 0 failed"
