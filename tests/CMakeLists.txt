@@ -40,7 +40,7 @@ gtest_discover_tests(estimator_test PROPERTIES LABELS "unit;estimator" TIMEOUT 3
 # The distributed stack over DDS (separate processes).
 add_executable(stack_test stack_test.cpp)
 target_link_libraries(stack_test PRIVATE pivot_test_support pivot_walking_sim pivot_dds)
-target_compile_definitions(stack_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+target_compile_definitions(stack_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" PIVOT_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 add_dependencies(stack_test pivot_plant pivot_estimator pivot_planner pivot_mpc)
 gtest_discover_tests(stack_test PROPERTIES LABELS "integration;dds;walking" TIMEOUT 600)
 

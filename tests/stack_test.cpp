@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <sstream>
 
 #include "GroundTruth.h"
 #include "JointCommand.h"
+#include "RobotState.h"
 #include "SensorState.h"
 #include "pivot/dds/dds.hpp"
 #include "pivot/sim/walking_simulation.hpp"
@@ -171,4 +173,62 @@ TEST(Stack, RealtimeWalksTwentySeconds) {
   EXPECT_EQ(planner.stop(), 0);
   EXPECT_EQ(est.stop(), 0);
   EXPECT_NE(plant.log().find("impact: step 30"), std::string::npos);
+}
+
+TEST(Stack, LockstepWithSensorNoise) {
+  // Plant with encoder quantisation, encoder-rate, gyro and accelerometer noise and gyro bias;
+  // the estimator service filters qd. RMS errors of RobotState against GroundTruth by sample.
+  constexpr int kDomain = 142;
+  constexpr unsigned kSteps = 30;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Topic tr(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+  dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
+  dds::Reader<pivot_msg_RobotState> states(p, tr, dds::qos::stream_history(4096));
+  test::ChildProcess est({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d, "--config", PIVOT_TEST_CONFIG_DIR "/estimator_noise.yaml"},
+                         log_path("noise_estimator.log"));
+  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("noise_planner.log"));
+  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("noise_mpc.log"));
+  std::this_thread::sleep_for(500ms);
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--config",
+                            PIVOT_TEST_CONFIG_DIR "/plant_noise.yaml"},
+                           log_path("noise_plant.log"));
+  std::map<std::uint64_t, pivot_msg_GroundTruth> gt;
+  Eigen::VectorXd se_q = Eigen::VectorXd::Zero(kNumQ), se_qd = Eigen::VectorXd::Zero(kNumQ);
+  int n = 0, stance_mismatch = 0;
+  unsigned step = 0;
+  bool fallen = false;
+  const auto deadline = std::chrono::steady_clock::now() + 200s;
+  while (step < kSteps && !fallen && std::chrono::steady_clock::now() < deadline) {
+    truth.wait(50ms);
+    while (auto g = truth.take()) {
+      gt[g->seq] = *g;
+      step = std::max(step, g->step_index);
+      fallen = fallen || g->fallen;
+    }
+    while (auto s = states.take()) {
+      const auto it = gt.find(s->sensor_seq);
+      if (it == gt.end()) continue;
+      if (s->stance != it->second.stance) { ++stance_mismatch; continue; }
+      for (int i = 0; i < kNumQ; ++i) {
+        se_q(i) += std::pow(s->q[i] - it->second.q[i], 2);
+        se_qd(i) += std::pow(s->qd[i] - it->second.qd[i], 2);
+      }
+      ++n;
+    }
+    while (gt.size() > 2000) gt.erase(gt.begin());
+  }
+  ASSERT_FALSE(fallen) << plant.log();
+  ASSERT_GE(step, kSteps) << plant.log();
+  EXPECT_EQ(stance_mismatch, 0);
+  ASSERT_GT(n, 1000);
+  const Eigen::VectorXd rms_q = (se_q / n).cwiseSqrt(), rms_qd = (se_qd / n).cwiseSqrt();
+  std::ostringstream o;
+  o << "q [rad] " << rms_q.transpose() << "\n  qd [rad/s] " << rms_qd.transpose();
+  std::printf("[ measured ] lockstep stack with sensor noise, %u steps, RobotState vs GroundTruth RMS over %d samples:\n  %s\n",
+              step, n, o.str().c_str());
+  EXPECT_LT(rms_q.maxCoeff(), 1e-4);
+  EXPECT_LT(rms_qd.maxCoeff(), 0.05);
+  EXPECT_EQ(plant.stop(), 0);
 }
