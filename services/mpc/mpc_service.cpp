@@ -91,7 +91,8 @@ int main(int argc, char** argv) {
     std::map<std::uint64_t, pivot_msg_RobotState> pending;   // states waiting for their reference
     std::map<std::uint64_t, pivot_msg_GaitReference> references;
     std::map<std::uint64_t, Clock::time_point> arrival;
-    std::uint64_t command_seq = 0;
+    std::uint64_t command_seq = 0, last_answered = 0;
+    bool answered_any = false;
     bool degraded = false;
     log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand");
 
@@ -126,6 +127,11 @@ int main(int argc, char** argv) {
       inputs.wait(std::chrono::milliseconds(5));
       while (auto s = states.take()) {
         ++counters.messages_in;
+        if (answered_any && s->sensor_seq <= last_answered) {  // older than what we answered: stale
+          ++counters.rejected;
+          status.set_error("stale RobotState " + std::to_string(s->sensor_seq) + " (answered " + std::to_string(last_answered) + ")");
+          continue;
+        }
         pending[s->sensor_seq] = *s;
         arrival[s->sensor_seq] = Clock::now();
       }
@@ -170,6 +176,8 @@ int main(int argc, char** argv) {
           }
           ++counters.loops;
         }
+        last_answered = s.sensor_seq;
+        answered_any = true;
         arrival.erase(s.sensor_seq);
         references.erase(s.sensor_seq);
         it = pending.erase(it);
