@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
       status_period = s.number("status_period_s", status_period);
       name = s.text("name", name);
     }
-    const double reference_timeout = cfg.number("reference_timeout_s", 0.05);
+    const double reference_timeout = cfg.number("reference_timeout_s", 0.5);
     const double damping_gain = cfg.number("damping_gain", 10.0);
     if (reference_timeout <= 0) cfg.fail("reference_timeout_s", "must be > 0");
     domain = dds::domain_from_env(args.domain.value_or(domain));
@@ -182,10 +182,10 @@ int main(int argc, char** argv) {
         references.erase(s.sensor_seq);
         it = pending.erase(it);
       }
-      // Drop references that no state will claim (older than the oldest pending state).
-      const std::uint64_t oldest = pending.empty() ? UINT64_MAX : pending.begin()->first;
-      for (auto it = references.begin(); it != references.end() && it->first < oldest && pending.empty();) it = references.erase(it);
-      while (references.size() > 64) references.erase(references.begin());
+      // Drop references no state can claim any more: for samples already answered. (A reference
+      // may arrive before its state: the planner can be faster than our own RobotState delivery.)
+      while (answered_any && !references.empty() && references.begin()->first <= last_answered) references.erase(references.begin());
+      while (references.size() > 256) references.erase(references.begin());
     }
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
     log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping)");
