@@ -81,7 +81,6 @@ int main(int argc, char** argv) {
     write_recording_header(rec);
     RunStatistics stats(cc.gait, 0.7);
     std::map<std::uint64_t, pivot_msg_GaitReference> ref_by_seq;
-    std::map<std::uint64_t, pivot_msg_MpcDiagnostics> diag_by_seq;
     std::map<std::uint64_t, Clock::time_point> sensor_seen;
     std::vector<double> latency, step_latency, step_qp;
     std::uint64_t commands = 0, deadline_misses = 0;
@@ -114,7 +113,7 @@ int main(int argc, char** argv) {
       while (auto r = refs.take()) ref_by_seq[r->sensor_seq] = *r;
       while (auto d = diags.take()) {
         step_qp.push_back(d->solve_time_us * 1e-3);
-        diag_by_seq[d->sensor_seq] = *d;
+        stats.add_qp_solve(d->solve_time_us, static_cast<MpcStatus>(static_cast<int>(d->status)), d->slack);
       }
       while (auto st = status.take())
         if (std::string(st->name) == "plant") deadline_misses = st->deadline_misses;
@@ -141,15 +140,6 @@ int main(int argc, char** argv) {
           r.control.plan.zc_dot_target = ref->second.zc_dot_target;
         }
         while (!ref_by_seq.empty() && ref_by_seq.begin()->first + 100 < g->seq) ref_by_seq.erase(ref_by_seq.begin());
-        const auto diag = diag_by_seq.find(g->seq);
-        if (diag != diag_by_seq.end()) {  // the QP solved on this sample
-          r.control.solved = true;
-          r.control.mpc.solve_time_us = diag->second.solve_time_us;
-          r.control.mpc.slack = diag->second.slack;
-          r.control.mpc.status = static_cast<MpcStatus>(static_cast<int>(diag->second.status));
-          r.control.mpc.horizon = static_cast<int>(diag->second.horizon);
-        }
-        while (!diag_by_seq.empty() && diag_by_seq.begin()->first + 100 < g->seq) diag_by_seq.erase(diag_by_seq.begin());
         StanceFrame f;
         f.stance = r.stance;
         f.origin = vec(g->pivot_position);

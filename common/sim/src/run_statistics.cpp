@@ -21,12 +21,7 @@ void RunStatistics::add_tick(const TickRecord& r) {
     min_fn_ = std::min(min_fn_, fn);
     if (fn > 0) max_ratio_ = std::max(max_ratio_, r.pivot_force.head<2>().norm() / fn);
   }
-  if (r.control.solved) {
-    qp_ms_.push_back(r.control.mpc.solve_time_us * 1e-3);
-    if (r.control.mpc.status == MpcStatus::Fallback) ++fallbacks_;
-    else if (r.control.mpc.status != MpcStatus::ClosedForm) ++ipopt_solves_;
-    slack_max_ = std::max(slack_max_, std::abs(r.control.mpc.slack));
-  }
+  if (r.control.solved) add_qp_solve(r.control.mpc.solve_time_us, r.control.mpc.status, r.control.mpc.slack);
   if (!have_start_) {
     com_start_ = r.figure[7];
     t_start_ = r.t;
@@ -38,6 +33,13 @@ void RunStatistics::add_tick(const TickRecord& r) {
 
 RunOutcome outcome_of(const OdePlant& plant) {
   return {plant.step_index(), plant.time(), plant.fallen(), plant.fall_reason(), plant.clamped_count()};
+}
+
+void RunStatistics::add_qp_solve(double solve_time_us, MpcStatus status, double slack) {
+  qp_ms_.push_back(solve_time_us * 1e-3);
+  if (status == MpcStatus::Fallback) ++fallbacks_;
+  else if (status != MpcStatus::ClosedForm) ++bounded_solves_;
+  slack_max_ = std::max(slack_max_, std::abs(slack));
 }
 
 void RunStatistics::add_impact(const OdePlant& plant, const BipedModel& model) {
@@ -128,7 +130,7 @@ std::string RunStatistics::summary_json(const RunOutcome& plant, double wall_sec
     << "  \"postimpact_xc_err_m\": " << postimpact_xc_err(50) << ",\n"
     << "  \"postimpact_Ly_err_rel\": " << postimpact_ly_err_rel(50) << ",\n"
     << "  \"qp_solves\": " << qp_ms_.size() << ",\n"
-    << "  \"qp_ipopt_solves\": " << ipopt_solves_ << ",\n"
+    << "  \"qp_bounded_solves\": " << bounded_solves_ << ",\n"
     << "  \"qp_fallbacks\": " << fallbacks_ << ",\n"
     << "  \"qp_solve_ms_p50\": " << qp_percentile_ms(50) << ",\n"
     << "  \"qp_solve_ms_p99\": " << qp_percentile_ms(99) << ",\n"
