@@ -54,16 +54,10 @@ int main(int argc, char** argv) {
   try {
     const YamlReader cfg = YamlReader::from_file(resolve_config(args.config));
     cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain", "async_qp"});
-    int domain = 0;
-    double status_period = 0.5;
-    std::string name = "mpc";
-    if (cfg.has("service")) {
-      const YamlReader s = cfg.child("service");
-      s.only_keys({"name", "domain", "status_period_s"});
-      domain = static_cast<int>(s.integer("domain", 0));
-      status_period = s.number("status_period_s", status_period);
-      name = s.text("name", name);
-    }
+    const ServiceSection service = load_service_section(cfg, "mpc");
+    int domain = service.domain;
+    const double status_period = service.status_period_s;
+    const std::string name = service.name;
     const double reference_timeout = cfg.number("reference_timeout_s", 0.5);
     const double damping_gain = cfg.number("damping_gain", 10.0);
     if (reference_timeout <= 0) cfg.fail("reference_timeout_s", "must be > 0");

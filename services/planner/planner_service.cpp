@@ -39,14 +39,9 @@ int main(int argc, char** argv) {
   try {
     const YamlReader cfg = YamlReader::from_file(resolve_config(args.config));
     cfg.only_keys({"service", "robot", "controller"});
-    int domain = 0;
-    double status_period = 0.5;
-    if (cfg.has("service")) {
-      const YamlReader s = cfg.child("service");
-      s.only_keys({"name", "domain", "status_period_s"});
-      domain = static_cast<int>(s.integer("domain", 0));
-      status_period = s.number("status_period_s", status_period);
-    }
+    const ServiceSection service = load_service_section(cfg, "planner");
+    int domain = service.domain;
+    const double status_period = service.status_period_s;
     domain = dds::domain_from_env(args.domain.value_or(domain));
     const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
     const ControllerConfig cc = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));

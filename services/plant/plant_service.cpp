@@ -57,15 +57,10 @@ ServiceConfig load_service_config(const std::string& path) {
   r.only_keys({"service", "robot", "initial_states", "initial_state", "clock", "command_timeout_s", "damping_gain",
                "reject_factor", "lockstep_resend_s", "physics"});
   ServiceConfig c;
-  if (r.has("service")) {
-    const YamlReader s = r.child("service");
-    s.only_keys({"name", "domain", "status_period_s"});
-    c.name = s.text("name", c.name);
-    c.domain = static_cast<int>(s.integer("domain", c.domain));
-    c.status_period_s = s.number("status_period_s", c.status_period_s);
-    if (c.status_period_s <= 0) s.fail("status_period_s", "must be > 0");
-    if (c.domain < 0 || c.domain > 232) s.fail("domain", "must be 0..232");
-  }
+  const ServiceSection service = load_service_section(r, c.name);
+  c.name = service.name;
+  c.domain = service.domain;
+  c.status_period_s = service.status_period_s;
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   auto rel = [&](const std::string& p) { return std::filesystem::path(p).is_absolute() ? p : (dir / p).string(); };
   c.robot = rel(r.text("robot", c.robot));
@@ -88,10 +83,6 @@ void usage() {
   std::cerr << "usage: pivot_plant [--config FILE] [--domain N] [--clock realtime|lockstep] [--initial NAME]\n"
                "                   [--max-seconds S] [--noise-seed N]\n"
                "  The ODE plant service. Defaults from deploy/config/plant.yaml.\n";
-}
-
-int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 void fill_vec(pivot_msg_Vector3& v, const Eigen::Vector3d& e) { v.x = e.x(); v.y = e.y(); v.z = e.z(); }

@@ -10,6 +10,14 @@
 
 namespace pivot {
 
+// The `service:` section every service config has (name, DDS domain, heartbeat period).
+struct ServiceSection {
+  std::string name;
+  int domain = 0;
+  double status_period_s = 0.5;
+};
+ServiceSection load_service_section(const YamlReader& config, const std::string& default_name);
+
 RobotParameters load_robot_parameters(const YamlReader& r);
 RobotParameters load_robot_parameters(const std::string& path);
 PlantConfig load_plant_config(const YamlReader& r);
