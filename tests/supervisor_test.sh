@@ -49,4 +49,15 @@ for pid in $children; do
 done
 grep -q "stopped" "$tmp/up.log" || fail "no stop message"
 echo "ok: SIGTERM stops everything, no orphan processes"
-echo "3 passed, 0 failed"
+
+# 4. --plant none: the stack waits; a plant started by hand afterwards is picked up.
+$UP --plant none --domain 152 --quiet --log-dir "$tmp/logs_none" > "$tmp/up_none.log" 2>&1 &
+sup=$!
+for _ in $(seq 100); do grep -q "waiting for an external plant" "$tmp/up_none.log" && break; sleep 0.1; done
+grep -q "waiting for an external plant" "$tmp/up_none.log" || fail "stack did not come up without a plant"
+sleep 1
+PIVOT_DOMAIN=152 timeout 20 "$ROOT/build/bin/pivot_plant" --clock lockstep --max-seconds 4 > "$tmp/plant_by_hand.log" 2>&1
+grep -q "impact: step 3" "$tmp/plant_by_hand.log" || fail "a plant started by hand did not walk with the stack: $(tail -5 "$tmp/plant_by_hand.log")"
+kill -TERM "$sup"; wait "$sup" 2>/dev/null
+echo "ok: --plant none waits, and a plant started afterwards walks"
+echo "4 passed, 0 failed"
