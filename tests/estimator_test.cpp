@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "pivot/plant/ode_plant.hpp"
 #include "pivot/sim/walking_simulation.hpp"
 #include "test_support.hpp"
 

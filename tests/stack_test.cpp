@@ -14,6 +14,7 @@
 #include "RobotState.h"
 #include "SensorState.h"
 #include "pivot/dds/dds.hpp"
+#include "pivot/plant/ode_plant.hpp"
 #include "pivot/sim/walking_simulation.hpp"
 #include "process.hpp"
 #include "test_support.hpp"
@@ -230,5 +231,40 @@ TEST(Stack, LockstepWithSensorNoise) {
               step, n, o.str().c_str());
   EXPECT_LT(rms_q.maxCoeff(), 1e-4);
   EXPECT_LT(rms_qd.maxCoeff(), 0.05);
+  EXPECT_EQ(plant.stop(), 0);
+}
+
+TEST(Stack, LockstepOnTheModelPlant) {
+  // The second plant (the paper's hybrid model: RK4 + impact map) with the stack unchanged.
+  constexpr int kDomain = 143;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
+  test::ChildProcess est({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d}, log_path("model_estimator.log"));
+  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("model_planner.log"));
+  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("model_mpc.log"));
+  std::this_thread::sleep_for(500ms);
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--engine", "model"},
+                           log_path("model_plant.log"));
+  unsigned step = 0;
+  bool fallen = false;
+  double min_fn = 1e9, t_end = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 200s;
+  while (step < 30 && !fallen && std::chrono::steady_clock::now() < deadline) {
+    truth.wait(50ms);
+    while (auto g = truth.take()) {
+      step = std::max(step, g->step_index);
+      fallen = fallen || g->fallen;
+      if (g->seq > 1) min_fn = std::min(min_fn, g->pivot_force.z);
+      t_end = g->sim_time;
+    }
+  }
+  ASSERT_FALSE(fallen) << plant.log();
+  ASSERT_GE(step, 30u) << plant.log();
+  EXPECT_GT(min_fn, 0);
+  EXPECT_NE(plant.log().find("model plant"), std::string::npos);
+  std::printf("[ measured ] stack on the model plant: 30 steps in %.2f s simulated, mean period %.4f s, min F_n %.1f N\n", t_end,
+              t_end / step, min_fn);
   EXPECT_EQ(plant.stop(), 0);
 }

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 
+#include "pivot/plant/ode_plant.hpp"
 #include "pivot/sim/run_statistics.hpp"
 #include "test_support.hpp"
 

@@ -1,6 +1,7 @@
 # The Pivot stack: started in this order, each waited for until its log shows `ready`.
-# ${clock} is replaced by `pivot up --clock`; services with `role: plant` are left out by
-# `pivot up --plant none` (an external plant, e.g. a hardware driver, is expected then).
+# ${clock} is replaced by `pivot up --clock`, ${engine} by `pivot up --plant ode|model`;
+# services with `role: plant` are left out by `pivot up --plant none` (an external plant,
+# e.g. a hardware driver, is expected then).
 restart:
   policy: on-failure        # always | on-failure | never
   max_restarts: 5           # per service, then the supervisor gives up and stops the stack
@@ -19,5 +20,5 @@ services:
     ready: "running on domain"
   - name: plant
     role: plant
-    command: [pivot_plant, --clock, "${clock}"]
+    command: [pivot_plant, --clock, "${clock}", --engine, "${engine}"]
     ready: "running:"

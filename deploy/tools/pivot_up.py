@@ -48,7 +48,8 @@ def load_launch(path, clock, plant):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): 'command' must be a non-empty list")
         if plant == "none" and s.get("role") == "plant":
             continue
-        cmd = [str(c).replace("${clock}", clock) for c in s["command"]]
+        engine = plant if plant in ("ode", "model") else "ode"
+        cmd = [str(c).replace("${clock}", clock).replace("${engine}", engine) for c in s["command"]]
         exe = os.path.join(ROOT, "build", "bin", cmd[0])
         if not os.path.exists(exe):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): {exe} not found (deploy/pivot build)")
@@ -110,7 +111,8 @@ class Service:
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--launch", default=os.path.join(ROOT, "deploy", "launch", "stack.yaml"))
-    ap.add_argument("--plant", default="ode", choices=["ode", "none"])
+    ap.add_argument("--plant", default="ode", choices=["ode", "model", "none"],
+                    help="ode: the ODE plant; model: the paper's hybrid model (RK4 + impact map); none: an external plant")
     ap.add_argument("--clock", default="realtime", choices=["realtime", "lockstep"])
     ap.add_argument("--domain", type=int, default=None)
     ap.add_argument("--log-dir", default=None)

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "pivot/log.hpp"
+#include "pivot/plant/ode_plant.hpp"
 #include "pivot/sim/walking_simulation.hpp"
 #include "run_options.hpp"
 

@@ -32,7 +32,7 @@ CanonicalState unpack(const Eigen::VectorXd& x) {
 // P^period: `period` steps of the walking simulation from a post-impact state.
 class StepMap {
  public:
-  StepMap(const BipedModel& m, const PlantConfig& p, const ControllerConfig& c) : sim_(m, p, c) {}
+  StepMap(const BipedModel& m, const PlantConfig& p, const ControllerConfig& c, PlantEngine e) : sim_(m, p, c, e) {}
   Eigen::VectorXd operator()(const Eigen::VectorXd& x) {
     Eigen::VectorXd y = x;
     for (int k = 0; k < period; ++k) {
@@ -67,7 +67,7 @@ Eigen::MatrixXd jacobian(StepMap& P, const Eigen::VectorXd& x, double delta) {
 
 int main(int argc, char** argv) {
   log::service_name() = "poincare";
-  std::string out, controller = "controller.yaml", plant_cfg = "plant.yaml", initial = "walking";
+  std::string out, controller = "controller.yaml", plant_cfg = "plant.yaml", initial = "walking", engine_name = "ode";
   int iterations = 30, newton = 1;
   double delta = 1e-4;
   for (int i = 1; i < argc; ++i) {
@@ -84,8 +84,9 @@ int main(int argc, char** argv) {
       else if (a == "--controller") controller = value();
       else if (a == "--plant") plant_cfg = value();
       else if (a == "--initial") initial = value();
+      else if (a == "--engine") engine_name = value();
       else if (a == "-h" || a == "--help") {
-        std::cerr << "usage: pivot_poincare [--out DIR] [--iterations N] [--newton N] [--delta D] [--initial NAME]\n";
+        std::cerr << "usage: pivot_poincare [--out DIR] [--iterations N] [--newton N] [--delta D] [--initial NAME] [--engine ode|model]\n";
         return 0;
       } else { std::cerr << "pivot_poincare: unknown argument '" << a << "'\n"; return 2; }
     } catch (const std::logic_error&) {
@@ -99,7 +100,8 @@ int main(int argc, char** argv) {
     const BipedModel model(setup.robot);
     const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
     if (!states.count(initial)) throw ConfigError("unknown initial state '" + initial + "'");
-    StepMap P(model, setup.plant, setup.controller);
+    if (engine_name != "ode" && engine_name != "model") throw ConfigError("--engine must be 'ode' or 'model'");
+    StepMap P(model, setup.plant, setup.controller, engine_name == "model" ? PlantEngine::Model : PlantEngine::Ode);
     Eigen::VectorXd x = pack(states.at(initial).state);
     std::printf("pivot poincare: iterating the step-to-step map %d times from '%s'\n", iterations, initial.c_str());
     for (int k = 0; k < iterations; ++k) {

@@ -14,7 +14,7 @@ namespace {
 
 void usage() {
   std::cerr << "usage: pivot_sim [--steps N | --seconds S] [--initial NAME] [--seed N] [--out DIR]\n"
-               "                 [--controller FILE] [--plant FILE] [--estimator] [--quiet] [--no-recording]\n"
+               "                 [--controller FILE] [--plant FILE] [--engine ode|model] [--estimator] [--quiet] [--no-recording]\n"
                "  Walks the ODE plant with the mechanics-based controller in one process.\n"
                "  --seed N perturbs the initial state (joint velocities +-10 %, torso +-0.03 rad).\n"
                "  --estimator feeds the controller from the state estimator on the plant's sensors.\n";
@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   std::string initial = "walking", out, controller = "controller.yaml", plant_cfg = "plant.yaml";
   long seed = -1;
   bool quiet = false, recording = true, estimator = false;
+  std::string engine_name = "ode";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
       else if (a == "--quiet") quiet = true;
       else if (a == "--no-recording") recording = false;
       else if (a == "--estimator") estimator = true;
+      else if (a == "--engine") engine_name = value();
       else if (a == "-h" || a == "--help") { usage(); return 0; }
       else { std::cerr << "pivot_sim: unknown argument '" << a << "'\n"; usage(); return 2; }
     } catch (const std::logic_error&) {
@@ -73,7 +75,8 @@ int main(int argc, char** argv) {
       rec.open(std::filesystem::path(out) / "recording.csv");
       write_recording_header(rec);
     }
-    WalkingSimulation sim(model, setup.plant, setup.controller);
+    if (engine_name != "ode" && engine_name != "model") throw ConfigError("--engine must be 'ode' or 'model'");
+    WalkingSimulation sim(model, setup.plant, setup.controller, engine_name == "model" ? PlantEngine::Model : PlantEngine::Ode);
     RunStatistics stats(setup.controller.gait, setup.plant.friction_coefficient);
     sim.on_tick = [&](const TickRecord& r) {
       stats.add_tick(r);

@@ -20,7 +20,7 @@
 #include "pivot/config/load.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/log.hpp"
-#include "pivot/plant/ode_plant.hpp"
+#include "pivot/plant/plant.hpp"
 
 namespace {
 
@@ -39,6 +39,7 @@ struct ServiceConfig {
   std::string initial_states = "initial_states.yaml";
   std::string initial_state = "walking";
   ClockMode clock = ClockMode::Realtime;
+  PlantEngine engine = PlantEngine::Ode;
   double command_timeout_s = 0.02;
   double damping_gain = 10.0;
   double reject_factor = 4.0;
@@ -52,10 +53,16 @@ ClockMode parse_clock(const std::string& s) {
   throw ConfigError("clock must be 'realtime' or 'lockstep', got '" + s + "'");
 }
 
+PlantEngine parse_engine(const std::string& s) {
+  if (s == "ode") return PlantEngine::Ode;
+  if (s == "model") return PlantEngine::Model;
+  throw ConfigError("engine must be 'ode' or 'model', got '" + s + "'");
+}
+
 ServiceConfig load_service_config(const std::string& path) {
   const YamlReader r = YamlReader::from_file(path);
-  r.only_keys({"service", "robot", "initial_states", "initial_state", "clock", "command_timeout_s", "damping_gain",
-               "reject_factor", "lockstep_resend_s", "physics"});
+  r.only_keys({"service", "robot", "initial_states", "initial_state", "clock", "engine", "command_timeout_s",
+               "damping_gain", "reject_factor", "lockstep_resend_s", "physics"});
   ServiceConfig c;
   const ServiceSection service = load_service_section(r, c.name);
   c.name = service.name;
@@ -67,6 +74,7 @@ ServiceConfig load_service_config(const std::string& path) {
   c.initial_states = rel(r.text("initial_states", c.initial_states));
   c.initial_state = r.text("initial_state", c.initial_state);
   c.clock = parse_clock(r.text("clock", "realtime"));
+  c.engine = parse_engine(r.text("engine", "ode"));
   c.command_timeout_s = r.number("command_timeout_s", c.command_timeout_s);
   c.damping_gain = r.number("damping_gain", c.damping_gain);
   c.reject_factor = r.number("reject_factor", c.reject_factor);
@@ -81,7 +89,7 @@ ServiceConfig load_service_config(const std::string& path) {
 
 void usage() {
   std::cerr << "usage: pivot_plant [--config FILE] [--domain N] [--clock realtime|lockstep] [--initial NAME]\n"
-               "                   [--max-seconds S] [--noise-seed N]\n"
+               "                   [--engine ode|model] [--max-seconds S] [--noise-seed N]\n"
                "  The ODE plant service. Defaults from deploy/config/plant.yaml.\n";
 }
 
@@ -90,7 +98,8 @@ void fill_vec(pivot_msg_Vector3& v, const Eigen::Vector3d& e) { v.x = e.x(); v.y
 class PlantService {
  public:
   PlantService(const ServiceConfig& cfg, const BipedModel& model, InitialStates states)
-      : cfg_(cfg), model_(model), states_(std::move(states)), plant_(model, cfg.physics), participant_(cfg.domain),
+      : cfg_(cfg), model_(model), states_(std::move(states)), plant_owner_(make_plant(cfg.engine, model, cfg.physics)),
+        plant_(*plant_owner_), participant_(cfg.domain),
         t_sensor_(participant_, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream()),
         t_truth_(participant_, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream()),
         t_command_(participant_, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream()),
@@ -105,7 +114,7 @@ class PlantService {
   }
 
   int run(double max_seconds) {
-    log::info("running: ", clock_ == ClockMode::Realtime ? "realtime" : "lockstep", " clock, ",
+    log::info("running: ", plant_.engine(), " plant, ", clock_ == ClockMode::Realtime ? "realtime" : "lockstep", " clock, ",
               cfg_.physics.physics_rate_hz, " Hz, domain ", cfg_.domain, ", initial state '", current_state_, "'");
     const auto start = Clock::now();
     const auto dt = std::chrono::nanoseconds(static_cast<long long>(1e9 / cfg_.physics.physics_rate_hz));
@@ -370,7 +379,8 @@ class PlantService {
   ServiceConfig cfg_;
   const BipedModel& model_;
   InitialStates states_;
-  OdePlant plant_;
+  std::unique_ptr<Plant> plant_owner_;
+  Plant& plant_;
   dds::Participant participant_;
   dds::Topic t_sensor_, t_truth_, t_command_, t_control_;
   dds::Writer<pivot_msg_SensorState> w_sensor_;
@@ -400,7 +410,7 @@ int main(int argc, char** argv) {
   log::service_name() = "plant";
   std::string config = resolve_config("plant.yaml");
   std::optional<int> domain;
-  std::optional<std::string> clock, initial;
+  std::optional<std::string> clock, initial, engine;
   double max_seconds = 0;
   std::optional<std::uint64_t> noise_seed;
   for (int i = 1; i < argc; ++i) {
@@ -414,6 +424,7 @@ int main(int argc, char** argv) {
       else if (a == "--domain") domain = std::stoi(value());
       else if (a == "--clock") clock = value();
       else if (a == "--initial") initial = value();
+      else if (a == "--engine") engine = value();
       else if (a == "--max-seconds") max_seconds = std::stod(value());
       else if (a == "--noise-seed") noise_seed = std::stoull(value());
       else if (a == "-h" || a == "--help") { usage(); return 0; }
@@ -431,6 +442,7 @@ int main(int argc, char** argv) {
     cfg.domain = dds::domain_from_env(cfg.domain);
     if (clock) cfg.clock = parse_clock(*clock);
     if (initial) cfg.initial_state = *initial;
+    if (engine) cfg.engine = parse_engine(*engine);
     if (noise_seed) cfg.physics.noise.seed = *noise_seed;
     log::service_name() = cfg.name;
     const BipedModel model(load_robot_parameters(cfg.robot));

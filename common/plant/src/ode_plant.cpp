@@ -63,11 +63,6 @@ struct OdePlant::Impl {
   dJointID knee[2] = {};  // hinge: femur y
   dJointID pivot = nullptr;
   dJointFeedback feedback{};
-  // External push.
-  int push_link = -1;
-  Eigen::Vector3d push_force = Eigen::Vector3d::Zero();
-  double push_remaining = 0;
-  std::mt19937_64 rng{1};
   ~Impl() { destroy(); }
   void destroy() {
     if (world) dWorldDestroy(world);  // destroys bodies and joints too
@@ -76,11 +71,8 @@ struct OdePlant::Impl {
   }
 };
 
-OdePlant::OdePlant(const BipedModel& model, const PlantConfig& config)
-    : model_(model), config_(config), impl_(std::make_unique<Impl>()) {
-  config_.validate();
+OdePlant::OdePlant(const BipedModel& model, const PlantConfig& config) : Plant(model, config), impl_(std::make_unique<Impl>()) {
   ode_init_once();
-  impl_->rng.seed(config_.noise.seed);
   reset(StanceFrame{}, Eigen::VectorXd::Zero(kNumQ), Eigen::VectorXd::Zero(kNumQ));
 }
 
@@ -128,17 +120,8 @@ void OdePlant::reset(const StanceFrame& frame, const Eigen::VectorXd& q, const E
     dJointSetHingeAnchor(m.knee[leg], knee.x(), knee.y(), knee.z());
     dJointSetHingeAxis(m.knee[leg], a2.x(), a2.y(), a2.z());
   }
-  frame_ = frame;
+  reset_common(frame, bodies);
   attach_pivot(frame.stance);
-  time_ = 0;
-  step_index_ = 0;
-  fall_reason_.clear();
-  swing_max_height_ = foot_position(model_, bodies, other(frame.stance)).z();
-  pivot_force_.setZero();
-  impact_impulse_.setZero();
-  torso_accel_.setZero();
-  applied_torque_.setZero();
-  m.push_remaining = 0;
 }
 
 void OdePlant::attach_pivot(Leg leg) {
@@ -168,29 +151,13 @@ RobotBodies OdePlant::bodies() const {
   return out;
 }
 
-CanonicalState OdePlant::state() const { return state_from_bodies(frame_, bodies()); }
-
-void OdePlant::push(int physical_link, const Eigen::Vector3d& force, double duration) {
-  impl_->push_link = physical_link;
-  impl_->push_force = force;
-  impl_->push_remaining = duration;
-}
-
-StepEvents OdePlant::step(const JointVector& physical_torque) { return step(physical_torque, config_.dt()); }
-
 StepEvents OdePlant::step(const JointVector& physical_torque, double dt) {
   StepEvents ev;
   if (fallen()) {  // stop driving motion until reset
     ev.fell = true;
     return ev;
   }
-  const double limit = model_.params().torque_limit;
-  for (int i = 0; i < kNumActuated; ++i) {
-    const double t = physical_torque(i);
-    applied_torque_(i) = std::clamp(t, -limit, limit);
-    if (std::abs(t) > limit) ev.clamped = true;
-  }
-  if (ev.clamped) ++clamped_count_;
+  clamp_torque(physical_torque, ev);
   const RobotBodies before = bodies();
   world_step(dt);
   const RobotBodies after = bodies();
@@ -243,8 +210,10 @@ void OdePlant::apply_torques() {
     add_torque(m.body[kPhysTorso], -(roll + pitch));
     add_torque(m.body[tibia[leg]], knee);
   }
-  if (m.push_remaining > 0 && m.push_link >= 0 && m.push_link < kNumLinks)
-    dBodyAddForce(m.body[m.push_link], m.push_force.x(), m.push_force.y(), m.push_force.z());
+  for (int l = 0; l < kNumLinks; ++l) {
+    const Eigen::Vector3d f = push_force(l);
+    if (f.squaredNorm() > 0) dBodyAddForce(m.body[l], f.x(), f.y(), f.z());
+  }
 }
 
 void OdePlant::world_step(double dt) {
@@ -256,7 +225,7 @@ void OdePlant::world_step(double dt) {
   dWorldStep(impl_->world, dt);
   if (dt < nominal) dWorldSetERP(impl_->world, config_.erp);
   pivot_force_ = vec(impl_->feedback.f1);
-  if (impl_->push_remaining > 0) impl_->push_remaining -= dt;
+  advance_push(dt);
 }
 
 void OdePlant::restore(const RobotBodies& b) {
@@ -267,14 +236,6 @@ void OdePlant::restore(const RobotBodies& b) {
     dBodySetLinearVel(body, b[l].v.x(), b[l].v.y(), b[l].v.z());
     dBodySetAngularVel(body, b[l].w.x(), b[l].w.y(), b[l].w.z());
   }
-}
-
-bool OdePlant::impact_condition(const RobotBodies& b, double* foot_z) const {
-  const Leg swing = other(frame_.stance);
-  const Eigen::Vector3d foot = foot_position(model_, b, swing);
-  if (foot_z) *foot_z = foot.z();
-  const double lifted = std::max(swing_max_height_, foot.z());
-  return lifted > config_.lift_height && foot.z() <= 0 && foot_velocity(model_, b, swing).z() < 0;
 }
 
 void OdePlant::do_impact(const RobotBodies& b, StepEvents& ev) {
@@ -303,63 +264,6 @@ void OdePlant::do_impact(const RobotBodies& b, StepEvents& ev) {
   ++step_index_;
   swing_max_height_ = foot_position(model_, last_impact_.bodies_plus, other(swing)).z();
   ev.impact = true;
-}
-
-void OdePlant::check_fall(StepEvents& ev) {
-  const RobotBodies b = bodies();
-  const Leg swing = other(frame_.stance);
-  const Eigen::Vector3d foot = foot_position(model_, b, swing);
-  swing_max_height_ = std::max(swing_max_height_, foot.z());
-  // Falls: anything but the feet on the ground, a foot scuffing deep, the torso too low.
-  const RobotParameters& p = model_.params();
-  const BodyState& torso = b[kPhysTorso];
-  if (torso.p.z() < config_.min_torso_height) fall_reason_ = "torso below min_torso_height";
-  for (int sx = -1; sx <= 1 && fall_reason_.empty(); sx += 2)
-    for (int sy = -1; sy <= 1; sy += 2)
-      for (int sz = -1; sz <= 1; sz += 2) {
-        // The torso box is centred on the torso COM (uniform-solid inertia).
-        const Eigen::Vector3d corner = torso.p + torso.R * (0.5 * p.torso_box.cwiseProduct(Eigen::Vector3d(sx, sy, sz)));
-        if (corner.z() < 0) fall_reason_ = "torso touches the ground";
-      }
-  const int femur[2] = {kPhysRightFemur, kPhysLeftFemur};
-  for (int leg = 0; leg < 2 && fall_reason_.empty(); ++leg) {
-    const BodyState& f = b[femur[leg]];
-    const Eigen::Vector3d knee = f.p - f.R * Eigen::Vector3d(0, 0, p.femur_length - p.femur_com);
-    if (knee.z() < 0) fall_reason_ = std::string(leg == 0 ? "right" : "left") + " knee touches the ground";
-  }
-  if (fall_reason_.empty() && foot.z() < -config_.scuff_depth) fall_reason_ = std::string(leg_name(swing)) + " foot scuffs the ground";
-  if (!fall_reason_.empty()) ev.fell = true;
-}
-
-SensorSample OdePlant::sensors() {
-  const RobotBodies b = bodies();
-  const JointReadings j = joint_readings(b);
-  SensorSample s;
-  s.joint_position = j.position;
-  s.joint_velocity = j.velocity;
-  s.joint_torque = applied_torque_;
-  const BodyState& torso = b[kPhysTorso];
-  s.imu_orientation = Eigen::Quaterniond(torso.R).normalized();
-  s.imu_angular_velocity = torso.R.transpose() * torso.w;
-  s.imu_linear_acceleration = torso.R.transpose() * (torso_accel_ + Eigen::Vector3d(0, 0, model_.params().gravity));
-  const int st = frame_.stance == Leg::Right ? 0 : 1;
-  s.foot_contact[st] = true;
-  s.foot_normal_force[st] = std::max(0.0, pivot_force_.z());
-  const SensorNoise& n = config_.noise;
-  if (n.enabled()) {
-    std::normal_distribution<double> g(0.0, 1.0);
-    auto& r = impl_->rng;
-    for (int i = 0; i < kNumActuated; ++i) {
-      if (n.encoder_resolution > 0) s.joint_position(i) = std::round(s.joint_position(i) / n.encoder_resolution) * n.encoder_resolution;
-      s.joint_velocity(i) += n.encoder_velocity_std * g(r);
-      s.joint_torque(i) += n.torque_std * g(r);
-    }
-    for (int k = 0; k < 3; ++k) {
-      s.imu_angular_velocity(k) += n.gyro_bias + n.gyro_std * g(r);
-      s.imu_linear_acceleration(k) += n.accel_bias + n.accel_std * g(r);
-    }
-  }
-  return s;
 }
 
 }  // namespace pivot

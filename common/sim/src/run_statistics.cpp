@@ -31,7 +31,7 @@ void RunStatistics::add_tick(const TickRecord& r) {
   t_end_ = r.t;
 }
 
-RunOutcome outcome_of(const OdePlant& plant) {
+RunOutcome outcome_of(const Plant& plant) {
   return {plant.step_index(), plant.time(), plant.fallen(), plant.fall_reason(), plant.clamped_count()};
 }
 
@@ -42,7 +42,7 @@ void RunStatistics::add_qp_solve(double solve_time_us, MpcStatus status, double 
   slack_max_ = std::max(slack_max_, std::abs(slack));
 }
 
-void RunStatistics::add_impact(const OdePlant& plant, const BipedModel& model) {
+void RunStatistics::add_impact(const Plant& plant, const BipedModel& model) {
   add_impact(plant.step_index(), plant.time(), plant.state(), plant.frame().origin, model);
 }
 

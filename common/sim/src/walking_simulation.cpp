@@ -4,35 +4,36 @@
 
 namespace pivot {
 
-WalkingSimulation::WalkingSimulation(const BipedModel& model, const PlantConfig& plant, const ControllerConfig& controller)
-    : model_(model), controller_config_(controller), plant_(model, plant),
+WalkingSimulation::WalkingSimulation(const BipedModel& model, const PlantConfig& plant, const ControllerConfig& controller,
+                                     PlantEngine engine)
+    : model_(model), controller_config_(controller), plant_(make_plant(engine, model, plant)),
       controller_(std::make_unique<WalkingController>(model, controller)) {}
 
 void WalkingSimulation::reset(Leg stance, const CanonicalState& s) {
   StanceFrame f;
   f.stance = stance;
-  plant_.reset(f, s.q, s.qd);
+  plant_->reset(f, s.q, s.qd);
   controller_ = std::make_unique<WalkingController>(model_, controller_config_);
   if (estimator_config_) estimator_ = std::make_unique<StateEstimator>(model_, *estimator_config_, stance);
 }
 
 void WalkingSimulation::use_estimator(const EstimatorConfig& config) {
   estimator_config_ = config;
-  estimator_ = std::make_unique<StateEstimator>(model_, config, plant_.frame().stance);
+  estimator_ = std::make_unique<StateEstimator>(model_, config, plant_->frame().stance);
 }
 
 StepEvents WalkingSimulation::tick() {
   TickRecord& r = last_;
-  r.t = plant_.time();
-  r.step = plant_.step_index();
-  const StanceFrame& f = plant_.frame();
+  r.t = plant_->time();
+  r.step = plant_->step_index();
+  const StanceFrame& f = plant_->frame();
   r.stance = f.stance;
-  r.state = plant_.state();
+  r.state = plant_->state();
   CanonicalState used = r.state;
   unsigned step = r.step;
   Leg stance = f.stance;
   if (estimator_) {
-    const Estimate e = estimator_->update(plant_.sensors());
+    const Estimate e = estimator_->update(plant_->sensors());
     used = e.state;
     step = e.step_index;
     stance = e.stance;
@@ -42,21 +43,21 @@ StepEvents WalkingSimulation::tick() {
   r.com = model_.com<double>(q);
   r.com_vel = model_.com_velocity<double>(q, qd);
   r.L = model_.angular_momentum<double>(q, qd);
-  r.pivot_force = f.vector_from_world(plant_.pivot_force());
+  r.pivot_force = f.vector_from_world(plant_->pivot_force());
   r.control = controller_->update(r.t, step, used.q, used.qd);
   r.u = r.control.u;
   r.figure = figure_points(model_, f, q);
-  const StepEvents ev = plant_.step(physical_from_actuated(r.u, stance));
+  const StepEvents ev = plant_->step(physical_from_actuated(r.u, stance));
   if (on_tick) on_tick(r);
   return ev;
 }
 
 std::optional<CanonicalState> WalkingSimulation::run_to_impact(double max_seconds) {
-  const double t_end = plant_.time() + max_seconds;
-  while (plant_.time() < t_end) {
+  const double t_end = plant_->time() + max_seconds;
+  while (plant_->time() < t_end) {
     const StepEvents ev = tick();
     if (ev.fell) return std::nullopt;
-    if (ev.impact) return plant_.state();
+    if (ev.impact) return plant_->state();
   }
   return std::nullopt;
 }

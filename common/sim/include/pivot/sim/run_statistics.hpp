@@ -29,14 +29,14 @@ struct RunOutcome {
   std::string fall_reason;
   std::uint64_t clamped_commands = 0;
 };
-RunOutcome outcome_of(const OdePlant& plant);
+RunOutcome outcome_of(const Plant& plant);
 
 class RunStatistics {
  public:
   RunStatistics(const GaitParameters& gait, double friction_coefficient);
   void add_tick(const TickRecord& r);  // includes the QP solve if r.control.solved
   void add_qp_solve(double solve_time_us, MpcStatus status, double slack);
-  void add_impact(const OdePlant& plant, const BipedModel& model);
+  void add_impact(const Plant& plant, const BipedModel& model);
   void add_impact(unsigned index, double t, const CanonicalState& s, const Eigen::Vector3d& pivot, const BipedModel& model);
   const std::vector<StepRecord>& steps() const { return steps_; }
   // summary.json; wall_seconds for the real-time factor.

@@ -7,7 +7,7 @@
 
 #include "pivot/controller/walking_controller.hpp"
 #include "pivot/estimator/state_estimator.hpp"
-#include "pivot/plant/ode_plant.hpp"
+#include "pivot/plant/plant.hpp"
 
 namespace pivot {
 
@@ -31,7 +31,8 @@ struct TickRecord {
 
 class WalkingSimulation {
  public:
-  WalkingSimulation(const BipedModel& model, const PlantConfig& plant, const ControllerConfig& controller);
+  WalkingSimulation(const BipedModel& model, const PlantConfig& plant, const ControllerConfig& controller,
+                    PlantEngine engine = PlantEngine::Ode);
   void reset(Leg stance, const CanonicalState& s);
   // Feed the controller from the estimator on the plant's sensors instead of its exact state
   // (the wiring of the distributed stack, in one process).
@@ -40,8 +41,8 @@ class WalkingSimulation {
   StepEvents tick();
   // Ticks until the next impact; the post-impact state, or nothing on a fall or timeout.
   std::optional<CanonicalState> run_to_impact(double max_seconds = 2.0);
-  const OdePlant& plant() const { return plant_; }
-  OdePlant& plant() { return plant_; }
+  const Plant& plant() const { return *plant_; }
+  Plant& plant() { return *plant_; }
   WalkingController& controller() { return *controller_; }
   const TickRecord& last() const { return last_; }
   // Called after every tick with its record (recording, statistics).
@@ -50,7 +51,7 @@ class WalkingSimulation {
  private:
   const BipedModel& model_;
   ControllerConfig controller_config_;
-  OdePlant plant_;
+  std::unique_ptr<Plant> plant_;
   std::unique_ptr<WalkingController> controller_;
   std::optional<EstimatorConfig> estimator_config_;
   std::unique_ptr<StateEstimator> estimator_;
