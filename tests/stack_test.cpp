@@ -31,6 +31,26 @@ std::string log_path(const std::string& name) {
   return (dir / name).string();
 }
 
+// The three controller services on a domain, with per-test log files.
+struct ControllerServices {
+  ControllerServices(const std::string& domain, const std::string& tag, const std::string& estimator_config = "")
+      : estimator(estimator_config.empty()
+                      ? std::vector<std::string>{PIVOT_BIN_DIR "/pivot_estimator", "--domain", domain}
+                      : std::vector<std::string>{PIVOT_BIN_DIR "/pivot_estimator", "--domain", domain, "--config", estimator_config},
+                  log_path(tag + "_estimator.log")),
+        planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", domain}, log_path(tag + "_planner.log")),
+        mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", domain}, log_path(tag + "_mpc.log")) {
+    std::this_thread::sleep_for(500ms);  // let them discover each other before the plant starts
+  }
+  // Stops them, expecting clean exits.
+  void stop() {
+    EXPECT_EQ(mpc.stop(), 0);
+    EXPECT_EQ(planner.stop(), 0);
+    EXPECT_EQ(estimator.stop(), 0);
+  }
+  test::ChildProcess estimator, planner, mpc;
+};
+
 struct PostImpact {
   double t;
   Eigen::Vector4d s;  // x_c, y_c, L_x/m, L_y/m
@@ -51,10 +71,7 @@ TEST(Stack, LockstepWalksHundredStepsLikeTheOneProcessWiring) {
   dds::Participant p(kDomain);
   dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
   dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
-  test::ChildProcess est({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d}, log_path("stack_estimator.log"));
-  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("stack_planner.log"));
-  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("stack_mpc.log"));
-  std::this_thread::sleep_for(500ms);
+  ControllerServices controllers(d, "stack");
   test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--initial", "walking"},
                            log_path("stack_plant.log"));
   std::vector<PostImpact> dist;
@@ -90,9 +107,7 @@ TEST(Stack, LockstepWalksHundredStepsLikeTheOneProcessWiring) {
   EXPECT_GT(min_fn, 0);
   EXPECT_LT(max_ratio, 0.7);
   EXPECT_EQ(plant.stop(), 0);
-  EXPECT_EQ(mpc.stop(), 0);
-  EXPECT_EQ(planner.stop(), 0);
-  EXPECT_EQ(est.stop(), 0);
+  controllers.stop();
   // The one-process wiring with the estimator, from the same initial state.
   const PlantConfig pc = load_plant_config(YamlReader::from_file(resolve_config("plant.yaml")).child("physics"));
   WalkingSimulation sim(robot(), pc, load_controller_config(resolve_config("controller.yaml")));
@@ -131,10 +146,7 @@ TEST(Stack, RealtimeWalksTwentySeconds) {
   ws.attach(truth);
   ws.attach(sensors);
   ws.attach(commands);
-  test::ChildProcess est({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d}, log_path("rt_estimator.log"));
-  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("rt_planner.log"));
-  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("rt_mpc.log"));
-  std::this_thread::sleep_for(500ms);
+  ControllerServices controllers(d, "rt");
   test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "realtime", "--initial", "walking"},
                            log_path("rt_plant.log"));
   std::map<std::uint64_t, std::chrono::steady_clock::time_point> seen;
@@ -170,9 +182,7 @@ TEST(Stack, RealtimeWalksTwentySeconds) {
               "sensor->command latency p50 %.0f us p99 %.0f us max %.0f us\n",
               sim_time, wall, steps, commands_seen / wall, pct(0.5), pct(0.99), pct(1.0));
   EXPECT_EQ(plant.stop(), 0);
-  EXPECT_EQ(mpc.stop(), 0);
-  EXPECT_EQ(planner.stop(), 0);
-  EXPECT_EQ(est.stop(), 0);
+  controllers.stop();
   EXPECT_NE(plant.log().find("impact: step 30"), std::string::npos);
 }
 
@@ -187,11 +197,7 @@ TEST(Stack, LockstepWithSensorNoise) {
   dds::Topic tr(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
   dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
   dds::Reader<pivot_msg_RobotState> states(p, tr, dds::qos::stream_history(4096));
-  test::ChildProcess est({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d, "--config", PIVOT_TEST_CONFIG_DIR "/estimator_noise.yaml"},
-                         log_path("noise_estimator.log"));
-  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("noise_planner.log"));
-  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("noise_mpc.log"));
-  std::this_thread::sleep_for(500ms);
+  ControllerServices controllers(d, "noise", PIVOT_TEST_CONFIG_DIR "/estimator_noise.yaml");
   test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--config",
                             PIVOT_TEST_CONFIG_DIR "/plant_noise.yaml"},
                            log_path("noise_plant.log"));
@@ -241,10 +247,7 @@ TEST(Stack, LockstepOnTheModelPlant) {
   dds::Participant p(kDomain);
   dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
   dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
-  test::ChildProcess est({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d}, log_path("model_estimator.log"));
-  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("model_planner.log"));
-  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("model_mpc.log"));
-  std::this_thread::sleep_for(500ms);
+  ControllerServices controllers(d, "model");
   test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--engine", "model"},
                            log_path("model_plant.log"));
   unsigned step = 0;
