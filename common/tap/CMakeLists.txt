@@ -1,0 +1,4 @@
+# The DDS-free half of `pivot tap`: a runtime type model, an XCDR1/XCDR2 decoder, OMG IDL text
+# (emit and parse) and the MCAP container. The Cyclone half lives in services/tap.
+add_library(pivot_tap_core src/type_model.cpp src/cdr_decode.cpp src/idl_text.cpp src/mcap.cpp src/value.cpp)
+target_include_directories(pivot_tap_core PUBLIC include)

@@ -1,0 +1,447 @@
+// pivot_tap: list, echo, hz, record, replay and export DDS topics of any type, from the
+// XTypes type information that writers publish. See docs/tools.md.
+#include <dds/dds.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pivot/dds/dds.hpp"
+#include "pivot/dds/service.hpp"
+#include "pivot/tap/cdr_decode.hpp"
+#include "pivot/tap/idl_text.hpp"
+#include "pivot/tap/mcap.hpp"
+#include "raw_cdr_type.hpp"
+#include "topic_probe.hpp"
+
+namespace {
+
+using namespace std::chrono;
+using namespace pivot::tap;
+
+constexpr int kUsage = 2, kBadInput = 3, kNotFound = 4;
+
+const char* kHelp = R"(pivot tap: the stack's DDS tool (any topic, types learnt from XTypes discovery)
+
+  pivot tap list [--seconds S]                       topics, types, writers and readers
+  pivot tap echo TOPIC [--count N] [--seconds S]     one JSON object per sample on stdout
+  pivot tap hz TOPIC [--seconds S]                   sample rate and inter-arrival times
+  pivot tap record -o FILE [--seconds S] [--count N] TOPIC...
+                                                     serialized samples into an MCAP file
+  pivot tap replay FILE [--rate R] [--topic T]... [--wait S]
+                                                     samples back onto the bus, original timing
+  pivot tap export FILE --csv DIR                    one CSV per topic (decoded from the IDL schemas)
+  pivot tap info FILE                                channels, sample counts and duration
+
+common options: --domain N (default $PIVOT_DOMAIN or 0), --discovery-timeout S (default 10)
+DDS config: $CYCLONEDDS_URI, else the project's loopback-only deploy/dds/loopback.xml
+)";
+
+struct Args {
+  std::string command;
+  std::vector<std::string> positional;
+  std::vector<std::string> topics;  // --topic
+  std::string out, csv;
+  double seconds = 0, rate = 1.0, wait = 5.0, discovery_timeout = 10.0;
+  long count = 0;
+  int domain = 0;
+};
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+double number(const std::string& flag, const std::string& v) {
+  std::size_t used = 0;
+  double d = 0;
+  try {
+    d = std::stod(v, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used != v.size() || !std::isfinite(d) || d < 0) throw UsageError(flag + " needs a non-negative number, got '" + v + "'");
+  return d;
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  a.domain = pivot::dds::domain_from_env(0);
+  if (argc < 2) throw UsageError("missing command");
+  a.command = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(s + " needs a value");
+      return argv[++i];
+    };
+    if (s == "--seconds") a.seconds = number(s, value());
+    else if (s == "--count") a.count = static_cast<long>(number(s, value()));
+    else if (s == "--rate") a.rate = number(s, value());
+    else if (s == "--wait") a.wait = number(s, value());
+    else if (s == "--discovery-timeout") a.discovery_timeout = number(s, value());
+    else if (s == "--domain") a.domain = static_cast<int>(number(s, value()));
+    else if (s == "-o" || s == "--output") a.out = value();
+    else if (s == "--csv") a.csv = value();
+    else if (s == "--topic") a.topics.push_back(value());
+    else if (s.rfind("-", 0) == 0) throw UsageError("unknown option " + s);
+    else a.positional.push_back(s);
+  }
+  if (a.rate <= 0) throw UsageError("--rate must be positive");
+  if (a.domain > 232) throw UsageError("--domain must be 0..232");
+  return a;
+}
+
+class Participant {
+ public:
+  explicit Participant(int domain) : e_(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr)) {
+    if (e_ < 0) throw std::runtime_error(std::string("cannot create a DDS participant: ") + dds_strretcode(e_));
+  }
+  ~Participant() { dds_delete(e_); }
+  dds_entity_t get() const { return e_; }
+
+ private:
+  dds_entity_t e_;
+};
+
+bool time_up(steady_clock::time_point start, double seconds) {
+  return seconds > 0 && steady_clock::now() - start >= duration<double>(seconds);
+}
+
+// ---- list ----
+int list(const Args& a) {
+  Participant p(a.domain);
+  const auto topics = survey(p.get(), milliseconds(static_cast<long>(1000 * (a.seconds > 0 ? a.seconds : 2.0))));
+  std::printf("%-28s %-40s %7s %7s %s\n", "TOPIC", "TYPE", "WRITERS", "READERS", "TYPE INFO");
+  for (const auto& [name, s] : topics)
+    std::printf("%-28s %-40s %7d %7d %s\n", name.c_str(), s.type_name.c_str(), s.writers, s.readers,
+                s.writers == 0 ? "-" : s.type_info ? "yes" : "no");
+  std::fprintf(stderr, "%zu topics on domain %d\n", topics.size(), a.domain);
+  return 0;
+}
+
+std::unique_ptr<TopicTap> open_tap(const Participant& p, TypeResolver& types, const std::string& topic, const Args& a, bool keep_all) {
+  return std::make_unique<TopicTap>(p.get(), types, topic, milliseconds(static_cast<long>(1000 * a.discovery_timeout)), keep_all);
+}
+
+void wait_for_data(const Participant& p, const std::vector<dds_entity_t>& readers, milliseconds timeout) {
+  const dds_entity_t ws = dds_create_waitset(p.get());
+  for (const auto r : readers) dds_waitset_attach(ws, dds_create_readcondition(r, DDS_ANY_STATE), 0);
+  dds_waitset_wait(ws, nullptr, 0, duration_cast<nanoseconds>(timeout).count());
+  dds_delete(ws);
+}
+
+// ---- echo ----
+int echo(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("echo needs exactly one TOPIC");
+  Participant p(a.domain);
+  TypeResolver types(p.get());
+  auto tap = open_tap(p, types, a.positional[0], a, false);
+  std::fprintf(stderr, "echo %s (%s)\n", tap->topic().c_str(), tap->type_name().c_str());
+  const auto start = steady_clock::now();
+  long printed = 0, undecodable = 0;
+  bool told = false;
+  while (!pivot::dds::stop_requested() && !time_up(start, a.seconds) && (a.count == 0 || printed < a.count)) {
+    wait_for_data(p, {tap->reader()}, milliseconds(100));
+    if (!told && printed == 0 && steady_clock::now() - start > seconds(2)) {
+      std::fprintf(stderr, "no sample yet; matched writers: %u\n", tap->matched_writers());
+      told = true;
+    }
+    for (const auto& s : tap->take()) {
+      if (a.count && printed >= a.count) break;
+      try {
+        std::cout << to_json(decode_sample(s.bytes, *tap->type())) << '\n';
+        ++printed;
+      } catch (const CdrError& e) {
+        if (undecodable++ < 5) std::fprintf(stderr, "undecodable sample (%zu bytes): %s\n", s.bytes.size(), e.what());
+      }
+    }
+    std::cout.flush();
+  }
+  if (undecodable) std::fprintf(stderr, "%ld samples could not be decoded\n", undecodable);
+  return undecodable ? kBadInput : 0;
+}
+
+// ---- hz ----
+int hz(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("hz needs exactly one TOPIC");
+  Participant p(a.domain);
+  TypeResolver types(p.get());
+  auto tap = open_tap(p, types, a.positional[0], a, false);
+  std::fprintf(stderr, "hz %s (%s)\n", tap->topic().c_str(), tap->type_name().c_str());
+  const auto start = steady_clock::now();
+  auto window_start = start;
+  std::vector<double> gaps;
+  std::int64_t last = 0;
+  long total = 0;
+  auto report = [&](const char* label, double seconds) {
+    if (gaps.empty()) {
+      std::printf("%s: no samples\n", label);
+      return;
+    }
+    double sum = 0, sq = 0, mn = gaps[0], mx = gaps[0];
+    for (const double g : gaps) { sum += g; sq += g * g; mn = std::min(mn, g); mx = std::max(mx, g); }
+    const double mean = sum / gaps.size(), sd = std::sqrt(std::max(0.0, sq / gaps.size() - mean * mean));
+    std::printf("%s: rate %.1f Hz  (%zu samples in %.2f s)  gap mean %.3f ms  min %.3f  max %.3f  std %.3f ms\n", label,
+                (gaps.size() + 1) / seconds, gaps.size() + 1, seconds, mean * 1e3, mn * 1e3, mx * 1e3, sd * 1e3);
+    std::fflush(stdout);
+  };
+  std::vector<double> all;
+  while (!pivot::dds::stop_requested() && !time_up(start, a.seconds)) {
+    wait_for_data(p, {tap->reader()}, milliseconds(50));
+    for (const auto& s : tap->take()) {
+      if (last) { gaps.push_back((s.receive_ns - last) * 1e-9); all.push_back(gaps.back()); }
+      last = s.receive_ns;
+      ++total;
+    }
+    if (steady_clock::now() - window_start >= seconds(1)) {
+      report("window", duration<double>(steady_clock::now() - window_start).count());
+      gaps.clear();
+      window_start = steady_clock::now();
+    }
+  }
+  gaps = all;
+  report("total", duration<double>(steady_clock::now() - start).count());
+  return total > 0 ? 0 : kNotFound;
+}
+
+// ---- record ----
+std::string reliability_name(bool reliable) { return reliable ? "reliable" : "best_effort"; }
+
+int record(const Args& a) {
+  if (a.out.empty()) throw UsageError("record needs -o FILE");
+  if (a.positional.empty()) throw UsageError("record needs at least one TOPIC");
+  Participant p(a.domain);
+  TypeResolver types(p.get());
+  std::vector<std::unique_ptr<TopicTap>> taps;
+  for (const auto& t : a.positional) taps.push_back(open_tap(p, types, t, a, true));
+  mcap::Writer w(a.out, "", "pivot tap");
+  for (std::size_t i = 0; i < taps.size(); ++i) {
+    const auto& t = *taps[i];
+    const auto id = static_cast<std::uint16_t>(i + 1);
+    w.add_schema({id, t.type()->name.empty() ? t.type_name() : t.type()->name, "omgidl", emit_idl(*t.type())});
+    w.add_channel({id, id, t.topic(), "cdr",
+                   {{"dds.type_name", t.type_name()}, {"dds.reliability", reliability_name(t.reliable())},
+                    {"dds.ownership", t.exclusive() ? "exclusive" : "shared"},
+                    {"dds.keyed", has_key(*t.type()) ? "true" : "false"}}});
+  }
+  std::vector<dds_entity_t> readers;
+  for (const auto& t : taps) readers.push_back(t->reader());
+  std::fprintf(stderr, "recording %zu topics to %s\n", taps.size(), a.out.c_str());
+  const auto start = steady_clock::now();
+  auto last_report = start;
+  std::vector<std::uint32_t> seq(taps.size(), 0);
+  long total = 0;
+  while (!pivot::dds::stop_requested() && !time_up(start, a.seconds) && (a.count == 0 || total < a.count)) {
+    wait_for_data(p, readers, milliseconds(100));
+    for (std::size_t i = 0; i < taps.size(); ++i)
+      for (auto& s : taps[i]->take()) {
+        if (a.count && total >= a.count) break;
+        w.add_message({static_cast<std::uint16_t>(i + 1), seq[i]++, static_cast<std::uint64_t>(s.receive_ns),
+                       static_cast<std::uint64_t>(s.source_ns), std::move(s.bytes)});
+        ++total;
+      }
+    if (steady_clock::now() - last_report >= seconds(1)) {
+      std::string line;
+      for (std::size_t i = 0; i < taps.size(); ++i) line += " " + taps[i]->topic() + " " + std::to_string(seq[i]);
+      std::fprintf(stderr, "recorded %ld samples:%s\n", total, line.c_str());
+      w.flush();
+      last_report = steady_clock::now();
+    }
+  }
+  w.close();
+  std::fprintf(stderr, "wrote %ld samples to %s\n", total, a.out.c_str());
+  return 0;
+}
+
+// ---- replay ----
+int replay(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("replay needs exactly one FILE");
+  const mcap::File f = mcap::read_file(a.positional[0]);
+  Participant p(a.domain);
+  struct Out {
+    dds_entity_t topic = 0, writer = 0;
+    struct ddsi_sertype* type = nullptr;
+    long written = 0;
+  };
+  std::map<std::uint16_t, Out> outs;
+  for (const auto& [id, ch] : f.channels) {
+    if (!a.topics.empty() && std::find(a.topics.begin(), a.topics.end(), ch.topic) == a.topics.end()) continue;
+    if (ch.message_encoding != "cdr") {
+      std::fprintf(stderr, "skipping channel %s: message encoding %s is not CDR\n", ch.topic.c_str(), ch.message_encoding.c_str());
+      continue;
+    }
+    auto it = ch.metadata.find("dds.type_name");
+    const std::string type_name = it != ch.metadata.end() ? it->second : f.schemas.at(ch.schema_id).name;
+    Out o;
+    o.type = make_raw_cdr_type(type_name, ch.metadata.count("dds.keyed") && ch.metadata.at("dds.keyed") == "true");
+    struct ddsi_sertype* st = o.type;
+    o.topic = dds_create_topic_sertype(p.get(), ch.topic.c_str(), &st, nullptr, nullptr, nullptr);
+    if (o.topic < 0) throw std::runtime_error("cannot create topic " + ch.topic + ": " + dds_strretcode(o.topic));
+    o.type = st;
+    // The representation of the recorded samples decides the writer's data representation.
+    int version = 1;
+    for (const auto& m : f.messages)
+      if (m.channel_id == id) { version = encapsulation_of(m.data).xcdr_version; break; }
+    dds_qos_t* q = dds_create_qos();
+    const bool reliable = ch.metadata.count("dds.reliability") == 0 || ch.metadata.at("dds.reliability") == "reliable";
+    dds_qset_reliability(q, reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    if (ch.metadata.count("dds.ownership") && ch.metadata.at("dds.ownership") == "exclusive")
+      dds_qset_ownership(q, DDS_OWNERSHIP_EXCLUSIVE);
+    dds_data_representation_id_t repr = version == 2 ? DDS_DATA_REPRESENTATION_XCDR2 : DDS_DATA_REPRESENTATION_XCDR1;
+    dds_qset_data_representation(q, 1, &repr);
+    o.writer = dds_create_writer(p.get(), o.topic, q, nullptr);
+    dds_delete_qos(q);
+    if (o.writer < 0) throw std::runtime_error("cannot create a writer on " + ch.topic + ": " + dds_strretcode(o.writer));
+    outs[id] = o;
+  }
+  if (outs.empty()) throw UsageError("no channel of the recording to replay");
+  // Give readers time to match (a replay into nobody is almost always a mistake).
+  const auto wait_end = steady_clock::now() + duration<double>(a.wait);
+  for (auto& [id, o] : outs) {
+    dds_publication_matched_status_t s{};
+    while (steady_clock::now() < wait_end && !pivot::dds::stop_requested()) {
+      dds_get_publication_matched_status(o.writer, &s);
+      if (s.current_count > 0) break;
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    if (s.current_count == 0) std::fprintf(stderr, "warning: nobody reads %s\n", f.channels.at(id).topic.c_str());
+  }
+  std::vector<const mcap::Message*> order;
+  for (const auto& m : f.messages)
+    if (outs.count(m.channel_id)) order.push_back(&m);
+  std::stable_sort(order.begin(), order.end(), [](auto* x, auto* y) { return x->log_time < y->log_time; });
+  std::fprintf(stderr, "replaying %zu samples from %s at rate %.2f\n", order.size(), a.positional[0].c_str(), a.rate);
+  const auto start = steady_clock::now();
+  auto last_report = start;
+  const std::uint64_t t0 = order.empty() ? 0 : order.front()->log_time;
+  long written = 0;
+  for (const auto* m : order) {
+    if (pivot::dds::stop_requested()) break;
+    const auto due = start + duration_cast<steady_clock::duration>(duration<double>((m->log_time - t0) * 1e-9 / a.rate));
+    std::this_thread::sleep_until(due);
+    Out& o = outs.at(m->channel_id);
+    const dds_return_t rc = dds_writecdr(o.writer, make_raw_cdr_sample(o.type, m->data, static_cast<dds_time_t>(m->publish_time)));
+    if (rc < 0) throw std::runtime_error("write failed on " + f.channels.at(m->channel_id).topic + ": " + dds_strretcode(rc));
+    ++o.written;
+    ++written;
+    if (steady_clock::now() - last_report >= seconds(1)) {
+      std::fprintf(stderr, "replayed %ld of %zu samples\n", written, order.size());
+      last_report = steady_clock::now();
+    }
+  }
+  for (auto& [id, o] : outs) dds_wait_for_acks(o.writer, DDS_SECS(5));
+  std::fprintf(stderr, "replayed %ld samples in %.2f s\n", written, duration<double>(steady_clock::now() - start).count());
+  return 0;
+}
+
+// ---- export / info ----
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string file_name_of(const std::string& topic) {
+  std::string n;
+  for (const char c : topic) n += (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') ? c : '_';
+  return n + ".csv";
+}
+
+int export_csv(const Args& a) {
+  if (a.positional.size() != 1 || a.csv.empty()) throw UsageError("export needs FILE and --csv DIR");
+  const mcap::File f = mcap::read_file(a.positional[0]);
+  std::filesystem::create_directories(a.csv);
+  for (const auto& [id, ch] : f.channels) {
+    const auto& schema = f.schemas.at(ch.schema_id);
+    if (schema.encoding != "omgidl") {
+      std::fprintf(stderr, "skipping %s: schema encoding %s\n", ch.topic.c_str(), schema.encoding.c_str());
+      continue;
+    }
+    const TypePtr type = parse_idl(schema.data, schema.name);
+    const std::string path = (std::filesystem::path(a.csv) / file_name_of(ch.topic)).string();
+    std::ofstream out(path);
+    std::vector<std::string> header;
+    long rows = 0;
+    for (const auto& m : f.messages) {
+      if (m.channel_id != id) continue;
+      std::vector<std::pair<std::string, std::string>> cols;
+      flatten(decode_sample(m.data, *type), "", cols);
+      if (header.empty()) {
+        out << "log_time_ns,publish_time_ns";
+        for (const auto& c : cols) { header.push_back(c.first); out << ',' << csv_field(c.first); }
+        out << '\n';
+      }
+      std::map<std::string, std::string> byname(cols.begin(), cols.end());
+      out << m.log_time << ',' << m.publish_time;
+      for (const auto& h : header) out << ',' << csv_field(byname.count(h) ? byname[h] : "");
+      out << '\n';
+      ++rows;
+    }
+    std::fprintf(stderr, "%s: %ld rows -> %s\n", ch.topic.c_str(), rows, path.c_str());
+  }
+  return 0;
+}
+
+int info(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("info needs exactly one FILE");
+  const mcap::File f = mcap::read_file(a.positional[0]);
+  std::printf("%-24s %-36s %9s %10s\n", "TOPIC", "SCHEMA", "SAMPLES", "RATE [Hz]");
+  for (const auto& [id, ch] : f.channels) {
+    long n = 0;
+    std::uint64_t lo = UINT64_MAX, hi = 0;
+    for (const auto& m : f.messages)
+      if (m.channel_id == id) { ++n; lo = std::min(lo, m.log_time); hi = std::max(hi, m.log_time); }
+    const double span = n > 1 ? (hi - lo) * 1e-9 : 0;
+    std::printf("%-24s %-36s %9ld %10.1f\n", ch.topic.c_str(), f.schemas.at(ch.schema_id).name.c_str(), n, span > 0 ? (n - 1) / span : 0.0);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    if (argc >= 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help")) {
+      std::fputs(kHelp, stdout);
+      return 0;
+    }
+    const Args a = parse(argc, argv);
+    pivot::dds::ensure_loopback_config();
+    pivot::dds::install_stop_handlers();
+    if (a.command == "list") return list(a);
+    if (a.command == "echo") return echo(a);
+    if (a.command == "hz") return hz(a);
+    if (a.command == "record") return record(a);
+    if (a.command == "replay") return replay(a);
+    if (a.command == "export") return export_csv(a);
+    if (a.command == "info") return info(a);
+    throw UsageError("unknown command '" + a.command + "'");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "pivot tap: %s\n\n%s", e.what(), kHelp);
+    return kUsage;
+  } catch (const mcap::Error& e) {
+    std::fprintf(stderr, "pivot tap: %s\n", e.what());
+    return kBadInput;
+  } catch (const IdlError& e) {
+    std::fprintf(stderr, "pivot tap: bad IDL schema: %s\n", e.what());
+    return kBadInput;
+  } catch (const CdrError& e) {
+    std::fprintf(stderr, "pivot tap: undecodable sample: %s\n", e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pivot tap: %s\n", e.what());
+    return kNotFound;
+  }
+}
