@@ -47,3 +47,15 @@ gtest_discover_tests(stack_test PROPERTIES LABELS "integration;dds;walking" TIME
 # The supervisor (pivot up): bad launch files, restarts, clean stop.
 add_test(NAME Supervisor.LaunchRestartStop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_test.sh)
 set_tests_properties(Supervisor.LaunchRestartStop PROPERTIES LABELS "integration;supervisor" TIMEOUT 120)
+
+# pivot tap: unit tests of the DDS-free half (CDR, IDL text, MCAP) ...
+add_executable(tap_unit_test tap/tap_unit_test.cpp)
+target_link_libraries(tap_unit_test PRIVATE pivot_test_support pivot_tap_core)
+gtest_discover_tests(tap_unit_test PROPERTIES LABELS "unit;tap")
+# ... and the tool against a type it was not compiled with (tests/tap/Telemetry.idl), with an
+# independent MCAP reader under Node.js (tests/tap/node).
+idlc_generate(TARGET foreign_msgs FILES tap/Telemetry.idl WARNINGS no-implicit-extensibility)
+add_executable(tap_probe tap/tap_probe.cpp)
+target_link_libraries(tap_probe PRIVATE foreign_msgs pivot_dds)
+add_test(NAME Tap.EchoRecordReplayExport COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tap/tap_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Tap.EchoRecordReplayExport PROPERTIES LABELS "integration;dds;tap" TIMEOUT 180)

@@ -371,23 +371,29 @@ int export_csv(const Args& a) {
     }
     const TypePtr type = parse_idl(schema.data, schema.name);
     const std::string path = (std::filesystem::path(a.csv) / file_name_of(ch.topic)).string();
-    std::ofstream out(path);
+    // Two passes: the columns are the union over all samples (sequences vary in length).
+    std::vector<std::vector<std::pair<std::string, std::string>>> rows_cols;
+    std::vector<const mcap::Message*> msgs;
     std::vector<std::string> header;
-    long rows = 0;
+    std::set<std::string> seen;
     for (const auto& m : f.messages) {
       if (m.channel_id != id) continue;
-      std::vector<std::pair<std::string, std::string>> cols;
-      flatten(decode_sample(m.data, *type), "", cols);
-      if (header.empty()) {
-        out << "log_time_ns,publish_time_ns";
-        for (const auto& c : cols) { header.push_back(c.first); out << ',' << csv_field(c.first); }
-        out << '\n';
-      }
-      std::map<std::string, std::string> byname(cols.begin(), cols.end());
-      out << m.log_time << ',' << m.publish_time;
+      rows_cols.emplace_back();
+      flatten(decode_sample(m.data, *type), "", rows_cols.back());
+      msgs.push_back(&m);
+      for (const auto& c : rows_cols.back())
+        if (seen.insert(c.first).second) header.push_back(c.first);
+    }
+    std::ofstream out(path);
+    out << "log_time_ns,publish_time_ns";
+    for (const auto& h : header) out << ',' << csv_field(h);
+    out << '\n';
+    const long rows = static_cast<long>(msgs.size());
+    for (std::size_t r = 0; r < msgs.size(); ++r) {
+      std::map<std::string, std::string> byname(rows_cols[r].begin(), rows_cols[r].end());
+      out << msgs[r]->log_time << ',' << msgs[r]->publish_time;
       for (const auto& h : header) out << ',' << csv_field(byname.count(h) ? byname[h] : "");
       out << '\n';
-      ++rows;
     }
     std::fprintf(stderr, "%s: %ld rows -> %s\n", ch.topic.c_str(), rows, path.c_str());
   }

@@ -30,7 +30,7 @@ struct Emitter {
   std::string spell(const Type& t) {
     switch (t.kind) {
       case Kind::String: return t.bound ? "string<" + std::to_string(t.bound) + ">" : "string";
-      case Kind::Enum: case Kind::Struct: return "::" + t.name;
+      case Kind::Enum: case Kind::Struct: return t.name;  // scoped, resolved outward from the use
       case Kind::Sequence:
         return "sequence<" + spell(*t.element) + (t.bound ? ", " + std::to_string(t.bound) : "") + ">";
       case Kind::Array: return spell(*t.element);  // dimensions follow the member name
