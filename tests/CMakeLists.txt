@@ -59,3 +59,7 @@ add_executable(tap_probe tap/tap_probe.cpp)
 target_link_libraries(tap_probe PRIVATE foreign_msgs pivot_dds)
 add_test(NAME Tap.EchoRecordReplayExport COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tap/tap_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Tap.EchoRecordReplayExport PROPERTIES LABELS "integration;dds;tap" TIMEOUT 180)
+
+# The estimator on recorded sensor data (sensor-replay plant = pivot tap replay).
+add_test(NAME Estimator.ReplayOfRecordedSensors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/estimator_replay_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Estimator.ReplayOfRecordedSensors PROPERTIES LABELS "integration;dds;estimator" TIMEOUT 120)

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Estimator regression test on recorded data: the sensor-replay plant (`pivot tap replay`
+# of tests/data/walk_noisy_sensors.mcap, SensorState only, original timing) drives a fresh
+# pivot_estimator; its RobotState output must equal the RobotState recorded with the same
+# input (tests/data/make_estimator_fixture.sh). The first 100 ms are the filter's warm-up (the
+# recorded estimator had run for 3 s already) and are compared only for stance. Domain 164.
+set -euo pipefail
+BIN=${1:?bin dir}
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
+D=164
+W=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$W"' EXIT
+FIXTURE=$ROOT/tests/data/walk_noisy_sensors.mcap
+
+"$BIN/pivot_estimator" --domain $D --config "$ROOT/tests/config/estimator_noise.yaml" > "$W/estimator.log" 2>&1 &
+EST=$!
+"$BIN/pivot_tap" record --domain $D --seconds 8 -o "$W/out.mcap" RobotState 2> "$W/record.log" &
+REC=$!
+sleep 1.5
+"$BIN/pivot_tap" replay "$FIXTURE" --topic SensorState --domain $D
+sleep 0.5
+kill -INT $REC; wait $REC || true
+kill -INT $EST; wait $EST || true
+grep -q "rejected\|error" "$W/estimator.log" && { echo "estimator complained:"; cat "$W/estimator.log"; }
+
+"$BIN/pivot_tap" export "$FIXTURE" --csv "$W/rec"
+"$BIN/pivot_tap" export "$W/out.mcap" --csv "$W/out"
+python3 - "$W/rec/RobotState.csv" "$W/out/RobotState.csv" <<'PY'
+import csv, sys
+rec = {int(r["sensor_seq"]): r for r in csv.DictReader(open(sys.argv[1]))}
+out = {int(r["sensor_seq"]): r for r in csv.DictReader(open(sys.argv[2]))}
+seqs = sorted(rec)
+common = [s for s in seqs if s in out]
+print(f"recorded RobotState {len(rec)}, estimator output {len(out)}, common {len(common)}")
+assert len(common) >= 0.99 * len(rec), "the estimator missed replayed samples"
+numeric = [k for k in next(iter(rec.values())) if k.startswith(("q[", "qd[", "com_", "angular_momentum"))]
+warm = seqs[0] + 100
+worst, worst_key, stance_bad = 0.0, None, 0
+for s in common:
+    a, b = rec[s], out[s]
+    stance_bad += a["stance"] != b["stance"]
+    if s < warm:
+        continue
+    for k in numeric:
+        d = abs(float(a[k]) - float(b[k]))
+        if d > worst:
+            worst, worst_key = d, (s, k)
+print(f"after the 100-sample warm-up: max |difference| {worst:.3g} at {worst_key}; stance mismatches {stance_bad}")
+assert stance_bad == 0
+assert worst < 1e-9, "the estimator's output changed on recorded data"
+PY
+echo "estimator replay test passed"
