@@ -35,7 +35,7 @@ struct Bus {
         sensor(p, t_sensor, dds::qos::stream_history(2000)),
         truth(p, t_truth, dds::qos::stream_history(2000)),
         status(p, t_status, dds::qos::status()),
-        command(p, t_command, dds::qos::stream()) {}
+        command(p, t_command, dds::qos::command_stream_writer(10, 0.02)) {}
   dds::Participant p;
   dds::Topic t_sensor, t_truth, t_command, t_status;
   dds::Reader<pivot_msg_SensorState> sensor;

@@ -141,7 +141,7 @@ TEST(Stack, RealtimeWalksTwentySeconds) {
   dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
   dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
   dds::Reader<pivot_msg_SensorState> sensors(p, ts, dds::qos::stream_history(4096));
-  dds::Reader<pivot_msg_JointCommand> commands(p, tc, dds::qos::stream_history(4096));
+  dds::Reader<pivot_msg_JointCommand> commands(p, tc, dds::qos::command_stream_reader(4096));
   dds::WaitSet ws(p);
   ws.attach(truth);
   ws.attach(sensors);

@@ -9,3 +9,6 @@ reference_timeout_s: 0.5      # a state without its GaitReference this long gets
                               # the plant's 20 ms command watchdog acts first; lockstep must not time out under load)
 damping_gain: 10.0            # of the safe damping command [N m s/rad]
 async_qp: false               # the QP (first_step bounds) takes microseconds: no worker thread needed
+ownership_strength: 10        # JointCommand is EXCLUSIVE: the strongest live writer drives the robot
+liveliness_lease_s: 0.02      # automatic liveliness lease of the command writer: a dead MPC loses the topic this fast
+standby_below_live_writer: true  # a live JointCommand writer found at start: become the standby (strength below it)

@@ -20,7 +20,7 @@ class LaunchError(Exception):
     pass
 
 
-def load_launch(path, clock, plant):
+def load_launch(path, clock, plant, standby=False):
     try:
         with open(path) as f:
             doc = yaml.safe_load(f)
@@ -46,7 +46,11 @@ def load_launch(path, clock, plant):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): unknown keys {sorted(bad)}")
         if not isinstance(s["command"], list) or not s["command"]:
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): 'command' must be a non-empty list")
+        if s.get("role") not in (None, "plant", "standby"):
+            raise LaunchError(f"{path}: services[{i}] ({s['name']}): role must be plant or standby, got {s.get('role')!r}")
         if plant == "none" and s.get("role") == "plant":
+            continue
+        if s.get("role") == "standby" and not standby:
             continue
         engine = plant if plant in ("ode", "model") else "ode"
         cmd = [str(c).replace("${clock}", clock).replace("${engine}", engine) for c in s["command"]]
@@ -118,9 +122,11 @@ def main():
     ap.add_argument("--log-dir", default=None)
     ap.add_argument("--seconds", type=float, default=0, help="stop after this long (0: until Ctrl-C)")
     ap.add_argument("--quiet", action="store_true", help="no live status line")
+    ap.add_argument("--standby", action="store_true",
+                    help="also start the services with role: standby (a hot-standby MPC beside the primary)")
     a = ap.parse_args()
     try:
-        launch = load_launch(a.launch, a.clock, a.plant)
+        launch = load_launch(a.launch, a.clock, a.plant, a.standby)
     except LaunchError as e:
         print(f"pivot up: {e}", file=sys.stderr)
         return 3

@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
     dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(4096));
     dds::Reader<pivot_msg_MpcDiagnostics> diags(p, t_diag, dds::qos::stream_history(4096));
     dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(4096));
-    dds::Reader<pivot_msg_JointCommand> cmds(p, t_cmd, dds::qos::stream_history(4096));
+    dds::Reader<pivot_msg_JointCommand> cmds(p, t_cmd, dds::qos::command_stream_reader(4096));
     dds::Reader<pivot_msg_ServiceStatus> status(p, t_status, dds::qos::status());
     dds::WaitSet ws(p);
     ws.attach(truth);

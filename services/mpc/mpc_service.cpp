@@ -1,6 +1,7 @@
 // The MPC service: RobotState + GaitReference -> JointCommand (+ MpcDiagnostics): outputs (19)
 // with the planner's published (frozen) coefficients, the QP (32)-(33), feedback
 // linearization (31). A missing, stale or bad input gives a damping command, never garbage.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -10,6 +11,7 @@
 #include "MpcDiagnostics.h"
 #include "RobotState.h"
 #include "pivot/config/load.hpp"
+#include "pivot/dds/ownership.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/log.hpp"
 #include "pivot/model/joint_map.hpp"
@@ -53,7 +55,8 @@ int main(int argc, char** argv) {
   dds::install_stop_handlers();
   try {
     const YamlReader cfg = YamlReader::from_file(resolve_config(args.config));
-    cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain", "async_qp"});
+    cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain", "async_qp", "ownership_strength",
+                   "liveliness_lease_s", "standby_below_live_writer"});
     const ServiceSection service = load_service_section(cfg, "mpc");
     int domain = service.domain;
     const double status_period = service.status_period_s;
@@ -61,6 +64,10 @@ int main(int argc, char** argv) {
     const double reference_timeout = cfg.number("reference_timeout_s", 0.5);
     const double damping_gain = cfg.number("damping_gain", 10.0);
     if (reference_timeout <= 0) cfg.fail("reference_timeout_s", "must be > 0");
+    std::int32_t strength = static_cast<std::int32_t>(cfg.number("ownership_strength", 10));
+    const double lease = cfg.number("liveliness_lease_s", 0.02);
+    const bool standby_below = cfg.boolean("standby_below_live_writer", true);
+    if (!(lease > 0 && lease <= 10)) cfg.fail("liveliness_lease_s", "must be in (0, 10] s");
     domain = dds::domain_from_env(args.domain.value_or(domain));
     const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
     ControllerConfig cc = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));
@@ -75,7 +82,20 @@ int main(int argc, char** argv) {
     dds::Topic t_diag(p, &pivot_msg_MpcDiagnostics_desc, "MpcDiagnostics", dds::qos::stream());
     dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(16));
     dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(16));
-    dds::Writer<pivot_msg_JointCommand> commands(p, t_cmd, dds::qos::stream());
+    // Hot standby (EXCLUSIVE ownership, docs/architecture.md): an MPC that finds a live
+    // JointCommand writer takes a strength below all of them, so a restarted primary comes
+    // back as the standby instead of grabbing the robot from the instance now driving it.
+    if (standby_below) {
+      const auto others = dds::writer_strengths(p, "JointCommand", std::chrono::milliseconds(400));
+      if (!others.empty()) {
+        const std::int32_t lowest = *std::min_element(others.begin(), others.end());
+        if (lowest <= strength) {
+          strength = lowest - 1;
+          log::info("found ", others.size(), " JointCommand writer(s), weakest strength ", lowest, ": standby with strength ", strength);
+        }
+      }
+    }
+    dds::Writer<pivot_msg_JointCommand> commands(p, t_cmd, dds::qos::command_stream_writer(strength, lease));
     dds::Writer<pivot_msg_MpcDiagnostics> diags(p, t_diag, dds::qos::stream());
     dds::WaitSet inputs(p);
     inputs.attach(states);
@@ -88,7 +108,8 @@ int main(int argc, char** argv) {
     std::uint64_t command_seq = 0, last_answered = 0;
     bool answered_any = false;
     bool degraded = false;
-    log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand");
+    log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand (ownership strength ", strength,
+              ", liveliness lease ", lease * 1e3, " ms)");
 
     auto send = [&](const pivot_msg_RobotState& s, const ControlStep* c, const std::string& why) {
       pivot_msg_JointCommand cmd{};

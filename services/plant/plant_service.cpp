@@ -18,6 +18,7 @@
 #include "SimControl.h"
 #include "command_check.hpp"
 #include "pivot/config/load.hpp"
+#include "pivot/dds/ownership.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/log.hpp"
 #include "pivot/plant/plant.hpp"
@@ -106,7 +107,7 @@ class PlantService {
         t_control_(participant_, &pivot_msg_SimControl_desc, "SimControl", dds::qos::command()),
         w_sensor_(participant_, t_sensor_, dds::qos::stream()),
         w_truth_(participant_, t_truth_, dds::qos::stream()),
-        r_command_(participant_, t_command_, dds::qos::stream()),
+        r_command_(participant_, t_command_, dds::qos::command_stream_reader()),
         r_control_(participant_, t_control_, dds::qos::command()),
         status_(participant_, cfg.name, cfg.status_period_s),
         clock_(cfg.clock) {
@@ -201,6 +202,7 @@ class PlantService {
   // Reads one command; returns true and sets `out` if it is valid.
   bool accept(const pivot_msg_JointCommand& c, JointVector& out) {
     ++counters_.messages_in;
+    note_sender(c);
     const plant::CommandVerdict v = plant::check_command(c, model_.params().torque_limit, cfg_.reject_factor);
     if (!v.accepted) {
       ++counters_.rejected;
@@ -309,8 +311,48 @@ class PlantService {
   }
 
   void heartbeat() {
-    const pivot_msg_ServiceState s = plant_.fallen() || in_fallback_ ? pivot_msg_STATE_DEGRADED : pivot_msg_STATE_RUNNING;
+    check_command_writers();
+    const pivot_msg_ServiceState s =
+        plant_.fallen() || in_fallback_ || writer_conflict_ ? pivot_msg_STATE_DEGRADED : pivot_msg_STATE_RUNNING;
     status_.tick(s, counters_);
+  }
+
+  // A second JointCommand writer of the same ownership strength as the owner makes the owner
+  // a matter of GUID order: reported (log, ServiceStatus) until it goes away. Checked at 10 Hz.
+  void check_command_writers() {
+    const auto now = Clock::now();
+    if (now - last_writer_check_ < std::chrono::milliseconds(100)) return;
+    last_writer_check_ = now;
+    const auto writers = dds::matched_writers(r_command_.get());
+    counters_.input_writers = static_cast<std::uint32_t>(writers.size());
+    const bool conflict = dds::ambiguous_owner(writers);
+    if (conflict && !writer_conflict_) {
+      const std::string err = std::to_string(writers.size()) + " JointCommand writers, two of them with the same ownership strength: "
+                              "the owner is arbitrary (a second controller on the command topic?)";
+      log::error(err);
+      status_.set_error(err);
+      ++counters_.rejected;
+    } else if (!conflict && writer_conflict_) {
+      log::info("JointCommand writer conflict resolved: ", writers.size(), " writer(s)");
+    }
+    writer_conflict_ = conflict;
+  }
+
+  // Hot standby: the owner of JointCommand changed (EXCLUSIVE ownership handed the topic to
+  // the next-strongest live writer). Logged with the time since the previous owner's last command.
+  void note_sender(const pivot_msg_JointCommand& c) {
+    const std::string sender = c.sender;
+    const auto now = Clock::now();
+    if (!last_sender_.empty() && sender != last_sender_) {
+      ++counters_.source_switches;
+      const double gap_ms = std::chrono::duration<double, std::milli>(now - last_sender_time_).count();
+      log::warn("command source switched from '", last_sender_, "' to '", sender, "' ", gap_ms, " ms after the last command of '",
+                last_sender_, "'");
+      status_.set_error("command source switched from '" + last_sender_ + "' to '" + sender + "' after " +
+                        std::to_string(gap_ms) + " ms");
+    }
+    last_sender_ = sender;
+    last_sender_time_ = now;
   }
 
   void publish_sample() {
@@ -393,6 +435,9 @@ class PlantService {
   std::string current_state_;
   std::uint64_t seq_ = 0;
   std::uint64_t stale_commands_ = 0;
+  Clock::time_point last_writer_check_{}, last_sender_time_{};
+  bool writer_conflict_ = false;
+  std::string last_sender_;
   std::uint64_t unanswered_ = 0;
   bool paused_ = false;
   bool fall_reported_ = false;

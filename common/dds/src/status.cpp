@@ -28,6 +28,8 @@ void StatusPublisher::tick(pivot_msg_ServiceState state, const ServiceCounters& 
   s.rejected = c.rejected;
   s.deadline_misses = c.deadline_misses;
   s.fallbacks = c.fallbacks;
+  s.input_writers = c.input_writers;
+  s.source_switches = c.source_switches;
   set_string(s.last_error, last_error_);
   writer_.write(s);
   last_ = now;

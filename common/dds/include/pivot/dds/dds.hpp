@@ -71,6 +71,12 @@ Qos stream_history(int depth);
 Qos monitor();
 // Commands that must not be lost (SimControl, parameter changes): reliable, keep-all.
 Qos command();
+// JointCommand, the one topic with several candidate writers: a stream with EXCLUSIVE
+// ownership, so that of the live writers only the strongest one drives the robot, and an
+// automatic liveliness lease short enough that a hot-standby MPC takes over within a few
+// control ticks when the primary dies (docs/architecture.md, hot standby).
+Qos command_stream_writer(std::int32_t strength, double liveliness_lease_s);
+Qos command_stream_reader(int depth = 1);
 // Heartbeats (ServiceStatus): reliable, keep-last-1 per key, transient-local so a late
 // joiner sees every service's last state.
 Qos status();

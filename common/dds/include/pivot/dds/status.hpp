@@ -15,6 +15,8 @@ struct ServiceCounters {
   std::uint64_t deadline_misses = 0;
   std::uint64_t fallbacks = 0;
   std::uint64_t loops = 0;  // main loop iterations (for the rate)
+  std::uint32_t input_writers = 0;
+  std::uint64_t source_switches = 0;
 };
 
 class StatusPublisher {

@@ -1,0 +1,30 @@
+#pragma once
+// Who writes a topic: the live writers matched by a reader with their ownership strengths
+// (the plant reports a second writer of equal strength as a conflict), and the strengths of
+// the writers already on a topic as seen through discovery (a starting MPC that finds a
+// live command writer makes itself the standby, below it).
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pivot/dds/dds.hpp"
+
+namespace pivot::dds {
+
+struct WriterInfo {
+  std::int32_t strength = 0;
+  bool exclusive = false;
+  dds_instance_handle_t handle = 0;
+};
+
+// Writers currently matched by `reader`.
+std::vector<WriterInfo> matched_writers(dds_entity_t reader);
+// Ownership strengths of the writers of `topic` that discovery shows within `wait` (own
+// participant's writers included).
+std::vector<std::int32_t> writer_strengths(const Participant& p, const std::string& topic, std::chrono::milliseconds wait);
+// Two or more matched writers share the highest strength: ownership between them is decided
+// by GUID order alone, which is never what an operator meant.
+bool ambiguous_owner(const std::vector<WriterInfo>& writers);
+
+}  // namespace pivot::dds

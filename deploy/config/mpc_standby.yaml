@@ -1,0 +1,14 @@
+# The hot-standby MPC (pivot up --standby): the primary's config with its own name and a lower strength.
+service:
+  name: mpc-standby
+  domain: 0
+  status_period_s: 0.5
+robot: robot.yaml
+controller: controller.yaml   # mpc section, QP rate, contact constraints
+reference_timeout_s: 0.5      # a state without its GaitReference this long gets a damping command (in real time
+                              # the plant's 20 ms command watchdog acts first; lockstep must not time out under load)
+damping_gain: 10.0            # of the safe damping command [N m s/rad]
+async_qp: false               # true for real time: closed form at once, Ipopt in a worker thread
+ownership_strength: 5         # below the primary (10): drives the robot only when the primary is gone
+liveliness_lease_s: 0.02      # automatic liveliness lease of the command writer: a dead MPC loses the topic this fast
+standby_below_live_writer: true  # a live JointCommand writer found at start: become the standby (strength below it)
