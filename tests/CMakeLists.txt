@@ -63,3 +63,13 @@ set_tests_properties(Tap.EchoRecordReplayExport PROPERTIES LABELS "integration;d
 # The estimator on recorded sensor data (sensor-replay plant = pivot tap replay).
 add_test(NAME Estimator.ReplayOfRecordedSensors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/estimator_replay_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Estimator.ReplayOfRecordedSensors PROPERTIES LABELS "integration;dds;estimator" TIMEOUT 120)
+
+# Faults and bad input (bad values in every consumed message type, a second command writer).
+add_executable(fault_test fault_test.cpp)
+target_link_libraries(fault_test PRIVATE pivot_test_support pivot_dds)
+target_compile_definitions(fault_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(fault_test pivot_plant pivot_estimator pivot_planner pivot_mpc)
+gtest_discover_tests(fault_test PROPERTIES LABELS "integration;dds;faults" TIMEOUT 120)
+# Faults in a walking stack: hot standby takeover, killed MPC / estimator, lost packets.
+add_test(NAME Faults.KillStandbyAndPacketLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_kill_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integration;dds;faults" TIMEOUT 300)

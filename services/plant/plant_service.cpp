@@ -152,7 +152,10 @@ class PlantService {
       const StepEvents ev = plant_.step(torque);
       ++counters_.loops;
       if (ev.clamped) log_rate_limited("clamp", "commanded torque beyond the limit: clamped");
-      if (ev.impact) log::info("impact: step ", plant_.step_index(), " at t = ", plant_.time(), " s, stance ", leg_name(plant_.frame().stance));
+      if (ev.impact) {
+        stance_first_seq_ = seq_ + 1;  // the sample published next is the new stance's first
+        log::info("impact: step ", plant_.step_index(), " at t = ", plant_.time(), " s, stance ", leg_name(plant_.frame().stance));
+      }
       if (ev.fell && !fall_reported_) {
         fall_reported_ = true;
         status_.set_error("fallen: " + plant_.fall_reason());
@@ -227,9 +230,21 @@ class PlantService {
       JointVector t;
       if (accept(*c, t)) {
         latest_ = t;
+        latest_sensor_seq_ = c->sensor_seq;
         have_command_ = true;
         last_command_time_ = Clock::now();
       }
+    }
+    // A command computed before the last impact is for the other stance leg: never hold it
+    // across the stance switch (the joints it drives swapped roles). Damping until a command
+    // for the new stance arrives (normally within the same tick).
+    if (have_command_ && latest_sensor_seq_ < stance_first_seq_) {
+      ++counters_.fallbacks;
+      ++stance_damped_ticks_;
+      if (stance_damped_ticks_ == 1 || stance_damped_ticks_ % 1000 == 0)
+        log::warn("the newest command is for the previous stance: damping until one for the new stance arrives (",
+                  stance_damped_ticks_, " ticks so far)");
+      return damping();
     }
     const bool stale = !have_command_ || Clock::now() - last_command_time_ > std::chrono::duration<double>(cfg_.command_timeout_s);
     if (stale) {
@@ -435,6 +450,7 @@ class PlantService {
   std::string current_state_;
   std::uint64_t seq_ = 0;
   std::uint64_t stale_commands_ = 0;
+  std::uint64_t latest_sensor_seq_ = 0, stance_first_seq_ = 0, stance_damped_ticks_ = 0;
   Clock::time_point last_writer_check_{}, last_sender_time_{};
   bool writer_conflict_ = false;
   std::string last_sender_;

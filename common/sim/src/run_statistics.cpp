@@ -17,7 +17,13 @@ void RunStatistics::add_tick(const TickRecord& r) {
   max_u_ = std::max(max_u_, u);
   step_max_u_ = std::max(step_max_u_, u);
   const double fn = r.pivot_force.z();
-  if (r.t > 0) {  // the force of the first step is not defined yet
+  // The force of the first step is not defined yet, and the tick that ends at an impact
+  // reports the impulsive force of the impact sub-step (the impulse over 10 us), not a
+  // contact force of either stance: both are left out of the contact statistics.
+  const bool impact_tick = have_tick_step_ && r.step != tick_step_;
+  tick_step_ = r.step;
+  have_tick_step_ = true;
+  if (r.t > 0 && !impact_tick) {
     min_fn_ = std::min(min_fn_, fn);
     if (fn > 0) max_ratio_ = std::max(max_ratio_, r.pivot_force.head<2>().norm() / fn);
   }

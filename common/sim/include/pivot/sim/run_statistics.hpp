@@ -57,6 +57,8 @@ class RunStatistics {
   std::vector<StepRecord> steps_;
   std::vector<double> qp_ms_;
   double max_u_ = 0, min_fn_ = 1e300, max_ratio_ = 0, slack_max_ = 0, step_max_u_ = 0;
+  unsigned tick_step_ = 0;        // step index of the previous tick (impact ticks: index changed)
+  bool have_tick_step_ = false;
   std::size_t bounded_solves_ = 0, fallbacks_ = 0, ticks_ = 0;
   Eigen::Vector3d com_start_ = Eigen::Vector3d::Zero(), com_end_ = Eigen::Vector3d::Zero();
   double t_start_ = 0, t_end_ = 0;

@@ -1,0 +1,129 @@
+#!/usr/bin/env bash
+# Faults in a walking stack, in real time, each bounded (domains 174-179, loopback only):
+#   1. hot standby: SIGKILL the primary MPC mid-walk; the robot keeps walking on the standby's
+#      commands, the plant reports the switch time, the supervisor restarts the dead MPC as
+#      the new standby;
+#   2. SIGKILL the only MPC: the plant holds the last command until its 20 ms watchdog, then
+#      damps (u = -k qd exactly, no torque spike); the supervisor restarts the MPC;
+#   3. SIGKILL the estimator: the MPC gets no states, the plant damps, the estimator restarts;
+#   4. lost packets: the estimator's DDS drops 1 %, 5 % and 20 % of its outgoing packets
+#      (Cyclone's Internal/Test/XmitLossiness); what the walk survives is reported.
+# (tc netem is not available in this kernel, so losses are injected inside DDS instead.)
+set -euo pipefail
+BIN=${1:?bin dir}
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
+W=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; sleep 0.5; rm -rf "$W"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+pid_of() { awk -v n="$2" '$1==n{print $3}' "$1/logs/supervisor.status"; }
+
+# up DIR DOMAIN SECONDS [--standby]: supervisor + monitor in the background
+up() {
+  local dir=$1 dom=$2 secs=$3; shift 3
+  mkdir -p "$dir/logs"
+  PIVOT_DOMAIN=$dom /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --domain "$dom" --seconds $((secs + 15)) \
+    --log-dir "$dir/logs" --quiet "$@" > "$dir/up.log" 2>&1 &
+  for _ in $(seq 100); do grep -q "plant ready" "$dir/up.log" 2>/dev/null && break; sleep 0.2; done
+  grep -q "plant ready" "$dir/up.log" || fail "stack did not start: $(cat "$dir/up.log")"
+  PIVOT_SUPERVISOR_STATUS=$dir/logs/supervisor.status timeout $((secs + 30)) "$BIN/pivot_monitor" --domain "$dom" \
+    --seconds "$secs" --out "$dir" > "$dir/monitor.log" 2>&1 &
+  echo $! > "$dir/monitor.pid"
+}
+# waits up to 10 s for the supervisor to have restarted service $2 once
+restarted() { for _ in $(seq 50); do grep -q "^$2 pid [0-9]* restarts 1" "$1/logs/supervisor.status" && return 0; sleep 0.2; done; return 1; }
+summary() { python3 -c "import json,sys; d=json.load(open('$1/summary.json')); print(d$2)"; }
+wait_monitor() { local p; p=$(cat "$1/monitor.pid"); wait "$p" || true; [ -f "$1/summary.json" ] || fail "no summary in $1: $(tail -5 "$1/monitor.log")"; }
+
+echo "== 1. hot standby: SIGKILL the primary MPC mid-walk (domain 174)"
+A=$W/standby
+up "$A" 174 20 --standby
+sleep 8
+primary=$(pid_of "$A" mpc)
+t_kill=$(date +%s.%N)
+kill -9 "$primary"
+echo "killed the primary MPC (pid $primary) at $(date -d @"$t_kill" +%T.%N | cut -c1-12)"
+sleep 2
+timeout 10 "$BIN/pivot_tap" echo ServiceStatus --domain 174 --seconds 3 > "$A/status.jsonl" 2>/dev/null || true
+wait_monitor "$A"
+grep -h "command source switched" "$A/logs/plant.log" || fail "the plant did not report a switch of the command source"
+switch_ms=$(grep -h "command source switched" "$A/logs/plant.log" | head -1 | sed -E "s/.*' ([0-9.]+) ms after.*/\1/")
+grep -h "standby with strength" "$A/logs/mpc.log" || fail "the restarted MPC did not come back as the standby"
+restarted "$A" mpc || fail "supervisor: $(cat "$A/logs/supervisor.status")"
+python3 - "$A/status.jsonl" <<'PY'
+import json, sys
+plant = [json.loads(l) for l in open(sys.argv[1]) if '"name":"plant"' in l]
+assert plant and plant[-1]["source_switches"] >= 1, plant[-1:]
+print("plant ServiceStatus: source_switches", plant[-1]["source_switches"], "input_writers", plant[-1]["input_writers"])
+PY
+[ "$(summary "$A" "['fallen']")" = "False" ] || fail "the robot fell after the primary MPC died"
+echo "RESULT standby: switch after $switch_ms ms, steps $(summary "$A" "['steps']"), fallen False, min normal force $(summary "$A" "['min_normal_force_n']") N"
+
+echo "== 2. SIGKILL the only MPC (domain 175)"
+B=$W/mpc
+up "$B" 175 9
+sleep 5
+timeout 20 "$BIN/pivot_tap" record --domain 175 --seconds 2.5 -o "$B/sensors.mcap" SensorState 2>/dev/null &
+rec=$!
+sleep 1
+kill -9 "$(pid_of "$B" mpc)"
+t_kill=$(date +%s%N)
+wait $rec
+wait_monitor "$B"
+grep -h "commands stale" "$B/logs/plant.log" || fail "the plant did not fall back to damping"
+restarted "$B" mpc || fail "supervisor did not restart the MPC: $(cat "$B/logs/supervisor.status")"
+"$BIN/pivot_tap" export "$B/sensors.mcap" --csv "$B/csv" 2>/dev/null
+python3 - "$B/csv/SensorState.csv" "$t_kill" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+u = [[float(r[f"joint_torque[{j}]"]) for j in range(6)] for r in rows]
+v = [[float(r[f"joint_velocity[{j}]"]) for j in range(6)] for r in rows]
+t = [int(r["stamp_ns"]) * 1e-9 for r in rows]
+k = 10.0  # plant damping gain [N m s/rad]
+def damping(i):  # torque of tick i is -k * the velocity the plant saw before the step
+    return all(abs(u[i][j] + k * v[i - 1][j]) <= 1e-6 * (1 + abs(u[i][j])) for j in range(6))
+first = next(i for i in range(1, len(rows)) if damping(i) and all(damping(m) for m in range(i, min(i + 50, len(rows)))))
+# Before damping: the last MPC command held (constant torque) for the watchdog's 20 ms.
+last_change = max(i for i in range(1, first) if u[i] != u[i - 1])
+held_ms = (t[first] - t[last_change]) * 1e3
+umax_before = max(max(abs(x) for x in row) for row in u[:last_change])
+umax_after = max(max(abs(x) for x in row) for row in u[last_change:])
+print(f"last MPC torque at t={t[last_change]:.3f} s, held {held_ms:.1f} ms, damping u=-k*qd from t={t[first]:.3f} s; "
+      f"max|u| before {umax_before:.1f}, after {umax_after:.1f} N m")
+assert 15 <= held_ms <= 40, held_ms
+assert umax_after <= 250.0 + 1e-9
+print(f"RESULT kill MPC: damping {held_ms:.1f} ms after the last command (watchdog 20 ms), max|u| after {umax_after:.1f} N m")
+PY
+echo "after the kill: steps $(summary "$B" "['steps']"), fallen $(summary "$B" "['fallen']") (a damped underactuated biped falls)"
+
+echo "== 3. SIGKILL the estimator (domain 176)"
+C=$W/estimator
+up "$C" 176 8
+sleep 5
+kill -9 "$(pid_of "$C" estimator)"
+wait_monitor "$C"
+restarted "$C" estimator || fail "supervisor did not restart the estimator: $(cat "$C/logs/supervisor.status")"
+grep -h "commands stale" "$C/logs/plant.log" | head -1 || fail "the plant did not damp without states"
+sleep 1
+grep -h "running on domain" "$C/logs/estimator.log" | tail -1
+echo "RESULT kill estimator: restarted, plant damped; steps $(summary "$C" "['steps']"), fallen $(summary "$C" "['fallen']")"
+
+echo "== 4. lost packets on the estimator's output (domains 177-179)"
+for loss in 10 50 200; do
+  dom=$((177 + (loss == 50) + 2 * (loss == 200)))
+  D=$W/loss$loss
+  mkdir -p "$D"
+  sed "s|</Domain>|  <Internal><Test><XmitLossiness>$loss</XmitLossiness></Test></Internal>\n  </Domain>|" \
+    "$ROOT/deploy/dds/loopback.xml" > "$D/lossy.xml"
+  CYCLONEDDS_URI=file://$D/lossy.xml "$BIN/pivot_estimator" --domain $dom > "$D/estimator.log" 2>&1 &
+  "$BIN/pivot_planner" --domain $dom > "$D/planner.log" 2>&1 &
+  "$BIN/pivot_mpc" --domain $dom > "$D/mpc.log" 2>&1 &
+  sleep 1.5
+  "$BIN/pivot_plant" --domain $dom --clock realtime --max-seconds 14 > "$D/plant.log" 2>&1 &
+  timeout 40 "$BIN/pivot_monitor" --domain $dom --seconds 10 --out "$D" > "$D/monitor.log" 2>&1 || true
+  kill $(jobs -p) 2>/dev/null || true
+  wait 2>/dev/null || true
+  stale=$(grep -c "commands stale" "$D/plant.log" || true)
+  echo "RESULT loss $((loss / 10)) %: steps $(summary "$D" "['steps']"), fallen $(summary "$D" "['fallen']"), plant fallbacks to damping: $stale"
+done
+echo "fault kill test passed"

@@ -1,0 +1,248 @@
+// Faults and bad input, each bounded in time, each on its own DDS domain (170-175):
+// NaN / Inf / out-of-range values in every message type a service consumes are rejected,
+// counted in ServiceStatus.rejected and logged, and the service keeps running; a second
+// JointCommand writer of equal ownership strength is reported by the plant.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <string>
+#include <thread>
+
+#include "GaitReference.h"
+#include "JointCommand.h"
+#include "RobotState.h"
+#include "SensorState.h"
+#include "ServiceStatus.h"
+#include "SimControl.h"
+#include "pivot/dds/dds.hpp"
+#include "process.hpp"
+
+using namespace pivot;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string log_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "pivot_fault_test";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+// Latest ServiceStatus per service name.
+struct StatusWatch {
+  explicit StatusWatch(const dds::Participant& p)
+      : topic(p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status()), reader(p, topic, dds::qos::stream_history(256)) {}
+  void poll() {
+    while (auto s = reader.take()) latest[s->name] = *s;
+  }
+  // Waits until `pred` holds for service `name`.
+  template <class Pred> bool wait_for(const std::string& name, Pred pred, std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      poll();
+      auto it = latest.find(name);
+      if (it != latest.end() && pred(it->second)) return true;
+      reader.wait(20ms);
+    }
+    return false;
+  }
+  dds::Topic topic;
+  dds::Reader<pivot_msg_ServiceStatus> reader;
+  std::map<std::string, pivot_msg_ServiceStatus> latest;
+};
+
+template <class T> void wait_matched(const dds::Writer<T>& w) {
+  const auto end = std::chrono::steady_clock::now() + 10s;
+  while (w.matched() == 0 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(10ms);
+  ASSERT_GT(w.matched(), 0u);
+  std::this_thread::sleep_for(200ms);
+}
+
+pivot_msg_SensorState good_sensor(std::uint64_t seq) {
+  pivot_msg_SensorState s{};
+  s.seq = seq;
+  s.stamp_ns = static_cast<std::int64_t>(seq) * 1000000;
+  s.imu_orientation = {1, 0, 0, 0};
+  s.imu_linear_acceleration = {0, 0, 9.81};
+  s.foot_contact[0] = true;
+  s.foot_normal_force[0] = 600;
+  s.joint_position[2] = 0.3;
+  s.joint_position[5] = 0.3;
+  return s;
+}
+
+std::uint64_t rejected(const StatusWatch& w, const std::string& name) {
+  auto it = w.latest.find(name);
+  return it == w.latest.end() ? 0 : it->second.rejected;
+}
+
+}  // namespace
+
+TEST(Faults, EstimatorRejectsNonFiniteAndOutOfRangeSensorState) {
+  constexpr int kDomain = 170;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  StatusWatch status(p);
+  test::ChildProcess est({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d}, log_path("est.log"));
+  dds::Topic t(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
+  dds::Writer<pivot_msg_SensorState> w(p, t, dds::qos::stream());
+  wait_matched(w);
+  std::uint64_t seq = 1;
+  w.write(good_sensor(seq++));
+  std::this_thread::sleep_for(50ms);
+  int bad = 0;
+  for (int kind = 0; kind < 4; ++kind) {
+    pivot_msg_SensorState s = good_sensor(seq++);
+    if (kind == 0) s.joint_position[1] = kNaN;
+    if (kind == 1) s.joint_velocity[4] = kInf;
+    if (kind == 2) s.imu_angular_velocity.y = -kInf;
+    if (kind == 3) s.imu_orientation = {3, 0, 0, 0};  // not a unit quaternion
+    w.write(s);
+    ++bad;
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(status.wait_for("estimator", [&](const auto& s) { return s.rejected >= static_cast<std::uint64_t>(bad); }, 5s))
+      << est.log();
+  EXPECT_TRUE(est.running());
+  std::printf("[ measured ] estimator: %llu of %d bad SensorState samples rejected; last error: %s\n",
+              static_cast<unsigned long long>(rejected(status, "estimator")), bad, status.latest["estimator"].last_error);
+  EXPECT_NE(est.log().find("rejected"), std::string::npos);
+  EXPECT_EQ(est.stop(), 0);
+}
+
+TEST(Faults, PlannerAndMpcRejectBadRobotStateGaitReferenceAndParameters) {
+  constexpr int kDomain = 171;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  StatusWatch status(p);
+  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("planner.log"));
+  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("mpc.log"));
+  dds::Topic ts(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+  dds::Topic tr(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
+  dds::Topic tp(p, &pivot_msg_GaitParameters_desc, "GaitParametersCommand", dds::qos::command());
+  dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+  dds::Writer<pivot_msg_RobotState> ws(p, ts, dds::qos::stream());
+  dds::Writer<pivot_msg_GaitReference> wr(p, tr, dds::qos::stream());
+  dds::Writer<pivot_msg_GaitParameters> wp(p, tp, dds::qos::command());
+  dds::Reader<pivot_msg_JointCommand> commands(p, tc, dds::qos::command_stream_reader(64));
+  wait_matched(ws);
+  wait_matched(wr);
+  wait_matched(wp);
+  // RobotState with NaN (planner and MPC both consume it).
+  pivot_msg_RobotState s{};
+  s.sensor_seq = 10;
+  s.valid = true;
+  s.stance = pivot_msg_LEG_RIGHT;
+  s.q[3] = kNaN;
+  ws.write(s);
+  // A GaitReference with an infinite coefficient for a finite state.
+  pivot_msg_RobotState s2{};
+  s2.sensor_seq = 11;
+  s2.valid = true;
+  s2.stance = pivot_msg_LEG_RIGHT;
+  pivot_msg_GaitReference r{};
+  r.sensor_seq = 11;
+  r.stance = pivot_msg_LEG_RIGHT;
+  r.time_to_impact = 0.3;
+  r.kc[2] = kInf;
+  wr.write(r);
+  ws.write(s2);
+  // Gait parameters: NaN and out of range (negative COM height, torque limit above the robot's).
+  pivot_msg_GaitParameters g{};
+  g.z0 = kNaN;
+  wp.write(g);
+  pivot_msg_GaitParameters g2{0.9, 0.1, 0.08, 0.7, 0.5, 0.0, 0.01, 0.06, 250};
+  g2.z0 = -1;
+  wp.write(g2);
+  ASSERT_TRUE(status.wait_for("planner", [](const auto& st) { return st.rejected >= 3; }, 5s)) << planner.log();
+  ASSERT_TRUE(status.wait_for("mpc", [](const auto& st) { return st.rejected >= 2; }, 5s)) << mpc.log();
+  // The MPC answered both bad inputs with safe damping commands, never torque.
+  int damping = 0, torque = 0;
+  const auto end = std::chrono::steady_clock::now() + 2s;
+  while (damping + torque < 2 && std::chrono::steady_clock::now() < end) {
+    commands.wait(20ms);
+    while (auto c = commands.take()) (c->mode == pivot_msg_MODE_DAMPING ? damping : torque)++;
+  }
+  EXPECT_EQ(damping, 2);
+  EXPECT_EQ(torque, 0);
+  EXPECT_TRUE(planner.running());
+  EXPECT_TRUE(mpc.running());
+  std::printf("[ measured ] planner rejected %llu (last: %s)\n             mpc rejected %llu, %d damping commands (last: %s)\n",
+              static_cast<unsigned long long>(rejected(status, "planner")), status.latest["planner"].last_error,
+              static_cast<unsigned long long>(rejected(status, "mpc")), damping, status.latest["mpc"].last_error);
+  EXPECT_EQ(mpc.stop(), 0);
+  EXPECT_EQ(planner.stop(), 0);
+}
+
+TEST(Faults, PlantRejectsBadJointCommandAndSimControl) {
+  constexpr int kDomain = 172;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  StatusWatch status(p);
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "realtime"}, log_path("plant.log"));
+  dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+  dds::Topic tk(p, &pivot_msg_SimControl_desc, "SimControl", dds::qos::command());
+  dds::Writer<pivot_msg_JointCommand> wc(p, tc, dds::qos::command_stream_writer(10, 0.02));
+  dds::Writer<pivot_msg_SimControl> wk(p, tk, dds::qos::command());
+  wait_matched(wc);
+  wait_matched(wk);
+  for (int kind = 0; kind < 3; ++kind) {
+    pivot_msg_JointCommand c{};
+    c.mode = pivot_msg_MODE_TORQUE;
+    dds::set_string(c.sender, "fault_test");
+    c.torque[kind] = kind == 0 ? kNaN : kind == 1 ? -kInf : 1e4;  // 1e4 N m: 40x the limit, garbage
+    wc.write(c);
+  }
+  pivot_msg_SimControl k{};
+  k.command = pivot_msg_SIM_PUSH;
+  k.push_force = {kNaN, 0, 0};
+  k.push_duration = 0.1;
+  wk.write(k);
+  pivot_msg_SimControl k2{};
+  k2.command = pivot_msg_SIM_PUSH;
+  k2.push_force = {10, 0, 0};
+  k2.push_duration = 1e9;  // out of range
+  wk.write(k2);
+  ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.rejected >= 5; }, 5s)) << plant.log();
+  EXPECT_TRUE(plant.running());
+  std::printf("[ measured ] plant rejected %llu (last: %s)\n", static_cast<unsigned long long>(rejected(status, "plant")),
+              status.latest["plant"].last_error);
+  EXPECT_EQ(plant.stop(), 0);
+}
+
+TEST(Faults, SecondCommandWriterOfEqualStrengthIsReported) {
+  constexpr int kDomain = 173;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  StatusWatch status(p);
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "realtime"}, log_path("plant2.log"));
+  dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+  auto first = std::make_unique<dds::Writer<pivot_msg_JointCommand>>(p, tc, dds::qos::command_stream_writer(10, 0.02));
+  wait_matched(*first);
+  ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.input_writers == 1; }, 5s));
+  // A standby (lower strength) is fine ...
+  dds::Participant other(kDomain);
+  dds::Topic tc2(other, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+  {
+    dds::Writer<pivot_msg_JointCommand> standby(other, tc2, dds::qos::command_stream_writer(5, 0.02));
+    ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.input_writers == 2; }, 5s));
+    std::this_thread::sleep_for(300ms);
+    status.poll();
+    EXPECT_EQ(std::string(status.latest["plant"].last_error).find("same ownership"), std::string::npos);
+  }
+  // ... a second writer of the same strength is a conflict: reported and counted.
+  dds::Writer<pivot_msg_JointCommand> second(other, tc2, dds::qos::command_stream_writer(10, 0.02));
+  ASSERT_TRUE(status.wait_for("plant", [](const auto& st) {
+    return st.input_writers == 2 && std::string(st.last_error).find("same ownership strength") != std::string::npos;
+  }, 5s)) << plant.log();
+  EXPECT_NE(plant.log().find("same ownership strength"), std::string::npos);
+  std::printf("[ measured ] plant with two equal-strength command writers: %s\n", status.latest["plant"].last_error);
+  EXPECT_EQ(plant.stop(), 0);
+}
