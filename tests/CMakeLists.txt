@@ -73,3 +73,6 @@ gtest_discover_tests(fault_test PROPERTIES LABELS "integration;dds;faults" TIMEO
 # Faults in a walking stack: hot standby takeover, killed MPC / estimator, lost packets.
 add_test(NAME Faults.KillStandbyAndPacketLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_kill_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integration;dds;faults" TIMEOUT 300)
+# Two hosts in two network namespaces joined by a veth pair (needs root: skipped otherwise).
+add_test(NAME MultiHost.PlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(MultiHost.PlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost" TIMEOUT 120 SKIP_RETURN_CODE 77)

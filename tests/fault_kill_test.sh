@@ -6,7 +6,7 @@
 #   2. SIGKILL the only MPC: the plant holds the last command until its 20 ms watchdog, then
 #      damps (u = -k qd exactly, no torque spike); the supervisor restarts the MPC;
 #   3. SIGKILL the estimator: the MPC gets no states, the plant damps, the estimator restarts;
-#   4. lost packets: the estimator's DDS drops 1 %, 5 % and 20 % of its outgoing packets
+#   4. lost packets: the estimator's DDS drops 1 %, 5 %, 20 % and 50 % of its outgoing packets
 #      (Cyclone's Internal/Test/XmitLossiness); what the walk survives is reported.
 # (tc netem is not available in this kernel, so losses are injected inside DDS instead.)
 set -euo pipefail
@@ -108,9 +108,10 @@ sleep 1
 grep -h "running on domain" "$C/logs/estimator.log" | tail -1
 echo "RESULT kill estimator: restarted, plant damped; steps $(summary "$C" "['steps']"), fallen $(summary "$C" "['fallen']")"
 
-echo "== 4. lost packets on the estimator's output (domains 177-179)"
-for loss in 10 50 200; do
-  dom=$((177 + (loss == 50) + 2 * (loss == 200)))
+echo "== 4. lost packets on the estimator's output (domains 177-180)"
+dom=176
+for loss in 10 50 200 500; do
+  dom=$((dom + 1))
   D=$W/loss$loss
   mkdir -p "$D"
   sed "s|</Domain>|  <Internal><Test><XmitLossiness>$loss</XmitLossiness></Test></Internal>\n  </Domain>|" \
@@ -124,6 +125,7 @@ for loss in 10 50 200; do
   kill $(jobs -p) 2>/dev/null || true
   wait 2>/dev/null || true
   stale=$(grep -c "commands stale" "$D/plant.log" || true)
+  [ -f "$D/summary.json" ] || fail "no summary for loss $loss: $(tail -3 "$D/monitor.log")"
   echo "RESULT loss $((loss / 10)) %: steps $(summary "$D" "['steps']"), fallen $(summary "$D" "['fallen']"), plant fallbacks to damping: $stale"
 done
 echo "fault kill test passed"
