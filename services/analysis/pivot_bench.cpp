@@ -56,6 +56,10 @@ int main(int argc, char** argv) {
     MpcStage mpc(model, setup.controller);
     MpcSolver dense(setup.controller.mpc);
     Series ode, est, plan, tick, qp_used, qp_closed, qp_ipopt, qp_dense, it_ipopt, it_dense, horizon;
+    // Scaling with the horizon N = ceil(T / dT): both formulations binned by N.
+    constexpr int kBins = 5, kBinWidth = 5;
+    Series used_by_n[kBins], dense_by_n[kBins];
+    auto bin = [&](int n) { return std::min(kBins - 1, std::max(0, (n - 1) / kBinWidth)); };
     std::printf("pivot bench: %d walking steps of the one-process wiring (estimator included)\n", steps);
     int dense_every = 0;
     while (plant.step_index() < static_cast<unsigned>(steps) && !plant.fallen()) {
@@ -71,6 +75,7 @@ int main(int argc, char** argv) {
       if (c.solved) {
         qp_used.add(c.mpc.solve_time_us);
         horizon.add(c.mpc.horizon);
+        used_by_n[bin(c.mpc.horizon)].add(c.mpc.solve_time_us);
         if (c.mpc.status == MpcStatus::ClosedForm) qp_closed.add(c.mpc.solve_time_us);
         else { qp_ipopt.add(c.mpc.solve_time_us); it_ipopt.add(c.mpc.iterations); }
         // The literal dense QP of eq. (33) with Ipopt on the same problem (every 10th solve).
@@ -78,6 +83,7 @@ int main(int argc, char** argv) {
           const MpcSolution d = dense.solve_with_ipopt(mpc.mpc_problem(c.outputs, p));
           qp_dense.add(d.solve_time_us);
           it_dense.add(d.iterations);
+          dense_by_n[bin(c.mpc.horizon)].add(d.solve_time_us);
         }
       }
       t0 = Clock::now();
@@ -101,6 +107,16 @@ int main(int argc, char** argv) {
         << ", \"max\": " << r.s->pct(100) << ", \"count\": " << r.s->v.size() << "}";
       first = false;
     }
+    std::printf("\nQP time by horizon N (p50 us): %-10s %12s %16s\n", "N", "in use", "dense Ipopt (33)");
+    j << ",\n  \"qp_by_horizon\": [";
+    for (int b = 0; b < kBins; ++b) {
+      const int lo = b * kBinWidth + 1, hi = b == kBins - 1 ? 99 : (b + 1) * kBinWidth;
+      std::printf("                              %3d-%-6d %12.2f %16.2f   (%zu / %zu solves)\n", lo, hi, used_by_n[b].pct(50),
+                  dense_by_n[b].pct(50), used_by_n[b].v.size(), dense_by_n[b].v.size());
+      j << (b ? ", " : "") << "{\"N_min\": " << lo << ", \"N_max\": " << hi << ", \"in_use_p50_us\": " << used_by_n[b].pct(50)
+        << ", \"dense_ipopt_p50_us\": " << dense_by_n[b].pct(50) << ", \"count\": " << used_by_n[b].v.size() << "}";
+    }
+    j << "]";
     j << ",\n  \"walking_steps\": " << plant.step_index() << ",\n  \"fallen\": " << (plant.fallen() ? "true" : "false") << "\n}\n";
     std::printf("wrote %s/bench.json\n", out.c_str());
     return 0;

@@ -165,8 +165,9 @@ int main(int argc, char** argv) {
     char extra[512];
     std::snprintf(extra, sizeof extra,
                   ",\n  \"control_rate_hz\": %.1f,\n  \"latency_us_p50\": %.1f,\n  \"latency_us_p99\": %.1f,\n"
-                  "  \"deadline_misses\": %llu,\n  \"service_restarts\": %s",
-                  rate, percentile(latency, 50), percentile(latency, 99), static_cast<unsigned long long>(deadline_misses),
+                  "  \"latency_us_max\": %.1f,\n  \"deadline_misses\": %llu,\n  \"service_restarts\": %s",
+                  rate, percentile(latency, 50), percentile(latency, 99), percentile(latency, 100),
+                  static_cast<unsigned long long>(deadline_misses),
                   supervisor_restarts().c_str());
     const std::string summary = stats.summary_json(outcome, wall, extra);
     std::ofstream(std::filesystem::path(out) / "summary.json") << summary;

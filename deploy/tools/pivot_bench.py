@@ -1,0 +1,97 @@
+#!/usr/bin/python3
+"""pivot bench: one table and DIR/bench.json with every cost figure of the stack on this machine.
+  1. compute per tick (one-process wiring): ODE step, estimator, planner, MPC, the QP in use and
+     the literal dense QP of eq. (33) by Ipopt on the same problems, both binned by horizon N;
+  2. the bare DDS round trip (pivot_ddsping, SensorState samples) - the floor;
+  3. end-to-end sensor->command latency over DDS through all stages (the stack in real time);
+  4. the lockstep real-time factor (the stack as fast as it can go).
+Timing is informative, never pass/fail: this machine is shared and noisy."""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BIN = os.path.join(os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build")), "bin")
+
+
+def run_stack(out, domain, clock, seconds, env):
+    """pivot up + pivot_monitor for `seconds` of simulated time; returns the monitor's summary."""
+    os.makedirs(os.path.join(out, "logs"), exist_ok=True)
+    e = dict(env, PIVOT_DOMAIN=str(domain))
+    sup = subprocess.Popen([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_up.py"), "--clock", clock,
+                            "--domain", str(domain), "--log-dir", os.path.join(out, "logs"), "--quiet"],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, env=e)
+    try:
+        mon = subprocess.run([os.path.join(BIN, "pivot_monitor"), "--domain", str(domain), "--seconds", str(seconds),
+                              "--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, env=e,
+                             timeout=seconds * 20 + 60)
+    finally:
+        sup.terminate()
+        sup.wait(30)
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default=os.path.join(ROOT, "run", time.strftime("bench-%Y%m%d-%H%M%S")))
+    ap.add_argument("--steps", type=int, default=20, help="walking steps of the compute benchmark")
+    ap.add_argument("--seconds", type=float, default=15, help="simulated seconds of each stack run")
+    ap.add_argument("--domain", type=int, default=int(os.environ.get("PIVOT_DOMAIN", "0")))
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    env = dict(os.environ)
+    env.setdefault("CYCLONEDDS_URI", "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))
+
+    print(f"pivot bench: 1/4 compute per tick ({a.steps} walking steps, one process)", flush=True)
+    subprocess.run([os.path.join(BIN, "pivot_bench"), "--out", os.path.join(a.out, "compute"), "--steps", str(a.steps)],
+                   check=True, env=env)
+    with open(os.path.join(a.out, "compute", "bench.json")) as f:
+        bench = json.load(f)
+
+    print("pivot bench: 2/4 bare DDS round trip (ping-pong of SensorState samples)", flush=True)
+    pong = subprocess.Popen([os.path.join(BIN, "pivot_ddsping"), "pong", "--domain", str(a.domain), "--seconds", "30"],
+                            stderr=subprocess.DEVNULL, env=env)
+    ping_json = os.path.join(a.out, "ddsping.json")
+    subprocess.run([os.path.join(BIN, "pivot_ddsping"), "ping", "--domain", str(a.domain), "--count", "3000",
+                    "--json", ping_json], check=True, env=env)
+    pong.terminate()
+    pong.wait(10)
+    with open(ping_json) as f:
+        bench["dds_round_trip_us"] = json.load(f)
+
+    print(f"pivot bench: 3/4 the stack in real time ({a.seconds} s): sensor->command latency through all stages", flush=True)
+    rt = run_stack(os.path.join(a.out, "realtime"), a.domain, "realtime", a.seconds, env)
+    bench["end_to_end_latency_us"] = {"p50": rt["latency_us_p50"], "p99": rt["latency_us_p99"],
+                                      "max": rt.get("latency_us_max", 0), "control_rate_hz": rt["control_rate_hz"],
+                                      "deadline_misses": rt["deadline_misses"], "steps": rt["steps"], "fallen": rt["fallen"]}
+
+    print(f"pivot bench: 4/4 the stack in lockstep ({a.seconds} s simulated, as fast as it goes)", flush=True)
+    ls = run_stack(os.path.join(a.out, "lockstep"), a.domain, "lockstep", a.seconds, env)
+    bench["lockstep"] = {"real_time_factor": ls["real_time_factor"], "steps": ls["steps"], "fallen": ls["fallen"],
+                         "sim_seconds": ls["sim_seconds"]}
+    bench["machine"] = {"cpus": os.cpu_count(), "load_avg_1m": os.getloadavg()[0]}
+    with open(os.path.join(a.out, "bench.json"), "w") as f:
+        json.dump(bench, f, indent=2)
+
+    print("\n%-34s %10s %10s %10s" % ("figure", "p50", "p99", "max"))
+    for k in ("ode_step_us", "estimator_us", "planner_us", "mpc_tick_us", "qp_us", "qp_closed_form_us", "qp_bounded_us",
+              "qp_bounded_iterations", "qp_dense_ipopt_us", "qp_dense_ipopt_iterations"):
+        v = bench[k]
+        print("%-34s %10.2f %10.2f %10.2f" % (k, v["p50"], v["p99"], v["max"]))
+    d, e = bench["dds_round_trip_us"], bench["end_to_end_latency_us"]
+    print("%-34s %10.1f %10.1f %10.1f" % ("dds_round_trip_us (floor)", d["p50"], d["p99"], d["max"]))
+    print("%-34s %10.1f %10.1f %10.1f" % ("end_to_end_latency_us (3 hops)", e["p50"], e["p99"], e["max"]))
+    print("%-34s %10.2f   (%d steps in %.1f s simulated)" % ("lockstep_real_time_factor", bench["lockstep"]["real_time_factor"],
+                                                             bench["lockstep"]["steps"], bench["lockstep"]["sim_seconds"]))
+    print("%-34s %10.1f Hz, %d deadline misses, %d steps, fallen %s" % ("realtime control rate", e["control_rate_hz"],
+                                                                       e["deadline_misses"], e["steps"], e["fallen"]))
+    print(f"\nwrote {os.path.join(a.out, 'bench.json')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
