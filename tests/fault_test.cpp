@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -245,4 +246,30 @@ TEST(Faults, SecondCommandWriterOfEqualStrengthIsReported) {
   EXPECT_NE(plant.log().find("same ownership strength"), std::string::npos);
   std::printf("[ measured ] plant with two equal-strength command writers: %s\n", status.latest["plant"].last_error);
   EXPECT_EQ(plant.stop(), 0);
+}
+
+TEST(Faults, MalformedConfigsStopEveryServiceWithAClearError) {
+  // A YAML syntax error, an unknown key and a wrong type, for each service: exit status 3 and
+  // a message that names the file (and the key), before any DDS traffic.
+  const auto dir = std::filesystem::temp_directory_path() / "pivot_fault_test";
+  std::filesystem::create_directories(dir);
+  struct Case { const char* name; const char* text; const char* expect; };
+  const Case cases[] = {{"syntax.yaml", "service: {name: x\n  domain: [1,\n", "syntax.yaml"},
+                        {"unknown.yaml", "service:\n  name: x\nno_such_key: 1\n", "no_such_key"},
+                        {"type.yaml", "service:\n  name: x\n  status_period_s: fast\n", "status_period_s"}};
+  const char* services[] = {"pivot_plant", "pivot_estimator", "pivot_planner", "pivot_mpc"};
+  int checked = 0;
+  for (const char* svc : services) {
+    for (const Case& c : cases) {
+      const std::string path = (dir / (std::string(svc) + "_" + c.name)).string();
+      std::ofstream(path) << c.text;
+      test::ChildProcess p({std::string(PIVOT_BIN_DIR) + "/" + svc, "--config", path, "--domain", "174"},
+                           log_path(std::string(svc) + "_" + c.name + ".log"));
+      const int rc = p.wait(10s);
+      EXPECT_EQ(rc, 3) << svc << " with " << c.name << ":\n" << p.log();
+      EXPECT_NE(p.log().find(c.expect), std::string::npos) << svc << " with " << c.name << ":\n" << p.log();
+      ++checked;
+    }
+  }
+  std::printf("[ measured ] %d malformed configs: every service exited with status 3 naming the file/key\n", checked);
 }
