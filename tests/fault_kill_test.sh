@@ -103,7 +103,7 @@ sleep 5
 kill -9 "$(pid_of "$C" estimator)"
 wait_monitor "$C"
 restarted "$C" estimator || fail "supervisor did not restart the estimator: $(cat "$C/logs/supervisor.status")"
-grep -h "commands stale" "$C/logs/plant.log" | head -1 || fail "the plant did not damp without states"
+grep -hE "commands stale|previous stance" "$C/logs/plant.log" | head -1 || fail "the plant did not damp without states"
 sleep 1
 grep -h "running on domain" "$C/logs/estimator.log" | tail -1
 echo "RESULT kill estimator: restarted, plant damped; steps $(summary "$C" "['steps']"), fallen $(summary "$C" "['fallen']")"

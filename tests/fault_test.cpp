@@ -200,6 +200,7 @@ TEST(Faults, PlantRejectsBadJointCommandAndSimControl) {
     dds::set_string(c.sender, "fault_test");
     c.torque[kind] = kind == 0 ? kNaN : kind == 1 ? -kInf : 1e4;  // 1e4 N m: 40x the limit, garbage
     wc.write(c);
+    std::this_thread::sleep_for(10ms);  // the plant keeps only the newest command (keep-last-1): one per tick
   }
   pivot_msg_SimControl k{};
   k.command = pivot_msg_SIM_PUSH;

@@ -235,6 +235,13 @@ class PlantService {
         last_command_time_ = Clock::now();
       }
     }
+    const bool stale = !have_command_ || Clock::now() - last_command_time_ > std::chrono::duration<double>(cfg_.command_timeout_s);
+    if (stale) {
+      ++counters_.fallbacks;
+      if (!in_fallback_ && have_command_) log::warn("commands stale for more than ", cfg_.command_timeout_s, " s: damping");
+      in_fallback_ = true;
+      return damping();
+    }
     // A command computed before the last impact is for the other stance leg: never hold it
     // across the stance switch (the joints it drives swapped roles). Damping until a command
     // for the new stance arrives (normally within the same tick).
@@ -244,13 +251,6 @@ class PlantService {
       if (stance_damped_ticks_ == 1 || stance_damped_ticks_ % 1000 == 0)
         log::warn("the newest command is for the previous stance: damping until one for the new stance arrives (",
                   stance_damped_ticks_, " ticks so far)");
-      return damping();
-    }
-    const bool stale = !have_command_ || Clock::now() - last_command_time_ > std::chrono::duration<double>(cfg_.command_timeout_s);
-    if (stale) {
-      ++counters_.fallbacks;
-      if (!in_fallback_ && have_command_) log::warn("commands stale for more than ", cfg_.command_timeout_s, " s: damping");
-      in_fallback_ = true;
       return damping();
     }
     if (in_fallback_) log::info("fresh commands again: torque control");
