@@ -1,6 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# gtest_add_tests (a scan of the TEST() macros at configure time) rather than
+# gtest_discover_tests: the latter flattens a list of LABELS into separate properties.
+function(pivot_gtest target labels timeout)
+  gtest_add_tests(TARGET ${target} TEST_LIST tests)
+  set_tests_properties(${tests} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout})
+endfunction()
+
 add_library(pivot_test_support INTERFACE)
 target_include_directories(pivot_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pivot_test_support INTERFACE pivot_config GTest::gtest GTest::gtest_main)
@@ -8,41 +15,41 @@ target_link_libraries(pivot_test_support INTERFACE pivot_config GTest::gtest GTe
 # Unit tests of the math (no DDS).
 add_executable(model_test model_test.cpp)
 target_link_libraries(model_test PRIVATE pivot_test_support)
-gtest_discover_tests(model_test PROPERTIES LABELS "unit")
+pivot_gtest(model_test "unit" 300)
 
 # Physics cross-checks: the analytic model against the ODE plant.
 add_executable(ode_physics_test ode_physics_test.cpp)
 target_link_libraries(ode_physics_test PRIVATE pivot_test_support pivot_ode_plant)
-gtest_discover_tests(ode_physics_test PROPERTIES LABELS "physics")
+pivot_gtest(ode_physics_test "physics" 300)
 
 # The plant service over DDS (separate process; each test on its own domain id).
 add_executable(plant_service_test plant_service_test.cpp)
 target_link_libraries(plant_service_test PRIVATE pivot_test_support pivot_dds)
 target_compile_definitions(plant_service_test PRIVATE PIVOT_PLANT_BIN="$<TARGET_FILE:pivot_plant>")
 add_dependencies(plant_service_test pivot_plant)
-gtest_discover_tests(plant_service_test PROPERTIES LABELS "integration;dds" TIMEOUT 120)
+pivot_gtest(plant_service_test "integration;dds" 120)
 
 # The controller's pieces (LIP, momentum transfer, planner, Lie derivatives, FL, MPC).
 add_executable(controller_test controller_test.cpp)
 target_link_libraries(controller_test PRIVATE pivot_test_support pivot_walking_sim)
-gtest_discover_tests(controller_test PROPERTIES LABELS "unit;controller")
+pivot_gtest(controller_test "unit;controller" 300)
 
 # Walking on the ODE plant (run alone with: ctest -L walking).
 add_executable(walking_test walking_test.cpp)
 target_link_libraries(walking_test PRIVATE pivot_test_support pivot_walking_sim)
-gtest_discover_tests(walking_test PROPERTIES LABELS "walking" TIMEOUT 600)
+pivot_gtest(walking_test "walking" 600)
 
 # The state estimator (sensors only).
 add_executable(estimator_test estimator_test.cpp)
 target_link_libraries(estimator_test PRIVATE pivot_test_support pivot_walking_sim)
-gtest_discover_tests(estimator_test PROPERTIES LABELS "unit;estimator" TIMEOUT 300)
+pivot_gtest(estimator_test "unit;estimator" 300)
 
 # The distributed stack over DDS (separate processes).
 add_executable(stack_test stack_test.cpp)
 target_link_libraries(stack_test PRIVATE pivot_test_support pivot_walking_sim pivot_dds)
 target_compile_definitions(stack_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" PIVOT_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 add_dependencies(stack_test pivot_plant pivot_estimator pivot_planner pivot_mpc)
-gtest_discover_tests(stack_test PROPERTIES LABELS "integration;dds;walking" TIMEOUT 600)
+pivot_gtest(stack_test "integration;dds;walking;realtime" 600)
 
 # The supervisor (pivot up): bad launch files, restarts, clean stop.
 add_test(NAME Supervisor.LaunchRestartStop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_test.sh)
@@ -51,7 +58,7 @@ set_tests_properties(Supervisor.LaunchRestartStop PROPERTIES LABELS "integration
 # pivot tap: unit tests of the DDS-free half (CDR, IDL text, MCAP) ...
 add_executable(tap_unit_test tap/tap_unit_test.cpp)
 target_link_libraries(tap_unit_test PRIVATE pivot_test_support pivot_tap_core)
-gtest_discover_tests(tap_unit_test PROPERTIES LABELS "unit;tap")
+pivot_gtest(tap_unit_test "unit;tap" 300)
 # ... and the tool against a type it was not compiled with (tests/tap/Telemetry.idl), with an
 # independent MCAP reader under Node.js (tests/tap/node).
 idlc_generate(TARGET foreign_msgs FILES tap/Telemetry.idl WARNINGS no-implicit-extensibility)
@@ -62,17 +69,17 @@ set_tests_properties(Tap.EchoRecordReplayExport PROPERTIES LABELS "integration;d
 
 # The estimator on recorded sensor data (sensor-replay plant = pivot tap replay).
 add_test(NAME Estimator.ReplayOfRecordedSensors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/estimator_replay_test.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(Estimator.ReplayOfRecordedSensors PROPERTIES LABELS "integration;dds;estimator" TIMEOUT 120)
+set_tests_properties(Estimator.ReplayOfRecordedSensors PROPERTIES LABELS "integration;dds;estimator;realtime" TIMEOUT 120)
 
 # Faults and bad input (bad values in every consumed message type, a second command writer).
 add_executable(fault_test fault_test.cpp)
 target_link_libraries(fault_test PRIVATE pivot_test_support pivot_dds)
 target_compile_definitions(fault_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(fault_test pivot_plant pivot_estimator pivot_planner pivot_mpc)
-gtest_discover_tests(fault_test PROPERTIES LABELS "integration;dds;faults" TIMEOUT 120)
+pivot_gtest(fault_test "integration;dds;faults" 120)
 # Faults in a walking stack: hot standby takeover, killed MPC / estimator, lost packets.
 add_test(NAME Faults.KillStandbyAndPacketLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_kill_test.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integration;dds;faults" TIMEOUT 300)
+set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 300)
 # Two hosts in two network namespaces joined by a veth pair (needs root: skipped otherwise).
 add_test(NAME MultiHost.PlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(MultiHost.PlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost" TIMEOUT 120 SKIP_RETURN_CODE 77)
+set_tests_properties(MultiHost.PlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost;walking;realtime" TIMEOUT 120 SKIP_RETURN_CODE 77)

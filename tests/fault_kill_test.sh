@@ -13,6 +13,7 @@ set -euo pipefail
 BIN=${1:?bin dir}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
+export PIVOT_BUILD_DIR=$(dirname "$BIN")   # the supervisor starts the binaries of this build
 W=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; sleep 0.5; rm -rf "$W"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }

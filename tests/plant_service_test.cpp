@@ -86,6 +86,7 @@ TEST(PlantService, LockstepSequenceTorquesAndRejections) {
     ASSERT_EQ(s->seq, expected) << "gap in SensorState sequence numbers";
     // GroundTruth of this sample reports the torque applied in the step that led to it.
     auto g = bus.next(bus.truth, 2000ms);
+    while (g && g->seq < s->seq) g = bus.next(bus.truth, 2000ms);  // re-publications of answered samples
     ASSERT_TRUE(g);
     ASSERT_EQ(g->seq, s->seq);
     if (expected > 0 && answered != 101 && answered != 201) {  // after a good command

@@ -54,7 +54,7 @@ def load_launch(path, clock, plant, standby=False):
             continue
         engine = plant if plant in ("ode", "model") else "ode"
         cmd = [str(c).replace("${clock}", clock).replace("${engine}", engine) for c in s["command"]]
-        exe = os.path.join(ROOT, "build", "bin", cmd[0])
+        exe = os.path.join(os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build")), "bin", cmd[0])
         if not os.path.exists(exe):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): {exe} not found (deploy/pivot build)")
         cmd[0] = exe
