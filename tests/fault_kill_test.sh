@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
-# Faults in a walking stack, in real time, each bounded (domains 174-179, loopback only):
+# Faults in a walking stack, in real time, each bounded (domains 174-188, loopback only):
 #   1. hot standby: SIGKILL the primary MPC mid-walk; the robot keeps walking on the standby's
 #      commands, the plant reports the switch time, the supervisor restarts the dead MPC as
 #      the new standby;
 #   2. SIGKILL the only MPC: the plant holds the last command until its 20 ms watchdog, then
 #      damps (u = -k qd exactly, no torque spike); the supervisor restarts the MPC;
 #   3. SIGKILL the estimator: the MPC gets no states, the plant damps, the estimator restarts;
-#   4. lost packets: the estimator's DDS drops 1 %, 5 %, 20 % and 50 % of its outgoing packets
-#      (Cyclone's Internal/Test/XmitLossiness); what the walk survives is reported.
-# (tc netem is not available in this kernel, so losses are injected inside DDS instead.)
+#   4. lost packets: the estimator's DDS drops 1 %, 5 %, 20 %, 50 % and 70 % of its outgoing packets
+#      (Cyclone's Internal/Test/XmitLossiness); what the walk survives is reported;
+#   5. delayed messages: the estimator holds a fraction of its RobotState samples back
+#      (fault_injection in its config: late and out of order); what the walk survives.
+# (tc netem is not available in this kernel, so losses and delays are injected in the stack.)
 set -euo pipefail
 BIN=${1:?bin dir}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -109,9 +111,9 @@ sleep 1
 grep -h "running on domain" "$C/logs/estimator.log" | tail -1
 echo "RESULT kill estimator: restarted, plant damped; steps $(summary "$C" "['steps']"), fallen $(summary "$C" "['fallen']")"
 
-echo "== 4. lost packets on the estimator's output (domains 177-180)"
+echo "== 4. lost packets on the estimator's output (domains 177-181)"
 dom=176
-for loss in 10 50 200 500; do
+for loss in 10 50 200 500 700; do
   dom=$((dom + 1))
   D=$W/loss$loss
   mkdir -p "$D"
@@ -128,5 +130,26 @@ for loss in 10 50 200 500; do
   stale=$(grep -c "commands stale" "$D/plant.log" || true)
   [ -f "$D/summary.json" ] || fail "no summary for loss $loss: $(tail -3 "$D/monitor.log")"
   echo "RESULT loss $((loss / 10)) %: steps $(summary "$D" "['steps']"), fallen $(summary "$D" "['fallen']"), plant fallbacks to damping: $stale"
+done
+echo "== 5. delayed RobotState samples (domains 185-188)"
+dom=184
+for spec in "0.1 0.005" "0.5 0.002" "1.0 0.010" "1.0 0.030"; do
+  set -- $spec
+  dom=$((dom + 1))
+  D=$W/delay$dom
+  mkdir -p "$D"
+  printf 'service:\n  name: estimator\nfault_injection:\n  delay_fraction: %s\n  delay_s: %s\n' "$1" "$2" > "$D/estimator.yaml"
+  "$BIN/pivot_estimator" --domain $dom --config "$D/estimator.yaml" > "$D/estimator.log" 2>&1 &
+  "$BIN/pivot_planner" --domain $dom > "$D/planner.log" 2>&1 &
+  "$BIN/pivot_mpc" --domain $dom > "$D/mpc.log" 2>&1 &
+  sleep 1.5
+  "$BIN/pivot_plant" --domain $dom --clock realtime --max-seconds 14 > "$D/plant.log" 2>&1 &
+  timeout 40 "$BIN/pivot_monitor" --domain $dom --seconds 10 --out "$D" > "$D/monitor.log" 2>&1 || true
+  kill $(jobs -p) 2>/dev/null || true
+  wait 2>/dev/null || true
+  [ -f "$D/summary.json" ] || fail "no summary for delay $spec: $(tail -3 "$D/monitor.log")"
+  grep -q "fault injection" "$D/estimator.log" || fail "the estimator did not take the fault injection config"
+  stale=$(grep -c "commands stale" "$D/plant.log" || true)
+  echo "RESULT delay $(python3 -c "print(f'{$1*100:.0f} % of RobotState by {$2*1e3:.0f} ms')"): steps $(summary "$D" "['steps']"), fallen $(summary "$D" "['fallen']"), latency p50 $(summary "$D" "['latency_us_p50']") us, plant watchdog fallbacks: $stale"
 done
 echo "fault kill test passed"

@@ -4,6 +4,7 @@
 #include "RobotState.h"
 #include "SensorState.h"
 #include "pivot/config/load.hpp"
+#include "pivot/dds/delay_line.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/estimator/state_estimator.hpp"
 #include "pivot/log.hpp"
@@ -13,7 +14,7 @@ using namespace pivot;
 namespace {
 
 EstimatorConfig load_estimator(const YamlReader& r) {
-  r.only_keys({"service", "robot", "estimator"});
+  r.only_keys({"service", "robot", "estimator", "fault_injection"});
   EstimatorConfig c;
   if (r.has("estimator")) {
     const YamlReader e = r.child("estimator");
@@ -33,6 +34,20 @@ EstimatorConfig load_estimator(const YamlReader& r) {
     throw ConfigError(r.origin() + ": " + e.what());
   }
   return c;
+}
+
+// Off unless the config asks for it: tests delay a fraction of the RobotState samples.
+dds::DelayInjection load_fault_injection(const YamlReader& r) {
+  dds::DelayInjection d;
+  if (!r.has("fault_injection")) return d;
+  const YamlReader f = r.child("fault_injection");
+  f.only_keys({"delay_fraction", "delay_s", "seed"});
+  d.fraction = f.number("delay_fraction", 0.0);
+  d.delay_s = f.number("delay_s", 0.0);
+  d.seed = static_cast<unsigned>(f.number("seed", 1));
+  if (!(d.fraction >= 0 && d.fraction <= 1)) f.fail("delay_fraction", "must be in [0, 1]");
+  if (!(d.delay_s >= 0 && d.delay_s <= 1)) f.fail("delay_s", "must be in [0, 1] s");
+  return d;
 }
 
 SensorSample to_sample(const pivot_msg_SensorState& m) {
@@ -72,7 +87,11 @@ int main(int argc, char** argv) {
     dds::Topic t_sensor(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
     dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
     dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(16));
-    dds::Writer<pivot_msg_RobotState> states(p, t_state, dds::qos::stream());
+    dds::Writer<pivot_msg_RobotState> writer(p, t_state, dds::qos::stream());
+    const dds::DelayInjection delay = load_fault_injection(cfg);
+    dds::DelayLine<pivot_msg_RobotState> states(writer, delay);
+    if (delay.active())
+      log::warn("fault injection: ", delay.fraction * 100, " % of the RobotState samples delayed by ", delay.delay_s * 1e3, " ms");
     dds::StatusPublisher status(p, "estimator", status_period);
     dds::ServiceCounters counters;
     std::optional<StateEstimator> est;
@@ -83,7 +102,9 @@ int main(int argc, char** argv) {
     while (!dds::stop_requested()) {
       if (args.max_seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
       status.tick(est ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY, counters);
-      if (!sensors.wait(std::chrono::milliseconds(50))) continue;
+      const bool got = sensors.wait(states.pending() ? std::chrono::milliseconds(1) : std::chrono::milliseconds(50));
+      states.flush();
+      if (!got) continue;
       while (auto m = sensors.take()) {
         ++counters.messages_in;
         if (have_seq && m->seq <= last_seq) continue;  // a re-publication (lockstep) or out of order

@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
     std::map<std::uint64_t, pivot_msg_RobotState> pending;   // states waiting for their reference
     std::map<std::uint64_t, pivot_msg_GaitReference> references;
     std::map<std::uint64_t, Clock::time_point> arrival;
-    std::uint64_t command_seq = 0, last_answered = 0;
+    std::uint64_t command_seq = 0, last_answered = 0, superseded = 0;
     bool answered_any = false;
     bool degraded = false;
     log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand (ownership strength ", strength,
@@ -154,12 +154,24 @@ int main(int argc, char** argv) {
         ++counters.messages_in;
         references[r->sensor_seq] = *r;
       }
-      // Answer every state whose reference is here; states without one get damping after the timeout.
-      for (auto it = pending.begin(); it != pending.end();) {
-        const pivot_msg_RobotState& s = it->second;
+      // Answer the newest state whose reference is here (or whose reference is overdue: damping).
+      // Older pending states are superseded: a command for them would reach the plant after
+      // the one for a newer sample, so they are dropped (counted as stale), never answered late.
+      const auto now = Clock::now();
+      auto answer = pending.end();
+      for (auto it = pending.begin(); it != pending.end(); ++it) {
+        const bool timed_out = now - arrival[it->first] > std::chrono::duration<double>(reference_timeout);
+        if (references.count(it->first) || timed_out) answer = it;
+      }
+      if (answer != pending.end()) {
+        for (auto it = pending.begin(); it != answer;) {
+          ++counters.rejected;
+          ++superseded;
+          arrival.erase(it->first);
+          it = pending.erase(it);
+        }
+        const pivot_msg_RobotState& s = answer->second;
         const auto ref = references.find(s.sensor_seq);
-        const bool timed_out = Clock::now() - arrival[s.sensor_seq] > std::chrono::duration<double>(reference_timeout);
-        if (ref == references.end() && !timed_out) { ++it; continue; }
         bool finite = s.valid;
         for (int i = 0; i < kNumQ; ++i) finite = finite && std::isfinite(s.q[i]) && std::isfinite(s.qd[i]);
         if (!finite) {
@@ -195,7 +207,7 @@ int main(int argc, char** argv) {
         answered_any = true;
         arrival.erase(s.sensor_seq);
         references.erase(s.sensor_seq);
-        it = pending.erase(it);
+        pending.erase(answer);
       }
       // Drop references no state can claim any more: for samples already answered. (A reference
       // may arrive before its state: the planner can be faster than our own RobotState delivery.)
@@ -203,7 +215,8 @@ int main(int argc, char** argv) {
       while (references.size() > 256) references.erase(references.begin());
     }
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
-    log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping)");
+    log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", superseded,
+              " states superseded before their reference arrived)");
     return 0;
   } catch (const ConfigError& e) {
     log::error("configuration error: ", e.what());

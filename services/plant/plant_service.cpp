@@ -228,6 +228,19 @@ class PlantService {
   JointVector realtime_torque() {
     while (auto c = r_command_.take()) {
       JointVector t;
+      // The watchdog judges a command by the age of the sample it answers, not by when it
+      // arrived: a controller answering samples older than the timeout is as good as absent.
+      const double age_s = (static_cast<double>(seq_) - static_cast<double>(c->sensor_seq)) / cfg_.physics.physics_rate_hz;
+      if (age_s > cfg_.command_timeout_s) {
+        ++counters_.messages_in;
+        ++stale_commands_;
+        ++counters_.rejected;
+        const std::string err = "JointCommand for sensor sample " + std::to_string(c->sensor_seq) + " is " +
+                                std::to_string(age_s * 1e3) + " ms old (limit " + std::to_string(cfg_.command_timeout_s * 1e3) + " ms)";
+        status_.set_error(err);
+        log_rate_limited("old", err);
+        continue;
+      }
       if (accept(*c, t)) {
         latest_ = t;
         latest_sensor_seq_ = c->sensor_seq;
