@@ -147,6 +147,15 @@ int main(int argc, char** argv) {
           status.set_error("stale RobotState " + std::to_string(s->sensor_seq) + " (answered " + std::to_string(last_answered) + ")");
           continue;
         }
+        bool finite = s->valid;
+        for (int i = 0; i < kNumQ; ++i) finite = finite && std::isfinite(s->q[i]) && std::isfinite(s->qd[i]);
+        if (!finite) {  // no reference will come for it (the planner rejects it too): damping now
+          ++counters.rejected;
+          send(*s, nullptr, "RobotState " + std::to_string(s->sensor_seq) + " invalid or non-finite");
+          last_answered = s->sensor_seq;
+          answered_any = true;
+          continue;
+        }
         pending[s->sensor_seq] = *s;
         arrival[s->sensor_seq] = Clock::now();
       }
@@ -158,6 +167,12 @@ int main(int argc, char** argv) {
       // Older pending states are superseded: a command for them would reach the plant after
       // the one for a newer sample, so they are dropped (counted as stale), never answered late.
       const auto now = Clock::now();
+      while (answered_any && !pending.empty() && pending.begin()->first <= last_answered) {  // overtaken
+        ++counters.rejected;
+        ++superseded;
+        arrival.erase(pending.begin()->first);
+        pending.erase(pending.begin());
+      }
       auto answer = pending.end();
       for (auto it = pending.begin(); it != pending.end(); ++it) {
         const bool timed_out = now - arrival[it->first] > std::chrono::duration<double>(reference_timeout);
@@ -172,12 +187,7 @@ int main(int argc, char** argv) {
         }
         const pivot_msg_RobotState& s = answer->second;
         const auto ref = references.find(s.sensor_seq);
-        bool finite = s.valid;
-        for (int i = 0; i < kNumQ; ++i) finite = finite && std::isfinite(s.q[i]) && std::isfinite(s.qd[i]);
-        if (!finite) {
-          ++counters.rejected;
-          send(s, nullptr, "RobotState " + std::to_string(s.sensor_seq) + " invalid or non-finite");
-        } else if (ref == references.end()) {
+        if (ref == references.end()) {
           send(s, nullptr, "no GaitReference for sensor sample " + std::to_string(s.sensor_seq) + " within the timeout");
         } else if (!reference_ok(ref->second) || ref->second.step_index != s.step_index || ref->second.stance != s.stance) {
           ++counters.rejected;
