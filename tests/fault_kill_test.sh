@@ -129,7 +129,7 @@ for loss in 10 50 200 500 700; do
   wait 2>/dev/null || true
   stale=$(grep -c "commands stale" "$D/plant.log" || true)
   [ -f "$D/summary.json" ] || fail "no summary for loss $loss: $(tail -3 "$D/monitor.log")"
-  echo "RESULT loss $((loss / 10)) %: steps $(summary "$D" "['steps']"), fallen $(summary "$D" "['fallen']"), plant fallbacks to damping: $stale"
+  echo "RESULT loss $((loss / 10)) %: steps $(summary "$D" "['steps']") in $(summary "$D" "['sim_seconds']") s, fallen $(summary "$D" "['fallen']") $(summary "$D" "['fall_reason']"), plant fallbacks to damping: $stale"
 done
 echo "== 5. delayed RobotState samples (domains 185-188)"
 dom=184
