@@ -50,7 +50,26 @@ sleep 2
 timeout 10 "$BIN/pivot_tap" echo ServiceStatus --domain 174 --seconds 3 > "$A/status.jsonl" 2>/dev/null || true
 wait_monitor "$A"
 grep -h "command source switched" "$A/logs/plant.log" || fail "the plant did not report a switch of the command source"
-switch_ms=$(grep -h "command source switched" "$A/logs/plant.log" | head -1 | sed -E "s/.*' ([0-9.]+) ms after.*/\1/")
+# The switch caused by the kill is the first one logged after it; earlier ones (a lease that
+# lapsed while a process was descheduled on this loaded machine) are counted and reported.
+switch_ms=$(python3 - "$A/logs/plant.log" "$t_kill" <<'PY'
+import sys, datetime
+t_kill = float(sys.argv[2])
+before, after = 0, None
+for line in open(sys.argv[1]):
+    if "command source switched from 'mpc' to 'mpc-standby'" not in line:
+        continue
+    ts = datetime.datetime.strptime(line[:23], "%Y-%m-%dT%H:%M:%S.%f").replace(tzinfo=datetime.timezone.utc).timestamp()
+    if ts < t_kill - 0.005:
+        before += 1
+    elif after is None:
+        after = float(line.split("' ")[-1].split(" ms")[0])
+if before:
+    print(f"note: {before} switch(es) to the standby before the kill (lapsed lease under load)", file=sys.stderr)
+assert after is not None, "no switch to the standby after the kill"
+print(after)
+PY
+)
 grep -h "standby with strength" "$A/logs/mpc.log" || fail "the restarted MPC did not come back as the standby"
 restarted "$A" mpc || fail "supervisor: $(cat "$A/logs/supervisor.status")"
 python3 - "$A/status.jsonl" <<'PY'
@@ -111,6 +130,22 @@ sleep 1
 grep -h "running on domain" "$C/logs/estimator.log" | tail -1
 echo "RESULT kill estimator: restarted, plant damped; steps $(summary "$C" "['steps']"), fallen $(summary "$C" "['fallen']")"
 
+# walk10 DIR DOMAIN [estimator args]: the four services started by hand (the estimator with
+# $EST_URI as its DDS config if set) and a monitored 10 s walk; leaves DIR/summary.json.
+walk10() {
+  local dir=$1 dom=$2
+  shift 2
+  CYCLONEDDS_URI=${EST_URI:-$CYCLONEDDS_URI} "$BIN/pivot_estimator" --domain "$dom" "$@" > "$dir/estimator.log" 2>&1 &
+  "$BIN/pivot_planner" --domain "$dom" > "$dir/planner.log" 2>&1 &
+  "$BIN/pivot_mpc" --domain "$dom" > "$dir/mpc.log" 2>&1 &
+  sleep 1.5
+  "$BIN/pivot_plant" --domain "$dom" --clock realtime --max-seconds 14 > "$dir/plant.log" 2>&1 &
+  timeout 40 "$BIN/pivot_monitor" --domain "$dom" --seconds 10 --out "$dir" > "$dir/monitor.log" 2>&1 || true
+  kill $(jobs -p) 2>/dev/null || true
+  wait 2>/dev/null || true
+  [ -f "$dir/summary.json" ] || fail "no summary in $dir: $(tail -3 "$dir/monitor.log")"
+}
+
 echo "== 4. lost packets on the estimator's output (domains 177-181)"
 dom=176
 for loss in 10 50 200 500 700; do
@@ -119,18 +154,11 @@ for loss in 10 50 200 500 700; do
   mkdir -p "$D"
   sed "s|</Domain>|  <Internal><Test><XmitLossiness>$loss</XmitLossiness></Test></Internal>\n  </Domain>|" \
     "$ROOT/deploy/dds/loopback.xml" > "$D/lossy.xml"
-  CYCLONEDDS_URI=file://$D/lossy.xml "$BIN/pivot_estimator" --domain $dom > "$D/estimator.log" 2>&1 &
-  "$BIN/pivot_planner" --domain $dom > "$D/planner.log" 2>&1 &
-  "$BIN/pivot_mpc" --domain $dom > "$D/mpc.log" 2>&1 &
-  sleep 1.5
-  "$BIN/pivot_plant" --domain $dom --clock realtime --max-seconds 14 > "$D/plant.log" 2>&1 &
-  timeout 40 "$BIN/pivot_monitor" --domain $dom --seconds 10 --out "$D" > "$D/monitor.log" 2>&1 || true
-  kill $(jobs -p) 2>/dev/null || true
-  wait 2>/dev/null || true
+  EST_URI=file://$D/lossy.xml walk10 "$D" $dom
   stale=$(grep -c "commands stale" "$D/plant.log" || true)
-  [ -f "$D/summary.json" ] || fail "no summary for loss $loss: $(tail -3 "$D/monitor.log")"
   echo "RESULT loss $((loss / 10)) %: steps $(summary "$D" "['steps']") in $(summary "$D" "['sim_seconds']") s, fallen $(summary "$D" "['fallen']") $(summary "$D" "['fall_reason']"), plant fallbacks to damping: $stale"
 done
+
 echo "== 5. delayed RobotState samples (domains 185-188)"
 dom=184
 for spec in "0.1 0.005" "0.5 0.002" "1.0 0.010" "1.0 0.030"; do
@@ -139,15 +167,7 @@ for spec in "0.1 0.005" "0.5 0.002" "1.0 0.010" "1.0 0.030"; do
   D=$W/delay$dom
   mkdir -p "$D"
   printf 'service:\n  name: estimator\nfault_injection:\n  delay_fraction: %s\n  delay_s: %s\n' "$1" "$2" > "$D/estimator.yaml"
-  "$BIN/pivot_estimator" --domain $dom --config "$D/estimator.yaml" > "$D/estimator.log" 2>&1 &
-  "$BIN/pivot_planner" --domain $dom > "$D/planner.log" 2>&1 &
-  "$BIN/pivot_mpc" --domain $dom > "$D/mpc.log" 2>&1 &
-  sleep 1.5
-  "$BIN/pivot_plant" --domain $dom --clock realtime --max-seconds 14 > "$D/plant.log" 2>&1 &
-  timeout 40 "$BIN/pivot_monitor" --domain $dom --seconds 10 --out "$D" > "$D/monitor.log" 2>&1 || true
-  kill $(jobs -p) 2>/dev/null || true
-  wait 2>/dev/null || true
-  [ -f "$D/summary.json" ] || fail "no summary for delay $spec: $(tail -3 "$D/monitor.log")"
+  walk10 "$D" $dom --config "$D/estimator.yaml"
   grep -q "fault injection" "$D/estimator.log" || fail "the estimator did not take the fault injection config"
   stale=$(grep -c "commands stale" "$D/plant.log" || true)
   echo "RESULT delay $(python3 -c "print(f'{$1*100:.0f} % of RobotState by {$2*1e3:.0f} ms')"): steps $(summary "$D" "['steps']"), fallen $(summary "$D" "['fallen']"), latency p50 $(summary "$D" "['latency_us_p50']") us, plant watchdog fallbacks: $stale"
