@@ -10,10 +10,13 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <string>
 #include <thread>
 
 #include "GaitReference.h"
+#include "GroundTruth.h"
+#include "MpcDiagnostics.h"
 #include "JointCommand.h"
 #include "RobotState.h"
 #include "SensorState.h"
@@ -273,4 +276,54 @@ TEST(Faults, MalformedConfigsStopEveryServiceWithAClearError) {
     }
   }
   std::printf("[ measured ] %d malformed configs: every service exited with status 3 naming the file/key\n", checked);
+}
+
+TEST(Faults, MonitorLeavesOutNonFiniteSamples) {
+  // The monitor (pivot walk's statistics) consumes GroundTruth, MpcDiagnostics and
+  // GaitReference: non-finite samples are counted and left out, the summary stays valid JSON.
+  constexpr int kDomain = 175;
+  const auto out = std::filesystem::temp_directory_path() / "pivot_fault_test" / "monitor";
+  std::filesystem::remove_all(out);
+  dds::Participant p(kDomain);
+  dds::Topic tg(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Topic td(p, &pivot_msg_MpcDiagnostics_desc, "MpcDiagnostics", dds::qos::stream());
+  dds::Writer<pivot_msg_GroundTruth> wg(p, tg, dds::qos::stream());
+  dds::Writer<pivot_msg_MpcDiagnostics> wd(p, td, dds::qos::stream());
+  test::ChildProcess mon({PIVOT_BIN_DIR "/pivot_monitor", "--domain", std::to_string(kDomain), "--seconds", "0.1", "--timeout", "20",
+                          "--out", out.string()},
+                         log_path("monitor.log"));
+  wait_matched(wg);
+  wait_matched(wd);
+  int bad = 0;
+  for (int i = 1; i <= 120; ++i) {
+    pivot_msg_GroundTruth g{};
+    g.seq = static_cast<std::uint64_t>(i);
+    g.sim_time = i * 1e-3;
+    g.stance = pivot_msg_LEG_RIGHT;
+    g.com_stance = {0, 0.1, 0.9};
+    g.pivot_force = {0, 0, 600};
+    // Bad samples only before t = 0.1 s, where the monitor stops (--seconds 0.1).
+    const bool bad_truth = i <= 100 && (i % 20 == 0 || i % 25 == 0);
+    if (bad_truth && i % 20 == 0) g.q[2] = kNaN;
+    if (bad_truth && i % 25 == 0) g.pivot_force.z = kInf;
+    bad += bad_truth;
+    wg.write(g);
+    if (i % 10 == 0 && i <= 100) {
+      pivot_msg_MpcDiagnostics d{};
+      d.sensor_seq = g.seq;
+      d.solve_time_us = i % 30 == 0 ? kNaN : 10.0;
+      bad += i % 30 == 0;
+      wd.write(d);
+    }
+    std::this_thread::sleep_for(2ms);
+  }
+  EXPECT_EQ(mon.wait(20s), 0) << mon.log();
+  std::ifstream f(out / "summary.json");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string summary = ss.str();
+  EXPECT_NE(summary.find("\"rejected_samples\": " + std::to_string(bad)), std::string::npos) << summary << mon.log();
+  EXPECT_EQ(summary.find("nan"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("inf"), std::string::npos) << summary;
+  std::printf("[ measured ] monitor: %d non-finite samples (GroundTruth, MpcDiagnostics) counted and left out\n", bad);
 }

@@ -2,6 +2,7 @@
 // SensorState/JointCommand for latency, ServiceStatus), prints one line per step and writes the
 // run folder: summary.json, steps.csv, recording.csv (the format of pivot sim, for pivot plot).
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -24,6 +25,16 @@ using namespace pivot;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+// A GroundTruth sample the statistics can use: every number finite.
+bool finite_truth(const pivot_msg_GroundTruth& g) {
+  bool ok = std::isfinite(g.sim_time);
+  for (int i = 0; i < kNumQ; ++i) ok = ok && std::isfinite(g.q[i]) && std::isfinite(g.qd[i]);
+  for (int i = 0; i < 6; ++i) ok = ok && std::isfinite(g.applied_torque[i]);
+  for (const auto* v : {&g.com_stance, &g.com_velocity_stance, &g.angular_momentum, &g.pivot_force, &g.pivot_position})
+    ok = ok && std::isfinite(v->x) && std::isfinite(v->y) && std::isfinite(v->z);
+  return ok && std::isfinite(g.stance_heading);
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -83,6 +94,11 @@ int main(int argc, char** argv) {
     std::map<std::uint64_t, pivot_msg_GaitReference> ref_by_seq;
     std::map<std::uint64_t, Clock::time_point> sensor_seen;
     std::vector<double> latency, step_latency, step_qp;
+    std::uint64_t rejected = 0;
+    auto reject = [&](const char* what, std::uint64_t seq) {
+      if (rejected++ < 10 || rejected % 1000 == 0)
+        log::warn(what, " ", seq, " has non-finite values: left out (", rejected, " so far)");
+    };
     std::uint64_t commands = 0, deadline_misses = 0;
     RunOutcome outcome;
     unsigned step = 0;
@@ -110,14 +126,29 @@ int main(int argc, char** argv) {
         }
       }
       while (sensor_seen.size() > 5000) sensor_seen.erase(sensor_seen.begin());
-      while (auto r = refs.take()) ref_by_seq[r->sensor_seq] = *r;
+      while (auto r = refs.take()) {
+        if (!std::isfinite(r->time_to_impact) || !std::isfinite(r->xL_minus) || !std::isfinite(r->yL_minus) ||
+            !std::isfinite(r->yc_star) || !std::isfinite(r->zc_dot_target)) {
+          reject("GaitReference", r->sensor_seq);
+          continue;
+        }
+        ref_by_seq[r->sensor_seq] = *r;
+      }
       while (auto d = diags.take()) {
+        if (!std::isfinite(d->solve_time_us) || d->solve_time_us < 0 || !std::isfinite(d->slack)) {
+          reject("MpcDiagnostics", d->sensor_seq);
+          continue;
+        }
         step_qp.push_back(d->solve_time_us * 1e-3);
         stats.add_qp_solve(d->solve_time_us, static_cast<MpcStatus>(static_cast<int>(d->status)), d->slack);
       }
       while (auto st = status.take())
         if (std::string(st->name) == "plant") deadline_misses = st->deadline_misses;
       while (auto g = truth.take()) {
+        if (!finite_truth(*g)) {
+          reject("GroundTruth", g->seq);
+          continue;
+        }
         started = true;
         TickRecord r;
         r.t = g->sim_time;
@@ -162,12 +193,14 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     const double rate = commands > 1 ? (commands - 1) / std::chrono::duration<double>(last_command - first_command).count() : 0;
+    if (rejected) log::warn(rejected, " samples with non-finite values left out of the statistics");
     char extra[512];
     std::snprintf(extra, sizeof extra,
                   ",\n  \"control_rate_hz\": %.1f,\n  \"latency_us_p50\": %.1f,\n  \"latency_us_p99\": %.1f,\n"
-                  "  \"latency_us_max\": %.1f,\n  \"deadline_misses\": %llu,\n  \"service_restarts\": %s",
+                  "  \"latency_us_max\": %.1f,\n  \"deadline_misses\": %llu,\n  \"rejected_samples\": %llu,\n"
+                  "  \"service_restarts\": %s",
                   rate, percentile(latency, 50), percentile(latency, 99), percentile(latency, 100),
-                  static_cast<unsigned long long>(deadline_misses),
+                  static_cast<unsigned long long>(deadline_misses), static_cast<unsigned long long>(rejected),
                   supervisor_restarts().c_str());
     const std::string summary = stats.summary_json(outcome, wall, extra);
     std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
