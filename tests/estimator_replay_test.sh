@@ -13,18 +13,31 @@ W=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$W"' EXIT
 FIXTURE=$ROOT/tests/data/walk_noisy_sensors.mcap
 
-"$BIN/pivot_estimator" --domain $D --config "$ROOT/tests/config/estimator_noise.yaml" > "$W/estimator.log" 2>&1 &
-EST=$!
-"$BIN/pivot_tap" record --domain $D --seconds 8 -o "$W/out.mcap" RobotState 2> "$W/record.log" &
-REC=$!
-sleep 1.5
-"$BIN/pivot_tap" replay "$FIXTURE" --topic SensorState --domain $D
-sleep 0.5
-kill -INT $REC; wait $REC || true
-kill -INT $EST; wait $EST || true
+# One replay; prints how many samples the estimator processed. At half speed (the estimator
+# does not use arrival times) so that a loaded machine does not make it skip samples; if it
+# still skipped some (its input keeps the newest 16), the comparison would be meaningless and
+# the replay is repeated, at most three times.
+replay_once() {
+  "$BIN/pivot_estimator" --domain $D --config "$ROOT/tests/config/estimator_noise.yaml" > "$W/estimator.log" 2>&1 &
+  local est=$!
+  "$BIN/pivot_tap" record --domain $D --seconds 12 -o "$W/out.mcap" RobotState 2> "$W/record.log" &
+  local rec=$!
+  sleep 1.5
+  "$BIN/pivot_tap" replay "$FIXTURE" --topic SensorState --domain $D --rate 0.5 >&2
+  sleep 0.5
+  kill -INT $rec; wait $rec || true
+  kill -INT $est; wait $est || true
+  sed -nE 's/.*stopped after ([0-9]+) estimates.*/\1/p' "$W/estimator.log"
+}
+N=$(python3 -c "import sys; print(sum(1 for _ in open(sys.argv[1])) - 1)" <("$BIN/pivot_tap" export "$FIXTURE" --csv "$W/rec" 2>/dev/null; cat "$W/rec/SensorState.csv"))
+for attempt in 1 2 3; do
+  done_n=$(replay_once)
+  echo "attempt $attempt: the estimator processed $done_n of $N replayed samples"
+  [ "$done_n" = "$N" ] && break
+done
+[ "$done_n" = "$N" ] || { echo "FAIL: the estimator skipped replayed samples in 3 attempts (machine overloaded?)"; exit 1; }
 grep -q "rejected\|error" "$W/estimator.log" && { echo "estimator complained:"; cat "$W/estimator.log"; }
 
-"$BIN/pivot_tap" export "$FIXTURE" --csv "$W/rec"
 "$BIN/pivot_tap" export "$W/out.mcap" --csv "$W/out"
 python3 - "$W/rec/RobotState.csv" "$W/out/RobotState.csv" <<'PY'
 import csv, sys
