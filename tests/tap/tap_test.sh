@@ -89,8 +89,16 @@ import json, sys
 rec = [json.loads(l) for l in open(sys.argv[1])]
 got = [l.strip() for l in open(sys.argv[2]) if l.strip()]
 assert len(got) == len(rec), (len(got), len(rec))
-bad = [i for i, (r, g) in enumerate(zip(rec, got)) if r["hex"] != g]
-assert not bad, f"{len(bad)} replayed samples differ, first {bad[0]}:\n rec {rec[bad[0]]['hex']}\n got {got[bad[0]]}"
+# Telemetry is keyed (@key id, three instances): a reader takes a batch instance by instance,
+# so the order is compared per instance (the id: bytes 8-11, after the header and DHEADER).
+recs = [r["hex"] for r in rec]
+assert sorted(recs) == sorted(got), "the replayed samples are not the recorded ones"
+def by_key(samples):
+    d = {}
+    for h in samples:
+        d.setdefault(h[16:24], []).append(h)
+    return d
+assert by_key(recs) == by_key(got), "the order within an instance changed"
 span_rec = (int(rec[-1]["log_time"]) - int(rec[0]["log_time"])) * 1e-9
 print(f"replay: {len(got)} samples byte-identical, recorded span {span_rec:.2f} s")
 PY
