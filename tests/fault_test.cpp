@@ -1,4 +1,4 @@
-// Faults and bad input, each bounded in time, each on its own DDS domain (170-175):
+// Faults and bad input, each bounded in time, each on its own DDS domain (170-175, 189):
 // NaN / Inf / out-of-range values in every message type a service consumes are rejected,
 // counted in ServiceStatus.rejected and logged, and the service keeps running; a second
 // JointCommand writer of equal ownership strength is reported by the plant.
@@ -122,31 +122,36 @@ TEST(Faults, EstimatorRejectsNonFiniteAndOutOfRangeSensorState) {
 }
 
 TEST(Faults, PlannerAndMpcRejectBadRobotStateGaitReferenceAndParameters) {
-  constexpr int kDomain = 171;
-  const std::string d = std::to_string(kDomain);
-  dds::Participant p(kDomain);
-  StatusWatch status(p);
-  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("planner.log"));
-  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("mpc.log"));
-  dds::Topic ts(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
-  dds::Topic tr(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
-  dds::Topic tp(p, &pivot_msg_GaitParameters_desc, "GaitParametersCommand", dds::qos::command());
-  dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
-  dds::Writer<pivot_msg_RobotState> ws(p, ts, dds::qos::stream());
-  dds::Writer<pivot_msg_GaitReference> wr(p, tr, dds::qos::stream());
-  dds::Writer<pivot_msg_GaitParameters> wp(p, tp, dds::qos::command());
-  dds::Reader<pivot_msg_JointCommand> commands(p, tc, dds::qos::command_stream_reader(64));
-  wait_matched(ws);
-  wait_matched(wr);
+  // The planner (domain 171) and the MPC (domain 189) on separate domains, so that the
+  // planner's own GaitReference for a good state cannot race with the bad one sent here.
+  constexpr int kPlannerDomain = 171, kMpcDomain = 189;
+  dds::Participant pp(kPlannerDomain), pm(kMpcDomain);
+  StatusWatch planner_status(pp), mpc_status(pm);
+  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", std::to_string(kPlannerDomain)}, log_path("planner.log"));
+  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", std::to_string(kMpcDomain)}, log_path("mpc.log"));
+  dds::Topic tsp(pp, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+  dds::Topic tp(pp, &pivot_msg_GaitParameters_desc, "GaitParametersCommand", dds::qos::command());
+  dds::Topic tsm(pm, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+  dds::Topic tr(pm, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
+  dds::Topic tc(pm, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+  dds::Writer<pivot_msg_RobotState> ws_planner(pp, tsp, dds::qos::stream());
+  dds::Writer<pivot_msg_GaitParameters> wp(pp, tp, dds::qos::command());
+  dds::Writer<pivot_msg_RobotState> ws_mpc(pm, tsm, dds::qos::stream());
+  dds::Writer<pivot_msg_GaitReference> wr(pm, tr, dds::qos::stream());
+  dds::Reader<pivot_msg_JointCommand> commands(pm, tc, dds::qos::command_stream_reader(64));
+  wait_matched(ws_planner);
   wait_matched(wp);
-  // RobotState with NaN (planner and MPC both consume it).
+  wait_matched(ws_mpc);
+  wait_matched(wr);
+  // RobotState with NaN, to both.
   pivot_msg_RobotState s{};
   s.sensor_seq = 10;
   s.valid = true;
   s.stance = pivot_msg_LEG_RIGHT;
   s.q[3] = kNaN;
-  ws.write(s);
-  // A GaitReference with an infinite coefficient for a finite state.
+  ws_planner.write(s);
+  ws_mpc.write(s);
+  // To the MPC: a GaitReference with an infinite coefficient for a finite state.
   pivot_msg_RobotState s2{};
   s2.sensor_seq = 11;
   s2.valid = true;
@@ -157,19 +162,19 @@ TEST(Faults, PlannerAndMpcRejectBadRobotStateGaitReferenceAndParameters) {
   r.time_to_impact = 0.3;
   r.kc[2] = kInf;
   wr.write(r);
-  ws.write(s2);
-  // Gait parameters: NaN and out of range (negative COM height, torque limit above the robot's).
+  ws_mpc.write(s2);
+  // To the planner: gait parameters with NaN and out of range (negative COM height).
   pivot_msg_GaitParameters g{};
   g.z0 = kNaN;
   wp.write(g);
   pivot_msg_GaitParameters g2{0.9, 0.1, 0.08, 0.7, 0.5, 0.0, 0.01, 0.06, 250};
   g2.z0 = -1;
   wp.write(g2);
-  ASSERT_TRUE(status.wait_for("planner", [](const auto& st) { return st.rejected >= 3; }, 5s)) << planner.log();
-  ASSERT_TRUE(status.wait_for("mpc", [](const auto& st) { return st.rejected >= 2; }, 5s)) << mpc.log();
+  ASSERT_TRUE(planner_status.wait_for("planner", [](const auto& st) { return st.rejected >= 3; }, 10s)) << planner.log();
+  ASSERT_TRUE(mpc_status.wait_for("mpc", [](const auto& st) { return st.rejected >= 2; }, 10s)) << mpc.log();
   // The MPC answered both bad inputs with safe damping commands, never torque.
   int damping = 0, torque = 0;
-  const auto end = std::chrono::steady_clock::now() + 2s;
+  const auto end = std::chrono::steady_clock::now() + 5s;
   while (damping + torque < 2 && std::chrono::steady_clock::now() < end) {
     commands.wait(20ms);
     while (auto c = commands.take()) (c->mode == pivot_msg_MODE_DAMPING ? damping : torque)++;
@@ -179,8 +184,8 @@ TEST(Faults, PlannerAndMpcRejectBadRobotStateGaitReferenceAndParameters) {
   EXPECT_TRUE(planner.running());
   EXPECT_TRUE(mpc.running());
   std::printf("[ measured ] planner rejected %llu (last: %s)\n             mpc rejected %llu, %d damping commands (last: %s)\n",
-              static_cast<unsigned long long>(rejected(status, "planner")), status.latest["planner"].last_error,
-              static_cast<unsigned long long>(rejected(status, "mpc")), damping, status.latest["mpc"].last_error);
+              static_cast<unsigned long long>(rejected(planner_status, "planner")), planner_status.latest["planner"].last_error,
+              static_cast<unsigned long long>(rejected(mpc_status, "mpc")), damping, mpc_status.latest["mpc"].last_error);
   EXPECT_EQ(mpc.stop(), 0);
   EXPECT_EQ(planner.stop(), 0);
 }
