@@ -250,10 +250,16 @@ TEST(Outputs, FeedbackLinearizationIsExactOnTheModel) {
   }
 }
 
+MpcConfig all_steps_config() {
+  MpcConfig c;
+  c.bounds_all_steps = true;  // the paper's problem: bounds at every k, coupled QP by Ipopt
+  return c;
+}
+
 TEST(Mpc, RandomProblemsRespectTorqueBoundsAndTheEquality) {
   std::mt19937 rng(51);
   std::uniform_real_distribution<double> u(-1, 1);
-  MpcSolver solver(MpcConfig{});
+  MpcSolver solver(all_steps_config());
   int ipopt_used = 0;
   for (int k = 0; k < 30; ++k) {
     MpcProblem p;
@@ -273,7 +279,7 @@ TEST(Mpc, RandomProblemsRespectTorqueBoundsAndTheEquality) {
 }
 
 TEST(Mpc, ClosedFormIsTheQpOptimumWhenNoBoundIsActive) {
-  MpcSolver solver(MpcConfig{});
+  MpcSolver solver(all_steps_config());
   MpcProblem p;
   p.y << 0.01, -0.005, 0.002, 0.001, 0.003, -0.002;
   p.y_dot << 0.05, 0.02, -0.1, -0.05, 0.01, 0.0;
@@ -288,7 +294,7 @@ TEST(Mpc, ClosedFormIsTheQpOptimumWhenNoBoundIsActive) {
 }
 
 TEST(Mpc, InfeasibleEqualityGivesABoundedAnswerWithSlack) {
-  MpcSolver solver(MpcConfig{});
+  MpcSolver solver(all_steps_config());
   MpcProblem p;
   p.horizon = 1;
   p.last_step = 0.002;
@@ -298,4 +304,61 @@ TEST(Mpc, InfeasibleEqualityGivesABoundedAnswerWithSlack) {
   ASSERT_TRUE(s.mu.allFinite());
   EXPECT_LE(s.max_abs_torque, p.u_max + 1e-3);
   EXPECT_GT(std::abs(s.slack), 1.0);
+}
+
+// The shipped path (bounds: first_step): Hildreth's dual coordinate ascent on the reduced
+// 6-variable QP must find the optimum of the first-step problem, as Ipopt does on the full
+// 6N-variable form of the same problem, on random problems whose bounds are active.
+TEST(Mpc, FirstStepQpMatchesIpoptOnRandomProblemsWithActiveBounds) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  MpcSolver solver(MpcConfig{});
+  ASSERT_FALSE(solver.config().bounds_all_steps);
+  int bounded = 0, with_contact = 0;
+  for (int k = 0; k < 40; ++k) {
+    MpcProblem p;
+    for (int i = 0; i < 6; ++i) { p.y(i) = 0.03 * u(rng); p.y_dot(i) = 0.3 * u(rng); }
+    p.horizon = 3 + k % 25;
+    p.equality_target = -0.13;
+    const Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Random() * 3 + 10 * Eigen::Matrix<double, 6, 6>::Identity();
+    p.A0 = M;
+    for (int i = 0; i < 6; ++i) p.b0(i) = 150 * u(rng);
+    if (k % 2) {  // contact rows too: a normal force and a friction pyramid
+      p.contact = true;
+      p.F_mu = Eigen::Matrix<double, 3, 6>::Random() * 5;
+      p.f_0 = Eigen::Vector3d(20 * u(rng), 20 * u(rng), 600 + 50 * u(rng));
+      p.fz_min = 50;
+      ++with_contact;
+    }
+    const MpcSolution a = solver.solve(p);
+    if (a.status == MpcStatus::ClosedForm) continue;
+    ASSERT_EQ(a.status, MpcStatus::FirstStepQp) << "problem " << k;
+    ++bounded;
+    const MpcSolution b = solver.solve_first_step_with_ipopt(p);
+    ASSERT_TRUE(b.status == MpcStatus::IpoptOptimal || b.status == MpcStatus::IpoptAcceptable) << "problem " << k;
+    EXPECT_LE(a.max_violation, 1e-6) << "problem " << k;
+    EXPECT_LE(b.max_violation, 1e-6) << "problem " << k;
+    // Same optimum: the applied input mu_0 and the cost.
+    EXPECT_LT((a.mu0 - b.mu0).norm(), 1e-4 * std::max(1.0, b.mu0.norm())) << "problem " << k;
+    EXPECT_NEAR(a.cost, b.cost, 1e-6 * std::max(1.0, std::abs(b.cost))) << "problem " << k;
+    EXPECT_NE(a.active_bounds, 0u) << "problem " << k;
+  }
+  EXPECT_GE(bounded, 20) << "the random set should mostly exercise the bounded case";
+  EXPECT_GT(with_contact, 0);
+}
+
+// MpcConfig{} is what deploy/config/controller.yaml configures: a test or tool that builds the
+// solver from defaults runs the shipped controller.
+TEST(Mpc, DefaultConfigEqualsTheDeployedConfig) {
+  const ControllerConfig deployed = load_controller_config(resolve_config("controller.yaml"));
+  const MpcConfig d;
+  EXPECT_EQ(d.dt, deployed.mpc.dt);
+  EXPECT_EQ(d.epsilon, deployed.mpc.epsilon);
+  EXPECT_EQ(d.r, deployed.mpc.r);
+  EXPECT_EQ(d.max_horizon, deployed.mpc.max_horizon);
+  EXPECT_EQ(d.slack_weight, deployed.mpc.slack_weight);
+  EXPECT_EQ(d.ipopt_max_iter, deployed.mpc.ipopt_max_iter);
+  EXPECT_EQ(d.bound_tolerance, deployed.mpc.bound_tolerance);
+  EXPECT_EQ(d.bounds_all_steps, deployed.mpc.bounds_all_steps);
+  EXPECT_EQ(d.dual_max_iterations, deployed.mpc.dual_max_iterations);
 }

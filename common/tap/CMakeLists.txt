@@ -2,3 +2,5 @@
 # (emit and parse) and the MCAP container. The Cyclone half lives in services/tap.
 add_library(pivot_tap_core src/type_model.cpp src/cdr_decode.cpp src/idl_text.cpp src/mcap.cpp src/value.cpp)
 target_include_directories(pivot_tap_core PUBLIC include)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+target_link_libraries(pivot_tap_core PRIVATE PkgConfig::ZSTD)

@@ -14,6 +14,7 @@ import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PR_SET_PDEATHSIG = 1
+STATUS_LINE_PERIOD_S = 5.0  # when stdout is not a terminal
 
 
 class LaunchError(Exception):
@@ -174,6 +175,7 @@ def main():
         print("pivot up: --plant none: waiting for an external plant (a hardware driver) to publish SensorState", flush=True)
     write_status("running")
     t0 = time.time()
+    interactive, last_line = sys.stdout.isatty(), 0.0
     while not stopping:
         if a.seconds and time.time() - t0 > a.seconds:
             break
@@ -198,7 +200,11 @@ def main():
             s.next_start = time.time() + delay
         if not a.quiet:
             line = "  ".join(f"{s.spec['name']}:{'up' if s.proc.poll() is None else 'down'}({s.restarts})" for s in services)
-            print(f"\rpivot up: {time.time() - t0:7.1f} s  {line}   ", end="", flush=True)
+            if interactive:  # one status line rewritten in place
+                print(f"\rpivot up: {time.time() - t0:7.1f} s  {line}   ", end="", flush=True)
+            elif time.time() - last_line >= STATUS_LINE_PERIOD_S:  # a log file: a whole line now and then
+                print(f"pivot up: {time.time() - t0:7.1f} s  {line}", flush=True)
+                last_line = time.time()
         time.sleep(0.2)
     return shutdown(0)
 

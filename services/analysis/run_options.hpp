@@ -14,10 +14,10 @@ struct Setup {
   RobotParameters robot;
   PlantConfig plant;
   ControllerConfig controller;
-  InitialStates states;
 };
 
-// Loads robot.yaml, the physics section of plant.yaml, controller.yaml, initial_states.yaml.
+// Loads robot.yaml, the physics section of plant.yaml and controller.yaml (each tool loads the
+// initial states it needs itself).
 inline Setup load_setup(const std::string& controller_path, const std::string& plant_path) {
   Setup s;
   s.robot = load_robot_parameters(resolve_config("robot.yaml"));

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -133,12 +134,31 @@ std::unique_ptr<TopicTap> open_tap(const Participant& p, TypeResolver& types, co
   return std::make_unique<TopicTap>(p.get(), types, topic, milliseconds(static_cast<long>(1000 * a.discovery_timeout)), keep_all);
 }
 
-void wait_for_data(const Participant& p, const std::vector<dds_entity_t>& readers, milliseconds timeout) {
-  const dds_entity_t ws = dds_create_waitset(p.get());
-  for (const auto r : readers) dds_waitset_attach(ws, dds_create_readcondition(r, DDS_ANY_STATE), 0);
-  dds_waitset_wait(ws, nullptr, 0, duration_cast<nanoseconds>(timeout).count());
-  dds_delete(ws);
-}
+// One waitset with one read condition per reader, made once: a condition is a child of its
+// reader and lives until the reader does (making them per wait piled up thousands of
+// conditions per second, each evaluated on every arriving sample).
+class DataWait {
+ public:
+  DataWait(const Participant& p, const std::vector<dds_entity_t>& readers) : ws_(dds_create_waitset(p.get())) {
+    if (ws_ < 0) throw std::runtime_error(std::string("cannot create a waitset: ") + dds_strretcode(ws_));
+    for (const auto r : readers) {
+      const dds_entity_t c = dds_create_readcondition(r, DDS_ANY_STATE);
+      if (c < 0 || dds_waitset_attach(ws_, c, 0) < 0) throw std::runtime_error("cannot attach a read condition");
+      conditions_.push_back(c);
+    }
+  }
+  ~DataWait() {
+    dds_delete(ws_);
+    for (const auto c : conditions_) dds_delete(c);
+  }
+  DataWait(const DataWait&) = delete;
+  DataWait& operator=(const DataWait&) = delete;
+  void wait(milliseconds timeout) const { dds_waitset_wait(ws_, nullptr, 0, duration_cast<nanoseconds>(timeout).count()); }
+
+ private:
+  dds_entity_t ws_;
+  std::vector<dds_entity_t> conditions_;
+};
 
 // ---- echo ----
 int echo(const Args& a) {
@@ -147,11 +167,12 @@ int echo(const Args& a) {
   TypeResolver types(p.get());
   auto tap = open_tap(p, types, a.positional[0], a, false);
   std::fprintf(stderr, "echo %s (%s)\n", tap->topic().c_str(), tap->type_name().c_str());
+  const DataWait data(p, {tap->reader()});
   const auto start = steady_clock::now();
   long printed = 0, undecodable = 0;
   bool told = false;
   while (!pivot::dds::stop_requested() && !time_up(start, a.seconds) && (a.count == 0 || printed < a.count)) {
-    wait_for_data(p, {tap->reader()}, milliseconds(100));
+    data.wait(milliseconds(100));
     if (!told && printed == 0 && steady_clock::now() - start > seconds(2)) {
       std::fprintf(stderr, "no sample yet; matched writers: %u\n", tap->matched_writers());
       told = true;
@@ -172,45 +193,61 @@ int echo(const Args& a) {
 }
 
 // ---- hz ----
+// Inter-arrival statistics in constant memory (a run of any length).
+struct GapStats {
+  long n = 0;
+  double mean = 0, m2 = 0, min = 0, max = 0;
+  void add(double g) {
+    if (n == 0) min = max = g;
+    min = std::min(min, g);
+    max = std::max(max, g);
+    ++n;
+    const double d = g - mean;
+    mean += d / n;
+    m2 += d * (g - mean);
+  }
+  double sd() const { return n > 1 ? std::sqrt(m2 / n) : 0.0; }
+};
+
 int hz(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("hz needs exactly one TOPIC");
   Participant p(a.domain);
   TypeResolver types(p.get());
   auto tap = open_tap(p, types, a.positional[0], a, false);
   std::fprintf(stderr, "hz %s (%s)\n", tap->topic().c_str(), tap->type_name().c_str());
+  const DataWait data(p, {tap->reader()});
   const auto start = steady_clock::now();
   auto window_start = start;
-  std::vector<double> gaps;
+  GapStats window, all;
   std::int64_t last = 0;
   long total = 0;
-  auto report = [&](const char* label, double seconds) {
-    if (gaps.empty()) {
+  auto report = [&](const char* label, const GapStats& g, double seconds) {
+    if (g.n == 0) {
       std::printf("%s: no samples\n", label);
       return;
     }
-    double sum = 0, sq = 0, mn = gaps[0], mx = gaps[0];
-    for (const double g : gaps) { sum += g; sq += g * g; mn = std::min(mn, g); mx = std::max(mx, g); }
-    const double mean = sum / gaps.size(), sd = std::sqrt(std::max(0.0, sq / gaps.size() - mean * mean));
-    std::printf("%s: rate %.1f Hz  (%zu samples in %.2f s)  gap mean %.3f ms  min %.3f  max %.3f  std %.3f ms\n", label,
-                (gaps.size() + 1) / seconds, gaps.size() + 1, seconds, mean * 1e3, mn * 1e3, mx * 1e3, sd * 1e3);
+    std::printf("%s: rate %.1f Hz  (%ld samples in %.2f s)  gap mean %.3f ms  min %.3f  max %.3f  std %.3f ms  lost %llu\n", label,
+                (g.n + 1) / seconds, g.n + 1, seconds, g.mean * 1e3, g.min * 1e3, g.max * 1e3, g.sd() * 1e3,
+                static_cast<unsigned long long>(tap->lost()));
     std::fflush(stdout);
   };
-  std::vector<double> all;
   while (!pivot::dds::stop_requested() && !time_up(start, a.seconds)) {
-    wait_for_data(p, {tap->reader()}, milliseconds(50));
+    data.wait(milliseconds(50));
     for (const auto& s : tap->take()) {
-      if (last) { gaps.push_back((s.receive_ns - last) * 1e-9); all.push_back(gaps.back()); }
+      if (last) {
+        window.add((s.receive_ns - last) * 1e-9);
+        all.add((s.receive_ns - last) * 1e-9);
+      }
       last = s.receive_ns;
       ++total;
     }
     if (steady_clock::now() - window_start >= seconds(1)) {
-      report("window", duration<double>(steady_clock::now() - window_start).count());
-      gaps.clear();
+      report("window", window, duration<double>(steady_clock::now() - window_start).count());
+      window = GapStats{};
       window_start = steady_clock::now();
     }
   }
-  gaps = all;
-  report("total", duration<double>(steady_clock::now() - start).count());
+  report("total", all, duration<double>(steady_clock::now() - start).count());
   return total > 0 ? 0 : kNotFound;
 }
 
@@ -224,7 +261,7 @@ int record(const Args& a) {
   TypeResolver types(p.get());
   std::vector<std::unique_ptr<TopicTap>> taps;
   for (const auto& t : a.positional) taps.push_back(open_tap(p, types, t, a, true));
-  mcap::Writer w(a.out, "", "pivot tap");
+  mcap::Writer w(a.out);
   for (std::size_t i = 0; i < taps.size(); ++i) {
     const auto& t = *taps[i];
     const auto id = static_cast<std::uint16_t>(i + 1);
@@ -236,13 +273,20 @@ int record(const Args& a) {
   }
   std::vector<dds_entity_t> readers;
   for (const auto& t : taps) readers.push_back(t->reader());
-  std::fprintf(stderr, "recording %zu topics to %s\n", taps.size(), a.out.c_str());
+  const DataWait data(p, readers);
+  std::fprintf(stderr, "recording %zu topics to %s (zstd chunks, closed every second)\n", taps.size(), a.out.c_str());
   const auto start = steady_clock::now();
   auto last_report = start;
   std::vector<std::uint32_t> seq(taps.size(), 0);
   long total = 0;
+  auto lost_line = [&] {
+    std::string line;
+    for (const auto& t : taps)
+      if (t->lost()) line += " " + t->topic() + " " + std::to_string(t->lost());
+    return line;
+  };
   while (!pivot::dds::stop_requested() && !time_up(start, a.seconds) && (a.count == 0 || total < a.count)) {
-    wait_for_data(p, readers, milliseconds(100));
+    data.wait(milliseconds(100));
     for (std::size_t i = 0; i < taps.size(); ++i)
       for (auto& s : taps[i]->take()) {
         if (a.count && total >= a.count) break;
@@ -253,20 +297,34 @@ int record(const Args& a) {
     if (steady_clock::now() - last_report >= seconds(1)) {
       std::string line;
       for (std::size_t i = 0; i < taps.size(); ++i) line += " " + taps[i]->topic() + " " + std::to_string(seq[i]);
-      std::fprintf(stderr, "recorded %ld samples:%s\n", total, line.c_str());
-      w.flush();
+      const std::string lost = lost_line();
+      std::fprintf(stderr, "recorded %ld samples:%s%s%s\n", total, line.c_str(), lost.empty() ? "" : "; LOST by DDS:", lost.c_str());
+      w.flush();  // a complete chunk on disk every second: a killed recorder loses at most this second
       last_report = steady_clock::now();
     }
   }
   w.close();
-  std::fprintf(stderr, "wrote %ld samples to %s\n", total, a.out.c_str());
+  const std::string lost = lost_line();
+  std::fprintf(stderr, "wrote %ld samples to %s (%.1f MB)\n", total, a.out.c_str(), w.bytes_written() / 1e6);
+  if (!lost.empty()) {
+    std::fprintf(stderr, "pivot tap: samples lost before they reached the recorder:%s\n", lost.c_str());
+    return kBadInput;
+  }
   return 0;
+}
+
+void warn_if_cut_short(const std::string& path, const mcap::ReadReport& r) {
+  if (r.truncated)
+    std::fprintf(stderr, "pivot tap: warning: %s was cut short (no footer; the recorder was killed?): recovered %llu complete "
+                 "chunks, %llu messages, up to byte %llu\n", path.c_str(), static_cast<unsigned long long>(r.chunks),
+                 static_cast<unsigned long long>(r.messages), static_cast<unsigned long long>(r.valid_bytes));
 }
 
 // ---- replay ----
 int replay(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("replay needs exactly one FILE");
   const mcap::File f = mcap::read_file(a.positional[0]);
+  warn_if_cut_short(a.positional[0], f.report);
   Participant p(a.domain);
   struct Out {
     dds_entity_t topic = 0, writer = 0;
@@ -359,59 +417,144 @@ std::string file_name_of(const std::string& topic) {
   return n + ".csv";
 }
 
+// Reads the channels and schemas of a recording, then streams its messages to `on_message`
+// with the channel's decoded type (null if its schema is not OMG IDL or does not parse).
+struct ChannelType {
+  mcap::Channel channel;
+  std::string schema_name;
+  TypePtr type;
+  std::string problem;
+};
+
+mcap::ReadReport stream_recording(const std::string& path, std::map<std::uint16_t, ChannelType>& channels,
+                                  const std::function<void(const mcap::Message&, ChannelType&)>& on_message) {
+  std::map<std::uint16_t, mcap::Schema> schemas;
+  mcap::Handlers h;
+  h.schema = [&](const mcap::Schema& s) { schemas[s.id] = s; };
+  h.channel = [&](const mcap::Channel& c) {
+    ChannelType ct{c, "", nullptr, ""};
+    auto it = schemas.find(c.schema_id);
+    if (it == schemas.end()) ct.problem = "unknown schema " + std::to_string(c.schema_id);
+    else if (it->second.encoding != "omgidl") ct.problem = "schema encoding " + it->second.encoding;
+    else {
+      ct.schema_name = it->second.name;
+      try {
+        ct.type = parse_idl(it->second.data, it->second.name);
+      } catch (const IdlError& e) {
+        ct.problem = std::string("bad IDL schema: ") + e.what();
+      }
+    }
+    channels[c.id] = std::move(ct);
+  };
+  h.message = [&](const mcap::Message& m) {
+    auto it = channels.find(m.channel_id);
+    if (it == channels.end()) throw mcap::Error("message on unknown channel " + std::to_string(m.channel_id));
+    on_message(m, it->second);
+  };
+  return mcap::read_stream(path, h);
+}
+
+// Two passes over the file in constant memory: the columns are the union over all samples
+// (sequences vary in length), then the rows. A sample that does not decode is counted and
+// left out; the export carries on.
 int export_csv(const Args& a) {
   if (a.positional.size() != 1 || a.csv.empty()) throw UsageError("export needs FILE and --csv DIR");
-  const mcap::File f = mcap::read_file(a.positional[0]);
+  const std::string& path = a.positional[0];
   std::filesystem::create_directories(a.csv);
-  for (const auto& [id, ch] : f.channels) {
-    const auto& schema = f.schemas.at(ch.schema_id);
-    if (schema.encoding != "omgidl") {
-      std::fprintf(stderr, "skipping %s: schema encoding %s\n", ch.topic.c_str(), schema.encoding.c_str());
-      continue;
-    }
-    const TypePtr type = parse_idl(schema.data, schema.name);
-    const std::string path = (std::filesystem::path(a.csv) / file_name_of(ch.topic)).string();
-    // Two passes: the columns are the union over all samples (sequences vary in length).
-    std::vector<std::vector<std::pair<std::string, std::string>>> rows_cols;
-    std::vector<const mcap::Message*> msgs;
+  struct Table {
     std::vector<std::string> header;
     std::set<std::string> seen;
-    for (const auto& m : f.messages) {
-      if (m.channel_id != id) continue;
-      rows_cols.emplace_back();
-      flatten(decode_sample(m.data, *type), "", rows_cols.back());
-      msgs.push_back(&m);
-      for (const auto& c : rows_cols.back())
-        if (seen.insert(c.first).second) header.push_back(c.first);
+    std::unique_ptr<std::ofstream> out;
+    long rows = 0, bad = 0;
+    std::string first_error;
+  };
+  std::map<std::uint16_t, Table> tables;
+  std::map<std::uint16_t, ChannelType> channels;
+  std::vector<std::pair<std::string, std::string>> cols;
+  const mcap::ReadReport first = stream_recording(path, channels, [&](const mcap::Message& m, ChannelType& ct) {
+    if (!ct.type) return;
+    Table& t = tables[m.channel_id];
+    cols.clear();
+    try {
+      flatten(decode_sample(m.data, *ct.type), "", cols);
+    } catch (const CdrError& e) {
+      if (t.bad++ == 0) t.first_error = e.what();
+      return;
     }
-    std::ofstream out(path);
-    out << "log_time_ns,publish_time_ns";
-    for (const auto& h : header) out << ',' << csv_field(h);
-    out << '\n';
-    const long rows = static_cast<long>(msgs.size());
-    for (std::size_t r = 0; r < msgs.size(); ++r) {
-      std::map<std::string, std::string> byname(rows_cols[r].begin(), rows_cols[r].end());
-      out << msgs[r]->log_time << ',' << msgs[r]->publish_time;
-      for (const auto& h : header) out << ',' << csv_field(byname.count(h) ? byname[h] : "");
-      out << '\n';
+    for (const auto& c : cols)
+      if (t.seen.insert(c.first).second) t.header.push_back(c.first);
+  });
+  warn_if_cut_short(path, first);
+  for (const auto& [id, ct] : channels) {
+    if (!ct.type) {
+      std::fprintf(stderr, "skipping %s: %s\n", ct.channel.topic.c_str(), ct.problem.c_str());
+      continue;
     }
-    std::fprintf(stderr, "%s: %ld rows -> %s\n", ch.topic.c_str(), rows, path.c_str());
+    Table& t = tables[id];
+    const std::string out = (std::filesystem::path(a.csv) / file_name_of(ct.channel.topic)).string();
+    t.out = std::make_unique<std::ofstream>(out);
+    if (!*t.out) throw std::runtime_error("cannot write " + out);
+    *t.out << "log_time_ns,publish_time_ns";
+    for (const auto& h : t.header) *t.out << ',' << csv_field(h);
+    *t.out << '\n';
   }
-  return 0;
+  channels.clear();
+  std::map<std::string, std::string> byname;
+  stream_recording(path, channels, [&](const mcap::Message& m, ChannelType& ct) {
+    if (!ct.type) return;
+    Table& t = tables[m.channel_id];
+    cols.clear();
+    try {
+      flatten(decode_sample(m.data, *ct.type), "", cols);
+    } catch (const CdrError&) {
+      return;  // counted in the first pass
+    }
+    byname.clear();
+    byname.insert(cols.begin(), cols.end());
+    *t.out << m.log_time << ',' << m.publish_time;
+    for (const auto& h : t.header) {
+      auto it = byname.find(h);
+      *t.out << ',' << (it != byname.end() ? csv_field(it->second) : "");
+    }
+    *t.out << '\n';
+    ++t.rows;
+  });
+  long bad = 0;
+  for (const auto& [id, ct] : channels) {
+    if (!ct.type) continue;
+    const Table& t = tables[id];
+    std::fprintf(stderr, "%s: %ld rows -> %s\n", ct.channel.topic.c_str(), t.rows,
+                 (std::filesystem::path(a.csv) / file_name_of(ct.channel.topic)).string().c_str());
+    if (t.bad) std::fprintf(stderr, "%s: %ld samples could not be decoded and were left out (first: %s)\n", ct.channel.topic.c_str(), t.bad, t.first_error.c_str());
+    bad += t.bad;
+  }
+  return bad ? kBadInput : 0;
 }
 
 int info(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("info needs exactly one FILE");
-  const mcap::File f = mcap::read_file(a.positional[0]);
-  std::printf("%-24s %-36s %9s %10s\n", "TOPIC", "SCHEMA", "SAMPLES", "RATE [Hz]");
-  for (const auto& [id, ch] : f.channels) {
+  struct Count {
     long n = 0;
     std::uint64_t lo = UINT64_MAX, hi = 0;
-    for (const auto& m : f.messages)
-      if (m.channel_id == id) { ++n; lo = std::min(lo, m.log_time); hi = std::max(hi, m.log_time); }
-    const double span = n > 1 ? (hi - lo) * 1e-9 : 0;
-    std::printf("%-24s %-36s %9ld %10.1f\n", ch.topic.c_str(), f.schemas.at(ch.schema_id).name.c_str(), n, span > 0 ? (n - 1) / span : 0.0);
+  };
+  std::map<std::uint16_t, Count> counts;
+  std::map<std::uint16_t, ChannelType> channels;
+  const mcap::ReadReport r = stream_recording(a.positional[0], channels, [&](const mcap::Message& m, ChannelType&) {
+    Count& c = counts[m.channel_id];
+    ++c.n;
+    c.lo = std::min(c.lo, m.log_time);
+    c.hi = std::max(c.hi, m.log_time);
+  });
+  std::printf("%-24s %-36s %9s %10s\n", "TOPIC", "SCHEMA", "SAMPLES", "RATE [Hz]");
+  for (const auto& [id, ct] : channels) {
+    const Count& c = counts[id];
+    const double span = c.n > 1 ? (c.hi - c.lo) * 1e-9 : 0;
+    std::printf("%-24s %-36s %9ld %10.1f\n", ct.channel.topic.c_str(), ct.schema_name.empty() ? ct.problem.c_str() : ct.schema_name.c_str(),
+                c.n, span > 0 ? (c.n - 1) / span : 0.0);
   }
+  std::printf("%llu chunks, %llu messages%s\n", static_cast<unsigned long long>(r.chunks), static_cast<unsigned long long>(r.messages),
+              r.truncated ? ", CUT SHORT (recovered up to the last complete record)" : r.footer ? "" : ", no footer");
+  warn_if_cut_short(a.positional[0], r);
   return 0;
 }
 

@@ -155,4 +155,12 @@ std::uint32_t TopicTap::matched_writers() const {
   return s.current_count;
 }
 
+std::uint64_t TopicTap::lost() const {
+  dds_sample_lost_status_t l{};
+  dds_sample_rejected_status_t r{};
+  dds_get_sample_lost_status(reader_, &l);
+  dds_get_sample_rejected_status(reader_, &r);
+  return static_cast<std::uint64_t>(l.total_count) + static_cast<std::uint64_t>(r.total_count);
+}
+
 }  // namespace pivot::tap

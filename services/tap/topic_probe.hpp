@@ -50,6 +50,8 @@ class TopicTap {
   bool reliable() const { return reliable_; }
   bool exclusive() const { return exclusive_; }
   std::uint32_t matched_writers() const;
+  // Samples DDS reports lost to this reader (gaps on the wire) and rejected (resource limits).
+  std::uint64_t lost() const;
 
  private:
   std::string topic_, type_name_;

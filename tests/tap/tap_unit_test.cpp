@@ -2,6 +2,7 @@
 // the OMG XTypes 1.3 encoding rules), IDL text round trips and the MCAP container.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -123,22 +124,135 @@ TEST(TapIdl, EmitThenParseGivesTheSameType) {
 }
 
 TEST(TapMcap, WriteThenReadBack) {
-  const std::string path = (std::filesystem::temp_directory_path() / "pivot_tap_unit.mcap").string();
-  {
-    mcap::Writer w(path);
-    w.add_schema({1, "demo::Point", "omgidl", "module demo { @final struct Point { float x; double y; }; };"});
-    w.add_channel({1, 1, "Points", "cdr", {{"dds.type_name", "demo::Point"}}});
-    for (std::uint32_t i = 0; i < 3; ++i) w.add_message({1, i, 100 + i, 50 + i, {0, 1, 0, 0, static_cast<std::uint8_t>(i)}});
+  for (const auto compression : {mcap::Compression::Zstd, mcap::Compression::None}) {
+    const std::string path = (std::filesystem::temp_directory_path() / "pivot_tap_unit.mcap").string();
+    {
+      mcap::Writer w(path, {compression, 64});  // small chunks: several of them
+      w.add_schema({1, "demo::Point", "omgidl", "module demo { @final struct Point { float x; double y; }; };"});
+      w.add_channel({1, 1, "Points", "cdr", {{"dds.type_name", "demo::Point"}}});
+      for (std::uint32_t i = 0; i < 30; ++i) w.add_message({1, i, 100 + i, 50 + i, {0, 1, 0, 0, static_cast<std::uint8_t>(i)}});
+    }
+    const mcap::File f = mcap::read_file(path);
+    ASSERT_EQ(f.messages.size(), 30u);
+    EXPECT_TRUE(f.report.footer);
+    EXPECT_FALSE(f.report.truncated);
+    EXPECT_GE(f.report.chunks, 5u);
+    EXPECT_EQ(f.channels.size(), 1u);  // the summary's copies are not handed out again
+    EXPECT_EQ(f.channels.at(1).metadata.at("dds.type_name"), "demo::Point");
+    EXPECT_EQ(f.schemas.at(1).encoding, "omgidl");
+    EXPECT_EQ(f.messages[29].log_time, 129u);
+    EXPECT_EQ(f.messages[29].publish_time, 79u);
+    EXPECT_EQ(f.messages[29].data.back(), 29);
+    std::filesystem::remove(path);
   }
+}
+
+// A recorder killed mid-write leaves a file without summary and footer, and a last record cut
+// in the middle: every complete chunk before it is still read, and the cut is reported.
+TEST(TapMcap, FileCutShortKeepsItsCompleteChunks) {
+  const std::string path = (std::filesystem::temp_directory_path() / "pivot_tap_cut.mcap").string();
+  std::uint64_t flushed_bytes = 0;
+  {
+    mcap::Writer w(path, {mcap::Compression::Zstd, 1 << 20});
+    w.add_schema({1, "demo::Point", "omgidl", "module demo { @final struct Point { float x; double y; }; };"});
+    w.add_channel({1, 1, "Points", "cdr", {}});
+    for (std::uint32_t i = 0; i < 100; ++i) w.add_message({1, i, i, i, {0, 1, 0, 0, 7}});
+    w.flush();  // one complete chunk of 100 messages
+    for (std::uint32_t i = 100; i < 150; ++i) w.add_message({1, i, i, i, {0, 1, 0, 0, 7}});
+    w.flush();  // a second one of 50
+    flushed_bytes = w.bytes_written();
+  }
+  const auto full = std::filesystem::file_size(path);
+  ASSERT_GT(full, flushed_bytes);
+  std::filesystem::resize_file(path, flushed_bytes - 5);  // the second chunk cut in the middle
   const mcap::File f = mcap::read_file(path);
-  ASSERT_EQ(f.messages.size(), 3u);
-  EXPECT_EQ(f.channels.at(1).metadata.at("dds.type_name"), "demo::Point");
-  EXPECT_EQ(f.schemas.at(1).encoding, "omgidl");
-  EXPECT_EQ(f.messages[2].log_time, 102u);
-  EXPECT_EQ(f.messages[2].publish_time, 52u);
-  EXPECT_EQ(f.messages[2].data.back(), 2);
-  // A file cut short is refused.
-  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 30);
-  EXPECT_THROW(mcap::read_file(path), mcap::Error);
+  EXPECT_TRUE(f.report.truncated);
+  EXPECT_FALSE(f.report.footer);
+  EXPECT_EQ(f.report.chunks, 1u);
+  EXPECT_EQ(f.messages.size(), 100u);
   std::filesystem::remove(path);
+}
+
+// Bytes of an MCAP file: magic, then records (op, u64 length, body).
+std::vector<std::uint8_t> mcap_bytes(const std::vector<std::pair<std::uint8_t, std::string>>& records) {
+  std::string s("\x89MCAP0\r\n", 8);
+  for (const auto& [op, body] : records) {
+    s += static_cast<char>(op);
+    for (int i = 0; i < 8; ++i) s += static_cast<char>((static_cast<std::uint64_t>(body.size()) >> (8 * i)) & 0xff);
+    s += body;
+  }
+  return {s.begin(), s.end()};
+}
+
+std::string le64(std::uint64_t v) {
+  std::string s;
+  for (int i = 0; i < 8; ++i) s += static_cast<char>((v >> (8 * i)) & 0xff);
+  return s;
+}
+
+// An uncompressed chunk whose records are `inner`.
+std::string chunk_body(const std::string& inner) {
+  return le64(0) + le64(0) + le64(inner.size()) + std::string(4, '\0') + std::string(4, '\0') + le64(inner.size()) + inner;
+}
+
+TEST(TapMcap, HostileFilesGiveAClearErrorQuickly) {
+  // 20,000 chunks nested inside each other: refused at the first nesting, no recursion.
+  std::string inner;
+  for (int i = 0; i < 20000; ++i) {
+    const std::string rec = chunk_body(inner);
+    inner = std::string(1, '\x06') + le64(rec.size()) + rec;
+  }
+  const auto nested = mcap_bytes({{0x06, chunk_body(inner)}});
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    mcap::read_bytes(nested, {});
+    ADD_FAILURE() << "nested chunks were accepted";
+  } catch (const mcap::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("chunk inside a chunk"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
+  // A record claiming more bytes than any record may have.
+  EXPECT_THROW(mcap::read_bytes(mcap_bytes({{0x05, std::string()}}), {}), mcap::Error);  // message shorter than its header
+  auto huge = mcap_bytes({});
+  huge.push_back(0x05);
+  for (int i = 0; i < 8; ++i) huge.push_back(0xff);
+  EXPECT_THROW(mcap::read_bytes(huge, {}), mcap::Error);
+  // A chunk claiming a huge uncompressed size.
+  const std::string bomb = le64(0) + le64(0) + le64(1ull << 40) + std::string(4, '\0') + std::string("\4\0\0\0zstd", 8) + le64(0);
+  EXPECT_THROW(mcap::read_bytes(mcap_bytes({{0x06, bomb}}), {}), mcap::Error);
+  // Not an MCAP file at all.
+  EXPECT_THROW(mcap::read_bytes(std::vector<std::uint8_t>{1, 2, 3}, {}), mcap::Error);
+}
+
+TEST(TapCdr, ArraysAndSequencesLongerThanTheSampleAreRefusedQuickly) {
+  const TypePtr t = parse_idl("enum E { A, B }; struct R { E e[4000000000]; };", "R");
+  const std::vector<std::uint8_t> sample = {0, 1, 0, 0, 1, 0, 0, 0};  // CDR_LE + one 4-byte enum
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    decode_sample(sample, *t);
+    ADD_FAILURE() << "a 4e9-element array was decoded from 4 bytes";
+  } catch (const CdrError& e) {
+    EXPECT_NE(std::string(e.what()).find("4000000000 elements"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
+  // A sequence whose length field claims more elements than the bytes left could hold.
+  const TypePtr s = parse_idl("struct S { sequence<double> v; };", "S");
+  EXPECT_THROW(decode_sample(std::vector<std::uint8_t>{0, 1, 0, 0, 100, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8}, *s), CdrError);
+  // A struct of nothing but an array of empty sequences still costs 4 bytes per element.
+  const TypePtr n = parse_idl("struct N { sequence<long> v[1000000]; };", "N");
+  EXPECT_THROW(decode_sample(std::vector<std::uint8_t>{0, 1, 0, 0, 0, 0, 0, 0}, *n), CdrError);
+}
+
+TEST(TapIdl, HostileTextGivesIdlErrors) {
+  std::string deep;
+  for (int i = 0; i < 10000; ++i) deep += "module m" + std::to_string(i) + " { ";
+  EXPECT_THROW(parse_idl(deep, "x"), IdlError);
+  std::string seq = "struct S { ";
+  for (int i = 0; i < 10000; ++i) seq += "sequence<";
+  EXPECT_THROW(parse_idl(seq + "long", "S"), IdlError);
+  EXPECT_THROW(parse_idl("struct A { long x[99999999999]; };", "A"), IdlError);        // beyond 32 bits
+  EXPECT_THROW(parse_idl("struct A { long x[-1]; };", "A"), IdlError);
+  EXPECT_THROW(parse_idl("struct A { @id(zz) long x; };", "A"), IdlError);            // std::stoul would throw invalid_argument
+  EXPECT_THROW(parse_idl("@bit_bound(0) enum E { A };", "E"), IdlError);
+  EXPECT_THROW(parse_idl(std::string(kMaxIdlBytes + 1, ' '), "A"), IdlError);
 }

@@ -170,7 +170,7 @@ ControllerConfig load_controller_config(const YamlReader& r) {
     c.mpc.max_horizon = static_cast<int>(m.integer("max_horizon", c.mpc.max_horizon));
     c.mpc.slack_weight = m.number("slack_weight", c.mpc.slack_weight);
     c.mpc.ipopt_max_iter = static_cast<int>(m.integer("ipopt_max_iter", c.mpc.ipopt_max_iter));
-    const std::string b = m.text("bounds", "all_steps");
+    const std::string b = m.text("bounds", c.mpc.bounds_all_steps ? "all_steps" : "first_step");
     if (b != "all_steps" && b != "first_step") m.fail("bounds", "must be 'all_steps' or 'first_step', got '" + b + "'");
     c.mpc.bounds_all_steps = b == "all_steps";
   }

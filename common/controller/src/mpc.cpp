@@ -4,6 +4,7 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -59,8 +60,9 @@ void MpcProblem::inequalities(Eigen::MatrixXd& G, Eigen::VectorXd& h) const {
   }
 }
 
-// Condensed form of one output over N steps: eta_k = E_k eta0 + B_k mu, cost
-// 1/2 mu' H mu + (W eta0)' mu * 2/2 ... (see below).
+// Condensed form of one output over N steps: eta_k = E_k eta0 + B_k mu (mu = mu_0..mu_{N-1}),
+// so that its part of the cost (33) is 1/2 mu' H mu + f' mu + eta0' C eta0 with f = 2 W eta0
+// (H_eq and the term of linear_term() add the softened equality (23) for the z_c output).
 struct MpcSolver::Condensed {
   int N = 0;
   Eigen::MatrixXd H, H_eq;          // Hessians without / with the softened equality
@@ -161,8 +163,10 @@ void finish(MpcSolution& s, const MpcProblem& p, const MpcSolver::Condensed& c, 
 
 class CoupledQp : public Ipopt::TNLP {
  public:
-  CoupledQp(const MpcProblem& p, const MpcSolver::Condensed& c, double w, const Eigen::MatrixXd& start)
-      : result(start), p_(p), c_(c), N_(c.N), start_(start) {
+  // The inequalities hold at k = 0..constrained_steps-1 (N: the paper's problem; 1: the
+  // first-step problem, as a reference for Hildreth's solution).
+  CoupledQp(const MpcProblem& p, const MpcSolver::Condensed& c, double w, const Eigen::MatrixXd& start, int constrained_steps)
+      : result(start), p_(p), c_(c), N_(c.N), K_(std::clamp(constrained_steps, 1, c.N)), start_(start) {
     for (int i = 0; i < kOut; ++i) f_[i] = linear_term(c, p, i, w);
     p.inequalities(G_, h_);
     R_ = static_cast<int>(G_.rows());
@@ -172,8 +176,8 @@ class CoupledQp : public Ipopt::TNLP {
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
-    n = kOut * N_; m = R_ * N_;
-    nnz_jac = R_ * kOut * N_;
+    n = kOut * N_; m = R_ * K_;
+    nnz_jac = R_ * kOut * K_;
     nnz_h = kOut * N_ * (N_ + 1) / 2;
     style = C_STYLE;
     return true;
@@ -181,7 +185,7 @@ class CoupledQp : public Ipopt::TNLP {
   bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index, Ipopt::Number* gl,
                        Ipopt::Number* gu) override {
     for (int i = 0; i < n; ++i) { xl[i] = -2e19; xu[i] = 2e19; }
-    for (int k = 0; k < N_; ++k)
+    for (int k = 0; k < K_; ++k)
       for (int j = 0; j < R_; ++j) {
         gl[R_ * k + j] = -2e19;
         gu[R_ * k + j] = h_(j);
@@ -216,7 +220,7 @@ class CoupledQp : public Ipopt::TNLP {
     return true;
   }
   bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
-    for (int k = 0; k < N_; ++k) {
+    for (int k = 0; k < K_; ++k) {
       const Eigen::Map<const Eigen::Matrix<double, 6, 1>> mk(x + kOut * k);
       const Eigen::VectorXd a = G_ * mk;
       for (int j = 0; j < R_; ++j) g[R_ * k + j] = a(j);
@@ -226,7 +230,7 @@ class CoupledQp : public Ipopt::TNLP {
   bool eval_jac_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index, Ipopt::Index* rows,
                   Ipopt::Index* cols, Ipopt::Number* values) override {
     int n = 0;
-    for (int k = 0; k < N_; ++k)
+    for (int k = 0; k < K_; ++k)
       for (int j = 0; j < R_; ++j)
         for (int i = 0; i < kOut; ++i, ++n) {
           if (values) values[n] = G_(j, i);
@@ -256,7 +260,7 @@ class CoupledQp : public Ipopt::TNLP {
  private:
   const MpcProblem& p_;
   const MpcSolver::Condensed& c_;
-  int N_;
+  int N_, K_;
   Eigen::MatrixXd start_;
   Eigen::VectorXd f_[kOut];
   Eigen::MatrixXd G_;
@@ -278,8 +282,8 @@ MpcSolution MpcSolver::closed_form(const MpcProblem& p, const Condensed& c) cons
   return s;
 }
 
-MpcSolution MpcSolver::ipopt(const MpcProblem& p, const Condensed& c, const MpcSolution& start) {
-  Ipopt::SmartPtr<CoupledQp> nlp = new CoupledQp(p, c, config_.slack_weight, start.mu);
+MpcSolution MpcSolver::ipopt(const MpcProblem& p, const Condensed& c, const MpcSolution& start, int constrained_steps) {
+  Ipopt::SmartPtr<CoupledQp> nlp = new CoupledQp(p, c, config_.slack_weight, start.mu, constrained_steps);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto& o = *app->Options();
   o.SetIntegerValue("print_level", 0);
@@ -372,7 +376,7 @@ MpcSolution MpcSolver::solve(const MpcProblem& problem) {
     p.inequalities(G, h);
     if ((G * s.mu.col(0) - h).maxCoeff() > config_.bound_tolerance) s = first_step_qp(p, c, s);
   } else if (s.max_violation > config_.bound_tolerance) {
-    s = ipopt(p, c, s);
+    s = ipopt(p, c, s, c.N);
   }
   s.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return s;
@@ -403,8 +407,22 @@ MpcSolution MpcSolver::solve_with_ipopt(const MpcProblem& problem) {
   const Condensed& c = condensed(p.horizon, p.last_step);
   MpcSolution start;
   start.mu = Eigen::MatrixXd::Zero(kOut, c.N);
-  MpcSolution s = ipopt(p, c, start);
+  MpcSolution s = ipopt(p, c, start, c.N);
   s.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+MpcSolution MpcSolver::solve_first_step_with_ipopt(const MpcProblem& problem) {
+  MpcProblem p = problem;
+  p.horizon = std::clamp(p.horizon, 1, config_.max_horizon);
+  const Condensed& c = condensed(p.horizon, p.last_step);
+  MpcSolution start;
+  start.mu = Eigen::MatrixXd::Zero(kOut, c.N);
+  MpcSolution s = ipopt(p, c, start, 1);
+  Eigen::MatrixXd G;
+  Eigen::VectorXd h;
+  p.inequalities(G, h);
+  s.max_violation = (G * s.mu.col(0) - h).maxCoeff();  // only k = 0 is constrained
   return s;
 }
 

@@ -3,9 +3,15 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <limits>
 
 namespace pivot::tap {
 namespace {
+
+constexpr std::uint64_t kSaturated = std::numeric_limits<std::uint64_t>::max();
+
+std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b) { return a && b > kSaturated / a ? kSaturated : a * b; }
+std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) { return b > kSaturated - a ? kSaturated : a + b; }
 
 class Reader {
  public:
@@ -46,6 +52,13 @@ class Reader {
   int version() const { return e_.xcdr_version; }
 
   Value value(const Type& t) {
+    // Types come from outside (discovery, a recording's schema): bounded nesting, and no
+    // collection may claim more elements than the bytes left could hold.
+    if (++depth_ > kMaxCdrDepth) throw CdrError("type nesting deeper than " + std::to_string(kMaxCdrDepth));
+    struct Leave {
+      int& d;
+      ~Leave() { --d; }
+    } leave{depth_};
     switch (t.kind) {
       case Kind::Bool: return {read<std::uint8_t>() != 0};
       case Kind::Char: return {std::string(1, static_cast<char>(read<std::uint8_t>()))};
@@ -66,7 +79,7 @@ class Reader {
         if (dh) read<std::uint32_t>();
         const auto n = read<std::uint32_t>();
         if (t.bound && n > t.bound) throw CdrError("sequence longer than its bound " + std::to_string(t.bound));
-        if (n > d_.size()) throw CdrError("sequence length " + std::to_string(n) + " exceeds the sample size");
+        check_count(n, *t.element, "sequence");
         Value::List l;
         l.items.reserve(n);
         for (std::uint32_t i = 0; i < n; ++i) l.items.push_back(value(*t.element));
@@ -74,6 +87,9 @@ class Reader {
       }
       case Kind::Array: {
         if (version() == 2 && !is_primitive(*t.element)) read<std::uint32_t>();
+        std::uint64_t n = 1;
+        for (const auto d : t.dims) n = saturating_mul(n, d);
+        check_count(n, *t.element, "array");
         return array(t, 0);
       }
     }
@@ -87,6 +103,36 @@ class Reader {
     std::reverse(b, b + sizeof(T));
     std::memcpy(&v, b, sizeof(T));
     return v;
+  }
+
+  // The fewest bytes a value of `t` takes (alignment left out: a lower bound).
+  std::uint64_t min_size(const Type& t, int depth = 0) const {
+    if (depth > kMaxCdrDepth) throw CdrError("type nesting deeper than " + std::to_string(kMaxCdrDepth));
+    const bool dheader = version() == 2 && (t.kind == Kind::Sequence || t.kind == Kind::Array) && !is_primitive(*t.element);
+    switch (t.kind) {
+      case Kind::String: return 5;  // length + NUL
+      case Kind::Sequence: return dheader ? 8 : 4;
+      case Kind::Array: {
+        std::uint64_t n = 1;
+        for (const auto d : t.dims) n = saturating_mul(n, d);
+        return saturating_add(dheader ? 4 : 0, saturating_mul(n, min_size(*t.element, depth + 1)));
+      }
+      case Kind::Struct: {
+        if (t.extensibility == Extensibility::Mutable || (version() == 2 && t.extensibility == Extensibility::Appendable)) return 4;
+        std::uint64_t sum = 0;
+        for (const auto& m : t.members) sum = saturating_add(sum, m.optional ? 1 : min_size(*m.type, depth + 1));
+        return sum;
+      }
+      default: return primitive_size(t, version());
+    }
+  }
+
+  void check_count(std::uint64_t n, const Type& element, const char* what) const {
+    const std::uint64_t left = d_.size() - std::min(pos_, d_.size());
+    const std::uint64_t each = min_size(element);
+    if ((each > 0 && saturating_mul(n, each) > left) || (each == 0 && n > kMaxEmptyElements))
+      throw CdrError(std::string(what) + " of " + std::to_string(n) + " elements needs more than the " + std::to_string(left) +
+                     " bytes left in the sample");
   }
 
   Value enumerator(const Type& t) {
@@ -165,6 +211,7 @@ class Reader {
   std::span<const std::uint8_t> d_;
   Encapsulation e_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace

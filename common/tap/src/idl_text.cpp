@@ -1,6 +1,7 @@
 #include "pivot/tap/idl_text.hpp"
 
 #include <cctype>
+#include <cstdint>
 #include <map>
 #include <set>
 #include <sstream>
@@ -92,6 +93,7 @@ struct Token {
 };
 
 std::vector<Token> tokenize(const std::string& s) {
+  if (s.size() > kMaxIdlBytes) throw IdlError("IDL text of " + std::to_string(s.size()) + " bytes exceeds the limit of " + std::to_string(kMaxIdlBytes));
   std::vector<Token> tokens;
   std::size_t i = 0;
   while (i < s.size()) {
@@ -167,8 +169,39 @@ class Parser {
     const Token& tk = peek();
     if (!tk.number) throw IdlError("expected a number but found '" + tk.text + "'");
     ++i_;
-    return static_cast<std::uint32_t>(std::stoul(tk.text, nullptr, 0));
+    return to_uint32(tk.text);
   }
+  static std::uint32_t to_uint32(const std::string& text) {
+    std::size_t used = 0;
+    unsigned long long v = 0;
+    try {
+      if (!text.empty() && text[0] == '-') throw std::invalid_argument("negative");
+      v = std::stoull(text, &used, 0);
+    } catch (const std::logic_error&) {
+      throw IdlError("'" + text + "' is not an unsigned 32-bit number");
+    }
+    if (used != text.size() || v > 0xffffffffull) throw IdlError("'" + text + "' is not an unsigned 32-bit number");
+    return static_cast<std::uint32_t>(v);
+  }
+  static std::int32_t to_int32(const std::string& text) {
+    std::size_t used = 0;
+    long long v = 0;
+    try {
+      v = std::stoll(text, &used, 0);
+    } catch (const std::logic_error&) {
+      throw IdlError("'" + text + "' is not a 32-bit number");
+    }
+    if (used != text.size() || v < INT32_MIN || v > INT32_MAX) throw IdlError("'" + text + "' is not a 32-bit number");
+    return static_cast<std::int32_t>(v);
+  }
+  // Nesting (modules, sequences of sequences) is bounded: the text comes from outside.
+  struct Nest {
+    explicit Nest(int& d) : d_(d) {
+      if (++d_ > kMaxIdlDepth) throw IdlError("IDL nested deeper than " + std::to_string(kMaxIdlDepth));
+    }
+    ~Nest() { --d_; }
+    int& d_;
+  };
   std::string scope_prefix() const {
     std::string p;
     for (const auto& s : scope_) p += s + "::";
@@ -195,6 +228,7 @@ class Parser {
   }
 
   void definition() {
+    const Nest nest(depth_);
     const Annotations a = annotations();
     const std::string kw = next();
     if (kw == "module") {
@@ -244,7 +278,8 @@ class Parser {
         m.type = dims(base);
         m.key = ma.has("key");
         m.optional = ma.has("optional");
-        m.id = ma.has("id") ? static_cast<std::uint32_t>(std::stoul(ma.values.at("id"))) : next_id;
+        m.id = ma.has("id") ? to_uint32(ma.values.at("id")) : next_id;
+        if (t->members.size() >= kMaxIdlMembers) throw IdlError("struct " + t->name + " has more than " + std::to_string(kMaxIdlMembers) + " members");
         next_id = m.id + 1;
         t->members.push_back(std::move(m));
         if (!accept(",")) break;
@@ -259,12 +294,14 @@ class Parser {
     auto t = std::make_shared<Type>();
     t->kind = Kind::Enum;
     t->name = scope_prefix() + next();
-    if (a.has("bit_bound")) t->bit_bound = static_cast<std::uint32_t>(std::stoul(a.values.at("bit_bound")));
+    if (a.has("bit_bound")) t->bit_bound = to_uint32(a.values.at("bit_bound"));
+    if (t->bit_bound < 1 || t->bit_bound > 32) throw IdlError("enum " + t->name + ": @bit_bound must be 1..32");
     expect("{");
     std::int32_t value = 0;
     while (!accept("}")) {
       const Annotations ea = annotations();
-      if (ea.has("value")) value = std::stoi(ea.values.at("value"));
+      if (ea.has("value")) value = to_int32(ea.values.at("value"));
+      if (t->enumerators.size() >= kMaxIdlMembers) throw IdlError("enum " + t->name + " has too many enumerators");
       t->enumerators.emplace_back(next(), value++);
       accept(",");
     }
@@ -277,6 +314,7 @@ class Parser {
     while (accept("[")) {
       d.push_back(number());
       expect("]");
+      if (d.size() > kMaxIdlDepth) throw IdlError("array with more than " + std::to_string(kMaxIdlDepth) + " dimensions");
     }
     return d.empty() ? base : array_of(std::move(base), std::move(d));
   }
@@ -301,6 +339,7 @@ class Parser {
   }
 
   TypePtr type_spec() {
+    const Nest nest(depth_);
     const std::string w = peek().text;
     static const std::map<std::string, Kind> simple = {
         {"boolean", Kind::Bool}, {"char", Kind::Char}, {"octet", Kind::Octet}, {"short", Kind::Int16},
@@ -342,6 +381,7 @@ class Parser {
   std::size_t i_ = 0;
   std::vector<std::string> scope_;
   std::map<std::string, TypePtr> types_;
+  int depth_ = 0;
 };
 
 }  // namespace

@@ -11,9 +11,11 @@
 // (f_z >= fz_min) and stay inside the friction pyramid |f_x|, |f_y| <= friction/sqrt(2) f_z.
 // P_eps = I_eps P I_eps with P the CARE solution of the double integrator (Q = I, R = 1) and
 // I_eps = diag(eps, 1): position errors weighted by eps relative to velocities.
-// The cost separates per output and only the torque bounds couple them: when no bound is
-// active the optimum is the per-output closed-form (KKT) solution; otherwise Ipopt solves the
-// coupled QP, warm-started from that solution.
+// The cost separates per output and only the inequalities couple them: when none is active
+// the optimum is the per-output closed-form (KKT) solution. Otherwise, by default (and in
+// deploy/config: `bounds: first_step`) the inequalities hold at k = 0 only and the reduced
+// 6-variable QP is solved by Hildreth's method; with bounds_all_steps (the paper) Ipopt solves
+// the coupled QP over the whole horizon, warm-started from the closed form.
 #include <chrono>
 #include <map>
 #include <memory>
@@ -33,7 +35,7 @@ struct MpcConfig {
   // Where the inequalities apply: at every k with A_0, b_0 (the paper; coupled QP by Ipopt), or
   // at k = 0 only, where the QP reduces exactly to 6 variables (one per output, the others
   // eliminated) solved by Hildreth's dual coordinate ascent in microseconds.
-  bool bounds_all_steps = true;
+  bool bounds_all_steps = false;  // as deploy/config/controller.yaml (`bounds: first_step`)
   int dual_max_iterations = 2000;
   void validate() const;
 };
@@ -90,13 +92,16 @@ class MpcSolver {
   MpcSolution solve_closed_form(const MpcProblem& problem, bool* needs_ipopt);
   // Solve the literal dense problem with Ipopt even when no bound is active (benchmarks).
   MpcSolution solve_with_ipopt(const MpcProblem& problem);
+  // The first-step problem (inequalities at k = 0 only) solved by Ipopt: the reference the
+  // Hildreth solution of solve() is tested against.
+  MpcSolution solve_first_step_with_ipopt(const MpcProblem& problem);
 
   struct Condensed;  // per-horizon condensed matrices (cached)
 
  private:
   const Condensed& condensed(int N, double last_step);
   MpcSolution closed_form(const MpcProblem& p, const Condensed& c) const;
-  MpcSolution ipopt(const MpcProblem& p, const Condensed& c, const MpcSolution& start);
+  MpcSolution ipopt(const MpcProblem& p, const Condensed& c, const MpcSolution& start, int constrained_steps);
   MpcSolution first_step_qp(const MpcProblem& p, const Condensed& c, const MpcSolution& unconstrained) const;
 
   MpcConfig config_;

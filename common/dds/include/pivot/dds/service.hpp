@@ -1,6 +1,6 @@
 #pragma once
 // Plumbing every service shares: command line (--config, --domain, --max-seconds), SIGINT /
-// SIGTERM handling, the stop flag, and conversions between messages and library types.
+// SIGTERM handling, the stop flag and the wall clock of message time stamps.
 #include <atomic>
 #include <chrono>
 #include <optional>

@@ -17,6 +17,10 @@ struct CdrError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Bounds on what a sample and its (untrusted) type may ask of the decoder.
+constexpr int kMaxCdrDepth = 64;                   // nested types
+constexpr std::uint64_t kMaxEmptyElements = 1 << 20;  // elements of a type that takes no bytes
+
 struct Encapsulation {
   std::uint16_t id = 0;  // 0x0000 CDR_BE ... 0x000b PL_CDR2_LE
   bool little_endian = true;
@@ -26,7 +30,8 @@ struct Encapsulation {
 
 // Reads the 4-byte encapsulation header; throws CdrError on an unknown representation.
 Encapsulation encapsulation_of(std::span<const std::uint8_t> sample);
-// Decodes a whole sample (header included); throws CdrError on truncated or malformed data.
+// Decodes a whole sample (header included); throws CdrError on truncated or malformed data,
+// types nested deeper than kMaxCdrDepth and collections longer than the bytes left could hold.
 Value decode_sample(std::span<const std::uint8_t> sample, const Type& type);
 
 }  // namespace pivot::tap

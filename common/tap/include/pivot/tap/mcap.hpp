@@ -1,10 +1,18 @@
 #pragma once
-// The MCAP container (https://mcap.dev/spec): the writer emits an unchunked, unindexed file
-// (Header, Schema, Channel, Message records, DataEnd, Footer) that @mcap/core, Foxglove and
-// the mcap CLI read; the reader takes such files and files with uncompressed chunks.
+// The MCAP container (https://mcap.dev/spec).
+// Writer: Header, the Schema and Channel records, then Message records in chunks compressed
+// with zstd (or stored uncompressed), each chunk closed when it reaches the chunk size or on
+// flush(); on close the summary section (schemas, channels, statistics, chunk indexes, summary
+// offsets) and the footer. A recording cut off by SIGKILL keeps every chunk written before.
+// Reader: streams a file record by record holding one chunk at a time, so a long recording
+// needs no more memory than a chunk. A file that ends inside a record (no footer) is read up
+// to its last complete record and reported as truncated. Everything read is bounded: record
+// and chunk sizes against the bytes there are and kMaxChunkBytes, no chunk inside a chunk.
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,6 +22,8 @@ namespace pivot::tap::mcap {
 struct Error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+constexpr std::uint64_t kMaxChunkBytes = 256ull << 20;  // uncompressed records of one chunk
 
 struct Schema {
   std::uint16_t id = 0;
@@ -38,32 +48,81 @@ struct Message {
   std::vector<std::uint8_t> data;  // serialized sample, encapsulation header included
 };
 
+enum class Compression { None, Zstd };
+
+struct WriterOptions {
+  Compression compression = Compression::Zstd;
+  std::size_t chunk_size = 1 << 20;  // uncompressed bytes at which a chunk is closed
+  int zstd_level = 3;
+};
+
 class Writer {
  public:
-  explicit Writer(const std::string& path, const std::string& profile = "", const std::string& library = "pivot tap");
+  explicit Writer(const std::string& path, const WriterOptions& options = {}, const std::string& profile = "",
+                  const std::string& library = "pivot tap");
   ~Writer();
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
   void add_schema(const Schema& s);
   void add_channel(const Channel& c);
   void add_message(const Message& m);
-  void flush() { out_.flush(); }
-  // Writes DataEnd, Footer and the closing magic; called by the destructor if not before.
+  // Closes the current chunk and flushes the file: what was added so far survives a kill.
+  void flush();
+  // Writes the last chunk, DataEnd, the summary, the footer and the closing magic; called by
+  // the destructor if not before.
   void close();
+  std::uint64_t messages() const { return message_count_; }
+  std::uint64_t bytes_written() const { return offset_; }
 
  private:
+  struct ChunkIndex {
+    std::uint64_t start_time, end_time, offset, length, compressed_size, uncompressed_size;
+  };
   void record(std::uint8_t op, const std::string& body);
+  void close_chunk();
   std::ofstream out_;
+  WriterOptions options_;
+  std::uint64_t offset_ = 0;
+  std::string chunk_;  // records of the open chunk, uncompressed
+  std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
+  std::vector<ChunkIndex> index_;
+  std::vector<Schema> schemas_;
+  std::vector<Channel> channels_;
+  std::map<std::uint16_t, std::uint64_t> channel_counts_;
+  std::uint64_t message_count_ = 0, first_time_ = UINT64_MAX, last_time_ = 0;
   bool closed_ = false;
 };
+
+// What a read found besides the records handed out.
+struct ReadReport {
+  bool footer = false;         // the file ends with a footer: it was closed properly
+  bool truncated = false;      // the file ends inside a record (a recording cut short)
+  std::uint64_t chunks = 0;    // complete chunks read
+  std::uint64_t messages = 0;
+  std::uint64_t valid_bytes = 0;  // where the last complete record ends
+};
+
+struct Handlers {
+  std::function<void(const Schema&)> schema;
+  std::function<void(const Channel&)> channel;
+  std::function<void(const Message&)> message;
+};
+
+// Streams the records of an MCAP file (or of a byte buffer) to the handlers in file order;
+// throws Error on a bad magic or a malformed record.
+ReadReport read_stream(const std::string& path, const Handlers& handlers);
+ReadReport read_bytes(std::span<const std::uint8_t> bytes, const Handlers& handlers);
 
 struct File {
   std::map<std::uint16_t, Schema> schemas;
   std::map<std::uint16_t, Channel> channels;
   std::vector<Message> messages;  // in file order
+  ReadReport report;
 };
 
-// Reads a whole file; throws Error on a bad magic, truncation or compressed chunks.
+// Reads a whole file into memory (small recordings, tests); a truncated file gives what its
+// complete records hold, with report.truncated set. Throws Error on a message of an unknown
+// channel as well.
 File read_file(const std::string& path);
 
 }  // namespace pivot::tap::mcap
