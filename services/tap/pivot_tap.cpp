@@ -314,9 +314,10 @@ int record(const Args& a) {
 }
 
 void warn_if_cut_short(const std::string& path, const mcap::ReadReport& r) {
-  if (r.truncated)
-    std::fprintf(stderr, "pivot tap: warning: %s was cut short (no footer; the recorder was killed?): recovered %llu complete "
-                 "chunks, %llu messages, up to byte %llu\n", path.c_str(), static_cast<unsigned long long>(r.chunks),
+  if (r.truncated || !r.footer)
+    std::fprintf(stderr, "pivot tap: warning: %s was cut short (%s; the recorder was killed?): recovered %llu complete "
+                 "chunks, %llu messages, up to byte %llu\n", path.c_str(), r.truncated ? "it ends inside a record" : "no footer",
+                 static_cast<unsigned long long>(r.chunks),
                  static_cast<unsigned long long>(r.messages), static_cast<unsigned long long>(r.valid_bytes));
 }
 
@@ -553,7 +554,7 @@ int info(const Args& a) {
                 c.n, span > 0 ? (c.n - 1) / span : 0.0);
   }
   std::printf("%llu chunks, %llu messages%s\n", static_cast<unsigned long long>(r.chunks), static_cast<unsigned long long>(r.messages),
-              r.truncated ? ", CUT SHORT (recovered up to the last complete record)" : r.footer ? "" : ", no footer");
+              r.truncated ? ", CUT SHORT inside a record (recovered up to the last complete one)" : r.footer ? "" : ", CUT SHORT (no footer)");
   warn_if_cut_short(a.positional[0], r);
   return 0;
 }

@@ -116,11 +116,36 @@ assert rows[4]["samples[3]"] == repr(sent[4]["samples"][3]) and rows[0]["samples
 print("export: 300 rows, columns", ", ".join(list(rows[0].keys())[:8]), "...")
 PY
 
-echo "== bad input: a truncated MCAP file is refused with a clear error"
-head -c 2000 "$W/rec.mcap" > "$W/cut.mcap"
+echo "== a recorder killed by SIGKILL leaves a readable file (domain 164)"
+"$PROBE" publish 164 1000 200 "$W/sent_kill.jsonl" &
+"$TAP" record -o "$W/killed.mcap" --seconds 60 --domain 164 Telemetry 2> "$W/killed_rec.err" &
+rec=$!
+sleep 3.5
+kill -KILL $rec
+wait $rec 2>/dev/null || true
+wait %1
+"$TAP" info "$W/killed.mcap" > "$W/killed_info.txt" 2> "$W/killed_info.err" || fail "info on the killed recording: $(cat "$W/killed_info.err")"
+cat "$W/killed_info.txt" "$W/killed_info.err"
+grep -q "cut short" "$W/killed_info.err" || fail "info does not say that the recording was cut short"
+"$TAP" export "$W/killed.mcap" --csv "$W/killed_csv" 2> "$W/killed_export.err" || fail "export of the killed recording: $(cat "$W/killed_export.err")"
+python3 - "$W/sent_kill.jsonl" "$W/killed_csv/Telemetry.csv" "$W/killed_info.txt" <<'PY'
+import csv, json, sys, re
+sent = [json.loads(l) for l in open(sys.argv[1])]
+rows = list(csv.DictReader(open(sys.argv[2])))
+n_info = int(re.search(r"^Telemetry\s+\S+\s+(\d+)", open(sys.argv[3]).read(), re.M).group(1))
+# At 200 Hz with a chunk closed every second, ~3 s of recording leave at least 1.5 s of samples.
+assert len(rows) == n_info >= 300, (len(rows), n_info)
+ids = [int(r["big"]) for r in rows]  # unique per sample
+first = [int(s["big"]) for s in sent[:len(ids)]]
+assert ids == first, "the recovered samples are not the first ones sent, in order"
+print(f"killed recording: {len(rows)} samples recovered (of {len(sent)} sent), in order, none missing")
+PY
+
+echo "== bad input: a file that is not MCAP is refused with a clear error"
+head -c 2000 /dev/urandom > "$W/junk.mcap"
 set +e
-"$TAP" info "$W/cut.mcap" 2> "$W/cut.err"; rc=$?
+"$TAP" info "$W/junk.mcap" 2> "$W/junk.err"; rc=$?
 set -e
-[ $rc -eq 3 ] && grep -q "truncated\|cut short\|past the end" "$W/cut.err" || fail "truncated file: rc $rc, $(cat "$W/cut.err")"
-cat "$W/cut.err"
+[ $rc -eq 3 ] && grep -q "not an MCAP file" "$W/junk.err" || fail "junk file: rc $rc, $(cat "$W/junk.err")"
+cat "$W/junk.err"
 echo "tap test passed"

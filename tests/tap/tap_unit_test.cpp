@@ -151,20 +151,21 @@ TEST(TapMcap, WriteThenReadBack) {
 // in the middle: every complete chunk before it is still read, and the cut is reported.
 TEST(TapMcap, FileCutShortKeepsItsCompleteChunks) {
   const std::string path = (std::filesystem::temp_directory_path() / "pivot_tap_cut.mcap").string();
-  std::uint64_t flushed_bytes = 0;
+  std::uint64_t first_chunk_end = 0, flushed_bytes = 0;
   {
     mcap::Writer w(path, {mcap::Compression::Zstd, 1 << 20});
     w.add_schema({1, "demo::Point", "omgidl", "module demo { @final struct Point { float x; double y; }; };"});
     w.add_channel({1, 1, "Points", "cdr", {}});
     for (std::uint32_t i = 0; i < 100; ++i) w.add_message({1, i, i, i, {0, 1, 0, 0, 7}});
-    w.flush();  // one complete chunk of 100 messages
+    w.flush();  // one complete chunk of 100 messages (and its message index)
+    first_chunk_end = w.bytes_written();
     for (std::uint32_t i = 100; i < 150; ++i) w.add_message({1, i, i, i, {0, 1, 0, 0, 7}});
     w.flush();  // a second one of 50
     flushed_bytes = w.bytes_written();
   }
   const auto full = std::filesystem::file_size(path);
   ASSERT_GT(full, flushed_bytes);
-  std::filesystem::resize_file(path, flushed_bytes - 5);  // the second chunk cut in the middle
+  std::filesystem::resize_file(path, first_chunk_end + 30);  // the second chunk cut in its header
   const mcap::File f = mcap::read_file(path);
   EXPECT_TRUE(f.report.truncated);
   EXPECT_FALSE(f.report.footer);

@@ -12,7 +12,7 @@ namespace {
 constexpr char kMagic[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 enum Op : std::uint8_t {
   kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
-  kChunkIndex = 0x08, kStatistics = 0x0b, kSummaryOffset = 0x0e, kDataEnd = 0x0f
+  kMessageIndex = 0x07, kChunkIndex = 0x08, kStatistics = 0x0b, kSummaryOffset = 0x0e, kDataEnd = 0x0f
 };
 constexpr std::uint64_t kMaxRecordBytes = kMaxChunkBytes;  // any record, chunks included
 
@@ -311,6 +311,7 @@ void Writer::add_message(const Message& msg) {
   if (chunk_.empty()) chunk_start_ = chunk_end_ = msg.log_time;
   chunk_start_ = std::min(chunk_start_, msg.log_time);
   chunk_end_ = std::max(chunk_end_, msg.log_time);
+  chunk_messages_[msg.channel_id].emplace_back(msg.log_time, chunk_.size());
   chunk_ += record_bytes(kMessage, b);
   ++message_count_;
   ++channel_counts_[msg.channel_id];
@@ -342,8 +343,24 @@ void Writer::close_chunk() {
   b += data;
   const std::uint64_t start = offset_;
   record(kChunk, b);
-  index_.push_back({chunk_start_, chunk_end_, start, offset_ - start, data.size(), chunk_.size()});
+  ChunkIndex entry{chunk_start_, chunk_end_, start, offset_ - start, data.size(), chunk_.size(), {}, 0};
+  const std::uint64_t indexes_start = offset_;
+  for (const auto& [channel, entries] : chunk_messages_) {
+    std::string m, list;
+    put<std::uint16_t>(m, channel);
+    for (const auto& [time, at] : entries) {
+      put<std::uint64_t>(list, time);
+      put<std::uint64_t>(list, at);
+    }
+    put<std::uint32_t>(m, static_cast<std::uint32_t>(list.size()));
+    m += list;
+    entry.message_index_offsets[channel] = offset_;
+    record(kMessageIndex, m);
+  }
+  entry.message_index_length = offset_ - indexes_start;
+  index_.push_back(std::move(entry));
   chunk_.clear();
+  chunk_messages_.clear();
 }
 
 void Writer::flush() {
@@ -396,8 +413,14 @@ void Writer::close() {
     put<std::uint64_t>(b, c.end_time);
     put<std::uint64_t>(b, c.offset);
     put<std::uint64_t>(b, c.length);
-    put<std::uint32_t>(b, 0);  // no message indexes
-    put<std::uint64_t>(b, 0);  // message index length
+    std::string offsets;
+    for (const auto& [channel, at] : c.message_index_offsets) {
+      put<std::uint16_t>(offsets, channel);
+      put<std::uint64_t>(offsets, at);
+    }
+    put<std::uint32_t>(b, static_cast<std::uint32_t>(offsets.size()));
+    b += offsets;
+    put<std::uint64_t>(b, c.message_index_length);
     put_string(b, options_.compression == Compression::Zstd ? "zstd" : "");
     put<std::uint64_t>(b, c.compressed_size);
     put<std::uint64_t>(b, c.uncompressed_size);

@@ -2,7 +2,8 @@
 // The MCAP container (https://mcap.dev/spec).
 // Writer: Header, the Schema and Channel records, then Message records in chunks compressed
 // with zstd (or stored uncompressed), each chunk closed when it reaches the chunk size or on
-// flush(); on close the summary section (schemas, channels, statistics, chunk indexes, summary
+// flush() and followed by its MessageIndex records (what indexed readers such as Foxglove's
+// need); on close the summary section (schemas, channels, statistics, chunk indexes, summary
 // offsets) and the footer. A recording cut off by SIGKILL keeps every chunk written before.
 // Reader: streams a file record by record holding one chunk at a time, so a long recording
 // needs no more memory than a chunk. A file that ends inside a record (no footer) is read up
@@ -77,6 +78,8 @@ class Writer {
  private:
   struct ChunkIndex {
     std::uint64_t start_time, end_time, offset, length, compressed_size, uncompressed_size;
+    std::map<std::uint16_t, std::uint64_t> message_index_offsets;  // channel -> its MessageIndex record
+    std::uint64_t message_index_length;
   };
   void record(std::uint8_t op, const std::string& body);
   void close_chunk();
@@ -84,6 +87,7 @@ class Writer {
   WriterOptions options_;
   std::uint64_t offset_ = 0;
   std::string chunk_;  // records of the open chunk, uncompressed
+  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_messages_;  // (log time, offset in chunk_)
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   std::vector<ChunkIndex> index_;
   std::vector<Schema> schemas_;
