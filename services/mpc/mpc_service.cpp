@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 
 #include "GaitReference.h"
 #include "JointCommand.h"
 #include "MpcDiagnostics.h"
 #include "RobotState.h"
 #include "pivot/config/load.hpp"
+#include "pivot/controller/state_reference_join.hpp"
 #include "pivot/dds/ownership.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/log.hpp"
@@ -102,11 +102,11 @@ int main(int argc, char** argv) {
     inputs.attach(refs);
     dds::StatusPublisher status(p, name, status_period);
     dds::ServiceCounters counters;
-    std::map<std::uint64_t, pivot_msg_RobotState> pending;   // states waiting for their reference
-    std::map<std::uint64_t, pivot_msg_GaitReference> references;
-    std::map<std::uint64_t, Clock::time_point> arrival;
-    std::uint64_t command_seq = 0, last_answered = 0, superseded = 0;
-    bool answered_any = false;
+    // Pairs each RobotState with the GaitReference of the same sensor sample (the decision
+    // and its cases: pivot/controller/state_reference_join.hpp).
+    StateReferenceJoin<pivot_msg_RobotState, pivot_msg_GaitReference> join(reference_timeout);
+    const auto seconds_now = [start = Clock::now()] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+    std::uint64_t command_seq = 0;
     bool degraded = false;
     log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand (ownership strength ", strength,
               ", liveliness lease ", lease * 1e3, " ms)");
@@ -142,91 +142,61 @@ int main(int argc, char** argv) {
       inputs.wait(std::chrono::milliseconds(5));
       while (auto s = states.take()) {
         ++counters.messages_in;
-        if (answered_any && s->sensor_seq <= last_answered) {  // older than what we answered: stale
-          ++counters.rejected;
-          status.set_error("stale RobotState " + std::to_string(s->sensor_seq) + " (answered " + std::to_string(last_answered) + ")");
-          continue;
-        }
         bool finite = s->valid;
         for (int i = 0; i < kNumQ; ++i) finite = finite && std::isfinite(s->q[i]) && std::isfinite(s->qd[i]);
         if (!finite) {  // no reference will come for it (the planner rejects it too): damping now
           ++counters.rejected;
           send(*s, nullptr, "RobotState " + std::to_string(s->sensor_seq) + " invalid or non-finite");
-          last_answered = s->sensor_seq;
-          answered_any = true;
+          join.mark_answered(s->sensor_seq);
           continue;
         }
-        pending[s->sensor_seq] = *s;
-        arrival[s->sensor_seq] = Clock::now();
+        if (!join.add_state(s->sensor_seq, *s, seconds_now())) {
+          ++counters.rejected;
+          status.set_error("stale RobotState " + std::to_string(s->sensor_seq) + " (a newer sample was answered)");
+        }
       }
       while (auto r = refs.take()) {
         ++counters.messages_in;
-        references[r->sensor_seq] = *r;
+        join.add_reference(r->sensor_seq, *r);
       }
-      // Answer the newest state whose reference is here (or whose reference is overdue: damping).
-      // Older pending states are superseded: a command for them would reach the plant after
-      // the one for a newer sample, so they are dropped (counted as stale), never answered late.
-      const auto now = Clock::now();
-      while (answered_any && !pending.empty() && pending.begin()->first <= last_answered) {  // overtaken
+      const std::uint64_t superseded_before = join.counters().superseded;
+      const auto pair = join.next(seconds_now());
+      counters.rejected += join.counters().superseded - superseded_before;
+      if (!pair) continue;
+      const pivot_msg_RobotState& s = pair->state;
+      if (!pair->reference) {
+        send(s, nullptr, "no GaitReference for sensor sample " + std::to_string(s.sensor_seq) + " within the timeout");
+        continue;
+      }
+      const pivot_msg_GaitReference& ref = *pair->reference;
+      if (!reference_ok(ref) || ref.step_index != s.step_index || ref.stance != s.stance) {
         ++counters.rejected;
-        ++superseded;
-        arrival.erase(pending.begin()->first);
-        pending.erase(pending.begin());
+        send(s, nullptr, "GaitReference " + std::to_string(s.sensor_seq) + " is bad or for another step/stance");
+        continue;
       }
-      auto answer = pending.end();
-      for (auto it = pending.begin(); it != pending.end(); ++it) {
-        const bool timed_out = now - arrival[it->first] > std::chrono::duration<double>(reference_timeout);
-        if (references.count(it->first) || timed_out) answer = it;
+      const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.q, kNumQ);
+      const Eigen::VectorXd qd = Eigen::Map<const Eigen::VectorXd>(s.qd, kNumQ);
+      const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, q, qd, plan_from(ref), StepStart{});
+      send(s, &c, "");
+      if (c.solved) {
+        pivot_msg_MpcDiagnostics d{};
+        d.sensor_seq = s.sensor_seq;
+        d.stamp_ns = dds::wall_ns();
+        d.status = static_cast<pivot_msg_SolveStatus>(static_cast<int>(c.mpc.status));
+        d.solve_time_us = c.mpc.solve_time_us;
+        d.iterations = c.mpc.iterations;
+        d.horizon = c.mpc.horizon;
+        d.slack = std::abs(c.mpc.slack);
+        d.active_bounds = c.mpc.active_bounds;
+        d.cost = c.mpc.cost;
+        for (int i = 0; i < 6; ++i) d.mu[i] = c.mpc.mu0(i);
+        diags.write(d);
       }
-      if (answer != pending.end()) {
-        for (auto it = pending.begin(); it != answer;) {
-          ++counters.rejected;
-          ++superseded;
-          arrival.erase(it->first);
-          it = pending.erase(it);
-        }
-        const pivot_msg_RobotState& s = answer->second;
-        const auto ref = references.find(s.sensor_seq);
-        if (ref == references.end()) {
-          send(s, nullptr, "no GaitReference for sensor sample " + std::to_string(s.sensor_seq) + " within the timeout");
-        } else if (!reference_ok(ref->second) || ref->second.step_index != s.step_index || ref->second.stance != s.stance) {
-          ++counters.rejected;
-          send(s, nullptr, "GaitReference " + std::to_string(s.sensor_seq) + " is bad or for another step/stance");
-        } else {
-          const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.q, kNumQ);
-          const Eigen::VectorXd qd = Eigen::Map<const Eigen::VectorXd>(s.qd, kNumQ);
-          const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, q, qd, plan_from(ref->second), StepStart{});
-          send(s, &c, "");
-          if (c.solved) {
-            pivot_msg_MpcDiagnostics d{};
-            d.sensor_seq = s.sensor_seq;
-            d.stamp_ns = dds::wall_ns();
-            d.status = static_cast<pivot_msg_SolveStatus>(static_cast<int>(c.mpc.status));
-            d.solve_time_us = c.mpc.solve_time_us;
-            d.iterations = c.mpc.iterations;
-            d.horizon = c.mpc.horizon;
-            d.slack = std::abs(c.mpc.slack);
-            d.active_bounds = c.mpc.active_bounds;
-            d.cost = c.mpc.cost;
-            for (int i = 0; i < 6; ++i) d.mu[i] = c.mpc.mu0(i);
-            diags.write(d);
-          }
-          ++counters.loops;
-        }
-        last_answered = s.sensor_seq;
-        answered_any = true;
-        arrival.erase(s.sensor_seq);
-        references.erase(s.sensor_seq);
-        pending.erase(answer);
-      }
-      // Drop references no state can claim any more: for samples already answered. (A reference
-      // may arrive before its state: the planner can be faster than our own RobotState delivery.)
-      while (answered_any && !references.empty() && references.begin()->first <= last_answered) references.erase(references.begin());
-      while (references.size() > 256) references.erase(references.begin());
+      ++counters.loops;
     }
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
-    log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", superseded,
-              " states superseded before their reference arrived)");
+    log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
+              " states superseded before their reference arrived, ", join.counters().stale_states, " stale)");
     return 0;
   } catch (const ConfigError& e) {
     log::error("configuration error: ", e.what());

@@ -201,7 +201,8 @@ TEST(TapMcap, HostileFilesGiveAClearErrorQuickly) {
   std::string inner;
   for (int i = 0; i < 20000; ++i) {
     const std::string rec = chunk_body(inner);
-    inner = std::string(1, '\x06') + le64(rec.size()) + rec;
+    inner.assign(1, '\x06');
+    inner.append(le64(rec.size())).append(rec);
   }
   const auto nested = mcap_bytes({{0x06, chunk_body(inner)}});
   const auto t0 = std::chrono::steady_clock::now();
@@ -246,7 +247,7 @@ TEST(TapCdr, ArraysAndSequencesLongerThanTheSampleAreRefusedQuickly) {
 
 TEST(TapIdl, HostileTextGivesIdlErrors) {
   std::string deep;
-  for (int i = 0; i < 10000; ++i) deep += "module m" + std::to_string(i) + " { ";
+  for (int i = 0; i < 10000; ++i) deep.append("module m").append(std::to_string(i)).append(" { ");
   EXPECT_THROW(parse_idl(deep, "x"), IdlError);
   std::string seq = "struct S { ";
   for (int i = 0; i < 10000; ++i) seq += "sequence<";

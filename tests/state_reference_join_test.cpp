@@ -1,0 +1,98 @@
+// The MPC's pairing of a RobotState with its GaitReference, case by case
+// (common/controller/include/pivot/controller/state_reference_join.hpp).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "pivot/controller/state_reference_join.hpp"
+
+using pivot::StateReferenceJoin;
+using Join = StateReferenceJoin<std::string, int>;
+
+TEST(StateReferenceJoin, NothingBeforeTheFirstStateAndReferencesWait) {
+  Join j(0.5);
+  EXPECT_FALSE(j.next(0.0));
+  j.add_reference(7, 70);  // the planner was faster than our own RobotState delivery
+  EXPECT_FALSE(j.next(0.1));
+  EXPECT_EQ(j.pending_references(), 1u);
+  ASSERT_TRUE(j.add_state(7, "s7", 0.2));
+  const auto p = j.next(0.2);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->seq, 7u);
+  EXPECT_EQ(p->state, "s7");
+  ASSERT_TRUE(p->reference);
+  EXPECT_EQ(*p->reference, 70);
+  EXPECT_EQ(j.pending_references(), 0u);
+}
+
+TEST(StateReferenceJoin, StateWaitsForItsReference) {
+  Join j(0.5);
+  j.add_state(1, "s1", 0.0);
+  EXPECT_FALSE(j.next(0.1));  // no reference yet, not overdue
+  j.add_reference(1, 10);
+  const auto p = j.next(0.11);
+  ASSERT_TRUE(p && p->reference);
+  EXPECT_EQ(*p->reference, 10);
+  EXPECT_EQ(j.counters().answered, 1u);
+  EXPECT_EQ(j.counters().timed_out, 0u);
+}
+
+TEST(StateReferenceJoin, MissingReferenceIsAnsweredWithoutOneAfterTheTimeout) {
+  Join j(0.5);
+  j.add_state(1, "s1", 0.0);
+  EXPECT_FALSE(j.next(0.49));
+  const auto p = j.next(0.51);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->seq, 1u);
+  EXPECT_FALSE(p->reference);  // the caller damps
+  EXPECT_EQ(j.counters().timed_out, 1u);
+  j.add_reference(1, 10);  // arrives late: its state was answered, dropped
+  EXPECT_EQ(j.pending_references(), 0u);
+}
+
+TEST(StateReferenceJoin, OnlyTheNewestAnswerableStateIsAnsweredOlderOnesAreSuperseded) {
+  Join j(0.5);
+  for (std::uint64_t s = 1; s <= 4; ++s) j.add_state(s, std::to_string(s), 0.0);
+  j.add_reference(2, 20);
+  j.add_reference(3, 30);
+  const auto p = j.next(0.01);
+  ASSERT_TRUE(p && p->reference);
+  EXPECT_EQ(p->seq, 3u);  // 1 and 2 dropped, 4 still waits for its reference
+  EXPECT_EQ(j.counters().superseded, 2u);
+  EXPECT_EQ(j.pending_states(), 1u);
+  EXPECT_FALSE(j.next(0.02));
+  j.add_reference(4, 40);
+  EXPECT_EQ(j.next(0.03)->seq, 4u);
+}
+
+TEST(StateReferenceJoin, StateAtOrBelowTheLastAnsweredIsStale) {
+  Join j(0.5);
+  j.add_state(5, "s5", 0.0);
+  j.add_reference(5, 50);
+  ASSERT_TRUE(j.next(0.0));
+  EXPECT_FALSE(j.add_state(5, "again", 0.1));
+  EXPECT_FALSE(j.add_state(3, "old", 0.1));
+  EXPECT_EQ(j.counters().stale_states, 2u);
+  EXPECT_TRUE(j.add_state(6, "s6", 0.1));
+}
+
+TEST(StateReferenceJoin, MarkAnsweredDropsOlderPendingStatesAndReferences) {
+  Join j(0.5);
+  j.add_state(1, "s1", 0.0);
+  j.add_reference(1, 10);
+  j.add_reference(2, 20);
+  j.mark_answered(2);  // sample 2 was invalid and damped at once
+  EXPECT_EQ(j.pending_states(), 0u);
+  EXPECT_EQ(j.pending_references(), 0u);
+  EXPECT_EQ(j.counters().superseded, 1u);
+  EXPECT_FALSE(j.add_state(2, "s2", 0.1));
+}
+
+TEST(StateReferenceJoin, ReferencesAreBounded) {
+  Join j(0.5, 4);
+  for (std::uint64_t s = 1; s <= 10; ++s) j.add_reference(s, static_cast<int>(s));
+  EXPECT_EQ(j.pending_references(), 4u);
+  EXPECT_EQ(j.counters().dropped_references, 6u);
+  j.add_state(10, "s10", 0.0);
+  EXPECT_EQ(*j.next(0.0)->reference, 10);
+}
