@@ -83,3 +83,21 @@ set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integrat
 # Two hosts in two network namespaces joined by a veth pair (needs root: skipped otherwise).
 add_test(NAME MultiHost.PlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(MultiHost.PlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost;walking;realtime" TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# Fuzzing of everything pivot tap parses from outside (CDR, IDL text, MCAP): the targets are
+# built with clang and libFuzzer (tests/fuzz), each run for a bounded time on its seed corpus.
+add_executable(make_seeds fuzz/make_seeds.cpp)
+target_link_libraries(make_seeds PRIVATE pivot_tap_core)
+add_test(NAME Fuzz.TapParsersBoundedRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR} 60)
+set_tests_properties(Fuzz.TapParsersBoundedRun PROPERTIES LABELS "fuzz" TIMEOUT 420)
+
+# Decisions of the services as pure classes (no DDS, injected time).
+add_executable(state_reference_join_test state_reference_join_test.cpp)
+target_link_libraries(state_reference_join_test PRIVATE pivot_test_support pivot_controller)
+pivot_gtest(state_reference_join_test "unit" 60)
+add_executable(command_arbiter_test command_arbiter_test.cpp)
+target_link_libraries(command_arbiter_test PRIVATE pivot_test_support pivot_ode_plant)
+pivot_gtest(command_arbiter_test "unit" 60)
+add_executable(convert_test convert_test.cpp)
+target_link_libraries(convert_test PRIVATE pivot_test_support pivot_dds_convert)
+pivot_gtest(convert_test "unit" 60)

@@ -9,8 +9,13 @@ initial_state: walking
 clock: realtime               # realtime | lockstep
 command_timeout_s: 0.02       # realtime: no fresh command for this long -> damping
 damping_gain: 10.0            # damping torque -k * joint velocity [N m s/rad]
+max_damping_gain: 200.0       # a JointCommand asking for more damping than this is refused
 reject_factor: 4.0            # |torque| > reject_factor * torque_limit: command rejected as garbage
 lockstep_resend_s: 0.05       # lockstep: re-publish the sensor sample if unanswered this long
+sim_control:
+  max_per_tick: 8             # SimControl samples handled per physics tick (a flood cannot stall the loop)
+  max_push_duration_s: 10.0
+  max_push_force_n: 5000.0
 physics:
   physics_rate_hz: 1000       # physics step and sensor rate
   impact_substep_s: 1.0e-5    # ODE step that resolves the inelastic impact impulse

@@ -4,8 +4,10 @@
 #include "RobotState.h"
 #include "SensorState.h"
 #include "pivot/config/load.hpp"
+#include "pivot/dds/convert.hpp"
 #include "pivot/dds/delay_line.hpp"
 #include "pivot/dds/service.hpp"
+#include "pivot/dds/status.hpp"
 #include "pivot/estimator/state_estimator.hpp"
 #include "pivot/log.hpp"
 
@@ -50,38 +52,15 @@ dds::DelayInjection load_fault_injection(const YamlReader& r) {
   return d;
 }
 
-SensorSample to_sample(const pivot_msg_SensorState& m) {
-  SensorSample s;
-  for (int i = 0; i < 6; ++i) {
-    s.joint_position(i) = m.joint_position[i];
-    s.joint_velocity(i) = m.joint_velocity[i];
-    s.joint_torque(i) = m.joint_torque[i];
-  }
-  s.imu_orientation = Eigen::Quaterniond(m.imu_orientation.w, m.imu_orientation.x, m.imu_orientation.y, m.imu_orientation.z);
-  s.imu_angular_velocity = {m.imu_angular_velocity.x, m.imu_angular_velocity.y, m.imu_angular_velocity.z};
-  s.imu_linear_acceleration = {m.imu_linear_acceleration.x, m.imu_linear_acceleration.y, m.imu_linear_acceleration.z};
-  for (int k = 0; k < 2; ++k) {
-    s.foot_contact[k] = m.foot_contact[k];
-    s.foot_normal_force[k] = m.foot_normal_force[k];
-  }
-  return s;
-}
-
-void put(pivot_msg_Vector3& v, const Eigen::Vector3d& e) { v = {e.x(), e.y(), e.z()}; }
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  log::service_name() = "estimator";
-  const dds::ServiceArgs args = dds::parse_service_args(argc, argv, "pivot_estimator", resolve_config("estimator.yaml"));
-  dds::install_stop_handlers();
-  try {
-    const YamlReader cfg = YamlReader::from_file(resolve_config(args.config));
+  const dds::ServiceSpec spec{"estimator", "estimator.yaml", "SensorState -> RobotState: the paper's state from sensors only.", {}};
+  return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
+    const YamlReader cfg = YamlReader::from_file(args.config);
     const EstimatorConfig ec = load_estimator(cfg);
     const ServiceSection service = load_service_section(cfg, "estimator");
-    int domain = service.domain;
-    const double status_period = service.status_period_s;
-    domain = dds::domain_from_env(args.domain.value_or(domain));
+    const int domain = dds::domain_from_env(args.domain.value_or(service.domain));
     const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
     dds::Participant p(domain);
     dds::Topic t_sensor(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
@@ -92,11 +71,10 @@ int main(int argc, char** argv) {
     dds::DelayLine<pivot_msg_RobotState> states(writer, delay);
     if (delay.active())
       log::warn("fault injection: ", delay.fraction * 100, " % of the RobotState samples delayed by ", delay.delay_s * 1e3, " ms");
-    dds::StatusPublisher status(p, "estimator", status_period);
+    dds::StatusPublisher status(p, "estimator", service.status_period_s);
     dds::ServiceCounters counters;
     std::optional<StateEstimator> est;
-    std::uint64_t last_seq = 0;
-    bool have_seq = false;
+    std::optional<std::uint64_t> last_seq;
     log::info("running on domain ", domain, ": SensorState -> RobotState");
     const auto start = std::chrono::steady_clock::now();
     while (!dds::stop_requested()) {
@@ -107,8 +85,8 @@ int main(int argc, char** argv) {
       if (!got) continue;
       while (auto m = sensors.take()) {
         ++counters.messages_in;
-        if (have_seq && m->seq <= last_seq) continue;  // a re-publication (lockstep) or out of order
-        const SensorSample s = to_sample(*m);
+        if (last_seq && m->seq <= *last_seq) continue;  // a re-publication (lockstep) or out of order
+        const SensorSample s = dds::from_msg(*m);
         if (!est) {  // the initial stance from the contacts
           if (s.foot_contact[0] == s.foot_contact[1]) {
             ++counters.rejected;
@@ -125,36 +103,14 @@ int main(int argc, char** argv) {
           log::warn("SensorState ", m->seq, " rejected: ", e.reason);
         }
         if (e.stance_switched) log::info("step ", e.step_index, ": stance ", leg_name(e.stance));
-        pivot_msg_RobotState r{};
-        r.sensor_seq = m->seq;
-        r.stamp_ns = m->stamp_ns;
-        r.stance = e.stance == Leg::Right ? pivot_msg_LEG_RIGHT : pivot_msg_LEG_LEFT;
-        r.step_index = e.step_index;
-        for (int i = 0; i < kNumQ; ++i) {
-          r.q[i] = e.state.q(i);
-          r.qd[i] = e.state.qd(i);
-          r.q_std[i] = e.q_std(i);
-          r.qd_std[i] = e.qd_std(i);
-        }
-        put(r.com_stance, e.com);
-        put(r.com_velocity_stance, e.com_vel);
-        put(r.angular_momentum, e.L);
-        r.valid = e.valid;
-        states.write(r);
+        states.write(dds::to_msg(robot_state(e, m->seq, m->stamp_ns)));
         ++counters.messages_out;
         ++counters.loops;
         last_seq = m->seq;
-        have_seq = true;
       }
     }
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
     log::info("stopped after ", counters.loops, " estimates");
     return 0;
-  } catch (const ConfigError& e) {
-    log::error("configuration error: ", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    log::error("fatal: ", e.what());
-    return 1;
-  }
+  });
 }

@@ -11,50 +11,21 @@
 #include "RobotState.h"
 #include "pivot/config/load.hpp"
 #include "pivot/controller/state_reference_join.hpp"
+#include "pivot/dds/convert.hpp"
 #include "pivot/dds/ownership.hpp"
 #include "pivot/dds/service.hpp"
+#include "pivot/dds/status.hpp"
 #include "pivot/log.hpp"
 #include "pivot/model/joint_map.hpp"
 
 using namespace pivot;
 using Clock = std::chrono::steady_clock;
 
-namespace {
-
-GaitPlan plan_from(const pivot_msg_GaitReference& r) {
-  GaitPlan p;
-  p.valid = true;
-  p.T = r.time_to_impact;
-  p.xL_minus = r.xL_minus;
-  p.yL_minus = r.yL_minus;
-  p.lx_minus = r.Lx_minus;
-  p.yc_star = r.yc_star;
-  p.xs_target = r.xs_target;
-  p.ys_target = r.ys_target;
-  p.zc_dot_target = r.zc_dot_target;
-  p.xc_plus = r.xc_plus;
-  for (int i = 0; i < 2; ++i) { p.xs_d.k[i] = r.kx[i]; p.ys_d.k[i] = r.ky[i]; }
-  for (int i = 0; i < 3; ++i) p.zs_d.k[i] = r.kz[i];
-  for (int i = 0; i < 4; ++i) p.zc_d.k[i] = r.kc[i];
-  return p;
-}
-
-bool reference_ok(const pivot_msg_GaitReference& r) {
-  const double v[] = {r.time_to_impact, r.zc_dot_target, r.kx[0], r.kx[1], r.ky[0], r.ky[1], r.kz[0], r.kz[1], r.kz[2],
-                      r.kc[0], r.kc[1], r.kc[2], r.kc[3]};
-  for (double x : v)
-    if (!std::isfinite(x)) return false;
-  return r.time_to_impact >= 0 && r.time_to_impact < 5;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
-  log::service_name() = "mpc";
-  const dds::ServiceArgs args = dds::parse_service_args(argc, argv, "pivot_mpc", resolve_config("mpc.yaml"));
-  dds::install_stop_handlers();
-  try {
-    const YamlReader cfg = YamlReader::from_file(resolve_config(args.config));
+  const dds::ServiceSpec spec{"mpc", "mpc.yaml", "RobotState + GaitReference -> JointCommand (+ MpcDiagnostics).", {}};
+  return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
+    const YamlReader cfg = YamlReader::from_file(args.config);
     cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain", "async_qp", "ownership_strength",
                    "liveliness_lease_s", "standby_below_live_writer"});
     const ServiceSection service = load_service_section(cfg, "mpc");
@@ -104,34 +75,33 @@ int main(int argc, char** argv) {
     dds::ServiceCounters counters;
     // Pairs each RobotState with the GaitReference of the same sensor sample (the decision
     // and its cases: pivot/controller/state_reference_join.hpp).
-    StateReferenceJoin<pivot_msg_RobotState, pivot_msg_GaitReference> join(reference_timeout);
+    StateReferenceJoin<RobotStateSample, pivot_msg_GaitReference> join(reference_timeout);
     const auto seconds_now = [start = Clock::now()] { return std::chrono::duration<double>(Clock::now() - start).count(); };
     std::uint64_t command_seq = 0;
     bool degraded = false;
     log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand (ownership strength ", strength,
               ", liveliness lease ", lease * 1e3, " ms)");
 
-    auto send = [&](const pivot_msg_RobotState& s, const ControlStep* c, const std::string& why) {
-      pivot_msg_JointCommand cmd{};
+    auto send = [&](std::uint64_t sensor_seq, Leg stance, const ControlStep* c, const std::string& why) {
+      JointCommandSample cmd;
       cmd.seq = command_seq++;
-      cmd.sensor_seq = s.sensor_seq;
+      cmd.sensor_seq = sensor_seq;
       cmd.stamp_ns = dds::wall_ns();
-      dds::set_string(cmd.sender, name);
+      cmd.sender = name;
       if (c) {
-        const JointVector u = physical_from_actuated(c->u, s.stance == pivot_msg_LEG_RIGHT ? Leg::Right : Leg::Left);
-        cmd.mode = pivot_msg_MODE_TORQUE;
-        for (int i = 0; i < 6; ++i) cmd.torque[i] = u(i);
+        cmd.mode = CommandMode::Torque;
+        cmd.torque = physical_from_actuated(c->u, stance);
         if (degraded) log::info("inputs valid again: torque control");
         degraded = false;
       } else {
-        cmd.mode = pivot_msg_MODE_DAMPING;
+        cmd.mode = CommandMode::Damping;
         cmd.damping_gain = damping_gain;
         ++counters.fallbacks;
         if (!degraded) log::warn("safe damping command: ", why);
         status.set_error(why);
         degraded = true;
       }
-      commands.write(cmd);
+      commands.write(dds::to_msg(cmd));
       ++counters.messages_out;
     };
 
@@ -142,15 +112,13 @@ int main(int argc, char** argv) {
       inputs.wait(std::chrono::milliseconds(5));
       while (auto s = states.take()) {
         ++counters.messages_in;
-        bool finite = s->valid;
-        for (int i = 0; i < kNumQ; ++i) finite = finite && std::isfinite(s->q[i]) && std::isfinite(s->qd[i]);
-        if (!finite) {  // no reference will come for it (the planner rejects it too): damping now
+        if (const auto why = dds::robot_state_problem(*s)) {  // no reference will come for it (the planner rejects it too): damping now
           ++counters.rejected;
-          send(*s, nullptr, "RobotState " + std::to_string(s->sensor_seq) + " invalid or non-finite");
+          send(s->sensor_seq, dds::leg_from_msg(s->stance), nullptr, "RobotState " + std::to_string(s->sensor_seq) + ": " + *why);
           join.mark_answered(s->sensor_seq);
           continue;
         }
-        if (!join.add_state(s->sensor_seq, *s, seconds_now())) {
+        if (!join.add_state(s->sensor_seq, dds::from_msg(*s), seconds_now())) {
           ++counters.rejected;
           status.set_error("stale RobotState " + std::to_string(s->sensor_seq) + " (a newer sample was answered)");
         }
@@ -163,21 +131,20 @@ int main(int argc, char** argv) {
       const auto pair = join.next(seconds_now());
       counters.rejected += join.counters().superseded - superseded_before;
       if (!pair) continue;
-      const pivot_msg_RobotState& s = pair->state;
+      const RobotStateSample& s = pair->state;
       if (!pair->reference) {
-        send(s, nullptr, "no GaitReference for sensor sample " + std::to_string(s.sensor_seq) + " within the timeout");
+        send(s.sensor_seq, s.stance, nullptr, "no GaitReference for sensor sample " + std::to_string(s.sensor_seq) + " within the timeout");
         continue;
       }
-      const pivot_msg_GaitReference& ref = *pair->reference;
-      if (!reference_ok(ref) || ref.step_index != s.step_index || ref.stance != s.stance) {
+      const auto problem = dds::gait_reference_problem(*pair->reference);
+      const GaitReferenceSample ref = dds::from_msg(*pair->reference);
+      if (problem || ref.step_index != s.step_index || ref.stance != s.stance) {
         ++counters.rejected;
-        send(s, nullptr, "GaitReference " + std::to_string(s.sensor_seq) + " is bad or for another step/stance");
+        send(s.sensor_seq, s.stance, nullptr, "GaitReference " + std::to_string(s.sensor_seq) + (problem ? ": " + *problem : " is for another step/stance"));
         continue;
       }
-      const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.q, kNumQ);
-      const Eigen::VectorXd qd = Eigen::Map<const Eigen::VectorXd>(s.qd, kNumQ);
-      const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, q, qd, plan_from(ref), StepStart{});
-      send(s, &c, "");
+      const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{});
+      send(s.sensor_seq, s.stance, &c, "");
       if (c.solved) {
         pivot_msg_MpcDiagnostics d{};
         d.sensor_seq = s.sensor_seq;
@@ -198,11 +165,5 @@ int main(int argc, char** argv) {
     log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
               " states superseded before their reference arrived, ", join.counters().stale_states, " stale)");
     return 0;
-  } catch (const ConfigError& e) {
-    log::error("configuration error: ", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    log::error("fatal: ", e.what());
-    return 1;
-  }
+  });
 }

@@ -66,8 +66,10 @@ Qos command() {
   Qos q;
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(500));
   dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q.get(), kCommandQueueDepth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   return q;
 }
+Qos command_reader() { return command(); }
 Qos status() {
   Qos q;
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
@@ -76,6 +78,12 @@ Qos status() {
   return q;
 }
 }  // namespace qos
+
+std::uint64_t rejected_samples(dds_entity_t reader) {
+  dds_sample_rejected_status_t s{};
+  dds_get_sample_rejected_status(reader, &s);
+  return s.total_count;
+}
 
 Participant::Participant(int domain) : domain_(domain) {
   ensure_loopback_config();

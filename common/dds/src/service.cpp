@@ -2,13 +2,28 @@
 
 #include <signal.h>
 
-#include <cstdlib>
+#include <cmath>
 #include <iostream>
+
+#include "pivot/config/yaml_reader.hpp"
+#include "pivot/log.hpp"
 
 namespace pivot::dds {
 namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
+
+double number(const std::string& flag, const std::string& v) {
+  std::size_t used = 0;
+  double d = 0;
+  try {
+    d = std::stod(v, &used);
+  } catch (const std::logic_error&) {
+    used = 0;
+  }
+  if (used != v.size() || !std::isfinite(d)) throw UsageError("bad value '" + v + "' for " + flag);
+  return d;
+}
 }  // namespace
 
 void install_stop_handlers() {
@@ -18,34 +33,72 @@ void install_stop_handlers() {
 
 bool stop_requested() { return g_stop; }
 
-ServiceArgs parse_service_args(int argc, char** argv, const std::string& name, const std::string& default_config) {
+double steady_seconds() {
+  static const auto start = std::chrono::steady_clock::now();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string service_usage(const ServiceSpec& spec) {
+  std::string u = "usage: pivot_" + spec.name + " [--config FILE] [--domain N] [--max-seconds S]";
+  for (const auto& [flag, help] : spec.options) u += " [" + flag + " VALUE]";
+  u += "\n  " + spec.description + " Defaults from deploy/config/" + spec.default_config + ".\n";
+  for (const auto& [flag, help] : spec.options) u += "  " + flag + ": " + help + "\n";
+  return u;
+}
+
+std::optional<ServiceArgs> parse_service_args(int argc, char** argv, const ServiceSpec& spec) {
   ServiceArgs a;
-  a.config = default_config;
-  auto usage = [&](int code) {
-    std::cerr << "usage: " << name << " [--config FILE] [--domain N] [--max-seconds S]\n";
-    std::exit(code);
-  };
+  a.config = resolve_config(spec.default_config);
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(2);
-      return argv[++i];
-    };
-    try {
-      if (s == "--config") a.config = value();
-      else if (s == "--domain") a.domain = std::stoi(value());
-      else if (s == "--max-seconds") a.max_seconds = std::stod(value());
-      else if (s == "-h" || s == "--help") usage(0);
-      else {
-        std::cerr << name << ": unknown argument '" << s << "'\n";
-        usage(2);
-      }
-    } catch (const std::logic_error&) {
-      std::cerr << name << ": bad value for " << s << "\n";
-      usage(2);
+    if (s == "-h" || s == "--help") return std::nullopt;
+    if (i + 1 >= argc) throw UsageError(s.rfind("--", 0) == 0 ? s + " needs a value" : "unknown argument '" + s + "'");
+    const std::string v = argv[++i];
+    if (s == "--config") {
+      a.config = resolve_config(v);
+    } else if (s == "--domain") {
+      const double d = number(s, v);
+      if (d < 0 || d > 232 || d != std::floor(d)) throw UsageError("--domain must be an integer 0..232");
+      a.domain = static_cast<int>(d);
+    } else if (s == "--max-seconds") {
+      a.max_seconds = number(s, v);
+      if (a.max_seconds < 0) throw UsageError("--max-seconds must be >= 0");
+    } else {
+      bool known = false;
+      for (const auto& o : spec.options) known = known || o.first == s;
+      if (!known) throw UsageError("unknown argument '" + s + "'");
+      a.options[s] = v;
     }
   }
   return a;
+}
+
+int service_main(int argc, char** argv, const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body) {
+  log::service_name() = spec.name;
+  install_stop_handlers();
+  std::optional<ServiceArgs> args;
+  try {
+    args = parse_service_args(argc, argv, spec);
+  } catch (const UsageError& e) {
+    std::cerr << "pivot_" << spec.name << ": " << e.what() << "\n" << service_usage(spec);
+    return 2;
+  }
+  if (!args) {
+    std::cout << service_usage(spec);
+    return 0;
+  }
+  try {
+    return body(*args);
+  } catch (const UsageError& e) {
+    std::cerr << "pivot_" << spec.name << ": " << e.what() << "\n" << service_usage(spec);
+    return 2;
+  } catch (const ConfigError& e) {
+    log::error("configuration error: ", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    log::error("fatal: ", e.what());
+    return 1;
+  }
 }
 
 }  // namespace pivot::dds

@@ -104,4 +104,21 @@ Estimate StateEstimator::update(const SensorSample& s) {
   return e;
 }
 
+RobotStateSample robot_state(const Estimate& e, std::uint64_t sensor_seq, std::int64_t stamp_ns) {
+  RobotStateSample r;
+  r.sensor_seq = sensor_seq;
+  r.stamp_ns = stamp_ns;
+  r.stance = e.stance;
+  r.step_index = e.step_index;
+  r.q = e.state.q;
+  r.qd = e.state.qd;
+  r.q_std = e.q_std;
+  r.qd_std = e.qd_std;
+  r.com = e.com;
+  r.com_velocity = e.com_vel;
+  r.angular_momentum = e.L;
+  r.valid = e.valid;
+  return r;
+}
+
 }  // namespace pivot

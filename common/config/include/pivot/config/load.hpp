@@ -6,6 +6,7 @@
 #include "pivot/config/yaml_reader.hpp"
 #include "pivot/controller/walking_controller.hpp"
 #include "pivot/initial_state/initial_state.hpp"
+#include "pivot/model/named_state.hpp"
 #include "pivot/plant/plant_config.hpp"
 
 namespace pivot {
@@ -22,14 +23,6 @@ RobotParameters load_robot_parameters(const YamlReader& r);
 RobotParameters load_robot_parameters(const std::string& path);
 PlantConfig load_plant_config(const YamlReader& r);
 
-// A named initial state: the stance leg and (q, qd) in its stance frame at the world origin.
-struct InitialState {
-  std::string name;
-  Leg stance = Leg::Right;
-  CanonicalState state;
-  bool solved = false;  // true if (q, qd) came from post-impact targets through the solver
-};
-using InitialStates = std::map<std::string, InitialState>;
 // Entries either give q and qd directly or post-impact targets (solved with Ipopt).
 InitialStates load_initial_states(const YamlReader& r, const BipedModel& model);
 InitialStates load_initial_states(const std::string& path, const BipedModel& model);

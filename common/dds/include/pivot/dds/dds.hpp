@@ -69,8 +69,13 @@ Qos stream();
 Qos stream_history(int depth);
 // Best-effort keep-last-1 variant for readers that only monitor a stream (tools, plots).
 Qos monitor();
-// Commands that must not be lost (SimControl, parameter changes): reliable, keep-all.
+// Commands that must not be lost (SimControl, parameter changes): reliable, keep-all, with
+// resource limits so a flood cannot grow a queue without bound: a writer that outruns the
+// reader is held back by reliability; what a reader cannot hold is rejected and counted
+// (rejected_samples).
+constexpr int kCommandQueueDepth = 64;
 Qos command();
+Qos command_reader();
 // JointCommand, the one topic with several candidate writers: a stream with EXCLUSIVE
 // ownership, so that of the live writers only the strongest one drives the robot, and an
 // automatic liveliness lease short enough that a hot-standby MPC takes over within a few
@@ -179,6 +184,9 @@ class WaitSet {
   Entity ws_;
   std::vector<Entity> conditions_;
 };
+
+// Samples a reader rejected for its resource limits since it was created.
+std::uint64_t rejected_samples(dds_entity_t reader);
 
 // Copies a std::string into a bounded IDL string (char[N+1]), truncating.
 template <std::size_t N> void set_string(char (&dst)[N], const std::string& src) {

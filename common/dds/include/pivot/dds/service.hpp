@@ -1,24 +1,54 @@
 #pragma once
-// Plumbing every service shares: command line (--config, --domain, --max-seconds), SIGINT /
-// SIGTERM handling, the stop flag and the wall clock of message time stamps.
+// Plumbing every service shares: the command line (--config, --domain, --max-seconds and the
+// service's own --flag VALUE options), SIGINT/SIGTERM, the stop flag, the exit codes and the
+// wall clock of message time stamps.
+//
+// Exit codes of service_main: what the body returns (0: stopped normally); 2: bad command
+// line (usage printed); 3: configuration error (file and key named in the log); 1: any other
+// fatal error (logged).
 #include <atomic>
 #include <chrono>
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
-#include "Common.h"
 #include "pivot/dds/status.hpp"
 
 namespace pivot::dds {
 
-struct ServiceArgs {
-  std::string config;          // YAML config path
-  std::optional<int> domain;   // overrides the config
-  double max_seconds = 0;      // run for at most this long (0: until stopped)
+struct ServiceSpec {
+  std::string name;            // log name and program name ("plant" -> pivot_plant)
+  std::string default_config;  // file name under deploy/config (resolve_config)
+  std::string description;     // one line for --help
+  std::vector<std::pair<std::string, std::string>> options;  // service-specific: flag, help
 };
 
-// Parses the common flags; exits with a usage message (status 2) on unknown arguments.
-ServiceArgs parse_service_args(int argc, char** argv, const std::string& name, const std::string& default_config);
+struct ServiceArgs {
+  std::string config;          // YAML config path (resolved)
+  std::optional<int> domain;   // overrides the config
+  double max_seconds = 0;      // run for at most this long (0: until stopped)
+  std::map<std::string, std::string> options;  // given service-specific options
+  std::optional<std::string> option(const std::string& flag) const {
+    auto it = options.find(flag);
+    return it == options.end() ? std::nullopt : std::optional<std::string>(it->second);
+  }
+};
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Parses the command line; throws UsageError (bad flag or value), returns nothing for --help.
+std::optional<ServiceArgs> parse_service_args(int argc, char** argv, const ServiceSpec& spec);
+std::string service_usage(const ServiceSpec& spec);
+
+// Sets the log name, installs the stop handlers, parses the command line and runs `body`,
+// mapping errors to the exit codes above.
+int service_main(int argc, char** argv, const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body);
+
 // Installs SIGINT/SIGTERM handlers that set the stop flag.
 void install_stop_handlers();
 bool stop_requested();
@@ -26,5 +56,8 @@ bool stop_requested();
 inline std::int64_t wall_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
+
+// Seconds on the steady clock since the first call: the injected time of the decision classes.
+double steady_seconds();
 
 }  // namespace pivot::dds

@@ -6,6 +6,7 @@
 // frame of the new stance tibia; COM, its velocity and L about the pivot from the model.
 #include <string>
 
+#include "pivot/model/robot_state.hpp"
 #include "pivot/model/body_states.hpp"
 #include "pivot/model/sensor_sample.hpp"
 
@@ -36,6 +37,9 @@ struct Estimate {
   Eigen::Matrix<double, kNumQ, 1> q_std = Eigen::Matrix<double, kNumQ, 1>::Zero();
   Eigen::Matrix<double, kNumQ, 1> qd_std = Eigen::Matrix<double, kNumQ, 1>::Zero();
 };
+
+// The estimate as the RobotState the estimator publishes for sensor sample `sensor_seq`.
+RobotStateSample robot_state(const Estimate& e, std::uint64_t sensor_seq, std::int64_t stamp_ns);
 
 class StateEstimator {
  public:

@@ -1,0 +1,34 @@
+#pragma once
+// The plant service's configuration file (deploy/config/plant.yaml) and its command-line
+// overrides: the arbiter's limits, the SimControl limits, the physics, the clock.
+#include <optional>
+#include <string>
+
+#include "pivot/config/load.hpp"
+#include "pivot/plant/command_arbiter.hpp"
+#include "pivot/plant/sim_control.hpp"
+
+namespace pivot {
+
+struct PlantServiceConfig {
+  std::string name = "plant";
+  int domain = 0;
+  double status_period_s = 0.5;
+  std::string robot = "robot.yaml";                  // resolved against the file's folder
+  std::string initial_states = "initial_states.yaml";
+  std::string initial_state = "walking";
+  bool lockstep = false;
+  PlantEngine engine = PlantEngine::Ode;
+  double lockstep_resend_s = 0.05;
+  ArbiterConfig arbiter;        // command_timeout_s, damping_gain, max_damping_gain, reject_factor
+  SimControlConfig control;     // sim_control: max_per_tick, max_push_duration_s, max_push_force_n
+  PlantConfig physics;
+};
+
+PlantServiceConfig load_plant_service_config(const std::string& path);
+// --clock, --initial, --engine, --noise-seed; throws ConfigError on a bad value.
+void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std::string>& clock,
+                                 const std::optional<std::string>& initial, const std::optional<std::string>& engine,
+                                 const std::optional<std::string>& noise_seed);
+
+}  // namespace pivot

@@ -1,0 +1,84 @@
+#include "pivot/config/plant_service_config.hpp"
+
+#include <filesystem>
+
+namespace pivot {
+namespace {
+
+bool parse_clock(const std::string& s) {
+  if (s == "realtime") return false;
+  if (s == "lockstep") return true;
+  throw ConfigError("clock must be 'realtime' or 'lockstep', got '" + s + "'");
+}
+
+PlantEngine parse_engine(const std::string& s) {
+  if (s == "ode") return PlantEngine::Ode;
+  if (s == "model") return PlantEngine::Model;
+  throw ConfigError("engine must be 'ode' or 'model', got '" + s + "'");
+}
+
+}  // namespace
+
+PlantServiceConfig load_plant_service_config(const std::string& path) {
+  const YamlReader r = YamlReader::from_file(path);
+  r.only_keys({"service", "robot", "initial_states", "initial_state", "clock", "engine", "command_timeout_s", "damping_gain",
+               "max_damping_gain", "reject_factor", "lockstep_resend_s", "sim_control", "physics"});
+  PlantServiceConfig c;
+  const ServiceSection service = load_service_section(r, c.name);
+  c.name = service.name;
+  c.domain = service.domain;
+  c.status_period_s = service.status_period_s;
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  auto rel = [&](const std::string& p) { return std::filesystem::path(p).is_absolute() ? p : (dir / p).string(); };
+  c.robot = rel(r.text("robot", c.robot));
+  c.initial_states = rel(r.text("initial_states", c.initial_states));
+  c.initial_state = r.text("initial_state", c.initial_state);
+  try {
+    c.lockstep = parse_clock(r.text("clock", "realtime"));
+    c.engine = parse_engine(r.text("engine", "ode"));
+  } catch (const ConfigError& e) {
+    throw ConfigError(r.origin() + ": " + e.what());
+  }
+  ArbiterConfig& a = c.arbiter;
+  a.command_timeout_s = r.number("command_timeout_s", a.command_timeout_s);
+  a.damping_gain = r.number("damping_gain", a.damping_gain);
+  a.max_damping_gain = r.number("max_damping_gain", a.max_damping_gain);
+  a.reject_factor = r.number("reject_factor", a.reject_factor);
+  c.lockstep_resend_s = r.number("lockstep_resend_s", c.lockstep_resend_s);
+  if (a.command_timeout_s <= 0) r.fail("command_timeout_s", "must be > 0");
+  if (a.damping_gain < 0) r.fail("damping_gain", "must be >= 0");
+  if (a.max_damping_gain < a.damping_gain) r.fail("max_damping_gain", "must be >= damping_gain");
+  if (a.reject_factor < 1) r.fail("reject_factor", "must be >= 1");
+  if (c.lockstep_resend_s <= 0) r.fail("lockstep_resend_s", "must be > 0");
+  if (r.has("sim_control")) {
+    const YamlReader s = r.child("sim_control");
+    s.only_keys({"max_per_tick", "max_push_duration_s", "max_push_force_n"});
+    c.control.max_per_tick = static_cast<int>(s.integer("max_per_tick", c.control.max_per_tick));
+    c.control.max_push_duration_s = s.number("max_push_duration_s", c.control.max_push_duration_s);
+    c.control.max_push_force_n = s.number("max_push_force_n", c.control.max_push_force_n);
+    if (c.control.max_per_tick < 1) s.fail("max_per_tick", "must be >= 1");
+  }
+  if (r.has("physics")) c.physics = load_plant_config(r.child("physics"));
+  a.tick_s = 1.0 / c.physics.physics_rate_hz;
+  a.torque_limit = load_robot_parameters(c.robot).torque_limit;
+  return c;
+}
+
+void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std::string>& clock,
+                                 const std::optional<std::string>& initial, const std::optional<std::string>& engine,
+                                 const std::optional<std::string>& noise_seed) {
+  if (clock) c.lockstep = parse_clock(*clock);
+  if (initial) c.initial_state = *initial;
+  if (engine) c.engine = parse_engine(*engine);
+  if (noise_seed) {
+    try {
+      std::size_t used = 0;
+      c.physics.noise.seed = std::stoull(*noise_seed, &used);
+      if (used != noise_seed->size()) throw std::invalid_argument("trailing characters");
+    } catch (const std::logic_error&) {
+      throw ConfigError("--noise-seed must be a non-negative integer, got '" + *noise_seed + "'");
+    }
+  }
+}
+
+}  // namespace pivot

@@ -1,0 +1,22 @@
+#pragma once
+// The planner's output for one sensor sample as the library sees it (the IDL GaitReference
+// without DDS; converted by pivot/dds/convert.hpp): the plan of the current step, eqs. (20)-(30)
+// and (34), and the gait parameters in force.
+#include <cstdint>
+
+#include "pivot/controller/gait_parameters.hpp"
+#include "pivot/controller/gait_planner.hpp"
+#include "pivot/model/stance_frame.hpp"
+
+namespace pivot {
+
+struct GaitReferenceSample {
+  std::uint64_t sensor_seq = 0;  // the RobotState.sensor_seq it was computed from
+  std::int64_t stamp_ns = 0;
+  std::uint32_t step_index = 0;
+  Leg stance = Leg::Right;
+  GaitPlan plan;  // plan.valid is true for a received reference
+  GaitParameters params;
+};
+
+}  // namespace pivot

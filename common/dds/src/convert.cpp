@@ -1,0 +1,284 @@
+#include "pivot/dds/convert.hpp"
+
+#include <cmath>
+
+#include "pivot/dds/dds.hpp"
+
+namespace pivot::dds {
+namespace {
+
+Eigen::Vector3d vec(const pivot_msg_Vector3& v) { return {v.x, v.y, v.z}; }
+pivot_msg_Vector3 vec(const Eigen::Vector3d& e) { return {e.x(), e.y(), e.z()}; }
+
+}  // namespace
+
+SensorSample from_msg(const pivot_msg_SensorState& m) {
+  SensorSample s;
+  for (int i = 0; i < kNumActuated; ++i) {
+    s.joint_position(i) = m.joint_position[i];
+    s.joint_velocity(i) = m.joint_velocity[i];
+    s.joint_torque(i) = m.joint_torque[i];
+  }
+  s.imu_orientation = Eigen::Quaterniond(m.imu_orientation.w, m.imu_orientation.x, m.imu_orientation.y, m.imu_orientation.z);
+  s.imu_angular_velocity = vec(m.imu_angular_velocity);
+  s.imu_linear_acceleration = vec(m.imu_linear_acceleration);
+  for (int k = 0; k < 2; ++k) {
+    s.foot_contact[k] = m.foot_contact[k];
+    s.foot_normal_force[k] = m.foot_normal_force[k];
+  }
+  return s;
+}
+
+pivot_msg_SensorState to_msg(const SensorSample& s, std::uint64_t seq, std::int64_t stamp_ns) {
+  pivot_msg_SensorState m{};
+  m.seq = seq;
+  m.stamp_ns = stamp_ns;
+  for (int i = 0; i < kNumActuated; ++i) {
+    m.joint_position[i] = s.joint_position(i);
+    m.joint_velocity[i] = s.joint_velocity(i);
+    m.joint_torque[i] = s.joint_torque(i);
+  }
+  m.imu_orientation = {s.imu_orientation.w(), s.imu_orientation.x(), s.imu_orientation.y(), s.imu_orientation.z()};
+  m.imu_angular_velocity = vec(s.imu_angular_velocity);
+  m.imu_linear_acceleration = vec(s.imu_linear_acceleration);
+  for (int k = 0; k < 2; ++k) {
+    m.foot_contact[k] = s.foot_contact[k];
+    m.foot_normal_force[k] = s.foot_normal_force[k];
+  }
+  return m;
+}
+
+JointCommandSample from_msg(const pivot_msg_JointCommand& m) {
+  JointCommandSample c;
+  c.seq = m.seq;
+  c.sensor_seq = m.sensor_seq;
+  c.stamp_ns = m.stamp_ns;
+  c.raw_mode = static_cast<int>(m.mode);
+  switch (m.mode) {
+    case pivot_msg_MODE_TORQUE: c.mode = CommandMode::Torque; break;
+    case pivot_msg_MODE_DAMPING: c.mode = CommandMode::Damping; break;
+    case pivot_msg_MODE_ZERO: c.mode = CommandMode::Zero; break;
+    default: c.mode = CommandMode::Unknown;
+  }
+  for (int i = 0; i < kNumActuated; ++i) c.torque(i) = m.torque[i];
+  c.damping_gain = m.damping_gain;
+  c.sender = std::string(m.sender, strnlen(m.sender, sizeof m.sender));
+  return c;
+}
+
+pivot_msg_JointCommand to_msg(const JointCommandSample& c) {
+  pivot_msg_JointCommand m{};
+  m.seq = c.seq;
+  m.sensor_seq = c.sensor_seq;
+  m.stamp_ns = c.stamp_ns;
+  switch (c.mode) {
+    case CommandMode::Torque: m.mode = pivot_msg_MODE_TORQUE; break;
+    case CommandMode::Damping: m.mode = pivot_msg_MODE_DAMPING; break;
+    case CommandMode::Zero: m.mode = pivot_msg_MODE_ZERO; break;
+    case CommandMode::Unknown: m.mode = static_cast<pivot_msg_CommandMode>(c.raw_mode); break;
+  }
+  for (int i = 0; i < kNumActuated; ++i) m.torque[i] = c.torque(i);
+  m.damping_gain = c.damping_gain;
+  set_string(m.sender, c.sender);
+  return m;
+}
+
+RobotStateSample from_msg(const pivot_msg_RobotState& m) {
+  RobotStateSample s;
+  s.sensor_seq = m.sensor_seq;
+  s.stamp_ns = m.stamp_ns;
+  s.stance = leg_from_msg(m.stance);
+  s.step_index = m.step_index;
+  for (int i = 0; i < kNumQ; ++i) {
+    s.q(i) = m.q[i];
+    s.qd(i) = m.qd[i];
+    s.q_std(i) = m.q_std[i];
+    s.qd_std(i) = m.qd_std[i];
+  }
+  s.com = vec(m.com_stance);
+  s.com_velocity = vec(m.com_velocity_stance);
+  s.angular_momentum = vec(m.angular_momentum);
+  s.valid = m.valid;
+  return s;
+}
+
+pivot_msg_RobotState to_msg(const RobotStateSample& s) {
+  pivot_msg_RobotState m{};
+  m.sensor_seq = s.sensor_seq;
+  m.stamp_ns = s.stamp_ns;
+  m.stance = leg_to_msg(s.stance);
+  m.step_index = s.step_index;
+  for (int i = 0; i < kNumQ; ++i) {
+    m.q[i] = s.q(i);
+    m.qd[i] = s.qd(i);
+    m.q_std[i] = s.q_std(i);
+    m.qd_std[i] = s.qd_std(i);
+  }
+  m.com_stance = vec(s.com);
+  m.com_velocity_stance = vec(s.com_velocity);
+  m.angular_momentum = vec(s.angular_momentum);
+  m.valid = s.valid;
+  return m;
+}
+
+std::optional<std::string> robot_state_problem(const pivot_msg_RobotState& m) {
+  for (int i = 0; i < kNumQ; ++i)
+    if (!std::isfinite(m.q[i]) || !std::isfinite(m.qd[i])) return "non-finite q or qd";
+  if (m.stance != pivot_msg_LEG_RIGHT && m.stance != pivot_msg_LEG_LEFT) return "unknown stance leg";
+  if (!m.valid) return "estimate marked invalid";
+  return std::nullopt;
+}
+
+GaitParameters from_msg(const pivot_msg_GaitParameters& m, GaitParameters base) {
+  base.z0 = m.z0;
+  base.x_star = m.x_star;
+  base.yc_d = m.yc_d;
+  base.Ly_star = m.Ly_star;
+  base.Ly_minus = m.Ly_minus;
+  base.Lx_d = m.Lx_d;
+  base.rho = m.rho;
+  base.zs_max = m.zs_max;
+  base.u_max = m.u_max;
+  return base;
+}
+
+pivot_msg_GaitParameters to_msg(const GaitParameters& g) {
+  return {g.z0, g.x_star, g.yc_d, g.Ly_star, g.Ly_minus, g.Lx_d, g.rho, g.zs_max, g.u_max};
+}
+
+GaitReferenceSample from_msg(const pivot_msg_GaitReference& m, const GaitParameters& base) {
+  GaitReferenceSample r;
+  r.sensor_seq = m.sensor_seq;
+  r.stamp_ns = m.stamp_ns;
+  r.step_index = m.step_index;
+  r.stance = leg_from_msg(m.stance);
+  GaitPlan& p = r.plan;
+  p.valid = true;
+  p.T = m.time_to_impact;
+  p.xL_minus = m.xL_minus;
+  p.yL_minus = m.yL_minus;
+  p.lx_minus = m.Lx_minus;
+  p.yc_star = m.yc_star;
+  p.xs_target = m.xs_target;
+  p.ys_target = m.ys_target;
+  p.zc_dot_target = m.zc_dot_target;
+  p.xc_plus = m.xc_plus;
+  for (int i = 0; i < 2; ++i) {
+    p.xs_d.k[i] = m.kx[i];
+    p.ys_d.k[i] = m.ky[i];
+  }
+  for (int i = 0; i < 3; ++i) p.zs_d.k[i] = m.kz[i];
+  for (int i = 0; i < 4; ++i) p.zc_d.k[i] = m.kc[i];
+  r.params = from_msg(m.params, base);
+  return r;
+}
+
+pivot_msg_GaitReference to_msg(const GaitReferenceSample& r) {
+  pivot_msg_GaitReference m{};
+  m.sensor_seq = r.sensor_seq;
+  m.stamp_ns = r.stamp_ns;
+  m.step_index = r.step_index;
+  m.stance = leg_to_msg(r.stance);
+  const GaitPlan& p = r.plan;
+  m.time_to_impact = p.T;
+  m.xL_minus = p.xL_minus;
+  m.yL_minus = p.yL_minus;
+  m.Lx_minus = p.lx_minus;
+  m.yc_star = p.yc_star;
+  m.xs_target = p.xs_target;
+  m.ys_target = p.ys_target;
+  m.zc_dot_target = p.zc_dot_target;
+  m.xc_plus = p.xc_plus;
+  for (int i = 0; i < 2; ++i) {
+    m.kx[i] = p.xs_d.k[i];
+    m.ky[i] = p.ys_d.k[i];
+  }
+  for (int i = 0; i < 3; ++i) m.kz[i] = p.zs_d.k[i];
+  for (int i = 0; i < 4; ++i) m.kc[i] = p.zc_d.k[i];
+  m.params = to_msg(r.params);
+  return m;
+}
+
+std::optional<std::string> gait_reference_problem(const pivot_msg_GaitReference& r) {
+  const double v[] = {r.time_to_impact, r.zc_dot_target, r.kx[0], r.kx[1], r.ky[0], r.ky[1], r.kz[0], r.kz[1], r.kz[2],
+                      r.kc[0], r.kc[1], r.kc[2], r.kc[3]};
+  for (double x : v)
+    if (!std::isfinite(x)) return "non-finite coefficients";
+  if (!(r.time_to_impact >= 0 && r.time_to_impact < 5)) return "time to impact out of [0, 5) s";
+  if (r.stance != pivot_msg_LEG_RIGHT && r.stance != pivot_msg_LEG_LEFT) return "unknown stance leg";
+  return std::nullopt;
+}
+
+pivot_msg_GroundTruth to_msg(const GroundTruthSample& g) {
+  pivot_msg_GroundTruth m{};
+  m.seq = g.seq;
+  m.stamp_ns = g.stamp_ns;
+  m.sim_time = g.sim_time;
+  m.stance = leg_to_msg(g.stance);
+  m.step_index = g.step_index;
+  for (int i = 0; i < kNumQ; ++i) {
+    m.q[i] = g.state.q(i);
+    m.qd[i] = g.state.qd(i);
+  }
+  for (int l = 0; l < kNumLinks; ++l) {
+    m.links[l].position = vec(g.bodies[l].p);
+    const Eigen::Quaterniond qo(g.bodies[l].R);
+    m.links[l].orientation = {qo.w(), qo.x(), qo.y(), qo.z()};
+  }
+  m.pivot_position = vec(g.frame.origin);
+  m.stance_heading = g.frame.heading;
+  m.com_position = vec(g.com);
+  m.com_velocity = vec(g.com_velocity);
+  m.com_stance = vec(g.com_stance);
+  m.com_velocity_stance = vec(g.com_velocity_stance);
+  m.angular_momentum = vec(g.angular_momentum);
+  m.pivot_force = vec(g.pivot_force);
+  for (int i = 0; i < kNumActuated; ++i) m.applied_torque[i] = g.applied_torque(i);
+  m.clamped_commands = g.clamped_commands;
+  m.rejected_commands = g.rejected_commands;
+  m.fallen = g.fallen;
+  set_string(m.fall_reason, g.fall_reason);
+  return m;
+}
+
+SimControlSample from_msg(const pivot_msg_SimControl& m) {
+  SimControlSample c;
+  c.seq = m.seq;
+  c.raw_command = static_cast<int>(m.command);
+  switch (m.command) {
+    case pivot_msg_SIM_RESET: c.command = SimCommand::Reset; break;
+    case pivot_msg_SIM_PAUSE: c.command = SimCommand::Pause; break;
+    case pivot_msg_SIM_RESUME: c.command = SimCommand::Resume; break;
+    case pivot_msg_SIM_PUSH: c.command = SimCommand::Push; break;
+    case pivot_msg_SIM_SET_CLOCK: c.command = SimCommand::SetClock; break;
+    default: c.command = SimCommand::Unknown;
+  }
+  c.initial_state = std::string(m.initial_state, strnlen(m.initial_state, sizeof m.initial_state));
+  c.push_force = vec(m.push_force);
+  c.push_duration = m.push_duration;
+  c.push_body = static_cast<int>(m.push_body);
+  if (m.clock_mode == pivot_msg_CLOCK_LOCKSTEP) c.lockstep = true;
+  else if (m.clock_mode == pivot_msg_CLOCK_REALTIME) c.lockstep = false;
+  return c;
+}
+
+pivot_msg_SimControl to_msg(const SimControlSample& c) {
+  pivot_msg_SimControl m{};
+  m.seq = c.seq;
+  switch (c.command) {
+    case SimCommand::Reset: m.command = pivot_msg_SIM_RESET; break;
+    case SimCommand::Pause: m.command = pivot_msg_SIM_PAUSE; break;
+    case SimCommand::Resume: m.command = pivot_msg_SIM_RESUME; break;
+    case SimCommand::Push: m.command = pivot_msg_SIM_PUSH; break;
+    case SimCommand::SetClock: m.command = pivot_msg_SIM_SET_CLOCK; break;
+    case SimCommand::Unknown: m.command = static_cast<pivot_msg_SimCommand>(c.raw_command); break;
+  }
+  set_string(m.initial_state, c.initial_state);
+  m.push_force = vec(c.push_force);
+  m.push_duration = c.push_duration;
+  m.push_body = static_cast<pivot_msg_Body>(c.push_body);
+  m.clock_mode = !c.lockstep ? static_cast<pivot_msg_ClockMode>(0xff) : *c.lockstep ? pivot_msg_CLOCK_LOCKSTEP : pivot_msg_CLOCK_REALTIME;
+  return m;
+}
+
+}  // namespace pivot::dds

@@ -1,0 +1,24 @@
+#pragma once
+// A torque command to the plant as the library sees it (the IDL JointCommand without DDS;
+// converted by pivot/dds/convert.hpp). Joint order as in the sensors (physical joints).
+#include <cstdint>
+#include <string>
+
+#include "pivot/model/joint_map.hpp"
+
+namespace pivot {
+
+enum class CommandMode { Torque, Damping, Zero, Unknown };
+
+struct JointCommandSample {
+  std::uint64_t seq = 0;         // the sender's own counter
+  std::uint64_t sensor_seq = 0;  // the sensor sample it answers
+  std::int64_t stamp_ns = 0;     // the sender's clock when computed
+  CommandMode mode = CommandMode::Zero;
+  int raw_mode = 0;              // the mode as received (shown when it is Unknown)
+  JointVector torque = JointVector::Zero();  // [N m], Torque mode
+  double damping_gain = 0;       // [N m s/rad], Damping mode; <= 0: the plant's default
+  std::string sender;
+};
+
+}  // namespace pivot

@@ -1,0 +1,119 @@
+#pragma once
+// What the plant does with the commands it receives: which command drives the joints this
+// tick, and when it falls back to damping. Pure: no DDS, time passed in (seconds of any
+// monotonic clock), joint velocities passed in.
+//
+// Behaviour, case by case (tests/command_arbiter_test.cpp):
+//   * Before the first command: hold (the plant keeps its initial state and publishes).
+//   * A command is refused when
+//       - its mode is unknown, a number in it is not finite, a torque is beyond
+//         reject_factor x the limit, or its damping gain beyond max_damping_gain (garbage);
+//       - it answers a sensor sample from the future (sensor_seq above the newest published);
+//       - it answers a sample older than command_timeout_s (a controller that far behind is
+//         as good as absent).
+//     Every refusal is counted by cause and carries a reason.
+//   * Torques beyond the limit but within reject_factor x the limit are accepted (the plant
+//     clamps them); the verdict says so.
+//   * Watchdog: no accepted command for command_timeout_s -> damping, until one arrives.
+//   * Stance switch: a command computed before the last impact is for the other stance leg
+//     -> damping until one for the new stance arrives (the joints it drives swapped roles).
+//   * Owner change: a command from another sender than the previous one is a source switch,
+//     counted, with the time since the previous sender's last command.
+//   * Lockstep: the command answering the current sample is used; answers to older samples
+//     (re-published while their answer was on the way) are skipped and counted apart, answers
+//     to future ones refused; an invalid answer gives damping for that sample.
+#include <cstdint>
+#include <string>
+
+#include "pivot/model/joint_command.hpp"
+
+namespace pivot {
+
+struct ArbiterConfig {
+  double torque_limit = 250;       // [N m]
+  double reject_factor = 4;        // |torque| above reject_factor x limit is garbage
+  double command_timeout_s = 0.02;
+  double damping_gain = 10;        // the plant's safe damping [N m s/rad]
+  double max_damping_gain = 200;   // a commanded gain above this is refused
+  double tick_s = 0.001;           // one sensor sample per tick
+  void validate() const;
+};
+
+enum class Refusal { None, BadMode, NonFinite, OutOfRange, DampingGain, Future, Old };
+const char* refusal_name(Refusal r);
+
+struct CommandVerdict {
+  bool accepted = false;
+  bool clamped = false;  // accepted, some torque beyond the limit (the plant clamps it)
+  Refusal refusal = Refusal::None;
+  std::string reason;    // why it was refused or clamped
+  bool source_switch = false;  // accepted from another sender than the previous command
+  double switch_gap_s = 0;     // time since the previous sender's last accepted command
+  std::string previous_sender;
+};
+
+// The checks that need no history: mode, finiteness, range, damping gain.
+CommandVerdict check_command(const JointCommandSample& c, const ArbiterConfig& config);
+
+enum class TickSource { Hold, Command, Watchdog, StanceSwitch };
+const char* tick_source_name(TickSource s);
+
+struct TickDecision {
+  TickSource source = TickSource::Hold;
+  JointVector torque = JointVector::Zero();  // physical joints; meaningless for Hold
+  bool entered_fallback = false;  // Watchdog or StanceSwitch now, a command the tick before
+  bool left_fallback = false;     // a command now, Watchdog or StanceSwitch the tick before
+};
+
+struct ArbiterCounters {
+  std::uint64_t accepted = 0;
+  std::uint64_t refused = 0;       // all causes
+  std::uint64_t refused_old = 0;
+  std::uint64_t refused_future = 0;
+  std::uint64_t refused_invalid = 0;  // mode, non-finite, range, damping gain
+  std::uint64_t clamped = 0;
+  std::uint64_t watchdog_ticks = 0;
+  std::uint64_t stance_ticks = 0;
+  std::uint64_t source_switches = 0;
+  std::uint64_t lockstep_old = 0;  // lockstep: answers to an already answered, re-published sample (not refused)
+};
+
+class CommandArbiter {
+ public:
+  explicit CommandArbiter(const ArbiterConfig& config);
+
+  // Real time: a command arrived while `newest_seq` is the newest sensor sample published.
+  CommandVerdict offer(const JointCommandSample& c, std::uint64_t newest_seq, double now);
+  // Real time: the torque of this tick. `stance_first_seq`: the first sample of the current
+  // stance (published after the last impact).
+  TickDecision tick(std::uint64_t stance_first_seq, double now, const JointVector& joint_velocity);
+
+  // Lockstep: a command arrived while the plant waits for the answer to `current_seq`.
+  enum class Pairing { Answer, Old, Future, Invalid };
+  Pairing pair(const JointCommandSample& c, std::uint64_t current_seq, double now, CommandVerdict* verdict = nullptr);
+  // The torque a command asks for at these joint velocities.
+  JointVector torque_of(const JointCommandSample& c, const JointVector& joint_velocity) const;
+  JointVector damping(const JointVector& joint_velocity) const { return -config_.damping_gain * joint_velocity; }
+
+  // Forget the commands (a reset of the simulation): the next tick holds again.
+  void reset();
+  const ArbiterCounters& counters() const { return counters_; }
+  bool has_command() const { return have_command_; }
+  bool in_fallback() const { return in_fallback_; }  // the last tick damped (watchdog or stance switch)
+  const ArbiterConfig& config() const { return config_; }
+
+ private:
+  CommandVerdict refuse(CommandVerdict v);
+  void note_sender(const JointCommandSample& c, double now, CommandVerdict& v);
+
+  ArbiterConfig config_;
+  ArbiterCounters counters_;
+  JointCommandSample latest_;
+  bool have_command_ = false;
+  double last_command_time_ = 0;
+  std::string last_sender_;
+  double last_sender_time_ = 0;
+  bool in_fallback_ = false;
+};
+
+}  // namespace pivot

@@ -1,0 +1,34 @@
+#pragma once
+// What the simulation knows and a real robot does not (the IDL GroundTruth without DDS;
+// converted by pivot/dds/convert.hpp): exact state, bodies, COM, angular momentum (eq. 1)
+// and contact force of a plant, for monitors, tests and plots.
+#include <cstdint>
+#include <string>
+
+#include "pivot/plant/plant.hpp"
+
+namespace pivot {
+
+struct GroundTruthSample {
+  std::uint64_t seq = 0;
+  std::int64_t stamp_ns = 0;
+  double sim_time = 0;
+  Leg stance = Leg::Right;
+  std::uint32_t step_index = 0;
+  CanonicalState state;
+  RobotBodies bodies;
+  StanceFrame frame;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero(), com_velocity = Eigen::Vector3d::Zero();  // world
+  Eigen::Vector3d com_stance = Eigen::Vector3d::Zero(), com_velocity_stance = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_momentum = Eigen::Vector3d::Zero();  // about the pivot, stance frame
+  Eigen::Vector3d pivot_force = Eigen::Vector3d::Zero();       // stance frame
+  JointVector applied_torque = JointVector::Zero();
+  std::uint64_t clamped_commands = 0, rejected_commands = 0;
+  bool fallen = false;
+  std::string fall_reason;
+};
+
+// The plant's ground truth now; `seq` is the sensor sample published with it.
+GroundTruthSample ground_truth(const Plant& plant, std::uint64_t seq, std::uint64_t rejected_commands);
+
+}  // namespace pivot

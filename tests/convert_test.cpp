@@ -1,0 +1,116 @@
+// Message <-> library translators (pivot/dds/convert.hpp): every field survives a round trip
+// both ways, and bad enumerators are kept visible.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "pivot/dds/convert.hpp"
+#include "pivot/dds/dds.hpp"
+
+using namespace pivot;
+using namespace pivot::dds;
+
+namespace {
+
+std::mt19937 rng(3);
+double r() { return std::uniform_real_distribution<double>(-10, 10)(rng); }
+
+template <class T> bool same_bytes(const T& a, const T& b) { return std::memcmp(&a, &b, sizeof(T)) == 0; }
+
+}  // namespace
+
+TEST(Convert, SensorStateRoundTrip) {
+  pivot_msg_SensorState m{};
+  m.seq = 12345;
+  m.stamp_ns = -77;
+  for (int i = 0; i < 6; ++i) { m.joint_position[i] = r(); m.joint_velocity[i] = r(); m.joint_torque[i] = r(); }
+  m.imu_orientation = {0.5, -0.5, 0.5, 0.5};
+  m.imu_angular_velocity = {r(), r(), r()};
+  m.imu_linear_acceleration = {r(), r(), r()};
+  m.foot_contact[0] = true;
+  m.foot_normal_force[0] = 612.5;
+  m.foot_normal_force[1] = 0.25;
+  const pivot_msg_SensorState back = to_msg(from_msg(m), m.seq, m.stamp_ns);
+  EXPECT_TRUE(same_bytes(m, back));
+}
+
+TEST(Convert, JointCommandRoundTripAndUnknownMode) {
+  pivot_msg_JointCommand m{};
+  m.seq = 9;
+  m.sensor_seq = 99;
+  m.stamp_ns = 1234567;
+  m.mode = pivot_msg_MODE_DAMPING;
+  for (int i = 0; i < 6; ++i) m.torque[i] = r();
+  m.damping_gain = 4.5;
+  set_string(m.sender, "mpc-standby");
+  const JointCommandSample c = from_msg(m);
+  EXPECT_EQ(c.mode, CommandMode::Damping);
+  EXPECT_EQ(c.sender, "mpc-standby");
+  pivot_msg_JointCommand back = to_msg(c);
+  EXPECT_EQ(std::memcmp(&m, &back, offsetof(pivot_msg_JointCommand, sender)), 0);
+  EXPECT_STREQ(back.sender, m.sender);
+  m.mode = static_cast<pivot_msg_CommandMode>(7);
+  const JointCommandSample u = from_msg(m);
+  EXPECT_EQ(u.mode, CommandMode::Unknown);
+  EXPECT_EQ(u.raw_mode, 7);
+  EXPECT_EQ(static_cast<int>(to_msg(u).mode), 7);  // passed on as received
+  // A sender filling all 32 characters (no terminator within the field's bound).
+  std::memset(m.sender, 'x', sizeof m.sender);
+  EXPECT_EQ(from_msg(m).sender.size(), sizeof m.sender);
+}
+
+TEST(Convert, RobotStateRoundTripAndProblems) {
+  pivot_msg_RobotState m{};
+  m.sensor_seq = 5;
+  m.stamp_ns = 5000000;
+  m.stance = pivot_msg_LEG_LEFT;
+  m.step_index = 17;
+  for (int i = 0; i < kNumQ; ++i) { m.q[i] = r(); m.qd[i] = r(); m.q_std[i] = r(); m.qd_std[i] = r(); }
+  m.com_stance = {r(), r(), r()};
+  m.com_velocity_stance = {r(), r(), r()};
+  m.angular_momentum = {r(), r(), r()};
+  m.valid = true;
+  const RobotStateSample s = from_msg(m);
+  EXPECT_EQ(s.stance, Leg::Left);
+  EXPECT_TRUE(same_bytes(m, to_msg(s)));
+  EXPECT_FALSE(robot_state_problem(m));
+  pivot_msg_RobotState bad = m;
+  bad.qd[3] = std::nan("");
+  EXPECT_TRUE(robot_state_problem(bad));
+  bad = m;
+  bad.stance = static_cast<pivot_msg_Leg>(5);
+  EXPECT_EQ(*robot_state_problem(bad), "unknown stance leg");
+  bad = m;
+  bad.valid = false;
+  EXPECT_TRUE(robot_state_problem(bad));
+}
+
+TEST(Convert, GaitReferenceRoundTripAndProblems) {
+  pivot_msg_GaitReference m{};
+  m.sensor_seq = 42;
+  m.stamp_ns = 42000000;
+  m.step_index = 3;
+  m.stance = pivot_msg_LEG_RIGHT;
+  m.time_to_impact = 0.31;
+  m.xL_minus = r(); m.yL_minus = r(); m.Lx_minus = r(); m.yc_star = r();
+  m.xs_target = r(); m.ys_target = r(); m.zc_dot_target = r(); m.xc_plus = r();
+  for (auto& k : m.kx) k = r();
+  for (auto& k : m.ky) k = r();
+  for (auto& k : m.kz) k = r();
+  for (auto& k : m.kc) k = r();
+  m.params = {0.7, -0.18, 0.12, 0.7, 0.75, 0.26, 0.75, 0.05, 250};
+  GaitParameters base;
+  base.lateral_law = LateralLaw::Capture;
+  const GaitReferenceSample s = from_msg(m, base);
+  EXPECT_TRUE(s.plan.valid);
+  EXPECT_EQ(s.params.lateral_law, LateralLaw::Capture);  // not on the wire: from the base
+  EXPECT_TRUE(same_bytes(m, to_msg(s)));
+  EXPECT_FALSE(gait_reference_problem(m));
+  pivot_msg_GaitReference bad = m;
+  bad.kc[2] = INFINITY;
+  EXPECT_TRUE(gait_reference_problem(bad));
+  bad = m;
+  bad.time_to_impact = 7;
+  EXPECT_TRUE(gait_reference_problem(bad));
+}
