@@ -37,7 +37,7 @@ void quote(const std::string& s, std::string& out) {
 }
 
 void json(const Value& v, std::string& out) {
-  std::visit([&](const auto& x) {
+  std::visit([&](const auto& x) -> void {
     using X = std::decay_t<decltype(x)>;
     if constexpr (std::is_same_v<X, std::monostate>) out += "null";
     else if constexpr (std::is_same_v<X, bool>) out += x ? "true" : "false";

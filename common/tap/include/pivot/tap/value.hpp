@@ -10,9 +10,16 @@
 namespace pivot::tap {
 
 struct Value {
+  struct Field;  // (name, value); complete below
   struct List { std::vector<Value> items; };
-  struct Object { std::vector<std::pair<std::string, Value>> fields; };
+  struct Object { std::vector<Field> fields; };
   std::variant<std::monostate, bool, std::int64_t, std::uint64_t, double, std::string, List, Object> v;
+};
+
+struct Value::Field {
+  Field(std::string name, Value value) : first(std::move(name)), second(std::move(value)) {}
+  std::string first;
+  Value second;
 };
 
 // JSON text; non-finite numbers become the strings "nan", "inf", "-inf".
