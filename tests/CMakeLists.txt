@@ -53,7 +53,7 @@ pivot_gtest(stack_test "integration;dds;walking;realtime" 600)
 
 # The supervisor (pivot up): bad launch files, restarts, clean stop.
 add_test(NAME Supervisor.LaunchRestartStop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_test.sh)
-set_tests_properties(Supervisor.LaunchRestartStop PROPERTIES LABELS "integration;supervisor" TIMEOUT 120)
+set_tests_properties(Supervisor.LaunchRestartStop PROPERTIES LABELS "integration;supervisor" TIMEOUT 180)
 
 # pivot tap: unit tests of the DDS-free half (CDR, IDL text, MCAP) ...
 add_executable(tap_unit_test tap/tap_unit_test.cpp)
@@ -101,3 +101,9 @@ pivot_gtest(command_arbiter_test "unit" 60)
 add_executable(convert_test convert_test.cpp)
 target_link_libraries(convert_test PRIVATE pivot_test_support pivot_dds_convert)
 pivot_gtest(convert_test "unit" 60)
+# The supervisor's decisions (deploy/tools/supervision.py): ready, hung, restart, budget.
+add_test(NAME Supervision.Decisions COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/supervision_test.py)
+set_tests_properties(Supervision.Decisions PROPERTIES LABELS "unit;supervisor" TIMEOUT 60)
+add_executable(quantiles_test quantiles_test.cpp)
+target_link_libraries(quantiles_test PRIVATE pivot_test_support pivot_walking_sim)
+pivot_gtest(quantiles_test "unit" 60)

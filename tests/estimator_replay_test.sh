@@ -36,7 +36,11 @@ for attempt in 1 2 3; do
   [ "$done_n" = "$N" ] && break
 done
 [ "$done_n" = "$N" ] || { echo "FAIL: the estimator skipped replayed samples in 3 attempts (machine overloaded?)"; exit 1; }
-grep -q "rejected\|error" "$W/estimator.log" && { echo "estimator complained:"; cat "$W/estimator.log"; }
+# On clean recorded data the estimator has nothing to complain about: any warning or error fails.
+if grep -E " (WARN|ERROR) |rejected" "$W/estimator.log"; then
+  echo "FAIL: the estimator complained on recorded data (above)"
+  exit 1
+fi
 
 "$BIN/pivot_tap" export "$W/out.mcap" --csv "$W/out"
 python3 - "$W/rec/RobotState.csv" "$W/out/RobotState.csv" <<'PY'

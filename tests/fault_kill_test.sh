@@ -146,6 +146,12 @@ walk10() {
   [ -f "$dir/summary.json" ] || fail "no summary in $dir: $(tail -3 "$dir/monitor.log")"
 }
 
+# Walked the 10 s: no fall, and at least 15 steps (21 without faults).
+expect_walked() {
+  [ "$(summary "$1" "['fallen']")" = "False" ] || fail "$2: the robot fell: $(summary "$1" "['fall_reason']")"
+  [ "$(summary "$1" "['steps']")" -ge 15 ] || fail "$2: only $(summary "$1" "['steps']") steps in 10 s"
+}
+
 echo "== 4. lost packets on the estimator's output (domains 177-181)"
 dom=176
 for loss in 10 50 200 500 700; do
@@ -157,6 +163,14 @@ for loss in 10 50 200 500 700; do
   EST_URI=file://$D/lossy.xml walk10 "$D" $dom
   stale=$(grep -c "commands stale" "$D/plant.log" || true)
   echo "RESULT loss $((loss / 10)) %: steps $(summary "$D" "['steps']") in $(summary "$D" "['sim_seconds']") s, fallen $(summary "$D" "['fallen']") $(summary "$D" "['fall_reason']"), plant fallbacks to damping: $stale"
+  case $loss in
+    10|50|200) expect_walked "$D" "loss $((loss / 10)) %" ;;  # reliable retransmission covers it (docs/operations.md)
+    700) # Too few samples get through to walk: the outcome must be a safe one, seen and reported:
+         # the plant held its initial state (no command ever arrived), or damped (watchdog), or the fall was recorded.
+         [ "$(summary "$D" "['steps']")" = "0" ] || [ "$stale" -gt 0 ] || [ "$(summary "$D" "['fallen']")" = "True" ] \
+           || fail "70 % loss: the robot walked on without a watchdog fallback (did the loss injection work?)" ;;
+    *) ;;  # 50 %: walks in most runs, falls in some (docs/operations.md); shown, not asserted
+  esac
 done
 
 echo "== 5. delayed RobotState samples (domains 185-188)"
@@ -171,5 +185,12 @@ for spec in "0.1 0.005" "0.5 0.002" "1.0 0.010" "1.0 0.030"; do
   grep -q "fault injection" "$D/estimator.log" || fail "the estimator did not take the fault injection config"
   stale=$(grep -c "commands stale" "$D/plant.log" || true)
   echo "RESULT delay $(python3 -c "print(f'{$1*100:.0f} % of RobotState by {$2*1e3:.0f} ms')"): steps $(summary "$D" "['steps']"), fallen $(summary "$D" "['fallen']"), latency p50 $(summary "$D" "['latency_us_p50']") us, plant watchdog fallbacks: $stale"
+  if [ "$2" = "0.030" ]; then
+    # Every command answers a sample older than the 20 ms limit: refused, the robot does not walk.
+    grep -q "ms old (limit 20" "$D/plant.log" || fail "delay 30 ms: the plant did not refuse the old commands"
+    [ "$(summary "$D" "['steps']")" -le 1 ] || fail "delay 30 ms: the robot walked on commands older than the limit"
+  else
+    expect_walked "$D" "delay $1 x $2 s"
+  fi
 done
 echo "fault kill test passed"

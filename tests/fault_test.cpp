@@ -4,6 +4,7 @@
 // JointCommand writer of equal ownership strength is reported by the plant.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -331,4 +332,87 @@ TEST(Faults, MonitorLeavesOutNonFiniteSamples) {
   EXPECT_EQ(summary.find("nan"), std::string::npos) << summary;
   EXPECT_EQ(summary.find("inf"), std::string::npos) << summary;
   std::printf("[ measured ] monitor: %d non-finite samples (GroundTruth, MpcDiagnostics) counted and left out\n", bad);
+}
+
+// Sensor samples the plant publishes in `window` (its tick rate, holding or stepping).
+double sensor_rate(dds::Reader<pivot_msg_SensorState>& r, std::chrono::milliseconds window) {
+  while (r.take()) {}
+  std::uint64_t first = 0, last = 0;
+  bool any = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < window) {
+    r.wait(5ms);
+    while (auto s = r.take()) {
+      if (!any) first = s->seq;
+      last = s->seq;
+      any = true;
+    }
+  }
+  return any ? (last - first) / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() : 0;
+}
+
+// 100,000 SimControl and 100,000 GaitParametersCommand samples within about a second, from
+// writers that never block (reliable, keep-last-1: what an attacker or a runaway script
+// would use): the plant keeps its tick rate, the command queues stay bounded (reader
+// resource limits, at most 8 SimControl per tick) and every refused sample is counted.
+TEST(Faults, FloodOfCommandsLeavesTheTickRateAndIsCounted) {
+  constexpr int kDomain = 190;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  StatusWatch status(p);
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "realtime"}, log_path("plant_flood.log"));
+  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("planner_flood.log"));
+  dds::Topic ts(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
+  dds::Reader<pivot_msg_SensorState> sensors(p, ts, dds::qos::stream_history(4096));
+  dds::Topic tk(p, &pivot_msg_SimControl_desc, "SimControl", dds::qos::command());
+  dds::Topic tp(p, &pivot_msg_GaitParameters_desc, "GaitParametersCommand", dds::qos::command());
+  dds::Writer<pivot_msg_SimControl> wk(p, tk, dds::qos::stream());
+  dds::Writer<pivot_msg_GaitParameters> wp(p, tp, dds::qos::stream());
+  wait_matched(wk);
+  wait_matched(wp);
+  ASSERT_TRUE(status.wait_for("plant", [](const auto&) { return true; }, 5s)) << plant.log();
+  ASSERT_TRUE(status.wait_for("planner", [](const auto&) { return true; }, 5s)) << planner.log();
+  // The reference: the median of three 1 s windows (a shared machine has hiccups of its own).
+  std::vector<double> ref;
+  for (int i = 0; i < 3; ++i) ref.push_back(sensor_rate(sensors, 1000ms));
+  std::sort(ref.begin(), ref.end());
+  const double before = ref[1];
+  constexpr int kFlood = 100000;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::thread flood([&] {  // one thread: the flooder itself must not take both cores of a 2-core machine
+    pivot_msg_GaitParameters g{};  // all zero: z0 = 0 is invalid, refused by the planner
+    pivot_msg_SimControl k{};
+    k.command = pivot_msg_SIM_PUSH;  // with a non-finite force: refused by the plant
+    k.push_force = {kNaN, 0, 0};
+    k.push_duration = 0.1;
+    for (int i = 0; i < kFlood; ++i) {
+      k.seq = static_cast<std::uint64_t>(i);
+      wk.write(k);
+      wp.write(g);
+    }
+  });
+  const double during = sensor_rate(sensors, 1000ms);
+  flood.join();
+  const double flood_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::this_thread::sleep_for(1s);  // what was queued is drained and counted
+  status.poll();
+  ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.rejected > 0; }, 3s)) << plant.log();
+  ASSERT_TRUE(status.wait_for("planner", [](const auto& st) { return st.rejected > 0; }, 3s)) << planner.log();
+  const auto& ps = status.latest["plant"];
+  const auto& qs = status.latest["planner"];
+  std::printf("[ measured ] %d SimControl + %d GaitParametersCommand written in %.2f s; plant SensorState rate %.1f Hz before, "
+              "%.1f Hz during (%.1f %%); plant refused %llu (read %llu), planner refused %llu (read %llu)\n",
+              kFlood, kFlood, flood_s, before, during, 100 * (during - before) / before, static_cast<unsigned long long>(ps.rejected),
+              static_cast<unsigned long long>(ps.messages_in), static_cast<unsigned long long>(qs.rejected),
+              static_cast<unsigned long long>(qs.messages_in));
+  EXPECT_GT(during, 0.95 * before) << "the flood slowed the plant's loop";
+  // Nothing is taken without being counted: every SimControl read was refused (bad push).
+  EXPECT_GE(ps.rejected, ps.messages_in) << "a flood sample was taken and not counted";
+  EXPECT_TRUE(plant.running());
+  EXPECT_TRUE(planner.running());
+  EXPECT_EQ(plant.stop(), 0);
+  const auto t_stop = std::chrono::steady_clock::now();
+  EXPECT_EQ(planner.stop(), 0);
+  std::printf("[ measured ] planner exit took %.2f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t_stop).count());
+  EXPECT_NE(plant.log().find("rejected SimControl: push with a non-finite force"), std::string::npos) << plant.log();
 }

@@ -60,4 +60,26 @@ PIVOT_DOMAIN=152 timeout 20 "$ROOT/build/bin/pivot_plant" --clock lockstep --max
 grep -q "impact: step 3" "$tmp/plant_by_hand.log" || fail "a plant started by hand did not walk with the stack: $(tail -5 "$tmp/plant_by_hand.log")"
 kill -TERM "$sup"; wait "$sup" 2>/dev/null
 echo "ok: --plant none waits, and a plant started afterwards walks"
-echo "4 passed, 0 failed"
+
+# 5. A hung service (SIGSTOP: alive, but its ServiceStatus heartbeats stop) is killed and
+#    restarted, the restart counted; readiness came from heartbeats, not from log lines.
+sed 's/^liveness_timeout_s: .*/liveness_timeout_s: 1.0/' "$ROOT/deploy/launch/stack.yaml" > "$tmp/hang.yaml"
+$UP --launch "$tmp/hang.yaml" --plant none --domain 153 --quiet --log-dir "$tmp/logs_hang" > "$tmp/up_hang.log" 2>&1 &
+sup=$!
+for _ in $(seq 150); do grep -q "mpc ready" "$tmp/up_hang.log" && break; sleep 0.1; done
+grep -q "mpc ready" "$tmp/up_hang.log" || fail "stack did not come up: $(cat "$tmp/up_hang.log")"
+planner_pid=$(awk '$1=="planner"{print $3}' "$tmp/logs_hang/supervisor.status")
+t_stop=$(date +%s.%N)
+kill -STOP "$planner_pid"
+for _ in $(seq 100); do grep -q "restarted planner" "$tmp/up_hang.log" && break; sleep 0.05; done
+t_restart=$(date +%s.%N)
+grep -q "planner: no ServiceStatus heartbeat for" "$tmp/up_hang.log" || fail "the hung planner was not noticed: $(cat "$tmp/up_hang.log")"
+grep -q "restarted planner" "$tmp/up_hang.log" || fail "the hung planner was not restarted: $(cat "$tmp/up_hang.log")"
+kill -0 "$planner_pid" 2>/dev/null && fail "the hung planner (pid $planner_pid) is still there"
+awk '$1=="planner"{exit !($5==1 && $7==1)}' "$tmp/logs_hang/supervisor.status" || fail "restart/hang not counted: $(cat "$tmp/logs_hang/supervisor.status")"
+new_pid=$(awk '$1=="planner"{print $3}' "$tmp/logs_hang/supervisor.status")
+[ "$new_pid" != "$planner_pid" ] || fail "no new planner process"
+printf 'ok: a hung service (SIGSTOP) is killed and restarted %.2f s after it stopped (liveness timeout 1.0 s, restart backoff 0.5 s)\n' \
+  "$(python3 -c "print($t_restart - $t_stop)")"
+kill -TERM "$sup"; wait "$sup" 2>/dev/null
+echo "5 passed, 0 failed"

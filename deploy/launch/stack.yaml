@@ -1,30 +1,34 @@
-# The Pivot stack: started in this order, each waited for until its log shows `ready`.
+# The Pivot stack: started in this order, each waited for until it is ready: `ready: status`
+# (the default) is its first ServiceStatus heartbeat in a ready/running state; a text instead
+# waits for that text in its log (for a program that publishes no ServiceStatus).
 # ${clock} is replaced by `pivot up --clock`, ${engine} by `pivot up --plant ode|model`;
 # services with `role: plant` are left out by `pivot up --plant none` (an external plant,
 # e.g. a hardware driver, is expected then); `role: standby` ones run only with --standby.
 restart:
-  policy: on-failure        # always | on-failure | never
-  max_restarts: 5           # per service, then the supervisor gives up and stops the stack
-  backoff_s: 0.5            # delay before a restart, doubled after each one
+  policy: on-failure        # always | on-failure | never; a hung service (below) counts as failed
+  max_restarts: 5           # per service within window_s, then the supervisor gives up and stops the stack
+  window_s: 60.0            # the restart budget is counted over this sliding window
+  backoff_s: 0.5            # delay before a restart, doubled after each one within the window
   backoff_max_s: 8.0
-ready_timeout_s: 15
+ready_timeout_s: 15         # no ready heartbeat this long after a start: killed, a failed start
+liveness_timeout_s: 2.0     # a ready service silent on ServiceStatus this long is hung: killed and restarted
 services:
   - name: estimator
     command: [pivot_estimator, --config, estimator.yaml]
-    ready: "running on domain"
+    ready: status
   - name: planner
     command: [pivot_planner, --config, planner.yaml]
-    ready: "running on domain"
+    ready: status
   - name: mpc
     command: [pivot_mpc, --config, mpc.yaml]
-    ready: "running on domain"
+    ready: status
   # Hot standby (pivot up --standby): a second MPC on the same inputs; JointCommand is
   # EXCLUSIVE, it writes with a lower ownership strength and takes over when the primary dies.
   - name: mpc-standby
     role: standby
     command: [pivot_mpc, --config, mpc_standby.yaml]
-    ready: "running on domain"
+    ready: status
   - name: plant
     role: plant
     command: [pivot_plant, --clock, "${clock}", --engine, "${engine}"]
-    ready: "running:"
+    ready: status

@@ -1,16 +1,22 @@
 #!/usr/bin/python3
 """pivot up: the supervisor. Starts the services of a launch file in order, waits until each
-reports ready, restarts services that die (policy and backoff from the launch file), writes one
-log file per service, prints a live status line, and on Ctrl-C / SIGTERM stops everything."""
+reports ready on ServiceStatus (its heartbeats, seen through pivot_status_watch), kills a service
+whose heartbeats stop (hung) and restarts services that die or hang (policy, backoff and a
+sliding-window budget from the launch file; decisions in supervision.py), writes one log file
+per service, prints its status, and on Ctrl-C / SIGTERM stops everything."""
 import argparse
 import ctypes
 import os
+import queue
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import yaml
+
+from supervision import Policy, Supervision
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PR_SET_PDEATHSIG = 1
@@ -31,7 +37,7 @@ def load_launch(path, clock, plant, standby=False):
         raise LaunchError(f"{path}: YAML error: {e}")
     if not isinstance(doc, dict) or not isinstance(doc.get("services"), list) or not doc["services"]:
         raise LaunchError(f"{path}: needs a non-empty 'services' list")
-    unknown = set(doc) - {"restart", "ready_timeout_s", "services"}
+    unknown = set(doc) - {"restart", "ready_timeout_s", "liveness_timeout_s", "services"}
     if unknown:
         raise LaunchError(f"{path}: unknown keys {sorted(unknown)}")
     restart = doc.get("restart", {}) or {}
@@ -59,15 +65,21 @@ def load_launch(path, clock, plant, standby=False):
         if not os.path.exists(exe):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): {exe} not found (deploy/pivot build)")
         cmd[0] = exe
-        services.append({"name": s["name"], "cmd": cmd, "ready": s.get("ready"), "role": s.get("role")})
-    return {
-        "policy": policy,
-        "max_restarts": int(restart.get("max_restarts", 5)),
-        "backoff": float(restart.get("backoff_s", 0.5)),
-        "backoff_max": float(restart.get("backoff_max_s", 8.0)),
-        "ready_timeout": float(doc.get("ready_timeout_s", 15)),
-        "services": services,
-    }
+        services.append({"name": s["name"], "cmd": cmd, "ready": s.get("ready", "status"), "role": s.get("role")})
+    bad = set(restart) - {"policy", "max_restarts", "window_s", "backoff_s", "backoff_max_s"}
+    if bad:
+        raise LaunchError(f"{path}: restart: unknown keys {sorted(bad)}")
+    try:
+        pol = Policy(restart=policy, max_restarts=int(restart.get("max_restarts", 5)),
+                     window_s=float(restart.get("window_s", 60.0)), backoff_s=float(restart.get("backoff_s", 0.5)),
+                     backoff_max_s=float(restart.get("backoff_max_s", 8.0)),
+                     ready_timeout_s=float(doc.get("ready_timeout_s", 15)),
+                     liveness_timeout_s=float(doc.get("liveness_timeout_s", 2.0)))
+    except (TypeError, ValueError) as e:
+        raise LaunchError(f"{path}: bad number: {e}")
+    if pol.liveness_timeout_s <= 0 or pol.window_s <= 0 or pol.max_restarts < 0:
+        raise LaunchError(f"{path}: liveness_timeout_s and restart.window_s must be > 0, restart.max_restarts >= 0")
+    return {"policy": pol, "services": services}
 
 
 def die_with_parent():
@@ -89,19 +101,10 @@ class Service:
         self.started = time.time()
         log.close()
 
-    def ready(self, timeout):
-        if not self.spec["ready"]:
-            return True
-        end = time.time() + timeout
-        while time.time() < end:
-            if self.proc.poll() is not None:
-                return False
-            with open(self.log_path) as f:
-                text = f.read().split("--- start")[-1]
-            if self.spec["ready"] in text:
-                return True
-            time.sleep(0.05)
-        return False
+    def log_says_ready(self):
+        """For `ready: "text"` services (no ServiceStatus): the text in the log of this start."""
+        with open(self.log_path) as f:
+            return self.spec["ready"] in f.read().split("--- start")[-1]
 
     def stop(self, grace=3.0):
         if self.proc and self.proc.poll() is None:
@@ -111,6 +114,43 @@ class Service:
             except subprocess.TimeoutExpired:
                 self.proc.kill()
                 self.proc.wait()
+
+
+class StatusWatch:
+    """pivot_status_watch in a child process; its lines (heartbeats) on a queue."""
+
+    def __init__(self, env, log_dir):
+        exe = os.path.join(os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build")), "bin", "pivot_status_watch")
+        self.lines = queue.Queue()
+        self.log = open(os.path.join(log_dir, "status_watch.log"), "a")
+        self.proc = subprocess.Popen([exe], stdout=subprocess.PIPE, stderr=self.log, env=env, preexec_fn=die_with_parent,
+                                     text=True, bufsize=1)
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self):
+        for line in self.proc.stdout:
+            f = line.split()
+            if len(f) == 5:
+                try:
+                    self.lines.put((f[0], int(f[1]), f[2], time.monotonic()))
+                except ValueError:
+                    pass
+
+    def drain(self, sup):
+        while True:
+            try:
+                name, pid, state, t = self.lines.get_nowait()
+            except queue.Empty:
+                return
+            sup.heartbeat(name, pid, state, t)
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(3)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
 
 
 def main():
@@ -138,6 +178,9 @@ def main():
     if a.domain is not None:
         env["PIVOT_DOMAIN"] = str(a.domain)
     services = [Service(s, log_dir, env) for s in launch["services"]]
+    policy = launch["policy"]
+    sup = Supervision(policy, [s.spec["name"] for s in services])
+    watch = StatusWatch(env, log_dir)
     stopping = []
 
     def on_signal(sig, _):
@@ -149,63 +192,107 @@ def main():
 
     def write_status(state):
         with open(status_file, "w") as f:
-            f.write(f"state {state}\nrestarts {sum(s.restarts for s in services)}\n")
+            f.write(f"state {state}\nrestarts {sum(sup.services[s.spec['name']].total_restarts for s in services)}\n")
             for s in services:
-                f.write(f"{s.spec['name']} pid {s.proc.pid if s.proc else 0} restarts {s.restarts}\n")
+                h = sup.services[s.spec["name"]]
+                f.write(f"{s.spec['name']} pid {s.proc.pid if s.proc else 0} restarts {h.total_restarts} hangs {h.hangs}\n")
 
     def shutdown(code):
         for s in reversed(services):
             s.stop()
+        watch.stop()
         write_status("stopped")
-        print(f"\npivot up: stopped ({sum(s.restarts for s in services)} restarts); logs in {log_dir}", flush=True)
+        total = sum(h.total_restarts for h in sup.services.values())
+        print(f"\npivot up: stopped ({total} restarts); logs in {log_dir}", flush=True)
         return code
+
+    def start(s):
+        s.start()
+        sup.started(s.spec["name"], s.proc.pid, time.monotonic())
+
+    def ready(s):
+        if s.spec["ready"] == "status":
+            return sup.is_ready(s.spec["name"])
+        return s.log_says_ready()
 
     print(f"pivot up: logs in {log_dir}", flush=True)
     for s in services:
-        s.start()
-        if not s.ready(launch["ready_timeout"]):
-            print(f"pivot up: {s.spec['name']} did not become ready (see {s.log_path}):", file=sys.stderr)
+        start(s)
+        while not ready(s):
+            watch.drain(sup)
+            if s.proc.poll() is not None or sup.startup_failed(s.spec["name"], time.monotonic()) or stopping:
+                break
+            time.sleep(0.02)
+        if stopping:
+            return shutdown(0)
+        if not ready(s):
+            how = "exited" if s.proc.poll() is not None else f"sent no ServiceStatus heartbeat within {policy.ready_timeout_s:g} s"
+            print(f"pivot up: {s.spec['name']} did not become ready ({how}; see {s.log_path}):", file=sys.stderr)
             with open(s.log_path) as f:
                 print("".join(f.readlines()[-10:]), file=sys.stderr)
             return shutdown(1)
         print(f"pivot up: {s.spec['name']} ready (pid {s.proc.pid})", flush=True)
-        if stopping:
-            return shutdown(0)
     if a.plant == "none":
         print("pivot up: --plant none: waiting for an external plant (a hardware driver) to publish SensorState", flush=True)
     write_status("running")
     t0 = time.time()
     interactive, last_line = sys.stdout.isatty(), 0.0
+    pending = {}  # name -> (time of the planned restart)
+    failures = {}  # name -> "hung" | "not ready" for a process the supervisor killed
+    ended = set()  # exited, not to be restarted (policy)
     while not stopping:
         if a.seconds and time.time() - t0 > a.seconds:
             break
+        watch.drain(sup)
+        now = time.monotonic()
+        for name in sup.hung(now):
+            s = next(x for x in services if x.spec["name"] == name)
+            if name in failures or s.proc.poll() is not None:
+                continue
+            print(f"\npivot up: {name}: no ServiceStatus heartbeat for {sup.silent_for(name, now):.1f} s (hung?): killing pid {s.proc.pid}",
+                  flush=True)
+            failures[name] = "hung"
+            s.proc.kill()
         for s in services:
-            rc = s.proc.poll()
-            if rc is None or s.next_start is not None:
-                if s.next_start is not None and time.time() >= s.next_start:
-                    s.next_start = None
-                    s.start()
-                    print(f"\npivot up: restarted {s.spec['name']} (restart {s.restarts}, pid {s.proc.pid})", flush=True)
+            name = s.spec["name"]
+            if name in ended:
+                continue
+            if name in pending:
+                if now >= pending[name]:
+                    del pending[name]
+                    start(s)
+                    print(f"\npivot up: restarted {name} (restart {sup.services[name].total_restarts}, pid {s.proc.pid})", flush=True)
                     write_status("running")
                 continue
-            restart = launch["policy"] == "always" or (launch["policy"] == "on-failure" and rc != 0)
-            print(f"\npivot up: {s.spec['name']} exited with status {rc}", flush=True)
-            if not restart:
+            if s.spec["ready"] == "status" and not sup.is_ready(name) and s.proc.poll() is None and name not in failures \
+                    and sup.startup_failed(name, now):
+                print(f"\npivot up: {name}: no ServiceStatus heartbeat within {policy.ready_timeout_s:g} s of its start: killing",
+                      flush=True)
+                failures[name] = "not ready"
+                s.proc.kill()
+            rc = s.proc.poll()
+            if rc is None:
                 continue
-            if s.restarts >= launch["max_restarts"]:
-                print(f"pivot up: {s.spec['name']} died {s.restarts + 1} times; giving up", file=sys.stderr)
+            failure = failures.pop(name, None)
+            print(f"\npivot up: {name} " + (f"killed ({failure})" if failure else f"exited with status {rc}"), flush=True)
+            d = sup.exited(name, rc, now, failure)
+            if d.give_up:
+                print(f"pivot up: {name}: {d.reason}; giving up", file=sys.stderr)
                 return shutdown(1)
-            delay = min(launch["backoff"] * (2 ** s.restarts), launch["backoff_max"])
-            s.restarts += 1
-            s.next_start = time.time() + delay
+            if d.restart:
+                pending[name] = now + d.delay_s
+                write_status("running")
+            else:
+                ended.add(name)
         if not a.quiet:
-            line = "  ".join(f"{s.spec['name']}:{'up' if s.proc.poll() is None else 'down'}({s.restarts})" for s in services)
+            line = "  ".join(f"{s.spec['name']}:{'up' if s.proc.poll() is None else 'down'}({sup.services[s.spec['name']].total_restarts})"
+                             for s in services)
             if interactive:  # one status line rewritten in place
                 print(f"\rpivot up: {time.time() - t0:7.1f} s  {line}   ", end="", flush=True)
             elif time.time() - last_line >= STATUS_LINE_PERIOD_S:  # a log file: a whole line now and then
                 print(f"pivot up: {time.time() - t0:7.1f} s  {line}", flush=True)
                 last_line = time.time()
-        time.sleep(0.2)
+        time.sleep(0.05)
     return shutdown(0)
 
 

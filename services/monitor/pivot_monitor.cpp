@@ -35,11 +35,6 @@ bool finite_truth(const pivot_msg_GroundTruth& g) {
   return ok && std::isfinite(g.stance_heading);
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p / 100 * (v.size() - 1) + 0.5))];
-}
 Eigen::Vector3d vec(const pivot_msg_Vector3& v) { return {v.x, v.y, v.z}; }
 // Restarts counted by the supervisor (pivot up writes them to $PIVOT_SUPERVISOR_STATUS).
 std::string supervisor_restarts() {
@@ -93,7 +88,8 @@ int main(int argc, char** argv) {
     RunStatistics stats(cc.gait, 0.7);
     std::map<std::uint64_t, pivot_msg_GaitReference> ref_by_seq;
     std::map<std::uint64_t, Clock::time_point> sensor_seen;
-    std::vector<double> latency, step_latency, step_qp;
+    // Constant memory for a run of any length: histogram percentiles (1 % resolution).
+    StreamingQuantiles latency(0.1, 1e8), step_latency(0.1, 1e8), step_qp(1e-4, 1e4);
     std::uint64_t rejected = 0;
     auto reject = [&](const char* what, std::uint64_t seq) {
       if (rejected++ < 10 || rejected % 1000 == 0)
@@ -121,8 +117,8 @@ int main(int argc, char** argv) {
         const auto it = sensor_seen.find(c->sensor_seq);
         if (it != sensor_seen.end()) {
           const double us = std::chrono::duration<double, std::micro>(now - it->second).count();
-          latency.push_back(us);
-          step_latency.push_back(us);
+          latency.add(us);
+          step_latency.add(us);
         }
       }
       while (sensor_seen.size() > 5000) sensor_seen.erase(sensor_seen.begin());
@@ -139,7 +135,7 @@ int main(int argc, char** argv) {
           reject("MpcDiagnostics", d->sensor_seq);
           continue;
         }
-        step_qp.push_back(d->solve_time_us * 1e-3);
+        step_qp.add(d->solve_time_us * 1e-3);
         stats.add_qp_solve(d->solve_time_us, static_cast<MpcStatus>(static_cast<int>(d->status)), d->slack);
       }
       while (auto st = status.take())
@@ -184,7 +180,7 @@ int main(int argc, char** argv) {
           stats.add_impact(step, g->sim_time, r.state, f.origin, model);
           const StepRecord& s = stats.steps().back();
           std::printf("pivot walk: %5u %8.2f %9.3f %8.3f %8.3f %8.1f %9.3f %10.0f\n", s.index, s.t, stats.mean_speed(), s.xc, s.ly,
-                      s.max_abs_u, percentile(step_qp, 50), percentile(step_latency, 50));
+                      s.max_abs_u, step_qp.percentile(50), step_latency.percentile(50));
           std::fflush(stdout);
           step_qp.clear();
           step_latency.clear();
@@ -199,7 +195,7 @@ int main(int argc, char** argv) {
                   ",\n  \"control_rate_hz\": %.1f,\n  \"latency_us_p50\": %.1f,\n  \"latency_us_p99\": %.1f,\n"
                   "  \"latency_us_max\": %.1f,\n  \"deadline_misses\": %llu,\n  \"rejected_samples\": %llu,\n"
                   "  \"service_restarts\": %s",
-                  rate, percentile(latency, 50), percentile(latency, 99), percentile(latency, 100),
+                  rate, latency.percentile(50), latency.percentile(99), latency.percentile(100),
                   static_cast<unsigned long long>(deadline_misses), static_cast<unsigned long long>(rejected),
                   supervisor_restarts().c_str());
     const std::string summary = stats.summary_json(outcome, wall, extra);

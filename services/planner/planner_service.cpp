@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
     dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(16));
     dds::Reader<pivot_msg_GaitParameters> params(p, t_params, dds::qos::command_reader());
     dds::Writer<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream());
+    dds::WaitSet inputs(p);
+    inputs.attach(states);
+    inputs.attach(params);
     dds::StatusPublisher status(p, "planner", service.status_period_s);
     dds::ServiceCounters counters;
     log::info("running on domain ", domain, ": RobotState -> GaitReference");
@@ -48,10 +51,16 @@ int main(int argc, char** argv) {
       if (args.max_seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
       counters.rejected += dds::rejected_samples(params.get()) - std::exchange(params_rejected, dds::rejected_samples(params.get()));
       status.tick(running ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY, counters);
-      for (int n = 0; n < kMaxParameterChangesPerCycle; ++n) {  // a flood cannot starve the state stream
-        const auto m = params.take();
-        if (!m) break;
+      // At most kMaxParameterChangesPerCycle changes per cycle; the rest of what is queued is
+      // refused as a flood (counted), so the bounded queue never holds up the receive thread
+      // that also delivers RobotState.
+      for (int n = 0; auto m = params.take(); ++n) {
         ++counters.messages_in;
+        if (n >= kMaxParameterChangesPerCycle) {
+          ++counters.rejected;
+          if (throttle.admit("flood", dds::steady_seconds())) log::warn("rejected gait parameters: more than ", kMaxParameterChangesPerCycle, " in one cycle (a flood?)");
+          continue;
+        }
         try {
           const GaitParameters g = dds::from_msg(*m, planner.gait());
           planner.set_gait(g);
@@ -63,7 +72,7 @@ int main(int argc, char** argv) {
           if (throttle.admit("params", dds::steady_seconds())) log::warn("rejected gait parameters: ", e.what());
         }
       }
-      if (!states.wait(std::chrono::milliseconds(50))) continue;
+      if (!inputs.wait(std::chrono::milliseconds(50))) continue;
       while (auto s = states.take()) {
         ++counters.messages_in;
         if (const auto why = dds::robot_state_problem(*s)) {

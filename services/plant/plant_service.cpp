@@ -105,7 +105,7 @@ class PlantService {
     status_.set_error(what);
     if (const auto suppressed = throttle_.admit(kind, dds::steady_seconds()))
       log::warn(what, *suppressed ? log::cat(" (+", *suppressed, " similar since the last report)") : std::string(), " [",
-                arbiter_.counters().refused, " refused, ", plant_.clamped_count(), " clamped in total]");
+                counters().rejected, " rejected, ", plant_.clamped_count(), " clamped in total]");
   }
 
   void note(const CommandVerdict& v, const JointCommandSample& c) {
@@ -163,21 +163,26 @@ class PlantService {
     return false;
   }
 
-  // At most max_per_tick SimControl samples per tick: a flood cannot stall the physics loop
-  // (the rest wait in the bounded reader queue; what overflows it is counted as rejected).
+  // At most max_per_tick SimControl samples per tick are carried out; the rest of what is
+  // queued is taken and refused as a flood (counted): the queue (resource limits) never stays
+  // full, so neither the physics loop nor Cyclone's receive thread is held up by a flood.
   void handle_sim_control() {
-    for (int i = 0; i < cfg_.control.max_per_tick; ++i) {
-      auto m = r_control_.take();
-      if (!m) break;
+    int n = 0;
+    while (auto m = r_control_.take()) {
       ++counters_.messages_in;
-      note(control_.apply(dds::from_msg(*m)));
+      if (n++ < cfg_.control.max_per_tick) {
+        note(control_.apply(dds::from_msg(*m)));
+      } else {
+        ++flooded_;
+        report("flood", "rejected SimControl: more than " + std::to_string(cfg_.control.max_per_tick) + " in one tick (a flood?)");
+      }
     }
   }
 
   dds::ServiceCounters counters() {
     dds::ServiceCounters c = counters_;
     const ArbiterCounters& a = arbiter_.counters();
-    c.rejected = a.refused + control_.rejected() + dds::rejected_samples(r_control_.get()) + dds::rejected_samples(r_command_.get());
+    c.rejected = a.refused + control_.rejected() + flooded_ + dds::rejected_samples(r_control_.get()) + dds::rejected_samples(r_command_.get());
     c.fallbacks = a.watchdog_ticks + a.stance_ticks;
     c.source_switches = a.source_switches;
     return c;
@@ -221,7 +226,7 @@ class PlantService {
   dds::StatusPublisher status_;
   dds::ServiceCounters counters_;
   log::Throttle throttle_;
-  std::uint64_t seq_ = 0, stance_first_seq_ = 0, unanswered_ = 0;
+  std::uint64_t seq_ = 0, stance_first_seq_ = 0, unanswered_ = 0, flooded_ = 0;
   Clock::time_point last_writer_check_{};
   bool writer_conflict_ = false, fall_reported_ = false;
 };

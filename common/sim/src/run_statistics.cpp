@@ -42,7 +42,7 @@ RunOutcome outcome_of(const Plant& plant) {
 }
 
 void RunStatistics::add_qp_solve(double solve_time_us, MpcStatus status, double slack) {
-  qp_ms_.push_back(solve_time_us * 1e-3);
+  qp_ms_.add(solve_time_us * 1e-3);
   if (status == MpcStatus::Fallback) ++fallbacks_;
   else if (status != MpcStatus::ClosedForm) ++bounded_solves_;
   slack_max_ = std::max(slack_max_, std::abs(slack));
@@ -84,13 +84,7 @@ double mean_nonzero(std::vector<double> v) {
 }
 }  // namespace
 
-double RunStatistics::qp_percentile_ms(double p) const {
-  if (qp_ms_.empty()) return 0;
-  std::vector<double> v = qp_ms_;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(p / 100 * (v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
+double RunStatistics::qp_percentile_ms(double p) const { return qp_ms_.percentile(p); }
 
 double RunStatistics::step_period_cv(std::size_t last) const {
   std::vector<double> v = last_values(steps_, last, [](const StepRecord& s) { return s.period; });
@@ -135,7 +129,7 @@ std::string RunStatistics::summary_json(const RunOutcome& plant, double wall_sec
     << "  \"mean_step_length_m\": " << mean_nonzero(last_values(steps_, 50, [](const StepRecord& s) { return s.length; })) << ",\n"
     << "  \"postimpact_xc_err_m\": " << postimpact_xc_err(50) << ",\n"
     << "  \"postimpact_Ly_err_rel\": " << postimpact_ly_err_rel(50) << ",\n"
-    << "  \"qp_solves\": " << qp_ms_.size() << ",\n"
+    << "  \"qp_solves\": " << qp_ms_.count() << ",\n"
     << "  \"qp_bounded_solves\": " << bounded_solves_ << ",\n"
     << "  \"qp_fallbacks\": " << fallbacks_ << ",\n"
     << "  \"qp_solve_ms_p50\": " << qp_percentile_ms(50) << ",\n"

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "pivot/sim/quantiles.hpp"
 #include "pivot/sim/walking_simulation.hpp"
 
 #include <iosfwd>
@@ -55,7 +56,7 @@ class RunStatistics {
   GaitParameters gait_;
   double mu_;
   std::vector<StepRecord> steps_;
-  std::vector<double> qp_ms_;
+  StreamingQuantiles qp_ms_{1e-4, 1e4};  // QP solve times [ms], constant memory
   double max_u_ = 0, min_fn_ = 1e300, max_ratio_ = 0, slack_max_ = 0, step_max_u_ = 0;
   unsigned tick_step_ = 0;        // step index of the previous tick (impact ticks: index changed)
   bool have_tick_step_ = false;

@@ -1,0 +1,2 @@
+add_executable(pivot_status_watch pivot_status_watch.cpp)
+target_link_libraries(pivot_status_watch PRIVATE pivot_dds pivot_log)

@@ -1,0 +1,81 @@
+#!/usr/bin/env python3
+"""The supervisor's decisions (deploy/tools/supervision.py), case by case, with a fake clock."""
+import os
+import sys
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "deploy", "tools"))
+from supervision import Policy, Supervision  # noqa: E402
+
+
+class SupervisionTest(unittest.TestCase):
+    def setUp(self):
+        self.s = Supervision(Policy(max_restarts=2, window_s=10, backoff_s=0.5, backoff_max_s=1.5,
+                                    ready_timeout_s=5, liveness_timeout_s=2), ["mpc", "plant"])
+        self.s.started("mpc", 100, 0.0)
+
+    def test_ready_on_the_first_heartbeat_of_the_current_process(self):
+        self.assertFalse(self.s.heartbeat("mpc", 99, "running", 0.1))   # a previous incarnation
+        self.assertFalse(self.s.is_ready("mpc"))
+        self.assertFalse(self.s.heartbeat("mpc", 100, "starting", 0.2))
+        self.assertTrue(self.s.heartbeat("mpc", 100, "ready", 0.3))
+        self.assertTrue(self.s.is_ready("mpc"))
+        self.assertFalse(self.s.heartbeat("mpc", 100, "running", 0.8))  # ready once
+        self.assertFalse(self.s.heartbeat("other", 5, "running", 0.8))  # not ours
+
+    def test_not_ready_within_the_timeout_is_a_failed_start(self):
+        self.assertFalse(self.s.startup_failed("mpc", 4.9))
+        self.assertTrue(self.s.startup_failed("mpc", 5.1))
+        self.s.heartbeat("mpc", 100, "ready", 5.2)
+        self.assertFalse(self.s.startup_failed("mpc", 6))
+
+    def test_hung_when_heartbeats_stop(self):
+        self.s.heartbeat("mpc", 100, "running", 1.0)
+        self.assertEqual(self.s.hung(2.9), [])
+        self.assertEqual(self.s.hung(3.1), ["mpc"])
+        self.s.heartbeat("mpc", 100, "running", 3.2)
+        self.assertEqual(self.s.hung(3.3), [])
+        self.assertAlmostEqual(self.s.silent_for("mpc", 4.0), 0.8)
+
+    def test_never_hung_before_ready(self):
+        self.assertEqual(self.s.hung(100), [])  # the start timeout handles that
+
+    def test_restart_policy(self):
+        d = self.s.exited("mpc", 0, 1.0)
+        self.assertFalse(d.restart)  # on-failure, clean exit
+        d = self.s.exited("mpc", 1, 1.0)
+        self.assertTrue(d.restart)
+        d = self.s.exited("mpc", None, 1.0, failure="hung")
+        self.assertTrue(d.restart)
+        self.assertIn("hung", d.reason)
+        self.assertEqual(self.s.services["mpc"].hangs, 1)
+        never = Supervision(Policy(restart="never"), ["x"])
+        never.started("x", 1, 0)
+        self.assertFalse(never.exited("x", 1, 1).restart)
+        always = Supervision(Policy(restart="always"), ["x"])
+        always.started("x", 1, 0)
+        self.assertTrue(always.exited("x", 0, 1).restart)
+
+    def test_backoff_doubles_and_is_capped(self):
+        s = Supervision(Policy(max_restarts=10, window_s=100, backoff_s=0.5, backoff_max_s=1.5), ["x"])
+        s.started("x", 1, 0)
+        self.assertEqual([s.exited("x", 1, t).delay_s for t in (1, 2, 3, 4)], [0.5, 1.0, 1.5, 1.5])
+
+    def test_budget_is_a_sliding_window(self):
+        self.assertTrue(self.s.exited("mpc", 1, 1.0).restart)
+        self.assertTrue(self.s.exited("mpc", 1, 2.0).restart)
+        d = self.s.exited("mpc", 1, 3.0)  # a third within 10 s: give up
+        self.assertTrue(d.give_up)
+        self.assertIn("2 restarts within 10 s", d.reason)
+        # Later, the old restarts have left the window: restarted again, backoff from the start.
+        s = Supervision(Policy(max_restarts=2, window_s=10, backoff_s=0.5), ["x"])
+        s.started("x", 1, 0)
+        for t in (1.0, 2.0, 12.5, 25.0, 40.0):
+            d = s.exited("x", 1, t)
+            self.assertTrue(d.restart, t)
+        self.assertEqual(s.services["x"].total_restarts, 5)
+        self.assertEqual(d.delay_s, 0.5)  # 40 s: nothing else in the window
+
+
+if __name__ == "__main__":
+    unittest.main()
