@@ -1,6 +1,6 @@
-// The controller's pieces: LIP closed forms (24)-(26) against integration, momentum transfer
-// (13)-(18) against the impact map, the Lie derivatives and feedback linearization (31)
-// against the ODE plant, and the MPC (32)-(33).
+// The controller's pieces: LIP closed forms [PA eq. 24] [PA eq. 25] [PA eq. 26] against integration, momentum transfer
+// [PA eq. 13] [PA eq. 14] [PA eq. 15] [PA eq. 16] [PA eq. 17] [PA eq. 18] against the impact map, the Lie derivatives and feedback linearization [PA eq. 31]
+// against the ODE plant, and the MPC [PA eq. 32] [PA eq. 33].
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -69,14 +69,14 @@ TEST(Lip, TimeToImpactAndPositionMatchIntegration) {
       const auto [x, v] = integrate_lip(x0, ly / lip.z0, w2, T);            // l_y = z0 x_dot
       EXPECT_NEAR(x, xm, 1e-9);
       EXPECT_NEAR(v * lip.z0, ly_minus, 1e-9);
-      const SagittalLip s = SagittalLip::from(lip, x0, ly);                  // (8)-(11)
+      const SagittalLip s = SagittalLip::from(lip, x0, ly);                  // [PA eq. 8] [PA eq. 9] [PA eq. 10] [PA eq. 11]
       EXPECT_NEAR(s.x(lip, T), xm, 1e-12);
       EXPECT_NEAR(s.ly(lip, T), ly_minus, 1e-12);
     }
 }
 
 TEST(Lip, LateralPredictionMatchesIntegration) {
-  // l_x = -z0 y_dot (eq. 1 at constant height): the corrected eq. (26).
+  // l_x = -z0 y_dot ([PA eq. 1] at constant height): the corrected [PA eq. 26].
   const Lip lip{0.7, 9.81};
   for (double y0 : {0.08, 0.1, 0.12})
     for (double lx : {0.1, 0.18, 0.25}) {
@@ -106,7 +106,7 @@ TEST(MomentumTransfer, MatchesTheImpactMap) {
     const Eigen::Vector3d Lm = robot().angular_momentum<double>(pre.q, pre.qd);
     const Eigen::Vector3d rc = robot().com<double>(pre.q), vc = robot().com_velocity<double>(pre.q, pre.qd);
     const Eigen::Vector3d rs = robot().swing_foot<double>(pre.q);
-    const MomentumTransfer mt = momentum_transfer(Lm, rc, vc, rs, m);      // (13)-(14)
+    const MomentumTransfer mt = momentum_transfer(Lm, rc, vc, rs, m);      // [PA eq. 13] [PA eq. 14]
     // The model's post-impact L and r_c in the new frame, expressed in the old frame's axes.
     const Eigen::Vector3d Lp = f.pseudo_from_world(r.frame.pseudo_to_world(robot().angular_momentum<double>(r.q, r.qd)));
     const Eigen::Vector3d rcp = f.vector_from_world(r.frame.vector_to_world(robot().com<double>(r.q)));
@@ -116,7 +116,7 @@ TEST(MomentumTransfer, MatchesTheImpactMap) {
     EXPECT_NEAR(Lp.x(), mt.L_plus.x(), 1e-9 * m);
     EXPECT_NEAR(Lp.dot(a2), mt.L_plus.dot(a2), 1e-9 * m);
     EXPECT_NEAR(Lp.y(), mt.L_plus.y(), 0.01 * std::abs(mt.L_plus.y()));
-    // Planar forms (15)-(18) on flat ground (z_s- = 0).
+    // Planar forms [PA eq. 15] [PA eq. 16] [PA eq. 17] [PA eq. 18] on flat ground (z_s- = 0).
     EXPECT_NEAR(xc_plus(rc.x(), rs.x()), mt.rc_plus.x(), 1e-12);
     EXPECT_NEAR(yc_plus(rc.y(), rs.y()), mt.rc_plus.y(), 1e-12);
     EXPECT_NEAR(Ly_plus(Lm.y(), rs.x(), vc.z(), m), mt.L_plus.y(), 1e-9 * m);
@@ -197,7 +197,7 @@ TEST(Outputs, LieDerivativesPredictTheOdePlantsOutputAcceleration) {
 
 TEST(Outputs, ExactFormDifferentiatesThroughThePlanner) {
   // With k = k(x_c, y_c, L_x, L_y): y_dot against the time derivative of y along the ODE plant,
-  // and y_ddot = Lf2 + LgLf u (dL/dt from eq. (2)).
+  // and y_ddot = Lf2 + LgLf u (dL/dt from [PA eq. 2]).
   std::mt19937 rng(43);
   OdePlant plant(robot(), PlantConfig{});
   const GaitParameters g;

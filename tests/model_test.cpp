@@ -1,5 +1,5 @@
 // The rigid-body model: structure of M(q), kinematics against hand-computed poses, the torso
-// outputs of eq. (19), coordinate round trips, AutoDiff, relabeling and the impact map (4)-(5).
+// outputs of [PA eq. 19], coordinate round trips, AutoDiff, relabeling and the impact map [PA eq. 4] [PA eq. 5].
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -259,7 +259,7 @@ TEST(Impact, NewPivotAtRestAndMomentumAboutImpactPointConserved) {
       const RobotBodies before = bodies_from_state(robot(), f, q, qd);
       EXPECT_LT((state_from_bodies(r.frame, after).qd - r.qd).norm(), 1e-10);
       EXPECT_LT(foot_velocity(robot(), after, other(stance)).norm(), 1e-12);
-      // Eq. (5): angular momentum about the impact point, x and y components of the new frame.
+      // [PA eq. 5]: angular momentum about the impact point, x and y components of the new frame.
       auto momentum_about = [&](const RobotBodies& b, const Eigen::Vector3d& point) {
         const RobotParameters& p = robot().params();
         const LinkInertia li[kNumLinks] = {p.torso(), p.femur(), p.tibia(), p.femur(), p.tibia()};
@@ -275,7 +275,7 @@ TEST(Impact, NewPivotAtRestAndMomentumAboutImpactPointConserved) {
       const Eigen::Vector3d a2(0, std::cos(r.q(0)), std::sin(r.q(0)));
       EXPECT_NEAR(Lp.x(), Lm.x(), 1e-10 * m);
       EXPECT_NEAR(Lp.dot(a2), Lm.dot(a2), 1e-10 * m);
-      // And (q+, qd+) gives the same L through the model's eq. (1).
+      // And (q+, qd+) gives the same L through the model's [PA eq. 1].
       EXPECT_LT((robot().angular_momentum<double>(r.q, r.qd) - Lp).norm(), 1e-10 * m);
       // Delta is linear in qd-.
       const Eigen::MatrixXd D = impact_matrix(robot(), f, q);

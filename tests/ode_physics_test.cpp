@@ -1,5 +1,5 @@
 // Physics cross-checks of the analytic model against the ODE plant: joint accelerations,
-// the momentum rate of eq. (2), the impact map of eq. (4) and conservation (5).
+// the momentum rate of [PA eq. 2], the impact map of [PA eq. 4] and conservation [PA eq. 5].
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -146,12 +146,12 @@ TEST(OdeVsModel, ImpactConservesMomentumAndMatchesTheImpactMap) {
     ASSERT_TRUE(hit) << "no impact: " << plant.fall_reason();
     const OdePlant::ImpactRecord& r = plant.last_impact();
     EXPECT_EQ(r.frame_plus.stance, other(stance));
-    // Eq. (4): ODE's post-impact qd against Delta(q-) qd-.
+    // [PA eq. 4]: ODE's post-impact qd against Delta(q-) qd-.
     const ImpactResult model = impact(robot(), r.frame_minus, r.minus.q, r.minus.qd);
     const double e_qd = (r.plus.qd - model.qd).norm() / model.qd.norm();
     EXPECT_LT(e_qd, 0.02) << "ode   " << r.plus.qd.transpose() << "\nmodel " << model.qd.transpose();
     EXPECT_LT((r.plus.q - model.q).norm(), 1e-4);
-    // Eq. (5): angular momentum about the impact point, x and y of the new stance frame.
+    // [PA eq. 5]: angular momentum about the impact point, x and y of the new stance frame.
     const Eigen::Vector3d Lm = r.frame_plus.pseudo_from_world(momentum_about(r.bodies_minus, r.frame_plus.origin));
     const Eigen::Vector3d Lp = r.frame_plus.pseudo_from_world(momentum_about(r.bodies_plus, r.frame_plus.origin));
     const double e_L = (Lp - Lm).head<2>().norm() / Lm.head<2>().norm();

@@ -2,33 +2,33 @@
 gait:
   z0: 0.7            # nominal COM height [m]
   x_star: -0.18      # desired post-impact x_c [m]
-  yc_d: 0.12         # y_c^d of eq. (34) [m]
+  yc_d: 0.12         # y_c^d of [PA eq. 34] [m]
   Ly_star: 0.70      # desired post-impact L_y/m [m^2/s]
   Ly_minus: 0.75     # pre-impact L_y/m at foot strike [m^2/s]
-  Lx_d: 0.26         # L_x^d/m of eq. (34) [m^2/s] (lateral_law: paper)
-  rho: 0.75          # eq. (34) gain (lateral_law: paper)
+  Lx_d: 0.26         # L_x^d/m of [PA eq. 34] [m^2/s] (lateral_law: paper)
+  rho: 0.75          # [PA eq. 34] gain (lateral_law: paper)
   zs_max: 0.05       # swing foot apex [m]
   u_max: 250.0       # torque limit [N m]
-  # Lateral foot placement: 'paper' is eq. (34) (sign-corrected: the step widens with |L_x-|);
+  # Lateral foot placement: 'paper' is [PA eq. 34] (sign-corrected: the step widens with |L_x-|);
   # 'capture' places the foot on a symmetric lateral LIP orbit with the width regulated to
-  # yc_d (docs/controller.md). With this robot (34) gives a period-2 gait whose basin misses
+  # yc_d (docs/controller.md). With this robot [PA eq. 34] gives a period-2 gait whose basin misses
   # 3 of the 5 perturbed starts of the walking test; 'capture' converges from all of them.
   lateral_law: capture
   lateral_gain: 0.5  # width regulation of the capture law [m/s]
 mpc:
-  dt: 0.02           # Delta T of eq. (32) [s]
+  dt: 0.02           # Delta T of [PA eq. 32] [s]
   epsilon: 100       # I_eps = diag(eps, 1): position errors weighted by eps
   r: 0.001           # R = r I
   max_horizon: 40    # cap on N = ceil(T / dT)
-  slack_weight: 1.0e8  # softened equality (23)
+  slack_weight: 1.0e8  # softened equality [PA eq. 23]
   ipopt_max_iter: 50
   # Where the torque and contact inequalities hold: 'first_step' (k = 0, where the input is
   # applied; the QP reduces exactly to 6 variables, solved in microseconds) or 'all_steps'
   # (the paper: A_k = A_0 at every k; the coupled QP by Ipopt, ~30 ms). docs/results.md
   # compares them; 'first_step' is what makes the real-time stack possible.
   bounds: first_step
-qp_period_ticks: 5   # QP at 200 Hz; the torque law (31) runs every 1 ms tick
-# Lie derivatives of the outputs (19): 'frozen' holds the planner's coefficients for the tick
+qp_period_ticks: 5   # QP at 200 Hz; the torque law [PA eq. 31] runs every 1 ms tick
+# Lie derivatives of the outputs [PA eq. 19]: 'frozen' holds the planner's coefficients for the tick
 # (what the distributed planner publishes); 'exact' differentiates through k(q, qd) as well.
 lie_derivatives: frozen
 contact:             # the point foot's unilateral contact and friction as QP constraints

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """pivot bench: one table and DIR/bench.json with every cost figure of the stack on this machine.
   1. compute per tick (one-process wiring): ODE step, estimator, planner, MPC, the QP in use and
-     the literal dense QP of eq. (33) by Ipopt on the same problems, both binned by horizon N;
+     the literal dense QP of [PA eq. 33] by Ipopt on the same problems, both binned by horizon N;
   2. the bare DDS round trip (pivot_ddsping, SensorState samples) - the floor;
   3. end-to-end sensor->command latency over DDS through all stages (the stack in real time);
   4. the lockstep real-time factor (the stack as fast as it can go).

@@ -1,5 +1,7 @@
 #!/usr/bin/python3
-"""pivot plot RUN_DIR [MORE_RUN_DIRS...]: figures of a walking run (recording.csv, steps.csv).
+"""pivot plot RUN_DIR [MORE_RUN_DIRS...]: figures of a walking run (steps.csv and the tick
+table: recording.csv of pivot sim, or derived from pivot walk's recording.mcap by pivot_table,
+the last --last seconds of it).
 
 Writes into RUN_DIR: phase_space.png (the paper's Fig. 2), postimpact.png, orbits.png,
 torques.png, com_height.png (the panels of Fig. 3) and walk.gif (the paper's movie).
@@ -10,7 +12,9 @@ import csv
 import json
 import math
 import os
+import subprocess
 import sys
+import tempfile
 
 import matplotlib
 
@@ -20,15 +24,36 @@ import numpy as np  # noqa: E402
 from matplotlib import animation  # noqa: E402
 
 G = 9.81
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
-def load(run):
+def table_from_mcap(mcap, last_s):
+    """The tick table of a recording (pivot_table), in a temporary file."""
+    exe = os.path.join(os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build")), "bin", "pivot_table")
+    fd, path = tempfile.mkstemp(suffix=".csv", prefix="pivot_table_")
+    os.close(fd)
+    args = [exe, mcap, path] + (["--last", str(last_s)] if last_s > 0 else [])
+    r = subprocess.run(args, stderr=subprocess.PIPE, text=True)
+    sys.stderr.write(r.stderr)
+    if r.returncode != 0:
+        os.unlink(path)
+        sys.exit(f"pivot plot: pivot_table failed on {mcap}")
+    return path
+
+
+def load(run, last_s=0):
     path = os.path.join(run, "recording.csv")
+    derived = None
     if not os.path.exists(path):
-        sys.exit(f"pivot plot: {path} not found (run pivot sim with --out {run} first)")
+        mcap = os.path.join(run, "recording.mcap")
+        if not os.path.exists(mcap):
+            sys.exit(f"pivot plot: neither {path} nor {mcap} found (run pivot sim or pivot walk with --out {run} first)")
+        path = derived = table_from_mcap(mcap, last_s)
     with open(path) as f:
         names = next(csv.reader(f))
     data = np.loadtxt(path, delimiter=",", skiprows=1)
+    if derived:
+        os.unlink(derived)
     if data.ndim != 2 or len(data) < 10:
         sys.exit(f"pivot plot: {path} holds too few ticks")
     rec = {n: data[:, i] for i, n in enumerate(names)}
@@ -185,7 +210,7 @@ def com_height(rec, run, z0):
     axs[0].set_ylabel(r"$z_c$ [m]")
     axs[0].legend(fontsize=8)
     axs[1].plot(t, rec["zc_dot"][a:], lw=1, label=r"$\dot z_c$")
-    axs[1].plot(t, rec["zc_dot_target"][a:], "r--", lw=0.8, label=r"target of eq. (23)")
+    axs[1].plot(t, rec["zc_dot_target"][a:], "r--", lw=0.8, label=r"target of [PA eq. 23]")
     for s, _ in ranges[-4:]:
         axs[0].axvline(rec["t"][s], color="k", ls=":", lw=0.6)
         axs[1].axvline(rec["t"][s], color="k", ls=":", lw=0.6)
@@ -254,13 +279,15 @@ def main():
     ap.add_argument("--z0", type=float, default=0.7)
     ap.add_argument("--umax", type=float, default=250.0)
     ap.add_argument("--no-movie", action="store_true")
+    ap.add_argument("--last", type=float, default=300.0,
+                    help="from a recording.mcap: only the last S simulated seconds (0: all; default 300)")
     a = ap.parse_args()
-    rec, steps, _ = load(a.run)
+    rec, steps, _ = load(a.run, a.last)
     print(f"pivot plot: {a.run} ({len(rec['t'])} ticks, {int(rec['step'][-1])} steps)")
     phase_space(rec, a.run, a.z0)
     runs = [(a.run, rec, steps)]
     for r in a.more:
-        rr, ss, _ = load(r)
+        rr, ss, _ = load(r, a.last)
         runs.append((r, rr, ss))
     postimpact(runs, a.run)
     orbits(rec, a.run)

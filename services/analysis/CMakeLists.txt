@@ -9,3 +9,6 @@ target_link_libraries(pivot_bench PRIVATE pivot_walking_sim pivot_config pivot_l
 # The bare DDS round trip (ping/pong of SensorState samples): the floor under the stack latency.
 add_executable(pivot_ddsping pivot_ddsping.cpp)
 target_link_libraries(pivot_ddsping PRIVATE pivot_dds)
+# The tick table of a walk from its MCAP recording (pivot plot's input).
+add_executable(pivot_table pivot_table.cpp)
+target_link_libraries(pivot_table PRIVATE pivot_dds_records pivot_tap_core pivot_config pivot_log)

@@ -1,6 +1,6 @@
 // pivot_bench: compute costs of the stack's parts on this machine, printed as a table and
 // written to DIR/bench.json: ODE step, estimator, planner, MPC tick, the QP in the formulation
-// in use (closed form / Ipopt) and, on the same problems, the literal dense QP of eq. (33)
+// in use (closed form / Ipopt) and, on the same problems, the literal dense QP of [PA eq. 33]
 // solved by Ipopt as a baseline. Timing is informative, never a pass/fail criterion.
 #include <algorithm>
 #include <chrono>
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
         used_by_n[bin(c.mpc.horizon)].add(c.mpc.solve_time_us);
         if (c.mpc.status == MpcStatus::ClosedForm) qp_closed.add(c.mpc.solve_time_us);
         else { qp_ipopt.add(c.mpc.solve_time_us); it_ipopt.add(c.mpc.iterations); }
-        // The literal dense QP of eq. (33) with Ipopt on the same problem (every 10th solve).
+        // The literal dense QP of [PA eq. 33] with Ipopt on the same problem (every 10th solve).
         if (dense_every++ % 10 == 0) {
           const MpcSolution d = dense.solve_with_ipopt(mpc.mpc_problem(c.outputs, p));
           qp_dense.add(d.solve_time_us);

@@ -1,6 +1,6 @@
 // pivot_monitor: watches a running stack over DDS (GroundTruth, GaitReference, MpcDiagnostics,
 // SensorState/JointCommand for latency, ServiceStatus), prints one line per step and writes the
-// run folder: summary.json, steps.csv, recording.csv (the format of pivot sim, for pivot plot).
+// run folder: summary.json, steps.csv (and with --csv the tick table recording.csv).
 #include <algorithm>
 #include <cmath>
 #include <chrono>
@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 
 #include "GaitReference.h"
 #include "GroundTruth.h"
@@ -18,6 +19,7 @@
 #include "ServiceStatus.h"
 #include "pivot/config/load.hpp"
 #include "pivot/dds/service.hpp"
+#include "pivot/dds/tick_record.hpp"
 #include "pivot/log.hpp"
 #include "pivot/sim/run_statistics.hpp"
 
@@ -25,17 +27,6 @@ using namespace pivot;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-// A GroundTruth sample the statistics can use: every number finite.
-bool finite_truth(const pivot_msg_GroundTruth& g) {
-  bool ok = std::isfinite(g.sim_time);
-  for (int i = 0; i < kNumQ; ++i) ok = ok && std::isfinite(g.q[i]) && std::isfinite(g.qd[i]);
-  for (int i = 0; i < 6; ++i) ok = ok && std::isfinite(g.applied_torque[i]);
-  for (const auto* v : {&g.com_stance, &g.com_velocity_stance, &g.angular_momentum, &g.pivot_force, &g.pivot_position})
-    ok = ok && std::isfinite(v->x) && std::isfinite(v->y) && std::isfinite(v->z);
-  return ok && std::isfinite(g.stance_heading);
-}
-
-Eigen::Vector3d vec(const pivot_msg_Vector3& v) { return {v.x, v.y, v.z}; }
 // Restarts counted by the supervisor (pivot up writes them to $PIVOT_SUPERVISOR_STATUS).
 std::string supervisor_restarts() {
   const char* path = std::getenv("PIVOT_SUPERVISOR_STATUS");
@@ -52,6 +43,7 @@ int main(int argc, char** argv) {
   log::service_name() = "monitor";
   std::string out = "run/walk";
   double seconds = 30, timeout = 60;
+  bool csv = false;
   int domain = dds::domain_from_env(0);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -59,7 +51,8 @@ int main(int argc, char** argv) {
     else if (a == "--seconds" && i + 1 < argc) seconds = std::stod(argv[++i]);
     else if (a == "--timeout" && i + 1 < argc) timeout = std::stod(argv[++i]);
     else if (a == "--domain" && i + 1 < argc) domain = std::stoi(argv[++i]);
-    else { std::cerr << "usage: pivot_monitor [--out DIR] [--seconds S] [--timeout S] [--domain N]\n"; return 2; }
+    else if (a == "--csv") csv = true;
+    else { std::cerr << "usage: pivot_monitor [--out DIR] [--seconds S] [--timeout S] [--domain N] [--csv]\n"; return 2; }
   }
   dds::install_stop_handlers();
   try {
@@ -83,8 +76,13 @@ int main(int argc, char** argv) {
     ws.attach(sensors);
     ws.attach(cmds);
     std::filesystem::create_directories(out);
-    std::ofstream rec(std::filesystem::path(out) / "recording.csv");
-    write_recording_header(rec);
+    // The tick table only if asked for: pivot walk records every topic in recording.mcap, and
+    // pivot plot derives the table from it (pivot_table). A 40-minute walk wrote 1.5 GB of CSV.
+    std::unique_ptr<std::ofstream> rec;
+    if (csv) {
+      rec = std::make_unique<std::ofstream>(std::filesystem::path(out) / "recording.csv");
+      write_recording_header(*rec);
+    }
     RunStatistics stats(cc.gait, 0.7);
     std::map<std::uint64_t, pivot_msg_GaitReference> ref_by_seq;
     std::map<std::uint64_t, Clock::time_point> sensor_seen;
@@ -141,43 +139,20 @@ int main(int argc, char** argv) {
       while (auto st = status.take())
         if (std::string(st->name) == "plant") deadline_misses = st->deadline_misses;
       while (auto g = truth.take()) {
-        if (!finite_truth(*g)) {
+        if (!dds::finite_truth(*g)) {
           reject("GroundTruth", g->seq);
           continue;
         }
         started = true;
-        TickRecord r;
-        r.t = g->sim_time;
-        r.step = g->step_index;
-        r.stance = g->stance == pivot_msg_LEG_RIGHT ? Leg::Right : Leg::Left;
-        for (int i = 0; i < kNumQ; ++i) { r.state.q(i) = g->q[i]; r.state.qd(i) = g->qd[i]; }
-        r.com = vec(g->com_stance);
-        r.com_vel = vec(g->com_velocity_stance);
-        r.L = vec(g->angular_momentum);
-        r.pivot_force = vec(g->pivot_force);
-        JointVector phys;
-        for (int i = 0; i < 6; ++i) phys(i) = g->applied_torque[i];
-        r.u = actuated_from_physical(phys, r.stance);
         const auto ref = ref_by_seq.find(g->seq);
-        if (ref != ref_by_seq.end()) {
-          r.control.plan.T = ref->second.time_to_impact;
-          r.control.plan.xL_minus = ref->second.xL_minus;
-          r.control.plan.yL_minus = ref->second.yL_minus;
-          r.control.plan.yc_star = ref->second.yc_star;
-          r.control.plan.zc_dot_target = ref->second.zc_dot_target;
-        }
+        const TickRecord r = dds::tick_record(*g, ref != ref_by_seq.end() ? &ref->second : nullptr, model);
         while (!ref_by_seq.empty() && ref_by_seq.begin()->first + 100 < g->seq) ref_by_seq.erase(ref_by_seq.begin());
-        StanceFrame f;
-        f.stance = r.stance;
-        f.origin = vec(g->pivot_position);
-        f.heading = g->stance_heading;
-        r.figure = figure_points(model, f, r.state.q);
         stats.add_tick(r);
-        write_recording_row(rec, r);
+        if (rec) write_recording_row(*rec, r);
         outcome = {g->step_index, g->sim_time, static_cast<bool>(g->fallen), g->fall_reason, g->clamped_commands};
         if (g->step_index > step) {
           step = g->step_index;
-          stats.add_impact(step, g->sim_time, r.state, f.origin, model);
+          stats.add_impact(step, g->sim_time, r.state, Eigen::Vector3d(g->pivot_position.x, g->pivot_position.y, g->pivot_position.z), model);
           const StepRecord& s = stats.steps().back();
           std::printf("pivot walk: %5u %8.2f %9.3f %8.3f %8.3f %8.1f %9.3f %10.0f\n", s.index, s.t, stats.mean_speed(), s.xc, s.ly,
                       s.max_abs_u, step_qp.percentile(50), step_latency.percentile(50));

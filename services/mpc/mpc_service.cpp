@@ -1,6 +1,6 @@
-// The MPC service: RobotState + GaitReference -> JointCommand (+ MpcDiagnostics): outputs (19)
-// with the planner's published (frozen) coefficients, the QP (32)-(33), feedback
-// linearization (31). A missing, stale or bad input gives a damping command, never garbage.
+// The MPC service: RobotState + GaitReference -> JointCommand (+ MpcDiagnostics): outputs [PA eq. 19]
+// with the planner's published (frozen) coefficients, the QP [PA eq. 32] [PA eq. 33], feedback
+// linearization [PA eq. 31]. A missing, stale or bad input gives a damping command, never garbage.
 #include <algorithm>
 #include <chrono>
 #include <cmath>

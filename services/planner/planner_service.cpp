@@ -1,4 +1,4 @@
-// The planner service: RobotState -> GaitReference (eqs. 20-30, 34 for the current step).
+// The planner service: RobotState -> GaitReference ([PA eq. 20] [PA eq. 21] [PA eq. 22] [PA eq. 23] [PA eq. 24] [PA eq. 25] [PA eq. 26] [PA eq. 27] [PA eq. 28] [PA eq. 29] [PA eq. 30] [PA eq. 34] for the current step).
 // Gait parameters can be changed at run time on the GaitParametersCommand topic.
 #include <chrono>
 #include <cmath>

@@ -61,8 +61,8 @@ void MpcProblem::inequalities(Eigen::MatrixXd& G, Eigen::VectorXd& h) const {
 }
 
 // Condensed form of one output over N steps: eta_k = E_k eta0 + B_k mu (mu = mu_0..mu_{N-1}),
-// so that its part of the cost (33) is 1/2 mu' H mu + f' mu + eta0' C eta0 with f = 2 W eta0
-// (H_eq and the term of linear_term() add the softened equality (23) for the z_c output).
+// so that its part of the cost [PA eq. 33] is 1/2 mu' H mu + f' mu + eta0' C eta0 with f = 2 W eta0
+// (H_eq and the term of linear_term() add the softened equality [PA eq. 23] for the z_c output).
 struct MpcSolver::Condensed {
   int N = 0;
   Eigen::MatrixXd H, H_eq;          // Hessians without / with the softened equality
@@ -100,7 +100,7 @@ const MpcSolver::Condensed& MpcSolver::condensed(int N, double last_step) {
   c->H = Eigen::MatrixXd::Identity(N, N) * 2 * config_.r;
   c->W = Eigen::MatrixXd::Zero(N, 2);
   c->C.setZero();
-  // eta_{k+1} = [1 d_k; 0 1] eta_k + [0; d_k] mu_k (eq. 32 with interval d_k).
+  // eta_{k+1} = [1 d_k; 0 1] eta_k + [0; d_k] mu_k ([PA eq. 32] with interval d_k).
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(2, N);
   Eigen::Matrix2d E = Eigen::Matrix2d::Identity();
   for (int k = 1; k <= N; ++k) {

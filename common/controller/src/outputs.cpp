@@ -85,7 +85,7 @@ Kinematics kinematics(const BipedModel& model, const Eigen::VectorXd& q, const E
 }
 
 // y = h(q) - H(p(q, qd)) with p = (x_c, y_c, l_x, l_y), dp/dt = (x_c_dot, y_c_dot, -g y_c, g x_c)
-// (eq. 2), d2p/dt2 = (x_c_ddot, y_c_ddot, -g y_c_dot, g x_c_dot).
+// ([PA eq. 2]), d2p/dt2 = (x_c_ddot, y_c_ddot, -g y_c_dot, g x_c_dot).
 OutputDynamics assemble(const BipedModel& model, const Kinematics& k, const DesiredDerivatives& d,
                         const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   OutputDynamics o;

@@ -108,7 +108,7 @@ MpcProblem MpcStage::mpc_problem(const OutputDynamics& o, const GaitPlan& plan) 
   p.last_step = plan.T - (p.horizon - 1) * config_.mpc.dt;
   p.equality_output = 3;
   p.equality_target = plan.zc_dot_target;
-  // u = A0 mu + b0 from (31).
+  // u = A0 mu + b0 from [PA eq. 31].
   const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(o.LgLf);
   p.A0 = lu.inverse();
   p.b0 = -lu.solve(o.Lf2);

@@ -23,7 +23,7 @@ ImpactResult impact(const BipedModel& model, const StanceFrame& frame, const Eig
   const ChainPose<double> pose = chain_pose<double>(chain, qe);
   const Eigen::MatrixXd Me = chain_mass_matrix<double>(chain, pose);
 
-  // Constraints at the new pivot: foot velocity (3) and the angular velocity of the new stance
+  // Constraints at the new pivot: foot velocity [PA eq. 3] and the angular velocity of the new stance
   // tibia about n = x' x y_t, the axis the pivot blocks (x' horizontal, perpendicular to y_t).
   const Eigen::Vector3d foot = chain_point(pose, swing_tibia, model.swing_foot_local());
   const Eigen::Matrix<double, 6, Eigen::Dynamic> J6 = chain_jacobian<double>(chain, pose, swing_tibia, foot);

@@ -25,7 +25,7 @@ GroundTruthSample ground_truth(const Plant& plant, std::uint64_t seq, std::uint6
   g.com_velocity /= model.total_mass();
   g.com_stance = g.frame.point_from_world(g.com);
   g.com_velocity_stance = g.frame.vector_from_world(g.com_velocity);
-  g.angular_momentum = model.angular_momentum<double>(g.state.q, g.state.qd);  // eq. (1)
+  g.angular_momentum = model.angular_momentum<double>(g.state.q, g.state.qd);  // [PA eq. 1]
   g.pivot_force = g.frame.vector_from_world(plant.pivot_force());
   g.applied_torque = plant.applied_torque();
   g.clamped_commands = plant.clamped_count();

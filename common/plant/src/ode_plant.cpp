@@ -240,7 +240,7 @@ void OdePlant::restore(const RobotBodies& b) {
 
 void OdePlant::do_impact(const RobotBodies& b, StepEvents& ev) {
   // The pivot moves to the swing foot; ODE resolves the inelastic impulse in one very short
-  // step so gravity and torques contribute negligibly (eqs. 4-5).
+  // step so gravity and torques contribute negligibly ([PA eq. 4] [PA eq. 5]).
   const Leg swing = other(frame_.stance);
   last_impact_.frame_minus = frame_;
   last_impact_.bodies_minus = b;

@@ -1,8 +1,8 @@
 #pragma once
 // The gait planner of Sec. IV-A/B: from the current (x_c, y_c, L_x, L_y) and the values at the
-// start of the step, the LIP forward-horizon estimates (24)-(26), the lateral target (34), the
-// pre-impact targets (20)-(23) and the desired trajectories of the outputs (19), all functions
-// of the phase variable x_c: x_s^d, y_s^d linear, z_s^d the quadratic (27)-(30), z_c^d = z0.
+// start of the step, the LIP forward-horizon estimates [PA eq. 24] [PA eq. 25] [PA eq. 26], the lateral target [PA eq. 34], the
+// pre-impact targets [PA eq. 20] [PA eq. 21] [PA eq. 22] [PA eq. 23] and the desired trajectories of the outputs [PA eq. 19], all functions
+// of the phase variable x_c: x_s^d, y_s^d linear, z_s^d the quadratic [PA eq. 27] [PA eq. 28] [PA eq. 29] [PA eq. 30], z_c^d = z0.
 #include <string>
 
 #include "pivot/controller/gait_parameters.hpp"
@@ -42,18 +42,18 @@ template <int N, class S = double> struct PhasePolynomial {
 template <class S> struct GaitPlanT {
   bool valid = false;
   std::string reason;          // why not valid (the plan then holds the last sensible numbers)
-  S T = S(0);                  // time to impact, eq. (24) [s]
-  S xL_minus = S(0);           // eq. (25) [m]
-  S yL_minus = S(0);           // eq. (26), sign-corrected [m]
+  S T = S(0);                  // time to impact, [PA eq. 24] [s]
+  S xL_minus = S(0);           // [PA eq. 25] [m]
+  S yL_minus = S(0);           // [PA eq. 26], sign-corrected [m]
   S lx_minus = S(0);           // predicted pre-impact L_x/m [m^2/s]
-  S yc_star = S(0);            // post-impact y_c of the next step in its own frame, eq. (34) [m]
-  S xs_target = S(0);          // eq. (20) [m]
-  S ys_target = S(0);          // eq. (21) [m]
-  S zc_dot_target = S(0);      // eq. (23) [m/s]
+  S yc_star = S(0);            // post-impact y_c of the next step in its own frame, [PA eq. 34] [m]
+  S xs_target = S(0);          // [PA eq. 20] [m]
+  S ys_target = S(0);          // [PA eq. 21] [m]
+  S zc_dot_target = S(0);      // [PA eq. 23] [m/s]
   double xc_plus = 0;          // x_c at the start of this step [m]
   PhasePolynomial<2, S> xs_d;  // x_s^d(x_c)
   PhasePolynomial<2, S> ys_d;  // y_s^d(x_c)
-  PhasePolynomial<3, S> zs_d;  // z_s^d(x_c), eqs. (27)-(30)
+  PhasePolynomial<3, S> zs_d;  // z_s^d(x_c), [PA eq. 27] [PA eq. 28] [PA eq. 29] [PA eq. 30]
   PhasePolynomial<4, S> zc_d;  // z_c^d(x_c) (= z0)
 };
 using GaitPlan = GaitPlanT<double>;

@@ -10,7 +10,7 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
   GaitPlanT<S> plan;
   const Lip lip{p.z0, gravity};
   plan.xc_plus = start.xc_plus;
-  // Eq. (25); if the LIP cannot reach Ly_minus ahead of the pivot (too little momentum), aim at
+  // [PA eq. 25]; if the LIP cannot reach Ly_minus ahead of the pivot (too little momentum), aim at
   // the pivot's far side symmetric to where we are, which keeps the trajectories defined.
   S xL = x_at_momentum<S>(lip, s.xc, s.ly, p.Ly_minus);
   if (!std::isfinite(value_of(xL))) {
@@ -32,13 +32,13 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
   plan.xs_target = xL - S(p.x_star);
   plan.zc_dot_target = S(p.Ly_star - p.Ly_minus) / (xL - S(p.x_star));
   if (p.lateral_law == LateralLaw::Paper) {
-    // Eq. (34) with the sign that widens the step as |L_x-| grows (docs/controller.md), and
+    // [PA eq. 34] with the sign that widens the step as |L_x-| grows (docs/controller.md), and
     // (21) in the mirrored stance frame: the next step's y_c+ (its own frame) = -(y_c- - y_s-),
     // so y_s- = y_c- + y_c*.
     plan.yc_star = S(p.yc_d) + S(p.rho) * (plan.lx_minus * plan.lx_minus - S(p.Lx_d * p.Lx_d));
   } else {
     // LIP capture with width regulation (docs/controller.md). In the next step's frame,
-    // y+ = y_s - y_c- (17) and l_x+ = -(l_x- - y_s z_dot-) (18), so C = l_x+ - z_dot- y+ =
+    // y+ = y_s - y_c- (17) and l_x+ = -(l_x- - y_s z_dot-) [PA eq. 18], so C = l_x+ - z_dot- y+ =
     // -l_x- + z_dot- y_c- is fixed at impact. A symmetric lateral LIP orbit of the nominal step
     // time T_n has l_x+ = kappa y+, kappa = lambda z0 tanh(lambda T_n / 2); we ask for
     // l_x+ - kappa y+ = -gain (yc_d - y+), i.e. y+ = (C + gain yc_d) / (kappa - z_dot- + gain).
@@ -60,7 +60,7 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
   plan.xs_d.k[1] = S(start.xs_plus) - plan.xs_d.k[0] * S(x0);
   plan.ys_d.k[0] = (plan.ys_target - S(start.ys_plus)) / span;
   plan.ys_d.k[1] = S(start.ys_plus) - plan.ys_d.k[0] * S(x0);
-  // (27)-(30): zero at x0 and x0 + span, apex zs_max at the midpoint.
+  // [PA eq. 27] [PA eq. 28] [PA eq. 29] [PA eq. 30]: zero at x0 and x0 + span, apex zs_max at the midpoint.
   const S x1 = S(x0) + span, a = S(-4 * p.zs_max) / (span * span);
   plan.zs_d.k[0] = a;
   plan.zs_d.k[1] = -a * (S(x0) + x1);

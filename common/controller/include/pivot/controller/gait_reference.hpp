@@ -1,7 +1,7 @@
 #pragma once
 // The planner's output for one sensor sample as the library sees it (the IDL GaitReference
-// without DDS; converted by pivot/dds/convert.hpp): the plan of the current step, eqs. (20)-(30)
-// and (34), and the gait parameters in force.
+// without DDS; converted by pivot/dds/convert.hpp): the plan of the current step, [PA eq. 20] [PA eq. 21] [PA eq. 22] [PA eq. 23] [PA eq. 24] [PA eq. 25] [PA eq. 26] [PA eq. 27] [PA eq. 28] [PA eq. 29] [PA eq. 30]
+// and [PA eq. 34], and the gait parameters in force.
 #include <cstdint>
 
 #include "pivot/controller/gait_parameters.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Exact transfer of angular momentum and COM at impact (Sec. III-B, eqs. 12-18), in the old
+// Exact transfer of angular momentum and COM at impact (Sec. III-B, [PA eq. 12] [PA eq. 13] [PA eq. 14] [PA eq. 15] [PA eq. 16] [PA eq. 17] [PA eq. 18]), in the old
 // stance frame (before relabeling/mirroring to the new one).
 #include <Eigen/Dense>
 
@@ -10,13 +10,13 @@ struct MomentumTransfer {
   Eigen::Vector3d rc_plus;  // COM relative to the new pivot [m]
 };
 
-// Eqs. (13)-(14): L+ = L- - r_s- x m v_c-, r_c+ = r_c- - r_s-.
+// [PA eq. 13] [PA eq. 14]: L+ = L- - r_s- x m v_c-, r_c+ = r_c- - r_s-.
 inline MomentumTransfer momentum_transfer(const Eigen::Vector3d& L_minus, const Eigen::Vector3d& rc_minus,
                                           const Eigen::Vector3d& vc_minus, const Eigen::Vector3d& rs_minus, double m) {
   return {L_minus - rs_minus.cross(m * vc_minus), rc_minus - rs_minus};
 }
 
-// Planar forms on flat ground (z_s- = 0): eqs. (15)-(16) sagittal, (17)-(18) lateral.
+// Planar forms on flat ground (z_s- = 0): [PA eq. 15] [PA eq. 16] sagittal, [PA eq. 17] [PA eq. 18] lateral.
 inline double xc_plus(double xc_minus, double xs_minus) { return xc_minus - xs_minus; }                    // (15)
 inline double Ly_plus(double Ly_minus, double xs_minus, double zc_dot_minus, double m) {                 // (16)
   return Ly_minus + m * xs_minus * zc_dot_minus;

@@ -1,11 +1,11 @@
 #pragma once
-// Model Predictive Control of Sec. IV-E, eqs. (32)-(33): after feedback linearization (31) the
+// Model Predictive Control of Sec. IV-E, [PA eq. 32] [PA eq. 33]: after feedback linearization [PA eq. 31] the
 // outputs are decoupled double integrators eta_i = (y_i, y_i_dot),
 //   eta_{k+1} = F eta_k + G mu_k,  F = [1 dT; 0 1],  G = [0; dT]                       (32)
 // and the QP
 //   min sum_{k=1..N} eta_k' P_eps eta_k + sum_{k=0..N-1} mu_k' R mu_k                  (33)
 //   s.t. |A_0 mu_k + b_0| <= u_max  (torques, A_0 = LgLf^-1, b_0 = -LgLf^-1 Lf2)
-//        y_dot_zc(N) = z_c_dot target of eq. (23), softened by a heavily weighted slack,
+//        y_dot_zc(N) = z_c_dot target of [PA eq. 23], softened by a heavily weighted slack,
 // extended (like the torque bounds, with the current state's matrices at every k) by the
 // contact conditions of the point foot: the ground reaction f = F_mu mu + f_0 must push
 // (f_z >= fz_min) and stay inside the friction pyramid |f_x|, |f_y| <= friction/sqrt(2) f_z.
@@ -25,11 +25,11 @@
 namespace pivot {
 
 struct MpcConfig {
-  double dt = 0.02;            // Delta T of eq. (32) [s]
+  double dt = 0.02;            // Delta T of [PA eq. 32] [s]
   double epsilon = 100;        // I_eps = diag(eps, 1)
   double r = 0.001;            // R = r I
   int max_horizon = 40;        // cap on N = ceil(T / dT)
-  double slack_weight = 1e8;   // weight of the softened equality (23)
+  double slack_weight = 1e8;   // weight of the softened equality [PA eq. 23]
   int ipopt_max_iter = 50;
   double bound_tolerance = 1e-6;  // |u| may exceed u_max by this before Ipopt is called [N m]
   // Where the inequalities apply: at every k with A_0, b_0 (the paper; coupled QP by Ipopt), or
@@ -49,7 +49,7 @@ struct MpcProblem {
   int horizon = 1;                         // N
   double last_step = 0;                    // length of the last interval (<= dT; 0: dT), so the
                                            // horizon ends exactly at the predicted impact T
-  int equality_output = 3;                 // the z_c output carries (23); -1: none
+  int equality_output = 3;                 // the z_c output carries [PA eq. 23]; -1: none
   double equality_target = 0;              // y_dot of that output at k = N
   Eigen::Matrix<double, 6, 6> A0 = Eigen::Matrix<double, 6, 6>::Identity();
   Eigen::Matrix<double, 6, 1> b0 = Eigen::Matrix<double, 6, 1>::Zero();

@@ -1,11 +1,11 @@
 #pragma once
-// The outputs of eq. (19) and their Lie derivatives along the stance dynamics M qdd + h = B u:
+// The outputs of [PA eq. 19] and their Lie derivatives along the stance dynamics M qdd + h = B u:
 //   y = [x_s - x_s^d(x_c), y_s - y_s^d(x_c), z_s - z_s^d(x_c), z_c - z_c^d(x_c), q1+q5, q2+q3+q4]
 //   y_ddot = L_f^2 y + L_g L_f y u.
 // Two forms (docs/controller.md):
 // * frozen: the trajectory coefficients k of the plan are held for the tick (what a planner
 //   process publishes); y depends on q only;
-// * exact: k = k(x_c, y_c, L_x, L_y) is differentiated too, with dL/dt from eq. (2); the
+// * exact: k = k(x_c, y_c, L_x, L_y) is differentiated too, with dL/dt from [PA eq. 2]; the
 //   planner's gradient and Hessian come from nested automatic differentiation.
 // Both are exact derivatives: J from the chain Jacobians, J-dot qd from the chain's
 // velocity-product accelerations (no finite differences).
@@ -34,7 +34,7 @@ OutputDynamics output_dynamics(const BipedModel& model, const GaitPlan& plan, co
 OutputDynamics output_dynamics_exact(const BipedModel& model, const GaitParameters& gait, const StepStart& start,
                                      const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
 
-// Eq. (31): u = (L_g L_f y)^-1 (-L_f^2 y + mu).
+// [PA eq. 31]: u = (L_g L_f y)^-1 (-L_f^2 y + mu).
 Eigen::Matrix<double, kNumActuated, 1> feedback_linearization(const OutputDynamics& o, const OutputVector& mu);
 
 }  // namespace pivot

@@ -1,6 +1,6 @@
 #pragma once
-// The mechanics-based walking controller (Sec. IV): gait planner -> outputs (19) ->
-// MPC (32)-(33) -> feedback linearization (31). One implementation, wired either in one process
+// The mechanics-based walking controller (Sec. IV): gait planner -> outputs [PA eq. 19] ->
+// MPC [PA eq. 32] [PA eq. 33] -> feedback linearization [PA eq. 31]. One implementation, wired either in one process
 // (pivot_sim, Poincare analysis) or across the planner and MPC services.
 #include "pivot/controller/gait_planner.hpp"
 #include "pivot/controller/mpc.hpp"

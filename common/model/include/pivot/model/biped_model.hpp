@@ -97,7 +97,7 @@ class BipedModel {
     const std::size_t l = kLinkJoint[kSwingTibia];
     return chain_bias_acceleration<S>(pinned_, p, qd).point(p, l, chain_point(p, l, swing_foot_local()));
   }
-  // Angular momentum about the stance pivot, eq. (1): L = r_c x m v_c + H.
+  // Angular momentum about the stance pivot, [PA eq. 1]: L = r_c x m v_c + H.
   template <class S> Vec3<S> angular_momentum(const VecX<S>& q, const VecX<S>& qd) const {
     const auto p = pose(q);
     const auto v = chain_velocity<S>(pinned_, p, qd);
@@ -109,11 +109,11 @@ class BipedModel {
     }
     return L;
   }
-  // Torso outputs of eq. (19): theta_x = q1 + q5, theta_y = q2 + q3 + q4.
+  // Torso outputs of [PA eq. 19]: theta_x = q1 + q5, theta_y = q2 + q3 + q4.
   template <class S> static S theta_x(const VecX<S>& q) { return q(0) + q(4); }
   template <class S> static S theta_y(const VecX<S>& q) { return q(1) + q(2) + q(3); }
 
-  // M(q) qdd + h(q, qd) = B u, the stance foot pinned (eqs. 2-3 in joint space).
+  // M(q) qdd + h(q, qd) = B u, the stance foot pinned ([PA eq. 2] [PA eq. 3] in joint space).
   template <class S> MatX<S> mass_matrix(const VecX<S>& q) const {
     return chain_mass_matrix<S>(pinned_, pose(q));
   }

@@ -1,5 +1,5 @@
 #pragma once
-// Impact map of eq. (4) and the coordinate relabeling at stance switch (Sec. II-C).
+// Impact map of [PA eq. 4] and the coordinate relabeling at stance switch (Sec. II-C).
 // The impact is perfectly inelastic and instantaneous: at the swing foot an impulsive force
 // (3 components) and an impulsive moment about the axis that the new stance frame's pivot
 // blocks (no yaw) bring the foot to rest; the old stance foot leaves the ground. Solved on the
@@ -19,7 +19,7 @@ struct ImpactResult {
 // Impact at the swing foot from the pre-impact state (q-, qd-) in `frame`.
 ImpactResult impact(const BipedModel& model, const StanceFrame& frame, const Eigen::VectorXd& q_minus,
                     const Eigen::VectorXd& qd_minus);
-// Delta(q-) of eq. (4): qd+ = Delta(q-) qd- (the map is linear in qd-).
+// Delta(q-) of [PA eq. 4]: qd+ = Delta(q-) qd- (the map is linear in qd-).
 Eigen::MatrixXd impact_matrix(const BipedModel& model, const StanceFrame& frame, const Eigen::VectorXd& q_minus);
 
 // Relabeling: the same configuration and motion expressed in the frame at the swing foot.

@@ -1,6 +1,6 @@
 #pragma once
 // What the simulation knows and a real robot does not (the IDL GroundTruth without DDS;
-// converted by pivot/dds/convert.hpp): exact state, bodies, COM, angular momentum (eq. 1)
+// converted by pivot/dds/convert.hpp): exact state, bodies, COM, angular momentum ([PA eq. 1])
 // and contact force of a plant, for monitors, tests and plots.
 #include <cstdint>
 #include <string>

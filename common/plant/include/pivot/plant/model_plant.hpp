@@ -1,6 +1,6 @@
 #pragma once
 // The paper's hybrid model as a plant (issue 5): the stance dynamics M qdd + h = B u of the
-// common model integrated with fixed-step RK4, and the analytic impact map Delta (eq. 4) with
+// common model integrated with fixed-step RK4, and the analytic impact map Delta ([PA eq. 4]) with
 // relabeling at the instant the swing foot reaches the ground. Same interface and sensors as
 // OdePlant, so the stack runs on either unchanged.
 #include "pivot/plant/plant.hpp"
