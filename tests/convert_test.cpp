@@ -114,3 +114,30 @@ TEST(Convert, GaitReferenceRoundTripAndProblems) {
   bad.time_to_impact = 7;
   EXPECT_TRUE(gait_reference_problem(bad));
 }
+
+TEST(Convert, MpcDiagnosticsFromASolution) {
+  MpcSolution s;
+  s.status = MpcStatus::FirstStepQp;
+  s.solve_time_us = 12.5;
+  s.iterations = 17;
+  s.horizon = 11;
+  s.slack = -2e-7;
+  s.active_bounds = 0b100101;
+  s.cost = 3.25;
+  s.mu0 << 1, 2, 3, 4, 5, 6;
+  const pivot_msg_MpcDiagnostics d = to_msg(s, 99, 123);
+  EXPECT_EQ(d.status, pivot_msg_SOLVE_FIRST_STEP_QP);
+  EXPECT_EQ(d.sensor_seq, 99u);
+  EXPECT_EQ(d.stamp_ns, 123);
+  EXPECT_EQ(d.iterations, 17u);
+  EXPECT_EQ(d.horizon, 11u);
+  EXPECT_EQ(d.slack, 2e-7);
+  EXPECT_EQ(d.active_bounds, 0b100101u);
+  EXPECT_EQ(d.cost, 3.25);
+  EXPECT_EQ(d.mu[5], 6);
+  for (const auto st : {MpcStatus::ClosedForm, MpcStatus::IpoptOptimal, MpcStatus::IpoptAcceptable, MpcStatus::Fallback}) {
+    s.status = st;
+    EXPECT_EQ(std::string(mpc_status_name(st)).empty(), false);
+    EXPECT_NE(to_msg(s, 0, 0).status, pivot_msg_SOLVE_FIRST_STEP_QP);
+  }
+}

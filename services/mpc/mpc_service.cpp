@@ -146,18 +146,7 @@ int main(int argc, char** argv) {
       const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{});
       send(s.sensor_seq, s.stance, &c, "");
       if (c.solved) {
-        pivot_msg_MpcDiagnostics d{};
-        d.sensor_seq = s.sensor_seq;
-        d.stamp_ns = dds::wall_ns();
-        d.status = static_cast<pivot_msg_SolveStatus>(static_cast<int>(c.mpc.status));
-        d.solve_time_us = c.mpc.solve_time_us;
-        d.iterations = c.mpc.iterations;
-        d.horizon = c.mpc.horizon;
-        d.slack = std::abs(c.mpc.slack);
-        d.active_bounds = c.mpc.active_bounds;
-        d.cost = c.mpc.cost;
-        for (int i = 0; i < 6; ++i) d.mu[i] = c.mpc.mu0(i);
-        diags.write(d);
+        diags.write(dds::to_msg(c.mpc, s.sensor_seq, dds::wall_ns()));
       }
       ++counters.loops;
     }

@@ -189,19 +189,13 @@ class PlantService {
   }
 
   void heartbeat() {
-    const auto now = Clock::now();
-    if (now - last_writer_check_ >= std::chrono::milliseconds(100)) {  // a second writer of equal strength: reported
-      last_writer_check_ = now;
-      const auto writers = dds::matched_writers(r_command_.get());
-      counters_.input_writers = static_cast<std::uint32_t>(writers.size());
-      const bool conflict = dds::ambiguous_owner(writers);
-      if (conflict && !writer_conflict_)
-        report("writers", std::to_string(writers.size()) + " JointCommand writers, two of them with the same ownership strength: "
-                          "the owner is arbitrary (a second controller on the command topic?)");
-      if (!conflict && writer_conflict_) log::info("JointCommand writer conflict resolved: ", writers.size(), " writer(s)");
-      writer_conflict_ = conflict;
-    }
-    const bool degraded = plant_.fallen() || arbiter_.in_fallback() || writer_conflict_;
+    const auto change = writers_.check(r_command_.get());  // a second writer of equal strength: reported
+    counters_.input_writers = writers_.writers();
+    if (change == dds::WriterConflictWatch::Change::Began)
+      report("writers", std::to_string(writers_.writers()) + " JointCommand writers, two of them with the same ownership strength: "
+                        "the owner is arbitrary (a second controller on the command topic?)");
+    if (change == dds::WriterConflictWatch::Change::Ended) log::info("JointCommand writer conflict resolved: ", writers_.writers(), " writer(s)");
+    const bool degraded = plant_.fallen() || arbiter_.in_fallback() || writers_.conflict();
     status_.tick(degraded ? pivot_msg_STATE_DEGRADED : pivot_msg_STATE_RUNNING, counters());
   }
 
@@ -227,8 +221,8 @@ class PlantService {
   dds::ServiceCounters counters_;
   log::Throttle throttle_;
   std::uint64_t seq_ = 0, stance_first_seq_ = 0, unanswered_ = 0, flooded_ = 0;
-  Clock::time_point last_writer_check_{};
-  bool writer_conflict_ = false, fall_reported_ = false;
+  dds::WriterConflictWatch writers_;
+  bool fall_reported_ = false;
 };
 
 }  // namespace

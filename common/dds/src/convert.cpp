@@ -281,4 +281,25 @@ pivot_msg_SimControl to_msg(const SimControlSample& c) {
   return m;
 }
 
+pivot_msg_MpcDiagnostics to_msg(const MpcSolution& s, std::uint64_t sensor_seq, std::int64_t stamp_ns) {
+  pivot_msg_MpcDiagnostics d{};
+  d.sensor_seq = sensor_seq;
+  d.stamp_ns = stamp_ns;
+  switch (s.status) {  // by name: the two enumerations need not keep the same order
+    case MpcStatus::ClosedForm: d.status = pivot_msg_SOLVE_CLOSED_FORM; break;
+    case MpcStatus::IpoptOptimal: d.status = pivot_msg_SOLVE_IPOPT_OPTIMAL; break;
+    case MpcStatus::IpoptAcceptable: d.status = pivot_msg_SOLVE_IPOPT_ACCEPTABLE; break;
+    case MpcStatus::Fallback: d.status = pivot_msg_SOLVE_FAILED_FALLBACK; break;
+    case MpcStatus::FirstStepQp: d.status = pivot_msg_SOLVE_FIRST_STEP_QP; break;
+  }
+  d.solve_time_us = s.solve_time_us;
+  d.iterations = static_cast<std::uint32_t>(s.iterations);
+  d.horizon = static_cast<std::uint32_t>(s.horizon);
+  d.slack = std::abs(s.slack);
+  d.active_bounds = s.active_bounds;
+  d.cost = s.cost;
+  for (int i = 0; i < kNumActuated; ++i) d.mu[i] = s.mu0(i);
+  return d;
+}
+
 }  // namespace pivot::dds

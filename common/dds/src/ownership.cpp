@@ -56,4 +56,16 @@ bool ambiguous_owner(const std::vector<WriterInfo>& writers) {
   return at_top > 1;
 }
 
+WriterConflictWatch::Change WriterConflictWatch::check(dds_entity_t reader) {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_ < period_) return Change::None;
+  last_ = now;
+  const auto w = matched_writers(reader);
+  writers_ = static_cast<std::uint32_t>(w.size());
+  const bool conflict = ambiguous_owner(w);
+  const Change c = conflict == conflict_ ? Change::None : conflict ? Change::Began : Change::Ended;
+  conflict_ = conflict;
+  return c;
+}
+
 }  // namespace pivot::dds

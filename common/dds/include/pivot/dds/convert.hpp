@@ -9,10 +9,12 @@
 #include "GaitReference.h"
 #include "GroundTruth.h"
 #include "JointCommand.h"
+#include "MpcDiagnostics.h"
 #include "RobotState.h"
 #include "SensorState.h"
 #include "SimControl.h"
 #include "pivot/controller/gait_reference.hpp"
+#include "pivot/controller/mpc.hpp"
 #include "pivot/model/joint_command.hpp"
 #include "pivot/model/robot_state.hpp"
 #include "pivot/model/sensor_sample.hpp"
@@ -49,6 +51,9 @@ std::optional<std::string> gait_reference_problem(const pivot_msg_GaitReference&
 
 // GroundTruthSample -> GroundTruth (written by the plant only; readers use the message).
 pivot_msg_GroundTruth to_msg(const GroundTruthSample& g);
+
+// MpcSolution -> MpcDiagnostics of the solve for `sensor_seq` (written by the MPC only).
+pivot_msg_MpcDiagnostics to_msg(const MpcSolution& s, std::uint64_t sensor_seq, std::int64_t stamp_ns);
 
 // SimControl <-> SimControlSample (unknown commands and clock modes stay visible as such).
 SimControlSample from_msg(const pivot_msg_SimControl& m);

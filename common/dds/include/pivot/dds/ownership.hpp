@@ -27,4 +27,21 @@ std::vector<std::int32_t> writer_strengths(const Participant& p, const std::stri
 // by GUID order alone, which is never what an operator meant.
 bool ambiguous_owner(const std::vector<WriterInfo>& writers);
 
+// Watches the writers a reader matches, at most every `period`: how many, and whether two of
+// them share the highest strength (a second controller on the command topic?).
+class WriterConflictWatch {
+ public:
+  explicit WriterConflictWatch(std::chrono::milliseconds period = std::chrono::milliseconds(100)) : period_(period) {}
+  enum class Change { None, Began, Ended };
+  Change check(dds_entity_t reader);
+  bool conflict() const { return conflict_; }
+  std::uint32_t writers() const { return writers_; }
+
+ private:
+  std::chrono::milliseconds period_;
+  std::chrono::steady_clock::time_point last_{};
+  bool conflict_ = false;
+  std::uint32_t writers_ = 0;
+};
+
 }  // namespace pivot::dds
