@@ -3,8 +3,12 @@
 // counted in ServiceStatus.rejected and logged, and the service keeps running; a second
 // JointCommand writer of equal ownership strength is reported by the plant.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -351,8 +355,8 @@ double sensor_rate(dds::Reader<pivot_msg_SensorState>& r, std::chrono::milliseco
   return any ? (last - first) / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() : 0;
 }
 
-// 100,000 SimControl and 100,000 GaitParametersCommand samples within about a second, from
-// writers that never block (reliable, keep-last-1: what an attacker or a runaway script
+// A flood of SimControl and GaitParametersCommand samples (at least 100,000 of each, for 3 s,
+// as fast as one thread writes them: ~75,000/s of each here), from writers that never block (reliable, keep-last-1: what an attacker or a runaway script
 // would use): the plant keeps its tick rate, the command queues stay bounded (reader
 // resource limits, at most 8 SimControl per tick) and every refused sample is counted.
 TEST(Faults, FloodOfCommandsLeavesTheTickRateAndIsCounted) {
@@ -377,21 +381,34 @@ TEST(Faults, FloodOfCommandsLeavesTheTickRateAndIsCounted) {
   for (int i = 0; i < 3; ++i) ref.push_back(sensor_rate(sensors, 1000ms));
   std::sort(ref.begin(), ref.end());
   const double before = ref[1];
-  constexpr int kFlood = 100000;
+  // The flood goes on while the rate is measured: three 1 s windows (median), at least
+  // 100,000 samples of each topic, as fast as one thread can write them.
+  constexpr long kFlood = 100000;
+  std::atomic<bool> stop{false};
+  std::atomic<long> written{0};
   const auto t0 = std::chrono::steady_clock::now();
-  std::thread flood([&] {  // one thread: the flooder itself must not take both cores of a 2-core machine
+  // One thread at the lowest CPU priority: the flooder stands for a sender on another host
+  // and must not take the plant's core on a 2-core machine (what is measured is what the
+  // plant does with the samples, not how the test harness competes for CPU).
+  std::thread flood([&] {
+    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
     pivot_msg_GaitParameters g{};  // all zero: z0 = 0 is invalid, refused by the planner
     pivot_msg_SimControl k{};
     k.command = pivot_msg_SIM_PUSH;  // with a non-finite force: refused by the plant
     k.push_force = {kNaN, 0, 0};
     k.push_duration = 0.1;
-    for (int i = 0; i < kFlood; ++i) {
+    for (long i = 0; !stop || i < kFlood; ++i) {
       k.seq = static_cast<std::uint64_t>(i);
       wk.write(k);
       wp.write(g);
+      written = i + 1;
     }
   });
-  const double during = sensor_rate(sensors, 1000ms);
+  std::vector<double> dur;
+  for (int i = 0; i < 3; ++i) dur.push_back(sensor_rate(sensors, 1000ms));
+  std::sort(dur.begin(), dur.end());
+  const double during = dur[1];
+  stop = true;
   flood.join();
   const double flood_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::this_thread::sleep_for(1s);  // what was queued is drained and counted
@@ -400,9 +417,9 @@ TEST(Faults, FloodOfCommandsLeavesTheTickRateAndIsCounted) {
   ASSERT_TRUE(status.wait_for("planner", [](const auto& st) { return st.rejected > 0; }, 3s)) << planner.log();
   const auto& ps = status.latest["plant"];
   const auto& qs = status.latest["planner"];
-  std::printf("[ measured ] %d SimControl + %d GaitParametersCommand written in %.2f s; plant SensorState rate %.1f Hz before, "
+  std::printf("[ measured ] %ld SimControl + %ld GaitParametersCommand written in %.2f s; plant SensorState rate %.1f Hz before, "
               "%.1f Hz during (%.1f %%); plant refused %llu (read %llu), planner refused %llu (read %llu)\n",
-              kFlood, kFlood, flood_s, before, during, 100 * (during - before) / before, static_cast<unsigned long long>(ps.rejected),
+              written.load(), written.load(), flood_s, before, during, 100 * (during - before) / before, static_cast<unsigned long long>(ps.rejected),
               static_cast<unsigned long long>(ps.messages_in), static_cast<unsigned long long>(qs.rejected),
               static_cast<unsigned long long>(qs.messages_in));
   EXPECT_GT(during, 0.95 * before) << "the flood slowed the plant's loop";

@@ -24,7 +24,7 @@ for t in cdr:fuzz_cdr_decode idl:fuzz_idl_text mcap:fuzz_mcap_reader; do
     -artifact_prefix="$OUT/artifacts/$bin-" "$work" > "$log" 2>&1
   rc=$?
   set -e
-  runs=$(grep -Eo 'Done [0-9]+ runs' "$log" | grep -Eo '[0-9]+' || echo 0)
+  runs=$(grep -Eo 'Done [0-9]+ runs' "$log" | grep -Eo '[0-9]+' || grep -Eo '^#[0-9]+' "$log" | tail -1 | tr -d '#' || echo 0)
   cov=$(grep -Eo 'cov: [0-9]+' "$log" | tail -1 | grep -Eo '[0-9]+' || echo 0)
   if [ $rc -ne 0 ]; then
     echo "FAIL: $bin (exit $rc) after $runs runs; see $log"

@@ -222,6 +222,9 @@ TEST(TapMcap, HostileFilesGiveAClearErrorQuickly) {
   // A chunk claiming a huge uncompressed size.
   const std::string bomb = le64(0) + le64(0) + le64(1ull << 40) + std::string(4, '\0') + std::string("\4\0\0\0zstd", 8) + le64(0);
   EXPECT_THROW(mcap::read_bytes(mcap_bytes({{0x06, bomb}}), {}), mcap::Error);
+  // Records with an empty body (found by fuzz_mcap_reader: memcpy to a null buffer, UB).
+  EXPECT_THROW(mcap::read_bytes(mcap_bytes({{0x03, std::string()}}), {}), mcap::Error);
+  EXPECT_NO_THROW(mcap::read_bytes(mcap_bytes({{0x01, std::string()}}), {}));  // an empty Header is skipped
   // Not an MCAP file at all.
   EXPECT_THROW(mcap::read_bytes(std::vector<std::uint8_t>{1, 2, 3}, {}), mcap::Error);
 }

@@ -84,6 +84,7 @@ class FileSource : public Source {
   }
   std::uint64_t left() const override { return size_ - pos_; }
   void read(std::uint8_t* dst, std::size_t n) override {
+    if (n == 0) return;
     in_.read(reinterpret_cast<char*>(dst), static_cast<std::streamsize>(n));
     if (static_cast<std::size_t>(in_.gcount()) != n) throw Error("read error");
     pos_ += n;
@@ -103,6 +104,7 @@ class BufferSource : public Source {
   explicit BufferSource(std::span<const std::uint8_t> b) : b_(b) {}
   std::uint64_t left() const override { return b_.size() - pos_; }
   void read(std::uint8_t* dst, std::size_t n) override {
+    if (n == 0) return;  // dst may be null (an empty record body): memcpy must not see it
     std::memcpy(dst, b_.data() + pos_, n);
     pos_ += n;
   }
