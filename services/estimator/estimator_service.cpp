@@ -8,57 +8,18 @@
 #include "pivot/dds/delay_line.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
-#include "pivot/estimator/state_estimator.hpp"
+#include "pivot/estimator/estimator_config.hpp"
 #include "pivot/log.hpp"
 
 using namespace pivot;
 
-namespace {
-
-EstimatorConfig load_estimator(const YamlReader& r) {
-  r.only_keys({"service", "robot", "estimator", "fault_injection"});
-  EstimatorConfig c;
-  if (r.has("estimator")) {
-    const YamlReader e = r.child("estimator");
-    e.only_keys({"contact_force_on", "velocity_cutoff_hz", "sample_rate_hz", "encoder_resolution", "encoder_velocity_std",
-                 "imu_angle_std", "gyro_std"});
-    c.contact_force_on = e.number("contact_force_on", c.contact_force_on);
-    c.velocity_cutoff_hz = e.number("velocity_cutoff_hz", c.velocity_cutoff_hz);
-    c.sample_rate_hz = e.number("sample_rate_hz", c.sample_rate_hz);
-    c.encoder_resolution = e.number("encoder_resolution", c.encoder_resolution);
-    c.encoder_velocity_std = e.number("encoder_velocity_std", c.encoder_velocity_std);
-    c.imu_angle_std = e.number("imu_angle_std", c.imu_angle_std);
-    c.gyro_std = e.number("gyro_std", c.gyro_std);
-  }
-  try {
-    c.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(r.origin() + ": " + e.what());
-  }
-  return c;
-}
-
-// Off unless the config asks for it: tests delay a fraction of the RobotState samples.
-dds::DelayInjection load_fault_injection(const YamlReader& r) {
-  dds::DelayInjection d;
-  if (!r.has("fault_injection")) return d;
-  const YamlReader f = r.child("fault_injection");
-  f.only_keys({"delay_fraction", "delay_s", "seed"});
-  d.fraction = f.number("delay_fraction", 0.0);
-  d.delay_s = f.number("delay_s", 0.0);
-  d.seed = static_cast<unsigned>(f.number("seed", 1));
-  if (!(d.fraction >= 0 && d.fraction <= 1)) f.fail("delay_fraction", "must be in [0, 1]");
-  if (!(d.delay_s >= 0 && d.delay_s <= 1)) f.fail("delay_s", "must be in [0, 1] s");
-  return d;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const dds::ServiceSpec spec{"estimator", "estimator.yaml", "SensorState -> RobotState: the paper's state from sensors only.", {}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
     const YamlReader cfg = YamlReader::from_file(args.config);
-    const EstimatorConfig ec = load_estimator(cfg);
+    cfg.only_keys({"service", "robot", "estimator", "fault_injection"});
+    const EstimatorConfig ec = cfg.has("estimator") ? load_estimator_config(cfg.child("estimator")) : EstimatorConfig{};
     const ServiceSection service = load_service_section(cfg, "estimator");
     const int domain = dds::domain_from_env(args.domain.value_or(service.domain));
     const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
@@ -67,7 +28,8 @@ int main(int argc, char** argv) {
     dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
     dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(16));
     dds::Writer<pivot_msg_RobotState> writer(p, t_state, dds::qos::stream());
-    const dds::DelayInjection delay = load_fault_injection(cfg);
+    // Off unless the config asks for it: tests delay a fraction of the RobotState samples.
+    const dds::DelayInjection delay = cfg.has("fault_injection") ? dds::load_delay_injection(cfg.child("fault_injection")) : dds::DelayInjection{};
     dds::DelayLine<pivot_msg_RobotState> states(writer, delay);
     if (delay.active())
       log::warn("fault injection: ", delay.fraction * 100, " % of the RobotState samples delayed by ", delay.delay_s * 1e3, " ms");

@@ -9,7 +9,7 @@
 #include "JointCommand.h"
 #include "MpcDiagnostics.h"
 #include "RobotState.h"
-#include "pivot/config/load.hpp"
+#include "pivot/config/mpc_service_config.hpp"
 #include "pivot/controller/state_reference_join.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/ownership.hpp"
@@ -25,24 +25,13 @@ using Clock = std::chrono::steady_clock;
 int main(int argc, char** argv) {
   const dds::ServiceSpec spec{"mpc", "mpc.yaml", "RobotState + GaitReference -> JointCommand (+ MpcDiagnostics).", {}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
-    const YamlReader cfg = YamlReader::from_file(args.config);
-    cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain", "async_qp", "ownership_strength",
-                   "liveliness_lease_s", "standby_below_live_writer"});
-    const ServiceSection service = load_service_section(cfg, "mpc");
-    int domain = service.domain;
-    const double status_period = service.status_period_s;
-    const std::string name = service.name;
-    const double reference_timeout = cfg.number("reference_timeout_s", 0.5);
-    const double damping_gain = cfg.number("damping_gain", 10.0);
-    if (reference_timeout <= 0) cfg.fail("reference_timeout_s", "must be > 0");
-    std::int32_t strength = static_cast<std::int32_t>(cfg.number("ownership_strength", 10));
-    const double lease = cfg.number("liveliness_lease_s", 0.02);
-    const bool standby_below = cfg.boolean("standby_below_live_writer", true);
-    if (!(lease > 0 && lease <= 10)) cfg.fail("liveliness_lease_s", "must be in (0, 10] s");
-    domain = dds::domain_from_env(args.domain.value_or(domain));
-    const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
-    ControllerConfig cc = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));
-    cc.async_qp = cfg.boolean("async_qp", cc.async_qp);
+    const MpcServiceConfig cfg = load_mpc_service_config(args.config);
+    const int domain = dds::domain_from_env(args.domain.value_or(cfg.service.domain));
+    const std::string& name = cfg.service.name;
+    const double reference_timeout = cfg.reference_timeout_s, damping_gain = cfg.damping_gain, lease = cfg.liveliness_lease_s;
+    std::int32_t strength = cfg.ownership_strength;
+    const BipedModel model(load_robot_parameters(cfg.robot));
+    const ControllerConfig& cc = cfg.controller;
     if (cc.async_qp) log::info("asynchronous QP: closed form at once, Ipopt in a worker thread when a bound binds");
     if (cc.exact_lie_derivatives) log::warn("controller.yaml asks for exact Lie derivatives; the service uses the planner's published (frozen) coefficients");
     MpcStage mpc(model, cc);
@@ -56,7 +45,7 @@ int main(int argc, char** argv) {
     // Hot standby (EXCLUSIVE ownership, docs/architecture.md): an MPC that finds a live
     // JointCommand writer takes a strength below all of them, so a restarted primary comes
     // back as the standby instead of grabbing the robot from the instance now driving it.
-    if (standby_below) {
+    if (cfg.standby_below_live_writer) {
       const auto others = dds::writer_strengths(p, "JointCommand", std::chrono::milliseconds(400));
       if (!others.empty()) {
         const std::int32_t lowest = *std::min_element(others.begin(), others.end());
@@ -71,7 +60,7 @@ int main(int argc, char** argv) {
     dds::WaitSet inputs(p);
     inputs.attach(states);
     inputs.attach(refs);
-    dds::StatusPublisher status(p, name, status_period);
+    dds::StatusPublisher status(p, name, cfg.service.status_period_s);
     dds::ServiceCounters counters;
     // Pairs each RobotState with the GaitReference of the same sensor sample (the decision
     // and its cases: pivot/controller/state_reference_join.hpp).

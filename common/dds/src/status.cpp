@@ -1,5 +1,7 @@
 #include "pivot/dds/status.hpp"
 
+#include "pivot/dds/delay_line.hpp"
+
 #include <unistd.h>
 
 namespace pivot::dds {
@@ -34,6 +36,17 @@ void StatusPublisher::tick(pivot_msg_ServiceState state, const ServiceCounters& 
   writer_.write(s);
   last_ = now;
   last_loops_ = c.loops;
+}
+
+DelayInjection load_delay_injection(const YamlReader& f) {
+  f.only_keys({"delay_fraction", "delay_s", "seed"});
+  DelayInjection d;
+  d.fraction = f.number("delay_fraction", 0.0);
+  d.delay_s = f.number("delay_s", 0.0);
+  d.seed = static_cast<unsigned>(f.number("seed", 1));
+  if (!(d.fraction >= 0 && d.fraction <= 1)) f.fail("delay_fraction", "must be in [0, 1]");
+  if (!(d.delay_s >= 0 && d.delay_s <= 1)) f.fail("delay_s", "must be in [0, 1] s");
+  return d;
 }
 
 }  // namespace pivot::dds

@@ -7,6 +7,7 @@
 #include <deque>
 #include <random>
 
+#include "pivot/config/yaml_reader.hpp"
 #include "pivot/dds/dds.hpp"
 
 namespace pivot::dds {
@@ -17,6 +18,8 @@ struct DelayInjection {
   unsigned seed = 1;
   bool active() const { return fraction > 0 && delay_s > 0; }
 };
+// The `fault_injection:` section of a service config (delay_fraction, delay_s, seed).
+DelayInjection load_delay_injection(const YamlReader& section);
 
 template <class T> class DelayLine {
  public:

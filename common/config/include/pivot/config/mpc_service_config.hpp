@@ -1,0 +1,25 @@
+#pragma once
+// The MPC service's configuration file (deploy/config/mpc.yaml, mpc_standby.yaml): its
+// command writer (ownership strength, liveliness lease, standby), the reference timeout, the
+// safe damping command and the controller it runs.
+#include <cstdint>
+#include <string>
+
+#include "pivot/config/load.hpp"
+
+namespace pivot {
+
+struct MpcServiceConfig {
+  ServiceSection service{"mpc", 0, 0.5};
+  std::string robot;                   // resolved path
+  ControllerConfig controller;         // async_qp from this file overrides controller.yaml
+  double reference_timeout_s = 0.5;    // a state without its GaitReference this long: damping
+  double damping_gain = 10.0;          // of the safe damping command [N m s/rad]
+  std::int32_t ownership_strength = 10;
+  double liveliness_lease_s = 0.02;
+  bool standby_below_live_writer = true;
+};
+
+MpcServiceConfig load_mpc_service_config(const std::string& path);
+
+}  // namespace pivot

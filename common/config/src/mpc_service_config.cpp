@@ -1,0 +1,25 @@
+#include "pivot/config/mpc_service_config.hpp"
+
+namespace pivot {
+
+MpcServiceConfig load_mpc_service_config(const std::string& path) {
+  const YamlReader cfg = YamlReader::from_file(path);
+  cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain", "async_qp", "ownership_strength",
+                 "liveliness_lease_s", "standby_below_live_writer"});
+  MpcServiceConfig c;
+  c.service = load_service_section(cfg, "mpc");
+  c.reference_timeout_s = cfg.number("reference_timeout_s", c.reference_timeout_s);
+  c.damping_gain = cfg.number("damping_gain", c.damping_gain);
+  if (c.reference_timeout_s <= 0) cfg.fail("reference_timeout_s", "must be > 0");
+  if (c.damping_gain < 0) cfg.fail("damping_gain", "must be >= 0");
+  c.ownership_strength = static_cast<std::int32_t>(cfg.integer("ownership_strength", c.ownership_strength));
+  c.liveliness_lease_s = cfg.number("liveliness_lease_s", c.liveliness_lease_s);
+  c.standby_below_live_writer = cfg.boolean("standby_below_live_writer", c.standby_below_live_writer);
+  if (!(c.liveliness_lease_s > 0 && c.liveliness_lease_s <= 10)) cfg.fail("liveliness_lease_s", "must be in (0, 10] s");
+  c.robot = resolve_config(cfg.text("robot", "robot.yaml"));
+  c.controller = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));
+  c.controller.async_qp = cfg.boolean("async_qp", c.controller.async_qp);
+  return c;
+}
+
+}  // namespace pivot
