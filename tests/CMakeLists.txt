@@ -77,6 +77,8 @@ target_link_libraries(fault_test PRIVATE pivot_test_support pivot_dds)
 target_compile_definitions(fault_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(fault_test pivot_plant pivot_estimator pivot_planner pivot_mpc pivot_monitor)
 pivot_gtest(fault_test "integration;dds;faults" 120)
+# The flood test measures the plant's tick rate: real time (left out of the sanitized runs).
+set_tests_properties(Faults.FloodOfCommandsLeavesTheTickRateAndIsCounted PROPERTIES LABELS "integration;dds;faults;realtime")
 # Faults in a walking stack: hot standby takeover, killed MPC / estimator, lost packets.
 add_test(NAME Faults.KillStandbyAndPacketLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_kill_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 300)
