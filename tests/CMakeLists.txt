@@ -10,7 +10,7 @@ endfunction()
 
 add_library(pivot_test_support INTERFACE)
 target_include_directories(pivot_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pivot_test_support INTERFACE pivot_config GTest::gtest GTest::gtest_main)
+target_link_libraries(pivot_test_support INTERFACE pivot_robot_config pivot_plant_config pivot_controller_config pivot_initial_state_config GTest::gtest GTest::gtest_main)
 
 # Unit tests of the math (no DDS).
 add_executable(model_test model_test.cpp)
@@ -115,3 +115,6 @@ set_tests_properties(Docs.OneEquationTagForm PROPERTIES LABELS "unit" TIMEOUT 60
 # pivot tap record / hz on a walking stack in real time: no sample lost, memory flat.
 add_test(NAME Tap.RecordAWalkWithoutLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tap/record_walk_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Tap.RecordAWalkWithoutLoss PROPERTIES LABELS "integration;dds;tap;realtime" TIMEOUT 240)
+add_executable(plant_stage_test plant_stage_test.cpp)
+target_link_libraries(plant_stage_test PRIVATE pivot_test_support pivot_plant_stage)
+pivot_gtest(plant_stage_test "unit" 120)

@@ -2,7 +2,10 @@
 // Shared fixtures for Pivot's tests: the project's robot, random states, seeded generators.
 #include <random>
 
-#include "pivot/config/load.hpp"
+#include "pivot/model/robot_parameters_config.hpp"
+#include "pivot/plant/plant_config_loader.hpp"
+#include "pivot/controller/controller_config_loader.hpp"
+#include "pivot/initial_state/initial_states_config.hpp"
 #include "pivot/model/body_states.hpp"
 
 namespace pivot::test {

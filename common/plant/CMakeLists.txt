@@ -2,3 +2,9 @@
 add_library(pivot_ode_plant src/plant_config.cpp src/plant.cpp src/ode_plant.cpp src/model_plant.cpp src/command_arbiter.cpp src/ground_truth.cpp src/sim_control.cpp)
 target_include_directories(pivot_ode_plant PUBLIC include)
 target_link_libraries(pivot_ode_plant PUBLIC pivot_model PRIVATE PkgConfig::ODE)
+# plant.yaml (physics section and the plant service's own settings), beside the plant.
+add_library(pivot_plant_config src/plant_config_loader.cpp src/plant_service_config.cpp)
+target_link_libraries(pivot_plant_config PUBLIC pivot_ode_plant pivot_robot_config pivot_yaml)
+# The plant stage without transport (arbiter + SimControl + plant, real time or lockstep).
+add_library(pivot_plant_stage src/plant_stage.cpp)
+target_link_libraries(pivot_plant_stage PUBLIC pivot_plant_config pivot_log)

@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "pivot/config/load.hpp"
+#include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/dds/tick_record.hpp"
 #include "pivot/sim/run_statistics.hpp"
 #include "pivot/tap/cdr_decode.hpp"

@@ -6,7 +6,10 @@
 #include <iostream>
 #include <string>
 
-#include "pivot/config/load.hpp"
+#include "pivot/model/robot_parameters_config.hpp"
+#include "pivot/plant/plant_config_loader.hpp"
+#include "pivot/controller/controller_config_loader.hpp"
+#include "pivot/initial_state/initial_states_config.hpp"
 
 namespace pivot::analysis {
 

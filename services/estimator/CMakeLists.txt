@@ -1,2 +1,2 @@
 add_executable(pivot_estimator estimator_service.cpp)
-target_link_libraries(pivot_estimator PRIVATE pivot_estimator_config pivot_config pivot_dds pivot_dds_convert pivot_log)
+target_link_libraries(pivot_estimator PRIVATE pivot_estimator_config pivot_robot_config pivot_dds pivot_dds_convert pivot_log)

@@ -3,7 +3,8 @@
 
 #include "RobotState.h"
 #include "SensorState.h"
-#include "pivot/config/load.hpp"
+#include "pivot/config/service_section.hpp"
+#include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/delay_line.hpp"
 #include "pivot/dds/service.hpp"

@@ -1,2 +1,2 @@
 add_executable(pivot_monitor pivot_monitor.cpp)
-target_link_libraries(pivot_monitor PRIVATE pivot_walking_sim pivot_config pivot_dds pivot_dds_records pivot_log)
+target_link_libraries(pivot_monitor PRIVATE pivot_walking_sim pivot_controller_config pivot_dds pivot_dds_records pivot_log)

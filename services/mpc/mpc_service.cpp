@@ -9,13 +9,14 @@
 #include "JointCommand.h"
 #include "MpcDiagnostics.h"
 #include "RobotState.h"
-#include "pivot/config/mpc_service_config.hpp"
+#include "pivot/controller/mpc_service_config.hpp"
 #include "pivot/controller/state_reference_join.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/ownership.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/log.hpp"
+#include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/model/joint_map.hpp"
 
 using namespace pivot;

@@ -1,2 +1,2 @@
 add_executable(pivot_planner planner_service.cpp)
-target_link_libraries(pivot_planner PRIVATE pivot_controller pivot_config pivot_dds pivot_dds_convert pivot_log)
+target_link_libraries(pivot_planner PRIVATE pivot_controller pivot_controller_config pivot_dds pivot_dds_convert pivot_log)

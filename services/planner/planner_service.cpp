@@ -6,7 +6,9 @@
 
 #include "GaitReference.h"
 #include "RobotState.h"
-#include "pivot/config/load.hpp"
+#include "pivot/config/service_section.hpp"
+#include "pivot/model/robot_parameters_config.hpp"
+#include "pivot/controller/controller_config_loader.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"

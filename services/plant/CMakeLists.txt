@@ -1,2 +1,2 @@
 add_executable(pivot_plant plant_service.cpp)
-target_link_libraries(pivot_plant PRIVATE pivot_ode_plant pivot_config pivot_dds pivot_dds_convert pivot_log)
+target_link_libraries(pivot_plant PRIVATE pivot_plant_stage pivot_initial_state_config pivot_dds pivot_dds_convert pivot_log)

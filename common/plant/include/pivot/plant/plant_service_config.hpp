@@ -4,7 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "pivot/config/load.hpp"
+#include "pivot/config/service_section.hpp"
+#include "pivot/plant/plant_config.hpp"
 #include "pivot/plant/command_arbiter.hpp"
 #include "pivot/plant/sim_control.hpp"
 

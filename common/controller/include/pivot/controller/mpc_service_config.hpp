@@ -5,7 +5,8 @@
 #include <cstdint>
 #include <string>
 
-#include "pivot/config/load.hpp"
+#include "pivot/config/service_section.hpp"
+#include "pivot/controller/walking_controller.hpp"
 
 namespace pivot {
 

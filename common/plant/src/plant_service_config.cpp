@@ -1,6 +1,9 @@
-#include "pivot/config/plant_service_config.hpp"
+#include "pivot/plant/plant_service_config.hpp"
 
 #include <filesystem>
+
+#include "pivot/model/robot_parameters_config.hpp"
+#include "pivot/plant/plant_config_loader.hpp"
 
 namespace pivot {
 namespace {

@@ -1,4 +1,6 @@
-#include "pivot/config/mpc_service_config.hpp"
+#include "pivot/controller/mpc_service_config.hpp"
+
+#include "pivot/controller/controller_config_loader.hpp"
 
 namespace pivot {
 

@@ -1,0 +1,69 @@
+#include "pivot/controller/controller_config_loader.hpp"
+
+namespace pivot {
+
+GaitParameters load_gait_parameters(const YamlReader& r) {
+  r.only_keys({"z0", "x_star", "yc_d", "Ly_star", "Ly_minus", "Lx_d", "rho", "zs_max", "u_max", "lateral_law", "lateral_gain"});
+  GaitParameters g;
+  g.z0 = r.number("z0", g.z0);
+  g.x_star = r.number("x_star", g.x_star);
+  g.yc_d = r.number("yc_d", g.yc_d);
+  g.Ly_star = r.number("Ly_star", g.Ly_star);
+  g.Ly_minus = r.number("Ly_minus", g.Ly_minus);
+  g.Lx_d = r.number("Lx_d", g.Lx_d);
+  g.rho = r.number("rho", g.rho);
+  g.zs_max = r.number("zs_max", g.zs_max);
+  g.u_max = r.number("u_max", g.u_max);
+  g.lateral_gain = r.number("lateral_gain", g.lateral_gain);
+  const std::string law = r.text("lateral_law", "paper");
+  if (law == "paper") g.lateral_law = LateralLaw::Paper;
+  else if (law == "capture") g.lateral_law = LateralLaw::Capture;
+  else r.fail("lateral_law", "must be 'paper' or 'capture', got '" + law + "'");
+  try {
+    g.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(r.origin() + ": " + e.what());
+  }
+  return g;
+}
+
+ControllerConfig load_controller_config(const YamlReader& r) {
+  r.only_keys({"gait", "mpc", "qp_period_ticks", "contact", "lie_derivatives", "async_qp"});
+  ControllerConfig c;
+  if (r.has("gait")) c.gait = load_gait_parameters(r.child("gait"));
+  if (r.has("mpc")) {
+    const YamlReader m = r.child("mpc");
+    m.only_keys({"dt", "epsilon", "r", "max_horizon", "slack_weight", "ipopt_max_iter", "bounds"});
+    c.mpc.dt = m.number("dt", c.mpc.dt);
+    c.mpc.epsilon = m.number("epsilon", c.mpc.epsilon);
+    c.mpc.r = m.number("r", c.mpc.r);
+    c.mpc.max_horizon = static_cast<int>(m.integer("max_horizon", c.mpc.max_horizon));
+    c.mpc.slack_weight = m.number("slack_weight", c.mpc.slack_weight);
+    c.mpc.ipopt_max_iter = static_cast<int>(m.integer("ipopt_max_iter", c.mpc.ipopt_max_iter));
+    const std::string b = m.text("bounds", c.mpc.bounds_all_steps ? "all_steps" : "first_step");
+    if (b != "all_steps" && b != "first_step") m.fail("bounds", "must be 'all_steps' or 'first_step', got '" + b + "'");
+    c.mpc.bounds_all_steps = b == "all_steps";
+  }
+  c.qp_period_ticks = static_cast<int>(r.integer("qp_period_ticks", c.qp_period_ticks));
+  const std::string lie = r.text("lie_derivatives", "frozen");
+  if (lie != "frozen" && lie != "exact") r.fail("lie_derivatives", "must be 'frozen' or 'exact', got '" + lie + "'");
+  c.exact_lie_derivatives = lie == "exact";
+  c.async_qp = r.boolean("async_qp", c.async_qp);
+  if (r.has("contact")) {
+    const YamlReader k = r.child("contact");
+    k.only_keys({"enabled", "fz_min", "friction"});
+    c.contact_constraints = k.boolean("enabled", c.contact_constraints);
+    c.fz_min = k.number("fz_min", c.fz_min);
+    c.friction = k.number("friction", c.friction);
+  }
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(r.origin() + ": " + e.what());
+  }
+  return c;
+}
+
+ControllerConfig load_controller_config(const std::string& path) { return load_controller_config(YamlReader::from_file(path)); }
+
+}  // namespace pivot

@@ -1,0 +1,92 @@
+#pragma once
+// The plant stage without its transport: a Plant driven by JointCommands through the
+// CommandArbiter and controlled by SimControl, in real time or lockstep. The plant service
+// (services/plant) only moves messages in and out of it. Pure: no DDS, time passed in.
+//
+// Behaviour, case by case (tests/plant_stage_test.cpp):
+//   * sample() is what the service publishes: sensor readings and ground truth with seq().
+//     seq() advances by one at every tick, held or stepped.
+//   * Real time: offer() hands each command to the arbiter; tick() steps the plant with the
+//     arbiter's torque, or, before the first command, holds the state (a new seq, no step).
+//   * Lockstep: answer() steps the plant once with the command answering the current sample
+//     (true: publish the next one); an answer to an older sample is skipped; one to a future
+//     sample refused; an invalid answer steps with damping. unanswered() notes a resend.
+//   * An impact makes the next sample the new stance's first (the arbiter's stance guard).
+//   * A fall is reported once (error and log), until a reset.
+//   * SimControl: at most max_per_tick per cycle (begin_cycle()); the rest of the queue is
+//     refused as a flood. A reset forgets the commands (hold until the next one) and starts a
+//     stance at a new sample, so commands computed before it only damp; control() returns
+//     true: publish that sample.
+//   * Every refusal is counted, becomes the status error and is logged, once per cause per
+//     second (the suppressed ones are counted in the next line).
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "pivot/log_throttle.hpp"
+#include "pivot/plant/command_arbiter.hpp"
+#include "pivot/plant/ground_truth.hpp"
+#include "pivot/plant/plant_service_config.hpp"
+#include "pivot/plant/sim_control.hpp"
+
+namespace pivot {
+
+struct PlantSample {
+  SensorSample sensors;
+  GroundTruthSample truth;  // truth.seq is the sensor sample's sequence number
+};
+
+struct PlantStageCounters {
+  std::uint64_t steps = 0;
+  std::uint64_t rejected = 0;   // commands, SimControl and SimControl floods
+  std::uint64_t fallbacks = 0;  // watchdog and stance-switch ticks
+  std::uint64_t source_switches = 0;
+  std::uint64_t flooded = 0;    // SimControl beyond max_per_tick
+  std::uint64_t unanswered = 0; // lockstep resends
+};
+
+class PlantStage {
+ public:
+  using ErrorSink = std::function<void(const std::string&)>;  // the service's status error
+
+  PlantStage(const PlantServiceConfig& config, const BipedModel& model, InitialStates states, ErrorSink error);
+
+  // Real time.
+  void offer(const JointCommandSample& c, double now);
+  void tick(double now);
+  // Lockstep.
+  bool answer(const JointCommandSample& c, double now);
+  void unanswered();
+  // SimControl.
+  void begin_cycle() { controls_this_cycle_ = 0; }
+  bool control(const SimControlSample& s, double now);
+
+  PlantSample sample();
+  std::uint64_t seq() const { return seq_; }
+  bool paused() const { return control_.paused(); }
+  bool lockstep() const { return lockstep_; }
+  bool degraded() const { return plant_->fallen() || arbiter_.in_fallback(); }
+  PlantStageCounters counters() const;
+  const Plant& plant() const { return *plant_; }
+  const std::string& current_state() const { return control_.current_state(); }
+
+ private:
+  void step(const JointVector& torque, double now);
+  void report(const std::string& kind, const std::string& what, double now);
+  void note(const CommandVerdict& v, const JointCommandSample& c, double now);
+  JointVector joint_velocity() const;
+
+  PlantServiceConfig config_;
+  std::unique_ptr<Plant> plant_;
+  CommandArbiter arbiter_;
+  SimControlHandler control_;
+  ErrorSink error_;
+  log::Throttle throttle_;
+  bool lockstep_;
+  bool fall_reported_ = false;
+  int controls_this_cycle_ = 0;
+  std::uint64_t seq_ = 0, stance_first_seq_ = 0, steps_ = 0, flooded_ = 0, unanswered_ = 0;
+};
+
+}  // namespace pivot

@@ -1,0 +1,40 @@
+#include "pivot/plant/plant_config_loader.hpp"
+
+namespace pivot {
+
+PlantConfig load_plant_config(const YamlReader& r) {
+  r.only_keys({"physics_rate_hz", "impact_substep_s", "friction_coefficient", "lift_height", "scuff_depth",
+               "min_torso_height", "exact_impact_time", "erp", "cfm", "noise"});
+  PlantConfig c;
+  c.physics_rate_hz = r.number("physics_rate_hz", c.physics_rate_hz);
+  c.impact_substep_s = r.number("impact_substep_s", c.impact_substep_s);
+  c.friction_coefficient = r.number("friction_coefficient", c.friction_coefficient);
+  c.lift_height = r.number("lift_height", c.lift_height);
+  c.scuff_depth = r.number("scuff_depth", c.scuff_depth);
+  c.min_torso_height = r.number("min_torso_height", c.min_torso_height);
+  c.exact_impact_time = r.boolean("exact_impact_time", c.exact_impact_time);
+  c.erp = r.number("erp", c.erp);
+  c.cfm = r.number("cfm", c.cfm);
+  if (r.has("noise")) {
+    const YamlReader n = r.child("noise");
+    n.only_keys({"encoder_resolution", "encoder_velocity_std", "gyro_std", "gyro_bias", "accel_std", "accel_bias",
+                 "torque_std", "seed"});
+    SensorNoise& s = c.noise;
+    s.encoder_resolution = n.number("encoder_resolution", 0);
+    s.encoder_velocity_std = n.number("encoder_velocity_std", 0);
+    s.gyro_std = n.number("gyro_std", 0);
+    s.gyro_bias = n.number("gyro_bias", 0);
+    s.accel_std = n.number("accel_std", 0);
+    s.accel_bias = n.number("accel_bias", 0);
+    s.torque_std = n.number("torque_std", 0);
+    s.seed = static_cast<std::uint64_t>(n.integer("seed", 1));
+  }
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(r.origin() + ": " + e.what());
+  }
+  return c;
+}
+
+}  // namespace pivot

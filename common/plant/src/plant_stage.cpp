@@ -1,0 +1,121 @@
+#include "pivot/plant/plant_stage.hpp"
+
+#include "pivot/log.hpp"
+#include "pivot/model/joint_map.hpp"
+
+namespace pivot {
+
+PlantStage::PlantStage(const PlantServiceConfig& config, const BipedModel& model, InitialStates states, ErrorSink error)
+    : config_(config), plant_(make_plant(config.engine, model, config.physics)), arbiter_(config.arbiter),
+      control_(*plant_, std::move(states), config.control), error_(std::move(error)), lockstep_(config.lockstep) {
+  const SimControlResult r = control_.reset(config.initial_state);
+  if (r.rejected) throw std::invalid_argument(r.message);
+  log::info(r.message);
+}
+
+JointVector PlantStage::joint_velocity() const { return joint_readings(plant_->bodies()).velocity; }
+
+void PlantStage::report(const std::string& kind, const std::string& what, double now) {
+  if (error_) error_(what);
+  if (const auto suppressed = throttle_.admit(kind, now))
+    log::warn(what, *suppressed ? log::cat(" (+", *suppressed, " similar since the last report)") : std::string(), " [",
+              counters().rejected, " rejected, ", plant_->clamped_count(), " clamped in total]");
+}
+
+void PlantStage::note(const CommandVerdict& v, const JointCommandSample& c, double now) {
+  if (!v.accepted) report(refusal_name(v.refusal), "rejected JointCommand from '" + c.sender + "': " + v.reason, now);
+  if (v.source_switch) {
+    const std::string what = "command source switched from '" + v.previous_sender + "' to '" + c.sender + "' " +
+                             std::to_string(v.switch_gap_s * 1e3) + " ms after the last command of '" + v.previous_sender + "'";
+    log::warn(what);
+    if (error_) error_(what);
+  }
+}
+
+void PlantStage::offer(const JointCommandSample& c, double now) { note(arbiter_.offer(c, seq_, now), c, now); }
+
+void PlantStage::tick(double now) {
+  const TickDecision d = arbiter_.tick(stance_first_seq_, now, joint_velocity());
+  if (d.entered_fallback && d.source == TickSource::Watchdog)
+    log::warn("commands stale for more than ", config_.arbiter.command_timeout_s, " s: damping");
+  if (d.entered_fallback && d.source == TickSource::StanceSwitch)
+    log::warn("the newest command is for the previous stance: damping until one for the new stance arrives");
+  if (d.left_fallback) log::info("fresh commands again: torque control");
+  if (d.source == TickSource::Hold) {  // hold the initial state until the controller is up
+    ++seq_;
+    return;
+  }
+  step(d.torque, now);
+}
+
+bool PlantStage::answer(const JointCommandSample& c, double now) {
+  CommandVerdict v;
+  const auto p = arbiter_.pair(c, seq_, now, &v);
+  if (p == CommandArbiter::Pairing::Old) return false;  // an answer to an older, re-published sample
+  note(v, c, now);
+  if (p == CommandArbiter::Pairing::Future) return false;
+  // An invalid answer for this sample: safe torque, keep going.
+  step(p == CommandArbiter::Pairing::Answer ? arbiter_.torque_of(c, joint_velocity()) : arbiter_.damping(joint_velocity()), now);
+  return true;
+}
+
+void PlantStage::unanswered() {
+  if (++unanswered_ % 20 == 1) log::warn("lockstep: no command for sensor sample ", seq_, " yet; waiting");
+}
+
+bool PlantStage::control(const SimControlSample& s, double now) {
+  if (controls_this_cycle_++ >= config_.control.max_per_tick) {
+    ++flooded_;
+    report("flood", "rejected SimControl: more than " + std::to_string(config_.control.max_per_tick) + " in one tick (a flood?)", now);
+    return false;
+  }
+  const SimControlResult r = control_.apply(s);
+  if (r.rejected) report("simcontrol", r.message, now);
+  else if (!r.message.empty()) log::info(r.message);
+  if (r.lockstep) lockstep_ = *r.lockstep;
+  if (!r.reset) return false;
+  // Commands computed before the reset are for another state: the arbiter forgets them, and
+  // the state after the reset is published as a new sample that starts a stance.
+  arbiter_.reset();
+  fall_reported_ = false;
+  stance_first_seq_ = ++seq_;
+  return true;
+}
+
+void PlantStage::step(const JointVector& torque, double now) {
+  const StepEvents ev = plant_->step(torque);
+  ++steps_;
+  if (ev.clamped) report("clamp", "commanded torque beyond the limit: clamped", now);
+  if (ev.impact) {
+    stance_first_seq_ = seq_ + 1;  // the sample published next is the new stance's first
+    log::info("impact: step ", plant_->step_index(), " at t = ", plant_->time(), " s, stance ", leg_name(plant_->frame().stance));
+  }
+  if (ev.fell && !fall_reported_) {
+    fall_reported_ = true;
+    const std::string what = "fallen: " + plant_->fall_reason();
+    if (error_) error_(what);
+    log::warn("robot fell at t = ", plant_->time(), " s: ", plant_->fall_reason(), " (stopped until SimControl reset)");
+  }
+  ++seq_;
+}
+
+PlantSample PlantStage::sample() {
+  PlantSample s;
+  s.truth = ground_truth(*plant_, seq_, arbiter_.counters().refused);
+  s.sensors = plant_->sensors();
+  return s;
+}
+
+PlantStageCounters PlantStage::counters() const {
+  const ArbiterCounters& a = arbiter_.counters();
+  PlantStageCounters c;
+  c.steps = steps_;
+  c.rejected = a.refused + control_.rejected() + flooded_;
+  c.fallbacks = a.watchdog_ticks + a.stance_ticks;
+  c.source_switches = a.source_switches;
+  c.flooded = flooded_;
+  c.unanswered = unanswered_;
+  return c;
+}
+
+}  // namespace pivot

@@ -1,0 +1,257 @@
+// The plant stage without DDS, case by case (common/plant/include/pivot/plant/plant_stage.hpp),
+// its real-time schedule (tick_pacer.hpp) and the SimControl handler (sim_control.hpp).
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "pivot/plant/plant_stage.hpp"
+#include "pivot/plant/tick_pacer.hpp"
+#include "test_support.hpp"
+
+using namespace pivot;
+
+namespace {
+
+const InitialStates& states() {
+  static const InitialStates s = load_initial_states(resolve_config("initial_states.yaml"), test::robot());
+  return s;
+}
+
+struct Stage {
+  explicit Stage(bool lockstep = false) {
+    PlantServiceConfig c;
+    c.lockstep = lockstep;
+    stage = std::make_unique<PlantStage>(c, test::robot(), states(), [this](const std::string& e) { errors.push_back(e); });
+  }
+  std::unique_ptr<PlantStage> stage;
+  std::vector<std::string> errors;
+};
+
+JointCommandSample command(std::uint64_t sensor_seq, CommandMode mode = CommandMode::Torque, double value = 5) {
+  JointCommandSample c;
+  c.sensor_seq = sensor_seq;
+  c.mode = mode;
+  c.torque = JointVector::Constant(value);
+  c.sender = "test";
+  return c;
+}
+
+SimControlSample sim(SimCommand c) {
+  SimControlSample s;
+  s.command = c;
+  s.raw_command = static_cast<int>(c);
+  return s;
+}
+
+}  // namespace
+
+TEST(PlantStage, HoldsTheInitialStateUntilTheFirstCommand) {
+  Stage s;
+  const CanonicalState before = s.stage->sample().truth.state;
+  for (int i = 0; i < 5; ++i) s.stage->tick(0.001 * i);
+  EXPECT_EQ(s.stage->seq(), 5u);                 // a new sample every tick
+  EXPECT_EQ(s.stage->counters().steps, 0u);      // but no physics step
+  EXPECT_EQ(s.stage->plant().time(), 0.0);
+  EXPECT_EQ(s.stage->sample().truth.state.q, before.q);
+  EXPECT_TRUE(s.errors.empty());
+}
+
+TEST(PlantStage, StepsWithTheCommandedTorque) {
+  Stage s;
+  s.stage->offer(command(0), 0.0);
+  s.stage->tick(0.0005);
+  EXPECT_EQ(s.stage->counters().steps, 1u);
+  EXPECT_EQ(s.stage->seq(), 1u);
+  EXPECT_NEAR(s.stage->plant().time(), 0.001, 1e-12);
+  const PlantSample out = s.stage->sample();
+  EXPECT_EQ(out.truth.seq, 1u);
+  EXPECT_TRUE(out.truth.applied_torque.isApprox(JointVector::Constant(5)));
+}
+
+TEST(PlantStage, DampsWhenCommandsGoStale) {
+  Stage s;
+  s.stage->offer(command(0), 0.0);
+  s.stage->tick(0.001);
+  s.stage->tick(0.030);  // 30 ms after the last command (timeout 20 ms)
+  EXPECT_EQ(s.stage->counters().fallbacks, 1u);
+  EXPECT_TRUE(s.stage->degraded());
+  EXPECT_FALSE(s.stage->sample().truth.applied_torque.isApprox(JointVector::Constant(5)));
+  s.stage->offer(command(2), 0.031);
+  s.stage->tick(0.031);
+  EXPECT_FALSE(s.stage->degraded());
+}
+
+TEST(PlantStage, CountsAndReportsEveryRefusedCommand) {
+  Stage s;
+  JointCommandSample bad = command(0);
+  bad.torque(1) = std::numeric_limits<double>::quiet_NaN();
+  s.stage->offer(bad, 0.0);
+  s.stage->offer(command(7), 0.0);  // answers a sample not yet published
+  EXPECT_EQ(s.stage->counters().rejected, 2u);
+  ASSERT_EQ(s.errors.size(), 2u);
+  EXPECT_NE(s.errors[0].find("rejected JointCommand from 'test'"), std::string::npos);
+  s.stage->tick(0.001);
+  EXPECT_EQ(s.stage->counters().steps, 0u);  // refused commands do not drive the joints
+}
+
+TEST(PlantStage, LockstepStepsOncePerAnswerAndSkipsOldAnswers) {
+  Stage s(true);
+  EXPECT_TRUE(s.stage->lockstep());
+  EXPECT_FALSE(s.stage->answer(command(3), 0.0));  // a future sample: refused
+  EXPECT_EQ(s.stage->counters().rejected, 1u);
+  EXPECT_TRUE(s.stage->answer(command(0), 0.0));
+  EXPECT_EQ(s.stage->seq(), 1u);
+  EXPECT_FALSE(s.stage->answer(command(0), 0.0));  // a second answer to sample 0 (re-published): skipped
+  EXPECT_EQ(s.stage->counters().rejected, 1u);
+  EXPECT_EQ(s.stage->counters().steps, 1u);
+  JointCommandSample bad = command(1);
+  bad.mode = CommandMode::Unknown;
+  EXPECT_TRUE(s.stage->answer(bad, 0.0));  // an invalid answer steps with damping
+  EXPECT_EQ(s.stage->counters().steps, 2u);
+  EXPECT_EQ(s.stage->counters().rejected, 2u);
+  s.stage->unanswered();
+  EXPECT_EQ(s.stage->counters().unanswered, 1u);
+}
+
+TEST(PlantStage, RefusesASimControlFloodBeyondTheCycleLimit) {
+  Stage s;
+  s.stage->begin_cycle();
+  for (int i = 0; i < 8; ++i) EXPECT_FALSE(s.stage->control(sim(i % 2 ? SimCommand::Resume : SimCommand::Pause), 0.0));
+  EXPECT_FALSE(s.stage->paused());
+  s.stage->control(sim(SimCommand::Pause), 0.0);  // the ninth in one cycle
+  EXPECT_FALSE(s.stage->paused());
+  EXPECT_EQ(s.stage->counters().flooded, 1u);
+  EXPECT_EQ(s.stage->counters().rejected, 1u);
+  s.stage->begin_cycle();
+  s.stage->control(sim(SimCommand::Pause), 0.0);
+  EXPECT_TRUE(s.stage->paused());
+}
+
+TEST(PlantStage, AResetForgetsTheCommandsAndStartsAStance) {
+  Stage s;
+  s.stage->offer(command(0), 0.0);
+  for (int i = 0; i < 10; ++i) s.stage->tick(0.001 * i);
+  ASSERT_EQ(s.stage->counters().steps, 10u);
+  EXPECT_TRUE(s.stage->control(sim(SimCommand::Reset), 0.01));  // publish the new state
+  EXPECT_EQ(s.stage->seq(), 11u);
+  EXPECT_EQ(s.stage->plant().time(), 0.0);
+  s.stage->tick(0.011);
+  EXPECT_EQ(s.stage->counters().steps, 10u);  // holds: the command before the reset is forgotten
+  s.stage->offer(command(9), 0.011);          // computed before the reset: damping only
+  s.stage->tick(0.012);
+  EXPECT_EQ(s.stage->counters().steps, 11u);
+  EXPECT_TRUE(s.stage->degraded());
+  s.stage->offer(command(12), 0.012);
+  s.stage->tick(0.013);
+  EXPECT_FALSE(s.stage->degraded());
+}
+
+TEST(PlantStage, ReportsAFallOnceUntilAReset) {
+  Stage s;
+  for (int i = 0; i < 3000 && !s.stage->plant().fallen(); ++i) {
+    s.stage->offer(command(s.stage->seq(), CommandMode::Zero), 0.001 * i);
+    s.stage->tick(0.001 * i);
+  }
+  ASSERT_TRUE(s.stage->plant().fallen());  // limp joints
+  for (int i = 0; i < 20; ++i) {
+    s.stage->offer(command(s.stage->seq(), CommandMode::Zero), 3.0);
+    s.stage->tick(3.0);
+  }
+  const auto falls = std::count_if(s.errors.begin(), s.errors.end(), [](const std::string& e) { return e.rfind("fallen:", 0) == 0; });
+  EXPECT_EQ(falls, 1);
+  EXPECT_TRUE(s.stage->degraded());
+  ASSERT_TRUE(s.stage->control(sim(SimCommand::Reset), 3.0));
+  EXPECT_FALSE(s.stage->plant().fallen());
+}
+
+TEST(PlantStage, AnUnknownInitialStateIsAnError) {
+  PlantServiceConfig c;
+  c.initial_state = "no-such-state";
+  EXPECT_THROW(PlantStage(c, test::robot(), states(), nullptr), std::invalid_argument);
+}
+
+TEST(TickPacer, TicksEveryPeriodWithoutDrift) {
+  using namespace std::chrono;
+  TickPacer p(1000);
+  const TickPacer::TimePoint t0{seconds(100)};
+  p.restart(t0);
+  TickPacer::TimePoint due{};
+  for (int i = 1; i <= 1000; ++i) due = p.next(t0 + microseconds(1000 * i - 300));  // woke 300 us early each time
+  EXPECT_EQ(due, t0 + seconds(1));
+  EXPECT_EQ(p.misses(), 0u);
+}
+
+TEST(TickPacer, AWakeMoreThanOneTickLateIsAMissAndRestarts) {
+  using namespace std::chrono;
+  TickPacer p(1000);
+  const TickPacer::TimePoint t0{seconds(100)};
+  p.restart(t0);
+  EXPECT_EQ(p.next(t0 + microseconds(1900)), t0 + milliseconds(1));  // 0.9 tick late: still on schedule
+  EXPECT_EQ(p.misses(), 0u);
+  const auto late = t0 + milliseconds(7);
+  EXPECT_EQ(p.next(late), late);  // 5 ticks late: one miss, no catch-up burst
+  EXPECT_EQ(p.misses(), 1u);
+  EXPECT_EQ(p.next(late), late + milliseconds(1));
+  p.restart(t0 + seconds(5));  // after a pause
+  EXPECT_EQ(p.next(t0 + seconds(5)), t0 + seconds(5) + milliseconds(1));
+  EXPECT_EQ(p.misses(), 1u);
+}
+
+TEST(SimControlHandler, RefusesWhatItCannotDoAndKeepsTheState) {
+  Stage s;
+  SimControlSample reset = sim(SimCommand::Reset);
+  reset.initial_state = "no-such-state";
+  EXPECT_FALSE(s.stage->control(reset, 0));
+  SimControlSample push = sim(SimCommand::Push);
+  push.push_force = Eigen::Vector3d(6000, 0, 0);  // above 5000 N
+  push.push_duration = 0.1;
+  s.stage->control(push, 0);
+  push.push_force = Eigen::Vector3d(100, 0, 0);
+  push.push_duration = 11;  // above 10 s
+  s.stage->control(push, 0);
+  push.push_duration = 0.1;
+  push.push_body = 99;
+  s.stage->control(push, 0);
+  push.push_force(0) = std::numeric_limits<double>::infinity();
+  push.push_body = 0;
+  s.stage->control(push, 0);
+  s.stage->control(sim(SimCommand::SetClock), 0);  // no mode
+  SimControlSample unknown = sim(SimCommand::Unknown);
+  unknown.raw_command = 42;
+  s.stage->begin_cycle();
+  s.stage->control(unknown, 0);
+  EXPECT_EQ(s.stage->counters().rejected, 7u);
+  EXPECT_EQ(s.stage->counters().flooded, 0u);
+  EXPECT_EQ(s.errors.back(), "rejected SimControl: unknown command 42");
+  EXPECT_EQ(s.stage->current_state(), "walking");
+  EXPECT_FALSE(s.stage->lockstep());
+}
+
+TEST(SimControlHandler, PushesTheNamedBodyAndSwitchesTheClock) {
+  // A push on the torso changes the angular momentum about the pivot by the moment of its
+  // impulse (the ground force acts at the pivot; gravity is the same in both runs) [PA eq. 1].
+  Stage pushed, still;
+  SimControlSample push = sim(SimCommand::Push);
+  push.push_force = Eigen::Vector3d(300, 100, 0);
+  push.push_duration = 0.01;
+  push.push_body = 0;  // the torso
+  pushed.stage->control(push, 0);
+  Eigen::Vector3d expected_world = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 10; ++i) {
+    const PlantSample before = pushed.stage->sample();
+    for (Stage* s : {&pushed, &still}) {
+      s->stage->offer(command(s->stage->seq(), CommandMode::Zero), 0.001 * i);
+      s->stage->tick(0.001 * i);
+    }
+    const Eigen::Vector3d r = (before.truth.bodies[0].p + pushed.stage->sample().truth.bodies[0].p) / 2 - before.truth.frame.origin;
+    expected_world += r.cross(push.push_force) * 0.001;
+  }
+  const StanceFrame frame = pushed.stage->sample().truth.frame;
+  const Eigen::Vector3d dL = pushed.stage->sample().truth.angular_momentum - still.stage->sample().truth.angular_momentum;
+  const Eigen::Vector3d expected = frame.pseudo_from_world(expected_world);
+  EXPECT_LT((dL - expected).norm(), 0.02 * expected.norm()) << "dL " << dL.transpose() << " expected " << expected.transpose();
+  SimControlSample clock = sim(SimCommand::SetClock);
+  clock.lockstep = true;
+  pushed.stage->control(clock, 0.02);
+  EXPECT_TRUE(pushed.stage->lockstep());
+}
