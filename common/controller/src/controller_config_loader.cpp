@@ -19,12 +19,7 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
   if (law == "paper") g.lateral_law = LateralLaw::Paper;
   else if (law == "capture") g.lateral_law = LateralLaw::Capture;
   else r.fail("lateral_law", "must be 'paper' or 'capture', got '" + law + "'");
-  try {
-    g.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(r.origin() + ": " + e.what());
-  }
-  return g;
+  return r.validated(g);
 }
 
 ControllerConfig load_controller_config(const YamlReader& r) {
@@ -56,12 +51,7 @@ ControllerConfig load_controller_config(const YamlReader& r) {
     c.fz_min = k.number("fz_min", c.fz_min);
     c.friction = k.number("friction", c.friction);
   }
-  try {
-    c.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(r.origin() + ": " + e.what());
-  }
-  return c;
+  return r.validated(c);
 }
 
 ControllerConfig load_controller_config(const std::string& path) { return load_controller_config(YamlReader::from_file(path)); }

@@ -13,12 +13,7 @@ EstimatorConfig load_estimator_config(const YamlReader& e) {
   c.encoder_velocity_std = e.number("encoder_velocity_std", c.encoder_velocity_std);
   c.imu_angle_std = e.number("imu_angle_std", c.imu_angle_std);
   c.gyro_std = e.number("gyro_std", c.gyro_std);
-  try {
-    c.validate();
-  } catch (const std::invalid_argument& ex) {
-    throw ConfigError(e.origin() + ": " + ex.what());
-  }
-  return c;
+  return e.validated(c);
 }
 
 }  // namespace pivot

@@ -1,6 +1,17 @@
 #include "pivot/model/robot_parameters_config.hpp"
 
 namespace pivot {
+namespace {
+
+void load_leg_link(const YamlReader& link, double& mass, double& length, double& com, double& radius) {
+  link.only_keys({"mass", "length", "com", "radius"});
+  mass = link.number("mass");
+  length = link.number("length");
+  com = link.number("com");
+  radius = link.number("radius");
+}
+
+}  // namespace
 
 RobotParameters load_robot_parameters(const YamlReader& r) {
   r.only_keys({"torso", "femur", "tibia", "hip_half_width", "torque_limit", "gravity"});
@@ -11,26 +22,11 @@ RobotParameters load_robot_parameters(const YamlReader& r) {
   p.torso_box = torso.vector("box", 3);
   p.torso_com_height = torso.number("com_height");
   p.hip_half_width = r.number("hip_half_width");
-  const YamlReader femur = r.child("femur");
-  femur.only_keys({"mass", "length", "com", "radius"});
-  p.femur_mass = femur.number("mass");
-  p.femur_length = femur.number("length");
-  p.femur_com = femur.number("com");
-  p.femur_radius = femur.number("radius");
-  const YamlReader tibia = r.child("tibia");
-  tibia.only_keys({"mass", "length", "com", "radius"});
-  p.tibia_mass = tibia.number("mass");
-  p.tibia_length = tibia.number("length");
-  p.tibia_com = tibia.number("com");
-  p.tibia_radius = tibia.number("radius");
+  load_leg_link(r.child("femur"), p.femur_mass, p.femur_length, p.femur_com, p.femur_radius);
+  load_leg_link(r.child("tibia"), p.tibia_mass, p.tibia_length, p.tibia_com, p.tibia_radius);
   p.torque_limit = r.number("torque_limit");
   p.gravity = r.number("gravity", p.gravity);
-  try {
-    p.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(r.origin() + ": " + e.what());
-  }
-  return p;
+  return r.validated(p);
 }
 
 RobotParameters load_robot_parameters(const std::string& path) { return load_robot_parameters(YamlReader::from_file(path)); }

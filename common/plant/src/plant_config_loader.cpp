@@ -29,12 +29,7 @@ PlantConfig load_plant_config(const YamlReader& r) {
     s.torque_std = n.number("torque_std", 0);
     s.seed = static_cast<std::uint64_t>(n.integer("seed", 1));
   }
-  try {
-    c.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(r.origin() + ": " + e.what());
-  }
-  return c;
+  return r.validated(c);
 }
 
 }  // namespace pivot

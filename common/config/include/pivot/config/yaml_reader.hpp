@@ -39,6 +39,16 @@ class YamlReader {
   Eigen::VectorXd vector(const std::string& key, const Eigen::VectorXd& fallback) const;
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  // Runs config.validate(); its std::invalid_argument becomes a ConfigError naming this file.
+  template <class Config>
+  const Config& validated(const Config& config) const {
+    try {
+      config.validate();
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(origin_ + ": " + e.what());
+    }
+    return config;
+  }
   const std::string& origin() const { return origin_; }
   const YAML::Node& node() const { return node_; }
 
