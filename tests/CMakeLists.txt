@@ -118,3 +118,6 @@ set_tests_properties(Tap.RecordAWalkWithoutLoss PROPERTIES LABELS "integration;d
 add_executable(plant_stage_test plant_stage_test.cpp)
 target_link_libraries(plant_stage_test PRIVATE pivot_test_support pivot_plant_stage)
 pivot_gtest(plant_stage_test "unit" 120)
+add_executable(answer_cache_test answer_cache_test.cpp)
+target_link_libraries(answer_cache_test PRIVATE pivot_test_support)
+pivot_gtest(answer_cache_test "unit" 60)

@@ -1,4 +1,4 @@
-// Faults and bad input, each bounded in time, each on its own DDS domain (170-175, 189):
+// Faults and bad input, each bounded in time, each on its own DDS domain (170-175, 189-191):
 // NaN / Inf / out-of-range values in every message type a service consumes are rejected,
 // counted in ServiceStatus.rejected and logged, and the service keeps running; a second
 // JointCommand writer of equal ownership strength is reported by the plant.
@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -193,6 +194,51 @@ TEST(Faults, PlannerAndMpcRejectBadRobotStateGaitReferenceAndParameters) {
               static_cast<unsigned long long>(rejected(mpc_status, "mpc")), damping, mpc_status.latest["mpc"].last_error);
   EXPECT_EQ(mpc.stop(), 0);
   EXPECT_EQ(planner.stop(), 0);
+}
+
+// Lockstep recovers a lost answer at any hop: the plant re-publishes an unanswered sample and
+// every stage answers the repeat with its first answer, unchanged (pivot/model/answer_cache.hpp).
+TEST(Faults, ARepublishedSampleIsAnsweredAgainUnchanged) {
+  constexpr int kDomain = 191;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  StatusWatch status(p);
+  test::ChildProcess est({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d}, log_path("repeat_est.log"));
+  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("repeat_planner.log"));
+  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("repeat_mpc.log"));
+  for (const char* name : {"estimator", "planner", "mpc"})
+    ASSERT_TRUE(status.wait_for(name, [](const auto&) { return true; }, 15s)) << name;
+  dds::Topic ts(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
+  dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+  dds::Writer<pivot_msg_SensorState> w(p, ts, dds::qos::stream());
+  dds::Reader<pivot_msg_JointCommand> commands(p, tc, dds::qos::command_stream_reader(64));
+  wait_matched(w);
+  auto next_command = [&] {
+    const auto end = std::chrono::steady_clock::now() + 5s;
+    while (std::chrono::steady_clock::now() < end) {
+      if (auto c = commands.take()) return std::optional<pivot_msg_JointCommand>(*c);
+      commands.wait(20ms);
+    }
+    return std::optional<pivot_msg_JointCommand>();
+  };
+  pivot_msg_SensorState s = good_sensor(1);
+  w.write(s);
+  const auto first = next_command();
+  ASSERT_TRUE(first) << mpc.log();
+  EXPECT_EQ(first->sensor_seq, 1u);
+  s.joint_position[2] += 0.01;  // a re-published sample carries fresh sensor noise
+  w.write(s);
+  const auto again = next_command();
+  ASSERT_TRUE(again) << est.log() << mpc.log();
+  EXPECT_EQ(again->sensor_seq, 1u);
+  EXPECT_EQ(again->seq, first->seq);  // the same command, not a new one
+  EXPECT_EQ(again->mode, first->mode);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(again->torque[i], first->torque[i]) << i;
+  EXPECT_EQ(mpc.stop(), 0);
+  EXPECT_EQ(planner.stop(), 0);
+  EXPECT_EQ(est.stop(), 0);
+  EXPECT_NE(est.log().find("1 re-published samples answered again"), std::string::npos) << est.log();
+  EXPECT_NE(mpc.log().find("1 re-published samples answered again"), std::string::npos) << mpc.log();
 }
 
 TEST(Faults, PlantRejectsBadJointCommandAndSimControl) {

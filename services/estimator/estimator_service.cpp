@@ -11,6 +11,7 @@
 #include "pivot/dds/status.hpp"
 #include "pivot/estimator/estimator_config.hpp"
 #include "pivot/log.hpp"
+#include "pivot/model/answer_cache.hpp"
 
 using namespace pivot;
 
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
     dds::StatusPublisher status(p, "estimator", service.status_period_s);
     dds::ServiceCounters counters;
     std::optional<StateEstimator> est;
-    std::optional<std::uint64_t> last_seq;
+    AnswerCache<RobotStateSample> answers;  // a lockstep re-publication gets the same answer again
     log::info("running on domain ", domain, ": SensorState -> RobotState");
     const auto start = std::chrono::steady_clock::now();
     while (!dds::stop_requested()) {
@@ -48,7 +49,14 @@ int main(int argc, char** argv) {
       if (!got) continue;
       while (auto m = sensors.take()) {
         ++counters.messages_in;
-        if (last_seq && m->seq <= *last_seq) continue;  // a re-publication (lockstep) or out of order
+        const auto seen = answers.classify(m->seq);
+        if (seen == AnswerCache<RobotStateSample>::Kind::Old) continue;  // out of order
+        if (seen == AnswerCache<RobotStateSample>::Kind::Repeat) {   // re-published (lockstep): an answer was lost
+          answers.count_repeat();
+          states.write(dds::to_msg(answers.last()));
+          ++counters.messages_out;
+          continue;
+        }
         const SensorSample s = dds::from_msg(*m);
         if (!est) {  // the initial stance from the contacts
           if (s.foot_contact[0] == s.foot_contact[1]) {
@@ -66,14 +74,14 @@ int main(int argc, char** argv) {
           log::warn("SensorState ", m->seq, " rejected: ", e.reason);
         }
         if (e.stance_switched) log::info("step ", e.step_index, ": stance ", leg_name(e.stance));
-        states.write(dds::to_msg(robot_state(e, m->seq, m->stamp_ns)));
+        answers.remember(m->seq, robot_state(e, m->seq, m->stamp_ns));
+        states.write(dds::to_msg(answers.last()));
         ++counters.messages_out;
         ++counters.loops;
-        last_seq = m->seq;
       }
     }
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
-    log::info("stopped after ", counters.loops, " estimates");
+    log::info("stopped after ", counters.loops, " estimates (", answers.repeats(), " re-published samples answered again)");
     return 0;
   });
 }

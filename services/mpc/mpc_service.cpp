@@ -16,6 +16,7 @@
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/log.hpp"
+#include "pivot/model/answer_cache.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/model/joint_map.hpp"
 
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
     StateReferenceJoin<RobotStateSample, pivot_msg_GaitReference> join(reference_timeout);
     const auto seconds_now = [start = Clock::now()] { return std::chrono::duration<double>(Clock::now() - start).count(); };
     std::uint64_t command_seq = 0;
+    AnswerCache<JointCommandSample> answers;  // a lockstep re-publication gets the same command again
     bool degraded = false;
     log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand (ownership strength ", strength,
               ", liveliness lease ", lease * 1e3, " ms)");
@@ -91,6 +93,7 @@ int main(int argc, char** argv) {
         status.set_error(why);
         degraded = true;
       }
+      answers.remember(sensor_seq, cmd);
       commands.write(dds::to_msg(cmd));
       ++counters.messages_out;
     };
@@ -102,6 +105,12 @@ int main(int argc, char** argv) {
       inputs.wait(std::chrono::milliseconds(5));
       while (auto s = states.take()) {
         ++counters.messages_in;
+        if (answers.classify(s->sensor_seq) == AnswerCache<JointCommandSample>::Kind::Repeat) {  // its command was lost
+          answers.count_repeat();
+          commands.write(dds::to_msg(answers.last()));
+          ++counters.messages_out;
+          continue;
+        }
         if (const auto why = dds::robot_state_problem(*s)) {  // no reference will come for it (the planner rejects it too): damping now
           ++counters.rejected;
           send(s->sensor_seq, dds::leg_from_msg(s->stance), nullptr, "RobotState " + std::to_string(s->sensor_seq) + ": " + *why);
@@ -142,7 +151,7 @@ int main(int argc, char** argv) {
     }
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
     log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
-              " states superseded before their reference arrived, ", join.counters().stale_states, " stale)");
+              " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", answers.repeats(), " re-published samples answered again)");
     return 0;
   });
 }
