@@ -16,6 +16,7 @@ import time
 
 import yaml
 
+import pivot_keys
 from supervision import Policy, Supervision
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -153,6 +154,18 @@ class StatusWatch:
                 self.proc.kill()
 
 
+def secure_mode(a, uri):
+    """Loopback runs are unsecured unless --secure; a network config (e.g. deploy/dds/unicast.xml)
+    runs secured unless --insecure, which warns."""
+    network = not uri.rstrip("/").endswith("loopback.xml")
+    if a.insecure:
+        if network:
+            print(f"pivot up: WARNING: --insecure on a network DDS config ({uri}): any host that reaches the domain "
+                  "can read every topic and command the robot", file=sys.stderr)
+        return False
+    return a.secure or network
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--launch", default=os.path.join(ROOT, "deploy", "launch", "stack.yaml"))
@@ -165,6 +178,10 @@ def main():
     ap.add_argument("--quiet", action="store_true", help="no live status line")
     ap.add_argument("--standby", action="store_true",
                     help="also start the services with role: standby (a hot-standby MPC beside the primary)")
+    ap.add_argument("--secure", action="store_true",
+                    help="DDS Security: every service with its own identity of the keystore (docs/security.md)")
+    ap.add_argument("--insecure", action="store_true", help="run a network (non-loopback) DDS config without security")
+    ap.add_argument("--keys", default=os.environ.get("PIVOT_KEYS", pivot_keys.DEFAULT_DIR), help="keystore (pivot keys init)")
     a = ap.parse_args()
     try:
         launch = load_launch(a.launch, a.clock, a.plant, a.standby)
@@ -175,12 +192,24 @@ def main():
     os.makedirs(log_dir, exist_ok=True)
     env = dict(os.environ)
     env.setdefault("CYCLONEDDS_URI", "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))
+    env.pop("PIVOT_IDENTITY", None)
     if a.domain is not None:
         env["PIVOT_DOMAIN"] = str(a.domain)
-    services = [Service(s, log_dir, env) for s in launch["services"]]
+    secure = secure_mode(a, env["CYCLONEDDS_URI"])
+    names = [s["name"] for s in launch["services"]]
+    if secure:
+        keys = os.path.abspath(a.keys)
+        bad = [f"identity {n}: {p}" for n in [*names, "supervisor"] for p in pivot_keys.problems(keys, n)]
+        if bad:
+            print("pivot up: --secure: the keystore " + keys + " would be refused:\n  " + "\n  ".join(bad) +
+                  "\n  (deploy/pivot keys init makes one; keys add NAME for an identity of your own)", file=sys.stderr)
+            return 3
+        env["PIVOT_KEYS"] = keys
+    identity_env = lambda name: {**env, "PIVOT_IDENTITY": name} if secure else env
+    services = [Service(s, log_dir, identity_env(s["name"])) for s in launch["services"]]
     policy = launch["policy"]
     sup = Supervision(policy, [s.spec["name"] for s in services])
-    watch = StatusWatch(env, log_dir)
+    watch = StatusWatch(identity_env("supervisor"), log_dir)
     stopping = []
 
     def on_signal(sig, _):

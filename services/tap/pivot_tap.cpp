@@ -44,7 +44,8 @@ const char* kHelp = R"(pivot tap: the stack's DDS tool (any topic, types learnt 
   pivot tap export FILE --csv DIR                    one CSV per topic (decoded from the IDL schemas)
   pivot tap info FILE                                channels, sample counts and duration
 
-common options: --domain N (default $PIVOT_DOMAIN or 0), --discovery-timeout S (default 10)
+common options: --domain N (default $PIVOT_DOMAIN or 0), --discovery-timeout S (default 10),
+                --identity NAME (DDS Security: an identity of the keystore $PIVOT_KEYS, e.g. tap)
 DDS config: $CYCLONEDDS_URI, else the project's loopback-only deploy/dds/loopback.xml
 )";
 
@@ -91,6 +92,7 @@ Args parse(int argc, char** argv) {
     else if (s == "--wait") a.wait = number(s, value());
     else if (s == "--discovery-timeout") a.discovery_timeout = number(s, value());
     else if (s == "--domain") a.domain = static_cast<int>(number(s, value()));
+    else if (s == "--identity") setenv("PIVOT_IDENTITY", value().c_str(), 1);
     else if (s == "-o" || s == "--output") a.out = value();
     else if (s == "--csv") a.csv = value();
     else if (s == "--topic") a.topics.push_back(value());
@@ -102,17 +104,8 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
-class Participant {
- public:
-  explicit Participant(int domain) : e_(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr)) {
-    if (e_ < 0) throw std::runtime_error(std::string("cannot create a DDS participant: ") + dds_strretcode(e_));
-  }
-  ~Participant() { dds_delete(e_); }
-  dds_entity_t get() const { return e_; }
-
- private:
-  dds_entity_t e_;
-};
+// Secured with --identity / $PIVOT_IDENTITY (pivot/dds/security.hpp), like every Pivot participant.
+using pivot::dds::Participant;
 
 bool time_up(steady_clock::time_point start, double seconds) {
   return seconds > 0 && steady_clock::now() - start >= duration<double>(seconds);

@@ -1,5 +1,7 @@
 #include "pivot/dds/dds.hpp"
 
+#include "pivot/dds/security.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -87,9 +89,17 @@ std::uint64_t rejected_samples(dds_entity_t reader) {
 
 Participant::Participant(int domain) : domain_(domain) {
   ensure_loopback_config();
-  const dds_entity_t p = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  const std::optional<SecurityIdentity> id = security_identity_from_env();
+  Qos q;
+  if (id) set_security_properties(q.get(), *id);
+  const dds_entity_t p = dds_create_participant(static_cast<dds_domainid_t>(domain), q.get(), nullptr);
+  if (p < 0 && id)
+    throw DdsError("create participant on domain " + std::to_string(domain) + " as identity '" + id->name + "' of " + id->keystore +
+                       " (refused by DDS Security? `deploy/pivot keys check " + id->name + "` says why)",
+                   p);
   if (p < 0) throw DdsError("create participant on domain " + std::to_string(domain), p);
   e_ = Entity(p);
+  identity_ = id ? id->name : "";
 }
 
 Topic::Topic(const Participant& p, const dds_topic_descriptor_t* desc, const std::string& name, const Qos& q)

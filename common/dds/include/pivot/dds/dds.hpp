@@ -89,13 +89,16 @@ Qos status();
 
 class Participant {
  public:
+  // Secured with the identity of $PIVOT_IDENTITY / $PIVOT_KEYS if set (pivot/dds/security.hpp).
   explicit Participant(int domain);
   dds_entity_t get() const { return e_.get(); }
   int domain() const { return domain_; }
+  const std::string& identity() const { return identity_; }  // "" unsecured
 
  private:
   Entity e_;
   int domain_;
+  std::string identity_;
 };
 
 // Topic of a generated type T with descriptor desc.
