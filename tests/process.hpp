@@ -11,16 +11,21 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace pivot::test {
 
 class ChildProcess {
  public:
-  ChildProcess(const std::vector<std::string>& argv, const std::string& log_path) : log_(log_path) {
+  // `env`: variables set in the child only ({"NAME", "value"}; an empty value unsets).
+  ChildProcess(const std::vector<std::string>& argv, const std::string& log_path,
+               const std::vector<std::pair<std::string, std::string>>& env = {})
+      : log_(log_path) {
     pid_ = fork();
     if (pid_ == 0) {
       prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive the test process
+      for (const auto& [k, v] : env) v.empty() ? unsetenv(k.c_str()) : setenv(k.c_str(), v.c_str(), 1);
       FILE* f = std::fopen(log_path.c_str(), "w");
       if (f) {
         dup2(fileno(f), 1);

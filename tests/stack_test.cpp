@@ -31,15 +31,24 @@ std::string log_path(const std::string& name) {
   return (dir / name).string();
 }
 
+using Env = std::vector<std::pair<std::string, std::string>>;
+
+// A service's DDS Security identity in `keystore` ("" : unsecured).
+Env identity(const std::string& keystore, const std::string& name) {
+  if (keystore.empty()) return {{"PIVOT_IDENTITY", ""}};
+  return {{"PIVOT_KEYS", keystore}, {"PIVOT_IDENTITY", name}};
+}
+
 // The three controller services on a domain, with per-test log files.
 struct ControllerServices {
-  ControllerServices(const std::string& domain, const std::string& tag, const std::string& estimator_config = "")
+  ControllerServices(const std::string& domain, const std::string& tag, const std::string& estimator_config = "",
+                     const std::string& keystore = "")
       : estimator(estimator_config.empty()
                       ? std::vector<std::string>{PIVOT_BIN_DIR "/pivot_estimator", "--domain", domain}
                       : std::vector<std::string>{PIVOT_BIN_DIR "/pivot_estimator", "--domain", domain, "--config", estimator_config},
-                  log_path(tag + "_estimator.log")),
-        planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", domain}, log_path(tag + "_planner.log")),
-        mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", domain}, log_path(tag + "_mpc.log")) {
+                  log_path(tag + "_estimator.log"), identity(keystore, "estimator")),
+        planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", domain}, log_path(tag + "_planner.log"), identity(keystore, "planner")),
+        mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", domain}, log_path(tag + "_mpc.log"), identity(keystore, "mpc")) {
     std::this_thread::sleep_for(500ms);  // let them discover each other before the plant starts
   }
   // Stops them, expecting clean exits.
@@ -64,16 +73,23 @@ Eigen::Vector4d post_state(const CanonicalState& c) {
 
 }  // namespace
 
-TEST(Stack, LockstepWalksHundredStepsLikeTheOneProcessWiring) {
-  constexpr int kDomain = 140;
+// The stack in lockstep on `domain` for kSteps steps, compared with the one-process wiring
+// from the same initial state; secured with the identities of `keystore` unless "".
+void lockstep_walk_like_one_process(int domain, const std::string& tag, const std::string& keystore) {
   constexpr unsigned kSteps = 100;
-  const std::string d = std::to_string(kDomain);
-  dds::Participant p(kDomain);
+  const std::string d = std::to_string(domain);
+  if (!keystore.empty()) {  // this process reads GroundTruth as the monitor does
+    setenv("PIVOT_KEYS", keystore.c_str(), 1);
+    setenv("PIVOT_IDENTITY", "monitor", 1);
+  }
+  dds::Participant p(domain);
+  unsetenv("PIVOT_IDENTITY");
+  ASSERT_EQ(p.identity(), keystore.empty() ? "" : "monitor");
   dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
   dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
-  ControllerServices controllers(d, "stack");
+  ControllerServices controllers(d, tag, "", keystore);
   test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--initial", "walking"},
-                           log_path("stack_plant.log"));
+                           log_path(tag + "_plant.log"), identity(keystore, "plant"));
   std::vector<PostImpact> dist;
   double max_u = 0, min_fn = 1e9, max_ratio = 0;
   std::uint64_t last_seq = 0, gaps = 0;
@@ -125,10 +141,22 @@ TEST(Stack, LockstepWalksHundredStepsLikeTheOneProcessWiring) {
   // GroundTruth carries doubles exactly; the services compute what the one process computes.
   EXPECT_LT(worst, 1e-6);
   EXPECT_LT(worst_t, 1e-6);
-  std::printf("[ measured ] lockstep stack, %u steps: max|u| %.1f, min F_n %.1f N, max ratio %.3f; "
+  std::printf("[ measured ] lockstep stack%s, %u steps: max|u| %.1f, min F_n %.1f N, max ratio %.3f; "
               "vs one process: post-impact %.2e, impact times %.2e s\n",
-              step, max_u, min_fn, max_ratio, worst, worst_t);
+              keystore.empty() ? "" : " (DDS Security)", step, max_u, min_fn, max_ratio, worst, worst_t);
 }
+
+TEST(Stack, LockstepWalksHundredStepsLikeTheOneProcessWiring) { lockstep_walk_like_one_process(140, "stack", ""); }
+
+// Every participant authenticated, every topic encrypted, each service with its own
+// permissions from deploy/launch/topics.yaml: the same trajectory as without security.
+TEST(Stack, SecureLockstepWalksLikeTheOneProcessWiring) {
+  const std::string keys = (std::filesystem::temp_directory_path() / "pivot_stack_keys").string();
+  ASSERT_EQ(std::system(("/usr/bin/python3 " PIVOT_DEPLOY_DIR "/tools/pivot_keys.py init --force --dir " + keys + " >/dev/null").c_str()), 0);
+  lockstep_walk_like_one_process(192, "stack_secure", keys);
+}
+
+
 
 TEST(Stack, RealtimeWalksTwentySeconds) {
   // 1 kHz on the wall clock; the plant damps if commands go stale. Rates and the
