@@ -121,3 +121,10 @@ pivot_gtest(plant_stage_test "unit" 120)
 add_executable(answer_cache_test answer_cache_test.cpp)
 target_link_libraries(answer_cache_test PRIVATE pivot_test_support)
 pivot_gtest(answer_cache_test "unit" 60)
+# DDS Security: outsiders, read-only identities, refused credentials, the wire (domains 193-196).
+add_executable(security_test security_test.cpp)
+target_link_libraries(security_test PRIVATE pivot_test_support pivot_dds)
+target_compile_definitions(security_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" PIVOT_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
+                                                 PIVOT_DEPLOY_DIR="${PIVOT_DEPLOY_DIR}")
+add_dependencies(security_test pivot_plant pivot_estimator pivot_planner pivot_mpc)
+pivot_gtest(security_test "integration;dds;security" 180)

@@ -178,14 +178,16 @@ def check_topic(t, where):
         raise KeystoreError(f"{where}: topic {t!r} is not a topic name or '*'")
 
 
-def create_identity(d, name, publish, subscribe, days):
+def create_identity(d, name, publish, subscribe, days, permissions_days=None):
     ident = os.path.join(d, "identities", name)
     os.makedirs(ident, mode=0o700, exist_ok=True)
     make_identity_cert(d, ident, name, days)
     now = datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0, tzinfo=None)
+    not_after = now + datetime.timedelta(days=days if permissions_days is None else permissions_days)
+    not_before = min(now - datetime.timedelta(minutes=5), not_after - datetime.timedelta(days=1))
     xml = os.path.join(ident, "permissions.xml")
     with open(xml, "w") as f:
-        f.write(permissions_xml(name, publish, subscribe, now - datetime.timedelta(minutes=5), now + datetime.timedelta(days=days)))
+        f.write(permissions_xml(name, publish, subscribe, not_before, not_after))
     sign(d, xml)
 
 
@@ -249,7 +251,7 @@ def cmd_add(a):
         raise KeystoreError(f"{d}: no keystore (deploy/pivot keys init)")
     if os.path.exists(os.path.join(d, "identities", a.name)):
         raise KeystoreError(f"identity {a.name} exists (revoke it first to make a new one)")
-    create_identity(d, a.name, a.publish, a.subscribe, a.days)
+    create_identity(d, a.name, a.publish, a.subscribe, a.days, a.permissions_days)
     print(f"identity {a.name}: publish {', '.join(a.publish) or '-'}; subscribe {', '.join(a.subscribe) or '-'}")
 
 
@@ -277,8 +279,9 @@ def problems(d, name):
     r = subprocess.run(["openssl", "verify", "-CAfile", os.path.join(ca, "identity_ca.pem"), os.path.join(ident, "cert.pem")],
                        capture_output=True, text=True)
     if r.returncode != 0:
-        why = (r.stdout + r.stderr).strip().splitlines()
-        out.append("certificate not signed by this keystore's identity CA, or expired: " + (why[-1] if why else "?"))
+        m = re.search(r"error \d+ at \d+ depth lookup: (.*)", r.stdout + r.stderr)
+        out.append("certificate not signed by this keystore's identity CA, or expired (openssl: " +
+                   (m.group(1) if m else (r.stdout + r.stderr).strip().splitlines()[-1]) + ")")
     for label, p7s in (("permissions", os.path.join(ident, "permissions.p7s")), ("governance", os.path.join(d, "governance.p7s"))):
         r = subprocess.run(["openssl", "smime", "-verify", "-in", p7s, "-CAfile", os.path.join(ca, "permissions_ca.pem"), "-text"],
                            capture_output=True, text=True)
@@ -339,6 +342,8 @@ def main(argv):
     p.add_argument("--publish", nargs="*", default=[])
     p.add_argument("--subscribe", nargs="*", default=[])
     p.add_argument("--days", type=int, default=365)
+    p.add_argument("--permissions-days", type=float, default=None,
+                   help="permissions validity if not --days (negative: already expired, for tests)")
     p = with_dir(sub.add_parser("check"))
     p.add_argument("names", nargs="+")
     p.add_argument("--quiet", action="store_true")

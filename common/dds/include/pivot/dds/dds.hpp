@@ -15,7 +15,8 @@
 namespace pivot::dds {
 
 struct DdsError : std::runtime_error {
-  DdsError(const std::string& what, dds_return_t rc) : std::runtime_error(what + ": " + dds_strretcode(rc)) {}
+  DdsError(const std::string& what, dds_return_t rc) : std::runtime_error(what + ": " + dds_strretcode(rc)), code(rc) {}
+  dds_return_t code;  // e.g. DDS_RETCODE_NOT_ALLOWED_BY_SECURITY
 };
 
 // Sets CYCLONEDDS_URI to the project's loopback-only config unless the user set it; returns the

@@ -1,0 +1,324 @@
+// DDS Security, as a user sees it (docs/security.md). A lockstep stack whose services each run
+// with their own identity (deploy/launch/topics.yaml), on domains 193-196:
+//   * a participant without security (another process) sees none of its data, and its
+//     JointCommand writer, of any ownership strength, never reaches the plant;
+//   * the read-only `tap` identity can read but not create a JointCommand writer;
+//   * a certificate of another CA, expired permissions and altered permissions are refused,
+//     and `pivot keys check` says which;
+//   * on the wire (Cyclone's packet capture) the secured stack carries none of a known
+//     plaintext that the unsecured one carries.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "GroundTruth.h"
+#include "JointCommand.h"
+#include "SensorState.h"
+#include "ServiceStatus.h"
+#include "pivot/dds/dds.hpp"
+#include "process.hpp"
+
+using namespace pivot;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Env = std::vector<std::pair<std::string, std::string>>;
+
+const fs::path& work_dir() {
+  static const fs::path d = [] {
+    const fs::path p = fs::temp_directory_path() / "pivot_security_test";
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+std::string keys_cmd(const std::string& args) {
+  return "/usr/bin/python3 " PIVOT_DEPLOY_DIR "/tools/pivot_keys.py " + args;
+}
+
+// Runs a command; its exit code and combined output.
+std::pair<int, std::string> run(const std::string& cmd) {
+  const std::string out = (work_dir() / "cmd.out").string();
+  const int rc = std::system((cmd + " >" + out + " 2>&1").c_str());
+  std::ifstream f(out);
+  return {WEXITSTATUS(rc), std::string(std::istreambuf_iterator<char>(f), {})};
+}
+
+const std::string& keystore() {
+  static const std::string k = [] {
+    const std::string d = (work_dir() / "keys").string();
+    const auto [rc, out] = run(keys_cmd("init --force --dir " + d));
+    EXPECT_EQ(rc, 0) << out;
+    return d;
+  }();
+  return k;
+}
+
+Env as(const std::string& identity, const std::string& keys = keystore()) {
+  if (identity.empty()) return {{"PIVOT_IDENTITY", ""}};
+  return {{"PIVOT_KEYS", keys}, {"PIVOT_IDENTITY", identity}};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+// A participant of this process with `identity` ("" unsecured).
+std::unique_ptr<dds::Participant> participant(int domain, const std::string& identity, const std::string& keys = keystore()) {
+  if (identity.empty()) {
+    unsetenv("PIVOT_IDENTITY");
+  } else {
+    setenv("PIVOT_KEYS", keys.c_str(), 1);
+    setenv("PIVOT_IDENTITY", identity.c_str(), 1);
+  }
+  auto p = std::make_unique<dds::Participant>(domain);
+  unsetenv("PIVOT_IDENTITY");
+  return p;
+}
+
+// The four stack services in lockstep; `capture`: Cyclone's packet capture of the plant.
+struct Stack {
+  Stack(int domain, bool secure, const std::string& capture = "") {
+    const std::string d = std::to_string(domain);
+    auto env = [&](const std::string& name) {
+      Env e = as(secure ? name : "");
+      if (!capture.empty() && name == "plant")
+        e.emplace_back("CYCLONEDDS_URI", "file://" PIVOT_DEPLOY_DIR "/dds/loopback.xml,<Tracing><PacketCaptureFile>" + capture +
+                                             "</PacketCaptureFile></Tracing>");
+      return e;
+    };
+    const std::string tag = "d" + d + "_";
+    est = std::make_unique<test::ChildProcess>(std::vector<std::string>{PIVOT_BIN_DIR "/pivot_estimator", "--domain", d},
+                                               (work_dir() / (tag + "estimator.log")).string(), env("estimator"));
+    planner = std::make_unique<test::ChildProcess>(std::vector<std::string>{PIVOT_BIN_DIR "/pivot_planner", "--domain", d},
+                                                   (work_dir() / (tag + "planner.log")).string(), env("planner"));
+    mpc = std::make_unique<test::ChildProcess>(
+        std::vector<std::string>{PIVOT_BIN_DIR "/pivot_mpc", "--domain", d, "--config", PIVOT_TEST_CONFIG_DIR "/mpc_canary.yaml"},
+        (work_dir() / (tag + "mpc.log")).string(), env("mpc"));
+    std::this_thread::sleep_for(500ms);
+    plant = std::make_unique<test::ChildProcess>(
+        std::vector<std::string>{PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep"},
+        (work_dir() / (tag + "plant.log")).string(), env("plant"));
+  }
+  void stop() {
+    EXPECT_EQ(plant->stop(), 0) << plant->log();
+    EXPECT_EQ(mpc->stop(), 0) << mpc->log();
+    EXPECT_EQ(planner->stop(), 0);
+    EXPECT_EQ(est->stop(), 0);
+  }
+  std::unique_ptr<test::ChildProcess> est, planner, mpc, plant;
+};
+
+}  // namespace
+
+// The outsider, in its own process (Cyclone secures a domain for every participant of a
+// process): for `seconds`, reads GroundTruth and SensorState and writes JointCommand with
+// ownership strength 1000 (150 N m on every joint, answering every recent sequence number).
+// Writes "samples_received writers_matched readers_matched" to `out`.
+void outsider(int domain, double seconds, const std::string& out) {
+  auto p = participant(domain, "");
+  dds::Topic ot(*p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Topic os(*p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
+  dds::Topic oc(*p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+  dds::Reader<pivot_msg_GroundTruth> truth(*p, ot, dds::qos::stream_history(16));
+  dds::Reader<pivot_msg_SensorState> sensor(*p, os, dds::qos::stream_history(16));
+  dds::Writer<pivot_msg_JointCommand> rogue(*p, oc, dds::qos::command_stream_writer(1000, 0.02));
+  pivot_msg_JointCommand c{};
+  c.mode = pivot_msg_MODE_TORQUE;
+  for (double& u : c.torque) u = 150;
+  dds::set_string(c.sender, "rogue");
+  std::uint64_t received = 0, max_writers = 0, max_readers = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (std::uint64_t guess = 0; std::chrono::steady_clock::now() < end; guess += 10) {
+    for (int i = 0; i < 10; ++i) {
+      ++c.seq;
+      c.sensor_seq = guess + i;
+      rogue.write(c);
+    }
+    while (truth.take()) ++received;
+    while (sensor.take()) ++received;
+    max_writers = std::max<std::uint64_t>(max_writers, truth.matched() + sensor.matched());
+    max_readers = std::max<std::uint64_t>(max_readers, rogue.matched());
+    std::this_thread::sleep_for(1ms);
+  }
+  std::ofstream(out) << received << " " << max_writers << " " << max_readers << "\n";
+}
+
+TEST(Security, AnUnsecuredParticipantSeesNothingAndCannotCommand) {
+  constexpr int kDomain = 193;
+  const std::string result = (work_dir() / "outsider.txt").string();
+  fs::remove(result);
+  keystore();
+  const pid_t child = fork();  // before this process has any participant
+  if (child == 0) {
+    outsider(kDomain, 8.0, result);
+    _exit(0);
+  }
+  Stack stack(kDomain, true);
+  auto monitor = participant(kDomain, "monitor");
+  dds::Topic tt(*monitor, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Topic tst(*monitor, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
+  dds::Reader<pivot_msg_GroundTruth> truth(*monitor, tt, dds::qos::stream_history(4096));
+  dds::Reader<pivot_msg_ServiceStatus> status(*monitor, tst, dds::qos::stream_history(256));
+  // While the outsider runs: no applied torque is the rogue's.
+  std::uint64_t truths = 0, rogue_applied = 0;
+  const auto end = std::chrono::steady_clock::now() + 9s;
+  while (std::chrono::steady_clock::now() < end) {
+    truth.wait(50ms);
+    while (auto g = truth.take()) {
+      ++truths;
+      bool all150 = true;
+      for (double u : g->applied_torque) all150 = all150 && std::abs(u - 150) < 1e-9;
+      rogue_applied += all150;
+    }
+  }
+  int wstatus = 0;
+  ASSERT_EQ(waitpid(child, &wstatus, 0), child);
+  std::uint64_t received = 99, writers = 99, readers = 99;
+  std::ifstream(result) >> received >> writers >> readers;
+  EXPECT_GE(truths, 2000u) << stack.plant->log();
+  EXPECT_EQ(received, 0u);
+  EXPECT_EQ(writers, 0u);
+  EXPECT_EQ(readers, 0u);
+  EXPECT_EQ(rogue_applied, 0u);
+  std::optional<pivot_msg_ServiceStatus> plant_status;
+  const auto status_end = std::chrono::steady_clock::now() + 3s;
+  while (!plant_status && std::chrono::steady_clock::now() < status_end) {
+    status.wait(50ms);
+    while (auto s = status.take())
+      if (std::string(s->name) == "plant") plant_status = *s;
+  }
+  ASSERT_TRUE(plant_status);
+  EXPECT_EQ(plant_status->source_switches, 0u);
+  EXPECT_EQ(plant_status->input_writers, 1u);  // the MPC only
+  EXPECT_EQ(plant_status->rejected, 0u);
+  std::printf("[ measured ] outsider (no identity), 8 s: %llu stack samples received, %llu writers matched, its "
+              "strength-1000 JointCommand writer matched %llu readers; plant (%llu GroundTruth samples meanwhile): "
+              "%u command writer(s), %llu owner switches, %llu rejected, %llu rogue torques applied\n",
+              static_cast<unsigned long long>(received), static_cast<unsigned long long>(writers),
+              static_cast<unsigned long long>(readers), static_cast<unsigned long long>(truths), plant_status->input_writers,
+              static_cast<unsigned long long>(plant_status->source_switches), static_cast<unsigned long long>(plant_status->rejected),
+              static_cast<unsigned long long>(rogue_applied));
+  // The tap identity reads (pivot tap, as a user runs it), but may not write commands.
+  test::ChildProcess hz({PIVOT_BIN_DIR "/pivot_tap", "hz", "SensorState", "--identity", "tap", "--domain", std::to_string(kDomain),
+                         "--seconds", "2"},
+                        (work_dir() / "tap_hz.log").string(), {{"PIVOT_KEYS", keystore()}});
+  EXPECT_EQ(hz.wait(20s), 0);
+  EXPECT_NE(hz.log().find("total: rate"), std::string::npos) << hz.log();
+  EXPECT_EQ(hz.log().find("no samples"), std::string::npos) << hz.log();
+  std::printf("[ measured ] pivot tap hz SensorState --identity tap: %s", hz.log().substr(hz.log().find("total:")).c_str());
+  auto tap = participant(kDomain, "tap");
+  dds::Topic tc(*tap, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+  try {
+    dds::Writer<pivot_msg_JointCommand> w(*tap, tc, dds::qos::command_stream_writer(10, 0.02));
+    ADD_FAILURE() << "the tap identity created a JointCommand writer";
+  } catch (const dds::DdsError& e) {
+    EXPECT_EQ(e.code, DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) << e.what();
+    std::printf("[ measured ] tap identity, JointCommand writer: %s\n", e.what());
+  }
+  stack.stop();
+}
+
+TEST(Security, ForgedExpiredAndAlteredCredentialsAreRefused) {
+  constexpr int kDomain = 194;
+  const std::string k = keystore();
+  // Another keystore's identity copied in: a certificate of another CA.
+  const std::string other = (work_dir() / "other_keys").string();
+  ASSERT_EQ(run(keys_cmd("init --force --dir " + other)).first, 0);
+  fs::create_directories(fs::path(k) / "identities" / "forged");
+  for (const char* f : {"cert.pem", "key.pem", "permissions.p7s", "permissions.xml"})
+    fs::copy_file(fs::path(other) / "identities" / "plant" / f, fs::path(k) / "identities" / "forged" / f,
+                  fs::copy_options::overwrite_existing);
+  // Permissions that expired a day ago (a valid certificate).
+  ASSERT_EQ(run(keys_cmd("add expired --publish SensorState --permissions-days -1 --dir " + k)).first, 0);
+  // Permissions altered after signing: a grant of JointCommand written into the signed text.
+  ASSERT_EQ(run(keys_cmd("add altered --publish SensorState --dir " + k)).first, 0);
+  const fs::path p7s = fs::path(k) / "identities" / "altered" / "permissions.p7s";
+  std::string text = slurp(p7s);
+  const auto at = text.find("<topic>SensorState</topic>");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 26, "<topic>JointCommand</topic>");
+  std::ofstream(p7s, std::ios::binary) << text;
+
+  const std::pair<const char*, const char*> cases[] = {
+      {"forged", "not signed by this keystore's identity CA"},
+      {"expired", "permissions expired"},
+      {"altered", "signature does not verify"},
+  };
+  for (const auto& [who, why] : cases) {
+    const auto [rc, out] = run(keys_cmd("check " + std::string(who) + " --dir " + k));
+    EXPECT_EQ(rc, 1) << who;
+    EXPECT_NE(out.find(why), std::string::npos) << who << ": " << out;
+    // The service refuses to start with that identity, and says so.
+    test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", std::to_string(kDomain)},
+                             (work_dir() / (std::string("refused_") + who + ".log")).string(), as(who));
+    const int exit_code = plant.wait(20s);
+    EXPECT_NE(exit_code, 0) << who;
+    const std::string log = plant.log();
+    EXPECT_NE(log.find(std::string("as identity '") + who + "'"), std::string::npos) << log;
+    EXPECT_NE(log.find("keys check"), std::string::npos) << log;
+    std::printf("[ measured ] identity '%s': keys check says \"%s\"; the plant exits %d:\n%s", who,
+                out.substr(0, out.find('\n')).c_str(), exit_code, log.c_str());
+  }
+  const auto [rc, out] = run(keys_cmd("check plant --dir " + k));
+  EXPECT_EQ(rc, 0) << out;
+}
+
+TEST(Security, TheWireCarriesNoPlaintext) {
+  const std::string canary = "mpc-canary-7f3a91c2";  // JointCommand.sender (tests/config/mpc_canary.yaml)
+  std::map<bool, std::string> captures;
+  for (const bool secure : {false, true}) {
+    const int domain = secure ? 196 : 195;
+    const fs::path pcap = work_dir() / (secure ? "secure.pcap" : "plain.pcap");
+    fs::remove(pcap);
+    Stack stack(domain, secure, pcap.string());
+    auto p = participant(domain, secure ? "monitor" : "");
+    dds::Topic tt(*p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+    dds::Reader<pivot_msg_GroundTruth> truth(*p, tt, dds::qos::stream_history(4096));
+    std::uint64_t n = 0;
+    const auto end = std::chrono::steady_clock::now() + 30s;
+    while (n < 2000 && std::chrono::steady_clock::now() < end) {
+      truth.wait(50ms);
+      while (truth.take()) ++n;
+    }
+    stack.stop();
+    ASSERT_GE(n, 2000u) << stack.plant->log();
+    captures[secure] = slurp(pcap);
+    ASSERT_GT(captures[secure].size(), 100000u) << pcap;
+  }
+  auto count = [](const std::string& hay, const std::string& needle) {
+    std::size_t c = 0;
+    for (auto at = hay.find(needle); at != std::string::npos; at = hay.find(needle, at + 1)) ++c;
+    return c;
+  };
+  // Topic names are no secret: each permissions document lists its identity's topics, and it
+  // is sent in clear during the authentication handshake (docs/security.md). Data, type names
+  // and the endpoints' discovery are protected.
+  std::printf("[ measured ] 'JointCommand' (a topic name) in the capture: unsecured %zu times, secured %zu times "
+              "(the permissions documents exchanged at authentication)\n",
+              count(captures[false], "JointCommand"), count(captures[true], "JointCommand"));
+  for (const std::string& plain : {canary, std::string("pivot::msg::GroundTruth"), std::string("pivot::msg::JointCommand")}) {
+    EXPECT_GT(count(captures[false], plain), 0u) << plain;
+    EXPECT_EQ(count(captures[true], plain), 0u) << plain;
+    std::printf("[ measured ] '%s' in the plant's packet capture: unsecured %zu times (%zu bytes), secured %zu times (%zu bytes)\n",
+                plain.c_str(), count(captures[false], plain), captures[false].size(), count(captures[true], plain),
+                captures[true].size());
+  }
+}
