@@ -17,17 +17,27 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 BIN = os.path.join(os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build")), "bin")
 
 
-def run_stack(out, domain, clock, seconds, env):
+def as_identity(env, keys, name):
+    """The environment of a process with DDS Security identity `name` of keystore `keys` (None: unsecured)."""
+    e = dict(env)
+    e.pop("PIVOT_IDENTITY", None)
+    if keys:
+        e.update(PIVOT_KEYS=keys, PIVOT_IDENTITY=name)
+    return e
+
+
+def run_stack(out, domain, clock, seconds, env, keys=None):
     """pivot up + pivot_monitor for `seconds` of simulated time; returns the monitor's summary."""
     os.makedirs(os.path.join(out, "logs"), exist_ok=True)
     e = dict(env, PIVOT_DOMAIN=str(domain))
+    secure = ["--secure", "--keys", keys] if keys else []
     sup = subprocess.Popen([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_up.py"), "--clock", clock,
-                            "--domain", str(domain), "--log-dir", os.path.join(out, "logs"), "--quiet"],
+                            "--domain", str(domain), "--log-dir", os.path.join(out, "logs"), "--quiet", *secure],
                            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, env=e)
     try:
         mon = subprocess.run([os.path.join(BIN, "pivot_monitor"), "--domain", str(domain), "--seconds", str(seconds),
-                              "--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, env=e,
-                             timeout=seconds * 20 + 60)
+                              "--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
+                             env=as_identity(e, keys, "monitor"), timeout=seconds * 20 + 60)
     finally:
         sup.terminate()
         sup.wait(30)
@@ -41,6 +51,8 @@ def main():
     ap.add_argument("--steps", type=int, default=20, help="walking steps of the compute benchmark")
     ap.add_argument("--seconds", type=float, default=15, help="simulated seconds of each stack run")
     ap.add_argument("--domain", type=int, default=int(os.environ.get("PIVOT_DOMAIN", "0")))
+    ap.add_argument("--secure", action="store_true",
+                    help="also measure the round trip and the real-time stack under DDS Security (a keystore of its own)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     env = dict(os.environ)
@@ -52,22 +64,43 @@ def main():
     with open(os.path.join(a.out, "compute", "bench.json")) as f:
         bench = json.load(f)
 
+    keys = None
+    if a.secure:
+        keys = os.path.join(a.out, "keys")
+        subprocess.run([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_keys.py"), "init", "--force", "--dir", keys],
+                       check=True, stdout=subprocess.DEVNULL, env=env)
+        for name, pub, sub in (("ping", "PivotPing", "PivotPong"), ("pong", "PivotPong", "PivotPing")):
+            subprocess.run([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_keys.py"), "add", name, "--dir", keys,
+                            "--publish", pub, "--subscribe", sub], check=True, stdout=subprocess.DEVNULL, env=env)
+
+    def round_trip(k, name):
+        pong = subprocess.Popen([os.path.join(BIN, "pivot_ddsping"), "pong", "--domain", str(a.domain), "--seconds", "30"],
+                                stderr=subprocess.DEVNULL, env=as_identity(env, k, "pong"))
+        ping_json = os.path.join(a.out, name)
+        subprocess.run([os.path.join(BIN, "pivot_ddsping"), "ping", "--domain", str(a.domain), "--count", "3000",
+                        "--json", ping_json], check=True, env=as_identity(env, k, "ping"))
+        pong.terminate()
+        pong.wait(10)
+        with open(ping_json) as f:
+            return json.load(f)
+
+    def latency(rt):
+        return {"p50": rt["latency_us_p50"], "p99": rt["latency_us_p99"], "max": rt.get("latency_us_max", 0),
+                "control_rate_hz": rt["control_rate_hz"], "deadline_misses": rt["deadline_misses"], "steps": rt["steps"],
+                "fallen": rt["fallen"]}
+
     print("pivot bench: 2/4 bare DDS round trip (ping-pong of SensorState samples)", flush=True)
-    pong = subprocess.Popen([os.path.join(BIN, "pivot_ddsping"), "pong", "--domain", str(a.domain), "--seconds", "30"],
-                            stderr=subprocess.DEVNULL, env=env)
-    ping_json = os.path.join(a.out, "ddsping.json")
-    subprocess.run([os.path.join(BIN, "pivot_ddsping"), "ping", "--domain", str(a.domain), "--count", "3000",
-                    "--json", ping_json], check=True, env=env)
-    pong.terminate()
-    pong.wait(10)
-    with open(ping_json) as f:
-        bench["dds_round_trip_us"] = json.load(f)
+    bench["dds_round_trip_us"] = round_trip(None, "ddsping.json")
+    if keys:
+        print("pivot bench: 2/4 ... and again under DDS Security (authenticated, encrypted)", flush=True)
+        bench["secure_dds_round_trip_us"] = round_trip(keys, "ddsping_secure.json")
 
     print(f"pivot bench: 3/4 the stack in real time ({a.seconds} s): sensor->command latency through all stages", flush=True)
-    rt = run_stack(os.path.join(a.out, "realtime"), a.domain, "realtime", a.seconds, env)
-    bench["end_to_end_latency_us"] = {"p50": rt["latency_us_p50"], "p99": rt["latency_us_p99"],
-                                      "max": rt.get("latency_us_max", 0), "control_rate_hz": rt["control_rate_hz"],
-                                      "deadline_misses": rt["deadline_misses"], "steps": rt["steps"], "fallen": rt["fallen"]}
+    bench["end_to_end_latency_us"] = latency(run_stack(os.path.join(a.out, "realtime"), a.domain, "realtime", a.seconds, env))
+    if keys:
+        print(f"pivot bench: 3/4 ... and again under DDS Security ({a.seconds} s)", flush=True)
+        bench["secure_end_to_end_latency_us"] = latency(
+            run_stack(os.path.join(a.out, "realtime_secure"), a.domain, "realtime", a.seconds, env, keys))
 
     print(f"pivot bench: 4/4 the stack in lockstep ({a.seconds} s simulated, as fast as it goes)", flush=True)
     ls = run_stack(os.path.join(a.out, "lockstep"), a.domain, "lockstep", a.seconds, env)
@@ -85,6 +118,13 @@ def main():
     d, e = bench["dds_round_trip_us"], bench["end_to_end_latency_us"]
     print("%-34s %10.1f %10.1f %10.1f" % ("dds_round_trip_us (floor)", d["p50"], d["p99"], d["max"]))
     print("%-34s %10.1f %10.1f %10.1f" % ("end_to_end_latency_us (3 hops)", e["p50"], e["p99"], e["max"]))
+    if keys:
+        sd, se = bench["secure_dds_round_trip_us"], bench["secure_end_to_end_latency_us"]
+        print("%-34s %10.1f %10.1f %10.1f   (x%.2f / x%.2f of the unsecured p50 / p99 above)" % (
+            "secure dds_round_trip_us", sd["p50"], sd["p99"], sd["max"], sd["p50"] / d["p50"], sd["p99"] / d["p99"]))
+        print("%-34s %10.1f %10.1f %10.1f   (x%.2f / x%.2f; %d deadline misses, fallen %s)" % (
+            "secure end_to_end_latency_us", se["p50"], se["p99"], se["max"], se["p50"] / e["p50"], se["p99"] / e["p99"],
+            se["deadline_misses"], se["fallen"]))
     print("%-34s %10.2f   (%d steps in %.1f s simulated)" % ("lockstep_real_time_factor", bench["lockstep"]["real_time_factor"],
                                                              bench["lockstep"]["steps"], bench["lockstep"]["sim_seconds"]))
     print("%-34s %10.1f Hz, %d deadline misses, %d steps, fallen %s" % ("realtime control rate", e["control_rate_hz"],

@@ -1,6 +1,7 @@
 #include "pivot/dds/dds.hpp"
 
 #include "pivot/dds/security.hpp"
+#include "pivot/log.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -100,6 +101,7 @@ Participant::Participant(int domain) : domain_(domain) {
   if (p < 0) throw DdsError("create participant on domain " + std::to_string(domain), p);
   e_ = Entity(p);
   identity_ = id ? id->name : "";
+  if (id) log::info("DDS Security: participant on domain ", domain, " as identity '", id->name, "' of ", id->keystore);
 }
 
 Topic::Topic(const Participant& p, const dds_topic_descriptor_t* desc, const std::string& name, const Qos& q)
