@@ -160,3 +160,68 @@ TEST(CommandArbiter, RejectsABadConfig) {
   c.max_damping_gain = 1;  // below the plant's own damping gain
   EXPECT_THROW(CommandArbiter{c}, std::invalid_argument);
 }
+
+TEST(WriterOwnership, TheStrongestLiveWriterInRangeOwnsTheTopic) {
+  WriterOwnership o(OwnershipConfig{1, 100, 0.02});
+  using R = WriterOwnership::Role;
+  EXPECT_EQ(o.offer(/*writer*/ 7, /*strength*/ 5, 0.000), R::Owner);     // alone: the owner
+  EXPECT_EQ(o.offer(9, 10, 0.001), R::Owner);                            // stronger: takes over
+  EXPECT_EQ(o.offer(7, 5, 0.002), R::Standby);
+  EXPECT_EQ(o.offer(66, 1000, 0.003), R::OutOfRange);                    // declares too much: never
+  EXPECT_EQ(o.offer(67, 0, 0.003), R::OutOfRange);                       // or too little
+  EXPECT_EQ(o.owner(0.003), 9u);
+  EXPECT_EQ(o.live_writers(0.003), 2);
+  // The owner falls silent: after the lease the standby owns the topic.
+  EXPECT_EQ(o.offer(7, 5, 0.015), R::Standby);  // 14 ms after the owner's last sample
+  EXPECT_EQ(o.offer(7, 5, 0.022), R::Owner);    // 21 ms
+  EXPECT_EQ(o.live_writers(0.022), 1);
+  // It comes back: the stronger one owns again.
+  EXPECT_EQ(o.offer(9, 10, 0.030), R::Owner);
+  EXPECT_EQ(o.offer(7, 5, 0.031), R::Standby);
+}
+
+TEST(WriterOwnership, TheCurrentOwnerKeepsATie) {
+  WriterOwnership o(OwnershipConfig{1, 100, 0.02});
+  using R = WriterOwnership::Role;
+  EXPECT_EQ(o.offer(5, 10, 0.0), R::Owner);
+  EXPECT_EQ(o.offer(3, 10, 0.001), R::Standby);  // equal strength, lower id: the owner keeps it
+  EXPECT_EQ(o.offer(5, 10, 0.002), R::Owner);
+  EXPECT_EQ(o.offer(3, 10, 0.030), R::Owner);    // the owner's lease ran out
+  EXPECT_EQ(o.offer(5, 10, 0.031), R::Standby);  // and now 3 keeps the tie
+  EXPECT_THROW(WriterOwnership(OwnershipConfig{10, 1, 0.02}), std::invalid_argument);
+  EXPECT_THROW(WriterOwnership(OwnershipConfig{1, 10, 0}), std::invalid_argument);
+}
+
+TEST(CommandArbiter, RefusesAWriterOutOfRangeAndIgnoresTheStandby) {
+  ArbiterConfig cfg;
+  cfg.ownership = {1, 100, 0.02};
+  CommandArbiter a(cfg);
+  JointCommandSample primary = torque_command(0, 10, "mpc"), standby = torque_command(0, 20, "mpc-standby"),
+                     rogue = torque_command(0, 150, "rogue");
+  primary.writer = 1, primary.writer_strength = 10;
+  standby.writer = 2, standby.writer_strength = 5;
+  rogue.writer = 3, rogue.writer_strength = 1000;
+  EXPECT_TRUE(a.offer(primary, 0, 0.0).accepted);
+  const CommandVerdict s = a.offer(standby, 0, 0.0001);
+  EXPECT_FALSE(s.accepted);
+  EXPECT_TRUE(s.standby);
+  EXPECT_EQ(s.refusal, Refusal::None);
+  const CommandVerdict r = a.offer(rogue, 0, 0.0002);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.refusal, Refusal::Strength);
+  EXPECT_NE(r.reason.find("1000"), std::string::npos);
+  EXPECT_EQ(a.tick(0, 0.0005, kVelocity).torque, JointVector::Constant(10));  // the primary's
+  EXPECT_EQ(a.counters().refused_strength, 1u);
+  EXPECT_EQ(a.counters().standby, 1u);
+  EXPECT_EQ(a.counters().source_switches, 0u);
+  // Lockstep: the rogue's answer is refused and skipped, the standby's skipped, the owner's used.
+  EXPECT_EQ(a.pair(rogue, 0, 0.001), CommandArbiter::Pairing::Refused);
+  EXPECT_EQ(a.pair(standby, 0, 0.001), CommandArbiter::Pairing::Standby);
+  EXPECT_EQ(a.pair(primary, 0, 0.001), CommandArbiter::Pairing::Answer);
+  // The primary falls silent for more than the lease: the standby drives, a source switch.
+  standby.sensor_seq = 40;
+  const CommandVerdict takeover = a.offer(standby, 40, 0.030);
+  EXPECT_TRUE(takeover.accepted);
+  EXPECT_TRUE(takeover.source_switch);
+  EXPECT_EQ(a.counters().source_switches, 1u);
+}

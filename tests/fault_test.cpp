@@ -1,4 +1,4 @@
-// Faults and bad input, each bounded in time, each on its own DDS domain (170-175, 189-191):
+// Faults and bad input, each bounded in time, each on its own DDS domain (170-175, 189-191, 197):
 // NaN / Inf / out-of-range values in every message type a service consumes are rejected,
 // counted in ServiceStatus.rejected and logged, and the service keeps running; a second
 // JointCommand writer of equal ownership strength is reported by the plant.
@@ -30,6 +30,7 @@
 #include "SimControl.h"
 #include "pivot/dds/dds.hpp"
 #include "process.hpp"
+#include "rogue_writer.hpp"
 
 using namespace pivot;
 using namespace std::chrono_literals;
@@ -239,6 +240,59 @@ TEST(Faults, ARepublishedSampleIsAnsweredAgainUnchanged) {
   EXPECT_EQ(est.stop(), 0);
   EXPECT_NE(est.log().find("1 re-published samples answered again"), std::string::npos) << est.log();
   EXPECT_NE(mpc.log().find("1 re-published samples answered again"), std::string::npos) << mpc.log();
+}
+
+// DDS ownership strength is self-declared: a controller declaring 1000 would own an EXCLUSIVE
+// topic. The plant reads JointCommand SHARED and obeys only writers within its range (1..100).
+TEST(Faults, AWriterOfStrength1000IsNeverObeyed) {
+  constexpr int kDomain = 197;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  StatusWatch status(p);
+  dds::Topic tt(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Reader<pivot_msg_GroundTruth> truth(p, tt, dds::qos::stream_history(4096));
+  test::ChildProcess est({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d}, log_path("rogue_est.log"));
+  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("rogue_planner.log"));
+  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("rogue_mpc.log"));
+  std::this_thread::sleep_for(500ms);
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep"}, log_path("rogue_plant.log"));
+  std::atomic<bool> done{false};
+  std::uint64_t ticks = 0, obeyed = 0;
+  unsigned first_step = 0, last_step = 0;
+  bool fallen = false;
+  std::thread watch([&] {
+    while (!done) {
+      truth.wait(20ms);
+      while (auto g = truth.take()) {
+        if (!ticks++) first_step = g->step_index;
+        last_step = g->step_index;
+        obeyed += test::rogue_applied(g->applied_torque);
+        fallen = fallen || g->fallen;
+      }
+    }
+  });
+  ASSERT_TRUE(status.wait_for("plant", [](const auto& s) { return s.state == pivot_msg_STATE_RUNNING; }, 15s)) << plant.log();
+  const test::RogueResult r = test::run_rogue_writer(p, 1000, 6.0);
+  done = true;
+  watch.join();
+  ASSERT_TRUE(status.wait_for("plant", [&](const auto& s) { return s.rejected >= r.written / 2; }, 5s)) << plant.log();
+  const pivot_msg_ServiceStatus ps = status.latest["plant"];
+  EXPECT_GT(r.written, 1000u);
+  EXPECT_EQ(obeyed, 0u);
+  EXPECT_FALSE(fallen) << plant.log();
+  EXPECT_GE(last_step, first_step + 5) << "the walk did not go on";
+  EXPECT_EQ(ps.source_switches, 0u);
+  const std::string log = plant.log();
+  EXPECT_NE(log.find("declares ownership strength 1000, outside the allowed 1..100"), std::string::npos) << log;
+  std::printf("[ measured ] rogue writer (strength 1000): %llu commands written; plant: %llu rejected, %llu of %llu ticks "
+              "obeyed it, %llu owner switches, steps %u -> %u, fallen %d; log: \"%s\"\n",
+              static_cast<unsigned long long>(r.written), static_cast<unsigned long long>(ps.rejected),
+              static_cast<unsigned long long>(obeyed), static_cast<unsigned long long>(ticks),
+              static_cast<unsigned long long>(ps.source_switches), first_step, last_step, fallen, ps.last_error);
+  EXPECT_EQ(plant.stop(), 0);
+  EXPECT_EQ(mpc.stop(), 0);
+  EXPECT_EQ(planner.stop(), 0);
+  EXPECT_EQ(est.stop(), 0);
 }
 
 TEST(Faults, PlantRejectsBadJointCommandAndSimControl) {

@@ -1,5 +1,5 @@
 // DDS Security, as a user sees it (docs/security.md). A lockstep stack whose services each run
-// with their own identity (deploy/launch/topics.yaml), on domains 193-196:
+// with their own identity (deploy/launch/topics.yaml), on domains 193-196 and 198:
 //   * a participant without security (another process) sees none of its data, and its
 //     JointCommand writer, of any ownership strength, never reaches the plant;
 //   * the read-only `tap` identity can read but not create a JointCommand writer;
@@ -29,6 +29,7 @@
 #include "ServiceStatus.h"
 #include "pivot/dds/dds.hpp"
 #include "process.hpp"
+#include "rogue_writer.hpp"
 
 using namespace pivot;
 using namespace std::chrono_literals;
@@ -234,6 +235,69 @@ TEST(Security, AnUnsecuredParticipantSeesNothingAndCannotCommand) {
     std::printf("[ measured ] tap identity, JointCommand writer: %s\n", e.what());
   }
   stack.stop();
+}
+
+// A valid identity is no licence to take the robot: a process holding the mpc identity that
+// declares ownership strength 1000 is refused by the plant like any writer out of its range.
+TEST(Security, AnMpcIdentityDeclaringStrength1000IsNeverObeyed) {
+  constexpr int kDomain = 198;
+  const std::string result = (work_dir() / "rogue_mpc.txt").string();
+  fs::remove(result);
+  keystore();
+  const pid_t child = fork();  // before this process has any participant
+  if (child == 0) {
+    std::this_thread::sleep_for(3s);  // the stack walks by then
+    auto p = participant(kDomain, "mpc");
+    const test::RogueResult r = test::run_rogue_writer(*p, 1000, 5.0);
+    std::ofstream(result) << r.written << " " << r.matched_readers << "\n";
+    _exit(0);
+  }
+  Stack stack(kDomain, true);
+  auto monitor = participant(kDomain, "monitor");
+  dds::Topic tt(*monitor, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Topic tst(*monitor, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
+  dds::Reader<pivot_msg_GroundTruth> truth(*monitor, tt, dds::qos::stream_history(4096));
+  dds::Reader<pivot_msg_ServiceStatus> status(*monitor, tst, dds::qos::stream_history(256));
+  std::uint64_t ticks = 0, obeyed = 0;
+  unsigned first_step = 0, last_step = 0;
+  bool fallen = false;
+  const auto end = std::chrono::steady_clock::now() + 9s;
+  while (std::chrono::steady_clock::now() < end) {
+    truth.wait(50ms);
+    while (auto g = truth.take()) {
+      if (!ticks++) first_step = g->step_index;
+      last_step = g->step_index;
+      obeyed += test::rogue_applied(g->applied_torque);
+      fallen = fallen || g->fallen;
+    }
+  }
+  int wstatus = 0;
+  ASSERT_EQ(waitpid(child, &wstatus, 0), child);
+  std::uint64_t written = 0, matched = 0;
+  std::ifstream(result) >> written >> matched;
+  std::optional<pivot_msg_ServiceStatus> ps;
+  const auto status_end = std::chrono::steady_clock::now() + 3s;
+  while (std::chrono::steady_clock::now() < status_end) {
+    status.wait(50ms);
+    while (auto s = status.take())
+      if (std::string(s->name) == "plant") ps = *s;
+    if (ps && ps->rejected >= written / 2) break;
+  }
+  ASSERT_TRUE(ps);
+  EXPECT_GT(written, 500u);
+  EXPECT_GE(matched, 1u);  // an mpc identity may write JointCommand: it reaches the plant
+  EXPECT_GE(ps->rejected, written / 2);
+  EXPECT_EQ(obeyed, 0u);
+  EXPECT_FALSE(fallen);
+  EXPECT_GE(last_step, first_step + 5);
+  EXPECT_EQ(ps->source_switches, 0u);
+  stack.stop();
+  EXPECT_NE(stack.plant->log().find("declares ownership strength 1000, outside the allowed 1..100"), std::string::npos);
+  std::printf("[ measured ] mpc identity declaring strength 1000: %llu commands written, matched %llu reader(s); plant: "
+              "%llu rejected, %llu of %llu ticks obeyed it, %llu owner switches, steps %u -> %u\n",
+              static_cast<unsigned long long>(written), static_cast<unsigned long long>(matched),
+              static_cast<unsigned long long>(ps->rejected), static_cast<unsigned long long>(obeyed),
+              static_cast<unsigned long long>(ticks), static_cast<unsigned long long>(ps->source_switches), first_step, last_step);
 }
 
 TEST(Security, ForgedExpiredAndAlteredCredentialsAreRefused) {

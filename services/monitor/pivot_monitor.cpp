@@ -114,10 +114,11 @@ int main(int argc, char** argv) {
         if (!commands++) first_command = now;
         last_command = now;
         const auto it = sensor_seen.find(c->sensor_seq);
-        if (it != sensor_seen.end()) {
+        if (it != sensor_seen.end()) {  // the first answer (a hot standby answers too)
           const double us = std::chrono::duration<double, std::micro>(now - it->second).count();
           latency.add(us);
           step_latency.add(us);
+          sensor_seen.erase(it);
         }
       }
       while (sensor_seen.size() > 5000) sensor_seen.erase(sensor_seen.begin());

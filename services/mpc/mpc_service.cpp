@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     dds::Topic t_diag(p, &pivot_msg_MpcDiagnostics_desc, "MpcDiagnostics", dds::qos::stream());
     dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(16));
     dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(16));
-    // Hot standby (EXCLUSIVE ownership, docs/architecture.md): an MPC that finds a live
+    // Hot standby (the plant picks the strongest live writer, docs/architecture.md): an MPC that finds a live
     // JointCommand writer takes a strength below all of them, so a restarted primary comes
     // back as the standby instead of grabbing the robot from the instance now driving it.
     if (cfg.standby_below_live_writer) {

@@ -53,10 +53,7 @@ class PlantService {
         if (!wait_lockstep_answer()) continue;
       } else {
         std::this_thread::sleep_until(pacer_.next(Clock::now()));
-        while (auto m = r_command_.take()) {
-          ++counters_.messages_in;
-          stage_.offer(dds::from_msg(*m), dds::steady_seconds());
-        }
+        while (auto c = take_command()) stage_.offer(*c, dds::steady_seconds());
         stage_.tick(dds::steady_seconds());
       }
       publish();
@@ -67,15 +64,25 @@ class PlantService {
   }
 
  private:
+  // The next JointCommand with who wrote it (the stage arbitrates between writers).
+  std::optional<JointCommandSample> take_command() {
+    dds_sample_info_t info;
+    const auto m = r_command_.take(info);
+    if (!m) return std::nullopt;
+    ++counters_.messages_in;
+    JointCommandSample c = dds::from_msg(*m);
+    c.writer = info.publication_handle;
+    c.writer_strength = strengths_.of(r_command_.get(), info.publication_handle);
+    return c;
+  }
+
   // Lockstep: waits for the command answering the current sample (true: the plant stepped);
   // re-publishes the sample if it stays unanswered for lockstep_resend_s.
   bool wait_lockstep_answer() {
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg_.lockstep_resend_s));
     while (!dds::stop_requested()) {
-      while (auto m = r_command_.take()) {
-        ++counters_.messages_in;
-        if (stage_.answer(dds::from_msg(*m), dds::steady_seconds())) return true;
-      }
+      while (auto c = take_command())
+        if (stage_.answer(*c, dds::steady_seconds())) return true;
       if (Clock::now() >= deadline) {
         stage_.unanswered();
         publish();
@@ -140,6 +147,7 @@ class PlantService {
   TickPacer pacer_;
   dds::ServiceCounters counters_;
   dds::WriterConflictWatch writers_;
+  dds::WriterStrengths strengths_;
 };
 
 }  // namespace

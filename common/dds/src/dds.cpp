@@ -43,7 +43,7 @@ Qos stream() {
 }
 Qos command_stream_writer(std::int32_t strength, double liveliness_lease_s) {
   Qos q = stream();
-  dds_qset_ownership(q.get(), DDS_OWNERSHIP_EXCLUSIVE);
+  dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);  // the plant arbitrates by strength itself (WriterOwnership)
   dds_qset_ownership_strength(q.get(), strength);
   dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(liveliness_lease_s * 1e9));
   return q;
@@ -51,7 +51,7 @@ Qos command_stream_writer(std::int32_t strength, double liveliness_lease_s) {
 Qos command_stream_reader(int depth) {
   Qos q = stream();
   dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
-  dds_qset_ownership(q.get(), DDS_OWNERSHIP_EXCLUSIVE);
+  dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);
   return q;
 }
 Qos stream_history(int depth) {

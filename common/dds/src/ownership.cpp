@@ -47,6 +47,17 @@ std::vector<std::int32_t> writer_strengths(const Participant& p, const std::stri
   return out;
 }
 
+std::int32_t WriterStrengths::of(dds_entity_t reader, dds_instance_handle_t writer) {
+  if (auto it = known_.find(writer); it != known_.end()) return it->second;
+  std::int32_t strength = 0;
+  if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer)) {
+    if (!dds_qget_ownership_strength(ep->qos, &strength)) strength = 0;
+    dds_builtintopic_free_endpoint(ep);
+    known_[writer] = strength;  // cached only once known (a sample may beat its writer's discovery data)
+  }
+  return strength;
+}
+
 bool ambiguous_owner(const std::vector<WriterInfo>& writers) {
   if (writers.size() < 2) return false;
   std::int32_t top = writers[0].strength;

@@ -12,6 +12,7 @@ void ArbiterConfig::validate() const {
   if (!(damping_gain >= 0)) throw std::invalid_argument("damping_gain must be >= 0");
   if (!(max_damping_gain >= damping_gain)) throw std::invalid_argument("max_damping_gain must be >= damping_gain");
   if (!(tick_s > 0)) throw std::invalid_argument("tick must be > 0");
+  ownership.validate();
 }
 
 const char* refusal_name(Refusal r) {
@@ -23,6 +24,7 @@ const char* refusal_name(Refusal r) {
     case Refusal::DampingGain: return "damping-gain";
     case Refusal::Future: return "future";
     case Refusal::Old: return "old";
+    case Refusal::Strength: return "strength";
   }
   return "?";
 }
@@ -64,12 +66,31 @@ CommandVerdict check_command(const JointCommandSample& c, const ArbiterConfig& c
   return v;
 }
 
-CommandArbiter::CommandArbiter(const ArbiterConfig& config) : config_(config) { config_.validate(); }
+CommandArbiter::CommandArbiter(const ArbiterConfig& config) : config_(config), ownership_(config.ownership) { config_.validate(); }
+
+bool CommandArbiter::from_owner(const JointCommandSample& c, double now, CommandVerdict& v) {
+  switch (ownership_.offer(c.writer, c.writer_strength, now)) {
+    case WriterOwnership::Role::Owner: return true;
+    case WriterOwnership::Role::Standby:
+      v.standby = true;
+      v.reason = "standby writer '" + c.sender + "' (strength " + std::to_string(c.writer_strength) + ")";
+      ++counters_.standby;
+      return false;
+    case WriterOwnership::Role::OutOfRange:
+      v.refusal = Refusal::Strength;
+      v.reason = "the writer declares ownership strength " + std::to_string(c.writer_strength) + ", outside the allowed " +
+                 std::to_string(config_.ownership.min_strength) + ".." + std::to_string(config_.ownership.max_strength);
+      v = refuse(v);
+      return false;
+  }
+  return false;
+}
 
 CommandVerdict CommandArbiter::refuse(CommandVerdict v) {
   ++counters_.refused;
   if (v.refusal == Refusal::Old) ++counters_.refused_old;
   else if (v.refusal == Refusal::Future) ++counters_.refused_future;
+  else if (v.refusal == Refusal::Strength) ++counters_.refused_strength;
   else ++counters_.refused_invalid;
   return v;
 }
@@ -86,6 +107,7 @@ void CommandArbiter::note_sender(const JointCommandSample& c, double now, Comman
 }
 
 CommandVerdict CommandArbiter::offer(const JointCommandSample& c, std::uint64_t newest_seq, double now) {
+  if (CommandVerdict w; !from_owner(c, now, w)) return w;
   if (c.sensor_seq > newest_seq) {
     CommandVerdict v;
     v.refusal = Refusal::Future;
@@ -145,6 +167,11 @@ TickDecision CommandArbiter::tick(std::uint64_t stance_first_seq, double now, co
 CommandArbiter::Pairing CommandArbiter::pair(const JointCommandSample& c, std::uint64_t current_seq, double now, CommandVerdict* out) {
   CommandVerdict v;
   Pairing p;
+  if (!from_owner(c, now, v)) {
+    p = v.standby ? Pairing::Standby : Pairing::Refused;
+    if (out) *out = v;
+    return p;
+  }
   if (c.sensor_seq < current_seq) {
     // Not a refusal: the answer to a sample re-published while its answer was on the way.
     v.refusal = Refusal::Old;

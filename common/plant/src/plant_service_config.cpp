@@ -25,7 +25,7 @@ PlantEngine parse_engine(const std::string& s) {
 PlantServiceConfig load_plant_service_config(const std::string& path) {
   const YamlReader r = YamlReader::from_file(path);
   r.only_keys({"service", "robot", "initial_states", "initial_state", "clock", "engine", "command_timeout_s", "damping_gain",
-               "max_damping_gain", "reject_factor", "lockstep_resend_s", "sim_control", "physics"});
+               "max_damping_gain", "reject_factor", "lockstep_resend_s", "sim_control", "physics", "command_writers"});
   PlantServiceConfig c;
   const ServiceSection service = load_service_section(r, c.name);
   c.name = service.name;
@@ -60,6 +60,15 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
     c.control.max_push_duration_s = s.number("max_push_duration_s", c.control.max_push_duration_s);
     c.control.max_push_force_n = s.number("max_push_force_n", c.control.max_push_force_n);
     if (c.control.max_per_tick < 1) s.fail("max_per_tick", "must be >= 1");
+  }
+  if (r.has("command_writers")) {
+    const YamlReader w = r.child("command_writers");
+    w.only_keys({"min_strength", "max_strength", "lease_s"});
+    OwnershipConfig& o = a.ownership;
+    o.min_strength = static_cast<std::int32_t>(w.integer("min_strength", o.min_strength));
+    o.max_strength = static_cast<std::int32_t>(w.integer("max_strength", o.max_strength));
+    o.lease_s = w.number("lease_s", o.lease_s);
+    w.validated(o);
   }
   if (r.has("physics")) c.physics = load_plant_config(r.child("physics"));
   a.tick_s = 1.0 / c.physics.physics_rate_hz;

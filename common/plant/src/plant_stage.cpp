@@ -23,6 +23,7 @@ void PlantStage::report(const std::string& kind, const std::string& what, double
 }
 
 void PlantStage::note(const CommandVerdict& v, const JointCommandSample& c, double now) {
+  if (v.standby) return;  // a hot standby's samples: counted by the arbiter
   if (!v.accepted) report(refusal_name(v.refusal), "rejected JointCommand from '" + c.sender + "': " + v.reason, now);
   if (v.source_switch) {
     const std::string what = "command source switched from '" + v.previous_sender + "' to '" + c.sender + "' " +
@@ -51,9 +52,10 @@ void PlantStage::tick(double now) {
 bool PlantStage::answer(const JointCommandSample& c, double now) {
   CommandVerdict v;
   const auto p = arbiter_.pair(c, seq_, now, &v);
-  if (p == CommandArbiter::Pairing::Old) return false;  // an answer to an older, re-published sample
+  // An answer to an older, re-published sample, or a standby writer's: skipped.
+  if (p == CommandArbiter::Pairing::Old || p == CommandArbiter::Pairing::Standby) return false;
   note(v, c, now);
-  if (p == CommandArbiter::Pairing::Future) return false;
+  if (p == CommandArbiter::Pairing::Future || p == CommandArbiter::Pairing::Refused) return false;
   // An invalid answer for this sample: safe torque, keep going.
   step(p == CommandArbiter::Pairing::Answer ? arbiter_.torque_of(c, joint_velocity()) : arbiter_.damping(joint_velocity()), now);
   return true;

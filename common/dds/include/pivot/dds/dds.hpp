@@ -77,10 +77,12 @@ Qos monitor();
 constexpr int kCommandQueueDepth = 64;
 Qos command();
 Qos command_reader();
-// JointCommand, the one topic with several candidate writers: a stream with EXCLUSIVE
-// ownership, so that of the live writers only the strongest one drives the robot, and an
-// automatic liveliness lease short enough that a hot-standby MPC takes over within a few
-// control ticks when the primary dies (docs/architecture.md, hot standby).
+// JointCommand, the one topic with several candidate writers: SHARED ownership, each writer
+// declaring a strength, and an automatic liveliness lease. The plant sees every writer and
+// picks the owner itself among those whose strength lies in its configured range
+// (pivot::WriterOwnership): EXCLUSIVE would hand the topic to whoever declares the biggest
+// number. A hot-standby MPC takes over within the lease when the primary falls silent
+// (docs/architecture.md, hot standby).
 Qos command_stream_writer(std::int32_t strength, double liveliness_lease_s);
 Qos command_stream_reader(int depth = 1);
 // Heartbeats (ServiceStatus): reliable, keep-last-1 per key, transient-local so a late
@@ -145,9 +147,13 @@ template <class T> class Reader {
   }
   // Takes the next valid sample if any (the types are flat: no loans needed).
   std::optional<T> take() const {
+    dds_sample_info_t info;
+    return take(info);
+  }
+  // The same, with its sample info (publication_handle: the writer).
+  std::optional<T> take(dds_sample_info_t& info) const {
     T sample{};
     void* ptrs[1] = {&sample};
-    dds_sample_info_t info;
     for (;;) {
       const dds_return_t n = dds_take(e_.get(), ptrs, &info, 1, 1);
       if (n < 0) throw DdsError("take", n);

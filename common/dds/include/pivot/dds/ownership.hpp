@@ -5,6 +5,7 @@
 // live command writer makes itself the standby, below it).
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,16 @@ std::vector<std::int32_t> writer_strengths(const Participant& p, const std::stri
 // Two or more matched writers share the highest strength: ownership between them is decided
 // by GUID order alone, which is never what an operator meant.
 bool ambiguous_owner(const std::vector<WriterInfo>& writers);
+
+// The ownership strength each writer of a reader declared (from discovery), by publication
+// handle, looked up once per writer.
+class WriterStrengths {
+ public:
+  std::int32_t of(dds_entity_t reader, dds_instance_handle_t writer);
+
+ private:
+  std::map<dds_instance_handle_t, std::int32_t> known_;
+};
 
 // Watches the writers a reader matches, at most every `period`: how many, and whether two of
 // them share the highest strength (a second controller on the command topic?).

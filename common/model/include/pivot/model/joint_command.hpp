@@ -19,6 +19,10 @@ struct JointCommandSample {
   JointVector torque = JointVector::Zero();  // [N m], Torque mode
   double damping_gain = 0;       // [N m s/rad], Damping mode; <= 0: the plant's default
   std::string sender;
+  // From the transport, not the message: who wrote it (a DDS publication handle) and the
+  // ownership strength it declared (pivot/plant/writer_ownership.hpp).
+  std::uint64_t writer = 0;
+  std::int32_t writer_strength = 0;
 };
 
 }  // namespace pivot

@@ -17,6 +17,10 @@
 //   * Watchdog: no accepted command for command_timeout_s -> damping, until one arrives.
 //   * Stance switch: a command computed before the last impact is for the other stance leg
 //     -> damping until one for the new stance arrives (the joints it drives swapped roles).
+//   * Writers: of several JointCommand writers only the owner's commands count
+//     (WriterOwnership: the live writer of the highest strength within the configured range);
+//     a writer declaring a strength outside the range is refused, its every sample counted;
+//     the other live writers' samples are standby samples (counted, not refused).
 //   * Owner change: a command from another sender than the previous one is a source switch,
 //     counted, with the time since the previous sender's last command.
 //   * Lockstep: the command answering the current sample is used; answers to older samples
@@ -26,6 +30,7 @@
 #include <string>
 
 #include "pivot/model/joint_command.hpp"
+#include "pivot/plant/writer_ownership.hpp"
 
 namespace pivot {
 
@@ -36,10 +41,11 @@ struct ArbiterConfig {
   double damping_gain = 10;        // the plant's safe damping [N m s/rad]
   double max_damping_gain = 200;   // a commanded gain above this is refused
   double tick_s = 0.001;           // one sensor sample per tick
+  OwnershipConfig ownership;       // which writers may drive the joints
   void validate() const;
 };
 
-enum class Refusal { None, BadMode, NonFinite, OutOfRange, DampingGain, Future, Old };
+enum class Refusal { None, BadMode, NonFinite, OutOfRange, DampingGain, Future, Old, Strength };
 const char* refusal_name(Refusal r);
 
 struct CommandVerdict {
@@ -47,6 +53,7 @@ struct CommandVerdict {
   bool clamped = false;  // accepted, some torque beyond the limit (the plant clamps it)
   Refusal refusal = Refusal::None;
   std::string reason;    // why it was refused or clamped
+  bool standby = false;        // from a live writer that is not the owner: ignored, not refused
   bool source_switch = false;  // accepted from another sender than the previous command
   double switch_gap_s = 0;     // time since the previous sender's last accepted command
   std::string previous_sender;
@@ -71,6 +78,8 @@ struct ArbiterCounters {
   std::uint64_t refused_old = 0;
   std::uint64_t refused_future = 0;
   std::uint64_t refused_invalid = 0;  // mode, non-finite, range, damping gain
+  std::uint64_t refused_strength = 0; // writers declaring an ownership strength outside the range
+  std::uint64_t standby = 0;          // samples of live writers that are not the owner
   std::uint64_t clamped = 0;
   std::uint64_t watchdog_ticks = 0;
   std::uint64_t stance_ticks = 0;
@@ -89,7 +98,9 @@ class CommandArbiter {
   TickDecision tick(std::uint64_t stance_first_seq, double now, const JointVector& joint_velocity);
 
   // Lockstep: a command arrived while the plant waits for the answer to `current_seq`.
-  enum class Pairing { Answer, Old, Future, Invalid };
+  // Answer: use it. Old, Standby: skip. Future, Refused (a writer out of range): refused, skip.
+  // Invalid: an invalid answer to this sample (damp this tick).
+  enum class Pairing { Answer, Old, Future, Invalid, Standby, Refused };
   Pairing pair(const JointCommandSample& c, std::uint64_t current_seq, double now, CommandVerdict* verdict = nullptr);
   // The torque a command asks for at these joint velocities.
   JointVector torque_of(const JointCommandSample& c, const JointVector& joint_velocity) const;
@@ -104,9 +115,12 @@ class CommandArbiter {
 
  private:
   CommandVerdict refuse(CommandVerdict v);
+  // Owner, standby or out of range; fills v for the latter two.
+  bool from_owner(const JointCommandSample& c, double now, CommandVerdict& v);
   void note_sender(const JointCommandSample& c, double now, CommandVerdict& v);
 
   ArbiterConfig config_;
+  WriterOwnership ownership_;
   ArbiterCounters counters_;
   JointCommandSample latest_;
   bool have_command_ = false;
