@@ -85,6 +85,8 @@ set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integrat
 # Two hosts in two network namespaces joined by a veth pair (needs root: skipped otherwise).
 add_test(NAME MultiHost.PlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(MultiHost.PlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost;walking;realtime" TIMEOUT 120 SKIP_RETURN_CODE 77)
+add_test(NAME MultiHost.SecuredPlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_BINARY_DIR}/bin --secure)
+set_tests_properties(MultiHost.SecuredPlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost;walking;realtime;security" TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # Fuzzing of everything pivot tap parses from outside (CDR, IDL text, MCAP): the targets are
 # built with clang and libFuzzer (tests/fuzz), each run for a bounded time on its seed corpus.

@@ -5,8 +5,12 @@
 # side, so its sensor->command latency crosses the link twice; pivot_ddsping measures the bare
 # round trip across it. Only loopback and the veth pair are used; both namespaces are torn
 # down on exit. Needs root (ip netns); skips with exit code 77 otherwise. Domain 190.
+# With --secure (domain 199): a keystore made for the test, every process with its own
+# identity (the services', plus ping/pong for the round trip).
 set -euo pipefail
 BIN=${1:?bin dir}
+SECURE=0
+[ "${2:-}" = "--secure" ] && SECURE=1
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 SECONDS_WALK=${PIVOT_MULTIHOST_SECONDS:-15}
 if [ "$(id -u)" -ne 0 ] || ! command -v ip >/dev/null; then
@@ -43,27 +47,38 @@ ip -n $NP route get $AC >/dev/null || { echo "FAIL: no route across the veth pai
 echo "namespaces $NP ($AP) and $NC ($AC) joined by veth-p$tag/veth-c$tag"
 
 URI=file://$ROOT/deploy/dds/unicast.xml
-on_plant() { ip netns exec $NP env CYCLONEDDS_URI=$URI PIVOT_DDS_ADDRESS=$AP PIVOT_DDS_PEER=$AC "$@"; }
-on_ctrl() { ip netns exec $NC env CYCLONEDDS_URI=$URI PIVOT_DDS_ADDRESS=$AC PIVOT_DDS_PEER=$AP "$@"; }
 D=190
+ident=()
+if [ $SECURE = 1 ]; then
+  D=199
+  K=$W/keys
+  python3 "$ROOT/deploy/tools/pivot_keys.py" init --dir "$K" >/dev/null
+  python3 "$ROOT/deploy/tools/pivot_keys.py" add ping --dir "$K" --publish PivotPing --subscribe PivotPong >/dev/null
+  python3 "$ROOT/deploy/tools/pivot_keys.py" add pong --dir "$K" --publish PivotPong --subscribe PivotPing >/dev/null
+  echo "DDS Security: keystore $K"
+fi
+# on_plant|on_ctrl IDENTITY COMMAND...: in that namespace, with that identity when secured.
+as_id() { if [ $SECURE = 1 ]; then echo "PIVOT_KEYS=$K PIVOT_IDENTITY=$1"; else echo "PIVOT_IDENTITY="; fi; }
+on_plant() { local who=$1; shift; ip netns exec $NP env CYCLONEDDS_URI=$URI PIVOT_DDS_ADDRESS=$AP PIVOT_DDS_PEER=$AC $(as_id $who) "$@"; }
+on_ctrl() { local who=$1; shift; ip netns exec $NC env CYCLONEDDS_URI=$URI PIVOT_DDS_ADDRESS=$AC PIVOT_DDS_PEER=$AP $(as_id $who) "$@"; }
 
 echo "== bare DDS round trip across the link"
-on_ctrl "$BIN/pivot_ddsping" pong --domain $D --seconds 20 2> "$W/pong.log" &
-on_plant "$BIN/pivot_ddsping" ping --domain $D --count 2000 --json "$W/ping.json" | tee "$W/ping.txt"
+on_ctrl pong "$BIN/pivot_ddsping" pong --domain $D --seconds 20 2> "$W/pong.log" &
+on_plant ping "$BIN/pivot_ddsping" ping --domain $D --count 2000 --json "$W/ping.json" | tee "$W/ping.txt"
 kill %1 2>/dev/null || true; wait 2>/dev/null || true
 
 echo "== walking across the link ($SECONDS_WALK s)"
-on_ctrl "$BIN/pivot_estimator" --domain $D > "$W/estimator.log" 2>&1 &
-on_ctrl "$BIN/pivot_planner" --domain $D > "$W/planner.log" 2>&1 &
-on_ctrl "$BIN/pivot_mpc" --domain $D > "$W/mpc.log" 2>&1 &
+on_ctrl estimator "$BIN/pivot_estimator" --domain $D > "$W/estimator.log" 2>&1 &
+on_ctrl planner "$BIN/pivot_planner" --domain $D > "$W/planner.log" 2>&1 &
+on_ctrl mpc "$BIN/pivot_mpc" --domain $D > "$W/mpc.log" 2>&1 &
 sleep 1.5
-on_plant "$BIN/pivot_plant" --domain $D --clock realtime --max-seconds $((SECONDS_WALK + 10)) > "$W/plant.log" 2>&1 &
-on_plant timeout $((SECONDS_WALK + 30)) "$BIN/pivot_monitor" --domain $D --seconds $SECONDS_WALK --out "$W/run" > "$W/monitor.log" 2>&1 || true
+on_plant plant "$BIN/pivot_plant" --domain $D --clock realtime --max-seconds $((SECONDS_WALK + 10)) > "$W/plant.log" 2>&1 &
+on_plant monitor timeout $((SECONDS_WALK + 30)) "$BIN/pivot_monitor" --domain $D --seconds $SECONDS_WALK --out "$W/run" > "$W/monitor.log" 2>&1 || true
 [ -f "$W/run/summary.json" ] || { echo "FAIL: no summary"; tail -5 "$W/monitor.log" "$W/plant.log" "$W/mpc.log"; exit 1; }
-python3 - "$W/run/summary.json" "$W/ping.json" <<'PY'
+python3 - "$W/run/summary.json" "$W/ping.json" $SECURE <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); p = json.load(open(sys.argv[2]))
-print(f"RESULT multi-host: {s['steps']} steps in {s['sim_seconds']:.1f} s, fallen {s['fallen']}, "
+print(f"RESULT multi-host{' (DDS Security)' if sys.argv[3] == '1' else ''}: {s['steps']} steps in {s['sim_seconds']:.1f} s, fallen {s['fallen']}, "
       f"control rate {s['control_rate_hz']} Hz, sensor->command latency across the link p50 {s['latency_us_p50']} us "
       f"p99 {s['latency_us_p99']} us; bare DDS round trip across it p50 {p['p50']:.1f} us p99 {p['p99']:.1f} us")
 assert not s["fallen"], "fell"
