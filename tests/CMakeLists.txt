@@ -114,6 +114,9 @@ pivot_gtest(quantiles_test "unit" 60)
 # One tag form for the paper's equations in code and docs ([PA eq. N]).
 add_test(NAME Docs.OneEquationTagForm COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_equation_tags.py)
 set_tests_properties(Docs.OneEquationTagForm PROPERTIES LABELS "unit" TIMEOUT 60)
+# deploy/launch/topics.yaml (the permissions' source) and docs/architecture.md say the same.
+add_test(NAME Docs.TopicGraphMatchesArchitecture COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_topic_graph.py)
+set_tests_properties(Docs.TopicGraphMatchesArchitecture PROPERTIES LABELS "unit" TIMEOUT 60)
 # pivot tap record / hz on a walking stack in real time: no sample lost, memory flat.
 add_test(NAME Tap.RecordAWalkWithoutLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tap/record_walk_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Tap.RecordAWalkWithoutLoss PROPERTIES LABELS "integration;dds;tap;realtime" TIMEOUT 240)
