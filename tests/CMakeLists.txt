@@ -133,3 +133,6 @@ target_compile_definitions(security_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_D
                                                  PIVOT_DEPLOY_DIR="${PIVOT_DEPLOY_DIR}")
 add_dependencies(security_test pivot_plant pivot_estimator pivot_planner pivot_mpc)
 pivot_gtest(security_test "integration;dds;security" 180)
+add_executable(bridge_test bridge_test.cpp)
+target_link_libraries(bridge_test PRIVATE pivot_test_support pivot_bridge_core pivot_viz)
+pivot_gtest(bridge_test "unit" 60)

@@ -141,3 +141,53 @@ TEST(Convert, MpcDiagnosticsFromASolution) {
     EXPECT_NE(to_msg(s, 0, 0).status, pivot_msg_SOLVE_FIRST_STEP_QP);
   }
 }
+
+TEST(Convert, GroundTruthRoundTrip) {
+  GroundTruthSample g;
+  g.seq = 77;
+  g.stamp_ns = 123456789;
+  g.sim_time = 4.5;
+  g.stance = Leg::Left;
+  g.step_index = 9;
+  for (int i = 0; i < kNumQ; ++i) {
+    g.state.q(i) = 0.1 * i;
+    g.state.qd(i) = -0.2 * i;
+  }
+  for (int l = 0; l < kNumLinks; ++l) {
+    g.bodies[l].p = Eigen::Vector3d(l, 2.0 * l, 0.5 + l);
+    g.bodies[l].R = Eigen::AngleAxisd(0.3 * l, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  }
+  g.frame.stance = Leg::Left;
+  g.frame.origin = Eigen::Vector3d(1.5, -0.1, 0);
+  g.frame.heading = 0.2;
+  g.com = Eigen::Vector3d(1, 2, 3);
+  g.angular_momentum = Eigen::Vector3d(4, 5, 6);
+  g.pivot_force = Eigen::Vector3d(7, 8, 600);
+  g.applied_torque = JointVector::Constant(12.5);
+  g.clamped_commands = 3;
+  g.rejected_commands = 4;
+  g.fallen = true;
+  g.fall_reason = "torso too low";
+  const GroundTruthSample b = dds::from_msg(dds::to_msg(g));
+  EXPECT_EQ(b.seq, g.seq);
+  EXPECT_EQ(b.stamp_ns, g.stamp_ns);
+  EXPECT_EQ(b.stance, Leg::Left);
+  EXPECT_EQ(b.frame.stance, Leg::Left);
+  EXPECT_EQ(b.step_index, 9u);
+  EXPECT_EQ(b.state.q, g.state.q);
+  EXPECT_EQ(b.state.qd, g.state.qd);
+  for (int l = 0; l < kNumLinks; ++l) {
+    EXPECT_EQ(b.bodies[l].p, g.bodies[l].p);
+    EXPECT_TRUE(b.bodies[l].R.isApprox(g.bodies[l].R, 1e-12));
+  }
+  EXPECT_EQ(b.frame.origin, g.frame.origin);
+  EXPECT_EQ(b.frame.heading, g.frame.heading);
+  EXPECT_EQ(b.com, g.com);
+  EXPECT_EQ(b.angular_momentum, g.angular_momentum);
+  EXPECT_EQ(b.pivot_force, g.pivot_force);
+  EXPECT_EQ(b.applied_torque, g.applied_torque);
+  EXPECT_EQ(b.clamped_commands, 3u);
+  EXPECT_EQ(b.rejected_commands, 4u);
+  EXPECT_TRUE(b.fallen);
+  EXPECT_EQ(b.fall_reason, "torso too low");
+}

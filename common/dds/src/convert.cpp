@@ -241,6 +241,39 @@ pivot_msg_GroundTruth to_msg(const GroundTruthSample& g) {
   return m;
 }
 
+GroundTruthSample from_msg(const pivot_msg_GroundTruth& m) {
+  GroundTruthSample g;
+  g.seq = m.seq;
+  g.stamp_ns = m.stamp_ns;
+  g.sim_time = m.sim_time;
+  g.stance = leg_from_msg(m.stance);
+  g.step_index = m.step_index;
+  for (int i = 0; i < kNumQ; ++i) {
+    g.state.q(i) = m.q[i];
+    g.state.qd(i) = m.qd[i];
+  }
+  for (int l = 0; l < kNumLinks; ++l) {
+    g.bodies[l].p = vec(m.links[l].position);
+    const auto& o = m.links[l].orientation;
+    g.bodies[l].R = Eigen::Quaterniond(o.w, o.x, o.y, o.z).normalized().toRotationMatrix();
+  }
+  g.frame.stance = g.stance;
+  g.frame.origin = vec(m.pivot_position);
+  g.frame.heading = m.stance_heading;
+  g.com = vec(m.com_position);
+  g.com_velocity = vec(m.com_velocity);
+  g.com_stance = vec(m.com_stance);
+  g.com_velocity_stance = vec(m.com_velocity_stance);
+  g.angular_momentum = vec(m.angular_momentum);
+  g.pivot_force = vec(m.pivot_force);
+  for (int i = 0; i < kNumActuated; ++i) g.applied_torque(i) = m.applied_torque[i];
+  g.clamped_commands = m.clamped_commands;
+  g.rejected_commands = m.rejected_commands;
+  g.fallen = m.fallen;
+  g.fall_reason = m.fall_reason;
+  return g;
+}
+
 SimControlSample from_msg(const pivot_msg_SimControl& m) {
   SimControlSample c;
   c.seq = m.seq;

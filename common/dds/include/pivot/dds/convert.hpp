@@ -49,8 +49,9 @@ pivot_msg_GaitReference to_msg(const GaitReferenceSample& r);
 // Why a received GaitReference cannot be used (non-finite, time to impact out of [0, 5) s).
 std::optional<std::string> gait_reference_problem(const pivot_msg_GaitReference& m);
 
-// GroundTruthSample -> GroundTruth (written by the plant only; readers use the message).
+// GroundTruthSample <-> GroundTruth (written by the plant only; read by monitors and the bridge).
 pivot_msg_GroundTruth to_msg(const GroundTruthSample& g);
+GroundTruthSample from_msg(const pivot_msg_GroundTruth& m);
 
 // MpcSolution -> MpcDiagnostics of the solve for `sensor_seq` (written by the MPC only).
 pivot_msg_MpcDiagnostics to_msg(const MpcSolution& s, std::uint64_t sensor_seq, std::int64_t stamp_ns);

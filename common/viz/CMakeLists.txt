@@ -1,0 +1,4 @@
+# The robot as Foxglove scene data (no DDS): for pivot bridge's scene channel.
+add_library(pivot_viz src/scene_update.cpp)
+target_include_directories(pivot_viz PUBLIC include)
+target_link_libraries(pivot_viz PUBLIC pivot_ode_plant pivot_model)

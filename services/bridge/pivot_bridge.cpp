@@ -1,0 +1,326 @@
+// pivot bridge: a Foxglove WebSocket server (foxglove.websocket.v1) for the DDS domain, read
+// only. Every topic whose writers carry XTypes type information is advertised with its OMG IDL
+// schema and sent as CDR; the robot is also sent as a foxglove.SceneUpdate (JSON) built from
+// GroundTruth. Each client gets, per subscription, the newest sample it can take
+// (pivot::bridge::LatestPerChannel): a slow client drops samples, never slows the stack.
+// With --web DIR the same port serves the live view (pivot view). Binds 127.0.0.1 by default.
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+
+
+#include <websocketpp/config/asio_no_tls.hpp>
+#include <websocketpp/server.hpp>
+
+#include "GroundTruth.h"
+#include "pivot/bridge/foxglove_protocol.hpp"
+#include "pivot/bridge/latest_per_channel.hpp"
+#include "pivot/dds/convert.hpp"
+#include "pivot/dds/dds.hpp"
+#include "pivot/dds/service.hpp"
+#include "pivot/log.hpp"
+#include "pivot/model/robot_parameters_config.hpp"
+#include "pivot/tap/idl_text.hpp"
+#include "pivot/viz/scene_update.hpp"
+#include "topic_probe.hpp"
+
+namespace {
+
+using namespace pivot;
+using Server = websocketpp::server<websocketpp::config::asio>;
+using Hdl = websocketpp::connection_hdl;
+namespace fs = std::filesystem;
+
+constexpr std::uint32_t kSceneChannel = 1;
+constexpr const char* kSceneTopic = "/pivot/scene";
+constexpr double kSceneRateHz = 30;
+
+struct Client {
+  std::map<std::uint32_t, std::uint32_t> channel_of;  // subscription -> channel
+  bridge::LatestPerChannel queue;
+  std::uint64_t sent = 0, refused = 0;
+};
+
+struct BridgeOptions {
+  std::string address = "127.0.0.1";
+  std::uint16_t port = 8765;
+  std::string web_dir;
+  std::size_t max_client_buffer = 1 << 20;  // bytes in a connection's send buffer before we hold back
+};
+
+class Bridge {
+ public:
+  // `p` bridges the topics (typeless readers); `scene` reads GroundTruth typed, for the scene
+  // (a participant cannot hold two types of one topic).
+  Bridge(const BridgeOptions& o, const dds::Participant& p, const dds::Participant& scene, const RobotParameters& robot)
+      : o_(o), p_(p), scene_p_(scene), robot_(robot), types_(p.get()) {
+    ws_.clear_access_channels(websocketpp::log::alevel::all);
+    ws_.clear_error_channels(websocketpp::log::elevel::all);
+    ws_.init_asio();
+    ws_.set_reuse_addr(true);
+    ws_.set_max_message_size(bridge::kMaxClientFrameBytes);
+    ws_.set_max_http_body_size(4096);
+    ws_.set_validate_handler([this](Hdl h) { return validate(h); });
+    ws_.set_open_handler([this](Hdl h) { open(h); });
+    ws_.set_close_handler([this](Hdl h) { close(h); });
+    ws_.set_message_handler([this](Hdl h, Server::message_ptr m) { message(h, m); });
+    ws_.set_http_handler([this](Hdl h) { http(h); });
+    channels_[kSceneChannel] = {kSceneChannel, kSceneTopic, "json", viz::kSceneUpdateSchemaName, viz::scene_update_json_schema(), "jsonschema"};
+    asio::error_code ec;
+    ws_.listen(asio::ip::tcp::endpoint(asio::ip::make_address(o.address), o.port), ec);
+    if (ec) throw std::runtime_error("cannot listen on " + o.address + ":" + std::to_string(o.port) + ": " + ec.message());
+    ws_.start_accept();
+    io_ = std::thread([this] { ws_.run(); });
+    log::info("Foxglove WebSocket server on ws://", o.address, ":", o.port, o.web_dir.empty() ? "" : " (live view: http://" + o.address + ":" + std::to_string(o.port) + "/)");
+  }
+  ~Bridge() {
+    ws_.get_io_service().post([this] {
+      asio::error_code ec;
+      ws_.stop_listening(ec);
+      std::lock_guard lock(mutex_);
+      for (auto& [h, c] : clients_) ws_.close(h, websocketpp::close::status::going_away, "bridge stopping", ec);
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ws_.stop();
+    if (io_.joinable()) io_.join();
+  }
+
+  void run(double seconds) {
+    const auto start = std::chrono::steady_clock::now();
+    auto next_survey = start, next_scene = start, next_report = start + std::chrono::seconds(5);
+    dds::Topic tt(scene_p_, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+    dds::Reader<pivot_msg_GroundTruth> truth(scene_p_, tt, dds::qos::stream_history(4));
+    while (!dds::stop_requested() && !(seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(seconds))) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= next_survey) {
+        discover();
+        next_survey = now + std::chrono::seconds(1);
+      }
+      bool any = false;
+      for (auto& [id, tap] : taps_)
+        for (auto& s : tap->take()) {
+          deliver(id, s.receive_ns, s.bytes.data(), s.bytes.size());
+          any = true;
+        }
+      std::optional<pivot_msg_GroundTruth> newest;
+      while (auto g = truth.take()) newest = *g;
+      if (newest && now >= next_scene) {
+        const std::string scene = viz::scene_update_json(dds::from_msg(*newest), robot_);
+        deliver(kSceneChannel, dds::wall_ns(), reinterpret_cast<const std::uint8_t*>(scene.data()), scene.size());
+        next_scene = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1 / kSceneRateHz));
+        any = true;
+      }
+      if (any) ws_.get_io_service().post([this] { flush(); });
+      if (now >= next_report) {
+        report();
+        next_report = now + std::chrono::seconds(5);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    report();
+  }
+
+ private:
+  bool validate(Hdl h) {
+    auto con = ws_.get_con_from_hdl(h);
+    for (const auto& p : con->get_requested_subprotocols())
+      if (p == bridge::kSubprotocol) {
+        con->select_subprotocol(p);
+        return true;
+      }
+    log::warn("refused a WebSocket client without subprotocol ", bridge::kSubprotocol);
+    return false;
+  }
+  void open(Hdl h) {
+    std::vector<bridge::Channel> list;
+    {
+      std::lock_guard lock(mutex_);
+      clients_[h];
+      for (const auto& [id, c] : channels_) list.push_back(c);
+    }
+    send_text(h, bridge::server_info_json("pivot bridge", std::to_string(dds::wall_ns())));
+    send_text(h, bridge::advertise_json(list));
+    log::info("client connected (", clients_.size(), " now)");
+  }
+  void close(Hdl h) {
+    std::lock_guard lock(mutex_);
+    const auto it = clients_.find(h);
+    if (it != clients_.end()) {
+      log::info("client left: ", it->second.sent, " messages sent, ", it->second.queue.dropped(), " dropped (slow client)");
+      clients_.erase(it);
+    }
+  }
+  void message(Hdl h, Server::message_ptr m) {
+    if (m->get_opcode() != websocketpp::frame::opcode::text) {
+      refuse(h, "binary client messages (client publishing) are not enabled: the bridge reads only");
+      return;
+    }
+    const bridge::ClientMessage cm = bridge::parse_client_text(m->get_payload());
+    std::lock_guard lock(mutex_);
+    auto it = clients_.find(h);
+    if (it == clients_.end()) return;
+    Client& c = it->second;
+    if (const auto* s = std::get_if<bridge::Subscribe>(&cm)) {
+      for (const auto& e : s->subscriptions) {
+        if (!channels_.count(e.channel_id)) {
+          ++c.refused;
+          send_text(h, bridge::status_json(1, "no channel " + std::to_string(e.channel_id)));
+          continue;
+        }
+        if (c.channel_of.size() >= bridge::kMaxSubscriptionsPerFrame && !c.channel_of.count(e.id)) {
+          ++c.refused;
+          send_text(h, bridge::status_json(1, "too many subscriptions"));
+          continue;
+        }
+        c.channel_of[e.id] = e.channel_id;
+      }
+    } else if (const auto* u = std::get_if<bridge::Unsubscribe>(&cm)) {
+      for (auto id : u->subscription_ids) {
+        c.channel_of.erase(id);
+        c.queue.forget(id);
+      }
+    } else {
+      ++c.refused;
+      send_text(h, bridge::status_json(2, std::get<bridge::Refused>(cm).reason));
+    }
+  }
+  void refuse(Hdl h, const std::string& why) {
+    std::lock_guard lock(mutex_);
+    if (auto it = clients_.find(h); it != clients_.end()) ++it->second.refused;
+    send_text(h, bridge::status_json(2, why));
+  }
+  void send_text(Hdl h, const std::string& s) {
+    asio::error_code ec;
+    ws_.send(h, s, websocketpp::frame::opcode::text, ec);
+  }
+
+  // Serves the live view's files (GET only, inside --web).
+  void http(Hdl h) {
+    auto con = ws_.get_con_from_hdl(h);
+    std::string path = con->get_resource();
+    if (const auto q = path.find('?'); q != std::string::npos) path.resize(q);
+    if (path == "/") path = "/index.html";
+    const fs::path file = fs::weakly_canonical(fs::path(o_.web_dir) / path.substr(1));
+    const fs::path root = fs::weakly_canonical(o_.web_dir);
+    const bool inside = !o_.web_dir.empty() && file.string().rfind(root.string(), 0) == 0;
+    std::error_code ec;
+    if (!inside || !fs::is_regular_file(file, ec) || fs::file_size(file, ec) > (8u << 20)) {
+      con->set_status(websocketpp::http::status_code::not_found);
+      con->set_body("not found\n");
+      return;
+    }
+    std::ifstream f(file, std::ios::binary);
+    const std::string body((std::istreambuf_iterator<char>(f)), {});
+    const std::string ext = file.extension().string();
+    const char* type = ext == ".html" ? "text/html; charset=utf-8" : ext == ".js" || ext == ".mjs" ? "text/javascript" :
+                       ext == ".css" ? "text/css" : ext == ".png" ? "image/png" : "application/octet-stream";
+    con->append_header("Content-Type", type);
+    con->append_header("Cache-Control", "no-store");
+    con->set_body(body);
+    con->set_status(websocketpp::http::status_code::ok);
+  }
+
+  void discover() {
+    const auto topics = tap::survey(p_.get(), std::chrono::milliseconds(50));
+    for (const auto& [name, s] : topics) {
+      if (!s.type_info || s.writers == 0 || known_topics_.count(name)) continue;
+      try {
+        auto t = std::make_unique<tap::TopicTap>(p_.get(), types_, name, std::chrono::milliseconds(2000), false);
+        const std::uint32_t id = next_channel_++;
+        bridge::Channel c{id, name, "cdr", t->type()->name.empty() ? t->type_name() : t->type()->name, tap::emit_idl(*t->type()), "omgidl"};
+        known_topics_.insert(name);
+        taps_[id] = std::move(t);
+        std::lock_guard lock(mutex_);
+        channels_[id] = c;
+        const std::string adv = bridge::advertise_json({c});
+        ws_.get_io_service().post([this, adv] {
+          std::lock_guard lock(mutex_);
+          for (auto& [h, cl] : clients_) send_text(h, adv);
+        });
+        log::info("advertising ", name, " (", c.schema_name, ") as channel ", id);
+      } catch (const std::exception& e) {
+        if (failed_topics_.insert(name).second) log::warn("cannot bridge ", name, ": ", e.what());
+      }
+    }
+  }
+
+  void deliver(std::uint32_t channel, std::int64_t stamp_ns, const std::uint8_t* data, std::size_t size) {
+    std::lock_guard lock(mutex_);
+    for (auto& [h, c] : clients_)
+      for (const auto& [sub, ch] : c.channel_of)
+        if (ch == channel) c.queue.put(sub, bridge::message_data_frame(sub, static_cast<std::uint64_t>(stamp_ns), data, size));
+  }
+
+  // In the server's thread: what each client can take now; the rest waits, newest only.
+  void flush() {
+    std::lock_guard lock(mutex_);
+    for (auto& [h, c] : clients_) {
+      asio::error_code ec;
+      auto con = ws_.get_con_from_hdl(h, ec);
+      if (ec || con->get_buffered_amount() > o_.max_client_buffer) continue;
+      for (auto& p : c.queue.take_all()) {
+        ws_.send(h, p.frame.data(), p.frame.size(), websocketpp::frame::opcode::binary, ec);
+        if (!ec) ++c.sent;
+      }
+    }
+  }
+
+  void report() {
+    std::lock_guard lock(mutex_);
+    std::uint64_t sent = 0, dropped = 0;
+    for (auto& [h, c] : clients_) {
+      sent += c.sent;
+      dropped += c.queue.dropped();
+    }
+    log::info(clients_.size(), " client(s), ", channels_.size(), " channels; sent ", sent, ", dropped for slow clients ", dropped);
+  }
+
+  BridgeOptions o_;
+  const dds::Participant& p_;
+  const dds::Participant& scene_p_;
+  RobotParameters robot_;
+  tap::TypeResolver types_;
+  Server ws_;
+  std::thread io_;
+  std::mutex mutex_;
+  std::map<Hdl, Client, std::owner_less<Hdl>> clients_;
+  std::map<std::uint32_t, bridge::Channel> channels_;
+  std::map<std::uint32_t, std::unique_ptr<tap::TopicTap>> taps_;
+  std::set<std::string> known_topics_, failed_topics_;
+  std::uint32_t next_channel_ = 2;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const dds::ServiceSpec spec{"bridge", "", "Foxglove WebSocket bridge of the DDS domain (read only), and the live view.",
+                              {{"--port", "TCP port (default 8765)"}, {"--address", "address to bind (default 127.0.0.1)"},
+                               {"--web", "folder of the live view's page"}, {"--identity", "DDS Security identity (e.g. bridge)"}}};
+  return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
+    log::service_name() = "bridge";
+    BridgeOptions o;
+    if (auto a = args.option("--address")) o.address = *a;
+    if (auto p = args.option("--port")) {
+      const long v = std::stol(*p);
+      if (v < 1 || v > 65535) throw std::invalid_argument("--port must be 1..65535");
+      o.port = static_cast<std::uint16_t>(v);
+    }
+    if (auto w = args.option("--web")) o.web_dir = *w;
+    if (auto id = args.option("--identity")) setenv("PIVOT_IDENTITY", id->c_str(), 1);
+    if (o.address != "127.0.0.1" && o.address != "localhost") log::warn("binding ", o.address, ": reachable beyond this host");
+    log::info("DDS config ", dds::ensure_loopback_config());
+    const int domain = dds::domain_from_env(args.domain.value_or(0));
+    const dds::Participant p(domain), scene(domain);
+    const RobotParameters robot = load_robot_parameters(resolve_config("robot.yaml"));
+    Bridge b(o, p, scene, robot);
+    b.run(args.max_seconds);
+    return 0;
+  });
+}

@@ -1,0 +1,102 @@
+// The bridge's pure parts: the Foxglove protocol messages and client input (bounded), the
+// per-client queue, and the scene built from ground truth.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "pivot/bridge/foxglove_protocol.hpp"
+#include "pivot/bridge/latest_per_channel.hpp"
+#include "pivot/viz/scene_update.hpp"
+#include "test_support.hpp"
+
+using namespace pivot;
+using namespace pivot::bridge;
+using nlohmann::json;
+
+TEST(FoxgloveProtocol, ServerMessagesAndTheBinaryFrame) {
+  const json info = json::parse(server_info_json("pivot bridge", "s1"));
+  EXPECT_EQ(info["op"], "serverInfo");
+  EXPECT_EQ(info["name"], "pivot bridge");
+  EXPECT_TRUE(info["capabilities"].empty());  // no client publishing
+  const json adv = json::parse(advertise_json({{3, "SensorState", "cdr", "pivot::msg::SensorState", "module pivot {};", "omgidl"}}));
+  EXPECT_EQ(adv["channels"][0]["id"], 3);
+  EXPECT_EQ(adv["channels"][0]["schemaEncoding"], "omgidl");
+  const std::uint8_t payload[3] = {0xaa, 0xbb, 0xcc};
+  const auto f = message_data_frame(0x01020304u, 0x1122334455667788ull, payload, 3);
+  ASSERT_EQ(f.size(), 16u);
+  EXPECT_EQ(f[0], 0x01);
+  EXPECT_EQ(f[1], 0x04);  // little endian
+  EXPECT_EQ(f[4], 0x01);
+  EXPECT_EQ(f[5], 0x88);
+  EXPECT_EQ(f[12], 0x11);
+  EXPECT_EQ(f[15], 0xcc);
+}
+
+TEST(FoxgloveProtocol, ClientMessagesAreBounded) {
+  const auto s = parse_client_text(R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":5},{"id":1,"channelId":6}]})");
+  ASSERT_TRUE(std::holds_alternative<Subscribe>(s));
+  EXPECT_EQ(std::get<Subscribe>(s).subscriptions[1].channel_id, 6u);
+  const auto u = parse_client_text(R"({"op":"unsubscribe","subscriptionIds":[0,1]})");
+  ASSERT_TRUE(std::holds_alternative<Unsubscribe>(u));
+  auto refused = [](const std::string& text) {
+    const auto m = parse_client_text(text);
+    return std::holds_alternative<Refused>(m) ? std::get<Refused>(m).reason : std::string();
+  };
+  EXPECT_NE(refused(R"({"op":"advertise","channels":[]})").find("reads only"), std::string::npos);
+  EXPECT_NE(refused("not json").find("not a JSON object"), std::string::npos);
+  EXPECT_NE(refused(R"({"op":"subscribe","subscriptions":[{"id":-1,"channelId":5}]})").find("unsigned"), std::string::npos);
+  EXPECT_NE(refused(R"({"op":"subscribe","subscriptions":[{"id":4294967296,"channelId":5}]})").find("32-bit"), std::string::npos);
+  EXPECT_NE(refused(R"({"op":"subscribe"})").find("malformed"), std::string::npos);
+  EXPECT_NE(refused(std::string(100, '[') + std::string(100, ']')).find("deeper"), std::string::npos);
+  EXPECT_NE(refused(std::string(70000, ' ')).find("limit"), std::string::npos);
+  std::string many = R"({"op":"subscribe","subscriptions":[)";
+  for (int i = 0; i < 300; ++i) many += (i ? "," : "") + std::string(R"({"id":1,"channelId":1})");
+  EXPECT_NE(refused(many + "]}").find("256"), std::string::npos);
+  EXPECT_NE(refused(R"({"op":"publish"})").find("unknown op"), std::string::npos);
+}
+
+TEST(LatestPerChannel, KeepsUpToCapacityNewestAndCountsTheDropped) {
+  LatestPerChannel q(3);
+  for (std::uint8_t i = 0; i < 5; ++i) q.put(7, {i});
+  q.put(8, {100});
+  EXPECT_EQ(q.pending(), 4u);
+  EXPECT_EQ(q.dropped(), 2u);  // samples 0 and 1 of subscription 7
+  const auto out = q.take_all();
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(out[0].frame[0], 2);  // in the order they were put
+  EXPECT_EQ(out[2].frame[0], 4);
+  EXPECT_EQ(out[3].frame[0], 100);
+  EXPECT_EQ(q.pending(), 0u);
+  EXPECT_EQ(q.pending_bytes(), 0u);
+  q.put(9, {1, 2, 3});
+  EXPECT_EQ(q.pending_bytes(), 3u);
+  q.forget(9);
+  EXPECT_EQ(q.pending(), 0u);
+  EXPECT_EQ(q.dropped(), 2u);
+}
+
+TEST(SceneUpdate, LinksSitOnTheGroundTruth) {
+  GroundTruthSample g;
+  const RobotParameters& p = test::robot().params();
+  g.stamp_ns = 12'345'678'901;
+  for (int l = 0; l < kNumLinks; ++l) {
+    g.bodies[l].p = Eigen::Vector3d(1.0 + l, 0.1 * l, 0.5);
+    g.bodies[l].R = Eigen::AngleAxisd(0.2 * l, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  }
+  g.frame.origin = Eigen::Vector3d(1.2, -0.1, 0);
+  const json s = json::parse(viz::scene_update_json(g, p));
+  const json& e = s["entities"][0];
+  EXPECT_EQ(e["timestamp"]["sec"], 12);
+  EXPECT_EQ(e["timestamp"]["nsec"], 345678901);
+  EXPECT_EQ(e["cubes"][0]["pose"]["position"]["x"], 1.0);  // torso at its COM
+  EXPECT_EQ(e["cylinders"].size(), 4u);
+  // A femur cylinder: centred between hip (COM + femur_com up its axis) and knee.
+  const viz::LinkPrimitive f = viz::link_primitive(g, p, 1);
+  const Eigen::Vector3d hip = g.bodies[1].p + g.bodies[1].R * Eigen::Vector3d(0, 0, p.femur_com);
+  const Eigen::Vector3d knee = hip - g.bodies[1].R * Eigen::Vector3d(0, 0, p.femur_length);
+  EXPECT_TRUE(f.center.isApprox((hip + knee) / 2, 1e-12));
+  EXPECT_NEAR(e["cylinders"][0]["pose"]["position"]["x"].get<double>(), f.center.x(), 1e-8);
+  EXPECT_EQ(e["cylinders"][0]["size"]["z"], p.femur_length);
+  EXPECT_EQ(e["spheres"][0]["pose"]["position"]["x"], 1.2);  // the stance foot
+  EXPECT_NO_THROW(json::parse(viz::scene_update_json_schema()));
+}
