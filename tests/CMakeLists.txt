@@ -136,3 +136,6 @@ pivot_gtest(security_test "integration;dds;security" 180)
 add_executable(bridge_test bridge_test.cpp)
 target_link_libraries(bridge_test PRIVATE pivot_test_support pivot_bridge_core pivot_viz)
 pivot_gtest(bridge_test "unit" 60)
+# pivot bridge on a walking stack: the Foxglove reference client, a client that never reads.
+add_test(NAME Bridge.FoxgloveClientAndASlowClient COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/bridge_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Bridge.FoxgloveClientAndASlowClient PROPERTIES LABELS "integration;dds;bridge;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# pivot bridge during a lockstep walk (domain 166), then in real time (domain 168):
+#   1. npm's @foxglove/ws-protocol client subscribes to SensorState, GroundTruth and the
+#      scene, decodes them from the advertised schemas and checks them against GroundTruth;
+#   2. a client that never reads does not change the plant's tick rate, and the bridge's
+#      memory stays flat (measured; bounded queue per client).
+set -euo pipefail
+BIN=${1:?bin dir}
+HERE=$(cd "$(dirname "$0")" && pwd)
+ROOT=$(cd "$HERE/../.." && pwd)
+W=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$W"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+command -v node >/dev/null || { echo "SKIP: no node"; exit 77; }
+(cd "$HERE/node" && timeout 300 npm ci --no-audit --no-fund --loglevel=error) || fail "npm ci in tests/bridge/node"
+
+echo "== 1. the Foxglove reference client during a lockstep walk"
+/usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --clock lockstep --domain 166 --seconds 40 --quiet --log-dir "$W/logs1" > "$W/up1.log" 2>&1 &
+pids+=($!)
+"$BIN/pivot_bridge" --domain 166 --port 18766 --max-seconds 40 > "$W/bridge1.log" 2>&1 &
+pids+=($!)
+for _ in $(seq 100); do grep -q "advertising GroundTruth" "$W/bridge1.log" && break; sleep 0.2; done
+grep -q "advertising GroundTruth" "$W/bridge1.log" || fail "the bridge did not advertise GroundTruth: $(tail -5 "$W/bridge1.log")"
+(cd "$HERE/node" && timeout 30 node client.mjs ws://127.0.0.1:18766 6 "$W/client.json") || fail "reference client: $(cat "$W/client.json" 2>/dev/null | head -c 600)"
+kill "${pids[@]}" 2>/dev/null || true; wait 2>/dev/null || true; pids=()
+
+echo "== 2. a client that never reads, in real time"
+rate() {  # SensorState rate seen by pivot tap over 5 s
+  "$BIN/pivot_tap" hz SensorState --domain 168 --seconds 5 2>/dev/null | awk '/^total:/ {print $3}'
+}
+rss() { awk '/VmRSS/ {print $2}' /proc/$1/status; }
+/usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --clock realtime --domain 168 --seconds 60 --quiet --log-dir "$W/logs2" > "$W/up2.log" 2>&1 &
+pids+=($!)
+"$BIN/pivot_bridge" --domain 168 --port 18768 --max-seconds 60 > "$W/bridge2.log" 2>&1 &
+bridge=$!
+pids+=($bridge)
+for _ in $(seq 100); do grep -q "advertising GroundTruth" "$W/bridge2.log" && break; sleep 0.2; done
+grep -q "advertising GroundTruth" "$W/bridge2.log" || fail "the bridge did not advertise GroundTruth"
+sleep 2
+before=$(rate)
+/usr/bin/python3 "$HERE/slow_client.py" 127.0.0.1 18768 25 > "$W/slow.log" 2>&1 &
+pids+=($!)
+sleep 3
+rss0=$(rss $bridge)
+during=$(rate)
+sleep 10
+rss1=$(rss $bridge)
+during2=$(rate)
+rss2=$(rss $bridge)
+cat "$W/slow.log"
+grep -q "subscribed to" "$W/slow.log" || fail "slow client did not subscribe: $(cat "$W/slow.log")"
+echo "RESULT slow client: SensorState ${before} Hz before, ${during} and ${during2} Hz while a client never reads; bridge RSS ${rss0} -> ${rss1} -> ${rss2} kB"
+/usr/bin/python3 - "$before" "$during" "$during2" "$rss0" "$rss2" <<'PY'
+import sys
+before, during, during2, rss0, rss2 = map(float, sys.argv[1:])
+assert before > 900, f"the stack is not at 1 kHz before the slow client ({before} Hz)"
+assert min(during, during2) > 0.95 * before, f"tick rate fell from {before} to {min(during, during2)} Hz"
+assert rss2 < rss0 + 8192, f"bridge memory grew by {rss2 - rss0:.0f} kB in 10 s"
+PY
+grep "dropped for slow clients" "$W/bridge2.log" | tail -1
+echo "bridge test passed"
