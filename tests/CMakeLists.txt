@@ -79,6 +79,8 @@ add_dependencies(fault_test pivot_plant pivot_estimator pivot_planner pivot_mpc 
 pivot_gtest(fault_test "integration;dds;faults" 120)
 # The flood test measures the plant's tick rate: real time (left out of the sanitized runs).
 set_tests_properties(Faults.FloodOfCommandsLeavesTheTickRateAndIsCounted PROPERTIES LABELS "integration;dds;faults;realtime")
+# It walks a stack for 6 s and expects steps: too slow unoptimised.
+set_tests_properties(Faults.AWriterOfStrength1000IsNeverObeyed PROPERTIES LABELS "integration;dds;faults;walking")
 # Faults in a walking stack: hot standby takeover, killed MPC / estimator, lost packets.
 add_test(NAME Faults.KillStandbyAndPacketLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_kill_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 300)
@@ -92,8 +94,8 @@ set_tests_properties(MultiHost.SecuredPlantAndControllersInTwoNamespaces PROPERT
 # built with clang and libFuzzer (tests/fuzz), each run for a bounded time on its seed corpus.
 add_executable(make_seeds fuzz/make_seeds.cpp)
 target_link_libraries(make_seeds PRIVATE pivot_tap_core)
-add_test(NAME Fuzz.TapParsersBoundedRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR} 60)
-set_tests_properties(Fuzz.TapParsersBoundedRun PROPERTIES LABELS "fuzz" TIMEOUT 420)
+add_test(NAME Fuzz.ParsersBoundedRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR} 45)
+set_tests_properties(Fuzz.ParsersBoundedRun PROPERTIES LABELS "fuzz" TIMEOUT 420)
 
 # Decisions of the services as pure classes (no DDS, injected time).
 add_executable(state_reference_join_test state_reference_join_test.cpp)
@@ -133,6 +135,9 @@ target_compile_definitions(security_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_D
                                                  PIVOT_DEPLOY_DIR="${PIVOT_DEPLOY_DIR}")
 add_dependencies(security_test pivot_plant pivot_estimator pivot_planner pivot_mpc)
 pivot_gtest(security_test "integration;dds;security" 180)
+# These walk a stack and count its samples: too slow unoptimised (left out of the sanitized runs).
+set_tests_properties(Security.AnUnsecuredParticipantSeesNothingAndCannotCommand Security.AnMpcIdentityDeclaringStrength1000IsNeverObeyed
+                     Security.TheWireCarriesNoPlaintext PROPERTIES LABELS "integration;dds;security;walking")
 add_executable(bridge_test bridge_test.cpp)
 target_link_libraries(bridge_test PRIVATE pivot_test_support pivot_bridge_core pivot_viz)
 pivot_gtest(bridge_test "unit" 60)

@@ -24,3 +24,12 @@ foreach(t fuzz_cdr_decode fuzz_idl_text fuzz_mcap_reader)
   target_link_options(${t} PRIVATE ${SAN})
   target_link_libraries(${t} PRIVATE tap_core_fuzz PkgConfig::ZSTD)
 endforeach()
+
+# The bridge's client input (Foxglove protocol JSON, nlohmann-json).
+find_package(nlohmann_json REQUIRED)
+set(BRIDGE ${CMAKE_CURRENT_SOURCE_DIR}/../../common/bridge)
+add_executable(fuzz_bridge_client fuzz_bridge_client.cpp ${BRIDGE}/src/foxglove_protocol.cpp)
+target_include_directories(fuzz_bridge_client PRIVATE ${BRIDGE}/include)
+target_compile_options(fuzz_bridge_client PRIVATE ${SAN})
+target_link_options(fuzz_bridge_client PRIVATE ${SAN})
+target_link_libraries(fuzz_bridge_client PRIVATE nlohmann_json::nlohmann_json)
