@@ -144,3 +144,7 @@ pivot_gtest(bridge_test "unit" 60)
 # pivot bridge on a walking stack: the Foxglove reference client, a client that never reads.
 add_test(NAME Bridge.FoxgloveClientAndASlowClient COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/bridge_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Bridge.FoxgloveClientAndASlowClient PROPERTIES LABELS "integration;dds;bridge;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)
+add_test(NAME Bridge.LiveViewInHeadlessChromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/view_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Bridge.LiveViewInHeadlessChromium PROPERTIES LABELS "integration;dds;bridge;walking" TIMEOUT 180 SKIP_RETURN_CODE 77)
+add_test(NAME Urdf.MatchesRobotYaml COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_urdf.py)
+set_tests_properties(Urdf.MatchesRobotYaml PROPERTIES LABELS "unit" TIMEOUT 60)

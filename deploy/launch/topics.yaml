@@ -31,6 +31,9 @@ identities:
   tap:
     publish: []
     subscribe: ["*"]
+  bridge:                     # pivot bridge / pivot view --secure: reads everything, writes nothing
+    publish: []
+    subscribe: ["*"]
   operator:
     publish: [SimControl, GaitParametersCommand]
     subscribe: ["*"]

@@ -20,6 +20,7 @@
 #include <websocketpp/server.hpp>
 
 #include "GroundTruth.h"
+#include "ServiceStatus.h"
 #include "pivot/bridge/foxglove_protocol.hpp"
 #include "pivot/bridge/latest_per_channel.hpp"
 #include "pivot/dds/convert.hpp"
@@ -29,6 +30,7 @@
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/tap/idl_text.hpp"
 #include "pivot/viz/scene_update.hpp"
+#include "pivot/viz/view_update.hpp"
 #include "topic_probe.hpp"
 
 namespace {
@@ -38,8 +40,21 @@ using Server = websocketpp::server<websocketpp::config::asio>;
 using Hdl = websocketpp::connection_hdl;
 namespace fs = std::filesystem;
 
-constexpr std::uint32_t kSceneChannel = 1;
+constexpr std::uint32_t kSceneChannel = 1, kViewChannel = 2;
 constexpr const char* kSceneTopic = "/pivot/scene";
+constexpr const char* kViewTopic = "/pivot/view";
+
+const char* state_name(pivot_msg_ServiceState s) {
+  switch (s) {
+    case pivot_msg_STATE_STARTING: return "STARTING";
+    case pivot_msg_STATE_READY: return "READY";
+    case pivot_msg_STATE_RUNNING: return "RUNNING";
+    case pivot_msg_STATE_DEGRADED: return "DEGRADED";
+    case pivot_msg_STATE_STOPPING: return "STOPPING";
+    case pivot_msg_STATE_FAULT: return "FAULT";
+  }
+  return "?";
+}
 constexpr double kSceneRateHz = 30;
 
 struct Client {
@@ -73,6 +88,7 @@ class Bridge {
     ws_.set_message_handler([this](Hdl h, Server::message_ptr m) { message(h, m); });
     ws_.set_http_handler([this](Hdl h) { http(h); });
     channels_[kSceneChannel] = {kSceneChannel, kSceneTopic, "json", viz::kSceneUpdateSchemaName, viz::scene_update_json_schema(), "jsonschema"};
+    channels_[kViewChannel] = {kViewChannel, kViewTopic, "json", viz::kViewSchemaName, viz::view_json_schema(), "jsonschema"};
     asio::error_code ec;
     ws_.listen(asio::ip::tcp::endpoint(asio::ip::make_address(o.address), o.port), ec);
     if (ec) throw std::runtime_error("cannot listen on " + o.address + ":" + std::to_string(o.port) + ": " + ec.message());
@@ -97,6 +113,9 @@ class Bridge {
     auto next_survey = start, next_scene = start, next_report = start + std::chrono::seconds(5);
     dds::Topic tt(scene_p_, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
     dds::Reader<pivot_msg_GroundTruth> truth(scene_p_, tt, dds::qos::stream_history(4));
+    dds::Topic ts(scene_p_, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
+    dds::Reader<pivot_msg_ServiceStatus> status(scene_p_, ts, dds::qos::status());
+    std::map<std::string, std::pair<pivot_msg_ServiceStatus, std::chrono::steady_clock::time_point>> heartbeats;
     while (!dds::stop_requested() && !(seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(seconds))) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= next_survey) {
@@ -111,9 +130,19 @@ class Bridge {
         }
       std::optional<pivot_msg_GroundTruth> newest;
       while (auto g = truth.take()) newest = *g;
+      while (auto h = status.take()) heartbeats[h->name] = {*h, now};
       if (newest && now >= next_scene) {
-        const std::string scene = viz::scene_update_json(dds::from_msg(*newest), robot_);
+        const GroundTruthSample g = dds::from_msg(*newest);
+        const std::string scene = viz::scene_update_json(g, robot_);
         deliver(kSceneChannel, dds::wall_ns(), reinterpret_cast<const std::uint8_t*>(scene.data()), scene.size());
+        std::map<std::string, viz::ServiceView> services;
+        for (const auto& [name, hb] : heartbeats) {
+          const pivot_msg_ServiceStatus& m = hb.first;
+          services[name] = {state_name(m.state), m.loop_rate_hz, m.rejected, m.fallbacks, m.source_switches, m.last_error,
+                            std::chrono::duration<double>(now - hb.second).count()};
+        }
+        const std::string view = viz::view_json(g, robot_.total_mass(), robot_.torque_limit, services);
+        deliver(kViewChannel, dds::wall_ns(), reinterpret_cast<const std::uint8_t*>(view.data()), view.size());
         next_scene = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1 / kSceneRateHz));
         any = true;
       }
@@ -294,7 +323,7 @@ class Bridge {
   std::map<std::uint32_t, bridge::Channel> channels_;
   std::map<std::uint32_t, std::unique_ptr<tap::TopicTap>> taps_;
   std::set<std::string> known_topics_, failed_topics_;
-  std::uint32_t next_channel_ = 2;
+  std::uint32_t next_channel_ = 3;
 };
 
 }  // namespace

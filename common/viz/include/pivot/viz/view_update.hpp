@@ -1,0 +1,26 @@
+#pragma once
+// What the live view (pivot view) draws besides the 3D scene, as one JSON message per frame
+// (channel /pivot/view of the bridge): the step counter, speed and sim time, the applied
+// torques with their limit, the angular-momentum LIP state of Fig. 2 (x_c, L_y/m sagittal;
+// y_c, L_x/m lateral; [PA eq. 1]) and the services' heartbeats. Pure.
+#include <map>
+#include <string>
+
+#include "pivot/plant/ground_truth.hpp"
+
+namespace pivot::viz {
+
+struct ServiceView {
+  std::string state;  // READY, RUNNING, DEGRADED, STOPPING, ...
+  double loop_rate_hz = 0;
+  unsigned long long rejected = 0, fallbacks = 0, source_switches = 0;
+  std::string last_error;
+  double age_s = 0;  // since its last heartbeat
+};
+
+extern const char* const kViewSchemaName;  // "pivot.View"
+const std::string& view_json_schema();
+std::string view_json(const GroundTruthSample& g, double total_mass, double torque_limit,
+                      const std::map<std::string, ServiceView>& services);
+
+}  // namespace pivot::viz

@@ -1,0 +1,158 @@
+// pivot view: a Foxglove WebSocket protocol client (foxglove.websocket.v1) of pivot bridge.
+// It subscribes to the bridge's JSON channels /pivot/scene (foxglove.SceneUpdate of the
+// robot) and /pivot/view (step, speed, torques, LIP state, services) and draws them.
+import * as THREE from "three";
+
+const $ = (id) => document.getElementById(id);
+const host = location.host || "127.0.0.1:8765";
+
+// ---- 3D ----
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(0x1d2125);
+const camera = new THREE.PerspectiveCamera(40, 1, 0.05, 100);
+camera.up.set(0, 0, 1);
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+$("scene").appendChild(renderer.domElement);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x445544, 2.2));
+const sun = new THREE.DirectionalLight(0xffffff, 1.5);
+sun.position.set(2, -3, 5);
+scene.add(sun);
+const grid = new THREE.GridHelper(40, 80, 0x556655, 0x3a403a);
+grid.rotation.x = Math.PI / 2;
+scene.add(grid);
+const robot = new THREE.Group();
+scene.add(robot);
+const materials = new Map();
+const material = (c) => {
+  const key = `${c.r},${c.g},${c.b},${c.a}`;
+  if (!materials.has(key))
+    materials.set(key, new THREE.MeshStandardMaterial({ color: new THREE.Color(c.r, c.g, c.b), transparent: c.a < 1, opacity: c.a }));
+  return materials.get(key);
+};
+const box = new THREE.BoxGeometry(1, 1, 1), cyl = new THREE.CylinderGeometry(0.5, 0.5, 1, 24), ball = new THREE.SphereGeometry(0.5, 20, 14);
+cyl.rotateX(Math.PI / 2);  // three's cylinders run along y; Foxglove's along z
+function place(mesh, p) {
+  mesh.position.set(p.pose.position.x, p.pose.position.y, p.pose.position.z);
+  const o = p.pose.orientation;
+  mesh.quaternion.set(o.x, o.y, o.z, o.w);
+  mesh.scale.set(p.size.x, p.size.y, p.size.z);
+  mesh.material = material(p.color);
+}
+function drawScene(update) {
+  const e = update.entities[0];
+  const want = [...e.cubes.map((p) => [box, p]), ...e.cylinders.map((p) => [cyl, p]), ...e.spheres.map((p) => [ball, p])];
+  while (robot.children.length < want.length) robot.add(new THREE.Mesh(box));
+  want.forEach(([geometry, p], i) => {
+    const m = robot.children[i];
+    m.geometry = geometry;
+    place(m, p);
+  });
+  const torso = e.cubes[0].pose.position;
+  camera.position.set(torso.x + 0.6, torso.y - 3.4, 1.6);
+  camera.lookAt(torso.x + 0.3, torso.y, 0.7);
+}
+function resize() {
+  const el = $("scene");
+  renderer.setSize(el.clientWidth, el.clientHeight, false);
+  camera.aspect = el.clientWidth / Math.max(el.clientHeight, 1);
+  camera.updateProjectionMatrix();
+}
+window.addEventListener("resize", resize);
+resize();
+(function frame() {
+  renderer.render(scene, camera);
+  requestAnimationFrame(frame);
+})();
+
+// ---- plots ----
+const torqueHistory = [], phase = [];
+const colors = ["#e8743b", "#f2b134", "#b6d957", "#19a979", "#5899da", "#945ecf"];
+function drawTorques(limit) {
+  const c = $("torques").getContext("2d"), w = c.canvas.width, h = c.canvas.height;
+  c.clearRect(0, 0, w, h);
+  const y = (u) => h / 2 - (u / (limit * 1.15)) * (h / 2);
+  c.strokeStyle = "#a44";
+  c.setLineDash([4, 4]);
+  for (const u of [limit, -limit]) {
+    c.beginPath(); c.moveTo(0, y(u)); c.lineTo(w, y(u)); c.stroke();
+  }
+  c.setLineDash([]);
+  for (let j = 0; j < 6; ++j) {
+    c.strokeStyle = colors[j];
+    c.beginPath();
+    torqueHistory.forEach((t, i) => (i ? c.lineTo : c.moveTo).call(c, (i / 299) * w, y(t[j])));
+    c.stroke();
+  }
+}
+function drawPhase() {
+  const c = $("phase").getContext("2d"), w = c.canvas.width, h = c.canvas.height;
+  c.clearRect(0, 0, w, h);
+  const half = w / 2;
+  const panels = [["x_c", "Ly_per_m", "#5899da"], ["y_c", "Lx_per_m", "#e8743b"]];
+  panels.forEach(([xk, yk, color], k) => {
+    // Axes through zero, scaled to the largest value seen so far.
+    let xr = 1e-3, yr = 1e-3;
+    for (const s of phase) {
+      xr = Math.max(xr, Math.abs(s[xk]) * 1.1);
+      yr = Math.max(yr, Math.abs(s[yk]) * 1.1);
+    }
+    const ox = k * half;
+    c.strokeStyle = "#444";
+    c.strokeRect(ox + 4, 4, half - 8, h - 8);
+    c.beginPath(); c.moveTo(ox + half / 2, 4); c.lineTo(ox + half / 2, h - 4); c.moveTo(ox + 4, h / 2); c.lineTo(ox + half - 4, h / 2); c.stroke();
+    c.fillStyle = color;
+    for (const s of phase) c.fillRect(ox + half / 2 + (s[xk] / xr) * (half / 2 - 8), h / 2 - (s[yk] / yr) * (h / 2 - 8), 1.5, 1.5);
+    c.fillStyle = "#aab";
+    c.fillText(`→ ${xk} ±${xr.toFixed(2)} m  ↑ ${yk} ±${yr.toFixed(2)}`, ox + 10, 16);
+  });
+}
+function drawView(v) {
+  $("step").textContent = v.step;
+  $("speed").textContent = v.speed.toFixed(2);
+  $("time").textContent = v.sim_time.toFixed(1);
+  $("stance").textContent = v.stance;
+  $("fallen").textContent = v.fallen ? `FALLEN: ${v.fall_reason}` : "";
+  torqueHistory.push(v.torque);
+  if (torqueHistory.length > 300) torqueHistory.shift();
+  phase.push(v);
+  if (phase.length > 20000) phase.shift();
+  drawTorques(v.torque_limit);
+  drawPhase();
+  const rows = v.services.map((s) => `<tr><td>${s.name}</td><td class="${s.state}">${s.state}</td><td>${s.loop_rate_hz.toFixed(0)}</td>` +
+                                     `<td>${s.rejected}</td><td>${s.last_error.replace(/</g, "&lt;")}</td></tr>`);
+  $("services").innerHTML = "<tr><th>service</th><th>state</th><th>rate Hz</th><th>rejected</th><th>last error</th></tr>" + rows.join("");
+}
+
+// ---- Foxglove WebSocket protocol ----
+function connect() {
+  const ws = new WebSocket(`ws://${host}/`, ["foxglove.websocket.v1"]);
+  ws.binaryType = "arraybuffer";
+  const handlers = new Map();
+  let nextSub = 0;
+  ws.onopen = () => ($("conn").textContent = `connected to ${host}`);
+  ws.onclose = () => {
+    $("conn").textContent = "disconnected; retrying…";
+    setTimeout(connect, 1000);
+  };
+  ws.onmessage = (ev) => {
+    if (typeof ev.data === "string") {
+      const m = JSON.parse(ev.data);
+      if (m.op !== "advertise") return;
+      const subs = [];
+      for (const ch of m.channels) {
+        const draw = ch.topic === "/pivot/scene" ? drawScene : ch.topic === "/pivot/view" ? drawView : null;
+        if (!draw) continue;
+        const id = nextSub++;
+        handlers.set(id, draw);
+        subs.push({ id, channelId: ch.id });
+      }
+      if (subs.length) ws.send(JSON.stringify({ op: "subscribe", subscriptions: subs }));
+      return;
+    }
+    const d = new DataView(ev.data);
+    if (d.getUint8(0) !== 1) return;
+    const draw = handlers.get(d.getUint32(1, true));
+    if (draw) draw(JSON.parse(new TextDecoder().decode(new Uint8Array(ev.data, 13))));
+  };
+}
+connect();

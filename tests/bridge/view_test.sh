@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# pivot view in headless Chromium during a lockstep walk (domain 131): two screenshots a few
+# seconds apart; the 3D view is not blank (the robot's colours are on it) and the step counter
+# has advanced. The screenshots are kept in $PIVOT_VIEW_SHOTS (default: a temporary folder).
+set -euo pipefail
+BIN=${1:?bin dir}
+HERE=$(cd "$(dirname "$0")" && pwd)
+ROOT=$(cd "$HERE/../.." && pwd)
+W=$(mktemp -d)
+SHOTS=${PIVOT_VIEW_SHOTS:-$W}
+mkdir -p "$SHOTS"
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$W"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+CHROME=$(command -v chromium || command -v chromium-browser || true)
+[ -n "$CHROME" ] || { echo "SKIP: no chromium"; exit 77; }
+WEB=$ROOT/services/bridge/web
+[ -f "$WEB/node_modules/three/build/three.module.min.js" ] || (cd "$WEB" && timeout 300 npm ci --no-audit --no-fund --loglevel=error) \
+  || fail "npm ci in services/bridge/web"
+/usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --clock lockstep --domain 131 --seconds 60 --quiet --log-dir "$W/logs" > "$W/up.log" 2>&1 &
+pids+=($!)
+"$BIN/pivot_bridge" --domain 131 --port 18731 --web "$WEB" --max-seconds 60 > "$W/bridge.log" 2>&1 &
+pids+=($!)
+for _ in $(seq 100); do grep -q "advertising GroundTruth" "$W/bridge.log" && break; sleep 0.2; done
+grep -q "advertising GroundTruth" "$W/bridge.log" || fail "the bridge did not come up: $(tail -5 "$W/bridge.log")"
+shot() {  # shot N: screenshot and DOM after 3 s of the page
+  local args=(--headless --no-sandbox --disable-gpu --use-gl=swiftshader --enable-unsafe-swiftshader --window-size=1400,800
+              --virtual-time-budget=3000 --user-data-dir="$W/chrome$1")
+  timeout 60 "$CHROME" "${args[@]}" --screenshot="$SHOTS/view$1.png" http://127.0.0.1:18731/ > "$W/chrome$1.log" 2>&1 || true
+  timeout 60 "$CHROME" "${args[@]}" --dump-dom http://127.0.0.1:18731/ > "$W/dom$1.html" 2>> "$W/chrome$1.log" || true
+  [ -s "$SHOTS/view$1.png" ] || fail "no screenshot: $(tail -3 "$W/chrome$1.log"); bridge: $(tail -5 "$W/bridge.log")"
+}
+shot 1
+sleep 4
+shot 2
+/usr/bin/python3 - "$SHOTS/view1.png" "$SHOTS/view2.png" "$W/dom1.html" "$W/dom2.html" <<'PY'
+import re, sys
+from PIL import Image, ImageStat
+steps = []
+for dom in sys.argv[3:5]:
+    m = re.search(r'id="step">(\d+)<', open(dom).read())
+    assert m, f"no step counter in the page ({dom})"
+    steps.append(int(m.group(1)))
+for png in sys.argv[1:3]:
+    img = Image.open(png).convert("RGB")
+    view = img.crop((0, 44, img.width - 420, img.height))  # the 3D canvas
+    spread = max(ImageStat.Stat(view).stddev)
+    # The right leg is drawn orange (0.85, 0.33, 0.10), the left blue (0, 0.45, 0.74).
+    px = view.getdata()
+    orange = sum(1 for r, g, b in px if r > 150 and 50 < g < 130 and b < 80)
+    blue = sum(1 for r, g, b in px if r < 60 and 80 < g < 160 and b > 120)
+    print(f"{png}: 3D view pixel spread {spread:.1f}, right-leg pixels {orange}, left-leg pixels {blue}")
+    assert spread > 10, "the 3D view is blank"
+    assert orange > 200 and blue > 200, "the robot is not on the 3D view"
+print(f"RESULT view: step counter {steps[0]} -> {steps[1]}")
+assert steps[1] > steps[0], "the step counter did not advance"
+PY
+echo "view test passed"
