@@ -26,23 +26,53 @@ def as_identity(env, keys, name):
     return e
 
 
-def run_stack(out, domain, clock, seconds, env, keys=None):
-    """pivot up + pivot_monitor for `seconds` of simulated time; returns the monitor's summary."""
+def cpu_seconds(pid):
+    """User + system CPU time of a process so far [s]."""
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def run_stack(out, domain, clock, seconds, env, keys=None, bridge=None):
+    """pivot up + pivot_monitor for `seconds` of simulated time; returns the monitor's summary.
+    bridge: None, "idle" (pivot_bridge running, no client) or "client" (plus the Foxglove
+    reference client subscribed to SensorState, GroundTruth and the scene)."""
     os.makedirs(os.path.join(out, "logs"), exist_ok=True)
     e = dict(env, PIVOT_DOMAIN=str(domain))
+    side = []
+    if bridge:
+        port = str(18000 + domain)
+        side.append(subprocess.Popen([os.path.join(BIN, "pivot_bridge"), "--domain", str(domain), "--port", port],
+                                     stdout=open(os.path.join(out, "logs", "bridge.log"), "w"), stderr=subprocess.STDOUT, env=e))
+        if bridge == "client":
+            node_dir = os.path.join(ROOT, "tests", "bridge", "node")
+            if not os.path.isdir(os.path.join(node_dir, "node_modules")):
+                subprocess.run(["npm", "ci", "--no-audit", "--no-fund", "--loglevel=error"], cwd=node_dir, check=True)
+            time.sleep(3)  # the bridge advertises what discovery shows
+            side.append(subprocess.Popen(["node", "client.mjs", f"ws://127.0.0.1:{port}", str(seconds + 5),
+                                          os.path.join(out, "client.json")], cwd=node_dir, stdout=subprocess.DEVNULL,
+                                         stderr=subprocess.STDOUT))
     secure = ["--secure", "--keys", keys] if keys else []
     sup = subprocess.Popen([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_up.py"), "--clock", clock,
                             "--domain", str(domain), "--log-dir", os.path.join(out, "logs"), "--quiet", *secure],
                            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, env=e)
     try:
+        cpu0, t0 = (cpu_seconds(side[0].pid), time.monotonic()) if side else (0, 0)
         mon = subprocess.run([os.path.join(BIN, "pivot_monitor"), "--domain", str(domain), "--seconds", str(seconds),
                               "--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
                              env=as_identity(e, keys, "monitor"), timeout=seconds * 20 + 60)
+        bridge_cpu = (cpu_seconds(side[0].pid) - cpu0) / (time.monotonic() - t0) if side else None
     finally:
+        for p in reversed(side):
+            p.terminate()
+            p.wait(10)
         sup.terminate()
         sup.wait(30)
     with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
+        summary = json.load(f)
+    if bridge_cpu is not None:
+        summary["bridge_cpu_fraction"] = bridge_cpu
+    return summary
 
 
 def main():
@@ -51,6 +81,8 @@ def main():
     ap.add_argument("--steps", type=int, default=20, help="walking steps of the compute benchmark")
     ap.add_argument("--seconds", type=float, default=15, help="simulated seconds of each stack run")
     ap.add_argument("--domain", type=int, default=int(os.environ.get("PIVOT_DOMAIN", "0")))
+    ap.add_argument("--bridge", action="store_true",
+                    help="also run the real-time stack with pivot_bridge idle and with a Foxglove client (its cost)")
     ap.add_argument("--secure", action="store_true",
                     help="also measure the round trip and the real-time stack under DDS Security (a keystore of its own)")
     a = ap.parse_args()
@@ -102,6 +134,12 @@ def main():
         bench["secure_end_to_end_latency_us"] = latency(
             run_stack(os.path.join(a.out, "realtime_secure"), a.domain, "realtime", a.seconds, env, keys))
 
+    if a.bridge:
+        for mode in ("idle", "client"):
+            print(f"pivot bench: 3/4 ... and with pivot_bridge ({mode}) ({a.seconds} s)", flush=True)
+            r = run_stack(os.path.join(a.out, f"realtime_bridge_{mode}"), a.domain, "realtime", a.seconds, env, bridge=mode)
+            bench[f"bridge_{mode}_end_to_end_latency_us"] = dict(latency(r), bridge_cpu_fraction=r["bridge_cpu_fraction"])
+
     print(f"pivot bench: 4/4 the stack in lockstep ({a.seconds} s simulated, as fast as it goes)", flush=True)
     ls = run_stack(os.path.join(a.out, "lockstep"), a.domain, "lockstep", a.seconds, env)
     bench["lockstep"] = {"real_time_factor": ls["real_time_factor"], "steps": ls["steps"], "fallen": ls["fallen"],
@@ -125,6 +163,12 @@ def main():
         print("%-34s %10.1f %10.1f %10.1f   (x%.2f / x%.2f; %d deadline misses, fallen %s)" % (
             "secure end_to_end_latency_us", se["p50"], se["p99"], se["max"], se["p50"] / e["p50"], se["p99"] / e["p99"],
             se["deadline_misses"], se["fallen"]))
+    for mode in ("idle", "client"):
+        b = bench.get(f"bridge_{mode}_end_to_end_latency_us")
+        if b:
+            print("%-34s %10.1f %10.1f %10.1f   (x%.2f / x%.2f; bridge %.1f %% of a core; %d deadline misses)" % (
+                f"end_to_end, bridge {mode}", b["p50"], b["p99"], b["max"], b["p50"] / e["p50"], b["p99"] / e["p99"],
+                100 * b["bridge_cpu_fraction"], b["deadline_misses"]))
     print("%-34s %10.2f   (%d steps in %.1f s simulated)" % ("lockstep_real_time_factor", bench["lockstep"]["real_time_factor"],
                                                              bench["lockstep"]["steps"], bench["lockstep"]["sim_seconds"]))
     print("%-34s %10.1f Hz, %d deadline misses, %d steps, fallen %s" % ("realtime control rate", e["control_rate_hz"],
