@@ -5,7 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include "pivot/bridge/foxglove_protocol.hpp"
+#include "pivot/bridge/client_session.hpp"
 #include "pivot/bridge/latest_per_channel.hpp"
+#include "pivot/model/body_states.hpp"
+#include "pivot/viz/estimate_pose.hpp"
 #include "pivot/viz/scene_update.hpp"
 #include "test_support.hpp"
 
@@ -99,4 +102,46 @@ TEST(SceneUpdate, LinksSitOnTheGroundTruth) {
   EXPECT_EQ(e["cylinders"][0]["size"]["z"], p.femur_length);
   EXPECT_EQ(e["spheres"][0]["pose"]["position"]["x"], 1.2);  // the stance foot
   EXPECT_NO_THROW(json::parse(viz::scene_update_json_schema()));
+}
+
+TEST(ClientSession, SubscribesRefusesAndQueuesPerSubscription) {
+  ClientSession c(4);
+  const auto exists = [](std::uint32_t ch) { return ch == 1 || ch == 2; };
+  EXPECT_TRUE(c.on_text(R"({"op":"subscribe","subscriptions":[{"id":10,"channelId":1},{"id":11,"channelId":1}]})", exists).empty());
+  const auto r = c.on_text(R"({"op":"subscribe","subscriptions":[{"id":12,"channelId":9}]})", exists);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_NE(r[0].find("no channel 9"), std::string::npos);
+  EXPECT_EQ(c.subscriptions(), 2u);
+  const std::uint8_t sample[2] = {7, 8};
+  c.deliver(1, 5, sample, 2);
+  c.deliver(2, 5, sample, 2);  // nobody subscribed to channel 2
+  auto out = c.queue().take_all();
+  ASSERT_EQ(out.size(), 2u);  // once per subscription to channel 1
+  EXPECT_EQ(out[0].frame[1], 10);
+  EXPECT_EQ(out[1].frame[1], 11);
+  EXPECT_EQ(out[0].frame.size(), 15u);
+  c.on_text(R"({"op":"unsubscribe","subscriptionIds":[10]})", exists);
+  c.deliver(1, 6, sample, 2);
+  EXPECT_EQ(c.queue().take_all().size(), 1u);
+  EXPECT_EQ(c.on_binary().size(), 1u);
+  EXPECT_NE(c.on_text(R"({"op":"advertise","channels":[]})", exists)[0].find("reads only"), std::string::npos);
+  EXPECT_EQ(c.refused(), 3u);
+}
+
+TEST(SceneUpdate, OnHardwareTheEstimateIsDrawnInTheStanceFrame) {
+  const BipedModel& model = test::robot();
+  std::mt19937 rng(5);
+  RobotStateSample s;
+  s.stance = Leg::Left;
+  s.step_index = 3;
+  s.q = test::random_posture(rng);
+  s.qd = test::random_velocity(rng);
+  s.com = model.com<double>(s.q);
+  const GroundTruthSample g = viz::pose_from_estimate(model, s);
+  // The stance foot sits at the frame's origin, the COM where the model puts it.
+  EXPECT_LT(foot_position(model, g.bodies, Leg::Left).norm(), 1e-9);
+  EXPECT_TRUE(g.com.isApprox(g.frame.point_to_world(model.com<double>(s.q)), 1e-12));
+  EXPECT_EQ(g.step_index, 3u);
+  const json scene = json::parse(viz::scene_update_json(g, model.params()));
+  EXPECT_EQ(scene["entities"][0]["spheres"][0]["pose"]["position"]["x"], 0.0);
 }

@@ -1,7 +1,7 @@
 // pivot bridge: a Foxglove WebSocket server (foxglove.websocket.v1) for the DDS domain, read
 // only. Every topic whose writers carry XTypes type information is advertised with its OMG IDL
 // schema and sent as CDR; the robot is also sent as a foxglove.SceneUpdate (JSON) built from
-// GroundTruth. Each client gets, per subscription, the newest sample it can take
+// GroundTruth (on hardware: from RobotState and the model). Each client gets, per subscription, the newest sample it can take
 // (pivot::bridge::LatestPerChannel): a slow client drops samples, never slows the stack.
 // With --web DIR the same port serves the live view (pivot view). Binds 127.0.0.1 by default.
 #include <chrono>
@@ -20,15 +20,17 @@
 #include <websocketpp/server.hpp>
 
 #include "GroundTruth.h"
+#include "RobotState.h"
 #include "ServiceStatus.h"
 #include "pivot/bridge/foxglove_protocol.hpp"
-#include "pivot/bridge/latest_per_channel.hpp"
+#include "pivot/bridge/client_session.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/dds.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/log.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/tap/idl_text.hpp"
+#include "pivot/viz/estimate_pose.hpp"
 #include "pivot/viz/scene_update.hpp"
 #include "pivot/viz/view_update.hpp"
 #include "topic_probe.hpp"
@@ -57,12 +59,6 @@ const char* state_name(pivot_msg_ServiceState s) {
 }
 constexpr double kSceneRateHz = 30;
 
-struct Client {
-  std::map<std::uint32_t, std::uint32_t> channel_of;  // subscription -> channel
-  bridge::LatestPerChannel queue;
-  std::uint64_t sent = 0, refused = 0;
-};
-
 struct BridgeOptions {
   std::string address = "127.0.0.1";
   std::uint16_t port = 8765;
@@ -75,7 +71,7 @@ class Bridge {
   // `p` bridges the topics (typeless readers); `scene` reads GroundTruth typed, for the scene
   // (a participant cannot hold two types of one topic).
   Bridge(const BridgeOptions& o, const dds::Participant& p, const dds::Participant& scene, const RobotParameters& robot)
-      : o_(o), p_(p), scene_p_(scene), robot_(robot), types_(p.get()) {
+      : o_(o), p_(p), scene_p_(scene), robot_(robot), model_(robot), types_(p.get()) {
     ws_.clear_access_channels(websocketpp::log::alevel::all);
     ws_.clear_error_channels(websocketpp::log::elevel::all);
     ws_.init_asio();
@@ -116,6 +112,10 @@ class Bridge {
     dds::Topic ts(scene_p_, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
     dds::Reader<pivot_msg_ServiceStatus> status(scene_p_, ts, dds::qos::status());
     std::map<std::string, std::pair<pivot_msg_ServiceStatus, std::chrono::steady_clock::time_point>> heartbeats;
+    // On hardware (no GroundTruth for 0.5 s) the scene shows the estimate, in the stance frame.
+    dds::Topic tr(scene_p_, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+    dds::Reader<pivot_msg_RobotState> estimates(scene_p_, tr, dds::qos::stream_history(4));
+    auto last_truth = start - std::chrono::seconds(10);
     while (!dds::stop_requested() && !(seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(seconds))) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= next_survey) {
@@ -128,11 +128,17 @@ class Bridge {
           deliver(id, s.receive_ns, s.bytes.data(), s.bytes.size());
           any = true;
         }
-      std::optional<pivot_msg_GroundTruth> newest;
-      while (auto g = truth.take()) newest = *g;
+      std::optional<GroundTruthSample> newest;
+      while (auto g = truth.take()) {
+        newest = dds::from_msg(*g);
+        last_truth = now;
+      }
+      while (auto r = estimates.take())
+        if (now - last_truth > std::chrono::milliseconds(500) && !dds::robot_state_problem(*r))
+          newest = viz::pose_from_estimate(model_, dds::from_msg(*r));
       while (auto h = status.take()) heartbeats[h->name] = {*h, now};
       if (newest && now >= next_scene) {
-        const GroundTruthSample g = dds::from_msg(*newest);
+        const GroundTruthSample& g = *newest;
         const std::string scene = viz::scene_update_json(g, robot_);
         deliver(kSceneChannel, dds::wall_ns(), reinterpret_cast<const std::uint8_t*>(scene.data()), scene.size());
         std::map<std::string, viz::ServiceView> services;
@@ -182,48 +188,20 @@ class Bridge {
     std::lock_guard lock(mutex_);
     const auto it = clients_.find(h);
     if (it != clients_.end()) {
-      log::info("client left: ", it->second.sent, " messages sent, ", it->second.queue.dropped(), " dropped (slow client)");
+      log::info("client left: ", it->second.sent(), " messages sent, ", it->second.queue().dropped(), " dropped (slow client), ",
+                it->second.refused(), " requests refused");
       clients_.erase(it);
     }
   }
+  // What the client asks for: pivot::bridge::ClientSession decides, the replies go back.
   void message(Hdl h, Server::message_ptr m) {
-    if (m->get_opcode() != websocketpp::frame::opcode::text) {
-      refuse(h, "binary client messages (client publishing) are not enabled: the bridge reads only");
-      return;
-    }
-    const bridge::ClientMessage cm = bridge::parse_client_text(m->get_payload());
     std::lock_guard lock(mutex_);
     auto it = clients_.find(h);
     if (it == clients_.end()) return;
-    Client& c = it->second;
-    if (const auto* s = std::get_if<bridge::Subscribe>(&cm)) {
-      for (const auto& e : s->subscriptions) {
-        if (!channels_.count(e.channel_id)) {
-          ++c.refused;
-          send_text(h, bridge::status_json(1, "no channel " + std::to_string(e.channel_id)));
-          continue;
-        }
-        if (c.channel_of.size() >= bridge::kMaxSubscriptionsPerFrame && !c.channel_of.count(e.id)) {
-          ++c.refused;
-          send_text(h, bridge::status_json(1, "too many subscriptions"));
-          continue;
-        }
-        c.channel_of[e.id] = e.channel_id;
-      }
-    } else if (const auto* u = std::get_if<bridge::Unsubscribe>(&cm)) {
-      for (auto id : u->subscription_ids) {
-        c.channel_of.erase(id);
-        c.queue.forget(id);
-      }
-    } else {
-      ++c.refused;
-      send_text(h, bridge::status_json(2, std::get<bridge::Refused>(cm).reason));
-    }
-  }
-  void refuse(Hdl h, const std::string& why) {
-    std::lock_guard lock(mutex_);
-    if (auto it = clients_.find(h); it != clients_.end()) ++it->second.refused;
-    send_text(h, bridge::status_json(2, why));
+    const auto replies = m->get_opcode() == websocketpp::frame::opcode::text
+                             ? it->second.on_text(m->get_payload(), [this](std::uint32_t c) { return channels_.count(c) > 0; })
+                             : it->second.on_binary();
+    for (const auto& r : replies) send_text(h, r);
   }
   void send_text(Hdl h, const std::string& s) {
     asio::error_code ec;
@@ -282,9 +260,7 @@ class Bridge {
 
   void deliver(std::uint32_t channel, std::int64_t stamp_ns, const std::uint8_t* data, std::size_t size) {
     std::lock_guard lock(mutex_);
-    for (auto& [h, c] : clients_)
-      for (const auto& [sub, ch] : c.channel_of)
-        if (ch == channel) c.queue.put(sub, bridge::message_data_frame(sub, static_cast<std::uint64_t>(stamp_ns), data, size));
+    for (auto& [h, c] : clients_) c.deliver(channel, static_cast<std::uint64_t>(stamp_ns), data, size);
   }
 
   // In the server's thread: what each client can take now; the rest waits, newest only.
@@ -294,9 +270,9 @@ class Bridge {
       asio::error_code ec;
       auto con = ws_.get_con_from_hdl(h, ec);
       if (ec || con->get_buffered_amount() > o_.max_client_buffer) continue;
-      for (auto& p : c.queue.take_all()) {
+      for (auto& p : c.queue().take_all()) {
         ws_.send(h, p.frame.data(), p.frame.size(), websocketpp::frame::opcode::binary, ec);
-        if (!ec) ++c.sent;
+        if (!ec) c.count_sent(1);
       }
     }
   }
@@ -305,8 +281,8 @@ class Bridge {
     std::lock_guard lock(mutex_);
     std::uint64_t sent = 0, dropped = 0;
     for (auto& [h, c] : clients_) {
-      sent += c.sent;
-      dropped += c.queue.dropped();
+      sent += c.sent();
+      dropped += c.queue().dropped();
     }
     log::info(clients_.size(), " client(s), ", channels_.size(), " channels; sent ", sent, ", dropped for slow clients ", dropped);
   }
@@ -315,11 +291,12 @@ class Bridge {
   const dds::Participant& p_;
   const dds::Participant& scene_p_;
   RobotParameters robot_;
+  BipedModel model_;
   tap::TypeResolver types_;
   Server ws_;
   std::thread io_;
   std::mutex mutex_;
-  std::map<Hdl, Client, std::owner_less<Hdl>> clients_;
+  std::map<Hdl, bridge::ClientSession, std::owner_less<Hdl>> clients_;
   std::map<std::uint32_t, bridge::Channel> channels_;
   std::map<std::uint32_t, std::unique_ptr<tap::TopicTap>> taps_;
   std::set<std::string> known_topics_, failed_topics_;
