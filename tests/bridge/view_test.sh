@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# pivot view in headless Chromium during a lockstep walk (domain 131): two screenshots a few
-# seconds apart; the 3D view is not blank (the robot's colours are on it) and the step counter
+# pivot view in headless Chromium (driven through the DevTools protocol, view_shots.mjs) during a
+# lockstep walk (domain 131): two screenshots four seconds apart; the 3D view is not blank (the robot's colours are on it) and the step counter
 # has advanced. The screenshots are kept in $PIVOT_VIEW_SHOTS (default: a temporary folder).
 set -euo pipefail
 BIN=${1:?bin dir}
@@ -24,24 +24,13 @@ pids+=($!)
 pids+=($!)
 for _ in $(seq 100); do grep -q "advertising GroundTruth" "$W/bridge.log" && break; sleep 0.2; done
 grep -q "advertising GroundTruth" "$W/bridge.log" || fail "the bridge did not come up: $(tail -5 "$W/bridge.log")"
-shot() {  # shot N: screenshot and DOM after 3 s of the page
-  local args=(--headless --no-sandbox --disable-gpu --use-gl=swiftshader --enable-unsafe-swiftshader --window-size=1400,800
-              --virtual-time-budget=3000 --user-data-dir="$W/chrome$1")
-  timeout 60 "$CHROME" "${args[@]}" --screenshot="$SHOTS/view$1.png" http://127.0.0.1:18731/ > "$W/chrome$1.log" 2>&1 || true
-  timeout 60 "$CHROME" "${args[@]}" --dump-dom http://127.0.0.1:18731/ > "$W/dom$1.html" 2>> "$W/chrome$1.log" || true
-  [ -s "$SHOTS/view$1.png" ] || fail "no screenshot: $(tail -3 "$W/chrome$1.log"); bridge: $(tail -5 "$W/bridge.log")"
-}
-shot 1
-sleep 4
-shot 2
-/usr/bin/python3 - "$SHOTS/view1.png" "$SHOTS/view2.png" "$W/dom1.html" "$W/dom2.html" <<'PY'
-import re, sys
+(cd "$HERE/node" && [ -d node_modules ] || timeout 300 npm ci --no-audit --no-fund --loglevel=error) || fail "npm ci in tests/bridge/node"
+(cd "$HERE/node" && timeout 120 node view_shots.mjs "$CHROME" http://127.0.0.1:18731/ 4 "$SHOTS/view1.png" "$SHOTS/view2.png" "$W/steps.json") \
+  || fail "headless Chromium: $(tail -5 "$W/bridge.log")"
+/usr/bin/python3 - "$SHOTS/view1.png" "$SHOTS/view2.png" "$W/steps.json" <<'PY'
+import json, sys
 from PIL import Image, ImageStat
-steps = []
-for dom in sys.argv[3:5]:
-    m = re.search(r'id="step">(\d+)<', open(dom).read())
-    assert m, f"no step counter in the page ({dom})"
-    steps.append(int(m.group(1)))
+steps = json.load(open(sys.argv[3]))["steps"]
 for png in sys.argv[1:3]:
     img = Image.open(png).convert("RGB")
     view = img.crop((0, 44, img.width - 420, img.height))  # the 3D canvas
