@@ -1,5 +1,5 @@
 // pivot bridge: a Foxglove WebSocket server (foxglove.websocket.v1) for the DDS domain, read
-// only. Every topic whose writers carry XTypes type information is advertised with its OMG IDL
+// only unless --allow-publish names topics clients may publish on. Every topic whose writers carry XTypes type information is advertised with its OMG IDL
 // schema and sent as CDR; the robot is also sent as a foxglove.SceneUpdate (JSON) built from
 // GroundTruth (on hardware: from RobotState and the model). Each client gets, per subscription, the newest sample it can take
 // (pivot::bridge::LatestPerChannel): a slow client drops samples, never slows the stack.
@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 
@@ -28,6 +29,8 @@
 #include "pivot/dds/dds.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/log.hpp"
+#include "pivot/log_throttle.hpp"
+#include "raw_cdr_type.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/tap/idl_text.hpp"
 #include "pivot/viz/estimate_pose.hpp"
@@ -64,6 +67,7 @@ struct BridgeOptions {
   std::uint16_t port = 8765;
   std::string web_dir;
   std::size_t max_client_buffer = 1 << 20;  // bytes in a connection's send buffer before we hold back
+  std::set<std::string> publish_topics;     // --allow-publish: topics clients may publish on
 };
 
 class Bridge {
@@ -177,10 +181,10 @@ class Bridge {
     std::vector<bridge::Channel> list;
     {
       std::lock_guard lock(mutex_);
-      clients_[h];
+      clients_.emplace(h, bridge::ClientSession(64, o_.publish_topics));
       for (const auto& [id, c] : channels_) list.push_back(c);
     }
-    send_text(h, bridge::server_info_json("pivot bridge", std::to_string(dds::wall_ns())));
+    send_text(h, bridge::server_info_json("pivot bridge", std::to_string(dds::wall_ns()), !o_.publish_topics.empty()));
     send_text(h, bridge::advertise_json(list));
     log::info("client connected (", clients_.size(), " now)");
   }
@@ -198,10 +202,43 @@ class Bridge {
     std::lock_guard lock(mutex_);
     auto it = clients_.find(h);
     if (it == clients_.end()) return;
-    const auto replies = m->get_opcode() == websocketpp::frame::opcode::text
-                             ? it->second.on_text(m->get_payload(), [this](std::uint32_t c) { return channels_.count(c) > 0; })
-                             : it->second.on_binary();
-    for (const auto& r : replies) send_text(h, r);
+    if (m->get_opcode() == websocketpp::frame::opcode::text) {
+      for (const auto& r : it->second.on_text(m->get_payload(), [this](std::uint32_t c) { return channels_.count(c) > 0; }))
+        send_text(h, r);
+      return;
+    }
+    const std::string& bytes = m->get_payload();
+    auto p = it->second.on_binary(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+    if (auto* refusal = std::get_if<std::string>(&p)) {
+      send_text(h, *refusal);
+      return;
+    }
+    try {
+      publish(std::get<bridge::Publication>(p));
+    } catch (const std::exception& e) {
+      send_text(h, bridge::status_json(2, e.what()));
+      if (throttle_.admit("publish", dds::steady_seconds())) log::warn("client publication refused: ", e.what());
+    }
+  }
+
+  // --allow-publish: a client's CDR sample written to DDS unchanged, by one raw writer per topic.
+  void publish(const bridge::Publication& p) {
+    auto it = writers_.find(p.topic);
+    if (it == writers_.end()) {
+      struct ddsi_sertype* st = tap::make_raw_cdr_type(p.type_name, false);
+      const dds_entity_t topic = dds_create_topic_sertype(scene_p_.get(), p.topic.c_str(), &st, nullptr, nullptr, nullptr);
+      if (topic < 0) throw std::runtime_error("cannot create topic " + p.topic + ": " + dds_strretcode(topic));
+      dds_qos_t* q = dds_create_qos();
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+      const dds_entity_t w = dds_create_writer(scene_p_.get(), topic, q, nullptr);
+      dds_delete_qos(q);
+      if (w < 0) throw std::runtime_error("cannot create a writer on " + p.topic + ": " + dds_strretcode(w));
+      it = writers_.emplace(p.topic, std::make_pair(w, st)).first;
+      log::info("a client publishes on ", p.topic, " (", p.type_name, ")");
+    }
+    const dds_return_t rc = dds_writecdr(it->second.first, tap::make_raw_cdr_sample(it->second.second, p.cdr, dds_time()));
+    if (rc < 0) throw std::runtime_error("write on " + p.topic + ": " + dds_strretcode(rc));
   }
   void send_text(Hdl h, const std::string& s) {
     asio::error_code ec;
@@ -300,6 +337,8 @@ class Bridge {
   std::map<std::uint32_t, bridge::Channel> channels_;
   std::map<std::uint32_t, std::unique_ptr<tap::TopicTap>> taps_;
   std::set<std::string> known_topics_, failed_topics_;
+  std::map<std::string, std::pair<dds_entity_t, struct ddsi_sertype*>> writers_;  // --allow-publish
+  log::Throttle throttle_;
   std::uint32_t next_channel_ = 3;
 };
 
@@ -308,7 +347,8 @@ class Bridge {
 int main(int argc, char** argv) {
   const dds::ServiceSpec spec{"bridge", "", "Foxglove WebSocket bridge of the DDS domain (read only), and the live view.",
                               {{"--port", "TCP port (default 8765)"}, {"--address", "address to bind (default 127.0.0.1)"},
-                               {"--web", "folder of the live view's page"}, {"--identity", "DDS Security identity (e.g. bridge)"}}};
+                               {"--web", "folder of the live view's page"}, {"--identity", "DDS Security identity (e.g. bridge)"},
+                               {"--allow-publish", "topics clients may publish on, comma-separated (e.g. SimControl,GaitParametersCommand)"}}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
     log::service_name() = "bridge";
     BridgeOptions o;
@@ -319,6 +359,12 @@ int main(int argc, char** argv) {
       o.port = static_cast<std::uint16_t>(v);
     }
     if (auto w = args.option("--web")) o.web_dir = *w;
+    if (auto t = args.option("--allow-publish")) {
+      std::stringstream list(*t);
+      for (std::string topic; std::getline(list, topic, ',');)
+        if (!topic.empty()) o.publish_topics.insert(topic);
+      log::warn("clients may publish on: ", *t);
+    }
     if (auto id = args.option("--identity")) setenv("PIVOT_IDENTITY", id->c_str(), 1);
     if (o.address != "127.0.0.1" && o.address != "localhost") log::warn("binding ", o.address, ": reachable beyond this host");
     log::info("DDS config ", dds::ensure_loopback_config());

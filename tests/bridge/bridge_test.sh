@@ -20,11 +20,18 @@ command -v node >/dev/null || { echo "SKIP: no node"; exit 77; }
 echo "== 1. the Foxglove reference client during a lockstep walk"
 /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --clock lockstep --domain 166 --seconds 40 --quiet --log-dir "$W/logs1" > "$W/up1.log" 2>&1 &
 pids+=($!)
-"$BIN/pivot_bridge" --domain 166 --port 18766 --max-seconds 40 > "$W/bridge1.log" 2>&1 &
+"$BIN/pivot_bridge" --domain 166 --port 18766 --max-seconds 40 --allow-publish SimControl > "$W/bridge1.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do grep -q "advertising GroundTruth" "$W/bridge1.log" && break; sleep 0.2; done
 grep -q "advertising GroundTruth" "$W/bridge1.log" || fail "the bridge did not advertise GroundTruth: $(tail -5 "$W/bridge1.log")"
 (cd "$HERE/node" && timeout 30 node client.mjs ws://127.0.0.1:18766 6 "$W/client.json") || fail "reference client: $(cat "$W/client.json" 2>/dev/null | head -c 600)"
+echo "== 1b. a client publishes SimControl (pause, resume) through --allow-publish SimControl"
+(cd "$HERE/node" && timeout 30 node publish.mjs ws://127.0.0.1:18766 2 "$ROOT/idl") || fail "publishing client"
+sleep 0.5
+grep -q "INFO paused" "$W/logs1/plant.log" || fail "the plant did not pause: $(tail -5 "$W/logs1/plant.log")"
+grep -q "INFO resumed" "$W/logs1/plant.log" || fail "the plant did not resume: $(tail -5 "$W/logs1/plant.log")"
+grep -q "a client publishes on SimControl" "$W/bridge1.log" || fail "the bridge did not log the publishing client"
+echo "ok: the plant paused and resumed on a client's SimControl"
 kill "${pids[@]}" 2>/dev/null || true; wait 2>/dev/null || true; pids=()
 
 echo "== 2. a client that never reads, in real time"

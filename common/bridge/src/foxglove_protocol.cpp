@@ -6,8 +6,10 @@ namespace pivot::bridge {
 
 using nlohmann::json;
 
-std::string server_info_json(const std::string& name, const std::string& session_id) {
-  return json{{"op", "serverInfo"}, {"name", name}, {"capabilities", json::array()}, {"supportedEncodings", json::array()},
+std::string server_info_json(const std::string& name, const std::string& session_id, bool client_publish) {
+  const json caps = client_publish ? json::array({"clientPublish"}) : json::array();
+  const json encodings = client_publish ? json::array({"cdr"}) : json::array();
+  return json{{"op", "serverInfo"}, {"name", name}, {"capabilities", caps}, {"supportedEncodings", encodings},
               {"metadata", json::object()}, {"sessionId", session_id}}
       .dump();
 }
@@ -85,11 +87,47 @@ ClientMessage parse_client_text(const std::string& frame) {
       }
       return u;
     }
-    if (*op == "advertise" || *op == "unadvertise") return Refused{"the bridge reads only: client publishing is not enabled"};
+    if (*op == "advertise") {
+      const auto& chans = j.at("channels");
+      if (!chans.is_array()) return Refused{"'channels' must be an array"};
+      if (chans.size() > kMaxSubscriptionsPerFrame) return Refused{"more than 256 channels in one frame"};
+      ClientAdvertise a;
+      for (const json& c : chans) {
+        if (!c.is_object()) return Refused{"a channel must be an object"};
+        auto text = [&](const char* key) {
+          const auto it = c.find(key);
+          if (it == c.end() || !it->is_string() || it->get_ref<const std::string&>().size() > 256)
+            throw std::invalid_argument(std::string("'") + key + "' must be a string of at most 256 characters");
+          return it->get<std::string>();
+        };
+        a.channels.push_back({u32(c, "id"), text("topic"), text("encoding"), c.contains("schemaName") ? text("schemaName") : ""});
+      }
+      return a;
+    }
+    if (*op == "unadvertise") {
+      const auto& ids = j.at("channelIds");
+      if (!ids.is_array() || ids.size() > kMaxSubscriptionsPerFrame) return Refused{"'channelIds' must be an array of at most 256"};
+      ClientUnadvertise u;
+      for (const json& e : ids) {
+        if (!e.is_number_unsigned() || e.get<std::uint64_t>() > 0xffffffffu) return Refused{"a channel id must be a u32"};
+        u.channel_ids.push_back(static_cast<std::uint32_t>(e.get<std::uint64_t>()));
+      }
+      return u;
+    }
     return Refused{"unknown op '" + op->get<std::string>() + "'"};
   } catch (const std::exception& e) {
     return Refused{std::string("malformed '") + op->get<std::string>() + "': " + e.what()};
   }
+}
+
+std::variant<ClientData, Refused> parse_client_binary(const std::uint8_t* data, std::size_t size) {
+  if (size > kMaxClientFrameBytes) return Refused{"frame of " + std::to_string(size) + " bytes (limit 64 KiB)"};
+  if (size < 5) return Refused{"binary frame shorter than its 5-byte header"};
+  if (data[0] != 0x01) return Refused{"unknown binary op " + std::to_string(data[0])};
+  ClientData d;
+  for (int i = 0; i < 4; ++i) d.channel_id |= static_cast<std::uint32_t>(data[1 + i]) << (8 * i);
+  d.payload.assign(data + 5, data + size);
+  return d;
 }
 
 }  // namespace pivot::bridge

@@ -20,7 +20,8 @@ struct Channel {
   std::string topic, encoding, schema_name, schema, schema_encoding;
 };
 
-std::string server_info_json(const std::string& name, const std::string& session_id);
+// client_publish: the capability "clientPublish" with "cdr" as the supported encoding.
+std::string server_info_json(const std::string& name, const std::string& session_id, bool client_publish = false);
 std::string advertise_json(const std::vector<Channel>& channels);
 std::string unadvertise_json(const std::vector<std::uint32_t>& channel_ids);
 // level: 0 info, 1 warning, 2 error.
@@ -38,13 +39,29 @@ struct Subscribe {
 struct Unsubscribe {
   std::vector<std::uint32_t> subscription_ids;
 };
+struct ClientAdvertise {  // channels a client will publish on
+  struct Entry {
+    std::uint32_t id;
+    std::string topic, encoding, schema_name;
+  };
+  std::vector<Entry> channels;
+};
+struct ClientUnadvertise {
+  std::vector<std::uint32_t> channel_ids;
+};
 struct Refused {  // a client message the bridge does not carry out, and why
   std::string reason;
 };
-using ClientMessage = std::variant<Subscribe, Unsubscribe, Refused>;
+using ClientMessage = std::variant<Subscribe, Unsubscribe, ClientAdvertise, ClientUnadvertise, Refused>;
 
-// A text frame from a client. Publishing ops (advertise, publish) are refused unless allowed
-// (the bridge then still refuses them: it reads only).
+// A text frame from a client (whether publishing is allowed is the session's decision).
 ClientMessage parse_client_text(const std::string& frame);
+
+// A binary frame from a client: op 0x01 (message data), its channel id (u32 LE), the payload.
+struct ClientData {
+  std::uint32_t channel_id = 0;
+  std::vector<std::uint8_t> payload;
+};
+std::variant<ClientData, Refused> parse_client_binary(const std::uint8_t* data, std::size_t size);
 
 }  // namespace pivot::bridge
