@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 #include <iterator>
@@ -127,6 +128,50 @@ struct Stack {
   std::unique_ptr<test::ChildProcess> est, planner, mpc, plant;
 };
 
+// A secured monitor's view of the stack: GroundTruth ticks (steps, falls, ticks that applied the
+// rogue's torque) and the plant's heartbeat.
+struct Observation {
+  std::uint64_t ticks = 0, rogue = 0;
+  unsigned first_step = 0, last_step = 0;
+  bool fallen = false;
+};
+struct Monitor {
+  explicit Monitor(int domain)
+      : p(participant(domain, "monitor")), tt(*p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream()),
+        tst(*p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status()),
+        truth(*p, tt, dds::qos::stream_history(4096)), status(*p, tst, dds::qos::stream_history(256)) {}
+  Observation watch(std::chrono::seconds how_long) {
+    Observation o;
+    const auto end = std::chrono::steady_clock::now() + how_long;
+    while (std::chrono::steady_clock::now() < end) {
+      truth.wait(50ms);
+      while (auto g = truth.take()) {
+        if (!o.ticks++) o.first_step = g->step_index;
+        o.last_step = g->step_index;
+        o.rogue += test::rogue_applied(g->applied_torque);
+        o.fallen = o.fallen || g->fallen;
+      }
+    }
+    return o;
+  }
+  // The plant's newest heartbeat once `done` holds for it (or the last one after `timeout`).
+  std::optional<pivot_msg_ServiceStatus> plant(std::chrono::seconds timeout, const std::function<bool(const pivot_msg_ServiceStatus&)>& done) {
+    std::optional<pivot_msg_ServiceStatus> ps;
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      status.wait(50ms);
+      while (auto s = status.take())
+        if (std::string(s->name) == "plant") ps = *s;
+      if (ps && done(*ps)) break;
+    }
+    return ps;
+  }
+  std::unique_ptr<dds::Participant> p;
+  dds::Topic tt, tst;
+  dds::Reader<pivot_msg_GroundTruth> truth;
+  dds::Reader<pivot_msg_ServiceStatus> status;
+};
+
 }  // namespace
 
 // The outsider, in its own process (Cyclone secures a domain for every participant of a
@@ -173,23 +218,10 @@ TEST(Security, AnUnsecuredParticipantSeesNothingAndCannotCommand) {
     _exit(0);
   }
   Stack stack(kDomain, true);
-  auto monitor = participant(kDomain, "monitor");
-  dds::Topic tt(*monitor, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
-  dds::Topic tst(*monitor, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
-  dds::Reader<pivot_msg_GroundTruth> truth(*monitor, tt, dds::qos::stream_history(4096));
-  dds::Reader<pivot_msg_ServiceStatus> status(*monitor, tst, dds::qos::stream_history(256));
+  Monitor monitor(kDomain);
   // While the outsider runs: no applied torque is the rogue's.
-  std::uint64_t truths = 0, rogue_applied = 0;
-  const auto end = std::chrono::steady_clock::now() + 9s;
-  while (std::chrono::steady_clock::now() < end) {
-    truth.wait(50ms);
-    while (auto g = truth.take()) {
-      ++truths;
-      bool all150 = true;
-      for (double u : g->applied_torque) all150 = all150 && std::abs(u - 150) < 1e-9;
-      rogue_applied += all150;
-    }
-  }
+  const Observation o = monitor.watch(9s);
+  const std::uint64_t truths = o.ticks, rogue_applied = o.rogue;
   int wstatus = 0;
   ASSERT_EQ(waitpid(child, &wstatus, 0), child);
   std::uint64_t received = 99, writers = 99, readers = 99;
@@ -199,13 +231,7 @@ TEST(Security, AnUnsecuredParticipantSeesNothingAndCannotCommand) {
   EXPECT_EQ(writers, 0u);
   EXPECT_EQ(readers, 0u);
   EXPECT_EQ(rogue_applied, 0u);
-  std::optional<pivot_msg_ServiceStatus> plant_status;
-  const auto status_end = std::chrono::steady_clock::now() + 3s;
-  while (!plant_status && std::chrono::steady_clock::now() < status_end) {
-    status.wait(50ms);
-    while (auto s = status.take())
-      if (std::string(s->name) == "plant") plant_status = *s;
-  }
+  const auto plant_status = monitor.plant(3s, [](const auto&) { return true; });
   ASSERT_TRUE(plant_status);
   EXPECT_EQ(plant_status->source_switches, 0u);
   EXPECT_EQ(plant_status->input_writers, 1u);  // the MPC only
@@ -253,36 +279,16 @@ TEST(Security, AnMpcIdentityDeclaringStrength1000IsNeverObeyed) {
     _exit(0);
   }
   Stack stack(kDomain, true);
-  auto monitor = participant(kDomain, "monitor");
-  dds::Topic tt(*monitor, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
-  dds::Topic tst(*monitor, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
-  dds::Reader<pivot_msg_GroundTruth> truth(*monitor, tt, dds::qos::stream_history(4096));
-  dds::Reader<pivot_msg_ServiceStatus> status(*monitor, tst, dds::qos::stream_history(256));
-  std::uint64_t ticks = 0, obeyed = 0;
-  unsigned first_step = 0, last_step = 0;
-  bool fallen = false;
-  const auto end = std::chrono::steady_clock::now() + 9s;
-  while (std::chrono::steady_clock::now() < end) {
-    truth.wait(50ms);
-    while (auto g = truth.take()) {
-      if (!ticks++) first_step = g->step_index;
-      last_step = g->step_index;
-      obeyed += test::rogue_applied(g->applied_torque);
-      fallen = fallen || g->fallen;
-    }
-  }
+  Monitor monitor(kDomain);
+  const Observation o = monitor.watch(9s);
+  const std::uint64_t ticks = o.ticks, obeyed = o.rogue;
+  const unsigned first_step = o.first_step, last_step = o.last_step;
+  const bool fallen = o.fallen;
   int wstatus = 0;
   ASSERT_EQ(waitpid(child, &wstatus, 0), child);
   std::uint64_t written = 0, matched = 0;
   std::ifstream(result) >> written >> matched;
-  std::optional<pivot_msg_ServiceStatus> ps;
-  const auto status_end = std::chrono::steady_clock::now() + 3s;
-  while (std::chrono::steady_clock::now() < status_end) {
-    status.wait(50ms);
-    while (auto s = status.take())
-      if (std::string(s->name) == "plant") ps = *s;
-    if (ps && ps->rejected >= written / 2) break;
-  }
+  const auto ps = monitor.plant(3s, [&](const auto& st) { return st.rejected >= written / 2; });
   ASSERT_TRUE(ps);
   EXPECT_GT(written, 500u);
   EXPECT_GE(matched, 1u);  // an mpc identity may write JointCommand: it reaches the plant

@@ -11,7 +11,12 @@ HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
 W=$(mktemp -d)
 pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$W"; }
+cleanup() {  # every child of this script (the monitor behind its pipe too), then the folder
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  pkill -TERM -P $$ 2>/dev/null || true
+  wait 2>/dev/null || true
+  rm -rf "$W"
+}
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 command -v node >/dev/null || { echo "SKIP: no node"; exit 77; }
@@ -52,7 +57,7 @@ bridge=$!
 pids+=($bridge)
 for _ in $(seq 100); do grep -q "advertising GroundTruth" "$W/bridge2.log" && break; sleep 0.2; done
 grep -q "advertising GroundTruth" "$W/bridge2.log" || fail "the bridge did not advertise GroundTruth"
-stdbuf -oL "$BIN/pivot_monitor" --domain 168 --seconds 55 --out "$W/mon" 2>/dev/null |
+stdbuf -oL timeout 45 "$BIN/pivot_monitor" --domain 168 --seconds 55 --out "$W/mon" 2>/dev/null |
   while IFS= read -r line; do echo "$(date +%s.%N) $line"; done > "$W/steps.log" &
 pids+=($!)
 sleep 2
