@@ -3,7 +3,7 @@
 #   1. npm's @foxglove/ws-protocol client subscribes to SensorState, GroundTruth and the
 #      scene, decodes them from the advertised schemas and checks them against GroundTruth;
 #   2. a client that never reads does not change the plant's tick rate (pivot tap hz) or the
-#      sensor->command latency (pivot_monitor's per-step p50), and the bridge's memory stays
+#      sensor->command latency (a pivot_monitor over each window), and the bridge's memory stays
 #      flat (bounded queue per client).
 set -euo pipefail
 BIN=${1:?bin dir}
@@ -43,11 +43,16 @@ echo "== 2. a client that never reads, in real time"
 rate() {  # SensorState rate seen by pivot tap over 5 s
   "$BIN/pivot_tap" hz SensorState --domain 168 --seconds 5 2>/dev/null | awk '/^total:/ {print $3}'
 }
-# The monitor's per-step sensor->command latency p50 (its last column), each line stamped with
-# the wall clock when it arrived.
-latency_between() {  # latency_between T0 T1: median of the per-step p50s that arrived in [T0, T1)
-  awk -v a="$1" -v b="$2" '$1 >= a && $1 < b && $4 ~ /^[0-9]+$/ && $NF > 0 {print $NF}' "$W/steps.log" | sort -n |
-    awk '{v[NR]=$1} END {print (NR ? v[int((NR+1)/2)] : 0)}'
+# measure NAME: "rate latency_p50" over the same 5 s: the SensorState rate (pivot tap hz) and the
+# sensor->command latency p50 of a pivot_monitor watching just that window (stopped by SIGTERM,
+# it writes its summary).
+measure() {
+  timeout -s TERM 6 "$BIN/pivot_monitor" --domain 168 --seconds 100000 --out "$W/$1" > "$W/$1.log" 2>&1 &
+  local mon=$! r l
+  r=$(rate)
+  wait $mon 2>/dev/null || true
+  l=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['latency_us_p50'])" "$W/$1/summary.json" 2>/dev/null || echo 0)
+  echo "$r $l"
 }
 rss() { awk '/VmRSS/ {print $2}' /proc/$1/status; }
 /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --clock realtime --domain 168 --seconds 60 --quiet --log-dir "$W/logs2" > "$W/up2.log" 2>&1 &
@@ -57,29 +62,21 @@ bridge=$!
 pids+=($bridge)
 for _ in $(seq 100); do grep -q "advertising GroundTruth" "$W/bridge2.log" && break; sleep 0.2; done
 grep -q "advertising GroundTruth" "$W/bridge2.log" || fail "the bridge did not advertise GroundTruth"
-stdbuf -oL timeout 45 "$BIN/pivot_monitor" --domain 168 --seconds 55 --out "$W/mon" 2>/dev/null |
-  while IFS= read -r line; do echo "$(date +%s.%N) $line"; done > "$W/steps.log" &
-pids+=($!)
 sleep 2
-t0=$(date +%s.%N)
-before=$(rate)
+read -r before lat_before <<< "$(measure before)"
 /usr/bin/python3 "$HERE/slow_client.py" 127.0.0.1 18768 25 > "$W/slow.log" 2>&1 &
 pids+=($!)
-t1=$(date +%s.%N)
 sleep 3
 rss0=$(rss $bridge)
-during=$(rate)
-sleep 5
+read -r during lat_during <<< "$(measure during)"
 rss1=$(rss $bridge)
+sleep 3
 during2=$(rate)
 rss2=$(rss $bridge)
-t2=$(date +%s.%N)
-lat_before=$(latency_between "$t0" "$t1")
-lat_during=$(latency_between "$t1" "$t2")
 cat "$W/slow.log"
 grep -q "subscribed to" "$W/slow.log" || fail "slow client did not subscribe: $(cat "$W/slow.log")"
 echo "RESULT slow client: SensorState ${before} Hz before, ${during} and ${during2} Hz while a client never reads;" \
-     "sensor->command latency p50 (median over steps) ${lat_before} us before, ${lat_during} us during;" \
+     "sensor->command latency p50 ${lat_before} us before, ${lat_during} us during;" \
      "bridge RSS ${rss0} -> ${rss1} -> ${rss2} kB"
 /usr/bin/python3 - "$before" "$during" "$during2" "$lat_before" "$lat_during" "$rss0" "$rss2" <<'PY'
 import sys
