@@ -6,6 +6,7 @@
 
 #include "pivot/controller/state_reference_join.hpp"
 
+using pivot::ReferencePairing;
 using pivot::StateReferenceJoin;
 using Join = StateReferenceJoin<std::string, int>;
 
@@ -89,10 +90,76 @@ TEST(StateReferenceJoin, MarkAnsweredDropsOlderPendingStatesAndReferences) {
 }
 
 TEST(StateReferenceJoin, ReferencesAreBounded) {
-  Join j(0.5, 4);
+  Join j(0.5, ReferencePairing::SameSample, 4);
   for (std::uint64_t s = 1; s <= 10; ++s) j.add_reference(s, static_cast<int>(s));
   EXPECT_EQ(j.pending_references(), 4u);
   EXPECT_EQ(j.counters().dropped_references, 6u);
   j.add_state(10, "s10", 0.0);
   EXPECT_EQ(*j.next(0.0)->reference, 10);
+}
+
+// PreviousSample pairing: the planner off the critical path.
+TEST(StateReferenceJoin, PreviousSampleAnswersAStateWithTheReferenceOfTheSampleBefore) {
+  Join j(0.5, ReferencePairing::PreviousSample);
+  j.add_state(1, "s1", 0.0, 0);  // the first state of step 0 needs its own reference
+  EXPECT_FALSE(j.next(0.0));
+  j.add_reference(1, 1);
+  auto p = j.next(0.0);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->reference_seq, 1u);
+  EXPECT_EQ(*p->reference, 1);
+  j.add_state(2, "s2", 0.001, 0);  // continues step 0: the reference of sample 1, already here
+  p = j.next(0.001);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->seq, 2u);
+  EXPECT_EQ(p->reference_seq, 1u);
+  EXPECT_EQ(*p->reference, 1);
+  j.add_reference(2, 2);  // arrives after its sample was answered: still useful for sample 3
+  j.add_state(3, "s3", 0.002, 0);
+  p = j.next(0.002);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(*p->reference, 2);
+}
+
+TEST(StateReferenceJoin, PreviousSampleWaitsForItsOwnReferenceAtTheFirstTickOfAStep) {
+  Join j(0.5, ReferencePairing::PreviousSample);
+  j.add_state(1, "s1", 0.0, 0);
+  j.add_reference(1, 1);
+  ASSERT_TRUE(j.next(0.0));
+  j.add_state(2, "s2", 0.001, 1);  // impact: step 1 starts; the plan of step 0 must not be used
+  EXPECT_FALSE(j.next(0.001));
+  j.add_reference(2, 2);
+  const auto p = j.next(0.001);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->reference_seq, 2u);
+}
+
+TEST(StateReferenceJoin, PreviousSampleAfterAGapWaitsForItsOwnReference) {
+  Join j(0.5, ReferencePairing::PreviousSample);
+  j.add_state(1, "s1", 0.0, 0);
+  j.add_reference(1, 1);
+  ASSERT_TRUE(j.next(0.0));
+  j.add_reference(2, 2);
+  j.add_state(3, "s3", 0.002, 0);  // sample 2's state never came: the reference of 2 is not for the state before
+  EXPECT_FALSE(j.next(0.002));
+  j.add_reference(3, 3);
+  EXPECT_EQ(j.next(0.002)->reference_seq, 3u);
+}
+
+TEST(StateReferenceJoin, PreviousSampleWaitsForAReferenceStillOnItsWay) {
+  // Lockstep determinism: the needed reference is fixed when the state arrives; a state is
+  // never answered with an older or newer one because of arrival order.
+  Join j(0.5, ReferencePairing::PreviousSample);
+  j.add_state(1, "s1", 0.0, 0);
+  j.add_reference(1, 1);
+  ASSERT_TRUE(j.next(0.0));
+  j.add_state(2, "s2", 0.001, 0);
+  ASSERT_TRUE(j.next(0.001));  // with reference 1
+  j.add_state(3, "s3", 0.002, 0);  // needs reference 2, not here yet
+  EXPECT_FALSE(j.next(0.002));
+  j.add_reference(3, 3);
+  EXPECT_FALSE(j.next(0.002));
+  j.add_reference(2, 2);
+  EXPECT_EQ(*j.next(0.002)->reference, 2);
+  EXPECT_FALSE(j.next(0.7));  // nothing pending
 }

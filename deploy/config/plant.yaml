@@ -3,6 +3,10 @@ service:
   name: plant
   domain: 0                   # DDS domain; $PIVOT_DOMAIN overrides
   status_period_s: 0.5        # ServiceStatus heartbeat period
+  delivery: listener          # lockstep: the answering JointCommand steps the plant in the receive thread ($PIVOT_DELIVERY)
+  cpus: "0"                   # the plant's own core, away from the controller chain ($PIVOT_PLACEMENT=off: no placement)
+  fifo_priority: 80           # SCHED_FIFO where permitted (a 1 kHz tick woken on time), else logged and skipped
+  lock_memory: true           # mlockall where permitted
 robot: robot.yaml
 initial_states: initial_states.yaml
 initial_state: walking

@@ -8,6 +8,7 @@ import argparse
 import ctypes
 import os
 import queue
+import shutil
 import signal
 import subprocess
 import sys
@@ -154,10 +155,36 @@ class StatusWatch:
                 self.proc.kill()
 
 
+def start_roudi(log_dir):
+    """iceoryx's RouDi daemon for --shm: one per machine; started here (and stopped with the
+    stack) unless one runs already. None: one was running; False: it could not start."""
+    if subprocess.run(["pgrep", "-x", "iox-roudi"], stdout=subprocess.DEVNULL).returncode == 0:
+        print("pivot up: --shm: using the iox-roudi already running", flush=True)
+        return None
+    exe = shutil.which("iox-roudi")
+    if not exe:
+        print("pivot up: --shm needs iox-roudi (Debian package iceoryx: deploy/pivot setup installs it)", file=sys.stderr)
+        return False
+    os.makedirs(log_dir, exist_ok=True)
+    log = open(os.path.join(log_dir, "roudi.log"), "w")
+    p = subprocess.Popen([exe], stdout=log, stderr=subprocess.STDOUT)
+    for _ in range(100):
+        time.sleep(0.05)
+        with open(os.path.join(log_dir, "roudi.log")) as f:
+            if "RouDi is ready" in f.read():
+                print(f"pivot up: --shm: iox-roudi started (pid {p.pid})", flush=True)
+                return p
+        if p.poll() is not None:
+            break
+    print(f"pivot up: iox-roudi did not start (see {log_dir}/roudi.log)", file=sys.stderr)
+    p.kill()
+    return False
+
+
 def secure_mode(a, uri):
     """Loopback runs are unsecured unless --secure; a network config (e.g. deploy/dds/unicast.xml)
     runs secured unless --insecure, which warns."""
-    network = not uri.rstrip("/").endswith("loopback.xml")
+    network = not os.path.basename(uri.rstrip("/")).startswith("loopback")  # loopback.xml, loopback_shm.xml
     if a.insecure:
         if network:
             print(f"pivot up: WARNING: --insecure on a network DDS config ({uri}): any host that reaches the domain "
@@ -181,6 +208,9 @@ def main():
     ap.add_argument("--secure", action="store_true",
                     help="DDS Security: every service with its own identity of the keystore (docs/security.md)")
     ap.add_argument("--insecure", action="store_true", help="run a network (non-loopback) DDS config without security")
+    ap.add_argument("--shm", action="store_true",
+                    help="Cyclone's shared memory (iceoryx) for the fixed-size topics: deploy/dds/loopback_shm.xml, "
+                         "iox-roudi started if none runs; not with --secure (docs/performance.md)")
     ap.add_argument("--keys", default=os.environ.get("PIVOT_KEYS", pivot_keys.DEFAULT_DIR), help="keystore (pivot keys init)")
     a = ap.parse_args()
     try:
@@ -191,6 +221,20 @@ def main():
     log_dir = a.log_dir or os.path.join(ROOT, "run", time.strftime("up-%Y%m%d-%H%M%S"), "logs")
     os.makedirs(log_dir, exist_ok=True)
     env = dict(os.environ)
+    roudi = None
+    if a.shm:
+        if a.secure:
+            print("pivot up: --shm with --secure: shared memory bypasses DDS Security's access control and encryption; "
+                  "choose one", file=sys.stderr)
+            return 2
+        shm_uri = "file://" + os.path.join(ROOT, "deploy", "dds", "loopback_shm.xml")
+        if env.get("CYCLONEDDS_URI", shm_uri) != shm_uri:
+            print(f"pivot up: --shm uses {shm_uri}, but CYCLONEDDS_URI is {env['CYCLONEDDS_URI']}", file=sys.stderr)
+            return 2
+        env["CYCLONEDDS_URI"] = shm_uri
+        roudi = start_roudi(a.log_dir or os.path.join(ROOT, "run"))
+        if roudi is False:
+            return 3
     env.setdefault("CYCLONEDDS_URI", "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))
     env.pop("PIVOT_IDENTITY", None)
     if a.domain is not None:
@@ -230,6 +274,9 @@ def main():
         for s in reversed(services):
             s.stop()
         watch.stop()
+        if roudi:
+            roudi.terminate()
+            roudi.wait(5)
         write_status("stopped")
         total = sum(h.total_restarts for h in sup.services.values())
         print(f"\npivot up: stopped ({total} restarts); logs in {log_dir}", flush=True)

@@ -12,3 +12,6 @@ target_link_libraries(pivot_ddsping PRIVATE pivot_dds)
 # The tick table of a walk from its MCAP recording (pivot plot's input).
 add_executable(pivot_table pivot_table.cpp)
 target_link_libraries(pivot_table PRIVATE pivot_dds_records pivot_tap_core pivot_robot_config pivot_log)
+# The machine's floor under deadline misses: core taken away from a spinning thread, 1 kHz timer lateness.
+add_executable(pivot_jitter pivot_jitter.cpp)
+target_link_libraries(pivot_jitter PRIVATE pivot_realtime pivot_walking_sim)

@@ -7,6 +7,7 @@
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/delay_line.hpp"
+#include "pivot/dds/input_pump.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/estimator/estimator_config.hpp"
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
     const ServiceSection service = load_service_section(cfg, "estimator");
     const int domain = dds::domain_from_env(args.domain.value_or(service.domain));
     const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
+    dds::place_service(service.placement);
     dds::Participant p(domain);
     dds::Topic t_sensor(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
     dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
@@ -39,22 +41,22 @@ int main(int argc, char** argv) {
     dds::ServiceCounters counters;
     std::optional<StateEstimator> est;
     AnswerCache<RobotStateSample> answers;  // a lockstep re-publication gets the same answer again
-    log::info("running on domain ", domain, ": SensorState -> RobotState");
-    const auto start = std::chrono::steady_clock::now();
-    while (!dds::stop_requested()) {
-      if (args.max_seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
-      status.tick(est ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY, counters);
-      const bool got = sensors.wait(states.pending() ? std::chrono::milliseconds(1) : std::chrono::milliseconds(50));
-      states.flush();
-      if (!got) continue;
+    auto write = [&](const RobotStateSample& r, std::int64_t taken_ns) {
+      pivot_msg_RobotState msg = dds::to_msg(r);
+      msg.input_taken_ns = taken_ns;
+      states.write(msg);
+      ++counters.messages_out;
+    };
+    // Every SensorState taken: bounded work (one estimate each), never blocks.
+    auto on_sensors = [&] {
       while (auto m = sensors.take()) {
+        const std::int64_t taken_ns = dds::wall_ns();
         ++counters.messages_in;
         const auto seen = answers.classify(m->seq);
         if (seen == AnswerCache<RobotStateSample>::Kind::Old) continue;  // out of order
         if (seen == AnswerCache<RobotStateSample>::Kind::Repeat) {   // re-published (lockstep): an answer was lost
           answers.count_repeat();
-          states.write(dds::to_msg(answers.last()));
-          ++counters.messages_out;
+          write(answers.last(), taken_ns);
           continue;
         }
         const SensorSample s = dds::from_msg(*m);
@@ -75,11 +77,26 @@ int main(int argc, char** argv) {
         }
         if (e.stance_switched) log::info("step ", e.step_index, ": stance ", leg_name(e.stance));
         answers.remember(m->seq, robot_state(e, m->seq, m->stamp_ns));
-        states.write(dds::to_msg(answers.last()));
-        ++counters.messages_out;
+        write(answers.last(), taken_ns);
         ++counters.loops;
       }
+    };
+    dds::InputPump inputs(p, service.delivery, on_sensors);
+    inputs.attach(sensors);
+    log::info("running on domain ", domain, ": SensorState -> RobotState (", input_delivery_name(service.delivery), " delivery)");
+    const auto start = std::chrono::steady_clock::now();
+    while (!dds::stop_requested()) {
+      if (args.max_seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
+      bool held = false;
+      {
+        const auto lock = inputs.lock();
+        status.tick(est ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY, counters);
+        states.flush();
+        held = states.pending();
+      }
+      inputs.pump(held ? std::chrono::milliseconds(1) : std::chrono::milliseconds(50));
     }
+    const auto lock = inputs.lock();
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
     log::info("stopped after ", counters.loops, " estimates (", answers.repeats(), " re-published samples answered again)");
     return 0;

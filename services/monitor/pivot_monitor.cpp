@@ -19,9 +19,12 @@
 #include "ServiceStatus.h"
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/controller/controller_config_loader.hpp"
+#include "RobotState.h"
+#include "pivot/dds/input_pump.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/tick_record.hpp"
 #include "pivot/log.hpp"
+#include "pivot/sim/hop_timing.hpp"
 #include "pivot/sim/run_statistics.hpp"
 
 using namespace pivot;
@@ -72,10 +75,10 @@ int main(int argc, char** argv) {
     dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(4096));
     dds::Reader<pivot_msg_JointCommand> cmds(p, t_cmd, dds::qos::command_stream_reader(4096));
     dds::Reader<pivot_msg_ServiceStatus> status(p, t_status, dds::qos::status());
+    dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+    dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(4096));
     dds::WaitSet ws(p);
     ws.attach(truth);
-    ws.attach(sensors);
-    ws.attach(cmds);
     std::filesystem::create_directories(out);
     // The tick table only if asked for: pivot walk records every topic in recording.mcap, and
     // pivot plot derives the table from it (pivot_table). A 40-minute walk wrote 1.5 GB of CSV.
@@ -86,19 +89,46 @@ int main(int argc, char** argv) {
     }
     RunStatistics stats(cc.gait, 0.7);
     std::map<std::uint64_t, pivot_msg_GaitReference> ref_by_seq;
-    std::map<std::uint64_t, Clock::time_point> sensor_seen;
     // Constant memory for a run of any length: histogram percentiles (1 % resolution).
-    StreamingQuantiles latency(0.1, 1e8), step_latency(0.1, 1e8), step_qp(1e-4, 1e4);
+    StreamingQuantiles step_latency(0.1, 1e8), step_qp(1e-4, 1e4);
+    HopTiming hops;
     std::uint64_t rejected = 0;
     auto reject = [&](const char* what, std::uint64_t seq) {
       if (rejected++ < 10 || rejected % 1000 == 0)
         log::warn(what, " ", seq, " has non-finite values: left out (", rejected, " so far)");
     };
     std::uint64_t commands = 0, deadline_misses = 0;
+    Clock::time_point first_command{}, last_command{};
+    // The chain's samples in Cyclone's receive thread (listener): each arrival time is taken
+    // when the sample arrives, not when this loop wakes. Source time stamps and the stages'
+    // input_taken_ns give the per-hop table (pivot/sim/hop_timing.hpp).
+    std::vector<pivot_msg_GaitReference> new_refs;  // handed from the listener to the loop
+    auto on_chain = [&] {
+      dds_sample_info_t info;
+      while (auto s = sensors.take(info)) hops.sensor(s->seq, info.source_timestamp);
+      while (auto s = states.take(info)) hops.state(s->sensor_seq, s->input_taken_ns, info.source_timestamp);
+      while (auto r = refs.take(info)) {
+        hops.reference(r->sensor_seq, r->input_taken_ns, info.source_timestamp);
+        new_refs.push_back(*r);
+      }
+      while (auto c = cmds.take(info)) {
+        const std::int64_t arrived = dds::wall_ns();
+        const auto now = Clock::now();
+        if (!commands++) first_command = now;
+        last_command = now;
+        if (const auto us = hops.command(c->sensor_seq, c->input_taken_ns, info.source_timestamp, arrived)) step_latency.add(*us);
+      }
+    };
+    dds::InputPump chain(p, InputDelivery::Listener, on_chain);
+    chain.attach(sensors);
+    chain.attach(states);
+    chain.attach(refs);
+    chain.attach(cmds);
     RunOutcome outcome;
     unsigned step = 0;
     bool started = false;
-    Clock::time_point first_command{}, last_command{};
+    Clock::time_point first_truth{};  // the real-time factor counts from the first sample (start-up left out)
+    double first_sim_time = 0;
     const auto t0 = Clock::now();
     std::printf("pivot walk: %5s %8s %9s %8s %8s %8s %9s %10s\n", "step", "t [s]", "speed m/s", "x_c+[m]", "L_y/m", "max|u|",
                 "QP ms p50", "DDS us p50");
@@ -108,27 +138,18 @@ int main(int argc, char** argv) {
         return 1;
       }
       ws.wait(std::chrono::milliseconds(50));
-      while (auto s = sensors.take()) sensor_seen[s->seq] = Clock::now();
-      while (auto c = cmds.take()) {
-        const auto now = Clock::now();
-        if (!commands++) first_command = now;
-        last_command = now;
-        const auto it = sensor_seen.find(c->sensor_seq);
-        if (it != sensor_seen.end()) {  // the first answer (a hot standby answers too)
-          const double us = std::chrono::duration<double, std::micro>(now - it->second).count();
-          latency.add(us);
-          step_latency.add(us);
-          sensor_seen.erase(it);
-        }
+      std::vector<pivot_msg_GaitReference> arrived_refs;
+      {
+        const auto lock = chain.lock();  // held briefly: the listener stamps arrival times
+        arrived_refs.swap(new_refs);
       }
-      while (sensor_seen.size() > 5000) sensor_seen.erase(sensor_seen.begin());
-      while (auto r = refs.take()) {
-        if (!std::isfinite(r->time_to_impact) || !std::isfinite(r->xL_minus) || !std::isfinite(r->yL_minus) ||
-            !std::isfinite(r->yc_star) || !std::isfinite(r->zc_dot_target)) {
-          reject("GaitReference", r->sensor_seq);
+      for (const auto& r : arrived_refs) {
+        if (!std::isfinite(r.time_to_impact) || !std::isfinite(r.xL_minus) || !std::isfinite(r.yL_minus) ||
+            !std::isfinite(r.yc_star) || !std::isfinite(r.zc_dot_target)) {
+          reject("GaitReference", r.sensor_seq);
           continue;
         }
-        ref_by_seq[r->sensor_seq] = *r;
+        ref_by_seq[r.sensor_seq] = r;
       }
       while (auto d = diags.take()) {
         if (!std::isfinite(d->solve_time_us) || d->solve_time_us < 0 || !std::isfinite(d->slack)) {
@@ -145,6 +166,7 @@ int main(int argc, char** argv) {
           reject("GroundTruth", g->seq);
           continue;
         }
+        if (!started) { first_truth = Clock::now(); first_sim_time = g->sim_time; }
         started = true;
         const auto ref = ref_by_seq.find(g->seq);
         const TickRecord r = dds::tick_record(*g, ref != ref_by_seq.end() ? &ref->second : nullptr, model);
@@ -157,14 +179,20 @@ int main(int argc, char** argv) {
           stats.add_impact(step, g->sim_time, r.state, Eigen::Vector3d(g->pivot_position.x, g->pivot_position.y, g->pivot_position.z), model);
           const StepRecord& s = stats.steps().back();
           std::printf("pivot walk: %5u %8.2f %9.3f %8.3f %8.3f %8.1f %9.3f %10.0f\n", s.index, s.t, stats.mean_speed(), s.xc, s.ly,
-                      s.max_abs_u, step_qp.percentile(50), step_latency.percentile(50));
+                      s.max_abs_u, step_qp.percentile(50), [&] {
+                        const auto lock = chain.lock();
+                        const double p50 = step_latency.percentile(50);
+                        step_latency.clear();
+                        return p50;
+                      }());
           std::fflush(stdout);
           step_qp.clear();
-          step_latency.clear();
         }
       }
     }
+    const auto lock = chain.lock();
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double running_wall = started ? std::chrono::duration<double>(Clock::now() - first_truth).count() : 0;
     const double rate = commands > 1 ? (commands - 1) / std::chrono::duration<double>(last_command - first_command).count() : 0;
     if (rejected) log::warn(rejected, " samples with non-finite values left out of the statistics");
     char extra[512];
@@ -172,10 +200,35 @@ int main(int argc, char** argv) {
                   ",\n  \"control_rate_hz\": %.1f,\n  \"latency_us_p50\": %.1f,\n  \"latency_us_p99\": %.1f,\n"
                   "  \"latency_us_max\": %.1f,\n  \"deadline_misses\": %llu,\n  \"rejected_samples\": %llu,\n"
                   "  \"service_restarts\": %s",
-                  rate, latency.percentile(50), latency.percentile(99), latency.percentile(100),
+                  rate, hops.row(HopTiming::EndToEnd).percentile(50), hops.row(HopTiming::EndToEnd).percentile(99),
+                  hops.row(HopTiming::EndToEnd).percentile(100),
                   static_cast<unsigned long long>(deadline_misses), static_cast<unsigned long long>(rejected),
                   supervisor_restarts().c_str());
-    const std::string summary = stats.summary_json(outcome, wall, extra);
+    std::string extras = extra;
+    // real_time_factor counts the start-up (from this monitor's start); this one from the first sample on.
+    extras += ",\n  \"running_real_time_factor\": " + std::to_string(running_wall > 0 ? (outcome.sim_seconds - first_sim_time) / running_wall : 0);
+    extras += ",\n  \"hops_us\": {";
+    for (int r = 0; r < HopTiming::kRows; ++r) {
+      const StreamingQuantiles& q = hops.row(static_cast<HopTiming::Row>(r));
+      char row[256];
+      std::snprintf(row, sizeof row, "%s\n    \"%s\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f, \"count\": %llu}", r ? "," : "",
+                    HopTiming::row_key(static_cast<HopTiming::Row>(r)), q.percentile(50), q.percentile(99), q.percentile(100),
+                    static_cast<unsigned long long>(q.count()));
+      extras += row;
+    }
+    extras += "\n  }";
+    {  // the end-to-end histogram (pivot bench and pivot walk draw it)
+      std::ofstream h(std::filesystem::path(out) / "latency_histogram.csv");
+      h << "lower_us,upper_us,count\n";
+      hops.row(HopTiming::EndToEnd).for_each_bin([&](double lo, double hi, std::uint64_t n) { h << lo << ',' << hi << ',' << n << '\n'; });
+    }
+    std::printf("\nper hop [us]      %10s %10s %10s\n", "p50", "p99", "max");
+    for (int r = 0; r < HopTiming::kRows; ++r) {
+      const StreamingQuantiles& q = hops.row(static_cast<HopTiming::Row>(r));
+      std::printf("  %-22s %8.1f %10.1f %10.1f\n", HopTiming::row_name(static_cast<HopTiming::Row>(r)), q.percentile(50), q.percentile(99), q.percentile(100));
+    }
+    std::printf("deadline misses (plant): %llu in %.1f s of wall time\n", static_cast<unsigned long long>(deadline_misses), wall);
+    const std::string summary = stats.summary_json(outcome, wall, extras);
     std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
     std::ofstream sf(std::filesystem::path(out) / "steps.csv");
     sf << "step,t,xc,yc,lx,ly,period,length,max_abs_u,pivot_x,pivot_y,pivot_z\n";

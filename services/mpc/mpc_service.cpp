@@ -12,6 +12,7 @@
 #include "pivot/controller/mpc_service_config.hpp"
 #include "pivot/controller/state_reference_join.hpp"
 #include "pivot/dds/convert.hpp"
+#include "pivot/dds/input_pump.hpp"
 #include "pivot/dds/ownership.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
     if (cc.async_qp) log::info("asynchronous QP: closed form at once, Ipopt in a worker thread when a bound binds");
     if (cc.exact_lie_derivatives) log::warn("controller.yaml asks for exact Lie derivatives; the service uses the planner's published (frozen) coefficients");
     MpcStage mpc(model, cc);
+    dds::place_service(cfg.service.placement);
     dds::Participant p(domain);
     dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
     dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
@@ -59,21 +61,23 @@ int main(int argc, char** argv) {
     }
     dds::Writer<pivot_msg_JointCommand> commands(p, t_cmd, dds::qos::command_stream_writer(strength, lease));
     dds::Writer<pivot_msg_MpcDiagnostics> diags(p, t_diag, dds::qos::stream());
-    dds::WaitSet inputs(p);
-    inputs.attach(states);
-    inputs.attach(refs);
     dds::StatusPublisher status(p, name, cfg.service.status_period_s);
     dds::ServiceCounters counters;
     // Pairs each RobotState with the GaitReference of the same sensor sample (the decision
     // and its cases: pivot/controller/state_reference_join.hpp).
-    StateReferenceJoin<RobotStateSample, pivot_msg_GaitReference> join(reference_timeout);
+    StateReferenceJoin<RobotStateSample, pivot_msg_GaitReference> join(reference_timeout, cfg.reference_pairing);
     const auto seconds_now = [start = Clock::now()] { return std::chrono::duration<double>(Clock::now() - start).count(); };
     std::uint64_t command_seq = 0;
     AnswerCache<JointCommandSample> answers;  // a lockstep re-publication gets the same command again
     bool degraded = false;
-    log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand (ownership strength ", strength,
-              ", liveliness lease ", lease * 1e3, " ms)");
+    std::int64_t inputs_taken_ns = 0;  // when the inputs of the sample being answered were complete
 
+    auto write_command = [&](const JointCommandSample& cmd) {
+      pivot_msg_JointCommand msg = dds::to_msg(cmd);
+      msg.input_taken_ns = inputs_taken_ns;
+      commands.write(msg);
+      ++counters.messages_out;
+    };
     auto send = [&](std::uint64_t sensor_seq, Leg stance, const ControlStep* c, const std::string& why) {
       JointCommandSample cmd;
       cmd.seq = command_seq++;
@@ -94,21 +98,19 @@ int main(int argc, char** argv) {
         degraded = true;
       }
       answers.remember(sensor_seq, cmd);
-      commands.write(dds::to_msg(cmd));
-      ++counters.messages_out;
+      write_command(cmd);
     };
 
-    const auto start = Clock::now();
-    while (!dds::stop_requested()) {
-      if (args.max_seconds > 0 && Clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
-      status.tick(degraded ? pivot_msg_STATE_DEGRADED : (counters.loops ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY), counters);
-      inputs.wait(std::chrono::milliseconds(5));
+    // Everything taken, then the newest answerable sample answered: bounded work (one
+    // controller update, the QP capped in iterations), never blocks. Runs on each arrival and
+    // on the service loop's period (a reference timeout must fire without new data).
+    auto on_inputs = [&] {
       while (auto s = states.take()) {
         ++counters.messages_in;
+        inputs_taken_ns = dds::wall_ns();  // answered at once if a repeat or invalid
         if (answers.classify(s->sensor_seq) == AnswerCache<JointCommandSample>::Kind::Repeat) {  // its command was lost
           answers.count_repeat();
-          commands.write(dds::to_msg(answers.last()));
-          ++counters.messages_out;
+          write_command(answers.last());
           continue;
         }
         if (const auto why = dds::robot_state_problem(*s)) {  // no reference will come for it (the planner rejects it too): damping now
@@ -117,7 +119,7 @@ int main(int argc, char** argv) {
           join.mark_answered(s->sensor_seq);
           continue;
         }
-        if (!join.add_state(s->sensor_seq, dds::from_msg(*s), seconds_now())) {
+        if (!join.add_state(s->sensor_seq, dds::from_msg(*s), seconds_now(), s->step_index)) {
           ++counters.rejected;
           status.set_error("stale RobotState " + std::to_string(s->sensor_seq) + " (a newer sample was answered)");
         }
@@ -126,21 +128,22 @@ int main(int argc, char** argv) {
         ++counters.messages_in;
         join.add_reference(r->sensor_seq, *r);
       }
+      inputs_taken_ns = dds::wall_ns();  // the inputs of what next() answers are complete now
       const std::uint64_t superseded_before = join.counters().superseded;
       const auto pair = join.next(seconds_now());
       counters.rejected += join.counters().superseded - superseded_before;
-      if (!pair) continue;
+      if (!pair) return;
       const RobotStateSample& s = pair->state;
       if (!pair->reference) {
-        send(s.sensor_seq, s.stance, nullptr, "no GaitReference for sensor sample " + std::to_string(s.sensor_seq) + " within the timeout");
-        continue;
+        send(s.sensor_seq, s.stance, nullptr, "no GaitReference for sensor sample " + std::to_string(pair->reference_seq) + " within the timeout");
+        return;
       }
       const auto problem = dds::gait_reference_problem(*pair->reference);
       const GaitReferenceSample ref = dds::from_msg(*pair->reference);
       if (problem || ref.step_index != s.step_index || ref.stance != s.stance) {
         ++counters.rejected;
-        send(s.sensor_seq, s.stance, nullptr, "GaitReference " + std::to_string(s.sensor_seq) + (problem ? ": " + *problem : " is for another step/stance"));
-        continue;
+        send(s.sensor_seq, s.stance, nullptr, "GaitReference " + std::to_string(pair->reference_seq) + (problem ? ": " + *problem : " is for another step/stance"));
+        return;
       }
       const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{});
       send(s.sensor_seq, s.stance, &c, "");
@@ -148,7 +151,22 @@ int main(int argc, char** argv) {
         diags.write(dds::to_msg(c.mpc, s.sensor_seq, dds::wall_ns()));
       }
       ++counters.loops;
+    };
+    dds::InputPump inputs(p, cfg.service.delivery, on_inputs);
+    inputs.attach(states);
+    inputs.attach(refs);
+    log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand (ownership strength ", strength,
+              ", liveliness lease ", lease * 1e3, " ms, ", input_delivery_name(cfg.service.delivery), " delivery, reference pairing ",
+              reference_pairing_name(cfg.reference_pairing), ")");
+    const auto start = Clock::now();
+    while (!dds::stop_requested()) {
+      if (args.max_seconds > 0 && Clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
+      inputs.pump(std::chrono::milliseconds(5));
+      const auto lock = inputs.lock();
+      status.tick(degraded ? pivot_msg_STATE_DEGRADED : (counters.loops ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY), counters);
+      if (inputs.delivery() == InputDelivery::Listener) on_inputs();  // a reference timeout without new data
     }
+    const auto lock = inputs.lock();
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
     log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
               " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", answers.repeats(), " re-published samples answered again)");

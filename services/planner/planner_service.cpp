@@ -10,6 +10,7 @@
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/controller/controller_config_loader.hpp"
 #include "pivot/dds/convert.hpp"
+#include "pivot/dds/input_pump.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/log.hpp"
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
     const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
     const ControllerConfig cc = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));
     GaitPlannerStage planner(model, cc.gait);
+    dds::place_service(service.placement);
     dds::Participant p(domain);
     dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
     dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
@@ -39,18 +41,41 @@ int main(int argc, char** argv) {
     dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(16));
     dds::Reader<pivot_msg_GaitParameters> params(p, t_params, dds::qos::command_reader());
     dds::Writer<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream());
-    dds::WaitSet inputs(p);
-    inputs.attach(states);
-    inputs.attach(params);
     dds::StatusPublisher status(p, "planner", service.status_period_s);
     dds::ServiceCounters counters;
-    log::info("running on domain ", domain, ": RobotState -> GaitReference");
-    const auto start = std::chrono::steady_clock::now();
     bool running = false;
+    // Every RobotState taken: one plan each (about a microsecond), never blocks.
+    auto on_states = [&] {
+      while (auto s = states.take()) {
+        const std::int64_t taken_ns = dds::wall_ns();
+        ++counters.messages_in;
+        if (const auto why = dds::robot_state_problem(*s)) {
+          ++counters.rejected;
+          status.set_error("RobotState " + std::to_string(s->sensor_seq) + " rejected: " + *why);
+          log::warn("RobotState ", s->sensor_seq, " rejected: ", *why);
+          continue;
+        }
+        const RobotStateSample r = dds::from_msg(*s);
+        const GaitReferenceSample ref{r.sensor_seq, r.stamp_ns, r.step_index, r.stance, planner.update(r.step_index, r.q, r.qd),
+                                      planner.gait()};
+        pivot_msg_GaitReference msg = dds::to_msg(ref);
+        msg.input_taken_ns = taken_ns;
+        refs.write(msg);
+        ++counters.messages_out;
+        ++counters.loops;
+        running = true;
+      }
+    };
+    dds::InputPump inputs(p, service.delivery, on_states);
+    inputs.attach(states);
+    log::info("running on domain ", domain, ": RobotState -> GaitReference (", input_delivery_name(service.delivery), " delivery)");
+    const auto start = std::chrono::steady_clock::now();
     std::uint64_t params_rejected = 0;
     log::Throttle throttle;
     while (!dds::stop_requested()) {
       if (args.max_seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
+      inputs.pump(std::chrono::milliseconds(10));  // RobotState: in the handler (listener: meanwhile)
+      const auto lock = inputs.lock();
       counters.rejected += dds::rejected_samples(params.get()) - std::exchange(params_rejected, dds::rejected_samples(params.get()));
       status.tick(running ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY, counters);
       // At most kMaxParameterChangesPerCycle changes per cycle; the rest of what is queued is
@@ -74,24 +99,8 @@ int main(int argc, char** argv) {
           if (throttle.admit("params", dds::steady_seconds())) log::warn("rejected gait parameters: ", e.what());
         }
       }
-      if (!inputs.wait(std::chrono::milliseconds(50))) continue;
-      while (auto s = states.take()) {
-        ++counters.messages_in;
-        if (const auto why = dds::robot_state_problem(*s)) {
-          ++counters.rejected;
-          status.set_error("RobotState " + std::to_string(s->sensor_seq) + " rejected: " + *why);
-          log::warn("RobotState ", s->sensor_seq, " rejected: ", *why);
-          continue;
-        }
-        const RobotStateSample r = dds::from_msg(*s);
-        const GaitReferenceSample ref{r.sensor_seq, r.stamp_ns, r.step_index, r.stance, planner.update(r.step_index, r.q, r.qd),
-                                      planner.gait()};
-        refs.write(dds::to_msg(ref));
-        ++counters.messages_out;
-        ++counters.loops;
-        running = true;
-      }
     }
+    const auto lock = inputs.lock();
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
     log::info("stopped after ", counters.loops, " references");
     return 0;

@@ -7,6 +7,7 @@
 #include "JointCommand.h"
 #include "SimControl.h"
 #include "pivot/dds/convert.hpp"
+#include "pivot/dds/input_pump.hpp"
 #include "pivot/dds/ownership.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
@@ -33,20 +34,41 @@ class PlantService {
         r_command_(participant_, t_command_, dds::qos::command_stream_reader()),
         r_control_(participant_, t_control_, dds::qos::command_reader()), status_(participant_, cfg.name, cfg.status_period_s),
         stage_(cfg, model, std::move(states), [this](const std::string& e) { status_.set_error(e); }),
-        pacer_(cfg.physics.physics_rate_hz) {}
+        pacer_(cfg.physics.physics_rate_hz),
+        commands_(participant_, cfg.delivery, [this] { answer_commands(); }) {}
 
   int run(double max_seconds) {
     log::info("running: ", stage_.plant().engine(), " plant, ", stage_.lockstep() ? "lockstep" : "realtime", " clock, ",
               cfg_.physics.physics_rate_hz, " Hz, domain ", cfg_.domain, ", initial state '", stage_.current_state(), "'");
     const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(max_seconds));
     pacer_.restart(Clock::now());
-    publish();
+    // Lockstep with listener delivery: the command that answers a sample steps the plant and
+    // publishes the next sample in Cyclone's receive thread (answer_commands); this loop only
+    // handles SimControl, the heartbeat and the re-publication of an unanswered sample.
+    const bool listen = stage_.lockstep() && cfg_.delivery == InputDelivery::Listener;
+    if (listen) commands_.attach(r_command_);
+    {
+      const auto lock = commands_.lock();
+      publish();
+    }
     while (!dds::stop_requested() && !(max_seconds > 0 && Clock::now() > end)) {
+      auto lock = commands_.lock();
       take_sim_control();
       heartbeat();
       if (stage_.paused()) {
+        lock.unlock();
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
         pacer_.restart(Clock::now());
+        continue;
+      }
+      if (listen) {
+        answer_commands();  // what arrived while paused
+        if (Clock::now() - published_at_ > std::chrono::duration<double>(cfg_.lockstep_resend_s)) {
+          stage_.unanswered();
+          publish();
+        }
+        lock.unlock();
+        commands_.pump(std::chrono::milliseconds(1));
         continue;
       }
       if (stage_.lockstep()) {
@@ -58,6 +80,7 @@ class PlantService {
       }
       publish();
     }
+    const auto lock = commands_.lock();
     status_.tick(pivot_msg_STATE_STOPPING, counters(), true);
     log::info("stopped after ", stage_.counters().steps, " steps (", stage_.plant().time(), " s simulated)");
     return 0;
@@ -76,7 +99,15 @@ class PlantService {
     return c;
   }
 
-  // Lockstep: waits for the command answering the current sample (true: the plant stepped);
+  // Lockstep, listener delivery (under the pump's lock): a command answering the current
+  // sample steps the plant, and the next sample goes out at once.
+  void answer_commands() {
+    if (stage_.paused()) return;  // taken when resumed
+    while (auto c = take_command())
+      if (stage_.answer(*c, dds::steady_seconds())) publish();
+  }
+
+  // Lockstep, waitset delivery: waits for the command answering the current sample (true: the plant stepped);
   // re-publishes the sample if it stays unanswered for lockstep_resend_s.
   bool wait_lockstep_answer() {
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg_.lockstep_resend_s));
@@ -133,6 +164,7 @@ class PlantService {
     w_sensor_.write(dds::to_msg(s.sensors, s.truth.seq, s.truth.stamp_ns));
     w_truth_.write(dds::to_msg(s.truth));
     counters_.messages_out += 2;
+    published_at_ = Clock::now();
   }
 
   PlantServiceConfig cfg_;
@@ -148,6 +180,8 @@ class PlantService {
   dds::ServiceCounters counters_;
   dds::WriterConflictWatch writers_;
   dds::WriterStrengths strengths_;
+  Clock::time_point published_at_{};
+  dds::InputPump commands_;  // last: its listener goes first
 };
 
 }  // namespace
@@ -166,6 +200,7 @@ int main(int argc, char** argv) {
     InitialStates states = load_initial_states(cfg.initial_states, model);
     if (!states.count(cfg.initial_state)) throw ConfigError("initial_state '" + cfg.initial_state + "' is not defined in " + cfg.initial_states);
     log::info("DDS config ", dds::ensure_loopback_config());
+    dds::place_service(cfg.placement);
     PlantService service(cfg, model, std::move(states));
     return service.run(args.max_seconds);
   });

@@ -1,18 +1,66 @@
 #include "pivot/config/service_section.hpp"
 
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
 namespace pivot {
+
+InputDelivery parse_input_delivery(const std::string& text) {
+  if (text == "listener") return InputDelivery::Listener;
+  if (text == "waitset") return InputDelivery::Waitset;
+  throw std::invalid_argument("delivery must be listener or waitset, not '" + text + "'");
+}
+
+const char* input_delivery_name(InputDelivery d) { return d == InputDelivery::Listener ? "listener" : "waitset"; }
+
+namespace {
+
+// "0", "0,1": the cores a service may run on.
+std::vector<int> parse_cpus(const YamlReader& s) {
+  std::vector<int> out;
+  std::stringstream in(s.text("cpus"));
+  for (std::string item; std::getline(in, item, ',');) {
+    try {
+      std::size_t used = 0;
+      const int cpu = std::stoi(item, &used);
+      if (used != item.size() || cpu < 0 || cpu > 1023) throw std::invalid_argument(item);
+      out.push_back(cpu);
+    } catch (const std::exception&) {
+      s.fail("cpus", "must be a comma-separated list of core numbers 0..1023, e.g. \"1\" or \"0,1\"");
+    }
+  }
+  if (out.empty()) s.fail("cpus", "names no core");
+  return out;
+}
+
+}  // namespace
 
 ServiceSection load_service_section(const YamlReader& config, const std::string& default_name) {
   ServiceSection out;
   out.name = default_name;
-  if (!config.has("service")) return out;
-  const YamlReader s = config.child("service");
-  s.only_keys({"name", "domain", "status_period_s"});
-  out.name = s.text("name", out.name);
-  out.domain = static_cast<int>(s.integer("domain", out.domain));
-  out.status_period_s = s.number("status_period_s", out.status_period_s);
-  if (out.status_period_s <= 0) s.fail("status_period_s", "must be > 0");
-  if (out.domain < 0 || out.domain > 232) s.fail("domain", "must be 0..232");
+  if (config.has("service")) {
+    const YamlReader s = config.child("service");
+    s.only_keys({"name", "domain", "status_period_s", "delivery", "cpus", "fifo_priority", "lock_memory"});
+    out.name = s.text("name", out.name);
+    out.domain = static_cast<int>(s.integer("domain", out.domain));
+    out.status_period_s = s.number("status_period_s", out.status_period_s);
+    if (out.status_period_s <= 0) s.fail("status_period_s", "must be > 0");
+    if (out.domain < 0 || out.domain > 232) s.fail("domain", "must be 0..232");
+    try {
+      out.delivery = parse_input_delivery(s.text("delivery", "listener"));
+    } catch (const std::invalid_argument& e) {
+      s.fail("delivery", e.what());
+    }
+    if (s.has("cpus")) out.placement.cpus = parse_cpus(s);
+    out.placement.fifo_priority = static_cast<int>(s.integer("fifo_priority", 0));
+    if (out.placement.fifo_priority < 0 || out.placement.fifo_priority > 98) s.fail("fifo_priority", "must be 0 (off) .. 98");
+    out.placement.lock_memory = s.boolean("lock_memory", false);
+  }
+  // Overrides for comparing runs (pivot bench --levers): PIVOT_DELIVERY=listener|waitset,
+  // PIVOT_PLACEMENT=off (no pinning, normal scheduler, no memory lock).
+  if (const char* d = std::getenv("PIVOT_DELIVERY"); d && *d) out.delivery = parse_input_delivery(d);
+  if (const char* p = std::getenv("PIVOT_PLACEMENT"); p && std::string(p) == "off") out.placement = CpuPlacement{};
   return out;
 }
 

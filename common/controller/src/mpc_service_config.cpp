@@ -1,13 +1,26 @@
 #include "pivot/controller/mpc_service_config.hpp"
 
+#include <cstdlib>
+#include <stdexcept>
+
 #include "pivot/controller/controller_config_loader.hpp"
 
 namespace pivot {
 
+ReferencePairing parse_reference_pairing(const std::string& text) {
+  if (text == "same_sample") return ReferencePairing::SameSample;
+  if (text == "previous_sample") return ReferencePairing::PreviousSample;
+  throw std::invalid_argument("reference_pairing must be same_sample or previous_sample, not '" + text + "'");
+}
+
+const char* reference_pairing_name(ReferencePairing p) {
+  return p == ReferencePairing::SameSample ? "same_sample" : "previous_sample";
+}
+
 MpcServiceConfig load_mpc_service_config(const std::string& path) {
   const YamlReader cfg = YamlReader::from_file(path);
   cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain", "async_qp", "ownership_strength",
-                 "liveliness_lease_s", "standby_below_live_writer"});
+                 "liveliness_lease_s", "standby_below_live_writer", "reference_pairing"});
   MpcServiceConfig c;
   c.service = load_service_section(cfg, "mpc");
   c.reference_timeout_s = cfg.number("reference_timeout_s", c.reference_timeout_s);
@@ -18,6 +31,12 @@ MpcServiceConfig load_mpc_service_config(const std::string& path) {
   c.liveliness_lease_s = cfg.number("liveliness_lease_s", c.liveliness_lease_s);
   c.standby_below_live_writer = cfg.boolean("standby_below_live_writer", c.standby_below_live_writer);
   if (!(c.liveliness_lease_s > 0 && c.liveliness_lease_s <= 10)) cfg.fail("liveliness_lease_s", "must be in (0, 10] s");
+  try {
+    c.reference_pairing = parse_reference_pairing(cfg.text("reference_pairing", "same_sample"));
+    if (const char* e = std::getenv("PIVOT_REFERENCE_PAIRING"); e && *e) c.reference_pairing = parse_reference_pairing(e);
+  } catch (const std::invalid_argument& e) {
+    cfg.fail("reference_pairing", e.what());
+  }
   c.robot = resolve_config(cfg.text("robot", "robot.yaml"));
   c.controller = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));
   c.controller.async_qp = cfg.boolean("async_qp", c.controller.async_qp);

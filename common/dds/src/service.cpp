@@ -1,4 +1,5 @@
 #include "pivot/dds/service.hpp"
+#include "pivot/realtime/cpu_placement.hpp"
 
 #include <signal.h>
 
@@ -71,6 +72,12 @@ std::optional<ServiceArgs> parse_service_args(int argc, char** argv, const Servi
     }
   }
   return a;
+}
+
+void place_service(const CpuPlacement& placement) {
+  const PlacementOutcome o = apply_cpu_placement(placement);
+  for (const std::string& a : o.applied) log::info("placement: ", a);
+  for (const std::string& s : o.skipped) log::warn("placement: ", s);
 }
 
 int service_main(int argc, char** argv, const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body) {

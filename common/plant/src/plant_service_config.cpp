@@ -31,6 +31,8 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   c.name = service.name;
   c.domain = service.domain;
   c.status_period_s = service.status_period_s;
+  c.delivery = service.delivery;
+  c.placement = service.placement;
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   auto rel = [&](const std::string& p) { return std::filesystem::path(p).is_absolute() ? p : (dir / p).string(); };
   c.robot = rel(r.text("robot", c.robot));

@@ -36,7 +36,7 @@ class ClientSession {
  public:
   // publish_topics: the topics clients may publish on (empty: none, the bridge reads only).
   explicit ClientSession(std::size_t queue_capacity = 64, std::set<std::string> publish_topics = {})
-      : queue_(queue_capacity), publish_topics_(std::move(publish_topics)) {}
+      : publish_topics_(std::move(publish_topics)), queue_(queue_capacity) {}
 
   // The status replies to send for a text frame from the client.
   std::vector<std::string> on_text(const std::string& frame, const std::function<bool(std::uint32_t)>& channel_exists);

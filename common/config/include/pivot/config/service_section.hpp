@@ -1,15 +1,31 @@
 #pragma once
-// The `service:` section every service's config file has (name, DDS domain, heartbeat period).
+// The `service:` section every service's config file has: name, DDS domain, heartbeat period,
+// how input samples are delivered, and where the service runs (cores, scheduling, memory).
 #include <string>
+#include <vector>
 
 #include "pivot/config/yaml_reader.hpp"
 
 namespace pivot {
 
+// listener: the input handler runs in Cyclone's receive thread; waitset: in the service's loop.
+enum class InputDelivery { Listener, Waitset };
+InputDelivery parse_input_delivery(const std::string& text);  // throws std::invalid_argument
+const char* input_delivery_name(InputDelivery d);
+
+// Where and how a service's threads run (pivot/realtime/cpu_placement.hpp carries it out).
+struct CpuPlacement {
+  std::vector<int> cpus;      // empty: any core
+  int fifo_priority = 0;      // SCHED_FIFO priority 1..98; 0: the normal scheduler
+  bool lock_memory = false;   // mlockall(MCL_CURRENT | MCL_FUTURE)
+};
+
 struct ServiceSection {
   std::string name;
   int domain = 0;
   double status_period_s = 0.5;
+  InputDelivery delivery = InputDelivery::Listener;
+  CpuPlacement placement;
 };
 ServiceSection load_service_section(const YamlReader& config, const std::string& default_name);
 

@@ -6,15 +6,20 @@
 #include <string>
 
 #include "pivot/config/service_section.hpp"
+#include "pivot/controller/state_reference_join.hpp"
 #include "pivot/controller/walking_controller.hpp"
 
 namespace pivot {
 
 struct MpcServiceConfig {
-  ServiceSection service{"mpc", 0, 0.5};
+  ServiceSection service;              // name "mpc" unless the file says otherwise
   std::string robot;                   // resolved path
   ControllerConfig controller;         // async_qp from this file overrides controller.yaml
   double reference_timeout_s = 0.5;    // a state without its GaitReference this long: damping
+  // same_sample: each state waits for the reference of its own sensor sample (the planner on the
+  // critical path); previous_sample: within a step, the reference of the sample before
+  // (pivot/controller/state_reference_join.hpp). $PIVOT_REFERENCE_PAIRING overrides the file.
+  ReferencePairing reference_pairing = ReferencePairing::SameSample;
   double damping_gain = 10.0;          // of the safe damping command [N m s/rad]
   std::int32_t ownership_strength = 10;
   double liveliness_lease_s = 0.02;
@@ -22,5 +27,7 @@ struct MpcServiceConfig {
 };
 
 MpcServiceConfig load_mpc_service_config(const std::string& path);
+ReferencePairing parse_reference_pairing(const std::string& text);  // throws std::invalid_argument
+const char* reference_pairing_name(ReferencePairing p);
 
 }  // namespace pivot

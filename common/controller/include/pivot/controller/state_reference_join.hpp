@@ -14,6 +14,13 @@
 //     dropped and counted, never answered late.
 //   * A state at or below the last answered sequence number is stale: refused and counted.
 //   * References for answered samples are dropped; at most `max_references` are kept.
+//   * Pairing `PreviousSample` takes the planner off the critical path: a state that continues
+//     the step of the state just before it (sequence number +1, same step index) is answered
+//     with the reference computed from that previous sample, which the planner had a whole
+//     tick to deliver; the first state of a step (or after a gap) waits for its own sample's
+//     reference, since the plan of a new step starts from its post-impact state. Which
+//     reference a state needs is decided when the state arrives, from the states alone, so a
+//     lockstep run stays deterministic.
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -28,29 +35,41 @@ struct JoinCounters {
   std::uint64_t dropped_references = 0;  // beyond max_references
 };
 
+enum class ReferencePairing { SameSample, PreviousSample };
+
 template <class State, class Reference> class StateReferenceJoin {
  public:
   struct Pair {
     std::uint64_t seq = 0;
     State state;
     std::optional<Reference> reference;  // empty: timed out
+    std::uint64_t reference_seq = 0;     // the sample the reference was computed from
   };
 
-  explicit StateReferenceJoin(double reference_timeout_s, std::size_t max_references = 256)
-      : timeout_(reference_timeout_s), max_references_(max_references) {}
+  explicit StateReferenceJoin(double reference_timeout_s, ReferencePairing pairing = ReferencePairing::SameSample,
+                              std::size_t max_references = 256)
+      : timeout_(reference_timeout_s), pairing_(pairing), max_references_(max_references) {}
 
-  // False if the state is stale (at or below the last answered sample).
-  bool add_state(std::uint64_t seq, const State& s, double now) {
+  // False if the state is stale (at or below the last answered sample). `step`: the state's
+  // step index (PreviousSample pairing).
+  bool add_state(std::uint64_t seq, const State& s, double now, std::uint32_t step = 0) {
     if (answered_any_ && seq <= last_answered_) {
       ++counters_.stale_states;
       return false;
     }
-    pending_[seq] = {s, now};
+    const bool continues = pairing_ == ReferencePairing::PreviousSample && have_previous_ && seq == previous_seq_ + 1 &&
+                           step == previous_step_;
+    if (!have_previous_ || seq > previous_seq_) {
+      previous_seq_ = seq;
+      previous_step_ = step;
+      have_previous_ = true;
+    }
+    pending_[seq] = {s, now, continues ? seq - 1 : seq};
     return true;
   }
 
   void add_reference(std::uint64_t seq, const Reference& r) {
-    if (answered_any_ && seq <= last_answered_) return;  // its state was answered already
+    if (answered_any_ && seq < oldest_useful()) return;  // no pending or future state needs it
     references_[seq] = r;
     while (references_.size() > max_references_) {
       references_.erase(references_.begin());
@@ -71,14 +90,14 @@ template <class State, class Reference> class StateReferenceJoin {
     prune();
     auto answer = pending_.end();
     for (auto it = pending_.begin(); it != pending_.end(); ++it)
-      if (references_.count(it->first) || now - it->second.arrival > timeout_) answer = it;
+      if (references_.count(it->second.needs) || now - it->second.arrival > timeout_) answer = it;
     if (answer == pending_.end()) return std::nullopt;
     for (auto it = pending_.begin(); it != answer;) {
       ++counters_.superseded;
       it = pending_.erase(it);
     }
-    Pair p{answer->first, answer->second.state, std::nullopt};
-    if (auto r = references_.find(p.seq); r != references_.end()) p.reference = r->second;
+    Pair p{answer->first, answer->second.state, std::nullopt, answer->second.needs};
+    if (auto r = references_.find(p.reference_seq); r != references_.end()) p.reference = r->second;
     else ++counters_.timed_out;
     pending_.erase(answer);
     ++counters_.answered;
@@ -94,18 +113,25 @@ template <class State, class Reference> class StateReferenceJoin {
   struct Pending {
     State state;
     double arrival;
+    std::uint64_t needs;  // the sequence number of the reference that answers it
   };
+  // References below this are of no use: the next state continues at most from the last answered sample.
+  std::uint64_t oldest_useful() const { return pairing_ == ReferencePairing::PreviousSample ? last_answered_ : last_answered_ + 1; }
   void prune() {
     if (!answered_any_) return;
     while (!pending_.empty() && pending_.begin()->first <= last_answered_) {
       ++counters_.superseded;
       pending_.erase(pending_.begin());
     }
-    while (!references_.empty() && references_.begin()->first <= last_answered_) references_.erase(references_.begin());
+    while (!references_.empty() && references_.begin()->first < oldest_useful()) references_.erase(references_.begin());
   }
 
   double timeout_;
+  ReferencePairing pairing_;
   std::size_t max_references_;
+  std::uint64_t previous_seq_ = 0;
+  std::uint32_t previous_step_ = 0;
+  bool have_previous_ = false;
   std::map<std::uint64_t, Pending> pending_;
   std::map<std::uint64_t, Reference> references_;
   std::uint64_t last_answered_ = 0;

@@ -183,8 +183,9 @@ template <class T> bool Reader<T>::wait(std::chrono::nanoseconds timeout) const 
 class WaitSet {
  public:
   explicit WaitSet(const Participant& p) : ws_(dds_create_waitset(p.get())) {}
-  template <class T> void attach(const Reader<T>& r) {
-    const dds_entity_t cond = dds_create_readcondition(r.get(), DDS_ANY_STATE);
+  template <class T> void attach(const Reader<T>& r) { attach_entity(r.get()); }
+  void attach_entity(dds_entity_t reader) {
+    const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
     dds_waitset_attach(ws_.get(), cond, 0);
     conditions_.emplace_back(cond);
   }

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "pivot/config/service_section.hpp"
 #include "pivot/dds/status.hpp"
 
 namespace pivot::dds {
@@ -48,6 +49,10 @@ std::string service_usage(const ServiceSpec& spec);
 // Sets the log name, installs the stop handlers, parses the command line and runs `body`,
 // mapping errors to the exit codes above.
 int service_main(int argc, char** argv, const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body);
+
+// Carries out a service's placement (cores, SCHED_FIFO, mlockall) and logs what was applied
+// and what the system did not permit. Call before the first participant.
+void place_service(const CpuPlacement& placement);
 
 // Installs SIGINT/SIGTERM handlers that set the stop flag.
 void install_stop_handlers();

@@ -15,6 +15,8 @@ struct PlantServiceConfig {
   std::string name = "plant";
   int domain = 0;
   double status_period_s = 0.5;
+  InputDelivery delivery = InputDelivery::Listener;  // of JointCommand in lockstep (realtime takes it at the tick)
+  CpuPlacement placement;
   std::string robot = "robot.yaml";                  // resolved against the file's folder
   std::string initial_states = "initial_states.yaml";
   std::string initial_state = "walking";

@@ -41,6 +41,11 @@ class StreamingQuantiles {
     return max_;
   }
   std::uint64_t count() const { return n_; }
+  // Every non-empty bin as f(lower edge, upper edge, count), in increasing order (histograms).
+  template <class F> void for_each_bin(F f) const {
+    for (std::size_t i = 0; i < bins_.size(); ++i)
+      if (bins_[i]) f(lo_ * std::exp(i * log_step_), lo_ * std::exp((i + 1) * log_step_), bins_[i]);
+  }
   void clear() {
     std::fill(bins_.begin(), bins_.end(), 0);
     n_ = 0;

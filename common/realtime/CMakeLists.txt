@@ -1,0 +1,4 @@
+# Where a service runs: cores, SCHED_FIFO, locked memory (Linux system calls only).
+add_library(pivot_realtime src/cpu_placement.cpp)
+target_include_directories(pivot_realtime PUBLIC include)
+target_link_libraries(pivot_realtime PUBLIC pivot_yaml)

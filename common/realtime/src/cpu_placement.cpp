@@ -1,0 +1,37 @@
+#include "pivot/realtime/cpu_placement.hpp"
+
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace pivot {
+
+PlacementOutcome apply_cpu_placement(const CpuPlacement& p) {
+  PlacementOutcome out;
+  if (!p.cpus.empty()) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    std::string list;
+    for (int c : p.cpus) {
+      CPU_SET(c, &set);
+      list += (list.empty() ? "" : ",") + std::to_string(c);
+    }
+    if (sched_setaffinity(0, sizeof set, &set) == 0) out.applied.push_back("pinned to cores " + list);
+    else out.skipped.push_back("pinning to cores " + list + " failed (" + std::strerror(errno) + "): any core");
+  }
+  if (p.fifo_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = p.fifo_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) out.applied.push_back("SCHED_FIFO priority " + std::to_string(p.fifo_priority));
+    else out.skipped.push_back("SCHED_FIFO " + std::to_string(p.fifo_priority) + " not permitted (" + std::strerror(errno) + "): normal scheduler");
+  }
+  if (p.lock_memory) {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) out.applied.push_back("memory locked (mlockall)");
+    else out.skipped.push_back(std::string("mlockall not permitted (") + std::strerror(errno) + "): memory may page");
+  }
+  return out;
+}
+
+}  // namespace pivot

@@ -1,0 +1,94 @@
+#pragma once
+// Per-hop timing of the sensor -> command chain from the stages' own time stamps (wall clock,
+// ns, one host): the source time stamp of each sample (when its stage wrote it) and the
+// `input_taken_ns` field each stage sets (when it took the input it answers). Pure: the
+// observer (pivot_monitor) passes the times in. Constant memory: samples older than
+// `window` sequence numbers are dropped, percentiles are StreamingQuantiles.
+//
+// Rows, per sensor sample (docs/performance.md):
+//   plant -> estimator    RobotState.taken     - SensorState.sent
+//   estimator compute     RobotState.sent      - RobotState.taken
+//   estimator -> planner  GaitReference.taken  - RobotState.sent
+//   planner compute       GaitReference.sent   - GaitReference.taken
+//   MPC inputs complete   JointCommand.taken   - RobotState.sent   (delivery, and the wait for the reference)
+//   MPC compute           JointCommand.sent    - JointCommand.taken
+//   MPC -> plant          JointCommand.arrived - JointCommand.sent (arrival at the observer)
+//   end to end            JointCommand.arrived - SensorState.sent
+// Only the first command answering a sample counts (a hot standby answers too).
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "pivot/sim/quantiles.hpp"
+
+namespace pivot {
+
+class HopTiming {
+ public:
+  enum Row { PlantToEstimator, EstimatorCompute, EstimatorToPlanner, PlannerCompute, MpcInputs, MpcCompute, MpcToPlant, EndToEnd, kRows };
+  static const char* row_name(Row r) {
+    static const char* names[kRows] = {"plant -> estimator", "estimator compute", "estimator -> planner", "planner compute",
+                                       "MPC inputs complete", "MPC compute", "MPC -> plant", "end to end"};
+    return names[r];
+  }
+  static const char* row_key(Row r) {
+    static const char* keys[kRows] = {"plant_to_estimator", "estimator_compute", "estimator_to_planner", "planner_compute",
+                                      "mpc_inputs", "mpc_compute", "mpc_to_plant", "end_to_end"};
+    return keys[r];
+  }
+
+  explicit HopTiming(std::uint64_t window = 2000) : window_(window) {}
+
+  void sensor(std::uint64_t seq, std::int64_t sent_ns) { at(seq).sensor_sent = sent_ns; }
+  void state(std::uint64_t seq, std::int64_t taken_ns, std::int64_t sent_ns) {
+    Sample& s = at(seq);
+    s.state_taken = taken_ns;
+    s.state_sent = sent_ns;
+    if (s.sensor_sent && taken_ns) add(PlantToEstimator, taken_ns - s.sensor_sent);
+    if (taken_ns) add(EstimatorCompute, sent_ns - taken_ns);
+  }
+  void reference(std::uint64_t seq, std::int64_t taken_ns, std::int64_t sent_ns) {
+    const Sample& s = at(seq);
+    if (s.state_sent && taken_ns) add(EstimatorToPlanner, taken_ns - s.state_sent);
+    if (taken_ns) add(PlannerCompute, sent_ns - taken_ns);
+  }
+  // The end-to-end latency [us] of the sample it answers; nothing if the sample was answered
+  // before (a second writer's command) or its sensor sample was not seen.
+  std::optional<double> command(std::uint64_t seq, std::int64_t taken_ns, std::int64_t sent_ns, std::int64_t arrived_ns) {
+    Sample& s = at(seq);
+    if (s.answered) return std::nullopt;
+    s.answered = true;
+    if (s.state_sent && taken_ns) add(MpcInputs, taken_ns - s.state_sent);
+    if (taken_ns) add(MpcCompute, sent_ns - taken_ns);
+    add(MpcToPlant, arrived_ns - sent_ns);
+    if (!s.sensor_sent) return std::nullopt;
+    add(EndToEnd, arrived_ns - s.sensor_sent);
+    return (arrived_ns - s.sensor_sent) * 1e-3;
+  }
+
+  const StreamingQuantiles& row(Row r) const { return rows_[r]; }  // microseconds
+  std::size_t samples_held() const { return samples_.size(); }
+
+ private:
+  struct Sample {
+    std::int64_t sensor_sent = 0, state_taken = 0, state_sent = 0;
+    bool answered = false;
+  };
+  Sample& at(std::uint64_t seq) {
+    prune(seq);
+    return samples_[seq];
+  }
+  void add(Row r, std::int64_t ns) { rows_[r].add(ns * 1e-3); }
+  void prune(std::uint64_t newest) {
+    while (!samples_.empty() && samples_.begin()->first + window_ < newest) samples_.erase(samples_.begin());
+  }
+  std::uint64_t window_;
+  std::map<std::uint64_t, Sample> samples_;
+  std::array<StreamingQuantiles, kRows> rows_{StreamingQuantiles(0.1, 1e8), StreamingQuantiles(0.1, 1e8), StreamingQuantiles(0.1, 1e8),
+                                              StreamingQuantiles(0.1, 1e8), StreamingQuantiles(0.1, 1e8), StreamingQuantiles(0.1, 1e8),
+                                              StreamingQuantiles(0.1, 1e8), StreamingQuantiles(0.1, 1e8)};
+};
+
+}  // namespace pivot
