@@ -148,3 +148,9 @@ add_test(NAME Bridge.LiveViewInHeadlessChromium COMMAND bash ${CMAKE_CURRENT_SOU
 set_tests_properties(Bridge.LiveViewInHeadlessChromium PROPERTIES LABELS "integration;dds;bridge;walking" TIMEOUT 180 SKIP_RETURN_CODE 77)
 add_test(NAME Urdf.MatchesRobotYaml COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_urdf.py)
 set_tests_properties(Urdf.MatchesRobotYaml PROPERTIES LABELS "unit" TIMEOUT 60)
+
+# Issue 11's decisions: delivery and placement keys, placement's skip-and-say, the per-hop
+# table, the input pump in both deliveries (domains 147, 148).
+add_executable(latency_plumbing_test latency_plumbing_test.cpp)
+target_link_libraries(latency_plumbing_test PRIVATE pivot_test_support pivot_dds pivot_realtime pivot_walking_sim)
+pivot_gtest(latency_plumbing_test "unit;dds" 60)

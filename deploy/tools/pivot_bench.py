@@ -2,9 +2,14 @@
 """pivot bench: one table and DIR/bench.json with every cost figure of the stack on this machine.
   1. compute per tick (one-process wiring): ODE step, estimator, planner, MPC, the QP in use and
      the literal dense QP of [PA eq. 33] by Ipopt on the same problems, both binned by horizon N;
-  2. the bare DDS round trip (pivot_ddsping, SensorState samples) - the floor;
-  3. end-to-end sensor->command latency over DDS through all stages (the stack in real time);
-  4. the lockstep real-time factor (the stack as fast as it can go).
+  2. the floors: the machine's own (pivot_jitter: a 1 kHz timer's lateness and misses, a
+     spinning core's gaps), the bare DDS round trip with the stack's types (pivot_ddsping) and
+     Cyclone's ddsperf paced at 1 kHz with a listener and with a waitset pong;
+  3. end-to-end sensor->command latency over DDS through all stages, per hop (the stack in real
+     time), and the latency histogram (DIR/latency_histogram.png);
+  4. the lockstep real-time factor (the stack as fast as it can go);
+  5. with --levers: each latency lever on its own (delivery, reference pairing, placement,
+     shared memory), one real-time and one lockstep run each, in one table.
 Timing is informative, never pass/fail: this machine is shared and noisy."""
 import argparse
 import json
@@ -26,6 +31,37 @@ def as_identity(env, keys, name):
     return e
 
 
+SHM_URI = "file://" + os.path.join(ROOT, "deploy", "dds", "loopback_shm.xml")
+HOP_ROWS = [("plant_to_estimator", "plant -> estimator"), ("estimator_compute", "estimator compute"),
+            ("estimator_to_planner", "estimator -> planner"), ("planner_compute", "planner compute"),
+            ("mpc_inputs", "MPC inputs complete"), ("mpc_compute", "MPC compute"), ("mpc_to_plant", "MPC -> plant"),
+            ("end_to_end", "end to end")]
+
+
+def ddsperf(env, domain, pong_mode, seconds=8):
+    """Cyclone's own ping/pong of 12-byte samples, ping paced at 1 kHz; the pong answers in a
+    listener or from a waitset thread. Medians over the per-second reports (the first left out)
+    of their p50 and p99 round trip [us]."""
+    e = dict(env)
+    pong = subprocess.Popen(["ddsperf", "-i", str(domain), "-D", str(seconds + 3), "pong", pong_mode],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, env=e)
+    time.sleep(0.5)
+    out = subprocess.run(["ddsperf", "-i", str(domain), "-D", str(seconds), "ping", "1000Hz"], capture_output=True, text=True,
+                         env=e, timeout=seconds + 30).stdout
+    pong.terminate()
+    pong.wait(10)
+    p50s, p99s = [], []
+    for line in out.splitlines():
+        f = line.split()
+        if "50%" in f and "99%" in f:
+            p50s.append(float(f[f.index("50%") + 1].rstrip("us")))
+            p99s.append(float(f[f.index("99%") + 1].rstrip("us")))
+    p50s, p99s = p50s[1:], p99s[1:]
+    med = lambda v: sorted(v)[len(v) // 2] if v else 0.0
+    return {"p50": med(p50s), "p99": med(p99s), "p99_worst_second": max(p99s) if p99s else 0.0, "seconds": len(p50s),
+            "mode": f"ping 1000Hz, pong {pong_mode}"}
+
+
 def cpu_seconds(pid):
     """User + system CPU time of a process so far [s]."""
     with open(f"/proc/{pid}/stat") as f:
@@ -33,12 +69,14 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def run_stack(out, domain, clock, seconds, env, keys=None, bridge=None):
+def run_stack(out, domain, clock, seconds, env, keys=None, bridge=None, up_args=(), monitor_args=()):
     """pivot up + pivot_monitor for `seconds` of simulated time; returns the monitor's summary.
     bridge: None, "idle" (pivot_bridge running, no client) or "client" (plus the Foxglove
     reference client subscribed to SensorState, GroundTruth and the scene)."""
     os.makedirs(os.path.join(out, "logs"), exist_ok=True)
     e = dict(env, PIVOT_DOMAIN=str(domain))
+    if "--shm" in up_args:
+        e["CYCLONEDDS_URI"] = SHM_URI  # pivot up --shm's config, for the monitor too
     side = []
     if bridge:
         port = str(18000 + domain)
@@ -54,12 +92,12 @@ def run_stack(out, domain, clock, seconds, env, keys=None, bridge=None):
                                          stderr=subprocess.STDOUT))
     secure = ["--secure", "--keys", keys] if keys else []
     sup = subprocess.Popen([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_up.py"), "--clock", clock,
-                            "--domain", str(domain), "--log-dir", os.path.join(out, "logs"), "--quiet", *secure],
+                            "--domain", str(domain), "--log-dir", os.path.join(out, "logs"), "--quiet", *secure, *up_args],
                            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, env=e)
     try:
         cpu0, t0 = (cpu_seconds(side[0].pid), time.monotonic()) if side else (0, 0)
         mon = subprocess.run([os.path.join(BIN, "pivot_monitor"), "--domain", str(domain), "--seconds", str(seconds),
-                              "--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
+                              "--out", out, *monitor_args], stdout=open(os.path.join(out, "monitor.txt"), "w"), stderr=subprocess.STDOUT,
                              env=as_identity(e, keys, "monitor"), timeout=seconds * 20 + 60)
         bridge_cpu = (cpu_seconds(side[0].pid) - cpu0) / (time.monotonic() - t0) if side else None
     finally:
@@ -75,6 +113,27 @@ def run_stack(out, domain, clock, seconds, env, keys=None, bridge=None):
     return summary
 
 
+def latency_figures(rt, minutes):
+    """The bench.json entry of a real-time run: end-to-end latency, misses, per-hop table."""
+    return {"p50": rt["latency_us_p50"], "p99": rt["latency_us_p99"], "max": rt.get("latency_us_max", 0),
+            "control_rate_hz": rt["control_rate_hz"], "deadline_misses": rt["deadline_misses"],
+            "deadline_misses_per_minute": rt["deadline_misses"] / minutes if minutes else 0, "steps": rt["steps"],
+            "fallen": rt["fallen"], "hops_us": rt.get("hops_us", {})}
+
+
+# Each lever on its own on top of the design before it ("before"), then the shipped default.
+BEFORE = {"PIVOT_DELIVERY": "waitset", "PIVOT_REFERENCE_PAIRING": "same_sample", "PIVOT_PLACEMENT": "off"}
+LEVERS = [
+    ("before", "waitsets, planner on the critical path, no placement, UDP", BEFORE, []),
+    ("listener", "+ listener delivery", dict(BEFORE, PIVOT_DELIVERY="listener"), []),
+    ("previous_sample", "+ planner off the critical path", dict(BEFORE, PIVOT_REFERENCE_PAIRING="previous_sample"), []),
+    ("placement", "+ cores, SCHED_FIFO, mlockall", dict(BEFORE, PIVOT_PLACEMENT=""), []),
+    ("shm", "+ shared memory (iceoryx)", BEFORE, ["--shm"]),
+    ("default", "shipped default (deploy/config)", {}, []),
+    ("default_shm", "shipped default + shared memory", {}, ["--shm"]),
+]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default=os.path.join(ROOT, "run", time.strftime("bench-%Y%m%d-%H%M%S")))
@@ -83,6 +142,8 @@ def main():
     ap.add_argument("--domain", type=int, default=int(os.environ.get("PIVOT_DOMAIN", "0")))
     ap.add_argument("--bridge", action="store_true",
                     help="also run the real-time stack with pivot_bridge idle and with a Foxglove client (its cost)")
+    ap.add_argument("--levers", action="store_true",
+                    help="also measure each latency lever on its own (about 4 minutes more; docs/performance.md)")
     ap.add_argument("--secure", action="store_true",
                     help="also measure the round trip and the real-time stack under DDS Security (a keystore of its own)")
     a = ap.parse_args()
@@ -90,7 +151,7 @@ def main():
     env = dict(os.environ)
     env.setdefault("CYCLONEDDS_URI", "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))
 
-    print(f"pivot bench: 1/4 compute per tick ({a.steps} walking steps, one process)", flush=True)
+    print(f"pivot bench: 1/5 compute per tick ({a.steps} walking steps, one process)", flush=True)
     subprocess.run([os.path.join(BIN, "pivot_bench"), "--out", os.path.join(a.out, "compute"), "--steps", str(a.steps)],
                    check=True, env=env)
     with open(os.path.join(a.out, "compute", "bench.json")) as f:
@@ -116,46 +177,103 @@ def main():
         with open(ping_json) as f:
             return json.load(f)
 
-    def latency(rt):
-        return {"p50": rt["latency_us_p50"], "p99": rt["latency_us_p99"], "max": rt.get("latency_us_max", 0),
-                "control_rate_hz": rt["control_rate_hz"], "deadline_misses": rt["deadline_misses"], "steps": rt["steps"],
-                "fallen": rt["fallen"]}
-
-    print("pivot bench: 2/4 bare DDS round trip (ping-pong of SensorState samples)", flush=True)
+    print("pivot bench: 2/5 the floors: this machine's timer and cores (pivot_jitter, 20 s)", flush=True)
+    jitter_json = os.path.join(a.out, "jitter.json")
+    subprocess.run([os.path.join(BIN, "pivot_jitter"), "--seconds", "20", "--json", jitter_json], check=True, env=env)
+    with open(jitter_json) as f:
+        bench["machine_floor"] = json.load(f)
+    print("pivot bench: 2/5 ... the bare DDS round trip with the stack's types (pivot_ddsping, SensorState)", flush=True)
     bench["dds_round_trip_us"] = round_trip(None, "ddsping.json")
     if keys:
-        print("pivot bench: 2/4 ... and again under DDS Security (authenticated, encrypted)", flush=True)
+        print("pivot bench: 2/5 ... and again under DDS Security (authenticated, encrypted)", flush=True)
         bench["secure_dds_round_trip_us"] = round_trip(keys, "ddsping_secure.json")
+    print("pivot bench: 2/5 ... Cyclone's ddsperf, ping 1 kHz, pong in a listener / a waitset (8 s each)", flush=True)
+    bench["ddsperf_listener_round_trip_us"] = ddsperf(env, a.domain, "listener")
+    bench["ddsperf_waitset_round_trip_us"] = ddsperf(env, a.domain, "waitset")
 
-    print(f"pivot bench: 3/4 the stack in real time ({a.seconds} s): sensor->command latency through all stages", flush=True)
-    bench["end_to_end_latency_us"] = latency(run_stack(os.path.join(a.out, "realtime"), a.domain, "realtime", a.seconds, env))
+    minutes = a.seconds / 60
+    rt_monitor = ["--fifo", "60"]  # the observer's arrival stamps are not delayed by a SCHED_FIFO stack
+    print(f"pivot bench: 3/5 the stack in real time ({a.seconds} s): sensor->command latency, per hop", flush=True)
+    rt_dir = os.path.join(a.out, "realtime")
+    bench["end_to_end_latency_us"] = latency_figures(run_stack(rt_dir, a.domain, "realtime", a.seconds, env,
+                                                               monitor_args=rt_monitor), minutes)
+    # the reference right after the stack run (the goal: p99 <= 3x this)
+    bench["ddsperf_listener_after_us"] = ddsperf(env, a.domain, "listener")
     if keys:
-        print(f"pivot bench: 3/4 ... and again under DDS Security ({a.seconds} s)", flush=True)
-        bench["secure_end_to_end_latency_us"] = latency(
-            run_stack(os.path.join(a.out, "realtime_secure"), a.domain, "realtime", a.seconds, env, keys))
+        print(f"pivot bench: 3/5 ... and again under DDS Security ({a.seconds} s)", flush=True)
+        bench["secure_end_to_end_latency_us"] = latency_figures(
+            run_stack(os.path.join(a.out, "realtime_secure"), a.domain, "realtime", a.seconds, env, keys, monitor_args=rt_monitor),
+            minutes)
 
     if a.bridge:
         for mode in ("idle", "client"):
-            print(f"pivot bench: 3/4 ... and with pivot_bridge ({mode}) ({a.seconds} s)", flush=True)
-            r = run_stack(os.path.join(a.out, f"realtime_bridge_{mode}"), a.domain, "realtime", a.seconds, env, bridge=mode)
-            bench[f"bridge_{mode}_end_to_end_latency_us"] = dict(latency(r), bridge_cpu_fraction=r["bridge_cpu_fraction"])
+            print(f"pivot bench: 3/5 ... and with pivot_bridge ({mode}) ({a.seconds} s)", flush=True)
+            r = run_stack(os.path.join(a.out, f"realtime_bridge_{mode}"), a.domain, "realtime", a.seconds, env, bridge=mode,
+                          monitor_args=rt_monitor)
+            bench[f"bridge_{mode}_end_to_end_latency_us"] = dict(latency_figures(r, minutes), bridge_cpu_fraction=r["bridge_cpu_fraction"])
 
-    print(f"pivot bench: 4/4 the stack in lockstep ({a.seconds} s simulated, as fast as it goes)", flush=True)
+    print(f"pivot bench: 4/5 the stack in lockstep ({a.seconds} s simulated, as fast as it goes)", flush=True)
     ls = run_stack(os.path.join(a.out, "lockstep"), a.domain, "lockstep", a.seconds, env)
-    bench["lockstep"] = {"real_time_factor": ls["real_time_factor"], "steps": ls["steps"], "fallen": ls["fallen"],
-                         "sim_seconds": ls["sim_seconds"]}
+    ls_light = run_stack(os.path.join(a.out, "lockstep_light"), a.domain, "lockstep", a.seconds, env, monitor_args=["--light"])
+    bench["lockstep"] = {"real_time_factor": ls_light["running_real_time_factor"],
+                         "real_time_factor_watched": ls["running_real_time_factor"],
+                         "real_time_factor_with_startup": ls_light["real_time_factor"], "steps": ls_light["steps"],
+                         "fallen": ls_light["fallen"], "sim_seconds": ls_light["sim_seconds"], "hops_us": ls.get("hops_us", {})}
+
+    levers = {}
+    if a.levers:
+        for n, (key, label, lever_env, up_args) in enumerate(LEVERS, 1):
+            print(f"pivot bench: 5/5 lever {n}/{len(LEVERS)}: {label} (real time {a.seconds} s, lockstep {a.seconds} s)", flush=True)
+            e = dict(env, **lever_env)
+            if not lever_env:
+                for k in BEFORE:
+                    e.pop(k, None)
+            folder = os.path.join(a.out, "levers", key)
+            rt = run_stack(os.path.join(folder, "realtime"), a.domain, "realtime", a.seconds, e, up_args=up_args,
+                           monitor_args=rt_monitor)
+            lk = run_stack(os.path.join(folder, "lockstep"), a.domain, "lockstep", a.seconds, e, up_args=up_args,
+                           monitor_args=["--light"])
+            levers[key] = dict(latency_figures(rt, minutes), label=label, lockstep_real_time_factor=lk["running_real_time_factor"],
+                               lockstep_fallen=lk["fallen"])
+        bench["levers"] = levers
+
     bench["machine"] = {"cpus": os.cpu_count(), "load_avg_1m": os.getloadavg()[0]}
     with open(os.path.join(a.out, "bench.json"), "w") as f:
         json.dump(bench, f, indent=2)
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import latency_figure
+    runs = [("stack, real time (" + os.path.basename(rt_dir) + ")", rt_dir)]
+    if levers:
+        runs = [(levers[k]["label"], os.path.join(a.out, "levers", k, "realtime")) for k in ("before", "listener", "default", "default_shm")]
+    latency_figure.draw(runs, os.path.join(a.out, "latency_histogram.png"))
 
     print("\n%-34s %10s %10s %10s" % ("figure", "p50", "p99", "max"))
     for k in ("ode_step_us", "estimator_us", "planner_us", "mpc_tick_us", "qp_us", "qp_closed_form_us", "qp_bounded_us",
               "qp_bounded_iterations", "qp_dense_ipopt_us", "qp_dense_ipopt_iterations"):
         v = bench[k]
         print("%-34s %10.2f %10.2f %10.2f" % (k, v["p50"], v["p99"], v["max"]))
+    m = bench["machine_floor"]
+    print("\nthe floors:")
+    print("  1 kHz timer, nothing else running   late p50 %.1f us, p99 %.1f us, max %.0f us; %.0f misses per minute" % (
+        m["timer_late_us_p50"], m["timer_late_us_p99"], m["timer_late_us_max"], m["timer_deadline_misses_per_minute"]))
+    print("  spinning core (SCHED_FIFO)          %.0f gaps > 1 ms per minute, longest %.0f us (the core taken away)" % (
+        m["spin_gaps_over_1ms_per_minute"], m["spin_longest_gap_us"]))
     d, e = bench["dds_round_trip_us"], bench["end_to_end_latency_us"]
-    print("%-34s %10.1f %10.1f %10.1f" % ("dds_round_trip_us (floor)", d["p50"], d["p99"], d["max"]))
-    print("%-34s %10.1f %10.1f %10.1f" % ("end_to_end_latency_us (3 hops)", e["p50"], e["p99"], e["max"]))
+    print("%-36s %10.1f %10.1f %10.1f" % ("  pivot_ddsping round trip (waitset)", d["p50"], d["p99"], d["max"]))
+    for k in ("ddsperf_listener_round_trip_us", "ddsperf_waitset_round_trip_us", "ddsperf_listener_after_us"):
+        r = bench[k]
+        print("%-36s %10.1f %10.1f   (worst second p99 %.1f; %s%s)" % ("  ddsperf round trip", r["p50"], r["p99"], r["p99_worst_second"],
+                                                                     r["mode"], ", right after the stack run" if k.endswith("after_us") else ""))
+    ref = bench["ddsperf_listener_after_us"]["p99"]
+    print("\nthe stack in real time (%.0f s): end to end p50 %.1f us, p99 %.1f us, max %.1f us; p99 = %.2f x ddsperf's paced "
+          "listener p99 (%.1f us)" % (a.seconds, e["p50"], e["p99"], e["max"], e["p99"] / ref if ref else 0, ref))
+    print("  %.1f Hz, %d deadline misses (%.1f per minute), %d steps, fallen %s" % (
+        e["control_rate_hz"], e["deadline_misses"], e["deadline_misses_per_minute"], e["steps"], e["fallen"]))
+    print("\n%-24s %10s %10s %10s   %10s %10s" % ("per hop [us]", "p50", "p99", "max", "lockstep p50", "p99"))
+    for key, name in HOP_ROWS:
+        h, l = e["hops_us"].get(key, {}), bench["lockstep"]["hops_us"].get(key, {})
+        print("  %-22s %10.1f %10.1f %10.1f   %10.1f %10.1f" % (name, h.get("p50", 0), h.get("p99", 0), h.get("max", 0),
+                                                           l.get("p50", 0), l.get("p99", 0)))
     if keys:
         sd, se = bench["secure_dds_round_trip_us"], bench["secure_end_to_end_latency_us"]
         print("%-34s %10.1f %10.1f %10.1f   (x%.2f / x%.2f of the unsecured p50 / p99 above)" % (
@@ -169,10 +287,17 @@ def main():
             print("%-34s %10.1f %10.1f %10.1f   (x%.2f / x%.2f; bridge %.1f %% of a core; %d deadline misses)" % (
                 f"end_to_end, bridge {mode}", b["p50"], b["p99"], b["max"], b["p50"] / e["p50"], b["p99"] / e["p99"],
                 100 * b["bridge_cpu_fraction"], b["deadline_misses"]))
-    print("%-34s %10.2f   (%d steps in %.1f s simulated)" % ("lockstep_real_time_factor", bench["lockstep"]["real_time_factor"],
-                                                             bench["lockstep"]["steps"], bench["lockstep"]["sim_seconds"]))
-    print("%-34s %10.1f Hz, %d deadline misses, %d steps, fallen %s" % ("realtime control rate", e["control_rate_hz"],
-                                                                       e["deadline_misses"], e["steps"], e["fallen"]))
+    lsd = bench["lockstep"]
+    print("\nlockstep real-time factor %.2f (%d steps in %.1f s simulated, start-up left out; %.2f while pivot_monitor watches "
+          "every hop; %.2f with start-up)" % (lsd["real_time_factor"], lsd["steps"], lsd["sim_seconds"], lsd["real_time_factor_watched"],
+                                              lsd["real_time_factor_with_startup"]))
+    if levers:
+        print("\n%-48s %8s %8s %8s %12s %10s" % ("lever (each on its own)", "p50 us", "p99 us", "max us", "misses/min", "lockstep x"))
+        for key, _, _, _ in LEVERS:
+            v = levers[key]
+            print("%-48s %8.1f %8.1f %8.0f %12.1f %10.2f" % (v["label"], v["p50"], v["p99"], v["max"], v["deadline_misses_per_minute"],
+                                                          v["lockstep_real_time_factor"]))
+    print(f"\nfigure: {os.path.join(a.out, 'latency_histogram.png')}")
     print(f"\nwrote {os.path.join(a.out, 'bench.json')}")
     return 0
 

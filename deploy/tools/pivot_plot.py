@@ -293,6 +293,10 @@ def main():
     orbits(rec, a.run)
     torques(rec, a.run, a.umax)
     com_height(rec, a.run, a.z0)
+    if os.path.exists(os.path.join(a.run, "latency_histogram.csv")):  # a stack run: its sensor->command latency
+        import latency_figure
+        print("pivot plot:", latency_figure.draw([(os.path.basename(os.path.normpath(a.run)), a.run)],
+                                                 os.path.join(a.run, "latency.png")))
     if not a.no_movie:
         movie(rec, a.run)
 

@@ -239,6 +239,10 @@ def main():
     env.pop("PIVOT_IDENTITY", None)
     if a.domain is not None:
         env["PIVOT_DOMAIN"] = str(a.domain)
+    if a.clock == "lockstep":
+        # Lockstep runs flat out: SCHED_FIFO there would starve every other process on the
+        # machine (monitor, recorder, the shell); cores and priorities are for real time.
+        env["PIVOT_PLACEMENT"] = "off"
     secure = secure_mode(a, env["CYCLONEDDS_URI"])
     names = [s["name"] for s in launch["services"]]
     if secure:

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "GaitReference.h"
 #include "GroundTruth.h"
@@ -48,6 +49,8 @@ int main(int argc, char** argv) {
   std::string out = "run/walk";
   double seconds = 30, timeout = 60;
   bool csv = false;
+  int fifo = 0;
+  bool light = false;
   int domain = dds::domain_from_env(0);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -56,12 +59,21 @@ int main(int argc, char** argv) {
     else if (a == "--timeout" && i + 1 < argc) timeout = std::stod(argv[++i]);
     else if (a == "--domain" && i + 1 < argc) domain = std::stoi(argv[++i]);
     else if (a == "--csv") csv = true;
-    else { std::cerr << "usage: pivot_monitor [--out DIR] [--seconds S] [--timeout S] [--domain N] [--csv]\n"; return 2; }
+    else if (a == "--fifo" && i + 1 < argc) fifo = std::stoi(argv[++i]);
+    else if (a == "--light") light = true;
+    else {
+      std::cerr << "usage: pivot_monitor [--out DIR] [--seconds S] [--timeout S] [--domain N] [--csv] [--fifo P] [--light]\n"
+                   "  --light: GroundTruth and ServiceStatus only (no latency, no QP figures): a lockstep run's own speed\n"
+                   "  --fifo P: SCHED_FIFO priority P where permitted, so a real-time stack at SCHED_FIFO does not delay\n"
+                   "            the arrival stamps of the per-hop timing\n";
+      return 2;
+    }
   }
   dds::install_stop_handlers();
   try {
     const BipedModel model(load_robot_parameters(resolve_config("robot.yaml")));
     const ControllerConfig cc = load_controller_config(resolve_config("controller.yaml"));
+    if (fifo > 0) dds::place_service(CpuPlacement{{}, fifo, false});
     dds::Participant p(domain);
     dds::Topic t_truth(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
     dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
@@ -70,13 +82,22 @@ int main(int argc, char** argv) {
     dds::Topic t_cmd(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
     dds::Topic t_status(p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
     dds::Reader<pivot_msg_GroundTruth> truth(p, t_truth, dds::qos::stream_history(4096));
-    dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(4096));
-    dds::Reader<pivot_msg_MpcDiagnostics> diags(p, t_diag, dds::qos::stream_history(4096));
-    dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(4096));
-    dds::Reader<pivot_msg_JointCommand> cmds(p, t_cmd, dds::qos::command_stream_reader(4096));
-    dds::Reader<pivot_msg_ServiceStatus> status(p, t_status, dds::qos::status());
+    // --light: GroundTruth and ServiceStatus only (a lockstep run's speed without the cost of
+    // watching the chain: each extra reader is one more delivery per sample for its writer).
+    std::optional<dds::Reader<pivot_msg_GaitReference>> refs;
+    std::optional<dds::Reader<pivot_msg_MpcDiagnostics>> diags;
+    std::optional<dds::Reader<pivot_msg_SensorState>> sensors;
+    std::optional<dds::Reader<pivot_msg_JointCommand>> cmds;
+    std::optional<dds::Reader<pivot_msg_RobotState>> states;
     dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
-    dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(4096));
+    if (!light) {
+      refs.emplace(p, t_ref, dds::qos::stream_history(4096));
+      diags.emplace(p, t_diag, dds::qos::stream_history(4096));
+      sensors.emplace(p, t_sensor, dds::qos::stream_history(4096));
+      cmds.emplace(p, t_cmd, dds::qos::command_stream_reader(4096));
+      states.emplace(p, t_state, dds::qos::stream_history(4096));
+    }
+    dds::Reader<pivot_msg_ServiceStatus> status(p, t_status, dds::qos::status());
     dds::WaitSet ws(p);
     ws.attach(truth);
     std::filesystem::create_directories(out);
@@ -105,13 +126,14 @@ int main(int argc, char** argv) {
     std::vector<pivot_msg_GaitReference> new_refs;  // handed from the listener to the loop
     auto on_chain = [&] {
       dds_sample_info_t info;
-      while (auto s = sensors.take(info)) hops.sensor(s->seq, info.source_timestamp);
-      while (auto s = states.take(info)) hops.state(s->sensor_seq, s->input_taken_ns, info.source_timestamp);
-      while (auto r = refs.take(info)) {
+      if (light) return;
+      while (auto s = sensors->take(info)) hops.sensor(s->seq, info.source_timestamp);
+      while (auto s = states->take(info)) hops.state(s->sensor_seq, s->input_taken_ns, info.source_timestamp);
+      while (auto r = refs->take(info)) {
         hops.reference(r->sensor_seq, r->input_taken_ns, info.source_timestamp);
         new_refs.push_back(*r);
       }
-      while (auto c = cmds.take(info)) {
+      while (auto c = cmds->take(info)) {
         const std::int64_t arrived = dds::wall_ns();
         const auto now = Clock::now();
         if (!commands++) first_command = now;
@@ -120,10 +142,12 @@ int main(int argc, char** argv) {
       }
     };
     dds::InputPump chain(p, InputDelivery::Listener, on_chain);
-    chain.attach(sensors);
-    chain.attach(states);
-    chain.attach(refs);
-    chain.attach(cmds);
+    if (!light) {
+      chain.attach(*sensors);
+      chain.attach(*states);
+      chain.attach(*refs);
+      chain.attach(*cmds);
+    }
     RunOutcome outcome;
     unsigned step = 0;
     bool started = false;
@@ -151,7 +175,7 @@ int main(int argc, char** argv) {
         }
         ref_by_seq[r.sensor_seq] = r;
       }
-      while (auto d = diags.take()) {
+      while (auto d = diags ? diags->take() : std::nullopt) {
         if (!std::isfinite(d->solve_time_us) || d->solve_time_us < 0 || !std::isfinite(d->slack)) {
           reject("MpcDiagnostics", d->sensor_seq);
           continue;

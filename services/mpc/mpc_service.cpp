@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
       }
       while (auto r = refs.take()) {
         ++counters.messages_in;
-        join.add_reference(r->sensor_seq, *r);
+        join.add_reference(r->sensor_seq, *r, r->step_index);
       }
       inputs_taken_ns = dds::wall_ns();  // the inputs of what next() answers are complete now
       const std::uint64_t superseded_before = join.counters().superseded;
@@ -139,12 +139,14 @@ int main(int argc, char** argv) {
         return;
       }
       const auto problem = dds::gait_reference_problem(*pair->reference);
-      const GaitReferenceSample ref = dds::from_msg(*pair->reference);
+      GaitReferenceSample ref = dds::from_msg(*pair->reference, cc.gait);
       if (problem || ref.step_index != s.step_index || ref.stance != s.stance) {
         ++counters.rejected;
         send(s.sensor_seq, s.stance, nullptr, "GaitReference " + std::to_string(pair->reference_seq) + (problem ? ": " + *problem : " is for another step/stance"));
         return;
       }
+      // step_start: the plan of this sample from its step's start, as the planner computes it
+      if (cfg.reference_pairing == ReferencePairing::StepStart) ref.plan = plan_of_sample(model, ref.params, ref.start, s.q, s.qd);
       const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{});
       send(s.sensor_seq, s.stance, &c, "");
       if (c.solved) {

@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
           continue;
         }
         const RobotStateSample r = dds::from_msg(*s);
-        const GaitReferenceSample ref{r.sensor_seq, r.stamp_ns, r.step_index, r.stance, planner.update(r.step_index, r.q, r.qd),
-                                      planner.gait()};
+        const GaitPlan plan = planner.update(r.step_index, r.q, r.qd);
+        const GaitReferenceSample ref{r.sensor_seq, r.stamp_ns, r.step_index, r.stance, plan, planner.gait(), planner.step_start()};
         pivot_msg_GaitReference msg = dds::to_msg(ref);
         msg.input_taken_ns = taken_ns;
         refs.write(msg);

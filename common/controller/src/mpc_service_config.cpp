@@ -10,11 +10,17 @@ namespace pivot {
 ReferencePairing parse_reference_pairing(const std::string& text) {
   if (text == "same_sample") return ReferencePairing::SameSample;
   if (text == "previous_sample") return ReferencePairing::PreviousSample;
-  throw std::invalid_argument("reference_pairing must be same_sample or previous_sample, not '" + text + "'");
+  if (text == "step_start") return ReferencePairing::StepStart;
+  throw std::invalid_argument("reference_pairing must be same_sample, step_start or previous_sample, not '" + text + "'");
 }
 
 const char* reference_pairing_name(ReferencePairing p) {
-  return p == ReferencePairing::SameSample ? "same_sample" : "previous_sample";
+  switch (p) {
+    case ReferencePairing::SameSample: return "same_sample";
+    case ReferencePairing::PreviousSample: return "previous_sample";
+    case ReferencePairing::StepStart: return "step_start";
+  }
+  return "?";
 }
 
 MpcServiceConfig load_mpc_service_config(const std::string& path) {

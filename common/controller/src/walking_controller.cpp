@@ -84,7 +84,12 @@ GaitPlan GaitPlannerStage::update(unsigned step_index, const Eigen::VectorXd& q,
     step_index_ = step_index;
     started_ = true;
   }
-  return plan_step(gait_, model_.params().gravity, start_, WalkingController::planner_state(model_, q, qd));
+  return plan_of_sample(model_, gait_, start_, q, qd);
+}
+
+GaitPlan plan_of_sample(const BipedModel& model, const GaitParameters& gait, const StepStart& start, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& qd) {
+  return plan_step(gait, model.params().gravity, start, WalkingController::planner_state(model, q, qd));
 }
 
 PlannerState WalkingController::planner_state(const BipedModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {

@@ -163,6 +163,7 @@ GaitReferenceSample from_msg(const pivot_msg_GaitReference& m, const GaitParamet
   p.ys_target = m.ys_target;
   p.zc_dot_target = m.zc_dot_target;
   p.xc_plus = m.xc_plus;
+  r.start = {m.xc_plus, m.xs_plus, m.ys_plus};
   for (int i = 0; i < 2; ++i) {
     p.xs_d.k[i] = m.kx[i];
     p.ys_d.k[i] = m.ky[i];
@@ -189,6 +190,8 @@ pivot_msg_GaitReference to_msg(const GaitReferenceSample& r) {
   m.ys_target = p.ys_target;
   m.zc_dot_target = p.zc_dot_target;
   m.xc_plus = p.xc_plus;
+  m.xs_plus = r.start.xs_plus;
+  m.ys_plus = r.start.ys_plus;
   for (int i = 0; i < 2; ++i) {
     m.kx[i] = p.xs_d.k[i];
     m.ky[i] = p.ys_d.k[i];

@@ -17,6 +17,7 @@ struct GaitReferenceSample {
   Leg stance = Leg::Right;
   GaitPlan plan;  // plan.valid is true for a received reference
   GaitParameters params;
+  StepStart start;  // the step's start (plan_step's input besides the state and the parameters)
 };
 
 }  // namespace pivot

@@ -20,8 +20,15 @@
 //     tick to deliver; the first state of a step (or after a gap) waits for its own sample's
 //     reference, since the plan of a new step starts from its post-impact state. Which
 //     reference a state needs is decided when the state arrives, from the states alone, so a
-//     lockstep run stays deterministic.
+//     lockstep run stays deterministic. (Measured: the orbit changes, docs/performance.md.)
+//   * Pairing `StepStart` takes the planner off the critical path without changing the math:
+//     a state is answered with the earliest reference of its own step (step index equal,
+//     sequence number at or below its own); the caller evaluates the plan of its own sample
+//     from that reference's step start and parameters (pivot::plan_of_sample). Only the first
+//     state of a step waits for the planner. References other than the earliest of a step,
+//     and those of steps before the last answered state's, are dropped at once.
 #include <cstdint>
+#include <iterator>
 #include <map>
 #include <optional>
 
@@ -35,7 +42,7 @@ struct JoinCounters {
   std::uint64_t dropped_references = 0;  // beyond max_references
 };
 
-enum class ReferencePairing { SameSample, PreviousSample };
+enum class ReferencePairing { SameSample, PreviousSample, StepStart };
 
 template <class State, class Reference> class StateReferenceJoin {
  public:
@@ -64,13 +71,20 @@ template <class State, class Reference> class StateReferenceJoin {
       previous_step_ = step;
       have_previous_ = true;
     }
-    pending_[seq] = {s, now, continues ? seq - 1 : seq};
+    pending_[seq] = {s, now, continues ? seq - 1 : seq, step};
     return true;
   }
 
-  void add_reference(std::uint64_t seq, const Reference& r) {
-    if (answered_any_ && seq < oldest_useful()) return;  // no pending or future state needs it
-    references_[seq] = r;
+  // `step`: the reference's step index (StepStart pairing).
+  void add_reference(std::uint64_t seq, const Reference& r, std::uint32_t step = 0) {
+    if (pairing_ == ReferencePairing::StepStart) {
+      if (answered_any_ && step < last_answered_step_) return;  // a step that is over
+      for (const auto& [q, held] : references_)
+        if (held.step == step && q <= seq) return;  // the step's earliest is here already
+    } else if (answered_any_ && seq < oldest_useful()) {
+      return;  // no pending or future state needs it
+    }
+    references_[seq] = {r, step};
     while (references_.size() > max_references_) {
       references_.erase(references_.begin());
       ++counters_.dropped_references;
@@ -90,15 +104,20 @@ template <class State, class Reference> class StateReferenceJoin {
     prune();
     auto answer = pending_.end();
     for (auto it = pending_.begin(); it != pending_.end(); ++it)
-      if (references_.count(it->second.needs) || now - it->second.arrival > timeout_) answer = it;
+      if (reference_for(it->first, it->second) != references_.end() || now - it->second.arrival > timeout_) answer = it;
     if (answer == pending_.end()) return std::nullopt;
     for (auto it = pending_.begin(); it != answer;) {
       ++counters_.superseded;
       it = pending_.erase(it);
     }
     Pair p{answer->first, answer->second.state, std::nullopt, answer->second.needs};
-    if (auto r = references_.find(p.reference_seq); r != references_.end()) p.reference = r->second;
-    else ++counters_.timed_out;
+    if (auto r = reference_for(answer->first, answer->second); r != references_.end()) {
+      p.reference = r->second.reference;
+      p.reference_seq = r->first;
+    } else {
+      ++counters_.timed_out;
+    }
+    last_answered_step_ = answer->second.step;
     pending_.erase(answer);
     ++counters_.answered;
     mark_answered(p.seq);
@@ -113,8 +132,20 @@ template <class State, class Reference> class StateReferenceJoin {
   struct Pending {
     State state;
     double arrival;
-    std::uint64_t needs;  // the sequence number of the reference that answers it
+    std::uint64_t needs;  // the sequence number of the reference that answers it (not StepStart)
+    std::uint32_t step;
   };
+  struct Held {
+    Reference reference;
+    std::uint32_t step;
+  };
+  using References = std::map<std::uint64_t, Held>;
+  typename References::const_iterator reference_for(std::uint64_t seq, const Pending& p) const {
+    if (pairing_ != ReferencePairing::StepStart) return references_.find(p.needs);
+    for (auto it = references_.begin(); it != references_.end() && it->first <= seq; ++it)
+      if (it->second.step == p.step) return it;
+    return references_.end();
+  }
   // References below this are of no use: the next state continues at most from the last answered sample.
   std::uint64_t oldest_useful() const { return pairing_ == ReferencePairing::PreviousSample ? last_answered_ : last_answered_ + 1; }
   void prune() {
@@ -122,6 +153,11 @@ template <class State, class Reference> class StateReferenceJoin {
     while (!pending_.empty() && pending_.begin()->first <= last_answered_) {
       ++counters_.superseded;
       pending_.erase(pending_.begin());
+    }
+    if (pairing_ == ReferencePairing::StepStart) {
+      for (auto it = references_.begin(); it != references_.end();)
+        it = it->second.step < last_answered_step_ ? references_.erase(it) : std::next(it);
+      return;
     }
     while (!references_.empty() && references_.begin()->first < oldest_useful()) references_.erase(references_.begin());
   }
@@ -133,7 +169,8 @@ template <class State, class Reference> class StateReferenceJoin {
   std::uint32_t previous_step_ = 0;
   bool have_previous_ = false;
   std::map<std::uint64_t, Pending> pending_;
-  std::map<std::uint64_t, Reference> references_;
+  References references_;
+  std::uint32_t last_answered_step_ = 0;
   std::uint64_t last_answered_ = 0;
   bool answered_any_ = false;
   JoinCounters counters_;

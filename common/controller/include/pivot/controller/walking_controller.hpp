@@ -34,6 +34,12 @@ struct ControlStep {
 };
 
 // The planner's half: latches the step start at every impact and plans every tick.
+// The plan of one sample: [PA eq. 24] .. [PA eq. 30], [PA eq. 34] from the step's start and the
+// state (what GaitPlannerStage::update returns once the start is latched; the MPC evaluates it
+// itself with reference_pairing: step_start).
+GaitPlan plan_of_sample(const BipedModel& model, const GaitParameters& gait, const StepStart& start, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& qd);
+
 class GaitPlannerStage {
  public:
   GaitPlannerStage(const BipedModel& model, const GaitParameters& gait) : model_(model), gait_(gait) { gait_.validate(); }

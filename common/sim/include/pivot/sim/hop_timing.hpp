@@ -1,7 +1,7 @@
 #pragma once
 // Per-hop timing of the sensor -> command chain from the stages' own time stamps (wall clock,
 // ns, one host): the source time stamp of each sample (when its stage wrote it) and the
-// `input_taken_ns` field each stage sets (when it took the input it answers). Pure: the
+// `input_taken_ns` field each stage sets (when it took the input it answers; 0: not stamped). Pure: the
 // observer (pivot_monitor) passes the times in. Constant memory: samples older than
 // `window` sequence numbers are dropped, percentiles are StreamingQuantiles.
 //
@@ -41,17 +41,22 @@ class HopTiming {
 
   explicit HopTiming(std::uint64_t window = 2000) : window_(window) {}
 
-  void sensor(std::uint64_t seq, std::int64_t sent_ns) { at(seq).sensor_sent = sent_ns; }
+  void sensor(std::uint64_t seq, std::int64_t sent_ns) {
+    Sample& s = at(seq);
+    s.sensor_sent = sent_ns;
+    s.has_sensor = true;
+  }
   void state(std::uint64_t seq, std::int64_t taken_ns, std::int64_t sent_ns) {
     Sample& s = at(seq);
     s.state_taken = taken_ns;
     s.state_sent = sent_ns;
-    if (s.sensor_sent && taken_ns) add(PlantToEstimator, taken_ns - s.sensor_sent);
+    s.has_state = true;
+    if (s.has_sensor && taken_ns) add(PlantToEstimator, taken_ns - s.sensor_sent);
     if (taken_ns) add(EstimatorCompute, sent_ns - taken_ns);
   }
   void reference(std::uint64_t seq, std::int64_t taken_ns, std::int64_t sent_ns) {
     const Sample& s = at(seq);
-    if (s.state_sent && taken_ns) add(EstimatorToPlanner, taken_ns - s.state_sent);
+    if (s.has_state && taken_ns) add(EstimatorToPlanner, taken_ns - s.state_sent);
     if (taken_ns) add(PlannerCompute, sent_ns - taken_ns);
   }
   // The end-to-end latency [us] of the sample it answers; nothing if the sample was answered
@@ -60,10 +65,10 @@ class HopTiming {
     Sample& s = at(seq);
     if (s.answered) return std::nullopt;
     s.answered = true;
-    if (s.state_sent && taken_ns) add(MpcInputs, taken_ns - s.state_sent);
+    if (s.has_state && taken_ns) add(MpcInputs, taken_ns - s.state_sent);
     if (taken_ns) add(MpcCompute, sent_ns - taken_ns);
     add(MpcToPlant, arrived_ns - sent_ns);
-    if (!s.sensor_sent) return std::nullopt;
+    if (!s.has_sensor) return std::nullopt;
     add(EndToEnd, arrived_ns - s.sensor_sent);
     return (arrived_ns - s.sensor_sent) * 1e-3;
   }
@@ -74,7 +79,7 @@ class HopTiming {
  private:
   struct Sample {
     std::int64_t sensor_sent = 0, state_taken = 0, state_sent = 0;
-    bool answered = false;
+    bool has_sensor = false, has_state = false, answered = false;
   };
   Sample& at(std::uint64_t seq) {
     prune(seq);

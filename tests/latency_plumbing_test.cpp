@@ -1,0 +1,179 @@
+// The pieces of issue 11's latency work that decide something, case by case: the service
+// section's delivery and placement keys, CPU placement's skip-and-say rule, the per-hop table
+// (pivot::HopTiming), and dds::InputPump delivering in a listener or after a waitset wait.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+
+#include "SensorState.h"
+#include "pivot/config/service_section.hpp"
+#include "pivot/dds/input_pump.hpp"
+#include "pivot/realtime/cpu_placement.hpp"
+#include "pivot/sim/hop_timing.hpp"
+
+using namespace pivot;
+
+namespace {
+ServiceSection section(const std::string& yaml) {
+  return load_service_section(YamlReader::from_string(yaml, "test.yaml"), "svc");
+}
+}  // namespace
+
+TEST(ServiceSection, DeliveryAndPlacementDefaultsAndKeys) {
+  unsetenv("PIVOT_DELIVERY");
+  unsetenv("PIVOT_PLACEMENT");
+  const ServiceSection d = section("service: {name: a}");
+  EXPECT_EQ(d.delivery, InputDelivery::Listener);
+  EXPECT_TRUE(d.placement.cpus.empty());
+  EXPECT_EQ(d.placement.fifo_priority, 0);
+  EXPECT_FALSE(d.placement.lock_memory);
+  const ServiceSection s = section("service: {delivery: waitset, cpus: \"0,1\", fifo_priority: 70, lock_memory: true}");
+  EXPECT_EQ(s.delivery, InputDelivery::Waitset);
+  EXPECT_EQ(s.placement.cpus, (std::vector<int>{0, 1}));
+  EXPECT_EQ(s.placement.fifo_priority, 70);
+  EXPECT_TRUE(s.placement.lock_memory);
+}
+
+TEST(ServiceSection, BadDeliveryOrPlacementIsAConfigErrorNamingTheKey) {
+  unsetenv("PIVOT_DELIVERY");
+  for (const char* bad : {"service: {delivery: polling}", "service: {cpus: \"one\"}", "service: {cpus: \"0,,1\"}",
+                          "service: {fifo_priority: 99}", "service: {fifo_priority: -1}"}) {
+    try {
+      section(bad);
+      ADD_FAILURE() << "accepted: " << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(ServiceSection, EnvironmentOverridesForLeverRuns) {
+  setenv("PIVOT_DELIVERY", "waitset", 1);
+  setenv("PIVOT_PLACEMENT", "off", 1);
+  const ServiceSection s = section("service: {delivery: listener, cpus: \"1\", fifo_priority: 70, lock_memory: true}");
+  EXPECT_EQ(s.delivery, InputDelivery::Waitset);
+  EXPECT_TRUE(s.placement.cpus.empty());
+  EXPECT_EQ(s.placement.fifo_priority, 0);
+  EXPECT_FALSE(s.placement.lock_memory);
+  setenv("PIVOT_DELIVERY", "bogus", 1);
+  EXPECT_THROW(section("service: {}"), std::invalid_argument);
+  unsetenv("PIVOT_DELIVERY");
+  unsetenv("PIVOT_PLACEMENT");
+}
+
+TEST(CpuPlacement, NothingAskedNothingDone) {
+  const PlacementOutcome o = apply_cpu_placement(CpuPlacement{});
+  EXPECT_TRUE(o.applied.empty());
+  EXPECT_TRUE(o.skipped.empty());
+}
+
+TEST(CpuPlacement, EachLeverIsAppliedOrSaidSkippedNeverBoth) {
+  // Run in a thread so the test process keeps its own scheduling. Whatever the machine
+  // permits, each of the three levers is reported exactly once.
+  PlacementOutcome o;
+  std::thread([&] { o = apply_cpu_placement(CpuPlacement{{0}, 10, false}); }).join();
+  EXPECT_EQ(o.applied.size() + o.skipped.size(), 2u);
+  PlacementOutcome bad;
+  std::thread([&] { bad = apply_cpu_placement(CpuPlacement{{1023}, 0, false}); }).join();  // no such core
+  ASSERT_EQ(bad.skipped.size(), 1u);
+  EXPECT_NE(bad.skipped[0].find("1023"), std::string::npos);
+  EXPECT_TRUE(bad.applied.empty());
+}
+
+TEST(HopTiming, EachRowFromTheStampsOfOneSample) {
+  HopTiming h;
+  // SensorState sent at 0; estimator took it at 30 us, sent at 33; planner took at 60, sent
+  // at 61; MPC complete at 90, sent at 97; command arrived at 120 (ns below).
+  h.sensor(7, 0);
+  h.state(7, 30'000, 33'000);
+  h.reference(7, 60'000, 61'000);
+  const auto e2e = h.command(7, 90'000, 97'000, 120'000);
+  ASSERT_TRUE(e2e);
+  EXPECT_NEAR(*e2e, 120.0, 1e-9);
+  auto p50 = [&](HopTiming::Row r) { return h.row(r).percentile(50); };
+  EXPECT_NEAR(p50(HopTiming::PlantToEstimator), 30, 0.5);
+  EXPECT_NEAR(p50(HopTiming::EstimatorCompute), 3, 0.05);
+  EXPECT_NEAR(p50(HopTiming::EstimatorToPlanner), 27, 0.5);
+  EXPECT_NEAR(p50(HopTiming::PlannerCompute), 1, 0.02);
+  EXPECT_NEAR(p50(HopTiming::MpcInputs), 57, 1);
+  EXPECT_NEAR(p50(HopTiming::MpcCompute), 7, 0.1);
+  EXPECT_NEAR(p50(HopTiming::MpcToPlant), 23, 0.5);
+  EXPECT_NEAR(p50(HopTiming::EndToEnd), 120, 2);
+}
+
+TEST(HopTiming, OnlyTheFirstAnswerCountsAndMemoryIsBounded) {
+  HopTiming h(100);
+  h.sensor(1, 0);
+  EXPECT_TRUE(h.command(1, 0, 10'000, 20'000));
+  EXPECT_FALSE(h.command(1, 0, 11'000, 30'000));  // the standby's answer
+  EXPECT_EQ(h.row(HopTiming::EndToEnd).count(), 1u);
+  EXPECT_FALSE(h.command(2, 0, 1, 2));  // its sensor sample was never seen: no end-to-end figure
+  for (std::uint64_t s = 3; s < 10'000; ++s) h.sensor(s, 0);
+  EXPECT_LE(h.samples_held(), 102u);
+}
+
+namespace {
+// Two participants on one domain: a writer, and a reader fed through an InputPump.
+struct PumpFixture {
+  explicit PumpFixture(int domain) : p(domain), topic(p, &pivot_msg_SensorState_desc, "PumpTest", dds::qos::stream()),
+        reader(p, topic, dds::qos::stream_history(64)), wp(domain), wtopic(wp, &pivot_msg_SensorState_desc, "PumpTest", dds::qos::stream()),
+        writer(wp, wtopic, dds::qos::stream()) {}
+  bool matched() {
+    for (int i = 0; i < 200 && (writer.matched() == 0 || reader.matched() == 0); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return writer.matched() > 0;
+  }
+  void write(std::uint64_t seq) {
+    pivot_msg_SensorState m{};
+    m.seq = seq;
+    writer.write(m);
+  }
+  dds::Participant p;
+  dds::Topic topic;
+  dds::Reader<pivot_msg_SensorState> reader;
+  dds::Participant wp;
+  dds::Topic wtopic;
+  dds::Writer<pivot_msg_SensorState> writer;
+};
+}  // namespace
+
+TEST(InputPump, ListenerRunsTheHandlerInTheReceiveThreadWithoutThePump) {
+  dds::ensure_loopback_config();
+  PumpFixture f(147);
+  std::atomic<int> taken{0};
+  std::thread::id handler_thread;
+  dds::InputPump pump(f.p, InputDelivery::Listener, [&] {
+    handler_thread = std::this_thread::get_id();
+    while (f.reader.take()) ++taken;
+  });
+  pump.attach(f.reader);
+  ASSERT_TRUE(f.matched());
+  // Written from another thread (in one process Cyclone delivers in the writer's thread; across
+  // processes in its receive thread): the handler never runs in this test's own thread.
+  std::thread([&] { for (std::uint64_t s = 1; s <= 20; ++s) f.write(s); }).join();
+  for (int i = 0; i < 200 && taken < 20; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));  // pump() never called
+  EXPECT_EQ(taken.load(), 20);
+  const auto lock = pump.lock();
+  EXPECT_NE(handler_thread, std::this_thread::get_id());
+}
+
+TEST(InputPump, WaitsetRunsTheHandlerInTheCallersPump) {
+  dds::ensure_loopback_config();
+  PumpFixture f(148);
+  int taken = 0;
+  std::thread::id handler_thread;
+  dds::InputPump pump(f.p, InputDelivery::Waitset, [&] {
+    handler_thread = std::this_thread::get_id();
+    while (f.reader.take()) ++taken;
+  });
+  pump.attach(f.reader);
+  ASSERT_TRUE(f.matched());
+  for (std::uint64_t s = 1; s <= 20; ++s) f.write(s);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(taken, 0);  // nothing until the loop pumps
+  for (int i = 0; i < 50 && taken < 20; ++i) pump.pump(std::chrono::milliseconds(20));
+  EXPECT_EQ(taken, 20);
+  EXPECT_EQ(handler_thread, std::this_thread::get_id());
+}
