@@ -12,6 +12,7 @@
 #include "pivot/config/service_section.hpp"
 #include "pivot/dds/input_pump.hpp"
 #include "pivot/realtime/cpu_placement.hpp"
+#include "pivot/realtime/idle_poller.hpp"
 #include "pivot/sim/hop_timing.hpp"
 
 using namespace pivot;
@@ -74,10 +75,15 @@ TEST(CpuPlacement, EachLeverIsAppliedOrSaidSkippedNeverBoth) {
   // Run in a thread so the test process keeps its own scheduling. Whatever the machine
   // permits, each of the three levers is reported exactly once.
   PlacementOutcome o;
-  std::thread([&] { o = apply_cpu_placement(CpuPlacement{{0}, 10, false}); }).join();
+  CpuPlacement asked;
+  asked.cpus = {0};
+  asked.fifo_priority = 10;
+  std::thread([&] { o = apply_cpu_placement(asked); }).join();
   EXPECT_EQ(o.applied.size() + o.skipped.size(), 2u);
   PlacementOutcome bad;
-  std::thread([&] { bad = apply_cpu_placement(CpuPlacement{{1023}, 0, false}); }).join();  // no such core
+  CpuPlacement no_such_core;
+  no_such_core.cpus = {1023};
+  std::thread([&] { bad = apply_cpu_placement(no_such_core); }).join();
   ASSERT_EQ(bad.skipped.size(), 1u);
   EXPECT_NE(bad.skipped[0].find("1023"), std::string::npos);
   EXPECT_TRUE(bad.applied.empty());
@@ -176,4 +182,19 @@ TEST(InputPump, WaitsetRunsTheHandlerInTheCallersPump) {
   for (int i = 0; i < 50 && taken < 20; ++i) pump.pump(std::chrono::milliseconds(20));
   EXPECT_EQ(taken, 20);
   EXPECT_EQ(handler_thread, std::this_thread::get_id());
+}
+
+TEST(IdlePoller, SpinsOnEachCoreAndStopsWhenDestroyed) {
+  std::uint64_t spins = 0;
+  {
+    IdlePoller poll({0});
+    EXPECT_EQ(poll.spinners(), 1u);
+    EXPECT_TRUE(poll.problems().empty());
+    for (int i = 0; i < 200 && poll.spins() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    spins = poll.spins();
+  }  // joined here: the test would hang otherwise
+  EXPECT_GT(spins, 0u);
+  IdlePoller bad({4096});
+  ASSERT_EQ(bad.problems().size(), 1u);
+  EXPECT_NE(bad.problems()[0].find("4096"), std::string::npos);
 }

@@ -163,3 +163,54 @@ TEST(StateReferenceJoin, PreviousSampleWaitsForAReferenceStillOnItsWay) {
   EXPECT_EQ(*j.next(0.002)->reference, 2);
   EXPECT_FALSE(j.next(0.7));  // nothing pending
 }
+
+// StepStart pairing: the earliest reference of the state's own step; the MPC evaluates the
+// plan of its own sample from it.
+TEST(StateReferenceJoin, StepStartAnswersEveryStateOfAStepWithTheStepsFirstReference) {
+  Join j(0.5, ReferencePairing::StepStart);
+  j.add_state(10, "s10", 0.0, 3);  // the first state of step 3 waits for its own reference
+  EXPECT_FALSE(j.next(0.0));
+  j.add_reference(10, 10, 3);
+  auto p = j.next(0.0);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->reference_seq, 10u);
+  for (std::uint64_t s = 11; s < 15; ++s) {  // the rest of the step: at once, with reference 10
+    j.add_state(s, "s", 0.001 * s, 3);
+    p = j.next(0.001 * s);
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->seq, s);
+    EXPECT_EQ(*p->reference, 10);
+    j.add_reference(s, static_cast<int>(s), 3);  // later references of the step are not kept
+  }
+  EXPECT_EQ(j.pending_references(), 1u);
+  EXPECT_EQ(j.counters().dropped_references, 0u);
+}
+
+TEST(StateReferenceJoin, StepStartWaitsForTheNewStepsReferenceAfterAnImpact) {
+  Join j(0.5, ReferencePairing::StepStart);
+  j.add_state(1, "s1", 0.0, 0);
+  j.add_reference(1, 1, 0);
+  ASSERT_TRUE(j.next(0.0));
+  j.add_state(2, "s2", 0.001, 1);  // impact: the plan of step 0 must not be used
+  EXPECT_FALSE(j.next(0.001));
+  j.add_reference(2, 2, 1);
+  const auto p = j.next(0.001);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->reference_seq, 2u);
+  EXPECT_EQ(j.pending_references(), 1u);  // step 0's reference dropped
+}
+
+TEST(StateReferenceJoin, StepStartFallsBackToALaterReferenceOfTheStepIfTheFirstIsLost) {
+  Join j(0.5, ReferencePairing::StepStart);
+  j.add_state(5, "s5", 0.0, 2);
+  j.add_reference(6, 6, 2);  // the reference of sample 5 never came; 6's is not for an earlier sample
+  EXPECT_FALSE(j.next(0.0));
+  j.add_state(6, "s6", 0.001, 2);
+  const auto p = j.next(0.001);  // 6 answered with its own; 5 superseded
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->seq, 6u);
+  EXPECT_EQ(p->reference_seq, 6u);
+  EXPECT_EQ(j.counters().superseded, 1u);
+  j.add_state(7, "s7", 0.002, 2);
+  EXPECT_EQ(j.next(0.002)->reference_seq, 6u);
+}

@@ -7,6 +7,8 @@ service:
   cpus: "0"                   # the plant's own core, away from the controller chain ($PIVOT_PLACEMENT=off: no placement)
   fifo_priority: 80           # SCHED_FIFO where permitted (a 1 kHz tick woken on time), else logged and skipped
   lock_memory: true           # mlockall where permitted
+  idle_poll_cpus: ""          # e.g. "0,1": keep these cores out of their idle halt (a VM's slow wake-up; costs
+                              #   the cores at 100 %; pivot/realtime/idle_poller.hpp; $PIVOT_IDLE_POLL overrides)
 robot: robot.yaml
 initial_states: initial_states.yaml
 initial_state: walking

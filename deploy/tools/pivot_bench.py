@@ -124,13 +124,15 @@ def latency_figures(rt, minutes):
 # Each lever on its own on top of the design before it ("before"), then the shipped default.
 BEFORE = {"PIVOT_DELIVERY": "waitset", "PIVOT_REFERENCE_PAIRING": "same_sample", "PIVOT_PLACEMENT": "off"}
 LEVERS = [
-    ("before", "waitsets, planner on the critical path, no placement, UDP", BEFORE, []),
+    ("before", "waitsets, planner on the path, no placement", BEFORE, []),
     ("listener", "+ listener delivery", dict(BEFORE, PIVOT_DELIVERY="listener"), []),
-    ("previous_sample", "+ planner off the critical path", dict(BEFORE, PIVOT_REFERENCE_PAIRING="previous_sample"), []),
+    ("step_start", "+ planner off the path (step_start)", dict(BEFORE, PIVOT_REFERENCE_PAIRING="step_start"), []),
     ("placement", "+ cores, SCHED_FIFO, mlockall", dict(BEFORE, PIVOT_PLACEMENT=""), []),
+    ("idle_poll", "+ cores kept out of idle halt", dict(BEFORE, PIVOT_IDLE_POLL="0,1"), []),
     ("shm", "+ shared memory (iceoryx)", BEFORE, ["--shm"]),
     ("default", "shipped default (deploy/config)", {}, []),
-    ("default_shm", "shipped default + shared memory", {}, ["--shm"]),
+    ("default_idle_poll", "default + cores kept out of idle halt", {"PIVOT_IDLE_POLL": "0,1"}, []),
+    ("default_shm", "default + shared memory", {}, ["--shm"]),
 ]
 
 
@@ -224,10 +226,10 @@ def main():
     if a.levers:
         for n, (key, label, lever_env, up_args) in enumerate(LEVERS, 1):
             print(f"pivot bench: 5/5 lever {n}/{len(LEVERS)}: {label} (real time {a.seconds} s, lockstep {a.seconds} s)", flush=True)
-            e = dict(env, **lever_env)
-            if not lever_env:
-                for k in BEFORE:
-                    e.pop(k, None)
+            e = dict(env)
+            for k in (*BEFORE, "PIVOT_IDLE_POLL"):
+                e.pop(k, None)
+            e.update(lever_env)
             folder = os.path.join(a.out, "levers", key)
             rt = run_stack(os.path.join(folder, "realtime"), a.domain, "realtime", a.seconds, e, up_args=up_args,
                            monitor_args=rt_monitor)
@@ -244,7 +246,8 @@ def main():
     import latency_figure
     runs = [("stack, real time (" + os.path.basename(rt_dir) + ")", rt_dir)]
     if levers:
-        runs = [(levers[k]["label"], os.path.join(a.out, "levers", k, "realtime")) for k in ("before", "listener", "default", "default_shm")]
+        runs = [(levers[k]["label"], os.path.join(a.out, "levers", k, "realtime"))
+                for k in ("before", "listener", "default", "default_idle_poll", "default_shm")]
     latency_figure.draw(runs, os.path.join(a.out, "latency_histogram.png"))
 
     print("\n%-34s %10s %10s %10s" % ("figure", "p50", "p99", "max"))

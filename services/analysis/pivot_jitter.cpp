@@ -46,7 +46,10 @@ Gaps spin(double seconds) {
 int main(int argc, char** argv) {
   double seconds = 10;
   std::string json;
-  pivot::CpuPlacement place{{0}, 80, true};
+  pivot::CpuPlacement place;
+  place.cpus = {0};
+  place.fifo_priority = 80;
+  place.lock_memory = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);

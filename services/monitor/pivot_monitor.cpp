@@ -73,7 +73,11 @@ int main(int argc, char** argv) {
   try {
     const BipedModel model(load_robot_parameters(resolve_config("robot.yaml")));
     const ControllerConfig cc = load_controller_config(resolve_config("controller.yaml"));
-    if (fifo > 0) dds::place_service(CpuPlacement{{}, fifo, false});
+    if (fifo > 0) {
+      CpuPlacement observer;
+      observer.fifo_priority = fifo;
+      dds::place_service(observer);
+    }
     dds::Participant p(domain);
     dds::Topic t_truth(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
     dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());

@@ -16,6 +16,7 @@
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/plant/plant_stage.hpp"
 #include "pivot/plant/tick_pacer.hpp"
+#include "pivot/realtime/idle_poller.hpp"
 
 namespace {
 
@@ -201,6 +202,12 @@ int main(int argc, char** argv) {
     if (!states.count(cfg.initial_state)) throw ConfigError("initial_state '" + cfg.initial_state + "' is not defined in " + cfg.initial_states);
     log::info("DDS config ", dds::ensure_loopback_config());
     dds::place_service(cfg.placement);
+    std::optional<IdlePoller> idle_poll;
+    if (!cfg.placement.idle_poll_cpus.empty()) {
+      idle_poll.emplace(cfg.placement.idle_poll_cpus);
+      log::info("placement: ", idle_poll->spinners(), " core(s) kept out of their idle halt (idle_poll_cpus)");
+      for (const std::string& pr : idle_poll->problems()) log::warn("placement: ", pr);
+    }
     PlantService service(cfg, model, std::move(states));
     return service.run(args.max_seconds);
   });

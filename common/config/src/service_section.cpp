@@ -16,10 +16,12 @@ const char* input_delivery_name(InputDelivery d) { return d == InputDelivery::Li
 
 namespace {
 
-// "0", "0,1": the cores a service may run on.
-std::vector<int> parse_cpus(const YamlReader& s) {
+// "0", "0,1": a list of cores; "": none.
+std::vector<int> parse_cpus(const YamlReader& s, const std::string& key) {
   std::vector<int> out;
-  std::stringstream in(s.text("cpus"));
+  const std::string text = s.text(key);
+  if (text.empty()) return out;  // "": none
+  std::stringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
     try {
       std::size_t used = 0;
@@ -27,10 +29,10 @@ std::vector<int> parse_cpus(const YamlReader& s) {
       if (used != item.size() || cpu < 0 || cpu > 1023) throw std::invalid_argument(item);
       out.push_back(cpu);
     } catch (const std::exception&) {
-      s.fail("cpus", "must be a comma-separated list of core numbers 0..1023, e.g. \"1\" or \"0,1\"");
+      s.fail(key, "must be a comma-separated list of core numbers 0..1023, e.g. \"1\" or \"0,1\"");
     }
   }
-  if (out.empty()) s.fail("cpus", "names no core");
+  if (out.empty()) s.fail(key, "names no core (\"\" for none)");
   return out;
 }
 
@@ -41,7 +43,7 @@ ServiceSection load_service_section(const YamlReader& config, const std::string&
   out.name = default_name;
   if (config.has("service")) {
     const YamlReader s = config.child("service");
-    s.only_keys({"name", "domain", "status_period_s", "delivery", "cpus", "fifo_priority", "lock_memory"});
+    s.only_keys({"name", "domain", "status_period_s", "delivery", "cpus", "fifo_priority", "lock_memory", "idle_poll_cpus"});
     out.name = s.text("name", out.name);
     out.domain = static_cast<int>(s.integer("domain", out.domain));
     out.status_period_s = s.number("status_period_s", out.status_period_s);
@@ -52,15 +54,19 @@ ServiceSection load_service_section(const YamlReader& config, const std::string&
     } catch (const std::invalid_argument& e) {
       s.fail("delivery", e.what());
     }
-    if (s.has("cpus")) out.placement.cpus = parse_cpus(s);
+    if (s.has("cpus")) out.placement.cpus = parse_cpus(s, "cpus");
+    if (s.has("idle_poll_cpus")) out.placement.idle_poll_cpus = parse_cpus(s, "idle_poll_cpus");
     out.placement.fifo_priority = static_cast<int>(s.integer("fifo_priority", 0));
     if (out.placement.fifo_priority < 0 || out.placement.fifo_priority > 98) s.fail("fifo_priority", "must be 0 (off) .. 98");
     out.placement.lock_memory = s.boolean("lock_memory", false);
   }
   // Overrides for comparing runs (pivot bench --levers): PIVOT_DELIVERY=listener|waitset,
-  // PIVOT_PLACEMENT=off (no pinning, normal scheduler, no memory lock).
+  // PIVOT_PLACEMENT=off (no pinning, normal scheduler, no memory lock, no idle polling), then
+  // PIVOT_IDLE_POLL=CPUS (idle polling on those cores, "" none; for a service that has the key).
   if (const char* d = std::getenv("PIVOT_DELIVERY"); d && *d) out.delivery = parse_input_delivery(d);
   if (const char* p = std::getenv("PIVOT_PLACEMENT"); p && std::string(p) == "off") out.placement = CpuPlacement{};
+  if (const char* p = std::getenv("PIVOT_IDLE_POLL"); p && config.has("service") && config.child("service").has("idle_poll_cpus"))
+    out.placement.idle_poll_cpus = parse_cpus(YamlReader::from_string(std::string("idle_poll_cpus: \"") + p + "\"", "$PIVOT_IDLE_POLL"), "idle_poll_cpus");
   return out;
 }
 

@@ -16,7 +16,8 @@ PlacementOutcome apply_cpu_placement(const CpuPlacement& p) {
     std::string list;
     for (int c : p.cpus) {
       CPU_SET(c, &set);
-      list += (list.empty() ? "" : ",") + std::to_string(c);
+      if (!list.empty()) list += ',';
+      list += std::to_string(c);
     }
     if (sched_setaffinity(0, sizeof set, &set) == 0) out.applied.push_back("pinned to cores " + list);
     else out.skipped.push_back("pinning to cores " + list + " failed (" + std::strerror(errno) + "): any core");

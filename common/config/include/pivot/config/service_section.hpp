@@ -18,6 +18,7 @@ struct CpuPlacement {
   std::vector<int> cpus;      // empty: any core
   int fifo_priority = 0;      // SCHED_FIFO priority 1..98; 0: the normal scheduler
   bool lock_memory = false;   // mlockall(MCL_CURRENT | MCL_FUTURE)
+  std::vector<int> idle_poll_cpus;  // cores kept out of their idle halt (pivot/realtime/idle_poller.hpp); empty: none
 };
 
 struct ServiceSection {
