@@ -154,3 +154,12 @@ set_tests_properties(Urdf.MatchesRobotYaml PROPERTIES LABELS "unit" TIMEOUT 60)
 add_executable(latency_plumbing_test latency_plumbing_test.cpp)
 target_link_libraries(latency_plumbing_test PRIVATE pivot_test_support pivot_dds pivot_realtime pivot_walking_sim)
 pivot_gtest(latency_plumbing_test "unit;dds" 60)
+
+# Tests check behaviour, not speed: no test pins cores or runs at SCHED_FIFO (a lockstep stack
+# at SCHED_FIFO would starve a test running beside it), except the real-time stack test, which
+# runs the shipped placement. Placement's own decisions: latency_plumbing_test.
+get_property(_pivot_tests DIRECTORY PROPERTY TESTS)
+foreach(_t IN LISTS _pivot_tests)
+  set_property(TEST "${_t}" APPEND PROPERTY ENVIRONMENT "PIVOT_PLACEMENT=off")
+endforeach()
+set_property(TEST "Stack.RealtimeWalksTwentySeconds" APPEND PROPERTY ENVIRONMENT "PIVOT_PLACEMENT=on")

@@ -4,8 +4,9 @@ service:
   domain: 0
   status_period_s: 0.5
   delivery: listener          # listener | waitset: inputs handled in Cyclone's receive thread or this service's loop ($PIVOT_DELIVERY)
-  cpus: "1"                   # the controller chain's core (docs/performance.md; $PIVOT_PLACEMENT=off: no placement)
-  fifo_priority: 70           # SCHED_FIFO where permitted, else logged and skipped (0: normal scheduler)
+  cpus: "0"                   # the critical path's core, with the plant and the MPC (docs/performance.md; $PIVOT_PLACEMENT=off: none)
+  fifo_priority: 82           # above the plant (80), below the MPC: each stage preempts the one that fed it, so a sample runs down the
+                              #   chain on one core with no wake-up from idle; SCHED_FIFO where permitted, else logged and skipped
   lock_memory: true           # mlockall where permitted
 robot: robot.yaml
 estimator:

@@ -4,8 +4,8 @@ service:
   domain: 0
   status_period_s: 0.5
   delivery: listener          # listener | waitset: inputs handled in Cyclone's receive thread or this service's loop ($PIVOT_DELIVERY)
-  cpus: "1"                   # the controller chain's core (docs/performance.md; $PIVOT_PLACEMENT=off: no placement)
-  fifo_priority: 70           # SCHED_FIFO where permitted, else logged and skipped (0: normal scheduler)
+  cpus: "0"                   # the critical path's core, with the plant and the estimator (docs/performance.md; $PIVOT_PLACEMENT=off: none)
+  fifo_priority: 83           # just below the primary MPC (84); SCHED_FIFO where permitted
   lock_memory: true           # mlockall where permitted
 robot: robot.yaml
 controller: controller.yaml   # mpc section, QP rate, contact constraints

@@ -4,8 +4,8 @@ service:
   domain: 0
   status_period_s: 0.5
   delivery: listener          # listener | waitset: inputs handled in Cyclone's receive thread or this service's loop ($PIVOT_DELIVERY)
-  cpus: "1"                   # the controller chain's core (docs/performance.md; $PIVOT_PLACEMENT=off: no placement)
-  fifo_priority: 70           # SCHED_FIFO where permitted, else logged and skipped (0: normal scheduler)
+  cpus: "0"                   # beside the plant, off the critical path (reference_pairing: step_start); $PIVOT_PLACEMENT=off: none
+  fifo_priority: 50           # below the plant and the chain: it runs when they are done (off the critical path)
   lock_memory: true           # mlockall where permitted
 robot: robot.yaml
 controller: controller.yaml   # its gait section (parameters changeable at run time)

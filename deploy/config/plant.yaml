@@ -4,7 +4,7 @@ service:
   domain: 0                   # DDS domain; $PIVOT_DOMAIN overrides
   status_period_s: 0.5        # ServiceStatus heartbeat period
   delivery: listener          # lockstep: the answering JointCommand steps the plant in the receive thread ($PIVOT_DELIVERY)
-  cpus: "0"                   # the plant's own core, away from the controller chain ($PIVOT_PLACEMENT=off: no placement)
+  cpus: "0"                   # the critical path's core: the plant, then estimator and MPC preempting it in turn ($PIVOT_PLACEMENT=off: none)
   fifo_priority: 80           # SCHED_FIFO where permitted (a 1 kHz tick woken on time), else logged and skipped
   lock_memory: true           # mlockall where permitted
   idle_poll_cpus: ""          # e.g. "0,1": keep these cores out of their idle halt (a VM's slow wake-up; costs

@@ -201,6 +201,13 @@ int main(int argc, char** argv) {
     InitialStates states = load_initial_states(cfg.initial_states, model);
     if (!states.count(cfg.initial_state)) throw ConfigError("initial_state '" + cfg.initial_state + "' is not defined in " + cfg.initial_states);
     log::info("DDS config ", dds::ensure_loopback_config());
+    if (cfg.lockstep && (!cfg.placement.cpus.empty() || cfg.placement.fifo_priority > 0 || cfg.placement.lock_memory)) {
+      // Lockstep runs flat out: at SCHED_FIFO it would starve every other process on its core.
+      log::info("placement: skipped in lockstep (cores, SCHED_FIFO and mlockall are for real time)");
+      cfg.placement.cpus.clear();
+      cfg.placement.fifo_priority = 0;
+      cfg.placement.lock_memory = false;
+    }
     dds::place_service(cfg.placement);
     std::optional<IdlePoller> idle_poll;
     if (!cfg.placement.idle_poll_cpus.empty()) {
