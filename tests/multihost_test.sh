@@ -74,7 +74,7 @@ on_ctrl mpc "$BIN/pivot_mpc" --domain $D > "$W/mpc.log" 2>&1 &
 sleep 1.5
 on_plant plant "$BIN/pivot_plant" --domain $D --clock realtime --max-seconds $((SECONDS_WALK + 10)) > "$W/plant.log" 2>&1 &
 on_plant monitor timeout $((SECONDS_WALK + 30)) "$BIN/pivot_monitor" --domain $D --seconds $SECONDS_WALK --out "$W/run" > "$W/monitor.log" 2>&1 || true
-[ -f "$W/run/summary.json" ] || { echo "FAIL: no summary"; tail -5 "$W/monitor.log" "$W/plant.log" "$W/mpc.log"; exit 1; }
+[ -f "$W/run/summary.json" ] || { echo "FAIL: no summary"; tail -n 5 "$W/monitor.log" "$W/plant.log" "$W/mpc.log"; exit 1; }
 python3 - "$W/run/summary.json" "$W/ping.json" $SECURE <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); p = json.load(open(sys.argv[2]))

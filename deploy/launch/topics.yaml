@@ -24,7 +24,7 @@ identities:
     subscribe: [RobotState, GaitReference]
   monitor:
     publish: []
-    subscribe: [GroundTruth, GaitReference, MpcDiagnostics, SensorState, JointCommand, ServiceStatus]
+    subscribe: [GroundTruth, GaitReference, MpcDiagnostics, SensorState, RobotState, JointCommand, ServiceStatus]
   supervisor:
     publish: []
     subscribe: [ServiceStatus]

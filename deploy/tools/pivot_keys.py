@@ -306,6 +306,19 @@ def problems(d, name):
             _, dn = subject_dn(name)
             if g.findtext("subject_name") != dn:
                 out.append(f"permissions are for '{g.findtext('subject_name')}', the certificate is '{dn}'")
+            # An identity of the topic graph must hold the grants the graph gives it now (a
+            # keystore made before a topic was added refuses that reader or writer at run time).
+            try:
+                graph = load_topics(DEFAULT_TOPICS)
+            except KeystoreError:
+                graph = {}
+            if name in graph:
+                topics = lambda tag: {t.text for t in g.findall(f"allow_rule/{tag}/topics/topic")}
+                for tag, want in (("publish", graph[name][0]), ("subscribe", graph[name][1])):
+                    missing = sorted(set(want) - topics(tag))
+                    if missing:
+                        out.append(f"permissions lack {tag} {', '.join(missing)} that deploy/launch/topics.yaml grants "
+                                   f"(a keystore from an older topic graph: deploy/pivot keys init --force)")
     return out
 
 
