@@ -255,7 +255,8 @@ int main(int argc, char** argv) {
       const StreamingQuantiles& q = hops.row(static_cast<HopTiming::Row>(r));
       std::printf("  %-22s %8.1f %10.1f %10.1f\n", HopTiming::row_name(static_cast<HopTiming::Row>(r)), q.percentile(50), q.percentile(99), q.percentile(100));
     }
-    std::printf("deadline misses (plant): %llu in %.1f s of wall time\n", static_cast<unsigned long long>(deadline_misses), wall);
+    std::printf("deadline misses (plant): %llu in %.1f s of wall time (%.1f per minute; this machine's own floor: pivot_jitter)\n",
+                static_cast<unsigned long long>(deadline_misses), wall, wall > 0 ? deadline_misses * 60.0 / wall : 0.0);
     const std::string summary = stats.summary_json(outcome, wall, extras);
     std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
     std::ofstream sf(std::filesystem::path(out) / "steps.csv");
