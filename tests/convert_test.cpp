@@ -54,7 +54,8 @@ TEST(Convert, JointCommandRoundTripAndUnknownMode) {
   const JointCommandSample u = from_msg(m);
   EXPECT_EQ(u.mode, CommandMode::Unknown);
   EXPECT_EQ(u.raw_mode, 7);
-  EXPECT_EQ(static_cast<int>(to_msg(u).mode), 7);  // passed on as received
+  const pivot_msg_JointCommand passed = to_msg(u);
+  EXPECT_EQ(raw_enum(passed.mode), 7);  // passed on as received
   // A sender filling all 32 characters (no terminator within the field's bound).
   std::memset(m.sender, 'x', sizeof m.sender);
   EXPECT_EQ(from_msg(m).sender.size(), sizeof m.sender);

@@ -49,8 +49,8 @@ constexpr std::uint32_t kSceneChannel = 1, kViewChannel = 2;
 constexpr const char* kSceneTopic = "/pivot/scene";
 constexpr const char* kViewTopic = "/pivot/view";
 
-const char* state_name(pivot_msg_ServiceState s) {
-  switch (s) {
+const char* state_name(const pivot_msg_ServiceState& s) {
+  switch (pivot::dds::raw_enum(s)) {  // any value a peer sends, read without undefined behaviour
     case pivot_msg_STATE_STARTING: return "STARTING";
     case pivot_msg_STATE_READY: return "READY";
     case pivot_msg_STATE_RUNNING: return "RUNNING";

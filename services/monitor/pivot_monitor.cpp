@@ -21,6 +21,7 @@
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/controller/controller_config_loader.hpp"
 #include "RobotState.h"
+#include "pivot/dds/convert.hpp"
 #include "pivot/dds/input_pump.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/tick_record.hpp"
@@ -185,7 +186,7 @@ int main(int argc, char** argv) {
           continue;
         }
         step_qp.add(d->solve_time_us * 1e-3);
-        stats.add_qp_solve(d->solve_time_us, static_cast<MpcStatus>(static_cast<int>(d->status)), d->slack);
+        stats.add_qp_solve(d->solve_time_us, static_cast<MpcStatus>(dds::raw_enum(d->status)), d->slack);
       }
       while (auto st = status.take())
         if (std::string(st->name) == "plant") deadline_misses = st->deadline_misses;

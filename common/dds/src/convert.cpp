@@ -53,8 +53,8 @@ JointCommandSample from_msg(const pivot_msg_JointCommand& m) {
   c.seq = m.seq;
   c.sensor_seq = m.sensor_seq;
   c.stamp_ns = m.stamp_ns;
-  c.raw_mode = static_cast<int>(m.mode);
-  switch (m.mode) {
+  c.raw_mode = raw_enum(m.mode);
+  switch (c.raw_mode) {
     case pivot_msg_MODE_TORQUE: c.mode = CommandMode::Torque; break;
     case pivot_msg_MODE_DAMPING: c.mode = CommandMode::Damping; break;
     case pivot_msg_MODE_ZERO: c.mode = CommandMode::Zero; break;
@@ -124,7 +124,7 @@ pivot_msg_RobotState to_msg(const RobotStateSample& s) {
 std::optional<std::string> robot_state_problem(const pivot_msg_RobotState& m) {
   for (int i = 0; i < kNumQ; ++i)
     if (!std::isfinite(m.q[i]) || !std::isfinite(m.qd[i])) return "non-finite q or qd";
-  if (m.stance != pivot_msg_LEG_RIGHT && m.stance != pivot_msg_LEG_LEFT) return "unknown stance leg";
+  if (raw_enum(m.stance) != pivot_msg_LEG_RIGHT && raw_enum(m.stance) != pivot_msg_LEG_LEFT) return "unknown stance leg";
   if (!m.valid) return "estimate marked invalid";
   return std::nullopt;
 }
@@ -208,7 +208,7 @@ std::optional<std::string> gait_reference_problem(const pivot_msg_GaitReference&
   for (double x : v)
     if (!std::isfinite(x)) return "non-finite coefficients";
   if (!(r.time_to_impact >= 0 && r.time_to_impact < 5)) return "time to impact out of [0, 5) s";
-  if (r.stance != pivot_msg_LEG_RIGHT && r.stance != pivot_msg_LEG_LEFT) return "unknown stance leg";
+  if (raw_enum(r.stance) != pivot_msg_LEG_RIGHT && raw_enum(r.stance) != pivot_msg_LEG_LEFT) return "unknown stance leg";
   return std::nullopt;
 }
 
@@ -280,8 +280,8 @@ GroundTruthSample from_msg(const pivot_msg_GroundTruth& m) {
 SimControlSample from_msg(const pivot_msg_SimControl& m) {
   SimControlSample c;
   c.seq = m.seq;
-  c.raw_command = static_cast<int>(m.command);
-  switch (m.command) {
+  c.raw_command = raw_enum(m.command);
+  switch (c.raw_command) {
     case pivot_msg_SIM_RESET: c.command = SimCommand::Reset; break;
     case pivot_msg_SIM_PAUSE: c.command = SimCommand::Pause; break;
     case pivot_msg_SIM_RESUME: c.command = SimCommand::Resume; break;
@@ -292,9 +292,9 @@ SimControlSample from_msg(const pivot_msg_SimControl& m) {
   c.initial_state = std::string(m.initial_state, strnlen(m.initial_state, sizeof m.initial_state));
   c.push_force = vec(m.push_force);
   c.push_duration = m.push_duration;
-  c.push_body = static_cast<int>(m.push_body);
-  if (m.clock_mode == pivot_msg_CLOCK_LOCKSTEP) c.lockstep = true;
-  else if (m.clock_mode == pivot_msg_CLOCK_REALTIME) c.lockstep = false;
+  c.push_body = raw_enum(m.push_body);
+  if (raw_enum(m.clock_mode) == pivot_msg_CLOCK_LOCKSTEP) c.lockstep = true;
+  else if (raw_enum(m.clock_mode) == pivot_msg_CLOCK_REALTIME) c.lockstep = false;
   return c;
 }
 

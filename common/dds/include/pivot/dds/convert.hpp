@@ -1,4 +1,6 @@
 #pragma once
+#include <cstring>
+#include <type_traits>
 // Message <-> library type translators, one pair per message, used by the writing and the
 // reading service alike (never a second copy of a conversion). Round trips are tested in
 // tests/convert_test.cpp. Unknown enumerator values survive as CommandMode::Unknown (with the
@@ -60,7 +62,16 @@ pivot_msg_MpcDiagnostics to_msg(const MpcSolution& s, std::uint64_t sensor_seq, 
 SimControlSample from_msg(const pivot_msg_SimControl& m);
 pivot_msg_SimControl to_msg(const SimControlSample& c);
 
-inline Leg leg_from_msg(pivot_msg_Leg l) { return l == pivot_msg_LEG_LEFT ? Leg::Left : Leg::Right; }
+// The integer an enum field of a received sample holds. A peer (or a hostile one) can send any
+// value; loading it through the C enum type is undefined behaviour in C++ when it is not an
+// enumerator (UBSan: "not a valid value for type"), so its bytes are read instead.
+template <class E> int raw_enum(const E& e) {
+  static_assert(std::is_enum_v<E>);
+  std::underlying_type_t<E> v;
+  std::memcpy(&v, &e, sizeof v);
+  return static_cast<int>(v);
+}
+inline Leg leg_from_msg(const pivot_msg_Leg& l) { return raw_enum(l) == pivot_msg_LEG_LEFT ? Leg::Left : Leg::Right; }
 inline pivot_msg_Leg leg_to_msg(Leg l) { return l == Leg::Left ? pivot_msg_LEG_LEFT : pivot_msg_LEG_RIGHT; }
 
 }  // namespace pivot::dds
