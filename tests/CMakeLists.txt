@@ -155,7 +155,16 @@ add_executable(latency_plumbing_test latency_plumbing_test.cpp)
 target_link_libraries(latency_plumbing_test PRIVATE pivot_test_support pivot_dds pivot_realtime pivot_walking_sim)
 pivot_gtest(latency_plumbing_test "unit;dds" 60)
 
-# Tests check behaviour, not speed: no test pins cores or runs at SCHED_FIFO (a lockstep stack
+# What a SimControl command line means (pivot push / pause / resume / reset / clock).
+add_executable(sim_command_line_test sim_command_line_test.cpp)
+target_link_libraries(sim_command_line_test PRIVATE pivot_test_support pivot_sim_command)
+pivot_gtest(sim_command_line_test "unit" 60)
+
+# pivot push / pause / resume on a lockstep walk through pivot_simctl (domain 156).
+add_test(NAME Live.PushPauseResumeOnALockstepWalk COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/live_commands_test.py ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Live.PushPauseResumeOnALockstepWalk PROPERTIES LABELS "integration;dds" TIMEOUT 240)
+
+# (Keep this last.) Tests check behaviour, not speed: no test pins cores or runs at SCHED_FIFO (a lockstep stack
 # at SCHED_FIFO would starve a test running beside it), except the real-time stack test, which
 # runs the shipped placement. Placement's own decisions: latency_plumbing_test.
 get_property(_pivot_tests DIRECTORY PROPERTY TESTS)

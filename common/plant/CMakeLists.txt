@@ -8,3 +8,7 @@ target_link_libraries(pivot_plant_config PUBLIC pivot_ode_plant pivot_robot_conf
 # The plant stage without transport (arbiter + SimControl + plant, real time or lockstep).
 add_library(pivot_plant_stage src/plant_stage.cpp)
 target_link_libraries(pivot_plant_stage PUBLIC pivot_plant_config pivot_log)
+# What a SimControl command line means (pivot push / pause / resume / reset / clock); no ODE.
+add_library(pivot_sim_command src/sim_command_line.cpp)
+target_include_directories(pivot_sim_command PUBLIC include)
+target_link_libraries(pivot_sim_command PUBLIC pivot_model)

@@ -1,0 +1,112 @@
+#!/usr/bin/python3
+"""pivot push / pause / resume on a lockstep walk (domain 156), through pivot_simctl as a user
+runs it: the push shows in the post-impact states and the walk recovers from it; a pause stops
+the walk and a resume continues it; a push beyond the plant's limit is refused with exit 4."""
+import csv
+import json
+import os
+import queue
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+BIN = sys.argv[1]
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+D = 156
+W = tempfile.mkdtemp(prefix="pivot-live-")
+env = dict(os.environ, PIVOT_DOMAIN=str(D), CYCLONEDDS_URI="file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))
+PUSH = ["push", "--force", "0,120,0", "--duration", "0.1"]  # 12 N s sideways on the torso
+
+
+def fail(msg):
+    print("FAIL:", msg)
+    sys.exit(1)
+
+
+def simctl(*words):
+    r = subprocess.run([os.path.join(BIN, "pivot_simctl"), "--domain", str(D), *words], env=env, capture_output=True, text=True,
+                       timeout=30)
+    print(f"pivot simctl {' '.join(words)}: exit {r.returncode}: {(r.stdout + r.stderr).strip()}")
+    return r.returncode
+
+
+sup = subprocess.Popen([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_up.py"), "--clock", "lockstep", "--domain", str(D),
+                        "--log-dir", os.path.join(W, "logs"), "--quiet"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+mon = subprocess.Popen([os.path.join(BIN, "pivot_monitor"), "--domain", str(D), "--seconds", "40", "--out", os.path.join(W, "run")],
+                       env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+lines = queue.Queue()
+threading.Thread(target=lambda: [lines.put((time.monotonic(), l)) for l in mon.stdout], daemon=True).start()
+
+
+def next_step(timeout):
+    """The next step the monitor reports (its per-step line), or None within timeout seconds."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        try:
+            _, l = lines.get(timeout=max(0.01, end - time.monotonic()))
+        except queue.Empty:
+            return None
+        f = l.split()
+        if len(f) > 3 and f[0] == "pivot" and f[1] == "walk:" and f[2].isdigit():
+            return int(f[2])
+    return None
+
+
+try:
+    step = 0
+    while step < 10:
+        s = next_step(60)
+        if s is None:
+            fail("the lockstep walk did not reach step 10")
+        step = s
+    if simctl(*PUSH) != 0:
+        fail("the push was not carried out")
+    push_step = step
+    if simctl("push", "--force", "0,100000,0", "--duration", "0.1") != 4:
+        fail("a push of 100 kN was not refused by the plant")
+    if simctl("push", "--force", "0,1,0") != 2:
+        fail("a push without --duration was not refused on the command line")
+    while step < 40:
+        s = next_step(60)
+        if s is None:
+            fail("the walk stopped after the push")
+        step = s
+    if simctl("pause") != 0:
+        fail("pause was not carried out")
+    while next_step(0.3) is not None:  # lines already on their way
+        pass
+    if next_step(1.5) is not None:
+        fail("the walk went on while paused")
+    print("paused: no step in 1.5 s")
+    if simctl("resume") != 0:
+        fail("resume was not carried out")
+    if next_step(10) is None:
+        fail("the walk did not continue after resume")
+    print("resumed: walking again")
+    mon.wait(timeout=120)
+finally:
+    if mon.poll() is None:
+        mon.terminate()
+    sup.terminate()
+    sup.wait(30)
+
+with open(os.path.join(W, "run", "summary.json")) as f:
+    summary = json.load(f)
+if summary["fallen"]:
+    fail("the robot fell: " + str(summary.get("fall_reason")))
+rows = list(csv.DictReader(open(os.path.join(W, "run", "steps.csv"))))
+post = {int(r["step"]): (float(r["xc"]), abs(float(r["yc"])), abs(float(r["lx"])), float(r["ly"])) for r in rows}
+last = [post[k] for k in sorted(post)[-10:]]
+fixed = [sum(v[i] for v in last) / len(last) for i in range(4)]
+dev = {k: max(abs(v[i] - fixed[i]) for i in range(4)) for k, v in post.items()}
+seen = max(dev.get(k, 0) for k in range(push_step + 1, push_step + 4))
+after = max(dev[k] for k in dev if push_step + 15 <= k)
+print(f"push at step {push_step}: largest post-impact deviation in the next 3 steps {seen:.4f}; "
+      f"from step {push_step + 15} on {after:.2e} (fixed point x_c {fixed[0]:.4f} |y_c| {fixed[1]:.4f} L_y/m {fixed[3]:.4f})")
+if seen < 5e-3:
+    fail("the push did not show in the post-impact states")
+if after > 1e-3:
+    fail("the walk did not return to its orbit within 15 steps of the push")
+print(f"live commands test passed ({summary['steps']} steps)")
