@@ -47,6 +47,7 @@ std::string sim_command_usage() {
 SimControlSample parse_sim_command(const std::vector<std::string>& w) {
   if (w.empty()) throw std::invalid_argument("no command (" + sim_command_usage() + ")");
   SimControlSample c;
+  c.lockstep = false;  // the clock field is read for `clock` only; on the wire it must still be a valid mode
   const std::string& cmd = w[0];
   auto no_more = [&](std::size_t n) {
     if (w.size() > n) throw std::invalid_argument(cmd + ": unexpected '" + w[n] + "'");
