@@ -192,3 +192,28 @@ TEST(Convert, GroundTruthRoundTrip) {
   EXPECT_TRUE(b.fallen);
   EXPECT_EQ(b.fall_reason, "torso too low");
 }
+
+TEST(Convert, SimControlRoundTripAndAValidClockModeOnEveryCommand) {
+  SimControlSample push;
+  push.seq = 5;
+  push.command = SimCommand::Push;
+  push.push_force = Eigen::Vector3d(0, 120, 0);
+  push.push_duration = 0.1;
+  push.push_body = 0;
+  const pivot_msg_SimControl m = to_msg(push);
+  // Cyclone refuses to write an out-of-range enumerator: a push must carry a valid clock mode.
+  EXPECT_TRUE(raw_enum(m.clock_mode) == pivot_msg_CLOCK_REALTIME || raw_enum(m.clock_mode) == pivot_msg_CLOCK_LOCKSTEP);
+  const SimControlSample b = from_msg(m);
+  EXPECT_EQ(b.seq, 5u);
+  EXPECT_EQ(b.command, SimCommand::Push);
+  EXPECT_EQ(b.push_force, push.push_force);
+  EXPECT_DOUBLE_EQ(b.push_duration, 0.1);
+
+  SimControlSample clock;
+  clock.command = SimCommand::SetClock;
+  clock.lockstep = true;
+  EXPECT_EQ(raw_enum(to_msg(clock).clock_mode), pivot_msg_CLOCK_LOCKSTEP);
+  EXPECT_EQ(from_msg(to_msg(clock)).lockstep, std::optional<bool>(true));
+  clock.lockstep.reset();  // a SetClock without a mode stays unknown, for the writer to refuse
+  EXPECT_FALSE(from_msg(to_msg(clock)).lockstep.has_value());
+}

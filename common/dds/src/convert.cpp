@@ -313,7 +313,11 @@ pivot_msg_SimControl to_msg(const SimControlSample& c) {
   m.push_force = vec(c.push_force);
   m.push_duration = c.push_duration;
   m.push_body = static_cast<pivot_msg_Body>(c.push_body);
-  m.clock_mode = !c.lockstep ? static_cast<pivot_msg_ClockMode>(0xff) : *c.lockstep ? pivot_msg_CLOCK_LOCKSTEP : pivot_msg_CLOCK_REALTIME;
+  // The mode is read for SIM_SET_CLOCK only, but Cyclone refuses to write a sample holding a
+  // value that is not an enumerator ("Bad Parameter"): any other command carries REALTIME. A
+  // SetClock without a mode keeps the out-of-range value (an unknown mode, refused by the writer).
+  if (c.lockstep) m.clock_mode = *c.lockstep ? pivot_msg_CLOCK_LOCKSTEP : pivot_msg_CLOCK_REALTIME;
+  else m.clock_mode = c.command == SimCommand::SetClock ? static_cast<pivot_msg_ClockMode>(0xff) : pivot_msg_CLOCK_REALTIME;
   return m;
 }
 
