@@ -155,6 +155,11 @@ add_executable(latency_plumbing_test latency_plumbing_test.cpp)
 target_link_libraries(latency_plumbing_test PRIVATE pivot_test_support pivot_dds pivot_realtime pivot_walking_sim)
 pivot_gtest(latency_plumbing_test "unit;dds" 60)
 
+# Model error factors and a plant that differs from the controller's model.
+add_executable(robot_scaling_test robot_scaling_test.cpp)
+target_link_libraries(robot_scaling_test PRIVATE pivot_test_support pivot_walking_sim)
+pivot_gtest(robot_scaling_test "unit" 120)
+
 # What a SimControl command line means (pivot push / pause / resume / reset / clock).
 add_executable(sim_command_line_test sim_command_line_test.cpp)
 target_link_libraries(sim_command_line_test PRIVATE pivot_test_support pivot_sim_command)

@@ -29,7 +29,7 @@ class LaunchError(Exception):
     pass
 
 
-def load_launch(path, clock, plant, standby=False):
+def load_launch(path, clock, plant, standby=False, plant_args=()):
     try:
         with open(path) as f:
             doc = yaml.safe_load(f)
@@ -67,6 +67,8 @@ def load_launch(path, clock, plant, standby=False):
         if not os.path.exists(exe):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): {exe} not found (deploy/pivot build)")
         cmd[0] = exe
+        if s.get("role") == "plant":
+            cmd += list(plant_args)  # model error: --robot FILE / --robot-scale LIST to the plant only
         services.append({"name": s["name"], "cmd": cmd, "ready": s.get("ready", "status"), "role": s.get("role")})
     bad = set(restart) - {"policy", "max_restarts", "window_s", "backoff_s", "backoff_max_s"}
     if bad:
@@ -211,10 +213,16 @@ def main():
     ap.add_argument("--shm", action="store_true",
                     help="Cyclone's shared memory (iceoryx) for the fixed-size topics: deploy/dds/loopback_shm.xml, "
                          "iox-roudi started if none runs; not with --secure (docs/performance.md)")
+    ap.add_argument("--plant-robot", default=None, metavar="FILE",
+                    help="model error: the plant simulates this robot file, the controller keeps robot.yaml")
+    ap.add_argument("--plant-scale", action="append", default=[], metavar="LIST",
+                    help="model error: factors on the plant's robot only, e.g. torso_mass=1.1,femur_length=0.95")
     ap.add_argument("--keys", default=os.environ.get("PIVOT_KEYS", pivot_keys.DEFAULT_DIR), help="keystore (pivot keys init)")
     a = ap.parse_args()
     try:
-        launch = load_launch(a.launch, a.clock, a.plant, a.standby)
+        plant_args = (["--robot", os.path.abspath(a.plant_robot)] if a.plant_robot else []) + \
+            (["--robot-scale", ",".join(a.plant_scale)] if a.plant_scale else [])
+        launch = load_launch(a.launch, a.clock, a.plant, a.standby, plant_args)
     except LaunchError as e:
         print(f"pivot up: {e}", file=sys.stderr)
         return 3

@@ -15,7 +15,9 @@ namespace {
 void usage() {
   std::cerr << "usage: pivot_sim [--steps N | --seconds S] [--initial NAME] [--seed N] [--out DIR]\n"
                "                 [--controller FILE] [--plant FILE] [--engine ode|model] [--estimator] [--quiet] [--no-recording]\n"
+               "                 [--plant-robot FILE] [--plant-scale LIST]\n"
                "  Walks the ODE plant with the mechanics-based controller in one process.\n"
+            << analysis::plant_robot_usage() <<
                "  --seed N perturbs the initial state (joint velocities +-10 %, torso +-0.03 rad).\n"
                "  --estimator feeds the controller from the state estimator on the plant's sensors.\n";
 }
@@ -29,7 +31,7 @@ int main(int argc, char** argv) {
   std::string initial = "walking", out, controller = "controller.yaml", plant_cfg = "plant.yaml";
   long seed = -1;
   bool quiet = false, recording = true, estimator = false;
-  std::string engine_name = "ode";
+  std::string engine_name = "ode", plant_robot, plant_scale;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -48,6 +50,8 @@ int main(int argc, char** argv) {
       else if (a == "--no-recording") recording = false;
       else if (a == "--estimator") estimator = true;
       else if (a == "--engine") engine_name = value();
+      else if (a == "--plant-robot") plant_robot = value();
+      else if (a == "--plant-scale") plant_scale += (plant_scale.empty() ? "" : ",") + value();
       else if (a == "-h" || a == "--help") { usage(); return 0; }
       else { std::cerr << "pivot_sim: unknown argument '" << a << "'\n"; usage(); return 2; }
     } catch (const std::logic_error&) {
@@ -60,7 +64,8 @@ int main(int argc, char** argv) {
   if (out.empty()) out = analysis::default_run_dir();
   try {
     analysis::Setup setup = analysis::load_setup(controller, plant_cfg);
-    const BipedModel model(setup.robot);
+    analysis::set_plant_robot(setup, plant_robot, plant_scale);
+    const BipedModel model(setup.robot), plant_model(setup.plant_robot);
     const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
     const auto it = states.find(initial);
     if (it == states.end()) throw ConfigError("unknown initial state '" + initial + "'");
@@ -76,7 +81,7 @@ int main(int argc, char** argv) {
       write_recording_header(rec);
     }
     if (engine_name != "ode" && engine_name != "model") throw ConfigError("--engine must be 'ode' or 'model'");
-    WalkingSimulation sim(model, setup.plant, setup.controller, engine_name == "model" ? PlantEngine::Model : PlantEngine::Ode);
+    WalkingSimulation sim(model, plant_model, setup.plant, setup.controller, engine_name == "model" ? PlantEngine::Model : PlantEngine::Ode);
     RunStatistics stats(setup.controller.gait, setup.plant.friction_coefficient);
     sim.on_tick = [&](const TickRecord& r) {
       stats.add_tick(r);
@@ -84,6 +89,9 @@ int main(int argc, char** argv) {
     };
     if (estimator) sim.use_estimator(EstimatorConfig{});
     sim.reset(it->second.stance, start);
+    if (!plant_scale.empty() || !plant_robot.empty())
+      std::printf("pivot sim: model error: the plant is %s%s%s, the controller robot.yaml\n", plant_robot.empty() ? "robot.yaml" : plant_robot.c_str(),
+                  plant_scale.empty() ? "" : " scaled by ", plant_scale.c_str());
     std::printf("pivot sim: initial state '%s'%s, %s, output %s\n", initial.c_str(),
                 seed >= 0 ? (" perturbed with seed " + std::to_string(seed)).c_str() : "",
                 steps > 0 ? (std::to_string(steps) + " steps").c_str() : (std::to_string(seconds) + " s").c_str(), out.c_str());
@@ -96,7 +104,7 @@ int main(int argc, char** argv) {
       if (seconds > 0 && sim.plant().time() >= seconds) break;
       const StepEvents ev = sim.tick();
       if (ev.impact) {
-        stats.add_impact(sim.plant(), model);
+        stats.add_impact(sim.plant(), sim.plant().model());  // the plant's truth
         const StepRecord& s = stats.steps().back();
         if (!quiet)
           std::printf("%5u %8.3f %9.3f %8.3f %8.3f %8.3f %8.1f %9.3f\n", s.index, s.t, s.length, s.xc, s.ly, s.yc, s.max_abs_u,
@@ -106,6 +114,7 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     const std::string summary = stats.summary_json(outcome_of(sim.plant()), wall, ",\n  \"initial_state\": \"" + initial + "\",\n  \"seed\": " + std::to_string(seed) +
+                                                                             ",\n  \"plant_robot\": \"" + plant_robot + "\",\n  \"plant_scale\": \"" + to_string(parse_robot_scales(plant_scale)) + "\"" +
                                                                              ",\n  \"qp_rate_hz\": " + std::to_string(1.0 / (setup.controller.qp_period_ticks * setup.controller.tick_s)));
     std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
     std::ofstream sf(std::filesystem::path(out) / "steps.csv");

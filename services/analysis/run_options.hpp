@@ -7,6 +7,7 @@
 #include <string>
 
 #include "pivot/model/robot_parameters_config.hpp"
+#include "pivot/model/robot_scaling.hpp"
 #include "pivot/plant/plant_config_loader.hpp"
 #include "pivot/controller/controller_config_loader.hpp"
 #include "pivot/initial_state/initial_states_config.hpp"
@@ -14,7 +15,8 @@
 namespace pivot::analysis {
 
 struct Setup {
-  RobotParameters robot;
+  RobotParameters robot;        // the controller's (robot.yaml)
+  RobotParameters plant_robot;  // the plant's: robot.yaml unless --plant-robot / --plant-scale
   PlantConfig plant;
   ControllerConfig controller;
 };
@@ -27,7 +29,26 @@ inline Setup load_setup(const std::string& controller_path, const std::string& p
   const YamlReader plant = YamlReader::from_file(resolve_config(plant_path));
   if (plant.has("physics")) s.plant = load_plant_config(plant.child("physics"));
   s.controller = load_controller_config(resolve_config(controller_path));
+  s.plant_robot = s.robot;
   return s;
+}
+
+// Model error in the plant only: its own robot file and/or factors ("torso_mass=1.1,...").
+// Throws ConfigError naming the problem.
+inline void set_plant_robot(Setup& s, const std::string& robot_file, const std::string& scales) {
+  RobotParameters p = robot_file.empty() ? s.robot : load_robot_parameters(resolve_config(robot_file));
+  try {
+    s.plant_robot = scaled(p, parse_robot_scales(scales));
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("--plant-scale: ") + e.what());
+  }
+}
+
+// The flags' help text, the same in every tool that takes them.
+inline const char* plant_robot_usage() {
+  return "  --plant-robot FILE   the plant simulates this robot file; the controller keeps robot.yaml (model error)\n"
+         "  --plant-scale LIST   factors on the plant's parameters, e.g. torso_mass=1.1,femur_length=0.95\n"
+         "                       (torso_mass torso_com_height femur_mass femur_length tibia_mass tibia_length hip_half_width)\n";
 }
 
 inline std::string default_run_dir() {

@@ -190,14 +190,18 @@ class PlantService {
 int main(int argc, char** argv) {
   const dds::ServiceSpec spec{"plant", "plant.yaml", "The simulated plant (ODE or the paper's hybrid model) at 1 kHz.",
                               {{"--clock", "realtime | lockstep"}, {"--initial", "initial state name"},
-                               {"--engine", "ode | model"}, {"--noise-seed", "sensor noise seed"}}};
+                               {"--engine", "ode | model"}, {"--noise-seed", "sensor noise seed"},
+                               {"--robot", "the robot file the plant simulates (model error; the controller keeps its own)"},
+                               {"--robot-scale", "factors on the plant's robot, e.g. torso_mass=1.1,femur_length=0.95"}}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
     PlantServiceConfig cfg = load_plant_service_config(args.config);
     apply_plant_service_options(cfg, args.option("--clock"), args.option("--initial"), args.option("--engine"),
                                 args.option("--noise-seed"));
+    apply_plant_robot_options(cfg, args.option("--robot"), args.option("--robot-scale"));
     cfg.domain = dds::domain_from_env(args.domain.value_or(cfg.domain));
     log::service_name() = cfg.name;
-    const BipedModel model(load_robot_parameters(cfg.robot));
+    const BipedModel model(plant_robot_parameters(cfg));
+    if (!cfg.robot_scale.empty()) log::info("model error: the plant simulates ", cfg.robot, " scaled by ", to_string(cfg.robot_scale));
     InitialStates states = load_initial_states(cfg.initial_states, model);
     if (!states.count(cfg.initial_state)) throw ConfigError("initial_state '" + cfg.initial_state + "' is not defined in " + cfg.initial_states);
     log::info("DDS config ", dds::ensure_loopback_config());

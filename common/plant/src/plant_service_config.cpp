@@ -24,7 +24,7 @@ PlantEngine parse_engine(const std::string& s) {
 
 PlantServiceConfig load_plant_service_config(const std::string& path) {
   const YamlReader r = YamlReader::from_file(path);
-  r.only_keys({"service", "robot", "initial_states", "initial_state", "clock", "engine", "command_timeout_s", "damping_gain",
+  r.only_keys({"service", "robot", "robot_scale", "initial_states", "initial_state", "clock", "engine", "command_timeout_s", "damping_gain",
                "max_damping_gain", "reject_factor", "lockstep_resend_s", "sim_control", "physics", "command_writers"});
   PlantServiceConfig c;
   const ServiceSection service = load_service_section(r, c.name);
@@ -36,6 +36,11 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   auto rel = [&](const std::string& p) { return std::filesystem::path(p).is_absolute() ? p : (dir / p).string(); };
   c.robot = rel(r.text("robot", c.robot));
+  try {
+    c.robot_scale = parse_robot_scales(r.text("robot_scale", ""));
+  } catch (const std::invalid_argument& e) {
+    r.fail("robot_scale", e.what());
+  }
   c.initial_states = rel(r.text("initial_states", c.initial_states));
   c.initial_state = r.text("initial_state", c.initial_state);
   try {
@@ -76,6 +81,29 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   a.tick_s = 1.0 / c.physics.physics_rate_hz;
   a.torque_limit = load_robot_parameters(c.robot).torque_limit;
   return c;
+}
+
+void apply_plant_robot_options(PlantServiceConfig& c, const std::optional<std::string>& robot,
+                               const std::optional<std::string>& robot_scale) {
+  if (robot) {
+    c.robot = resolve_config(*robot);
+    c.arbiter.torque_limit = load_robot_parameters(c.robot).torque_limit;
+  }
+  if (robot_scale) {
+    try {
+      for (const RobotScale& s : parse_robot_scales(*robot_scale)) c.robot_scale.push_back(s);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(std::string("--robot-scale: ") + e.what());
+    }
+  }
+}
+
+RobotParameters plant_robot_parameters(const PlantServiceConfig& c) {
+  try {
+    return scaled(load_robot_parameters(c.robot), c.robot_scale);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(c.robot + " scaled by " + to_string(c.robot_scale) + ": " + e.what());
+  }
 }
 
 void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std::string>& clock,

@@ -6,7 +6,11 @@ namespace pivot {
 
 WalkingSimulation::WalkingSimulation(const BipedModel& model, const PlantConfig& plant, const ControllerConfig& controller,
                                      PlantEngine engine)
-    : model_(model), controller_config_(controller), plant_(make_plant(engine, model, plant)),
+    : WalkingSimulation(model, model, plant, controller, engine) {}
+
+WalkingSimulation::WalkingSimulation(const BipedModel& model, const BipedModel& plant_model, const PlantConfig& plant,
+                                     const ControllerConfig& controller, PlantEngine engine)
+    : model_(model), plant_model_(plant_model), controller_config_(controller), plant_(make_plant(engine, plant_model, plant)),
       controller_(std::make_unique<WalkingController>(model, controller)) {}
 
 void WalkingSimulation::reset(Leg stance, const CanonicalState& s) {
@@ -40,13 +44,13 @@ StepEvents WalkingSimulation::tick() {
   }
   const Eigen::VectorXd& q = r.state.q;
   const Eigen::VectorXd& qd = r.state.qd;
-  r.com = model_.com<double>(q);
-  r.com_vel = model_.com_velocity<double>(q, qd);
-  r.L = model_.angular_momentum<double>(q, qd);
+  r.com = plant_model_.com<double>(q);
+  r.com_vel = plant_model_.com_velocity<double>(q, qd);
+  r.L = plant_model_.angular_momentum<double>(q, qd);
   r.pivot_force = f.vector_from_world(plant_->pivot_force());
   r.control = controller_->update(r.t, step, used.q, used.qd);
   r.u = r.control.u;
-  r.figure = figure_points(model_, f, q);
+  r.figure = figure_points(plant_model_, f, q);
   const StepEvents ev = plant_->step(physical_from_actuated(r.u, stance));
   if (on_tick) on_tick(r);
   return ev;

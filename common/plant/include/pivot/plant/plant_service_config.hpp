@@ -8,6 +8,8 @@
 #include "pivot/plant/plant_config.hpp"
 #include "pivot/plant/command_arbiter.hpp"
 #include "pivot/plant/sim_control.hpp"
+#include "pivot/model/robot_scaling.hpp"
+#include <vector>
 
 namespace pivot {
 
@@ -18,6 +20,7 @@ struct PlantServiceConfig {
   InputDelivery delivery = InputDelivery::Listener;  // of JointCommand in lockstep (realtime takes it at the tick)
   CpuPlacement placement;
   std::string robot = "robot.yaml";                  // resolved against the file's folder
+  std::vector<RobotScale> robot_scale;               // model error: factors on the plant's robot only
   std::string initial_states = "initial_states.yaml";
   std::string initial_state = "walking";
   bool lockstep = false;
@@ -33,5 +36,11 @@ PlantServiceConfig load_plant_service_config(const std::string& path);
 void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std::string>& clock,
                                  const std::optional<std::string>& initial, const std::optional<std::string>& engine,
                                  const std::optional<std::string>& noise_seed);
+// --robot FILE (relative to the working directory or the config folder) and --robot-scale LIST
+// (appended to plant.yaml's robot_scale); throws ConfigError on a bad value.
+void apply_plant_robot_options(PlantServiceConfig& c, const std::optional<std::string>& robot,
+                               const std::optional<std::string>& robot_scale);
+// The robot the plant simulates: c.robot with c.robot_scale applied.
+RobotParameters plant_robot_parameters(const PlantServiceConfig& c);
 
 }  // namespace pivot

@@ -33,6 +33,11 @@ class WalkingSimulation {
  public:
   WalkingSimulation(const BipedModel& model, const PlantConfig& plant, const ControllerConfig& controller,
                     PlantEngine engine = PlantEngine::Ode);
+  // Model error: the plant simulates plant_model (its masses, lengths) while the controller and
+  // the estimator keep `model` (robot.yaml). Both models must outlive the simulation. The tick
+  // records' COM, momentum and figure are the plant's truth (plant_model).
+  WalkingSimulation(const BipedModel& model, const BipedModel& plant_model, const PlantConfig& plant,
+                    const ControllerConfig& controller, PlantEngine engine = PlantEngine::Ode);
   void reset(Leg stance, const CanonicalState& s);
   // Feed the controller from the estimator on the plant's sensors instead of its exact state
   // (the wiring of the distributed stack, in one process).
@@ -49,7 +54,8 @@ class WalkingSimulation {
   std::function<void(const TickRecord&)> on_tick;
 
  private:
-  const BipedModel& model_;
+  const BipedModel& model_;        // the controller's and the estimator's
+  const BipedModel& plant_model_;  // the plant's (the same unless there is model error)
   ControllerConfig controller_config_;
   std::unique_ptr<Plant> plant_;
   std::unique_ptr<WalkingController> controller_;
