@@ -5,8 +5,10 @@
 
 namespace pivot {
 
-// Lateral foot placement: the paper's [PA eq. 34], or LIP capture onto a symmetric lateral orbit.
-enum class LateralLaw { Paper, Capture };
+// Lateral foot placement: the paper's [PA eq. 34] sign-corrected (Paper) or as printed
+// (PaperAsPrinted: narrows the step as |L_x-| grows; diverges, docs/controller.md), or LIP
+// capture onto a symmetric lateral orbit.
+enum class LateralLaw { Paper, PaperAsPrinted, Capture };
 
 struct GaitParameters {
   double z0 = 0.7;         // nominal COM height [m]

@@ -36,6 +36,9 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
     // (21) in the mirrored stance frame: the next step's y_c+ (its own frame) = -(y_c- - y_s-),
     // so y_s- = y_c- + y_c*.
     plan.yc_star = S(p.yc_d) + S(p.rho) * (plan.lx_minus * plan.lx_minus - S(p.Lx_d * p.Lx_d));
+  } else if (p.lateral_law == LateralLaw::PaperAsPrinted) {
+    // [PA eq. 34] as printed: y_c* = y_c^d - rho ((L_x-)^2 - (L_x^d)^2).
+    plan.yc_star = S(p.yc_d) - S(p.rho) * (plan.lx_minus * plan.lx_minus - S(p.Lx_d * p.Lx_d));
   } else {
     // LIP capture with width regulation (docs/controller.md). In the next step's frame,
     // y+ = y_s - y_c- (17) and l_x+ = -(l_x- - y_s z_dot-) [PA eq. 18], so C = l_x+ - z_dot- y+ =
