@@ -1,4 +1,4 @@
 # One-process wiring of plant and controller (pivot_sim, Poincare analysis, walking tests).
-add_library(pivot_walking_sim src/walking_simulation.cpp src/run_statistics.cpp)
+add_library(pivot_walking_sim src/walking_simulation.cpp src/run_statistics.cpp src/robustness.cpp)
 target_include_directories(pivot_walking_sim PUBLIC include)
 target_link_libraries(pivot_walking_sim PUBLIC pivot_controller pivot_state_estimator pivot_ode_plant)

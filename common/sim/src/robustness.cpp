@@ -1,0 +1,105 @@
+#include "pivot/sim/robustness.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pivot/sim/run_statistics.hpp"
+
+namespace pivot {
+namespace {
+
+// Steps the simulation to the next impact; false (with the reason) on a fall or a stall.
+bool next_step(WalkingSimulation& sim, double max_step_s, TrialOutcome& out) {
+  const double t_end = sim.plant().time() + max_step_s;
+  while (sim.plant().time() < t_end) {
+    const StepEvents ev = sim.tick();
+    if (ev.fell) {
+      out.reason = sim.plant().fall_reason();
+      return false;
+    }
+    if (ev.impact) {
+      ++out.steps;
+      return true;
+    }
+  }
+  out.reason = "no impact within " + std::to_string(max_step_s) + " s";
+  return false;
+}
+
+// The contact verdict once the steps are walked.
+void finish(const RunStatistics& stats, const Recovery& recovery, double mu, TrialOutcome& out) {
+  out.min_normal_force = stats.min_normal_force();
+  out.max_friction_ratio = stats.max_friction_ratio();
+  out.recovered = true;
+  if (recovery.friction_cone && (out.min_normal_force <= 0 || out.max_friction_ratio > mu)) {
+    out.recovered = false;
+    out.reason = out.min_normal_force <= 0 ? "the ground pulled on the pivot (F_n < 0)" : "the pivot force left the friction cone";
+  }
+}
+
+}  // namespace
+
+TrialOutcome push_trial(const TrialSetup& s, const PushSpec& push, const Recovery& recovery) {
+  const double max_step_s = recovery.max_step_s;
+  const BipedModel model(s.robot);
+  WalkingSimulation sim(model, s.plant, s.controller);
+  sim.reset(s.stance, s.start);
+  TrialOutcome out;
+  double last_impact = 0, period = 0;
+  for (unsigned k = 0; k < push.step; ++k) {
+    if (!next_step(sim, max_step_s, out)) return out;
+    period = sim.plant().time() - last_impact;
+    last_impact = sim.plant().time();
+  }
+  const double t_push = last_impact + push.phase * period;
+  while (sim.plant().time() + 0.5 * s.plant.dt() < t_push) {
+    const StepEvents ev = sim.tick();
+    if (ev.fell) { out.reason = sim.plant().fall_reason(); return out; }
+    if (ev.impact) ++out.steps;  // a phase close to 1 may meet the next impact first
+  }
+  const double heading = sim.plant().frame().heading;
+  const Eigen::Vector3d dir(std::cos(heading + push.direction_rad), std::sin(heading + push.direction_rad), 0);
+  sim.plant().push(push.body, dir * (push.impulse_ns / push.duration_s), push.duration_s);
+  RunStatistics stats(s.controller.gait, s.plant.friction_coefficient);
+  sim.on_tick = [&](const TickRecord& r) { stats.add_tick(r); };
+  const unsigned goal = push.step + recovery.steps;
+  while (out.steps < goal)
+    if (!next_step(sim, max_step_s, out)) return out;
+  finish(stats, recovery, s.plant.friction_coefficient, out);
+  return out;
+}
+
+TrialOutcome model_error_trial(const TrialSetup& s, const std::vector<RobotScale>& scales, const Recovery& recovery) {
+  const BipedModel model(s.robot), plant_model(scaled(s.robot, scales));
+  WalkingSimulation sim(model, plant_model, s.plant, s.controller);
+  RunStatistics stats(s.controller.gait, s.plant.friction_coefficient);
+  sim.on_tick = [&](const TickRecord& r) { stats.add_tick(r); };
+  sim.reset(s.stance, s.start);
+  TrialOutcome out;
+  while (out.steps < recovery.steps)
+    if (!next_step(sim, recovery.max_step_s, out)) return out;
+  finish(stats, recovery, s.plant.friction_coefficient, out);
+  return out;
+}
+
+Bisection bisect_largest_passing(const std::function<bool(double)>& passes, double first, double x_max, double tolerance) {
+  Bisection b;
+  double lo = 0, hi = x_max, x = std::min(first, x_max);
+  for (;;) {  // expand
+    ++b.trials;
+    if (!passes(x)) { hi = x; break; }
+    lo = x;
+    if (x >= x_max) { b.reached_max = true; break; }
+    x = std::min(2 * x, x_max);
+  }
+  while (!b.reached_max && hi - lo > tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    ++b.trials;
+    (passes(mid) ? lo : hi) = mid;
+  }
+  b.largest_passing = lo;
+  b.smallest_failing = hi;
+  return b;
+}
+
+}  // namespace pivot

@@ -1,0 +1,288 @@
+// pivot_robustness: how much the walk withstands, as a map. For each controller configuration:
+// the largest torso push recovered per horizontal direction and step phase, and the largest
+// plant-only error of each robot parameter, both directions (bisection, pivot/sim/robustness.hpp).
+// Each bisection is one job; jobs run in forked worker processes, --jobs at a time.
+// Writes DIR/robustness.json.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "pivot/log.hpp"
+#include "pivot/sim/robustness.hpp"
+#include "run_options.hpp"
+
+using namespace pivot;
+
+namespace {
+
+void usage() {
+  std::cerr << "usage: pivot_robustness [--out DIR] [--controller FILE].. [--jobs N] [--directions N] [--phases LIST]\n"
+               "                        [--duration S] [--recover-steps N] [--max-impulse NS] [--impulse-tolerance NS]\n"
+               "                        [--parameters LIST] [--model-steps N] [--max-error F] [--error-tolerance F]\n"
+               "                        [--no-push] [--no-model] [--friction-cone]\n"
+               "  Push envelope: for N directions (0 = forward, 90 = left) and each phase of a right-stance step,\n"
+               "  the largest torso impulse [N s] after which the robot walks --recover-steps more steps.\n"
+               "  Model error: per robot parameter, the largest factor error (plant only) walked --model-steps steps.\n"
+               "  Defaults: controller.yaml and paper.yaml, 8 directions, phases 0,0.25,0.5,0.75, 0.1 s pushes,\n"
+               "  10 recovery steps, impulses to 80 N s within 0.5 N s; torso_mass torso_com_height femur_mass\n"
+               "  femur_length tibia_mass tibia_length, errors to 50 % within 1 %, 20 steps.\n"
+               "  --friction-cone: recovered also needs the pivot force of a real point foot (F_n > 0, |F_t|/F_n <= mu)\n"
+               "  from the push on (the simulated pin holds whatever the force).\n";
+}
+
+struct Job {
+  std::string config;  // controller file
+  bool push = true;
+  double direction_deg = 0, phase = 0;
+  std::string parameter;
+  int sign = 1;
+};
+
+struct Options {
+  std::vector<std::string> controllers;
+  int jobs = 2, directions = 8;
+  std::vector<double> phases{0.0, 0.25, 0.5, 0.75};
+  double duration = 0.1, max_impulse = 80, impulse_tolerance = 0.5;
+  unsigned recover_steps = 10, model_steps = 20;
+  std::vector<std::string> parameters{"torso_mass", "torso_com_height", "femur_mass", "femur_length", "tibia_mass", "tibia_length"};
+  double max_error = 0.5, error_tolerance = 0.01;
+  bool do_push = true, do_model = true;
+  bool friction_cone = false;
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string t; std::getline(ss, t, ',');)
+    if (!t.empty()) out.push_back(t);
+  return out;
+}
+
+// One bisection in this (child) process; its result as one JSON object.
+std::string run_job(const Job& j, const Options& o, const TrialSetup& setup) {
+  std::ostringstream r;
+  r.precision(6);
+  if (j.push) {
+    PushSpec push;
+    push.direction_rad = j.direction_deg * M_PI / 180;
+    push.phase = j.phase;
+    push.duration_s = o.duration;
+    std::string last_reason;
+    TrialOutcome at_limit;
+    const Recovery rec{o.recover_steps, 2.0, o.friction_cone};
+    const Bisection b = bisect_largest_passing(
+        [&](double impulse) {
+          push.impulse_ns = impulse;
+          const TrialOutcome t = push_trial(setup, push, rec);
+          if (!t.recovered) last_reason = t.reason;
+          else at_limit = t;
+          return t.recovered;
+        },
+        5.0, o.max_impulse, o.impulse_tolerance);
+    r << "{\"direction_deg\": " << j.direction_deg << ", \"phase\": " << j.phase << ", \"recovered_ns\": " << b.largest_passing
+      << ", \"failed_ns\": " << b.smallest_failing << ", \"beyond_range\": " << (b.reached_max ? "true" : "false")
+      << ", \"trials\": " << b.trials << ", \"failure\": \"" << last_reason << "\", \"min_normal_force_n\": " << at_limit.min_normal_force
+      << ", \"max_friction_ratio\": " << at_limit.max_friction_ratio << "}";
+  } else {
+    std::string last_reason;
+    TrialOutcome at_limit;
+    const Recovery rec{o.model_steps, 2.0, o.friction_cone};
+    const Bisection b = bisect_largest_passing(
+        [&](double error) {
+          const TrialOutcome t = model_error_trial(setup, {{j.parameter, 1 + j.sign * error}}, rec);
+          if (!t.recovered) last_reason = t.reason;
+          else at_limit = t;
+          return t.recovered;
+        },
+        0.05, o.max_error, o.error_tolerance);
+    r << "{\"parameter\": \"" << j.parameter << "\", \"sign\": " << j.sign << ", \"tolerated\": " << b.largest_passing
+      << ", \"failed\": " << b.smallest_failing << ", \"beyond_range\": " << (b.reached_max ? "true" : "false")
+      << ", \"trials\": " << b.trials << ", \"failure\": \"" << last_reason << "\", \"min_normal_force_n\": " << at_limit.min_normal_force
+      << ", \"max_friction_ratio\": " << at_limit.max_friction_ratio << "}";
+  }
+  return r.str();
+}
+
+std::string describe(const Job& j) {
+  char buf[160];
+  if (j.push) std::snprintf(buf, sizeof buf, "%s push %3.0f deg phase %.2f", j.config.c_str(), j.direction_deg, j.phase);
+  else std::snprintf(buf, sizeof buf, "%s %s %s", j.config.c_str(), j.parameter.c_str(), j.sign > 0 ? "+" : "-");
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  log::service_name() = "robustness";
+  Options o;
+  std::string out;
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  o.jobs = cores > 0 ? static_cast<int>(cores) : 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) { std::cerr << "pivot_robustness: " << a << " needs a value\n"; std::exit(2); }
+      return argv[++i];
+    };
+    try {
+      if (a == "--out") out = value();
+      else if (a == "--controller") o.controllers.push_back(value());
+      else if (a == "--jobs") o.jobs = std::stoi(value());
+      else if (a == "--directions") o.directions = std::stoi(value());
+      else if (a == "--phases") { o.phases.clear(); for (const auto& p : split(value())) o.phases.push_back(std::stod(p)); }
+      else if (a == "--duration") o.duration = std::stod(value());
+      else if (a == "--recover-steps") o.recover_steps = static_cast<unsigned>(std::stoul(value()));
+      else if (a == "--max-impulse") o.max_impulse = std::stod(value());
+      else if (a == "--impulse-tolerance") o.impulse_tolerance = std::stod(value());
+      else if (a == "--parameters") o.parameters = split(value());
+      else if (a == "--model-steps") o.model_steps = static_cast<unsigned>(std::stoul(value()));
+      else if (a == "--max-error") o.max_error = std::stod(value());
+      else if (a == "--error-tolerance") o.error_tolerance = std::stod(value());
+      else if (a == "--no-push") o.do_push = false;
+      else if (a == "--no-model") o.do_model = false;
+      else if (a == "--friction-cone") o.friction_cone = true;
+      else if (a == "-h" || a == "--help") { usage(); return 0; }
+      else { std::cerr << "pivot_robustness: unknown argument '" << a << "'\n"; usage(); return 2; }
+    } catch (const std::logic_error&) {
+      std::cerr << "pivot_robustness: bad value for " << a << "\n";
+      return 2;
+    }
+  }
+  if (o.controllers.empty()) o.controllers = {"controller.yaml", "paper.yaml"};
+  if (o.jobs < 1 || o.directions < 1 || o.phases.empty() || o.duration <= 0 || o.max_impulse <= 0 || o.impulse_tolerance <= 0 ||
+      o.max_error <= 0 || o.max_error >= 1 || o.error_tolerance <= 0 || o.recover_steps < 1 || o.model_steps < 1) {
+    std::cerr << "pivot_robustness: --jobs, --directions, --duration, the tolerances and step counts must be positive, "
+                 "--max-error in (0, 1)\n";
+    return 2;
+  }
+  for (double p : o.phases)
+    if (!(p >= 0 && p < 1)) { std::cerr << "pivot_robustness: phases must be in [0, 1)\n"; return 2; }
+  if (out.empty()) out = analysis::default_run_dir() + "-robustness";
+  try {
+    for (const std::string& p : o.parameters) parse_robot_scales(p + "=1");  // names checked before any work
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "pivot_robustness: --parameters: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    std::map<std::string, TrialSetup> setups;
+    for (const std::string& c : o.controllers) {
+      const analysis::Setup s = analysis::load_setup(c, "plant.yaml");
+      TrialSetup t;
+      t.robot = s.robot;
+      t.plant = s.plant;
+      t.controller = s.controller;
+      const BipedModel model(s.robot);
+      const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
+      t.stance = states.at("walking").stance;
+      t.start = states.at("walking").state;
+      setups[c] = t;
+    }
+    std::vector<Job> jobs;
+    for (const std::string& c : o.controllers) {
+      if (o.do_push)
+        for (double ph : o.phases)
+          for (int d = 0; d < o.directions; ++d) jobs.push_back({c, true, 360.0 * d / o.directions, ph, "", 1});
+      if (o.do_model)
+        for (const std::string& p : o.parameters)
+          for (int sign : {-1, 1}) jobs.push_back({c, false, 0, 0, p, sign});
+    }
+    std::filesystem::create_directories(out);
+    std::printf("pivot robustness: %zu bisections (%zu configurations) on %d worker processes -> %s/robustness.json\n",
+                jobs.size(), o.controllers.size(), o.jobs, out.c_str());
+    std::fflush(stdout);
+    std::vector<std::string> results(jobs.size());
+    std::map<pid_t, std::pair<std::size_t, int>> running;  // pid -> (job, read end of its pipe)
+    std::size_t next = 0, done = 0;
+    int failures = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (done < jobs.size()) {
+      while (next < jobs.size() && static_cast<int>(running.size()) < o.jobs) {
+        int fd[2];
+        if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
+        std::fflush(stdout);
+        const pid_t pid = fork();
+        if (pid < 0) throw std::runtime_error("fork failed");
+        if (pid == 0) {
+          close(fd[0]);
+          int rc = 0;
+          std::string r;
+          try {
+            r = run_job(jobs[next], o, setups.at(jobs[next].config));
+          } catch (const std::exception& e) {
+            r = std::string("error: ") + e.what();
+            rc = 1;
+          }
+          for (std::size_t w = 0; w < r.size();) {
+            const ssize_t n = write(fd[1], r.data() + w, r.size() - w);
+            if (n <= 0) break;
+            w += static_cast<std::size_t>(n);
+          }
+          close(fd[1]);
+          _exit(rc);
+        }
+        close(fd[1]);
+        running[pid] = {next, fd[0]};
+        ++next;
+      }
+      int status = 0;
+      const pid_t pid = wait(&status);
+      if (pid < 0) throw std::runtime_error("wait failed");
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;
+      const auto [job, rfd] = it->second;
+      running.erase(it);
+      std::string r;
+      char buf[4096];
+      for (ssize_t n; (n = read(rfd, buf, sizeof buf)) > 0;) r.append(buf, static_cast<std::size_t>(n));
+      close(rfd);
+      ++done;
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || r.empty() || r[0] != '{') {
+        ++failures;
+        std::printf("[%3zu/%zu] %-48s FAILED: %s\n", done, jobs.size(), describe(jobs[job]).c_str(), r.empty() ? "no result" : r.c_str());
+        r = "null";
+      } else {
+        std::printf("[%3zu/%zu] %-48s %s   (%.0f s, ~%.0f s left)\n", done, jobs.size(), describe(jobs[job]).c_str(), r.c_str(), elapsed,
+                    elapsed / done * (jobs.size() - done));
+      }
+      std::fflush(stdout);
+      results[job] = r;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::ofstream f(std::filesystem::path(out) / "robustness.json");
+    f << "{\n  \"wall_s\": " << wall << ", \"jobs\": " << o.jobs << ",\n  \"push\": {\"body\": \"torso\", \"duration_s\": " << o.duration
+      << ", \"step\": 2, \"stance\": \"right\", \"recover_steps\": " << o.recover_steps
+      << ", \"friction_cone\": " << (o.friction_cone ? "true" : "false") << ", \"max_impulse_ns\": " << o.max_impulse
+      << ", \"tolerance_ns\": " << o.impulse_tolerance << ", \"direction\": \"0 deg forward, 90 deg to the robot's left\"},\n"
+      << "  \"model_error\": {\"steps\": " << o.model_steps << ", \"max_error\": " << o.max_error << ", \"tolerance\": " << o.error_tolerance
+      << ", \"meaning\": \"the plant's parameter times (1 + sign * tolerated); the controller keeps robot.yaml\"},\n"
+      << "  \"configurations\": [\n";
+    for (std::size_t c = 0; c < o.controllers.size(); ++c) {
+      f << "    {\"controller\": \"" << o.controllers[c] << "\",\n     \"pushes\": [";
+      bool first = true;
+      for (std::size_t j = 0; j < jobs.size(); ++j)
+        if (jobs[j].config == o.controllers[c] && jobs[j].push) { f << (first ? "\n       " : ",\n       ") << results[j]; first = false; }
+      f << "],\n     \"model_errors\": [";
+      first = true;
+      for (std::size_t j = 0; j < jobs.size(); ++j)
+        if (jobs[j].config == o.controllers[c] && !jobs[j].push) { f << (first ? "\n       " : ",\n       ") << results[j]; first = false; }
+      f << "]}" << (c + 1 < o.controllers.size() ? "," : "") << "\n";
+    }
+    f << "  ]\n}\n";
+    std::printf("pivot robustness: %zu bisections in %.0f s (%d failed) -> %s/robustness.json\n", jobs.size(), wall, failures, out.c_str());
+    return failures ? 1 : 0;
+  } catch (const ConfigError& e) {
+    log::error("configuration error: ", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    log::error("fatal: ", e.what());
+    return 1;
+  }
+}
