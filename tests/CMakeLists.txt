@@ -160,6 +160,16 @@ add_executable(robot_scaling_test robot_scaling_test.cpp)
 target_link_libraries(robot_scaling_test PRIVATE pivot_test_support pivot_walking_sim)
 pivot_gtest(robot_scaling_test "unit" 120)
 
+# Push and model-error trials, and the bisection of pivot robustness.
+add_executable(robustness_test robustness_test.cpp)
+target_link_libraries(robustness_test PRIVATE pivot_test_support pivot_walking_sim)
+pivot_gtest(robustness_test "walking" 300)
+
+# Walking speed as a gait parameter and what a `pivot gait` line means.
+add_executable(gait_command_test gait_command_test.cpp)
+target_link_libraries(gait_command_test PRIVATE pivot_test_support pivot_controller)
+pivot_gtest(gait_command_test "unit" 60)
+
 # What a SimControl command line means (pivot push / pause / resume / reset / clock).
 add_executable(sim_command_line_test sim_command_line_test.cpp)
 target_link_libraries(sim_command_line_test PRIVATE pivot_test_support pivot_sim_command)

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   log::service_name() = "poincare";
   std::string out, controller = "controller.yaml", plant_cfg = "plant.yaml", initial = "walking", engine_name = "ode";
   int iterations = 30, newton = 1;
-  double delta = 1e-4;
+  double delta = 1e-4, speed = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -85,8 +85,10 @@ int main(int argc, char** argv) {
       else if (a == "--plant") plant_cfg = value();
       else if (a == "--initial") initial = value();
       else if (a == "--engine") engine_name = value();
+      else if (a == "--speed") speed = std::stod(value());
       else if (a == "-h" || a == "--help") {
-        std::cerr << "usage: pivot_poincare [--out DIR] [--iterations N] [--newton N] [--delta D] [--initial NAME] [--engine ode|model]\n";
+        std::cerr << "usage: pivot_poincare [--out DIR] [--iterations N] [--newton N] [--delta D] [--initial NAME] [--engine ode|model]\n"
+                     "                      [--controller FILE] [--plant FILE] [--speed V (L_y*, L_y- for the LIP speed V)]\n";
         return 0;
       } else { std::cerr << "pivot_poincare: unknown argument '" << a << "'\n"; return 2; }
     } catch (const std::logic_error&) {
@@ -96,7 +98,8 @@ int main(int argc, char** argv) {
   }
   if (out.empty()) out = analysis::default_run_dir();
   try {
-    const analysis::Setup setup = analysis::load_setup(controller, plant_cfg);
+    analysis::Setup setup = analysis::load_setup(controller, plant_cfg);
+    if (speed > 0) analysis::set_speed(setup, speed);
     const BipedModel model(setup.robot);
     const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
     if (!states.count(initial)) throw ConfigError("unknown initial state '" + initial + "'");

@@ -15,11 +15,12 @@ namespace {
 void usage() {
   std::cerr << "usage: pivot_sim [--steps N | --seconds S] [--initial NAME] [--seed N] [--out DIR]\n"
                "                 [--controller FILE] [--plant FILE] [--engine ode|model] [--estimator] [--quiet] [--no-recording]\n"
-               "                 [--plant-robot FILE] [--plant-scale LIST]\n"
+               "                 [--plant-robot FILE] [--plant-scale LIST] [--speed V]\n"
                "  Walks the ODE plant with the mechanics-based controller in one process.\n"
             << analysis::plant_robot_usage() <<
                "  --seed N perturbs the initial state (joint velocities +-10 %, torso +-0.03 rad).\n"
-               "  --estimator feeds the controller from the state estimator on the plant's sensors.\n";
+               "  --estimator feeds the controller from the state estimator on the plant's sensors.\n"
+               "  --speed V sets L_y* and L_y- for the LIP speed V [m/s] (as pivot gait --speed).\n";
 }
 
 }  // namespace
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
   double seconds = 0;
   std::string initial = "walking", out, controller = "controller.yaml", plant_cfg = "plant.yaml";
   long seed = -1;
+  double speed = 0;
   bool quiet = false, recording = true, estimator = false;
   std::string engine_name = "ode", plant_robot, plant_scale;
   for (int i = 1; i < argc; ++i) {
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
       else if (a == "--estimator") estimator = true;
       else if (a == "--engine") engine_name = value();
       else if (a == "--plant-robot") plant_robot = value();
+      else if (a == "--speed") speed = std::stod(value());
       else if (a == "--plant-scale") plant_scale += (plant_scale.empty() ? "" : ",") + value();
       else if (a == "-h" || a == "--help") { usage(); return 0; }
       else { std::cerr << "pivot_sim: unknown argument '" << a << "'\n"; usage(); return 2; }
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
   try {
     analysis::Setup setup = analysis::load_setup(controller, plant_cfg);
     analysis::set_plant_robot(setup, plant_robot, plant_scale);
+    if (speed > 0) analysis::set_speed(setup, speed);
     const BipedModel model(setup.robot), plant_model(setup.plant_robot);
     const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
     const auto it = states.find(initial);
@@ -115,6 +119,7 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     const std::string summary = stats.summary_json(outcome_of(sim.plant()), wall, ",\n  \"initial_state\": \"" + initial + "\",\n  \"seed\": " + std::to_string(seed) +
                                                                              ",\n  \"plant_robot\": \"" + plant_robot + "\",\n  \"plant_scale\": \"" + to_string(parse_robot_scales(plant_scale)) + "\"" +
+                                                                             ",\n  \"lip_speed_mps\": " + std::to_string(lip_speed(setup.controller.gait, setup.robot.gravity)) +
                                                                              ",\n  \"qp_rate_hz\": " + std::to_string(1.0 / (setup.controller.qp_period_ticks * setup.controller.tick_s)));
     std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
     std::ofstream sf(std::filesystem::path(out) / "steps.csv");

@@ -10,6 +10,7 @@
 #include "pivot/model/robot_scaling.hpp"
 #include "pivot/plant/plant_config_loader.hpp"
 #include "pivot/controller/controller_config_loader.hpp"
+#include "pivot/controller/gait_speed.hpp"
 #include "pivot/initial_state/initial_states_config.hpp"
 
 namespace pivot::analysis {
@@ -41,6 +42,15 @@ inline void set_plant_robot(Setup& s, const std::string& robot_file, const std::
     s.plant_robot = scaled(p, parse_robot_scales(scales));
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("--plant-scale: ") + e.what());
+  }
+}
+
+// --speed V: the controller's L_y* and L_y- for the LIP speed V (gait_speed.hpp, pivot gait --speed).
+inline void set_speed(Setup& s, double speed) {
+  try {
+    s.controller.gait = with_lip_speed(s.controller.gait, speed, s.robot.gravity);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("--speed: ") + e.what());
   }
 }
 

@@ -1,0 +1,59 @@
+// Walking speed as a gait parameter (gait_speed.hpp) and what `pivot gait` words mean
+// (gait_command_line.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pivot/controller/gait_command_line.hpp"
+#include "pivot/controller/gait_speed.hpp"
+#include "pivot/controller/lip.hpp"
+
+using namespace pivot;
+
+TEST(GaitSpeed, TheLipSpeedOfThePapersGaitByHand) {
+  const GaitParameters g;  // x* = -0.18, L_y* = 0.70, L_y- = 0.75, z0 = 0.7
+  const double g0 = 9.81, lambda = std::sqrt(g0 / g.z0);
+  // Orbital energy (L_y/m)^2/(g z0) - x^2 is conserved [PA eq. 25].
+  const double xL = std::sqrt((g.Ly_minus * g.Ly_minus - g.Ly_star * g.Ly_star) / (g0 * g.z0) + g.x_star * g.x_star);
+  // x(t) = a e^{lambda t} + b e^{-lambda t}; the time from (x*, L_y*) to (xL, L_y-) [PA eq. 24].
+  const double c = std::sqrt(g0 * g.z0);
+  const double T = -std::log((xL * c - g.Ly_minus) / (g.x_star * c - g.Ly_star)) / lambda;
+  EXPECT_NEAR(lip_speed(g, g0), (xL - g.x_star) / T, 1e-12);
+  EXPECT_GT(lip_speed(g, g0), 0.5);
+  EXPECT_LT(lip_speed(g, g0), 1.2);
+}
+
+TEST(GaitSpeed, ASpeedIsReachedByScalingBothMomenta) {
+  const GaitParameters g;
+  for (double v : {0.5, 0.7, 1.0, 1.2}) {
+    const GaitParameters s = with_lip_speed(g, v, 9.81);
+    EXPECT_NEAR(lip_speed(s, 9.81), v, 1e-9) << v;
+    EXPECT_NEAR(s.Ly_minus / s.Ly_star, g.Ly_minus / g.Ly_star, 1e-12);
+    EXPECT_EQ(s.x_star, g.x_star);
+  }
+  EXPECT_GT(with_lip_speed(g, 1.0, 9.81).Ly_star, with_lip_speed(g, 0.7, 9.81).Ly_star);
+  EXPECT_THROW(with_lip_speed(g, 50, 9.81), std::invalid_argument);
+  EXPECT_THROW(with_lip_speed(g, -1, 9.81), std::invalid_argument);
+}
+
+TEST(GaitCommandLine, ChangesOnlyWhatIsNamedAndSpeedLast) {
+  GaitParameters in_force;
+  in_force.yc_d = 0.11;
+  const GaitParameters a = parse_gait_command({"--x-star", "-0.17", "--zs-max", "0.06"}, in_force, 9.81);
+  EXPECT_DOUBLE_EQ(a.x_star, -0.17);
+  EXPECT_DOUBLE_EQ(a.zs_max, 0.06);
+  EXPECT_DOUBLE_EQ(a.yc_d, 0.11);  // kept from the parameters in force
+  EXPECT_DOUBLE_EQ(a.Ly_star, in_force.Ly_star);
+  const GaitParameters b = parse_gait_command({"--speed", "1.0", "--x-star", "-0.2"}, in_force, 9.81);
+  EXPECT_NEAR(lip_speed(b, 9.81), 1.0, 1e-9);  // reached with the new x*
+  EXPECT_DOUBLE_EQ(b.x_star, -0.2);
+}
+
+TEST(GaitCommandLine, EveryMalformedLineIsRefusedWithItsReason) {
+  const GaitParameters g;
+  for (const std::vector<std::string>& w : std::vector<std::vector<std::string>>{
+           {}, {"--speed"}, {"--speed", "fast"}, {"--speed", "1.0x"}, {"--speed", "nan"}, {"--walk", "1"},
+           {"--z0", "2.0"}, {"--x-star", "0.1"}, {"--speed", "40"}}) {
+    EXPECT_THROW(parse_gait_command(w, g, 9.81), std::invalid_argument) << (w.empty() ? "(empty)" : w[0]);
+  }
+}
