@@ -4,7 +4,8 @@ table: recording.csv of pivot sim, or derived from pivot walk's recording.mcap b
 the last --last seconds of it).
 
 Writes into RUN_DIR: phase_space.png (the paper's Fig. 2), postimpact.png, orbits.png,
-torques.png, com_height.png (the panels of Fig. 3) and walk.gif (the paper's movie).
+torques.png, com_height.png (the panels of Fig. 3), speed_per_step.png and walk.gif (the
+paper's movie). A folder with only steps.csv (a monitor's run) gets speed_per_step.png.
 Further run folders (e.g. perturbed starts) are overlaid on postimpact.png.
 """
 import argparse
@@ -118,8 +119,21 @@ def phase_space(rec, run, z0):
     save(fig, run, "phase_space.png")
 
 
+def readable_axis(ax):
+    """Ticks that stay apart on any range: at most 6 per axis, and a narrow range around a large
+    value is written as an offset (e.g. 1e-5 + -1.8e-1) instead of long labels that collide."""
+    from matplotlib.ticker import MaxNLocator, ScalarFormatter
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(MaxNLocator(nbins=6))
+        f = ScalarFormatter(useOffset=True, useMathText=True)
+        f.set_powerlimits((-3, 4))
+        axis.set_major_formatter(f)
+
+
 def postimpact(runs, out):
-    fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
+    """Post-impact states step by step (top), and the continuous flow of the main run's last
+    step (bottom), each in its own panel: nothing covers the data, for any run length."""
+    fig, axs = plt.subplots(2, 2, figsize=(11, 8.2), gridspec_kw={"height_ratios": [1.35, 1]})
     for k, (name, rec, steps) in enumerate(runs):
         if steps is None or len(steps["step"]) == 0:
             continue
@@ -132,33 +146,69 @@ def postimpact(runs, out):
         ly = np.concatenate([[rec["Ly"][0] / m], steps["ly"]])
         yc = np.concatenate([[rec["yc"][0]], steps["yc"]])
         lx = np.concatenate([[rec["Lx"][0] / m], steps["lx"]])
-        axs[0].plot(xc, ly, "o-" if main else ".-", color=col, ms=3, lw=0.8, label=lab)
-        axs[1].plot(yc, lx, "o-" if main else ".-", color=col, ms=3, lw=0.8, label=lab)
-        axs[0].plot(xc[0], ly[0], "s", color=col, ms=6)
-        axs[1].plot(yc[0], lx[0], "s", color=col, ms=6)
-    # the continuous flow of the last step of the main run
+        many = len(xc) > 300  # a long walk: points, not a line through thousands of them
+        style = ("." if many else "o-") if main else ".-"
+        axs[0, 0].plot(xc, ly, style, color=col, ms=2 if many else 3, lw=0.8, label=lab)
+        axs[0, 1].plot(yc, lx, style, color=col, ms=2 if many else 3, lw=0.8, label=lab)
+        axs[0, 0].plot(xc[0], ly[0], "s", color=col, ms=6)
+        axs[0, 1].plot(yc[0], lx[0], "s", color=col, ms=6)
+    # The continuous flow of the last complete step of the main run, with its impact states.
     rec = runs[0][1]
     a, b = step_ranges(rec)[-2]
     m = mass_from(rec)
-    ax0 = axs[0].inset_axes([0.55, 0.1, 0.42, 0.4])
-    ax0.plot(rec["xc"][a:b], rec["Ly"][a:b] / m, "k", lw=1)
-    ax0.set_title("flow on the orbit", fontsize=7)
-    ax0.tick_params(labelsize=6)
-    ax1 = axs[1].inset_axes([0.55, 0.1, 0.42, 0.4])
-    ax1.plot(rec["yc"][a:b], rec["Lx"][a:b] / m, "k", lw=1)
-    ax1.set_title("flow on the orbit", fontsize=7)
-    ax1.tick_params(labelsize=6)
-    axs[0].set_xlabel(r"post-impact $x_c^+$ [m]")
-    axs[0].set_ylabel(r"$L_y^+/m$ [m$^2$/s]")
-    axs[1].set_xlabel(r"post-impact $y_c^+$ [m] (stance frame)")
-    axs[1].set_ylabel(r"$L_x^+/m$ [m$^2$/s]")
-    axs[0].set_title("sagittal post-impact state, step by step (squares: initial state)")
-    axs[0].ticklabel_format(useOffset=False)
-    axs[1].set_title("lateral post-impact state, step by step")
-    for ax in axs:
+    axs[1, 0].plot(rec["xc"][a:b], rec["Ly"][a:b] / m, "k", lw=1)
+    axs[1, 0].plot(rec["xc"][a], rec["Ly"][a] / m, "ro", ms=4, label="post-impact")
+    axs[1, 0].plot(rec["xc"][b - 1], rec["Ly"][b - 1] / m, "rx", ms=5, label="pre-impact")
+    axs[1, 1].plot(rec["yc"][a:b], rec["Lx"][a:b] / m, "k", lw=1)
+    axs[1, 1].plot(rec["yc"][a], rec["Lx"][a] / m, "ro", ms=4)
+    axs[1, 1].plot(rec["yc"][b - 1], rec["Lx"][b - 1] / m, "rx", ms=5)
+    axs[0, 0].set_xlabel(r"post-impact $x_c^+$ [m]")
+    axs[0, 0].set_ylabel(r"$L_y^+/m$ [m$^2$/s]")
+    axs[0, 1].set_xlabel(r"post-impact $y_c^+$ [m] (stance frame)")
+    axs[0, 1].set_ylabel(r"$L_x^+/m$ [m$^2$/s]")
+    axs[0, 0].set_title("sagittal post-impact state, step by step (squares: initial state)", fontsize=10)
+    axs[0, 1].set_title("lateral post-impact state, step by step", fontsize=10)
+    axs[1, 0].set_xlabel(r"$x_c$ [m]")
+    axs[1, 0].set_ylabel(r"$L_y/m$ [m$^2$/s]")
+    axs[1, 1].set_xlabel(r"$y_c$ [m] (stance frame)")
+    axs[1, 1].set_ylabel(r"$L_x/m$ [m$^2$/s]")
+    axs[1, 0].set_title("sagittal flow during the last step", fontsize=10)
+    axs[1, 1].set_title("lateral flow during the last step", fontsize=10)
+    for ax in axs.flat:
         ax.grid(alpha=0.3)
-    axs[0].legend(fontsize=7, loc="upper left")
+        readable_axis(ax)
+    axs[0, 0].legend(fontsize=7, loc="best")
+    axs[1, 0].legend(fontsize=7, loc="best")
+    fig.tight_layout()
     save(fig, out, "postimpact.png")
+
+
+def speed_per_step(steps, run):
+    """Forward speed of every step (the pivot's advance along x over the step's period); a
+    speed_change.json beside it (tests/speed_change_test.py) marks the change and convergence."""
+    if steps is None or len(steps["step"]) < 3 or "pivot_x" not in steps:
+        return
+    k = steps["step"][1:]
+    v = np.diff(steps["pivot_x"]) / np.maximum(steps["period"][1:], 1e-9)
+    fig, ax = plt.subplots(figsize=(9, 4))
+    ax.plot(k, v, "o-", ms=3, lw=0.8, color="k", label="forward speed of the step")
+    sc = os.path.join(run, "speed_change.json")
+    if os.path.exists(sc):
+        with open(sc) as f:
+            c = json.load(f)
+        ax.axvline(c["change_step"], color="tab:red", lw=1, ls="--", label=f"pivot gait --speed {c['lip_speed_mps']} (step {c['change_step']})")
+        ax.axvline(c["settled_step"], color="tab:green", lw=1, ls=":",
+                   label=f"on the new orbit (post-impact within 1e-3): step {c['settled_step']}, "
+                         f"{c['settled_step'] - c['change_step']} steps later")
+        ax.axhline(c["speed_before_mps"], color="0.6", lw=0.8)
+        ax.axhline(c["speed_after_mps"], color="0.6", lw=0.8)
+    ax.set_xlabel("step")
+    ax.set_ylabel("forward speed [m/s]")
+    ax.set_title("Speed per step")
+    ax.grid(alpha=0.3)
+    readable_axis(ax)
+    ax.legend(fontsize=8, loc="best")
+    save(fig, run, "speed_per_step.png")
 
 
 def orbits(rec, run):
@@ -282,6 +332,14 @@ def main():
     ap.add_argument("--last", type=float, default=300.0,
                     help="from a recording.mcap: only the last S simulated seconds (0: all; default 300)")
     a = ap.parse_args()
+    has_ticks = any(os.path.exists(os.path.join(a.run, f)) for f in ("recording.csv", "recording.mcap"))
+    if not has_ticks and os.path.exists(os.path.join(a.run, "steps.csv")):  # a monitor's run: per-step figures only
+        s = np.loadtxt(os.path.join(a.run, "steps.csv"), delimiter=",", skiprows=1, ndmin=2)
+        with open(os.path.join(a.run, "steps.csv")) as f:
+            sn = next(csv.reader(f))
+        print(f"pivot plot: {a.run} (steps.csv only, {len(s)} steps)")
+        speed_per_step({n: s[:, i] for i, n in enumerate(sn)}, a.run)
+        return
     rec, steps, _ = load(a.run, a.last)
     print(f"pivot plot: {a.run} ({len(rec['t'])} ticks, {int(rec['step'][-1])} steps)")
     phase_space(rec, a.run, a.z0)
@@ -290,6 +348,7 @@ def main():
         rr, ss, _ = load(r, a.last)
         runs.append((r, rr, ss))
     postimpact(runs, a.run)
+    speed_per_step(steps, a.run)
     orbits(rec, a.run)
     torques(rec, a.run, a.umax)
     com_height(rec, a.run, a.z0)
