@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """pivot push / pause / resume on a lockstep walk (domain 156), through pivot_simctl as a user
-runs it: the push shows in the post-impact states and the walk recovers from it; a pause stops
+runs it, and pause / resume again through pivot tap pub (a sample typed in as YAML/JSON): the push shows in the post-impact states and the walk recovers from it; a pause stops
 the walk and a resume continues it; a push beyond the plant's limit is refused with exit 4."""
 import csv
 import json
@@ -29,6 +29,13 @@ def simctl(*words):
     r = subprocess.run([os.path.join(BIN, "pivot_simctl"), "--domain", str(D), *words], env=env, capture_output=True, text=True,
                        timeout=30)
     print(f"pivot simctl {' '.join(words)}: exit {r.returncode}: {(r.stdout + r.stderr).strip()}")
+    return r.returncode
+
+
+def tap_pub(topic, text):
+    r = subprocess.run([os.path.join(BIN, "pivot_tap"), "pub", topic, text, "--domain", str(D)], env=env, capture_output=True,
+                       text=True, timeout=30)
+    print(f"pivot tap pub {topic} {text!r}: exit {r.returncode}: {(r.stdout + r.stderr).strip()}")
     return r.returncode
 
 
@@ -85,6 +92,21 @@ try:
     if next_step(10) is None:
         fail("the walk did not continue after resume")
     print("resumed: walking again")
+    # The same through pivot tap pub: a sample typed in, its type and QoS from discovery.
+    if tap_pub("SimControl", "{command: SIM_PAUSE}") != 0:
+        fail("tap pub of a pause was not carried out")
+    while next_step(0.3) is not None:
+        pass
+    if next_step(1.5) is not None:
+        fail("the walk went on after tap pub SimControl '{command: SIM_PAUSE}'")
+    print("paused by tap pub: no step in 1.5 s")
+    if tap_pub("SimControl", "{command: SIM_JUMP}") != 3:
+        fail("tap pub of an unknown enumerator was not refused with exit 3")
+    if tap_pub("SimControl", '{"command": "SIM_RESUME"}') != 0:
+        fail("tap pub of a resume was not carried out")
+    if next_step(10) is None:
+        fail("the walk did not continue after tap pub resume")
+    print("resumed by tap pub: walking again")
     mon.wait(timeout=120)
 finally:
     if mon.poll() is None:

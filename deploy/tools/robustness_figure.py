@@ -41,8 +41,8 @@ def push_figure(doc, out):
     p = doc["push"]
     fig.suptitle(f"Torso push, {p['duration_s']} s, during a right-stance step; recovered = "
                  f"{p['recover_steps']} more steps{' inside the friction cone' if p.get('friction_cone') else ' with no fall'}",
-                 fontsize=10, y=0.02)
-    fig.tight_layout(rect=(0, 0.04, 1, 1))
+                 fontsize=10, y=0.03)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     path = os.path.join(out, "push_envelope.png")
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -78,7 +78,7 @@ def model_figure(doc, out):
     ax.set_xlim(-100 * mx * 1.25, 100 * mx * 1.25)
     ax.set_xlabel("plant-only parameter error walked [%] (controller keeps robot.yaml)")
     ax.invert_yaxis()
-    ax.legend(loc="lower right", fontsize=9)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=len(confs), fontsize=9, frameon=False)
     ax.set_title(f"Tolerated model error: {doc['model_error']['steps']} steps with no fall (range ±{100 * mx:.0f} %)", fontsize=11)
     fig.tight_layout()
     path = os.path.join(out, "model_error.png")

@@ -20,10 +20,13 @@
 #include "pivot/dds/dds.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/tap/cdr_decode.hpp"
+#include "pivot/tap/cdr_encode.hpp"
+#include "pivot/tap/value_text.hpp"
 #include "pivot/tap/idl_text.hpp"
 #include "pivot/tap/mcap.hpp"
 #include "raw_cdr_type.hpp"
 #include "topic_probe.hpp"
+#include "topic_publisher.hpp"
 
 namespace {
 
@@ -37,6 +40,9 @@ const char* kHelp = R"(pivot tap: the stack's DDS tool (any topic, types learnt 
   pivot tap list [--seconds S]                       topics, types, writers and readers
   pivot tap echo TOPIC [--count N] [--seconds S]     one JSON object per sample on stdout
   pivot tap hz TOPIC [--seconds S]                   sample rate and inter-arrival times
+  pivot tap pub TOPIC 'JSON or YAML' [--rate HZ] [--count N] [--seconds S] [--strength N]
+                                                     publish a sample typed in (members left out are zero);
+                                                     once, or at HZ until N samples / S seconds / Ctrl-C
   pivot tap record -o FILE [--seconds S] [--count N] TOPIC...
                                                      serialized samples into an MCAP file
   pivot tap replay FILE [--rate R] [--topic T]... [--wait S]
@@ -57,6 +63,8 @@ struct Args {
   double seconds = 0, rate = 1.0, wait = 5.0, discovery_timeout = 10.0;
   long count = 0;
   int domain = 0;
+  bool rate_given = false;
+  long strength = 1;  // pub on an EXCLUSIVE topic
 };
 
 struct UsageError : std::runtime_error {
@@ -88,7 +96,8 @@ Args parse(int argc, char** argv) {
     };
     if (s == "--seconds") a.seconds = number(s, value());
     else if (s == "--count") a.count = static_cast<long>(number(s, value()));
-    else if (s == "--rate") a.rate = number(s, value());
+    else if (s == "--rate") { a.rate = number(s, value()); a.rate_given = true; }
+    else if (s == "--strength") a.strength = static_cast<long>(number(s, value()));
     else if (s == "--wait") a.wait = number(s, value());
     else if (s == "--discovery-timeout") a.discovery_timeout = number(s, value());
     else if (s == "--domain") a.domain = static_cast<int>(number(s, value()));
@@ -312,6 +321,49 @@ void warn_if_cut_short(const std::string& path, const mcap::ReadReport& r) {
                  "chunks, %llu messages, up to byte %llu\n", path.c_str(), r.truncated ? "it ends inside a record" : "no footer",
                  static_cast<unsigned long long>(r.chunks),
                  static_cast<unsigned long long>(r.messages), static_cast<unsigned long long>(r.valid_bytes));
+}
+
+// ---- pub ----
+int pub(const Args& a) {
+  if (a.positional.size() != 2) throw UsageError("pub needs a TOPIC and a sample ('{member: value, ...}', JSON or YAML)");
+  Participant p(a.domain);
+  TypeResolver types(p.get());
+  TopicPublisher out(p.get(), types, a.positional[0], milliseconds(static_cast<long>(1000 * a.discovery_timeout)),
+                     static_cast<std::int32_t>(a.strength));
+  Value sample;
+  std::vector<std::uint8_t> bytes;
+  try {
+    sample = value_from_text(a.positional[1], *out.type());
+    bytes = encode_sample(sample, *out.type(), out.xcdr_version());
+  } catch (const std::runtime_error& e) {  // ValueTextError, EncodeError: the user's sample
+    std::fprintf(stderr, "pivot tap: %s: %s\n", a.positional[0].c_str(), e.what());
+    return kBadInput;
+  }
+  // Wait for the readers discovery saw (a sample into nobody is almost always a mistake).
+  const auto wait_end = steady_clock::now() + duration<double>(a.wait);
+  while (out.matched_readers() < static_cast<std::uint32_t>(std::max(1, out.readers_seen())) && steady_clock::now() < wait_end &&
+         !pivot::dds::stop_requested())
+    std::this_thread::sleep_for(milliseconds(10));
+  if (out.matched_readers() == 0) {
+    std::fprintf(stderr, "pivot tap: nobody reads %s on domain %d (within %.0f s)\n", a.positional[0].c_str(), a.domain, a.wait);
+    return kNotFound;
+  }
+  std::fprintf(stderr, "pub %s (%s, XCDR%d, %s%s, %u reader(s)): %s\n", a.positional[0].c_str(), out.type_name().c_str(),
+               out.xcdr_version(), out.reliable() ? "reliable" : "best effort", out.exclusive() ? ", exclusive" : "",
+               out.matched_readers(), to_json(sample).c_str());
+  const long count = a.rate_given ? a.count : (a.count > 0 ? a.count : 1);
+  const auto start = steady_clock::now();
+  long written = 0;
+  while (!pivot::dds::stop_requested() && (count <= 0 || written < count) && !time_up(start, a.seconds)) {
+    if (written > 0 || a.rate_given)
+      std::this_thread::sleep_until(start + duration_cast<steady_clock::duration>(duration<double>(written / a.rate)));
+    out.write(bytes);
+    ++written;
+  }
+  if (out.reliable() && !out.wait_for_acks(seconds(5)))
+    std::fprintf(stderr, "pivot tap: not every reader acknowledged the samples within 5 s\n");
+  std::fprintf(stderr, "published %ld sample(s) on %s\n", written, a.positional[0].c_str());
+  return 0;
 }
 
 // ---- replay ----
@@ -568,6 +620,7 @@ int main(int argc, char** argv) {
     if (a.command == "hz") return hz(a);
     if (a.command == "record") return record(a);
     if (a.command == "replay") return replay(a);
+    if (a.command == "pub") return pub(a);
     if (a.command == "export") return export_csv(a);
     if (a.command == "info") return info(a);
     throw UsageError("unknown command '" + a.command + "'");

@@ -1,5 +1,5 @@
 # libFuzzer targets for everything `pivot tap` parses from outside: CDR samples against a
-# type, OMG IDL text (MCAP schemas), MCAP files. A project of its own, built with clang
+# type, OMG IDL text (MCAP schemas), MCAP files, samples typed in for tap pub (JSON/YAML). A project of its own, built with clang
 # (-fsanitize=fuzzer,address,undefined) by tests/fuzz/run_fuzz.sh; it compiles the DDS-free
 # tap library's sources directly, so nothing else of Pivot needs clang.
 cmake_minimum_required(VERSION 3.25)
@@ -13,16 +13,17 @@ set(TAP ${CMAKE_CURRENT_SOURCE_DIR}/../../common/tap)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 set(SAN -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
-add_library(tap_core_fuzz STATIC ${TAP}/src/type_model.cpp ${TAP}/src/cdr_decode.cpp ${TAP}/src/idl_text.cpp
-                                 ${TAP}/src/mcap.cpp ${TAP}/src/value.cpp)
+add_library(tap_core_fuzz STATIC ${TAP}/src/type_model.cpp ${TAP}/src/cdr_decode.cpp ${TAP}/src/cdr_encode.cpp
+                                 ${TAP}/src/value_text.cpp ${TAP}/src/idl_text.cpp ${TAP}/src/mcap.cpp ${TAP}/src/value.cpp)
 target_include_directories(tap_core_fuzz PUBLIC ${TAP}/include)
 target_compile_options(tap_core_fuzz PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
-target_link_libraries(tap_core_fuzz PRIVATE PkgConfig::ZSTD)
-foreach(t fuzz_cdr_decode fuzz_idl_text fuzz_mcap_reader)
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(tap_core_fuzz PRIVATE PkgConfig::ZSTD yaml-cpp)
+foreach(t fuzz_cdr_decode fuzz_idl_text fuzz_mcap_reader fuzz_value_text)
   add_executable(${t} ${t}.cpp)
   target_compile_options(${t} PRIVATE ${SAN})
   target_link_options(${t} PRIVATE ${SAN})
-  target_link_libraries(${t} PRIVATE tap_core_fuzz PkgConfig::ZSTD)
+  target_link_libraries(${t} PRIVATE tap_core_fuzz PkgConfig::ZSTD yaml-cpp)
 endforeach()
 
 # The bridge's client input (Foxglove protocol JSON, nlohmann-json).

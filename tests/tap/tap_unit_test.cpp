@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "pivot/tap/cdr_decode.hpp"
+#include "pivot/tap/cdr_encode.hpp"
+#include "pivot/tap/value_text.hpp"
 #include "pivot/tap/idl_text.hpp"
 #include "pivot/tap/mcap.hpp"
 
@@ -260,4 +262,89 @@ TEST(TapIdl, HostileTextGivesIdlErrors) {
   EXPECT_THROW(parse_idl("struct A { @id(zz) long x; };", "A"), IdlError);            // std::stoul would throw invalid_argument
   EXPECT_THROW(parse_idl("@bit_bound(0) enum E { A };", "E"), IdlError);
   EXPECT_THROW(parse_idl(std::string(kMaxIdlBytes + 1, ' '), "A"), IdlError);
+}
+
+// tap pub: the encoder writes the XTypes bytes assembled by hand above (padding to 4 aside),
+// and what it writes decodes back to the same sample.
+TEST(TapEncode, WritesTheHandAssembledBytesOfEveryExtensibility) {
+  auto body_of = [](std::vector<std::uint8_t> v) { return std::vector<std::uint8_t>(v.begin() + 4, v.end()); };
+  auto padded = [](Bytes w) { while (w.b.size() % 4) w.b.push_back(0); return std::vector<std::uint8_t>(w.b.begin() + 4, w.b.end()); };
+  const TypePtr point = parse_idl(kIdl, "demo::Point");
+  const Value p = value_from_text("{x: 1.5, y: -2.25}", *point);
+  Bytes x1(0x0001, 8);
+  x1.put<float>(1.5f).put<double>(-2.25);
+  EXPECT_EQ(body_of(encode_sample(p, *point, 1)), padded(x1));
+  Bytes x2(0x0007, 4);
+  x2.put<float>(1.5f).put<double>(-2.25);
+  EXPECT_EQ(body_of(encode_sample(p, *point, 2)), padded(x2));
+  EXPECT_EQ(encode_sample(p, *point, 2)[1], 0x07);  // CDR2_LE
+
+  const TypePtr tagged = parse_idl(kIdl, "demo::Tagged");
+  const Value t = value_from_text(R"({"id": 42, "tag": "abc", "path": [{"x": 1, "y": 2}, {"x": 3, "y": 4}], "color": "GREEN"})", *tagged);
+  Bytes w(0x0009, 4);
+  w.put<std::uint32_t>(0);
+  w.put<std::int32_t>(42).str("abc");
+  w.put<std::uint32_t>(0);
+  const std::size_t seq_start = w.size();
+  w.put<std::uint32_t>(2).put<float>(1).put<double>(2).put<float>(3).put<double>(4);
+  w.patch_u32(seq_start - 4, static_cast<std::uint32_t>(w.size() - seq_start));
+  w.put<std::int32_t>(5);
+  w.patch_u32(0, static_cast<std::uint32_t>(w.size() - 4));
+  const std::vector<std::uint8_t> enc = encode_sample(t, *tagged, 2);
+  EXPECT_EQ(enc[1], 0x09);  // D_CDR2_LE
+  EXPECT_EQ(body_of(enc), padded(w));
+  EXPECT_EQ(to_json(decode_sample(enc, *tagged)), R"({"id":42,"tag":"abc","path":[{"x":1,"y":2},{"x":3,"y":4}],"color":"GREEN"})");
+  EXPECT_EQ(to_json(decode_sample(encode_sample(t, *tagged, 1), *tagged)), to_json(decode_sample(enc, *tagged)));
+
+  const TypePtr opts = parse_idl(kIdl, "demo::Opts");
+  const Value o = value_from_text("a: -7\nnote: hi\n", *opts);  // YAML block style
+  const std::vector<std::uint8_t> m = encode_sample(o, *opts, 2);
+  EXPECT_EQ(m[1], 0x0b);  // PL_CDR2_LE
+  EXPECT_EQ(to_json(decode_sample(m, *opts)), R"({"a":-7,"note":"hi"})");
+  EXPECT_THROW(encode_sample(o, *opts, 1), EncodeError);  // no XCDR1 parameter lists
+}
+
+TEST(TapValueText, MembersLeftOutAreZeroAndEnumsTakeNamesOrValues) {
+  const char* idl = R"(
+module m {
+  @bit_bound(8) enum Cmd { RESET, PAUSE, PUSH };
+  @final struct Control { unsigned long long seq; Cmd command; char name[4]; double force[3]; double duration; boolean on; };
+};
+)";
+  const TypePtr c = parse_idl(idl, "m::Control");
+  EXPECT_EQ(to_json(value_from_text("{command: PUSH, force: [0, 120, 0], duration: 0.5}", *c)),
+            R"({"seq":0,"command":"PUSH","name":[" "," "," "," "],"force":[0,120,0],"duration":0.5,"on":false})");
+  EXPECT_EQ(to_json(value_from_text(R"({"command": 1})", *c)),
+            to_json(value_from_text("{command: PAUSE}", *c)));
+  EXPECT_EQ(to_json(value_from_text("", *c)), to_json(zero_value(*c)));
+  // The enum of bit bound 8 takes one byte: 8 (seq) + 1 + 4 chars, padded to 8, 3 doubles, 1 double, 1 bool.
+  const std::vector<std::uint8_t> b = encode_sample(value_from_text("{command: PUSH, on: true}", *c), *c, 1);
+  EXPECT_EQ(b.size(), 4u + 8 + 1 + 4 + 3 + 24 + 8 + 1 + 3);
+  EXPECT_EQ(b[4 + 8], 2);  // PUSH
+}
+
+TEST(TapValueText, EveryBadSampleIsRefusedNamingTheMember) {
+  const TypePtr tagged = parse_idl(kIdl, "demo::Tagged");
+  auto refused = [&](const std::string& text, const std::string& says) {
+    try {
+      encode_sample(value_from_text(text, *tagged), *tagged, 2);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << text << " -> " << e.what();
+    }
+  };
+  refused("{idd: 1}", "no member 'idd'");
+  refused("{tag: far too long}", "tag");
+  refused("{color: PURPLE}", "not an enumerator");
+  refused("{color: 7}", "not an enumerator");
+  refused("{id: 99999999999}", "id");
+  refused("{id: one}", "not an integer");
+  refused("{path: [{x: 1, z: 2}]}", "path[0]");
+  refused("{path: 3}", "expected a list");
+  refused("{id: [1]}", "expected a single value");
+  refused("{id: 1", "not JSON or YAML");
+  refused(std::string(100, '[') + std::string(100, ']'), "deeper");
+  refused(std::string(kMaxValueTextBytes + 1, ' '), "longer than");
+  const TypePtr point = parse_idl(kIdl, "demo::Point");
+  EXPECT_THROW(value_from_text("[1, 2]", *point), ValueTextError);
 }

@@ -4,6 +4,8 @@
 #include <bit>
 #include <cstring>
 #include <limits>
+#include <optional>
+#include <vector>
 
 namespace pivot::tap {
 namespace {
@@ -162,6 +164,9 @@ class Reader {
       const auto size = read<std::uint32_t>();
       const std::size_t end = pos_ + size;
       need(size);
+      // Members come in any order on the wire; they are given in the type's order, an absent
+      // optional member as null (as for final and appendable types).
+      std::vector<std::optional<Value>> slot(t.members.size());
       while (pos_ < end) {
         const auto em = read<std::uint32_t>();
         const std::uint32_t id = em & 0x0fffffffu, lc = (em >> 28) & 7u;
@@ -175,16 +180,19 @@ class Reader {
           if (lc == 4) { len = next; member_start = pos_; }
           else { len = 4 + std::size_t{next} * (lc == 5 ? 1 : lc == 6 ? 4 : 8); member_start = start_after_header; pos_ = start_after_header; }
         }
-        const Member* m = nullptr;
-        for (const auto& c : t.members)
-          if (c.id == id) m = &c;
-        if (m) {
+        std::size_t k = t.members.size();
+        for (std::size_t c = 0; c < t.members.size(); ++c)
+          if (t.members[c].id == id) k = c;
+        if (k < t.members.size()) {
           pos_ = member_start;
-          o.fields.emplace_back(m->name, value(*m->type));
+          slot[k] = value(*t.members[k].type);
         }
         seek(member_start + len);
       }
       seek(end);
+      for (std::size_t k = 0; k < t.members.size(); ++k)
+        if (slot[k]) o.fields.emplace_back(t.members[k].name, std::move(*slot[k]));
+        else if (t.members[k].optional) o.fields.emplace_back(t.members[k].name, Value{});
       return {std::move(o)};
     }
     std::size_t end = 0;

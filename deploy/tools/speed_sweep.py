@@ -1,0 +1,127 @@
+#!/usr/bin/python3
+"""pivot speeds: the commanded speeds at which the robot walks. For each LIP speed V
+(pivot sim --speed V: L_y* and L_y- scaled together, gait_speed.hpp) one walk of --steps steps
+from the nominal initial state in the one-process wiring, and where it walks the Poincare
+analysis at that speed (pivot poincare --speed V). Writes DIR/speed_sweep.json and
+DIR/speed_sweep.png (measured speed, max|lambda|, peak torque per commanded speed); prints a
+line per speed as it finishes. Runs --jobs speeds at a time (default: all cores)."""
+import argparse
+import concurrent.futures as cf
+import csv
+import json
+import os
+import subprocess
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def one_speed(bin_dir, out, v, steps, controller):
+    d = os.path.join(out, f"v{v:.2f}")
+    os.makedirs(d, exist_ok=True)
+    r = {"lip_speed_mps": v}
+    sim = subprocess.run([os.path.join(bin_dir, "pivot_sim"), "--speed", f"{v}", "--steps", str(steps), "--controller", controller,
+                          "--quiet", "--no-recording", "--out", d], capture_output=True, text=True)
+    if sim.returncode == 3:  # a configuration error: e.g. a speed the LIP cannot reach
+        r.update(walks=False, reason=(sim.stderr.strip().splitlines() or ["configuration error"])[-1])
+        return r
+    with open(os.path.join(d, "summary.json")) as f:
+        s = json.load(f)
+    rows = list(csv.DictReader(open(os.path.join(d, "steps.csv"))))
+    r.update(walks=not s["fallen"] and s["steps"] >= steps, steps=s["steps"], reason=s.get("fall_reason", ""),
+             max_abs_torque_nm=s["max_abs_torque_nm"], min_normal_force_n=s["min_normal_force_n"],
+             max_friction_ratio=s["max_friction_ratio"])
+    last = rows[-11:]
+    if len(last) >= 3:
+        dx = float(last[-1]["pivot_x"]) - float(last[0]["pivot_x"])
+        dt = sum(float(x["period"]) for x in last[1:])
+        r["measured_speed_mps"] = dx / dt if dt > 0 else None
+        r["step_period_s"] = dt / (len(last) - 1)
+        r["step_length_m"] = dx / (len(last) - 1)
+    if r["walks"]:
+        p = subprocess.run([os.path.join(bin_dir, "pivot_poincare"), "--speed", f"{v}", "--controller", controller, "--out", d],
+                           capture_output=True, text=True)
+        pj = os.path.join(d, "poincare.json")
+        if p.returncode == 0 and os.path.exists(pj):
+            with open(pj) as f:
+                r["max_abs_eig"] = json.load(f)["max_abs_eig"]
+    return r
+
+
+def figure(doc, path):
+    rs = doc["speeds"]
+    ok = [r for r in rs if r.get("walks")]
+    bad = [r for r in rs if not r.get("walks")]
+    fig, axs = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+    v = [r["lip_speed_mps"] for r in ok]
+    axs[0].plot(v, [r.get("measured_speed_mps") for r in ok], "o-", color="k", label="walks")
+    axs[0].plot([min(v + [0.3]), max(v + [1.5])], [min(v + [0.3]), max(v + [1.5])], ":", color="0.5", lw=0.8, label="measured = LIP")
+    for r in bad:
+        for ax in axs:
+            ax.axvline(r["lip_speed_mps"], color="tab:red", alpha=0.25, lw=6)
+    axs[0].plot([], [], color="tab:red", alpha=0.25, lw=6, label="falls")
+    axs[0].set_ylabel("measured speed [m/s]")
+    axs[0].legend(fontsize=8, loc="upper left")
+    axs[1].plot(v, [r.get("max_abs_eig", float("nan")) for r in ok], "o-", color="tab:blue")
+    axs[1].axhline(1, color="tab:red", lw=0.8)
+    axs[1].set_ylabel(r"max$|\lambda|$ (Poincaré)")
+    axs[2].plot(v, [r["max_abs_torque_nm"] for r in ok], "o-", color="tab:orange")
+    axs[2].axhline(250, color="tab:red", lw=0.8, ls="--", label="limit 250 N m")
+    axs[2].set_ylabel("peak |u| [N m]")
+    axs[2].set_xlabel("commanded (LIP) speed [m/s]")
+    axs[2].legend(fontsize=8)
+    for ax in axs:
+        ax.grid(alpha=0.3)
+    axs[0].set_title(f"Speed range ({os.path.basename(doc['controller'])}, {doc['steps']} steps from the nominal start)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default=None)
+    ap.add_argument("--from", dest="lo", type=float, default=0.3)
+    ap.add_argument("--to", dest="hi", type=float, default=1.6)
+    ap.add_argument("--step", type=float, default=0.1)
+    ap.add_argument("--steps", type=int, default=60, help="steps per walk")
+    ap.add_argument("--controller", default="controller.yaml")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    a = ap.parse_args()
+    if a.step <= 0 or a.hi < a.lo or a.steps < 12 or a.jobs < 1:
+        print("pivot speeds: needs --from <= --to, --step > 0, --steps >= 12, --jobs >= 1", file=sys.stderr)
+        return 2
+    out = a.out or os.path.join(ROOT, "run", time.strftime("speeds-%Y%m%d-%H%M%S"))
+    os.makedirs(out, exist_ok=True)
+    bin_dir = os.path.join(os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build")), "bin")
+    n = int(round((a.hi - a.lo) / a.step)) + 1
+    speeds = [round(a.lo + i * a.step, 3) for i in range(n)]
+    print(f"pivot speeds: {len(speeds)} speeds {speeds[0]}..{speeds[-1]} m/s, {a.steps} steps each, {a.jobs} at a time -> {out}")
+    t0 = time.monotonic()
+    results = {}
+    with cf.ThreadPoolExecutor(a.jobs) as pool:
+        futs = {pool.submit(one_speed, bin_dir, out, v, a.steps, a.controller): v for v in speeds}
+        for k, f in enumerate(cf.as_completed(futs), 1):
+            r = f.result()
+            results[r["lip_speed_mps"]] = r
+            what = (f"walks at {r.get('measured_speed_mps', 0):.3f} m/s, max|lambda| {r.get('max_abs_eig', float('nan')):.3f}, "
+                    f"peak |u| {r['max_abs_torque_nm']:.0f} N m") if r["walks"] else f"falls: {r.get('reason')} ({r.get('steps', 0)} steps)"
+            print(f"  [{k:2d}/{len(speeds)}] {r['lip_speed_mps']:.2f} m/s: {what}   ({time.monotonic() - t0:.0f} s)", flush=True)
+    doc = {"controller": a.controller, "steps": a.steps, "speeds": [results[v] for v in speeds]}
+    walk = [r["lip_speed_mps"] for r in doc["speeds"] if r["walks"]]
+    doc["walking_range_mps"] = [min(walk), max(walk)] if walk else None
+    with open(os.path.join(out, "speed_sweep.json"), "w") as f:
+        json.dump(doc, f, indent=1)
+    figure(doc, os.path.join(out, "speed_sweep.png"))
+    print(f"pivot speeds: walks at commanded {doc['walking_range_mps']} m/s; wrote {out}/speed_sweep.json, speed_sweep.png")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+{seq: 3, command: PUSH, force: [[0, 1, 2], [3, 4, 5]], on: true}
