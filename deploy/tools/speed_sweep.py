@@ -45,10 +45,28 @@ def one_speed(bin_dir, out, v, steps, controller):
         r["step_period_s"] = dt / (len(last) - 1)
         r["step_length_m"] = dx / (len(last) - 1)
     if r["walks"]:
-        p = subprocess.run([os.path.join(bin_dir, "pivot_poincare"), "--speed", f"{v}", "--controller", controller, "--out", d],
+        # Peak torque on the orbit (the last 20 steps), beside the run's peak (start-up included).
+        r["orbit_max_abs_torque_nm"] = max(float(x["max_abs_u"]) for x in rows[-20:])
+        # The orbit's period (1, or 2 when left and right steps differ) and an empirical
+        # contraction: the geometric mean ratio, per step, of the post-impact state's (x_c, y_c,
+        # L_x, L_y) distance to the final state of the same parity, from step 2 while above 1e-6.
+        post = [[float(x[k]) for k in ("xc", "yc", "lx", "ly")] for x in rows]
+        gap = lambda a, b: max(abs(x - y) for x, y in zip(a, b))
+        r["orbit_period"] = 1 if gap(post[-1], post[-2]) < 1e-6 else 2 if gap(post[-1], post[-3]) < 1e-6 else None
+        last = len(post) - 1
+        dist = [gap(post[k], post[last if (last - k) % 2 == 0 else last - 1]) for k in range(len(post) - 4)]
+        n = 1
+        while n + 1 < len(dist) and dist[n + 1] > 1e-6:
+            n += 1
+        r["empirical_rate"] = (dist[n] / dist[1]) ** (1.0 / (n - 1)) if n >= 3 and dist[1] > 0 else None
+        r["settled_distance"] = dist[-1] if dist else None
+        # delta 1e-6: at the low speeds the default 1e-4 straddles a switch of the QP's active set
+        # (a kink of the step map) and gives eigenvalues the walk itself does not show.
+        p = subprocess.run([os.path.join(bin_dir, "pivot_poincare"), "--speed", f"{v}", "--controller", controller, "--out", d,
+                            "--delta", "1e-6"],
                            capture_output=True, text=True)
         pj = os.path.join(d, "poincare.json")
-        if p.returncode == 0 and os.path.exists(pj):
+        if os.path.exists(pj):  # written also when the Jacobian's eigenvalues leave the unit circle
             with open(pj) as f:
                 r["max_abs_eig"] = json.load(f)["max_abs_eig"]
     return r
@@ -68,12 +86,25 @@ def figure(doc, path):
     axs[0].plot([], [], color="tab:red", alpha=0.25, lw=6, label="falls")
     axs[0].set_ylabel("measured speed [m/s]")
     axs[0].legend(fontsize=8, loc="upper left")
-    axs[1].plot(v, [r.get("max_abs_eig", float("nan")) for r in ok], "o-", color="tab:blue")
+    axs[1].plot(v, [r.get("max_abs_eig", float("nan")) for r in ok], "o-", color="tab:blue", label=r"max$|\lambda|$, Jacobian by central differences")
+    axs[1].plot(v, [r.get("empirical_rate") or float("nan") for r in ok], "s--", color="tab:green", ms=4,
+                label="step-to-step contraction seen in the walk")
     axs[1].axhline(1, color="tab:red", lw=0.8)
-    axs[1].set_ylabel(r"max$|\lambda|$ (Poincaré)")
-    axs[2].plot(v, [r["max_abs_torque_nm"] for r in ok], "o-", color="tab:orange")
+    axs[1].set_ylabel("stability")
+    axs[1].set_yscale("log")
+    axs[1].legend(fontsize=8)
+    axs[2].plot(v, [r["max_abs_torque_nm"] for r in ok], "o-", color="tab:orange", label="peak |u| of the run (start included)")
+    axs[2].plot(v, [r.get("orbit_max_abs_torque_nm", float("nan")) for r in ok], "s--", color="tab:brown", ms=4,
+                label="peak |u| on the orbit (last 20 steps)")
     axs[2].axhline(250, color="tab:red", lw=0.8, ls="--", label="limit 250 N m")
     axs[2].set_ylabel("peak |u| [N m]")
+    if ok and all(r.get("orbit_max_abs_torque_nm", 0) >= 249.999 for r in ok):
+        axs[2].set_title("the torque bound is reached in every step of the orbit at every speed", fontsize=9)
+    for r in ok:
+        if r.get("orbit_period") == 2:
+            axs[1].annotate("2", (r["lip_speed_mps"], r.get("max_abs_eig", 1)), textcoords="offset points", xytext=(0, 6),
+                            ha="center", fontsize=7, color="tab:blue")
+    axs[1].set_title("numbers: orbits of period 2 (left and right steps differ)", fontsize=9)
     axs[2].set_xlabel("commanded (LIP) speed [m/s]")
     axs[2].legend(fontsize=8)
     for ax in axs:
@@ -111,7 +142,8 @@ def main():
             r = f.result()
             results[r["lip_speed_mps"]] = r
             what = (f"walks at {r.get('measured_speed_mps', 0):.3f} m/s, max|lambda| {r.get('max_abs_eig', float('nan')):.3f}, "
-                    f"peak |u| {r['max_abs_torque_nm']:.0f} N m") if r["walks"] else f"falls: {r.get('reason')} ({r.get('steps', 0)} steps)"
+                    f"period {r.get('orbit_period')}, contraction {r.get('empirical_rate') or float('nan'):.3f}, peak |u| on the orbit "
+                    f"{r.get('orbit_max_abs_torque_nm', float('nan')):.0f} N m") if r["walks"] else f"falls: {r.get('reason')} ({r.get('steps', 0)} steps)"
             print(f"  [{k:2d}/{len(speeds)}] {r['lip_speed_mps']:.2f} m/s: {what}   ({time.monotonic() - t0:.0f} s)", flush=True)
     doc = {"controller": a.controller, "steps": a.steps, "speeds": [results[v] for v in speeds]}
     walk = [r["lip_speed_mps"] for r in doc["speeds"] if r["walks"]]
