@@ -9,10 +9,12 @@ gait:
   rho: 0.75          # [PA eq. 34] gain (lateral_law: paper)
   zs_max: 0.05       # swing foot apex [m]
   u_max: 250.0       # torque limit [N m]
-  # Lateral foot placement: 'paper' is [PA eq. 34] (sign-corrected: the step widens with |L_x-|);
-  # 'capture' places the foot on a symmetric lateral LIP orbit with the width regulated to
-  # yc_d (docs/controller.md). With this robot [PA eq. 34] gives a period-2 gait whose basin misses
-  # 3 of the 5 perturbed starts of the walking test; 'capture' converges from all of them.
+  # Lateral foot placement: 'paper' is [PA eq. 34] (sign-corrected: the step widens with |L_x-|),
+  # 'paper_as_printed' its printed sign (diverges); 'capture' places the foot on a symmetric
+  # lateral LIP orbit with the width regulated to yc_d (docs/controller.md). With this robot and
+  # the options below, [PA eq. 34] walks a stable orbit (max|lambda| 0.60) but 2 of the 5
+  # perturbed starts of the walking test fall; 'capture' converges from all of them.
+  # deploy/config/paper.yaml is the paper's controller as a whole.
   lateral_law: capture
   lateral_gain: 0.5  # width regulation of the capture law [m/s]
 mpc:

@@ -3,7 +3,7 @@
 point"): pivot's capture law, or [PA eq. 34], checked link by link on the last complete step of a
 run (pivot sim --out RUN_DIR: recording.csv, steps.csv) against the angular-momentum LIP.
 
-  lateral_fixed_point.py RUN_DIR [--controller FILE]
+  lateral_fixed_point.py [RUN_DIR] [--controller FILE] [--lip-only]
 
 The capture law asks l_x+ - kappa y+ = -gamma (y_c^d - y+) of the next step. On a fixed point
 with l_x+ = K y+ this gives y+ = gamma y_c^d / (gamma + kappa - K): y+ = y_c^d only if the orbit's
@@ -36,10 +36,37 @@ def lip_flow(lam, z0, y, l, T):
     return y * c - l / (lam * z0) * s, l * c - lam * z0 * y * s
 
 
+def lip_step_map(law, gait, lam, z0, Tn, zdot, kappa):
+    """The lateral step-to-step map of the LIP under a lateral law: (y+, l_x+) -> the next step's,
+    with the step time T_n and z_dot- of the nominal gait (the sagittal plane on its orbit)."""
+    yd, gamma = gait["yc_d"], gait.get("lateral_gain", 0.5)
+    rho, lxd = gait.get("rho", 0.75), gait.get("Lx_d", 0.26)
+
+    def F(x):
+        ym, lm = lip_flow(lam, z0, x[0], x[1], Tn)
+        if law == "capture":
+            ys = (-lm + zdot * ym + gamma * yd) / (kappa - zdot + gamma)
+        else:
+            ys = yd + (1 if law == "paper" else -1) * rho * (lm ** 2 - lxd ** 2)
+        return np.array([ys, -lm + zdot * (ym + ys)])  # [PA eq. 17] [PA eq. 18], mirrored frame
+    return F
+
+
+def lip_analysis(law, gait, lam, z0, Tn, zdot, kappa):
+    F = lip_step_map(law, gait, lam, z0, Tn, zdot, kappa)
+    x = np.array([gait["yc_d"], kappa * gait["yc_d"]])
+    for _ in range(50):  # Newton on F(x) - x
+        J = np.column_stack([(F(x + e) - F(x - e)) / 2e-7 for e in np.eye(2) * 1e-7])
+        x = x - np.linalg.solve(J - np.eye(2), F(x) - x)
+    J = np.column_stack([(F(x + e) - F(x - e)) / 2e-7 for e in np.eye(2) * 1e-7])
+    return x, np.linalg.eigvals(J)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("run")
+    ap.add_argument("run", nargs="?", help="a pivot sim --out folder (not needed with --lip-only)")
     ap.add_argument("--controller", default=os.path.join(ROOT, "deploy", "config", "controller.yaml"))
+    ap.add_argument("--lip-only", action="store_true", help="only the LIP's lateral step map under each law (no run needed)")
     a = ap.parse_args()
     gait = yaml.safe_load(open(a.controller))["gait"]
     g = 9.81
@@ -51,6 +78,16 @@ def main():
     zdot_t = (lys - lym) / (xL - xs)                                                       # [PA eq. 23]
     kappa = lam * z0 * math.tanh(0.5 * lam * Tn)
 
+    print("the LIP's lateral step-to-step map (T_n, the target z_dot-), fixed point and eigenvalues:")
+    for law_name, r in (("capture", None), ("paper", 0.75), ("paper", 0.5), ("paper_as_printed", 0.75)):
+        gg = dict(gait, rho=r) if r is not None else gait
+        fp, ev = lip_analysis(law_name, gg, lam, z0, Tn, zdot_t, kappa)
+        print(f"  {law_name:<17} {'rho ' + str(r) if r else '':<8} y+ {fp[0]:.4f} m  l_x+ {fp[1]:.4f}  eigenvalues "
+              + ", ".join(f"{e.real:+.3f}" + (f"{e.imag:+.3f}i" if abs(e.imag) > 1e-9 else "") for e in ev)
+              + f"  -> {'stable' if max(abs(ev)) < 1 else 'UNSTABLE'}")
+    if a.lip_only or not a.run:
+        return 0
+    print()
     with open(os.path.join(a.run, "recording.csv")) as f:
         names = next(csv.reader(f))
     d = np.loadtxt(os.path.join(a.run, "recording.csv"), delimiter=",", skiprows=1)
