@@ -40,9 +40,11 @@ TopicPublisher::TopicPublisher(dds_entity_t participant, TypeResolver& types, co
     for (const dds_entity_t reader : {subs, pubs}) {
       void* raw[16] = {};
       dds_sample_info_t info[16];
-      const dds_return_t n = dds_read(reader, raw, info, 16, 16);
+      // Taken, not read: a read would hand out the same first 16 endpoints every time and never
+      // reach the rest of a busy domain.
+      const dds_return_t n = dds_take(reader, raw, info, 16, 16);
       for (dds_return_t i = 0; i < n; ++i) {
-        if (!info[i].valid_data || info[i].instance_state != DDS_IST_ALIVE || info[i].sample_state == DDS_SST_READ) continue;
+        if (!info[i].valid_data || info[i].instance_state != DDS_IST_ALIVE) continue;
         auto* ep = static_cast<dds_builtintopic_endpoint_t*>(raw[i]);
         if (topic_ != ep->topic_name) continue;
         const dds_typeinfo_t* ti = nullptr;
@@ -89,7 +91,7 @@ TopicPublisher::TopicPublisher(dds_entity_t participant, TypeResolver& types, co
     }
     if (type_ && readers_seen_ == 0 && any_writer_type && settle == std::chrono::steady_clock::time_point::max())
       settle = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);  // writers only: wait a little for a reader
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   dds_delete(subs);
   dds_delete(pubs);
