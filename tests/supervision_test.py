@@ -77,5 +77,34 @@ class SupervisionTest(unittest.TestCase):
         self.assertEqual(d.delay_s, 0.5)  # 40 s: nothing else in the window
 
 
+class LaunchTest(unittest.TestCase):
+    """pivot up's launch file: model-error options reach the plant's command line only."""
+
+    def test_plant_args_go_to_the_plant_alone(self):
+        import tempfile
+        import pivot_up
+        d = tempfile.mkdtemp()
+        os.makedirs(os.path.join(d, "bin"))
+        for exe in ("pivot_plant", "pivot_mpc"):
+            open(os.path.join(d, "bin", exe), "w").close()
+        launch = os.path.join(d, "stack.yaml")
+        with open(launch, "w") as f:
+            f.write("services:\n"
+                    "  - {name: mpc, command: [pivot_mpc, --config, mpc.yaml]}\n"
+                    "  - {name: plant, role: plant, command: [pivot_plant, --clock, '${clock}']}\n")
+        old = os.environ.get("PIVOT_BUILD_DIR")
+        os.environ["PIVOT_BUILD_DIR"] = d
+        try:
+            services = pivot_up.load_launch(launch, "lockstep", "ode", False, ["--robot-scale", "torso_mass=1.1"])["services"]
+        finally:
+            if old is None:
+                del os.environ["PIVOT_BUILD_DIR"]
+            else:
+                os.environ["PIVOT_BUILD_DIR"] = old
+        cmds = {s["name"]: s["cmd"] for s in services}
+        self.assertEqual(cmds["plant"][1:], ["--clock", "lockstep", "--robot-scale", "torso_mass=1.1"])
+        self.assertEqual(cmds["mpc"][1:], ["--config", "mpc.yaml"])
+
+
 if __name__ == "__main__":
     unittest.main()
