@@ -119,6 +119,12 @@ with open(os.path.join(W, "run", "summary.json")) as f:
 if summary["fallen"]:
     fail("the robot fell: " + str(summary.get("fall_reason")))
 rows = list(csv.DictReader(open(os.path.join(W, "run", "steps.csv"))))
+# Steps whose impact sample the monitor lost (a keep-last stream under load): their recorded
+# post-impact state is a later tick's, not the orbit's, and they are left out (and printed).
+late = set(summary.get("late_steps", []))
+if late:
+    print(f"left out: steps {sorted(late)}, whose impact sample the monitor lost ({summary.get('ground_truth_lost')} samples lost)")
+rows = [r for r in rows if int(r["step"]) not in late and int(r["step"]) - 1 not in late]
 post = {int(r["step"]): (float(r["xc"]), abs(float(r["yc"])), abs(float(r["lx"])), float(r["ly"])) for r in rows}
 last = [post[k] for k in sorted(post)[-10:]]
 fixed = [sum(v[i] for v in last) / len(last) for i in range(4)]

@@ -81,6 +81,12 @@ with open(os.path.join(W, "run", "summary.json")) as f:
 if summary["fallen"]:
     fail("the robot fell: " + str(summary.get("fall_reason")))
 rows = list(csv.DictReader(open(os.path.join(W, "run", "steps.csv"))))
+# Steps whose impact sample the monitor lost (a keep-last stream under load): their recorded
+# post-impact state is a later tick's, not the orbit's, and they are left out (and printed).
+late = set(summary.get("late_steps", []))
+if late:
+    print(f"left out: steps {sorted(late)}, whose impact sample the monitor lost ({summary.get('ground_truth_lost')} samples lost)")
+rows = [r for r in rows if int(r["step"]) not in late and int(r["step"]) - 1 not in late]
 steps = {int(r["step"]): r for r in rows}
 post = {k: (float(r["xc"]), abs(float(r["yc"])), abs(float(r["lx"])), float(r["ly"])) for k, r in steps.items()}
 # Forward speed per step: the pivot's advance along the walking direction (x) over the step's period.
@@ -93,7 +99,8 @@ last = [post[k] for k in ks[-10:]]
 orbit = [sum(v[i] for v in last) / len(last) for i in range(4)]
 dev = {k: max(abs(post[k][i] - orbit[i]) for i in range(4)) for k in ks}
 settled = next(k for k in ks if all(dev[j] <= 1e-3 for j in ks if j >= k))
-before = sum(speed[k] for k in range(change_step - 5, change_step)) / 5
+pre = [speed[k] for k in range(change_step - 5, change_step) if k in speed]
+before = sum(pre) / len(pre)
 after = sum(speed[k] for k in ks[-10:]) / 10
 print(f"speed per step: " + " ".join(f"{k}:{speed[k]:.3f}" for k in ks if k in speed))
 print(f"speed change at step {change_step} to LIP speed {SPEED} m/s: measured {before:.3f} -> {after:.3f} m/s; "

@@ -124,6 +124,8 @@ int main(int argc, char** argv) {
         log::warn(what, " ", seq, " has non-finite values: left out (", rejected, " so far)");
     };
     std::uint64_t commands = 0, deadline_misses = 0;
+    std::uint64_t truth_seq = 0, truth_lost = 0;  // GroundTruth sequence seen last, samples lost to this monitor
+    std::vector<unsigned> late_steps;             // steps whose impact sample was lost
     Clock::time_point first_command{}, last_command{};
     // The chain's samples in Cyclone's receive thread (listener): each arrival time is taken
     // when the sample arrives, not when this loop wakes. Source time stamps and the stages'
@@ -195,6 +197,12 @@ int main(int argc, char** argv) {
           reject("GroundTruth", g->seq);
           continue;
         }
+        // GroundTruth is a keep-last-1 stream: a monitor that falls behind loses samples. They
+        // are counted, and a step whose impact sample was among them is named: its post-impact
+        // state in steps.csv is that of a later tick.
+        const std::uint64_t gap = truth_seq && g->seq > truth_seq + 1 ? g->seq - truth_seq - 1 : 0;
+        truth_seq = g->seq;
+        truth_lost += gap;
         if (!started) { first_truth = Clock::now(); first_sim_time = g->sim_time; }
         started = true;
         const auto ref = ref_by_seq.find(g->seq);
@@ -204,6 +212,11 @@ int main(int argc, char** argv) {
         if (rec) write_recording_row(*rec, r);
         outcome = {g->step_index, g->sim_time, static_cast<bool>(g->fallen), g->fall_reason, g->clamped_commands};
         if (g->step_index > step) {
+          if (gap > 0) {
+            late_steps.push_back(g->step_index);
+            log::warn("step ", g->step_index, ": its impact came while ", gap,
+                      " GroundTruth samples were lost; its post-impact state is recorded up to ", gap, " ticks late");
+          }
           step = g->step_index;
           stats.add_impact(step, g->sim_time, r.state, Eigen::Vector3d(g->pivot_position.x, g->pivot_position.y, g->pivot_position.z), model);
           const StepRecord& s = stats.steps().back();
@@ -236,6 +249,9 @@ int main(int argc, char** argv) {
     std::string extras = extra;
     // real_time_factor counts the start-up (from this monitor's start); this one from the first sample on.
     extras += ",\n  \"running_real_time_factor\": " + std::to_string(running_wall > 0 ? (outcome.sim_seconds - first_sim_time) / running_wall : 0);
+    extras += ",\n  \"ground_truth_lost\": " + std::to_string(truth_lost) + ",\n  \"late_steps\": [";
+    for (std::size_t i = 0; i < late_steps.size(); ++i) extras += (i ? ", " : "") + std::to_string(late_steps[i]);
+    extras += "]";
     extras += ",\n  \"hops_us\": {";
     for (int r = 0; r < HopTiming::kRows; ++r) {
       const StreamingQuantiles& q = hops.row(static_cast<HopTiming::Row>(r));
