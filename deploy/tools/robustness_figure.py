@@ -35,6 +35,7 @@ def push_figure(doc, out):
         ax.set_theta_zero_location("N")  # forward up
         ax.set_theta_direction(1)        # counter-clockwise: 90 deg = the robot's left
         ax.set_rlim(0, vmax * 1.1)
+        ax.set_rlabel_position(157.5)  # the impulse scale between 135 deg and back, off the curves' tips
         ax.set_thetagrids(range(0, 360, 45), ["fwd", "45", "left", "135", "back", "225", "right", "315"])
         ax.set_title(f"{label(c)}: largest recovered push [N s]", pad=14, fontsize=11)
     axes[-1].legend(loc="upper left", bbox_to_anchor=(1.05, 1.0), fontsize=9, title="step phase")
