@@ -177,11 +177,11 @@ pivot_gtest(sim_command_line_test "unit" 60)
 
 # pivot push / pause / resume on a lockstep walk through pivot_simctl (domain 156).
 add_test(NAME Live.PushPauseResumeOnALockstepWalk COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/live_commands_test.py ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(Live.PushPauseResumeOnALockstepWalk PROPERTIES LABELS "integration;dds" TIMEOUT 240)
+set_tests_properties(Live.PushPauseResumeOnALockstepWalk PROPERTIES LABELS "integration;dds;walking" TIMEOUT 240)
 
 # pivot gait --speed on a lockstep walk through pivot_gaitctl: on the new orbit within 15 steps (domain 157).
 add_test(NAME Live.SpeedChangeConvergesOntoTheNewOrbit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/speed_change_test.py ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(Live.SpeedChangeConvergesOntoTheNewOrbit PROPERTIES LABELS "integration;dds" TIMEOUT 240)
+set_tests_properties(Live.SpeedChangeConvergesOntoTheNewOrbit PROPERTIES LABELS "integration;dds;walking" TIMEOUT 240)
 
 # (Keep this last.) Tests check behaviour, not speed: no test pins cores or runs at SCHED_FIFO (a lockstep stack
 # at SCHED_FIFO would starve a test running beside it), except the real-time stack test, which
