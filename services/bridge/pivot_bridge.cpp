@@ -148,7 +148,7 @@ class Bridge {
         std::map<std::string, viz::ServiceView> services;
         for (const auto& [name, hb] : heartbeats) {
           const pivot_msg_ServiceStatus& m = hb.first;
-          services[name] = {state_name(m.state), m.loop_rate_hz, m.rejected, m.fallbacks, m.source_switches, m.last_error,
+          services[name] = {state_name(m.state), m.loop_rate_hz, m.rejected, m.inputs_lost, m.fallbacks, m.source_switches, m.last_error,
                             std::chrono::duration<double>(now - hb.second).count()};
         }
         const std::string view = viz::view_json(g, robot_.total_mass(), robot_.torque_limit, services);

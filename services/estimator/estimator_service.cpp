@@ -13,6 +13,7 @@
 #include "pivot/estimator/estimator_config.hpp"
 #include "pivot/log.hpp"
 #include "pivot/model/answer_cache.hpp"
+#include "pivot/model/sequence_gaps.hpp"
 
 using namespace pivot;
 
@@ -48,10 +49,13 @@ int main(int argc, char** argv) {
       ++counters.messages_out;
     };
     // Every SensorState taken: bounded work (one estimate each), never blocks.
+    SequenceGaps input_seq;  // SensorState samples never received
     auto on_sensors = [&] {
       while (auto m = sensors.take()) {
         const std::int64_t taken_ns = dds::wall_ns();
         ++counters.messages_in;
+        input_seq.add(m->seq);
+        counters.inputs_lost = input_seq.lost();
         const auto seen = answers.classify(m->seq);
         if (seen == AnswerCache<RobotStateSample>::Kind::Old) continue;  // out of order
         if (seen == AnswerCache<RobotStateSample>::Kind::Repeat) {   // re-published (lockstep): an answer was lost
@@ -98,7 +102,8 @@ int main(int argc, char** argv) {
     }
     const auto lock = inputs.lock();
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
-    log::info("stopped after ", counters.loops, " estimates (", answers.repeats(), " re-published samples answered again)");
+    log::info("stopped after ", counters.loops, " estimates (", answers.repeats(), " re-published samples answered again, ", input_seq.lost(),
+              " SensorState samples never received)");
     return 0;
   });
 }

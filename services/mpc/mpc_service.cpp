@@ -18,6 +18,7 @@
 #include "pivot/dds/status.hpp"
 #include "pivot/log.hpp"
 #include "pivot/model/answer_cache.hpp"
+#include "pivot/model/sequence_gaps.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/model/joint_map.hpp"
 
@@ -104,9 +105,12 @@ int main(int argc, char** argv) {
     // Everything taken, then the newest answerable sample answered: bounded work (one
     // controller update, the QP capped in iterations), never blocks. Runs on each arrival and
     // on the service loop's period (a reference timeout must fire without new data).
+    SequenceGaps input_seq;  // RobotState samples never received
     auto on_inputs = [&] {
       while (auto s = states.take()) {
         ++counters.messages_in;
+        input_seq.add(s->sensor_seq);
+        counters.inputs_lost = input_seq.lost();
         inputs_taken_ns = dds::wall_ns();  // answered at once if a repeat or invalid
         if (answers.classify(s->sensor_seq) == AnswerCache<JointCommandSample>::Kind::Repeat) {  // its command was lost
           answers.count_repeat();
@@ -171,7 +175,8 @@ int main(int argc, char** argv) {
     const auto lock = inputs.lock();
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
     log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
-              " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", answers.repeats(), " re-published samples answered again)");
+              " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", answers.repeats(), " re-published samples answered again, ",
+              input_seq.lost(), " RobotState samples never received)");
     return 0;
   });
 }

@@ -8,6 +8,7 @@
 #include "RobotState.h"
 #include "pivot/config/service_section.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
+#include "pivot/model/sequence_gaps.hpp"
 #include "pivot/controller/controller_config_loader.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/input_pump.hpp"
@@ -45,10 +46,13 @@ int main(int argc, char** argv) {
     dds::ServiceCounters counters;
     bool running = false;
     // Every RobotState taken: one plan each (about a microsecond), never blocks.
+    SequenceGaps input_seq;  // RobotState samples never received
     auto on_states = [&] {
       while (auto s = states.take()) {
         const std::int64_t taken_ns = dds::wall_ns();
         ++counters.messages_in;
+        input_seq.add(s->sensor_seq);
+        counters.inputs_lost = input_seq.lost();
         if (const auto why = dds::robot_state_problem(*s)) {
           ++counters.rejected;
           status.set_error("RobotState " + std::to_string(s->sensor_seq) + " rejected: " + *why);
@@ -102,7 +106,7 @@ int main(int argc, char** argv) {
     }
     const auto lock = inputs.lock();
     status.tick(pivot_msg_STATE_STOPPING, counters, true);
-    log::info("stopped after ", counters.loops, " references");
+    log::info("stopped after ", counters.loops, " references (", input_seq.lost(), " RobotState samples never received)");
     return 0;
   });
 }

@@ -28,6 +28,7 @@ void StatusPublisher::tick(pivot_msg_ServiceState state, const ServiceCounters& 
   s.messages_in = c.messages_in;
   s.messages_out = c.messages_out;
   s.rejected = c.rejected;
+  s.inputs_lost = c.inputs_lost;
   s.deadline_misses = c.deadline_misses;
   s.fallbacks = c.fallbacks;
   s.input_writers = c.input_writers;

@@ -19,6 +19,7 @@ std::string view_json(const GroundTruthSample& g, double total_mass, double torq
   json svc = json::array();
   for (const auto& [name, s] : services)
     svc.push_back({{"name", name}, {"state", s.state}, {"loop_rate_hz", finite(s.loop_rate_hz)}, {"rejected", s.rejected},
+                   {"inputs_lost", s.inputs_lost},
                    {"fallbacks", s.fallbacks}, {"source_switches", s.source_switches}, {"last_error", s.last_error},
                    {"age_s", finite(s.age_s)}});
   return json{{"seq", g.seq},

@@ -119,8 +119,8 @@ function drawView(v) {
   drawTorques(v.torque_limit);
   drawPhase();
   const rows = v.services.map((s) => `<tr><td>${s.name}</td><td class="${s.state}">${s.state}</td><td>${s.loop_rate_hz.toFixed(0)}</td>` +
-                                     `<td>${s.rejected}</td><td>${s.last_error.replace(/</g, "&lt;")}</td></tr>`);
-  $("services").innerHTML = "<tr><th>service</th><th>state</th><th>rate Hz</th><th>rejected</th><th>last error</th></tr>" + rows.join("");
+                                     `<td>${s.rejected}</td><td>${s.inputs_lost}</td><td>${s.last_error.replace(/</g, "&lt;")}</td></tr>`);
+  $("services").innerHTML = "<tr><th>service</th><th>state</th><th>rate Hz</th><th>rejected</th><th>lost</th><th>last error</th></tr>" + rows.join("");
 }
 
 // ---- Foxglove WebSocket protocol ----

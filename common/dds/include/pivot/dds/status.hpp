@@ -12,6 +12,7 @@ struct ServiceCounters {
   std::uint64_t messages_in = 0;
   std::uint64_t messages_out = 0;
   std::uint64_t rejected = 0;
+  std::uint64_t inputs_lost = 0;  // pivot::SequenceGaps of the stage's numbered input
   std::uint64_t deadline_misses = 0;
   std::uint64_t fallbacks = 0;
   std::uint64_t loops = 0;  // main loop iterations (for the rate)

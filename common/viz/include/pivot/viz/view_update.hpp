@@ -13,7 +13,7 @@ namespace pivot::viz {
 struct ServiceView {
   std::string state;  // READY, RUNNING, DEGRADED, STOPPING, ...
   double loop_rate_hz = 0;
-  unsigned long long rejected = 0, fallbacks = 0, source_switches = 0;
+  unsigned long long rejected = 0, inputs_lost = 0, fallbacks = 0, source_switches = 0;
   std::string last_error;
   double age_s = 0;  // since its last heartbeat
 };
