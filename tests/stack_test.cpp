@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <map>
 #include <sstream>
 
@@ -73,9 +74,20 @@ Eigen::Vector4d post_state(const CanonicalState& c) {
 
 }  // namespace
 
+// The controller stages as components of one process (pivot_chain), each with its own participant.
+struct ComposedControllers {
+  ComposedControllers(const std::string& domain, const std::string& tag)
+      : chain({PIVOT_BIN_DIR "/pivot_chain", "--domain", domain}, log_path(tag + "_chain.log"), identity("", "")) {
+    std::this_thread::sleep_for(500ms);
+  }
+  void stop() { EXPECT_EQ(chain.stop(), 0) << chain.log(); }
+  test::ChildProcess chain;
+};
+
 // The stack in lockstep on `domain` for kSteps steps, compared with the one-process wiring
-// from the same initial state; secured with the identities of `keystore` unless "".
-void lockstep_walk_like_one_process(int domain, const std::string& tag, const std::string& keystore) {
+// from the same initial state; secured with the identities of `keystore` unless ""; the
+// controller stages as separate processes, or `composed` in one.
+void lockstep_walk_like_one_process(int domain, const std::string& tag, const std::string& keystore, bool composed = false) {
   constexpr unsigned kSteps = 100;
   const std::string d = std::to_string(domain);
   if (!keystore.empty()) {  // this process reads GroundTruth as the monitor does
@@ -87,7 +99,11 @@ void lockstep_walk_like_one_process(int domain, const std::string& tag, const st
   ASSERT_EQ(p.identity(), keystore.empty() ? "" : "monitor");
   dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
   dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
-  ControllerServices controllers(d, tag, "", keystore);
+  std::optional<ControllerServices> separate;
+  std::optional<ComposedControllers> chain;
+  ASSERT_TRUE(!composed || keystore.empty()) << "pivot_chain runs unsecured";
+  if (composed) chain.emplace(d, tag);
+  else separate.emplace(d, tag, "", keystore);
   test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--initial", "walking"},
                            log_path(tag + "_plant.log"), identity(keystore, "plant"));
   std::vector<PostImpact> dist;
@@ -123,7 +139,8 @@ void lockstep_walk_like_one_process(int domain, const std::string& tag, const st
   EXPECT_GT(min_fn, 0);
   EXPECT_LT(max_ratio, 0.7);
   EXPECT_EQ(plant.stop(), 0);
-  controllers.stop();
+  if (chain) chain->stop();
+  else separate->stop();
   // The one-process wiring with the estimator, from the same initial state.
   const PlantConfig pc = load_plant_config(YamlReader::from_file(resolve_config("plant.yaml")).child("physics"));
   WalkingSimulation sim(robot(), pc, load_controller_config(resolve_config("controller.yaml")));
@@ -141,9 +158,9 @@ void lockstep_walk_like_one_process(int domain, const std::string& tag, const st
   // GroundTruth carries doubles exactly; the services compute what the one process computes.
   EXPECT_LT(worst, 1e-6);
   EXPECT_LT(worst_t, 1e-6);
-  std::printf("[ measured ] lockstep stack%s, %u steps: max|u| %.1f, min F_n %.1f N, max ratio %.3f; "
+  std::printf("[ measured ] lockstep stack%s%s, %u steps: max|u| %.1f, min F_n %.1f N, max ratio %.3f; "
               "vs one process: post-impact %.2e, impact times %.2e s\n",
-              keystore.empty() ? "" : " (DDS Security)", step, max_u, min_fn, max_ratio, worst, worst_t);
+              composed ? " (composed: pivot_chain)" : "", keystore.empty() ? "" : " (DDS Security)", step, max_u, min_fn, max_ratio, worst, worst_t);
 }
 
 TEST(Stack, LockstepWalksHundredStepsLikeTheOneProcessWiring) { lockstep_walk_like_one_process(140, "stack", ""); }
@@ -154,6 +171,19 @@ TEST(Stack, SecureLockstepWalksLikeTheOneProcessWiring) {
   const std::string keys = (std::filesystem::temp_directory_path() / "pivot_stack_keys").string();
   ASSERT_EQ(std::system(("/usr/bin/python3 " PIVOT_DEPLOY_DIR "/tools/pivot_keys.py init --force --dir " + keys + " >/dev/null").c_str()), 0);
   lockstep_walk_like_one_process(192, "stack_secure", keys);
+}
+
+// pivot_chain: estimator, planner and MPC as components of one process compute what the
+// separate processes and the one-process wiring compute.
+TEST(Stack, ComposedLockstepWalksLikeTheOneProcessWiring) { lockstep_walk_like_one_process(158, "stack_composed", "", true); }
+
+// ... but not under DDS Security: Cyclone checks topic creation against the first participant
+// of a process's domain, so the components' own grants would not hold; pivot_chain refuses.
+TEST(Stack, ComposedChainRefusesDdsSecurity) {
+  test::ChildProcess chain({PIVOT_BIN_DIR "/pivot_chain", "--domain", "159"}, log_path("stack_composed_secure_chain.log"),
+                           {{"PIVOT_KEYS", "/nonexistent"}, {"PIVOT_IDENTITY", "estimator"}});
+  EXPECT_EQ(chain.wait(10s), 3) << chain.log();
+  EXPECT_NE(chain.log().find("not available in a composed process"), std::string::npos) << chain.log();
 }
 
 

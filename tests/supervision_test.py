@@ -77,6 +77,42 @@ class SupervisionTest(unittest.TestCase):
         self.assertEqual(d.delay_s, 0.5)  # 40 s: nothing else in the window
 
 
+class ComposedProcessTest(unittest.TestCase):
+    """pivot_chain: one process, one heartbeat per component."""
+    def setUp(self):
+        self.s = Supervision(Policy(liveness_timeout_s=2), ["chain", "plant"],
+                             components={"chain": ["estimator", "planner", "mpc"]})
+        self.s.started("chain", 200, 0.0)
+
+    def test_ready_when_every_component_is_ready(self):
+        self.assertFalse(self.s.heartbeat("estimator", 200, "ready", 0.1))
+        self.assertFalse(self.s.heartbeat("planner", 200, "ready", 0.2))
+        self.assertFalse(self.s.heartbeat("mpc", 200, "starting", 0.3))
+        self.assertFalse(self.s.is_ready("chain"))
+        self.assertFalse(self.s.heartbeat("mpc", 199, "ready", 0.3))  # a previous incarnation
+        self.assertTrue(self.s.heartbeat("mpc", 200, "ready", 0.4))
+        self.assertTrue(self.s.is_ready("chain"))
+
+    def test_hung_when_any_component_falls_silent(self):
+        for t in (0.5, 1.0, 1.5):
+            for c in ("estimator", "planner", "mpc"):
+                self.s.heartbeat(c, 200, "running", t)
+        for t in (2.0, 2.5, 3.0, 3.5, 4.0):  # the planner stopped beating at 1.5
+            self.s.heartbeat("estimator", 200, "running", t)
+            self.s.heartbeat("mpc", 200, "running", t)
+        self.assertEqual(self.s.hung(3.4), [])
+        self.assertEqual(self.s.hung(3.6), ["chain"])
+
+    def test_a_restart_waits_for_every_component_again(self):
+        for c in ("estimator", "planner", "mpc"):
+            self.s.heartbeat(c, 200, "running", 0.5)
+        self.assertTrue(self.s.is_ready("chain"))
+        self.s.exited("chain", 1, 1.0)
+        self.s.started("chain", 201, 1.5)
+        self.assertFalse(self.s.heartbeat("estimator", 201, "running", 1.6))
+        self.assertFalse(self.s.is_ready("chain"))
+
+
 class LaunchTest(unittest.TestCase):
     """pivot up's launch file: model-error options reach the plant's command line only."""
 
@@ -104,6 +140,16 @@ class LaunchTest(unittest.TestCase):
         cmds = {s["name"]: s["cmd"] for s in services}
         self.assertEqual(cmds["plant"][1:], ["--clock", "lockstep", "--robot-scale", "torso_mass=1.1"])
         self.assertEqual(cmds["mpc"][1:], ["--config", "mpc.yaml"])
+
+    def test_compose_replaces_the_components_by_the_composed_process(self):
+        import pivot_up
+        stack = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "deploy", "launch", "stack.yaml")
+        separate = [s["name"] for s in pivot_up.load_launch(stack, "lockstep", "ode", True)["services"]]
+        composed = pivot_up.load_launch(stack, "lockstep", "ode", True, compose=True)["services"]
+        self.assertEqual(separate, ["estimator", "planner", "mpc", "mpc-standby", "plant"])
+        self.assertEqual([s["name"] for s in composed], ["chain", "mpc-standby", "plant"])
+        self.assertEqual(composed[0]["components"], ["estimator", "planner", "mpc"])
+        self.assertTrue(composed[0]["cmd"][0].endswith("/pivot_chain"))
 
 
 if __name__ == "__main__":

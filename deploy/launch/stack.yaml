@@ -3,7 +3,9 @@
 # waits for that text in its log (for a program that publishes no ServiceStatus).
 # ${clock} is replaced by `pivot up --clock`, ${engine} by `pivot up --plant ode|model`;
 # services with `role: plant` are left out by `pivot up --plant none` (an external plant,
-# e.g. a hardware driver, is expected then); `role: standby` ones run only with --standby.
+# e.g. a hardware driver, is expected then); `role: standby` ones run only with --standby;
+# a `role: composed` one runs only with --compose, in place of the services it lists as its
+# `components` (one heartbeat each: ready when all are, hung when any falls silent).
 restart:
   policy: on-failure        # always | on-failure | never; a hung service (below) counts as failed
   max_restarts: 5           # per service within window_s, then the supervisor gives up and stops the stack
@@ -21,6 +23,12 @@ services:
     ready: status
   - name: mpc
     command: [pivot_mpc, --config, mpc.yaml]
+    ready: status
+  # pivot up --compose: the three above as components of one process (docs/performance.md)
+  - name: chain
+    role: composed
+    components: [estimator, planner, mpc]
+    command: [pivot_chain]
     ready: status
   # Hot standby (pivot up --standby): a second MPC on the same inputs; JointCommand is
   # EXCLUSIVE, it writes with a lower ownership strength and takes over when the primary dies.

@@ -9,7 +9,8 @@
      time), and the latency histogram (DIR/latency_histogram.png);
   4. the lockstep real-time factor (the stack as fast as it can go);
   5. with --levers: each latency lever on its own (delivery, reference pairing, placement,
-     shared memory), one real-time and one lockstep run each, in one table.
+     shared memory, composition), one real-time and one lockstep run each, in one table.
+With --compose, sections 3 and 4 run the controller stages in one process (pivot up --compose).
 Timing is informative, never pass/fail: this machine is shared and noisy."""
 import argparse
 import json
@@ -130,9 +131,11 @@ LEVERS = [
     ("placement", "+ cores, SCHED_FIFO, mlockall", dict(BEFORE, PIVOT_PLACEMENT=""), []),
     ("idle_poll", "+ cores kept out of idle halt", dict(BEFORE, PIVOT_IDLE_POLL="0,1"), []),
     ("shm", "+ shared memory (iceoryx)", BEFORE, ["--shm"]),
+    ("compose", "+ one process (pivot_chain)", BEFORE, ["--compose"]),
     ("default", "shipped default (deploy/config)", {}, []),
     ("default_idle_poll", "default + cores kept out of idle halt", {"PIVOT_IDLE_POLL": "0,1"}, []),
     ("default_shm", "default + shared memory", {}, ["--shm"]),
+    ("default_compose", "default + one process (pivot_chain)", {}, ["--compose"]),
 ]
 
 
@@ -144,6 +147,8 @@ def main():
     ap.add_argument("--domain", type=int, default=int(os.environ.get("PIVOT_DOMAIN", "0")))
     ap.add_argument("--bridge", action="store_true",
                     help="also run the real-time stack with pivot_bridge idle and with a Foxglove client (its cost)")
+    ap.add_argument("--compose", action="store_true",
+                    help="sections 3 and 4 with estimator, planner and MPC in one process (pivot up --compose)")
     ap.add_argument("--levers", action="store_true",
                     help="also measure each latency lever on its own (about 4 minutes more; docs/performance.md)")
     ap.add_argument("--secure", action="store_true",
@@ -194,29 +199,33 @@ def main():
     bench["ddsperf_waitset_round_trip_us"] = ddsperf(env, a.domain, "waitset")
 
     minutes = a.seconds / 60
+    stack_args = ["--compose"] if a.compose else []  # sections 3 and 4: the controller stages in one process
+    bench["composed"] = a.compose
     rt_monitor = ["--fifo", "60"]  # the observer's arrival stamps are not delayed by a SCHED_FIFO stack
     print(f"pivot bench: 3/5 the stack in real time ({a.seconds} s): sensor->command latency, per hop", flush=True)
     rt_dir = os.path.join(a.out, "realtime")
-    bench["end_to_end_latency_us"] = latency_figures(run_stack(rt_dir, a.domain, "realtime", a.seconds, env,
+    bench["end_to_end_latency_us"] = latency_figures(run_stack(rt_dir, a.domain, "realtime", a.seconds, env, up_args=stack_args,
                                                                monitor_args=rt_monitor), minutes)
     # the reference right after the stack run (the goal: p99 <= 3x this)
     bench["ddsperf_listener_after_us"] = ddsperf(env, a.domain, "listener")
     if keys:
         print(f"pivot bench: 3/5 ... and again under DDS Security ({a.seconds} s)", flush=True)
         bench["secure_end_to_end_latency_us"] = latency_figures(
-            run_stack(os.path.join(a.out, "realtime_secure"), a.domain, "realtime", a.seconds, env, keys, monitor_args=rt_monitor),
+            run_stack(os.path.join(a.out, "realtime_secure"), a.domain, "realtime", a.seconds, env, keys, up_args=stack_args,
+                      monitor_args=rt_monitor),
             minutes)
 
     if a.bridge:
         for mode in ("idle", "client"):
             print(f"pivot bench: 3/5 ... and with pivot_bridge ({mode}) ({a.seconds} s)", flush=True)
-            r = run_stack(os.path.join(a.out, f"realtime_bridge_{mode}"), a.domain, "realtime", a.seconds, env, bridge=mode,
+            r = run_stack(os.path.join(a.out, f"realtime_bridge_{mode}"), a.domain, "realtime", a.seconds, env, bridge=mode, up_args=stack_args,
                           monitor_args=rt_monitor)
             bench[f"bridge_{mode}_end_to_end_latency_us"] = dict(latency_figures(r, minutes), bridge_cpu_fraction=r["bridge_cpu_fraction"])
 
     print(f"pivot bench: 4/5 the stack in lockstep ({a.seconds} s simulated, as fast as it goes)", flush=True)
-    ls = run_stack(os.path.join(a.out, "lockstep"), a.domain, "lockstep", a.seconds, env)
-    ls_light = run_stack(os.path.join(a.out, "lockstep_light"), a.domain, "lockstep", a.seconds, env, monitor_args=["--light"])
+    ls = run_stack(os.path.join(a.out, "lockstep"), a.domain, "lockstep", a.seconds, env, up_args=stack_args)
+    ls_light = run_stack(os.path.join(a.out, "lockstep_light"), a.domain, "lockstep", a.seconds, env, up_args=stack_args,
+                         monitor_args=["--light"])
     bench["lockstep"] = {"real_time_factor": ls_light["running_real_time_factor"],
                          "real_time_factor_watched": ls["running_real_time_factor"],
                          "real_time_factor_with_startup": ls_light["real_time_factor"], "steps": ls_light["steps"],

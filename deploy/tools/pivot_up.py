@@ -29,7 +29,7 @@ class LaunchError(Exception):
     pass
 
 
-def load_launch(path, clock, plant, standby=False, plant_args=()):
+def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False):
     try:
         with open(path) as f:
             doc = yaml.safe_load(f)
@@ -50,13 +50,19 @@ def load_launch(path, clock, plant, standby=False, plant_args=()):
     for i, s in enumerate(doc["services"]):
         if not isinstance(s, dict) or "name" not in s or "command" not in s:
             raise LaunchError(f"{path}: services[{i}] needs 'name' and 'command'")
-        bad = set(s) - {"name", "command", "ready", "role"}
+        bad = set(s) - {"name", "command", "ready", "role", "components"}
         if bad:
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): unknown keys {sorted(bad)}")
         if not isinstance(s["command"], list) or not s["command"]:
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): 'command' must be a non-empty list")
-        if s.get("role") not in (None, "plant", "standby"):
-            raise LaunchError(f"{path}: services[{i}] ({s['name']}): role must be plant or standby, got {s.get('role')!r}")
+        if s.get("role") not in (None, "plant", "standby", "composed"):
+            raise LaunchError(f"{path}: services[{i}] ({s['name']}): role must be plant, standby or composed, got {s.get('role')!r}")
+        if (s.get("role") == "composed") != ("components" in s):
+            raise LaunchError(f"{path}: services[{i}] ({s['name']}): a composed service lists its components, and only it")
+        if s.get("role") == "composed" and not compose:
+            continue
+        if compose and any(s["name"] in (c.get("components") or []) for c in doc["services"] if isinstance(c, dict)):
+            continue  # run as a component of the composed process
         if plant == "none" and s.get("role") == "plant":
             continue
         if s.get("role") == "standby" and not standby:
@@ -69,7 +75,8 @@ def load_launch(path, clock, plant, standby=False, plant_args=()):
         cmd[0] = exe
         if s.get("role") == "plant":
             cmd += list(plant_args)  # model error: --robot FILE / --robot-scale LIST to the plant only
-        services.append({"name": s["name"], "cmd": cmd, "ready": s.get("ready", "status"), "role": s.get("role")})
+        services.append({"name": s["name"], "cmd": cmd, "ready": s.get("ready", "status"), "role": s.get("role"),
+                         "components": [str(c) for c in s.get("components") or []]})
     bad = set(restart) - {"policy", "max_restarts", "window_s", "backoff_s", "backoff_max_s"}
     if bad:
         raise LaunchError(f"{path}: restart: unknown keys {sorted(bad)}")
@@ -213,6 +220,9 @@ def main():
     ap.add_argument("--shm", action="store_true",
                     help="Cyclone's shared memory (iceoryx) for the fixed-size topics: deploy/dds/loopback_shm.xml, "
                          "iox-roudi started if none runs; not with --secure (docs/performance.md)")
+    ap.add_argument("--compose", action="store_true",
+                    help="estimator, planner and MPC as components of one process (pivot_chain), each with its own "
+                         "participant and ServiceStatus; not with --secure (docs/performance.md)")
     ap.add_argument("--plant-robot", default=None, metavar="FILE",
                     help="model error: the plant simulates this robot file, the controller keeps robot.yaml")
     ap.add_argument("--plant-scale", action="append", default=[], metavar="LIST",
@@ -222,7 +232,7 @@ def main():
     try:
         plant_args = (["--robot", os.path.abspath(a.plant_robot)] if a.plant_robot else []) + \
             (["--robot-scale", ",".join(a.plant_scale)] if a.plant_scale else [])
-        launch = load_launch(a.launch, a.clock, a.plant, a.standby, plant_args)
+        launch = load_launch(a.launch, a.clock, a.plant, a.standby, plant_args, a.compose)
     except LaunchError as e:
         print(f"pivot up: {e}", file=sys.stderr)
         return 3
@@ -252,6 +262,11 @@ def main():
         # machine (monitor, recorder, the shell); cores and priorities are for real time.
         env["PIVOT_PLACEMENT"] = "off"
     secure = secure_mode(a, env["CYCLONEDDS_URI"])
+    if secure and a.compose:
+        print("pivot up: --compose with DDS Security: Cyclone checks a topic's creation against the first participant of "
+              "a process, so the components' own grants would not be enforced; run the stages as separate processes "
+              "(docs/performance.md)", file=sys.stderr)
+        return 2
     names = [s["name"] for s in launch["services"]]
     if secure:
         keys = os.path.abspath(a.keys)
@@ -264,7 +279,8 @@ def main():
     identity_env = lambda name: {**env, "PIVOT_IDENTITY": name} if secure else env
     services = [Service(s, log_dir, identity_env(s["name"])) for s in launch["services"]]
     policy = launch["policy"]
-    sup = Supervision(policy, [s.spec["name"] for s in services])
+    sup = Supervision(policy, [s.spec["name"] for s in services],
+                      components={s["name"]: s["components"] for s in launch["services"] if s["components"]})
     watch = StatusWatch(identity_env("supervisor"), log_dir)
     stopping = []
 

@@ -13,6 +13,9 @@ Behaviour:
   * budget: at most max_restarts restarts of one service within any window_s seconds; the
     next failure gives up (the supervisor stops the stack). Restarts older than the window no
     longer count, so a service that fails rarely is restarted forever.
+  * a composed process (pivot_chain: estimator, planner and MPC in one process) publishes
+    one heartbeat per component, under the component's name: it is ready when every
+    component has sent a ready heartbeat, and hung when any one of them falls silent.
 """
 from collections import deque
 from dataclasses import dataclass, field
@@ -45,27 +48,44 @@ class ServiceHealth:
     started: float = 0.0
     ready: bool = False
     last_heartbeat: float = None
+    components: tuple = ()  # heartbeat names of a composed process; () : its own name
+    beats: dict = field(default_factory=dict)        # component -> last heartbeat (ready ones only)
     restarts: deque = field(default_factory=deque)  # times of the restarts decided
     total_restarts: int = 0
     hangs: int = 0
 
 
 class Supervision:
-    def __init__(self, policy, names):
+    def __init__(self, policy, names, components=None):
+        """components: {process name: [heartbeat names]} for composed processes."""
         self.policy = policy
-        self.services = {n: ServiceHealth() for n in names}
+        self.services = {n: ServiceHealth(components=tuple((components or {}).get(n, ()))) for n in names}
+        self.owner = {c: n for n, s in self.services.items() for c in s.components}
 
     def started(self, name, pid, now):
         s = self.services[name]
         s.pid, s.started, s.ready, s.last_heartbeat = pid, now, False, None
+        s.beats = {}
 
     def heartbeat(self, name, pid, state, now):
         """A ServiceStatus sample; True if it made the service ready."""
+        component = name if name in self.owner else None
+        name = self.owner.get(name, name)
         s = self.services.get(name)
         if s is None or pid != s.pid:
             return False  # another process of that name (a previous incarnation, a foreign one)
-        s.last_heartbeat = now
-        if not s.ready and state not in NOT_READY_STATES:
+        if component is None:
+            s.last_heartbeat = now
+            if not s.ready and state not in NOT_READY_STATES:
+                s.ready = True
+                return True
+            return False
+        if component in s.beats or state not in NOT_READY_STATES:
+            s.beats[component] = now
+        if len(s.beats) < len(s.components):
+            return False
+        s.last_heartbeat = min(s.beats.values())  # the most silent component
+        if not s.ready:
             s.ready = True
             return True
         return False

@@ -1,4 +1,6 @@
 // The estimator service: SensorState -> RobotState (the paper's state from sensors only).
+#include "estimator_component.hpp"
+
 #include <chrono>
 
 #include "RobotState.h"
@@ -17,93 +19,98 @@
 
 using namespace pivot;
 
+namespace pivot::services {
 
-int main(int argc, char** argv) {
-  const dds::ServiceSpec spec{"estimator", "estimator.yaml", "SensorState -> RobotState: the paper's state from sensors only.", {}};
-  return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
-    const YamlReader cfg = YamlReader::from_file(args.config);
-    cfg.only_keys({"service", "robot", "estimator", "fault_injection"});
-    const EstimatorConfig ec = cfg.has("estimator") ? load_estimator_config(cfg.child("estimator")) : EstimatorConfig{};
-    const ServiceSection service = load_service_section(cfg, "estimator");
-    const int domain = dds::domain_from_env(args.domain.value_or(service.domain));
-    const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
-    dds::place_service(service.placement);
-    dds::Participant p(domain);
-    dds::Topic t_sensor(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
-    dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
-    dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(16));
-    dds::Writer<pivot_msg_RobotState> writer(p, t_state, dds::qos::stream());
-    // Off unless the config asks for it: tests delay a fraction of the RobotState samples.
-    const dds::DelayInjection delay = cfg.has("fault_injection") ? dds::load_delay_injection(cfg.child("fault_injection")) : dds::DelayInjection{};
-    dds::DelayLine<pivot_msg_RobotState> states(writer, delay);
-    if (delay.active())
-      log::warn("fault injection: ", delay.fraction * 100, " % of the RobotState samples delayed by ", delay.delay_s * 1e3, " ms");
-    dds::StatusPublisher status(p, "estimator", service.status_period_s);
-    dds::ServiceCounters counters;
-    std::optional<StateEstimator> est;
-    AnswerCache<RobotStateSample> answers;  // a lockstep re-publication gets the same answer again
-    auto write = [&](const RobotStateSample& r, std::int64_t taken_ns) {
-      pivot_msg_RobotState msg = dds::to_msg(r);
-      msg.input_taken_ns = taken_ns;
-      states.write(msg);
-      ++counters.messages_out;
-    };
-    // Every SensorState taken: bounded work (one estimate each), never blocks.
-    SequenceGaps input_seq;  // SensorState samples never received
-    auto on_sensors = [&] {
-      while (auto m = sensors.take()) {
-        const std::int64_t taken_ns = dds::wall_ns();
-        ++counters.messages_in;
-        input_seq.add(m->seq);
-        counters.inputs_lost = input_seq.lost();
-        const auto seen = answers.classify(m->seq);
-        if (seen == AnswerCache<RobotStateSample>::Kind::Old) continue;  // out of order
-        if (seen == AnswerCache<RobotStateSample>::Kind::Repeat) {   // re-published (lockstep): an answer was lost
-          answers.count_repeat();
-          write(answers.last(), taken_ns);
+const dds::ServiceSpec& estimator_spec() {
+  static const dds::ServiceSpec spec{"estimator", "estimator.yaml", "SensorState -> RobotState: the paper's state from sensors only.", {}};
+  return spec;
+}
+
+int run_estimator(const dds::ServiceArgs& args) {
+  const YamlReader cfg = YamlReader::from_file(args.config);
+  cfg.only_keys({"service", "robot", "estimator", "fault_injection"});
+  const EstimatorConfig ec = cfg.has("estimator") ? load_estimator_config(cfg.child("estimator")) : EstimatorConfig{};
+  const ServiceSection service = load_service_section(cfg, "estimator");
+  const int domain = dds::domain_from_env(args.domain.value_or(service.domain));
+  const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
+  dds::place_service(service.placement);
+  dds::Participant p(domain);
+  dds::Topic t_sensor(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
+  dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+  dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(16));
+  dds::Writer<pivot_msg_RobotState> writer(p, t_state, dds::qos::stream());
+  // Off unless the config asks for it: tests delay a fraction of the RobotState samples.
+  const dds::DelayInjection delay = cfg.has("fault_injection") ? dds::load_delay_injection(cfg.child("fault_injection")) : dds::DelayInjection{};
+  dds::DelayLine<pivot_msg_RobotState> states(writer, delay);
+  if (delay.active())
+    log::warn("fault injection: ", delay.fraction * 100, " % of the RobotState samples delayed by ", delay.delay_s * 1e3, " ms");
+  dds::StatusPublisher status(p, "estimator", service.status_period_s);
+  dds::ServiceCounters counters;
+  std::optional<StateEstimator> est;
+  AnswerCache<RobotStateSample> answers;  // a lockstep re-publication gets the same answer again
+  auto write = [&](const RobotStateSample& r, std::int64_t taken_ns) {
+    pivot_msg_RobotState msg = dds::to_msg(r);
+    msg.input_taken_ns = taken_ns;
+    states.write(msg);
+    ++counters.messages_out;
+  };
+  // Every SensorState taken: bounded work (one estimate each), never blocks.
+  SequenceGaps input_seq;  // SensorState samples never received
+  auto on_sensors = [&] {
+    while (auto m = sensors.take()) {
+      const std::int64_t taken_ns = dds::wall_ns();
+      ++counters.messages_in;
+      input_seq.add(m->seq);
+      counters.inputs_lost = input_seq.lost();
+      const auto seen = answers.classify(m->seq);
+      if (seen == AnswerCache<RobotStateSample>::Kind::Old) continue;  // out of order
+      if (seen == AnswerCache<RobotStateSample>::Kind::Repeat) {   // re-published (lockstep): an answer was lost
+        answers.count_repeat();
+        write(answers.last(), taken_ns);
+        continue;
+      }
+      const SensorSample s = dds::from_msg(*m);
+      if (!est) {  // the initial stance from the contacts
+        if (s.foot_contact[0] == s.foot_contact[1]) {
+          ++counters.rejected;
+          status.set_error("cannot tell the stance leg: both or no foot in contact");
           continue;
         }
-        const SensorSample s = dds::from_msg(*m);
-        if (!est) {  // the initial stance from the contacts
-          if (s.foot_contact[0] == s.foot_contact[1]) {
-            ++counters.rejected;
-            status.set_error("cannot tell the stance leg: both or no foot in contact");
-            continue;
-          }
-          est.emplace(model, ec, s.foot_contact[0] ? Leg::Right : Leg::Left);
-          log::info("initial stance: ", leg_name(s.foot_contact[0] ? Leg::Right : Leg::Left));
-        }
-        const Estimate e = est->update(s);
-        if (!e.valid) {
-          ++counters.rejected;
-          status.set_error("SensorState " + std::to_string(m->seq) + " rejected: " + e.reason);
-          log::warn("SensorState ", m->seq, " rejected: ", e.reason);
-        }
-        if (e.stance_switched) log::info("step ", e.step_index, ": stance ", leg_name(e.stance));
-        answers.remember(m->seq, robot_state(e, m->seq, m->stamp_ns));
-        write(answers.last(), taken_ns);
-        ++counters.loops;
+        est.emplace(model, ec, s.foot_contact[0] ? Leg::Right : Leg::Left);
+        log::info("initial stance: ", leg_name(s.foot_contact[0] ? Leg::Right : Leg::Left));
       }
-    };
-    dds::InputPump inputs(p, service.delivery, on_sensors);
-    inputs.attach(sensors);
-    log::info("running on domain ", domain, ": SensorState -> RobotState (", input_delivery_name(service.delivery), " delivery)");
-    const auto start = std::chrono::steady_clock::now();
-    while (!dds::stop_requested()) {
-      if (args.max_seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
-      bool held = false;
-      {
-        const auto lock = inputs.lock();
-        status.tick(est ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY, counters);
-        states.flush();
-        held = states.pending();
+      const Estimate e = est->update(s);
+      if (!e.valid) {
+        ++counters.rejected;
+        status.set_error("SensorState " + std::to_string(m->seq) + " rejected: " + e.reason);
+        log::warn("SensorState ", m->seq, " rejected: ", e.reason);
       }
-      inputs.pump(held ? std::chrono::milliseconds(1) : std::chrono::milliseconds(50));
+      if (e.stance_switched) log::info("step ", e.step_index, ": stance ", leg_name(e.stance));
+      answers.remember(m->seq, robot_state(e, m->seq, m->stamp_ns));
+      write(answers.last(), taken_ns);
+      ++counters.loops;
     }
-    const auto lock = inputs.lock();
-    status.tick(pivot_msg_STATE_STOPPING, counters, true);
-    log::info("stopped after ", counters.loops, " estimates (", answers.repeats(), " re-published samples answered again, ", input_seq.lost(),
-              " SensorState samples never received)");
-    return 0;
-  });
+  };
+  dds::InputPump inputs(p, service.delivery, on_sensors);
+  inputs.attach(sensors);
+  log::info("running on domain ", domain, ": SensorState -> RobotState (", input_delivery_name(service.delivery), " delivery)");
+  const auto start = std::chrono::steady_clock::now();
+  while (!dds::stop_requested()) {
+    if (args.max_seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
+    bool held = false;
+    {
+      const auto lock = inputs.lock();
+      status.tick(est ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY, counters);
+      states.flush();
+      held = states.pending();
+    }
+    inputs.pump(held ? std::chrono::milliseconds(1) : std::chrono::milliseconds(50));
+  }
+  const auto lock = inputs.lock();
+  status.tick(pivot_msg_STATE_STOPPING, counters, true);
+  log::info("stopped after ", counters.loops, " estimates (", answers.repeats(), " re-published samples answered again, ", input_seq.lost(),
+            " SensorState samples never received)");
+  return 0;
 }
+
+}  // namespace pivot::services

@@ -1,6 +1,8 @@
 // The MPC service: RobotState + GaitReference -> JointCommand (+ MpcDiagnostics): outputs [PA eq. 19]
 // with the planner's published (frozen) coefficients, the QP [PA eq. 32] [PA eq. 33], feedback
 // linearization [PA eq. 31]. A missing, stale or bad input gives a damping command, never garbage.
+#include "mpc_component.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,158 +27,163 @@
 using namespace pivot;
 using Clock = std::chrono::steady_clock;
 
+namespace pivot::services {
 
-int main(int argc, char** argv) {
-  const dds::ServiceSpec spec{"mpc", "mpc.yaml", "RobotState + GaitReference -> JointCommand (+ MpcDiagnostics).", {}};
-  return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
-    const MpcServiceConfig cfg = load_mpc_service_config(args.config);
-    const int domain = dds::domain_from_env(args.domain.value_or(cfg.service.domain));
-    const std::string& name = cfg.service.name;
-    const double reference_timeout = cfg.reference_timeout_s, damping_gain = cfg.damping_gain, lease = cfg.liveliness_lease_s;
-    std::int32_t strength = cfg.ownership_strength;
-    const BipedModel model(load_robot_parameters(cfg.robot));
-    const ControllerConfig& cc = cfg.controller;
-    if (cc.async_qp) log::info("asynchronous QP: closed form at once, Ipopt in a worker thread when a bound binds");
-    if (cc.exact_lie_derivatives) log::warn("controller.yaml asks for exact Lie derivatives; the service uses the planner's published (frozen) coefficients");
-    MpcStage mpc(model, cc);
-    dds::place_service(cfg.service.placement);
-    dds::Participant p(domain);
-    dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
-    dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
-    dds::Topic t_cmd(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
-    dds::Topic t_diag(p, &pivot_msg_MpcDiagnostics_desc, "MpcDiagnostics", dds::qos::stream());
-    dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(16));
-    dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(16));
-    // Hot standby (the plant picks the strongest live writer, docs/architecture.md): an MPC that finds a live
-    // JointCommand writer takes a strength below all of them, so a restarted primary comes
-    // back as the standby instead of grabbing the robot from the instance now driving it.
-    if (cfg.standby_below_live_writer) {
-      const auto others = dds::writer_strengths(p, "JointCommand", std::chrono::milliseconds(400));
-      if (!others.empty()) {
-        const std::int32_t lowest = *std::min_element(others.begin(), others.end());
-        if (lowest <= strength) {
-          strength = lowest - 1;
-          log::info("found ", others.size(), " JointCommand writer(s), weakest strength ", lowest, ": standby with strength ", strength);
-        }
-      }
-    }
-    dds::Writer<pivot_msg_JointCommand> commands(p, t_cmd, dds::qos::command_stream_writer(strength, lease));
-    dds::Writer<pivot_msg_MpcDiagnostics> diags(p, t_diag, dds::qos::stream());
-    dds::StatusPublisher status(p, name, cfg.service.status_period_s);
-    dds::ServiceCounters counters;
-    // Pairs each RobotState with the GaitReference of the same sensor sample (the decision
-    // and its cases: pivot/controller/state_reference_join.hpp).
-    StateReferenceJoin<RobotStateSample, pivot_msg_GaitReference> join(reference_timeout, cfg.reference_pairing);
-    const auto seconds_now = [start = Clock::now()] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-    std::uint64_t command_seq = 0;
-    AnswerCache<JointCommandSample> answers;  // a lockstep re-publication gets the same command again
-    bool degraded = false;
-    std::int64_t inputs_taken_ns = 0;  // when the inputs of the sample being answered were complete
-
-    auto write_command = [&](const JointCommandSample& cmd) {
-      pivot_msg_JointCommand msg = dds::to_msg(cmd);
-      msg.input_taken_ns = inputs_taken_ns;
-      commands.write(msg);
-      ++counters.messages_out;
-    };
-    auto send = [&](std::uint64_t sensor_seq, Leg stance, const ControlStep* c, const std::string& why) {
-      JointCommandSample cmd;
-      cmd.seq = command_seq++;
-      cmd.sensor_seq = sensor_seq;
-      cmd.stamp_ns = dds::wall_ns();
-      cmd.sender = name;
-      if (c) {
-        cmd.mode = CommandMode::Torque;
-        cmd.torque = physical_from_actuated(c->u, stance);
-        if (degraded) log::info("inputs valid again: torque control");
-        degraded = false;
-      } else {
-        cmd.mode = CommandMode::Damping;
-        cmd.damping_gain = damping_gain;
-        ++counters.fallbacks;
-        if (!degraded) log::warn("safe damping command: ", why);
-        status.set_error(why);
-        degraded = true;
-      }
-      answers.remember(sensor_seq, cmd);
-      write_command(cmd);
-    };
-
-    // Everything taken, then the newest answerable sample answered: bounded work (one
-    // controller update, the QP capped in iterations), never blocks. Runs on each arrival and
-    // on the service loop's period (a reference timeout must fire without new data).
-    SequenceGaps input_seq;  // RobotState samples never received
-    auto on_inputs = [&] {
-      while (auto s = states.take()) {
-        ++counters.messages_in;
-        input_seq.add(s->sensor_seq);
-        counters.inputs_lost = input_seq.lost();
-        inputs_taken_ns = dds::wall_ns();  // answered at once if a repeat or invalid
-        if (answers.classify(s->sensor_seq) == AnswerCache<JointCommandSample>::Kind::Repeat) {  // its command was lost
-          answers.count_repeat();
-          write_command(answers.last());
-          continue;
-        }
-        if (const auto why = dds::robot_state_problem(*s)) {  // no reference will come for it (the planner rejects it too): damping now
-          ++counters.rejected;
-          send(s->sensor_seq, dds::leg_from_msg(s->stance), nullptr, "RobotState " + std::to_string(s->sensor_seq) + ": " + *why);
-          join.mark_answered(s->sensor_seq);
-          continue;
-        }
-        if (!join.add_state(s->sensor_seq, dds::from_msg(*s), seconds_now(), s->step_index)) {
-          ++counters.rejected;
-          status.set_error("stale RobotState " + std::to_string(s->sensor_seq) + " (a newer sample was answered)");
-        }
-      }
-      while (auto r = refs.take()) {
-        ++counters.messages_in;
-        join.add_reference(r->sensor_seq, *r, r->step_index);
-      }
-      inputs_taken_ns = dds::wall_ns();  // the inputs of what next() answers are complete now
-      const std::uint64_t superseded_before = join.counters().superseded;
-      const auto pair = join.next(seconds_now());
-      counters.rejected += join.counters().superseded - superseded_before;
-      if (!pair) return;
-      const RobotStateSample& s = pair->state;
-      if (!pair->reference) {
-        send(s.sensor_seq, s.stance, nullptr, "no GaitReference for sensor sample " + std::to_string(pair->reference_seq) + " within the timeout");
-        return;
-      }
-      const auto problem = dds::gait_reference_problem(*pair->reference);
-      GaitReferenceSample ref = dds::from_msg(*pair->reference, cc.gait);
-      if (problem || ref.step_index != s.step_index || ref.stance != s.stance) {
-        ++counters.rejected;
-        send(s.sensor_seq, s.stance, nullptr, "GaitReference " + std::to_string(pair->reference_seq) + (problem ? ": " + *problem : " is for another step/stance"));
-        return;
-      }
-      // step_start: the plan of this sample from its step's start, as the planner computes it
-      if (cfg.reference_pairing == ReferencePairing::StepStart) ref.plan = plan_of_sample(model, ref.params, ref.start, s.q, s.qd);
-      const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{});
-      send(s.sensor_seq, s.stance, &c, "");
-      if (c.solved) {
-        diags.write(dds::to_msg(c.mpc, s.sensor_seq, dds::wall_ns()));
-      }
-      ++counters.loops;
-    };
-    dds::InputPump inputs(p, cfg.service.delivery, on_inputs);
-    inputs.attach(states);
-    inputs.attach(refs);
-    log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand (ownership strength ", strength,
-              ", liveliness lease ", lease * 1e3, " ms, ", input_delivery_name(cfg.service.delivery), " delivery, reference pairing ",
-              reference_pairing_name(cfg.reference_pairing), ")");
-    const auto start = Clock::now();
-    while (!dds::stop_requested()) {
-      if (args.max_seconds > 0 && Clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
-      inputs.pump(std::chrono::milliseconds(5));
-      const auto lock = inputs.lock();
-      status.tick(degraded ? pivot_msg_STATE_DEGRADED : (counters.loops ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY), counters);
-      if (inputs.delivery() == InputDelivery::Listener) on_inputs();  // a reference timeout without new data
-    }
-    const auto lock = inputs.lock();
-    status.tick(pivot_msg_STATE_STOPPING, counters, true);
-    log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
-              " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", answers.repeats(), " re-published samples answered again, ",
-              input_seq.lost(), " RobotState samples never received)");
-    return 0;
-  });
+const dds::ServiceSpec& mpc_spec() {
+  static const dds::ServiceSpec spec{"mpc", "mpc.yaml", "RobotState + GaitReference -> JointCommand (+ MpcDiagnostics).", {}};
+  return spec;
 }
+
+int run_mpc(const dds::ServiceArgs& args) {
+  const MpcServiceConfig cfg = load_mpc_service_config(args.config);
+  const int domain = dds::domain_from_env(args.domain.value_or(cfg.service.domain));
+  const std::string& name = cfg.service.name;
+  const double reference_timeout = cfg.reference_timeout_s, damping_gain = cfg.damping_gain, lease = cfg.liveliness_lease_s;
+  std::int32_t strength = cfg.ownership_strength;
+  const BipedModel model(load_robot_parameters(cfg.robot));
+  const ControllerConfig& cc = cfg.controller;
+  if (cc.async_qp) log::info("asynchronous QP: closed form at once, Ipopt in a worker thread when a bound binds");
+  if (cc.exact_lie_derivatives) log::warn("controller.yaml asks for exact Lie derivatives; the service uses the planner's published (frozen) coefficients");
+  MpcStage mpc(model, cc);
+  dds::place_service(cfg.service.placement);
+  dds::Participant p(domain);
+  dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+  dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
+  dds::Topic t_cmd(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+  dds::Topic t_diag(p, &pivot_msg_MpcDiagnostics_desc, "MpcDiagnostics", dds::qos::stream());
+  dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(16));
+  dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(16));
+  // Hot standby (the plant picks the strongest live writer, docs/architecture.md): an MPC that finds a live
+  // JointCommand writer takes a strength below all of them, so a restarted primary comes
+  // back as the standby instead of grabbing the robot from the instance now driving it.
+  if (cfg.standby_below_live_writer) {
+    const auto others = dds::writer_strengths(p, "JointCommand", std::chrono::milliseconds(400));
+    if (!others.empty()) {
+      const std::int32_t lowest = *std::min_element(others.begin(), others.end());
+      if (lowest <= strength) {
+        strength = lowest - 1;
+        log::info("found ", others.size(), " JointCommand writer(s), weakest strength ", lowest, ": standby with strength ", strength);
+      }
+    }
+  }
+  dds::Writer<pivot_msg_JointCommand> commands(p, t_cmd, dds::qos::command_stream_writer(strength, lease));
+  dds::Writer<pivot_msg_MpcDiagnostics> diags(p, t_diag, dds::qos::stream());
+  dds::StatusPublisher status(p, name, cfg.service.status_period_s);
+  dds::ServiceCounters counters;
+  // Pairs each RobotState with the GaitReference of the same sensor sample (the decision
+  // and its cases: pivot/controller/state_reference_join.hpp).
+  StateReferenceJoin<RobotStateSample, pivot_msg_GaitReference> join(reference_timeout, cfg.reference_pairing);
+  const auto seconds_now = [start = Clock::now()] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  std::uint64_t command_seq = 0;
+  AnswerCache<JointCommandSample> answers;  // a lockstep re-publication gets the same command again
+  bool degraded = false;
+  std::int64_t inputs_taken_ns = 0;  // when the inputs of the sample being answered were complete
+
+  auto write_command = [&](const JointCommandSample& cmd) {
+    pivot_msg_JointCommand msg = dds::to_msg(cmd);
+    msg.input_taken_ns = inputs_taken_ns;
+    commands.write(msg);
+    ++counters.messages_out;
+  };
+  auto send = [&](std::uint64_t sensor_seq, Leg stance, const ControlStep* c, const std::string& why) {
+    JointCommandSample cmd;
+    cmd.seq = command_seq++;
+    cmd.sensor_seq = sensor_seq;
+    cmd.stamp_ns = dds::wall_ns();
+    cmd.sender = name;
+    if (c) {
+      cmd.mode = CommandMode::Torque;
+      cmd.torque = physical_from_actuated(c->u, stance);
+      if (degraded) log::info("inputs valid again: torque control");
+      degraded = false;
+    } else {
+      cmd.mode = CommandMode::Damping;
+      cmd.damping_gain = damping_gain;
+      ++counters.fallbacks;
+      if (!degraded) log::warn("safe damping command: ", why);
+      status.set_error(why);
+      degraded = true;
+    }
+    answers.remember(sensor_seq, cmd);
+    write_command(cmd);
+  };
+
+  // Everything taken, then the newest answerable sample answered: bounded work (one
+  // controller update, the QP capped in iterations), never blocks. Runs on each arrival and
+  // on the service loop's period (a reference timeout must fire without new data).
+  SequenceGaps input_seq;  // RobotState samples never received
+  auto on_inputs = [&] {
+    while (auto s = states.take()) {
+      ++counters.messages_in;
+      input_seq.add(s->sensor_seq);
+      counters.inputs_lost = input_seq.lost();
+      inputs_taken_ns = dds::wall_ns();  // answered at once if a repeat or invalid
+      if (answers.classify(s->sensor_seq) == AnswerCache<JointCommandSample>::Kind::Repeat) {  // its command was lost
+        answers.count_repeat();
+        write_command(answers.last());
+        continue;
+      }
+      if (const auto why = dds::robot_state_problem(*s)) {  // no reference will come for it (the planner rejects it too): damping now
+        ++counters.rejected;
+        send(s->sensor_seq, dds::leg_from_msg(s->stance), nullptr, "RobotState " + std::to_string(s->sensor_seq) + ": " + *why);
+        join.mark_answered(s->sensor_seq);
+        continue;
+      }
+      if (!join.add_state(s->sensor_seq, dds::from_msg(*s), seconds_now(), s->step_index)) {
+        ++counters.rejected;
+        status.set_error("stale RobotState " + std::to_string(s->sensor_seq) + " (a newer sample was answered)");
+      }
+    }
+    while (auto r = refs.take()) {
+      ++counters.messages_in;
+      join.add_reference(r->sensor_seq, *r, r->step_index);
+    }
+    inputs_taken_ns = dds::wall_ns();  // the inputs of what next() answers are complete now
+    const std::uint64_t superseded_before = join.counters().superseded;
+    const auto pair = join.next(seconds_now());
+    counters.rejected += join.counters().superseded - superseded_before;
+    if (!pair) return;
+    const RobotStateSample& s = pair->state;
+    if (!pair->reference) {
+      send(s.sensor_seq, s.stance, nullptr, "no GaitReference for sensor sample " + std::to_string(pair->reference_seq) + " within the timeout");
+      return;
+    }
+    const auto problem = dds::gait_reference_problem(*pair->reference);
+    GaitReferenceSample ref = dds::from_msg(*pair->reference, cc.gait);
+    if (problem || ref.step_index != s.step_index || ref.stance != s.stance) {
+      ++counters.rejected;
+      send(s.sensor_seq, s.stance, nullptr, "GaitReference " + std::to_string(pair->reference_seq) + (problem ? ": " + *problem : " is for another step/stance"));
+      return;
+    }
+    // step_start: the plan of this sample from its step's start, as the planner computes it
+    if (cfg.reference_pairing == ReferencePairing::StepStart) ref.plan = plan_of_sample(model, ref.params, ref.start, s.q, s.qd);
+    const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{});
+    send(s.sensor_seq, s.stance, &c, "");
+    if (c.solved) {
+      diags.write(dds::to_msg(c.mpc, s.sensor_seq, dds::wall_ns()));
+    }
+    ++counters.loops;
+  };
+  dds::InputPump inputs(p, cfg.service.delivery, on_inputs);
+  inputs.attach(states);
+  inputs.attach(refs);
+  log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand (ownership strength ", strength,
+            ", liveliness lease ", lease * 1e3, " ms, ", input_delivery_name(cfg.service.delivery), " delivery, reference pairing ",
+            reference_pairing_name(cfg.reference_pairing), ")");
+  const auto start = Clock::now();
+  while (!dds::stop_requested()) {
+    if (args.max_seconds > 0 && Clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
+    inputs.pump(std::chrono::milliseconds(5));
+    const auto lock = inputs.lock();
+    status.tick(degraded ? pivot_msg_STATE_DEGRADED : (counters.loops ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY), counters);
+    if (inputs.delivery() == InputDelivery::Listener) on_inputs();  // a reference timeout without new data
+  }
+  const auto lock = inputs.lock();
+  status.tick(pivot_msg_STATE_STOPPING, counters, true);
+  log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
+            " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", answers.repeats(), " re-published samples answered again, ",
+            input_seq.lost(), " RobotState samples never received)");
+  return 0;
+}
+
+}  // namespace pivot::services

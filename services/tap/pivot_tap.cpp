@@ -228,8 +228,10 @@ int hz(const Args& a) {
       std::printf("%s: no samples\n", label);
       return;
     }
+    // The rate is 1 / mean inter-arrival time: the time before the first sample (discovery,
+    // matching) is not the stream's, and counting it under-reported a 1 kHz stream by 6 %.
     std::printf("%s: rate %.1f Hz  (%ld samples in %.2f s)  gap mean %.3f ms  min %.3f  max %.3f  std %.3f ms  lost %llu\n", label,
-                (g.n + 1) / seconds, g.n + 1, seconds, g.mean * 1e3, g.min * 1e3, g.max * 1e3, g.sd() * 1e3,
+                g.mean > 0 ? 1 / g.mean : 0.0, g.n + 1, seconds, g.mean * 1e3, g.min * 1e3, g.max * 1e3, g.sd() * 1e3,
                 static_cast<unsigned long long>(tap->lost()));
     std::fflush(stdout);
   };

@@ -2,10 +2,12 @@
 
 #include <thread>
 
+#include "pivot/log.hpp"
+
 namespace pivot::dds {
 
 InputPump::InputPump(const Participant& p, InputDelivery delivery, std::function<void()> handler)
-    : delivery_(delivery), handler_(std::move(handler)), waitset_(p) {}
+    : delivery_(delivery), handler_(std::move(handler)), log_name_(log::current_name()), waitset_(p) {}
 
 InputPump::~InputPump() {
   for (dds_entity_t r : listened_) dds_set_listener(r, nullptr);  // waits for a callback in progress
@@ -28,6 +30,7 @@ void InputPump::attach_entity(dds_entity_t reader) {
 void InputPump::on_data(dds_entity_t, void* self) {
   auto* pump = static_cast<InputPump*>(self);
   std::lock_guard<std::mutex> l(pump->mutex_);
+  const log::ScopedThreadName name(pump->log_name_);
   pump->handler_();
 }
 

@@ -33,6 +33,7 @@ void install_stop_handlers() {
 }
 
 bool stop_requested() { return g_stop; }
+void request_stop() { g_stop = true; }
 
 double steady_seconds() {
   static const auto start = std::chrono::steady_clock::now();
@@ -94,8 +95,12 @@ int service_main(int argc, char** argv, const ServiceSpec& spec, const std::func
     std::cout << service_usage(spec);
     return 0;
   }
+  return run_service_body(spec, body, *args);
+}
+
+int run_service_body(const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body, const ServiceArgs& args) {
   try {
-    return body(*args);
+    return body(args);
   } catch (const UsageError& e) {
     std::cerr << "pivot_" << spec.name << ": " << e.what() << "\n" << service_usage(spec);
     return 2;

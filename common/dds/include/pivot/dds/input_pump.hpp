@@ -10,6 +10,7 @@
 #include <chrono>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "pivot/config/service_section.hpp"
@@ -38,6 +39,7 @@ class InputPump {
 
   InputDelivery delivery_;
   std::function<void()> handler_;
+  std::string log_name_;  // the constructing thread's: the handler logs under it in any thread
   std::mutex mutex_;
   WaitSet waitset_;
   std::vector<dds_entity_t> listened_;

@@ -49,6 +49,8 @@ std::string service_usage(const ServiceSpec& spec);
 // Sets the log name, installs the stop handlers, parses the command line and runs `body`,
 // mapping errors to the exit codes above.
 int service_main(int argc, char** argv, const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body);
+// Runs `body` with parsed arguments, mapping its errors to the exit codes above (logged).
+int run_service_body(const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body, const ServiceArgs& args);
 
 // Carries out a service's placement (cores, SCHED_FIFO, mlockall) and logs what was applied
 // and what the system did not permit. Call before the first participant.
@@ -57,6 +59,8 @@ void place_service(const CpuPlacement& placement);
 // Installs SIGINT/SIGTERM handlers that set the stop flag.
 void install_stop_handlers();
 bool stop_requested();
+// Sets the stop flag, as a signal does (a composed process stopping all its components).
+void request_stop();
 
 inline std::int64_t wall_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();

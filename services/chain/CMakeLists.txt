@@ -1,0 +1,2 @@
+add_executable(pivot_chain pivot_chain.cpp)
+target_link_libraries(pivot_chain PRIVATE pivot_controller_config pivot_estimator_component pivot_planner_component pivot_mpc_component)

@@ -1,0 +1,136 @@
+// pivot_chain: the controller stages -- estimator, planner, MPC -- as components of one process
+// (docs/performance.md, composition). Each component is the same body its own program runs
+// (services/<stage>/<stage>_component.hpp): its own participant, readers, writers, ServiceStatus
+// and log name, so every topic stays tappable and any stage can still be replaced by a process
+// of its own. Cyclone delivers between participants of one process without the network: with
+// listener delivery a SensorState runs estimator, planner and MPC in the one receive thread that
+// took it, where separate processes wake a thread in each.
+//
+// Placement: Cyclone runs one set of receive threads per domain in a process, created with the
+// first participant and inheriting that thread's cores and priority; with listener delivery the
+// chain's handlers run in them. So the main thread takes the MPC's placement (the chain's
+// last and highest stage) and creates the domain's first participant before any component
+// starts; each component's own thread then takes its own placement, as its process would.
+//
+// A component that fails stops the others and the process exits with its code (2 usage, 3
+// configuration, 1 other), so the supervisor restarts the chain as one unit.
+//
+// DDS Security is refused: Cyclone 0.10.2 checks a topic's creation against the permissions of
+// the first participant of the process's domain, not of the participant creating it (measured:
+// with the estimator's participant created first, the planner's GaitReference is refused; with
+// the planner's first, the estimator may create GaitReference, which its own permissions do
+// not grant). The components' own grants would not be enforced, so secured stacks run the
+// stages as separate processes (pivot up refuses --compose --secure).
+#include <unistd.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "estimator_component.hpp"
+#include "mpc_component.hpp"
+#include "planner_component.hpp"
+#include "pivot/controller/mpc_service_config.hpp"
+#include "pivot/dds/dds.hpp"
+#include "pivot/dds/service.hpp"
+#include "pivot/log.hpp"
+
+using namespace pivot;
+
+namespace {
+
+struct Component {
+  const dds::ServiceSpec& spec;
+  int (*run)(const dds::ServiceArgs&);
+  std::string config;  // --<name>-config, else the component's default
+};
+
+const char* kUsage =
+    "usage: pivot_chain [--domain N] [--max-seconds S] [--estimator-config FILE] [--planner-config FILE] [--mpc-config FILE]\n"
+    "  estimator, planner and MPC as components of one process (each with its own DDS participant,\n"
+    "  ServiceStatus and log name); not with DDS Security ($PIVOT_IDENTITY): run the stages as separate processes\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  log::service_name() = "chain";
+  dds::install_stop_handlers();
+  std::vector<Component> components{{services::estimator_spec(), services::run_estimator, ""},
+                                    {services::planner_spec(), services::run_planner, ""},
+                                    {services::mpc_spec(), services::run_mpc, ""}};
+  std::vector<std::string> common;  // --domain, --max-seconds: given to every component
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    if (s == "-h" || s == "--help") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (i + 1 >= argc) {
+      std::cerr << "pivot_chain: " << s << " needs a value\n" << kUsage;
+      return 2;
+    }
+    const std::string v = argv[++i];
+    bool known = s == "--domain" || s == "--max-seconds";
+    if (known) common.insert(common.end(), {s, v});
+    for (Component& c : components)
+      if (s == "--" + c.spec.name + "-config") c.config = v, known = true;
+    if (!known) {
+      std::cerr << "pivot_chain: unknown argument '" << s << "'\n" << kUsage;
+      return 2;
+    }
+  }
+  if (const char* id = std::getenv("PIVOT_IDENTITY"); id && *id) {
+    log::error("PIVOT_IDENTITY is '", id, "': DDS Security is not available in a composed process (Cyclone checks topic "
+               "creation against the first participant's permissions, so each component's own grants would not be "
+               "enforced); run estimator, planner and MPC as separate processes");
+    return 3;
+  }
+  std::vector<dds::ServiceArgs> args;
+  for (const Component& c : components) {
+    std::vector<std::string> a{"pivot_" + c.spec.name};
+    a.insert(a.end(), common.begin(), common.end());
+    if (!c.config.empty()) a.insert(a.end(), {"--config", c.config});
+    std::vector<char*> av;
+    for (std::string& x : a) av.push_back(x.data());
+    try {
+      args.push_back(*dds::parse_service_args(static_cast<int>(av.size()), av.data(), c.spec));
+    } catch (const std::exception& e) {
+      std::cerr << "pivot_chain: " << c.spec.name << ": " << e.what() << "\n" << kUsage;
+      return 2;
+    }
+  }
+  // The domain's receive threads, with the MPC's placement (above).
+  std::optional<dds::Participant> first;
+  try {
+    const MpcServiceConfig mpc = load_mpc_service_config(args[2].config);
+    dds::place_service(mpc.service.placement);
+    first.emplace(dds::domain_from_env(args[2].domain.value_or(mpc.service.domain)));
+  } catch (const std::exception& e) {
+    log::error("fatal: ", e.what());
+    return dynamic_cast<const ConfigError*>(&e) ? 3 : 1;
+  }
+  std::mutex m;
+  int code = 0;
+  std::string first_failed;
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < components.size(); ++k)
+    threads.emplace_back([&, k] {
+      const Component& c = components[k];
+      const log::ScopedThreadName name(c.spec.name);
+      const int rc = dds::run_service_body(c.spec, c.run, args[k]);
+      if (rc != 0 || !dds::stop_requested()) {  // failed, or returned on its own (--max-seconds): stop the others
+        std::lock_guard<std::mutex> l(m);
+        if (rc != 0 && code == 0) code = rc, first_failed = c.spec.name;
+        dds::request_stop();
+      }
+    });
+  log::info("running estimator, planner and MPC as components of one process (pid ", ::getpid(), ")");
+  for (std::thread& t : threads) t.join();
+  if (code != 0) log::error("stopped: the ", first_failed, " failed (exit status ", code, ")");
+  else log::info("stopped");
+  return code;
+}
