@@ -143,6 +143,16 @@ TEST(Convert, MpcDiagnosticsFromASolution) {
   }
 }
 
+TEST(Convert, GroundTruthCommandReceiptsStayInsideTheirArray) {
+  GroundTruthSample g;
+  for (std::uint64_t k = 0; k < GroundTruthSample::kMaxCommandReceipts + 3; ++k) g.command_receipts.push_back({k, 10 + static_cast<std::int64_t>(k)});
+  pivot_msg_GroundTruth m = dds::to_msg(g);
+  EXPECT_EQ(m.command_receipt_count, GroundTruthSample::kMaxCommandReceipts);
+  EXPECT_EQ(m.command_receipts_dropped, 3u);  // the ones that did not fit: counted
+  m.command_receipt_count = 255;              // a hostile count: never read past the array
+  EXPECT_EQ(dds::from_msg(m).command_receipts.size(), GroundTruthSample::kMaxCommandReceipts);
+}
+
 TEST(Convert, GroundTruthRoundTrip) {
   GroundTruthSample g;
   g.seq = 77;
@@ -169,7 +179,15 @@ TEST(Convert, GroundTruthRoundTrip) {
   g.rejected_commands = 4;
   g.fallen = true;
   g.fall_reason = "torso too low";
+  g.command_receipts = {{75, 1000}, {76, 2000}};
+  g.command_receipts_dropped = 5;
+  g.late_command_ticks = 6;
   const GroundTruthSample b = dds::from_msg(dds::to_msg(g));
+  ASSERT_EQ(b.command_receipts.size(), 2u);
+  EXPECT_EQ(b.command_receipts[1].sensor_seq, 76u);
+  EXPECT_EQ(b.command_receipts[1].received_ns, 2000);
+  EXPECT_EQ(b.command_receipts_dropped, 5u);
+  EXPECT_EQ(b.late_command_ticks, 6u);
   EXPECT_EQ(b.seq, g.seq);
   EXPECT_EQ(b.stamp_ns, g.stamp_ns);
   EXPECT_EQ(b.stance, Leg::Left);

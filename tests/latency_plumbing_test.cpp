@@ -2,10 +2,13 @@
 // section's delivery and placement keys, CPU placement's skip-and-say rule, the per-hop table
 // (pivot::HopTiming), and dds::InputPump delivering in a listener or after a waitset wait.
 #include <gtest/gtest.h>
+#include <pthread.h>
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdlib>
+#include <mutex>
 #include <thread>
 
 #include "SensorState.h"
@@ -89,16 +92,73 @@ TEST(CpuPlacement, EachLeverIsAppliedOrSaidSkippedNeverBoth) {
   EXPECT_TRUE(bad.applied.empty());
 }
 
+TEST(CpuPlacement, ThreadsFoundByNameAreRaisedOrSaidSkipped) {
+  // A thread named like one of Cyclone's, waiting until the test is done with it.
+  std::mutex m;
+  std::condition_variable cv;
+  bool named = false, done = false;
+  int policy_seen = -1;
+  std::thread t([&] {
+    pthread_setname_np(pthread_self(), "pvtestrecv");
+    std::unique_lock<std::mutex> l(m);
+    named = true;
+    cv.notify_all();
+    cv.wait(l, [&] { return done; });
+    sched_param sp{};
+    pthread_getschedparam(pthread_self(), &policy_seen, &sp);
+  });
+  {
+    std::unique_lock<std::mutex> l(m);
+    cv.wait(l, [&] { return named; });
+  }
+  const PlacementOutcome o = set_thread_priority({"pvtestrecv"}, 10);
+  ASSERT_EQ(o.applied.size() + o.skipped.size(), 1u);  // exactly that thread, applied or said why not
+  {
+    std::lock_guard<std::mutex> l(m);
+    done = true;
+  }
+  cv.notify_all();
+  t.join();
+  if (!o.applied.empty()) {
+    EXPECT_NE(o.applied[0].find("pvtestrecv"), std::string::npos);
+    EXPECT_EQ(policy_seen, SCHED_FIFO);
+  } else {
+    EXPECT_NE(o.skipped[0].find("not permitted"), std::string::npos);
+  }
+  const PlacementOutcome none = set_thread_priority({"no-such-thread"}, 10);
+  ASSERT_EQ(none.skipped.size(), 1u);
+  EXPECT_NE(none.skipped[0].find("no thread named no-such-thread"), std::string::npos);
+}
+
+TEST(ServiceSection, TheReceiveThreadsPriorityAndItsOverride) {
+  const char* placement = std::getenv("PIVOT_PLACEMENT");  // the test environment may set it
+  const std::string saved = placement ? placement : "";
+  unsetenv("PIVOT_PLACEMENT");
+  EXPECT_EQ(section("service: {receive_fifo_priority: 86}").placement.receive_fifo_priority, 86);
+  EXPECT_EQ(section("service: {fifo_priority: 80}").placement.receive_fifo_priority, 0);
+  EXPECT_THROW(section("service: {receive_fifo_priority: 99}"), std::exception);
+  setenv("PIVOT_RECEIVE_FIFO", "0", 1);
+  EXPECT_EQ(section("service: {receive_fifo_priority: 86}").placement.receive_fifo_priority, 0);
+  setenv("PIVOT_RECEIVE_FIFO", "120", 1);
+  EXPECT_THROW(section("service: {receive_fifo_priority: 86}"), std::exception);
+  unsetenv("PIVOT_RECEIVE_FIFO");
+  if (placement) setenv("PIVOT_PLACEMENT", saved.c_str(), 1);
+}
+
 TEST(HopTiming, EachRowFromTheStampsOfOneSample) {
   HopTiming h;
   // SensorState sent at 0; estimator took it at 30 us, sent at 33; planner took at 60, sent
-  // at 61; MPC complete at 90, sent at 97; command arrived at 120 (ns below).
+  // at 61; MPC complete at 90, sent at 97; command received by the plant at 110 and by the
+  // monitor at 120 (ns below).
   h.sensor(7, 0);
   h.state(7, 30'000, 33'000);
   h.reference(7, 60'000, 61'000);
   const auto e2e = h.command(7, 90'000, 97'000, 120'000);
   ASSERT_TRUE(e2e);
   EXPECT_NEAR(*e2e, 120.0, 1e-9);
+  EXPECT_EQ(h.row(HopTiming::EndToEnd).count(), 0u);  // the plant's receipt is not in yet
+  h.plant_received(7, 110'000);
+  h.plant_received(7, 115'000);  // a second receipt of the same sample: ignored
   auto p50 = [&](HopTiming::Row r) { return h.row(r).percentile(50); };
   EXPECT_NEAR(p50(HopTiming::PlantToEstimator), 30, 0.5);
   EXPECT_NEAR(p50(HopTiming::EstimatorCompute), 3, 0.05);
@@ -106,8 +166,22 @@ TEST(HopTiming, EachRowFromTheStampsOfOneSample) {
   EXPECT_NEAR(p50(HopTiming::PlannerCompute), 1, 0.02);
   EXPECT_NEAR(p50(HopTiming::MpcInputs), 57, 1);
   EXPECT_NEAR(p50(HopTiming::MpcCompute), 7, 0.1);
-  EXPECT_NEAR(p50(HopTiming::MpcToPlant), 23, 0.5);
-  EXPECT_NEAR(p50(HopTiming::EndToEnd), 120, 2);
+  EXPECT_NEAR(p50(HopTiming::MpcToPlant), 13, 0.2);
+  EXPECT_NEAR(p50(HopTiming::EndToEnd), 110, 2);
+  EXPECT_EQ(h.row(HopTiming::EndToEnd).count(), 1u);
+  EXPECT_NEAR(p50(HopTiming::MpcToMonitor), 23, 0.5);
+  EXPECT_NEAR(p50(HopTiming::EndToEndMonitor), 120, 2);
+}
+
+TEST(HopTiming, ThePlantsReceiptMayComeBeforeTheObserversCopyOfTheCommand) {
+  HopTiming h;
+  h.sensor(3, 1'000'000);
+  h.plant_received(3, 1'200'000);
+  EXPECT_EQ(h.row(HopTiming::MpcToPlant).count(), 0u);
+  h.command(3, 1'100'000, 1'150'000, 1'400'000);
+  EXPECT_NEAR(h.row(HopTiming::MpcToPlant).percentile(50), 50, 1);
+  EXPECT_NEAR(h.row(HopTiming::EndToEnd).percentile(50), 200, 3);
+  EXPECT_NEAR(h.row(HopTiming::EndToEndMonitor).percentile(50), 400, 5);
 }
 
 TEST(HopTiming, OnlyTheFirstAnswerCountsAndMemoryIsBounded) {
@@ -115,7 +189,7 @@ TEST(HopTiming, OnlyTheFirstAnswerCountsAndMemoryIsBounded) {
   h.sensor(1, 0);
   EXPECT_TRUE(h.command(1, 0, 10'000, 20'000));
   EXPECT_FALSE(h.command(1, 0, 11'000, 30'000));  // the standby's answer
-  EXPECT_EQ(h.row(HopTiming::EndToEnd).count(), 1u);
+  EXPECT_EQ(h.row(HopTiming::EndToEndMonitor).count(), 1u);
   EXPECT_FALSE(h.command(2, 0, 1, 2));  // its sensor sample was never seen: no end-to-end figure
   for (std::uint64_t s = 3; s < 10'000; ++s) h.sensor(s, 0);
   EXPECT_LE(h.samples_held(), 102u);

@@ -81,6 +81,54 @@ TEST(PlantStage, DampsWhenCommandsGoStale) {
   EXPECT_FALSE(s.stage->degraded());
 }
 
+TEST(PlantStage, CountsTicksSteppedBeforeTheAnswerToThePreviousSampleArrived) {
+  Stage s;
+  s.stage->offer(command(0), 0.0);
+  s.stage->tick(0.001);  // answer to sample 0 there: in time
+  EXPECT_EQ(s.stage->counters().late_commands, 0u);
+  s.stage->tick(0.002);  // sample 1 published, no answer yet: stepped with the answer to 0
+  EXPECT_EQ(s.stage->counters().late_commands, 1u);
+  s.stage->offer(command(1), 0.0025);  // the late answer to 1 arrives; sample 2 is due next
+  s.stage->tick(0.003);
+  EXPECT_EQ(s.stage->counters().late_commands, 2u);
+  s.stage->offer(command(3), 0.0035);
+  s.stage->tick(0.004);
+  EXPECT_EQ(s.stage->counters().late_commands, 2u);
+  EXPECT_EQ(s.stage->sample().truth.late_command_ticks, 2u);
+}
+
+TEST(PlantStage, HandsOutTheFirstReceiptOfEachAnsweredSampleOnce) {
+  Stage s;
+  JointCommandSample c = command(0);
+  c.received_ns = 1000;
+  s.stage->offer(c, 0.0);
+  c.received_ns = 1500;  // a second answer to sample 0: not a receipt
+  s.stage->offer(c, 0.0);
+  JointCommandSample unstamped = command(0);
+  s.stage->offer(unstamped, 0.0);
+  JointCommandSample bad = command(0);
+  bad.received_ns = 1700;
+  bad.torque(0) = std::numeric_limits<double>::infinity();  // refused: no receipt
+  s.stage->offer(bad, 0.0);
+  s.stage->tick(0.001);
+  PlantSample out = s.stage->sample();
+  ASSERT_EQ(out.truth.command_receipts.size(), 1u);
+  EXPECT_EQ(out.truth.command_receipts[0].sensor_seq, 0u);
+  EXPECT_EQ(out.truth.command_receipts[0].received_ns, 1000);
+  EXPECT_TRUE(s.stage->sample().truth.command_receipts.empty());  // handed out once
+  // More answers between two samples than a sample carries: the rest is counted as dropped.
+  for (std::uint64_t k = 1; k <= GroundTruthSample::kMaxCommandReceipts + 2; ++k) {
+    s.stage->tick(0.001 + 0.001 * k);
+    JointCommandSample a = command(s.stage->seq());
+    a.received_ns = 2000 + static_cast<std::int64_t>(k);
+    s.stage->offer(a, 0.001 + 0.001 * k);
+  }
+  out = s.stage->sample();
+  EXPECT_EQ(out.truth.command_receipts.size(), GroundTruthSample::kMaxCommandReceipts);
+  EXPECT_EQ(out.truth.command_receipts_dropped, 2u);
+  EXPECT_EQ(out.truth.command_receipts.front().received_ns, 2001);
+}
+
 TEST(PlantStage, CountsAndReportsEveryRefusedCommand) {
   Stage s;
   JointCommandSample bad = command(0);
@@ -111,6 +159,14 @@ TEST(PlantStage, LockstepStepsOncePerAnswerAndSkipsOldAnswers) {
   EXPECT_EQ(s.stage->counters().rejected, 2u);
   s.stage->unanswered();
   EXPECT_EQ(s.stage->counters().unanswered, 1u);
+  // Answers stamped with their reception time are receipts in lockstep too.
+  JointCommandSample a = command(2);
+  a.received_ns = 42;
+  EXPECT_TRUE(s.stage->answer(a, 0.0));
+  const PlantSample out = s.stage->sample();
+  ASSERT_EQ(out.truth.command_receipts.size(), 1u);
+  EXPECT_EQ(out.truth.command_receipts[0].sensor_seq, 2u);
+  EXPECT_EQ(out.truth.command_receipts[0].received_ns, 42);
 }
 
 TEST(PlantStage, RefusesASimControlFloodBeyondTheCycleLimit) {

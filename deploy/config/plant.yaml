@@ -6,6 +6,8 @@ service:
   delivery: listener          # lockstep: the answering JointCommand steps the plant in the receive thread ($PIVOT_DELIVERY)
   cpus: "0"                   # the critical path's core: the plant, then estimator and MPC preempting it in turn ($PIVOT_PLACEMENT=off: none)
   fifo_priority: 80           # SCHED_FIFO where permitted (a 1 kHz tick woken on time), else logged and skipped
+  receive_fifo_priority: 86   # DDS receive threads above the chain (MPC 84): the answering JointCommand is
+                              #   taken the moment it arrives, not after the chain's thread is done
   lock_memory: true           # mlockall where permitted
   idle_poll_cpus: ""          # e.g. "0,1": keep these cores out of their idle halt (a VM's slow wake-up; costs
                               #   the cores at 100 %; pivot/realtime/idle_poller.hpp; $PIVOT_IDLE_POLL overrides)

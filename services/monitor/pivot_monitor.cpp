@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
     };
     std::uint64_t commands = 0, deadline_misses = 0;
     std::uint64_t truth_seq = 0, truth_lost = 0;  // GroundTruth sequence seen last, samples lost to this monitor
+    std::uint64_t late_command_ticks = 0, receipts_dropped = 0;  // the plant's, from GroundTruth
     std::vector<unsigned> late_steps;             // steps whose impact sample was lost
     Clock::time_point first_command{}, last_command{};
     // The chain's samples in Cyclone's receive thread (listener): each arrival time is taken
@@ -203,6 +204,13 @@ int main(int argc, char** argv) {
         const std::uint64_t gap = truth_seq && g->seq > truth_seq + 1 ? g->seq - truth_seq - 1 : 0;
         truth_seq = g->seq;
         truth_lost += gap;
+        late_command_ticks = g->late_command_ticks;
+        receipts_dropped = g->command_receipts_dropped;
+        if (!light && g->command_receipt_count) {  // the plant's own reception stamps (pivot::PlantStage)
+          const auto lock = chain.lock();
+          const unsigned n = std::min<unsigned>(g->command_receipt_count, GroundTruthSample::kMaxCommandReceipts);
+          for (unsigned i = 0; i < n; ++i) hops.plant_received(g->command_receipts[i].sensor_seq, g->command_receipts[i].received_ns);
+        }
         if (!started) { first_truth = Clock::now(); first_sim_time = g->sim_time; }
         started = true;
         const auto ref = ref_by_seq.find(g->seq);
@@ -237,14 +245,19 @@ int main(int argc, char** argv) {
     const double running_wall = started ? std::chrono::duration<double>(Clock::now() - first_truth).count() : 0;
     const double rate = commands > 1 ? (commands - 1) / std::chrono::duration<double>(last_command - first_command).count() : 0;
     if (rejected) log::warn(rejected, " samples with non-finite values left out of the statistics");
-    char extra[512];
+    // End to end where the command is used: the plant's own reception stamps; a plant that
+    // sends none (waitset delivery, hardware without them) leaves this observer's.
+    const bool at_plant = hops.row(HopTiming::EndToEnd).count() > 0;
+    const StreamingQuantiles& e2e = hops.row(at_plant ? HopTiming::EndToEnd : HopTiming::EndToEndMonitor);
+    char extra[768];
     std::snprintf(extra, sizeof extra,
                   ",\n  \"control_rate_hz\": %.1f,\n  \"latency_us_p50\": %.1f,\n  \"latency_us_p99\": %.1f,\n"
-                  "  \"latency_us_max\": %.1f,\n  \"deadline_misses\": %llu,\n  \"rejected_samples\": %llu,\n"
+                  "  \"latency_us_max\": %.1f,\n  \"latency_measured_at\": \"%s\",\n  \"deadline_misses\": %llu,\n"
+                  "  \"late_command_ticks\": %llu,\n  \"command_receipts_dropped\": %llu,\n  \"rejected_samples\": %llu,\n"
                   "  \"service_restarts\": %s",
-                  rate, hops.row(HopTiming::EndToEnd).percentile(50), hops.row(HopTiming::EndToEnd).percentile(99),
-                  hops.row(HopTiming::EndToEnd).percentile(100),
-                  static_cast<unsigned long long>(deadline_misses), static_cast<unsigned long long>(rejected),
+                  rate, e2e.percentile(50), e2e.percentile(99), e2e.percentile(100), at_plant ? "plant" : "monitor",
+                  static_cast<unsigned long long>(deadline_misses), static_cast<unsigned long long>(late_command_ticks),
+                  static_cast<unsigned long long>(receipts_dropped), static_cast<unsigned long long>(rejected),
                   supervisor_restarts().c_str());
     std::string extras = extra;
     // real_time_factor counts the start-up (from this monitor's start); this one from the first sample on.
@@ -265,7 +278,7 @@ int main(int argc, char** argv) {
     {  // the end-to-end histogram (pivot bench and pivot walk draw it)
       std::ofstream h(std::filesystem::path(out) / "latency_histogram.csv");
       h << "lower_us,upper_us,count\n";
-      hops.row(HopTiming::EndToEnd).for_each_bin([&](double lo, double hi, std::uint64_t n) { h << lo << ',' << hi << ',' << n << '\n'; });
+      e2e.for_each_bin([&](double lo, double hi, std::uint64_t n) { h << lo << ',' << hi << ',' << n << '\n'; });
     }
     std::printf("\nper hop [us]      %10s %10s %10s\n", "p50", "p99", "max");
     for (int r = 0; r < HopTiming::kRows; ++r) {
@@ -274,6 +287,8 @@ int main(int argc, char** argv) {
     }
     std::printf("deadline misses (plant): %llu in %.1f s of wall time (%.1f per minute; this machine's own floor: pivot_jitter)\n",
                 static_cast<unsigned long long>(deadline_misses), wall, wall > 0 ? deadline_misses * 60.0 / wall : 0.0);
+    std::printf("late commands (plant): %llu ticks stepped before the answer to the previous sample arrived\n",
+                static_cast<unsigned long long>(late_command_ticks));
     const std::string summary = stats.summary_json(outcome, wall, extras);
     std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
     std::ofstream sf(std::filesystem::path(out) / "steps.csv");

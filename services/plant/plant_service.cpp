@@ -36,17 +36,18 @@ class PlantService {
         r_control_(participant_, t_control_, dds::qos::command_reader()), status_(participant_, cfg.name, cfg.status_period_s),
         stage_(cfg, model, std::move(states), [this](const std::string& e) { status_.set_error(e); }),
         pacer_(cfg.physics.physics_rate_hz),
-        commands_(participant_, cfg.delivery, [this] { answer_commands(); }) {}
+        commands_(participant_, cfg.delivery, [this] { on_commands(); }) {}
 
   int run(double max_seconds) {
     log::info("running: ", stage_.plant().engine(), " plant, ", stage_.lockstep() ? "lockstep" : "realtime", " clock, ",
               cfg_.physics.physics_rate_hz, " Hz, domain ", cfg_.domain, ", initial state '", stage_.current_state(), "'");
     const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(max_seconds));
     pacer_.restart(Clock::now());
-    // Lockstep with listener delivery: the command that answers a sample steps the plant and
-    // publishes the next sample in Cyclone's receive thread (answer_commands); this loop only
-    // handles SimControl, the heartbeat and the re-publication of an unanswered sample.
-    const bool listen = stage_.lockstep() && cfg_.delivery == InputDelivery::Listener;
+    // Listener delivery: commands are taken in Cyclone's receive thread as they arrive, stamped
+    // with their reception time (on_commands). In lockstep the answer steps the plant and
+    // publishes the next sample there; this loop only handles SimControl, the heartbeat and the
+    // re-publication of an unanswered sample. In real time the arbiter has them by the tick.
+    const bool listen = cfg_.delivery == InputDelivery::Listener;
     if (listen) commands_.attach(r_command_);
     {
       const auto lock = commands_.lock();
@@ -54,6 +55,14 @@ class PlantService {
     }
     while (!dds::stop_requested() && !(max_seconds > 0 && Clock::now() > end)) {
       auto lock = commands_.lock();
+      if (!stage_.lockstep()) {
+        // Real time: sleep first, so that after a tick's samples go out this thread does
+        // nothing that would delay the receive thread taking the command that answers them.
+        const auto due = pacer_.next(Clock::now());
+        lock.unlock();  // the receive thread offers commands meanwhile
+        std::this_thread::sleep_until(due);
+        lock.lock();
+      }
       take_sim_control();
       heartbeat();
       if (stage_.paused()) {
@@ -62,7 +71,7 @@ class PlantService {
         pacer_.restart(Clock::now());
         continue;
       }
-      if (listen) {
+      if (listen && stage_.lockstep()) {
         answer_commands();  // what arrived while paused
         if (Clock::now() - published_at_ > std::chrono::duration<double>(cfg_.lockstep_resend_s)) {
           stage_.unanswered();
@@ -75,29 +84,43 @@ class PlantService {
       if (stage_.lockstep()) {
         if (!wait_lockstep_answer()) continue;
       } else {
-        std::this_thread::sleep_until(pacer_.next(Clock::now()));
-        while (auto c = take_command()) stage_.offer(*c, dds::steady_seconds());
+        if (!listen) offer_commands();
         stage_.tick(dds::steady_seconds());
       }
       publish();
     }
     const auto lock = commands_.lock();
     status_.tick(pivot_msg_STATE_STOPPING, counters(), true);
-    log::info("stopped after ", stage_.counters().steps, " steps (", stage_.plant().time(), " s simulated)");
+    const PlantStageCounters c = stage_.counters();
+    log::info("stopped after ", c.steps, " steps (", stage_.plant().time(), " s simulated); ", c.late_commands,
+              " ticks stepped before their command arrived, ", pacer_.misses(), " deadline misses");
     return 0;
   }
 
  private:
-  // The next JointCommand with who wrote it (the stage arbitrates between writers).
+  // The next JointCommand with who wrote it (the stage arbitrates between writers) and, taken
+  // by the listener, when it arrived (wall clock, as DDS source stamps).
   std::optional<JointCommandSample> take_command() {
     dds_sample_info_t info;
     const auto m = r_command_.take(info);
     if (!m) return std::nullopt;
     ++counters_.messages_in;
     JointCommandSample c = dds::from_msg(*m);
+    if (cfg_.delivery == InputDelivery::Listener) c.received_ns = dds::wall_ns();
     c.writer = info.publication_handle;
     c.writer_strength = strengths_.of(r_command_.get(), info.publication_handle);
     return c;
+  }
+
+  // The pump's handler (under its lock).
+  void on_commands() {
+    if (stage_.lockstep()) answer_commands();
+    else offer_commands();
+  }
+
+  // Real time: every command to the arbiter; the tick uses the owner's newest.
+  void offer_commands() {
+    while (auto c = take_command()) stage_.offer(*c, dds::steady_seconds());
   }
 
   // Lockstep, listener delivery (under the pump's lock): a command answering the current
@@ -160,10 +183,12 @@ class PlantService {
     status_.tick(degraded ? pivot_msg_STATE_DEGRADED : pivot_msg_STATE_RUNNING, counters());
   }
 
+  // Ground truth first: the sensor sample goes out last, as from hardware, and nothing of the
+  // plant's own follows it on the chain's core.
   void publish() {
     const PlantSample s = stage_.sample();
-    w_sensor_.write(dds::to_msg(s.sensors, s.truth.seq, s.truth.stamp_ns));
     w_truth_.write(dds::to_msg(s.truth));
+    w_sensor_.write(dds::to_msg(s.sensors, s.truth.seq, s.truth.stamp_ns));
     counters_.messages_out += 2;
     published_at_ = Clock::now();
   }
@@ -205,11 +230,13 @@ int main(int argc, char** argv) {
     InitialStates states = load_initial_states(cfg.initial_states, model);
     if (!states.count(cfg.initial_state)) throw ConfigError("initial_state '" + cfg.initial_state + "' is not defined in " + cfg.initial_states);
     log::info("DDS config ", dds::ensure_loopback_config());
-    if (cfg.lockstep && (!cfg.placement.cpus.empty() || cfg.placement.fifo_priority > 0 || cfg.placement.lock_memory)) {
+    if (cfg.lockstep && (!cfg.placement.cpus.empty() || cfg.placement.fifo_priority > 0 || cfg.placement.receive_fifo_priority > 0 ||
+                         cfg.placement.lock_memory)) {
       // Lockstep runs flat out: at SCHED_FIFO it would starve every other process on its core.
       log::info("placement: skipped in lockstep (cores, SCHED_FIFO and mlockall are for real time)");
       cfg.placement.cpus.clear();
       cfg.placement.fifo_priority = 0;
+      cfg.placement.receive_fifo_priority = 0;
       cfg.placement.lock_memory = false;
     }
     dds::place_service(cfg.placement);
@@ -220,6 +247,7 @@ int main(int argc, char** argv) {
       for (const std::string& pr : idle_poll->problems()) log::warn("placement: ", pr);
     }
     PlantService service(cfg, model, std::move(states));
+    dds::place_receive_threads(cfg.placement);  // the participant's threads exist now
     return service.run(args.max_seconds);
   });
 }

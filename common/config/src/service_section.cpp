@@ -43,7 +43,8 @@ ServiceSection load_service_section(const YamlReader& config, const std::string&
   out.name = default_name;
   if (config.has("service")) {
     const YamlReader s = config.child("service");
-    s.only_keys({"name", "domain", "status_period_s", "delivery", "cpus", "fifo_priority", "lock_memory", "idle_poll_cpus"});
+    s.only_keys({"name", "domain", "status_period_s", "delivery", "cpus", "fifo_priority", "receive_fifo_priority", "lock_memory",
+                 "idle_poll_cpus"});
     out.name = s.text("name", out.name);
     out.domain = static_cast<int>(s.integer("domain", out.domain));
     out.status_period_s = s.number("status_period_s", out.status_period_s);
@@ -58,15 +59,25 @@ ServiceSection load_service_section(const YamlReader& config, const std::string&
     if (s.has("idle_poll_cpus")) out.placement.idle_poll_cpus = parse_cpus(s, "idle_poll_cpus");
     out.placement.fifo_priority = static_cast<int>(s.integer("fifo_priority", 0));
     if (out.placement.fifo_priority < 0 || out.placement.fifo_priority > 98) s.fail("fifo_priority", "must be 0 (off) .. 98");
+    out.placement.receive_fifo_priority = static_cast<int>(s.integer("receive_fifo_priority", 0));
+    if (out.placement.receive_fifo_priority < 0 || out.placement.receive_fifo_priority > 98)
+      s.fail("receive_fifo_priority", "must be 0 (as fifo_priority) .. 98");
     out.placement.lock_memory = s.boolean("lock_memory", false);
   }
   // Overrides for comparing runs (pivot bench --levers): PIVOT_DELIVERY=listener|waitset,
   // PIVOT_PLACEMENT=off (no pinning, normal scheduler, no memory lock, no idle polling), then
-  // PIVOT_IDLE_POLL=CPUS (idle polling on those cores, "" none; for a service that has the key).
+  // PIVOT_IDLE_POLL=CPUS (idle polling on those cores, "" none; for a service that has the key),
+  // PIVOT_RECEIVE_FIFO=P (receive threads' priority, 0: the service's; for a service that has the key).
   if (const char* d = std::getenv("PIVOT_DELIVERY"); d && *d) out.delivery = parse_input_delivery(d);
   if (const char* p = std::getenv("PIVOT_PLACEMENT"); p && std::string(p) == "off") out.placement = CpuPlacement{};
   if (const char* p = std::getenv("PIVOT_IDLE_POLL"); p && config.has("service") && config.child("service").has("idle_poll_cpus"))
     out.placement.idle_poll_cpus = parse_cpus(YamlReader::from_string(std::string("idle_poll_cpus: \"") + p + "\"", "$PIVOT_IDLE_POLL"), "idle_poll_cpus");
+  if (const char* p = std::getenv("PIVOT_RECEIVE_FIFO"); p && *p && config.has("service") && config.child("service").has("receive_fifo_priority")) {
+    const YamlReader r = YamlReader::from_string(std::string("receive_fifo_priority: ") + p, "$PIVOT_RECEIVE_FIFO");
+    out.placement.receive_fifo_priority = static_cast<int>(r.integer("receive_fifo_priority", 0));
+    if (out.placement.receive_fifo_priority < 0 || out.placement.receive_fifo_priority > 98)
+      r.fail("receive_fifo_priority", "must be 0 (as fifo_priority) .. 98");
+  }
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "pivot/dds/convert.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "pivot/dds/dds.hpp"
@@ -212,6 +213,9 @@ std::optional<std::string> gait_reference_problem(const pivot_msg_GaitReference&
   return std::nullopt;
 }
 
+static_assert(sizeof(pivot_msg_GroundTruth::command_receipts) / sizeof(pivot_msg_CommandReceipt) == GroundTruthSample::kMaxCommandReceipts,
+              "GroundTruth.idl's command_receipts and GroundTruthSample::kMaxCommandReceipts disagree");
+
 pivot_msg_GroundTruth to_msg(const GroundTruthSample& g) {
   pivot_msg_GroundTruth m{};
   m.seq = g.seq;
@@ -241,6 +245,11 @@ pivot_msg_GroundTruth to_msg(const GroundTruthSample& g) {
   m.rejected_commands = g.rejected_commands;
   m.fallen = g.fallen;
   set_string(m.fall_reason, g.fall_reason);
+  const std::size_t n = std::min(g.command_receipts.size(), GroundTruthSample::kMaxCommandReceipts);
+  for (std::size_t i = 0; i < n; ++i) m.command_receipts[i] = {g.command_receipts[i].sensor_seq, g.command_receipts[i].received_ns};
+  m.command_receipt_count = static_cast<std::uint8_t>(n);
+  m.command_receipts_dropped = g.command_receipts_dropped + (g.command_receipts.size() - n);
+  m.late_command_ticks = g.late_command_ticks;
   return m;
 }
 
@@ -274,6 +283,11 @@ GroundTruthSample from_msg(const pivot_msg_GroundTruth& m) {
   g.rejected_commands = m.rejected_commands;
   g.fallen = m.fallen;
   g.fall_reason = m.fall_reason;
+  // The count comes from outside: never past the array.
+  const std::size_t n = std::min<std::size_t>(m.command_receipt_count, GroundTruthSample::kMaxCommandReceipts);
+  for (std::size_t i = 0; i < n; ++i) g.command_receipts.push_back({m.command_receipts[i].sensor_seq, m.command_receipts[i].received_ns});
+  g.command_receipts_dropped = m.command_receipts_dropped;
+  g.late_command_ticks = m.late_command_ticks;
   return g;
 }
 

@@ -1,4 +1,7 @@
 #include "pivot/dds/service.hpp"
+
+#include <chrono>
+#include <thread>
 #include "pivot/realtime/cpu_placement.hpp"
 
 #include <signal.h>
@@ -77,6 +80,19 @@ std::optional<ServiceArgs> parse_service_args(int argc, char** argv, const Servi
 
 void place_service(const CpuPlacement& placement) {
   const PlacementOutcome o = apply_cpu_placement(placement);
+  for (const std::string& a : o.applied) log::info("placement: ", a);
+  for (const std::string& s : o.skipped) log::warn("placement: ", s);
+}
+
+void place_receive_threads(const CpuPlacement& placement) {
+  if (placement.receive_fifo_priority <= 0) return;
+  // The threads name themselves once they run: a participant just created may not show them yet.
+  PlacementOutcome o;
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    o = set_thread_priority({"recv", "recvUC", "recvMC"}, placement.receive_fifo_priority);
+    if (!o.applied.empty() || o.skipped.size() != 1 || o.skipped[0].rfind("no thread", 0) != 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   for (const std::string& a : o.applied) log::info("placement: ", a);
   for (const std::string& s : o.skipped) log::warn("placement: ", s);
 }

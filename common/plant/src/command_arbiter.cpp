@@ -157,6 +157,7 @@ TickDecision CommandArbiter::tick(std::uint64_t stance_first_seq, double now, co
     d.source = TickSource::Command;
   }
   const bool fallback = d.source != TickSource::Command;
+  d.sensor_seq = latest_.sensor_seq;
   d.torque = fallback ? damping(joint_velocity) : torque_of(latest_, joint_velocity);
   d.entered_fallback = fallback && !in_fallback_;
   d.left_fallback = !fallback && in_fallback_;

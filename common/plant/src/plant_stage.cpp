@@ -33,7 +33,19 @@ void PlantStage::note(const CommandVerdict& v, const JointCommandSample& c, doub
   }
 }
 
-void PlantStage::offer(const JointCommandSample& c, double now) { note(arbiter_.offer(c, seq_, now), c, now); }
+void PlantStage::receipt(const JointCommandSample& c) {
+  if (!c.received_ns || (any_receipt_ && c.sensor_seq <= last_receipt_seq_)) return;  // unstamped, or not the first answer
+  any_receipt_ = true;
+  last_receipt_seq_ = c.sensor_seq;
+  if (receipts_.size() < GroundTruthSample::kMaxCommandReceipts) receipts_.push_back({c.sensor_seq, c.received_ns});
+  else ++receipts_dropped_;
+}
+
+void PlantStage::offer(const JointCommandSample& c, double now) {
+  const CommandVerdict v = arbiter_.offer(c, seq_, now);
+  if (v.accepted && !v.standby) receipt(c);
+  note(v, c, now);
+}
 
 void PlantStage::tick(double now) {
   const TickDecision d = arbiter_.tick(stance_first_seq_, now, joint_velocity());
@@ -46,6 +58,9 @@ void PlantStage::tick(double now) {
     ++seq_;
     return;
   }
+  // seq_ is the newest sample published, one tick ago: its answer is due by now (a fallback
+  // tick without it counts too: the command was not there).
+  if (d.sensor_seq < seq_) ++late_ticks_;
   step(d.torque, now);
 }
 
@@ -56,6 +71,7 @@ bool PlantStage::answer(const JointCommandSample& c, double now) {
   if (p == CommandArbiter::Pairing::Old || p == CommandArbiter::Pairing::Standby) return false;
   note(v, c, now);
   if (p == CommandArbiter::Pairing::Future || p == CommandArbiter::Pairing::Refused) return false;
+  if (p == CommandArbiter::Pairing::Answer) receipt(c);
   // An invalid answer for this sample: safe torque, keep going.
   step(p == CommandArbiter::Pairing::Answer ? arbiter_.torque_of(c, joint_velocity()) : arbiter_.damping(joint_velocity()), now);
   return true;
@@ -105,6 +121,10 @@ PlantSample PlantStage::sample() {
   PlantSample s;
   s.truth = ground_truth(*plant_, seq_, arbiter_.counters().refused);
   s.sensors = plant_->sensors();
+  s.truth.command_receipts.swap(receipts_);
+  receipts_.clear();
+  s.truth.command_receipts_dropped = receipts_dropped_;
+  s.truth.late_command_ticks = late_ticks_;
   return s;
 }
 
@@ -117,6 +137,7 @@ PlantStageCounters PlantStage::counters() const {
   c.source_switches = a.source_switches;
   c.flooded = flooded_;
   c.unanswered = unanswered_;
+  c.late_commands = late_ticks_;
   return c;
 }
 

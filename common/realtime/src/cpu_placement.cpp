@@ -5,6 +5,9 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <algorithm>
 
 namespace pivot {
 
@@ -31,6 +34,30 @@ PlacementOutcome apply_cpu_placement(const CpuPlacement& p) {
   if (p.lock_memory) {
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) out.applied.push_back("memory locked (mlockall)");
     else out.skipped.push_back(std::string("mlockall not permitted (") + std::strerror(errno) + "): memory may page");
+  }
+  return out;
+}
+
+PlacementOutcome set_thread_priority(const std::vector<std::string>& names, int priority) {
+  PlacementOutcome out;
+  std::error_code ec;
+  int found = 0;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    std::string comm;
+    std::getline(std::ifstream(task.path() / "comm"), comm);
+    if (std::find(names.begin(), names.end(), comm) == names.end()) continue;
+    ++found;
+    const pid_t tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
+    sched_param sp{};
+    sp.sched_priority = priority;
+    const std::string what = "thread " + comm + " (" + std::to_string(tid) + ") at SCHED_FIFO " + std::to_string(priority);
+    if (sched_setscheduler(tid, SCHED_FIFO, &sp) == 0) out.applied.push_back(what);
+    else out.skipped.push_back(what + " not permitted (" + std::strerror(errno) + ")");
+  }
+  if (!found) {
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    out.skipped.push_back("no thread named " + list + " in this process: priority " + std::to_string(priority) + " not set");
   }
   return out;
 }

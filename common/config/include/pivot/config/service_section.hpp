@@ -17,6 +17,8 @@ const char* input_delivery_name(InputDelivery d);
 struct CpuPlacement {
   std::vector<int> cpus;      // empty: any core
   int fifo_priority = 0;      // SCHED_FIFO priority 1..98; 0: the normal scheduler
+  int receive_fifo_priority = 0;  // SCHED_FIFO priority of the DDS receive threads (recv, recvUC) once
+                                  // they exist; 0: fifo_priority, like every thread of the service
   bool lock_memory = false;   // mlockall(MCL_CURRENT | MCL_FUTURE)
   std::vector<int> idle_poll_cpus;  // cores kept out of their idle halt (pivot/realtime/idle_poller.hpp); empty: none
 };

@@ -55,6 +55,9 @@ int run_service_body(const ServiceSpec& spec, const std::function<int(const Serv
 // Carries out a service's placement (cores, SCHED_FIFO, mlockall) and logs what was applied
 // and what the system did not permit. Call before the first participant.
 void place_service(const CpuPlacement& placement);
+// After the first participant: Cyclone's receive threads at placement.receive_fifo_priority
+// (when set), logged like place_service.
+void place_receive_threads(const CpuPlacement& placement);
 
 // Installs SIGINT/SIGTERM handlers that set the stop flag.
 void install_stop_handlers();

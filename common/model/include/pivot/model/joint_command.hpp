@@ -23,6 +23,7 @@ struct JointCommandSample {
   // ownership strength it declared (pivot/plant/writer_ownership.hpp).
   std::uint64_t writer = 0;
   std::int32_t writer_strength = 0;
+  std::int64_t received_ns = 0;  // the receiver's wall clock when it arrived (0: not stamped)
 };
 
 }  // namespace pivot

@@ -68,6 +68,7 @@ const char* tick_source_name(TickSource s);
 struct TickDecision {
   TickSource source = TickSource::Hold;
   JointVector torque = JointVector::Zero();  // physical joints; meaningless for Hold
+  std::uint64_t sensor_seq = 0;  // the sample the newest accepted command answers (not Hold)
   bool entered_fallback = false;  // Watchdog or StanceSwitch now, a command the tick before
   bool left_fallback = false;     // a command now, Watchdog or StanceSwitch the tick before
 };

@@ -4,10 +4,17 @@
 // and contact force of a plant, for monitors, tests and plots.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pivot/plant/plant.hpp"
 
 namespace pivot {
+
+// A command as the plant received it: the sample it answers and the wall clock at reception.
+struct CommandReceipt {
+  std::uint64_t sensor_seq = 0;
+  std::int64_t received_ns = 0;
+};
 
 struct GroundTruthSample {
   std::uint64_t seq = 0;
@@ -26,6 +33,12 @@ struct GroundTruthSample {
   std::uint64_t clamped_commands = 0, rejected_commands = 0;
   bool fallen = false;
   std::string fall_reason;
+  // Commands inside the tick (pivot::PlantStage): receipts since the previous sample (at most
+  // kMaxCommandReceipts; the rest counted as dropped), and ticks stepped with a late command.
+  static constexpr std::size_t kMaxCommandReceipts = 4;
+  std::vector<CommandReceipt> command_receipts;
+  std::uint64_t command_receipts_dropped = 0;
+  std::uint64_t late_command_ticks = 0;
 };
 
 // The plant's ground truth now; `seq` is the sensor sample published with it.

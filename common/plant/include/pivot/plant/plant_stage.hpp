@@ -17,12 +17,18 @@
 //     refused as a flood. A reset forgets the commands (hold until the next one) and starts a
 //     stance at a new sample, so commands computed before it only damp; control() returns
 //     true: publish that sample.
+//   * Commands inside the tick: a tick stepped with a command older than the answer to the
+//     previous sample is a late command tick (counted). Each accepted command of the owner
+//     that carries its reception time (received_ns) and answers a newer sample than the last
+//     one noted is a receipt; sample() hands the receipts since the previous sample out with
+//     it (at most GroundTruthSample::kMaxCommandReceipts; the rest counted as dropped).
 //   * Every refusal is counted, becomes the status error and is logged, once per cause per
 //     second (the suppressed ones are counted in the next line).
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "pivot/log_throttle.hpp"
 #include "pivot/plant/command_arbiter.hpp"
@@ -44,6 +50,7 @@ struct PlantStageCounters {
   std::uint64_t source_switches = 0;
   std::uint64_t flooded = 0;    // SimControl beyond max_per_tick
   std::uint64_t unanswered = 0; // lockstep resends
+  std::uint64_t late_commands = 0;  // ticks stepped before the answer to the previous sample arrived
 };
 
 class PlantStage {
@@ -62,6 +69,7 @@ class PlantStage {
   void begin_cycle() { controls_this_cycle_ = 0; }
   bool control(const SimControlSample& s, double now);
 
+  // What to publish now; the command receipts since the previous call move into it.
   PlantSample sample();
   std::uint64_t seq() const { return seq_; }
   bool paused() const { return control_.paused(); }
@@ -75,6 +83,7 @@ class PlantStage {
   void step(const JointVector& torque, double now);
   void report(const std::string& kind, const std::string& what, double now);
   void note(const CommandVerdict& v, const JointCommandSample& c, double now);
+  void receipt(const JointCommandSample& c);
   JointVector joint_velocity() const;
 
   PlantServiceConfig config_;
@@ -87,6 +96,9 @@ class PlantStage {
   bool fall_reported_ = false;
   int controls_this_cycle_ = 0;
   std::uint64_t seq_ = 0, stance_first_seq_ = 0, steps_ = 0, flooded_ = 0, unanswered_ = 0;
+  std::vector<CommandReceipt> receipts_;  // since the previous sample
+  std::uint64_t receipts_dropped_ = 0, late_ticks_ = 0, last_receipt_seq_ = 0;
+  bool any_receipt_ = false;
 };
 
 }  // namespace pivot

@@ -18,4 +18,9 @@ struct PlacementOutcome {
 };
 PlacementOutcome apply_cpu_placement(const CpuPlacement& placement);
 
+// SCHED_FIFO `priority` for this process's threads whose name (comm) is one of `names`, e.g.
+// Cyclone's receive threads "recv" and "recvUC" once the participant exists. No such thread,
+// or not permitted: skipped, and said so.
+PlacementOutcome set_thread_priority(const std::vector<std::string>& names, int priority);
+
 }  // namespace pivot

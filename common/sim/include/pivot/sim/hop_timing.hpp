@@ -12,14 +12,19 @@
 //   planner compute       GaitReference.sent   - GaitReference.taken
 //   MPC inputs complete   JointCommand.taken   - RobotState.sent   (delivery, and the wait for the reference)
 //   MPC compute           JointCommand.sent    - JointCommand.taken
-//   MPC -> plant          JointCommand.arrived - JointCommand.sent (arrival at the observer)
-//   end to end            JointCommand.arrived - SensorState.sent
-// Only the first command answering a sample counts (a hot standby answers too).
+//   MPC -> plant          JointCommand.received - JointCommand.sent (the plant's own reception stamp,
+//                         GroundTruth.command_receipts)
+//   end to end            JointCommand.received - SensorState.sent
+//   MPC -> monitor        JointCommand.arrived - JointCommand.sent (arrival at this observer)
+//   end to end, monitor   JointCommand.arrived - SensorState.sent
+// Only the first command answering a sample counts (a hot standby answers too). The plant's
+// receipts and the observer's own copies of the samples may come in either order.
 #include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "pivot/sim/quantiles.hpp"
 
@@ -27,15 +32,20 @@ namespace pivot {
 
 class HopTiming {
  public:
-  enum Row { PlantToEstimator, EstimatorCompute, EstimatorToPlanner, PlannerCompute, MpcInputs, MpcCompute, MpcToPlant, EndToEnd, kRows };
+  enum Row {
+    PlantToEstimator, EstimatorCompute, EstimatorToPlanner, PlannerCompute, MpcInputs, MpcCompute,
+    MpcToPlant, EndToEnd, MpcToMonitor, EndToEndMonitor, kRows
+  };
   static const char* row_name(Row r) {
     static const char* names[kRows] = {"plant -> estimator", "estimator compute", "estimator -> planner", "planner compute",
-                                       "MPC inputs complete", "MPC compute", "MPC -> plant", "end to end"};
+                                       "MPC inputs complete", "MPC compute", "MPC -> plant", "end to end",
+                                       "MPC -> monitor", "end to end, monitor"};
     return names[r];
   }
   static const char* row_key(Row r) {
     static const char* keys[kRows] = {"plant_to_estimator", "estimator_compute", "estimator_to_planner", "planner_compute",
-                                      "mpc_inputs", "mpc_compute", "mpc_to_plant", "end_to_end"};
+                                      "mpc_inputs", "mpc_compute", "mpc_to_plant", "end_to_end",
+                                      "mpc_to_monitor", "end_to_end_monitor"};
     return keys[r];
   }
 
@@ -59,18 +69,28 @@ class HopTiming {
     if (s.has_state && taken_ns) add(EstimatorToPlanner, taken_ns - s.state_sent);
     if (taken_ns) add(PlannerCompute, sent_ns - taken_ns);
   }
-  // The end-to-end latency [us] of the sample it answers; nothing if the sample was answered
-  // before (a second writer's command) or its sensor sample was not seen.
+  // The command answering `seq` as this observer took it. Returns the end-to-end latency [us]
+  // at the observer; nothing if the sample was answered before (a second writer's command) or
+  // its sensor sample was not seen.
   std::optional<double> command(std::uint64_t seq, std::int64_t taken_ns, std::int64_t sent_ns, std::int64_t arrived_ns) {
     Sample& s = at(seq);
     if (s.answered) return std::nullopt;
     s.answered = true;
+    s.command_sent = sent_ns;
     if (s.has_state && taken_ns) add(MpcInputs, taken_ns - s.state_sent);
     if (taken_ns) add(MpcCompute, sent_ns - taken_ns);
-    add(MpcToPlant, arrived_ns - sent_ns);
+    add(MpcToMonitor, arrived_ns - sent_ns);
+    if (s.received) at_plant(s);
     if (!s.has_sensor) return std::nullopt;
-    add(EndToEnd, arrived_ns - s.sensor_sent);
+    add(EndToEndMonitor, arrived_ns - s.sensor_sent);
     return (arrived_ns - s.sensor_sent) * 1e-3;
+  }
+  // The plant's receipt of the first command answering `seq` (GroundTruth.command_receipts).
+  void plant_received(std::uint64_t seq, std::int64_t received_ns) {
+    Sample& s = at(seq);
+    if (s.received) return;
+    s.received = received_ns;
+    if (s.answered) at_plant(s);
   }
 
   const StreamingQuantiles& row(Row r) const { return rows_[r]; }  // microseconds
@@ -78,9 +98,14 @@ class HopTiming {
 
  private:
   struct Sample {
-    std::int64_t sensor_sent = 0, state_taken = 0, state_sent = 0;
+    std::int64_t sensor_sent = 0, state_taken = 0, state_sent = 0, command_sent = 0, received = 0;
     bool has_sensor = false, has_state = false, answered = false;
   };
+  // Both the command's send stamp and the plant's receipt are in.
+  void at_plant(const Sample& s) {
+    add(MpcToPlant, s.received - s.command_sent);
+    if (s.has_sensor) add(EndToEnd, s.received - s.sensor_sent);
+  }
   Sample& at(std::uint64_t seq) {
     prune(seq);
     return samples_[seq];
@@ -91,9 +116,10 @@ class HopTiming {
   }
   std::uint64_t window_;
   std::map<std::uint64_t, Sample> samples_;
-  std::array<StreamingQuantiles, kRows> rows_{StreamingQuantiles(0.1, 1e8), StreamingQuantiles(0.1, 1e8), StreamingQuantiles(0.1, 1e8),
-                                              StreamingQuantiles(0.1, 1e8), StreamingQuantiles(0.1, 1e8), StreamingQuantiles(0.1, 1e8),
-                                              StreamingQuantiles(0.1, 1e8), StreamingQuantiles(0.1, 1e8)};
+  template <std::size_t... I> static std::array<StreamingQuantiles, kRows> make_rows(std::index_sequence<I...>) {
+    return {((void)I, StreamingQuantiles(0.1, 1e8))...};
+  }
+  std::array<StreamingQuantiles, kRows> rows_ = make_rows(std::make_index_sequence<kRows>{});
 };
 
 }  // namespace pivot
