@@ -186,9 +186,9 @@ def main():
         with open(ping_json) as f:
             return json.load(f)
 
-    print("pivot bench: 2/5 the floors: this machine's timer and cores (pivot_jitter, 20 s)", flush=True)
+    print("pivot bench: 2/5 the floors: this machine's timer and cores (pivot_jitter, 30 s)", flush=True)
     jitter_json = os.path.join(a.out, "jitter.json")
-    subprocess.run([os.path.join(BIN, "pivot_jitter"), "--seconds", "20", "--json", jitter_json], check=True, env=env)
+    subprocess.run([os.path.join(BIN, "pivot_jitter"), "--seconds", "20", "--cores", "0,1", "--json", jitter_json], check=True, env=env)
     with open(jitter_json) as f:
         bench["machine_floor"] = json.load(f)
     print("pivot bench: 2/5 ... the bare DDS round trip with the stack's types (pivot_ddsping, SensorState)", flush=True)
@@ -272,6 +272,9 @@ def main():
         m["timer_late_us_p50"], m["timer_late_us_p99"], m["timer_late_us_max"], m["timer_deadline_misses_per_minute"]))
     print("  spinning core (SCHED_FIFO)          %.0f gaps > 1 ms per minute, longest %.0f us (the core taken away)" % (
         m["spin_gaps_over_1ms_per_minute"], m["spin_longest_gap_us"]))
+    if "two_cores_either_misses_per_minute" in m:
+        print("  1 kHz timer on both cores at once   %.0f misses per minute with both late at once (core 0 alone: %.0f): the floor "
+              "of a tick served by either core" % (m["two_cores_either_misses_per_minute"], m["two_cores_first_misses_per_minute"]))
     d, e = bench["dds_round_trip_us"], bench["end_to_end_latency_us"]
     print("%-36s %10.1f %10.1f %10.1f" % ("  pivot_ddsping round trip (waitset)", d["p50"], d["p99"], d["max"]))
     for k in ("ddsperf_listener_round_trip_us", "ddsperf_waitset_round_trip_us", "ddsperf_listener_after_us"):
