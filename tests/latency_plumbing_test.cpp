@@ -153,12 +153,15 @@ TEST(HopTiming, EachRowFromTheStampsOfOneSample) {
   h.sensor(7, 0);
   h.state(7, 30'000, 33'000);
   h.reference(7, 60'000, 61'000);
-  const auto e2e = h.command(7, 90'000, 97'000, 120'000);
-  ASSERT_TRUE(e2e);
-  EXPECT_NEAR(*e2e, 120.0, 1e-9);
-  EXPECT_EQ(h.row(HopTiming::EndToEnd).count(), 0u);  // the plant's receipt is not in yet
-  h.plant_received(7, 110'000);
-  h.plant_received(7, 115'000);  // a second receipt of the same sample: ignored
+  const HopTiming::EndToEndUs e2e = h.command(7, 90'000, 97'000, 120'000);
+  ASSERT_TRUE(e2e.at_monitor);
+  EXPECT_NEAR(*e2e.at_monitor, 120.0, 1e-9);
+  EXPECT_FALSE(e2e.at_plant);                         // the plant's receipt is not in yet
+  EXPECT_EQ(h.row(HopTiming::EndToEnd).count(), 0u);
+  const auto at_plant = h.plant_received(7, 110'000);
+  ASSERT_TRUE(at_plant);
+  EXPECT_NEAR(*at_plant, 110.0, 1e-9);
+  EXPECT_FALSE(h.plant_received(7, 115'000));  // a second receipt of the same sample: ignored
   auto p50 = [&](HopTiming::Row r) { return h.row(r).percentile(50); };
   EXPECT_NEAR(p50(HopTiming::PlantToEstimator), 30, 0.5);
   EXPECT_NEAR(p50(HopTiming::EstimatorCompute), 3, 0.05);
@@ -176,9 +179,11 @@ TEST(HopTiming, EachRowFromTheStampsOfOneSample) {
 TEST(HopTiming, ThePlantsReceiptMayComeBeforeTheObserversCopyOfTheCommand) {
   HopTiming h;
   h.sensor(3, 1'000'000);
-  h.plant_received(3, 1'200'000);
+  EXPECT_FALSE(h.plant_received(3, 1'200'000));  // the command's send stamp is not in yet
   EXPECT_EQ(h.row(HopTiming::MpcToPlant).count(), 0u);
-  h.command(3, 1'100'000, 1'150'000, 1'400'000);
+  const HopTiming::EndToEndUs e2e = h.command(3, 1'100'000, 1'150'000, 1'400'000);
+  ASSERT_TRUE(e2e.at_plant);
+  EXPECT_NEAR(*e2e.at_plant, 200.0, 1e-9);
   EXPECT_NEAR(h.row(HopTiming::MpcToPlant).percentile(50), 50, 1);
   EXPECT_NEAR(h.row(HopTiming::EndToEnd).percentile(50), 200, 3);
   EXPECT_NEAR(h.row(HopTiming::EndToEndMonitor).percentile(50), 400, 5);
@@ -187,10 +192,10 @@ TEST(HopTiming, ThePlantsReceiptMayComeBeforeTheObserversCopyOfTheCommand) {
 TEST(HopTiming, OnlyTheFirstAnswerCountsAndMemoryIsBounded) {
   HopTiming h(100);
   h.sensor(1, 0);
-  EXPECT_TRUE(h.command(1, 0, 10'000, 20'000));
-  EXPECT_FALSE(h.command(1, 0, 11'000, 30'000));  // the standby's answer
+  EXPECT_TRUE(h.command(1, 0, 10'000, 20'000).at_monitor);
+  EXPECT_FALSE(h.command(1, 0, 11'000, 30'000).at_monitor);  // the standby's answer
   EXPECT_EQ(h.row(HopTiming::EndToEndMonitor).count(), 1u);
-  EXPECT_FALSE(h.command(2, 0, 1, 2));  // its sensor sample was never seen: no end-to-end figure
+  EXPECT_FALSE(h.command(2, 0, 1, 2).at_monitor);  // its sensor sample was never seen: no end-to-end figure
   for (std::uint64_t s = 3; s < 10'000; ++s) h.sensor(s, 0);
   EXPECT_LE(h.samples_held(), 102u);
 }

@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
     RunStatistics stats(cc.gait, 0.7);
     std::map<std::uint64_t, pivot_msg_GaitReference> ref_by_seq;
     // Constant memory for a run of any length: histogram percentiles (1 % resolution).
-    StreamingQuantiles step_latency(0.1, 1e8), step_qp(1e-4, 1e4);
+    // The step's end-to-end latency at the plant; the monitor's own where the plant sends no receipts.
+    StreamingQuantiles step_latency(0.1, 1e8), step_latency_monitor(0.1, 1e8), step_qp(1e-4, 1e4);
     HopTiming hops;
     std::uint64_t rejected = 0;
     auto reject = [&](const char* what, std::uint64_t seq) {
@@ -146,7 +147,9 @@ int main(int argc, char** argv) {
         const auto now = Clock::now();
         if (!commands++) first_command = now;
         last_command = now;
-        if (const auto us = hops.command(c->sensor_seq, c->input_taken_ns, info.source_timestamp, arrived)) step_latency.add(*us);
+        const HopTiming::EndToEndUs us = hops.command(c->sensor_seq, c->input_taken_ns, info.source_timestamp, arrived);
+        if (us.at_plant) step_latency.add(*us.at_plant);
+        if (us.at_monitor) step_latency_monitor.add(*us.at_monitor);
       }
     };
     dds::InputPump chain(p, InputDelivery::Listener, on_chain);
@@ -209,7 +212,8 @@ int main(int argc, char** argv) {
         if (!light && g->command_receipt_count) {  // the plant's own reception stamps (pivot::PlantStage)
           const auto lock = chain.lock();
           const unsigned n = std::min<unsigned>(g->command_receipt_count, GroundTruthSample::kMaxCommandReceipts);
-          for (unsigned i = 0; i < n; ++i) hops.plant_received(g->command_receipts[i].sensor_seq, g->command_receipts[i].received_ns);
+          for (unsigned i = 0; i < n; ++i)
+            if (const auto us = hops.plant_received(g->command_receipts[i].sensor_seq, g->command_receipts[i].received_ns)) step_latency.add(*us);
         }
         if (!started) { first_truth = Clock::now(); first_sim_time = g->sim_time; }
         started = true;
@@ -231,8 +235,9 @@ int main(int argc, char** argv) {
           std::printf("pivot walk: %5u %8.2f %9.3f %8.3f %8.3f %8.1f %9.3f %10.0f\n", s.index, s.t, stats.mean_speed(), s.xc, s.ly,
                       s.max_abs_u, step_qp.percentile(50), [&] {
                         const auto lock = chain.lock();
-                        const double p50 = step_latency.percentile(50);
+                        const double p50 = (step_latency.count() ? step_latency : step_latency_monitor).percentile(50);
                         step_latency.clear();
+                        step_latency_monitor.clear();
                         return p50;
                       }());
           std::fflush(stdout);

@@ -86,6 +86,12 @@ class PlantService {
       } else {
         if (!listen) offer_commands();
         stage_.tick(dds::steady_seconds());
+        const PlantSample s = next_sample();
+        // Written without the lock: the chain preempts this thread inside the write, and the
+        // receive thread (above the chain) must be able to take the answer at once.
+        lock.unlock();
+        write(s);
+        continue;
       }
       publish();
     }
@@ -183,15 +189,21 @@ class PlantService {
     status_.tick(degraded ? pivot_msg_STATE_DEGRADED : pivot_msg_STATE_RUNNING, counters());
   }
 
-  // Ground truth first: the sensor sample goes out last, as from hardware, and nothing of the
-  // plant's own follows it on the chain's core.
-  void publish() {
-    const PlantSample s = stage_.sample();
-    w_truth_.write(dds::to_msg(s.truth));
-    w_sensor_.write(dds::to_msg(s.sensors, s.truth.seq, s.truth.stamp_ns));
+  // The sample to publish now (under the pump's lock).
+  PlantSample next_sample() {
     counters_.messages_out += 2;
     published_at_ = Clock::now();
+    return stage_.sample();
   }
+
+  // Ground truth first: the sensor sample goes out last, as from hardware, and nothing of the
+  // plant's own follows it on the chain's core. DDS writers are thread-safe: no lock needed.
+  void write(const PlantSample& s) {
+    w_truth_.write(dds::to_msg(s.truth));
+    w_sensor_.write(dds::to_msg(s.sensors, s.truth.seq, s.truth.stamp_ns));
+  }
+
+  void publish() { write(next_sample()); }
 
   PlantServiceConfig cfg_;
   dds::Participant participant_;

@@ -69,28 +69,35 @@ class HopTiming {
     if (s.has_state && taken_ns) add(EstimatorToPlanner, taken_ns - s.state_sent);
     if (taken_ns) add(PlannerCompute, sent_ns - taken_ns);
   }
-  // The command answering `seq` as this observer took it. Returns the end-to-end latency [us]
-  // at the observer; nothing if the sample was answered before (a second writer's command) or
-  // its sensor sample was not seen.
-  std::optional<double> command(std::uint64_t seq, std::int64_t taken_ns, std::int64_t sent_ns, std::int64_t arrived_ns) {
+  // End-to-end latencies [us] a call completed: at this observer, and at the plant (when both
+  // the command's send stamp and the plant's receipt are in).
+  struct EndToEndUs {
+    std::optional<double> at_monitor, at_plant;
+  };
+  // The command answering `seq` as this observer took it; nothing if the sample was answered
+  // before (a second writer's command); no end-to-end figure if its sensor sample was not seen.
+  EndToEndUs command(std::uint64_t seq, std::int64_t taken_ns, std::int64_t sent_ns, std::int64_t arrived_ns) {
+    EndToEndUs out;
     Sample& s = at(seq);
-    if (s.answered) return std::nullopt;
+    if (s.answered) return out;
     s.answered = true;
     s.command_sent = sent_ns;
     if (s.has_state && taken_ns) add(MpcInputs, taken_ns - s.state_sent);
     if (taken_ns) add(MpcCompute, sent_ns - taken_ns);
     add(MpcToMonitor, arrived_ns - sent_ns);
-    if (s.received) at_plant(s);
-    if (!s.has_sensor) return std::nullopt;
+    if (s.received) out.at_plant = at_plant(s);
+    if (!s.has_sensor) return out;
     add(EndToEndMonitor, arrived_ns - s.sensor_sent);
-    return (arrived_ns - s.sensor_sent) * 1e-3;
+    out.at_monitor = (arrived_ns - s.sensor_sent) * 1e-3;
+    return out;
   }
-  // The plant's receipt of the first command answering `seq` (GroundTruth.command_receipts).
-  void plant_received(std::uint64_t seq, std::int64_t received_ns) {
+  // The plant's receipt of the first command answering `seq` (GroundTruth.command_receipts);
+  // the end-to-end latency at the plant [us] if that completes the sample.
+  std::optional<double> plant_received(std::uint64_t seq, std::int64_t received_ns) {
     Sample& s = at(seq);
-    if (s.received) return;
+    if (s.received) return std::nullopt;
     s.received = received_ns;
-    if (s.answered) at_plant(s);
+    return s.answered ? at_plant(s) : std::nullopt;
   }
 
   const StreamingQuantiles& row(Row r) const { return rows_[r]; }  // microseconds
@@ -102,9 +109,11 @@ class HopTiming {
     bool has_sensor = false, has_state = false, answered = false;
   };
   // Both the command's send stamp and the plant's receipt are in.
-  void at_plant(const Sample& s) {
+  std::optional<double> at_plant(const Sample& s) {
     add(MpcToPlant, s.received - s.command_sent);
-    if (s.has_sensor) add(EndToEnd, s.received - s.sensor_sent);
+    if (!s.has_sensor) return std::nullopt;
+    add(EndToEnd, s.received - s.sensor_sent);
+    return (s.received - s.sensor_sent) * 1e-3;
   }
   Sample& at(std::uint64_t seq) {
     prune(seq);
