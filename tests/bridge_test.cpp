@@ -10,6 +10,7 @@
 #include "pivot/model/body_states.hpp"
 #include "pivot/viz/estimate_pose.hpp"
 #include "pivot/viz/scene_update.hpp"
+#include "pivot/viz/view_update.hpp"
 #include "test_support.hpp"
 
 using namespace pivot;
@@ -174,4 +175,17 @@ TEST(SceneUpdate, OnHardwareTheEstimateIsDrawnInTheStanceFrame) {
   EXPECT_EQ(g.step_index, 3u);
   const json scene = json::parse(viz::scene_update_json(g, model.params()));
   EXPECT_EQ(scene["entities"][0]["spheres"][0]["pose"]["position"]["x"], 0.0);
+}
+
+TEST(ViewUpdate, CarriesThePlantsLateCommandTicksAndItsServices) {
+  GroundTruthSample g;
+  g.late_command_ticks = 7;
+  viz::ServiceView plant;
+  plant.state = "RUNNING";
+  plant.inputs_lost = 3;
+  const json v = json::parse(viz::view_json(g, 67.7, 250, {{"plant", plant}}));
+  EXPECT_EQ(v["late_command_ticks"], 7);
+  EXPECT_EQ(v["services"][0]["inputs_lost"], 3);
+  const json schema = json::parse(viz::view_json_schema());
+  EXPECT_EQ(schema["properties"]["late_command_ticks"]["type"], "integer");
 }

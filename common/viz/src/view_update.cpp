@@ -37,6 +37,7 @@ std::string view_json(const GroundTruthSample& g, double total_mass, double torq
               {"torque_limit", torque_limit},
               {"fallen", g.fallen},
               {"fall_reason", g.fall_reason},
+              {"late_command_ticks", g.late_command_ticks},
               {"services", svc}}
       .dump();
 }
@@ -52,6 +53,7 @@ const std::string& view_json_schema() {
         {"Lx_per_m", {{"type", "number"}}}, {"Ly_per_m", {{"type", "number"}}},
         {"torque", {{"type", "array"}, {"items", {{"type", "number"}}}}}, {"torque_limit", {{"type", "number"}}},
         {"fallen", {{"type", "boolean"}}}, {"fall_reason", {{"type", "string"}}},
+        {"late_command_ticks", {{"type", "integer"}}},
         {"services", {{"type", "array"}, {"items", {{"type", "object"}}}}}}}}
                                   .dump();
   return s;

@@ -111,6 +111,7 @@ function drawView(v) {
   $("speed").textContent = v.speed.toFixed(2);
   $("time").textContent = v.sim_time.toFixed(1);
   $("stance").textContent = v.stance;
+  $("late").textContent = v.late_command_ticks ?? "–";
   $("fallen").textContent = v.fallen ? `FALLEN: ${v.fall_reason}` : "";
   torqueHistory.push(v.torque);
   if (torqueHistory.length > 300) torqueHistory.shift();
