@@ -101,7 +101,9 @@ dev = {k: max(abs(post[k][i] - orbit[i]) for i in range(4)) for k in ks}
 settled = next(k for k in ks if all(dev[j] <= 1e-3 for j in ks if j >= k))
 pre = [speed[k] for k in range(change_step - 5, change_step) if k in speed]
 before = sum(pre) / len(pre)
-after = sum(speed[k] for k in ks[-10:]) / 10
+# The last ten steps with a speed (a left-out step takes its successor's speed with it).
+tail = [k for k in ks if k in speed][-10:]
+after = sum(speed[k] for k in tail) / len(tail)
 print(f"speed per step: " + " ".join(f"{k}:{speed[k]:.3f}" for k in ks if k in speed))
 print(f"speed change at step {change_step} to LIP speed {SPEED} m/s: measured {before:.3f} -> {after:.3f} m/s; "
       f"on the new orbit (post-impact within 1e-3) from step {settled}, {settled - change_step} steps after the change; "
