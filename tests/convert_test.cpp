@@ -151,6 +151,9 @@ TEST(Convert, GroundTruthCommandReceiptsStayInsideTheirArray) {
   EXPECT_EQ(m.command_receipts_dropped, 3u);  // the ones that did not fit: counted
   m.command_receipt_count = 255;              // a hostile count: never read past the array
   EXPECT_EQ(dds::from_msg(m).command_receipts.size(), GroundTruthSample::kMaxCommandReceipts);
+  const std::vector<CommandReceipt> read = dds::command_receipts(m);  // what the monitor reads
+  ASSERT_EQ(read.size(), GroundTruthSample::kMaxCommandReceipts);
+  EXPECT_EQ(read.back().sensor_seq, GroundTruthSample::kMaxCommandReceipts - 1);
 }
 
 TEST(Convert, GroundTruthRoundTrip) {

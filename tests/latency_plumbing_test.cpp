@@ -119,6 +119,7 @@ TEST(CpuPlacement, ThreadsFoundByNameAreRaisedOrSaidSkipped) {
   }
   cv.notify_all();
   t.join();
+  EXPECT_EQ(o.threads_found, 1u);
   if (!o.applied.empty()) {
     EXPECT_NE(o.applied[0].find("pvtestrecv"), std::string::npos);
     EXPECT_EQ(policy_seen, SCHED_FIFO);
@@ -126,6 +127,7 @@ TEST(CpuPlacement, ThreadsFoundByNameAreRaisedOrSaidSkipped) {
     EXPECT_NE(o.skipped[0].find("not permitted"), std::string::npos);
   }
   const PlacementOutcome none = set_thread_priority({"no-such-thread"}, 10);
+  EXPECT_EQ(none.threads_found, 0u);
   ASSERT_EQ(none.skipped.size(), 1u);
   EXPECT_NE(none.skipped[0].find("no thread named no-such-thread"), std::string::npos);
 }

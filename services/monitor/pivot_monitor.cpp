@@ -211,9 +211,8 @@ int main(int argc, char** argv) {
         receipts_dropped = g->command_receipts_dropped;
         if (!light && g->command_receipt_count) {  // the plant's own reception stamps (pivot::PlantStage)
           const auto lock = chain.lock();
-          const unsigned n = std::min<unsigned>(g->command_receipt_count, GroundTruthSample::kMaxCommandReceipts);
-          for (unsigned i = 0; i < n; ++i)
-            if (const auto us = hops.plant_received(g->command_receipts[i].sensor_seq, g->command_receipts[i].received_ns)) step_latency.add(*us);
+          for (const CommandReceipt& c : dds::command_receipts(*g))
+            if (const auto us = hops.plant_received(c.sensor_seq, c.received_ns)) step_latency.add(*us);
         }
         if (!started) { first_truth = Clock::now(); first_sim_time = g->sim_time; }
         started = true;

@@ -253,6 +253,15 @@ pivot_msg_GroundTruth to_msg(const GroundTruthSample& g) {
   return m;
 }
 
+std::vector<CommandReceipt> command_receipts(const pivot_msg_GroundTruth& m) {
+  // The count comes from outside: never past the array.
+  const std::size_t n = std::min<std::size_t>(m.command_receipt_count, GroundTruthSample::kMaxCommandReceipts);
+  std::vector<CommandReceipt> r;
+  r.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) r.push_back({m.command_receipts[i].sensor_seq, m.command_receipts[i].received_ns});
+  return r;
+}
+
 GroundTruthSample from_msg(const pivot_msg_GroundTruth& m) {
   GroundTruthSample g;
   g.seq = m.seq;
@@ -283,9 +292,7 @@ GroundTruthSample from_msg(const pivot_msg_GroundTruth& m) {
   g.rejected_commands = m.rejected_commands;
   g.fallen = m.fallen;
   g.fall_reason = m.fall_reason;
-  // The count comes from outside: never past the array.
-  const std::size_t n = std::min<std::size_t>(m.command_receipt_count, GroundTruthSample::kMaxCommandReceipts);
-  for (std::size_t i = 0; i < n; ++i) g.command_receipts.push_back({m.command_receipts[i].sensor_seq, m.command_receipts[i].received_ns});
+  g.command_receipts = command_receipts(m);
   g.command_receipts_dropped = m.command_receipts_dropped;
   g.late_command_ticks = m.late_command_ticks;
   return g;

@@ -1,16 +1,16 @@
 #include "pivot/dds/service.hpp"
 
-#include <chrono>
-#include <thread>
-#include "pivot/realtime/cpu_placement.hpp"
-
 #include <signal.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <iostream>
+#include <thread>
 
 #include "pivot/config/yaml_reader.hpp"
 #include "pivot/log.hpp"
+#include "pivot/realtime/cpu_placement.hpp"
 
 namespace pivot::dds {
 namespace {
@@ -27,6 +27,11 @@ double number(const std::string& flag, const std::string& v) {
   }
   if (used != v.size() || !std::isfinite(d)) throw UsageError("bad value '" + v + "' for " + flag);
   return d;
+}
+
+void log_placement(const PlacementOutcome& o) {
+  for (const std::string& a : o.applied) log::info("placement: ", a);
+  for (const std::string& s : o.skipped) log::warn("placement: ", s);
 }
 }  // namespace
 
@@ -79,9 +84,7 @@ std::optional<ServiceArgs> parse_service_args(int argc, char** argv, const Servi
 }
 
 void place_service(const CpuPlacement& placement) {
-  const PlacementOutcome o = apply_cpu_placement(placement);
-  for (const std::string& a : o.applied) log::info("placement: ", a);
-  for (const std::string& s : o.skipped) log::warn("placement: ", s);
+  log_placement(apply_cpu_placement(placement));
 }
 
 void place_receive_threads(const CpuPlacement& placement) {
@@ -90,11 +93,10 @@ void place_receive_threads(const CpuPlacement& placement) {
   PlacementOutcome o;
   for (int attempt = 0; attempt < 50; ++attempt) {
     o = set_thread_priority({"recv", "recvUC", "recvMC"}, placement.receive_fifo_priority);
-    if (!o.applied.empty() || o.skipped.size() != 1 || o.skipped[0].rfind("no thread", 0) != 0) break;
+    if (o.threads_found > 0) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  for (const std::string& a : o.applied) log::info("placement: ", a);
-  for (const std::string& s : o.skipped) log::warn("placement: ", s);
+  log_placement(o);
 }
 
 int service_main(int argc, char** argv, const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body) {

@@ -3,11 +3,11 @@
 #include <sched.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <algorithm>
 
 namespace pivot {
 
@@ -41,12 +41,11 @@ PlacementOutcome apply_cpu_placement(const CpuPlacement& p) {
 PlacementOutcome set_thread_priority(const std::vector<std::string>& names, int priority) {
   PlacementOutcome out;
   std::error_code ec;
-  int found = 0;
   for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
     std::string comm;
     std::getline(std::ifstream(task.path() / "comm"), comm);
     if (std::find(names.begin(), names.end(), comm) == names.end()) continue;
-    ++found;
+    ++out.threads_found;
     const pid_t tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
     sched_param sp{};
     sp.sched_priority = priority;
@@ -54,7 +53,7 @@ PlacementOutcome set_thread_priority(const std::vector<std::string>& names, int 
     if (sched_setscheduler(tid, SCHED_FIFO, &sp) == 0) out.applied.push_back(what);
     else out.skipped.push_back(what + " not permitted (" + std::strerror(errno) + ")");
   }
-  if (!found) {
+  if (out.threads_found == 0) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
     out.skipped.push_back("no thread named " + list + " in this process: priority " + std::to_string(priority) + " not set");

@@ -7,6 +7,7 @@
 // raw value) or are reported by the validity checks next to them.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "GaitReference.h"
 #include "GroundTruth.h"
@@ -54,6 +55,8 @@ std::optional<std::string> gait_reference_problem(const pivot_msg_GaitReference&
 // GroundTruthSample <-> GroundTruth (written by the plant only; read by monitors and the bridge).
 pivot_msg_GroundTruth to_msg(const GroundTruthSample& g);
 GroundTruthSample from_msg(const pivot_msg_GroundTruth& m);
+// The plant's command receipts in a GroundTruth, the count (from outside) kept inside the array.
+std::vector<CommandReceipt> command_receipts(const pivot_msg_GroundTruth& m);
 
 // MpcSolution -> MpcDiagnostics of the solve for `sensor_seq` (written by the MPC only).
 pivot_msg_MpcDiagnostics to_msg(const MpcSolution& s, std::uint64_t sensor_seq, std::int64_t stamp_ns);

@@ -5,6 +5,7 @@
 // (sched_setscheduler), mlockall. Each lever is tried on its own; one the system does not
 // permit (no CAP_SYS_NICE, no RT budget in a container, RLIMIT_MEMLOCK) is skipped and said so,
 // never fatal.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@ namespace pivot {
 struct PlacementOutcome {
   std::vector<std::string> applied;  // e.g. "pinned to cores 1"
   std::vector<std::string> skipped;  // e.g. "SCHED_FIFO 80 not permitted (Operation not permitted): normal scheduler"
+  std::size_t threads_found = 0;     // set_thread_priority: the threads that had one of the names
 };
 PlacementOutcome apply_cpu_placement(const CpuPlacement& placement);
 
