@@ -186,6 +186,10 @@ set_tests_properties(Live.PushPauseResumeOnALockstepWalk PROPERTIES LABELS "inte
 add_test(NAME Live.SpeedChangeConvergesOntoTheNewOrbit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/speed_change_test.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Live.SpeedChangeConvergesOntoTheNewOrbit PROPERTIES LABELS "integration;dds;walking" TIMEOUT 240)
 
+# The plant's backup tick against its core taken away for 4 ms 25 times (domain 189; SCHED_FIFO: skipped where not permitted).
+add_test(NAME Plant.BackupTickServesTheTicksOfAStalledCore COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/backup_tick_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Plant.BackupTickServesTheTicksOfAStalledCore PROPERTIES LABELS "integration;dds;realtime" TIMEOUT 60 SKIP_RETURN_CODE 77)
+
 # (Keep this last.) Tests check behaviour, not speed: no test pins cores or runs at SCHED_FIFO (a lockstep stack
 # at SCHED_FIFO would starve a test running beside it), except the real-time stack test, which
 # runs the shipped placement. Placement's own decisions: latency_plumbing_test.

@@ -185,12 +185,14 @@ TEST(Convert, GroundTruthRoundTrip) {
   g.command_receipts = {{75, 1000}, {76, 2000}};
   g.command_receipts_dropped = 5;
   g.late_command_ticks = 6;
+  g.backup_ticks = 11;
   const GroundTruthSample b = dds::from_msg(dds::to_msg(g));
   ASSERT_EQ(b.command_receipts.size(), 2u);
   EXPECT_EQ(b.command_receipts[1].sensor_seq, 76u);
   EXPECT_EQ(b.command_receipts[1].received_ns, 2000);
   EXPECT_EQ(b.command_receipts_dropped, 5u);
   EXPECT_EQ(b.late_command_ticks, 6u);
+  EXPECT_EQ(b.backup_ticks, 11u);
   EXPECT_EQ(b.seq, g.seq);
   EXPECT_EQ(b.stamp_ns, g.stamp_ns);
   EXPECT_EQ(b.stance, Leg::Left);

@@ -1,9 +1,13 @@
 // The plant stage without DDS, case by case (common/plant/include/pivot/plant/plant_stage.hpp),
-// its real-time schedule (tick_pacer.hpp) and the SimControl handler (sim_control.hpp).
+// its real-time schedule (tick_pacer.hpp, backed_up_tick_schedule.hpp) and the SimControl
+// handler (sim_control.hpp).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <fstream>
 #include <limits>
 
+#include "pivot/plant/backed_up_tick_schedule.hpp"
 #include "pivot/plant/plant_stage.hpp"
 #include "pivot/plant/tick_pacer.hpp"
 #include "test_support.hpp"
@@ -251,6 +255,112 @@ TEST(TickPacer, AWakeMoreThanOneTickLateIsAMissAndRestarts) {
   p.restart(t0 + seconds(5));  // after a pause
   EXPECT_EQ(p.next(t0 + seconds(5)), t0 + seconds(5) + milliseconds(1));
   EXPECT_EQ(p.misses(), 1u);
+}
+
+TEST(BackedUpTickSchedule, ThePrimaryServesOnTimeAndTheBackupFindsTheTickDone) {
+  using namespace std::chrono;
+  BackedUpTickSchedule s(1000, microseconds(300));
+  const BackedUpTickSchedule::TimePoint t0{seconds(100)};
+  s.restart(t0 + milliseconds(1));
+  for (int i = 0; i < 1000; ++i) {
+    const auto p = s.wake(TickServer::Primary), b = s.wake(TickServer::Backup);
+    ASSERT_EQ(p.tick, static_cast<std::uint64_t>(i));
+    ASSERT_EQ(b.tick, p.tick);  // the same tick, the backup a grace later
+    ASSERT_EQ(p.at, t0 + milliseconds(1 + i));
+    ASSERT_EQ(b.at, p.at + microseconds(300));
+    ASSERT_TRUE(s.claim(p.tick, TickServer::Primary));
+    EXPECT_FALSE(s.claim(p.tick, TickServer::Primary));  // once per tick
+    EXPECT_FALSE(s.claim(b.tick, TickServer::Backup));
+    s.done(p.at + microseconds(120));
+    EXPECT_FALSE(s.claim(b.tick, TickServer::Backup));  // woke for a tick already done
+  }
+  EXPECT_EQ(s.ticks_by_primary(), 1000u);
+  EXPECT_EQ(s.ticks_by_backup(), 0u);
+  EXPECT_EQ(s.misses(), 0u);
+}
+
+TEST(BackedUpTickSchedule, TheBackupServesATickThePrimaryHasNotStartedWithoutAMiss) {
+  using namespace std::chrono;
+  BackedUpTickSchedule s(1000, microseconds(300));
+  const BackedUpTickSchedule::TimePoint t0{seconds(100)};
+  s.restart(t0);
+  // The primary's core is descheduled for 5 ms: the backup takes each tick a grace late.
+  for (int i = 0; i < 5; ++i) {
+    const auto b = s.wake(TickServer::Backup);
+    ASSERT_TRUE(s.claim(b.tick, TickServer::Backup));
+    s.done(b.at + microseconds(100));
+  }
+  EXPECT_FALSE(s.claim(0, TickServer::Primary));  // the primary wakes for tick 0: long done
+  const auto p = s.wake(TickServer::Primary);
+  EXPECT_EQ(p.tick, 5u);
+  EXPECT_EQ(p.at, t0 + milliseconds(5));
+  EXPECT_EQ(s.ticks_by_backup(), 5u);
+  EXPECT_EQ(s.misses(), 0u);
+}
+
+TEST(BackedUpTickSchedule, BothServersLateIsOneMissAndTheScheduleRestarts) {
+  using namespace std::chrono;
+  BackedUpTickSchedule s(1000, microseconds(300));
+  const BackedUpTickSchedule::TimePoint t0{seconds(100)};
+  s.restart(t0);
+  ASSERT_TRUE(s.claim(0, TickServer::Primary));
+  const auto late = t0 + milliseconds(4);  // both cores were held for 4 ms
+  s.done(late);
+  EXPECT_EQ(s.misses(), 1u);
+  EXPECT_EQ(s.wake(TickServer::Primary).at, late);  // no burst of catch-up ticks
+  ASSERT_TRUE(s.claim(1, TickServer::Primary));
+  s.done(late + microseconds(100));
+  EXPECT_EQ(s.wake(TickServer::Primary).at, late + milliseconds(1));
+  s.restart(t0 + seconds(5));  // after a pause: no miss, the tick numbers go on
+  EXPECT_EQ(s.wake(TickServer::Backup).tick, 2u);
+  EXPECT_EQ(s.wake(TickServer::Primary).at, t0 + seconds(5));
+  EXPECT_EQ(s.misses(), 1u);
+}
+
+TEST(BackedUpTickSchedule, ARestartInsideAClaimedTickEndsItAndTheNextCanBeClaimed) {
+  using namespace std::chrono;
+  BackedUpTickSchedule s(1000, microseconds(900));
+  const BackedUpTickSchedule::TimePoint t0{seconds(100)};
+  s.restart(t0);
+  ASSERT_TRUE(s.claim(0, TickServer::Primary));
+  s.restart(t0 + milliseconds(5));  // the tick found the plant paused: look again in 5 ms
+  const auto w = s.wake(TickServer::Backup);
+  EXPECT_EQ(w.tick, 1u);
+  EXPECT_EQ(w.at, t0 + milliseconds(5) + microseconds(900));
+  EXPECT_FALSE(s.claim(0, TickServer::Primary));
+  EXPECT_TRUE(s.claim(1, TickServer::Backup));  // not stuck behind the ended claim
+  s.done(w.at + microseconds(50));
+  EXPECT_EQ(s.misses(), 0u);
+}
+
+TEST(BackedUpTickSchedule, TheConfigKeyItsOverridesAndItsLimits) {
+  const std::string path = testing::TempDir() + "plant_backup_tick.yaml";
+  auto load = [&](const std::string& extra) {
+    std::ofstream(path) << "robot: " << resolve_config("robot.yaml") << "\n" << extra;
+    return load_plant_service_config(path);
+  };
+  const char* placement = std::getenv("PIVOT_PLACEMENT");  // the test environment sets it
+  const std::string saved = placement ? placement : "";
+  unsetenv("PIVOT_PLACEMENT");
+  unsetenv("PIVOT_BACKUP_TICK");
+  EXPECT_EQ(load("").backup_tick.cpu, -1);  // no key: no backup
+  const PlantServiceConfig c = load("backup_tick: {cpu: 1, grace_s: 0.0009}\n");
+  EXPECT_EQ(c.backup_tick.cpu, 1);
+  EXPECT_DOUBLE_EQ(c.backup_tick.grace_s, 0.0009);
+  EXPECT_THROW(load("backup_tick: {cpu: 1, grace_s: 0.001}\n"), ConfigError);  // a whole period: the next tick's
+  EXPECT_THROW(load("backup_tick: {cpu: -2}\n"), ConfigError);
+  EXPECT_THROW(load("backup_tick: {core: 1}\n"), ConfigError);
+  setenv("PIVOT_BACKUP_TICK", "off", 1);
+  EXPECT_EQ(load("backup_tick: {cpu: 1}\n").backup_tick.cpu, -1);
+  setenv("PIVOT_BACKUP_TICK", "0", 1);
+  EXPECT_EQ(load("backup_tick: {cpu: 1}\n").backup_tick.cpu, 0);
+  setenv("PIVOT_BACKUP_TICK", "one", 1);
+  EXPECT_THROW(load("backup_tick: {cpu: 1}\n"), ConfigError);
+  unsetenv("PIVOT_BACKUP_TICK");
+  setenv("PIVOT_PLACEMENT", "off", 1);  // a pinned SCHED_FIFO thread is a placement
+  EXPECT_EQ(load("backup_tick: {cpu: 1}\n").backup_tick.cpu, -1);
+  if (placement) setenv("PIVOT_PLACEMENT", saved.c_str(), 1);
+  else unsetenv("PIVOT_PLACEMENT");
 }
 
 TEST(SimControlHandler, RefusesWhatItCannotDoAndKeepsTheState) {

@@ -11,6 +11,11 @@ service:
   lock_memory: true           # mlockall where permitted
   idle_poll_cpus: ""          # e.g. "0,1": keep these cores out of their idle halt (a VM's slow wake-up; costs
                               #   the cores at 100 %; pivot/realtime/idle_poller.hpp; $PIVOT_IDLE_POLL overrides)
+backup_tick:                  # real time: a second plant thread serves a tick its own core has not started in time
+  cpu: 1                      #   its core (-1: none; $PIVOT_BACKUP_TICK=off|CPU); at the plant's fifo_priority
+  grace_s: 0.0009             #   how long after the due time it takes the tick: a tick done more than 2 ms after it was due
+                              #   is a deadline miss; a shorter grace takes ticks the chain (on core 0, above the plant)
+                              #   would have answered in time, and turns them into late commands
 robot: robot.yaml
 initial_states: initial_states.yaml
 initial_state: walking

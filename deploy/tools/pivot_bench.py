@@ -120,7 +120,7 @@ def latency_figures(rt, minutes):
             "control_rate_hz": rt["control_rate_hz"], "deadline_misses": rt["deadline_misses"],
             "deadline_misses_per_minute": rt["deadline_misses"] / minutes if minutes else 0, "steps": rt["steps"],
             "fallen": rt["fallen"], "hops_us": rt.get("hops_us", {}), "measured_at": rt.get("latency_measured_at", "monitor"),
-            "late_command_ticks": rt.get("late_command_ticks", 0)}
+            "late_command_ticks": rt.get("late_command_ticks", 0), "backup_ticks": rt.get("backup_ticks", 0)}
 
 
 # Each lever on its own on top of the design before it ("before"), then the shipped default.
@@ -135,6 +135,7 @@ LEVERS = [
     ("compose", "+ one process (pivot_chain)", BEFORE, ["--compose"]),
     ("default", "shipped default (deploy/config)", {}, []),
     ("default_receive_at_80", "default, plant's receive threads at its own 80", {"PIVOT_RECEIVE_FIFO": "0"}, []),
+    ("default_no_backup_tick", "default, no backup tick (plant on core 0 alone)", {"PIVOT_BACKUP_TICK": "off"}, []),
     ("default_idle_poll", "default + cores kept out of idle halt", {"PIVOT_IDLE_POLL": "0,1"}, []),
     ("default_shm", "default + shared memory", {}, ["--shm"]),
     ("default_compose", "default + one process (pivot_chain)", {}, ["--compose"]),
@@ -238,7 +239,7 @@ def main():
         for n, (key, label, lever_env, up_args) in enumerate(LEVERS, 1):
             print(f"pivot bench: 5/5 lever {n}/{len(LEVERS)}: {label} (real time {a.seconds} s, lockstep {a.seconds} s)", flush=True)
             e = dict(env)
-            for k in (*BEFORE, "PIVOT_IDLE_POLL"):
+            for k in (*BEFORE, "PIVOT_IDLE_POLL", "PIVOT_RECEIVE_FIFO", "PIVOT_BACKUP_TICK"):
                 e.pop(k, None)
             e.update(lever_env)
             folder = os.path.join(a.out, "levers", key)
@@ -284,8 +285,9 @@ def main():
     ref = bench["ddsperf_listener_after_us"]["p99"]
     print("\nthe stack in real time (%.0f s): end to end (at the %s) p50 %.1f us, p99 %.1f us, max %.1f us; p99 = %.2f x ddsperf's "
           "paced listener p99 (%.1f us)" % (a.seconds, e["measured_at"], e["p50"], e["p99"], e["max"], e["p99"] / ref if ref else 0, ref))
-    print("  %.1f Hz, %d deadline misses (%.1f per minute), %d ticks stepped before their command arrived, %d steps, fallen %s" % (
-        e["control_rate_hz"], e["deadline_misses"], e["deadline_misses_per_minute"], e["late_command_ticks"], e["steps"], e["fallen"]))
+    print("  %.1f Hz, %d deadline misses (%.1f per minute), %d ticks stepped before their command arrived, %d ticks served by "
+          "the backup, %d steps, fallen %s" % (e["control_rate_hz"], e["deadline_misses"], e["deadline_misses_per_minute"],
+                                               e["late_command_ticks"], e["backup_ticks"], e["steps"], e["fallen"]))
     print("\n%-24s %10s %10s %10s   %10s %10s" % ("per hop [us]", "p50", "p99", "max", "lockstep p50", "p99"))
     for key, name in HOP_ROWS:
         h, l = e["hops_us"].get(key, {}), bench["lockstep"]["hops_us"].get(key, {})
@@ -309,12 +311,13 @@ def main():
           "every hop; %.2f with start-up)" % (lsd["real_time_factor"], lsd["steps"], lsd["sim_seconds"], lsd["real_time_factor_watched"],
                                               lsd["real_time_factor_with_startup"]))
     if levers:
-        print("\n%-48s %8s %8s %8s %12s %10s %10s" % ("lever (each on its own)", "p50 us", "p99 us", "max us", "misses/min",
-                                                     "late cmds", "lockstep x"))
+        print("\n%-48s %8s %8s %8s %12s %10s %10s %10s" % ("lever (each on its own)", "p50 us", "p99 us", "max us", "misses/min",
+                                                          "late cmds", "backup", "lockstep x"))
         for key, _, _, _ in LEVERS:
             v = levers[key]
-            print("%-48s %8.1f %8.1f %8.0f %12.1f %10d %10.2f" % (v["label"], v["p50"], v["p99"], v["max"], v["deadline_misses_per_minute"],
-                                                               v["late_command_ticks"], v["lockstep_real_time_factor"]))
+            print("%-48s %8.1f %8.1f %8.0f %12.1f %10d %10d %10.2f" % (
+                v["label"], v["p50"], v["p99"], v["max"], v["deadline_misses_per_minute"], v["late_command_ticks"],
+                v.get("backup_ticks", 0), v["lockstep_real_time_factor"]))
     print(f"\nfigure: {os.path.join(a.out, 'latency_histogram.png')}")
     print(f"\nwrote {os.path.join(a.out, 'bench.json')}")
     return 0

@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
     };
     std::uint64_t commands = 0, deadline_misses = 0;
     std::uint64_t truth_seq = 0, truth_lost = 0;  // GroundTruth sequence seen last, samples lost to this monitor
-    std::uint64_t late_command_ticks = 0, receipts_dropped = 0;  // the plant's, from GroundTruth
+    std::uint64_t late_command_ticks = 0, receipts_dropped = 0, backup_ticks = 0;  // the plant's, from GroundTruth
     std::vector<unsigned> late_steps;             // steps whose impact sample was lost
     Clock::time_point first_command{}, last_command{};
     // The chain's samples in Cyclone's receive thread (listener): each arrival time is taken
@@ -208,6 +208,7 @@ int main(int argc, char** argv) {
         truth_seq = g->seq;
         truth_lost += gap;
         late_command_ticks = g->late_command_ticks;
+        backup_ticks = g->backup_ticks;
         receipts_dropped = g->command_receipts_dropped;
         if (!light && g->command_receipt_count) {  // the plant's own reception stamps (pivot::PlantStage)
           const auto lock = chain.lock();
@@ -266,6 +267,7 @@ int main(int argc, char** argv) {
     std::string extras = extra;
     // real_time_factor counts the start-up (from this monitor's start); this one from the first sample on.
     extras += ",\n  \"running_real_time_factor\": " + std::to_string(running_wall > 0 ? (outcome.sim_seconds - first_sim_time) / running_wall : 0);
+    extras += ",\n  \"backup_ticks\": " + std::to_string(backup_ticks);
     extras += ",\n  \"ground_truth_lost\": " + std::to_string(truth_lost) + ",\n  \"late_steps\": [";
     for (std::size_t i = 0; i < late_steps.size(); ++i) extras += (i ? ", " : "") + std::to_string(late_steps[i]);
     extras += "]";
@@ -293,6 +295,8 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(deadline_misses), wall, wall > 0 ? deadline_misses * 60.0 / wall : 0.0);
     std::printf("late commands (plant): %llu ticks stepped before the answer to the previous sample arrived\n",
                 static_cast<unsigned long long>(late_command_ticks));
+    std::printf("backup ticks (plant): %llu ticks served from the plant's other core (its own core was late)\n",
+                static_cast<unsigned long long>(backup_ticks));
     const std::string summary = stats.summary_json(outcome, wall, extras);
     std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
     std::ofstream sf(std::filesystem::path(out) / "steps.csv");

@@ -1,7 +1,12 @@
 // The plant as a DDS service: subscribes JointCommand and SimControl, publishes SensorState,
 // GroundTruth and ServiceStatus (docs/architecture.md, docs/messages.md). Wiring only: what
-// it does with a command or a SimControl is pivot::PlantStage, its schedule pivot::TickPacer.
+// it does with a command or a SimControl is pivot::PlantStage, its schedule
+// pivot::BackedUpTickSchedule (served by this thread and, on another core, a backup thread).
+#include <pthread.h>
+
+#include <atomic>
 #include <chrono>
+#include <mutex>
 #include <thread>
 
 #include "JointCommand.h"
@@ -15,7 +20,7 @@
 #include "pivot/log.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/plant/plant_stage.hpp"
-#include "pivot/plant/tick_pacer.hpp"
+#include "pivot/plant/backed_up_tick_schedule.hpp"
 #include "pivot/realtime/idle_poller.hpp"
 
 namespace {
@@ -35,14 +40,15 @@ class PlantService {
         r_command_(participant_, t_command_, dds::qos::command_stream_reader()),
         r_control_(participant_, t_control_, dds::qos::command_reader()), status_(participant_, cfg.name, cfg.status_period_s),
         stage_(cfg, model, std::move(states), [this](const std::string& e) { status_.set_error(e); }),
-        pacer_(cfg.physics.physics_rate_hz),
+        schedule_(cfg.physics.physics_rate_hz, std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                   std::chrono::duration<double>(cfg.backup_tick.grace_s))),
         commands_(participant_, cfg.delivery, [this] { on_commands(); }) {}
 
   int run(double max_seconds) {
     log::info("running: ", stage_.plant().engine(), " plant, ", stage_.lockstep() ? "lockstep" : "realtime", " clock, ",
               cfg_.physics.physics_rate_hz, " Hz, domain ", cfg_.domain, ", initial state '", stage_.current_state(), "'");
     const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(max_seconds));
-    pacer_.restart(Clock::now());
+    const auto running = [&] { return !stop_ && !dds::stop_requested() && !(max_seconds > 0 && Clock::now() > end); };
     // Listener delivery: commands are taken in Cyclone's receive thread as they arrive, stamped
     // with their reception time (on_commands). In lockstep the answer steps the plant and
     // publishes the next sample there; this loop only handles SimControl, the heartbeat and the
@@ -53,25 +59,33 @@ class PlantService {
       const auto lock = commands_.lock();
       publish();
     }
-    while (!dds::stop_requested() && !(max_seconds > 0 && Clock::now() > end)) {
-      auto lock = commands_.lock();
-      if (!stage_.lockstep()) {
-        // Real time: sleep first, so that after a tick's samples go out this thread does
-        // nothing that would delay the receive thread taking the command that answers them.
-        const auto due = pacer_.next(Clock::now());
-        lock.unlock();  // the receive thread offers commands meanwhile
-        std::this_thread::sleep_until(due);
-        lock.lock();
+    realtime_ = !stage_.lockstep();
+    std::thread backup;
+    if (cfg_.backup_tick.cpu >= 0) backup = std::thread([&] { serve_backup(running); });
+    while (running()) {
+      if (realtime_) {
+        {
+          const std::lock_guard tick(tick_mutex_);
+          schedule_.restart(Clock::now() + schedule_.period());
+        }
+        serve_ticks(TickServer::Primary, running);  // until stopped or switched to lockstep
+        continue;
       }
+      auto lock = commands_.lock();
       take_sim_control();
+      if (!stage_.lockstep()) {  // SimControl switched the clock to real time
+        lock.unlock();  // the lock order is tick_mutex_, then the pump's
+        const std::lock_guard tick(tick_mutex_);
+        realtime_ = true;
+        continue;
+      }
       heartbeat();
       if (stage_.paused()) {
         lock.unlock();
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        pacer_.restart(Clock::now());
         continue;
       }
-      if (listen && stage_.lockstep()) {
+      if (listen) {
         answer_commands();  // what arrived while paused
         if (Clock::now() - published_at_ > std::chrono::duration<double>(cfg_.lockstep_resend_s)) {
           stage_.unanswered();
@@ -81,29 +95,85 @@ class PlantService {
         commands_.pump(std::chrono::milliseconds(1));
         continue;
       }
-      if (stage_.lockstep()) {
-        if (!wait_lockstep_answer()) continue;
-      } else {
-        if (!listen) offer_commands();
-        stage_.tick(dds::steady_seconds());
-        const PlantSample s = next_sample();
-        // Written without the lock: the chain preempts this thread inside the write, and the
-        // receive thread (above the chain) must be able to take the answer at once.
-        lock.unlock();
-        write(s);
-        continue;
-      }
-      publish();
+      if (wait_lockstep_answer()) publish();
     }
+    stop_ = true;
+    if (backup.joinable()) backup.join();
     const auto lock = commands_.lock();
     status_.tick(pivot_msg_STATE_STOPPING, counters(), true);
     const PlantStageCounters c = stage_.counters();
     log::info("stopped after ", c.steps, " steps (", stage_.plant().time(), " s simulated); ", c.late_commands,
-              " ticks stepped before their command arrived, ", pacer_.misses(), " deadline misses");
+              " ticks stepped before their command arrived, ", schedule_.misses(), " deadline misses",
+              stage_.lockstep() ? "" : "; ticks served by the backup: " + std::to_string(schedule_.ticks_by_backup()) + " of " +
+                                           std::to_string(schedule_.ticks_by_primary() + schedule_.ticks_by_backup()));
     return 0;
   }
 
  private:
+  // Real time: sleeps until the schedule's next tick is due for this server (the backup a grace
+  // later) and runs it unless the other server has. Sleeping first: after a tick's samples go
+  // out this thread does nothing that would delay the receive thread taking the answer.
+  template <class Running>
+  void serve_ticks(TickServer who, const Running& running) {
+    std::unique_lock tick(tick_mutex_);
+    while (realtime_ && running()) {
+      const BackedUpTickSchedule::Wake w = schedule_.wake(who);
+      tick.unlock();
+      std::this_thread::sleep_until(w.at);
+      tick.lock();
+      if (realtime_ && schedule_.claim(w.tick, who)) serve_tick();
+    }
+  }
+
+  // The claimed tick (under tick_mutex_): SimControl, the heartbeat, one physics step, and its
+  // samples written.
+  void serve_tick() {
+    auto lock = commands_.lock();
+    take_sim_control();
+    if (stage_.lockstep()) {  // SimControl switched the clock to lockstep: the run loop takes over
+      realtime_ = false;
+      schedule_.restart(Clock::now());
+      return;
+    }
+    heartbeat();
+    if (stage_.paused()) {
+      schedule_.restart(Clock::now() + std::chrono::milliseconds(5));  // look again in 5 ms
+      return;
+    }
+    if (cfg_.delivery != InputDelivery::Listener) offer_commands();
+    stage_.tick(dds::steady_seconds());
+    PlantSample s = next_sample();
+    s.truth.backup_ticks = schedule_.ticks_by_backup();
+    // Written without the pump's lock: the chain preempts this thread inside the write, and the
+    // receive thread (above the chain) must be able to take the answer at once.
+    lock.unlock();
+    write(s);
+    schedule_.done(Clock::now());
+  }
+
+  // The backup tick thread: pinned to its own core at the plant's priority.
+  template <class Running>
+  void serve_backup(const Running& running) {
+    pthread_setname_np(pthread_self(), "plant-backup");
+    CpuPlacement p;
+    p.cpus = {cfg_.backup_tick.cpu};
+    p.fifo_priority = cfg_.placement.fifo_priority;
+    dds::place_thread(p, "the backup tick");
+    {
+      const auto lock = commands_.lock();
+      if (!stage_.prepare_thread()) {
+        log::warn("backup tick: the ", stage_.plant().engine(), " engine refused a second thread: no backup");
+        return;
+      }
+    }
+    log::info("backup tick: serves a tick not started ", cfg_.backup_tick.grace_s * 1e6, " us after it was due, from core ",
+              cfg_.backup_tick.cpu);
+    while (running()) {
+      if (realtime_) serve_ticks(TickServer::Backup, running);
+      else std::this_thread::sleep_for(std::chrono::milliseconds(5));  // lockstep: the run loop serves
+    }
+  }
+
   // The next JointCommand with who wrote it (the stage arbitrates between writers) and, taken
   // by the listener, when it arrived (wall clock, as DDS source stamps).
   std::optional<JointCommandSample> take_command() {
@@ -168,7 +238,7 @@ class PlantService {
     const PlantStageCounters s = stage_.counters();
     dds::ServiceCounters c = counters_;
     c.loops = s.steps;
-    c.deadline_misses = pacer_.misses();
+    c.deadline_misses = schedule_.misses();
     c.rejected = s.rejected + dds::rejected_samples(r_control_.get()) + dds::rejected_samples(r_command_.get());
     c.fallbacks = s.fallbacks;
     c.source_switches = s.source_switches;
@@ -214,7 +284,10 @@ class PlantService {
   dds::Reader<pivot_msg_SimControl> r_control_;
   dds::StatusPublisher status_;
   PlantStage stage_;
-  TickPacer pacer_;
+  BackedUpTickSchedule schedule_;
+  std::mutex tick_mutex_;         // one tick at a time, whichever thread serves it
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> realtime_{false};  // the clock: set under tick_mutex_
   dds::ServiceCounters counters_;
   dds::WriterConflictWatch writers_;
   dds::WriterStrengths strengths_;
@@ -251,6 +324,7 @@ int main(int argc, char** argv) {
       cfg.placement.receive_fifo_priority = 0;
       cfg.placement.lock_memory = false;
     }
+    if (cfg.lockstep) cfg.backup_tick.cpu = -1;
     dds::place_service(cfg.placement);
     std::optional<IdlePoller> idle_poll;
     if (!cfg.placement.idle_poll_cpus.empty()) {

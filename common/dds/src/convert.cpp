@@ -250,6 +250,7 @@ pivot_msg_GroundTruth to_msg(const GroundTruthSample& g) {
   m.command_receipt_count = static_cast<std::uint8_t>(n);
   m.command_receipts_dropped = g.command_receipts_dropped + (g.command_receipts.size() - n);
   m.late_command_ticks = g.late_command_ticks;
+  m.backup_ticks = g.backup_ticks;
   return m;
 }
 
@@ -295,6 +296,7 @@ GroundTruthSample from_msg(const pivot_msg_GroundTruth& m) {
   g.command_receipts = command_receipts(m);
   g.command_receipts_dropped = m.command_receipts_dropped;
   g.late_command_ticks = m.late_command_ticks;
+  g.backup_ticks = m.backup_ticks;
   return g;
 }
 

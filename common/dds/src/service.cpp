@@ -29,9 +29,10 @@ double number(const std::string& flag, const std::string& v) {
   return d;
 }
 
-void log_placement(const PlacementOutcome& o) {
-  for (const std::string& a : o.applied) log::info("placement: ", a);
-  for (const std::string& s : o.skipped) log::warn("placement: ", s);
+void log_placement(const PlacementOutcome& o, const std::string& thread = "") {
+  const std::string prefix = thread.empty() ? "placement: " : "placement of " + thread + ": ";
+  for (const std::string& a : o.applied) log::info(prefix, a);
+  for (const std::string& s : o.skipped) log::warn(prefix, s);
 }
 }  // namespace
 
@@ -97,6 +98,10 @@ void place_receive_threads(const CpuPlacement& placement) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   log_placement(o);
+}
+
+void place_thread(const CpuPlacement& placement, const std::string& thread) {
+  log_placement(apply_cpu_placement(placement), thread);
 }
 
 int service_main(int argc, char** argv, const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body) {

@@ -56,6 +56,9 @@ void add_torque(dBodyID b, const Eigen::Vector3d& t) { dBodyAddTorque(b, t.x(), 
 
 }  // namespace
 
+// ODE asks every thread that uses it for its per-thread data (collision and stepping caches).
+bool OdePlant::prepare_thread() { return dAllocateODEDataForThread(dAllocateMaskAll) != 0; }
+
 struct OdePlant::Impl {
   dWorldID world = nullptr;
   dBodyID body[kNumLinks] = {};

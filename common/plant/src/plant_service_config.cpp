@@ -1,5 +1,8 @@
 #include "pivot/plant/plant_service_config.hpp"
 
+#include <sched.h>
+
+#include <cstdlib>
 #include <filesystem>
 
 #include "pivot/model/robot_parameters_config.hpp"
@@ -25,7 +28,7 @@ PlantEngine parse_engine(const std::string& s) {
 PlantServiceConfig load_plant_service_config(const std::string& path) {
   const YamlReader r = YamlReader::from_file(path);
   r.only_keys({"service", "robot", "robot_scale", "initial_states", "initial_state", "clock", "engine", "command_timeout_s", "damping_gain",
-               "max_damping_gain", "reject_factor", "lockstep_resend_s", "sim_control", "physics", "command_writers"});
+               "max_damping_gain", "reject_factor", "lockstep_resend_s", "sim_control", "physics", "command_writers", "backup_tick"});
   PlantServiceConfig c;
   const ServiceSection service = load_service_section(r, c.name);
   c.name = service.name;
@@ -78,6 +81,28 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
     w.validated(o);
   }
   if (r.has("physics")) c.physics = load_plant_config(r.child("physics"));
+  if (r.has("backup_tick")) {
+    const YamlReader b = r.child("backup_tick");
+    b.only_keys({"cpu", "grace_s"});
+    BackupTickConfig& t = c.backup_tick;
+    t.cpu = static_cast<int>(b.integer("cpu", t.cpu));
+    t.grace_s = b.number("grace_s", t.grace_s);
+    if (t.cpu < -1 || t.cpu >= CPU_SETSIZE) b.fail("cpu", "must be a core number, or -1 for none");
+    if (!(t.grace_s > 0 && t.grace_s < 1.0 / c.physics.physics_rate_hz)) b.fail("grace_s", "must be > 0 and below one tick period");
+  }
+  // Overrides for comparing runs (pivot bench --levers): $PIVOT_BACKUP_TICK=off|CPU; no backup
+  // with $PIVOT_PLACEMENT=off (it is a placement: a pinned thread at SCHED_FIFO).
+  if (const char* e = std::getenv("PIVOT_BACKUP_TICK"); e && *e) {
+    const std::string v = e;
+    if (v == "off") {
+      c.backup_tick.cpu = -1;
+    } else {
+      const YamlReader b = YamlReader::from_string("cpu: " + v, "$PIVOT_BACKUP_TICK");
+      c.backup_tick.cpu = static_cast<int>(b.integer("cpu", -1));
+      if (c.backup_tick.cpu < 0 || c.backup_tick.cpu >= CPU_SETSIZE) b.fail("cpu", "must be 'off' or a core number");
+    }
+  }
+  if (const char* p = std::getenv("PIVOT_PLACEMENT"); p && std::string(p) == "off") c.backup_tick.cpu = -1;
   a.tick_s = 1.0 / c.physics.physics_rate_hz;
   a.torque_limit = load_robot_parameters(c.robot).torque_limit;
   return c;

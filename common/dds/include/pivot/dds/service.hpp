@@ -58,6 +58,9 @@ void place_service(const CpuPlacement& placement);
 // After the first participant: Cyclone's receive threads at placement.receive_fifo_priority
 // (when set), logged like place_service.
 void place_receive_threads(const CpuPlacement& placement);
+// A thread the service starts later (e.g. the plant's backup tick) on its own cores and
+// priority: the calling thread only; logged like place_service, each line naming `thread`.
+void place_thread(const CpuPlacement& placement, const std::string& thread);
 
 // Installs SIGINT/SIGTERM handlers that set the stop flag.
 void install_stop_handlers();

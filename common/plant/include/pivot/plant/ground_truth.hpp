@@ -39,6 +39,7 @@ struct GroundTruthSample {
   std::vector<CommandReceipt> command_receipts;
   std::uint64_t command_receipts_dropped = 0;
   std::uint64_t late_command_ticks = 0;
+  std::uint64_t backup_ticks = 0;  // real time: ticks served by the backup thread (the primary core was late)
 };
 
 // The plant's ground truth now; `seq` is the sensor sample published with it.

@@ -21,6 +21,7 @@ class OdePlant : public Plant {
   StepEvents step(const JointVector& physical_torque, double dt) override;
   RobotBodies bodies() const override;
   const char* engine() const override { return "ode"; }
+  bool prepare_thread() override;  // dAllocateODEDataForThread
 
  private:
   struct Impl;

@@ -36,6 +36,9 @@ class Plant {
   void push(int physical_link, const Eigen::Vector3d& force, double duration);
   virtual RobotBodies bodies() const = 0;
   virtual const char* engine() const = 0;
+  // Makes the calling thread fit to step this plant (a second thread that serves ticks:
+  // pivot/plant/backed_up_tick_schedule.hpp); false if the engine refused.
+  virtual bool prepare_thread() { return true; }
 
   const BipedModel& model() const { return model_; }
   const PlantConfig& config() const { return config_; }

@@ -13,12 +13,20 @@
 
 namespace pivot {
 
+// Real time: a second thread on another core that serves a tick the primary core has not
+// started within the grace (pivot/plant/backed_up_tick_schedule.hpp).
+struct BackupTickConfig {
+  int cpu = -1;           // the backup's core; -1: no backup
+  double grace_s = 9e-4;  // how long after the due time the backup takes the tick (at the plant's SCHED_FIFO)
+};
+
 struct PlantServiceConfig {
   std::string name = "plant";
   int domain = 0;
   double status_period_s = 0.5;
   InputDelivery delivery = InputDelivery::Listener;  // of JointCommand in lockstep (realtime takes it at the tick)
   CpuPlacement placement;
+  BackupTickConfig backup_tick;  // backup_tick: cpu, grace_s ($PIVOT_BACKUP_TICK=off|CPU; off with $PIVOT_PLACEMENT=off)
   std::string robot = "robot.yaml";                  // resolved against the file's folder
   std::vector<RobotScale> robot_scale;               // model error: factors on the plant's robot only
   std::string initial_states = "initial_states.yaml";

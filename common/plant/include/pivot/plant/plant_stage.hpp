@@ -77,6 +77,8 @@ class PlantStage {
   bool degraded() const { return plant_->fallen() || arbiter_.in_fallback(); }
   PlantStageCounters counters() const;
   const Plant& plant() const { return *plant_; }
+  // The calling thread may step the plant from now on (Plant::prepare_thread).
+  bool prepare_thread() { return plant_->prepare_thread(); }
   const std::string& current_state() const { return control_.current_state(); }
 
  private:
