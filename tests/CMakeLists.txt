@@ -186,7 +186,7 @@ set_tests_properties(Live.PushPauseResumeOnALockstepWalk PROPERTIES LABELS "inte
 add_test(NAME Live.SpeedChangeConvergesOntoTheNewOrbit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/speed_change_test.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Live.SpeedChangeConvergesOntoTheNewOrbit PROPERTIES LABELS "integration;dds;walking" TIMEOUT 240)
 
-# The plant's backup tick against its core taken away for 4 ms 25 times (domain 189; SCHED_FIFO: skipped where not permitted).
+# The plant's backup tick (plant.yaml: backup_tick, off by default) against its core taken away for 4 ms 50 times (domain 189; SCHED_FIFO: skipped where not permitted).
 add_test(NAME Plant.BackupTickServesTheTicksOfAStalledCore COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/backup_tick_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Plant.BackupTickServesTheTicksOfAStalledCore PROPERTIES LABELS "integration;dds;realtime" TIMEOUT 60 SKIP_RETURN_CODE 77)
 

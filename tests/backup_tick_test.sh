@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The plant's backup tick (pivot/plant/backed_up_tick_schedule.hpp) against a core taken away:
-# a SCHED_FIFO 99 thread spins 4 ms on core 0 (the plant's core) every 200 ms for 6 s, the way
+# a SCHED_FIFO 99 thread spins 4 ms on core 0 (the plant's core) every 100 ms for 5 s, the way
 # a hypervisor deschedules a vCPU. Each such stall is a deadline miss for a plant ticking on
 # core 0 alone; with the backup on core 1, the ticks are served from there instead.
 # Real time, the plant alone (domain 189, loopback only), bounded: two 6 s runs.
@@ -34,7 +34,7 @@ while time.monotonic() < end:
     t = time.monotonic()
     while time.monotonic() - t < 0.004:  # the core taken away for 4 ms
         pass
-    time.sleep(0.196)
+    time.sleep(0.096)
 PY
   wait "$plant" || fail "$tag: the plant failed: $(tail -3 "$W/$tag.log")"
   wait
@@ -42,16 +42,17 @@ PY
   sed -n 's/.* \([0-9]*\) deadline misses; ticks served by the backup: \([0-9]*\) of \([0-9]*\).*/\1 \2 \3/p' "$W/$tag.log"
 }
 
-read -r m0 b0 n0 < <(run alone PIVOT_BACKUP_TICK=off)
+read -r m0 b0 n0 < <(run alone)  # the shipped plant.yaml: no backup
 echo "core 0 alone: $m0 deadline misses, $b0 of $n0 ticks from the backup"
-read -r m1 b1 n1 < <(run backed_up)
+read -r m1 b1 n1 < <(run backed_up PIVOT_BACKUP_TICK=1)
 grep -h "backup tick" "$W/backed_up.log"
 echo "with the backup on core 1: $m1 deadline misses, $b1 of $n1 ticks from the backup"
 
 [ "$b0" = 0 ] || fail "no backup configured, yet $b0 ticks from a backup"
-# 25 stalls of 4 ms: each one a miss on core 0 alone (some of the machine's own besides).
-[ "$m0" -ge 20 ] || fail "core 0 alone missed only $m0 ticks under 25 stalls of 4 ms: the thief did not take the core"
+# 50 stalls of 4 ms: each one a miss on core 0 alone. The machine's own misses come on top in
+# both runs (both cores late at once: 0-80 a minute on this VM, pivot_jitter --cores 0,1).
+[ "$m0" -ge 40 ] || fail "core 0 alone missed only $m0 ticks under 50 stalls of 4 ms: the thief did not take the core"
 # The backup serves the stalled ticks (about 3 per stall: 4 ms less the 0.9 ms grace).
-[ "$b1" -ge 40 ] || fail "the backup served only $b1 ticks in 25 stalls of 4 ms"
-[ "$((m1 * 3))" -le "$m0" ] || fail "with the backup $m1 misses, alone $m0: the backup did not take the stalled ticks"
+[ "$b1" -ge 80 ] || fail "the backup served only $b1 ticks in 50 stalls of 4 ms"
+[ "$((m1 + 30))" -le "$m0" ] || fail "with the backup $m1 misses, alone $m0: the backup did not take the stalled ticks"
 echo "backup tick test passed"

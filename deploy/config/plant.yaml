@@ -12,7 +12,9 @@ service:
   idle_poll_cpus: ""          # e.g. "0,1": keep these cores out of their idle halt (a VM's slow wake-up; costs
                               #   the cores at 100 %; pivot/realtime/idle_poller.hpp; $PIVOT_IDLE_POLL overrides)
 backup_tick:                  # real time: a second plant thread serves a tick its own core has not started in time
-  cpu: 1                      #   its core (-1: none; $PIVOT_BACKUP_TICK=off|CPU); at the plant's fifo_priority
+  cpu: -1                     #   its core, e.g. 1 (-1: none; $PIVOT_BACKUP_TICK=off|CPU); at the plant's fifo_priority.
+                              #   Off by default: it cuts the misses to the two-core floor, but a tick served while
+                              #   core 0 (the chain's) is stalled goes out on a held command (docs/performance.md 4c)
   grace_s: 0.0009             #   how long after the due time it takes the tick: a tick done more than 2 ms after it was due
                               #   is a deadline miss; a shorter grace takes ticks the chain (on core 0, above the plant)
                               #   would have answered in time, and turns them into late commands

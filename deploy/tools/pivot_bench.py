@@ -135,7 +135,7 @@ LEVERS = [
     ("compose", "+ one process (pivot_chain)", BEFORE, ["--compose"]),
     ("default", "shipped default (deploy/config)", {}, []),
     ("default_receive_at_80", "default, plant's receive threads at its own 80", {"PIVOT_RECEIVE_FIFO": "0"}, []),
-    ("default_no_backup_tick", "default, no backup tick (plant on core 0 alone)", {"PIVOT_BACKUP_TICK": "off"}, []),
+    ("default_backup_tick", "default + backup tick on core 1", {"PIVOT_BACKUP_TICK": "1"}, []),
     ("default_idle_poll", "default + cores kept out of idle halt", {"PIVOT_IDLE_POLL": "0,1"}, []),
     ("default_shm", "default + shared memory", {}, ["--shm"]),
     ("default_compose", "default + one process (pivot_chain)", {}, ["--compose"]),
