@@ -259,7 +259,7 @@ def main():
     runs = [("stack, real time (" + os.path.basename(rt_dir) + ")", rt_dir)]
     if levers:
         runs = [(levers[k]["label"], os.path.join(a.out, "levers", k, "realtime"))
-                for k in ("before", "listener", "default", "default_idle_poll", "default_shm", "default_compose")]
+                for k in ("before", "listener", "default", "default_backup_tick", "default_idle_poll", "default_shm", "default_compose")]
     latency_figure.draw(runs, os.path.join(a.out, "latency_histogram.png"))
 
     print("\n%-34s %10s %10s %10s" % ("figure", "p50", "p99", "max"))
