@@ -24,10 +24,10 @@ const JointVector kVelocity = JointVector::Constant(0.5);
 
 TEST(CommandArbiter, HoldsUntilTheFirstCommand) {
   CommandArbiter a(ArbiterConfig{});
-  EXPECT_EQ(a.tick(0, 0.0, kVelocity).source, TickSource::Hold);
-  EXPECT_EQ(a.tick(0, 5.0, kVelocity).source, TickSource::Hold);  // no watchdog before any command
+  EXPECT_EQ(a.tick(0, 0, 0.0, kVelocity).source, TickSource::Hold);
+  EXPECT_EQ(a.tick(0, 0, 5.0, kVelocity).source, TickSource::Hold);  // no watchdog before any command
   EXPECT_TRUE(a.offer(torque_command(3), 3, 5.0).accepted);
-  const TickDecision d = a.tick(0, 5.0005, kVelocity);
+  const TickDecision d = a.tick(3, 0, 5.0005, kVelocity);
   EXPECT_EQ(d.source, TickSource::Command);
   EXPECT_EQ(d.torque, JointVector::Constant(10));
 }
@@ -51,7 +51,7 @@ TEST(CommandArbiter, RefusesGarbage) {
   EXPECT_EQ(a.offer(c, 1, 0).refusal, Refusal::DampingGain);
   EXPECT_EQ(a.counters().refused_invalid, 4u);
   EXPECT_FALSE(a.has_command());
-  EXPECT_EQ(a.tick(0, 0, kVelocity).source, TickSource::Hold);
+  EXPECT_EQ(a.tick(1, 0, 0, kVelocity).source, TickSource::Hold);
 }
 
 TEST(CommandArbiter, AcceptsAndFlagsTorquesBetweenTheLimitAndTheRejectLimit) {
@@ -80,14 +80,14 @@ TEST(CommandArbiter, RefusesAnswersToSamplesOlderThanTheTimeout) {
 TEST(CommandArbiter, WatchdogDampsWhenCommandsStopAndRecovers) {
   CommandArbiter a(ArbiterConfig{});
   a.offer(torque_command(1), 1, 1.0);
-  EXPECT_EQ(a.tick(0, 1.019, kVelocity).source, TickSource::Command);
-  const TickDecision d = a.tick(0, 1.0201, kVelocity);
+  EXPECT_EQ(a.tick(1, 0, 1.019, kVelocity).source, TickSource::Command);
+  const TickDecision d = a.tick(1, 0, 1.0201, kVelocity);
   EXPECT_EQ(d.source, TickSource::Watchdog);
   EXPECT_TRUE(d.entered_fallback);
   EXPECT_EQ(d.torque, -10 * kVelocity);
-  EXPECT_FALSE(a.tick(0, 1.03, kVelocity).entered_fallback);  // reported once
+  EXPECT_FALSE(a.tick(1, 0, 1.03, kVelocity).entered_fallback);  // reported once
   a.offer(torque_command(31), 31, 1.031);
-  const TickDecision back = a.tick(0, 1.031, kVelocity);
+  const TickDecision back = a.tick(31, 0, 1.031, kVelocity);
   EXPECT_EQ(back.source, TickSource::Command);
   EXPECT_TRUE(back.left_fallback);
   EXPECT_EQ(a.counters().watchdog_ticks, 2u);
@@ -97,11 +97,11 @@ TEST(CommandArbiter, NeverHoldsACommandAcrossTheStanceSwitch) {
   CommandArbiter a(ArbiterConfig{});
   a.offer(torque_command(99), 99, 0.0);
   // Impact: sample 100 is the new stance's first; the newest command answers 99.
-  const TickDecision d = a.tick(100, 0.001, kVelocity);
+  const TickDecision d = a.tick(100, 100, 0.001, kVelocity);
   EXPECT_EQ(d.source, TickSource::StanceSwitch);
   EXPECT_EQ(d.torque, -10 * kVelocity);
   a.offer(torque_command(100, 20), 100, 0.0015);
-  EXPECT_EQ(a.tick(100, 0.002, kVelocity).source, TickSource::Command);
+  EXPECT_EQ(a.tick(100, 100, 0.002, kVelocity).source, TickSource::Command);
   EXPECT_EQ(a.counters().stance_ticks, 1u);
 }
 
@@ -111,24 +111,116 @@ TEST(CommandArbiter, DampingCommandsUseTheirGainOrTheDefault) {
   c.mode = CommandMode::Damping;
   c.damping_gain = 3;
   a.offer(c, 1, 0);
-  EXPECT_EQ(a.tick(0, 0, kVelocity).torque, -3 * kVelocity);
+  EXPECT_EQ(a.tick(1, 0, 0, kVelocity).torque, -3 * kVelocity);
   c.damping_gain = 0;  // <= 0: the plant's default
   a.offer(c, 1, 0);
-  EXPECT_EQ(a.tick(0, 0, kVelocity).torque, -10 * kVelocity);
+  EXPECT_EQ(a.tick(1, 0, 0, kVelocity).torque, -10 * kVelocity);
   c.mode = CommandMode::Zero;
   a.offer(c, 1, 0);
-  EXPECT_EQ(a.tick(0, 0, kVelocity).torque, JointVector::Zero());
+  EXPECT_EQ(a.tick(1, 0, 0, kVelocity).torque, JointVector::Zero());
 }
 
-TEST(CommandArbiter, CountsAndTimesAChangeOfSender) {
-  CommandArbiter a(ArbiterConfig{});
-  a.offer(torque_command(1, 10, "mpc"), 1, 1.0);
-  EXPECT_FALSE(a.offer(torque_command(2, 10, "mpc"), 2, 1.001).source_switch);
-  const CommandVerdict v = a.offer(torque_command(5, 10, "mpc-standby"), 5, 1.004);
-  EXPECT_TRUE(v.source_switch);
-  EXPECT_EQ(v.previous_sender, "mpc");
-  EXPECT_NEAR(v.switch_gap_s, 0.003, 1e-12);
+TEST(CommandArbiter, ALateOwnerHandsOverToAnOnTimeStandbyInTheSameTick) {
+  ArbiterConfig cfg;
+  cfg.ownership.rejoin_samples = 3;
+  CommandArbiter a(cfg);
+  JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 10, "mpc-b");
+  p.writer = 1, b.writer = 2;
+  p.writer_strength = b.writer_strength = 10;
+  double t = 1.0;
+  for (std::uint64_t k = 0; k < 5; ++k, t += 0.001) {  // both answer every sample: the first to answer owns
+    p.sensor_seq = b.sensor_seq = k;
+    EXPECT_FALSE(a.offer(p, k, t).standby);
+    EXPECT_TRUE(a.offer(b, k, t + 0.0001).standby);
+    const TickDecision d = a.tick(k, 0, t + 0.0009, kVelocity);
+    EXPECT_EQ(d.sender, "mpc");
+    EXPECT_FALSE(d.source_switch);
+  }
+  // The primary stops answering at sample 4; the standby answers 5 with another torque.
+  b.sensor_seq = 5;
+  b.torque = JointVector::Constant(11);
+  a.offer(b, 5, t);
+  const TickDecision d = a.tick(5, 0, t + 0.0009, kVelocity);
+  EXPECT_TRUE(d.source_switch);
+  EXPECT_EQ(d.source, TickSource::Command);  // no damping tick: the standby's answer to 5
+  EXPECT_EQ(d.sensor_seq, 5u);
+  EXPECT_EQ(d.previous_sender, "mpc");
+  EXPECT_EQ(d.sender, "mpc-b");
+  EXPECT_EQ(d.switch_cause, LostRole::Late);
+  EXPECT_NEAR(d.switch_gap_s, 0.0019, 1e-9);  // since the primary's answer to 4
+  EXPECT_DOUBLE_EQ(d.switch_jump, 1.0);
   EXPECT_EQ(a.counters().source_switches, 1u);
+  EXPECT_EQ(a.counters().watchdog_ticks, 0u);
+  // The primary comes back on time: a standby now, never a second owner.
+  p.sensor_seq = b.sensor_seq = 6;
+  EXPECT_TRUE(a.offer(p, 6, t + 0.001).standby);
+  a.offer(b, 6, t + 0.0011);
+  EXPECT_EQ(a.tick(6, 0, t + 0.0019, kVelocity).sender, "mpc-b");
+  EXPECT_EQ(a.counters().source_switches, 1u);
+  EXPECT_DOUBLE_EQ(a.counters().max_divergence, 1.0);  // 10 against 11 N m on sample 6
+}
+
+TEST(CommandArbiter, GarbageOrDampingFromTheOwnerHandsOverToAProvenStandby) {
+  ArbiterConfig cfg;
+  cfg.ownership.rejoin_samples = 2;
+  CommandArbiter a(cfg);
+  JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 10, "mpc-b");
+  p.writer = 1, b.writer = 2;
+  p.writer_strength = b.writer_strength = 10;
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    p.sensor_seq = b.sensor_seq = k;
+    a.offer(p, k, 0.001 * k);
+    a.offer(b, k, 0.001 * k);
+    a.tick(k, 0, 0.001 * k + 0.0005, kVelocity);
+  }
+  JointCommandSample nan = p;
+  nan.sensor_seq = 3;
+  nan.torque(1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(a.offer(nan, 3, 0.003).refusal, Refusal::NonFinite);
+  b.sensor_seq = 3;
+  a.offer(b, 3, 0.0031);
+  TickDecision d = a.tick(3, 0, 0.0035, kVelocity);
+  EXPECT_TRUE(d.source_switch);
+  EXPECT_EQ(d.switch_cause, LostRole::Garbage);
+  EXPECT_EQ(d.sender, "mpc-b");
+  // The new owner answers with damping (its inputs went bad); the old one is good again but
+  // has not yet proven itself: the damping command stands.
+  JointCommandSample damp = b;
+  damp.sensor_seq = 4;
+  damp.mode = CommandMode::Damping;
+  p.sensor_seq = 4;
+  a.offer(p, 4, 0.004);
+  a.offer(damp, 4, 0.004);
+  d = a.tick(4, 0, 0.0045, kVelocity);
+  EXPECT_FALSE(d.source_switch);
+  EXPECT_EQ(d.torque, -10 * kVelocity);
+  // One more good answer in a row: the old primary takes over from the degraded owner.
+  p.sensor_seq = damp.sensor_seq = 5;
+  a.offer(p, 5, 0.005);
+  a.offer(damp, 5, 0.005);
+  d = a.tick(5, 0, 0.0055, kVelocity);
+  EXPECT_TRUE(d.source_switch);
+  EXPECT_EQ(d.switch_cause, LostRole::Degraded);
+  EXPECT_EQ(d.sender, "mpc");
+  EXPECT_EQ(d.torque, JointVector::Constant(10));
+}
+
+TEST(CommandArbiter, AStandbyForTheNewStanceSparesTheStanceSwitchDamping) {
+  ArbiterConfig cfg;
+  cfg.ownership.rejoin_samples = 1;
+  CommandArbiter a(cfg);
+  JointCommandSample p = torque_command(99, 10, "mpc"), b = torque_command(99, 10, "mpc-b");
+  p.writer = 1, b.writer = 2;
+  a.offer(p, 99, 0.0);
+  a.offer(b, 99, 0.0);
+  EXPECT_EQ(a.tick(99, 0, 0.0005, kVelocity).sender, "mpc");
+  b.sensor_seq = 100;  // impact: 100 is the new stance's first; only the standby answered it
+  a.offer(b, 100, 0.001);
+  const TickDecision d = a.tick(100, 100, 0.0015, kVelocity);
+  EXPECT_EQ(d.source, TickSource::Command);
+  EXPECT_TRUE(d.source_switch);
+  EXPECT_EQ(d.switch_cause, LostRole::Late);
+  EXPECT_EQ(a.counters().stance_ticks, 0u);
 }
 
 TEST(CommandArbiter, LockstepPairsTheAnswerToTheCurrentSample) {
@@ -152,7 +244,7 @@ TEST(CommandArbiter, ResetForgetsTheCommand) {
   CommandArbiter a(ArbiterConfig{});
   a.offer(torque_command(1), 1, 0);
   a.reset();
-  EXPECT_EQ(a.tick(0, 0, kVelocity).source, TickSource::Hold);
+  EXPECT_EQ(a.tick(1, 0, 0, kVelocity).source, TickSource::Hold);
 }
 
 TEST(CommandArbiter, RejectsABadConfig) {
@@ -161,40 +253,10 @@ TEST(CommandArbiter, RejectsABadConfig) {
   EXPECT_THROW(CommandArbiter{c}, std::invalid_argument);
 }
 
-TEST(WriterOwnership, TheStrongestLiveWriterInRangeOwnsTheTopic) {
-  WriterOwnership o(OwnershipConfig{1, 100, 0.02});
-  using R = WriterOwnership::Role;
-  EXPECT_EQ(o.offer(/*writer*/ 7, /*strength*/ 5, 0.000), R::Owner);     // alone: the owner
-  EXPECT_EQ(o.offer(9, 10, 0.001), R::Owner);                            // stronger: takes over
-  EXPECT_EQ(o.offer(7, 5, 0.002), R::Standby);
-  EXPECT_EQ(o.offer(66, 1000, 0.003), R::OutOfRange);                    // declares too much: never
-  EXPECT_EQ(o.offer(67, 0, 0.003), R::OutOfRange);                       // or too little
-  EXPECT_EQ(o.owner(0.003), 9u);
-  EXPECT_EQ(o.live_writers(0.003), 2);
-  // The owner falls silent: after the lease the standby owns the topic.
-  EXPECT_EQ(o.offer(7, 5, 0.015), R::Standby);  // 14 ms after the owner's last sample
-  EXPECT_EQ(o.offer(7, 5, 0.022), R::Owner);    // 21 ms
-  EXPECT_EQ(o.live_writers(0.022), 1);
-  // It comes back: the stronger one owns again.
-  EXPECT_EQ(o.offer(9, 10, 0.030), R::Owner);
-  EXPECT_EQ(o.offer(7, 5, 0.031), R::Standby);
-}
-
-TEST(WriterOwnership, TheCurrentOwnerKeepsATie) {
-  WriterOwnership o(OwnershipConfig{1, 100, 0.02});
-  using R = WriterOwnership::Role;
-  EXPECT_EQ(o.offer(5, 10, 0.0), R::Owner);
-  EXPECT_EQ(o.offer(3, 10, 0.001), R::Standby);  // equal strength, lower id: the owner keeps it
-  EXPECT_EQ(o.offer(5, 10, 0.002), R::Owner);
-  EXPECT_EQ(o.offer(3, 10, 0.030), R::Owner);    // the owner's lease ran out
-  EXPECT_EQ(o.offer(5, 10, 0.031), R::Standby);  // and now 3 keeps the tie
-  EXPECT_THROW(WriterOwnership(OwnershipConfig{10, 1, 0.02}), std::invalid_argument);
-  EXPECT_THROW(WriterOwnership(OwnershipConfig{1, 10, 0}), std::invalid_argument);
-}
-
 TEST(CommandArbiter, RefusesAWriterOutOfRangeAndIgnoresTheStandby) {
   ArbiterConfig cfg;
-  cfg.ownership = {1, 100, 0.02};
+  cfg.ownership.min_strength = 1;
+  cfg.ownership.rejoin_samples = 1;
   CommandArbiter a(cfg);
   JointCommandSample primary = torque_command(0, 10, "mpc"), standby = torque_command(0, 20, "mpc-standby"),
                      rogue = torque_command(0, 150, "rogue");
@@ -210,7 +272,7 @@ TEST(CommandArbiter, RefusesAWriterOutOfRangeAndIgnoresTheStandby) {
   EXPECT_FALSE(r.accepted);
   EXPECT_EQ(r.refusal, Refusal::Strength);
   EXPECT_NE(r.reason.find("1000"), std::string::npos);
-  EXPECT_EQ(a.tick(0, 0.0005, kVelocity).torque, JointVector::Constant(10));  // the primary's
+  EXPECT_EQ(a.tick(0, 0, 0.0005, kVelocity).torque, JointVector::Constant(10));  // the primary's
   EXPECT_EQ(a.counters().refused_strength, 1u);
   EXPECT_EQ(a.counters().standby, 1u);
   EXPECT_EQ(a.counters().source_switches, 0u);
@@ -218,10 +280,20 @@ TEST(CommandArbiter, RefusesAWriterOutOfRangeAndIgnoresTheStandby) {
   EXPECT_EQ(a.pair(rogue, 0, 0.001), CommandArbiter::Pairing::Refused);
   EXPECT_EQ(a.pair(standby, 0, 0.001), CommandArbiter::Pairing::Standby);
   EXPECT_EQ(a.pair(primary, 0, 0.001), CommandArbiter::Pairing::Answer);
-  // The primary falls silent for more than the lease: the standby drives, a source switch.
-  standby.sensor_seq = 40;
-  const CommandVerdict takeover = a.offer(standby, 40, 0.030);
-  EXPECT_TRUE(takeover.accepted);
-  EXPECT_TRUE(takeover.source_switch);
+  // The primary misses the sample the plant waits for: at the resend the standby's answer
+  // to it steps the plant, and the standby owns the joints from then on.
+  standby.sensor_seq = 1;
+  EXPECT_EQ(a.pair(standby, 1, 0.002), CommandArbiter::Pairing::Standby);
+  TickDecision d;
+  const auto takeover = a.lockstep_takeover(1, 0, 0.052, &d);
+  ASSERT_TRUE(takeover);
+  EXPECT_EQ(takeover->sender, "mpc-standby");
+  EXPECT_TRUE(d.source_switch);
+  EXPECT_EQ(a.counters().source_switches, 1u);
+  EXPECT_EQ(a.counters().lockstep_takeovers, 1u);
+  primary.sensor_seq = standby.sensor_seq = 2;
+  EXPECT_EQ(a.pair(primary, 2, 0.053), CommandArbiter::Pairing::Standby);  // back: a standby
+  EXPECT_EQ(a.pair(standby, 2, 0.053), CommandArbiter::Pairing::Answer);
+  EXPECT_FALSE(a.lockstep_takeover(3, 0, 0.1));  // nobody answered 3: wait
   EXPECT_EQ(a.counters().source_switches, 1u);
 }

@@ -161,7 +161,7 @@ TEST(PlantStage, LockstepStepsOncePerAnswerAndSkipsOldAnswers) {
   EXPECT_TRUE(s.stage->answer(bad, 0.0));  // an invalid answer steps with damping
   EXPECT_EQ(s.stage->counters().steps, 2u);
   EXPECT_EQ(s.stage->counters().rejected, 2u);
-  s.stage->unanswered();
+  EXPECT_FALSE(s.stage->unanswered(0.0));
   EXPECT_EQ(s.stage->counters().unanswered, 1u);
   // Answers stamped with their reception time are receipts in lockstep too.
   JointCommandSample a = command(2);

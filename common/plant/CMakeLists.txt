@@ -1,5 +1,5 @@
 # The ODE plant: the biped as ODE bodies and joints (no DDS).
-add_library(pivot_ode_plant src/plant_config.cpp src/plant.cpp src/ode_plant.cpp src/model_plant.cpp src/command_arbiter.cpp src/writer_ownership.cpp src/ground_truth.cpp src/sim_control.cpp)
+add_library(pivot_ode_plant src/plant_config.cpp src/plant.cpp src/ode_plant.cpp src/model_plant.cpp src/command_arbiter.cpp src/ground_truth.cpp src/sim_control.cpp)
 target_include_directories(pivot_ode_plant PUBLIC include)
 target_link_libraries(pivot_ode_plant PUBLIC pivot_model PRIVATE PkgConfig::ODE)
 # plant.yaml (physics section and the plant service's own settings), beside the plant.

@@ -26,10 +26,11 @@ command_timeout_s: 0.02       # realtime: no fresh command for this long -> damp
 damping_gain: 10.0            # damping torque -k * joint velocity [N m s/rad]
 max_damping_gain: 200.0       # a JointCommand asking for more damping than this is refused
 reject_factor: 4.0            # |torque| > reject_factor * torque_limit: command rejected as garbage
-command_writers:              # JointCommand is read SHARED; the plant picks the owner itself
+command_writers:              # JointCommand is read SHARED; the plant picks the owner itself (pivot::SourceArbitration)
   min_strength: 1             # a writer declaring a strength outside [min, max] is refused (counted, logged)
-  max_strength: 100           #   (the MPC writes 10, the standby 5: nobody outranks them by a bigger number)
-  lease_s: 0.02               # a writer silent this long is no longer live (the MPC's liveliness lease)
+  max_strength: 100           #   (the MPCs write 10: nobody outranks them by a bigger number)
+  late_samples: 0             # an owner that has not answered the sample due by the tick (0 behind) hands over to a standby that has
+  rejoin_samples: 20          # good answers in a row before a standby may take over (a lane that just failed proves itself first)
 lockstep_resend_s: 0.05       # lockstep: re-publish the sensor sample if unanswered this long
 sim_control:
   max_per_tick: 8             # SimControl samples handled per physics tick (a flood cannot stall the loop)

@@ -88,7 +88,7 @@ class PlantService {
       if (listen) {
         answer_commands();  // what arrived while paused
         if (Clock::now() - published_at_ > std::chrono::duration<double>(cfg_.lockstep_resend_s)) {
-          stage_.unanswered();
+          stage_.unanswered(dds::steady_seconds());  // a standby's answer may step it (a lockstep takeover)
           publish();
         }
         lock.unlock();
@@ -215,7 +215,7 @@ class PlantService {
       while (auto c = take_command())
         if (stage_.answer(*c, dds::steady_seconds())) return true;
       if (Clock::now() >= deadline) {
-        stage_.unanswered();
+        stage_.unanswered(dds::steady_seconds());
         publish();
         return false;
       }

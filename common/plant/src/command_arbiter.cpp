@@ -66,24 +66,17 @@ CommandVerdict check_command(const JointCommandSample& c, const ArbiterConfig& c
   return v;
 }
 
-CommandArbiter::CommandArbiter(const ArbiterConfig& config) : config_(config), ownership_(config.ownership) { config_.validate(); }
+CommandArbiter::CommandArbiter(const ArbiterConfig& config) : config_(config), sources_(config.ownership) { config_.validate(); }
 
-bool CommandArbiter::from_owner(const JointCommandSample& c, double now, CommandVerdict& v) {
-  switch (ownership_.offer(c.writer, c.writer_strength, now)) {
-    case WriterOwnership::Role::Owner: return true;
-    case WriterOwnership::Role::Standby:
-      v.standby = true;
-      v.reason = "standby writer '" + c.sender + "' (strength " + std::to_string(c.writer_strength) + ")";
-      ++counters_.standby;
-      return false;
-    case WriterOwnership::Role::OutOfRange:
-      v.refusal = Refusal::Strength;
-      v.reason = "the writer declares ownership strength " + std::to_string(c.writer_strength) + ", outside the allowed " +
-                 std::to_string(config_.ownership.min_strength) + ".." + std::to_string(config_.ownership.max_strength);
-      v = refuse(v);
-      return false;
-  }
-  return false;
+bool CommandArbiter::has_command() const {
+  const auto o = sources_.owner();
+  return o && sources_.source(*o)->has_answer;
+}
+
+std::optional<std::string> CommandArbiter::owner_name() const {
+  const auto o = sources_.owner();
+  if (!o || !sources_.source(*o)->has_answer) return std::nullopt;
+  return sources_.source(*o)->answer.command.sender;
 }
 
 CommandVerdict CommandArbiter::refuse(CommandVerdict v) {
@@ -95,44 +88,65 @@ CommandVerdict CommandArbiter::refuse(CommandVerdict v) {
   return v;
 }
 
-void CommandArbiter::note_sender(const JointCommandSample& c, double now, CommandVerdict& v) {
-  if (!last_sender_.empty() && c.sender != last_sender_) {
-    ++counters_.source_switches;
-    v.source_switch = true;
-    v.switch_gap_s = now - last_sender_time_;
-    v.previous_sender = last_sender_;
+bool CommandArbiter::admit(const JointCommandSample& c, CommandVerdict& v) {
+  const auto& o = config_.ownership;
+  if (c.writer_strength >= o.min_strength && c.writer_strength <= o.max_strength) return true;
+  v.refusal = Refusal::Strength;
+  v.reason = "the writer declares ownership strength " + std::to_string(c.writer_strength) + ", outside the allowed " +
+             std::to_string(o.min_strength) + ".." + std::to_string(o.max_strength);
+  v = refuse(v);
+  return false;
+}
+
+void CommandArbiter::keep(const JointCommandSample& c, double now, CommandVerdict& v) {
+  const bool degraded = c.mode != CommandMode::Torque;
+  const auto role = sources_.answer(c.writer, c.writer_strength, c.sensor_seq, Received{c, now}, degraded, now);
+  // Warmth: a standby's and the owner's torques for the same sample.
+  if (const auto o = sources_.owner(); o && !degraded) {
+    const auto& owner = sources_.source(*o)->answer.command;
+    for (const auto& [id, s] : sources_.sources()) {
+      if (id == *o || !s.has_answer || s.degraded || (id != c.writer && *o != c.writer)) continue;
+      if (s.answer.command.sensor_seq == owner.sensor_seq && owner.mode == CommandMode::Torque)
+        counters_.max_divergence = std::max(counters_.max_divergence, (s.answer.command.torque - owner.torque).cwiseAbs().maxCoeff());
+    }
   }
-  last_sender_ = c.sender;
-  last_sender_time_ = now;
+  if (role == SourceArbitration<Received>::Role::Owner) {
+    ++counters_.accepted;
+    if (v.clamped) ++counters_.clamped;
+  } else {
+    v.standby = true;
+    v.accepted = false;  // valid, kept, but not driving the joints
+    v.reason = "standby writer '" + c.sender + "' (strength " + std::to_string(c.writer_strength) + ")";
+    ++counters_.standby;
+  }
 }
 
 CommandVerdict CommandArbiter::offer(const JointCommandSample& c, std::uint64_t newest_seq, double now) {
-  if (CommandVerdict w; !from_owner(c, now, w)) return w;
+  CommandVerdict v;
+  if (!admit(c, v)) return v;
   if (c.sensor_seq > newest_seq) {
-    CommandVerdict v;
     v.refusal = Refusal::Future;
     v.reason = "JointCommand answers sensor sample " + std::to_string(c.sensor_seq) + ", newer than the newest published (" +
                std::to_string(newest_seq) + ")";
+    sources_.garbage(c.writer, c.writer_strength, now);
     return refuse(v);
   }
   // The watchdog judges a command by the age of the sample it answers, not by when it
   // arrived: a controller answering samples older than the timeout is as good as absent.
   const double age = static_cast<double>(newest_seq - c.sensor_seq) * config_.tick_s;
   if (age > config_.command_timeout_s) {
-    CommandVerdict v;
     v.refusal = Refusal::Old;
     v.reason = "JointCommand for sensor sample " + std::to_string(c.sensor_seq) + " is " + std::to_string(age * 1e3) +
                " ms old (limit " + std::to_string(config_.command_timeout_s * 1e3) + " ms)";
+    sources_.garbage(c.writer, c.writer_strength, now);
     return refuse(v);
   }
-  CommandVerdict v = check_command(c, config_);
-  if (!v.accepted) return refuse(v);
-  ++counters_.accepted;
-  if (v.clamped) ++counters_.clamped;
-  note_sender(c, now, v);
-  latest_ = c;
-  have_command_ = true;
-  last_command_time_ = now;
+  v = check_command(c, config_);
+  if (!v.accepted) {
+    sources_.garbage(c.writer, c.writer_strength, now);
+    return refuse(v);
+  }
+  keep(c, now, v);
   return v;
 }
 
@@ -144,69 +158,98 @@ JointVector CommandArbiter::torque_of(const JointCommandSample& c, const JointVe
   }
 }
 
-TickDecision CommandArbiter::tick(std::uint64_t stance_first_seq, double now, const JointVector& joint_velocity) {
+void CommandArbiter::decide(std::uint64_t newest, std::uint64_t stance_first, double now, std::optional<std::uint64_t> late_samples,
+                            TickDecision& d) {
+  const auto dec = sources_.decide(newest, stance_first, now, late_samples);
+  if (!dec.owner) return;
+  d.sender = sources_.source(*dec.owner)->answer.command.sender;
+  if (!dec.switched) return;
+  ++counters_.source_switches;
+  d.source_switch = true;
+  d.switch_cause = dec.why;
+  d.switch_gap_s = dec.since_previous_good_s;
+  d.previous_sender = sources_.source(*dec.previous)->answer.command.sender;
+}
+
+TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance_first_seq, double now, const JointVector& joint_velocity) {
   TickDecision d;
-  if (!have_command_) return d;  // Hold
-  if (now - last_command_time_ > config_.command_timeout_s) {
+  decide(newest_seq, stance_first_seq, now, std::nullopt, d);
+  if (!has_command()) return d;  // Hold
+  const Received& r = sources_.source(*sources_.owner())->answer;
+  if (now - r.at > config_.command_timeout_s) {
     d.source = TickSource::Watchdog;
     ++counters_.watchdog_ticks;
-  } else if (latest_.sensor_seq < stance_first_seq) {
+  } else if (r.command.sensor_seq < stance_first_seq) {
     d.source = TickSource::StanceSwitch;
     ++counters_.stance_ticks;
   } else {
     d.source = TickSource::Command;
   }
   const bool fallback = d.source != TickSource::Command;
-  d.sensor_seq = latest_.sensor_seq;
-  d.torque = fallback ? damping(joint_velocity) : torque_of(latest_, joint_velocity);
+  d.sensor_seq = r.command.sensor_seq;
+  d.torque = fallback ? damping(joint_velocity) : torque_of(r.command, joint_velocity);
   d.entered_fallback = fallback && !in_fallback_;
   d.left_fallback = !fallback && in_fallback_;
   in_fallback_ = fallback;
+  if (d.source_switch && have_last_torque_) {
+    d.switch_jump = (d.torque - last_torque_).cwiseAbs().maxCoeff();
+    counters_.max_switch_jump = std::max(counters_.max_switch_jump, d.switch_jump);
+  }
+  last_torque_ = d.torque;
+  have_last_torque_ = true;
   return d;
 }
 
 CommandArbiter::Pairing CommandArbiter::pair(const JointCommandSample& c, std::uint64_t current_seq, double now, CommandVerdict* out) {
   CommandVerdict v;
   Pairing p;
-  if (!from_owner(c, now, v)) {
-    p = v.standby ? Pairing::Standby : Pairing::Refused;
-    if (out) *out = v;
-    return p;
-  }
-  if (c.sensor_seq < current_seq) {
+  const bool owner = !sources_.owner() || *sources_.owner() == c.writer;
+  if (!admit(c, v)) {
+    p = Pairing::Refused;
+  } else if (c.sensor_seq < current_seq) {
     // Not a refusal: the answer to a sample re-published while its answer was on the way.
     v.refusal = Refusal::Old;
     v.reason = "answer to sensor sample " + std::to_string(c.sensor_seq) + ", waiting for " + std::to_string(current_seq);
-    ++counters_.lockstep_old;
-    p = Pairing::Old;
+    if (owner) ++counters_.lockstep_old;
+    p = owner ? Pairing::Old : Pairing::Standby;
   } else if (c.sensor_seq > current_seq) {
     v.refusal = Refusal::Future;
     v.reason = "JointCommand answers sensor sample " + std::to_string(c.sensor_seq) + ", newer than the newest published (" +
                std::to_string(current_seq) + ")";
+    sources_.garbage(c.writer, c.writer_strength, now);
     v = refuse(v);
     p = Pairing::Future;
   } else {
     v = check_command(c, config_);
     if (!v.accepted) {
+      sources_.garbage(c.writer, c.writer_strength, now);
       v = refuse(v);
-      p = Pairing::Invalid;
+      p = owner ? Pairing::Invalid : Pairing::Refused;
     } else {
-      ++counters_.accepted;
-      if (v.clamped) ++counters_.clamped;
-      note_sender(c, now, v);
-      latest_ = c;
-      have_command_ = true;
-      last_command_time_ = now;
-      p = Pairing::Answer;
+      keep(c, now, v);
+      p = v.standby ? Pairing::Standby : Pairing::Answer;
     }
   }
   if (out) *out = v;
   return p;
 }
 
+std::optional<JointCommandSample> CommandArbiter::lockstep_takeover(std::uint64_t current_seq, std::uint64_t stance_first_seq, double now,
+                                                                    TickDecision* out) {
+  TickDecision d;
+  decide(current_seq, stance_first_seq, now, 0, d);  // lockstep: the owner has not answered the sample it waits for
+  if (out) *out = d;
+  if (!d.source_switch) return std::nullopt;
+  ++counters_.lockstep_takeovers;
+  const JointCommandSample& c = sources_.source(*sources_.owner())->answer.command;
+  if (c.sensor_seq != current_seq) return std::nullopt;
+  return c;
+}
+
 void CommandArbiter::reset() {
-  have_command_ = false;
+  sources_.forget_answers();
   in_fallback_ = false;
+  have_last_torque_ = false;
 }
 
 }  // namespace pivot

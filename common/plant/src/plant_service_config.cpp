@@ -73,11 +73,16 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   }
   if (r.has("command_writers")) {
     const YamlReader w = r.child("command_writers");
-    w.only_keys({"min_strength", "max_strength", "lease_s"});
-    OwnershipConfig& o = a.ownership;
+    w.only_keys({"min_strength", "max_strength", "late_samples", "rejoin_samples"});
+    ArbitrationConfig& o = a.ownership;
     o.min_strength = static_cast<std::int32_t>(w.integer("min_strength", o.min_strength));
     o.max_strength = static_cast<std::int32_t>(w.integer("max_strength", o.max_strength));
-    o.lease_s = w.number("lease_s", o.lease_s);
+    const auto late = w.integer("late_samples", static_cast<long>(o.late_samples));
+    const auto rejoin = w.integer("rejoin_samples", static_cast<long>(o.rejoin_samples));
+    if (late < 0 || late > 1000) w.fail("late_samples", "must be 0 .. 1000");
+    if (rejoin < 1 || rejoin > 100000) w.fail("rejoin_samples", "must be 1 .. 100000");
+    o.late_samples = static_cast<std::uint64_t>(late);
+    o.rejoin_samples = static_cast<std::uint64_t>(rejoin);
     w.validated(o);
   }
   if (r.has("physics")) c.physics = load_plant_config(r.child("physics"));

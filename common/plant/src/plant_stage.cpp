@@ -25,12 +25,15 @@ void PlantStage::report(const std::string& kind, const std::string& what, double
 void PlantStage::note(const CommandVerdict& v, const JointCommandSample& c, double now) {
   if (v.standby) return;  // a hot standby's samples: counted by the arbiter
   if (!v.accepted) report(refusal_name(v.refusal), "rejected JointCommand from '" + c.sender + "': " + v.reason, now);
-  if (v.source_switch) {
-    const std::string what = "command source switched from '" + v.previous_sender + "' to '" + c.sender + "' " +
-                             std::to_string(v.switch_gap_s * 1e3) + " ms after the last command of '" + v.previous_sender + "'";
-    log::warn(what);
-    if (error_) error_(what);
-  }
+}
+
+void PlantStage::note_switch(const TickDecision& d) {
+  if (!d.source_switch) return;
+  const std::string what = "command source switched from '" + d.previous_sender + "' (" + lost_role_name(d.switch_cause) + ") to '" +
+                           d.sender + "' " + log::cat(d.switch_gap_s * 1e3) + " ms after the last good command of '" +
+                           d.previous_sender + "', torque jump " + log::cat(d.switch_jump) + " N m";
+  log::warn(what);
+  if (error_) error_(what);
 }
 
 void PlantStage::receipt(const JointCommandSample& c) {
@@ -48,7 +51,8 @@ void PlantStage::offer(const JointCommandSample& c, double now) {
 }
 
 void PlantStage::tick(double now) {
-  const TickDecision d = arbiter_.tick(stance_first_seq_, now, joint_velocity());
+  const TickDecision d = arbiter_.tick(seq_, stance_first_seq_, now, joint_velocity());
+  note_switch(d);
   if (d.entered_fallback && d.source == TickSource::Watchdog)
     log::warn("commands stale for more than ", config_.arbiter.command_timeout_s, " s: damping");
   if (d.entered_fallback && d.source == TickSource::StanceSwitch)
@@ -77,8 +81,17 @@ bool PlantStage::answer(const JointCommandSample& c, double now) {
   return true;
 }
 
-void PlantStage::unanswered() {
+bool PlantStage::unanswered(double now) {
+  TickDecision d;
+  if (const auto c = arbiter_.lockstep_takeover(seq_, stance_first_seq_, now, &d)) {
+    note_switch(d);
+    receipt(*c);
+    step(arbiter_.torque_of(*c, joint_velocity()), now);
+    return true;
+  }
+  note_switch(d);
   if (++unanswered_ % 20 == 1) log::warn("lockstep: no command for sensor sample ", seq_, " yet; waiting");
+  return false;
 }
 
 bool PlantStage::control(const SimControlSample& s, double now) {

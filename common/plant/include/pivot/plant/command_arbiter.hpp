@@ -17,20 +17,26 @@
 //   * Watchdog: no accepted command for command_timeout_s -> damping, until one arrives.
 //   * Stance switch: a command computed before the last impact is for the other stance leg
 //     -> damping until one for the new stance arrives (the joints it drives swapped roles).
-//   * Writers: of several JointCommand writers only the owner's commands count
-//     (WriterOwnership: the live writer of the highest strength within the configured range);
-//     a writer declaring a strength outside the range is refused, its every sample counted;
-//     the other live writers' samples are standby samples (counted, not refused).
-//   * Owner change: a command from another sender than the previous one is a source switch,
-//     counted, with the time since the previous sender's last command.
+//   * Writers (SourceArbitration, source_arbitration.hpp): each JointCommand writer's newest
+//     valid command is kept; a writer declaring a strength outside the range is refused, its
+//     every sample counted. Each tick the owner's newest command drives the joints. An owner
+//     that is late (has not answered the sample due), degraded (answers with damping), sent
+//     garbage or answers the previous stance hands the role to a healthy standby that has
+//     proven itself (rejoin_samples good answers in a row) at once, in the same tick: a
+//     switch, counted, logged with the cause, the time since the old owner's newest good
+//     answer and the torque jump. A stronger writer coming back is a standby, never a second
+//     owner. The other writers' samples are standby samples (counted, not refused).
+//   * Warmth: when a standby answers the sample the owner's newest command answers, the
+//     largest difference of their torques is the lanes' divergence (the largest kept).
 //   * Lockstep: the command answering the current sample is used; answers to older samples
 //     (re-published while their answer was on the way) are skipped and counted apart, answers
 //     to future ones refused; an invalid answer gives damping for that sample.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "pivot/model/joint_command.hpp"
-#include "pivot/plant/writer_ownership.hpp"
+#include "pivot/plant/source_arbitration.hpp"
 
 namespace pivot {
 
@@ -41,7 +47,7 @@ struct ArbiterConfig {
   double damping_gain = 10;        // the plant's safe damping [N m s/rad]
   double max_damping_gain = 200;   // a commanded gain above this is refused
   double tick_s = 0.001;           // one sensor sample per tick
-  OwnershipConfig ownership;       // which writers may drive the joints
+  ArbitrationConfig ownership;     // which writers may drive the joints, and when a standby takes over
   void validate() const;
 };
 
@@ -71,6 +77,11 @@ struct TickDecision {
   std::uint64_t sensor_seq = 0;  // the sample the newest accepted command answers (not Hold)
   bool entered_fallback = false;  // Watchdog or StanceSwitch now, a command the tick before
   bool left_fallback = false;     // a command now, Watchdog or StanceSwitch the tick before
+  bool source_switch = false;     // a standby took over this tick
+  std::string sender, previous_sender;  // the owner's sender name; at a switch the previous owner's
+  LostRole switch_cause = LostRole::None;
+  double switch_gap_s = 0;        // at a switch: time since the previous owner's newest good answer
+  double switch_jump = 0;         // at a switch: max |torque - torque of the previous tick| [N m]
 };
 
 struct ArbiterCounters {
@@ -86,6 +97,9 @@ struct ArbiterCounters {
   std::uint64_t stance_ticks = 0;
   std::uint64_t source_switches = 0;
   std::uint64_t lockstep_old = 0;  // lockstep: answers to an already answered, re-published sample (not refused)
+  std::uint64_t lockstep_takeovers = 0;  // lockstep: a standby's answer used, the owner's missing at a resend
+  double max_switch_jump = 0;      // [N m], over all switches
+  double max_divergence = 0;       // [N m], standby vs owner on the same sample
 };
 
 class CommandArbiter {
@@ -94,15 +108,19 @@ class CommandArbiter {
 
   // Real time: a command arrived while `newest_seq` is the newest sensor sample published.
   CommandVerdict offer(const JointCommandSample& c, std::uint64_t newest_seq, double now);
-  // Real time: the torque of this tick. `stance_first_seq`: the first sample of the current
-  // stance (published after the last impact).
-  TickDecision tick(std::uint64_t stance_first_seq, double now, const JointVector& joint_velocity);
+  // Real time: the torque of this tick, `newest_seq` the newest sample published (its answer
+  // due now). `stance_first_seq`: the first sample of the current stance (after the last impact).
+  TickDecision tick(std::uint64_t newest_seq, std::uint64_t stance_first_seq, double now, const JointVector& joint_velocity);
 
   // Lockstep: a command arrived while the plant waits for the answer to `current_seq`.
   // Answer: use it. Old, Standby: skip. Future, Refused (a writer out of range): refused, skip.
   // Invalid: an invalid answer to this sample (damp this tick).
   enum class Pairing { Answer, Old, Future, Invalid, Standby, Refused };
   Pairing pair(const JointCommandSample& c, std::uint64_t current_seq, double now, CommandVerdict* verdict = nullptr);
+  // Lockstep, the owner's answer to `current_seq` missing at a resend: a standby's good answer
+  // to it, the standby now the owner (a switch, in `d`); nothing if none has one.
+  std::optional<JointCommandSample> lockstep_takeover(std::uint64_t current_seq, std::uint64_t stance_first_seq, double now,
+                                                      TickDecision* d = nullptr);
   // The torque a command asks for at these joint velocities.
   JointVector torque_of(const JointCommandSample& c, const JointVector& joint_velocity) const;
   JointVector damping(const JointVector& joint_velocity) const { return -config_.damping_gain * joint_velocity; }
@@ -110,25 +128,30 @@ class CommandArbiter {
   // Forget the commands (a reset of the simulation): the next tick holds again.
   void reset();
   const ArbiterCounters& counters() const { return counters_; }
-  bool has_command() const { return have_command_; }
+  bool has_command() const;
+  std::optional<std::string> owner_name() const;
   bool in_fallback() const { return in_fallback_; }  // the last tick damped (watchdog or stance switch)
   const ArbiterConfig& config() const { return config_; }
 
  private:
+  struct Received {
+    JointCommandSample command;
+    double at = 0;
+  };
   CommandVerdict refuse(CommandVerdict v);
-  // Owner, standby or out of range; fills v for the latter two.
-  bool from_owner(const JointCommandSample& c, double now, CommandVerdict& v);
-  void note_sender(const JointCommandSample& c, double now, CommandVerdict& v);
+  // Strength range and garbage bookkeeping; false: refused (v filled).
+  bool admit(const JointCommandSample& c, CommandVerdict& v);
+  // A valid command of c.writer: stored; standby or owner noted in v.
+  void keep(const JointCommandSample& c, double now, CommandVerdict& v);
+  // The arbitration's decision at `newest`, applied: switch bookkeeping into d.
+  void decide(std::uint64_t newest, std::uint64_t stance_first, double now, std::optional<std::uint64_t> late_samples, TickDecision& d);
 
   ArbiterConfig config_;
-  WriterOwnership ownership_;
+  SourceArbitration<Received> sources_;
   ArbiterCounters counters_;
-  JointCommandSample latest_;
-  bool have_command_ = false;
-  double last_command_time_ = 0;
-  std::string last_sender_;
-  double last_sender_time_ = 0;
   bool in_fallback_ = false;
+  JointVector last_torque_ = JointVector::Zero();
+  bool have_last_torque_ = false;
 };
 
 }  // namespace pivot

@@ -10,7 +10,11 @@
 //     arbiter's torque, or, before the first command, holds the state (a new seq, no step).
 //   * Lockstep: answer() steps the plant once with the command answering the current sample
 //     (true: publish the next one); an answer to an older sample is skipped; one to a future
-//     sample refused; an invalid answer steps with damping. unanswered() notes a resend.
+//     sample refused; an invalid answer steps with damping. unanswered() at a resend steps with
+//     a standby's answer to the sample when the owner's is missing (a lockstep takeover), else
+//     notes the resend.
+//   * A switch of command source (the arbiter's, real time or lockstep) is logged with its cause,
+//     the gap and the torque jump, and becomes the status error.
 //   * An impact makes the next sample the new stance's first (the arbiter's stance guard).
 //   * A fall is reported once (error and log), until a reset.
 //   * SimControl: at most max_per_tick per cycle (begin_cycle()); the rest of the queue is
@@ -64,7 +68,9 @@ class PlantStage {
   void tick(double now);
   // Lockstep.
   bool answer(const JointCommandSample& c, double now);
-  void unanswered();
+  // The current sample unanswered at a resend: true if a standby's answer stepped the plant
+  // (the owner's missing; publish the next sample), else a resend is noted.
+  bool unanswered(double now);
   // SimControl.
   void begin_cycle() { controls_this_cycle_ = 0; }
   bool control(const SimControlSample& s, double now);
@@ -85,6 +91,7 @@ class PlantStage {
   void step(const JointVector& torque, double now);
   void report(const std::string& kind, const std::string& what, double now);
   void note(const CommandVerdict& v, const JointCommandSample& c, double now);
+  void note_switch(const TickDecision& d);
   void receipt(const JointCommandSample& c);
   JointVector joint_velocity() const;
 

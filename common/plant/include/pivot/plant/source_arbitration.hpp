@@ -1,0 +1,197 @@
+#pragma once
+// Which of several redundant sources of the same answers is in charge: a primary and its hot
+// standbys (the JointCommand writers of two controller lanes, docs/operations.md). A source is
+// judged by what it answers, never by a heartbeat: a hung process stops answering, a
+// half-working one answers late, old samples, garbage or a fallback. Pure: sources are opaque
+// ids (DDS publication handles), answers any type, sample numbers and time passed in.
+//
+// Behaviour, case by case (tests/source_arbitration_test.cpp):
+//   * A source whose declared strength lies outside [min_strength, max_strength] is out of
+//     range: never stored, never in charge.
+//   * A good answer is a valid answer that is not a fallback (e.g. not a damping command); a
+//     degraded answer is valid but a fallback; garbage is an invalid answer (non-finite, out
+//     of range, from the future, far too old). Each source keeps its newest valid answer.
+//   * At sample `newest` (the newest one published, its answer due now) a source is healthy
+//     when its newest answer is good, answers a sample at most late_samples behind `newest`,
+//     and no older than `stance_first` (the current stance's first sample), and nothing but
+//     good answers came since.
+//   * The first owner is the first source to give a good answer; while all have given only
+//     fallback answers, the strongest source with a valid answer (its fallback is obeyed).
+//   * The owner keeps its role while healthy, however strong the others: a stronger source
+//     that comes back (a stopped primary resumed, a restarted one) is a standby, never a
+//     second owner.
+//   * An owner that is not healthy hands the role to the strongest eligible standby, the
+//     freshest between equal strengths. Eligible: healthy, with at least rejoin_samples good
+//     answers in a row (a source that just failed, or just came back, must prove itself
+//     first). With none eligible the owner stays (the caller's watchdog decides).
+//   * Each switch says why the owner lost its role (late, degraded, garbage, stance) and how
+//     long ago its newest good answer arrived.
+//   * At most max_sources are tracked; a new one beyond evicts the stalest non-owner.
+#include <algorithm>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace pivot {
+
+struct ArbitrationConfig {
+  std::int32_t min_strength = 0;
+  std::int32_t max_strength = 100;
+  std::uint64_t late_samples = 0;    // an owner this many samples behind is still on time
+  std::uint64_t rejoin_samples = 20; // good answers in a row before a standby may take over
+  std::size_t max_sources = 8;
+  void validate() const {
+    if (min_strength > max_strength) throw std::invalid_argument("min source strength must be <= the max");
+    if (rejoin_samples < 1) throw std::invalid_argument("rejoin_samples must be >= 1");
+    if (max_sources < 1) throw std::invalid_argument("max_sources must be >= 1");
+  }
+};
+
+enum class LostRole { None, Late, Degraded, Garbage, Stance };
+inline const char* lost_role_name(LostRole r) {
+  switch (r) {
+    case LostRole::None: return "none";
+    case LostRole::Late: return "late";
+    case LostRole::Degraded: return "degraded";
+    case LostRole::Garbage: return "garbage";
+    case LostRole::Stance: return "previous stance";
+  }
+  return "?";
+}
+
+template <class Answer> class SourceArbitration {
+ public:
+  using Id = std::uint64_t;
+  enum class Role { Owner, Standby, OutOfRange };
+  struct Source {
+    std::int32_t strength = 0;
+    std::uint64_t seq = 0;         // the sample its newest valid answer answers
+    Answer answer{};               // its newest valid answer
+    bool has_answer = false;
+    bool degraded = false;         // the newest valid answer is a fallback
+    bool garbage = false;          // garbage since the newest valid answer
+    std::uint64_t good_streak = 0; // good answers in a row
+    double last_good = -1;         // when its newest good answer arrived
+    double last_seen = -1;
+  };
+  struct Decision {
+    std::optional<Id> owner;
+    bool switched = false;
+    std::optional<Id> previous;
+    LostRole why = LostRole::None;
+    double since_previous_good_s = 0;  // time since the previous owner's newest good answer
+  };
+
+  explicit SourceArbitration(const ArbitrationConfig& config) : config_(config) { config_.validate(); }
+
+  // A valid answer of `id` to sample `seq`; `degraded`: a fallback answer.
+  Role answer(Id id, std::int32_t strength, std::uint64_t seq, const Answer& a, bool degraded, double now) {
+    Source* s = admit(id, strength, now);
+    if (!s) return Role::OutOfRange;
+    s->seq = seq;
+    s->answer = a;
+    s->has_answer = true;
+    s->degraded = degraded;
+    s->garbage = false;
+    if (degraded) s->good_streak = 0;
+    else ++s->good_streak, s->last_good = now;
+    if (!owner_ && !degraded) owner_ = id;
+    return owner_ == id ? Role::Owner : Role::Standby;
+  }
+  // An invalid answer of `id`: it loses its role at the next decision.
+  Role garbage(Id id, std::int32_t strength, double now) {
+    Source* s = admit(id, strength, now);
+    if (!s) return Role::OutOfRange;
+    s->garbage = true;
+    s->good_streak = 0;
+    return owner_ == id ? Role::Owner : Role::Standby;
+  }
+
+  // Who is in charge at sample `newest`, the current stance having started at `stance_first`;
+  // `late_samples` overrides the configured lateness (lockstep: 0).
+  Decision decide(std::uint64_t newest, std::uint64_t stance_first, double now, std::optional<std::uint64_t> late_samples = std::nullopt) {
+    const std::uint64_t late = late_samples.value_or(config_.late_samples);
+    Decision d;
+    if (!owner_) {
+      for (const auto& [id, s] : sources_)
+        if (s.has_answer && !s.garbage && (!owner_ || s.strength > sources_.at(*owner_).strength)) owner_ = id;
+      d.owner = owner_;
+      return d;
+    }
+    const LostRole why = health(sources_.at(*owner_), newest, stance_first, late);
+    if (why != LostRole::None) {
+      if (const auto next = strongest(newest, stance_first, late, /*need_streak*/ true, owner_)) {
+        d.switched = true;
+        d.previous = owner_;
+        d.why = why;
+        const Source& old = sources_.at(*owner_);
+        d.since_previous_good_s = old.last_good >= 0 ? now - old.last_good : 0;
+        owner_ = next;
+      }
+    }
+    d.owner = owner_;
+    return d;
+  }
+
+  // Why `id` is not healthy at `newest` (None: it is).
+  LostRole health(Id id, std::uint64_t newest, std::uint64_t stance_first) const {
+    const auto it = sources_.find(id);
+    return it == sources_.end() ? LostRole::Late : health(it->second, newest, stance_first, config_.late_samples);
+  }
+  std::optional<Id> owner() const { return owner_; }
+  const Source* source(Id id) const {
+    const auto it = sources_.find(id);
+    return it == sources_.end() ? nullptr : &it->second;
+  }
+  const std::map<Id, Source>& sources() const { return sources_; }
+  // Forget every answer (a reset of the simulation); the owner keeps its role.
+  void forget_answers() {
+    for (auto& [id, s] : sources_) s.has_answer = false, s.good_streak = 0;
+  }
+  const ArbitrationConfig& config() const { return config_; }
+
+ private:
+  LostRole health(const Source& s, std::uint64_t newest, std::uint64_t stance_first, std::uint64_t late) const {
+    if (s.garbage) return LostRole::Garbage;
+    if (!s.has_answer || s.seq + late < newest) return LostRole::Late;
+    if (s.degraded) return LostRole::Degraded;
+    if (s.seq < stance_first) return LostRole::Stance;
+    return LostRole::None;
+  }
+  std::optional<Id> strongest(std::uint64_t newest, std::uint64_t stance_first, std::uint64_t late, bool need_streak,
+                              std::optional<Id> except) const {
+    std::optional<Id> best;
+    for (const auto& [id, s] : sources_) {
+      if (except == id || health(s, newest, stance_first, late) != LostRole::None) continue;
+      if (need_streak && s.good_streak < config_.rejoin_samples) continue;
+      const Source* b = best ? &sources_.at(*best) : nullptr;
+      if (!b || s.strength > b->strength || (s.strength == b->strength && s.seq > b->seq)) best = id;
+    }
+    return best;
+  }
+  Source* admit(Id id, std::int32_t strength, double now) {
+    if (strength < config_.min_strength || strength > config_.max_strength) return nullptr;
+    auto it = sources_.find(id);
+    if (it == sources_.end()) {
+      if (sources_.size() >= config_.max_sources) {
+        auto stalest = sources_.end();
+        for (auto j = sources_.begin(); j != sources_.end(); ++j)
+          if (owner_ != j->first && (stalest == sources_.end() || j->second.last_seen < stalest->second.last_seen)) stalest = j;
+        if (stalest == sources_.end()) return nullptr;  // only the owner (max_sources 1)
+        sources_.erase(stalest);
+      }
+      it = sources_.emplace(id, Source{}).first;
+    }
+    it->second.strength = strength;
+    it->second.last_seen = now;
+    return &it->second;
+  }
+
+  ArbitrationConfig config_;
+  std::map<Id, Source> sources_;
+  std::optional<Id> owner_;
+};
+
+}  // namespace pivot

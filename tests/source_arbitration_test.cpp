@@ -1,0 +1,178 @@
+// Which redundant source is in charge, case by case (common/plant/include/pivot/plant/source_arbitration.hpp).
+#include <gtest/gtest.h>
+
+#include "pivot/plant/source_arbitration.hpp"
+
+using namespace pivot;
+
+namespace {
+
+using Arbitration = SourceArbitration<int>;
+using Role = Arbitration::Role;
+
+ArbitrationConfig config(std::uint64_t rejoin = 2, std::uint64_t late = 0) {
+  ArbitrationConfig c;
+  c.min_strength = 1;
+  c.max_strength = 100;
+  c.rejoin_samples = rejoin;
+  c.late_samples = late;
+  return c;
+}
+
+// Sources a and b answer samples from..to (inclusive), good answers.
+void both(Arbitration& x, std::uint64_t from, std::uint64_t to, std::int32_t sa = 10, std::int32_t sb = 10) {
+  for (std::uint64_t k = from; k <= to; ++k) {
+    x.answer(1, sa, k, static_cast<int>(k), false, 0.001 * k);
+    x.answer(2, sb, k, static_cast<int>(k), false, 0.001 * k + 0.0001);
+    x.decide(k, 0, 0.001 * k + 0.0009);
+  }
+}
+
+}  // namespace
+
+TEST(SourceArbitration, ASourceOutOfRangeIsNeverStoredNorInCharge) {
+  Arbitration x(config());
+  EXPECT_EQ(x.answer(66, 1000, 0, 0, false, 0), Role::OutOfRange);
+  EXPECT_EQ(x.answer(67, 0, 0, 0, false, 0), Role::OutOfRange);
+  EXPECT_EQ(x.garbage(68, 101, 0), Role::OutOfRange);
+  EXPECT_TRUE(x.sources().empty());
+  EXPECT_FALSE(x.decide(0, 0, 0).owner);
+}
+
+TEST(SourceArbitration, TheFirstGoodAnswerOwnsAndAStrongerLaterOneIsAStandby) {
+  Arbitration x(config());
+  EXPECT_EQ(x.answer(7, 5, 0, 0, /*degraded*/ true, 0), Role::Standby);  // a fallback never takes the role
+  EXPECT_EQ(x.answer(7, 5, 1, 0, false, 0.001), Role::Owner);
+  EXPECT_EQ(x.answer(9, 50, 1, 0, false, 0.0011), Role::Standby);
+  for (std::uint64_t k = 2; k <= 10; ++k) {
+    EXPECT_EQ(x.answer(9, 50, k, 0, false, 0.001 * k), Role::Standby);
+    EXPECT_EQ(x.answer(7, 5, k, 0, false, 0.001 * k + 0.0001), Role::Owner);
+    EXPECT_FALSE(x.decide(k, 0, 0.001 * k + 0.0005).switched);
+  }
+}
+
+TEST(SourceArbitration, WithOnlyFallbackAnswersTheStrongestSourceIsObeyed) {
+  Arbitration x(config(/*rejoin*/ 2));
+  x.answer(1, 5, 0, 0, true, 0);
+  x.answer(2, 8, 0, 0, true, 0);
+  x.garbage(3, 9, 0);
+  EXPECT_EQ(x.decide(0, 0, 0).owner, 2u);  // its damping is what the plant gets
+  x.answer(1, 5, 1, 0, false, 0.001);      // good, but not yet proven
+  x.answer(2, 8, 1, 0, true, 0.001);
+  EXPECT_FALSE(x.decide(1, 0, 0.0015).switched);
+  x.answer(1, 5, 2, 0, false, 0.002);
+  x.answer(2, 8, 2, 0, true, 0.002);
+  const auto d = x.decide(2, 0, 0.0025);
+  EXPECT_TRUE(d.switched);
+  EXPECT_EQ(d.why, LostRole::Degraded);
+  EXPECT_EQ(d.owner, 1u);
+}
+
+TEST(SourceArbitration, ALateOwnerHandsOverToAProvenStandbyAndComesBackAsAStandby) {
+  Arbitration x(config(/*rejoin*/ 3));
+  both(x, 0, 4);
+  ASSERT_EQ(x.owner(), 1u);
+  x.answer(2, 10, 5, 5, false, 0.0051);  // 1 is silent from sample 5 on
+  const auto d = x.decide(5, 0, 0.0059);
+  EXPECT_TRUE(d.switched);
+  EXPECT_EQ(d.owner, 2u);
+  EXPECT_EQ(d.previous, 1u);
+  EXPECT_EQ(d.why, LostRole::Late);
+  EXPECT_NEAR(d.since_previous_good_s, 0.0059 - 0.004, 1e-12);
+  // 1 comes back on time: a standby, however many good answers it gives.
+  both(x, 6, 30);
+  EXPECT_EQ(x.owner(), 2u);
+  // 2 fails now: 1 has proven itself, it takes over.
+  x.answer(1, 10, 31, 31, false, 0.031);
+  EXPECT_TRUE(x.decide(31, 0, 0.0319).switched);
+  EXPECT_EQ(x.owner(), 1u);
+}
+
+TEST(SourceArbitration, AStandbyThatJustFailedMustProveItselfBeforeTakingOver) {
+  Arbitration x(config(/*rejoin*/ 3));
+  both(x, 0, 4);
+  x.garbage(2, 10, 0.0049);               // the standby's answer to 5 was garbage
+  x.answer(2, 10, 6, 6, false, 0.006);    // one good answer since
+  const auto d = x.decide(6, 0, 0.0065);  // the owner is late, but the standby has 1 of 3 good answers
+  EXPECT_FALSE(d.switched);
+  EXPECT_EQ(d.owner, 1u);  // none eligible: the owner stays (the caller's watchdog decides)
+  x.answer(2, 10, 7, 7, false, 0.007);
+  x.answer(2, 10, 8, 8, false, 0.008);
+  EXPECT_TRUE(x.decide(8, 0, 0.0085).switched);
+  EXPECT_EQ(x.owner(), 2u);
+}
+
+TEST(SourceArbitration, GarbageDegradedAndThePreviousStanceEachCostTheRole) {
+  {
+    Arbitration x(config());
+    both(x, 0, 3);
+    x.garbage(1, 10, 0.0035);
+    x.answer(2, 10, 4, 4, false, 0.004);
+    EXPECT_EQ(x.decide(4, 0, 0.0045).why, LostRole::Garbage);
+  }
+  {
+    Arbitration x(config());
+    both(x, 0, 3);
+    x.answer(1, 10, 4, 4, /*degraded*/ true, 0.004);
+    x.answer(2, 10, 4, 4, false, 0.004);
+    EXPECT_EQ(x.decide(4, 0, 0.0045).why, LostRole::Degraded);
+  }
+  {
+    Arbitration x(config(/*rejoin*/ 2, /*late*/ 2));
+    both(x, 0, 3);
+    x.answer(2, 10, 4, 4, false, 0.004);  // the owner answered 3, the stance started at 4
+    const auto d = x.decide(4, 4, 0.0045);
+    EXPECT_TRUE(d.switched);
+    EXPECT_EQ(d.why, LostRole::Stance);
+  }
+}
+
+TEST(SourceArbitration, LateSamplesToleratesAnOwnerThatFarBehind) {
+  Arbitration x(config(/*rejoin*/ 1, /*late*/ 2));
+  both(x, 0, 3);
+  x.answer(2, 10, 4, 4, false, 0.004);
+  x.answer(2, 10, 5, 5, false, 0.005);
+  EXPECT_FALSE(x.decide(5, 0, 0.0055).switched);  // the owner answered 3: 2 behind, on time
+  x.answer(2, 10, 6, 6, false, 0.006);
+  EXPECT_TRUE(x.decide(6, 0, 0.0065).switched);   // 3 behind
+  EXPECT_FALSE(x.decide(6, 0, 0.007, /*late override*/ 0).switched);  // the new owner answered 6
+}
+
+TEST(SourceArbitration, TheStrongestThenTheFreshestEligibleStandbyTakesOver) {
+  Arbitration x(config(/*rejoin*/ 1));
+  x.answer(1, 10, 0, 0, false, 0);
+  x.answer(2, 5, 0, 0, false, 0);
+  x.answer(3, 8, 0, 0, false, 0);
+  x.answer(2, 5, 1, 1, false, 0.001);
+  x.answer(3, 8, 1, 1, false, 0.001);
+  EXPECT_EQ(x.decide(1, 0, 0.0015).owner, 3u);
+  x.answer(2, 5, 2, 2, false, 0.002);
+  x.answer(4, 5, 3, 3, false, 0.003);  // equal strength to 2, fresher
+  x.answer(4, 5, 3, 3, false, 0.003);
+  EXPECT_EQ(x.decide(3, 0, 0.0035).owner, 4u);
+}
+
+TEST(SourceArbitration, ForgettingAnswersKeepsTheOwnerAndMakesStandbysProveThemselvesAgain) {
+  Arbitration x(config(/*rejoin*/ 2));
+  both(x, 0, 3);
+  x.forget_answers();
+  EXPECT_FALSE(x.source(1)->has_answer);
+  EXPECT_EQ(x.owner(), 1u);
+  x.answer(2, 10, 4, 4, false, 0.004);
+  EXPECT_FALSE(x.decide(4, 4, 0.0045).switched);  // one good answer of 2: not yet
+}
+
+TEST(SourceArbitration, BeyondMaxSourcesTheStalestNonOwnerIsEvicted) {
+  ArbitrationConfig c = config();
+  c.max_sources = 2;
+  Arbitration x(c);
+  x.answer(1, 10, 0, 0, false, 0.0);
+  x.answer(2, 10, 0, 0, false, 0.1);
+  x.answer(3, 10, 0, 0, false, 0.2);
+  EXPECT_EQ(x.sources().size(), 2u);
+  EXPECT_TRUE(x.source(1));   // the owner stays
+  EXPECT_FALSE(x.source(2));  // the stalest other
+  EXPECT_TRUE(x.source(3));
+  c.rejoin_samples = 0;
+  EXPECT_THROW(Arbitration{c}, std::invalid_argument);
+}
