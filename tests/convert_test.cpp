@@ -186,6 +186,11 @@ TEST(Convert, GroundTruthRoundTrip) {
   g.command_receipts_dropped = 5;
   g.late_command_ticks = 6;
   g.backup_ticks = 11;
+  g.command_source = "mpc-b";
+  g.source_switches = 12;
+  g.max_switch_jump = 1.5;
+  g.max_lane_divergence = 0.25;
+  g.damping_ticks = 13;
   const GroundTruthSample b = dds::from_msg(dds::to_msg(g));
   ASSERT_EQ(b.command_receipts.size(), 2u);
   EXPECT_EQ(b.command_receipts[1].sensor_seq, 76u);
@@ -193,6 +198,11 @@ TEST(Convert, GroundTruthRoundTrip) {
   EXPECT_EQ(b.command_receipts_dropped, 5u);
   EXPECT_EQ(b.late_command_ticks, 6u);
   EXPECT_EQ(b.backup_ticks, 11u);
+  EXPECT_EQ(b.command_source, "mpc-b");
+  EXPECT_EQ(b.source_switches, 12u);
+  EXPECT_EQ(b.max_switch_jump, 1.5);
+  EXPECT_EQ(b.max_lane_divergence, 0.25);
+  EXPECT_EQ(b.damping_ticks, 13u);
   EXPECT_EQ(b.seq, g.seq);
   EXPECT_EQ(b.stamp_ns, g.stamp_ns);
   EXPECT_EQ(b.stance, Leg::Left);

@@ -146,10 +146,16 @@ class LaunchTest(unittest.TestCase):
         stack = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "deploy", "launch", "stack.yaml")
         separate = [s["name"] for s in pivot_up.load_launch(stack, "lockstep", "ode", True)["services"]]
         composed = pivot_up.load_launch(stack, "lockstep", "ode", True, compose=True)["services"]
-        self.assertEqual(separate, ["estimator", "planner", "mpc", "mpc-standby", "plant"])
-        self.assertEqual([s["name"] for s in composed], ["chain", "mpc-standby", "plant"])
+        self.assertEqual(separate, ["estimator", "planner", "mpc", "estimator-b", "planner-b", "mpc-b", "plant"])
+        self.assertEqual([s["name"] for s in composed], ["chain", "chain-b", "plant"])
         self.assertEqual(composed[0]["components"], ["estimator", "planner", "mpc"])
+        self.assertEqual(composed[1]["components"], ["estimator-b", "planner-b", "mpc-b"])
         self.assertTrue(composed[0]["cmd"][0].endswith("/pivot_chain"))
+        # The standby lane: its name and cores, for $PIVOT_LANE and $PIVOT_CPUS; only with --standby.
+        self.assertEqual((composed[1]["lane"], composed[1]["cpus"]), ("b", "1"))
+        self.assertEqual((composed[0]["lane"], composed[0]["cpus"]), ("", ""))
+        without = [s["name"] for s in pivot_up.load_launch(stack, "lockstep", "ode", False, compose=True)["services"]]
+        self.assertEqual(without, ["chain", "plant"])
 
 
 if __name__ == "__main__":

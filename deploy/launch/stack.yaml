@@ -3,7 +3,9 @@
 # waits for that text in its log (for a program that publishes no ServiceStatus).
 # ${clock} is replaced by `pivot up --clock`, ${engine} by `pivot up --plant ode|model`;
 # services with `role: plant` are left out by `pivot up --plant none` (an external plant,
-# e.g. a hardware driver, is expected then); `role: standby` ones run only with --standby;
+# e.g. a hardware driver, is expected then); services of a `lane` other than the primary's
+# run only with --standby (a second controller lane: $PIVOT_LANE names it, its services are
+# "<name>-<lane>" on lane topics; `cpus` places it, $PIVOT_CPUS; docs/operations.md);
 # a `role: composed` one runs only with --compose, in place of the services it lists as its
 # `components` (one heartbeat each: ready when all are, hung when any falls silent).
 restart:
@@ -30,11 +32,31 @@ services:
     components: [estimator, planner, mpc]
     command: [pivot_chain]
     ready: status
-  # Hot standby (pivot up --standby): a second MPC on the same inputs; JointCommand is
-  # EXCLUSIVE, it writes with a lower ownership strength and takes over when the primary dies.
-  - name: mpc-standby
-    role: standby
-    command: [pivot_mpc, --config, mpc_standby.yaml]
+  # Hot standby (pivot up --standby): a second controller lane on the other core, the same
+  # stages on SensorState, its own RobotState_b, GaitReference_b; both lanes answer every
+  # sample and the plant obeys one (pivot::SourceArbitration), the other taking over in the
+  # tick the owner misses.
+  - name: estimator-b
+    lane: b
+    cpus: "1"
+    command: [pivot_estimator, --config, estimator.yaml]
+    ready: status
+  - name: planner-b
+    lane: b
+    cpus: "1"
+    command: [pivot_planner, --config, planner.yaml]
+    ready: status
+  - name: mpc-b
+    lane: b
+    cpus: "1"
+    command: [pivot_mpc, --config, mpc.yaml]
+    ready: status
+  - name: chain-b
+    lane: b
+    cpus: "1"
+    role: composed
+    components: [estimator-b, planner-b, mpc-b]
+    command: [pivot_chain]
     ready: status
   - name: plant
     role: plant

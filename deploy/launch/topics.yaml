@@ -19,9 +19,15 @@ identities:
   mpc:
     publish: [JointCommand, MpcDiagnostics, ServiceStatus]
     subscribe: [RobotState, GaitReference]
-  mpc-standby:
-    publish: [JointCommand, MpcDiagnostics, ServiceStatus]
-    subscribe: [RobotState, GaitReference]
+  estimator-b:                # the standby lane (pivot up --standby): the same stages on lane b's topics
+    publish: [RobotState_b, ServiceStatus]
+    subscribe: [SensorState]
+  planner-b:
+    publish: [GaitReference_b, ServiceStatus]
+    subscribe: [RobotState_b, GaitParametersCommand]
+  mpc-b:
+    publish: [JointCommand, MpcDiagnostics_b, ServiceStatus]
+    subscribe: [RobotState_b, GaitReference_b]
   monitor:
     publish: []
     subscribe: [GroundTruth, GaitReference, MpcDiagnostics, SensorState, RobotState, JointCommand, ServiceStatus]

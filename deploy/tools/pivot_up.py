@@ -50,13 +50,16 @@ def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False)
     for i, s in enumerate(doc["services"]):
         if not isinstance(s, dict) or "name" not in s or "command" not in s:
             raise LaunchError(f"{path}: services[{i}] needs 'name' and 'command'")
-        bad = set(s) - {"name", "command", "ready", "role", "components"}
+        bad = set(s) - {"name", "command", "ready", "role", "components", "lane", "cpus"}
         if bad:
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): unknown keys {sorted(bad)}")
         if not isinstance(s["command"], list) or not s["command"]:
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): 'command' must be a non-empty list")
-        if s.get("role") not in (None, "plant", "standby", "composed"):
-            raise LaunchError(f"{path}: services[{i}] ({s['name']}): role must be plant, standby or composed, got {s.get('role')!r}")
+        if s.get("role") not in (None, "plant", "composed"):
+            raise LaunchError(f"{path}: services[{i}] ({s['name']}): role must be plant or composed, got {s.get('role')!r}")
+        lane = str(s.get("lane", ""))
+        if lane and not (len(lane) <= 8 and all(c.isdigit() or "a" <= c <= "z" for c in lane)):
+            raise LaunchError(f"{path}: services[{i}] ({s['name']}): lane must be 1..8 characters a-z, 0-9, got {lane!r}")
         if (s.get("role") == "composed") != ("components" in s):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): a composed service lists its components, and only it")
         if s.get("role") == "composed" and not compose:
@@ -65,7 +68,7 @@ def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False)
             continue  # run as a component of the composed process
         if plant == "none" and s.get("role") == "plant":
             continue
-        if s.get("role") == "standby" and not standby:
+        if lane and not standby:
             continue
         engine = plant if plant in ("ode", "model") else "ode"
         cmd = [str(c).replace("${clock}", clock).replace("${engine}", engine) for c in s["command"]]
@@ -76,7 +79,8 @@ def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False)
         if s.get("role") == "plant":
             cmd += list(plant_args)  # model error: --robot FILE / --robot-scale LIST to the plant only
         services.append({"name": s["name"], "cmd": cmd, "ready": s.get("ready", "status"), "role": s.get("role"),
-                         "components": [str(c) for c in s.get("components") or []]})
+                         "components": [str(c) for c in s.get("components") or []], "lane": lane,
+                         "cpus": str(s.get("cpus", ""))})
     bad = set(restart) - {"policy", "max_restarts", "window_s", "backoff_s", "backoff_max_s"}
     if bad:
         raise LaunchError(f"{path}: restart: unknown keys {sorted(bad)}")
@@ -213,7 +217,8 @@ def main():
     ap.add_argument("--seconds", type=float, default=0, help="stop after this long (0: until Ctrl-C)")
     ap.add_argument("--quiet", action="store_true", help="no live status line")
     ap.add_argument("--standby", action="store_true",
-                    help="also start the services with role: standby (a hot-standby MPC beside the primary)")
+                    help="also start the services of the standby lane (a second estimator, planner and MPC, or chain, "
+                         "on the other core; the plant obeys one lane, the other takes over in the tick it misses)")
     ap.add_argument("--secure", action="store_true",
                     help="DDS Security: every service with its own identity of the keystore (docs/security.md)")
     ap.add_argument("--insecure", action="store_true", help="run a network (non-loopback) DDS config without security")
@@ -277,7 +282,15 @@ def main():
             return 3
         env["PIVOT_KEYS"] = keys
     identity_env = lambda name: {**env, "PIVOT_IDENTITY": name} if secure else env
-    services = [Service(s, log_dir, identity_env(s["name"])) for s in launch["services"]]
+
+    def service_env(spec):
+        e = dict(identity_env(spec["name"]))
+        if spec["lane"]:
+            e["PIVOT_LANE"] = spec["lane"]
+        if spec["cpus"]:
+            e["PIVOT_CPUS"] = spec["cpus"]
+        return e
+    services = [Service(s, log_dir, service_env(s)) for s in launch["services"]]
     policy = launch["policy"]
     sup = Supervision(policy, [s.spec["name"] for s in services],
                       components={s["name"]: s["components"] for s in launch["services"] if s["components"]})

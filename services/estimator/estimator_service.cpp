@@ -36,7 +36,7 @@ int run_estimator(const dds::ServiceArgs& args) {
   dds::place_service(service.placement);
   dds::Participant p(domain);
   dds::Topic t_sensor(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
-  dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+  dds::Topic t_state(p, &pivot_msg_RobotState_desc, lane_topic("RobotState", service.lane), dds::qos::stream());
   dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(16));
   dds::Writer<pivot_msg_RobotState> writer(p, t_state, dds::qos::stream());
   // Off unless the config asks for it: tests delay a fraction of the RobotState samples.
@@ -44,7 +44,7 @@ int run_estimator(const dds::ServiceArgs& args) {
   dds::DelayLine<pivot_msg_RobotState> states(writer, delay);
   if (delay.active())
     log::warn("fault injection: ", delay.fraction * 100, " % of the RobotState samples delayed by ", delay.delay_s * 1e3, " ms");
-  dds::StatusPublisher status(p, "estimator", service.status_period_s);
+  dds::StatusPublisher status(p, service.name, service.status_period_s);
   dds::ServiceCounters counters;
   std::optional<StateEstimator> est;
   AnswerCache<RobotStateSample> answers;  // a lockstep re-publication gets the same answer again

@@ -2,6 +2,7 @@
 // SensorState/JointCommand for latency, ServiceStatus), prints one line per step and writes the
 // run folder: summary.json, steps.csv (and with --csv the tick table recording.csv).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <chrono>
 #include <cstdio>
@@ -127,6 +128,9 @@ int main(int argc, char** argv) {
     std::uint64_t commands = 0, deadline_misses = 0;
     std::uint64_t truth_seq = 0, truth_lost = 0;  // GroundTruth sequence seen last, samples lost to this monitor
     std::uint64_t late_command_ticks = 0, receipts_dropped = 0, backup_ticks = 0;  // the plant's, from GroundTruth
+    std::uint64_t source_switches = 0, damping_ticks = 0;
+    double max_switch_jump = 0, max_lane_divergence = 0;
+    std::string command_source;
     std::vector<unsigned> late_steps;             // steps whose impact sample was lost
     Clock::time_point first_command{}, last_command{};
     // The chain's samples in Cyclone's receive thread (listener): each arrival time is taken
@@ -209,6 +213,11 @@ int main(int argc, char** argv) {
         truth_lost += gap;
         late_command_ticks = g->late_command_ticks;
         backup_ticks = g->backup_ticks;
+        source_switches = g->source_switches;
+        damping_ticks = g->damping_ticks;
+        max_switch_jump = g->max_switch_jump;
+        max_lane_divergence = g->max_lane_divergence;
+        command_source = g->command_source;
         receipts_dropped = g->command_receipts_dropped;
         if (!light && g->command_receipt_count) {  // the plant's own reception stamps (pivot::PlantStage)
           const auto lock = chain.lock();
@@ -268,6 +277,14 @@ int main(int argc, char** argv) {
     // real_time_factor counts the start-up (from this monitor's start); this one from the first sample on.
     extras += ",\n  \"running_real_time_factor\": " + std::to_string(running_wall > 0 ? (outcome.sim_seconds - first_sim_time) / running_wall : 0);
     extras += ",\n  \"backup_ticks\": " + std::to_string(backup_ticks);
+    extras += ",\n  \"damping_ticks\": " + std::to_string(damping_ticks);
+    extras += ",\n  \"source_switches\": " + std::to_string(source_switches);
+    std::string source_name = command_source;  // a writer-declared name: only [A-Za-z0-9_.-] reaches the JSON
+    for (char& ch : source_name)
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.') ch = '?';
+    extras += ",\n  \"command_source\": \"" + source_name + "\"";
+    extras += ",\n  \"max_switch_jump_nm\": " + std::to_string(max_switch_jump);
+    extras += ",\n  \"max_lane_divergence_nm\": " + std::to_string(max_lane_divergence);
     extras += ",\n  \"ground_truth_lost\": " + std::to_string(truth_lost) + ",\n  \"late_steps\": [";
     for (std::size_t i = 0; i < late_steps.size(); ++i) extras += (i ? ", " : "") + std::to_string(late_steps[i]);
     extras += "]";
@@ -297,6 +314,9 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(late_command_ticks));
     std::printf("backup ticks (plant): %llu ticks served from the plant's other core (its own core was late)\n",
                 static_cast<unsigned long long>(backup_ticks));
+    std::printf("command source (plant): %s at the end, %llu switches (largest torque jump %.3f N m, lanes differ by at most %.3f N m), "
+                "%llu damping ticks\n", command_source.empty() ? "none" : command_source.c_str(), static_cast<unsigned long long>(source_switches),
+                max_switch_jump, max_lane_divergence, static_cast<unsigned long long>(damping_ticks));
     const std::string summary = stats.summary_json(outcome, wall, extras);
     std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
     std::ofstream sf(std::filesystem::path(out) / "steps.csv");

@@ -39,7 +39,7 @@ int run_mpc(const dds::ServiceArgs& args) {
   const int domain = dds::domain_from_env(args.domain.value_or(cfg.service.domain));
   const std::string& name = cfg.service.name;
   const double reference_timeout = cfg.reference_timeout_s, damping_gain = cfg.damping_gain, lease = cfg.liveliness_lease_s;
-  std::int32_t strength = cfg.ownership_strength;
+  const std::int32_t strength = cfg.ownership_strength;
   const BipedModel model(load_robot_parameters(cfg.robot));
   const ControllerConfig& cc = cfg.controller;
   if (cc.async_qp) log::info("asynchronous QP: closed form at once, Ipopt in a worker thread when a bound binds");
@@ -47,25 +47,12 @@ int run_mpc(const dds::ServiceArgs& args) {
   MpcStage mpc(model, cc);
   dds::place_service(cfg.service.placement);
   dds::Participant p(domain);
-  dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
-  dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
+  dds::Topic t_state(p, &pivot_msg_RobotState_desc, lane_topic("RobotState", cfg.service.lane), dds::qos::stream());
+  dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, lane_topic("GaitReference", cfg.service.lane), dds::qos::stream());
   dds::Topic t_cmd(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
-  dds::Topic t_diag(p, &pivot_msg_MpcDiagnostics_desc, "MpcDiagnostics", dds::qos::stream());
+  dds::Topic t_diag(p, &pivot_msg_MpcDiagnostics_desc, lane_topic("MpcDiagnostics", cfg.service.lane), dds::qos::stream());
   dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(16));
   dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(16));
-  // Hot standby (the plant picks the strongest live writer, docs/architecture.md): an MPC that finds a live
-  // JointCommand writer takes a strength below all of them, so a restarted primary comes
-  // back as the standby instead of grabbing the robot from the instance now driving it.
-  if (cfg.standby_below_live_writer) {
-    const auto others = dds::writer_strengths(p, "JointCommand", std::chrono::milliseconds(400));
-    if (!others.empty()) {
-      const std::int32_t lowest = *std::min_element(others.begin(), others.end());
-      if (lowest <= strength) {
-        strength = lowest - 1;
-        log::info("found ", others.size(), " JointCommand writer(s), weakest strength ", lowest, ": standby with strength ", strength);
-      }
-    }
-  }
   dds::Writer<pivot_msg_JointCommand> commands(p, t_cmd, dds::qos::command_stream_writer(strength, lease));
   dds::Writer<pivot_msg_MpcDiagnostics> diags(p, t_diag, dds::qos::stream());
   dds::StatusPublisher status(p, name, cfg.service.status_period_s);

@@ -42,13 +42,13 @@ int run_planner(const dds::ServiceArgs& args) {
   GaitPlannerStage planner(model, cc.gait);
   dds::place_service(service.placement);
   dds::Participant p(domain);
-  dds::Topic t_state(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
-  dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, "GaitReference", dds::qos::stream());
+  dds::Topic t_state(p, &pivot_msg_RobotState_desc, lane_topic("RobotState", service.lane), dds::qos::stream());
+  dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, lane_topic("GaitReference", service.lane), dds::qos::stream());
   dds::Topic t_params(p, &pivot_msg_GaitParameters_desc, "GaitParametersCommand", dds::qos::command());
   dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(16));
   dds::Reader<pivot_msg_GaitParameters> params(p, t_params, dds::qos::command_reader());
   dds::Writer<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream());
-  dds::StatusPublisher status(p, "planner", service.status_period_s);
+  dds::StatusPublisher status(p, service.name, service.status_period_s);
   dds::ServiceCounters counters;
   bool running = false;
   // Every RobotState taken: one plan each (about a microsecond), never blocks.

@@ -103,7 +103,8 @@ class PlantService {
     status_.tick(pivot_msg_STATE_STOPPING, counters(), true);
     const PlantStageCounters c = stage_.counters();
     log::info("stopped after ", c.steps, " steps (", stage_.plant().time(), " s simulated); ", c.late_commands,
-              " ticks stepped before their command arrived, ", schedule_.misses(), " deadline misses",
+              " ticks stepped before their command arrived, ", schedule_.misses(), " deadline misses, ", c.fallbacks,
+              " damping ticks, ", c.source_switches, " command source switches",
               stage_.lockstep() ? "" : "; ticks served by the backup: " + std::to_string(schedule_.ticks_by_backup()) + " of " +
                                            std::to_string(schedule_.ticks_by_primary() + schedule_.ticks_by_backup()));
     return 0;
@@ -246,16 +247,9 @@ class PlantService {
   }
 
   void heartbeat() {
-    const auto change = writers_.check(r_command_.get());  // a second writer of equal strength: reported
+    if (writers_.check(r_command_.get())) log::info(writers_.writers(), " JointCommand writer(s)");
     counters_.input_writers = writers_.writers();
-    if (change == dds::WriterConflictWatch::Change::Began) {
-      const std::string what = std::to_string(writers_.writers()) + " JointCommand writers, two of them with the same ownership "
-                               "strength: the owner is arbitrary (a second controller on the command topic?)";
-      log::warn(what);
-      status_.set_error(what);
-    }
-    if (change == dds::WriterConflictWatch::Change::Ended) log::info("JointCommand writer conflict resolved: ", writers_.writers(), " writer(s)");
-    const bool degraded = stage_.degraded() || writers_.conflict();
+    const bool degraded = stage_.degraded();
     status_.tick(degraded ? pivot_msg_STATE_DEGRADED : pivot_msg_STATE_RUNNING, counters());
   }
 
@@ -289,7 +283,7 @@ class PlantService {
   std::atomic<bool> stop_{false};
   std::atomic<bool> realtime_{false};  // the clock: set under tick_mutex_
   dds::ServiceCounters counters_;
-  dds::WriterConflictWatch writers_;
+  dds::WriterCount writers_;
   dds::WriterStrengths strengths_;
   Clock::time_point published_at_{};
   dds::InputPump commands_;  // last: its listener goes first

@@ -251,6 +251,11 @@ pivot_msg_GroundTruth to_msg(const GroundTruthSample& g) {
   m.command_receipts_dropped = g.command_receipts_dropped + (g.command_receipts.size() - n);
   m.late_command_ticks = g.late_command_ticks;
   m.backup_ticks = g.backup_ticks;
+  set_string(m.command_source, g.command_source);
+  m.source_switches = g.source_switches;
+  m.max_switch_jump = g.max_switch_jump;
+  m.max_lane_divergence = g.max_lane_divergence;
+  m.damping_ticks = g.damping_ticks;
   return m;
 }
 
@@ -297,6 +302,11 @@ GroundTruthSample from_msg(const pivot_msg_GroundTruth& m) {
   g.command_receipts_dropped = m.command_receipts_dropped;
   g.late_command_ticks = m.late_command_ticks;
   g.backup_ticks = m.backup_ticks;
+  g.command_source = m.command_source;
+  g.source_switches = m.source_switches;
+  g.max_switch_jump = m.max_switch_jump;
+  g.max_lane_divergence = m.max_lane_divergence;
+  g.damping_ticks = m.damping_ticks;
   return g;
 }
 

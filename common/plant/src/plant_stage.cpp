@@ -138,6 +138,12 @@ PlantSample PlantStage::sample() {
   receipts_.clear();
   s.truth.command_receipts_dropped = receipts_dropped_;
   s.truth.late_command_ticks = late_ticks_;
+  const ArbiterCounters& a = arbiter_.counters();
+  s.truth.command_source = arbiter_.owner_name().value_or("");
+  s.truth.source_switches = a.source_switches;
+  s.truth.max_switch_jump = a.max_switch_jump;
+  s.truth.max_lane_divergence = a.max_divergence;
+  s.truth.damping_ticks = a.watchdog_ticks + a.stance_ticks;
   return s;
 }
 

@@ -24,12 +24,17 @@ struct CpuPlacement {
 };
 
 struct ServiceSection {
-  std::string name;
+  std::string name;  // with "-<lane>" appended in a lane other than the primary's
+  std::string lane;  // empty: the primary lane ($PIVOT_LANE)
   int domain = 0;
   double status_period_s = 0.5;
   InputDelivery delivery = InputDelivery::Listener;
   CpuPlacement placement;
 };
 ServiceSection load_service_section(const YamlReader& config, const std::string& default_name);
+
+// The name of a lane-internal topic (RobotState, GaitReference, MpcDiagnostics): `base` in the
+// primary lane, `base` + "_" + lane in another, so two controller lanes never mix their inputs.
+std::string lane_topic(const std::string& base, const std::string& lane);
 
 }  // namespace pivot

@@ -1,6 +1,6 @@
 #pragma once
-// The MPC service's configuration file (deploy/config/mpc.yaml, mpc_standby.yaml): its
-// command writer (ownership strength, liveliness lease, standby), the reference timeout, the
+// The MPC service's configuration file (deploy/config/mpc.yaml): its
+// command writer (ownership strength, liveliness lease), the reference timeout, the
 // safe damping command and the controller it runs.
 #include <cstdint>
 #include <string>
@@ -25,7 +25,6 @@ struct MpcServiceConfig {
   double damping_gain = 10.0;          // of the safe damping command [N m s/rad]
   std::int32_t ownership_strength = 10;
   double liveliness_lease_s = 0.02;
-  bool standby_below_live_writer = true;
 };
 
 MpcServiceConfig load_mpc_service_config(const std::string& path);

@@ -40,6 +40,12 @@ struct GroundTruthSample {
   std::uint64_t command_receipts_dropped = 0;
   std::uint64_t late_command_ticks = 0;
   std::uint64_t backup_ticks = 0;  // real time: ticks served by the backup thread (the primary core was late)
+  // Redundant lanes (pivot::CommandArbiter), since start.
+  std::string command_source;      // the owner's sender name
+  std::uint64_t source_switches = 0;
+  double max_switch_jump = 0;      // [N m]
+  double max_lane_divergence = 0;  // [N m]
+  std::uint64_t damping_ticks = 0; // watchdog and stance-switch ticks
 };
 
 // The plant's ground truth now; `seq` is the sensor sample published with it.

@@ -1,0 +1,106 @@
+#!/usr/bin/python3
+"""pivot fault: inject one fault into a stage of a running stack (pivot up / pivot walk), as a
+test harness does and as a user can by hand.
+
+  pivot fault STAGE kill                 SIGKILL the stage's process (the supervisor restarts it)
+  pivot fault STAGE stop [--for S]       SIGSTOP it for S seconds (default 1), then SIGCONT: a hung
+                                         process, or a host that stops answering
+
+STAGE is a service name of the supervisor (estimator, planner, mpc, chain, plant, and with
+--standby estimator-b, planner-b, mpc-b, chain-b). The process is found in the supervisor's
+status file (<log dir>/supervisor.status): --logs DIR names the log folder, else the newest
+running one under run/. One line per action, with wall-clock times, goes to stdout."""
+import argparse
+import glob
+import os
+import signal
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+MAX_STOP_S = 60.0
+
+
+class FaultError(Exception):
+    pass
+
+
+def read_status(path):
+    """{service: pid} of a supervisor.status file, and its state."""
+    pids, state = {}, None
+    with open(path) as f:
+        for line in f:
+            parts = line.split()
+            if len(parts) >= 2 and parts[0] == "state":
+                state = parts[1]
+            elif len(parts) >= 3 and parts[1] == "pid":
+                try:
+                    pids[parts[0]] = int(parts[2])
+                except ValueError:
+                    raise FaultError(f"{path}: bad pid in line {line.strip()!r}")
+    return pids, state
+
+
+def find_status(logs):
+    if logs:
+        path = logs if os.path.basename(logs) == "supervisor.status" else os.path.join(logs, "supervisor.status")
+        if not os.path.isfile(path):
+            path = os.path.join(logs, "logs", "supervisor.status")  # a run folder of pivot walk
+        if not os.path.isfile(path):
+            raise FaultError(f"no supervisor.status in {logs}")
+        return path
+    candidates = sorted(glob.glob(os.path.join(ROOT, "run", "**", "supervisor.status"), recursive=True), key=os.path.getmtime,
+                        reverse=True)
+    for path in candidates:
+        if read_status(path)[1] == "running":
+            return path
+    raise FaultError("no running stack found under run/ (pivot up or pivot walk); name its log folder with --logs DIR")
+
+
+def stamp():
+    t = time.time()
+    return time.strftime("%H:%M:%S", time.localtime(t)) + f".{int(t * 1000) % 1000:03d}"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="pivot fault", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("stage")
+    ap.add_argument("fault", choices=["kill", "stop"])
+    ap.add_argument("--for", dest="seconds", type=float, default=1.0, help="stop: how long the process stays stopped [s]")
+    ap.add_argument("--logs", default=None, help="the stack's log folder (or pivot walk's run folder)")
+    a = ap.parse_args(argv)
+    try:
+        if not (0 < a.seconds <= MAX_STOP_S):
+            raise FaultError(f"--for must be in (0, {MAX_STOP_S:g}] s")
+        path = find_status(a.logs)
+        pids, state = read_status(path)
+        if state != "running":
+            raise FaultError(f"{path}: the stack is {state or 'not running'}")
+        if a.stage not in pids:
+            raise FaultError(f"no stage {a.stage!r} in {path} (stages: {', '.join(pids)})")
+        pid = pids[a.stage]
+        if a.fault == "kill":
+            os.kill(pid, signal.SIGKILL)
+            print(f"{stamp()} killed {a.stage} (pid {pid})", flush=True)
+            return 0
+        os.kill(pid, signal.SIGSTOP)
+        print(f"{stamp()} stopped {a.stage} (pid {pid}) for {a.seconds:g} s", flush=True)
+        try:
+            time.sleep(a.seconds)
+        finally:
+            try:
+                os.kill(pid, signal.SIGCONT)
+                print(f"{stamp()} continued {a.stage} (pid {pid})", flush=True)
+            except ProcessLookupError:  # the supervisor killed it as hung meanwhile
+                print(f"{stamp()} {a.stage} (pid {pid}) is gone (killed as hung by the supervisor)", flush=True)
+        return 0
+    except ProcessLookupError:
+        print(f"pivot fault: {a.stage}: the process is gone (restarting?)", file=sys.stderr)
+        return 1
+    except (FaultError, OSError) as e:
+        print(f"pivot fault: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
