@@ -84,6 +84,9 @@ set_tests_properties(Faults.AWriterOfStrength1000IsNeverObeyed PROPERTIES LABELS
 # Faults in a walking stack: hot standby takeover, killed MPC / estimator, lost packets.
 add_test(NAME Faults.KillStandbyAndPacketLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_kill_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 300)
+# No single stage can drop the robot: faults of every stage of both lanes in a real-time walk (pivot up --standby).
+add_test(NAME Faults.StandbyLaneSurvivesEveryStageFault COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/standby_fault_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Faults.StandbyLaneSurvivesEveryStageFault PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 300)
 # Two hosts in two network namespaces joined by a veth pair (needs root: skipped otherwise).
 add_test(NAME MultiHost.PlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(MultiHost.PlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost;walking;realtime" TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -257,6 +257,7 @@ TEST(CommandArbiter, RefusesAWriterOutOfRangeAndIgnoresTheStandby) {
   ArbiterConfig cfg;
   cfg.ownership.min_strength = 1;
   cfg.ownership.rejoin_samples = 1;
+  cfg.agree_nm = 10;  // the standby's 20 N m against the primary's 10: in agreement here
   CommandArbiter a(cfg);
   JointCommandSample primary = torque_command(0, 10, "mpc"), standby = torque_command(0, 20, "mpc-standby"),
                      rogue = torque_command(0, 150, "rogue");

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Faults in a walking stack, in real time, each bounded (domains 174-188, loopback only):
-#   1. hot standby: SIGKILL the primary MPC mid-walk; the robot keeps walking on the standby's
-#      commands, the plant reports the switch time, the supervisor restarts the dead MPC as
-#      the new standby;
+#   1. hot standby: SIGKILL the primary MPC mid-walk; the robot keeps walking on the standby
+#      lane's commands with no damping tick, the plant reports the switch time, the supervisor
+#      restarts the dead MPC (a standby now);
 #   2. SIGKILL the only MPC: the plant holds the last command until its 20 ms watchdog, then
 #      damps (u = -k qd exactly, no torque spike); the supervisor restarts the MPC;
 #   3. SIGKILL the estimator: the MPC gets no states, the plant damps, the estimator restarts;
@@ -51,27 +51,27 @@ sleep 2
 timeout 10 "$BIN/pivot_tap" echo ServiceStatus --domain 174 --seconds 3 > "$A/status.jsonl" 2>/dev/null || true
 wait_monitor "$A"
 grep -h "command source switched" "$A/logs/plant.log" || fail "the plant did not report a switch of the command source"
-# The switch caused by the kill is the first one logged after it; earlier ones (a lease that
-# lapsed while a process was descheduled on this loaded machine) are counted and reported.
+# The switch caused by the kill is the first one to lane b logged after it; earlier ones (an
+# owner late on this loaded machine while the other lane was on time) are counted and reported.
 switch_ms=$(python3 - "$A/logs/plant.log" "$t_kill" <<'PY'
 import sys, datetime
 t_kill = float(sys.argv[2])
 before, after = 0, None
 for line in open(sys.argv[1]):
-    if "command source switched from 'mpc' to 'mpc-standby'" not in line:
+    if "command source switched from 'mpc' (" not in line or "to 'mpc-b'" not in line:
         continue
     ts = datetime.datetime.strptime(line[:23], "%Y-%m-%dT%H:%M:%S.%f").replace(tzinfo=datetime.timezone.utc).timestamp()
     if ts < t_kill - 0.005:
         before += 1
     elif after is None:
-        after = float(line.split("' ")[-1].split(" ms")[0])
+        after = float(line.split("' ")[1].split(" ms")[0])
 if before:
-    print(f"note: {before} switch(es) to the standby before the kill (lapsed lease under load)", file=sys.stderr)
+    print(f"note: {before} switch(es) to the standby before the kill (the owner late, the other lane on time)", file=sys.stderr)
 assert after is not None, "no switch to the standby after the kill"
+assert after < 20, f"switch {after} ms after the primary's last good command: beyond the plant's 20 ms command timeout"
 print(after)
 PY
 )
-grep -h "standby with strength" "$A/logs/mpc.log" || fail "the restarted MPC did not come back as the standby"
 restarted "$A" mpc || fail "supervisor: $(cat "$A/logs/supervisor.status")"
 python3 - "$A/status.jsonl" <<'PY'
 import json, sys
@@ -80,7 +80,8 @@ assert plant and plant[-1]["source_switches"] >= 1, plant[-1:]
 print("plant ServiceStatus: source_switches", plant[-1]["source_switches"], "input_writers", plant[-1]["input_writers"])
 PY
 [ "$(summary "$A" "['fallen']")" = "False" ] || fail "the robot fell after the primary MPC died"
-echo "RESULT standby: switch after $switch_ms ms, steps $(summary "$A" "['steps']"), fallen False, min normal force $(summary "$A" "['min_normal_force_n']") N"
+[ "$(summary "$A" "['damping_ticks']")" = "0" ] || fail "the plant damped $(summary "$A" "['damping_ticks']") ticks: the standby lane did not take over in time"
+echo "RESULT standby: switch after $switch_ms ms, steps $(summary "$A" "['steps']"), fallen False, damping ticks 0, min normal force $(summary "$A" "['min_normal_force_n']") N"
 
 echo "== 2. SIGKILL the only MPC (domain 175)"
 B=$W/mpc

@@ -24,6 +24,8 @@ void both(Arbitration& x, std::uint64_t from, std::uint64_t to, std::int32_t sa 
   for (std::uint64_t k = from; k <= to; ++k) {
     x.answer(1, sa, k, static_cast<int>(k), false, 0.001 * k);
     x.answer(2, sb, k, static_cast<int>(k), false, 0.001 * k + 0.0001);
+    x.agree(1, true);  // the caller compared the two answers to k: equal
+    x.agree(2, true);
     x.decide(k, 0, 0.001 * k + 0.0009);
   }
 }
@@ -57,6 +59,7 @@ TEST(SourceArbitration, WithOnlyFallbackAnswersTheStrongestSourceIsObeyed) {
   x.answer(2, 8, 0, 0, true, 0);
   x.garbage(3, 9, 0);
   EXPECT_EQ(x.decide(0, 0, 0).owner, 2u);  // its damping is what the plant gets
+  x.agree(1, true), x.agree(1, true);
   x.answer(1, 5, 1, 0, false, 0.001);      // good, but not yet proven
   x.answer(2, 8, 1, 0, true, 0.001);
   EXPECT_FALSE(x.decide(1, 0, 0.0015).switched);
@@ -143,12 +146,13 @@ TEST(SourceArbitration, TheStrongestThenTheFreshestEligibleStandbyTakesOver) {
   x.answer(1, 10, 0, 0, false, 0);
   x.answer(2, 5, 0, 0, false, 0);
   x.answer(3, 8, 0, 0, false, 0);
+  for (Arbitration::Id id : {2, 3, 4}) x.agree(id, true);
   x.answer(2, 5, 1, 1, false, 0.001);
   x.answer(3, 8, 1, 1, false, 0.001);
   EXPECT_EQ(x.decide(1, 0, 0.0015).owner, 3u);
   x.answer(2, 5, 2, 2, false, 0.002);
   x.answer(4, 5, 3, 3, false, 0.003);  // equal strength to 2, fresher
-  x.answer(4, 5, 3, 3, false, 0.003);
+  x.agree(4, true);
   EXPECT_EQ(x.decide(3, 0, 0.0035).owner, 4u);
 }
 
@@ -175,4 +179,27 @@ TEST(SourceArbitration, BeyondMaxSourcesTheStalestNonOwnerIsEvicted) {
   EXPECT_TRUE(x.source(3));
   c.rejoin_samples = 0;
   EXPECT_THROW(Arbitration{c}, std::invalid_argument);
+}
+
+TEST(SourceArbitration, WhenBothAreLateTheFresherStandbyTakesOver) {
+  Arbitration x(config(/*rejoin*/ 2));
+  both(x, 0, 4);
+  x.answer(2, 10, 6, 6, false, 0.0065);  // the owner answered 4, the standby 6, sample 8 is due
+  const auto d = x.decide(8, 0, 0.0085);
+  EXPECT_TRUE(d.switched);
+  EXPECT_EQ(d.owner, 2u);
+  x.answer(1, 10, 5, 5, false, 0.0086);  // the old owner, 3 behind: no switch back to an older answer
+  EXPECT_FALSE(x.decide(9, 0, 0.0095).switched);
+}
+
+TEST(SourceArbitration, AStandbyThatDisagreesWithTheOwnerIsNeverHandedTheRole) {
+  Arbitration x(config(/*rejoin*/ 2));
+  both(x, 0, 4);
+  x.agree(2, false);  // its answer to 4 differed from the owner's (another plan, a restarted lane)
+  x.answer(2, 10, 5, 5, false, 0.005);
+  EXPECT_FALSE(x.decide(5, 0, 0.0055).switched);  // the owner is late, the standby not trusted
+  x.agree(2, true);
+  x.agree(2, true);
+  x.answer(2, 10, 6, 6, false, 0.006);
+  EXPECT_TRUE(x.decide(6, 0, 0.0065).switched);
 }

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
   std::optional<dds::Participant> first;
   try {
     const MpcServiceConfig mpc = load_mpc_service_config(args[2].config);
-    dds::place_service(mpc.service.placement);
+    dds::place_service(mpc.service.placement, FifoAt::Later);  // each component enters SCHED_FIFO once started
     first.emplace(dds::domain_from_env(args[2].domain.value_or(mpc.service.domain)));
   } catch (const std::exception& e) {
     log::error("fatal: ", e.what());

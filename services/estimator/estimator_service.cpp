@@ -33,7 +33,7 @@ int run_estimator(const dds::ServiceArgs& args) {
   const ServiceSection service = load_service_section(cfg, "estimator");
   const int domain = dds::domain_from_env(args.domain.value_or(service.domain));
   const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
-  dds::place_service(service.placement);
+  dds::place_service(service.placement, FifoAt::Later);  // SCHED_FIFO once started: enter_realtime below
   dds::Participant p(domain);
   dds::Topic t_sensor(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
   dds::Topic t_state(p, &pivot_msg_RobotState_desc, lane_topic("RobotState", service.lane), dds::qos::stream());
@@ -93,6 +93,7 @@ int run_estimator(const dds::ServiceArgs& args) {
   };
   dds::InputPump inputs(p, service.delivery, on_sensors);
   inputs.attach(sensors);
+  dds::enter_realtime(service.placement);
   log::info("running on domain ", domain, ": SensorState -> RobotState (", input_delivery_name(service.delivery), " delivery)");
   const auto start = std::chrono::steady_clock::now();
   while (!dds::stop_requested()) {

@@ -45,7 +45,7 @@ int run_mpc(const dds::ServiceArgs& args) {
   if (cc.async_qp) log::info("asynchronous QP: closed form at once, Ipopt in a worker thread when a bound binds");
   if (cc.exact_lie_derivatives) log::warn("controller.yaml asks for exact Lie derivatives; the service uses the planner's published (frozen) coefficients");
   MpcStage mpc(model, cc);
-  dds::place_service(cfg.service.placement);
+  dds::place_service(cfg.service.placement, FifoAt::Later);  // SCHED_FIFO once started: enter_realtime below
   dds::Participant p(domain);
   dds::Topic t_state(p, &pivot_msg_RobotState_desc, lane_topic("RobotState", cfg.service.lane), dds::qos::stream());
   dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, lane_topic("GaitReference", cfg.service.lane), dds::qos::stream());
@@ -154,6 +154,7 @@ int run_mpc(const dds::ServiceArgs& args) {
   dds::InputPump inputs(p, cfg.service.delivery, on_inputs);
   inputs.attach(states);
   inputs.attach(refs);
+  dds::enter_realtime(cfg.service.placement);
   log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand (ownership strength ", strength,
             ", liveliness lease ", lease * 1e3, " ms, ", input_delivery_name(cfg.service.delivery), " delivery, reference pairing ",
             reference_pairing_name(cfg.reference_pairing), ")");

@@ -40,7 +40,7 @@ int run_planner(const dds::ServiceArgs& args) {
   const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
   const ControllerConfig cc = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));
   GaitPlannerStage planner(model, cc.gait);
-  dds::place_service(service.placement);
+  dds::place_service(service.placement, FifoAt::Later);  // SCHED_FIFO once started: enter_realtime below
   dds::Participant p(domain);
   dds::Topic t_state(p, &pivot_msg_RobotState_desc, lane_topic("RobotState", service.lane), dds::qos::stream());
   dds::Topic t_ref(p, &pivot_msg_GaitReference_desc, lane_topic("GaitReference", service.lane), dds::qos::stream());
@@ -78,6 +78,7 @@ int run_planner(const dds::ServiceArgs& args) {
   };
   dds::InputPump inputs(p, service.delivery, on_states);
   inputs.attach(states);
+  dds::enter_realtime(service.placement);
   log::info("running on domain ", domain, ": RobotState -> GaitReference (", input_delivery_name(service.delivery), " delivery)");
   const auto start = std::chrono::steady_clock::now();
   std::uint64_t params_rejected = 0;

@@ -84,8 +84,12 @@ std::optional<ServiceArgs> parse_service_args(int argc, char** argv, const Servi
   return a;
 }
 
-void place_service(const CpuPlacement& placement) {
-  log_placement(apply_cpu_placement(placement));
+void place_service(const CpuPlacement& placement, FifoAt fifo) {
+  log_placement(apply_cpu_placement(placement, fifo));
+}
+
+void enter_realtime(const CpuPlacement& placement) {
+  log_placement(enter_fifo(placement));
 }
 
 void place_receive_threads(const CpuPlacement& placement) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace pivot {
 
@@ -12,6 +13,7 @@ void ArbiterConfig::validate() const {
   if (!(damping_gain >= 0)) throw std::invalid_argument("damping_gain must be >= 0");
   if (!(max_damping_gain >= damping_gain)) throw std::invalid_argument("max_damping_gain must be >= damping_gain");
   if (!(tick_s > 0)) throw std::invalid_argument("tick must be > 0");
+  if (!(agree_nm >= 0)) throw std::invalid_argument("agree_nm must be >= 0");
   ownership.validate();
 }
 
@@ -104,11 +106,16 @@ void CommandArbiter::keep(const JointCommandSample& c, double now, CommandVerdic
   // Warmth: a standby's and the owner's torques for the same sample.
   if (const auto o = sources_.owner(); o && !degraded) {
     const auto& owner = sources_.source(*o)->answer.command;
+    std::vector<std::pair<std::uint64_t, bool>> agreement;
     for (const auto& [id, s] : sources_.sources()) {
       if (id == *o || !s.has_answer || s.degraded || (id != c.writer && *o != c.writer)) continue;
-      if (s.answer.command.sensor_seq == owner.sensor_seq && owner.mode == CommandMode::Torque)
-        counters_.max_divergence = std::max(counters_.max_divergence, (s.answer.command.torque - owner.torque).cwiseAbs().maxCoeff());
+      if (s.answer.command.sensor_seq == owner.sensor_seq && owner.mode == CommandMode::Torque) {
+        const double diff = (s.answer.command.torque - owner.torque).cwiseAbs().maxCoeff();
+        counters_.max_divergence = std::max(counters_.max_divergence, diff);
+        agreement.emplace_back(id, diff <= config_.agree_nm);
+      }
     }
+    for (const auto& [id, agrees] : agreement) sources_.agree(id, agrees), sources_.agree(*o, agrees);
   }
   if (role == SourceArbitration<Received>::Role::Owner) {
     ++counters_.accepted;

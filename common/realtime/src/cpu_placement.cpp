@@ -11,7 +11,14 @@
 
 namespace pivot {
 
-PlacementOutcome apply_cpu_placement(const CpuPlacement& p) {
+namespace {
+void lock_memory(PlacementOutcome& out) {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) out.applied.push_back("memory locked (mlockall)");
+  else out.skipped.push_back(std::string("mlockall not permitted (") + std::strerror(errno) + "): memory may page");
+}
+}  // namespace
+
+PlacementOutcome apply_cpu_placement(const CpuPlacement& p, FifoAt fifo) {
   PlacementOutcome out;
   if (!p.cpus.empty()) {
     cpu_set_t set;
@@ -25,16 +32,45 @@ PlacementOutcome apply_cpu_placement(const CpuPlacement& p) {
     if (sched_setaffinity(0, sizeof set, &set) == 0) out.applied.push_back("pinned to cores " + list);
     else out.skipped.push_back("pinning to cores " + list + " failed (" + std::strerror(errno) + "): any core");
   }
-  if (p.fifo_priority > 0) {
+  if (p.fifo_priority > 0 && fifo == FifoAt::Later) {
+    if (p.lock_memory) lock_memory(out);
+    out.applied.push_back("SCHED_FIFO " + std::to_string(p.fifo_priority) + " once started");
+  } else if (p.fifo_priority > 0) {
+    // Memory first: locking a process's pages faults them all in, which at SCHED_FIFO on a
+    // shared core would starve the stages already running there (a restarted stage beside a
+    // walking stack: measured as the plant's 20 ms watchdog firing).
+    if (p.lock_memory) lock_memory(out);
     sched_param sp{};
     sp.sched_priority = p.fifo_priority;
     if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) out.applied.push_back("SCHED_FIFO priority " + std::to_string(p.fifo_priority));
     else out.skipped.push_back("SCHED_FIFO " + std::to_string(p.fifo_priority) + " not permitted (" + std::strerror(errno) + "): normal scheduler");
+  } else if (p.lock_memory) {
+    lock_memory(out);
   }
-  if (p.lock_memory) {
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) out.applied.push_back("memory locked (mlockall)");
-    else out.skipped.push_back(std::string("mlockall not permitted (") + std::strerror(errno) + "): memory may page");
+  return out;
+}
+
+PlacementOutcome enter_fifo(const CpuPlacement& p) {
+  PlacementOutcome out;
+  if (p.fifo_priority <= 0) return out;
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    const pid_t tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
+    if (sched_getscheduler(tid) != SCHED_OTHER) continue;
+    std::string comm;
+    std::getline(std::ifstream(task.path() / "comm"), comm);
+    const bool receive = comm == "recv" || comm == "recvUC" || comm == "recvMC";
+    sched_param sp{};
+    sp.sched_priority = receive && p.receive_fifo_priority > 0 ? p.receive_fifo_priority : p.fifo_priority;
+    ++out.threads_found;
+    if (sched_setscheduler(tid, SCHED_FIFO, &sp) != 0) {
+      out.skipped.push_back("SCHED_FIFO " + std::to_string(sp.sched_priority) + " for thread " + comm + " not permitted (" +
+                            std::strerror(errno) + "): normal scheduler");
+      return out;  // the same for every thread
+    }
   }
+  out.applied.push_back("SCHED_FIFO " + std::to_string(p.fifo_priority) + " for " + std::to_string(out.threads_found) + " threads" +
+                        (p.receive_fifo_priority > 0 ? " (receive threads " + std::to_string(p.receive_fifo_priority) + ")" : ""));
   return out;
 }
 

@@ -17,6 +17,7 @@
 
 #include "pivot/config/service_section.hpp"
 #include "pivot/dds/status.hpp"
+#include "pivot/realtime/cpu_placement.hpp"
 
 namespace pivot::dds {
 
@@ -54,7 +55,11 @@ int run_service_body(const ServiceSpec& spec, const std::function<int(const Serv
 
 // Carries out a service's placement (cores, SCHED_FIFO, mlockall) and logs what was applied
 // and what the system did not permit. Call before the first participant.
-void place_service(const CpuPlacement& placement);
+// FifoAt::Later: SCHED_FIFO only at enter_realtime(), once the participant and its endpoints
+// exist (a restarted stage must not starve the running ones while it starts).
+void place_service(const CpuPlacement& placement, FifoAt fifo = FifoAt::Now);
+// The service's threads (its own and Cyclone's) to SCHED_FIFO, logged like place_service.
+void enter_realtime(const CpuPlacement& placement);
 // After the first participant: Cyclone's receive threads at placement.receive_fifo_priority
 // (when set), logged like place_service.
 void place_receive_threads(const CpuPlacement& placement);

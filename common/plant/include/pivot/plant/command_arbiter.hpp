@@ -27,7 +27,9 @@
 //     answer and the torque jump. A stronger writer coming back is a standby, never a second
 //     owner. The other writers' samples are standby samples (counted, not refused).
 //   * Warmth: when a standby answers the sample the owner's newest command answers, the
-//     largest difference of their torques is the lanes' divergence (the largest kept).
+//     largest difference of their torques is the lanes' divergence (the largest kept); within
+//     agree_nm it counts towards the standby's agreement, beyond it resets it (a standby takes
+//     over only after rejoin_samples agreeing answers in a row).
 //   * Lockstep: the command answering the current sample is used; answers to older samples
 //     (re-published while their answer was on the way) are skipped and counted apart, answers
 //     to future ones refused; an invalid answer gives damping for that sample.
@@ -48,6 +50,7 @@ struct ArbiterConfig {
   double max_damping_gain = 200;   // a commanded gain above this is refused
   double tick_s = 0.001;           // one sensor sample per tick
   ArbitrationConfig ownership;     // which writers may drive the joints, and when a standby takes over
+  double agree_nm = 5;             // a standby agrees with the owner when their torques for one sample differ by at most this
   void validate() const;
 };
 

@@ -21,9 +21,13 @@
 //     that comes back (a stopped primary resumed, a restarted one) is a standby, never a
 //     second owner.
 //   * An owner that is not healthy hands the role to the strongest eligible standby, the
-//     freshest between equal strengths. Eligible: healthy, with at least rejoin_samples good
-//     answers in a row (a source that just failed, or just came back, must prove itself
-//     first). With none eligible the owner stays (the caller's watchdog decides).
+//     freshest between equal strengths. Eligible: healthy, or late but with a newer answer
+//     than a late owner's (both stalled: the fresher one), and with at least rejoin_samples
+//     good answers in a row (a source that just failed, or just came back, must prove itself
+//     first) and, of the samples both it and an owner answered, the last rejoin_samples in
+//     agreement (agree(): the caller compares the answers and notes it for both; a restarted
+//     lane that plans another step than the owner's is never handed the robot). With none eligible the owner stays
+//     (the caller's watchdog decides).
 //   * Each switch says why the owner lost its role (late, degraded, garbage, stance) and how
 //     long ago its newest good answer arrived.
 //   * At most max_sources are tracked; a new one beyond evicts the stalest non-owner.
@@ -73,6 +77,7 @@ template <class Answer> class SourceArbitration {
     bool degraded = false;         // the newest valid answer is a fallback
     bool garbage = false;          // garbage since the newest valid answer
     std::uint64_t good_streak = 0; // good answers in a row
+    std::uint64_t agree_streak = 0; // answers in a row that agreed with the owner's to the same sample
     double last_good = -1;         // when its newest good answer arrived
     double last_seen = -1;
   };
@@ -109,6 +114,11 @@ template <class Answer> class SourceArbitration {
     return owner_ == id ? Role::Owner : Role::Standby;
   }
 
+  // The caller compared `id`'s answer with the owner's to the same sample.
+  void agree(Id id, bool agrees) {
+    if (const auto it = sources_.find(id); it != sources_.end()) it->second.agree_streak = agrees ? it->second.agree_streak + 1 : 0;
+  }
+
   // Who is in charge at sample `newest`, the current stance having started at `stance_first`;
   // `late_samples` overrides the configured lateness (lockstep: 0).
   Decision decide(std::uint64_t newest, std::uint64_t stance_first, double now, std::optional<std::uint64_t> late_samples = std::nullopt) {
@@ -122,7 +132,9 @@ template <class Answer> class SourceArbitration {
     }
     const LostRole why = health(sources_.at(*owner_), newest, stance_first, late);
     if (why != LostRole::None) {
-      if (const auto next = strongest(newest, stance_first, late, /*need_streak*/ true, owner_)) {
+      const Source& o = sources_.at(*owner_);
+      const std::uint64_t fresher_than = why == LostRole::Late && o.has_answer ? o.seq : UINT64_MAX;
+      if (const auto next = strongest(newest, stance_first, late, /*need_streak*/ true, owner_, fresher_than)) {
         d.switched = true;
         d.previous = owner_;
         d.why = why;
@@ -148,7 +160,7 @@ template <class Answer> class SourceArbitration {
   const std::map<Id, Source>& sources() const { return sources_; }
   // Forget every answer (a reset of the simulation); the owner keeps its role.
   void forget_answers() {
-    for (auto& [id, s] : sources_) s.has_answer = false, s.good_streak = 0;
+    for (auto& [id, s] : sources_) s.has_answer = false, s.good_streak = 0, s.agree_streak = 0;
   }
   const ArbitrationConfig& config() const { return config_; }
 
@@ -160,12 +172,18 @@ template <class Answer> class SourceArbitration {
     if (s.seq < stance_first) return LostRole::Stance;
     return LostRole::None;
   }
+  // The strongest healthy source but `except`; a late one qualifies too if its answer is newer
+  // than `fresher_than`.
   std::optional<Id> strongest(std::uint64_t newest, std::uint64_t stance_first, std::uint64_t late, bool need_streak,
-                              std::optional<Id> except) const {
+                              std::optional<Id> except, std::uint64_t fresher_than = UINT64_MAX) const {
     std::optional<Id> best;
     for (const auto& [id, s] : sources_) {
-      if (except == id || health(s, newest, stance_first, late) != LostRole::None) continue;
-      if (need_streak && s.good_streak < config_.rejoin_samples) continue;
+      if (except == id) continue;
+      const LostRole h = health(s, newest, stance_first, late);
+      if (h != LostRole::None && !(h == LostRole::Late && s.has_answer && fresher_than != UINT64_MAX && s.seq > fresher_than &&
+                                   !s.degraded && s.seq >= stance_first))
+        continue;
+      if (need_streak && (s.good_streak < config_.rejoin_samples || s.agree_streak < config_.rejoin_samples)) continue;
       const Source* b = best ? &sources_.at(*best) : nullptr;
       if (!b || s.strength > b->strength || (s.strength == b->strength && s.seq > b->seq)) best = id;
     }

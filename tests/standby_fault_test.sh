@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# No single stage can drop the robot (docs/operations.md, failure table): a real-time walk with
+# the standby lane (pivot up --standby) takes faults of every stage of both lanes, injected
+# with `pivot fault` as a user would, each a few seconds after the supervisor repaired the
+# previous one; the robot must not fall and the plant must not damp a single tick.
+#   separate processes (domain 177): kill / SIGSTOP 0.1 s, 1 s, 10 s of estimator, planner
+#     and MPC of lane a and lane b;
+#   composed (domain 178): kill / SIGSTOP of chain and chain-b.
+# Prints each fault and the switch it caused (the plant's log), then RESULT lines.
+set -euo pipefail
+BIN=${1:?bin dir}
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
+export PIVOT_BUILD_DIR=$(dirname "$BIN")
+W=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; sleep 0.5; rm -rf "$W"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+summary() { python3 -c "import json,sys; d=json.load(open('$1/summary.json')); print(d$2)"; }
+
+# walk DIR DOMAIN SECONDS [pivot up args]: supervisor + monitor in the background
+walk() {
+  local dir=$1 dom=$2 secs=$3; shift 3
+  mkdir -p "$dir/logs"
+  PIVOT_DOMAIN=$dom /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --domain "$dom" --seconds $((secs + 15)) \
+    --log-dir "$dir/logs" --quiet --standby "$@" > "$dir/up.log" 2>&1 &
+  for _ in $(seq 150); do grep -q "plant ready" "$dir/up.log" 2>/dev/null && break; sleep 0.2; done
+  grep -q "plant ready" "$dir/up.log" || fail "stack did not start: $(cat "$dir/up.log")"
+  PIVOT_SUPERVISOR_STATUS=$dir/logs/supervisor.status timeout $((secs + 30)) "$BIN/pivot_monitor" --domain "$dom" \
+    --seconds "$secs" --out "$dir" > "$dir/monitor.log" 2>&1 &
+  echo $! > "$dir/monitor.pid"
+}
+fault() {  # DIR STAGE kill|stop [SECONDS]: one fault, then time for the repair
+  local dir=$1 stage=$2 kind=$3 secs=${4:-1}
+  if [ "$kind" = kill ]; then /usr/bin/python3 "$ROOT/deploy/tools/pivot_fault.py" "$stage" kill --logs "$dir/logs" >> "$dir/faults.log"
+  else /usr/bin/python3 "$ROOT/deploy/tools/pivot_fault.py" "$stage" stop --for "$secs" --logs "$dir/logs" >> "$dir/faults.log"; fi
+  sleep 4
+}
+check() {  # DIR NAME: the walk's verdict
+  local dir=$1 name=$2 p
+  p=$(cat "$dir/monitor.pid"); wait "$p" || true
+  [ -f "$dir/summary.json" ] || fail "no summary in $dir: $(tail -5 "$dir/monitor.log")"
+  cat "$dir/faults.log"
+  grep -h "command source switched" "$dir/logs/plant.log" | cut -c12-23,49- || true
+  python3 - "$dir" "$name" <<'PY'
+import json, re, sys
+d, name = sys.argv[1], sys.argv[2]
+s = json.load(open(f"{d}/summary.json"))
+faults = sum(1 for l in open(f"{d}/faults.log") if re.search(r"\b(killed|stopped)\b", l))
+gaps = [float(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"' ([0-9.]+) ms after the last good command", l)] if m]
+print(f"RESULT {name}: {faults} faults, {s['steps']} steps, fallen {s['fallen']}, damping ticks {s['damping_ticks']}, "
+      f"{s['source_switches']} switches (gap p50 {sorted(gaps)[len(gaps) // 2] if gaps else 0:.1f} ms, max {max(gaps, default=0):.1f} ms), "
+      f"{s['service_restarts']} restarts, deadline misses {s['deadline_misses']}")
+assert not s["fallen"], f"the robot fell: {s['fall_reason']}"
+assert s["damping_ticks"] == 0, f"the plant damped {s['damping_ticks']} ticks"
+assert max(gaps, default=0) < 20, f"a switch {max(gaps)} ms after the owner's last good command"
+assert s["source_switches"] >= 1, "no fault made a standby take over"
+PY
+}
+
+echo "== separate processes, both lanes (domain 177)"
+A=$W/separate
+walk "$A" 177 56
+sleep 6
+fault "$A" mpc kill
+fault "$A" estimator-b stop 1
+fault "$A" planner kill
+fault "$A" mpc-b stop 0.1
+fault "$A" estimator kill
+fault "$A" planner-b stop 10   # the supervisor kills it as hung after 2 s and restarts it
+fault "$A" mpc stop 1
+fault "$A" estimator-b kill
+fault "$A" planner stop 0.1
+check "$A" separate
+
+echo "== composed chains (domain 178)"
+B=$W/composed
+walk "$B" 178 30 --compose
+sleep 6
+fault "$B" chain kill
+fault "$B" chain-b stop 1
+fault "$B" chain stop 0.1
+fault "$B" chain-b kill
+check "$B" composed
