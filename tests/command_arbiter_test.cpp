@@ -118,6 +118,7 @@ TEST(CommandArbiter, DampingCommandsUseTheirGainOrTheDefault) {
   c.mode = CommandMode::Zero;
   a.offer(c, 1, 0);
   EXPECT_EQ(a.tick(1, 0, 0, kVelocity).torque, JointVector::Zero());
+  EXPECT_EQ(a.counters().command_damping_ticks, 3u);  // each a tick the joints were not torque-controlled
 }
 
 TEST(CommandArbiter, ALateOwnerHandsOverToAnOnTimeStandbyInTheSameTick) {

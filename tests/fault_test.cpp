@@ -332,7 +332,7 @@ TEST(Faults, PlantRejectsBadJointCommandAndSimControl) {
   EXPECT_EQ(plant.stop(), 0);
 }
 
-TEST(Faults, SecondCommandWriterOfEqualStrengthIsReported) {
+TEST(Faults, CommandWritersOfAnyStrengthInRangeAreCountedNotAConflict) {
   constexpr int kDomain = 173;
   const std::string d = std::to_string(kDomain);
   dds::Participant p(kDomain);
@@ -342,23 +342,23 @@ TEST(Faults, SecondCommandWriterOfEqualStrengthIsReported) {
   auto first = std::make_unique<dds::Writer<pivot_msg_JointCommand>>(p, tc, dds::qos::command_stream_writer(10, 0.02));
   wait_matched(*first);
   ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.input_writers == 1; }, 5s));
-  // A standby (lower strength) is fine ...
+  // Two controller lanes write JointCommand at the same strength: which one drives is decided by
+  // their answers (pivot::SourceArbitration), so a second writer, weaker or equal, is counted and
+  // the plant stays RUNNING.
   dds::Participant other(kDomain);
   dds::Topic tc2(other, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
   {
-    dds::Writer<pivot_msg_JointCommand> standby(other, tc2, dds::qos::command_stream_writer(5, 0.02));
+    dds::Writer<pivot_msg_JointCommand> weaker(other, tc2, dds::qos::command_stream_writer(5, 0.02));
     ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.input_writers == 2; }, 5s));
-    std::this_thread::sleep_for(300ms);
-    status.poll();
-    EXPECT_EQ(std::string(status.latest["plant"].last_error).find("same ownership"), std::string::npos);
   }
-  // ... a second writer of the same strength is a conflict: reported and counted.
-  dds::Writer<pivot_msg_JointCommand> second(other, tc2, dds::qos::command_stream_writer(10, 0.02));
-  ASSERT_TRUE(status.wait_for("plant", [](const auto& st) {
-    return st.input_writers == 2 && std::string(st.last_error).find("same ownership strength") != std::string::npos;
-  }, 5s)) << plant.log();
-  EXPECT_NE(plant.log().find("same ownership strength"), std::string::npos);
-  std::printf("[ measured ] plant with two equal-strength command writers: %s\n", status.latest["plant"].last_error);
+  dds::Writer<pivot_msg_JointCommand> equal(other, tc2, dds::qos::command_stream_writer(10, 0.02));
+  ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.input_writers == 2; }, 5s)) << plant.log();
+  std::this_thread::sleep_for(300ms);
+  status.poll();
+  EXPECT_EQ(std::string(status.latest["plant"].last_error).find("same ownership"), std::string::npos);
+  EXPECT_NE(plant.log().find("2 JointCommand writer(s)"), std::string::npos) << plant.log();
+  std::printf("[ measured ] plant with two equal-strength command writers: %u writers, last error '%s'\n",
+              status.latest["plant"].input_writers, status.latest["plant"].last_error);
   EXPECT_EQ(plant.stop(), 0);
 }
 

@@ -12,6 +12,9 @@ BIN=${1:?bin dir}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
 export PIVOT_BUILD_DIR=$(dirname "$BIN")
+# The shipped placement (lane a on core 0, lane b on core 1, SCHED_FIFO where permitted): the
+# test environment turns placement off, and this test is about it (tests run one at a time).
+export PIVOT_PLACEMENT=on
 W=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; sleep 0.5; rm -rf "$W"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -40,12 +43,12 @@ check() {  # DIR NAME: the walk's verdict
   p=$(cat "$dir/monitor.pid"); wait "$p" || true
   [ -f "$dir/summary.json" ] || fail "no summary in $dir: $(tail -5 "$dir/monitor.log")"
   cat "$dir/faults.log"
-  grep -h "command source switched" "$dir/logs/plant.log" | cut -c12-23,49- || true
+  grep -hE "command source switched|commands stale|previous stance|fresh commands" "$dir/logs/plant.log" | cut -c12-23,49- || true
   python3 - "$dir" "$name" <<'PY'
 import json, re, sys
 d, name = sys.argv[1], sys.argv[2]
 s = json.load(open(f"{d}/summary.json"))
-faults = sum(1 for l in open(f"{d}/faults.log") if re.search(r"\b(killed|stopped)\b", l))
+faults = sum(1 for l in open(f"{d}/faults.log") if re.match(r"[0-9:.]+ (killed|stopped) ", l))
 gaps = [float(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"' ([0-9.]+) ms after the last good command", l)] if m]
 print(f"RESULT {name}: {faults} faults, {s['steps']} steps, fallen {s['fallen']}, damping ticks {s['damping_ticks']}, "
       f"{s['source_switches']} switches (gap p50 {sorted(gaps)[len(gaps) // 2] if gaps else 0:.1f} ms, max {max(gaps, default=0):.1f} ms), "

@@ -191,6 +191,7 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
     ++counters_.stance_ticks;
   } else {
     d.source = TickSource::Command;
+    if (r.command.mode != CommandMode::Torque) ++counters_.command_damping_ticks;  // the owner itself damps
   }
   const bool fallback = d.source != TickSource::Command;
   d.sensor_seq = r.command.sensor_seq;

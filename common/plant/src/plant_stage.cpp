@@ -143,7 +143,7 @@ PlantSample PlantStage::sample() {
   s.truth.source_switches = a.source_switches;
   s.truth.max_switch_jump = a.max_switch_jump;
   s.truth.max_lane_divergence = a.max_divergence;
-  s.truth.damping_ticks = a.watchdog_ticks + a.stance_ticks;
+  s.truth.damping_ticks = a.watchdog_ticks + a.stance_ticks + a.command_damping_ticks;
   return s;
 }
 

@@ -98,6 +98,7 @@ struct ArbiterCounters {
   std::uint64_t clamped = 0;
   std::uint64_t watchdog_ticks = 0;
   std::uint64_t stance_ticks = 0;
+  std::uint64_t command_damping_ticks = 0;  // ticks driven by the owner's own damping or zero command
   std::uint64_t source_switches = 0;
   std::uint64_t lockstep_old = 0;  // lockstep: answers to an already answered, re-published sample (not refused)
   std::uint64_t lockstep_takeovers = 0;  // lockstep: a standby's answer used, the owner's missing at a resend

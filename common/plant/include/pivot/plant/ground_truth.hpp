@@ -45,7 +45,7 @@ struct GroundTruthSample {
   std::uint64_t source_switches = 0;
   double max_switch_jump = 0;      // [N m]
   double max_lane_divergence = 0;  // [N m]
-  std::uint64_t damping_ticks = 0; // watchdog and stance-switch ticks
+  std::uint64_t damping_ticks = 0; // watchdog, stance-switch and the owner's own damping/zero-command ticks
 };
 
 // The plant's ground truth now; `seq` is the sensor sample published with it.
