@@ -87,9 +87,6 @@ set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integrat
 # No single stage can drop the robot: faults of every stage of both lanes in a real-time walk (pivot up --standby).
 add_test(NAME Faults.StandbyLaneSurvivesEveryStageFault COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/standby_fault_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Faults.StandbyLaneSurvivesEveryStageFault PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 300)
-# Disabled until it passes (issue 21): 0 falls in 9 faults, but 3 damping ticks in its first run
-# (2026-12-17). Run it by hand: ctest -R StandbyLane -V (ctest lists it as disabled meanwhile).
-set_tests_properties(Faults.StandbyLaneSurvivesEveryStageFault PROPERTIES DISABLED TRUE)
 # Two hosts in two network namespaces joined by a veth pair (needs root: skipped otherwise).
 add_test(NAME MultiHost.PlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(MultiHost.PlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost;walking;realtime" TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -16,7 +16,8 @@ export PIVOT_BUILD_DIR=$(dirname "$BIN")
 # test environment turns placement off, and this test is about it (tests run one at a time).
 export PIVOT_PLACEMENT=on
 W=$(mktemp -d)
-trap 'kill $(jobs -p) 2>/dev/null || true; sleep 0.5; rm -rf "$W"' EXIT
+# PIVOT_TEST_KEEP=1 keeps the logs (their folder is printed)
+trap 'kill $(jobs -p) 2>/dev/null || true; sleep 0.5; if [ -n "${PIVOT_TEST_KEEP:-}" ]; then echo "logs kept in $W"; else rm -rf "$W"; fi' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 summary() { python3 -c "import json,sys; d=json.load(open('$1/summary.json')); print(d$2)"; }
 

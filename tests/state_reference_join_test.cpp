@@ -186,6 +186,34 @@ TEST(StateReferenceJoin, StepStartAnswersEveryStateOfAStepWithTheStepsFirstRefer
   EXPECT_EQ(j.counters().dropped_references, 0u);
 }
 
+TEST(StateReferenceJoin, StepStartNeverPairsAStateWithAReferenceOfAnOldStepNumbering) {
+  // Steps 5 and 6 of the first numbering; the estimator restarts and counts 0, 1, ... again.
+  Join j(0.5, ReferencePairing::StepStart);
+  j.add_state(100, "s100", 0.0, 5);
+  j.add_reference(100, 100, 5);
+  ASSERT_TRUE(j.next(0.0));
+  j.add_reference(101, 101, 6);  // the planner's reference of the next step arrives early
+  j.add_state(200, "s200", 1.0, 0);  // the restarted numbering: step 0
+  j.add_reference(200, 200, 0);
+  auto p = j.next(1.0);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->reference_seq, 200u);
+  for (std::uint64_t s = 201; s < 206; ++s) {  // steps 1..5 of the new numbering
+    const std::uint32_t step = static_cast<std::uint32_t>(s - 200);
+    j.add_state(s, "s", 1.0, step);
+    j.add_reference(s, static_cast<int>(s), step);
+    p = j.next(1.0);
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->reference_seq, s);
+  }
+  j.add_state(206, "s206", 1.0, 6);  // step 6 again: never with reference 101 of the old step 6
+  EXPECT_FALSE(j.next(1.0));
+  j.add_reference(206, 206, 6);
+  p = j.next(1.0);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->reference_seq, 206u);
+}
+
 TEST(StateReferenceJoin, StepStartWaitsForTheNewStepsReferenceAfterAnImpact) {
   Join j(0.5, ReferencePairing::StepStart);
   j.add_state(1, "s1", 0.0, 0);

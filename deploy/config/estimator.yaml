@@ -5,7 +5,7 @@ service:
   status_period_s: 0.5
   delivery: listener          # listener | waitset: inputs handled in Cyclone's receive thread or this service's loop ($PIVOT_DELIVERY)
   cpus: "0"                   # the critical path's core, with the plant and the MPC (docs/performance.md; $PIVOT_PLACEMENT=off: none)
-  fifo_priority: 82           # above the plant (80), below the MPC: each stage preempts the one that fed it, so a sample runs down the
+  fifo_priority: 82           # below the MPC, which it feeds, and the plant (88), which preempts the chain for its tick; a sample runs down the
                               #   chain on one core with no wake-up from idle; SCHED_FIFO where permitted, else logged and skipped
   lock_memory: true           # mlockall where permitted
 robot: robot.yaml

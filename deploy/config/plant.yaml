@@ -4,10 +4,13 @@ service:
   domain: 0                   # DDS domain; $PIVOT_DOMAIN overrides
   status_period_s: 0.5        # ServiceStatus heartbeat period
   delivery: listener          # lockstep: the answering JointCommand steps the plant in the receive thread ($PIVOT_DELIVERY)
-  cpus: "0"                   # the critical path's core: the plant, then estimator and MPC preempting it in turn ($PIVOT_PLACEMENT=off: none)
-  fifo_priority: 80           # SCHED_FIFO where permitted (a 1 kHz tick woken on time), else logged and skipped
-  receive_fifo_priority: 86   # DDS receive threads above the chain (MPC 84): the answering JointCommand is
-                              #   taken the moment it arrives, not after the chain's thread is done
+  cpus: "0"                   # the critical path's core, with lane a's chain ($PIVOT_PLACEMENT=off: none)
+  fifo_priority: 88           # SCHED_FIFO where permitted, else logged and skipped; above every stage (estimator 82,
+                              #   MPC 84): a stage misbehaving on this core (restarting, catching up after a stop, a dying
+                              #   process freeing its locked memory) never delays a tick; the chain runs once the tick
+                              #   has written its sample and slept
+  receive_fifo_priority: 90   # DDS receive threads above the chain and the tick: the answering JointCommand is
+                              #   taken the moment it arrives
   lock_memory: true           # mlockall where permitted
   idle_poll_cpus: ""          # e.g. "0,1": keep these cores out of their idle halt (a VM's slow wake-up; costs
                               #   the cores at 100 %; pivot/realtime/idle_poller.hpp; $PIVOT_IDLE_POLL overrides)

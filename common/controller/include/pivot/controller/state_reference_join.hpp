@@ -26,7 +26,9 @@
 //     sequence number at or below its own); the caller evaluates the plan of its own sample
 //     from that reference's step start and parameters (pivot::plan_of_sample). Only the first
 //     state of a step waits for the planner. References other than the earliest of a step,
-//     and those of steps before the last answered state's, are dropped at once.
+//     and those of another step than the last answered state's computed at or before its
+//     sample, are dropped at once (a reference of a step still to come is newer): when the step numbering starts again (a restarted
+//     estimator), a reference of the old numbering never answers a state of the new one.
 #include <cstdint>
 #include <iterator>
 #include <map>
@@ -78,7 +80,7 @@ template <class State, class Reference> class StateReferenceJoin {
   // `step`: the reference's step index (StepStart pairing).
   void add_reference(std::uint64_t seq, const Reference& r, std::uint32_t step = 0) {
     if (pairing_ == ReferencePairing::StepStart) {
-      if (answered_any_ && step < last_answered_step_) return;  // a step that is over
+      if (answered_any_ && seq <= last_answered_ && step != last_answered_step_) return;  // a step that is over
       for (const auto& [q, held] : references_)
         if (held.step == step && q <= seq) return;  // the step's earliest is here already
     } else if (answered_any_ && seq < oldest_useful()) {
@@ -156,7 +158,7 @@ template <class State, class Reference> class StateReferenceJoin {
     }
     if (pairing_ == ReferencePairing::StepStart) {
       for (auto it = references_.begin(); it != references_.end();)
-        it = it->second.step < last_answered_step_ ? references_.erase(it) : std::next(it);
+        it = it->second.step != last_answered_step_ && it->first <= last_answered_ ? references_.erase(it) : std::next(it);
       return;
     }
     while (!references_.empty() && references_.begin()->first < oldest_useful()) references_.erase(references_.begin());
