@@ -114,6 +114,12 @@ TEST(Convert, GaitReferenceRoundTripAndProblems) {
   bad = m;
   bad.time_to_impact = 7;
   EXPECT_TRUE(gait_reference_problem(bad));
+  bad = m;
+  bad.params.Ly_star = NAN;  // the parameters and the step start drive every later sample's plan too
+  EXPECT_EQ(gait_reference_problem(bad).value_or(""), "non-finite gait parameters");
+  bad = m;
+  bad.xc_plus = -INFINITY;
+  EXPECT_EQ(gait_reference_problem(bad).value_or(""), "non-finite step start or targets");
 }
 
 TEST(Convert, MpcDiagnosticsFromASolution) {

@@ -3,9 +3,9 @@
 # the standby lane (pivot up --standby) takes faults of every stage of both lanes, injected
 # with `pivot fault` as a user would, each a few seconds after the supervisor repaired the
 # previous one; the robot must not fall and the plant must not damp a single tick.
-#   separate processes (domain 177): kill / SIGSTOP 0.1 s, 1 s, 10 s of estimator, planner
-#     and MPC of lane a and lane b;
-#   composed (domain 178): kill / SIGSTOP of chain and chain-b.
+#   separate processes (domain 177): kill, SIGSTOP 0.1 s, 1 s, 10 s, garbage answers and mute
+#     (heartbeat kept, no answers) of estimator, planner and MPC of lane a and lane b;
+#   composed (domain 178): kill, SIGSTOP, garbage and mute of chain and chain-b.
 # Prints each fault and the switch it caused (the plant's log), then RESULT lines.
 set -euo pipefail
 BIN=${1:?bin dir}
@@ -26,7 +26,7 @@ walk() {
   local dir=$1 dom=$2 secs=$3; shift 3
   mkdir -p "$dir/logs"
   PIVOT_DOMAIN=$dom /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --domain "$dom" --seconds $((secs + 15)) \
-    --log-dir "$dir/logs" --quiet --standby "$@" > "$dir/up.log" 2>&1 &
+    --log-dir "$dir/logs" --quiet --standby --fault-injection "$@" > "$dir/up.log" 2>&1 &
   for _ in $(seq 150); do grep -q "plant ready" "$dir/up.log" 2>/dev/null && break; sleep 0.2; done
   grep -q "plant ready" "$dir/up.log" || fail "stack did not start: $(cat "$dir/up.log")"
   PIVOT_SUPERVISOR_STATUS=$dir/logs/supervisor.status timeout $((secs + 30)) "$BIN/pivot_monitor" --domain "$dom" \
@@ -36,7 +36,7 @@ walk() {
 fault() {  # DIR STAGE kill|stop [SECONDS]: one fault, then time for the repair
   local dir=$1 stage=$2 kind=$3 secs=${4:-1}
   if [ "$kind" = kill ]; then /usr/bin/python3 "$ROOT/deploy/tools/pivot_fault.py" "$stage" kill --logs "$dir/logs" >> "$dir/faults.log"
-  else /usr/bin/python3 "$ROOT/deploy/tools/pivot_fault.py" "$stage" stop --for "$secs" --logs "$dir/logs" >> "$dir/faults.log"; fi
+  else /usr/bin/python3 "$ROOT/deploy/tools/pivot_fault.py" "$stage" "$kind" --for "$secs" --logs "$dir/logs" >> "$dir/faults.log"; fi
   sleep 4
 }
 check() {  # DIR NAME: the walk's verdict
@@ -49,7 +49,7 @@ check() {  # DIR NAME: the walk's verdict
 import json, re, sys
 d, name = sys.argv[1], sys.argv[2]
 s = json.load(open(f"{d}/summary.json"))
-faults = sum(1 for l in open(f"{d}/faults.log") if re.match(r"[0-9:.]+ (killed|stopped) ", l))
+faults = sum(1 for l in open(f"{d}/faults.log") if re.match(r"[0-9:.]+ (killed|stopped|garbage|mute) ", l))
 gaps = [float(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"' ([0-9.]+) ms after the last good command", l)] if m]
 print(f"RESULT {name}: {faults} faults, {s['steps']} steps, fallen {s['fallen']}, damping ticks {s['damping_ticks']}, "
       f"{s['source_switches']} switches (gap p50 {sorted(gaps)[len(gaps) // 2] if gaps else 0:.1f} ms, max {max(gaps, default=0):.1f} ms), "
@@ -63,7 +63,7 @@ PY
 
 echo "== separate processes, both lanes (domain 177)"
 A=$W/separate
-walk "$A" 177 56
+walk "$A" 177 90
 sleep 6
 fault "$A" mpc kill
 fault "$A" estimator-b stop 1
@@ -74,14 +74,22 @@ fault "$A" planner-b stop 10   # the supervisor kills it as hung after 2 s and r
 fault "$A" mpc stop 1
 fault "$A" estimator-b kill
 fault "$A" planner stop 0.1
+fault "$A" mpc-b garbage 1     # torques 40 x the limit: refused, the lane loses its role
+fault "$A" estimator garbage 1 # NaN estimates: the lane's MPC damps (degraded), the plant hands over
+fault "$A" planner-b mute 1    # heartbeat kept, no references
+fault "$A" mpc mute 0.5        # heartbeat kept, no commands
+fault "$A" planner garbage 1   # NaN references
+fault "$A" estimator-b mute 1
 check "$A" separate
 
 echo "== composed chains (domain 178)"
 B=$W/composed
-walk "$B" 178 30 --compose
+walk "$B" 178 42 --compose
 sleep 6
 fault "$B" chain kill
 fault "$B" chain-b stop 1
 fault "$B" chain stop 0.1
 fault "$B" chain-b kill
+fault "$B" chain garbage 1
+fault "$B" chain-b mute 1
 check "$B" composed

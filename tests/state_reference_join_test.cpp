@@ -207,24 +207,34 @@ TEST(StateReferenceJoin, StepStartNeverPairsAStateWithAReferenceOfAnOldStepNumbe
     EXPECT_EQ(p->reference_seq, s);
   }
   j.add_state(206, "s206", 1.0, 6);  // step 6 again: never with reference 101 of the old step 6
-  EXPECT_FALSE(j.next(1.0));
+  p = j.next(1.0);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->reference_seq, 205u);  // the newest, of step 5: its parameters
+  EXPECT_FALSE(p->own_step);
   j.add_reference(206, 206, 6);
+  j.add_state(207, "s207", 1.0, 6);
   p = j.next(1.0);
   ASSERT_TRUE(p);
   EXPECT_EQ(p->reference_seq, 206u);
+  EXPECT_TRUE(p->own_step);
 }
 
-TEST(StateReferenceJoin, StepStartWaitsForTheNewStepsReferenceAfterAnImpact) {
+TEST(StateReferenceJoin, StepStartAnswersANewStepsFirstStateAtOnceWithTheParametersOfThePreviousStep) {
   Join j(0.5, ReferencePairing::StepStart);
   j.add_state(1, "s1", 0.0, 0);
   j.add_reference(1, 1, 0);
   ASSERT_TRUE(j.next(0.0));
-  j.add_state(2, "s2", 0.001, 1);  // impact: the plan of step 0 must not be used
-  EXPECT_FALSE(j.next(0.001));
-  j.add_reference(2, 2, 1);
-  const auto p = j.next(0.001);
+  j.add_state(2, "s2", 0.001, 1);  // impact: the planner is still at work on step 1's reference
+  auto p = j.next(0.001);
+  ASSERT_TRUE(p);  // at once: the caller takes the step start from this state, the parameters from step 0's
+  EXPECT_EQ(p->reference_seq, 1u);
+  EXPECT_FALSE(p->own_step);
+  j.add_reference(2, 2, 1);  // step 1's own, computed from sample 2
+  j.add_state(3, "s3", 0.002, 1);
+  p = j.next(0.002);
   ASSERT_TRUE(p);
   EXPECT_EQ(p->reference_seq, 2u);
+  EXPECT_TRUE(p->own_step);
   EXPECT_EQ(j.pending_references(), 1u);  // step 0's reference dropped
 }
 

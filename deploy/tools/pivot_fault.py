@@ -5,6 +5,12 @@ test harness does and as a user can by hand.
   pivot fault STAGE kill                 SIGKILL the stage's process (the supervisor restarts it)
   pivot fault STAGE stop [--for S]       SIGSTOP it for S seconds (default 1), then SIGCONT: a hung
                                          process, or a host that stops answering
+  pivot fault STAGE garbage [--for S]    for S seconds the stage answers garbage (a NaN estimate or
+                                         reference, a torque 40 x the limit)
+  pivot fault STAGE mute [--for S]       for S seconds the stage answers nothing but keeps its
+                                         ServiceStatus heartbeat
+  (garbage and mute need the stack started with pivot up|walk --fault-injection: SIGUSR1 and
+  SIGUSR2 toggle the stage's fault switch, common/dds/include/pivot/dds/fault_switch.hpp)
 
 STAGE is a service name of the supervisor (estimator, planner, mpc, chain, plant, and with
 --standby estimator-b, planner-b, mpc-b, chain-b). The process is found in the supervisor's
@@ -65,7 +71,7 @@ def stamp():
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="pivot fault", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("stage")
-    ap.add_argument("fault", choices=["kill", "stop"])
+    ap.add_argument("fault", choices=["kill", "stop", "garbage", "mute"])
     ap.add_argument("--for", dest="seconds", type=float, default=1.0, help="stop: how long the process stays stopped [s]")
     ap.add_argument("--logs", default=None, help="the stack's log folder (or pivot walk's run folder)")
     a = ap.parse_args(argv)
@@ -82,6 +88,17 @@ def main(argv=None):
         if a.fault == "kill":
             os.kill(pid, signal.SIGKILL)
             print(f"{stamp()} killed {a.stage} (pid {pid})", flush=True)
+            return 0
+        if a.fault in ("garbage", "mute"):
+            toggle = signal.SIGUSR1 if a.fault == "garbage" else signal.SIGUSR2
+            os.kill(pid, toggle)
+            print(f"{stamp()} {a.fault} {a.stage} (pid {pid}) for {a.seconds:g} s", flush=True)
+            time.sleep(a.seconds)
+            try:
+                os.kill(pid, toggle)
+                print(f"{stamp()} {a.stage} (pid {pid}) answering normally again", flush=True)
+            except ProcessLookupError:
+                print(f"{stamp()} {a.stage} (pid {pid}) is gone (restarted by the supervisor)", flush=True)
             return 0
         os.kill(pid, signal.SIGSTOP)
         print(f"{stamp()} stopped {a.stage} (pid {pid}) for {a.seconds:g} s", flush=True)

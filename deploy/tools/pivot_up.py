@@ -219,6 +219,8 @@ def main():
     ap.add_argument("--standby", action="store_true",
                     help="also start the services of the standby lane (a second estimator, planner and MPC, or chain, "
                          "on the other core; the plant obeys one lane, the other takes over in the tick it misses)")
+    ap.add_argument("--fault-injection", action="store_true",
+                    help="arm every stage's fault switch ($PIVOT_FAULT_INJECTION=1): pivot fault STAGE garbage|mute")
     ap.add_argument("--secure", action="store_true",
                     help="DDS Security: every service with its own identity of the keystore (docs/security.md)")
     ap.add_argument("--insecure", action="store_true", help="run a network (non-loopback) DDS config without security")
@@ -260,6 +262,10 @@ def main():
             return 3
     env.setdefault("CYCLONEDDS_URI", "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))
     env.pop("PIVOT_IDENTITY", None)
+    if a.fault_injection:
+        env["PIVOT_FAULT_INJECTION"] = "1"
+    else:
+        env.pop("PIVOT_FAULT_INJECTION", None)
     if a.domain is not None:
         env["PIVOT_DOMAIN"] = str(a.domain)
     if a.clock == "lockstep":

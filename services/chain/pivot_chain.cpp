@@ -36,6 +36,7 @@
 #include "planner_component.hpp"
 #include "pivot/controller/mpc_service_config.hpp"
 #include "pivot/dds/dds.hpp"
+#include "pivot/dds/fault_switch.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/log.hpp"
 
@@ -59,6 +60,7 @@ const char* kUsage =
 int main(int argc, char** argv) {
   log::service_name() = "chain";
   dds::install_stop_handlers();
+  if (dds::install_fault_switch()) log::warn("fault injection armed ($PIVOT_FAULT_INJECTION=1): SIGUSR1 toggles garbage answers, SIGUSR2 mute");
   std::vector<Component> components{{services::estimator_spec(), services::run_estimator, ""},
                                     {services::planner_spec(), services::run_planner, ""},
                                     {services::mpc_spec(), services::run_mpc, ""}};

@@ -2,12 +2,14 @@
 #include "estimator_component.hpp"
 
 #include <chrono>
+#include <limits>
 
 #include "RobotState.h"
 #include "SensorState.h"
 #include "pivot/config/service_section.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/dds/convert.hpp"
+#include "pivot/dds/fault_switch.hpp"
 #include "pivot/dds/delay_line.hpp"
 #include "pivot/dds/input_pump.hpp"
 #include "pivot/dds/service.hpp"
@@ -51,6 +53,9 @@ int run_estimator(const dds::ServiceArgs& args) {
   auto write = [&](const RobotStateSample& r, std::int64_t taken_ns) {
     pivot_msg_RobotState msg = dds::to_msg(r);
     msg.input_taken_ns = taken_ns;
+    const dds::InjectedFault fault = dds::injected_fault();  // pivot fault estimator garbage|mute
+    if (fault == dds::InjectedFault::Mute) return;
+    if (fault == dds::InjectedFault::Garbage) msg.q[0] = std::numeric_limits<double>::quiet_NaN();
     states.write(msg);
     ++counters.messages_out;
   };

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "GaitReference.h"
 #include "JointCommand.h"
@@ -14,6 +16,7 @@
 #include "pivot/controller/mpc_service_config.hpp"
 #include "pivot/controller/state_reference_join.hpp"
 #include "pivot/dds/convert.hpp"
+#include "pivot/dds/fault_switch.hpp"
 #include "pivot/dds/input_pump.hpp"
 #include "pivot/dds/ownership.hpp"
 #include "pivot/dds/service.hpp"
@@ -64,11 +67,16 @@ int run_mpc(const dds::ServiceArgs& args) {
   std::uint64_t command_seq = 0;
   AnswerCache<JointCommandSample> answers;  // a lockstep re-publication gets the same command again
   bool degraded = false;
+  std::optional<std::pair<std::uint32_t, StepStart>> local_start;  // step_start: a step's start from its first state
+  std::uint64_t local_starts = 0;  // states answered before the planner's reference of their step came
   std::int64_t inputs_taken_ns = 0;  // when the inputs of the sample being answered were complete
 
   auto write_command = [&](const JointCommandSample& cmd) {
     pivot_msg_JointCommand msg = dds::to_msg(cmd);
     msg.input_taken_ns = inputs_taken_ns;
+    const dds::InjectedFault fault = dds::injected_fault();  // pivot fault mpc garbage|mute
+    if (fault == dds::InjectedFault::Mute) return;
+    if (fault == dds::InjectedFault::Garbage) msg.mode = pivot_msg_MODE_TORQUE, msg.torque[0] = 1e4;  // 40 x the limit
     commands.write(msg);
     ++counters.messages_out;
   };
@@ -137,13 +145,22 @@ int run_mpc(const dds::ServiceArgs& args) {
     }
     const auto problem = dds::gait_reference_problem(*pair->reference);
     GaitReferenceSample ref = dds::from_msg(*pair->reference, cc.gait);
-    if (problem || ref.step_index != s.step_index || ref.stance != s.stance) {
+    if (problem || (pair->own_step && (ref.step_index != s.step_index || ref.stance != s.stance))) {
       ++counters.rejected;
       send(s.sensor_seq, s.stance, nullptr, "GaitReference " + std::to_string(pair->reference_seq) + (problem ? ": " + *problem : " is for another step/stance"));
       return;
     }
-    // step_start: the plan of this sample from its step's start, as the planner computes it
-    if (cfg.reference_pairing == ReferencePairing::StepStart) ref.plan = plan_of_sample(model, ref.params, ref.start, s.q, s.qd);
+    // step_start: the plan of this sample from its step's start, as the planner computes it.
+    // A step's first samples, before the planner's reference of the step is here: the start
+    // from the step's first state, by the planner's own function, and the newest parameters.
+    if (cfg.reference_pairing == ReferencePairing::StepStart) {
+      if (!pair->own_step) {
+        if (!local_start || local_start->first != s.step_index) local_start.emplace(s.step_index, WalkingController::step_start_of(model, s.q));
+        ref.start = local_start->second;
+        ++local_starts;
+      }
+      ref.plan = plan_of_sample(model, ref.params, ref.start, s.q, s.qd);
+    }
     const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{});
     send(s.sensor_seq, s.stance, &c, "");
     if (c.solved) {
@@ -169,7 +186,8 @@ int run_mpc(const dds::ServiceArgs& args) {
   const auto lock = inputs.lock();
   status.tick(pivot_msg_STATE_STOPPING, counters, true);
   log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
-            " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", answers.repeats(), " re-published samples answered again, ",
+            " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", local_starts,
+            " answered before their step's reference came (the step start their own), ", answers.repeats(), " re-published samples answered again, ",
             input_seq.lost(), " RobotState samples never received)");
   return 0;
 }

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "GaitReference.h"
@@ -13,6 +14,7 @@
 #include "pivot/model/sequence_gaps.hpp"
 #include "pivot/controller/controller_config_loader.hpp"
 #include "pivot/dds/convert.hpp"
+#include "pivot/dds/fault_switch.hpp"
 #include "pivot/dds/input_pump.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
@@ -70,7 +72,9 @@ int run_planner(const dds::ServiceArgs& args) {
       const GaitReferenceSample ref{r.sensor_seq, r.stamp_ns, r.step_index, r.stance, plan, planner.gait(), planner.step_start()};
       pivot_msg_GaitReference msg = dds::to_msg(ref);
       msg.input_taken_ns = taken_ns;
-      refs.write(msg);
+      const dds::InjectedFault fault = dds::injected_fault();  // pivot fault planner garbage|mute
+      if (fault == dds::InjectedFault::Garbage) msg.params.Ly_star = std::numeric_limits<double>::quiet_NaN();
+      if (fault != dds::InjectedFault::Mute) refs.write(msg);
       ++counters.messages_out;
       ++counters.loops;
       running = true;

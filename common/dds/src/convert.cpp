@@ -208,6 +208,14 @@ std::optional<std::string> gait_reference_problem(const pivot_msg_GaitReference&
                       r.kc[0], r.kc[1], r.kc[2], r.kc[3]};
   for (double x : v)
     if (!std::isfinite(x)) return "non-finite coefficients";
+  // The step's start and parameters: the MPC evaluates every later sample's plan from them (step_start pairing).
+  const double start[] = {r.xL_minus, r.yL_minus, r.Lx_minus, r.yc_star, r.xs_target, r.ys_target, r.xc_plus, r.xs_plus, r.ys_plus};
+  for (double x : start)
+    if (!std::isfinite(x)) return "non-finite step start or targets";
+  const pivot_msg_GaitParameters& g = r.params;
+  const double params[] = {g.z0, g.x_star, g.yc_d, g.Ly_star, g.Ly_minus, g.Lx_d, g.rho, g.zs_max, g.u_max};
+  for (double x : params)
+    if (!std::isfinite(x)) return "non-finite gait parameters";
   if (!(r.time_to_impact >= 0 && r.time_to_impact < 5)) return "time to impact out of [0, 5) s";
   if (raw_enum(r.stance) != pivot_msg_LEG_RIGHT && raw_enum(r.stance) != pivot_msg_LEG_LEFT) return "unknown stance leg";
   return std::nullopt;

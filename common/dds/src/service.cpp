@@ -1,5 +1,7 @@
 #include "pivot/dds/service.hpp"
 
+#include "pivot/dds/fault_switch.hpp"
+
 #include <signal.h>
 
 #include <atomic>
@@ -111,6 +113,7 @@ void place_thread(const CpuPlacement& placement, const std::string& thread) {
 int service_main(int argc, char** argv, const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body) {
   log::service_name() = spec.name;
   install_stop_handlers();
+  if (install_fault_switch()) log::warn("fault injection armed ($PIVOT_FAULT_INJECTION=1): SIGUSR1 toggles garbage answers, SIGUSR2 mute");
   std::optional<ServiceArgs> args;
   try {
     args = parse_service_args(argc, argv, spec);

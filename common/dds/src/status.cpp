@@ -1,6 +1,7 @@
 #include "pivot/dds/status.hpp"
 
 #include "pivot/dds/delay_line.hpp"
+#include "pivot/log.hpp"
 
 #include <unistd.h>
 
@@ -18,6 +19,12 @@ void StatusPublisher::tick(pivot_msg_ServiceState state, const ServiceCounters& 
   const auto now = std::chrono::steady_clock::now();
   if (!force && now - last_ < period_) return;
   const double dt = std::chrono::duration<double>(now - last_).count();
+  if (const InjectedFault f = injected_fault(); f != fault_) {  // pivot fault STAGE garbage|mute
+    fault_ = f;
+    if (f == InjectedFault::None) log::warn("fault injection: off, answering normally");
+    else log::warn("fault injection: ", injected_fault_name(f), f == InjectedFault::Garbage ? " answers" : ": answering nothing");
+    if (f != InjectedFault::None) set_error(std::string("fault injected: ") + injected_fault_name(f));
+  }
   pivot_msg_ServiceStatus s{};
   set_string(s.name, name_);
   s.pid = static_cast<int32_t>(getpid());

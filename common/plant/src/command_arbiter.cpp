@@ -75,6 +75,20 @@ bool CommandArbiter::has_command() const {
   return o && sources_.source(*o)->has_answer;
 }
 
+std::string CommandArbiter::standby_report(std::uint64_t newest, std::uint64_t stance_first) const {
+  std::string out;
+  const auto o = sources_.owner();
+  for (const auto& [id, s] : sources_.sources()) {
+    if (o == id || !s.has_answer) continue;
+    const LostRole h = sources_.health(id, newest, stance_first);
+    out += (out.empty() ? "" : "; ") + std::string("'") + s.answer.command.sender + "' answered " +
+           std::to_string(s.seq) + " (" + std::to_string(newest >= s.seq ? newest - s.seq : 0) + " behind, " +
+           (h == LostRole::None ? "healthy" : lost_role_name(h)) + ", " + std::to_string(s.good_streak) + " good and " +
+           std::to_string(s.agree_streak) + " agreeing in a row)";
+  }
+  return out.empty() ? "no standby" : out;
+}
+
 std::optional<std::string> CommandArbiter::owner_name() const {
   const auto o = sources_.owner();
   if (!o || !sources_.source(*o)->has_answer) return std::nullopt;

@@ -54,9 +54,11 @@ void PlantStage::tick(double now) {
   const TickDecision d = arbiter_.tick(seq_, stance_first_seq_, now, joint_velocity());
   note_switch(d);
   if (d.entered_fallback && d.source == TickSource::Watchdog)
-    log::warn("commands stale for more than ", config_.arbiter.command_timeout_s, " s: damping");
+    log::warn("commands stale for more than ", config_.arbiter.command_timeout_s, " s: damping (",
+              arbiter_.standby_report(seq_, stance_first_seq_), ")");
   if (d.entered_fallback && d.source == TickSource::StanceSwitch)
-    log::warn("the newest command is for the previous stance: damping until one for the new stance arrives");
+    log::warn("the newest command is for the previous stance: damping until one for the new stance arrives (",
+              arbiter_.standby_report(seq_, stance_first_seq_), ")");
   if (d.left_fallback) log::info("fresh commands again: torque control");
   if (d.source == TickSource::Hold) {  // hold the initial state until the controller is up
     ++seq_;

@@ -24,8 +24,11 @@
 //   * Pairing `StepStart` takes the planner off the critical path without changing the math:
 //     a state is answered with the earliest reference of its own step (step index equal,
 //     sequence number at or below its own); the caller evaluates the plan of its own sample
-//     from that reference's step start and parameters (pivot::plan_of_sample). Only the first
-//     state of a step waits for the planner. References other than the earliest of a step,
+//     from that reference's step start and parameters (pivot::plan_of_sample). A state whose
+//     step has no reference yet (its first samples: the planner is still at work) is answered
+//     at once with the newest reference of an earlier step (own_step false): the caller takes
+//     the step start from the step's first state itself, as the planner does, and the
+//     parameters from that reference; no state waits for the planner. References other than the earliest of a step,
 //     and those of another step than the last answered state's computed at or before its
 //     sample, are dropped at once (a reference of a step still to come is newer): when the step numbering starts again (a restarted
 //     estimator), a reference of the old numbering never answers a state of the new one.
@@ -53,6 +56,7 @@ template <class State, class Reference> class StateReferenceJoin {
     State state;
     std::optional<Reference> reference;  // empty: timed out
     std::uint64_t reference_seq = 0;     // the sample the reference was computed from
+    bool own_step = true;                // StepStart: false when the reference is of an earlier step
   };
 
   explicit StateReferenceJoin(double reference_timeout_s, ReferencePairing pairing = ReferencePairing::SameSample,
@@ -116,6 +120,7 @@ template <class State, class Reference> class StateReferenceJoin {
     if (auto r = reference_for(answer->first, answer->second); r != references_.end()) {
       p.reference = r->second.reference;
       p.reference_seq = r->first;
+      p.own_step = r->second.step == answer->second.step;
     } else {
       ++counters_.timed_out;
     }
@@ -144,9 +149,12 @@ template <class State, class Reference> class StateReferenceJoin {
   using References = std::map<std::uint64_t, Held>;
   typename References::const_iterator reference_for(std::uint64_t seq, const Pending& p) const {
     if (pairing_ != ReferencePairing::StepStart) return references_.find(p.needs);
-    for (auto it = references_.begin(); it != references_.end() && it->first <= seq; ++it)
+    auto newest = references_.end();
+    for (auto it = references_.begin(); it != references_.end() && it->first <= seq; ++it) {
       if (it->second.step == p.step) return it;
-    return references_.end();
+      newest = it;
+    }
+    return newest;  // an earlier step's newest: its parameters, the step start the caller's own
   }
   // References below this are of no use: the next state continues at most from the last answered sample.
   std::uint64_t oldest_useful() const { return pairing_ == ReferencePairing::PreviousSample ? last_answered_ : last_answered_ + 1; }
@@ -157,8 +165,14 @@ template <class State, class Reference> class StateReferenceJoin {
       pending_.erase(pending_.begin());
     }
     if (pairing_ == ReferencePairing::StepStart) {
+      // ... but the newest of them stays: the parameters for a next step's first states.
+      const auto newest_past = [&] {
+        auto n = references_.end();
+        for (auto it = references_.begin(); it != references_.end() && it->first <= last_answered_; ++it) n = it;
+        return n;
+      }();
       for (auto it = references_.begin(); it != references_.end();)
-        it = it->second.step != last_answered_step_ && it->first <= last_answered_ ? references_.erase(it) : std::next(it);
+        it = it != newest_past && it->second.step != last_answered_step_ && it->first <= last_answered_ ? references_.erase(it) : std::next(it);
       return;
     }
     while (!references_.empty() && references_.begin()->first < oldest_useful()) references_.erase(references_.begin());

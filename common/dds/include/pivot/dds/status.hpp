@@ -5,6 +5,7 @@
 
 #include "ServiceStatus.h"
 #include "pivot/dds/dds.hpp"
+#include "pivot/dds/fault_switch.hpp"
 
 namespace pivot::dds {
 
@@ -36,6 +37,7 @@ class StatusPublisher {
   std::chrono::steady_clock::time_point start_, last_;
   std::uint64_t last_loops_ = 0;
   std::string last_error_;
+  InjectedFault fault_ = InjectedFault::None;
 };
 
 }  // namespace pivot::dds

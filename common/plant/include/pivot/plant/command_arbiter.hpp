@@ -133,6 +133,9 @@ class CommandArbiter {
   void reset();
   const ArbiterCounters& counters() const { return counters_; }
   bool has_command() const;
+  // Why no standby took over at `newest` (for the log of a fallback): each standby's newest
+  // answer, its health and its good and agreeing answers in a row; "no standby" if none.
+  std::string standby_report(std::uint64_t newest, std::uint64_t stance_first) const;
   std::optional<std::string> owner_name() const;
   bool in_fallback() const { return in_fallback_; }  // the last tick damped (watchdog or stance switch)
   const ArbiterConfig& config() const { return config_; }

@@ -1,0 +1,40 @@
+#include "pivot/dds/fault_switch.hpp"
+
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+
+namespace pivot::dds {
+
+namespace {
+volatile std::sig_atomic_t g_fault = 0;  // 0 none, 1 garbage, 2 mute
+void on_garbage(int) { g_fault = g_fault == 1 ? 0 : 1; }
+void on_mute(int) { g_fault = g_fault == 2 ? 0 : 2; }
+}  // namespace
+
+const char* injected_fault_name(InjectedFault f) {
+  switch (f) {
+    case InjectedFault::None: return "none";
+    case InjectedFault::Garbage: return "garbage";
+    case InjectedFault::Mute: return "mute";
+  }
+  return "?";
+}
+
+bool install_fault_switch() {
+  const char* e = std::getenv("PIVOT_FAULT_INJECTION");
+  const bool on = e && std::strcmp(e, "1") == 0;
+  std::signal(SIGUSR1, on ? on_garbage : SIG_IGN);
+  std::signal(SIGUSR2, on ? on_mute : SIG_IGN);
+  return on;
+}
+
+InjectedFault injected_fault() {
+  switch (g_fault) {
+    case 1: return InjectedFault::Garbage;
+    case 2: return InjectedFault::Mute;
+    default: return InjectedFault::None;
+  }
+}
+
+}  // namespace pivot::dds
