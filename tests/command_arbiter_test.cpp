@@ -206,6 +206,25 @@ TEST(CommandArbiter, GarbageOrDampingFromTheOwnerHandsOverToAProvenStandby) {
   EXPECT_EQ(d.torque, JointVector::Constant(10));
 }
 
+TEST(CommandArbiter, AwaitsTheNewStancesAnswerOnlyWhenNoWriterHasGivenIt) {
+  CommandArbiter a(ArbiterConfig{});
+  EXPECT_FALSE(a.awaiting_stance_answer(100, 100));  // no command yet: nothing to wait for
+  JointCommandSample p = torque_command(99, 10, "mpc"), b = torque_command(99, 10, "mpc-b");
+  p.writer = 1, b.writer = 2;
+  a.offer(p, 99, 0.0);
+  a.offer(b, 99, 0.0);
+  a.tick(99, 0, 0.0005, kVelocity);
+  EXPECT_FALSE(a.awaiting_stance_answer(99, 0));     // no impact
+  EXPECT_TRUE(a.awaiting_stance_answer(100, 100));   // impact: 100 is the new stance's first, unanswered
+  b.sensor_seq = 100;
+  b.mode = CommandMode::Damping;                     // a damping answer is no answer
+  a.offer(b, 100, 0.0011);
+  EXPECT_TRUE(a.awaiting_stance_answer(100, 100));
+  b.mode = CommandMode::Torque;
+  a.offer(b, 100, 0.0012);                           // the standby's will do
+  EXPECT_FALSE(a.awaiting_stance_answer(100, 100));
+}
+
 TEST(CommandArbiter, AStandbyForTheNewStanceSparesTheStanceSwitchDamping) {
   ArbiterConfig cfg;
   cfg.ownership.rejoin_samples = 1;

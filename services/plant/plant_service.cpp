@@ -104,7 +104,8 @@ class PlantService {
     const PlantStageCounters c = stage_.counters();
     log::info("stopped after ", c.steps, " steps (", stage_.plant().time(), " s simulated); ", c.late_commands,
               " ticks stepped before their command arrived, ", schedule_.misses(), " deadline misses, ", c.fallbacks,
-              " damping ticks, ", c.source_switches, " command source switches",
+              " damping ticks, ", c.source_switches, " command source switches, ", stance_waits_,
+              " impacts waited for (", stance_waits_expired_, " in vain, grace ", cfg_.stance_grace_s * 1e3, " ms)",
               stage_.lockstep() ? "" : "; ticks served by the backup: " + std::to_string(schedule_.ticks_by_backup()) + " of " +
                                            std::to_string(schedule_.ticks_by_primary() + schedule_.ticks_by_backup()));
     return 0;
@@ -142,6 +143,7 @@ class PlantService {
       return;
     }
     if (cfg_.delivery != InputDelivery::Listener) offer_commands();
+    wait_for_stance_answer(lock);
     stage_.tick(dds::steady_seconds());
     PlantSample s = next_sample();
     s.truth.backup_ticks = schedule_.ticks_by_backup();
@@ -150,6 +152,21 @@ class PlantService {
     lock.unlock();
     write(s);
     schedule_.done(Clock::now());
+  }
+
+  // The first tick of a new stance waits up to stance_grace_s for the answer to the impact's
+  // sample (its plan starts there; without it the tick damps): the pump's lock released so the
+  // receive thread can hand it in. A hardware driver holds the previous torque as long.
+  void wait_for_stance_answer(std::unique_lock<std::mutex>& lock) {
+    if (cfg_.stance_grace_s <= 0 || cfg_.delivery != InputDelivery::Listener || !stage_.awaiting_stance_answer()) return;
+    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg_.stance_grace_s));
+    ++stance_waits_;
+    while (Clock::now() < until && stage_.awaiting_stance_answer()) {
+      lock.unlock();
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+      lock.lock();
+    }
+    if (stage_.awaiting_stance_answer()) ++stance_waits_expired_;
   }
 
   // The backup tick thread: pinned to its own core at the plant's priority.
@@ -286,6 +303,7 @@ class PlantService {
   dds::WriterCount writers_;
   dds::WriterStrengths strengths_;
   Clock::time_point published_at_{};
+  std::uint64_t stance_waits_ = 0, stance_waits_expired_ = 0;  // first ticks of a stance that waited for their answer; in vain
   dds::InputPump commands_;  // last: its listener goes first
 };
 

@@ -75,6 +75,13 @@ bool CommandArbiter::has_command() const {
   return o && sources_.source(*o)->has_answer;
 }
 
+bool CommandArbiter::awaiting_stance_answer(std::uint64_t newest_seq, std::uint64_t stance_first_seq) const {
+  if (!has_command() || newest_seq != stance_first_seq) return false;
+  for (const auto& [id, s] : sources_.sources())
+    if (s.has_answer && !s.degraded && !s.garbage && s.seq >= stance_first_seq) return false;
+  return true;
+}
+
 std::string CommandArbiter::standby_report(std::uint64_t newest, std::uint64_t stance_first) const {
   std::string out;
   const auto o = sources_.owner();

@@ -28,7 +28,7 @@ PlantEngine parse_engine(const std::string& s) {
 PlantServiceConfig load_plant_service_config(const std::string& path) {
   const YamlReader r = YamlReader::from_file(path);
   r.only_keys({"service", "robot", "robot_scale", "initial_states", "initial_state", "clock", "engine", "command_timeout_s", "damping_gain",
-               "max_damping_gain", "reject_factor", "lockstep_resend_s", "sim_control", "physics", "command_writers", "backup_tick"});
+               "max_damping_gain", "reject_factor", "lockstep_resend_s", "stance_grace_s", "sim_control", "physics", "command_writers", "backup_tick"});
   PlantServiceConfig c;
   const ServiceSection service = load_service_section(r, c.name);
   c.name = service.name;
@@ -58,6 +58,8 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   a.max_damping_gain = r.number("max_damping_gain", a.max_damping_gain);
   a.reject_factor = r.number("reject_factor", a.reject_factor);
   c.lockstep_resend_s = r.number("lockstep_resend_s", c.lockstep_resend_s);
+  c.stance_grace_s = r.number("stance_grace_s", c.stance_grace_s);
+  if (!(c.stance_grace_s >= 0 && c.stance_grace_s < 1.0 / c.physics.physics_rate_hz)) r.fail("stance_grace_s", "must be >= 0 and below one tick period");
   if (a.command_timeout_s <= 0) r.fail("command_timeout_s", "must be > 0");
   if (a.damping_gain < 0) r.fail("damping_gain", "must be >= 0");
   if (a.max_damping_gain < a.damping_gain) r.fail("max_damping_gain", "must be >= damping_gain");

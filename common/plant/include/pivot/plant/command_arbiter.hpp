@@ -133,6 +133,9 @@ class CommandArbiter {
   void reset();
   const ArbiterCounters& counters() const { return counters_; }
   bool has_command() const;
+  // Real time: the newest sample is the first of a new stance and no writer (owner or standby)
+  // has given a good answer to it yet: the tick would damp (the plant may wait a grace for it).
+  bool awaiting_stance_answer(std::uint64_t newest_seq, std::uint64_t stance_first_seq) const;
   // Why no standby took over at `newest` (for the log of a fallback): each standby's newest
   // answer, its health and its good and agreeing answers in a row; "no standby" if none.
   std::string standby_report(std::uint64_t newest, std::uint64_t stance_first) const;

@@ -8,6 +8,8 @@
 //     seq() advances by one at every tick, held or stepped.
 //   * Real time: offer() hands each command to the arbiter; tick() steps the plant with the
 //     arbiter's torque, or, before the first command, holds the state (a new seq, no step).
+//     awaiting_stance_answer(): the tick after an impact has no answer for the new stance yet
+//     (the service waits up to stance_grace_s for one before it ticks, and damping).
 //   * Lockstep: answer() steps the plant once with the command answering the current sample
 //     (true: publish the next one); an answer to an older sample is skipped; one to a future
 //     sample refused; an invalid answer steps with damping. unanswered() at a resend steps with
@@ -66,6 +68,8 @@ class PlantStage {
   // Real time.
   void offer(const JointCommandSample& c, double now);
   void tick(double now);
+  // Real time: this tick starts a new stance and no answer to its first sample is here yet.
+  bool awaiting_stance_answer() const { return arbiter_.awaiting_stance_answer(seq_, stance_first_seq_); }
   // Lockstep.
   bool answer(const JointCommandSample& c, double now);
   // The current sample unanswered at a resend: true if a standby's answer stepped the plant
