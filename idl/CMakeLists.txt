@@ -3,5 +3,5 @@
 idlc_generate(TARGET pivot_msgs
   FILES
     Common.idl SensorState.idl JointCommand.idl GroundTruth.idl SimControl.idl
-    ServiceStatus.idl RobotState.idl GaitReference.idl MpcDiagnostics.idl
+    ServiceStatus.idl RobotState.idl GaitReference.idl MpcDiagnostics.idl EStop.idl
   WARNINGS no-implicit-extensibility)

@@ -197,6 +197,7 @@ TEST(Convert, GroundTruthRoundTrip) {
   g.max_switch_jump = 1.5;
   g.max_lane_divergence = 0.25;
   g.damping_ticks = 13;
+  g.estopped = true;
   const GroundTruthSample b = dds::from_msg(dds::to_msg(g));
   ASSERT_EQ(b.command_receipts.size(), 2u);
   EXPECT_EQ(b.command_receipts[1].sensor_seq, 76u);
@@ -209,6 +210,7 @@ TEST(Convert, GroundTruthRoundTrip) {
   EXPECT_EQ(b.max_switch_jump, 1.5);
   EXPECT_EQ(b.max_lane_divergence, 0.25);
   EXPECT_EQ(b.damping_ticks, 13u);
+  EXPECT_TRUE(b.estopped);
   EXPECT_EQ(b.seq, g.seq);
   EXPECT_EQ(b.stamp_ns, g.stamp_ns);
   EXPECT_EQ(b.stance, Leg::Left);

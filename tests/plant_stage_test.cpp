@@ -3,6 +3,7 @@
 // handler (sim_control.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -420,4 +421,55 @@ TEST(SimControlHandler, PushesTheNamedBodyAndSwitchesTheClock) {
   clock.lockstep = true;
   pushed.stage->control(clock, 0.02);
   EXPECT_TRUE(pushed.stage->lockstep());
+}
+
+TEST(EStopLatch, LatchesUntilAReleaseAndNotesWhatChangesNothing) {
+  EStopLatch e;
+  EStopSample s;
+  s.sender = "pivot estop";
+  s.reason = "hand on the button";
+  s.engage = false;
+  EXPECT_FALSE(e.apply(s, 0.0).changed);  // a release while not engaged
+  s.engage = true;
+  const auto r = e.apply(s, 1.0);
+  EXPECT_TRUE(r.changed);
+  EXPECT_NE(r.message.find("hand on the button"), std::string::npos);
+  EXPECT_TRUE(e.engaged());
+  EXPECT_FALSE(e.apply(s, 2.0).changed);  // engaged again: nothing changes
+  EXPECT_EQ(e.since(), 1.0);
+  s.engage = false;
+  EXPECT_TRUE(e.apply(s, 3.0).changed);
+  EXPECT_FALSE(e.engaged());
+  EXPECT_EQ(e.engages(), 1u);
+  EXPECT_EQ(e.releases(), 1u);
+}
+
+TEST(PlantStage, AnEStopDampsEveryTickWhateverCommandComesUntilItsRelease) {
+  Stage s;
+  s.stage->offer(command(s.stage->seq()), 0.0);
+  s.stage->tick(0.001);
+  EStopSample e;
+  e.sender = "operator";
+  s.stage->estop(e, 0.0015);
+  EXPECT_TRUE(s.stage->estopped());
+  EXPECT_TRUE(s.stage->degraded());
+  for (int i = 0; i < 5; ++i) {  // fresh, valid commands, and a late one: all ignored
+    s.stage->offer(command(s.stage->seq(), CommandMode::Torque, 100), 0.002 + 0.001 * i);
+    s.stage->tick(0.002 + 0.001 * i);
+    EXPECT_TRUE(s.stage->sample().truth.estopped);
+  }
+  EXPECT_EQ(s.stage->counters().estop_ticks, 5u);
+  // Damping: the applied torque is -k * the joint velocity, never the commanded 100 N m.
+  EXPECT_LT(s.stage->sample().truth.applied_torque.cwiseAbs().maxCoeff(), 100.0);
+  SimControlSample reset;
+  reset.command = SimCommand::Reset;
+  s.stage->control(reset, 0.01);
+  EXPECT_TRUE(s.stage->estopped());  // a reset does not release it
+  e.engage = false;
+  s.stage->estop(e, 0.011);
+  s.stage->offer(command(s.stage->seq(), CommandMode::Torque, 7), 0.012);
+  s.stage->tick(0.012);
+  EXPECT_FALSE(s.stage->sample().truth.estopped);
+  EXPECT_EQ(s.stage->counters().estop_ticks, 5u);
+  EXPECT_TRUE(std::any_of(s.errors.begin(), s.errors.end(), [](const std::string& m) { return m.find("E-STOP ENGAGED") != std::string::npos; }));
 }

@@ -9,7 +9,7 @@
 identities:
   plant:
     publish: [SensorState, GroundTruth, ServiceStatus]
-    subscribe: [JointCommand, SimControl]
+    subscribe: [JointCommand, SimControl, EStop]
   estimator:
     publish: [RobotState, ServiceStatus]
     subscribe: [SensorState]
@@ -41,5 +41,5 @@ identities:
     publish: []
     subscribe: ["*"]
   operator:
-    publish: [SimControl, GaitParametersCommand]
+    publish: [SimControl, GaitParametersCommand, EStop]
     subscribe: ["*"]

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "EStop.h"
 #include "JointCommand.h"
 #include "SimControl.h"
 #include "pivot/dds/convert.hpp"
@@ -36,9 +37,11 @@ class PlantService {
         t_truth_(participant_, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream()),
         t_command_(participant_, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream()),
         t_control_(participant_, &pivot_msg_SimControl_desc, "SimControl", dds::qos::command()),
+        t_estop_(participant_, &pivot_msg_EStop_desc, "EStop", dds::qos::command()),
         w_sensor_(participant_, t_sensor_, dds::qos::stream()), w_truth_(participant_, t_truth_, dds::qos::stream()),
         r_command_(participant_, t_command_, dds::qos::command_stream_reader()),
-        r_control_(participant_, t_control_, dds::qos::command_reader()), status_(participant_, cfg.name, cfg.status_period_s),
+        r_control_(participant_, t_control_, dds::qos::command_reader()),
+        r_estop_(participant_, t_estop_, dds::qos::command_reader()), status_(participant_, cfg.name, cfg.status_period_s),
         stage_(cfg, model, std::move(states), [this](const std::string& e) { status_.set_error(e); }),
         schedule_(cfg.physics.physics_rate_hz, std::chrono::duration_cast<std::chrono::nanoseconds>(
                                                    std::chrono::duration<double>(cfg.backup_tick.grace_s))),
@@ -245,6 +248,10 @@ class PlantService {
   // Everything queued is taken each cycle; the stage carries out max_per_tick and refuses the
   // rest as a flood, so the queue (resource limits) never stays full.
   void take_sim_control() {
+    while (auto m = r_estop_.take()) {  // the e-stop first: it governs this very tick
+      ++counters_.messages_in;
+      stage_.estop(dds::from_msg(*m), dds::steady_seconds());
+    }
     stage_.begin_cycle();
     while (auto m = r_control_.take()) {
       ++counters_.messages_in;
@@ -288,11 +295,12 @@ class PlantService {
 
   PlantServiceConfig cfg_;
   dds::Participant participant_;
-  dds::Topic t_sensor_, t_truth_, t_command_, t_control_;
+  dds::Topic t_sensor_, t_truth_, t_command_, t_control_, t_estop_;
   dds::Writer<pivot_msg_SensorState> w_sensor_;
   dds::Writer<pivot_msg_GroundTruth> w_truth_;
   dds::Reader<pivot_msg_JointCommand> r_command_;
   dds::Reader<pivot_msg_SimControl> r_control_;
+  dds::Reader<pivot_msg_EStop> r_estop_;
   dds::StatusPublisher status_;
   PlantStage stage_;
   BackedUpTickSchedule schedule_;

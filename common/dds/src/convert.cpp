@@ -264,6 +264,7 @@ pivot_msg_GroundTruth to_msg(const GroundTruthSample& g) {
   m.max_switch_jump = g.max_switch_jump;
   m.max_lane_divergence = g.max_lane_divergence;
   m.damping_ticks = g.damping_ticks;
+  m.estopped = g.estopped;
   return m;
 }
 
@@ -315,7 +316,26 @@ GroundTruthSample from_msg(const pivot_msg_GroundTruth& m) {
   g.max_switch_jump = m.max_switch_jump;
   g.max_lane_divergence = m.max_lane_divergence;
   g.damping_ticks = m.damping_ticks;
+  g.estopped = m.estopped;
   return g;
+}
+
+EStopSample from_msg(const pivot_msg_EStop& m) {
+  EStopSample s;
+  s.seq = m.seq;
+  s.engage = m.engage;
+  s.reason = m.reason;
+  s.sender = m.sender;
+  return s;
+}
+
+pivot_msg_EStop to_msg(const EStopSample& s) {
+  pivot_msg_EStop m{};
+  m.seq = s.seq;
+  m.engage = s.engage;
+  set_string(m.reason, s.reason);
+  set_string(m.sender, s.sender);
+  return m;
 }
 
 SimControlSample from_msg(const pivot_msg_SimControl& m) {

@@ -60,6 +60,11 @@ void PlantStage::tick(double now) {
     log::warn("the newest command is for the previous stance: damping until one for the new stance arrives (",
               arbiter_.standby_report(seq_, stance_first_seq_), ")");
   if (d.left_fallback) log::info("fresh commands again: torque control");
+  if (estop_.engaged()) {  // latched: damping whatever the commands say
+    ++estop_ticks_;
+    step(arbiter_.damping(joint_velocity()), now);
+    return;
+  }
   if (d.source == TickSource::Hold) {  // hold the initial state until the controller is up
     ++seq_;
     return;
@@ -78,6 +83,11 @@ bool PlantStage::answer(const JointCommandSample& c, double now) {
   note(v, c, now);
   if (p == CommandArbiter::Pairing::Future || p == CommandArbiter::Pairing::Refused) return false;
   if (p == CommandArbiter::Pairing::Answer) receipt(c);
+  if (estop_.engaged()) {  // latched: the answer is not applied
+    ++estop_ticks_;
+    step(arbiter_.damping(joint_velocity()), now);
+    return true;
+  }
   // An invalid answer for this sample: safe torque, keep going.
   step(p == CommandArbiter::Pairing::Answer ? arbiter_.torque_of(c, joint_velocity()) : arbiter_.damping(joint_velocity()), now);
   return true;
@@ -115,6 +125,16 @@ bool PlantStage::control(const SimControlSample& s, double now) {
   return true;
 }
 
+void PlantStage::estop(const EStopSample& s, double now) {
+  const EStopLatch::Result r = estop_.apply(s, now);
+  if (!r.changed) {
+    log::info(r.message);
+    return;
+  }
+  log::warn(r.message);
+  if (error_) error_(r.message);
+}
+
 void PlantStage::step(const JointVector& torque, double now) {
   const StepEvents ev = plant_->step(torque);
   ++steps_;
@@ -146,6 +166,7 @@ PlantSample PlantStage::sample() {
   s.truth.max_switch_jump = a.max_switch_jump;
   s.truth.max_lane_divergence = a.max_divergence;
   s.truth.damping_ticks = a.watchdog_ticks + a.stance_ticks + a.command_damping_ticks;
+  s.truth.estopped = estop_.engaged();
   return s;
 }
 
@@ -159,6 +180,7 @@ PlantStageCounters PlantStage::counters() const {
   c.flooded = flooded_;
   c.unanswered = unanswered_;
   c.late_commands = late_ticks_;
+  c.estop_ticks = estop_ticks_;
   return c;
 }
 

@@ -15,6 +15,7 @@
 #include "MpcDiagnostics.h"
 #include "RobotState.h"
 #include "SensorState.h"
+#include "EStop.h"
 #include "SimControl.h"
 #include "pivot/controller/gait_reference.hpp"
 #include "pivot/controller/mpc.hpp"
@@ -22,6 +23,7 @@
 #include "pivot/model/robot_state.hpp"
 #include "pivot/model/sensor_sample.hpp"
 #include "pivot/plant/ground_truth.hpp"
+#include "pivot/plant/estop_latch.hpp"
 #include "pivot/plant/sim_control.hpp"
 
 namespace pivot::dds {
@@ -60,6 +62,10 @@ std::vector<CommandReceipt> command_receipts(const pivot_msg_GroundTruth& m);
 
 // MpcSolution -> MpcDiagnostics of the solve for `sensor_seq` (written by the MPC only).
 pivot_msg_MpcDiagnostics to_msg(const MpcSolution& s, std::uint64_t sensor_seq, std::int64_t stamp_ns);
+
+// EStop <-> EStopSample.
+EStopSample from_msg(const pivot_msg_EStop& m);
+pivot_msg_EStop to_msg(const EStopSample& s);
 
 // SimControl <-> SimControlSample (unknown commands and clock modes stay visible as such).
 SimControlSample from_msg(const pivot_msg_SimControl& m);

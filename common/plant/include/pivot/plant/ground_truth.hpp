@@ -45,6 +45,7 @@ struct GroundTruthSample {
   std::uint64_t source_switches = 0;
   double max_switch_jump = 0;      // [N m]
   double max_lane_divergence = 0;  // [N m]
+  bool estopped = false;           // the e-stop is engaged (EStop)
   std::uint64_t damping_ticks = 0; // watchdog, stance-switch and the owner's own damping/zero-command ticks
 };
 

@@ -28,6 +28,9 @@
 //     that carries its reception time (received_ns) and answers a newer sample than the last
 //     one noted is a receipt; sample() hands the receipts since the previous sample out with
 //     it (at most GroundTruthSample::kMaxCommandReceipts; the rest counted as dropped).
+//   * E-stop (estop()): latched, every tick after it damps (u = -k qd) whatever command
+//     arrives, in real time and lockstep, until a release; the damped ticks are counted
+//     (estop_ticks), the engage is the status error and logged. A reset does not release it.
 //   * Every refusal is counted, becomes the status error and is logged, once per cause per
 //     second (the suppressed ones are counted in the next line).
 #include <cstdint>
@@ -38,6 +41,7 @@
 
 #include "pivot/log_throttle.hpp"
 #include "pivot/plant/command_arbiter.hpp"
+#include "pivot/plant/estop_latch.hpp"
 #include "pivot/plant/ground_truth.hpp"
 #include "pivot/plant/plant_service_config.hpp"
 #include "pivot/plant/sim_control.hpp"
@@ -57,6 +61,7 @@ struct PlantStageCounters {
   std::uint64_t flooded = 0;    // SimControl beyond max_per_tick
   std::uint64_t unanswered = 0; // lockstep resends
   std::uint64_t late_commands = 0;  // ticks stepped before the answer to the previous sample arrived
+  std::uint64_t estop_ticks = 0;    // ticks damped by the e-stop
 };
 
 class PlantStage {
@@ -78,13 +83,16 @@ class PlantStage {
   // SimControl.
   void begin_cycle() { controls_this_cycle_ = 0; }
   bool control(const SimControlSample& s, double now);
+  // EStop: engage or release the latch.
+  void estop(const EStopSample& s, double now);
+  bool estopped() const { return estop_.engaged(); }
 
   // What to publish now; the command receipts since the previous call move into it.
   PlantSample sample();
   std::uint64_t seq() const { return seq_; }
   bool paused() const { return control_.paused(); }
   bool lockstep() const { return lockstep_; }
-  bool degraded() const { return plant_->fallen() || arbiter_.in_fallback(); }
+  bool degraded() const { return plant_->fallen() || arbiter_.in_fallback() || estop_.engaged(); }
   PlantStageCounters counters() const;
   const Plant& plant() const { return *plant_; }
   // The calling thread may step the plant from now on (Plant::prepare_thread).
@@ -103,6 +111,8 @@ class PlantStage {
   std::unique_ptr<Plant> plant_;
   CommandArbiter arbiter_;
   SimControlHandler control_;
+  EStopLatch estop_;
+  std::uint64_t estop_ticks_ = 0;
   ErrorSink error_;
   log::Throttle throttle_;
   bool lockstep_;
