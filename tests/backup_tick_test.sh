@@ -38,8 +38,8 @@ while time.monotonic() < end:
 PY
   wait "$plant" || fail "$tag: the plant failed: $(tail -3 "$W/$tag.log")"
   wait
-  grep -q "placement: SCHED_FIFO priority 80" "$W/$tag.log" || fail "$tag: the plant did not run at SCHED_FIFO: $(grep placement "$W/$tag.log")"
-  sed -n 's/.* \([0-9]*\) deadline misses; ticks served by the backup: \([0-9]*\) of \([0-9]*\).*/\1 \2 \3/p' "$W/$tag.log"
+  grep -qE "placement: SCHED_FIFO priority [0-9]+" "$W/$tag.log" || fail "$tag: the plant did not run at SCHED_FIFO: $(grep placement "$W/$tag.log")"
+  sed -n 's/.* \([0-9]*\) deadline misses.*; ticks served by the backup: \([0-9]*\) of \([0-9]*\).*/\1 \2 \3/p' "$W/$tag.log"
 }
 
 read -r m0 b0 n0 < <(run alone)  # the shipped plant.yaml: no backup

@@ -80,12 +80,13 @@ TEST(CommandArbiter, RefusesAnswersToSamplesOlderThanTheTimeout) {
 TEST(CommandArbiter, WatchdogDampsWhenCommandsStopAndRecovers) {
   CommandArbiter a(ArbiterConfig{});
   a.offer(torque_command(1), 1, 1.0);
-  EXPECT_EQ(a.tick(1, 0, 1.019, kVelocity).source, TickSource::Command);
-  const TickDecision d = a.tick(1, 0, 1.0201, kVelocity);
+  EXPECT_EQ(a.tick(21, 0, 1.020, kVelocity).source, TickSource::Command);  // 20 samples on: at the limit
+  EXPECT_EQ(a.tick(1, 0, 5.0, kVelocity).source, TickSource::Command);     // the plant held up 4 s, no new sample: fresh
+  const TickDecision d = a.tick(22, 0, 1.021, kVelocity);
   EXPECT_EQ(d.source, TickSource::Watchdog);
   EXPECT_TRUE(d.entered_fallback);
   EXPECT_EQ(d.torque, -10 * kVelocity);
-  EXPECT_FALSE(a.tick(1, 0, 1.03, kVelocity).entered_fallback);  // reported once
+  EXPECT_FALSE(a.tick(30, 0, 1.03, kVelocity).entered_fallback);  // reported once
   a.offer(torque_command(31), 31, 1.031);
   const TickDecision back = a.tick(31, 0, 1.031, kVelocity);
   EXPECT_EQ(back.source, TickSource::Command);

@@ -76,13 +76,14 @@ TEST(PlantStage, StepsWithTheCommandedTorque) {
 TEST(PlantStage, DampsWhenCommandsGoStale) {
   Stage s;
   s.stage->offer(command(0), 0.0);
-  s.stage->tick(0.001);
-  s.stage->tick(0.030);  // 30 ms after the last command (timeout 20 ms)
+  for (int i = 1; i <= 21; ++i) s.stage->tick(0.001 * i);  // the answer to sample 0 ages with the samples published
+  EXPECT_EQ(s.stage->counters().fallbacks, 0u);            // 20 samples: at the limit
+  s.stage->tick(0.022);                                    // 21 samples after it (timeout 20 ms)
   EXPECT_EQ(s.stage->counters().fallbacks, 1u);
   EXPECT_TRUE(s.stage->degraded());
   EXPECT_FALSE(s.stage->sample().truth.applied_torque.isApprox(JointVector::Constant(5)));
-  s.stage->offer(command(2), 0.031);
-  s.stage->tick(0.031);
+  s.stage->offer(command(s.stage->seq()), 0.023);
+  s.stage->tick(0.023);
   EXPECT_FALSE(s.stage->degraded());
 }
 

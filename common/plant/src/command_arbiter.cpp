@@ -204,7 +204,10 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
   decide(newest_seq, stance_first_seq, now, std::nullopt, d);
   if (!has_command()) return d;  // Hold
   const Received& r = sources_.source(*sources_.owner())->answer;
-  if (now - r.at > config_.command_timeout_s) {
+  // Judged in samples, like offer(): a command answering one of the last timeout's samples is
+  // fresh however long the plant itself was held up (a stalled plant core must not damp).
+  const double age = static_cast<double>(newest_seq >= r.command.sensor_seq ? newest_seq - r.command.sensor_seq : 0) * config_.tick_s;
+  if (age > config_.command_timeout_s) {
     d.source = TickSource::Watchdog;
     ++counters_.watchdog_ticks;
   } else if (r.command.sensor_seq < stance_first_seq) {

@@ -52,6 +52,7 @@ void PlantStage::offer(const JointCommandSample& c, double now) {
 
 void PlantStage::tick(double now) {
   const TickDecision d = arbiter_.tick(seq_, stance_first_seq_, now, joint_velocity());
+  if (!d.sender.empty() && first_owner_.empty()) log::info("command source: '", first_owner_ = d.sender, "' drives the joints (the first good answer)");
   note_switch(d);
   if (d.entered_fallback && d.source == TickSource::Watchdog)
     log::warn("commands stale for more than ", config_.arbiter.command_timeout_s, " s: damping (",

@@ -14,7 +14,9 @@
 //     Every refusal is counted by cause and carries a reason.
 //   * Torques beyond the limit but within reject_factor x the limit are accepted (the plant
 //     clamps them); the verdict says so.
-//   * Watchdog: no accepted command for command_timeout_s -> damping, until one arrives.
+//   * Watchdog: the owner's newest accepted command answers a sample more than
+//     command_timeout_s old (counted in samples at the tick rate, so a plant held up itself
+//     does not damp) -> damping, until a fresh one arrives.
 //   * Stance switch: a command computed before the last impact is for the other stance leg
 //     -> damping until one for the new stance arrives (the joints it drives swapped roles).
 //   * Writers (SourceArbitration, source_arbitration.hpp): each JointCommand writer's newest

@@ -112,6 +112,7 @@ class PlantStage {
   CommandArbiter arbiter_;
   SimControlHandler control_;
   EStopLatch estop_;
+  std::string first_owner_;  // logged once
   std::uint64_t estop_ticks_ = 0;
   ErrorSink error_;
   log::Throttle throttle_;

@@ -1,0 +1,204 @@
+#!/usr/bin/python3
+"""pivot bench --faults: injected single faults in real-time walks with the standby lane, and what
+they cost. Each fault is one `pivot fault STAGE KIND` on a walking stack (pivot up --standby
+--fault-injection, the shipped placement), a few seconds after the supervisor repaired the
+previous one; every stage of both lanes, separate processes and composed chains, takes every
+kind: kill, SIGSTOP 0.1 / 1 / 10 s, garbage 1 s, mute 1 s.
+
+Per stage and kind it prints and writes to DIR/fault_bench.json: faults, falls, damping ticks
+(entries of the plant's watchdog or stance-switch damping within 3 s of the fault), how often
+the faulted lane owned the joints, the switch time (the owner's last good command to the
+switch, from the plant's log) p50 / max, and the largest torque jump at those switches. Then
+the latency of the stack with and without the standby lane (two walks in the same command),
+and the machine's floor (pivot_jitter --cores 0,1) beside them. Timing is informative, never
+pass/fail; Faults.StandbyLaneSurvivesEveryStageFault is the pass/fail test."""
+import argparse
+import datetime
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pivot_fault  # noqa: E402
+from pivot_bench import BIN, ROOT, run_stack  # noqa: E402
+
+SEPARATE = ["estimator", "planner", "mpc", "estimator-b", "planner-b", "mpc-b"]
+COMPOSED = ["chain", "chain-b"]
+KINDS = [("kill", None), ("stop", 0.1), ("stop", 1.0), ("stop", 10.0), ("garbage", 1.0), ("mute", 1.0)]
+GAP_S = 4.0  # after each fault: the supervisor's repair (restart backoff, start-up, 20 agreeing answers)
+
+
+def kind_name(kind, secs):
+    return kind if secs is None else f"{kind} {secs:g} s"
+
+
+def lane_of(stage):
+    return "b" if stage.endswith("-b") else "a"
+
+
+def plant_events(log_path):
+    """(time, kind, fields) of the plant's owner, switch and damping lines."""
+    events = []
+    for line in open(log_path, errors="replace"):
+        try:
+            t = datetime.datetime.strptime(line[:23], "%Y-%m-%dT%H:%M:%S.%f").replace(tzinfo=datetime.timezone.utc).timestamp()
+        except ValueError:
+            continue
+        if m := re.search(r"command source: '([^']+)' drives", line):
+            events.append((t, "owner", {"to": m.group(1)}))
+        elif m := re.search(r"command source switched from '([^']+)' \(([^)]*)\) to '([^']+)' ([0-9.]+) ms after .* torque jump ([0-9.e+-]+) N m",
+                            line):
+            events.append((t, "switch", {"from": m.group(1), "cause": m.group(2), "to": m.group(3), "gap_ms": float(m.group(4)),
+                                         "jump_nm": float(m.group(5))}))
+        elif "commands stale for more than" in line or "for the previous stance: damping" in line:
+            events.append((t, "damping", {}))
+        elif "robot fell at" in line:
+            events.append((t, "fell", {}))
+    return events
+
+
+def owner_at(events, t):
+    owner = None
+    for te, kind, f in events:
+        if te > t:
+            break
+        if kind in ("owner", "switch"):
+            owner = f["to"]
+    return owner
+
+
+def schedule(stages, rounds):
+    """The faults of one walk: every stage x kind, `rounds` times, stages interleaved so that
+    consecutive faults hit different stages."""
+    return [(stage, kind, secs) for _ in range(rounds) for kind, secs in KINDS for stage in stages]
+
+
+def inject(faults, logs, t_ready, record):
+    status = os.path.join(logs, "supervisor.status")
+    deadline = time.time() + 60
+    while time.time() < deadline and not (os.path.exists(status) and "state running" in open(status).read()):
+        time.sleep(0.2)
+    time.sleep(6)  # walking on the orbit
+    t_ready.append(time.time())
+    for stage, kind, secs in faults:
+        argv = [stage, kind, "--logs", logs] + ([] if secs is None else ["--for", str(secs)])
+        t = time.time()
+        rc = pivot_fault.main(argv)
+        record.append({"stage": stage, "kind": kind_name(kind, secs), "t": t, "rc": rc})
+        time.sleep(GAP_S)
+
+
+def fault_walk(out, domain, faults, compose, env):
+    seconds = 6 + sum((s or 0) + GAP_S + 0.5 for _, _, s in faults) + 4
+    logs = os.path.join(out, "logs")
+    os.makedirs(logs, exist_ok=True)
+    record, ready = [], []
+    th = threading.Thread(target=inject, args=(faults, logs, ready, record), daemon=True)
+    th.start()
+    up = ["--standby", "--fault-injection"] + (["--compose"] if compose else [])
+    summary = run_stack(out, domain, "realtime", seconds, env, up_args=up)
+    th.join(timeout=60)
+    events = plant_events(os.path.join(logs, "plant.log"))
+    for f in record:
+        owner = owner_at(events, f["t"])
+        f["owned"] = owner is not None and lane_of(owner) == lane_of(f["stage"])
+        switch = next((fe for te, k, fe in events if k == "switch" and f["t"] - 0.005 <= te <= f["t"] + 1.5
+                       and lane_of(fe["from"]) == lane_of(f["stage"])), None)
+        f["switch_ms"] = switch["gap_ms"] if switch and f["owned"] else None
+        f["jump_nm"] = switch["jump_nm"] if switch and f["owned"] else None
+        window = (f["t"], f["t"] + 3 + (10 if "10 s" in f["kind"] else 1))
+        f["damping"] = sum(1 for te, k, _ in events if k == "damping" and window[0] <= te <= window[1])
+    # A fall: charged to the last fault before it; the faults after it hit a fallen robot and are left out.
+    fall = next((te for te, k, _ in events if k == "fell"), None)
+    for f in record:
+        f["fell"] = False
+    if fall is not None:
+        before = [f for f in record if f["t"] <= fall]
+        if before:
+            before[-1]["fell"] = True
+        record = before
+    return summary, record
+
+
+def table(rows):
+    out = []
+    keys = sorted({(r["stage"], r["kind"]) for r in rows}, key=lambda k: (k[0], k[1]))
+    for stage, kind in keys:
+        rs = [r for r in rows if r["stage"] == stage and r["kind"] == kind]
+        sw = [r["switch_ms"] for r in rs if r["switch_ms"] is not None]
+        jumps = [r["jump_nm"] for r in rs if r["jump_nm"] is not None]
+        out.append({"stage": stage, "kind": kind, "faults": len(rs), "falls": sum(r.get("fell", False) for r in rs),
+                    "damping": sum(r["damping"] for r in rs), "owned": sum(r["owned"] for r in rs),
+                    "switch_ms_p50": statistics.median(sw) if sw else None, "switch_ms_max": max(sw) if sw else None,
+                    "jump_nm_max": max(jumps) if jumps else None})
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(prog="pivot bench --faults", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--faults", action="store_true", help="(the mode's flag, as pivot bench passes it)")
+    ap.add_argument("--out", default=os.path.join(ROOT, "run", time.strftime("faults-%Y%m%d-%H%M%S")))
+    ap.add_argument("--domain", type=int, default=int(os.environ.get("PIVOT_DOMAIN", "0")))
+    ap.add_argument("--rounds", type=int, default=2, help="each stage x kind this many times on separate processes (composed: +1)")
+    ap.add_argument("--latency-seconds", type=float, default=30, help="each of the two latency walks")
+    a = ap.parse_args()
+    if not 1 <= a.rounds <= 10:
+        print("pivot bench --faults: --rounds must be 1..10", file=sys.stderr)
+        return 2
+    os.makedirs(a.out, exist_ok=True)
+    env = dict(os.environ)
+    env.setdefault("CYCLONEDDS_URI", "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))
+    env.pop("PIVOT_PLACEMENT", None)
+    rows, walks = [], []
+    plan = [("separate", SEPARATE, a.rounds, False), ("composed", COMPOSED, a.rounds + 1, True)]
+    total = sum(len(stages) * len(KINDS) * r for _, stages, r, _ in plan)
+    done = 0
+    for name, stages, rounds, compose in plan:
+        faults = schedule(stages, rounds)
+        print(f"pivot bench --faults: {name}: {len(faults)} faults in one walk ({done} of {total} done)", flush=True)
+        summary, record = fault_walk(os.path.join(a.out, name), a.domain, faults, compose, env)
+        rows += [dict(r, wiring=name) for r in record]
+        walks.append({"wiring": name, "faults": len(record), "steps": summary["steps"], "fallen": summary["fallen"],
+                      "fall_reason": summary.get("fall_reason", ""), "damping_ticks": summary["damping_ticks"],
+                      "source_switches": summary["source_switches"], "service_restarts": summary.get("service_restarts")})
+        done += len(record)
+        print(f"  {summary['steps']} steps, fallen {summary['fallen']}, damping ticks {summary['damping_ticks']}, "
+              f"{summary['source_switches']} switches", flush=True)
+    print("pivot bench --faults: latency without and with the standby lane, and the machine's floor", flush=True)
+    lat = {}
+    for name, up in (("without standby", []), ("with standby", ["--standby"])):
+        s = run_stack(os.path.join(a.out, "latency-" + name.replace(" ", "-")), a.domain, "realtime", a.latency_seconds, env, up_args=up)
+        lat[name] = {"end_to_end_us": s["hops_us"]["end_to_end"], "deadline_misses": s["deadline_misses"],
+                     "late_command_ticks": s["late_command_ticks"], "damping_ticks": s["damping_ticks"], "minutes": a.latency_seconds / 60}
+    jitter_json = os.path.join(a.out, "jitter.json")
+    subprocess.run([os.path.join(BIN, "pivot_jitter"), "--seconds", "20", "--cores", "0,1", "--json", jitter_json], check=True, env=env,
+                   stdout=subprocess.DEVNULL)
+    with open(jitter_json) as f:
+        floor = json.load(f)
+    result = {"faults": len(rows), "walks": walks, "table": table(rows), "rows": rows, "latency": lat, "machine_floor": floor}
+    with open(os.path.join(a.out, "fault_bench.json"), "w") as f:
+        json.dump(result, f, indent=2)
+    print(f"\n{'stage':<12} {'fault':<12} {'n':>3} {'falls':>5} {'damp':>4} {'owned':>5} {'switch p50':>10} {'max [ms]':>8} {'jump max [N m]':>14}")
+    for r in result["table"]:
+        fmt = lambda v, w: f"{v:{w}.1f}" if v is not None else f"{'-':>{w}}"
+        print(f"{r['stage']:<12} {r['kind']:<12} {r['faults']:>3} {r['falls']:>5} {r['damping']:>4} {r['owned']:>5} "
+              f"{fmt(r['switch_ms_p50'], 10)} {fmt(r['switch_ms_max'], 8)} {fmt(r['jump_nm_max'], 14)}")
+    sw = [r["switch_ms"] for r in rows if r["switch_ms"] is not None]
+    print(f"\n{len(rows)} faults: {sum(w['fallen'] for w in walks)} falls, {sum(w['damping_ticks'] for w in walks)} damping ticks; "
+          f"switch p50 {statistics.median(sw) if sw else 0:.1f} ms, max {max(sw, default=0):.1f} ms over {len(sw)} switches of an owning lane")
+    for name, v in lat.items():
+        e = v["end_to_end_us"]
+        print(f"latency {name:<16} p50 {e['p50']:.1f} us  p99 {e['p99']:.1f} us  deadline misses {v['deadline_misses'] / v['minutes']:.0f}/min"
+              f"  late commands {v['late_command_ticks']}  damping ticks {v['damping_ticks']}")
+    print(f"machine floor (pivot_jitter --cores 0,1): {json.dumps(floor)[:300]}")
+    print(f"wrote {os.path.join(a.out, 'fault_bench.json')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
