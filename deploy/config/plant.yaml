@@ -35,7 +35,7 @@ command_writers:              # JointCommand is read SHARED; the plant picks the
   late_samples: 0             # an owner that has not answered the sample due by the tick (0 behind) hands over to a standby that has
   rejoin_samples: 20          # good answers in a row before a standby may take over (a lane that just failed proves itself first)
 lockstep_resend_s: 0.05       # lockstep: re-publish the sensor sample if unanswered this long
-stance_grace_s: 0.0005        # real time: the first tick after an impact waits up to this long for the answer to the
+stance_grace_s: 0.0009        # real time: the first tick after an impact waits up to this long for the answer to the
                               #   impact's sample (its plan starts there) before damping; a driver holds the old torque as long
 sim_control:
   max_per_tick: 8             # SimControl samples handled per physics tick (a flood cannot stall the loop)

@@ -34,7 +34,7 @@ struct PlantServiceConfig {
   bool lockstep = false;
   PlantEngine engine = PlantEngine::Ode;
   double lockstep_resend_s = 0.05;
-  double stance_grace_s = 0.0005;  // real time: the first tick of a new stance waits this long for its answer before damping
+  double stance_grace_s = 0.0009;  // real time: the first tick of a new stance waits this long for its answer before damping
   ArbiterConfig arbiter;        // command_timeout_s, damping_gain, max_damping_gain, reject_factor
   SimControlConfig control;     // sim_control: max_per_tick, max_push_duration_s, max_push_force_n
   PlantConfig physics;
