@@ -5,7 +5,8 @@
 # previous one; the robot must not fall and the plant must not damp a single tick.
 #   separate processes (domain 177): kill, SIGSTOP 0.1 s, 1 s, 10 s, garbage answers and mute
 #     (heartbeat kept, no answers) of estimator, planner and MPC of lane a and lane b;
-#   composed (domain 178): kill, SIGSTOP, garbage and mute of chain and chain-b.
+#   composed (domain 178): kill, SIGSTOP, garbage and mute of chain and chain-b;
+#   lockstep (domain 179): kills and a SIGSTOP; a standby's answer steps the plant at the resend.
 # Prints each fault and the switch it caused (the plant's log), then RESULT lines.
 set -euo pipefail
 BIN=${1:?bin dir}
@@ -93,3 +94,30 @@ fault "$B" chain-b kill
 fault "$B" chain garbage 1
 fault "$B" chain-b mute 1
 check "$B" composed
+
+echo "== lockstep, both lanes (domain 179): a standby's answer steps the plant at the resend"
+C=$W/lockstep
+mkdir -p "$C/logs"
+PIVOT_DOMAIN=179 /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --domain 179 --clock lockstep --standby --seconds 24 \
+  --log-dir "$C/logs" --quiet > "$C/up.log" 2>&1 &
+sup=$!
+for _ in $(seq 150); do grep -q "plant ready" "$C/up.log" 2>/dev/null && break; sleep 0.2; done
+grep -q "plant ready" "$C/up.log" || fail "lockstep stack did not start: $(cat "$C/up.log")"
+sleep 3
+fault "$C" mpc kill
+fault "$C" estimator-b kill
+fault "$C" planner stop 1
+wait "$sup" || true
+cat "$C/faults.log"
+python3 - "$C/logs/plant.log" <<'PY'
+import re, sys
+log = open(sys.argv[1]).read()
+m = re.search(r"stopped after (\d+) steps \(([0-9.]+) s simulated\).*?(\d+) damping ticks, (\d+) command source switches", log)
+assert m, "no stop line in the plant's log"
+steps, sim, damping, switches = int(m.group(1)), float(m.group(2)), int(m.group(3)), int(m.group(4))
+impacts = len(re.findall(r"impact: step", log))
+print(f"RESULT lockstep: 3 faults, {impacts} steps in {sim:.0f} s simulated, fallen {'robot fell' in log}, damping ticks {damping}, {switches} switches")
+assert "robot fell" not in log, "the robot fell"
+assert damping == 0, f"the plant damped {damping} ticks"
+assert switches >= 1, "no fault made a standby take over"
+PY
