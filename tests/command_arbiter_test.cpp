@@ -319,3 +319,49 @@ TEST(CommandArbiter, RefusesAWriterOutOfRangeAndIgnoresTheStandby) {
   EXPECT_FALSE(a.lockstep_takeover(3, 0, 0.1));  // nobody answered 3: wait
   EXPECT_EQ(a.counters().source_switches, 1u);
 }
+
+TEST(CommandArbiter, ALostStandbyIsALossOfRedundancyAndItsReturnTheRepair) {
+  ArbiterConfig cfg;
+  cfg.ownership.rejoin_samples = 3;
+  CommandArbiter a(cfg);
+  JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 10, "mpc-b");
+  p.writer = 1, b.writer = 2;
+  p.writer_strength = b.writer_strength = 10;
+  double t = 1.0;
+  std::uint64_t k = 0;
+  auto tick = [&](bool standby_answers) {
+    p.sensor_seq = b.sensor_seq = k;
+    a.offer(p, k, t);
+    if (standby_answers) a.offer(b, k, t + 0.0001);
+    const TickDecision d = a.tick(k, 0, t + 0.0009, kVelocity);
+    ++k, t += 0.001;
+    return d;
+  };
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(tick(true).ready_standbys, 0u) << "not proven yet";
+  TickDecision d = tick(true);
+  EXPECT_EQ(d.ready_standbys, 1u);
+  EXPECT_FALSE(d.redundancy_restored) << "the first standby is no repair";
+  // The standby stops answering: still ready while within the command timeout (20 samples).
+  for (int i = 0; i < 20; ++i) EXPECT_FALSE(tick(false).redundancy_lost) << i;
+  d = tick(false);
+  EXPECT_TRUE(d.redundancy_lost);
+  EXPECT_EQ(d.ready_standbys, 0u);
+  EXPECT_FALSE(tick(false).redundancy_lost) << "one loss, one flag";
+  // It comes back: ready again after rejoin_samples good, agreeing answers.
+  EXPECT_FALSE(tick(true).redundancy_restored);
+  EXPECT_FALSE(tick(true).redundancy_restored);
+  d = tick(true);
+  EXPECT_TRUE(d.redundancy_restored);
+  EXPECT_EQ(a.counters().redundancy_losses, 1u);
+  EXPECT_EQ(a.counters().unprotected_ticks, 4u);  // samples 23..26: none ready
+  EXPECT_EQ(a.counters().source_switches, 0u) << "the owner never failed";
+}
+
+TEST(CommandArbiter, AWalkWithoutAStandbyNeverLosesRedundancy) {
+  CommandArbiter a(ArbiterConfig{});
+  for (std::uint64_t k = 0; k < 50; ++k) {
+    a.offer(torque_command(k), k, 0.001 * k);
+    EXPECT_FALSE(a.tick(k, 0, 0.001 * k + 0.0009, kVelocity).redundancy_lost);
+  }
+  EXPECT_EQ(a.counters().unprotected_ticks, 0u);
+}

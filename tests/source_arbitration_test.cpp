@@ -203,3 +203,38 @@ TEST(SourceArbitration, AStandbyThatDisagreesWithTheOwnerIsNeverHandedTheRole) {
   x.answer(2, 10, 6, 6, false, 0.006);
   EXPECT_TRUE(x.decide(6, 0, 0.0065).switched);
 }
+
+TEST(SourceArbitration, AReadyStandbyIsProvenFreshAndNotTheOwner) {
+  Arbitration x(config(/*rejoin*/ 3));
+  both(x, 0, 1);
+  EXPECT_EQ(x.ready_standbys(1, 5), 0u) << "two good answers are not yet rejoin_samples";
+  both(x, 2, 4);
+  EXPECT_EQ(x.owner(), 1u);
+  EXPECT_EQ(x.ready_standbys(4, 5), 1u) << "b: proven and fresh";
+  EXPECT_EQ(x.ready_standbys(10, 5), 0u) << "b's newest answer is 6 samples behind";
+  x.answer(2, 10, 5, 5, true, 0.005);  // b answers with a fallback
+  EXPECT_EQ(x.ready_standbys(5, 5), 0u);
+  both(x, 6, 8);
+  EXPECT_EQ(x.ready_standbys(8, 5), 1u);
+  x.agree(2, false);  // b disagreed with the owner on one sample
+  EXPECT_EQ(x.ready_standbys(8, 5), 0u);
+  both(x, 9, 11);
+  x.garbage(2, 10, 0.012);
+  EXPECT_EQ(x.ready_standbys(11, 5), 0u) << "garbage since its newest answer";
+}
+
+TEST(SourceArbitration, ASourceBackFromAnAbsenceProvesItselfAgain) {
+  ArbitrationConfig c = config(/*rejoin*/ 3);
+  c.absent_samples = 5;
+  Arbitration x(c);
+  both(x, 0, 4);
+  ASSERT_EQ(x.owner(), 1u);
+  for (std::uint64_t k = 5; k <= 10; ++k) x.answer(1, 10, k, 0, false, 0.001 * k), x.decide(k, 0, 0.001 * k);  // b stopped
+  x.answer(2, 10, 11, 0, false, 0.011);  // b resumes: 7 samples after its previous answer
+  x.agree(2, true);
+  x.answer(1, 10, 11, 0, false, 0.011);
+  EXPECT_EQ(x.source(2)->good_streak, 1u);
+  EXPECT_EQ(x.ready_standbys(11, 5), 0u);
+  x.answer(1, 10, 12, 0, false, 0.012);  // the owner is late at 13: b has not proven itself yet
+  EXPECT_FALSE(x.decide(13, 0, 0.0135).switched);
+}

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # No single stage can drop the robot (docs/operations.md, failure table): a real-time walk with
 # the standby lane (pivot up --standby) takes faults of every stage of both lanes, injected
-# with `pivot fault` as a user would, each a few seconds after the supervisor repaired the
-# previous one; the robot must not fall and the plant must not damp a single tick.
+# with `pivot fault` as a user would, each 2 s after the plant had a ready standby again (the
+# previous fault repaired: pivot fault --wait-repaired); the robot must not fall and the plant must not damp a single tick.
 #   separate processes (domain 177): kill, SIGSTOP 0.1 s, 1 s, 10 s, garbage answers and mute
 #     (heartbeat kept, no answers) of estimator, planner and MPC of lane a and lane b;
 #   composed (domain 178): kill, SIGSTOP, garbage and mute of chain and chain-b;
@@ -22,39 +22,53 @@ trap 'kill $(jobs -p) 2>/dev/null || true; sleep 0.5; if [ -n "${PIVOT_TEST_KEEP
 fail() { echo "FAIL: $*" >&2; exit 1; }
 summary() { python3 -c "import json,sys; d=json.load(open('$1/summary.json')); print(d$2)"; }
 
-# walk DIR DOMAIN SECONDS [pivot up args]: supervisor + monitor in the background
+# walk DIR DOMAIN [pivot up args]: supervisor + monitor in the background, walking until finish()
 walk() {
-  local dir=$1 dom=$2 secs=$3; shift 3
+  local dir=$1 dom=$2; shift 2
   mkdir -p "$dir/logs"
-  PIVOT_DOMAIN=$dom /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --domain "$dom" --seconds $((secs + 15)) \
+  PIVOT_DOMAIN=$dom /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --domain "$dom" --seconds 400 \
     --log-dir "$dir/logs" --quiet --standby --fault-injection "$@" > "$dir/up.log" 2>&1 &
+  echo $! > "$dir/sup.pid"
   for _ in $(seq 150); do grep -q "plant ready" "$dir/up.log" 2>/dev/null && break; sleep 0.2; done
   grep -q "plant ready" "$dir/up.log" || fail "stack did not start: $(cat "$dir/up.log")"
-  PIVOT_SUPERVISOR_STATUS=$dir/logs/supervisor.status timeout $((secs + 30)) "$BIN/pivot_monitor" --domain "$dom" \
-    --seconds "$secs" --out "$dir" > "$dir/monitor.log" 2>&1 &
+  PIVOT_SUPERVISOR_STATUS=$dir/logs/supervisor.status timeout 380 "$BIN/pivot_monitor" --domain "$dom" \
+    --seconds 360 --out "$dir" > "$dir/monitor.log" 2>&1 &
   echo $! > "$dir/monitor.pid"
 }
-fault() {  # DIR STAGE kill|stop [SECONDS]: one fault, then time for the repair
-  local dir=$1 stage=$2 kind=$3 secs=${4:-1}
-  if [ "$kind" = kill ]; then /usr/bin/python3 "$ROOT/deploy/tools/pivot_fault.py" "$stage" kill --logs "$dir/logs" >> "$dir/faults.log"
-  else /usr/bin/python3 "$ROOT/deploy/tools/pivot_fault.py" "$stage" "$kind" --for "$secs" --logs "$dir/logs" >> "$dir/faults.log"; fi
-  sleep 4
+finish() {  # DIR: 3 s more of walking after the last repair, then the monitor's summary, then the stack stops
+  local dir=$1
+  sleep 3
+  kill -INT "$(cat "$dir/monitor.pid")" 2>/dev/null || true
+  wait "$(cat "$dir/monitor.pid")" || true
+  kill -INT "$(cat "$dir/sup.pid")" 2>/dev/null || true
+  wait "$(cat "$dir/sup.pid")" || true
+}
+# DIR STAGE kill|stop|garbage|mute [SECONDS]: one fault, then the wait for its repair (the plant
+# has a ready standby again: the next fault is a single fault again), then 2 s
+fault() {
+  local dir=$1 stage=$2 kind=$3 secs=${4:-1} args=()
+  [ "$kind" = kill ] || args=(--for "$secs")
+  /usr/bin/python3 "$ROOT/deploy/tools/pivot_fault.py" "$stage" "$kind" "${args[@]}" --logs "$dir/logs" \
+    --wait-repaired 40 >> "$dir/faults.log" || fail "$stage $kind: $(tail -3 "$dir/faults.log")"
+  sleep 2
 }
 check() {  # DIR NAME: the walk's verdict
-  local dir=$1 name=$2 p
-  p=$(cat "$dir/monitor.pid"); wait "$p" || true
+  local dir=$1 name=$2
+  finish "$dir"
   [ -f "$dir/summary.json" ] || fail "no summary in $dir: $(tail -5 "$dir/monitor.log")"
   cat "$dir/faults.log"
-  grep -hE "command source switched|commands stale|previous stance|fresh commands" "$dir/logs/plant.log" | cut -c12-23,49- || true
+  grep -hE "command source switched|commands stale|previous stance|fresh commands|no standby ready|redundancy restored" "$dir/logs/plant.log" | cut -c12-23,49- || true
   python3 - "$dir" "$name" <<'PY'
 import json, re, sys
 d, name = sys.argv[1], sys.argv[2]
 s = json.load(open(f"{d}/summary.json"))
 faults = sum(1 for l in open(f"{d}/faults.log") if re.match(r"[0-9:.]+ (killed|stopped|garbage|mute) ", l))
 gaps = [float(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"' ([0-9.]+) ms after the last good command", l)] if m]
+repairs = [float(m.group(1)) for l in open(f"{d}/faults.log") for m in [re.search(r"standby ready again ([0-9.]+) s after", l)] if m]
 print(f"RESULT {name}: {faults} faults, {s['steps']} steps, fallen {s['fallen']}, damping ticks {s['damping_ticks']}, "
       f"{s['source_switches']} switches (gap p50 {sorted(gaps)[len(gaps) // 2] if gaps else 0:.1f} ms, max {max(gaps, default=0):.1f} ms), "
-      f"{s['service_restarts']} restarts, deadline misses {s['deadline_misses']}")
+      f"{s['service_restarts']} restarts, repaired in p50 {sorted(repairs)[len(repairs) // 2] if repairs else 0:.1f} s, "
+      f"max {max(repairs, default=0):.1f} s, deadline misses {s['deadline_misses']}")
 assert not s["fallen"], f"the robot fell: {s['fall_reason']}"
 assert s["damping_ticks"] == 0, f"the plant damped {s['damping_ticks']} ticks"
 assert max(gaps, default=0) < 20, f"a switch {max(gaps)} ms after the owner's last good command"
@@ -64,7 +78,7 @@ PY
 
 echo "== separate processes, both lanes (domain 177)"
 A=$W/separate
-walk "$A" 177 90
+walk "$A" 177
 sleep 6
 fault "$A" mpc kill
 fault "$A" estimator-b stop 1
@@ -85,7 +99,7 @@ check "$A" separate
 
 echo "== composed chains (domain 178)"
 B=$W/composed
-walk "$B" 178 42 --compose
+walk "$B" 178 --compose
 sleep 6
 fault "$B" chain kill
 fault "$B" chain-b stop 1

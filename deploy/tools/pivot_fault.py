@@ -12,13 +12,20 @@ test harness does and as a user can by hand.
   (garbage and mute need the stack started with pivot up|walk --fault-injection: SIGUSR1 and
   SIGUSR2 toggle the stage's fault switch, common/dds/include/pivot/dds/fault_switch.hpp)
 
+  --wait-repaired S                      then wait (at most S seconds) until the plant has a ready
+                                         standby again (its log: "redundancy restored"), and say
+                                         how long the repair took: the moment a next fault is
+                                         again a single fault
+
 STAGE is a service name of the supervisor (estimator, planner, mpc, chain, plant, and with
 --standby estimator-b, planner-b, mpc-b, chain-b). The process is found in the supervisor's
 status file (<log dir>/supervisor.status): --logs DIR names the log folder, else the newest
 running one under run/. One line per action, with wall-clock times, goes to stdout."""
 import argparse
+import calendar
 import glob
 import os
+import re
 import signal
 import sys
 import time
@@ -63,6 +70,42 @@ def find_status(logs):
     raise FaultError("no running stack found under run/ (pivot up or pivot walk); name its log folder with --logs DIR")
 
 
+LOG_STAMP = re.compile(r"^(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d)(\.\d+)?Z ")
+
+
+def redundancy_events(plant_log):
+    """[(wall time, 'lost' | 'restored')] of the plant's log, in order."""
+    events = []
+    try:
+        with open(plant_log, errors="replace") as f:
+            for line in f:
+                kind = "lost" if "no standby ready to take over" in line else "restored" if "redundancy restored" in line else None
+                m = LOG_STAMP.match(line) if kind else None
+                if m:
+                    t = calendar.timegm(time.strptime(m.group(1), "%Y-%m-%dT%H:%M:%S")) + float(m.group(2) or 0)
+                    events.append((t, kind))
+    except FileNotFoundError:
+        pass
+    return events
+
+
+def wait_repaired(plant_log, since, limit_s, settle_s=1.0):
+    """Seconds from `since` until the plant had a ready standby again (0 if the fault never
+    cost it one); raises FaultError after limit_s."""
+    time.sleep(settle_s)  # a loss shows in the plant's log within the command timeout
+    deadline = time.time() + limit_s
+    while True:
+        after = [e for e in redundancy_events(plant_log) if e[0] >= since - 0.05]
+        lost = [e for e in after if e[1] == "lost"]
+        if not lost:
+            return 0.0
+        if after[-1][1] == "restored":
+            return after[-1][0] - since
+        if time.time() > deadline:
+            raise FaultError(f"no standby ready again {time.time() - since:.1f} s after the fault (see {plant_log})")
+        time.sleep(0.1)
+
+
 def stamp():
     t = time.time()
     return time.strftime("%H:%M:%S", time.localtime(t)) + f".{int(t * 1000) % 1000:03d}"
@@ -74,7 +117,22 @@ def main(argv=None):
     ap.add_argument("fault", choices=["kill", "stop", "garbage", "mute"])
     ap.add_argument("--for", dest="seconds", type=float, default=1.0, help="stop: how long the process stays stopped [s]")
     ap.add_argument("--logs", default=None, help="the stack's log folder (or pivot walk's run folder)")
+    ap.add_argument("--wait-repaired", type=float, default=None, metavar="S",
+                    help="then wait at most S s until the plant has a ready standby again")
     a = ap.parse_args(argv)
+    try:
+        code = inject(a)
+        if code == 0 and a.wait_repaired is not None:
+            took = wait_repaired(os.path.join(os.path.dirname(find_status(a.logs)), "plant.log"), a.started, a.wait_repaired)
+            print(f"{stamp()} repaired: a standby ready again {took:.2f} s after the fault" if took else
+                  f"{stamp()} no standby was lost", flush=True)
+        return code
+    except FaultError as e:
+        print(f"pivot fault: {e}", file=sys.stderr)
+        return 3
+
+
+def inject(a):
     try:
         if not (0 < a.seconds <= MAX_STOP_S):
             raise FaultError(f"--for must be in (0, {MAX_STOP_S:g}] s")
@@ -85,6 +143,7 @@ def main(argv=None):
         if a.stage not in pids:
             raise FaultError(f"no stage {a.stage!r} in {path} (stages: {', '.join(pids)})")
         pid = pids[a.stage]
+        a.started = time.time()
         if a.fault == "kill":
             os.kill(pid, signal.SIGKILL)
             print(f"{stamp()} killed {a.stage} (pid {pid})", flush=True)

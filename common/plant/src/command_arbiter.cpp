@@ -1,5 +1,6 @@
 #include "pivot/plant/command_arbiter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -68,7 +69,17 @@ CommandVerdict check_command(const JointCommandSample& c, const ArbiterConfig& c
   return v;
 }
 
-CommandArbiter::CommandArbiter(const ArbiterConfig& config) : config_(config), sources_(config.ownership) { config_.validate(); }
+namespace {
+// A writer silent for longer than the command timeout was absent: it proves itself again.
+ArbitrationConfig with_absence(const ArbiterConfig& c) {
+  ArbitrationConfig o = c.ownership;
+  if (c.tick_s > 0 && c.command_timeout_s > 0)
+    o.absent_samples = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.command_timeout_s / c.tick_s)));
+  return o;
+}
+}  // namespace
+
+CommandArbiter::CommandArbiter(const ArbiterConfig& config) : config_(config), sources_(with_absence(config)) { config_.validate(); }
 
 bool CommandArbiter::has_command() const {
   const auto o = sources_.owner();
@@ -229,6 +240,14 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
   }
   last_torque_ = d.torque;
   have_last_torque_ = true;
+  const auto within = static_cast<std::uint64_t>(std::llround(config_.command_timeout_s / config_.tick_s));
+  d.ready_standbys = sources_.ready_standbys(newest_seq, within);
+  const bool ready = d.ready_standbys > 0;
+  if (ready && !protected_ && had_standby_) d.redundancy_restored = true;
+  if (!ready && protected_) d.redundancy_lost = true, ++counters_.redundancy_losses;
+  if (!ready && had_standby_) ++counters_.unprotected_ticks;
+  had_standby_ = had_standby_ || ready;
+  protected_ = ready;
   return d;
 }
 
@@ -282,6 +301,7 @@ void CommandArbiter::reset() {
   sources_.forget_answers();
   in_fallback_ = false;
   have_last_torque_ = false;
+  protected_ = false;
 }
 
 }  // namespace pivot

@@ -61,6 +61,14 @@ void PlantStage::tick(double now) {
     log::warn("the newest command is for the previous stance: damping until one for the new stance arrives (",
               arbiter_.standby_report(seq_, stance_first_seq_), ")");
   if (d.left_fallback) log::info("fresh commands again: torque control");
+  if (d.redundancy_lost) {
+    unprotected_since_ = now;
+    log::warn("no standby ready to take over from '", d.sender, "': a fault of it now would damp (",
+              arbiter_.standby_report(seq_, stance_first_seq_), ")");
+  }
+  if (d.redundancy_restored)
+    log::info("redundancy restored: ", d.ready_standbys, " standby ready to take over from '", d.sender, "' after ",
+              now - unprotected_since_, " s without one");
   if (estop_.engaged()) {  // latched: damping whatever the commands say
     ++estop_ticks_;
     step(arbiter_.damping(joint_velocity()), now);
@@ -182,6 +190,8 @@ PlantStageCounters PlantStage::counters() const {
   c.unanswered = unanswered_;
   c.late_commands = late_ticks_;
   c.estop_ticks = estop_ticks_;
+  c.redundancy_losses = a.redundancy_losses;
+  c.unprotected_ticks = a.unprotected_ticks;
   return c;
 }
 

@@ -32,6 +32,11 @@
 //     largest difference of their torques is the lanes' divergence (the largest kept); within
 //     agree_nm it counts towards the standby's agreement, beyond it resets it (a standby takes
 //     over only after rejoin_samples agreeing answers in a row).
+//   * Redundancy: each tick counts the ready standbys (source_arbitration.hpp: proven, agreeing,
+//     answering within command_timeout_s). Once one has been ready, a tick with none is
+//     unprotected (counted); the first such tick is a loss of redundancy, the first tick with
+//     one again its restoration (both flagged for the log: a repair is complete when the
+//     repaired lane is a ready standby again).
 //   * Lockstep: the command answering the current sample is used; answers to older samples
 //     (re-published while their answer was on the way) are skipped and counted apart, answers
 //     to future ones refused; an invalid answer gives damping for that sample.
@@ -87,6 +92,9 @@ struct TickDecision {
   LostRole switch_cause = LostRole::None;
   double switch_gap_s = 0;        // at a switch: time since the previous owner's newest good answer
   double switch_jump = 0;         // at a switch: max |torque - torque of the previous tick| [N m]
+  std::size_t ready_standbys = 0; // standbys that could take over now
+  bool redundancy_lost = false;      // none ready now, one the tick before
+  bool redundancy_restored = false;  // one ready now, none the tick before (after a loss)
 };
 
 struct ArbiterCounters {
@@ -104,6 +112,8 @@ struct ArbiterCounters {
   std::uint64_t source_switches = 0;
   std::uint64_t lockstep_old = 0;  // lockstep: answers to an already answered, re-published sample (not refused)
   std::uint64_t lockstep_takeovers = 0;  // lockstep: a standby's answer used, the owner's missing at a resend
+  std::uint64_t redundancy_losses = 0;   // times no standby was ready any more (after one had been)
+  std::uint64_t unprotected_ticks = 0;   // ticks without a ready standby (after one had been)
   double max_switch_jump = 0;      // [N m], over all switches
   double max_divergence = 0;       // [N m], standby vs owner on the same sample
 };
@@ -164,6 +174,8 @@ class CommandArbiter {
   bool in_fallback_ = false;
   JointVector last_torque_ = JointVector::Zero();
   bool have_last_torque_ = false;
+  bool had_standby_ = false;   // a standby has been ready at least once
+  bool protected_ = false;     // a standby was ready at the last tick
 };
 
 }  // namespace pivot

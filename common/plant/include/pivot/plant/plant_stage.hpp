@@ -62,6 +62,8 @@ struct PlantStageCounters {
   std::uint64_t unanswered = 0; // lockstep resends
   std::uint64_t late_commands = 0;  // ticks stepped before the answer to the previous sample arrived
   std::uint64_t estop_ticks = 0;    // ticks damped by the e-stop
+  std::uint64_t redundancy_losses = 0;  // times no standby was ready to take over any more
+  std::uint64_t unprotected_ticks = 0;  // ticks without a ready standby, after one had been
 };
 
 class PlantStage {
@@ -113,6 +115,7 @@ class PlantStage {
   SimControlHandler control_;
   EStopLatch estop_;
   std::string first_owner_;  // logged once
+  double unprotected_since_ = 0;  // when the last loss of redundancy began
   std::uint64_t estop_ticks_ = 0;
   ErrorSink error_;
   log::Throttle throttle_;

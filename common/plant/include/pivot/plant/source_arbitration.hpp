@@ -24,12 +24,16 @@
 //     freshest between equal strengths. Eligible: healthy, or late but with a newer answer
 //     than a late owner's (both stalled: the fresher one), and with at least rejoin_samples
 //     good answers in a row (a source that just failed, or just came back, must prove itself
-//     first) and, of the samples both it and an owner answered, the last rejoin_samples in
+//     first: an answer more than absent_samples after its previous one starts a new row) and, of the samples both it and an owner answered, the last rejoin_samples in
 //     agreement (agree(): the caller compares the answers and notes it for both; a restarted
 //     lane that plans another step than the owner's is never handed the robot). With none eligible the owner stays
 //     (the caller's watchdog decides).
 //   * Each switch says why the owner lost its role (late, degraded, garbage, stance) and how
 //     long ago its newest good answer arrived.
+//   * A ready standby is one that could take over now or within `within` samples: not the
+//     owner, its newest answer good and at most `within` samples behind, with rejoin_samples
+//     good and agreeing answers in a row (ready_standbys(): the redundancy left; 0 means one
+//     more fault of the owner is not covered).
 //   * At most max_sources are tracked; a new one beyond evicts the stalest non-owner.
 #include <algorithm>
 #include <cstdint>
@@ -45,10 +49,12 @@ struct ArbitrationConfig {
   std::int32_t max_strength = 100;
   std::uint64_t late_samples = 0;    // an owner this many samples behind is still on time
   std::uint64_t rejoin_samples = 20; // good answers in a row before a standby may take over
+  std::uint64_t absent_samples = 20; // an answer this many samples after the source's previous one starts a new streak
   std::size_t max_sources = 8;
   void validate() const {
     if (min_strength > max_strength) throw std::invalid_argument("min source strength must be <= the max");
     if (rejoin_samples < 1) throw std::invalid_argument("rejoin_samples must be >= 1");
+    if (absent_samples < 1) throw std::invalid_argument("absent_samples must be >= 1");
     if (max_sources < 1) throw std::invalid_argument("max_sources must be >= 1");
   }
 };
@@ -95,6 +101,7 @@ template <class Answer> class SourceArbitration {
   Role answer(Id id, std::int32_t strength, std::uint64_t seq, const Answer& a, bool degraded, double now) {
     Source* s = admit(id, strength, now);
     if (!s) return Role::OutOfRange;
+    if (s->has_answer && seq > s->seq + config_.absent_samples) s->good_streak = 0, s->agree_streak = 0;  // it was absent
     s->seq = seq;
     s->answer = a;
     s->has_answer = true;
@@ -151,6 +158,15 @@ template <class Answer> class SourceArbitration {
   LostRole health(Id id, std::uint64_t newest, std::uint64_t stance_first) const {
     const auto it = sources_.find(id);
     return it == sources_.end() ? LostRole::Late : health(it->second, newest, stance_first, config_.late_samples);
+  }
+  // The standbys ready to take over at `newest`, answering at most `within` samples behind.
+  std::size_t ready_standbys(std::uint64_t newest, std::uint64_t within) const {
+    std::size_t n = 0;
+    for (const auto& [id, s] : sources_)
+      if (owner_ != id && s.has_answer && !s.garbage && !s.degraded && s.seq + within >= newest &&
+          s.good_streak >= config_.rejoin_samples && s.agree_streak >= config_.rejoin_samples)
+        ++n;
+    return n;
   }
   std::optional<Id> owner() const { return owner_; }
   const Source* source(Id id) const {
