@@ -30,7 +30,9 @@ from pivot_bench import BIN, ROOT, run_stack  # noqa: E402
 SEPARATE = ["estimator", "planner", "mpc", "estimator-b", "planner-b", "mpc-b"]
 COMPOSED = ["chain", "chain-b"]
 KINDS = [("kill", None), ("stop", 0.1), ("stop", 1.0), ("stop", 10.0), ("garbage", 1.0), ("mute", 1.0)]
-GAP_S = 4.0  # after each fault: the supervisor's repair (restart backoff, start-up, 20 agreeing answers)
+GAP_S = 2.0  # after each fault's repair (pivot fault --wait-repaired: a ready standby again)
+REPAIR_GUESS_S = 2.5  # settle + a typical repair, for the length of the walk
+REPAIR_LIMIT_S = 40.0
 
 
 def kind_name(kind, secs):
@@ -89,12 +91,18 @@ def inject(faults, logs, t_ready, record):
         argv = [stage, kind, "--logs", logs] + ([] if secs is None else ["--for", str(secs)])
         t = time.time()
         rc = pivot_fault.main(argv)
-        record.append({"stage": stage, "kind": kind_name(kind, secs), "t": t, "rc": rc})
+        repair = None
+        if rc == 0:
+            try:
+                repair = pivot_fault.wait_repaired(os.path.join(logs, "plant.log"), t, REPAIR_LIMIT_S)
+            except pivot_fault.FaultError as e:
+                print(f"pivot bench --faults: {stage} {kind}: {e}", file=sys.stderr, flush=True)
+        record.append({"stage": stage, "kind": kind_name(kind, secs), "t": t, "rc": rc, "repair_s": repair})
         time.sleep(GAP_S)
 
 
 def fault_walk(out, domain, faults, compose, env):
-    seconds = 6 + sum((s or 0) + GAP_S + 0.5 for _, _, s in faults) + 4
+    seconds = 6 + sum((s or 0) + REPAIR_GUESS_S + GAP_S + 0.5 for _, _, s in faults) + 4
     logs = os.path.join(out, "logs")
     os.makedirs(logs, exist_ok=True)
     record, ready = [], []
@@ -132,10 +140,11 @@ def table(rows):
         rs = [r for r in rows if r["stage"] == stage and r["kind"] == kind]
         sw = [r["switch_ms"] for r in rs if r["switch_ms"] is not None]
         jumps = [r["jump_nm"] for r in rs if r["jump_nm"] is not None]
+        repairs = [r["repair_s"] for r in rs if r.get("repair_s")]
         out.append({"stage": stage, "kind": kind, "faults": len(rs), "falls": sum(r.get("fell", False) for r in rs),
                     "damping": sum(r["damping"] for r in rs), "owned": sum(r["owned"] for r in rs),
                     "switch_ms_p50": statistics.median(sw) if sw else None, "switch_ms_max": max(sw) if sw else None,
-                    "jump_nm_max": max(jumps) if jumps else None})
+                    "jump_nm_max": max(jumps) if jumps else None, "repair_s_max": max(repairs) if repairs else None})
     return out
 
 
@@ -183,12 +192,16 @@ def main():
     result = {"faults": len(rows), "walks": walks, "table": table(rows), "rows": rows, "latency": lat, "machine_floor": floor}
     with open(os.path.join(a.out, "fault_bench.json"), "w") as f:
         json.dump(result, f, indent=2)
-    print(f"\n{'stage':<12} {'fault':<12} {'n':>3} {'falls':>5} {'damp':>4} {'owned':>5} {'switch p50':>10} {'max [ms]':>8} {'jump max [N m]':>14}")
+    print(f"\n{'stage':<12} {'fault':<12} {'n':>3} {'falls':>5} {'damp':>4} {'owned':>5} {'switch p50':>10} {'max [ms]':>8} {'jump max [N m]':>14} {'repair max [s]':>14}")
     for r in result["table"]:
         fmt = lambda v, w: f"{v:{w}.1f}" if v is not None else f"{'-':>{w}}"
         print(f"{r['stage']:<12} {r['kind']:<12} {r['faults']:>3} {r['falls']:>5} {r['damping']:>4} {r['owned']:>5} "
-              f"{fmt(r['switch_ms_p50'], 10)} {fmt(r['switch_ms_max'], 8)} {fmt(r['jump_nm_max'], 14)}")
+              f"{fmt(r['switch_ms_p50'], 10)} {fmt(r['switch_ms_max'], 8)} {fmt(r['jump_nm_max'], 14)} {fmt(r['repair_s_max'], 14)}")
     sw = [r["switch_ms"] for r in rows if r["switch_ms"] is not None]
+    rep = [r["repair_s"] for r in rows if r.get("repair_s")]
+    unrepaired = sum(1 for r in rows if r["rc"] == 0 and r.get("repair_s") is None)
+    print(f"repairs (a ready standby again): p50 {statistics.median(rep) if rep else 0:.2f} s, max {max(rep, default=0):.2f} s over {len(rep)}; "
+          f"{unrepaired} not repaired within {REPAIR_LIMIT_S:g} s")
     print(f"\n{len(rows)} faults: {sum(w['fallen'] for w in walks)} falls, {sum(w['damping_ticks'] for w in walks)} damping ticks; "
           f"switch p50 {statistics.median(sw) if sw else 0:.1f} ms, max {max(sw, default=0):.1f} ms over {len(sw)} switches of an owning lane")
     for name, v in lat.items():
