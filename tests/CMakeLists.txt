@@ -86,7 +86,10 @@ add_test(NAME Faults.KillStandbyAndPacketLoss COMMAND bash ${CMAKE_CURRENT_SOURC
 set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 300)
 # No single stage can drop the robot: faults of every stage of both lanes in a real-time walk (pivot up --standby).
 add_test(NAME Faults.StandbyLaneSurvivesEveryStageFault COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/standby_fault_test.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(Faults.StandbyLaneSurvivesEveryStageFault PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 300)
+set_tests_properties(Faults.StandbyLaneSurvivesEveryStageFault PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 480)
+# Core 0 taken away 20 times for 50 ms (a SCHED_FIFO 99 spinner): lane b and the plant's backup tick answer.
+add_test(NAME Faults.CoreZeroStallsAreAnsweredFromCoreOne COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core_stall_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Faults.CoreZeroStallsAreAnsweredFromCoreOne PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)
 # Two hosts in two network namespaces joined by a veth pair (needs root: skipped otherwise).
 add_test(NAME MultiHost.PlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(MultiHost.PlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost;walking;realtime" TIMEOUT 120 SKIP_RETURN_CODE 77)
@@ -150,6 +153,9 @@ set_tests_properties(Security.AnUnsecuredParticipantSeesNothingAndCannotCommand 
 add_executable(bridge_test bridge_test.cpp)
 target_link_libraries(bridge_test PRIVATE pivot_test_support pivot_bridge_core pivot_viz)
 pivot_gtest(bridge_test "unit" 60)
+add_executable(service_table_test service_table_test.cpp)
+target_link_libraries(service_table_test PRIVATE pivot_test_support pivot_viz)
+pivot_gtest(service_table_test "unit" 60)
 # pivot bridge on a walking stack: the Foxglove reference client, a client that never reads.
 add_test(NAME Bridge.FoxgloveClientAndASlowClient COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/bridge_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Bridge.FoxgloveClientAndASlowClient PROPERTIES LABELS "integration;dds;bridge;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)

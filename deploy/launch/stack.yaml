@@ -7,7 +7,8 @@
 # run only with --standby (a second controller lane: $PIVOT_LANE names it, its services are
 # "<name>-<lane>" on lane topics; `cpus` places it, $PIVOT_CPUS; docs/operations.md);
 # a `role: composed` one runs only with --compose, in place of the services it lists as its
-# `components` (one heartbeat each: ready when all are, hung when any falls silent).
+# `components` (one heartbeat each: ready when all are, hung when any falls silent);
+# `standby_env` is environment a service gets only with --standby.
 restart:
   policy: on-failure        # always | on-failure | never; a hung service (below) counts as failed
   max_restarts: 5           # per service within window_s, then the supervisor gives up and stops the stack
@@ -62,3 +63,7 @@ services:
     role: plant
     command: [pivot_plant, --clock, "${clock}", --engine, "${engine}"]
     ready: status
+    # With --standby the plant's ticks and intake must not stall with core 0 either: a backup
+    # tick on core 1 serves a tick core 0 has not started in time, and the DDS receive threads
+    # may run on either core, so lane b's answers still arrive (pivot fault core0 stall).
+    standby_env: {PIVOT_BACKUP_TICK: "1", PIVOT_RECEIVE_CPUS: "0,1"}

@@ -9,6 +9,20 @@ test harness does and as a user can by hand.
                                          reference, a torque 40 x the limit)
   pivot fault STAGE mute [--for S]       for S seconds the stage answers nothing but keeps its
                                          ServiceStatus heartbeat
+  pivot fault STAGE starve [--for S] [--share F]
+                                         for S seconds the process runs only a share F (default
+                                         0.1) of the time, in 10 ms periods (SIGSTOP/SIGCONT: it
+                                         works on SCHED_FIFO processes too): a process starved of
+                                         CPU, which answers late
+  pivot fault STAGE partition [--for S]  cut the stage's host off the network for S seconds (its
+                                         link down), then join it again; needs a stack started
+                                         with pivot up --standby-host (each lane on its own host)
+  pivot fault coreN stall [--for S] [--times K] [--every P]
+                                         take core N away: a SCHED_FIFO 99 thread pinned to it
+                                         spins S seconds (default 0.05, at most 0.2), K times
+                                         (default 1), one every P seconds (default 1); every
+                                         process on that core stalls, as when a hypervisor
+                                         deschedules the vCPU (needs SCHED_FIFO: root)
   (garbage and mute need the stack started with pivot up|walk --fault-injection: SIGUSR1 and
   SIGUSR2 toggle the stage's fault switch, common/dds/include/pivot/dds/fault_switch.hpp)
 
@@ -23,15 +37,20 @@ status file (<log dir>/supervisor.status): --logs DIR names the log folder, else
 running one under run/. One line per action, with wall-clock times, goes to stdout."""
 import argparse
 import calendar
+import json
 import glob
 import os
 import re
 import signal
+import subprocess
 import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MAX_STOP_S = 60.0
+MAX_STALL_S = 0.2
+MAX_STALLS = 100
+STARVE_PERIOD_S = 0.01
 
 
 class FaultError(Exception):
@@ -106,6 +125,70 @@ def wait_repaired(plant_log, since, limit_s, settle_s=1.0):
         time.sleep(0.1)
 
 
+def partition(a, log_dir):
+    hosts_file = os.path.join(log_dir, "hosts.json")
+    if not os.path.isfile(hosts_file):
+        raise FaultError("partition needs a stack on several hosts (pivot up --standby-host): no hosts.json in " + log_dir)
+    with open(hosts_file) as f:
+        hosts = json.load(f)["hosts"]
+    host = "robot" if a.stage == "plant" else "b" if a.stage.endswith("-b") else "a"
+    h = hosts.get(host)
+    if not h:
+        raise FaultError(f"no host {host!r} in {hosts_file}")
+    if host == "robot":
+        print("pivot fault: WARNING: partitioning the robot host cuts the plant off from both lanes", file=sys.stderr)
+
+    def link(state):
+        r = subprocess.run(["ip", "-n", h["netns"], "link", "set", h["link"], state], capture_output=True, text=True)
+        if r.returncode != 0:
+            raise FaultError(f"ip -n {h['netns']} link set {h['link']} {state}: {r.stderr.strip()}")
+    link("down")
+    print(f"{stamp()} partitioned host {host} ({h['netns']}, {a.stage}'s) for {a.seconds:g} s", flush=True)
+    try:
+        time.sleep(a.seconds)
+    finally:
+        link("up")
+        print(f"{stamp()} host {host} joined again", flush=True)
+    return 0
+
+
+def stall(a):
+    """coreN stall: a SCHED_FIFO 99 spinner pinned to core N, a.times times."""
+    m = re.fullmatch(r"core(\d+)", a.stage)
+    if not m:
+        raise FaultError(f"stall takes a core (core0, core1, ...), not {a.stage!r}")
+    core, secs = int(m.group(1)), 0.05 if a.seconds is None else a.seconds
+    if core not in os.sched_getaffinity(0):
+        raise FaultError(f"no core {core} here (cores {sorted(os.sched_getaffinity(0))})")
+    if not (0 < secs <= MAX_STALL_S):
+        raise FaultError(f"--for must be in (0, {MAX_STALL_S:g}] s for a stall")
+    if not (1 <= a.times <= MAX_STALLS) or not (secs < a.every <= 60):
+        raise FaultError(f"--times must be 1..{MAX_STALLS}, --every longer than --for and at most 60 s")
+    a.started = time.time()
+    pid = os.fork()
+    if pid == 0:  # the spinner
+        code = 0
+        try:
+            os.sched_setaffinity(0, {core})
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(99))
+            t0 = time.monotonic()
+            for k in range(a.times):
+                while time.monotonic() < t0 + k * a.every:
+                    time.sleep(0.001)
+                t = time.monotonic()
+                while time.monotonic() - t < secs:
+                    pass
+        except PermissionError:
+            code = 5
+        os._exit(code)
+    print(f"{stamp()} stalling core {core}: {a.times} x {secs * 1e3:g} ms, one every {a.every:g} s (SCHED_FIFO 99)", flush=True)
+    _, status = os.waitpid(pid, 0)
+    if os.waitstatus_to_exitcode(status) == 5:
+        raise FaultError("SCHED_FIFO is not permitted here (needs root or CAP_SYS_NICE)")
+    print(f"{stamp()} core {core} free again", flush=True)
+    return 0
+
+
 def stamp():
     t = time.time()
     return time.strftime("%H:%M:%S", time.localtime(t)) + f".{int(t * 1000) % 1000:03d}"
@@ -114,8 +197,12 @@ def stamp():
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="pivot fault", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("stage")
-    ap.add_argument("fault", choices=["kill", "stop", "garbage", "mute"])
-    ap.add_argument("--for", dest="seconds", type=float, default=1.0, help="stop: how long the process stays stopped [s]")
+    ap.add_argument("fault", choices=["kill", "stop", "garbage", "mute", "starve", "stall", "partition"])
+    ap.add_argument("--for", dest="seconds", type=float, default=None,
+                    help="how long the fault lasts [s] (default 1; stall: 0.05)")
+    ap.add_argument("--share", type=float, default=0.1, help="starve: the share of the time the process still runs")
+    ap.add_argument("--times", type=int, default=1, help="stall: how many stalls")
+    ap.add_argument("--every", type=float, default=1.0, help="stall: one stall every P seconds")
     ap.add_argument("--logs", default=None, help="the stack's log folder (or pivot walk's run folder)")
     ap.add_argument("--wait-repaired", type=float, default=None, metavar="S",
                     help="then wait at most S s until the plant has a ready standby again")
@@ -134,8 +221,13 @@ def main(argv=None):
 
 def inject(a):
     try:
+        if a.fault == "stall":
+            return stall(a)
+        a.seconds = 1.0 if a.seconds is None else a.seconds
         if not (0 < a.seconds <= MAX_STOP_S):
             raise FaultError(f"--for must be in (0, {MAX_STOP_S:g}] s")
+        if not (0 < a.share < 1):
+            raise FaultError("--share must be in (0, 1)")
         path = find_status(a.logs)
         pids, state = read_status(path)
         if state != "running":
@@ -144,6 +236,8 @@ def inject(a):
             raise FaultError(f"no stage {a.stage!r} in {path} (stages: {', '.join(pids)})")
         pid = pids[a.stage]
         a.started = time.time()
+        if a.fault == "partition":
+            return partition(a, os.path.dirname(path))
         if a.fault == "kill":
             os.kill(pid, signal.SIGKILL)
             print(f"{stamp()} killed {a.stage} (pid {pid})", flush=True)
@@ -158,6 +252,22 @@ def inject(a):
                 print(f"{stamp()} {a.stage} (pid {pid}) answering normally again", flush=True)
             except ProcessLookupError:
                 print(f"{stamp()} {a.stage} (pid {pid}) is gone (restarted by the supervisor)", flush=True)
+            return 0
+        if a.fault == "starve":
+            print(f"{stamp()} starved {a.stage} (pid {pid}) for {a.seconds:g} s (runs {a.share:.0%} of the time)", flush=True)
+            end = time.monotonic() + a.seconds
+            try:
+                while time.monotonic() < end:
+                    os.kill(pid, signal.SIGSTOP)
+                    time.sleep((1 - a.share) * STARVE_PERIOD_S)
+                    os.kill(pid, signal.SIGCONT)
+                    time.sleep(a.share * STARVE_PERIOD_S)
+            finally:
+                try:
+                    os.kill(pid, signal.SIGCONT)
+                    print(f"{stamp()} {a.stage} (pid {pid}) runs freely again", flush=True)
+                except ProcessLookupError:
+                    print(f"{stamp()} {a.stage} (pid {pid}) is gone (killed as hung by the supervisor)", flush=True)
             return 0
         os.kill(pid, signal.SIGSTOP)
         print(f"{stamp()} stopped {a.stage} (pid {pid}) for {a.seconds:g} s", flush=True)

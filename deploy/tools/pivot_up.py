@@ -5,6 +5,7 @@ whose heartbeats stop (hung) and restarts services that die or hang (policy, bac
 sliding-window budget from the launch file; decisions in supervision.py), writes one log file
 per service, prints its status, and on Ctrl-C / SIGTERM stops everything."""
 import argparse
+import atexit
 import ctypes
 import os
 import queue
@@ -17,6 +18,7 @@ import time
 
 import yaml
 
+import netns_hosts
 import pivot_keys
 from supervision import Policy, Supervision
 
@@ -50,7 +52,7 @@ def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False)
     for i, s in enumerate(doc["services"]):
         if not isinstance(s, dict) or "name" not in s or "command" not in s:
             raise LaunchError(f"{path}: services[{i}] needs 'name' and 'command'")
-        bad = set(s) - {"name", "command", "ready", "role", "components", "lane", "cpus"}
+        bad = set(s) - {"name", "command", "ready", "role", "components", "lane", "cpus", "standby_env"}
         if bad:
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): unknown keys {sorted(bad)}")
         if not isinstance(s["command"], list) or not s["command"]:
@@ -76,11 +78,15 @@ def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False)
         if not os.path.exists(exe):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): {exe} not found (deploy/pivot build)")
         cmd[0] = exe
+        senv = s.get("standby_env") or {}
+        if not isinstance(senv, dict) or not all(isinstance(k, str) and k.isupper() and k.replace("_", "").isalnum() for k in senv):
+            raise LaunchError(f"{path}: services[{i}] ({s['name']}): standby_env must map NAMES_LIKE_THIS to values")
         if s.get("role") == "plant":
             cmd += list(plant_args)  # model error: --robot FILE / --robot-scale LIST to the plant only
         services.append({"name": s["name"], "cmd": cmd, "ready": s.get("ready", "status"), "role": s.get("role"),
                          "components": [str(c) for c in s.get("components") or []], "lane": lane,
-                         "cpus": str(s.get("cpus", ""))})
+                         "cpus": str(s.get("cpus", "")),
+                         "env": {k: str(v) for k, v in senv.items()} if standby else {}})
     bad = set(restart) - {"policy", "max_restarts", "window_s", "backoff_s", "backoff_max_s"}
     if bad:
         raise LaunchError(f"{path}: restart: unknown keys {sorted(bad)}")
@@ -111,7 +117,7 @@ class Service:
         log = open(self.log_path, "a")
         log.write(f"--- start {' '.join(self.spec['cmd'])}\n")
         log.flush()
-        self.proc = subprocess.Popen(self.spec["cmd"], stdout=log, stderr=subprocess.STDOUT, env=self.env,
+        self.proc = subprocess.Popen(self.spec.get("prefix", []) + self.spec["cmd"], stdout=log, stderr=subprocess.STDOUT, env=self.env,
                                      preexec_fn=die_with_parent, cwd=ROOT)
         self.started = time.time()
         log.close()
@@ -134,11 +140,11 @@ class Service:
 class StatusWatch:
     """pivot_status_watch in a child process; its lines (heartbeats) on a queue."""
 
-    def __init__(self, env, log_dir):
+    def __init__(self, env, log_dir, prefix=()):
         exe = os.path.join(os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build")), "bin", "pivot_status_watch")
         self.lines = queue.Queue()
         self.log = open(os.path.join(log_dir, "status_watch.log"), "a")
-        self.proc = subprocess.Popen([exe], stdout=subprocess.PIPE, stderr=self.log, env=env, preexec_fn=die_with_parent,
+        self.proc = subprocess.Popen([*prefix, exe], stdout=subprocess.PIPE, stderr=self.log, env=env, preexec_fn=die_with_parent,
                                      text=True, bufsize=1)
         threading.Thread(target=self._read, daemon=True).start()
 
@@ -219,6 +225,10 @@ def main():
     ap.add_argument("--standby", action="store_true",
                     help="also start the services of the standby lane (a second estimator, planner and MPC, or chain, "
                          "on the other core; the plant obeys one lane, the other takes over in the tick it misses)")
+    ap.add_argument("--standby-host", action="store_true",
+                    help="--standby with the plant, lane a and lane b each on its own host: three network namespaces "
+                         "joined by a bridge (needs root; deploy/tools/netns_hosts.py), so pivot fault STAGE partition "
+                         "can cut one host off")
     ap.add_argument("--fault-injection", action="store_true",
                     help="arm every stage's fault switch ($PIVOT_FAULT_INJECTION=1): pivot fault STAGE garbage|mute")
     ap.add_argument("--secure", action="store_true",
@@ -236,6 +246,7 @@ def main():
                     help="model error: factors on the plant's robot only, e.g. torso_mass=1.1,femur_length=0.95")
     ap.add_argument("--keys", default=os.environ.get("PIVOT_KEYS", pivot_keys.DEFAULT_DIR), help="keystore (pivot keys init)")
     a = ap.parse_args()
+    a.standby = a.standby or a.standby_host
     try:
         plant_args = (["--robot", os.path.abspath(a.plant_robot)] if a.plant_robot else []) + \
             (["--robot-scale", ",".join(a.plant_scale)] if a.plant_scale else [])
@@ -295,12 +306,31 @@ def main():
             e["PIVOT_LANE"] = spec["lane"]
         if spec["cpus"]:
             e["PIVOT_CPUS"] = spec["cpus"]
+        e.update(spec.get("env", {}))  # standby_env, with --standby
         return e
-    services = [Service(s, log_dir, service_env(s)) for s in launch["services"]]
+    hosts = None
+    if a.standby_host:
+        try:
+            hosts = netns_hosts.Hosts(os.getpid())
+        except netns_hosts.HostsError as e:
+            print(f"pivot up: --standby-host: {e}", file=sys.stderr)
+            return 3
+        atexit.register(hosts.destroy)  # whatever way pivot up ends
+        hosts.write(os.path.join(log_dir, "hosts.json"))
+        for spec in launch["services"]:
+            spec["host"] = "robot" if spec["role"] == "plant" else "b" if spec["lane"] else "a"
+            spec["prefix"] = hosts.prefix(spec["host"])
+        print("pivot up: --standby-host: " + ", ".join(f"{h} {v['netns']} ({v['address']})" for h, v in hosts.hosts.items()) +
+              f" (ip netns exec {hosts.hosts['robot']['netns']} ... to watch the robot host)", flush=True)
+
+    def host_env(spec, e):
+        return {**e, **hosts.env(spec["host"])} if hosts else e
+    services = [Service(s, log_dir, host_env(s, service_env(s))) for s in launch["services"]]
     policy = launch["policy"]
     sup = Supervision(policy, [s.spec["name"] for s in services],
                       components={s["name"]: s["components"] for s in launch["services"] if s["components"]})
-    watch = StatusWatch(identity_env("supervisor"), log_dir)
+    watch = StatusWatch({**identity_env("supervisor"), **hosts.env("robot")} if hosts else identity_env("supervisor"), log_dir,
+                        hosts.prefix("robot") if hosts else ())
     stopping = []
 
     def on_signal(sig, _):
@@ -321,6 +351,8 @@ def main():
         for s in reversed(services):
             s.stop()
         watch.stop()
+        if hosts:
+            hosts.destroy()
         if roudi:
             roudi.terminate()
             roudi.wait(5)

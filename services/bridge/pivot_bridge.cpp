@@ -35,6 +35,7 @@
 #include "pivot/tap/idl_text.hpp"
 #include "pivot/viz/estimate_pose.hpp"
 #include "pivot/viz/scene_update.hpp"
+#include "pivot/viz/service_table.hpp"
 #include "pivot/viz/view_update.hpp"
 #include "topic_probe.hpp"
 
@@ -115,7 +116,7 @@ class Bridge {
     dds::Reader<pivot_msg_GroundTruth> truth(scene_p_, tt, dds::qos::stream_history(4));
     dds::Topic ts(scene_p_, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
     dds::Reader<pivot_msg_ServiceStatus> status(scene_p_, ts, dds::qos::status());
-    std::map<std::string, std::pair<pivot_msg_ServiceStatus, std::chrono::steady_clock::time_point>> heartbeats;
+    viz::ServiceTable table;
     // On hardware (no GroundTruth for 0.5 s) the scene shows the estimate, in the stance frame.
     dds::Topic tr(scene_p_, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
     dds::Reader<pivot_msg_RobotState> estimates(scene_p_, tr, dds::qos::stream_history(4));
@@ -140,18 +141,16 @@ class Bridge {
       while (auto r = estimates.take())
         if (now - last_truth > std::chrono::milliseconds(500) && !dds::robot_state_problem(*r))
           newest = viz::pose_from_estimate(model_, dds::from_msg(*r));
-      while (auto h = status.take()) heartbeats[h->name] = {*h, now};
+      const double now_s = std::chrono::duration<double>(now - start).count();
+      while (auto h = status.take())
+        table.heartbeat({h->name, state_name(h->state), h->pid, h->uptime_s, h->loop_rate_hz, h->rejected,
+                         h->inputs_lost, h->fallbacks, h->source_switches, h->last_error},
+                        now_s);
       if (newest && now >= next_scene) {
         const GroundTruthSample& g = *newest;
         const std::string scene = viz::scene_update_json(g, robot_);
         deliver(kSceneChannel, dds::wall_ns(), reinterpret_cast<const std::uint8_t*>(scene.data()), scene.size());
-        std::map<std::string, viz::ServiceView> services;
-        for (const auto& [name, hb] : heartbeats) {
-          const pivot_msg_ServiceStatus& m = hb.first;
-          services[name] = {state_name(m.state), m.loop_rate_hz, m.rejected, m.inputs_lost, m.fallbacks, m.source_switches, m.last_error,
-                            std::chrono::duration<double>(now - hb.second).count()};
-        }
-        const std::string view = viz::view_json(g, robot_.total_mass(), robot_.torque_limit, services);
+        const std::string view = viz::view_json(g, robot_.total_mass(), robot_.torque_limit, table.rows(now_s));
         deliver(kViewChannel, dds::wall_ns(), reinterpret_cast<const std::uint8_t*>(view.data()), view.size());
         next_scene = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1 / kSceneRateHz));
         any = true;

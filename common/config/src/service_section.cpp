@@ -45,7 +45,7 @@ ServiceSection load_service_section(const YamlReader& config, const std::string&
   if (config.has("service")) {
     const YamlReader s = config.child("service");
     s.only_keys({"name", "domain", "status_period_s", "delivery", "cpus", "fifo_priority", "receive_fifo_priority", "lock_memory",
-                 "idle_poll_cpus"});
+                 "idle_poll_cpus", "receive_cpus"});
     out.name = s.text("name", out.name);
     out.domain = static_cast<int>(s.integer("domain", out.domain));
     out.status_period_s = s.number("status_period_s", out.status_period_s);
@@ -58,6 +58,7 @@ ServiceSection load_service_section(const YamlReader& config, const std::string&
     }
     if (s.has("cpus")) out.placement.cpus = parse_cpus(s, "cpus");
     if (s.has("idle_poll_cpus")) out.placement.idle_poll_cpus = parse_cpus(s, "idle_poll_cpus");
+    if (s.has("receive_cpus")) out.placement.receive_cpus = parse_cpus(s, "receive_cpus");
     out.placement.fifo_priority = static_cast<int>(s.integer("fifo_priority", 0));
     if (out.placement.fifo_priority < 0 || out.placement.fifo_priority > 98) s.fail("fifo_priority", "must be 0 (off) .. 98");
     out.placement.receive_fifo_priority = static_cast<int>(s.integer("receive_fifo_priority", 0));
@@ -91,6 +92,10 @@ ServiceSection load_service_section(const YamlReader& config, const std::string&
     if (out.placement.receive_fifo_priority < 0 || out.placement.receive_fifo_priority > 98)
       r.fail("receive_fifo_priority", "must be 0 (as fifo_priority) .. 98");
   }
+  // PIVOT_RECEIVE_CPUS=LIST: the receive threads' cores, for a placed service (the plant beside
+  // a standby lane: pivot up --standby sets it, deploy/launch/stack.yaml standby_env).
+  if (const char* c = std::getenv("PIVOT_RECEIVE_CPUS"); c && *c && !out.placement.cpus.empty())
+    out.placement.receive_cpus = parse_cpus(YamlReader::from_string(std::string("receive_cpus: \"") + c + "\"", "$PIVOT_RECEIVE_CPUS"), "receive_cpus");
   return out;
 }
 

@@ -95,15 +95,25 @@ void enter_realtime(const CpuPlacement& placement) {
 }
 
 void place_receive_threads(const CpuPlacement& placement) {
-  if (placement.receive_fifo_priority <= 0) return;
+  const std::vector<std::string> names = {"recv", "recvUC", "recvMC"};
   // The threads name themselves once they run: a participant just created may not show them yet.
   PlacementOutcome o;
-  for (int attempt = 0; attempt < 50; ++attempt) {
-    o = set_thread_priority({"recv", "recvUC", "recvMC"}, placement.receive_fifo_priority);
-    if (o.threads_found > 0) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (placement.receive_fifo_priority > 0) {
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      o = set_thread_priority(names, placement.receive_fifo_priority);
+      if (o.threads_found > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    log_placement(o);
   }
-  log_placement(o);
+  if (!placement.receive_cpus.empty()) {
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      o = set_thread_cpus(names, placement.receive_cpus);
+      if (o.threads_found > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    log_placement(o);
+  }
 }
 
 void place_thread(const CpuPlacement& placement, const std::string& thread) {

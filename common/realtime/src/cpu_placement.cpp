@@ -97,4 +97,29 @@ PlacementOutcome set_thread_priority(const std::vector<std::string>& names, int 
   return out;
 }
 
+PlacementOutcome set_thread_cpus(const std::vector<std::string>& names, const std::vector<int>& cpus) {
+  PlacementOutcome out;
+  std::string list;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int c : cpus) {
+    CPU_SET(c, &set);
+    if (!list.empty()) list += ',';
+    list += std::to_string(c);
+  }
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    std::string comm;
+    std::getline(std::ifstream(task.path() / "comm"), comm);
+    if (std::find(names.begin(), names.end(), comm) == names.end()) continue;
+    ++out.threads_found;
+    const pid_t tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
+    const std::string what = "thread " + comm + " (" + std::to_string(tid) + ") on cores " + list;
+    if (sched_setaffinity(tid, sizeof set, &set) == 0) out.applied.push_back(what);
+    else out.skipped.push_back(what + " not permitted (" + std::strerror(errno) + ")");
+  }
+  if (out.threads_found == 0) out.skipped.push_back("no receive thread in this process: cores " + list + " not set");
+  return out;
+}
+
 }  // namespace pivot

@@ -21,7 +21,8 @@ std::string view_json(const GroundTruthSample& g, double total_mass, double torq
     svc.push_back({{"name", name}, {"state", s.state}, {"loop_rate_hz", finite(s.loop_rate_hz)}, {"rejected", s.rejected},
                    {"inputs_lost", s.inputs_lost},
                    {"fallbacks", s.fallbacks}, {"source_switches", s.source_switches}, {"last_error", s.last_error},
-                   {"age_s", finite(s.age_s)}});
+                   {"age_s", finite(s.age_s)}, {"pid", s.pid}, {"uptime_s", finite(s.uptime_s)}, {"restarts", s.restarts},
+                   {"since_restart_s", finite(s.since_restart_s)}});
   return json{{"seq", g.seq},
               {"stamp_ns", g.stamp_ns},
               {"sim_time", finite(g.sim_time)},
@@ -38,6 +39,10 @@ std::string view_json(const GroundTruthSample& g, double total_mass, double torq
               {"fallen", g.fallen},
               {"fall_reason", g.fall_reason},
               {"late_command_ticks", g.late_command_ticks},
+              {"command_source", g.command_source},
+              {"source_switches", g.source_switches},
+              {"damping_ticks", g.damping_ticks},
+              {"estopped", g.estopped},
               {"services", svc}}
       .dump();
 }
@@ -53,7 +58,8 @@ const std::string& view_json_schema() {
         {"Lx_per_m", {{"type", "number"}}}, {"Ly_per_m", {{"type", "number"}}},
         {"torque", {{"type", "array"}, {"items", {{"type", "number"}}}}}, {"torque_limit", {{"type", "number"}}},
         {"fallen", {{"type", "boolean"}}}, {"fall_reason", {{"type", "string"}}},
-        {"late_command_ticks", {{"type", "integer"}}},
+        {"late_command_ticks", {{"type", "integer"}}}, {"command_source", {{"type", "string"}}},
+        {"source_switches", {{"type", "integer"}}}, {"damping_ticks", {{"type", "integer"}}}, {"estopped", {{"type", "boolean"}}},
         {"services", {{"type", "array"}, {"items", {{"type", "object"}}}}}}}}
                                   .dump();
   return s;

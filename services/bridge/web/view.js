@@ -119,9 +119,21 @@ function drawView(v) {
   if (phase.length > 20000) phase.shift();
   drawTorques(v.torque_limit);
   drawPhase();
-  const rows = v.services.map((s) => `<tr><td>${s.name}</td><td class="${s.state}">${s.state}</td><td>${s.loop_rate_hz.toFixed(0)}</td>` +
-                                     `<td>${s.rejected}</td><td>${s.inputs_lost}</td><td>${s.last_error.replace(/</g, "&lt;")}</td></tr>`);
-  $("services").innerHTML = "<tr><th>service</th><th>state</th><th>rate Hz</th><th>rejected</th><th>lost</th><th>last error</th></tr>" + rows.join("");
+  $("source").textContent = v.command_source || "–";
+  $("switches").textContent = v.source_switches ?? 0;
+  $("damping").textContent = v.damping_ticks ?? 0;
+  if (v.estopped) $("fallen").textContent = "E-STOP engaged";
+  $("restarts").textContent = v.services.reduce((n, s) => n + (s.restarts || 0), 0);
+  const esc = (t) => String(t).replace(/&/g, "&amp;").replace(/</g, "&lt;");
+  const rows = v.services.map((s) => {
+    const restarted = s.restarts ? ` class="restarted" title="last restart ${s.since_restart_s.toFixed(0)} s ago"` : "";
+    return `<tr${s.name === v.command_source ? ' class="owner" title="drives the joints"' : ""}><td>${esc(s.name)}</td>` +
+      `<td class="${esc(s.state)}">${esc(s.state)}</td><td>${s.pid}</td><td${restarted}>${s.restarts}</td>` +
+      `<td>${s.uptime_s.toFixed(0)}</td><td>${s.loop_rate_hz.toFixed(0)}</td><td>${s.source_switches}</td>` +
+      `<td>${s.rejected}</td><td>${s.inputs_lost}</td><td>${esc(s.last_error)}</td></tr>`;
+  });
+  $("services").innerHTML = "<tr><th>service</th><th>state</th><th>pid</th><th>restarts</th><th>up s</th><th>rate Hz</th>" +
+    "<th>switches</th><th>rejected</th><th>lost</th><th>last error</th></tr>" + rows.join("");
 }
 
 // ---- Foxglove WebSocket protocol ----

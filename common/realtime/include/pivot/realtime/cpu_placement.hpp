@@ -32,5 +32,7 @@ PlacementOutcome enter_fifo(const CpuPlacement& placement);
 // Cyclone's receive threads "recv" and "recvUC" once the participant exists. No such thread,
 // or not permitted: skipped, and said so.
 PlacementOutcome set_thread_priority(const std::vector<std::string>& names, int priority);
+// The same for the cores of those threads (sched_setaffinity of each).
+PlacementOutcome set_thread_cpus(const std::vector<std::string>& names, const std::vector<int>& cpus);
 
 }  // namespace pivot

@@ -2,7 +2,8 @@
 // What the live view (pivot view) draws besides the 3D scene, as one JSON message per frame
 // (channel /pivot/view of the bridge): the step counter, speed and sim time, the applied
 // torques with their limit, the angular-momentum LIP state of Fig. 2 (x_c, L_y/m sagittal;
-// y_c, L_x/m lateral; [PA eq. 1]) and the services' heartbeats. Pure.
+// y_c, L_x/m lateral; [PA eq. 1]), the services' table (service_table.hpp) and which writer
+// drives the joints (GroundTruth.command_source). Pure.
 #include <map>
 #include <string>
 
@@ -16,6 +17,10 @@ struct ServiceView {
   unsigned long long rejected = 0, inputs_lost = 0, fallbacks = 0, source_switches = 0;
   std::string last_error;
   double age_s = 0;  // since its last heartbeat
+  int pid = 0;
+  double uptime_s = 0;
+  unsigned long long restarts = 0;  // new processes under this name (service_table.hpp)
+  double since_restart_s = -1;      // since the newest restart; -1: none
 };
 
 extern const char* const kViewSchemaName;  // "pivot.View"

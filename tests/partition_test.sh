@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# A host cut off the network (issue 21): pivot up --standby-host runs the plant, lane a and lane b
+# each on its own host (three network namespaces joined by a bridge; deploy/tools/netns_hosts.py),
+# and `pivot fault STAGE partition` takes a lane's host off the link (ip link set down) for 1 s
+# and 5 s, then joins it again; a kill on lane b's host shows the supervisor repairing across
+# hosts. Each fault comes 2 s after the previous one was repaired (a ready standby again). Fails
+# on a fall or a damping tick. Real time, domain 175, bounded; needs root (skips otherwise).
+set -euo pipefail
+BIN=${1:?bin dir}
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+export PIVOT_BUILD_DIR=$(dirname "$BIN")
+export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
+if [ "$(id -u)" -ne 0 ] || ! command -v ip >/dev/null; then echo "SKIP: needs root and iproute2"; exit 77; fi
+W=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; sleep 1; if [ -n "${PIVOT_TEST_KEEP:-}" ]; then echo "logs kept in $W"; else rm -rf "$W"; fi' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+mkdir -p "$W/logs"
+PIVOT_DOMAIN=175 /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --domain 175 --seconds 300 --standby-host \
+  --log-dir "$W/logs" --quiet > "$W/up.log" 2>&1 &
+sup=$!
+for _ in $(seq 200); do grep -q "plant ready" "$W/up.log" 2>/dev/null && break; sleep 0.2; done
+grep -q "plant ready" "$W/up.log" || fail "stack did not start: $(tail -20 "$W/up.log")"
+grep "standby-host" "$W/up.log"
+# The monitor on the robot host, with its DDS settings
+eval "$(python3 - "$W/logs/hosts.json" <<'PY'
+import json, sys
+h = json.load(open(sys.argv[1]))["hosts"]
+print(f"NS={h['robot']['netns']} ADDR={h['robot']['address']} PEER={h['a']['address']} PEER2={h['b']['address']}")
+PY
+)"
+ip netns exec "$NS" env CYCLONEDDS_URI=file://$ROOT/deploy/dds/unicast.xml PIVOT_DDS_ADDRESS=$ADDR PIVOT_DDS_PEER=$PEER \
+  PIVOT_DDS_PEER2=$PEER2 PIVOT_SUPERVISOR_STATUS=$W/logs/supervisor.status timeout 280 "$BIN/pivot_monitor" --domain 175 \
+  --seconds 250 --out "$W" > "$W/monitor.log" 2>&1 &
+mon=$!
+sleep 6
+fault() {  # STAGE KIND [SECONDS]
+  local args=()
+  [ "$2" = kill ] || args=(--for "${3:-1}")
+  /usr/bin/python3 "$ROOT/deploy/tools/pivot_fault.py" "$1" "$2" "${args[@]}" --logs "$W/logs" --wait-repaired 40 \
+    >> "$W/faults.log" || fail "$1 $2: $(tail -3 "$W/faults.log")"
+  sleep 2
+}
+fault mpc partition 1
+fault mpc-b partition 1
+fault estimator partition 5
+fault planner-b partition 5
+fault mpc-b kill
+sleep 3
+kill -INT $mon; wait $mon || true
+kill -INT $sup; wait $sup || true
+cat "$W/faults.log"
+[ -f "$W/summary.json" ] || fail "no summary: $(tail -5 "$W/monitor.log")"
+grep -hE "command source switched|commands stale|previous stance|no standby ready|redundancy restored" "$W/logs/plant.log" | cut -c12-23,49- || true
+ip netns list | grep -q "pivot-$sup-" && fail "pivot up left its namespaces behind"
+python3 - "$W" <<'PY'
+import json, re, sys
+d = sys.argv[1]
+s = json.load(open(f"{d}/summary.json"))
+gaps = [float(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"' ([0-9.]+) ms after the last good command", l)] if m]
+repairs = [float(m.group(1)) for l in open(f"{d}/faults.log") for m in [re.search(r"standby ready again ([0-9.]+) s after", l)] if m]
+print(f"RESULT partition: 5 faults, {s['steps']} steps, fallen {s['fallen']}, damping ticks {s['damping_ticks']}, "
+      f"{s['source_switches']} switches (gap max {max(gaps, default=0):.1f} ms), {s['service_restarts']} restarts, "
+      f"repaired in max {max(repairs, default=0):.1f} s, deadline misses {s['deadline_misses']}")
+assert not s["fallen"], f"the robot fell: {s['fall_reason']}"
+assert s["damping_ticks"] == 0, f"the plant damped {s['damping_ticks']} ticks"
+assert s["source_switches"] >= 1, "no partition made a standby take over"
+PY
