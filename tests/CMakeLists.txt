@@ -90,6 +90,9 @@ set_tests_properties(Faults.StandbyLaneSurvivesEveryStageFault PROPERTIES LABELS
 # Core 0 taken away 20 times for 50 ms (a SCHED_FIFO 99 spinner): lane b and the plant's backup tick answer.
 add_test(NAME Faults.CoreZeroStallsAreAnsweredFromCoreOne COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core_stall_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Faults.CoreZeroStallsAreAnsweredFromCoreOne PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)
+# A lane's host cut off the network and joined again (pivot up --standby-host: three namespaces; needs root).
+add_test(NAME MultiHost.PartitionOfALaneHostIsSurvived COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/partition_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(MultiHost.PartitionOfALaneHostIsSurvived PROPERTIES LABELS "integration;dds;multihost;faults;walking;realtime" TIMEOUT 240 SKIP_RETURN_CODE 77)
 # Two hosts in two network namespaces joined by a veth pair (needs root: skipped otherwise).
 add_test(NAME MultiHost.PlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(MultiHost.PlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost;walking;realtime" TIMEOUT 120 SKIP_RETURN_CODE 77)

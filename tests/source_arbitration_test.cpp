@@ -238,3 +238,16 @@ TEST(SourceArbitration, ASourceBackFromAnAbsenceProvesItselfAgain) {
   x.answer(1, 10, 12, 0, false, 0.012);  // the owner is late at 13: b has not proven itself yet
   EXPECT_FALSE(x.decide(13, 0, 0.0135).switched);
 }
+
+TEST(SourceArbitration, ALongSilentStandbyIsForgotten) {
+  ArbitrationConfig c = config();
+  c.absent_samples = 5;
+  c.forget_samples = 10;
+  Arbitration x(c);
+  both(x, 0, 2);
+  ASSERT_EQ(x.sources().size(), 2u);
+  for (std::uint64_t k = 3; k <= 13; ++k) x.answer(1, 10, k, 0, false, 0.001 * k), x.decide(k, 0, 0.001 * k);
+  EXPECT_EQ(x.sources().size(), 1u) << "b's newest answer (2) is 11 samples behind 13";
+  EXPECT_EQ(x.owner(), 1u);
+  EXPECT_THROW(SourceArbitration<int>([] { ArbitrationConfig b; b.forget_samples = b.absent_samples; return b; }()), std::invalid_argument);
+}

@@ -1,7 +1,7 @@
 """Hosts of one machine, as network namespaces: pivot up --standby-host runs the plant, lane a
 and lane b each on its own "host" (a network namespace), joined by a bridge in the plant's
-namespace, so that one host can be cut off (pivot fault STAGE partition) while the others go
-on. Only the namespaces' own links are used (a bridge and veth pairs made here, addresses
+namespace, so that one host can be cut off (pivot fault STAGE partition: its bridge port
+down) while the others go on. Only the namespaces' own links are used (a bridge and veth pairs made here, addresses
 10.79.<net>.0/24); no real interface is touched. DDS runs unicast on them
 (deploy/dds/unicast.xml, every host listed as a peer). Needs root (ip netns).
 
@@ -65,6 +65,7 @@ class Hosts:
             ip("-n", ns, "addr", "add", self.hosts[h]["address"] + "/24", "dev", end)
             ip("-n", ns, "link", "set", end, "up")
             self.hosts[h]["link"] = end
+            self.hosts[h]["port"] = port  # its port on the robot host's bridge: the cable a partition cuts
         for h in ("a", "b"):
             r = ip("-n", self.hosts[h]["netns"], "route", "get", self.hosts["robot"]["address"], check=False)
             if r.returncode != 0:
@@ -104,6 +105,11 @@ def read_hosts(log_dir):
         return json.load(f)["hosts"]
 
 
-def set_link(host, up):
-    """Cut a host off (its one link down) or join it again."""
-    ip("-n", host["netns"], "link", "set", host["link"], "up" if up else "down")
+def partition_command(hosts, host, state):
+    """The ip command that cuts `host` off (state "down") or joins it again ("up"): its port on
+    the robot host's bridge (the cable, not the host's own interface: its processes still
+    start, as on a host whose switch port failed); the robot host: its bridge."""
+    h = hosts[host]
+    if "port" in h:
+        return ["ip", "-n", hosts["robot"]["netns"], "link", "set", h["port"], state]
+    return ["ip", "-n", h["netns"], "link", "set", h["link"], state]

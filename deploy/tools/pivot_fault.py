@@ -46,6 +46,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import netns_hosts  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MAX_STOP_S = 60.0
 MAX_STALL_S = 0.2
@@ -139,9 +142,10 @@ def partition(a, log_dir):
         print("pivot fault: WARNING: partitioning the robot host cuts the plant off from both lanes", file=sys.stderr)
 
     def link(state):
-        r = subprocess.run(["ip", "-n", h["netns"], "link", "set", h["link"], state], capture_output=True, text=True)
+        cmd = netns_hosts.partition_command(hosts, host, state)
+        r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
-            raise FaultError(f"ip -n {h['netns']} link set {h['link']} {state}: {r.stderr.strip()}")
+            raise FaultError(f"{' '.join(cmd)}: {r.stderr.strip()}")
     link("down")
     print(f"{stamp()} partitioned host {host} ({h['netns']}, {a.stage}'s) for {a.seconds:g} s", flush=True)
     try:

@@ -34,9 +34,12 @@
 //     owner, its newest answer good and at most `within` samples behind, with rejoin_samples
 //     good and agreeing answers in a row (ready_standbys(): the redundancy left; 0 means one
 //     more fault of the owner is not covered).
+//   * A non-owner whose newest answer is more than forget_samples behind is forgotten at the next
+//     decision (a killed process's writer; its restart is a new source).
 //   * At most max_sources are tracked; a new one beyond evicts the stalest non-owner.
 #include <algorithm>
 #include <cstdint>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -50,11 +53,13 @@ struct ArbitrationConfig {
   std::uint64_t late_samples = 0;    // an owner this many samples behind is still on time
   std::uint64_t rejoin_samples = 20; // good answers in a row before a standby may take over
   std::uint64_t absent_samples = 20; // an answer this many samples after the source's previous one starts a new streak
+  std::uint64_t forget_samples = 2000; // a non-owner whose newest answer is this far behind is forgotten (a dead process)
   std::size_t max_sources = 8;
   void validate() const {
     if (min_strength > max_strength) throw std::invalid_argument("min source strength must be <= the max");
     if (rejoin_samples < 1) throw std::invalid_argument("rejoin_samples must be >= 1");
     if (absent_samples < 1) throw std::invalid_argument("absent_samples must be >= 1");
+    if (forget_samples <= absent_samples) throw std::invalid_argument("forget_samples must be > absent_samples");
     if (max_sources < 1) throw std::invalid_argument("max_sources must be >= 1");
   }
 };
@@ -130,6 +135,9 @@ template <class Answer> class SourceArbitration {
   // `late_samples` overrides the configured lateness (lockstep: 0).
   Decision decide(std::uint64_t newest, std::uint64_t stance_first, double now, std::optional<std::uint64_t> late_samples = std::nullopt) {
     const std::uint64_t late = late_samples.value_or(config_.late_samples);
+    for (auto it = sources_.begin(); it != sources_.end();)
+      it = owner_ != it->first && it->second.has_answer && it->second.seq + config_.forget_samples < newest ? sources_.erase(it)
+                                                                                                         : std::next(it);
     Decision d;
     if (!owner_) {
       for (const auto& [id, s] : sources_)
