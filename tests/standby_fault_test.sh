@@ -3,8 +3,9 @@
 # the standby lane (pivot up --standby) takes faults of every stage of both lanes, injected
 # with `pivot fault` as a user would, each 2 s after the plant had a ready standby again (the
 # previous fault repaired: pivot fault --wait-repaired); the robot must not fall and the plant must not damp a single tick.
-#   separate processes (domain 177): kill, SIGSTOP 0.1 s, 1 s, 10 s, garbage answers and mute
-#     (heartbeat kept, no answers) of estimator, planner and MPC of lane a and lane b;
+#   separate processes (domain 177): kill, SIGSTOP 0.1 s, 1 s, 10 s, garbage answers, mute
+#     (heartbeat kept, no answers) and starve (10 % of the CPU time) of estimator, planner and
+#     MPC of lane a and lane b;
 #   composed (domain 178): kill, SIGSTOP, garbage and mute of chain and chain-b;
 #   lockstep (domain 179): kills and a SIGSTOP; a standby's answer steps the plant at the resend.
 # Prints each fault and the switch it caused (the plant's log), then RESULT lines.
@@ -62,7 +63,7 @@ check() {  # DIR NAME: the walk's verdict
 import json, re, sys
 d, name = sys.argv[1], sys.argv[2]
 s = json.load(open(f"{d}/summary.json"))
-faults = sum(1 for l in open(f"{d}/faults.log") if re.match(r"[0-9:.]+ (killed|stopped|garbage|mute) ", l))
+faults = sum(1 for l in open(f"{d}/faults.log") if re.match(r"[0-9:.]+ (killed|stopped|garbage|mute|starved) ", l))
 gaps = [float(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"' ([0-9.]+) ms after the last good command", l)] if m]
 repairs = [float(m.group(1)) for l in open(f"{d}/faults.log") for m in [re.search(r"standby ready again ([0-9.]+) s after", l)] if m]
 print(f"RESULT {name}: {faults} faults, {s['steps']} steps, fallen {s['fallen']}, damping ticks {s['damping_ticks']}, "
@@ -95,6 +96,8 @@ fault "$A" planner-b mute 1    # heartbeat kept, no references
 fault "$A" mpc mute 0.5        # heartbeat kept, no commands
 fault "$A" planner garbage 1   # NaN references
 fault "$A" estimator-b mute 1
+fault "$A" mpc starve 1        # runs 10 % of the time: late answers
+fault "$A" estimator-b starve 1
 check "$A" separate
 
 echo "== composed chains (domain 178)"

@@ -3,7 +3,9 @@
 they cost. Each fault is one `pivot fault STAGE KIND` on a walking stack (pivot up --standby
 --fault-injection, the shipped placement), a few seconds after the supervisor repaired the
 previous one; every stage of both lanes, separate processes and composed chains, takes every
-kind: kill, SIGSTOP 0.1 / 1 / 10 s, garbage 1 s, mute 1 s.
+kind: kill, SIGSTOP 0.1 / 1 / 10 s, garbage 1 s, mute 1 s, starve 1 s; as root, a walk on
+three hosts (pivot up --standby-host) takes partitions of 1, 5 and 10 s of each lane's host; a
+walk has core 0 taken away 20 x 50 ms (pivot fault core0 stall).
 
 Per stage and kind it prints and writes to DIR/fault_bench.json: faults, falls, damping ticks
 (entries of the plant's watchdog or stance-switch damping within 3 s of the fault), how often
@@ -29,7 +31,8 @@ from pivot_bench import BIN, ROOT, run_stack  # noqa: E402
 
 SEPARATE = ["estimator", "planner", "mpc", "estimator-b", "planner-b", "mpc-b"]
 COMPOSED = ["chain", "chain-b"]
-KINDS = [("kill", None), ("stop", 0.1), ("stop", 1.0), ("stop", 10.0), ("garbage", 1.0), ("mute", 1.0)]
+KINDS = [("kill", None), ("stop", 0.1), ("stop", 1.0), ("stop", 10.0), ("garbage", 1.0), ("mute", 1.0), ("starve", 1.0)]
+PARTITIONS = [("mpc", 1.0), ("mpc-b", 1.0), ("estimator", 5.0), ("planner-b", 5.0), ("planner", 10.0), ("estimator-b", 10.0)]
 GAP_S = 2.0  # after each fault's repair (pivot fault --wait-repaired: a ready standby again)
 REPAIR_GUESS_S = 2.5  # settle + a typical repair, for the length of the walk
 REPAIR_LIMIT_S = 40.0
@@ -53,10 +56,10 @@ def plant_events(log_path):
             continue
         if m := re.search(r"command source: '([^']+)' drives", line):
             events.append((t, "owner", {"to": m.group(1)}))
-        elif m := re.search(r"command source switched from '([^']+)' \(([^)]*)\) to '([^']+)' ([0-9.]+) ms after .* torque jump ([0-9.e+-]+) N m",
+        elif m := re.search(r"command source switched from '([^']+)' \(([^)]*)\) to '([^']+)' ([0-9.e+-]+) ms after .*'(, torque jump ([0-9.e+-]+) N m)?",
                             line):
             events.append((t, "switch", {"from": m.group(1), "cause": m.group(2), "to": m.group(3), "gap_ms": float(m.group(4)),
-                                         "jump_nm": float(m.group(5))}))
+                                         "jump_nm": float(m.group(6)) if m.group(6) else None}))
         elif "commands stale for more than" in line or "for the previous stance: damping" in line:
             events.append((t, "damping", {}))
         elif "robot fell at" in line:
@@ -101,6 +104,61 @@ def inject(faults, logs, t_ready, record):
         time.sleep(GAP_S)
 
 
+def hosts_walk(out, domain, faults, env):
+    """The partition faults: pivot up --standby-host (three hosts as network namespaces), the
+    monitor on the robot host; the same record as fault_walk."""
+    logs = os.path.join(out, "logs")
+    os.makedirs(logs, exist_ok=True)
+    e = dict(env, PIVOT_DOMAIN=str(domain))
+    seconds = 6 + sum(s + REPAIR_GUESS_S + 4 + GAP_S + 0.5 for _, _, s in faults) + 4
+    sup = subprocess.Popen([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_up.py"), "--domain", str(domain),
+                            "--log-dir", logs, "--quiet", "--standby-host"], stdout=open(os.path.join(out, "up.log"), "w"),
+                           stderr=subprocess.STDOUT, env=e)
+    record, ready = [], []
+    try:
+        status = os.path.join(logs, "supervisor.status")
+        deadline = time.time() + 90
+        while time.time() < deadline and not (os.path.exists(status) and "state running" in open(status).read()):
+            time.sleep(0.2)
+        with open(os.path.join(logs, "hosts.json")) as f:
+            hosts = json.load(f)["hosts"]
+        net = {"CYCLONEDDS_URI": "file://" + os.path.join(ROOT, "deploy", "dds", "unicast.xml"),
+               "PIVOT_DDS_ADDRESS": hosts["robot"]["address"], "PIVOT_DDS_PEER": hosts["a"]["address"],
+               "PIVOT_DDS_PEER2": hosts["b"]["address"], "PIVOT_SUPERVISOR_STATUS": status}
+        th = threading.Thread(target=inject, args=(faults, logs, ready, record), daemon=True)
+        th.start()
+        subprocess.run(["ip", "netns", "exec", hosts["robot"]["netns"], os.path.join(BIN, "pivot_monitor"), "--domain", str(domain),
+                        "--seconds", str(seconds), "--out", out], stdout=open(os.path.join(out, "monitor.txt"), "w"),
+                       stderr=subprocess.STDOUT, env=dict(e, **net), timeout=seconds * 20 + 60)
+        th.join(timeout=60)
+    finally:
+        sup.terminate()
+        sup.wait(30)
+    with open(os.path.join(out, "summary.json")) as f:
+        summary = json.load(f)
+    return summary, judge(record, logs)
+
+
+def stall_walk(out, domain, env, stalls=20):
+    """Core 0 taken away `stalls` times for 50 ms (pivot fault core0 stall) in a walk with the
+    standby lane: the plant's misses, late command ticks and backup ticks."""
+    logs = os.path.join(out, "logs")
+    os.makedirs(logs, exist_ok=True)
+
+    def spin():
+        status = os.path.join(logs, "supervisor.status")
+        deadline = time.time() + 60
+        while time.time() < deadline and not (os.path.exists(status) and "state running" in open(status).read()):
+            time.sleep(0.2)
+        time.sleep(6)
+        pivot_fault.main(["core0", "stall", "--for", "0.05", "--times", str(stalls), "--every", "1"])
+    th = threading.Thread(target=spin, daemon=True)
+    th.start()
+    summary = run_stack(out, domain, "realtime", 6 + stalls + 6, env, up_args=["--standby"])
+    th.join(timeout=60)
+    return summary
+
+
 def fault_walk(out, domain, faults, compose, env):
     seconds = 6 + sum((s or 0) + REPAIR_GUESS_S + GAP_S + 0.5 for _, _, s in faults) + 4
     logs = os.path.join(out, "logs")
@@ -111,6 +169,12 @@ def fault_walk(out, domain, faults, compose, env):
     up = ["--standby", "--fault-injection"] + (["--compose"] if compose else [])
     summary = run_stack(out, domain, "realtime", seconds, env, up_args=up)
     th.join(timeout=60)
+    return summary, judge(record, logs)
+
+
+def judge(record, logs):
+    """Each fault's owner, switch, jump and damping, from the plant's log; a fall charged to the
+    last fault before it, the faults after it left out."""
     events = plant_events(os.path.join(logs, "plant.log"))
     for f in record:
         owner = owner_at(events, f["t"])
@@ -119,7 +183,7 @@ def fault_walk(out, domain, faults, compose, env):
                        and lane_of(fe["from"]) == lane_of(f["stage"])), None)
         f["switch_ms"] = switch["gap_ms"] if switch and f["owned"] else None
         f["jump_nm"] = switch["jump_nm"] if switch and f["owned"] else None
-        window = (f["t"], f["t"] + 3 + (10 if "10 s" in f["kind"] else 1))
+        window = (f["t"], f["t"] + 3 + (10 if "10 s" in f["kind"] else 5 if "5 s" in f["kind"] else 1))
         f["damping"] = sum(1 for te, k, _ in events if k == "damping" and window[0] <= te <= window[1])
     # A fall: charged to the last fault before it; the faults after it hit a fallen robot and are left out.
     fall = next((te for te, k, _ in events if k == "fell"), None)
@@ -130,7 +194,7 @@ def fault_walk(out, domain, faults, compose, env):
         if before:
             before[-1]["fell"] = True
         record = before
-    return summary, record
+    return record
 
 
 def table(rows):
@@ -178,6 +242,23 @@ def main():
         done += len(record)
         print(f"  {summary['steps']} steps, fallen {summary['fallen']}, damping ticks {summary['damping_ticks']}, "
               f"{summary['source_switches']} switches", flush=True)
+    if os.geteuid() == 0:
+        faults = [(stage, "partition", secs) for _ in range(a.rounds) for stage, secs in PARTITIONS]
+        print(f"pivot bench --faults: partitions: {len(faults)} faults in one walk on three hosts (pivot up --standby-host)", flush=True)
+        summary, record = hosts_walk(os.path.join(a.out, "partition"), a.domain, faults, env)
+        rows += [dict(r, wiring="hosts") for r in record]
+        walks.append({"wiring": "hosts", "faults": len(record), "steps": summary["steps"], "fallen": summary["fallen"],
+                      "fall_reason": summary.get("fall_reason", ""), "damping_ticks": summary["damping_ticks"],
+                      "source_switches": summary["source_switches"], "service_restarts": summary.get("service_restarts")})
+        print(f"  {summary['steps']} steps, fallen {summary['fallen']}, damping ticks {summary['damping_ticks']}, "
+              f"{summary['source_switches']} switches", flush=True)
+    else:
+        print("pivot bench --faults: partitions left out (they need root for network namespaces)", flush=True)
+    print("pivot bench --faults: core 0 taken away 20 x 50 ms (pivot fault core0 stall)", flush=True)
+    st = stall_walk(os.path.join(a.out, "stall"), a.domain, env)
+    stall = {k: st.get(k) for k in ("steps", "fallen", "damping_ticks", "source_switches", "deadline_misses", "late_command_ticks",
+                                     "backup_ticks", "sim_seconds")}
+    print(f"  {json.dumps(stall)}", flush=True)
     print("pivot bench --faults: latency without and with the standby lane, and the machine's floor", flush=True)
     lat = {}
     for name, up in (("without standby", []), ("with standby", ["--standby"])):
@@ -189,7 +270,8 @@ def main():
                    stdout=subprocess.DEVNULL)
     with open(jitter_json) as f:
         floor = json.load(f)
-    result = {"faults": len(rows), "walks": walks, "table": table(rows), "rows": rows, "latency": lat, "machine_floor": floor}
+    result = {"faults": len(rows), "walks": walks, "table": table(rows), "rows": rows, "latency": lat, "core0_stalls": stall,
+              "machine_floor": floor}
     with open(os.path.join(a.out, "fault_bench.json"), "w") as f:
         json.dump(result, f, indent=2)
     print(f"\n{'stage':<12} {'fault':<12} {'n':>3} {'falls':>5} {'damp':>4} {'owned':>5} {'switch p50':>10} {'max [ms]':>8} {'jump max [N m]':>14} {'repair max [s]':>14}")
@@ -208,6 +290,7 @@ def main():
         e = v["end_to_end_us"]
         print(f"latency {name:<16} p50 {e['p50']:.1f} us  p99 {e['p99']:.1f} us  deadline misses {v['deadline_misses'] / v['minutes']:.0f}/min"
               f"  late commands {v['late_command_ticks']}  damping ticks {v['damping_ticks']}")
+    print(f"core 0 stalled 20 x 50 ms: {json.dumps(stall)}")
     print(f"machine floor (pivot_jitter --cores 0,1): {json.dumps(floor)[:300]}")
     print(f"wrote {os.path.join(a.out, 'fault_bench.json')}")
     return 0

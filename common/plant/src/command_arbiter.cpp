@@ -234,11 +234,14 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
   d.entered_fallback = fallback && !in_fallback_;
   d.left_fallback = !fallback && in_fallback_;
   in_fallback_ = fallback;
+  // The jump against the previous tick, within one stance: across an impact the joints swapped
+  // roles and any controller's torque jumps, so such a switch is not measured (-1).
   if (d.source_switch && have_last_torque_) {
-    d.switch_jump = (d.torque - last_torque_).cwiseAbs().maxCoeff();
+    d.switch_jump = last_torque_seq_ >= stance_first_seq && !fallback ? (d.torque - last_torque_).cwiseAbs().maxCoeff() : -1;
     counters_.max_switch_jump = std::max(counters_.max_switch_jump, d.switch_jump);
   }
   last_torque_ = d.torque;
+  last_torque_seq_ = d.sensor_seq;
   have_last_torque_ = true;
   const auto within = static_cast<std::uint64_t>(std::llround(config_.command_timeout_s / config_.tick_s));
   d.ready_standbys = sources_.ready_standbys(newest_seq, within);

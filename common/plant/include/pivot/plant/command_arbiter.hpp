@@ -26,7 +26,7 @@
 //     garbage or answers the previous stance hands the role to a healthy standby that has
 //     proven itself (rejoin_samples good answers in a row) at once, in the same tick: a
 //     switch, counted, logged with the cause, the time since the old owner's newest good
-//     answer and the torque jump. A stronger writer coming back is a standby, never a second
+//     answer and the torque jump against the previous tick (not measured across an impact). A stronger writer coming back is a standby, never a second
 //     owner. The other writers' samples are standby samples (counted, not refused).
 //   * Warmth: when a standby answers the sample the owner's newest command answers, the
 //     largest difference of their torques is the lanes' divergence (the largest kept); within
@@ -91,7 +91,8 @@ struct TickDecision {
   std::string sender, previous_sender;  // the owner's sender name; at a switch the previous owner's
   LostRole switch_cause = LostRole::None;
   double switch_gap_s = 0;        // at a switch: time since the previous owner's newest good answer
-  double switch_jump = 0;         // at a switch: max |torque - torque of the previous tick| [N m]
+  double switch_jump = 0;         // at a switch: max |torque - torque of the previous tick| [N m]; -1: not
+                                  // measured (the previous tick answered the previous stance)
   std::size_t ready_standbys = 0; // standbys that could take over now
   bool redundancy_lost = false;      // none ready now, one the tick before
   bool redundancy_restored = false;  // one ready now, none the tick before (after a loss)
@@ -174,6 +175,7 @@ class CommandArbiter {
   bool in_fallback_ = false;
   JointVector last_torque_ = JointVector::Zero();
   bool have_last_torque_ = false;
+  std::uint64_t last_torque_seq_ = 0;  // the sample the last tick's command answered
   bool had_standby_ = false;   // a standby has been ready at least once
   bool protected_ = false;     // a standby was ready at the last tick
 };
