@@ -7,6 +7,7 @@
 #include "pivot/controller/gait_command_line.hpp"
 #include "pivot/controller/gait_speed.hpp"
 #include "pivot/controller/lip.hpp"
+#include "pivot/controller/walking_controller.hpp"
 
 using namespace pivot;
 
@@ -56,4 +57,44 @@ TEST(GaitCommandLine, EveryMalformedLineIsRefusedWithItsReason) {
            {"--z0", "2.0"}, {"--x-star", "0.1"}, {"--speed", "40"}}) {
     EXPECT_THROW(parse_gait_command(w, g, 9.81), std::invalid_argument) << (w.empty() ? "(empty)" : w[0]);
   }
+}
+
+TEST(GaitParameters, EveryParameterHasAnUpperBound) {
+  const GaitParameters ok;
+  EXPECT_NO_THROW(ok.validate());
+  auto refused = [&](auto set, const char* name) {
+    GaitParameters g = ok;
+    set(g);
+    try {
+      g.validate();
+      ADD_FAILURE() << name << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  };
+  refused([](GaitParameters& g) { g.Ly_star = 1e6; }, "Ly_star");
+  refused([](GaitParameters& g) { g.Ly_minus = 3; }, "Ly_minus");
+  refused([](GaitParameters& g) { g.Lx_d = 50; }, "Lx_d");
+  refused([](GaitParameters& g) { g.rho = 1e9; }, "rho");
+  refused([](GaitParameters& g) { g.u_max = 1e5; }, "u_max");
+  refused([](GaitParameters& g) { g.lateral_gain = 100; }, "lateral_gain");
+  for (const std::vector<std::string>& w : std::vector<std::vector<std::string>>{{"--ly-star", "1e6"}, {"--rho", "1e9"}, {"--lx-d", "50"}})
+    EXPECT_THROW(parse_gait_command(w, ok, 9.81), std::invalid_argument) << w[0];
+}
+
+TEST(GaitParameters, TheTorqueBoundIsNoHigherThanTheRobotsLimit) {
+  RobotParameters robot;
+  robot.torque_limit = 250;
+  const BipedModel model(robot);
+  GaitPlannerStage planner(model, GaitParameters{});
+  GaitParameters g;
+  g.u_max = 300;
+  EXPECT_NO_THROW(g.validate()) << "in range for some robot";
+  try {
+    planner.set_gait(g);
+    ADD_FAILURE() << "u_max 300 accepted on a 250 N m robot";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("robot's limit"), std::string::npos) << e.what();
+  }
+  EXPECT_DOUBLE_EQ(planner.gait().u_max, GaitParameters{}.u_max) << "the gait in force is kept";
 }

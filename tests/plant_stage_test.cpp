@@ -395,6 +395,24 @@ TEST(SimControlHandler, RefusesWhatItCannotDoAndKeepsTheState) {
   EXPECT_FALSE(s.stage->lockstep());
 }
 
+TEST(SimControlHandler, RefusesAPushAboveTheImpulseLimit) {
+  Stage s;
+  SimControlSample push = sim(SimCommand::Push);
+  push.push_force = Eigen::Vector3d(5000, 0, 0);
+  push.push_duration = 10;  // 50,000 N s: each bound alone would let it through
+  EXPECT_FALSE(s.stage->control(push, 0));
+  EXPECT_NE(s.errors.back().find("above the impulse limit of 200"), std::string::npos) << s.errors.back();
+  push.push_force = Eigen::Vector3d(0, 1000, 0);
+  push.push_duration = 0.21;  // 210 N s
+  s.stage->begin_cycle();
+  s.stage->control(push, 0);
+  EXPECT_EQ(s.stage->counters().rejected, 2u);
+  push.push_duration = 0.19;  // 190 N s: accepted
+  s.stage->begin_cycle();
+  s.stage->control(push, 0);
+  EXPECT_EQ(s.stage->counters().rejected, 2u);
+}
+
 TEST(SimControlHandler, PushesTheNamedBodyAndSwitchesTheClock) {
   // A push on the torso changes the angular momentum about the pivot by the moment of its
   // impulse (the ground force acts at the pivot; gravity is the same in both runs) [PA eq. 1].

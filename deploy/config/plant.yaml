@@ -41,6 +41,7 @@ sim_control:
   max_per_tick: 8             # SimControl samples handled per physics tick (a flood cannot stall the loop)
   max_push_duration_s: 10.0
   max_push_force_n: 5000.0
+  max_push_impulse_ns: 200.0  # |F| x duration; a longer or stronger push is refused (the push envelope is ~40 N s)
 physics:
   physics_rate_hz: 1000       # physics step and sensor rate
   impact_substep_s: 1.0e-5    # ODE step that resolves the inelastic impact impulse

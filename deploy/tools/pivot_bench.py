@@ -81,14 +81,17 @@ def run_stack(out, domain, clock, seconds, env, keys=None, bridge=None, up_args=
     side = []
     if bridge:
         port = str(18000 + domain)
-        side.append(subprocess.Popen([os.path.join(BIN, "pivot_bridge"), "--domain", str(domain), "--port", port],
+        token_file = os.path.join(out, "logs", "bridge.token")
+        side.append(subprocess.Popen([os.path.join(BIN, "pivot_bridge"), "--domain", str(domain), "--port", port, "--token-file", token_file],
                                      stdout=open(os.path.join(out, "logs", "bridge.log"), "w"), stderr=subprocess.STDOUT, env=e))
         if bridge == "client":
             node_dir = os.path.join(ROOT, "tests", "bridge", "node")
             if not os.path.isdir(os.path.join(node_dir, "node_modules")):
                 subprocess.run(["npm", "ci", "--no-audit", "--no-fund", "--loglevel=error"], cwd=node_dir, check=True)
             time.sleep(3)  # the bridge advertises what discovery shows
-            side.append(subprocess.Popen(["node", "client.mjs", f"ws://127.0.0.1:{port}", str(seconds + 5),
+            with open(token_file) as f:
+                token = f.read().strip()
+            side.append(subprocess.Popen(["node", "client.mjs", f"ws://127.0.0.1:{port}/?token={token}", str(seconds + 5),
                                           os.path.join(out, "client.json")], cwd=node_dir, stdout=subprocess.DEVNULL,
                                          stderr=subprocess.STDOUT))
     secure = ["--secure", "--keys", keys] if keys else []

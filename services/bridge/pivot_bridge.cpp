@@ -23,6 +23,7 @@
 #include "GroundTruth.h"
 #include "RobotState.h"
 #include "ServiceStatus.h"
+#include "pivot/bridge/access_gate.hpp"
 #include "pivot/bridge/foxglove_protocol.hpp"
 #include "pivot/bridge/client_session.hpp"
 #include "pivot/dds/convert.hpp"
@@ -69,6 +70,8 @@ struct BridgeOptions {
   std::string web_dir;
   std::size_t max_client_buffer = 1 << 20;  // bytes in a connection's send buffer before we hold back
   std::set<std::string> publish_topics;     // --allow-publish: topics clients may publish on
+  bridge::AccessConfig access;              // token, origins, max clients, idle timeout
+  std::string token_file;                   // --token-file: the token written there (0600)
 };
 
 class Bridge {
@@ -76,7 +79,7 @@ class Bridge {
   // `p` bridges the topics (typeless readers); `scene` reads GroundTruth typed, for the scene
   // (a participant cannot hold two types of one topic).
   Bridge(const BridgeOptions& o, const dds::Participant& p, const dds::Participant& scene, const RobotParameters& robot)
-      : o_(o), p_(p), scene_p_(scene), robot_(robot), model_(robot), types_(p.get()) {
+      : o_(o), p_(p), scene_p_(scene), robot_(robot), model_(robot), types_(p.get()), gate_(o.access) {
     ws_.clear_access_channels(websocketpp::log::alevel::all);
     ws_.clear_error_channels(websocketpp::log::elevel::all);
     ws_.init_asio();
@@ -95,7 +98,9 @@ class Bridge {
     if (ec) throw std::runtime_error("cannot listen on " + o.address + ":" + std::to_string(o.port) + ": " + ec.message());
     ws_.start_accept();
     io_ = std::thread([this] { ws_.run(); });
-    log::info("Foxglove WebSocket server on ws://", o.address, ":", o.port, o.web_dir.empty() ? "" : " (live view: http://" + o.address + ":" + std::to_string(o.port) + "/)");
+    const std::string q = o.access.token.empty() ? "" : "/?token=" + o.access.token;
+    log::info("Foxglove WebSocket server on ws://", o.address, ":", o.port, q,
+              o.web_dir.empty() ? "" : " (live view: http://" + o.address + ":" + std::to_string(o.port) + (q.empty() ? "/" : q) + ")");
   }
   ~Bridge() {
     ws_.get_io_service().post([this] {
@@ -124,6 +129,7 @@ class Bridge {
     while (!dds::stop_requested() && !(seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(seconds))) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= next_survey) {
+        close_idle();
         discover();
         next_survey = now + std::chrono::seconds(1);
       }
@@ -166,8 +172,25 @@ class Bridge {
   }
 
  private:
+  // The gate's verdict on a request; a refusal is logged (throttled) and answered 403.
+  template <class Con> bool admitted(const Con& con, std::size_t open_clients) {
+    const bridge::AccessVerdict v =
+        gate_.check(con->get_resource(), con->get_request_header("Origin"), open_clients, con->get_request_header("Cookie"));
+    if (v.allowed) return true;
+    con->set_status(websocketpp::http::status_code::forbidden);
+    con->set_body("refused: " + v.reason + "\n");
+    if (const auto n = throttle_.admit(std::string("refused-") + bridge::refusal_name(v.refusal), dds::steady_seconds()))
+      log::warn("refused a client: ", v.reason, *n ? log::cat(" (+", *n, " similar)") : std::string());
+    return false;
+  }
   bool validate(Hdl h) {
     auto con = ws_.get_con_from_hdl(h);
+    std::size_t open_clients;
+    {
+      std::lock_guard lock(mutex_);
+      open_clients = clients_.size();
+    }
+    if (!admitted(con, open_clients)) return false;
     for (const auto& p : con->get_requested_subprotocols())
       if (p == bridge::kSubprotocol) {
         con->select_subprotocol(p);
@@ -181,6 +204,7 @@ class Bridge {
     {
       std::lock_guard lock(mutex_);
       clients_.emplace(h, bridge::ClientSession(64, o_.publish_topics));
+      opened_[h] = {dds::steady_seconds(), -1};
       for (const auto& [id, c] : channels_) list.push_back(c);
     }
     send_text(h, bridge::server_info_json("pivot bridge", std::to_string(dds::wall_ns()), !o_.publish_topics.empty()));
@@ -195,6 +219,7 @@ class Bridge {
                 it->second.refused(), " requests refused");
       clients_.erase(it);
     }
+    opened_.erase(h);
   }
   // What the client asks for: pivot::bridge::ClientSession decides, the replies go back.
   void message(Hdl h, Server::message_ptr m) {
@@ -247,6 +272,7 @@ class Bridge {
   // Serves the live view's files (GET only, inside --web).
   void http(Hdl h) {
     auto con = ws_.get_con_from_hdl(h);
+    if (!admitted(con, 0)) return;
     std::string path = con->get_resource();
     if (const auto q = path.find('?'); q != std::string::npos) path.resize(q);
     if (path == "/") path = "/index.html";
@@ -266,6 +292,8 @@ class Bridge {
                        ext == ".css" ? "text/css" : ext == ".png" ? "image/png" : "application/octet-stream";
     con->append_header("Content-Type", type);
     con->append_header("Cache-Control", "no-store");
+    if (!o_.access.token.empty())  // the page's own scripts and WebSocket carry it; no other site's page gets it
+      con->append_header("Set-Cookie", std::string(bridge::kTokenCookie) + "=" + o_.access.token + "; Path=/; HttpOnly; SameSite=Strict");
     con->set_body(body);
     con->set_status(websocketpp::http::status_code::ok);
   }
@@ -313,6 +341,24 @@ class Bridge {
     }
   }
 
+  // Connections without a subscription for the gate's idle time: closed.
+  void close_idle() {
+    std::lock_guard lock(mutex_);
+    const double now = dds::steady_seconds();
+    for (auto& [h, c] : clients_) {
+      auto& [opened, last_sub] = opened_[h];
+      if (c.subscriptions() > 0) last_sub = now;
+      if (!gate_.idle(opened, last_sub, c.subscriptions(), now)) continue;
+      ++idle_closed_;
+      log::info("closing an idle client (no subscription for ", o_.access.idle_s, " s)");
+      opened = now;  // once
+      ws_.get_io_service().post([this, h = h] {
+        asio::error_code ec;
+        ws_.close(h, websocketpp::close::status::policy_violation, "idle", ec);
+      });
+    }
+  }
+
   void report() {
     std::lock_guard lock(mutex_);
     std::uint64_t sent = 0, dropped = 0;
@@ -320,7 +366,10 @@ class Bridge {
       sent += c.sent();
       dropped += c.queue().dropped();
     }
-    log::info(clients_.size(), " client(s), ", channels_.size(), " channels; sent ", sent, ", dropped for slow clients ", dropped);
+    log::info(clients_.size(), " client(s), ", channels_.size(), " channels; sent ", sent, ", dropped for slow clients ", dropped,
+              "; refused ", gate_.refused(bridge::Refusal::Token), " without the token, ", gate_.refused(bridge::Refusal::Origin),
+              " of another origin, ", gate_.refused(bridge::Refusal::Full), " beyond ", o_.access.max_clients, " clients; ",
+              idle_closed_, " closed idle");
   }
 
   BridgeOptions o_;
@@ -333,6 +382,9 @@ class Bridge {
   std::thread io_;
   std::mutex mutex_;
   std::map<Hdl, bridge::ClientSession, std::owner_less<Hdl>> clients_;
+  std::map<Hdl, std::pair<double, double>, std::owner_less<Hdl>> opened_;  // opened, last subscribed
+  bridge::AccessGate gate_;
+  std::uint64_t idle_closed_ = 0;
   std::map<std::uint32_t, bridge::Channel> channels_;
   std::map<std::uint32_t, std::unique_ptr<tap::TopicTap>> taps_;
   std::set<std::string> known_topics_, failed_topics_;
@@ -347,7 +399,12 @@ int main(int argc, char** argv) {
   const dds::ServiceSpec spec{"bridge", "", "Foxglove WebSocket bridge of the DDS domain (read only), and the live view.",
                               {{"--port", "TCP port (default 8765)"}, {"--address", "address to bind (default 127.0.0.1)"},
                                {"--web", "folder of the live view's page"}, {"--identity", "DDS Security identity (e.g. bridge)"},
-                               {"--allow-publish", "topics clients may publish on, comma-separated (e.g. SimControl,GaitParametersCommand)"}}};
+                               {"--allow-publish", "topics clients may publish on, comma-separated (e.g. SimControl,GaitParametersCommand)"},
+                               {"--token-file", "write the access token to this file (0600), for scripts"},
+                               {"--token", "random (default: a new token each start) | none (any program or page on this host may read every topic)"},
+                               {"--allow-origin", "further allowed browser origins, comma-separated (default: the bridge's own)"},
+                               {"--max-clients", "connections at most (default 16)"},
+                               {"--idle-s", "close a connection without a subscription after this long (default 60)"}}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
     log::service_name() = "bridge";
     BridgeOptions o;
@@ -365,6 +422,35 @@ int main(int argc, char** argv) {
       log::warn("clients may publish on: ", *t);
     }
     if (auto id = args.option("--identity")) setenv("PIVOT_IDENTITY", id->c_str(), 1);
+    const std::string token_mode = args.option("--token").value_or("random");
+    if (token_mode != "random" && token_mode != "none") throw std::invalid_argument("--token must be random or none");
+    if (token_mode == "none") log::warn("--token none: any program, and any web page open in a browser on this host, may read every topic");
+    else o.access.token = bridge::random_token();
+    o.access.origins = {"http://127.0.0.1:" + std::to_string(o.port), "http://localhost:" + std::to_string(o.port),
+                        "http://" + o.address + ":" + std::to_string(o.port)};
+    if (auto list = args.option("--allow-origin")) {
+      std::stringstream in(*list);
+      for (std::string origin; std::getline(in, origin, ',');)
+        if (!origin.empty()) o.access.origins.insert(origin);
+    }
+    if (auto m = args.option("--max-clients")) {
+      const long v = std::stol(*m);
+      if (v < 1 || v > 1000) throw std::invalid_argument("--max-clients must be 1..1000");
+      o.access.max_clients = static_cast<std::size_t>(v);
+    }
+    if (auto i = args.option("--idle-s")) {
+      const double v = std::stod(*i);
+      if (!(v > 0 && v <= 86400)) throw std::invalid_argument("--idle-s must be in (0, 86400]");
+      o.access.idle_s = v;
+    }
+    if (!o.publish_topics.empty() && o.access.token.empty())
+      throw std::invalid_argument("--allow-publish needs the token: not with --token none");
+    if (auto f = args.option("--token-file")) {
+      std::ofstream out(*f, std::ios::trunc);
+      if (!out) throw std::runtime_error("cannot write the token file " + *f);
+      fs::permissions(*f, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
+      out << o.access.token << "\n";
+    }
     if (o.address != "127.0.0.1" && o.address != "localhost") log::warn("binding ", o.address, ": reachable beyond this host");
     log::info("DDS config ", dds::ensure_loopback_config());
     const int domain = dds::domain_from_env(args.domain.value_or(0));

@@ -25,13 +25,16 @@ command -v node >/dev/null || { echo "SKIP: no node"; exit 77; }
 echo "== 1. the Foxglove reference client during a lockstep walk"
 /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --clock lockstep --domain 166 --seconds 40 --quiet --log-dir "$W/logs1" > "$W/up1.log" 2>&1 &
 pids+=($!)
-"$BIN/pivot_bridge" --domain 166 --port 18766 --max-seconds 40 --allow-publish SimControl > "$W/bridge1.log" 2>&1 &
+"$BIN/pivot_bridge" --domain 166 --port 18766 --max-seconds 40 --allow-publish SimControl --token-file "$W/token1" > "$W/bridge1.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do grep -q "advertising GroundTruth" "$W/bridge1.log" && break; sleep 0.2; done
 grep -q "advertising GroundTruth" "$W/bridge1.log" || fail "the bridge did not advertise GroundTruth: $(tail -5 "$W/bridge1.log")"
-(cd "$HERE/node" && timeout 30 node client.mjs ws://127.0.0.1:18766 6 "$W/client.json") || fail "reference client: $(cat "$W/client.json" 2>/dev/null | head -c 600)"
+(cd "$HERE/node" && timeout 30 node client.mjs "ws://127.0.0.1:18766/?token=$(cat "$W/token1")" 6 "$W/client.json") || fail "reference client: $(cat "$W/client.json" 2>/dev/null | head -c 600)"
+echo "== 1a. what an attacker on this host tries: no token, a wrong one, another page's Origin"
+/usr/bin/python3 "$HERE/intruder.py" 127.0.0.1 18766 "$(cat "$W/token1")" || fail "the bridge let an intruder in (above)"
+grep -q "refused a client" "$W/bridge1.log" || fail "the bridge did not log the refusals"
 echo "== 1b. a client publishes SimControl (pause, resume) through --allow-publish SimControl"
-(cd "$HERE/node" && timeout 30 node publish.mjs ws://127.0.0.1:18766 2 "$ROOT/idl") || fail "publishing client"
+(cd "$HERE/node" && timeout 30 node publish.mjs "ws://127.0.0.1:18766/?token=$(cat "$W/token1")" 2 "$ROOT/idl") || fail "publishing client"
 sleep 0.5
 grep -q "INFO paused" "$W/logs1/plant.log" || fail "the plant did not pause: $(tail -5 "$W/logs1/plant.log")"
 grep -q "INFO resumed" "$W/logs1/plant.log" || fail "the plant did not resume: $(tail -5 "$W/logs1/plant.log")"
@@ -57,14 +60,14 @@ measure() {
 rss() { awk '/VmRSS/ {print $2}' /proc/$1/status; }
 /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --clock realtime --domain 168 --seconds 60 --quiet --log-dir "$W/logs2" > "$W/up2.log" 2>&1 &
 pids+=($!)
-"$BIN/pivot_bridge" --domain 168 --port 18768 --max-seconds 60 > "$W/bridge2.log" 2>&1 &
+"$BIN/pivot_bridge" --domain 168 --port 18768 --max-seconds 60 --token-file "$W/token2" > "$W/bridge2.log" 2>&1 &
 bridge=$!
 pids+=($bridge)
 for _ in $(seq 100); do grep -q "advertising GroundTruth" "$W/bridge2.log" && break; sleep 0.2; done
 grep -q "advertising GroundTruth" "$W/bridge2.log" || fail "the bridge did not advertise GroundTruth"
 sleep 2
 read -r before lat_before <<< "$(measure before)"
-/usr/bin/python3 "$HERE/slow_client.py" 127.0.0.1 18768 25 > "$W/slow.log" 2>&1 &
+/usr/bin/python3 "$HERE/slow_client.py" 127.0.0.1 18768 25 "$(cat "$W/token2")" > "$W/slow.log" 2>&1 &
 pids+=($!)
 sleep 3
 rss0=$(rss $bridge)

@@ -2,7 +2,7 @@
 """A WebSocket client that never reads: it completes the foxglove.websocket.v1 handshake,
 subscribes to every advertised channel from the first frame it reads, then holds the socket
 open without reading for SECONDS (its receive buffer fills; the bridge must not care).
-Usage: slow_client.py HOST PORT SECONDS"""
+Usage: slow_client.py HOST PORT SECONDS TOKEN"""
 import base64
 import json
 import os
@@ -10,11 +10,11 @@ import socket
 import sys
 import time
 
-host, port, seconds = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+host, port, seconds, token = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
 s = socket.create_connection((host, port), timeout=5)
 s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
 key = base64.b64encode(os.urandom(16)).decode()
-s.sendall((f"GET / HTTP/1.1\r\nHost: {host}:{port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+s.sendall((f"GET /?token={token} HTTP/1.1\r\nHost: {host}:{port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
            f"Sec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: foxglove.websocket.v1\r\n\r\n").encode())
 buf = b""
 while b"\r\n\r\n" not in buf:

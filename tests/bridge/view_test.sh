@@ -20,12 +20,12 @@ WEB=$ROOT/services/bridge/web
   || fail "npm ci in services/bridge/web"
 /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --clock lockstep --domain 131 --seconds 60 --quiet --log-dir "$W/logs" > "$W/up.log" 2>&1 &
 pids+=($!)
-"$BIN/pivot_bridge" --domain 131 --port 18731 --web "$WEB" --max-seconds 60 > "$W/bridge.log" 2>&1 &
+"$BIN/pivot_bridge" --domain 131 --port 18731 --web "$WEB" --max-seconds 60 --token-file "$W/token" > "$W/bridge.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do grep -q "advertising GroundTruth" "$W/bridge.log" && break; sleep 0.2; done
 grep -q "advertising GroundTruth" "$W/bridge.log" || fail "the bridge did not come up: $(tail -5 "$W/bridge.log")"
 (cd "$HERE/node" && [ -d node_modules ] || timeout 300 npm ci --no-audit --no-fund --loglevel=error) || fail "npm ci in tests/bridge/node"
-(cd "$HERE/node" && timeout 120 node view_shots.mjs "$CHROME" http://127.0.0.1:18731/ 4 "$SHOTS/view1.png" "$SHOTS/view2.png" "$W/steps.json") \
+(cd "$HERE/node" && timeout 120 node view_shots.mjs "$CHROME" "http://127.0.0.1:18731/?token=$(cat "$W/token")" 4 "$SHOTS/view1.png" "$SHOTS/view2.png" "$W/steps.json") \
   || fail "headless Chromium: $(tail -5 "$W/bridge.log")"
 /usr/bin/python3 - "$SHOTS/view1.png" "$SHOTS/view2.png" "$W/steps.json" <<'PY'
 import json, sys

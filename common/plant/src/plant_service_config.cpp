@@ -67,10 +67,12 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   if (c.lockstep_resend_s <= 0) r.fail("lockstep_resend_s", "must be > 0");
   if (r.has("sim_control")) {
     const YamlReader s = r.child("sim_control");
-    s.only_keys({"max_per_tick", "max_push_duration_s", "max_push_force_n"});
+    s.only_keys({"max_per_tick", "max_push_duration_s", "max_push_force_n", "max_push_impulse_ns"});
     c.control.max_per_tick = static_cast<int>(s.integer("max_per_tick", c.control.max_per_tick));
     c.control.max_push_duration_s = s.number("max_push_duration_s", c.control.max_push_duration_s);
     c.control.max_push_force_n = s.number("max_push_force_n", c.control.max_push_force_n);
+    c.control.max_push_impulse_ns = s.number("max_push_impulse_ns", c.control.max_push_impulse_ns);
+    if (!(c.control.max_push_impulse_ns > 0)) s.fail("max_push_impulse_ns", "must be > 0");
     if (c.control.max_per_tick < 1) s.fail("max_per_tick", "must be >= 1");
   }
   if (r.has("command_writers")) {

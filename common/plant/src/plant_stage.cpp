@@ -64,12 +64,17 @@ void PlantStage::tick(double now) {
   if (d.left_fallback) log::info("fresh commands again: torque control");
   if (d.redundancy_lost) {
     unprotected_since_ = now;
-    log::warn("no standby ready to take over from '", d.sender, "': a fault of it now would damp (",
-              arbiter_.standby_report(seq_, stance_first_seq_), ")");
+    const std::string what = "no standby ready to take over from '" + d.sender + "': a fault of it now would damp (" +
+                             arbiter_.standby_report(seq_, stance_first_seq_) + ")";
+    log::warn(what);
+    if (error_) error_(what.substr(0, 200));  // ServiceStatus.last_error: the operator sees the redundancy is gone
   }
-  if (d.redundancy_restored)
-    log::info("redundancy restored: ", d.ready_standbys, " standby ready to take over from '", d.sender, "' after ",
-              now - unprotected_since_, " s without one");
+  if (d.redundancy_restored) {
+    const std::string what = "redundancy restored: " + std::to_string(d.ready_standbys) + " standby ready to take over from '" +
+                             d.sender + "' after " + log::cat(now - unprotected_since_) + " s without one";
+    log::info(what);
+    if (error_) error_(what);
+  }
   if (estop_.engaged()) {  // latched: damping whatever the commands say
     ++estop_ticks_;
     step(arbiter_.damping(joint_velocity()), now);

@@ -127,18 +127,20 @@ function drawView(v) {
   const esc = (t) => String(t).replace(/&/g, "&amp;").replace(/</g, "&lt;");
   const rows = v.services.map((s) => {
     const restarted = s.restarts ? ` class="restarted" title="last restart ${s.since_restart_s.toFixed(0)} s ago"` : "";
+    const error = s.last_error ? `<tr class="error"><td colspan="8">${esc(s.last_error)}</td></tr>` : "";
     return `<tr${s.name === v.command_source ? ' class="owner" title="drives the joints"' : ""}><td>${esc(s.name)}</td>` +
       `<td class="${esc(s.state)}">${esc(s.state)}</td><td>${s.pid}</td><td${restarted}>${s.restarts}</td>` +
-      `<td>${s.uptime_s.toFixed(0)}</td><td>${s.loop_rate_hz.toFixed(0)}</td><td>${s.source_switches}</td>` +
-      `<td>${s.rejected}</td><td>${s.inputs_lost}</td><td>${esc(s.last_error)}</td></tr>`;
+      `<td>${s.loop_rate_hz.toFixed(0)}</td><td>${s.source_switches}</td><td>${s.rejected}</td><td>${s.inputs_lost}</td></tr>` + error;
   });
-  $("services").innerHTML = "<tr><th>service</th><th>state</th><th>pid</th><th>restarts</th><th>up s</th><th>rate Hz</th>" +
-    "<th>switches</th><th>rejected</th><th>lost</th><th>last error</th></tr>" + rows.join("");
+  $("services").innerHTML = "<tr><th>service</th><th>state</th><th>pid</th><th title='restarts seen: a new pid under the name'>restart</th>" +
+    "<th title='loop rate'>Hz</th><th title='command source switches'>switch</th><th title='inputs rejected'>rej</th>" +
+    "<th title='input samples never received'>lost</th></tr>" + rows.join("");
 }
 
 // ---- Foxglove WebSocket protocol ----
 function connect() {
-  const ws = new WebSocket(`ws://${host}/`, ["foxglove.websocket.v1"]);
+  const token = new URLSearchParams(location.search).get("token");  // the bridge's access token (its start line)
+  const ws = new WebSocket(`ws://${host}/${token ? "?token=" + encodeURIComponent(token) : ""}`, ["foxglove.websocket.v1"]);
   ws.binaryType = "arraybuffer";
   const handlers = new Map();
   let nextSub = 0;

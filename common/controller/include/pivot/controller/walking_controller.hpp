@@ -42,13 +42,23 @@ GaitPlan plan_of_sample(const BipedModel& model, const GaitParameters& gait, con
 
 class GaitPlannerStage {
  public:
-  GaitPlannerStage(const BipedModel& model, const GaitParameters& gait) : model_(model), gait_(gait) { gait_.validate(); }
+  GaitPlannerStage(const BipedModel& model, const GaitParameters& gait) : model_(model), gait_(gait) { validate_for_robot(gait_); }
   GaitPlan update(unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
   const StepStart& step_start() const { return start_; }
   const GaitParameters& gait() const { return gait_; }
-  void set_gait(const GaitParameters& g) { g.validate(); gait_ = g; }
+  void set_gait(const GaitParameters& g) {
+    validate_for_robot(g);
+    gait_ = g;
+  }
 
  private:
+  // The ranges, and a torque bound no higher than the robot's own limit.
+  void validate_for_robot(const GaitParameters& g) const {
+    g.validate();
+    if (g.u_max > model_.params().torque_limit)
+      throw std::invalid_argument("gait parameter 'u_max' out of range: " + std::to_string(g.u_max) + " N m is above the robot's limit of " +
+                                  std::to_string(model_.params().torque_limit) + " N m");
+  }
   const BipedModel& model_;
   GaitParameters gait_;
   StepStart start_;

@@ -7,7 +7,8 @@
 //     name is refused and the state kept.
 //   * pause / resume: paused() tells the service to stop stepping.
 //   * push: a force at a body's COM for a duration; refused if not finite, longer than
-//     max_push_duration_s, stronger than max_push_force_n, or on an unknown body.
+//     max_push_duration_s, stronger than max_push_force_n, of an impulse |F| T above
+//     max_push_impulse_ns, or on an unknown body.
 //   * clock mode: realtime or lockstep; an unknown mode is refused.
 //   * an unknown command is refused. Every refusal is counted and carries a message.
 #include <cstdint>
@@ -36,6 +37,7 @@ struct SimControlConfig {
   int max_per_tick = 8;             // SimControl samples handled per physics tick
   double max_push_duration_s = 10;
   double max_push_force_n = 5000;
+  double max_push_impulse_ns = 200;  // |F| x duration: the push envelope is ~40 N s; 200 N s stops a 68 kg robot at 3 m/s
 };
 
 struct SimControlResult {
