@@ -20,6 +20,8 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -349,6 +351,118 @@ TEST(Security, ForgedExpiredAndAlteredCredentialsAreRefused) {
   }
   const auto [rc, out] = run(keys_cmd("check plant --dir " + k));
   EXPECT_EQ(rc, 0) << out;
+}
+
+// A writer of SensorState in its own process, as `identity` of `keys`, for `seconds`: samples
+// numbered from `base`. Writes "readers_matched" to `out`, or "refused: <why>" when the
+// participant cannot be created.
+void sensor_writer(int domain, const std::string& identity, const std::string& keys, std::uint64_t base, double seconds,
+                   const std::string& out) {
+  try {
+    auto p = participant(domain, identity, keys);
+    dds::Topic t(*p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
+    dds::Writer<pivot_msg_SensorState> w(*p, t, dds::qos::stream());
+    pivot_msg_SensorState m{};
+    m.imu_orientation.w = 1;
+    std::uint64_t matched = 0;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    for (std::uint64_t i = 0; std::chrono::steady_clock::now() < end; ++i) {
+      m.seq = base + i;
+      w.write(m);
+      matched = std::max<std::uint64_t>(matched, w.matched());
+      std::this_thread::sleep_for(2ms);
+    }
+    std::ofstream(out) << matched << "\n";
+  } catch (const std::exception& e) {
+    std::ofstream(out) << "refused: " << e.what() << "\n";
+  }
+}
+
+// pivot keys revoke puts the certificate on the identity CA's revocation list, which every
+// participant loads: the revoked identity cannot even create its participant from the
+// keystore, and a copy of its files kept from before (by whoever held them), run without the
+// list, matches no reader of the stack. The same grant, not revoked, is the control.
+TEST(Security, ARevokedIdentityIsRefusedEvenFromAKeptCopy) {
+  constexpr int kDomain = 195;
+  const std::string k = keystore();
+  ASSERT_EQ(run(keys_cmd("add rogue --publish SensorState --dir " + k)).first, 0);
+  ASSERT_EQ(run(keys_cmd("add friend --publish SensorState --dir " + k)).first, 0);
+  const fs::path kept = work_dir() / "kept_keys";  // taken before the revocation, the list left out
+  fs::remove_all(kept);
+  fs::copy(k, kept, fs::copy_options::recursive);
+  fs::remove(kept / "ca" / "crl.pem");
+  const auto [rrc, rout] = run(keys_cmd("revoke rogue --dir " + k));
+  ASSERT_EQ(rrc, 0) << rout;
+  fs::copy(kept / "identities" / "rogue", fs::path(k) / "identities" / "rogue", fs::copy_options::recursive);
+  const auto [crc, cout] = run(keys_cmd("check rogue --dir " + k));
+  EXPECT_EQ(crc, 1) << cout;
+  EXPECT_NE(cout.find("revoked"), std::string::npos) << cout;
+
+  const std::string r1 = (work_dir() / "revoked_local.txt").string(), r2 = (work_dir() / "revoked_kept.txt").string(),
+                    r3 = (work_dir() / "friend_kept.txt").string();
+  std::vector<pid_t> children;
+  for (const auto& [id, keys, base, out] : std::vector<std::tuple<std::string, std::string, std::uint64_t, std::string>>{
+           {"rogue", k, 1'000'000'000ULL, r1}, {"rogue", kept.string(), 2'000'000'000ULL, r2}, {"friend", kept.string(), 3'000'000'000ULL, r3}}) {
+    const pid_t c = fork();  // before this process has any participant
+    if (c == 0) {
+      sensor_writer(kDomain, id, keys, base, 6.0, out);
+      _exit(0);
+    }
+    children.push_back(c);
+  }
+  auto p = participant(kDomain, "monitor");
+  dds::Topic t(*p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
+  dds::Reader<pivot_msg_SensorState> reader(*p, t, dds::qos::stream_history(4096));
+  std::uint64_t from_rogue = 0, from_friend = 0;
+  const auto end = std::chrono::steady_clock::now() + 7s;
+  while (std::chrono::steady_clock::now() < end) {
+    reader.wait(50ms);
+    while (auto m = reader.take()) (m->seq >= 3'000'000'000ULL ? from_friend : from_rogue) += 1;
+  }
+  for (pid_t c : children) waitpid(c, nullptr, 0);
+  const std::string local = slurp(r1), kept_rogue = slurp(r2), kept_friend = slurp(r3);
+  EXPECT_EQ(local.rfind("refused", 0), 0u) << "the revoked identity created its participant: " << local;
+  EXPECT_EQ(kept_rogue, "0\n") << "the kept copy of the revoked identity matched a reader";
+  EXPECT_EQ(from_rogue, 0u);
+  EXPECT_GT(from_friend, 100u) << "the control (the same grant, not revoked) got nothing through: " << kept_friend;
+  std::printf("[ measured ] revoked identity from the keystore: %s[ measured ] its kept copy without the list: %s reader(s) "
+              "matched, %llu samples received; the control: %s reader(s), %llu samples\n",
+              local.c_str(), kept_rogue.substr(0, kept_rogue.size() - 1).c_str(), static_cast<unsigned long long>(from_rogue),
+              kept_friend.substr(0, kept_friend.size() - 1).c_str(), static_cast<unsigned long long>(from_friend));
+  fs::remove_all(fs::path(k) / "identities" / "rogue");
+}
+
+// pivot keys init --key-password-file: the private keys are encrypted; a participant with the
+// password file ($PIVOT_KEY_PASSWORD_FILE) starts, one without it is refused.
+TEST(Security, AnEncryptedKeyNeedsItsPassword) {
+  constexpr int kDomain = 196;
+  const fs::path pw = work_dir() / "key_password";
+  std::ofstream(pw) << "correct horse battery staple\n";
+  const std::string k = (work_dir() / "encrypted_keys").string();
+  const auto [rc, out] = run(keys_cmd("init --force --dir " + k + " --key-password-file " + pw.string()));
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(slurp(fs::path(k) / "identities" / "plant" / "key.pem").find("ENCRYPTED"), std::string::npos);
+  auto attempt = [&](bool with_password) {
+    const std::string result = (work_dir() / (with_password ? "pw_yes.txt" : "pw_no.txt")).string();
+    const pid_t c = fork();
+    if (c == 0) {
+      if (with_password) setenv("PIVOT_KEY_PASSWORD_FILE", pw.c_str(), 1);
+      else unsetenv("PIVOT_KEY_PASSWORD_FILE");
+      try {
+        auto p = participant(kDomain, "plant", k);
+        std::ofstream(result) << "started\n";
+      } catch (const std::exception& e) {
+        std::ofstream(result) << "refused: " << e.what() << "\n";
+      }
+      _exit(0);
+    }
+    waitpid(c, nullptr, 0);
+    return slurp(result);
+  };
+  const std::string yes = attempt(true), no = attempt(false);
+  EXPECT_EQ(yes, "started\n");
+  EXPECT_EQ(no.rfind("refused", 0), 0u) << no;
+  std::printf("[ measured ] encrypted key with its password file: %s[ measured ] without: %s", yes.c_str(), no.c_str());
 }
 
 TEST(Security, TheWireCarriesNoPlaintext) {

@@ -1,17 +1,24 @@
 #!/usr/bin/python3
 """pivot keys: the DDS Security keystore (docs/security.md).
 
-  init [--dir DIR] [--topics FILE] [--days N] [--sign] [--force]
+  init [--dir DIR] [--ca-dir DIR] [--topics FILE] [--days N] [--sign] [--force]
       two CAs (identities, permissions), one identity per entry of the topic graph
       (deploy/launch/topics.yaml), the signed governance document and one signed permissions
-      document per identity, derived from the topic graph alone.
+      document per identity, derived from the topic graph alone, and an empty revocation list.
   list [--dir DIR]                        identities, their grants and expiry
   add NAME --publish T.. --subscribe T..  one more identity (a hardware driver, a new stage)
   check NAME.. [--dir DIR]                why an identity would be refused, before DDS says so
-  revoke NAME [--dir DIR]                 delete an identity (rotate: revoke, then add)
+  revoke NAME [--dir DIR] [--ca-dir DIR]  put its certificate on the revocation list (crl.pem,
+                                          which every participant loads) and delete it; rotate:
+                                          revoke, then add (a new key, serial and permissions)
 
-Private keys are written mode 0600 into DIR (default run/keys, ignored by git); nothing here
-is ever committed. Uses the openssl command line (Debian's openssl)."""
+The CAs' private keys live apart from the keystore the services read: in --ca-dir (default
+DIR + "-ca", e.g. run/keys-ca), needed only to init, add and revoke. The keystore holds the CA
+certificates, the CRL, and per identity its key, certificate (X.509 v3, a random serial) and
+signed permissions. --key-password-file FILE (init, add) encrypts the identities' private
+keys (AES-256) with the password in FILE; services read it from $PIVOT_KEY_PASSWORD_FILE.
+Private keys are written mode 0600 into 0700 folders (default under run/, ignored by git);
+nothing here is ever committed. Uses the openssl command line (Debian's openssl)."""
 import argparse
 import datetime
 import os
@@ -57,36 +64,88 @@ def write_private(path, text):
         f.write(text)
 
 
-def new_key(path):
-    key = openssl("genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:prime256v1")
+def new_key(path, password_file=None):
+    enc = ["-aes256", "-pass", f"file:{password_file}"] if password_file else []
+    key = openssl("genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:prime256v1", *enc)
     write_private(path, key)
 
 
-def make_ca(d, kind, days):
-    key, cert = os.path.join(d, f"{kind}_ca.key"), os.path.join(d, f"{kind}_ca.pem")
+def ca_dir_of(a):
+    """Where the CAs' private keys are: --ca-dir, else the keystore's folder + "-ca"."""
+    return os.path.abspath(a.ca_dir) if getattr(a, "ca_dir", None) else os.path.abspath(a.dir).rstrip("/") + "-ca"
+
+
+def random_serial():
+    return "0x" + secrets.token_hex(16)  # 128 bits: a rotated identity never repeats a serial
+
+
+def make_ca(ca, d, kind, days):
+    """The CA's key and certificate in `ca`; the certificate also in the keystore `d`/ca."""
+    key, cert = os.path.join(ca, f"{kind}_ca.key"), os.path.join(ca, f"{kind}_ca.pem")
     new_key(key)
-    openssl("req", "-x509", "-new", "-key", key, "-out", cert, "-days", str(days), "-sha256",
-            "-subj", f"/C={COUNTRY}/O={ORG}/CN=Pivot {kind} CA")
+    usage = "keyCertSign,cRLSign" + (",digitalSignature" if kind == "permissions" else "")  # it signs the documents
+    openssl("req", "-x509", "-new", "-key", key, "-out", cert, "-days", str(days), "-sha256", "-set_serial", random_serial(),
+            "-subj", f"/C={COUNTRY}/O={ORG}/CN=Pivot {kind} CA", "-addext", "basicConstraints=critical,CA:TRUE,pathlen:0",
+            "-addext", f"keyUsage=critical,{usage}", "-addext", "subjectKeyIdentifier=hash")
+    shutil.copyfile(cert, os.path.join(d, "ca", f"{kind}_ca.pem"))
 
 
-def make_identity_cert(d, ident_dir, name, days):
+def need_ca(ca):
+    for f in ("identity_ca.key", "permissions_ca.key"):
+        if not os.path.exists(os.path.join(ca, f)):
+            raise KeystoreError(f"the CA keys are not in {ca} (--ca-dir names their folder; keys init made it)")
+
+
+def make_identity_cert(ca, ident_dir, name, days, password_file=None):
     key, cert = os.path.join(ident_dir, "key.pem"), os.path.join(ident_dir, "cert.pem")
-    new_key(key)
+    new_key(key, password_file)
     subj, _ = subject_dn(name)
-    with tempfile.NamedTemporaryFile("w", suffix=".csr", delete=False) as csr:
-        csr_path = csr.name
-    try:
-        openssl("req", "-new", "-key", key, "-out", csr_path, "-subj", subj)
-        openssl("x509", "-req", "-in", csr_path, "-CA", os.path.join(d, "ca", "identity_ca.pem"),
-                "-CAkey", os.path.join(d, "ca", "identity_ca.key"), "-set_serial", str(secrets.randbits(63)),
-                "-out", cert, "-days", str(days), "-sha256")
-    finally:
-        os.unlink(csr_path)
+    with tempfile.TemporaryDirectory() as t:
+        csr, ext = os.path.join(t, "req.csr"), os.path.join(t, "v3.ext")
+        with open(ext, "w") as f:
+            f.write("basicConstraints=critical,CA:FALSE\nkeyUsage=critical,digitalSignature,keyAgreement\n"
+                    "subjectKeyIdentifier=hash\nauthorityKeyIdentifier=keyid\n")
+        passin = ["-passin", f"file:{password_file}"] if password_file else []
+        openssl("req", "-new", "-key", key, "-out", csr, "-subj", subj, *passin)
+        openssl("x509", "-req", "-in", csr, "-CA", os.path.join(ca, "identity_ca.pem"), "-CAkey", os.path.join(ca, "identity_ca.key"),
+                "-set_serial", random_serial(), "-out", cert, "-days", str(days), "-sha256", "-extfile", ext)
 
 
-def sign(d, xml_path):
+def ca_config(ca, days):
+    """openssl ca's configuration for the identity CA's revocation list."""
+    path = os.path.join(ca, "crl.cnf")
+    index = os.path.join(ca, "index.txt")
+    if not os.path.exists(index):
+        open(index, "w").close()
+        with open(index + ".attr", "w") as f:
+            f.write("unique_subject = no\n")
+    if not os.path.exists(os.path.join(ca, "crlnumber")):
+        with open(os.path.join(ca, "crlnumber"), "w") as f:
+            f.write("01\n")
+    with open(path, "w") as f:
+        f.write(f"""[ ca ]
+default_ca = pivot_identity_ca
+[ pivot_identity_ca ]
+database = {index}
+crlnumber = {os.path.join(ca, "crlnumber")}
+certificate = {os.path.join(ca, "identity_ca.pem")}
+private_key = {os.path.join(ca, "identity_ca.key")}
+default_md = sha256
+default_crl_days = {days}
+""")
+    return path
+
+
+def write_crl(ca, d, days=3650):
+    """The identity CA's current revocation list, into the keystore (ca/crl.pem)."""
+    conf = ca_config(ca, days)
+    openssl("ca", "-config", conf, "-gencrl", "-out", os.path.join(ca, "crl.pem"))
+    shutil.copyfile(os.path.join(ca, "crl.pem"), os.path.join(d, "ca", "crl.pem"))
+
+
+def sign(ca, xml_path):
     openssl("smime", "-sign", "-text", "-in", xml_path, "-out", xml_path[:-4] + ".p7s",
-            "-signer", os.path.join(d, "ca", "permissions_ca.pem"), "-inkey", os.path.join(d, "ca", "permissions_ca.key"))
+            "-signer", os.path.join(ca, "permissions_ca.pem"), "-inkey", os.path.join(ca, "permissions_ca.key"))
 
 
 def domains_xml(indent):
@@ -178,38 +237,46 @@ def check_topic(t, where):
         raise KeystoreError(f"{where}: topic {t!r} is not a topic name or '*'")
 
 
-def create_identity(d, name, publish, subscribe, days, permissions_days=None):
+def create_identity(d, ca, name, publish, subscribe, days, permissions_days=None, password_file=None):
     ident = os.path.join(d, "identities", name)
     os.makedirs(ident, mode=0o700, exist_ok=True)
-    make_identity_cert(d, ident, name, days)
+    make_identity_cert(ca, ident, name, days, password_file)
     now = datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0, tzinfo=None)
     not_after = now + datetime.timedelta(days=days if permissions_days is None else permissions_days)
     not_before = min(now - datetime.timedelta(minutes=5), not_after - datetime.timedelta(days=1))
     xml = os.path.join(ident, "permissions.xml")
     with open(xml, "w") as f:
         f.write(permissions_xml(name, publish, subscribe, not_before, not_after))
-    sign(d, xml)
+    sign(ca, xml)
 
 
 def cmd_init(a):
-    d = os.path.abspath(a.dir)
+    d, ca = os.path.abspath(a.dir), ca_dir_of(a)
     if os.path.exists(os.path.join(d, "ca")) and not a.force:
         raise KeystoreError(f"{d} already holds a keystore (--force replaces it, and every identity in it)")
+    if ca == d or ca.startswith(d.rstrip("/") + "/"):
+        raise KeystoreError(f"--ca-dir {ca} is inside the keystore {d}: the CA keys must live apart from it")
     graph = load_topics(a.topics)
-    if a.force and os.path.isdir(d):
-        shutil.rmtree(d)
+    if a.force:
+        for folder in (d, ca):
+            if os.path.isdir(folder):
+                shutil.rmtree(folder)
     os.makedirs(os.path.join(d, "ca"), mode=0o700, exist_ok=True)
+    os.makedirs(ca, mode=0o700, exist_ok=True)
     os.chmod(d, 0o700)
-    make_ca(os.path.join(d, "ca"), "identity", a.days * 5)
-    make_ca(os.path.join(d, "ca"), "permissions", a.days * 5)
+    os.chmod(ca, 0o700)
+    make_ca(ca, d, "identity", a.days * 5)
+    make_ca(ca, d, "permissions", a.days * 5)
+    write_crl(ca, d, a.days * 5)
     gov = os.path.join(d, "governance.xml")
     with open(gov, "w") as f:
         f.write(governance_xml("SIGN" if a.sign else "ENCRYPT"))
-    sign(d, gov)
+    sign(ca, gov)
     for name, (pub, sub) in graph.items():
-        create_identity(d, name, pub, sub, a.days)
+        create_identity(d, ca, name, pub, sub, a.days, password_file=a.key_password_file)
         print(f"identity {name}: publish {', '.join(pub) or '-'}; subscribe {', '.join(sub) or '-'}")
-    print(f"keystore {d}: {len(graph)} identities, topic data {'SIGN' if a.sign else 'ENCRYPT'}, valid {a.days} days")
+    print(f"keystore {d}: {len(graph)} identities, topic data {'SIGN' if a.sign else 'ENCRYPT'}, valid {a.days} days; "
+          f"CA keys in {ca}{'; private keys encrypted' if a.key_password_file else ''}")
 
 
 def read_grant(d, name):
@@ -251,17 +318,24 @@ def cmd_add(a):
         raise KeystoreError(f"{d}: no keystore (deploy/pivot keys init)")
     if os.path.exists(os.path.join(d, "identities", a.name)):
         raise KeystoreError(f"identity {a.name} exists (revoke it first to make a new one)")
-    create_identity(d, a.name, a.publish, a.subscribe, a.days, a.permissions_days)
+    ca = ca_dir_of(a)
+    need_ca(ca)
+    create_identity(d, ca, a.name, a.publish, a.subscribe, a.days, a.permissions_days, a.key_password_file)
     print(f"identity {a.name}: publish {', '.join(a.publish) or '-'}; subscribe {', '.join(a.subscribe) or '-'}")
 
 
 def cmd_revoke(a):
-    d = os.path.abspath(a.dir)
+    d, ca = os.path.abspath(a.dir), ca_dir_of(a)
     path = os.path.join(d, "identities", a.name)
     if not os.path.isdir(path):
         raise KeystoreError(f"no identity {a.name} in {d}")
+    need_ca(ca)
+    serial = openssl("x509", "-in", os.path.join(path, "cert.pem"), "-noout", "-serial").strip().split("=", 1)[1]
+    openssl("ca", "-config", ca_config(ca, 3650), "-revoke", os.path.join(path, "cert.pem"))
+    write_crl(ca, d)
     shutil.rmtree(path)
-    print(f"identity {a.name} deleted; running participants keep it until they restart")
+    print(f"identity {a.name} revoked (certificate serial {serial} on {os.path.join(d, 'ca', 'crl.pem')}) and deleted; "
+          f"every participant refuses it from its next start (running ones loaded the list when they started)")
 
 
 def problems(d, name):
@@ -276,8 +350,16 @@ def problems(d, name):
             out.append(f"{f} missing")
     if out:
         return out
-    r = subprocess.run(["openssl", "verify", "-CAfile", os.path.join(ca, "identity_ca.pem"), os.path.join(ident, "cert.pem")],
+    crl = os.path.join(ca, "crl.pem")
+    with_crl = ["-crl_check", "-CRLfile", crl] if os.path.exists(crl) else []
+    r = subprocess.run(["openssl", "verify", *with_crl, "-CAfile", os.path.join(ca, "identity_ca.pem"), os.path.join(ident, "cert.pem")],
                        capture_output=True, text=True)
+    if r.returncode != 0 and "revoked" in (r.stdout + r.stderr):
+        return [f"certificate revoked (on {crl}: deploy/pivot keys revoke)"]
+    for leftover in ("identity_ca.key", "permissions_ca.key"):
+        if os.path.exists(os.path.join(ca, leftover)):
+            out.append(f"a CA private key ({leftover}) is inside the keystore {d}: any process that reads the keystore can mint "
+                       f"identities (deploy/pivot keys init --force makes a keystore with the CA keys apart)")
     if r.returncode != 0:
         m = re.search(r"error \d+ at \d+ depth lookup: (.*)", r.stdout + r.stderr)
         out.append("certificate not signed by this keystore's identity CA, or expired (openssl: " +
@@ -349,6 +431,8 @@ def main(argv):
     p.add_argument("--days", type=int, default=365, help="validity of identities and permissions (CAs: 5x)")
     p.add_argument("--sign", action="store_true", help="topic data signed instead of encrypted")
     p.add_argument("--force", action="store_true")
+    p.add_argument("--ca-dir", default=None, help="the CAs' private keys (default: the keystore's folder + '-ca')")
+    p.add_argument("--key-password-file", default=None, help="encrypt the identities' private keys with the password in FILE")
     with_dir(sub.add_parser("list"))
     p = with_dir(sub.add_parser("add"))
     p.add_argument("name")
@@ -357,11 +441,14 @@ def main(argv):
     p.add_argument("--days", type=int, default=365)
     p.add_argument("--permissions-days", type=float, default=None,
                    help="permissions validity if not --days (negative: already expired, for tests)")
+    p.add_argument("--ca-dir", default=None, help="the CAs' private keys (default: the keystore's folder + '-ca')")
+    p.add_argument("--key-password-file", default=None, help="encrypt the private key with the password in FILE")
     p = with_dir(sub.add_parser("check"))
     p.add_argument("names", nargs="+")
     p.add_argument("--quiet", action="store_true")
     p = with_dir(sub.add_parser("revoke"))
     p.add_argument("name")
+    p.add_argument("--ca-dir", default=None, help="the CAs' private keys (default: the keystore's folder + '-ca')")
     a = ap.parse_args(argv)
     try:
         return {"init": cmd_init, "list": cmd_list, "add": cmd_add, "check": cmd_check, "revoke": cmd_revoke}[a.cmd](a) or 0

@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <string>
 #include <stdexcept>
 
 namespace pivot::dds {
@@ -15,13 +17,13 @@ namespace {
 std::string file_uri(const fs::path& p) { return "file:" + p.string(); }
 
 struct KeystoreFiles {
-  fs::path identity_ca, permissions_ca, governance, cert, key, permissions;
+  fs::path identity_ca, permissions_ca, governance, cert, key, permissions, crl;
 };
 
 KeystoreFiles files_of(const SecurityIdentity& id) {
   const fs::path k(id.keystore), me = k / "identities" / id.name;
   return {k / "ca" / "identity_ca.pem", k / "ca" / "permissions_ca.pem", k / "governance.p7s",
-          me / "cert.pem", me / "key.pem", me / "permissions.p7s"};
+          me / "cert.pem", me / "key.pem", me / "permissions.p7s", k / "ca" / "crl.pem"};
 }
 
 }  // namespace
@@ -58,6 +60,17 @@ void set_security_properties(dds_qos_t* qos, const SecurityIdentity& id) {
   dds_qset_prop(qos, "dds.sec.access.permissions_ca", file_uri(f.permissions_ca).c_str());
   dds_qset_prop(qos, "dds.sec.access.governance", file_uri(f.governance).c_str());
   dds_qset_prop(qos, "dds.sec.access.permissions", file_uri(f.permissions).c_str());
+  // The identity CA's revocation list (pivot keys revoke): a revoked certificate, or a copy of
+  // one kept by whoever had it, is refused at the handshake and as the local identity.
+  if (fs::exists(f.crl)) dds_qset_prop(qos, "org.eclipse.cyclonedds.sec.auth.crl", file_uri(f.crl).c_str());
+  // Private keys encrypted with a password (pivot keys init --key-password-file FILE).
+  if (const char* pw = std::getenv("PIVOT_KEY_PASSWORD_FILE"); pw && *pw) {
+    std::ifstream in(pw);
+    std::string password;
+    if (!in || !std::getline(in, password)) throw std::runtime_error(std::string("cannot read the key password file ") + pw);
+    if (password.size() > 1024) throw std::runtime_error(std::string("the key password in ") + pw + " is longer than 1024 characters");
+    dds_qset_prop(qos, "dds.sec.auth.password", password.c_str());
+  }
 }
 
 }  // namespace pivot::dds
