@@ -152,7 +152,25 @@ def domains_xml(indent):
     return f"{indent}<domains><id_range><min>{DOMAINS[0]}</min><max>{DOMAINS[1]}</max></id_range></domains>\n"
 
 
-def governance_xml(protection):
+# The command and state topics: their submessages carry a MAC per receiving participant
+# (metadata ..._WITH_ORIGIN_AUTHENTICATION), so a reader holding the topic's data key (tap,
+# monitor, bridge) still cannot forge a sample another reader would accept.
+ORIGIN_TOPICS = ("JointCommand", "SensorState", "RobotState*", "GaitReference*", "SimControl", "GaitParametersCommand", "EStop")
+
+
+def governance_xml(protection, origin_authentication=True):
+    def rule(expression, metadata):
+        return f"""        <topic_rule>
+          <topic_expression>{expression}</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>{metadata}</metadata_protection_kind>
+          <data_protection_kind>{protection}</data_protection_kind>
+        </topic_rule>
+"""
+    origin = "".join(rule(t, protection + "_WITH_ORIGIN_AUTHENTICATION") for t in ORIGIN_TOPICS) if origin_authentication else ""
     return f"""<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
@@ -164,16 +182,7 @@ def governance_xml(protection):
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
       <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
-        <topic_rule>
-          <topic_expression>*</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
-          <enable_read_access_control>true</enable_read_access_control>
-          <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>{protection}</metadata_protection_kind>
-          <data_protection_kind>{protection}</data_protection_kind>
-        </topic_rule>
-      </topic_access_rules>
+{origin}{rule("*", protection)}      </topic_access_rules>
     </domain_rule>
   </domain_access_rules>
 </dds>
@@ -270,12 +279,13 @@ def cmd_init(a):
     write_crl(ca, d, a.days * 5)
     gov = os.path.join(d, "governance.xml")
     with open(gov, "w") as f:
-        f.write(governance_xml("SIGN" if a.sign else "ENCRYPT"))
+        f.write(governance_xml("SIGN" if a.sign else "ENCRYPT", not a.no_origin_auth))
     sign(ca, gov)
     for name, (pub, sub) in graph.items():
         create_identity(d, ca, name, pub, sub, a.days, password_file=a.key_password_file)
         print(f"identity {name}: publish {', '.join(pub) or '-'}; subscribe {', '.join(sub) or '-'}")
-    print(f"keystore {d}: {len(graph)} identities, topic data {'SIGN' if a.sign else 'ENCRYPT'}, valid {a.days} days; "
+    print(f"keystore {d}: {len(graph)} identities, topic data {'SIGN' if a.sign else 'ENCRYPT'}"
+          f"{'' if a.no_origin_auth else ', command and state topics with origin authentication'}, valid {a.days} days; "
           f"CA keys in {ca}{'; private keys encrypted' if a.key_password_file else ''}")
 
 
@@ -430,6 +440,8 @@ def main(argv):
     p.add_argument("--topics", default=DEFAULT_TOPICS)
     p.add_argument("--days", type=int, default=365, help="validity of identities and permissions (CAs: 5x)")
     p.add_argument("--sign", action="store_true", help="topic data signed instead of encrypted")
+    p.add_argument("--no-origin-auth", action="store_true",
+                   help="no origin authentication on the command and state topics (to measure its cost)")
     p.add_argument("--force", action="store_true")
     p.add_argument("--ca-dir", default=None, help="the CAs' private keys (default: the keystore's folder + '-ca')")
     p.add_argument("--key-password-file", default=None, help="encrypt the identities' private keys with the password in FILE")
