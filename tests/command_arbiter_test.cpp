@@ -365,3 +365,58 @@ TEST(CommandArbiter, AWalkWithoutAStandbyNeverLosesRedundancy) {
   }
   EXPECT_EQ(a.counters().unprotected_ticks, 0u);
 }
+
+TEST(CommandArbiter, AtAnImpactAProvenButDisagreeingStandbyBridgesInsteadOfDamping) {
+  ArbiterConfig cfg;
+  cfg.ownership.rejoin_samples = 3;
+  CommandArbiter a(cfg);
+  JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 30, "mpc-b");  // 20 N m apart: never agreeing
+  p.writer = 1, b.writer = 2;
+  p.writer_strength = b.writer_strength = 10;
+  double t = 1.0;
+  std::uint64_t k = 0;
+  for (; k < 5; ++k, t += 0.001) {
+    p.sensor_seq = b.sensor_seq = k;
+    a.offer(p, k, t);
+    a.offer(b, k, t + 0.0001);
+    EXPECT_EQ(a.tick(k, 0, t + 0.0009, kVelocity).ready_standbys, 0u) << "it disagrees: not ready";
+  }
+  // The impact at sample 5: the standby answers the new stance, the owner not yet.
+  b.sensor_seq = 5;
+  a.offer(b, 5, t);
+  TickDecision d = a.tick(5, 5, t + 0.0009, kVelocity);
+  EXPECT_EQ(d.source, TickSource::Command);
+  EXPECT_TRUE(d.stance_bridged);
+  EXPECT_TRUE(d.entered_bridge);
+  EXPECT_EQ(d.torque, JointVector::Constant(30)) << "the standby's answer for the new stance";
+  EXPECT_EQ(d.sender, "mpc") << "the owner keeps its role";
+  EXPECT_FALSE(d.source_switch);
+  EXPECT_EQ(a.counters().stance_ticks, 0u);
+  EXPECT_EQ(a.counters().stance_bridge_ticks, 1u);
+  // The owner answers the new stance: its command again.
+  p.sensor_seq = 6;
+  a.offer(p, 6, t + 0.001);
+  d = a.tick(6, 5, t + 0.0019, kVelocity);
+  EXPECT_FALSE(d.stance_bridged);
+  EXPECT_EQ(d.torque, JointVector::Constant(10));
+}
+
+TEST(CommandArbiter, AtAnImpactAnUnprovenStandbyIsNoBridge) {
+  ArbiterConfig cfg;
+  cfg.ownership.rejoin_samples = 20;
+  CommandArbiter a(cfg);
+  JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 30, "mpc-b");
+  p.writer = 1, b.writer = 2;
+  p.writer_strength = b.writer_strength = 10;
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    p.sensor_seq = k;
+    a.offer(p, k, 0.001 * k);
+    a.tick(k, 0, 0.001 * k + 0.0009, kVelocity);
+  }
+  b.sensor_seq = 5;  // a just-started standby: one good answer
+  a.offer(b, 5, 0.005);
+  const TickDecision d = a.tick(5, 5, 0.0059, kVelocity);
+  EXPECT_EQ(d.source, TickSource::StanceSwitch);
+  EXPECT_FALSE(d.stance_bridged);
+  EXPECT_EQ(a.counters().stance_ticks, 1u);
+}

@@ -215,6 +215,7 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
   decide(newest_seq, stance_first_seq, now, std::nullopt, d);
   if (!has_command()) return d;  // Hold
   const Received& r = sources_.source(*sources_.owner())->answer;
+  const Received* used = &r;
   // Judged in samples, like offer(): a command answering one of the last timeout's samples is
   // fresh however long the plant itself was held up (a stalled plant core must not damp).
   const double age = static_cast<double>(newest_seq >= r.command.sensor_seq ? newest_seq - r.command.sensor_seq : 0) * config_.tick_s;
@@ -222,15 +223,33 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
     d.source = TickSource::Watchdog;
     ++counters_.watchdog_ticks;
   } else if (r.command.sensor_seq < stance_first_seq) {
-    d.source = TickSource::StanceSwitch;
-    ++counters_.stance_ticks;
+    // The bridge: a standby's good answer for the new stance rather than damping.
+    const Received* bridge = nullptr;
+    std::uint64_t freshest = 0;
+    for (const auto& [id, s] : sources_.sources())
+      if (id != *sources_.owner() && s.has_answer && !s.degraded && !s.garbage && s.seq >= stance_first_seq &&
+          s.answer.command.mode == CommandMode::Torque && s.good_streak >= config_.ownership.rejoin_samples &&
+          (!bridge || s.seq > freshest))
+        bridge = &s.answer, freshest = s.seq;
+    if (bridge) {
+      used = bridge;
+      d.source = TickSource::Command;
+      d.stance_bridged = true;
+      d.entered_bridge = !in_bridge_;
+      d.bridge_sender = bridge->command.sender;
+      ++counters_.stance_bridge_ticks;
+    } else {
+      d.source = TickSource::StanceSwitch;
+      ++counters_.stance_ticks;
+    }
   } else {
     d.source = TickSource::Command;
     if (r.command.mode != CommandMode::Torque) ++counters_.command_damping_ticks;  // the owner itself damps
   }
+  in_bridge_ = d.stance_bridged;
   const bool fallback = d.source != TickSource::Command;
-  d.sensor_seq = r.command.sensor_seq;
-  d.torque = fallback ? damping(joint_velocity) : torque_of(r.command, joint_velocity);
+  d.sensor_seq = used->command.sensor_seq;
+  d.torque = fallback ? damping(joint_velocity) : torque_of(used->command, joint_velocity);
   d.entered_fallback = fallback && !in_fallback_;
   d.left_fallback = !fallback && in_fallback_;
   in_fallback_ = fallback;
@@ -305,6 +324,7 @@ void CommandArbiter::reset() {
   in_fallback_ = false;
   have_last_torque_ = false;
   protected_ = false;
+  in_bridge_ = false;
 }
 
 }  // namespace pivot

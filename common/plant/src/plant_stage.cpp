@@ -62,6 +62,9 @@ void PlantStage::tick(double now) {
     log::warn("the newest command is for the previous stance: damping until one for the new stance arrives (",
               arbiter_.standby_report(seq_, stance_first_seq_), ")");
   if (d.left_fallback) log::info("fresh commands again: torque control");
+  if (d.entered_bridge)
+    log::warn("impact: the owner '", d.sender, "' has not answered the new stance yet: the answer of '", d.bridge_sender,
+              "' (proven, its agreement not yet) drives the joints until it does, instead of damping");
   if (d.redundancy_lost) {
     unprotected_since_ = now;
     const std::string what = "no standby ready to take over from '" + d.sender + "': a fault of it now would damp (" +
@@ -198,6 +201,7 @@ PlantStageCounters PlantStage::counters() const {
   c.estop_ticks = estop_ticks_;
   c.redundancy_losses = a.redundancy_losses;
   c.unprotected_ticks = a.unprotected_ticks;
+  c.stance_bridge_ticks = a.stance_bridge_ticks;
   return c;
 }
 

@@ -19,6 +19,10 @@
 //     does not damp) -> damping, until a fresh one arrives.
 //   * Stance switch: a command computed before the last impact is for the other stance leg
 //     -> damping until one for the new stance arrives (the joints it drives swapped roles).
+//     Unless a standby has answered the new stance with a good command and has given
+//     rejoin_samples good answers in a row, though it has not yet proven its agreement with the
+//     owner (just restarted, or the lanes' plans apart): its answer drives those ticks instead
+//     of damping (a bridge, counted), and the owner keeps its role.
 //   * Writers (SourceArbitration, source_arbitration.hpp): each JointCommand writer's newest
 //     valid command is kept; a writer declaring a strength outside the range is refused, its
 //     every sample counted. Each tick the owner's newest command drives the joints. An owner
@@ -93,6 +97,9 @@ struct TickDecision {
   double switch_gap_s = 0;        // at a switch: time since the previous owner's newest good answer
   double switch_jump = 0;         // at a switch: max |torque - torque of the previous tick| [N m]; -1: not
                                   // measured (the previous tick answered the previous stance)
+  bool stance_bridged = false;    // the owner had no answer for the new stance: a standby's drove this tick
+  bool entered_bridge = false;    // the first such tick of an impact
+  std::string bridge_sender;
   std::size_t ready_standbys = 0; // standbys that could take over now
   bool redundancy_lost = false;      // none ready now, one the tick before
   bool redundancy_restored = false;  // one ready now, none the tick before (after a loss)
@@ -109,6 +116,7 @@ struct ArbiterCounters {
   std::uint64_t clamped = 0;
   std::uint64_t watchdog_ticks = 0;
   std::uint64_t stance_ticks = 0;
+  std::uint64_t stance_bridge_ticks = 0;  // ticks after an impact driven by a standby's answer for the new stance
   std::uint64_t command_damping_ticks = 0;  // ticks driven by the owner's own damping or zero command
   std::uint64_t source_switches = 0;
   std::uint64_t lockstep_old = 0;  // lockstep: answers to an already answered, re-published sample (not refused)
@@ -177,6 +185,7 @@ class CommandArbiter {
   bool have_last_torque_ = false;
   std::uint64_t last_torque_seq_ = 0;  // the sample the last tick's command answered
   bool had_standby_ = false;   // a standby has been ready at least once
+  bool in_bridge_ = false;     // the last tick was a stance bridge
   bool protected_ = false;     // a standby was ready at the last tick
 };
 

@@ -64,6 +64,7 @@ struct PlantStageCounters {
   std::uint64_t estop_ticks = 0;    // ticks damped by the e-stop
   std::uint64_t redundancy_losses = 0;  // times no standby was ready to take over any more
   std::uint64_t unprotected_ticks = 0;  // ticks without a ready standby, after one had been
+  std::uint64_t stance_bridge_ticks = 0;  // impact ticks a standby's answer drove instead of damping
 };
 
 class PlantStage {
