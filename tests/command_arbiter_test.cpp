@@ -420,3 +420,27 @@ TEST(CommandArbiter, AtAnImpactAnUnprovenStandbyIsNoBridge) {
   EXPECT_FALSE(d.stance_bridged);
   EXPECT_EQ(a.counters().stance_ticks, 1u);
 }
+
+TEST(CommandArbiter, LockstepAStandbyAnsweringAfterTheOwnerProvesItselfAndTakesOverAtTheResend) {
+  ArbiterConfig cfg;
+  cfg.ownership.rejoin_samples = 20;
+  CommandArbiter a(cfg);
+  JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 10, "mpc-b");
+  p.writer = 1, b.writer = 2;
+  p.writer_strength = b.writer_strength = 10;
+  std::uint64_t k = 0;
+  for (; k < 30; ++k) {  // the owner's answer steps sample k; the standby's arrives once k + 1 is published
+    p.sensor_seq = b.sensor_seq = k;
+    EXPECT_EQ(a.pair(p, k, 0.01 * k), CommandArbiter::Pairing::Answer);
+    EXPECT_EQ(a.pair(b, k + 1, 0.01 * k + 0.001), CommandArbiter::Pairing::Standby);
+  }
+  // The owner is gone: at the resend of sample 30 the standby's answer to it steps the plant.
+  b.sensor_seq = 30;
+  EXPECT_EQ(a.pair(b, 30, 0.31), CommandArbiter::Pairing::Standby);
+  TickDecision d;
+  const auto c = a.lockstep_takeover(30, 0, 0.35, &d);
+  ASSERT_TRUE(c) << "30 good, agreeing answers of the standby, kept though they came after the owner's";
+  EXPECT_EQ(c->sender, "mpc-b");
+  EXPECT_TRUE(d.source_switch);
+  EXPECT_EQ(a.counters().lockstep_takeovers, 1u);
+}

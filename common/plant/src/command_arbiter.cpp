@@ -280,11 +280,26 @@ CommandArbiter::Pairing CommandArbiter::pair(const JointCommandSample& c, std::u
   if (!admit(c, v)) {
     p = Pairing::Refused;
   } else if (c.sensor_seq < current_seq) {
-    // Not a refusal: the answer to a sample re-published while its answer was on the way.
-    v.refusal = Refusal::Old;
-    v.reason = "answer to sensor sample " + std::to_string(c.sensor_seq) + ", waiting for " + std::to_string(current_seq);
-    if (owner) ++counters_.lockstep_old;
-    p = owner ? Pairing::Old : Pairing::Standby;
+    // Not a refusal: the answer to a sample re-published while its answer was on the way, or a
+    // standby's answer to a sample the owner's answer already stepped. A standby's is kept (its
+    // good answers in a row and its agreement count; it drives nothing).
+    if (owner) {
+      v.refusal = Refusal::Old;
+      v.reason = "answer to sensor sample " + std::to_string(c.sensor_seq) + ", waiting for " + std::to_string(current_seq);
+      ++counters_.lockstep_old;
+      p = Pairing::Old;
+    } else {
+      v = check_command(c, config_);
+      if (v.accepted) {
+        keep(c, now, v);
+      } else {
+        sources_.garbage(c.writer, c.writer_strength, now);
+        v = refuse(v);
+      }
+      v.standby = true;
+      v.accepted = false;
+      p = Pairing::Standby;
+    }
   } else if (c.sensor_seq > current_seq) {
     v.refusal = Refusal::Future;
     v.reason = "JointCommand answers sensor sample " + std::to_string(c.sensor_seq) + ", newer than the newest published (" +
