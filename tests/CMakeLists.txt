@@ -156,6 +156,12 @@ set_tests_properties(Security.AnUnsecuredParticipantSeesNothingAndCannotCommand 
 add_executable(bridge_test bridge_test.cpp)
 target_link_libraries(bridge_test PRIVATE pivot_test_support pivot_bridge_core pivot_viz)
 pivot_gtest(bridge_test "unit" 60)
+# A DDS program that is not Pivot's (C, Cyclone and idl/ only) reads the secured stack.
+add_executable(sensor_reader external/sensor_reader.c)
+target_link_libraries(sensor_reader PRIVATE pivot_msgs CycloneDDS::ddsc)
+set_target_properties(sensor_reader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME Security.APlainCycloneProgramReadsTheSecuredStack COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/external/external_reader_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Security.APlainCycloneProgramReadsTheSecuredStack PROPERTIES LABELS "integration;dds;security" TIMEOUT 60)
 add_executable(access_gate_test access_gate_test.cpp)
 target_link_libraries(access_gate_test PRIVATE pivot_test_support pivot_bridge_core)
 pivot_gtest(access_gate_test "unit;security" 60)
