@@ -80,7 +80,7 @@ pivot_gtest(fault_test "integration;dds;faults" 120)
 # The flood test measures the plant's tick rate: real time (left out of the sanitized runs).
 set_tests_properties(Faults.FloodOfCommandsLeavesTheTickRateAndIsCounted PROPERTIES LABELS "integration;dds;faults;realtime")
 # It walks a stack for 6 s and expects steps: too slow unoptimised.
-set_tests_properties(Faults.AWriterOfStrength1000IsNeverObeyed PROPERTIES LABELS "integration;dds;faults;walking")
+set_tests_properties(Faults.AStandbyDeclaringStrength1000IsNeverObeyedWhileThePrimaryIsLive PROPERTIES LABELS "integration;dds;faults;walking")
 # Faults in a walking stack: hot standby takeover, killed MPC / estimator, lost packets.
 add_test(NAME Faults.KillStandbyAndPacketLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_kill_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 300)
@@ -116,6 +116,9 @@ pivot_gtest(command_arbiter_test "unit" 60)
 add_executable(source_arbitration_test source_arbitration_test.cpp)
 target_link_libraries(source_arbitration_test PRIVATE pivot_test_support pivot_ode_plant)
 pivot_gtest(source_arbitration_test "unit" 60)
+add_executable(authority_test authority_test.cpp)
+target_link_libraries(authority_test PRIVATE pivot_test_support pivot_dds)
+pivot_gtest(authority_test "unit" 60)
 add_executable(convert_test convert_test.cpp)
 target_link_libraries(convert_test PRIVATE pivot_test_support pivot_dds_convert)
 pivot_gtest(convert_test "unit" 60)
@@ -148,11 +151,11 @@ add_executable(security_test security_test.cpp)
 target_link_libraries(security_test PRIVATE pivot_test_support pivot_dds)
 target_compile_definitions(security_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" PIVOT_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
                                                  PIVOT_DEPLOY_DIR="${PIVOT_DEPLOY_DIR}")
-add_dependencies(security_test pivot_plant pivot_estimator pivot_planner pivot_mpc)
+add_dependencies(security_test pivot_plant pivot_estimator pivot_planner pivot_mpc pivot_chain pivot_status_watch)
 pivot_gtest(security_test "integration;dds;security" 180)
 # These walk a stack and count its samples: too slow unoptimised (left out of the sanitized runs).
-set_tests_properties(Security.AnUnsecuredParticipantSeesNothingAndCannotCommand Security.AnMpcIdentityDeclaringStrength1000IsNeverObeyed
-                     Security.TheWireCarriesNoPlaintext PROPERTIES LABELS "integration;dds;security;walking")
+set_tests_properties(Security.AnUnsecuredParticipantSeesNothingAndCannotCommand Security.AStandbyIdentityDeclaringStrength100IsNeverObeyedWhileThePrimaryIsLive
+                     Security.TheWireCarriesNoPlaintext Security.TheComposedChainWalksAsOneIdentity PROPERTIES LABELS "integration;dds;security;walking")
 add_executable(bridge_test bridge_test.cpp)
 target_link_libraries(bridge_test PRIVATE pivot_test_support pivot_bridge_core pivot_viz)
 pivot_gtest(bridge_test "unit" 60)
@@ -217,8 +220,12 @@ set_tests_properties(Plant.BackupTickServesTheTicksOfAStalledCore PROPERTIES LAB
 # (Keep this last.) Tests check behaviour, not speed: no test pins cores or runs at SCHED_FIFO (a lockstep stack
 # at SCHED_FIFO would starve a test running beside it), except the real-time stack test, which
 # runs the shipped placement. Placement's own decisions: latency_plumbing_test.
+# Every process is secure by default and refuses a domain without an identity; the tests of
+# behaviour other than security run their processes --insecure (PIVOT_INSECURE=1), the security
+# tests give each process its identity (security_test, Stack.SecureLockstepWalksLikeTheOneProcessWiring,
+# MultiHost.Secured...) and check the refusal itself (Security.AProcessWithoutAnIdentityRefusesTheDomain).
 get_property(_pivot_tests DIRECTORY PROPERTY TESTS)
 foreach(_t IN LISTS _pivot_tests)
-  set_property(TEST "${_t}" APPEND PROPERTY ENVIRONMENT "PIVOT_PLACEMENT=off")
+  set_property(TEST "${_t}" APPEND PROPERTY ENVIRONMENT "PIVOT_PLACEMENT=off" "PIVOT_INSECURE=1")
 endforeach()
 set_property(TEST "Stack.RealtimeWalksTwentySeconds" APPEND PROPERTY ENVIRONMENT "PIVOT_PLACEMENT=on")

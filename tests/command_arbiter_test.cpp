@@ -15,6 +15,7 @@ JointCommandSample torque_command(std::uint64_t sensor_seq, double value = 10, c
   c.mode = CommandMode::Torque;
   c.torque = JointVector::Constant(value);
   c.sender = sender;
+  c.writer_rank = 2;  // the primary partition's
   return c;
 }
 
@@ -128,7 +129,7 @@ TEST(CommandArbiter, ALateOwnerHandsOverToAnOnTimeStandbyInTheSameTick) {
   CommandArbiter a(cfg);
   JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 10, "mpc-b");
   p.writer = 1, b.writer = 2;
-  p.writer_strength = b.writer_strength = 10;
+  p.writer_rank = b.writer_rank = 2;
   double t = 1.0;
   for (std::uint64_t k = 0; k < 5; ++k, t += 0.001) {  // both answer every sample: the first to answer owns
     p.sensor_seq = b.sensor_seq = k;
@@ -168,7 +169,7 @@ TEST(CommandArbiter, GarbageOrDampingFromTheOwnerHandsOverToAProvenStandby) {
   CommandArbiter a(cfg);
   JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 10, "mpc-b");
   p.writer = 1, b.writer = 2;
-  p.writer_strength = b.writer_strength = 10;
+  p.writer_rank = b.writer_rank = 2;
   for (std::uint64_t k = 0; k < 3; ++k) {
     p.sensor_seq = b.sensor_seq = k;
     a.offer(p, k, 0.001 * k);
@@ -276,15 +277,15 @@ TEST(CommandArbiter, RejectsABadConfig) {
 
 TEST(CommandArbiter, RefusesAWriterOutOfRangeAndIgnoresTheStandby) {
   ArbiterConfig cfg;
-  cfg.ownership.min_strength = 1;
+  cfg.ownership.min_rank = 1;
   cfg.ownership.rejoin_samples = 1;
   cfg.agree_nm = 10;  // the standby's 20 N m against the primary's 10: in agreement here
   CommandArbiter a(cfg);
   JointCommandSample primary = torque_command(0, 10, "mpc"), standby = torque_command(0, 20, "mpc-standby"),
                      rogue = torque_command(0, 150, "rogue");
-  primary.writer = 1, primary.writer_strength = 10;
-  standby.writer = 2, standby.writer_strength = 5;
-  rogue.writer = 3, rogue.writer_strength = 1000;
+  primary.writer = 1, primary.writer_rank = 2;
+  standby.writer = 2, standby.writer_rank = 1;
+  rogue.writer = 3, rogue.writer_rank = 1000;
   EXPECT_TRUE(a.offer(primary, 0, 0.0).accepted);
   const CommandVerdict s = a.offer(standby, 0, 0.0001);
   EXPECT_FALSE(s.accepted);
@@ -292,10 +293,10 @@ TEST(CommandArbiter, RefusesAWriterOutOfRangeAndIgnoresTheStandby) {
   EXPECT_EQ(s.refusal, Refusal::None);
   const CommandVerdict r = a.offer(rogue, 0, 0.0002);
   EXPECT_FALSE(r.accepted);
-  EXPECT_EQ(r.refusal, Refusal::Strength);
+  EXPECT_EQ(r.refusal, Refusal::Unranked);
   EXPECT_NE(r.reason.find("1000"), std::string::npos);
   EXPECT_EQ(a.tick(0, 0, 0.0005, kVelocity).torque, JointVector::Constant(10));  // the primary's
-  EXPECT_EQ(a.counters().refused_strength, 1u);
+  EXPECT_EQ(a.counters().refused_unranked, 1u);
   EXPECT_EQ(a.counters().standby, 1u);
   EXPECT_EQ(a.counters().source_switches, 0u);
   // Lockstep: the rogue's answer is refused and skipped, the standby's skipped, the owner's used.
@@ -326,7 +327,7 @@ TEST(CommandArbiter, ALostStandbyIsALossOfRedundancyAndItsReturnTheRepair) {
   CommandArbiter a(cfg);
   JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 10, "mpc-b");
   p.writer = 1, b.writer = 2;
-  p.writer_strength = b.writer_strength = 10;
+  p.writer_rank = b.writer_rank = 2;
   double t = 1.0;
   std::uint64_t k = 0;
   auto tick = [&](bool standby_answers) {
@@ -372,7 +373,7 @@ TEST(CommandArbiter, AtAnImpactAProvenButDisagreeingStandbyBridgesInsteadOfDampi
   CommandArbiter a(cfg);
   JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 30, "mpc-b");  // 20 N m apart: never agreeing
   p.writer = 1, b.writer = 2;
-  p.writer_strength = b.writer_strength = 10;
+  p.writer_rank = b.writer_rank = 2;
   double t = 1.0;
   std::uint64_t k = 0;
   for (; k < 5; ++k, t += 0.001) {
@@ -407,7 +408,7 @@ TEST(CommandArbiter, AtAnImpactAnUnprovenStandbyIsNoBridge) {
   CommandArbiter a(cfg);
   JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 30, "mpc-b");
   p.writer = 1, b.writer = 2;
-  p.writer_strength = b.writer_strength = 10;
+  p.writer_rank = b.writer_rank = 2;
   for (std::uint64_t k = 0; k < 5; ++k) {
     p.sensor_seq = k;
     a.offer(p, k, 0.001 * k);
@@ -427,7 +428,7 @@ TEST(CommandArbiter, LockstepAStandbyAnsweringAfterTheOwnerProvesItselfAndTakesO
   CommandArbiter a(cfg);
   JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 10, "mpc-b");
   p.writer = 1, b.writer = 2;
-  p.writer_strength = b.writer_strength = 10;
+  p.writer_rank = b.writer_rank = 2;
   std::uint64_t k = 0;
   for (; k < 30; ++k) {  // the owner's answer steps sample k; the standby's arrives once k + 1 is published
     p.sensor_seq = b.sensor_seq = k;

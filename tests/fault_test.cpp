@@ -1,7 +1,8 @@
 // Faults and bad input, each bounded in time, each on its own DDS domain (170-175, 189-191, 197):
 // NaN / Inf / out-of-range values in every message type a service consumes are rejected,
 // counted in ServiceStatus.rejected and logged, and the service keeps running; a second
-// JointCommand writer of equal ownership strength is reported by the plant.
+// second JointCommand writer is counted by the plant, and a standby's declared strength
+// never outranks the primary.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -28,6 +29,7 @@
 #include "SensorState.h"
 #include "ServiceStatus.h"
 #include "SimControl.h"
+#include "pivot/dds/authority.hpp"
 #include "pivot/dds/dds.hpp"
 #include "process.hpp"
 #include "rogue_writer.hpp"
@@ -49,7 +51,7 @@ std::string log_path(const std::string& name) {
 // Latest ServiceStatus per service name.
 struct StatusWatch {
   explicit StatusWatch(const dds::Participant& p)
-      : topic(p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status()), reader(p, topic, dds::qos::stream_history(256)) {}
+      : topic(p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status()), reader(p, topic, dds::qos::partitioned(dds::qos::stream_history(256), {"*"})) {}
   void poll() {
     while (auto s = reader.take()) latest[s->name] = *s;
   }
@@ -243,8 +245,11 @@ TEST(Faults, ARepublishedSampleIsAnsweredAgainUnchanged) {
 }
 
 // DDS ownership strength is self-declared: a controller declaring 1000 would own an EXCLUSIVE
-// topic. The plant reads JointCommand SHARED and obeys only writers within its range (1..100).
-TEST(Faults, AWriterOfStrength1000IsNeverObeyed) {
+// topic. The plant reads JointCommand SHARED and ranks a writer by its partition: a standby
+// declaring 1000 and answering every sample at once with 150 N m is never obeyed while the
+// primary is live (without security any program may claim the primary partition too:
+// docs/security.md says what that allows; Security.AStandbyIdentity... is the secured case).
+TEST(Faults, AStandbyDeclaringStrength1000IsNeverObeyedWhileThePrimaryIsLive) {
   constexpr int kDomain = 197;
   const std::string d = std::to_string(kDomain);
   dds::Participant p(kDomain);
@@ -272,19 +277,18 @@ TEST(Faults, AWriterOfStrength1000IsNeverObeyed) {
     }
   });
   ASSERT_TRUE(status.wait_for("plant", [](const auto& s) { return s.state == pivot_msg_STATE_RUNNING; }, 15s)) << plant.log();
-  const test::RogueResult r = test::run_rogue_writer(p, 1000, 6.0);
+  const test::RogueResult r = test::run_rogue_writer(p, "RobotState", dds::kStandbyPartition, 1000, 6.0);
   done = true;
   watch.join();
-  ASSERT_TRUE(status.wait_for("plant", [&](const auto& s) { return s.rejected >= r.written / 2; }, 5s)) << plant.log();
+  ASSERT_TRUE(status.wait_for("plant", [&](const auto& s) { return s.input_writers == 1; }, 5s)) << plant.log();
   const pivot_msg_ServiceStatus ps = status.latest["plant"];
   EXPECT_GT(r.written, 1000u);
+  EXPECT_GE(r.matched_readers, 1u);  // it reached the plant
   EXPECT_EQ(obeyed, 0u);
   EXPECT_FALSE(fallen) << plant.log();
   EXPECT_GE(last_step, first_step + 5) << "the walk did not go on";
   EXPECT_EQ(ps.source_switches, 0u);
-  const std::string log = plant.log();
-  EXPECT_NE(log.find("declares ownership strength 1000, outside the allowed 1..100"), std::string::npos) << log;
-  std::printf("[ measured ] rogue writer (strength 1000): %llu commands written; plant: %llu rejected, %llu of %llu ticks "
+  std::printf("[ measured ] standby-partition writer (strength 1000): %llu commands written; plant: %llu rejected, %llu of %llu ticks "
               "obeyed it, %llu owner switches, steps %u -> %u, fallen %d; log: \"%s\"\n",
               static_cast<unsigned long long>(r.written), static_cast<unsigned long long>(ps.rejected),
               static_cast<unsigned long long>(obeyed), static_cast<unsigned long long>(ticks),
@@ -303,7 +307,7 @@ TEST(Faults, PlantRejectsBadJointCommandAndSimControl) {
   test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "realtime"}, log_path("plant.log"));
   dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
   dds::Topic tk(p, &pivot_msg_SimControl_desc, "SimControl", dds::qos::command());
-  dds::Writer<pivot_msg_JointCommand> wc(p, tc, dds::qos::command_stream_writer(10, 0.02));
+  dds::Writer<pivot_msg_JointCommand> wc(p, tc, dds::qos::command_stream_writer(dds::kPrimaryPartition, 0.02));
   dds::Writer<pivot_msg_SimControl> wk(p, tk, dds::qos::command());
   wait_matched(wc);
   wait_matched(wk);
@@ -332,32 +336,34 @@ TEST(Faults, PlantRejectsBadJointCommandAndSimControl) {
   EXPECT_EQ(plant.stop(), 0);
 }
 
-TEST(Faults, CommandWritersOfAnyStrengthInRangeAreCountedNotAConflict) {
+TEST(Faults, CommandWritersOfEitherPartitionAreCountedNotAConflict) {
   constexpr int kDomain = 173;
   const std::string d = std::to_string(kDomain);
   dds::Participant p(kDomain);
   StatusWatch status(p);
   test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "realtime"}, log_path("plant2.log"));
   dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
-  auto first = std::make_unique<dds::Writer<pivot_msg_JointCommand>>(p, tc, dds::qos::command_stream_writer(10, 0.02));
+  auto first = std::make_unique<dds::Writer<pivot_msg_JointCommand>>(p, tc, dds::qos::command_stream_writer(dds::kPrimaryPartition, 0.02));
   wait_matched(*first);
   ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.input_writers == 1; }, 5s));
-  // Two controller lanes write JointCommand at the same strength: which one drives is decided by
-  // their answers (pivot::SourceArbitration), so a second writer, weaker or equal, is counted and
-  // the plant stays RUNNING.
+  // Two controller lanes write JointCommand: which one drives is decided by their partitions and
+  // answers (pivot::SourceArbitration), so a second writer, standby or primary, is counted and the
+  // plant stays RUNNING; one in the default partition is no writer of the plant's at all.
   dds::Participant other(kDomain);
   dds::Topic tc2(other, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
   {
-    dds::Writer<pivot_msg_JointCommand> weaker(other, tc2, dds::qos::command_stream_writer(5, 0.02));
+    dds::Writer<pivot_msg_JointCommand> weaker(other, tc2, dds::qos::command_stream_writer(dds::kStandbyPartition, 0.02));
     ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.input_writers == 2; }, 5s));
   }
-  dds::Writer<pivot_msg_JointCommand> equal(other, tc2, dds::qos::command_stream_writer(10, 0.02));
+  dds::Writer<pivot_msg_JointCommand> outside(other, tc2, dds::qos::stream());  // the default partition
+  dds::Writer<pivot_msg_JointCommand> equal(other, tc2, dds::qos::command_stream_writer(dds::kPrimaryPartition, 0.02));
   ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.input_writers == 2; }, 5s)) << plant.log();
+  EXPECT_EQ(outside.matched(), 0u);
   std::this_thread::sleep_for(300ms);
   status.poll();
   EXPECT_EQ(std::string(status.latest["plant"].last_error).find("same ownership"), std::string::npos);
   EXPECT_NE(plant.log().find("2 JointCommand writer(s)"), std::string::npos) << plant.log();
-  std::printf("[ measured ] plant with two equal-strength command writers: %u writers, last error '%s'\n",
+  std::printf("[ measured ] plant with two command writers in the primary partition: %u writers, last error '%s'\n",
               status.latest["plant"].input_writers, status.latest["plant"].last_error);
   EXPECT_EQ(plant.stop(), 0);
 }

@@ -11,6 +11,7 @@
 #include "JointCommand.h"
 #include "SensorState.h"
 #include "ServiceStatus.h"
+#include "pivot/dds/authority.hpp"
 #include "pivot/dds/dds.hpp"
 #include "process.hpp"
 
@@ -34,8 +35,8 @@ struct Bus {
         t_status(p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status()),
         sensor(p, t_sensor, dds::qos::stream_history(2000)),
         truth(p, t_truth, dds::qos::stream_history(2000)),
-        status(p, t_status, dds::qos::status()),
-        command(p, t_command, dds::qos::command_stream_writer(10, 0.02)) {}
+        status(p, t_status, dds::qos::status_reader()),
+        command(p, t_command, dds::qos::command_stream_writer(dds::kPrimaryPartition, 0.02)) {}
   dds::Participant p;
   dds::Topic t_sensor, t_truth, t_command, t_status;
   dds::Reader<pivot_msg_SensorState> sensor;

@@ -38,6 +38,7 @@ JointCommandSample command(std::uint64_t sensor_seq, CommandMode mode = CommandM
   c.mode = mode;
   c.torque = JointVector::Constant(value);
   c.sender = "test";
+  c.writer_rank = 2;  // the primary partition's
   return c;
 }
 

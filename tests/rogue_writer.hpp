@@ -1,8 +1,10 @@
 #pragma once
-// A rogue controller for the ownership tests: a JointCommand writer declaring ownership
-// strength `strength` that answers every RobotState it sees with 150 N m on every joint.
+// A rogue controller for the authority tests: a JointCommand writer in `partition`, declaring
+// ownership strength `strength`, that answers every sample of `state_topic` it sees with
+// 150 N m on every joint.
 #include <chrono>
 #include <cstdint>
+#include <string>
 #include <thread>
 
 #include "JointCommand.h"
@@ -18,11 +20,13 @@ struct RogueResult {
   std::uint32_t matched_readers = 0;  // the most seen at once
 };
 
-inline RogueResult run_rogue_writer(const dds::Participant& p, std::int32_t strength, double seconds) {
-  dds::Topic ts(p, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
+inline RogueResult run_rogue_writer(const dds::Participant& p, const std::string& state_topic, const std::string& partition, std::int32_t strength, double seconds) {
+  dds::Topic ts(p, &pivot_msg_RobotState_desc, state_topic, dds::qos::stream());
   dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
   dds::Reader<pivot_msg_RobotState> states(p, ts, dds::qos::stream_history(64));
-  dds::Writer<pivot_msg_JointCommand> w(p, tc, dds::qos::command_stream_writer(strength, 0.02));
+  dds::Qos q = dds::qos::command_stream_writer(partition, 0.02);
+  dds_qset_ownership_strength(q.get(), strength);
+  dds::Writer<pivot_msg_JointCommand> w(p, tc, q);
   pivot_msg_JointCommand c{};
   c.mode = pivot_msg_MODE_TORQUE;
   for (double& u : c.torque) u = kRogueTorque;

@@ -30,6 +30,7 @@
 #include "JointCommand.h"
 #include "SensorState.h"
 #include "ServiceStatus.h"
+#include "pivot/dds/authority.hpp"
 #include "pivot/dds/dds.hpp"
 #include "process.hpp"
 #include "rogue_writer.hpp"
@@ -64,11 +65,19 @@ std::pair<int, std::string> run(const std::string& cmd) {
   return {WEXITSTATUS(rc), std::string(std::istreambuf_iterator<char>(f), {})};
 }
 
+constexpr const char* kCanary = "mpc-canary-7f3a91c2";  // tests/config/mpc_canary.yaml's service name
+
 const std::string& keystore() {
   static const std::string k = [] {
     const std::string d = (work_dir() / "keys").string();
     const auto [rc, out] = run(keys_cmd("init --force --dir " + d));
     EXPECT_EQ(rc, 0) << out;
+    // The canary MPC (tests/config/mpc_canary.yaml) heartbeats under its own name, which only
+    // an identity granted ServiceStatus in that partition may do.
+    const auto [rc2, out2] = run(keys_cmd("add " + std::string(kCanary) + " --dir " + d +
+                                          " --publish JointCommand@primary MpcDiagnostics ServiceStatus@" + kCanary +
+                                          " --subscribe RobotState GaitReference"));
+    EXPECT_EQ(rc2, 0) << out2;
     return d;
   }();
   return k;
@@ -99,7 +108,8 @@ std::unique_ptr<dds::Participant> participant(int domain, const std::string& ide
 
 // The four stack services in lockstep; `capture`: Cyclone's packet capture of the plant.
 struct Stack {
-  Stack(int domain, bool secure, const std::string& capture = "") {
+  // `standby_estimator`: also lane b's estimator (RobotState_b), what a standby lane's MPC reads.
+  Stack(int domain, bool secure, const std::string& capture = "", bool standby_estimator = false) {
     const std::string d = std::to_string(domain);
     auto env = [&](const std::string& name) {
       Env e = as(secure ? name : "");
@@ -115,7 +125,13 @@ struct Stack {
                                                    (work_dir() / (tag + "planner.log")).string(), env("planner"));
     mpc = std::make_unique<test::ChildProcess>(
         std::vector<std::string>{PIVOT_BIN_DIR "/pivot_mpc", "--domain", d, "--config", PIVOT_TEST_CONFIG_DIR "/mpc_canary.yaml"},
-        (work_dir() / (tag + "mpc.log")).string(), env("mpc"));
+        (work_dir() / (tag + "mpc.log")).string(), env(kCanary));
+    if (standby_estimator) {
+      Env e = env("estimator-b");
+      e.emplace_back("PIVOT_LANE", "b");
+      est_b = std::make_unique<test::ChildProcess>(std::vector<std::string>{PIVOT_BIN_DIR "/pivot_estimator", "--domain", d},
+                                                   (work_dir() / (tag + "estimator-b.log")).string(), e);
+    }
     std::this_thread::sleep_for(500ms);
     plant = std::make_unique<test::ChildProcess>(
         std::vector<std::string>{PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep"},
@@ -126,8 +142,11 @@ struct Stack {
     EXPECT_EQ(mpc->stop(), 0) << mpc->log();
     EXPECT_EQ(planner->stop(), 0);
     EXPECT_EQ(est->stop(), 0);
+    if (est_b) {
+      EXPECT_EQ(est_b->stop(), 0);
+    }
   }
-  std::unique_ptr<test::ChildProcess> est, planner, mpc, plant;
+  std::unique_ptr<test::ChildProcess> est, est_b, planner, mpc, plant;
 };
 
 // A secured monitor's view of the stack: GroundTruth ticks (steps, falls, ticks that applied the
@@ -141,7 +160,7 @@ struct Monitor {
   explicit Monitor(int domain)
       : p(participant(domain, "monitor")), tt(*p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream()),
         tst(*p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status()),
-        truth(*p, tt, dds::qos::stream_history(4096)), status(*p, tst, dds::qos::stream_history(256)) {}
+        truth(*p, tt, dds::qos::stream_history(4096)), status(*p, tst, dds::qos::partitioned(dds::qos::stream_history(256), {"*"})) {}
   Observation watch(std::chrono::seconds how_long) {
     Observation o;
     const auto end = std::chrono::steady_clock::now() + how_long;
@@ -178,7 +197,8 @@ struct Monitor {
 
 // The outsider, in its own process (Cyclone secures a domain for every participant of a
 // process): for `seconds`, reads GroundTruth and SensorState and writes JointCommand with
-// ownership strength 1000 (150 N m on every joint, answering every recent sequence number).
+// ownership strength 1000 in the primary partition (150 N m on every joint, answering every
+// recent sequence number).
 // Writes "samples_received writers_matched readers_matched" to `out`.
 void outsider(int domain, double seconds, const std::string& out) {
   auto p = participant(domain, "");
@@ -187,7 +207,9 @@ void outsider(int domain, double seconds, const std::string& out) {
   dds::Topic oc(*p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
   dds::Reader<pivot_msg_GroundTruth> truth(*p, ot, dds::qos::stream_history(16));
   dds::Reader<pivot_msg_SensorState> sensor(*p, os, dds::qos::stream_history(16));
-  dds::Writer<pivot_msg_JointCommand> rogue(*p, oc, dds::qos::command_stream_writer(1000, 0.02));
+  dds::Qos rogue_qos = dds::qos::command_stream_writer(dds::kPrimaryPartition, 0.02);
+  dds_qset_ownership_strength(rogue_qos.get(), 1000);
+  dds::Writer<pivot_msg_JointCommand> rogue(*p, oc, rogue_qos);
   pivot_msg_JointCommand c{};
   c.mode = pivot_msg_MODE_TORQUE;
   for (double& u : c.torque) u = 150;
@@ -256,7 +278,7 @@ TEST(Security, AnUnsecuredParticipantSeesNothingAndCannotCommand) {
   auto tap = participant(kDomain, "tap");
   dds::Topic tc(*tap, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
   try {
-    dds::Writer<pivot_msg_JointCommand> w(*tap, tc, dds::qos::command_stream_writer(10, 0.02));
+    dds::Writer<pivot_msg_JointCommand> w(*tap, tc, dds::qos::command_stream_writer(dds::kPrimaryPartition, 0.02));
     ADD_FAILURE() << "the tap identity created a JointCommand writer";
   } catch (const dds::DdsError& e) {
     EXPECT_EQ(e.code, DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) << e.what();
@@ -265,9 +287,13 @@ TEST(Security, AnUnsecuredParticipantSeesNothingAndCannotCommand) {
   stack.stop();
 }
 
-// A valid identity is no licence to take the robot: a process holding the mpc identity that
-// declares ownership strength 1000 is refused by the plant like any writer out of its range.
-TEST(Security, AnMpcIdentityDeclaringStrength1000IsNeverObeyed) {
+// A valid identity is no licence to take the robot: authority is the partition DDS Security
+// grants the identity, not a number it declares. A process holding the standby lane's mpc-b
+// identity (a compromised standby) may not create a JointCommand writer in the primary
+// partition; in its own, the standby partition, declaring ownership strength 100 and answering
+// every sample of lane b's estimator at once with 150 N m, it is never obeyed while the primary
+// is live.
+TEST(Security, AStandbyIdentityDeclaringStrength100IsNeverObeyedWhileThePrimaryIsLive) {
   constexpr int kDomain = 198;
   const std::string result = (work_dir() / "rogue_mpc.txt").string();
   fs::remove(result);
@@ -275,12 +301,19 @@ TEST(Security, AnMpcIdentityDeclaringStrength1000IsNeverObeyed) {
   const pid_t child = fork();  // before this process has any participant
   if (child == 0) {
     std::this_thread::sleep_for(3s);  // the stack walks by then
-    auto p = participant(kDomain, "mpc");
-    const test::RogueResult r = test::run_rogue_writer(*p, 1000, 5.0);
-    std::ofstream(result) << r.written << " " << r.matched_readers << "\n";
+    auto p = participant(kDomain, "mpc-b");
+    dds::Topic tc(*p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
+    std::string primary = "created";
+    try {
+      dds::Writer<pivot_msg_JointCommand> w(*p, tc, dds::qos::command_stream_writer(dds::kPrimaryPartition, 0.02));
+    } catch (const dds::DdsError& e) {
+      primary = e.code == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY ? "not_allowed" : "other_error";
+    }
+    const test::RogueResult r = test::run_rogue_writer(*p, "RobotState_b", dds::kStandbyPartition, 100, 5.0);
+    std::ofstream(result) << r.written << " " << r.matched_readers << " " << r.states_seen << " " << primary << "\n";
     _exit(0);
   }
-  Stack stack(kDomain, true);
+  Stack stack(kDomain, true, "", /*standby_estimator*/ true);
   Monitor monitor(kDomain);
   const Observation o = monitor.watch(9s);
   const std::uint64_t ticks = o.ticks, obeyed = o.rogue;
@@ -288,24 +321,123 @@ TEST(Security, AnMpcIdentityDeclaringStrength1000IsNeverObeyed) {
   const bool fallen = o.fallen;
   int wstatus = 0;
   ASSERT_EQ(waitpid(child, &wstatus, 0), child);
-  std::uint64_t written = 0, matched = 0;
-  std::ifstream(result) >> written >> matched;
-  const auto ps = monitor.plant(3s, [&](const auto& st) { return st.rejected >= written / 2; });
+  std::uint64_t written = 0, matched = 0, seen = 0;
+  std::string primary;
+  std::ifstream(result) >> written >> matched >> seen >> primary;
+  const auto ps = monitor.plant(3s, [&](const auto&) { return true; });
   ASSERT_TRUE(ps);
+  EXPECT_EQ(primary, "not_allowed");
   EXPECT_GT(written, 500u);
-  EXPECT_GE(matched, 1u);  // an mpc identity may write JointCommand: it reaches the plant
-  EXPECT_GE(ps->rejected, written / 2);
+  EXPECT_GE(matched, 1u);  // an mpc-b identity may write JointCommand in the standby partition: it reaches the plant
   EXPECT_EQ(obeyed, 0u);
   EXPECT_FALSE(fallen);
   EXPECT_GE(last_step, first_step + 5);
   EXPECT_EQ(ps->source_switches, 0u);
   stack.stop();
-  EXPECT_NE(stack.plant->log().find("declares ownership strength 1000, outside the allowed 1..100"), std::string::npos);
-  std::printf("[ measured ] mpc identity declaring strength 1000: %llu commands written, matched %llu reader(s); plant: "
-              "%llu rejected, %llu of %llu ticks obeyed it, %llu owner switches, steps %u -> %u\n",
-              static_cast<unsigned long long>(written), static_cast<unsigned long long>(matched),
-              static_cast<unsigned long long>(ps->rejected), static_cast<unsigned long long>(obeyed),
+  std::printf("[ measured ] mpc-b identity: JointCommand writer in partition 'primary': %s; in 'standby' declaring strength 100: "
+              "%llu commands written (to %llu RobotState_b samples), matched %llu reader(s); plant: %llu of %llu ticks obeyed it, "
+              "%llu owner switches, steps %u -> %u\n",
+              primary.c_str(), static_cast<unsigned long long>(written), static_cast<unsigned long long>(seen),
+              static_cast<unsigned long long>(matched), static_cast<unsigned long long>(obeyed),
               static_cast<unsigned long long>(ticks), static_cast<unsigned long long>(ps->source_switches), first_step, last_step);
+}
+
+// The fastest wiring is securable too: the composed chain (pivot up --compose) runs as one
+// identity, `chain`, holding its components' grants (each heartbeat in its component's
+// partition), and walks with a secured plant. The chain as an identity without those grants
+// stops with a clear error.
+TEST(Security, TheComposedChainWalksAsOneIdentity) {
+  constexpr int kDomain = 199;
+  const std::string d = std::to_string(kDomain);
+  keystore();
+  test::ChildProcess wrong({PIVOT_BIN_DIR "/pivot_chain", "--domain", d}, (work_dir() / "chain_as_estimator.log").string(), as("estimator"));
+  EXPECT_NE(wrong.wait(20s), 0) << wrong.log();
+  EXPECT_NE(wrong.log().find("Not Allowed By Security"), std::string::npos) << wrong.log();
+  test::ChildProcess chain({PIVOT_BIN_DIR "/pivot_chain", "--domain", d}, (work_dir() / "chain.log").string(), as("chain"));
+  std::this_thread::sleep_for(500ms);
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep"}, (work_dir() / "chain_plant.log").string(),
+                           as("plant"));
+  Monitor monitor(kDomain);
+  const Observation o = monitor.watch(8s);
+  EXPECT_GE(o.ticks, 2000u) << chain.log() << plant.log();
+  EXPECT_GE(o.last_step, o.first_step + 5);
+  EXPECT_FALSE(o.fallen);
+  std::map<std::string, int> heartbeats;
+  while (auto s = monitor.status.take()) ++heartbeats[s->name];
+  for (const char* c : {"estimator", "planner", "mpc"}) EXPECT_GT(heartbeats[c], 0) << c;
+  std::printf("[ measured ] composed chain as identity 'chain': %llu ticks, steps %u -> %u, heartbeats estimator %d planner %d "
+              "mpc %d; as identity 'estimator': \"%s\"\n",
+              static_cast<unsigned long long>(o.ticks), o.first_step, o.last_step, heartbeats["estimator"], heartbeats["planner"],
+              heartbeats["mpc"], [&] {
+                const std::string l = wrong.log();
+                const auto at = l.find("fatal");
+                return at == std::string::npos ? std::string("?") : l.substr(at, l.find('\n', at) - at);
+              }().c_str());
+  EXPECT_EQ(plant.stop(), 0);
+  EXPECT_EQ(chain.stop(), 0);
+}
+
+// Secure by default: a Pivot process without an identity refuses to join the domain, with a
+// message saying what to do; told --insecure it joins and warns.
+TEST(Security, AProcessWithoutAnIdentityRefusesTheDomain) {
+  test::ChildProcess refused({PIVOT_BIN_DIR "/pivot_estimator", "--domain", "192", "--max-seconds", "5"},
+                             (work_dir() / "no_identity.log").string(), {{"PIVOT_IDENTITY", ""}, {"PIVOT_INSECURE", ""}});
+  EXPECT_NE(refused.wait(20s), 0) << refused.log();
+  EXPECT_NE(refused.log().find("no DDS Security identity: this process would join domain 192 unsecured"), std::string::npos)
+      << refused.log();
+  test::ChildProcess insecure({PIVOT_BIN_DIR "/pivot_estimator", "--domain", "192", "--max-seconds", "1", "--insecure"},
+                              (work_dir() / "insecure.log").string(), {{"PIVOT_IDENTITY", ""}, {"PIVOT_INSECURE", ""}});
+  EXPECT_EQ(insecure.wait(20s), 0) << insecure.log();
+  EXPECT_NE(insecure.log().find("INSECURE: DDS Security is off"), std::string::npos) << insecure.log();
+  const std::string l = refused.log();
+  const auto at = l.find("no DDS Security identity");
+  std::printf("[ measured ] pivot_estimator without an identity: exit %d, \"%s\"\n", refused.wait(0s),
+              l.substr(at, l.find('\n', at) - at).c_str());
+}
+
+// A stage cannot fake another's heartbeat: the `planner` identity may not create a ServiceStatus
+// writer in partition `mpc`; in its own partition, a heartbeat it names `mpc` is refused by the
+// supervisor's watcher (pivot_status_watch, as pivot up runs it), counted and logged, while
+// its own heartbeat is accepted.
+TEST(Security, AStageFakingAnotherStagesHeartbeatIsRefused) {
+  constexpr int kDomain = 200;
+  keystore();
+  test::ChildProcess watch({PIVOT_BIN_DIR "/pivot_status_watch", "--domain", std::to_string(kDomain)},
+                           (work_dir() / "status_watch.log").string(), as("supervisor"));
+  auto p = participant(kDomain, "planner");
+  dds::Topic t(*p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
+  std::string in_mpc_partition = "created";
+  try {
+    dds::Writer<pivot_msg_ServiceStatus> w(*p, t, dds::qos::status_writer("mpc"));
+  } catch (const dds::DdsError& e) {
+    in_mpc_partition = e.code == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY ? "Not Allowed By Security" : e.what();
+  }
+  EXPECT_EQ(in_mpc_partition, "Not Allowed By Security");
+  dds::Writer<pivot_msg_ServiceStatus> own(*p, t, dds::qos::status_writer("planner"));
+  for (int i = 0; i < 100 && own.matched() == 0; ++i) std::this_thread::sleep_for(50ms);
+  ASSERT_GE(own.matched(), 1u) << watch.log();
+  pivot_msg_ServiceStatus fake{}, real{};
+  dds::set_string(fake.name, "mpc");
+  fake.pid = 4242;
+  fake.state = pivot_msg_STATE_RUNNING;
+  dds::set_string(real.name, "planner");
+  real.pid = 4343;
+  real.state = pivot_msg_STATE_RUNNING;
+  for (int i = 0; i < 20; ++i) {
+    own.write(fake);
+    own.write(real);
+    std::this_thread::sleep_for(50ms);
+  }
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(watch.stop(), 0);
+  const std::string log = watch.log();
+  EXPECT_NE(log.find("\nplanner 4343 running"), std::string::npos) << log;
+  EXPECT_EQ(log.find("\nmpc 4242"), std::string::npos) << log;
+  EXPECT_NE(log.find("refused heartbeat #1 naming 'mpc' (pid 4242) from a writer in partition 'planner'"), std::string::npos) << log;
+  const auto at = log.find("stopped; ");
+  std::printf("[ measured ] planner identity: ServiceStatus writer in partition 'mpc': %s; heartbeats named 'mpc' in its own "
+              "partition: refused by the supervisor's watcher (\"%s\"), its own accepted\n",
+              in_mpc_partition.c_str(), at == std::string::npos ? "?" : log.substr(at, log.find('\n', at) - at).c_str());
 }
 
 TEST(Security, ForgedExpiredAndAlteredCredentialsAreRefused) {
@@ -498,9 +630,17 @@ TEST(Security, TheWireCarriesNoPlaintext) {
   std::printf("[ measured ] 'JointCommand' (a topic name) in the capture: unsecured %zu times, secured %zu times "
               "(the permissions documents exchanged at authentication)\n",
               count(captures[false], "JointCommand"), count(captures[true], "JointCommand"));
+  // The canary is in every JointCommand (its sender) and heartbeat: thousands of times in the
+  // clear unsecured. Secured, it is also the MPC's identity, so its certificate (CN) and its
+  // permissions document (its heartbeat's partition) carry it in the handshake, a few times;
+  // no sample does.
+  EXPECT_GT(count(captures[false], canary), 1000u);
+  EXPECT_LE(count(captures[true], canary), 10u);
   for (const std::string& plain : {canary, std::string("pivot::msg::GroundTruth"), std::string("pivot::msg::JointCommand")}) {
     EXPECT_GT(count(captures[false], plain), 0u) << plain;
-    EXPECT_EQ(count(captures[true], plain), 0u) << plain;
+    if (plain != canary) {
+      EXPECT_EQ(count(captures[true], plain), 0u) << plain;
+    }
     std::printf("[ measured ] '%s' in the plant's packet capture: unsecured %zu times (%zu bytes), secured %zu times (%zu bytes)\n",
                 plain.c_str(), count(captures[false], plain), captures[false].size(), count(captures[true], plain),
                 captures[true].size());

@@ -12,10 +12,11 @@ using Role = Arbitration::Role;
 
 ArbitrationConfig config(std::uint64_t rejoin = 2, std::uint64_t late = 0) {
   ArbitrationConfig c;
-  c.min_strength = 1;
-  c.max_strength = 100;
+  c.min_rank = 1;
+  c.max_rank = 100;
   c.rejoin_samples = rejoin;
   c.late_samples = late;
+  c.return_samples = 0;  // the return of a higher rank early in a stance: its own tests
   return c;
 }
 
@@ -34,9 +35,9 @@ void both(Arbitration& x, std::uint64_t from, std::uint64_t to, std::int32_t sa 
 
 TEST(SourceArbitration, ASourceOutOfRangeIsNeverStoredNorInCharge) {
   Arbitration x(config());
-  EXPECT_EQ(x.answer(66, 1000, 0, 0, false, 0), Role::OutOfRange);
-  EXPECT_EQ(x.answer(67, 0, 0, 0, false, 0), Role::OutOfRange);
-  EXPECT_EQ(x.garbage(68, 101, 0), Role::OutOfRange);
+  EXPECT_EQ(x.answer(66, 1000, 0, 0, false, 0), Role::Unranked);
+  EXPECT_EQ(x.answer(67, 0, 0, 0, false, 0), Role::Unranked);
+  EXPECT_EQ(x.garbage(68, 101, 0), Role::Unranked);
   EXPECT_TRUE(x.sources().empty());
   EXPECT_FALSE(x.decide(0, 0, 0).owner);
 }
@@ -250,4 +251,60 @@ TEST(SourceArbitration, ALongSilentStandbyIsForgotten) {
   EXPECT_EQ(x.sources().size(), 1u) << "b's newest answer (2) is 11 samples behind 13";
   EXPECT_EQ(x.owner(), 1u);
   EXPECT_THROW(SourceArbitration<int>([] { ArbitrationConfig b; b.forget_samples = b.absent_samples; return b; }()), std::invalid_argument);
+}
+
+// The primary drives whenever it is live: a higher-ranked source that came back and proved
+// itself takes the role back, but only early in a stance (return_samples after its first
+// sample), where both plans start anew; mid-stance it stays a standby.
+TEST(SourceArbitration, AHigherRankBackAndProvenTakesTheRoleBackEarlyInTheNextStance) {
+  ArbitrationConfig c = config(/*rejoin*/ 3);
+  c.return_samples = 5;
+  Arbitration x(c);
+  // The standby (rank 1) answered first: it owns.
+  x.answer(2, 1, 0, 0, false, 0.0001);
+  x.decide(0, 0, 0.0009);
+  ASSERT_EQ(x.owner(), 2u);
+  // The primary (rank 2) answers too, in agreement, from sample 1 on; the stance began at 0.
+  both(x, 1, 4, /*sa*/ 2, /*sb*/ 1);
+  EXPECT_EQ(x.owner(), 1u) << "within return_samples of the stance's first sample: the primary takes the role back";
+  // Mid-stance: the primary fails and comes back; the standby keeps the role until a new stance.
+  x.answer(2, 1, 5, 5, false, 0.0051);
+  ASSERT_TRUE(x.decide(5, 0, 0.0059).switched);
+  ASSERT_EQ(x.owner(), 2u);
+  both(x, 6, 99, 2, 1);
+  EXPECT_EQ(x.owner(), 2u) << "mid-stance (samples 6..99 of a stance begun at 0): no switch back";
+  // A new stance at 100: both answer it; the primary is proven and takes the role back.
+  for (std::uint64_t k = 100; k <= 101; ++k) {
+    x.answer(2, 1, k, static_cast<int>(k), false, 0.001 * k);
+    x.answer(1, 2, k, static_cast<int>(k), false, 0.001 * k + 0.0001);
+    x.agree(1, true);
+    x.agree(2, true);
+    const auto d = x.decide(k, 100, 0.001 * k + 0.0009);
+    if (k == 100) {
+      EXPECT_TRUE(d.switched);
+      EXPECT_EQ(d.why, LostRole::Outranked);
+      EXPECT_EQ(d.previous, 2u);
+    }
+  }
+  EXPECT_EQ(x.owner(), 1u);
+}
+
+TEST(SourceArbitration, AHigherRankThatDisagreesOrHasNotAnsweredTheNewStanceDoesNotTakeTheRoleBack) {
+  ArbitrationConfig c = config(/*rejoin*/ 3);
+  c.return_samples = 5;
+  Arbitration x(c);
+  x.answer(2, 1, 0, 0, false, 0.0001);
+  x.decide(0, 0, 0.0009);
+  for (std::uint64_t k = 1; k <= 4; ++k) {  // the primary answers, but its answers disagree
+    x.answer(2, 1, k, static_cast<int>(k), false, 0.001 * k);
+    x.answer(1, 2, k, static_cast<int>(k), false, 0.001 * k + 0.0001);
+    x.agree(1, false);
+    x.decide(k, 0, 0.001 * k + 0.0009);
+  }
+  EXPECT_EQ(x.owner(), 2u);
+  // A new stance at 10: only the standby has answered it yet.
+  for (std::uint64_t k = 5; k <= 9; ++k) both(x, k, k, 2, 1);
+  x.answer(2, 1, 10, 10, false, 0.0101);
+  EXPECT_FALSE(x.decide(10, 10, 0.0109).switched);
+  EXPECT_EQ(x.owner(), 2u);
 }

@@ -179,15 +179,6 @@ TEST(Stack, ComposedLockstepWalksLikeTheOneProcessWiring) { lockstep_walk_like_o
 
 // ... but not under DDS Security: Cyclone checks topic creation against the first participant
 // of a process's domain, so the components' own grants would not hold; pivot_chain refuses.
-TEST(Stack, ComposedChainRefusesDdsSecurity) {
-  test::ChildProcess chain({PIVOT_BIN_DIR "/pivot_chain", "--domain", "159"}, log_path("stack_composed_secure_chain.log"),
-                           {{"PIVOT_KEYS", "/nonexistent"}, {"PIVOT_IDENTITY", "estimator"}});
-  EXPECT_EQ(chain.wait(10s), 3) << chain.log();
-  EXPECT_NE(chain.log().find("not available in a composed process"), std::string::npos) << chain.log();
-}
-
-
-
 TEST(Stack, RealtimeWalksTwentySeconds) {
   // 1 kHz on the wall clock; the plant damps if commands go stale. Rates and the
   // sensor -> command latency are printed (not asserted: the machine is shared).

@@ -83,11 +83,12 @@ printf 'ok: a hung service (SIGSTOP) is killed and restarted %.2f s after it sto
   "$(python3 -c "print($t_restart - $t_stop)")"
 kill -TERM "$sup"; wait "$sup" 2>/dev/null
 
-# 6. A network DDS config runs secured unless --insecure; a keystore that would be refused
-#    stops pivot up before any service starts, with the reason.
+# 6. pivot up is secured by default (here without the tests' PIVOT_INSECURE=1), on a network
+#    DDS config too; a keystore that would be refused stops it before any service starts, with
+#    the reason.
 UNICAST="file://$ROOT/deploy/dds/unicast.xml"
 set +e
-CYCLONEDDS_URI=$UNICAST $UP --keys "$tmp/no_keys" --domain 154 --seconds 1 --quiet --log-dir "$tmp/logs_sec" > "$tmp/up_sec.log" 2>&1
+env -u PIVOT_INSECURE CYCLONEDDS_URI=$UNICAST $UP --keys "$tmp/no_keys" --domain 154 --seconds 1 --quiet --log-dir "$tmp/logs_sec" > "$tmp/up_sec.log" 2>&1
 rc=$?
 set -e
 [ $rc = 3 ] || fail "a network config without a keystore: exit $rc, expected 3: $(cat "$tmp/up_sec.log")"
@@ -96,6 +97,6 @@ grep -q "no identity 'plant'" "$tmp/up_sec.log" || fail "the missing identity is
 [ ! -s "$tmp/logs_sec/plant.log" ] || fail "a service was started"
 CYCLONEDDS_URI=$UNICAST PIVOT_DDS_ADDRESS=127.0.0.1 PIVOT_DDS_PEER=127.0.0.1 $UP --insecure --plant none --domain 154 --seconds 2 --quiet \
   --log-dir "$tmp/logs_insec" > "$tmp/up_insec.log" 2>&1 || true
-grep -q "WARNING: --insecure on a network DDS config" "$tmp/up_insec.log" || fail "--insecure did not warn: $(cat "$tmp/up_insec.log")"
-echo "ok: a network config runs secured unless --insecure (which warns); a refused keystore stops pivot up with the reason"
+grep -q "WARNING: INSECURE.*a network DDS config: any host" "$tmp/up_insec.log" || fail "--insecure did not warn: $(cat "$tmp/up_insec.log")"
+echo "ok: pivot up runs secured unless --insecure (which warns); a refused keystore stops it with the reason"
 echo "6 passed, 0 failed"

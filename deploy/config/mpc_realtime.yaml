@@ -13,7 +13,7 @@ reference_timeout_s: 0.5      # a state without its GaitReference this long gets
                               # the plant's 20 ms command watchdog acts first; lockstep must not time out under load)
 damping_gain: 10.0            # of the safe damping command [N m s/rad]
 async_qp: false               # the QP (first_step bounds) takes microseconds: no worker thread needed
-ownership_strength: 10        # declared on JointCommand; the plant refuses a writer outside its range (command_writers)
+ownership_strength: 10        # declared on JointCommand, and ignored: the plant ranks a writer by its partition (docs/security.md)
 liveliness_lease_s: 0.02      # automatic liveliness lease of the command writer: a dead MPC loses the topic this fast
 reference_pairing: step_start  # the planner off the critical path, the same math (docs/performance.md):
                                # same_sample | step_start | previous_sample ($PIVOT_REFERENCE_PAIRING overrides)

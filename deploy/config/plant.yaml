@@ -29,11 +29,11 @@ command_timeout_s: 0.02       # realtime: no fresh command for this long -> damp
 damping_gain: 10.0            # damping torque -k * joint velocity [N m s/rad]
 max_damping_gain: 200.0       # a JointCommand asking for more damping than this is refused
 reject_factor: 4.0            # |torque| > reject_factor * torque_limit: command rejected as garbage
-command_writers:              # JointCommand is read SHARED; the plant picks the owner itself (pivot::SourceArbitration)
-  min_strength: 1             # a writer declaring a strength outside [min, max] is refused (counted, logged)
-  max_strength: 100           #   (the MPCs write 10: nobody outranks them by a bigger number)
+command_writers:              # JointCommand is read SHARED in the partitions 'primary' and 'standby'; the plant picks the owner
+                              #   itself (pivot::SourceArbitration), ranking a writer by its partition (granted to identities, docs/security.md)
   late_samples: 0             # an owner that has not answered the sample due by the tick (0 behind) hands over to a standby that has
   rejoin_samples: 20          # good answers in a row before a standby may take over (a lane that just failed proves itself first)
+  return_samples: 20          # the primary, back and proven, takes the role back within this many samples of an impact
 lockstep_resend_s: 0.05       # lockstep: re-publish the sensor sample if unanswered this long
 stance_grace_s: 0.0009        # real time: the first tick after an impact waits up to this long for the answer to the
                               #   impact's sample (its plan starts there) before damping; a driver holds the old torque as long

@@ -27,7 +27,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pivot_fault  # noqa: E402
-from pivot_bench import BIN, ROOT, run_stack  # noqa: E402
+from pivot_bench import BIN, ROOT, as_identity, run_stack  # noqa: E402
 
 SEPARATE = ["estimator", "planner", "mpc", "estimator-b", "planner-b", "mpc-b"]
 COMPOSED = ["chain", "chain-b"]
@@ -104,7 +104,7 @@ def inject(faults, logs, t_ready, record):
         time.sleep(GAP_S)
 
 
-def hosts_walk(out, domain, faults, env):
+def hosts_walk(out, domain, faults, env, keys):
     """The partition faults: pivot up --standby-host (three hosts as network namespaces), the
     monitor on the robot host; the same record as fault_walk."""
     logs = os.path.join(out, "logs")
@@ -112,7 +112,7 @@ def hosts_walk(out, domain, faults, env):
     e = dict(env, PIVOT_DOMAIN=str(domain))
     seconds = 6 + sum(s + REPAIR_GUESS_S + 4 + GAP_S + 0.5 for _, _, s in faults) + 4
     sup = subprocess.Popen([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_up.py"), "--domain", str(domain),
-                            "--log-dir", logs, "--quiet", "--standby-host"], stdout=open(os.path.join(out, "up.log"), "w"),
+                            "--log-dir", logs, "--quiet", "--standby-host", *(["--secure", "--keys", keys] if keys else [])], stdout=open(os.path.join(out, "up.log"), "w"),
                            stderr=subprocess.STDOUT, env=e)
     record, ready = [], []
     try:
@@ -129,7 +129,7 @@ def hosts_walk(out, domain, faults, env):
         th.start()
         subprocess.run(["ip", "netns", "exec", hosts["robot"]["netns"], os.path.join(BIN, "pivot_monitor"), "--domain", str(domain),
                         "--seconds", str(seconds), "--out", out], stdout=open(os.path.join(out, "monitor.txt"), "w"),
-                       stderr=subprocess.STDOUT, env=dict(e, **net), timeout=seconds * 20 + 60)
+                       stderr=subprocess.STDOUT, env=as_identity(dict(e, **net), keys, "monitor"), timeout=seconds * 20 + 60)
         th.join(timeout=60)
     finally:
         sup.terminate()
@@ -139,7 +139,7 @@ def hosts_walk(out, domain, faults, env):
     return summary, judge(record, logs)
 
 
-def stall_walk(out, domain, env, stalls=20):
+def stall_walk(out, domain, env, keys, stalls=20):
     """Core 0 taken away `stalls` times for 50 ms (pivot fault core0 stall) in a walk with the
     standby lane: the plant's misses, late command ticks and backup ticks."""
     logs = os.path.join(out, "logs")
@@ -154,12 +154,12 @@ def stall_walk(out, domain, env, stalls=20):
         pivot_fault.main(["core0", "stall", "--for", "0.05", "--times", str(stalls), "--every", "1"])
     th = threading.Thread(target=spin, daemon=True)
     th.start()
-    summary = run_stack(out, domain, "realtime", 6 + stalls + 6, env, up_args=["--standby"])
+    summary = run_stack(out, domain, "realtime", 6 + stalls + 6, env, keys, up_args=["--standby"])
     th.join(timeout=60)
     return summary
 
 
-def fault_walk(out, domain, faults, compose, env):
+def fault_walk(out, domain, faults, compose, env, keys):
     seconds = 6 + sum((s or 0) + REPAIR_GUESS_S + GAP_S + 0.5 for _, _, s in faults) + 4
     logs = os.path.join(out, "logs")
     os.makedirs(logs, exist_ok=True)
@@ -167,7 +167,7 @@ def fault_walk(out, domain, faults, compose, env):
     th = threading.Thread(target=inject, args=(faults, logs, ready, record), daemon=True)
     th.start()
     up = ["--standby", "--fault-injection"] + (["--compose"] if compose else [])
-    summary = run_stack(out, domain, "realtime", seconds, env, up_args=up)
+    summary = run_stack(out, domain, "realtime", seconds, env, keys, up_args=up)
     th.join(timeout=60)
     return summary, judge(record, logs)
 
@@ -219,6 +219,7 @@ def main():
     ap.add_argument("--domain", type=int, default=int(os.environ.get("PIVOT_DOMAIN", "0")))
     ap.add_argument("--rounds", type=int, default=2, help="each stage x kind this many times on separate processes (composed: +1)")
     ap.add_argument("--latency-seconds", type=float, default=30, help="each of the two latency walks")
+    ap.add_argument("--insecure", action="store_true", help="the walks without DDS Security (by default each is secured)")
     a = ap.parse_args()
     if not 1 <= a.rounds <= 10:
         print("pivot bench --faults: --rounds must be 1..10", file=sys.stderr)
@@ -227,6 +228,13 @@ def main():
     env = dict(os.environ)
     env.setdefault("CYCLONEDDS_URI", "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))
     env.pop("PIVOT_PLACEMENT", None)
+    keys = None  # secured by default, as every command: a keystore of the bench's own
+    if a.insecure:
+        env["PIVOT_INSECURE"] = "1"
+    else:
+        keys = os.path.join(a.out, "keys")
+        subprocess.run([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_keys.py"), "init", "--force", "--dir", keys],
+                       check=True, stdout=subprocess.DEVNULL, env=env)
     rows, walks = [], []
     plan = [("separate", SEPARATE, a.rounds, False), ("composed", COMPOSED, a.rounds + 1, True)]
     total = sum(len(stages) * len(KINDS) * r for _, stages, r, _ in plan)
@@ -234,7 +242,7 @@ def main():
     for name, stages, rounds, compose in plan:
         faults = schedule(stages, rounds)
         print(f"pivot bench --faults: {name}: {len(faults)} faults in one walk ({done} of {total} done)", flush=True)
-        summary, record = fault_walk(os.path.join(a.out, name), a.domain, faults, compose, env)
+        summary, record = fault_walk(os.path.join(a.out, name), a.domain, faults, compose, env, keys)
         rows += [dict(r, wiring=name) for r in record]
         walks.append({"wiring": name, "faults": len(record), "steps": summary["steps"], "fallen": summary["fallen"],
                       "fall_reason": summary.get("fall_reason", ""), "damping_ticks": summary["damping_ticks"],
@@ -245,7 +253,7 @@ def main():
     if os.geteuid() == 0:
         faults = [(stage, "partition", secs) for _ in range(a.rounds) for stage, secs in PARTITIONS]
         print(f"pivot bench --faults: partitions: {len(faults)} faults in one walk on three hosts (pivot up --standby-host)", flush=True)
-        summary, record = hosts_walk(os.path.join(a.out, "partition"), a.domain, faults, env)
+        summary, record = hosts_walk(os.path.join(a.out, "partition"), a.domain, faults, env, keys)
         rows += [dict(r, wiring="hosts") for r in record]
         walks.append({"wiring": "hosts", "faults": len(record), "steps": summary["steps"], "fallen": summary["fallen"],
                       "fall_reason": summary.get("fall_reason", ""), "damping_ticks": summary["damping_ticks"],
@@ -255,14 +263,14 @@ def main():
     else:
         print("pivot bench --faults: partitions left out (they need root for network namespaces)", flush=True)
     print("pivot bench --faults: core 0 taken away 20 x 50 ms (pivot fault core0 stall)", flush=True)
-    st = stall_walk(os.path.join(a.out, "stall"), a.domain, env)
+    st = stall_walk(os.path.join(a.out, "stall"), a.domain, env, keys)
     stall = {k: st.get(k) for k in ("steps", "fallen", "damping_ticks", "source_switches", "deadline_misses", "late_command_ticks",
                                      "backup_ticks", "sim_seconds")}
     print(f"  {json.dumps(stall)}", flush=True)
     print("pivot bench --faults: latency without and with the standby lane, and the machine's floor", flush=True)
     lat = {}
     for name, up in (("without standby", []), ("with standby", ["--standby"])):
-        s = run_stack(os.path.join(a.out, "latency-" + name.replace(" ", "-")), a.domain, "realtime", a.latency_seconds, env, up_args=up)
+        s = run_stack(os.path.join(a.out, "latency-" + name.replace(" ", "-")), a.domain, "realtime", a.latency_seconds, env, keys, up_args=up)
         lat[name] = {"end_to_end_us": s["hops_us"]["end_to_end"], "deadline_misses": s["deadline_misses"],
                      "late_command_ticks": s["late_command_ticks"], "damping_ticks": s["damping_ticks"], "minutes": a.latency_seconds / 60}
     jitter_json = os.path.join(a.out, "jitter.json")

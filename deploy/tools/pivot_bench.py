@@ -157,12 +157,16 @@ def main():
                     help="sections 3 and 4 with estimator, planner and MPC in one process (pivot up --compose)")
     ap.add_argument("--levers", action="store_true",
                     help="also measure each latency lever on its own (about 4 minutes more; docs/performance.md)")
-    ap.add_argument("--secure", action="store_true",
-                    help="also measure the round trip and the real-time stack under DDS Security (a keystore of its own)")
+    ap.add_argument("--secure", action="store_true", help="(the default) the secured runs beside the unsecured reference")
+    ap.add_argument("--no-secure", action="store_true",
+                    help="leave out the round trip and the real-time stack under DDS Security (ENCRYPT with origin "
+                         "authentication, the default keystore, and ENCRYPT alone; keystores of their own)")
     a = ap.parse_args()
+    a.secure = not a.no_secure
     os.makedirs(a.out, exist_ok=True)
     env = dict(os.environ)
     env.setdefault("CYCLONEDDS_URI", "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))
+    env["PIVOT_INSECURE"] = "1"  # the reference runs are unsecured, on purpose; the secured ones are --secure
 
     print(f"pivot bench: 1/5 compute per tick ({a.steps} walking steps, one process)", flush=True)
     subprocess.run([os.path.join(BIN, "pivot_bench"), "--out", os.path.join(a.out, "compute"), "--steps", str(a.steps)],
@@ -170,14 +174,15 @@ def main():
     with open(os.path.join(a.out, "compute", "bench.json")) as f:
         bench = json.load(f)
 
-    keys = None
+    keys = keys_encrypt = None
     if a.secure:
-        keys = os.path.join(a.out, "keys")
-        subprocess.run([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_keys.py"), "init", "--force", "--dir", keys],
-                       check=True, stdout=subprocess.DEVNULL, env=env)
-        for name, pub, sub in (("ping", "PivotPing", "PivotPong"), ("pong", "PivotPong", "PivotPing")):
-            subprocess.run([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_keys.py"), "add", name, "--dir", keys,
-                            "--publish", pub, "--subscribe", sub], check=True, stdout=subprocess.DEVNULL, env=env)
+        keys, keys_encrypt = os.path.join(a.out, "keys"), os.path.join(a.out, "keys_encrypt_only")
+        for k, extra in ((keys, []), (keys_encrypt, ["--no-origin-auth"])):
+            subprocess.run([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_keys.py"), "init", "--force", "--dir", k,
+                            *extra], check=True, stdout=subprocess.DEVNULL, env=env)
+            for name, pub, sub in (("ping", "PivotPing", "PivotPong"), ("pong", "PivotPong", "PivotPing")):
+                subprocess.run([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_keys.py"), "add", name, "--dir", k,
+                                "--publish", pub, "--subscribe", sub], check=True, stdout=subprocess.DEVNULL, env=env)
 
     def round_trip(k, name):
         pong = subprocess.Popen([os.path.join(BIN, "pivot_ddsping"), "pong", "--domain", str(a.domain), "--seconds", "30"],
@@ -215,10 +220,16 @@ def main():
     # the reference right after the stack run (the goal: p99 <= 3x this)
     bench["ddsperf_listener_after_us"] = ddsperf(env, a.domain, "listener")
     if keys:
-        print(f"pivot bench: 3/5 ... and again under DDS Security ({a.seconds} s)", flush=True)
+        print(f"pivot bench: 3/5 ... and again under DDS Security, ENCRYPT with origin authentication (the default; {a.seconds} s)",
+              flush=True)
         bench["secure_end_to_end_latency_us"] = latency_figures(
             run_stack(os.path.join(a.out, "realtime_secure"), a.domain, "realtime", a.seconds, env, keys, up_args=stack_args,
                       monitor_args=rt_monitor),
+            minutes)
+        print(f"pivot bench: 3/5 ... and under DDS Security, ENCRYPT alone ({a.seconds} s)", flush=True)
+        bench["secure_encrypt_only_end_to_end_latency_us"] = latency_figures(
+            run_stack(os.path.join(a.out, "realtime_secure_encrypt_only"), a.domain, "realtime", a.seconds, env, keys_encrypt,
+                      up_args=stack_args, monitor_args=rt_monitor),
             minutes)
 
     if a.bridge:
@@ -300,9 +311,11 @@ def main():
         sd, se = bench["secure_dds_round_trip_us"], bench["secure_end_to_end_latency_us"]
         print("%-34s %10.1f %10.1f %10.1f   (x%.2f / x%.2f of the unsecured p50 / p99 above)" % (
             "secure dds_round_trip_us", sd["p50"], sd["p99"], sd["max"], sd["p50"] / d["p50"], sd["p99"] / d["p99"]))
-        print("%-34s %10.1f %10.1f %10.1f   (x%.2f / x%.2f; %d deadline misses, fallen %s)" % (
-            "secure end_to_end_latency_us", se["p50"], se["p99"], se["max"], se["p50"] / e["p50"], se["p99"] / e["p99"],
-            se["deadline_misses"], se["fallen"]))
+        for label, key in (("secure end_to_end_latency_us", "secure_end_to_end_latency_us"),
+                           ("  ENCRYPT alone", "secure_encrypt_only_end_to_end_latency_us")):
+            se = bench[key]
+            print("%-34s %10.1f %10.1f %10.1f   (x%.2f / x%.2f; %d deadline misses, fallen %s)" % (
+                label, se["p50"], se["p99"], se["max"], se["p50"] / e["p50"], se["p99"] / e["p99"], se["deadline_misses"], se["fallen"]))
     for mode in ("idle", "client"):
         b = bench.get(f"bridge_{mode}_end_to_end_latency_us")
         if b:

@@ -38,7 +38,8 @@ DEFAULT_TOPICS = os.path.join(ROOT, "deploy", "launch", "topics.yaml")
 ORG, COUNTRY = "Pivot", "NL"
 DOMAINS = (0, 230)  # the ids Cyclone 0.10 accepts in a governance or permissions document
 NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_-]{0,31}$")
-TOPIC_RE = re.compile(r"^(\*|[A-Za-z][A-Za-z0-9_]{0,63})$")
+# A grant entry: a topic (or "*"), optionally "@partition" (a partition name, or "*").
+TOPIC_RE = re.compile(r"^(\*|[A-Za-z][A-Za-z0-9_]{0,63})(@(\*|[A-Za-z][A-Za-z0-9_-]{0,63}))?$")
 
 
 class KeystoreError(Exception):
@@ -189,14 +190,30 @@ def governance_xml(protection, origin_authentication=True):
 """
 
 
+def split_entry(entry, tag):
+    """A grant entry "Topic" or "Topic@partition" as (topic, partition). A bare publish entry is
+    the default partition; a bare subscribe entry every partition (reading is granted by topic;
+    partitions bind a writer's authority: pivot/dds/authority.hpp)."""
+    topic, _, partition = entry.partition("@")
+    if not _:
+        partition = "" if tag == "publish" else "*"
+    return topic, partition
+
+
 def permissions_xml(name, publish, subscribe, not_before, not_after):
     _, dn = subject_dn(name)
 
-    def rule(tag, topics):
-        if not topics:
-            return ""
-        items = "".join(f"<topic>{t}</topic>" for t in topics)
-        return f"        <{tag}><topics>{items}</topics></{tag}>\n"
+    def rule(tag, entries):
+        by_partition = {}
+        for e in entries:
+            topic, partition = split_entry(e, tag)
+            by_partition.setdefault(partition, []).append(topic)
+        out = ""
+        for partition, topics in by_partition.items():
+            items = "".join(f"<topic>{t}</topic>" for t in topics)
+            parts = f"<partitions><partition>{partition}</partition></partitions>" if partition else ""
+            out += f"        <{tag}><topics>{items}</topics>{parts}</{tag}>\n"
+        return out
 
     return f"""<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -243,7 +260,7 @@ def check_name(name, where):
 
 def check_topic(t, where):
     if not isinstance(t, str) or not TOPIC_RE.match(t):
-        raise KeystoreError(f"{where}: topic {t!r} is not a topic name or '*'")
+        raise KeystoreError(f"{where}: {t!r} is not a topic name or '*', optionally with '@partition'")
 
 
 def create_identity(d, ca, name, publish, subscribe, days, permissions_days=None, password_file=None):
@@ -293,9 +310,19 @@ def read_grant(d, name):
     path = os.path.join(d, "identities", name, "permissions.xml")
     root = ET.parse(path).getroot()
     g = root.find("permissions/grant")
-    topics = lambda tag: [t.text for t in g.findall(f"allow_rule/{tag}/topics/topic")]
     return {"subject": g.findtext("subject_name"), "not_after": g.findtext("validity/not_after"),
-            "publish": topics("publish"), "subscribe": topics("subscribe")}
+            "publish": granted(g, "publish"), "subscribe": granted(g, "subscribe")}
+
+
+def granted(g, tag):
+    """A grant's entries of `tag` as topics.yaml writes them ("Topic", "Topic@partition")."""
+    out = []
+    for crit in g.findall(f"allow_rule/{tag}"):
+        parts = [p.text or "" for p in crit.findall("partitions/partition")] or [""]
+        for t in crit.findall("topics/topic"):
+            for p in parts:
+                out.append(t.text if (p == "" and tag == "publish") or (p == "*" and tag == "subscribe") else f"{t.text}@{p}")
+    return out
 
 
 def cert_end(path):
@@ -405,9 +432,8 @@ def problems(d, name):
             except KeystoreError:
                 graph = {}
             if name in graph:
-                topics = lambda tag: {t.text for t in g.findall(f"allow_rule/{tag}/topics/topic")}
                 for tag, want in (("publish", graph[name][0]), ("subscribe", graph[name][1])):
-                    missing = sorted(set(want) - topics(tag))
+                    missing = sorted(set(want) - set(granted(g, tag)))
                     if missing:
                         out.append(f"permissions lack {tag} {', '.join(missing)} that deploy/launch/topics.yaml grants "
                                    f"(a keystore from an older topic graph: deploy/pivot keys init --force)")

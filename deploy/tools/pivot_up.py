@@ -200,16 +200,19 @@ def start_roudi(log_dir):
     return False
 
 
-def secure_mode(a, uri):
-    """Loopback runs are unsecured unless --secure; a network config (e.g. deploy/dds/unicast.xml)
-    runs secured unless --insecure, which warns."""
-    network = not os.path.basename(uri.rstrip("/")).startswith("loopback")  # loopback.xml, loopback_shm.xml
-    if a.insecure:
-        if network:
-            print(f"pivot up: WARNING: --insecure on a network DDS config ({uri}): any host that reaches the domain "
-                  "can read every topic and command the robot", file=sys.stderr)
+def secure_mode(a, env):
+    """Secure by default: every service with its own identity of the keystore. --insecure (or
+    $PIVOT_INSECURE=1) runs without DDS Security and warns at every start; --secure overrides
+    $PIVOT_INSECURE."""
+    if a.secure:
+        return True
+    if a.insecure or env.get("PIVOT_INSECURE") == "1":
+        network = not os.path.basename(env["CYCLONEDDS_URI"].rstrip("/")).startswith("loopback")  # loopback.xml, loopback_shm.xml
+        where = "a network DDS config: any host that reaches the domain" if network else "any program on this host"
+        print(f"pivot up: WARNING: INSECURE (--insecure / PIVOT_INSECURE=1): DDS Security is off; {where} can read every "
+              "topic and command the robot (docs/security.md)", file=sys.stderr, flush=True)
         return False
-    return a.secure or network
+    return True
 
 
 def main():
@@ -232,14 +235,15 @@ def main():
     ap.add_argument("--fault-injection", action="store_true",
                     help="arm every stage's fault switch ($PIVOT_FAULT_INJECTION=1): pivot fault STAGE garbage|mute")
     ap.add_argument("--secure", action="store_true",
-                    help="DDS Security: every service with its own identity of the keystore (docs/security.md)")
-    ap.add_argument("--insecure", action="store_true", help="run a network (non-loopback) DDS config without security")
+                    help="DDS Security, the default: every service with its own identity of the keystore (docs/security.md); "
+                         "overrides $PIVOT_INSECURE")
+    ap.add_argument("--insecure", action="store_true", help="without DDS Security (warns): any program on the domain can command the robot")
     ap.add_argument("--shm", action="store_true",
                     help="Cyclone's shared memory (iceoryx) for the fixed-size topics: deploy/dds/loopback_shm.xml, "
-                         "iox-roudi started if none runs; not with --secure (docs/performance.md)")
+                         "iox-roudi started if none runs; needs --insecure (docs/performance.md)")
     ap.add_argument("--compose", action="store_true",
                     help="estimator, planner and MPC as components of one process (pivot_chain), each with its own "
-                         "participant and ServiceStatus; not with --secure (docs/performance.md)")
+                         "participant and ServiceStatus; secured as the one identity chain (docs/performance.md)")
     ap.add_argument("--plant-robot", default=None, metavar="FILE",
                     help="model error: the plant simulates this robot file, the controller keeps robot.yaml")
     ap.add_argument("--plant-scale", action="append", default=[], metavar="LIST",
@@ -258,13 +262,15 @@ def main():
     os.makedirs(log_dir, exist_ok=True)
     env = dict(os.environ)
     roudi = None
+    env.setdefault("CYCLONEDDS_URI", "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))
+    secure = secure_mode(a, env)
     if a.shm:
-        if a.secure:
-            print("pivot up: --shm with --secure: shared memory bypasses DDS Security's access control and encryption; "
-                  "choose one", file=sys.stderr)
+        if secure:
+            print("pivot up: --shm needs --insecure: shared memory bypasses DDS Security's access control and encryption",
+                  file=sys.stderr)
             return 2
         shm_uri = "file://" + os.path.join(ROOT, "deploy", "dds", "loopback_shm.xml")
-        if env.get("CYCLONEDDS_URI", shm_uri) != shm_uri:
+        if env["CYCLONEDDS_URI"] not in (shm_uri, "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml")):
             print(f"pivot up: --shm uses {shm_uri}, but CYCLONEDDS_URI is {env['CYCLONEDDS_URI']}", file=sys.stderr)
             return 2
         env["CYCLONEDDS_URI"] = shm_uri
@@ -283,12 +289,6 @@ def main():
         # Lockstep runs flat out: SCHED_FIFO there would starve every other process on the
         # machine (monitor, recorder, the shell); cores and priorities are for real time.
         env["PIVOT_PLACEMENT"] = "off"
-    secure = secure_mode(a, env["CYCLONEDDS_URI"])
-    if secure and a.compose:
-        print("pivot up: --compose with DDS Security: Cyclone checks a topic's creation against the first participant of "
-              "a process, so the components' own grants would not be enforced; run the stages as separate processes "
-              "(docs/performance.md)", file=sys.stderr)
-        return 2
     names = [s["name"] for s in launch["services"]]
     if secure:
         keys = os.path.abspath(a.keys)
@@ -298,6 +298,9 @@ def main():
                   "\n  (deploy/pivot keys init makes one; keys add NAME for an identity of your own)", file=sys.stderr)
             return 3
         env["PIVOT_KEYS"] = keys
+        env.pop("PIVOT_INSECURE", None)
+    else:
+        env["PIVOT_INSECURE"] = "1"
     identity_env = lambda name: {**env, "PIVOT_IDENTITY": name} if secure else env
 
     def service_env(spec):

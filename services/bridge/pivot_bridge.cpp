@@ -120,7 +120,7 @@ class Bridge {
     dds::Topic tt(scene_p_, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
     dds::Reader<pivot_msg_GroundTruth> truth(scene_p_, tt, dds::qos::stream_history(4));
     dds::Topic ts(scene_p_, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
-    dds::Reader<pivot_msg_ServiceStatus> status(scene_p_, ts, dds::qos::status());
+    dds::Reader<pivot_msg_ServiceStatus> status(scene_p_, ts, dds::qos::status_reader());
     viz::ServiceTable table;
     // On hardware (no GroundTruth for 0.5 s) the scene shows the estimate, in the stance frame.
     dds::Topic tr(scene_p_, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());

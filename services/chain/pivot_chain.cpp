@@ -53,7 +53,7 @@ struct Component {
 const char* kUsage =
     "usage: pivot_chain [--domain N] [--max-seconds S] [--estimator-config FILE] [--planner-config FILE] [--mpc-config FILE]\n"
     "  estimator, planner and MPC as components of one process (each with its own DDS participant,\n"
-    "  ServiceStatus and log name); not with DDS Security ($PIVOT_IDENTITY): run the stages as separate processes\n";
+    "  ServiceStatus and log name); with DDS Security as the one identity $PIVOT_IDENTITY (chain, chain-b)\n";
 
 }  // namespace
 
@@ -85,12 +85,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (const char* id = std::getenv("PIVOT_IDENTITY"); id && *id) {
-    log::error("PIVOT_IDENTITY is '", id, "': DDS Security is not available in a composed process (Cyclone checks topic "
-               "creation against the first participant's permissions, so each component's own grants would not be "
-               "enforced); run estimator, planner and MPC as separate processes");
-    return 3;
-  }
+  // Under DDS Security every participant of the process is the one identity $PIVOT_IDENTITY
+  // (`chain`, or `chain-b` on lane b): Cyclone checks a topic's creation against a process's
+  // first participant, so the identity holds its components' grants (deploy/launch/topics.yaml),
+  // each heartbeat still in its component's partition.
   std::vector<dds::ServiceArgs> args;
   for (const Component& c : components) {
     std::vector<std::string> a{"pivot_" + c.spec.name};

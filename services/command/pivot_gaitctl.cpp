@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     dds::Topic t_params(p, &pivot_msg_GaitParameters_desc, "GaitParametersCommand", dds::qos::command());
     dds::Topic t_status(p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
     dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(4));
-    dds::Reader<pivot_msg_ServiceStatus> status(p, t_status, dds::qos::status());
+    dds::Reader<pivot_msg_ServiceStatus> status(p, t_status, dds::qos::status_reader());
     dds::Writer<pivot_msg_GaitParameters> writer(p, t_params, dds::qos::command());
     // The parameters in force: the planner's newest GaitReference.
     std::optional<GaitParameters> in_force;

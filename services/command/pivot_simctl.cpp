@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     dds::Topic t_control(p, &pivot_msg_SimControl_desc, "SimControl", dds::qos::command());
     dds::Topic t_status(p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
     dds::Writer<pivot_msg_SimControl> writer(p, t_control, dds::qos::command());
-    dds::Reader<pivot_msg_ServiceStatus> status(p, t_status, dds::qos::status());
+    dds::Reader<pivot_msg_ServiceStatus> status(p, t_status, dds::qos::status_reader());
     const auto deadline = Clock::now() + std::chrono::duration<double>(wait_s);
     while (writer.matched() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (writer.matched() == 0) {

@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       cmds.emplace(p, t_cmd, dds::qos::command_stream_reader(4096));
       states.emplace(p, t_state, dds::qos::stream_history(4096));
     }
-    dds::Reader<pivot_msg_ServiceStatus> status(p, t_status, dds::qos::status());
+    dds::Reader<pivot_msg_ServiceStatus> status(p, t_status, dds::qos::status_reader());
     dds::WaitSet ws(p);
     ws.attach(truth);
     std::filesystem::create_directories(out);

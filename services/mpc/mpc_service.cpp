@@ -18,7 +18,7 @@
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/fault_switch.hpp"
 #include "pivot/dds/input_pump.hpp"
-#include "pivot/dds/ownership.hpp"
+#include "pivot/dds/authority.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/log.hpp"
@@ -36,6 +36,16 @@ const dds::ServiceSpec& mpc_spec() {
   static const dds::ServiceSpec spec{"mpc", "mpc.yaml", "RobotState + GaitReference -> JointCommand (+ MpcDiagnostics).", {}};
   return spec;
 }
+
+namespace {
+// The lane's authority partition (the plant ranks by it); the declared strength is only
+// declared: nobody outranks the primary by a bigger number (pivot/dds/authority.hpp).
+dds::Qos command_writer_qos(const std::string& lane, std::int32_t strength, double lease) {
+  dds::Qos q = dds::qos::command_stream_writer(dds::command_partition(lane), lease);
+  dds_qset_ownership_strength(q.get(), strength);
+  return q;
+}
+}  // namespace
 
 int run_mpc(const dds::ServiceArgs& args) {
   const MpcServiceConfig cfg = load_mpc_service_config(args.config);
@@ -56,7 +66,7 @@ int run_mpc(const dds::ServiceArgs& args) {
   dds::Topic t_diag(p, &pivot_msg_MpcDiagnostics_desc, lane_topic("MpcDiagnostics", cfg.service.lane), dds::qos::stream());
   dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(16));
   dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(16));
-  dds::Writer<pivot_msg_JointCommand> commands(p, t_cmd, dds::qos::command_stream_writer(strength, lease));
+  dds::Writer<pivot_msg_JointCommand> commands(p, t_cmd, command_writer_qos(cfg.service.lane, strength, lease));
   dds::Writer<pivot_msg_MpcDiagnostics> diags(p, t_diag, dds::qos::stream());
   dds::StatusPublisher status(p, name, cfg.service.status_period_s);
   dds::ServiceCounters counters;
@@ -172,7 +182,7 @@ int run_mpc(const dds::ServiceArgs& args) {
   inputs.attach(states);
   inputs.attach(refs);
   dds::enter_realtime(cfg.service.placement);
-  log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand (ownership strength ", strength,
+  log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand in partition '", dds::command_partition(cfg.service.lane), "' (declared strength ", strength,
             ", liveliness lease ", lease * 1e3, " ms, ", input_delivery_name(cfg.service.delivery), " delivery, reference pairing ",
             reference_pairing_name(cfg.reference_pairing), ")");
   const auto start = Clock::now();

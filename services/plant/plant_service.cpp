@@ -14,7 +14,8 @@
 #include "SimControl.h"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/input_pump.hpp"
-#include "pivot/dds/ownership.hpp"
+#include "pivot/dds/authority.hpp"
+#include "pivot/dds/writer_count.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/initial_state/initial_states_config.hpp"
@@ -207,7 +208,7 @@ class PlantService {
     JointCommandSample c = dds::from_msg(*m);
     if (cfg_.delivery == InputDelivery::Listener) c.received_ns = dds::wall_ns();
     c.writer = info.publication_handle;
-    c.writer_strength = strengths_.of(r_command_.get(), info.publication_handle);
+    c.writer_rank = dds::command_rank(partitions_.of(r_command_.get(), info.publication_handle));
     return c;
   }
 
@@ -311,7 +312,7 @@ class PlantService {
   std::atomic<bool> realtime_{false};  // the clock: set under tick_mutex_
   dds::ServiceCounters counters_;
   dds::WriterCount writers_;
-  dds::WriterStrengths strengths_;
+  dds::WriterPartitions partitions_;  // of each JointCommand writer: its rank
   Clock::time_point published_at_{};
   std::uint64_t stance_waits_ = 0, stance_waits_expired_ = 0;  // first ticks of a stance that waited for their answer; in vain
   dds::InputPump commands_;  // last: its listener goes first

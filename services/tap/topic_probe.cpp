@@ -77,7 +77,7 @@ TopicTap::TopicTap(dds_entity_t participant, TypeResolver& types, const std::str
       }
       type_name_ = ep->type_name;
       type_ = types.resolve(ti);
-      // Match the writer: same reliability, ownership kind and partitions; volatile and
+      // Match the writer: same reliability and ownership kind, every partition; volatile and
       // unbounded liveliness/deadline always match.
       dds_reliability_kind_t rk;
       dds_duration_t block;
@@ -86,13 +86,10 @@ TopicTap::TopicTap(dds_entity_t participant, TypeResolver& types, const std::str
       exclusive_ = dds_qget_ownership(ep->qos, &ok) && ok == DDS_OWNERSHIP_EXCLUSIVE;
       dds_qset_reliability(rq, reliable_ ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
       dds_qset_ownership(rq, exclusive_ ? DDS_OWNERSHIP_EXCLUSIVE : DDS_OWNERSHIP_SHARED);
-      uint32_t np = 0;
-      char** ps = nullptr;
-      if (dds_qget_partition(ep->qos, &np, &ps) && np > 0) {
-        dds_qset_partition(rq, np, const_cast<const char**>(ps));
-        for (uint32_t k = 0; k < np; ++k) dds_free(ps[k]);
-        dds_free(ps);
-      }
+      // Every partition: a topic's writers may write in several (JointCommand's primary and
+      // standby, ServiceStatus's one per service: pivot/dds/authority.hpp).
+      const char* any = "*";
+      dds_qset_partition(rq, 1, &any);
       found = true;
     }
     if (n > 0) dds_return_loan(pubs.reader, raw, n);

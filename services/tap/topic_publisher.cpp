@@ -70,7 +70,9 @@ TopicPublisher::TopicPublisher(dds_entity_t participant, TypeResolver& types, co
           char** ps = nullptr;
           if (dds_qget_partition(ep->qos, &np, &ps)) {
             for (uint32_t k = 0; k < np; ++k) {
-              if (std::find(partitions.begin(), partitions.end(), ps[k]) == partitions.end()) partitions.push_back(ps[k]);
+              const std::string name = ps[k];  // a reader's wildcard ("*": a tap) names no partition to write in
+              if (name.find_first_of("*?") == std::string::npos && std::find(partitions.begin(), partitions.end(), name) == partitions.end())
+                partitions.push_back(name);
               dds_free(ps[k]);
             }
             dds_free(ps);

@@ -2,7 +2,8 @@
 """The topic graph is declared once, in deploy/launch/topics.yaml (the DDS Security
 permissions are signed from it). docs/architecture.md's process table must say the same:
 for every process of the table, its `reads` and `writes` equal the identity's subscribe and
-publish lists. Fails listing every difference."""
+publish lists (topics; the partitions of "Topic@partition" entries are docs/security.md's).
+Fails listing every difference."""
 import os
 import re
 import sys
@@ -29,7 +30,8 @@ def main():
         if proc not in graph:
             problems.append(f"pivot_{proc}: in docs/architecture.md but no identity '{proc}' in deploy/launch/topics.yaml")
             continue
-        pub, sub = set(graph[proc].get("publish") or []), set(graph[proc].get("subscribe") or [])
+        topics = lambda entries: {e.split("@")[0] for e in entries or []}  # "JointCommand@primary": the topic
+        pub, sub = topics(graph[proc].get("publish")), topics(graph[proc].get("subscribe"))
         if reads != sub:
             problems.append(f"pivot_{proc} reads: docs say {sorted(reads)}, topics.yaml subscribes {sorted(sub)}")
         if writes != pub:

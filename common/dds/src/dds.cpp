@@ -1,5 +1,6 @@
 #include "pivot/dds/dds.hpp"
 
+#include "pivot/dds/authority.hpp"
 #include "pivot/dds/security.hpp"
 #include "pivot/log.hpp"
 
@@ -41,15 +42,27 @@ Qos stream() {
   dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
   return q;
 }
-Qos command_stream_writer(std::int32_t strength, double liveliness_lease_s) {
-  Qos q = stream();
-  dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);  // the plant arbitrates by strength itself (WriterOwnership)
-  dds_qset_ownership_strength(q.get(), strength);
+Qos partitioned(const Qos& base, const std::vector<std::string>& partitions) {
+  Qos q(base);
+  std::vector<const char*> names;
+  for (const std::string& n : partitions) names.push_back(n.c_str());
+  dds_qset_partition(q.get(), static_cast<uint32_t>(names.size()), names.data());
+  return q;
+}
+Qos command_stream_writer(const std::string& partition, double liveliness_lease_s) {
+  Qos q = partitioned(stream(), {partition});
+  dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);  // the plant arbitrates itself (pivot::SourceArbitration)
   dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(liveliness_lease_s * 1e9));
   return q;
 }
 Qos command_stream_reader(int depth) {
-  Qos q = stream();
+  Qos q = partitioned(stream(), {kPrimaryPartition, kStandbyPartition});
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
+  dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);
+  return q;
+}
+Qos command_stream_watcher(int depth) {
+  Qos q = partitioned(stream(), {"*"});
   dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
   dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);
   return q;
@@ -80,6 +93,8 @@ Qos status() {
   dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
   return q;
 }
+Qos status_writer(const std::string& name) { return partitioned(status(), {name}); }
+Qos status_reader() { return partitioned(status(), {"*"}); }
 }  // namespace qos
 
 std::uint64_t rejected_samples(dds_entity_t reader) {
@@ -91,6 +106,14 @@ std::uint64_t rejected_samples(dds_entity_t reader) {
 Participant::Participant(int domain) : domain_(domain) {
   ensure_loopback_config();
   const std::optional<SecurityIdentity> id = security_identity_from_env();
+  if (!id && !insecure_allowed()) throw std::runtime_error(no_identity_error(domain));
+  if (!id) {
+    static bool warned = false;  // once per process, at every start
+    if (!warned)
+      log::warn("INSECURE: DDS Security is off ($PIVOT_INSECURE=1): any program on domain ", domain,
+                " may read every topic and command the robot");
+    warned = true;
+  }
   Qos q;
   if (id) set_security_properties(q.get(), *id);
   const dds_entity_t p = dds_create_participant(static_cast<dds_domainid_t>(domain), q.get(), nullptr);

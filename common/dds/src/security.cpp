@@ -43,6 +43,17 @@ std::optional<SecurityIdentity> security_identity_from_env() {
   return id;
 }
 
+bool insecure_allowed() {
+  const char* v = std::getenv("PIVOT_INSECURE");
+  return v && std::string(v) == "1";
+}
+
+std::string no_identity_error(int domain) {
+  return "no DDS Security identity: this process would join domain " + std::to_string(domain) +
+         " unsecured. Set PIVOT_IDENTITY (and PIVOT_KEYS, default run/keys: deploy/pivot keys init; deploy/pivot and "
+         "pivot up set both), or run it with --insecure / PIVOT_INSECURE=1 (docs/security.md)";
+}
+
 void set_security_properties(dds_qos_t* qos, const SecurityIdentity& id) {
   const KeystoreFiles f = files_of(id);
   const fs::path dir(security_plugin_dir());

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <thread>
 
@@ -52,7 +53,7 @@ double steady_seconds() {
 }
 
 std::string service_usage(const ServiceSpec& spec) {
-  std::string u = "usage: pivot_" + spec.name + " [--config FILE] [--domain N] [--max-seconds S]";
+  std::string u = "usage: pivot_" + spec.name + " [--config FILE] [--domain N] [--max-seconds S] [--insecure]";
   for (const auto& [flag, help] : spec.options) u += " [" + flag + " VALUE]";
   u += "\n  " + spec.description + " Defaults from deploy/config/" + spec.default_config + ".\n";
   for (const auto& [flag, help] : spec.options) u += "  " + flag + ": " + help + "\n";
@@ -65,6 +66,10 @@ std::optional<ServiceArgs> parse_service_args(int argc, char** argv, const Servi
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
     if (s == "-h" || s == "--help") return std::nullopt;
+    if (s == "--insecure") {  // DDS Security off for this process: it warns (pivot/dds/security.hpp)
+      setenv("PIVOT_INSECURE", "1", 1);
+      continue;
+    }
     if (i + 1 >= argc) throw UsageError(s.rfind("--", 0) == 0 ? s + " needs a value" : "unknown argument '" + s + "'");
     const std::string v = argv[++i];
     if (s == "--config") {

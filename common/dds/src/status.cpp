@@ -9,7 +9,7 @@ namespace pivot::dds {
 
 StatusPublisher::StatusPublisher(const Participant& p, const std::string& name, double period_s)
     : topic_(p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", qos::status()),
-      writer_(p, topic_, qos::status()),
+      writer_(p, topic_, qos::status_writer(name)),
       name_(name),
       period_(std::chrono::nanoseconds(static_cast<long long>(period_s * 1e9))),
       start_(std::chrono::steady_clock::now()),

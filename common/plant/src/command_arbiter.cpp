@@ -27,7 +27,7 @@ const char* refusal_name(Refusal r) {
     case Refusal::DampingGain: return "damping-gain";
     case Refusal::Future: return "future";
     case Refusal::Old: return "old";
-    case Refusal::Strength: return "strength";
+    case Refusal::Unranked: return "unranked";
   }
   return "?";
 }
@@ -117,24 +117,24 @@ CommandVerdict CommandArbiter::refuse(CommandVerdict v) {
   ++counters_.refused;
   if (v.refusal == Refusal::Old) ++counters_.refused_old;
   else if (v.refusal == Refusal::Future) ++counters_.refused_future;
-  else if (v.refusal == Refusal::Strength) ++counters_.refused_strength;
+  else if (v.refusal == Refusal::Unranked) ++counters_.refused_unranked;
   else ++counters_.refused_invalid;
   return v;
 }
 
 bool CommandArbiter::admit(const JointCommandSample& c, CommandVerdict& v) {
   const auto& o = config_.ownership;
-  if (c.writer_strength >= o.min_strength && c.writer_strength <= o.max_strength) return true;
-  v.refusal = Refusal::Strength;
-  v.reason = "the writer declares ownership strength " + std::to_string(c.writer_strength) + ", outside the allowed " +
-             std::to_string(o.min_strength) + ".." + std::to_string(o.max_strength);
+  if (c.writer_rank >= o.min_rank && c.writer_rank <= o.max_rank) return true;
+  v.refusal = Refusal::Unranked;
+  v.reason = "the writer has rank " + std::to_string(c.writer_rank) + " (its partition is not one the plant obeys), outside " +
+             std::to_string(o.min_rank) + ".." + std::to_string(o.max_rank);
   v = refuse(v);
   return false;
 }
 
 void CommandArbiter::keep(const JointCommandSample& c, double now, CommandVerdict& v) {
   const bool degraded = c.mode != CommandMode::Torque;
-  const auto role = sources_.answer(c.writer, c.writer_strength, c.sensor_seq, Received{c, now}, degraded, now);
+  const auto role = sources_.answer(c.writer, c.writer_rank, c.sensor_seq, Received{c, now}, degraded, now);
   // Warmth: a standby's and the owner's torques for the same sample.
   if (const auto o = sources_.owner(); o && !degraded) {
     const auto& owner = sources_.source(*o)->answer.command;
@@ -155,7 +155,7 @@ void CommandArbiter::keep(const JointCommandSample& c, double now, CommandVerdic
   } else {
     v.standby = true;
     v.accepted = false;  // valid, kept, but not driving the joints
-    v.reason = "standby writer '" + c.sender + "' (strength " + std::to_string(c.writer_strength) + ")";
+    v.reason = "standby writer '" + c.sender + "' (rank " + std::to_string(c.writer_rank) + ")";
     ++counters_.standby;
   }
 }
@@ -167,7 +167,7 @@ CommandVerdict CommandArbiter::offer(const JointCommandSample& c, std::uint64_t 
     v.refusal = Refusal::Future;
     v.reason = "JointCommand answers sensor sample " + std::to_string(c.sensor_seq) + ", newer than the newest published (" +
                std::to_string(newest_seq) + ")";
-    sources_.garbage(c.writer, c.writer_strength, now);
+    sources_.garbage(c.writer, c.writer_rank, now);
     return refuse(v);
   }
   // The watchdog judges a command by the age of the sample it answers, not by when it
@@ -177,12 +177,12 @@ CommandVerdict CommandArbiter::offer(const JointCommandSample& c, std::uint64_t 
     v.refusal = Refusal::Old;
     v.reason = "JointCommand for sensor sample " + std::to_string(c.sensor_seq) + " is " + std::to_string(age * 1e3) +
                " ms old (limit " + std::to_string(config_.command_timeout_s * 1e3) + " ms)";
-    sources_.garbage(c.writer, c.writer_strength, now);
+    sources_.garbage(c.writer, c.writer_rank, now);
     return refuse(v);
   }
   v = check_command(c, config_);
   if (!v.accepted) {
-    sources_.garbage(c.writer, c.writer_strength, now);
+    sources_.garbage(c.writer, c.writer_rank, now);
     return refuse(v);
   }
   keep(c, now, v);
@@ -293,7 +293,7 @@ CommandArbiter::Pairing CommandArbiter::pair(const JointCommandSample& c, std::u
       if (v.accepted) {
         keep(c, now, v);
       } else {
-        sources_.garbage(c.writer, c.writer_strength, now);
+        sources_.garbage(c.writer, c.writer_rank, now);
         v = refuse(v);
       }
       v.standby = true;
@@ -304,13 +304,13 @@ CommandArbiter::Pairing CommandArbiter::pair(const JointCommandSample& c, std::u
     v.refusal = Refusal::Future;
     v.reason = "JointCommand answers sensor sample " + std::to_string(c.sensor_seq) + ", newer than the newest published (" +
                std::to_string(current_seq) + ")";
-    sources_.garbage(c.writer, c.writer_strength, now);
+    sources_.garbage(c.writer, c.writer_rank, now);
     v = refuse(v);
     p = Pairing::Future;
   } else {
     v = check_command(c, config_);
     if (!v.accepted) {
-      sources_.garbage(c.writer, c.writer_strength, now);
+      sources_.garbage(c.writer, c.writer_rank, now);
       v = refuse(v);
       p = owner ? Pairing::Invalid : Pairing::Refused;
     } else {

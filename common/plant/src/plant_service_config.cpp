@@ -77,10 +77,11 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   }
   if (r.has("command_writers")) {
     const YamlReader w = r.child("command_writers");
-    w.only_keys({"min_strength", "max_strength", "late_samples", "rejoin_samples"});
+    w.only_keys({"late_samples", "rejoin_samples", "return_samples"});
     ArbitrationConfig& o = a.ownership;
-    o.min_strength = static_cast<std::int32_t>(w.integer("min_strength", o.min_strength));
-    o.max_strength = static_cast<std::int32_t>(w.integer("max_strength", o.max_strength));
+    const auto back = w.integer("return_samples", static_cast<long>(o.return_samples));
+    if (back < 0 || back > 100000) w.fail("return_samples", "must be 0 .. 100000");
+    o.return_samples = static_cast<std::uint64_t>(back);
     const auto late = w.integer("late_samples", static_cast<long>(o.late_samples));
     const auto rejoin = w.integer("rejoin_samples", static_cast<long>(o.rejoin_samples));
     if (late < 0 || late > 1000) w.fail("late_samples", "must be 0 .. 1000");

@@ -77,17 +77,29 @@ Qos monitor();
 constexpr int kCommandQueueDepth = 64;
 Qos command();
 Qos command_reader();
-// JointCommand, the one topic with several candidate writers: SHARED ownership, each writer
-// declaring a strength, and an automatic liveliness lease. The plant sees every writer and
-// picks the owner itself among those whose strength lies in its configured range
-// (pivot::WriterOwnership): EXCLUSIVE would hand the topic to whoever declares the biggest
-// number. A hot-standby MPC takes over within the lease when the primary falls silent
-// (docs/architecture.md, hot standby).
-Qos command_stream_writer(std::int32_t strength, double liveliness_lease_s);
+// JointCommand, the one topic with several candidate writers: SHARED ownership and an
+// automatic liveliness lease. Who may drive the joints is bound to identities, not to a number
+// a writer declares: a controller writes in its lane's authority partition (command_partition:
+// "primary" or "standby"), DDS Security grants each partition to the identities topics.yaml
+// names, and the plant ranks a writer by the partition it matched in (pivot/dds/authority.hpp,
+// docs/security.md "Authority"). A declared ownership strength is ignored.
+Qos command_stream_writer(const std::string& partition, double liveliness_lease_s);
+// The plant's side: keep-last-depth, both authority partitions.
 Qos command_stream_reader(int depth = 1);
+// A reader of JointCommand that only watches (monitor, tests): every partition.
+Qos command_stream_watcher(int depth = 1);
 // Heartbeats (ServiceStatus): reliable, keep-last-1 per key, transient-local so a late
-// joiner sees every service's last state.
+// joiner sees every service's last state. Topic QoS.
 Qos status();
+// A heartbeat writer for service `name`: in the partition of that name, which DDS Security
+// grants only to that service's identity; the supervisor accepts a heartbeat named N only
+// from a writer in partition N (heartbeat_authorized).
+Qos status_writer(const std::string& name);
+// A heartbeat reader: every partition.
+Qos status_reader();
+// `base` with its publisher's / subscriber's partitions set (the implicit publisher or
+// subscriber takes them from the writer's / reader's QoS).
+Qos partitioned(const Qos& base, const std::vector<std::string>& partitions);
 }  // namespace qos
 
 class Participant {

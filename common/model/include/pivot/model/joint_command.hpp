@@ -19,10 +19,10 @@ struct JointCommandSample {
   JointVector torque = JointVector::Zero();  // [N m], Torque mode
   double damping_gain = 0;       // [N m s/rad], Damping mode; <= 0: the plant's default
   std::string sender;
-  // From the transport, not the message: who wrote it (a DDS publication handle) and the
-  // ownership strength it declared (pivot/plant/source_arbitration.hpp).
+  // From the transport, not the message: who wrote it (a DDS publication handle) and its rank,
+  // the authority of the partition it writes in (pivot/dds/authority.hpp), never declared by it.
   std::uint64_t writer = 0;
-  std::int32_t writer_strength = 0;
+  std::int32_t writer_rank = 0;
   std::int64_t received_ns = 0;  // the receiver's wall clock when it arrived (0: not stamped)
 };
 

@@ -24,14 +24,15 @@
 //     owner (just restarted, or the lanes' plans apart): its answer drives those ticks instead
 //     of damping (a bridge, counted), and the owner keeps its role.
 //   * Writers (SourceArbitration, source_arbitration.hpp): each JointCommand writer's newest
-//     valid command is kept; a writer declaring a strength outside the range is refused, its
-//     every sample counted. Each tick the owner's newest command drives the joints. An owner
+//     valid command is kept, ranked by the partition it matched in (the caller's writer_rank,
+//     bound to identities by DDS Security); an unranked writer is refused, its every sample
+//     counted. Each tick the owner's newest command drives the joints. An owner
 //     that is late (has not answered the sample due), degraded (answers with damping), sent
 //     garbage or answers the previous stance hands the role to a healthy standby that has
 //     proven itself (rejoin_samples good answers in a row) at once, in the same tick: a
 //     switch, counted, logged with the cause, the time since the old owner's newest good
-//     answer and the torque jump against the previous tick (not measured across an impact). A stronger writer coming back is a standby, never a second
-//     owner. The other writers' samples are standby samples (counted, not refused).
+//     answer and the torque jump against the previous tick (not measured across an impact). A higher-ranked writer coming back is a standby, never a
+//     second owner, until the first samples of the next stance, where it takes the role back. The other writers' samples are standby samples (counted, not refused).
 //   * Warmth: when a standby answers the sample the owner's newest command answers, the
 //     largest difference of their torques is the lanes' divergence (the largest kept); within
 //     agree_nm it counts towards the standby's agreement, beyond it resets it (a standby takes
@@ -65,7 +66,7 @@ struct ArbiterConfig {
   void validate() const;
 };
 
-enum class Refusal { None, BadMode, NonFinite, OutOfRange, DampingGain, Future, Old, Strength };
+enum class Refusal { None, BadMode, NonFinite, OutOfRange, DampingGain, Future, Old, Unranked };
 const char* refusal_name(Refusal r);
 
 struct CommandVerdict {
@@ -111,7 +112,7 @@ struct ArbiterCounters {
   std::uint64_t refused_old = 0;
   std::uint64_t refused_future = 0;
   std::uint64_t refused_invalid = 0;  // mode, non-finite, range, damping gain
-  std::uint64_t refused_strength = 0; // writers declaring an ownership strength outside the range
+  std::uint64_t refused_unranked = 0; // samples of writers in no partition the plant obeys
   std::uint64_t standby = 0;          // samples of live writers that are not the owner
   std::uint64_t clamped = 0;
   std::uint64_t watchdog_ticks = 0;
@@ -170,7 +171,7 @@ class CommandArbiter {
     double at = 0;
   };
   CommandVerdict refuse(CommandVerdict v);
-  // Strength range and garbage bookkeeping; false: refused (v filled).
+  // Rank range and garbage bookkeeping; false: refused (v filled).
   bool admit(const JointCommandSample& c, CommandVerdict& v);
   // A valid command of c.writer: stored; standby or owner noted in v.
   void keep(const JointCommandSample& c, double now, CommandVerdict& v);

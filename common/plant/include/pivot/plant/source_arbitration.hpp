@@ -6,8 +6,10 @@
 // ids (DDS publication handles), answers any type, sample numbers and time passed in.
 //
 // Behaviour, case by case (tests/source_arbitration_test.cpp):
-//   * A source whose declared strength lies outside [min_strength, max_strength] is out of
-//     range: never stored, never in charge.
+//   * Each source has a rank, its authority, given by the caller from what the transport
+//     authenticates (the plant: the DDS partition a writer matched in, pivot/dds/authority.hpp),
+//     never from what the source declares. A rank outside [min_rank, max_rank] is unranked:
+//     never stored, never in charge.
 //   * A good answer is a valid answer that is not a fallback (e.g. not a damping command); a
 //     degraded answer is valid but a fallback; garbage is an invalid answer (non-finite, out
 //     of range, from the future, far too old). Each source keeps its newest valid answer.
@@ -16,12 +18,15 @@
 //     and no older than `stance_first` (the current stance's first sample), and nothing but
 //     good answers came since.
 //   * The first owner is the first source to give a good answer; while all have given only
-//     fallback answers, the strongest source with a valid answer (its fallback is obeyed).
-//   * The owner keeps its role while healthy, however strong the others: a stronger source
-//     that comes back (a stopped primary resumed, a restarted one) is a standby, never a
-//     second owner.
-//   * An owner that is not healthy hands the role to the strongest eligible standby, the
-//     freshest between equal strengths. Eligible: healthy, or late but with a newer answer
+//     fallback answers, the highest-ranked source with a valid answer (its fallback is obeyed).
+//   * The owner keeps its role while healthy within a stance, whatever the others' ranks: a
+//     higher-ranked source that comes back (a stopped primary resumed, a restarted one) is a
+//     standby, never a second owner. In the first return_samples of a stance (where the plans
+//     start anew at the impact, so no torque jump is added) a healthy, proven higher-ranked
+//     source that answers the new stance takes the role back (LostRole::Outranked): the
+//     primary drives whenever it is live.
+//   * An owner that is not healthy hands the role to the highest-ranked eligible standby, the
+//     freshest between equal ranks. Eligible: healthy, or late but with a newer answer
 //     than a late owner's (both stalled: the fresher one), and with at least rejoin_samples
 //     good answers in a row (a source that just failed, or just came back, must prove itself
 //     first: an answer more than absent_samples after its previous one starts a new row) and, of the samples both it and an owner answered, the last rejoin_samples in
@@ -48,15 +53,16 @@
 namespace pivot {
 
 struct ArbitrationConfig {
-  std::int32_t min_strength = 0;
-  std::int32_t max_strength = 100;
+  std::int32_t min_rank = 1;
+  std::int32_t max_rank = 2;         // the plant: 2 the primary partition, 1 the standby partition
   std::uint64_t late_samples = 0;    // an owner this many samples behind is still on time
   std::uint64_t rejoin_samples = 20; // good answers in a row before a standby may take over
   std::uint64_t absent_samples = 20; // an answer this many samples after the source's previous one starts a new streak
   std::uint64_t forget_samples = 2000; // a non-owner whose newest answer is this far behind is forgotten (a dead process)
+  std::uint64_t return_samples = 20; // a higher rank takes the role back only this early in a stance
   std::size_t max_sources = 8;
   void validate() const {
-    if (min_strength > max_strength) throw std::invalid_argument("min source strength must be <= the max");
+    if (min_rank > max_rank) throw std::invalid_argument("min source rank must be <= the max");
     if (rejoin_samples < 1) throw std::invalid_argument("rejoin_samples must be >= 1");
     if (absent_samples < 1) throw std::invalid_argument("absent_samples must be >= 1");
     if (forget_samples <= absent_samples) throw std::invalid_argument("forget_samples must be > absent_samples");
@@ -64,7 +70,7 @@ struct ArbitrationConfig {
   }
 };
 
-enum class LostRole { None, Late, Degraded, Garbage, Stance };
+enum class LostRole { None, Late, Degraded, Garbage, Stance, Outranked };
 inline const char* lost_role_name(LostRole r) {
   switch (r) {
     case LostRole::None: return "none";
@@ -72,6 +78,7 @@ inline const char* lost_role_name(LostRole r) {
     case LostRole::Degraded: return "degraded";
     case LostRole::Garbage: return "garbage";
     case LostRole::Stance: return "previous stance";
+    case LostRole::Outranked: return "outranked (a higher-ranked source is back)";
   }
   return "?";
 }
@@ -79,9 +86,9 @@ inline const char* lost_role_name(LostRole r) {
 template <class Answer> class SourceArbitration {
  public:
   using Id = std::uint64_t;
-  enum class Role { Owner, Standby, OutOfRange };
+  enum class Role { Owner, Standby, Unranked };
   struct Source {
-    std::int32_t strength = 0;
+    std::int32_t rank = 0;
     std::uint64_t seq = 0;         // the sample its newest valid answer answers
     Answer answer{};               // its newest valid answer
     bool has_answer = false;
@@ -103,9 +110,9 @@ template <class Answer> class SourceArbitration {
   explicit SourceArbitration(const ArbitrationConfig& config) : config_(config) { config_.validate(); }
 
   // A valid answer of `id` to sample `seq`; `degraded`: a fallback answer.
-  Role answer(Id id, std::int32_t strength, std::uint64_t seq, const Answer& a, bool degraded, double now) {
-    Source* s = admit(id, strength, now);
-    if (!s) return Role::OutOfRange;
+  Role answer(Id id, std::int32_t rank, std::uint64_t seq, const Answer& a, bool degraded, double now) {
+    Source* s = admit(id, rank, now);
+    if (!s) return Role::Unranked;
     if (s->has_answer && seq > s->seq + config_.absent_samples) s->good_streak = 0, s->agree_streak = 0;  // it was absent
     s->seq = seq;
     s->answer = a;
@@ -118,9 +125,9 @@ template <class Answer> class SourceArbitration {
     return owner_ == id ? Role::Owner : Role::Standby;
   }
   // An invalid answer of `id`: it loses its role at the next decision.
-  Role garbage(Id id, std::int32_t strength, double now) {
-    Source* s = admit(id, strength, now);
-    if (!s) return Role::OutOfRange;
+  Role garbage(Id id, std::int32_t rank, double now) {
+    Source* s = admit(id, rank, now);
+    if (!s) return Role::Unranked;
     s->garbage = true;
     s->good_streak = 0;
     return owner_ == id ? Role::Owner : Role::Standby;
@@ -141,7 +148,7 @@ template <class Answer> class SourceArbitration {
     Decision d;
     if (!owner_) {
       for (const auto& [id, s] : sources_)
-        if (s.has_answer && !s.garbage && (!owner_ || s.strength > sources_.at(*owner_).strength)) owner_ = id;
+        if (s.has_answer && !s.garbage && (!owner_ || s.rank > sources_.at(*owner_).rank)) owner_ = id;
       d.owner = owner_;
       return d;
     }
@@ -149,12 +156,20 @@ template <class Answer> class SourceArbitration {
     if (why != LostRole::None) {
       const Source& o = sources_.at(*owner_);
       const std::uint64_t fresher_than = why == LostRole::Late && o.has_answer ? o.seq : UINT64_MAX;
-      if (const auto next = strongest(newest, stance_first, late, /*need_streak*/ true, owner_, fresher_than)) {
+      if (const auto next = highest_ranked(newest, stance_first, late, /*need_streak*/ true, owner_, fresher_than)) {
         d.switched = true;
         d.previous = owner_;
         d.why = why;
         const Source& old = sources_.at(*owner_);
         d.since_previous_good_s = old.last_good >= 0 ? now - old.last_good : 0;
+        owner_ = next;
+      }
+    } else if (newest < stance_first + config_.return_samples) {  // early in a stance: the primary takes the role back
+      const std::int32_t rank = sources_.at(*owner_).rank;
+      if (const auto next = highest_ranked(newest, stance_first, late, /*need_streak*/ true, owner_); next && sources_.at(*next).rank > rank) {
+        d.switched = true;
+        d.previous = owner_;
+        d.why = LostRole::Outranked;
         owner_ = next;
       }
     }
@@ -196,9 +211,9 @@ template <class Answer> class SourceArbitration {
     if (s.seq < stance_first) return LostRole::Stance;
     return LostRole::None;
   }
-  // The strongest healthy source but `except`; a late one qualifies too if its answer is newer
+  // The highest-ranked healthy source but `except`; a late one qualifies too if its answer is newer
   // than `fresher_than`.
-  std::optional<Id> strongest(std::uint64_t newest, std::uint64_t stance_first, std::uint64_t late, bool need_streak,
+  std::optional<Id> highest_ranked(std::uint64_t newest, std::uint64_t stance_first, std::uint64_t late, bool need_streak,
                               std::optional<Id> except, std::uint64_t fresher_than = UINT64_MAX) const {
     std::optional<Id> best;
     for (const auto& [id, s] : sources_) {
@@ -209,12 +224,12 @@ template <class Answer> class SourceArbitration {
         continue;
       if (need_streak && (s.good_streak < config_.rejoin_samples || s.agree_streak < config_.rejoin_samples)) continue;
       const Source* b = best ? &sources_.at(*best) : nullptr;
-      if (!b || s.strength > b->strength || (s.strength == b->strength && s.seq > b->seq)) best = id;
+      if (!b || s.rank > b->rank || (s.rank == b->rank && s.seq > b->seq)) best = id;
     }
     return best;
   }
-  Source* admit(Id id, std::int32_t strength, double now) {
-    if (strength < config_.min_strength || strength > config_.max_strength) return nullptr;
+  Source* admit(Id id, std::int32_t rank, double now) {
+    if (rank < config_.min_rank || rank > config_.max_rank) return nullptr;
     auto it = sources_.find(id);
     if (it == sources_.end()) {
       if (sources_.size() >= config_.max_sources) {
@@ -226,7 +241,7 @@ template <class Answer> class SourceArbitration {
       }
       it = sources_.emplace(id, Source{}).first;
     }
-    it->second.strength = strength;
+    it->second.rank = rank;
     it->second.last_seen = now;
     return &it->second;
   }
