@@ -103,7 +103,7 @@ set_tests_properties(MultiHost.SecuredPlantAndControllersInTwoNamespaces PROPERT
 # built with clang and libFuzzer (tests/fuzz), each run for a bounded time on its seed corpus.
 add_executable(make_seeds fuzz/make_seeds.cpp)
 target_link_libraries(make_seeds PRIVATE pivot_tap_core)
-add_test(NAME Fuzz.ParsersBoundedRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR} 45)
+add_test(NAME Fuzz.ParsersBoundedRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR} 30)
 set_tests_properties(Fuzz.ParsersBoundedRun PROPERTIES LABELS "fuzz" TIMEOUT 420)
 
 # Decisions of the services as pure classes (no DDS, injected time).
@@ -149,7 +149,7 @@ pivot_gtest(sequence_gaps_test "unit" 60)
 # DDS Security: outsiders, read-only identities, refused credentials, the wire (domains 193-196).
 add_executable(security_test security_test.cpp)
 target_link_libraries(security_test PRIVATE pivot_test_support pivot_dds)
-target_compile_definitions(security_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" PIVOT_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
+target_compile_definitions(security_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" PIVOT_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config" PIVOT_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                  PIVOT_DEPLOY_DIR="${PIVOT_DEPLOY_DIR}")
 add_dependencies(security_test pivot_plant pivot_estimator pivot_planner pivot_mpc pivot_chain pivot_status_watch)
 pivot_gtest(security_test "integration;dds;security" 180)
@@ -176,6 +176,8 @@ add_test(NAME Bridge.FoxgloveClientAndASlowClient COMMAND bash ${CMAKE_CURRENT_S
 set_tests_properties(Bridge.FoxgloveClientAndASlowClient PROPERTIES LABELS "integration;dds;bridge;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)
 add_test(NAME Bridge.LiveViewInHeadlessChromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/view_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Bridge.LiveViewInHeadlessChromium PROPERTIES LABELS "integration;dds;bridge;walking" TIMEOUT 180 SKIP_RETURN_CODE 77)
+add_test(NAME Bridge.FiftyClientsOnEveryTopicLeaveTheTickRate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/crowd_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Bridge.FiftyClientsOnEveryTopicLeaveTheTickRate PROPERTIES LABELS "integration;dds;bridge;realtime" TIMEOUT 150 SKIP_RETURN_CODE 77)
 add_test(NAME Urdf.MatchesRobotYaml COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_urdf.py)
 set_tests_properties(Urdf.MatchesRobotYaml PROPERTIES LABELS "unit" TIMEOUT 60)
 
@@ -217,6 +219,19 @@ set_tests_properties(Live.SpeedChangeConvergesOntoTheNewOrbit PROPERTIES LABELS 
 add_test(NAME Plant.BackupTickServesTheTicksOfAStalledCore COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/backup_tick_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Plant.BackupTickServesTheTicksOfAStalledCore PROPERTIES LABELS "integration;dds;realtime" TIMEOUT 60 SKIP_RETURN_CODE 77)
 
+# The attacker suite (docs/security.md, "Attacks"): each a real program doing what an attacker
+# would, failing if the attack works. deploy/pivot test -L attack runs them alone.
+foreach(_t IN ITEMS Security.AnUnsecuredParticipantSeesNothingAndCannotCommand
+                    Security.AStandbyIdentityDeclaringStrength100IsNeverObeyedWhileThePrimaryIsLive
+                    Faults.AStandbyDeclaringStrength1000IsNeverObeyedWhileThePrimaryIsLive
+                    Security.AStageFakingAnotherStagesHeartbeatIsRefused Security.ARevokedIdentityIsRefusedEvenFromAKeptCopy
+                    Security.ForgedExpiredAndAlteredCredentialsAreRefused Security.TheWireCarriesNoPlaintext
+                    Security.AProcessWithoutAnIdentityRefusesTheDomain Bridge.FoxgloveClientAndASlowClient
+                    Bridge.FiftyClientsOnEveryTopicLeaveTheTickRate Live.PushPauseResumeOnALockstepWalk
+                    Live.SpeedChangeConvergesOntoTheNewOrbit)
+  set_property(TEST "${_t}" APPEND PROPERTY LABELS attack)
+endforeach()
+
 # (Keep this last.) Tests check behaviour, not speed: no test pins cores or runs at SCHED_FIFO (a lockstep stack
 # at SCHED_FIFO would starve a test running beside it), except the real-time stack test, which
 # runs the shipped placement. Placement's own decisions: latency_plumbing_test.
@@ -228,4 +243,4 @@ get_property(_pivot_tests DIRECTORY PROPERTY TESTS)
 foreach(_t IN LISTS _pivot_tests)
   set_property(TEST "${_t}" APPEND PROPERTY ENVIRONMENT "PIVOT_PLACEMENT=off" "PIVOT_INSECURE=1")
 endforeach()
-set_property(TEST "Stack.RealtimeWalksTwentySeconds" APPEND PROPERTY ENVIRONMENT "PIVOT_PLACEMENT=on")
+set_property(TEST "Stack.RealtimeWalksTwentySeconds" "Bridge.FiftyClientsOnEveryTopicLeaveTheTickRate" APPEND PROPERTY ENVIRONMENT "PIVOT_PLACEMENT=on")

@@ -22,6 +22,8 @@ TEST(FoxgloveProtocol, ServerMessagesAndTheBinaryFrame) {
   EXPECT_EQ(info["op"], "serverInfo");
   EXPECT_EQ(info["name"], "pivot bridge");
   EXPECT_TRUE(info["capabilities"].empty());  // no client publishing
+  EXPECT_TRUE(info["metadata"].empty());
+  EXPECT_EQ(json::parse(server_info_json("pivot bridge", "s1", false, "off (--insecure)"))["metadata"]["dds_security"], "off (--insecure)");
   const json adv = json::parse(advertise_json({{3, "SensorState", "cdr", "pivot::msg::SensorState", "module pivot {};", "omgidl"}}));
   EXPECT_EQ(adv["channels"][0]["id"], 3);
   EXPECT_EQ(adv["channels"][0]["schemaEncoding"], "omgidl");

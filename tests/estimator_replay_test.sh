@@ -36,8 +36,9 @@ for attempt in 1 2 3; do
   [ "$done_n" = "$N" ] && break
 done
 [ "$done_n" = "$N" ] || { echo "FAIL: the estimator skipped replayed samples in 3 attempts (machine overloaded?)"; exit 1; }
-# On clean recorded data the estimator has nothing to complain about: any warning or error fails.
-if grep -E " (WARN|ERROR) |rejected" "$W/estimator.log"; then
+# On clean recorded data the estimator has nothing to complain about: any warning or error fails
+# (but the one every --insecure process gives at its start: the tests run unsecured).
+if grep -E " (WARN|ERROR) |rejected" "$W/estimator.log" | grep -v "INSECURE: DDS Security is off"; then
   echo "FAIL: the estimator complained on recorded data (above)"
   exit 1
 fi

@@ -73,6 +73,8 @@ try:
     push_step = step
     if simctl("push", "--force", "0,100000,0", "--duration", "0.1") != 4:
         fail("a push of 100 kN was not refused by the plant")
+    if simctl("push", "--force", "5000,0,0", "--duration", "10") != 4:  # 50,000 N s: force and duration each in range
+        fail("a push of 50,000 N s was not refused by the plant (impulse limit)")
     if simctl("push", "--force", "0,1,0") != 2:
         fail("a push without --duration was not refused on the command line")
     while step < 40:

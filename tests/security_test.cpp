@@ -67,19 +67,23 @@ std::pair<int, std::string> run(const std::string& cmd) {
 
 constexpr const char* kCanary = "mpc-canary-7f3a91c2";  // tests/config/mpc_canary.yaml's service name
 
+// A keystore of the topic graph in work_dir()/NAME (`init_args`: e.g. --no-origin-auth), with
+// the canary MPC's identity added.
+std::string make_keystore(const std::string& name, const std::string& init_args = "") {
+  const std::string d = (work_dir() / name).string();
+  const auto [rc, out] = run(keys_cmd("init --force --dir " + d + " " + init_args));
+  EXPECT_EQ(rc, 0) << out;
+  // The canary MPC (tests/config/mpc_canary.yaml) heartbeats under its own name, which only
+  // an identity granted ServiceStatus in that partition may do.
+  const auto [rc2, out2] = run(keys_cmd("add " + std::string(kCanary) + " --dir " + d +
+                                        " --publish JointCommand@primary MpcDiagnostics ServiceStatus@" + kCanary +
+                                        " --subscribe RobotState GaitReference"));
+  EXPECT_EQ(rc2, 0) << out2;
+  return d;
+}
+
 const std::string& keystore() {
-  static const std::string k = [] {
-    const std::string d = (work_dir() / "keys").string();
-    const auto [rc, out] = run(keys_cmd("init --force --dir " + d));
-    EXPECT_EQ(rc, 0) << out;
-    // The canary MPC (tests/config/mpc_canary.yaml) heartbeats under its own name, which only
-    // an identity granted ServiceStatus in that partition may do.
-    const auto [rc2, out2] = run(keys_cmd("add " + std::string(kCanary) + " --dir " + d +
-                                          " --publish JointCommand@primary MpcDiagnostics ServiceStatus@" + kCanary +
-                                          " --subscribe RobotState GaitReference"));
-    EXPECT_EQ(rc2, 0) << out2;
-    return d;
-  }();
+  static const std::string k = make_keystore("keys");
   return k;
 }
 
@@ -109,10 +113,11 @@ std::unique_ptr<dds::Participant> participant(int domain, const std::string& ide
 // The four stack services in lockstep; `capture`: Cyclone's packet capture of the plant.
 struct Stack {
   // `standby_estimator`: also lane b's estimator (RobotState_b), what a standby lane's MPC reads.
-  Stack(int domain, bool secure, const std::string& capture = "", bool standby_estimator = false) {
+  // `keys`: the keystore of a secured stack (default: keystore()).
+  Stack(int domain, bool secure, const std::string& capture = "", bool standby_estimator = false, const std::string& keys = "") {
     const std::string d = std::to_string(domain);
     auto env = [&](const std::string& name) {
-      Env e = as(secure ? name : "");
+      Env e = as(secure ? name : "", keys.empty() ? keystore() : keys);
       if (!capture.empty() && name == "plant")
         e.emplace_back("CYCLONEDDS_URI", "file://" PIVOT_DEPLOY_DIR "/dds/loopback.xml,<Tracing><PacketCaptureFile>" + capture +
                                              "</PacketCaptureFile></Tracing>");
@@ -600,12 +605,17 @@ TEST(Security, AnEncryptedKeyNeedsItsPassword) {
 TEST(Security, TheWireCarriesNoPlaintext) {
   const std::string canary = "mpc-canary-7f3a91c2";  // JointCommand.sender (tests/config/mpc_canary.yaml)
   std::map<bool, std::string> captures;
-  for (const bool secure : {false, true}) {
-    const int domain = secure ? 196 : 195;
-    const fs::path pcap = work_dir() / (secure ? "secure.pcap" : "plain.pcap");
+  std::map<std::string, std::string> macs;  // tests/tools/rtps_origin_macs.py of each capture
+  const std::string encrypt_only = make_keystore("keys_encrypt_only", "--no-origin-auth");
+  for (const int run_kind : {0, 1, 2}) {  // unsecured, secured (origin authentication), secured ENCRYPT alone
+    const bool secure = run_kind > 0;
+    const int domain = run_kind == 0 ? 195 : run_kind == 1 ? 196 : 201;
+    const std::string kind = run_kind == 0 ? "plain" : run_kind == 1 ? "secure" : "encrypt_only";
+    const fs::path pcap = work_dir() / (kind + ".pcap");
     fs::remove(pcap);
-    Stack stack(domain, secure, pcap.string());
-    auto p = participant(domain, secure ? "monitor" : "");
+    const std::string keys = run_kind == 2 ? encrypt_only : keystore();
+    Stack stack(domain, secure, pcap.string(), false, keys);
+    auto p = participant(domain, secure ? "monitor" : "", keys);
     dds::Topic tt(*p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
     dds::Reader<pivot_msg_GroundTruth> truth(*p, tt, dds::qos::stream_history(4096));
     std::uint64_t n = 0;
@@ -616,9 +626,22 @@ TEST(Security, TheWireCarriesNoPlaintext) {
     }
     stack.stop();
     ASSERT_GE(n, 2000u) << stack.plant->log();
-    captures[secure] = slurp(pcap);
-    ASSERT_GT(captures[secure].size(), 100000u) << pcap;
+    if (run_kind < 2) captures[secure] = slurp(pcap);
+    ASSERT_GT(fs::file_size(pcap), 100000u) << pcap;
+    macs[kind] = run("/usr/bin/python3 " PIVOT_TESTS_DIR "/tools/rtps_origin_macs.py " + pcap.string()).second;
   }
+  // Origin authentication on the wire: with it, the protected submessages carry a MAC per
+  // receiving participant (tap, monitor, bridge hold the topic's key but not the others' MAC
+  // keys, so they cannot forge a sample the plant accepts); with ENCRYPT alone, none does.
+  auto field = [](const std::string& line, const std::string& name) {
+    const auto at = line.find(name + " ");
+    return at == std::string::npos ? -1L : std::stol(line.substr(at + name.size() + 1));
+  };
+  EXPECT_EQ(field(macs["plain"], "sec_postfix"), 0) << macs["plain"];
+  EXPECT_GT(field(macs["secure"], "receiver_macs"), 1000) << macs["secure"];
+  EXPECT_GT(field(macs["encrypt_only"], "sec_postfix"), 1000) << macs["encrypt_only"];
+  EXPECT_EQ(field(macs["encrypt_only"], "receiver_macs"), 0) << macs["encrypt_only"];
+  for (const auto& [kind, line] : macs) std::printf("[ measured ] %s capture: %s", kind.c_str(), line.c_str());
   auto count = [](const std::string& hay, const std::string& needle) {
     std::size_t c = 0;
     for (auto at = hay.find(needle); at != std::string::npos; at = hay.find(needle, at + 1)) ++c;

@@ -39,11 +39,14 @@ HOP_ROWS = [("plant_to_estimator", "plant -> estimator"), ("estimator_compute", 
             ("end_to_end", "end to end"), ("mpc_to_monitor", "MPC -> monitor"), ("end_to_end_monitor", "end to end, monitor")]
 
 
-def ddsperf(env, domain, pong_mode, seconds=8):
+def ddsperf(env, domain, pong_mode, seconds=8, security=None):
     """Cyclone's own ping/pong of 12-byte samples, ping paced at 1 kHz; the pong answers in a
     listener or from a waitset thread. Medians over the per-second reports (the first left out)
-    of their p50 and p99 round trip [us]."""
+    of their p50 and p99 round trip [us]. `security`: a <Security> section (pivot keys xml) for
+    both ends."""
     e = dict(env)
+    if security:
+        e["CYCLONEDDS_URI"] = env["CYCLONEDDS_URI"] + "," + security
     pong = subprocess.Popen(["ddsperf", "-i", str(domain), "-D", str(seconds + 3), "pong", pong_mode],
                             stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, env=e)
     time.sleep(0.5)
@@ -180,7 +183,8 @@ def main():
         for k, extra in ((keys, []), (keys_encrypt, ["--no-origin-auth"])):
             subprocess.run([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_keys.py"), "init", "--force", "--dir", k,
                             *extra], check=True, stdout=subprocess.DEVNULL, env=env)
-            for name, pub, sub in (("ping", "PivotPing", "PivotPong"), ("pong", "PivotPong", "PivotPing")):
+            for name, pub, sub in (("ping", "PivotPing", "PivotPong"), ("pong", "PivotPong", "PivotPing"),
+                                   ("ddsperf", "DDSPerf*@*", "DDSPerf*")):
                 subprocess.run([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_keys.py"), "add", name, "--dir", k,
                                 "--publish", pub, "--subscribe", sub], check=True, stdout=subprocess.DEVNULL, env=env)
 
@@ -208,6 +212,11 @@ def main():
     print("pivot bench: 2/5 ... Cyclone's ddsperf, ping 1 kHz, pong in a listener / a waitset (8 s each)", flush=True)
     bench["ddsperf_listener_round_trip_us"] = ddsperf(env, a.domain, "listener")
     bench["ddsperf_waitset_round_trip_us"] = ddsperf(env, a.domain, "waitset")
+    if keys:
+        print("pivot bench: 2/5 ... and ddsperf on a secured domain (identity ddsperf, pivot keys xml)", flush=True)
+        sec = subprocess.run([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_keys.py"), "xml", "ddsperf", "--dir", keys],
+                             check=True, capture_output=True, text=True, env=env).stdout.strip()
+        bench["secure_ddsperf_listener_round_trip_us"] = ddsperf(env, a.domain, "listener", security=sec)
 
     minutes = a.seconds / 60
     stack_args = ["--compose"] if a.compose else []  # sections 3 and 4: the controller stages in one process
@@ -311,6 +320,9 @@ def main():
         sd, se = bench["secure_dds_round_trip_us"], bench["secure_end_to_end_latency_us"]
         print("%-34s %10.1f %10.1f %10.1f   (x%.2f / x%.2f of the unsecured p50 / p99 above)" % (
             "secure dds_round_trip_us", sd["p50"], sd["p99"], sd["max"], sd["p50"] / d["p50"], sd["p99"] / d["p99"]))
+        sp, up_ = bench["secure_ddsperf_listener_round_trip_us"], bench["ddsperf_listener_round_trip_us"]
+        print("%-34s %10.1f %10.1f %10s   (x%.2f / x%.2f of ddsperf unsecured)" % (
+            "secure ddsperf listener", sp["p50"], sp["p99"], "", sp["p50"] / max(up_["p50"], 1e-9), sp["p99"] / max(up_["p99"], 1e-9)))
         for label, key in (("secure end_to_end_latency_us", "secure_end_to_end_latency_us"),
                            ("  ENCRYPT alone", "secure_encrypt_only_end_to_end_latency_us")):
             se = bench[key]

@@ -8,6 +8,8 @@
   list [--dir DIR]                        identities, their grants and expiry
   add NAME --publish T.. --subscribe T..  one more identity (a hardware driver, a new stage)
   check NAME.. [--dir DIR]                why an identity would be refused, before DDS says so
+  xml NAME [--dir DIR]                    the <Security> section of Cyclone's XML for the identity: any
+                                          Cyclone program (ddsperf, your own) joins the secured stack with it
   revoke NAME [--dir DIR] [--ca-dir DIR]  put its certificate on the revocation list (crl.pem,
                                           which every participant loads) and delete it; rotate:
                                           revoke, then add (a new key, serial and permissions)
@@ -20,6 +22,7 @@ keys (AES-256) with the password in FILE; services read it from $PIVOT_KEY_PASSW
 Private keys are written mode 0600 into 0700 folders (default under run/, ignored by git);
 nothing here is ever committed. Uses the openssl command line (Debian's openssl)."""
 import argparse
+import glob
 import datetime
 import os
 import re
@@ -38,8 +41,9 @@ DEFAULT_TOPICS = os.path.join(ROOT, "deploy", "launch", "topics.yaml")
 ORG, COUNTRY = "Pivot", "NL"
 DOMAINS = (0, 230)  # the ids Cyclone 0.10 accepts in a governance or permissions document
 NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_-]{0,31}$")
-# A grant entry: a topic (or "*"), optionally "@partition" (a partition name, or "*").
-TOPIC_RE = re.compile(r"^(\*|[A-Za-z][A-Za-z0-9_]{0,63})(@(\*|[A-Za-z][A-Za-z0-9_-]{0,63}))?$")
+# A grant entry: a topic (or "*", or a prefix and "*": "DDSPerf*"), optionally "@partition" (a
+# partition name, or "*").
+TOPIC_RE = re.compile(r"^(\*|[A-Za-z][A-Za-z0-9_]{0,63}\*?)(@(\*|[A-Za-z][A-Za-z0-9_-]{0,63}))?$")
 
 
 class KeystoreError(Exception):
@@ -440,6 +444,43 @@ def problems(d, name):
     return out
 
 
+def plugin_dir():
+    """Where Debian's Cyclone DDS keeps its security plugins."""
+    for pattern in ("/usr/lib/*/libddsc0debian/libdds_security_auth.so", "/usr/lib/*/libdds_security_auth.so",
+                    "/usr/lib/libdds_security_auth.so"):
+        found = sorted(glob.glob(pattern))
+        if found:
+            return os.path.dirname(found[0])
+    raise KeystoreError("Cyclone DDS's security plugins (libdds_security_auth.so) are not installed")
+
+
+def security_xml(d, name):
+    """The <Domain><Security> section of Cyclone's XML config for identity `name`: what any
+    Cyclone program (ddsperf, a program built against idl/) needs to join the secured stack."""
+    ident, ca, lib = os.path.join(d, "identities", name), os.path.join(d, "ca"), plugin_dir()
+    if not os.path.isdir(ident):
+        raise KeystoreError(f"no identity '{name}' in {d} (keys list)")
+    pw = os.environ.get("PIVOT_KEY_PASSWORD_FILE")
+    password = f"<Password>{open(pw).readline().strip()}</Password>" if pw else ""
+
+    def library(kind, init, fini):
+        return f'<Library path="{lib}/libdds_security_{kind}.so" initFunction="{init}" finalizeFunction="{fini}"/>'
+    return ("<Domain><Security>"
+            f"<Authentication>{library('auth', 'init_authentication', 'finalize_authentication')}"
+            f"<IdentityCA>file:{ca}/identity_ca.pem</IdentityCA><IdentityCertificate>file:{ident}/cert.pem</IdentityCertificate>"
+            f"<PrivateKey>file:{ident}/key.pem</PrivateKey>{password}<CRL>file:{ca}/crl.pem</CRL></Authentication>"
+            f"<AccessControl>{library('ac', 'init_access_control', 'finalize_access_control')}"
+            f"<PermissionsCA>file:{ca}/permissions_ca.pem</PermissionsCA><Governance>file:{d}/governance.p7s</Governance>"
+            f"<Permissions>file:{ident}/permissions.p7s</Permissions></AccessControl>"
+            f"<Cryptographic>{library('crypto', 'init_crypto', 'finalize_crypto')}</Cryptographic>"
+            "</Security></Domain>")
+
+
+def cmd_xml(a):
+    print(security_xml(os.path.abspath(a.dir), a.name))
+    return 0
+
+
 def cmd_check(a):
     d = os.path.abspath(a.dir)
     bad = 0
@@ -484,12 +525,14 @@ def main(argv):
     p = with_dir(sub.add_parser("check"))
     p.add_argument("names", nargs="+")
     p.add_argument("--quiet", action="store_true")
+    p = with_dir(sub.add_parser("xml"))
+    p.add_argument("name")
     p = with_dir(sub.add_parser("revoke"))
     p.add_argument("name")
     p.add_argument("--ca-dir", default=None, help="the CAs' private keys (default: the keystore's folder + '-ca')")
     a = ap.parse_args(argv)
     try:
-        return {"init": cmd_init, "list": cmd_list, "add": cmd_add, "check": cmd_check, "revoke": cmd_revoke}[a.cmd](a) or 0
+        return {"init": cmd_init, "list": cmd_list, "add": cmd_add, "check": cmd_check, "xml": cmd_xml, "revoke": cmd_revoke}[a.cmd](a) or 0
     except KeystoreError as e:
         print(f"pivot keys: {e}", file=sys.stderr)
         return 2

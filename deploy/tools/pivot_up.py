@@ -301,6 +301,7 @@ def main():
         env.pop("PIVOT_INSECURE", None)
     else:
         env["PIVOT_INSECURE"] = "1"
+    security = "" if secure else "INSECURE  "  # on the status line
     identity_env = lambda name: {**env, "PIVOT_IDENTITY": name} if secure else env
 
     def service_env(spec):
@@ -446,9 +447,9 @@ def main():
             line = "  ".join(f"{s.spec['name']}:{'up' if s.proc.poll() is None else 'down'}({sup.services[s.spec['name']].total_restarts})"
                              for s in services)
             if interactive:  # one status line rewritten in place
-                print(f"\rpivot up: {time.time() - t0:7.1f} s  {line}   ", end="", flush=True)
+                print(f"\rpivot up: {time.time() - t0:7.1f} s  {security}{line}   ", end="", flush=True)
             elif time.time() - last_line >= STATUS_LINE_PERIOD_S:  # a log file: a whole line now and then
-                print(f"pivot up: {time.time() - t0:7.1f} s  {line}", flush=True)
+                print(f"pivot up: {time.time() - t0:7.1f} s  {security}{line}", flush=True)
                 last_line = time.time()
         time.sleep(0.05)
     return shutdown(0)

@@ -207,7 +207,8 @@ class Bridge {
       opened_[h] = {dds::steady_seconds(), -1};
       for (const auto& [id, c] : channels_) list.push_back(c);
     }
-    send_text(h, bridge::server_info_json("pivot bridge", std::to_string(dds::wall_ns()), !o_.publish_topics.empty()));
+    const std::string security = p_.identity().empty() ? "off (--insecure)" : "secured as identity " + p_.identity();
+    send_text(h, bridge::server_info_json("pivot bridge", std::to_string(dds::wall_ns()), !o_.publish_topics.empty(), security));
     send_text(h, bridge::advertise_json(list));
     log::info("client connected (", clients_.size(), " now)");
   }

@@ -6,11 +6,12 @@ namespace pivot::bridge {
 
 using nlohmann::json;
 
-std::string server_info_json(const std::string& name, const std::string& session_id, bool client_publish) {
+std::string server_info_json(const std::string& name, const std::string& session_id, bool client_publish,
+                             const std::string& dds_security) {
   const json caps = client_publish ? json::array({"clientPublish"}) : json::array();
   const json encodings = client_publish ? json::array({"cdr"}) : json::array();
   return json{{"op", "serverInfo"}, {"name", name}, {"capabilities", caps}, {"supportedEncodings", encodings},
-              {"metadata", json::object()}, {"sessionId", session_id}}
+              {"metadata", dds_security.empty() ? json::object() : json{{"dds_security", dds_security}}}, {"sessionId", session_id}}
       .dump();
 }
 

@@ -152,6 +152,11 @@ function connect() {
   ws.onmessage = (ev) => {
     if (typeof ev.data === "string") {
       const m = JSON.parse(ev.data);
+      if (m.op === "serverInfo") {
+        const sec = (m.metadata && m.metadata.dds_security) || "";
+        $("insecure").textContent = sec.startsWith("off") ? "INSECURE: DDS Security off" : "";
+        return;
+      }
       if (m.op !== "advertise") return;
       const subs = [];
       for (const ch of m.channels) {

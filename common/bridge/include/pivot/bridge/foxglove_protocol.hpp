@@ -21,7 +21,10 @@ struct Channel {
 };
 
 // client_publish: the capability "clientPublish" with "cdr" as the supported encoding.
-std::string server_info_json(const std::string& name, const std::string& session_id, bool client_publish = false);
+// `dds_security`: how the bridge's participant joined the domain, carried in the metadata so
+// the page can show an insecure stack ("secured as identity bridge", "off (--insecure)").
+std::string server_info_json(const std::string& name, const std::string& session_id, bool client_publish = false,
+                             const std::string& dds_security = "");
 std::string advertise_json(const std::vector<Channel>& channels);
 std::string unadvertise_json(const std::vector<std::uint32_t>& channel_ids);
 // level: 0 info, 1 warning, 2 error.
