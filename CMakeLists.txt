@@ -31,6 +31,7 @@ set(PIVOT_DEPLOY_DIR "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
 add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(services)
+add_subdirectory(tools)
 
 include(CTest)
 if(BUILD_TESTING)

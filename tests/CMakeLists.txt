@@ -132,6 +132,8 @@ pivot_gtest(quantiles_test "unit" 60)
 add_test(NAME Docs.OneEquationTagForm COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_equation_tags.py)
 set_tests_properties(Docs.OneEquationTagForm PROPERTIES LABELS "unit" TIMEOUT 60)
 # deploy/launch/topics.yaml (the permissions' source) and docs/architecture.md say the same.
+add_test(NAME Docs.ReadmeLayoutNamesEveryFolder COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_readme_layout.py)
+set_tests_properties(Docs.ReadmeLayoutNamesEveryFolder PROPERTIES LABELS "unit" TIMEOUT 60)
 add_test(NAME Docs.TopicGraphMatchesArchitecture COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_topic_graph.py)
 set_tests_properties(Docs.TopicGraphMatchesArchitecture PROPERTIES LABELS "unit" TIMEOUT 60)
 # pivot tap record / hz on a walking stack in real time: no sample lost, memory flat.

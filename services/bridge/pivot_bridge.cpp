@@ -31,14 +31,14 @@
 #include "pivot/dds/service.hpp"
 #include "pivot/log.hpp"
 #include "pivot/log_throttle.hpp"
-#include "raw_cdr_type.hpp"
+#include "pivot/dds/raw_cdr_type.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/tap/idl_text.hpp"
 #include "pivot/viz/estimate_pose.hpp"
 #include "pivot/viz/scene_update.hpp"
 #include "pivot/viz/service_table.hpp"
 #include "pivot/viz/view_update.hpp"
-#include "topic_probe.hpp"
+#include "pivot/dds/topic_probe.hpp"
 
 namespace {
 

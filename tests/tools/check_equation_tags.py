@@ -7,7 +7,7 @@ import re
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-DIRS = ["common", "services", "deploy", "docs", "idl", "tests", "README.md"]
+DIRS = ["common", "services", "tools", "deploy", "docs", "idl", "tests", "README.md"]
 BAD = [
     (re.compile(r"\b[Ee]qs?\.\s*\(\d"), "eq. (N)"),
     (re.compile(r"\b[Ee]qs\.\s*\d"), "eqs. N"),

@@ -1,6 +1,6 @@
 #pragma once
 // A runtime description of an IDL type, built from the XTypes TypeObject that a DDS writer
-// publishes (services/tap) or from OMG IDL text stored in a recording (idl_text.hpp). It is
+// publishes (pivot/dds/type_objects.hpp) or from OMG IDL text stored in a recording (idl_text.hpp). It is
 // what the CDR decoder walks; aliases are resolved away.
 #include <cstdint>
 #include <memory>

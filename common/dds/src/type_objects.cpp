@@ -1,4 +1,4 @@
-#include "type_objects.hpp"
+#include "pivot/dds/type_objects.hpp"
 
 #include <dds/ddsi/ddsi_xt_typeinfo.h>
 

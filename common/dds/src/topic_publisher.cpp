@@ -1,4 +1,4 @@
-#include "topic_publisher.hpp"
+#include "pivot/dds/topic_publisher.hpp"
 
 #include <dds/ddsi/ddsi_serdata.h>
 
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "raw_cdr_type.hpp"
+#include "pivot/dds/raw_cdr_type.hpp"
 
 namespace pivot::tap {
 namespace {

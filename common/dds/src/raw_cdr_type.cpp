@@ -1,4 +1,4 @@
-#include "raw_cdr_type.hpp"
+#include "pivot/dds/raw_cdr_type.hpp"
 
 #include <dds/ddsi/ddsi_serdata.h>
 #include <dds/ddsi/ddsi_sertype.h>

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "pivot/tap/type_model.hpp"
-#include "type_objects.hpp"
+#include "pivot/dds/type_objects.hpp"
 
 namespace pivot::tap {
 

@@ -24,9 +24,9 @@
 #include "pivot/tap/value_text.hpp"
 #include "pivot/tap/idl_text.hpp"
 #include "pivot/tap/mcap.hpp"
-#include "raw_cdr_type.hpp"
-#include "topic_probe.hpp"
-#include "topic_publisher.hpp"
+#include "pivot/dds/raw_cdr_type.hpp"
+#include "pivot/dds/topic_probe.hpp"
+#include "pivot/dds/topic_publisher.hpp"
 
 namespace {
 

@@ -1,8 +1,8 @@
-#include "topic_probe.hpp"
+#include "pivot/dds/topic_probe.hpp"
 
 #include <dds/ddsi/ddsi_serdata.h>
 
-#include "raw_cdr_type.hpp"
+#include "pivot/dds/raw_cdr_type.hpp"
 
 #include <set>
 #include <stdexcept>
