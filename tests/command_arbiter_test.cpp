@@ -107,6 +107,79 @@ TEST(CommandArbiter, NeverHoldsACommandAcrossTheStanceSwitch) {
   EXPECT_EQ(a.counters().stance_ticks, 1u);
 }
 
+TEST(CommandArbiter, AtAnImpactTheOwnersAnticipatedAnswerDrivesUntilTheAnswerComes) {
+  CommandArbiter a(ArbiterConfig{});
+  JointCommandSample c = torque_command(99);
+  c.impact_torque = JointVector::Constant(-40);  // the owner saw the impact coming
+  a.offer(c, 99, 0.0);
+  EXPECT_FALSE(a.tick(99, 0, 0.0005, kVelocity).impact_anticipated) << "no impact: its own torque";
+  // Impact: sample 100 is the new stance's first; the newest command answers 99.
+  TickDecision d = a.tick(100, 100, 0.001, kVelocity);
+  EXPECT_EQ(d.source, TickSource::Command);
+  EXPECT_TRUE(d.impact_anticipated);
+  EXPECT_TRUE(d.entered_anticipation);
+  EXPECT_EQ(d.anticipation_sender, "mpc");
+  EXPECT_EQ(d.anticipation_seq, 99u);
+  EXPECT_EQ(d.torque, JointVector::Constant(-40));
+  EXPECT_FALSE(d.entered_fallback);
+  d = a.tick(101, 100, 0.002, kVelocity);  // still no answer for the new stance
+  EXPECT_TRUE(d.impact_anticipated);
+  EXPECT_FALSE(d.entered_anticipation);
+  a.offer(torque_command(101, -37), 101, 0.0025);
+  d = a.tick(102, 100, 0.003, kVelocity);
+  EXPECT_FALSE(d.impact_anticipated);
+  EXPECT_EQ(d.torque, JointVector::Constant(-37));
+  EXPECT_DOUBLE_EQ(d.anticipation_error, 3.0) << "the answer against the anticipation";
+  EXPECT_EQ(a.counters().anticipated_ticks, 2u);
+  EXPECT_EQ(a.counters().anticipated_impacts, 1u);
+  EXPECT_DOUBLE_EQ(a.counters().max_anticipation_error, 3.0);
+  EXPECT_EQ(a.counters().stance_ticks, 0u) << "no damping tick";
+  EXPECT_LT(a.tick(103, 100, 0.004, kVelocity).anticipation_error, 0) << "measured once";
+}
+
+TEST(CommandArbiter, AnAnticipationDrivesOnlyTheFirstTicksOfTheStanceItWasMadeFor) {
+  ArbiterConfig cfg;
+  cfg.anticipation_samples = 3;
+  cfg.anticipation_ticks = 2;
+  {
+    CommandArbiter a(cfg);
+    JointCommandSample c = torque_command(96);
+    c.impact_torque = JointVector::Constant(-40);
+    a.offer(c, 96, 0.0);
+    EXPECT_EQ(a.tick(100, 100, 0.004, kVelocity).source, TickSource::StanceSwitch) << "computed 4 samples before the impact: too old";
+  }
+  {
+    CommandArbiter a(cfg);
+    JointCommandSample c = torque_command(97);
+    c.impact_torque = JointVector::Constant(-40);
+    a.offer(c, 97, 0.0);
+    EXPECT_TRUE(a.tick(100, 100, 0.003, kVelocity).impact_anticipated) << "3 samples before: in time";
+    EXPECT_TRUE(a.tick(101, 100, 0.004, kVelocity).impact_anticipated);
+    const TickDecision d = a.tick(102, 100, 0.005, kVelocity);
+    EXPECT_EQ(d.source, TickSource::StanceSwitch) << "beyond anticipation_ticks: damping";
+    EXPECT_TRUE(d.entered_fallback);
+    EXPECT_EQ(d.torque, -10 * kVelocity);
+  }
+  {
+    cfg.anticipation_samples = 0;  // off
+    CommandArbiter a(cfg);
+    JointCommandSample c = torque_command(99);
+    c.impact_torque = JointVector::Constant(-40);
+    a.offer(c, 99, 0.0);
+    EXPECT_EQ(a.tick(100, 100, 0.001, kVelocity).source, TickSource::StanceSwitch);
+  }
+}
+
+TEST(CommandArbiter, RefusesAnAnticipatedAnswerBeyondTheLimitOrNotFinite) {
+  CommandArbiter a(ArbiterConfig{});
+  JointCommandSample c = torque_command(1);
+  c.impact_torque = JointVector::Constant(251);  // sent within the limit by any honest controller
+  EXPECT_EQ(a.offer(c, 1, 0).refusal, Refusal::OutOfRange);
+  c.impact_torque->setConstant(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(a.offer(c, 1, 0).refusal, Refusal::NonFinite);
+  EXPECT_FALSE(a.has_command());
+}
+
 TEST(CommandArbiter, DampingCommandsUseTheirGainOrTheDefault) {
   CommandArbiter a(ArbiterConfig{});
   JointCommandSample c = torque_command(1);

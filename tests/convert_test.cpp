@@ -50,6 +50,16 @@ TEST(Convert, JointCommandRoundTripAndUnknownMode) {
   pivot_msg_JointCommand back = to_msg(c);
   EXPECT_EQ(std::memcmp(&m, &back, offsetof(pivot_msg_JointCommand, sender)), 0);
   EXPECT_STREQ(back.sender, m.sender);
+  EXPECT_FALSE(c.impact_torque) << "no anticipated impact answer unless flagged";
+  EXPECT_FALSE(back.has_impact_torque);
+  m.has_impact_torque = true;
+  for (int i = 0; i < 6; ++i) m.impact_torque[i] = r();
+  const JointCommandSample a = from_msg(m);
+  ASSERT_TRUE(a.impact_torque);
+  const pivot_msg_JointCommand back_a = to_msg(a);
+  EXPECT_TRUE(back_a.has_impact_torque);
+  EXPECT_EQ(std::memcmp(back_a.impact_torque, m.impact_torque, sizeof m.impact_torque), 0);
+  m.has_impact_torque = false;
   m.mode = static_cast<pivot_msg_CommandMode>(7);
   const JointCommandSample u = from_msg(m);
   EXPECT_EQ(u.mode, CommandMode::Unknown);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <map>
 #include <sstream>
@@ -233,6 +234,80 @@ TEST(Stack, RealtimeWalksTwentySeconds) {
   EXPECT_EQ(plant.stop(), 0);
   controllers.stop();
   EXPECT_NE(plant.log().find("impact: step 30"), std::string::npos);
+}
+
+// A lane late at every impact: the MPC leaves the first 2 samples of each step unanswered
+// (fault injection), in real time and without a standby. The plant drives those ticks with the
+// impact answer the MPC anticipated in its last command before the impact
+// (pivot/controller/impact_anticipation.hpp, [PA eq. 4]) and never damps. The control: with the
+// anticipation off, the same lane makes the plant damp at every impact.
+struct LateLaneWalk {
+  unsigned steps = 0;
+  std::uint64_t damping_ticks = 0;
+  bool fallen = false;
+  std::string plant_log;
+};
+
+LateLaneWalk walk_with_a_lane_late_at_impacts(int domain, const std::string& tag, double seconds, bool anticipation) {
+  const std::string d = std::to_string(domain);
+  const std::string mpc_config = log_path(tag + "_mpc.yaml");
+  {
+    std::ifstream in(PIVOT_DEPLOY_DIR "/config/mpc.yaml");
+    std::ofstream out(mpc_config);
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind("impact_anticipation_s:", 0) != 0) out << line << "\n";
+    out << "impact_anticipation_s: " << (anticipation ? "0.002" : "0") << "\n";
+  }
+  dds::Participant p(domain);
+  dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
+  const std::vector<std::pair<std::string, std::string>> fault = {{"PIVOT_FAULT_INJECTION", "1"}, {"PIVOT_FAULT_STEP_START_SILENCE", "2"}};
+  test::ChildProcess estimator({PIVOT_BIN_DIR "/pivot_estimator", "--domain", d}, log_path(tag + "_estimator.log"));
+  test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path(tag + "_planner.log"));
+  test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d, "--config", mpc_config}, log_path(tag + "_mpc.log"), fault);
+  std::this_thread::sleep_for(500ms);
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "realtime", "--initial", "walking"},
+                           log_path(tag + "_plant.log"));
+  LateLaneWalk w;
+  double sim_time = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(seconds + 8) && sim_time < seconds && !w.fallen) {
+    std::this_thread::sleep_for(20ms);
+    while (auto g = truth.take()) {
+      sim_time = g->sim_time;
+      w.steps = g->step_index;
+      w.damping_ticks = g->damping_ticks;
+      w.fallen = w.fallen || g->fallen;
+    }
+  }
+  EXPECT_EQ(plant.stop(), 0);
+  EXPECT_EQ(mpc.stop(), 0);
+  EXPECT_EQ(planner.stop(), 0);
+  EXPECT_EQ(estimator.stop(), 0);
+  EXPECT_NE(mpc.log().find("the first 2 samples of every step go unanswered"), std::string::npos) << mpc.log();
+  w.plant_log = plant.log();
+  return w;
+}
+
+TEST(Stack, ALaneLateAtEveryImpactIsCoveredByItsAnticipatedAnswer) {
+  const LateLaneWalk w = walk_with_a_lane_late_at_impacts(143, "late_lane", 8.0, true);
+  EXPECT_FALSE(w.fallen) << w.plant_log;
+  EXPECT_GE(w.steps, 14u);
+  EXPECT_EQ(w.damping_ticks, 0u) << w.plant_log;
+  const std::string key = " driven by an anticipated impact answer (";
+  const std::size_t at = w.plant_log.find(key);
+  ASSERT_NE(at, std::string::npos) << w.plant_log;
+  const unsigned impacts = static_cast<unsigned>(std::stoul(w.plant_log.substr(at + key.size())));
+  EXPECT_GE(impacts + 1, w.steps) << "every impact but the last covered";
+  std::printf("[ measured ] lane silent for 2 samples at each impact: %u steps, %u impacts anticipated, %llu damping ticks; %s\n", w.steps,
+              impacts, static_cast<unsigned long long>(w.damping_ticks),
+              w.plant_log.substr(w.plant_log.find("anticipation error max"), 40).c_str());
+
+  const LateLaneWalk control = walk_with_a_lane_late_at_impacts(144, "late_lane_control", 4.0, false);
+  EXPECT_GE(control.damping_ticks, control.steps) << "without the anticipation each impact damps: " << control.plant_log;
+  std::printf("[ measured ] the control, anticipation off: %u steps, %llu damping ticks\n", control.steps,
+              static_cast<unsigned long long>(control.damping_ticks));
 }
 
 TEST(Stack, LockstepWithSensorNoise) {

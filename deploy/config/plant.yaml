@@ -37,6 +37,9 @@ command_writers:              # JointCommand is read SHARED in the partitions 'p
 lockstep_resend_s: 0.05       # lockstep: re-publish the sensor sample if unanswered this long
 stance_grace_s: 0.0009        # real time: the first tick after an impact waits up to this long for the answer to the
                               #   impact's sample (its plan starts there) before damping; a driver holds the old torque as long
+impact_anticipation:          # real time, when no answer for a new stance has come by its first tick (after the grace):
+  samples: 3                  #   the impact answer a command anticipated from one of this many samples before the impact
+  ticks: 5                    #   drives at most this many ticks of the stance, instead of damping (0 samples: off)
 sim_control:
   max_per_tick: 8             # SimControl samples handled per physics tick (a flood cannot stall the loop)
   max_push_duration_s: 10.0

@@ -13,6 +13,7 @@
 #include "JointCommand.h"
 #include "MpcDiagnostics.h"
 #include "RobotState.h"
+#include "pivot/controller/impact_anticipation.hpp"
 #include "pivot/controller/mpc_service_config.hpp"
 #include "pivot/controller/state_reference_join.hpp"
 #include "pivot/dds/convert.hpp"
@@ -90,7 +91,12 @@ int run_mpc(const dds::ServiceArgs& args) {
     commands.write(msg);
     ++counters.messages_out;
   };
-  auto send = [&](std::uint64_t sensor_seq, Leg stance, const ControlStep* c, const std::string& why) {
+  ImpactAnticipation anticipation(model, cc, cfg.impact_anticipation_s);
+  dds::StepStartSilence silence(dds::step_start_silence());
+  if (const int n = dds::step_start_silence()) log::warn("fault injection: the first ", n, " samples of every step go unanswered");
+  std::uint64_t anticipated = 0;  // commands that carried an anticipated impact answer
+  auto send = [&](std::uint64_t sensor_seq, Leg stance, const ControlStep* c, const std::string& why,
+                  const std::optional<JointVector>& impact_torque = std::nullopt) {
     JointCommandSample cmd;
     cmd.seq = command_seq++;
     cmd.sensor_seq = sensor_seq;
@@ -99,6 +105,7 @@ int run_mpc(const dds::ServiceArgs& args) {
     if (c) {
       cmd.mode = CommandMode::Torque;
       cmd.torque = physical_from_actuated(c->u, stance);
+      cmd.impact_torque = impact_torque;
       if (degraded) log::info("inputs valid again: torque control");
       degraded = false;
     } else {
@@ -172,7 +179,10 @@ int run_mpc(const dds::ServiceArgs& args) {
       ref.plan = plan_of_sample(model, ref.params, ref.start, s.q, s.qd);
     }
     const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{});
-    send(s.sensor_seq, s.stance, &c, "");
+    if (silence.silence(s.step_index)) return;  // pivot's fault: late at every impact (fault_switch.hpp)
+    std::optional<JointVector> impact_torque;
+    if (const auto a = anticipation.answer(s.stance, s.step_index, s.q, s.qd, ref.params)) impact_torque = a->torque, ++anticipated;
+    send(s.sensor_seq, s.stance, &c, "", impact_torque);
     if (c.solved) {
       diags.write(dds::to_msg(c.mpc, s.sensor_seq, dds::wall_ns()));
     }
@@ -197,7 +207,7 @@ int run_mpc(const dds::ServiceArgs& args) {
   status.tick(pivot_msg_STATE_STOPPING, counters, true);
   log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
             " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", local_starts,
-            " answered before their step's reference came (the step start their own), ", answers.repeats(), " re-published samples answered again, ",
+            " answered before their step's reference came (the step start their own), ", anticipated, " carrying an anticipated impact answer, ", answers.repeats(), " re-published samples answered again, ", silence.silenced(), " left unanswered by fault injection, ",
             input_seq.lost(), " RobotState samples never received)");
   return 0;
 }

@@ -111,7 +111,8 @@ class PlantService {
               " damping ticks, ", c.source_switches, " command source switches, ", stance_waits_,
               " impacts waited for (", stance_waits_expired_, " in vain, grace ", cfg_.stance_grace_s * 1e3, " ms), ",
               c.redundancy_losses, " losses of redundancy (", c.unprotected_ticks, " ticks without a ready standby), ",
-              c.stance_bridge_ticks, " impact ticks bridged by a standby",
+              c.stance_bridge_ticks, " impact ticks bridged by a standby, ", c.anticipated_ticks, " driven by an anticipated impact answer (",
+              c.anticipated_impacts, " impacts, anticipation error max ", c.max_anticipation_error, " N m)",
               stage_.lockstep() ? "" : "; ticks served by the backup: " + std::to_string(schedule_.ticks_by_backup()) + " of " +
                                            std::to_string(schedule_.ticks_by_primary() + schedule_.ticks_by_backup()));
     return 0;

@@ -26,7 +26,7 @@ const char* reference_pairing_name(ReferencePairing p) {
 MpcServiceConfig load_mpc_service_config(const std::string& path) {
   const YamlReader cfg = YamlReader::from_file(path);
   cfg.only_keys({"service", "robot", "controller", "reference_timeout_s", "damping_gain", "async_qp", "ownership_strength",
-                 "liveliness_lease_s", "reference_pairing"});
+                 "liveliness_lease_s", "reference_pairing", "impact_anticipation_s"});
   MpcServiceConfig c;
   c.service = load_service_section(cfg, "mpc");
   c.reference_timeout_s = cfg.number("reference_timeout_s", c.reference_timeout_s);
@@ -36,6 +36,8 @@ MpcServiceConfig load_mpc_service_config(const std::string& path) {
   c.ownership_strength = static_cast<std::int32_t>(cfg.integer("ownership_strength", c.ownership_strength));
   c.liveliness_lease_s = cfg.number("liveliness_lease_s", c.liveliness_lease_s);
   if (!(c.liveliness_lease_s > 0 && c.liveliness_lease_s <= 10)) cfg.fail("liveliness_lease_s", "must be in (0, 10] s");
+  c.impact_anticipation_s = cfg.number("impact_anticipation_s", c.impact_anticipation_s);
+  if (!(c.impact_anticipation_s >= 0 && c.impact_anticipation_s <= 0.02)) cfg.fail("impact_anticipation_s", "must be in [0, 0.02] s");
   try {
     c.reference_pairing = parse_reference_pairing(cfg.text("reference_pairing", "same_sample"));
     if (const char* e = std::getenv("PIVOT_REFERENCE_PAIRING"); e && *e) c.reference_pairing = parse_reference_pairing(e);

@@ -129,6 +129,22 @@ MpcProblem MpcStage::mpc_problem(const OutputDynamics& o, const GaitPlan& plan) 
   return p;
 }
 
+OutputDynamics MpcStage::outputs_of(const GaitPlan& plan, const StepStart& start, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+  return config_.exact_lie_derivatives ? output_dynamics_exact(model_, config_.gait, start, q, qd) : output_dynamics(model_, plan, q, qd);
+}
+
+void MpcStage::apply_torque_law(ControlStep& out) const {
+  out.u = feedback_linearization(out.outputs, out.mu);  // [PA eq. 31]
+  const double lim = config_.gait.u_max;
+  if (!out.u.allFinite()) {
+    out.u.setZero();
+    out.clamped = true;
+  } else if (out.u.cwiseAbs().maxCoeff() > lim) {
+    out.u = out.u.cwiseMax(-lim).cwiseMin(lim);
+    out.clamped = true;
+  }
+}
+
 ControlStep MpcStage::update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                              const GaitPlan& plan, const StepStart& start) {
   if (!started_ || step_index != step_index_) {
@@ -138,8 +154,7 @@ ControlStep MpcStage::update(double time, unsigned step_index, const Eigen::Vect
   }
   ControlStep out;
   out.plan = plan;
-  out.outputs = config_.exact_lie_derivatives ? output_dynamics_exact(model_, config_.gait, start, q, qd)
-                                              : output_dynamics(model_, out.plan, q, qd);
+  out.outputs = outputs_of(plan, start, q, qd);
   if (worker_) {  // a finished Ipopt answer for this step replaces the clipped closed form
     MpcSolution s;
     double t;
@@ -166,15 +181,18 @@ ControlStep MpcStage::update(double time, unsigned step_index, const Eigen::Vect
   // Hold the QP's input sequence between solves: mu_k for the k-th interval of dT.
   const int k = std::clamp(static_cast<int>((time - solve_time_) / config_.mpc.dt), 0, static_cast<int>(last_.mu.cols()) - 1);
   out.mu = last_.mu.col(k);
-  out.u = feedback_linearization(out.outputs, out.mu);
-  const double lim = config_.gait.u_max;
-  if (!out.u.allFinite()) {
-    out.u.setZero();
-    out.clamped = true;
-  } else if (out.u.cwiseAbs().maxCoeff() > lim) {
-    out.u = out.u.cwiseMax(-lim).cwiseMin(lim);
-    out.clamped = true;
-  }
+  apply_torque_law(out);
+  return out;
+}
+
+ControlStep MpcStage::first_tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const GaitPlan& plan, const StepStart& start) {
+  ControlStep out;
+  out.plan = plan;
+  out.outputs = outputs_of(plan, start, q, qd);
+  out.mpc = mpc_.solve(mpc_problem(out.outputs, out.plan));  // the QP at once: a step's first tick solves it
+  out.solved = true;
+  out.mu = out.mpc.mu.col(0);
+  apply_torque_law(out);
   return out;
 }
 

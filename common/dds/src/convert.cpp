@@ -64,6 +64,11 @@ JointCommandSample from_msg(const pivot_msg_JointCommand& m) {
   for (int i = 0; i < kNumActuated; ++i) c.torque(i) = m.torque[i];
   c.damping_gain = m.damping_gain;
   c.sender = std::string(m.sender, strnlen(m.sender, sizeof m.sender));
+  if (m.has_impact_torque) {
+    JointVector t;
+    for (int i = 0; i < kNumActuated; ++i) t(i) = m.impact_torque[i];
+    c.impact_torque = t;
+  }
   return c;
 }
 
@@ -81,6 +86,9 @@ pivot_msg_JointCommand to_msg(const JointCommandSample& c) {
   for (int i = 0; i < kNumActuated; ++i) m.torque[i] = c.torque(i);
   m.damping_gain = c.damping_gain;
   set_string(m.sender, c.sender);
+  m.has_impact_torque = c.impact_torque.has_value();
+  if (c.impact_torque)
+    for (int i = 0; i < kNumActuated; ++i) m.impact_torque[i] = (*c.impact_torque)(i);
   return m;
 }
 

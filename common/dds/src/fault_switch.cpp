@@ -3,6 +3,8 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 namespace pivot::dds {
 
@@ -27,6 +29,16 @@ bool install_fault_switch() {
   std::signal(SIGUSR1, on ? on_garbage : SIG_IGN);
   std::signal(SIGUSR2, on ? on_mute : SIG_IGN);
   return on;
+}
+
+int step_start_silence() {
+  const char* on = std::getenv("PIVOT_FAULT_INJECTION");
+  const char* n = std::getenv("PIVOT_FAULT_STEP_START_SILENCE");
+  if (!on || std::strcmp(on, "1") != 0 || !n || !*n) return 0;
+  char* end = nullptr;
+  const long v = std::strtol(n, &end, 10);
+  if (*end || v < 0 || v > 20) throw std::invalid_argument(std::string("PIVOT_FAULT_STEP_START_SILENCE must be 0 .. 20, not '") + n + "'");
+  return static_cast<int>(v);
 }
 
 InjectedFault injected_fault() {

@@ -15,6 +15,7 @@ void ArbiterConfig::validate() const {
   if (!(max_damping_gain >= damping_gain)) throw std::invalid_argument("max_damping_gain must be >= damping_gain");
   if (!(tick_s > 0)) throw std::invalid_argument("tick must be > 0");
   if (!(agree_nm >= 0)) throw std::invalid_argument("agree_nm must be >= 0");
+  if (anticipation_samples < 0 || anticipation_ticks < 0) throw std::invalid_argument("anticipation_samples and anticipation_ticks must be >= 0");
   ownership.validate();
 }
 
@@ -65,6 +66,13 @@ CommandVerdict check_command(const JointCommandSample& c, const ArbiterConfig& c
       }
     }
   }
+  if (c.impact_torque)  // the anticipated answer to an impact: held to the same bounds, never clamped silently
+    for (int i = 0; i < c.impact_torque->size(); ++i) {
+      if (!std::isfinite((*c.impact_torque)(i))) return refuse(Refusal::NonFinite, "non-finite impact_torque[" + std::to_string(i) + "]");
+      if (std::abs((*c.impact_torque)(i)) > cfg.torque_limit)
+        return refuse(Refusal::OutOfRange, "impact_torque[" + std::to_string(i) + "] = " + std::to_string((*c.impact_torque)(i)) +
+                                              " N m is beyond the limit (an anticipated answer is sent within it)");
+    }
   v.accepted = true;
   return v;
 }
@@ -238,6 +246,15 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
       d.entered_bridge = !in_bridge_;
       d.bridge_sender = bridge->command.sender;
       ++counters_.stance_bridge_ticks;
+    } else if (const Received* a = anticipation(newest_seq, stance_first_seq)) {
+      used = a;
+      d.source = TickSource::Command;
+      d.impact_anticipated = true;
+      d.entered_anticipation = !anticipated_;
+      d.anticipation_sender = a->command.sender;
+      d.anticipation_seq = a->command.sensor_seq;
+      ++counters_.anticipated_ticks;
+      if (d.entered_anticipation) ++counters_.anticipated_impacts;
     } else {
       d.source = TickSource::StanceSwitch;
       ++counters_.stance_ticks;
@@ -249,7 +266,13 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
   in_bridge_ = d.stance_bridged;
   const bool fallback = d.source != TickSource::Command;
   d.sensor_seq = used->command.sensor_seq;
-  d.torque = fallback ? damping(joint_velocity) : torque_of(used->command, joint_velocity);
+  d.torque = fallback ? damping(joint_velocity) : d.impact_anticipated ? *used->command.impact_torque : torque_of(used->command, joint_velocity);
+  if (anticipated_ && !fallback && !d.impact_anticipated) {  // the answer the anticipation stood in for
+    d.anticipation_error = (d.torque - *anticipated_).cwiseAbs().maxCoeff();
+    counters_.max_anticipation_error = std::max(counters_.max_anticipation_error, d.anticipation_error);
+  }
+  if (d.impact_anticipated) anticipated_ = d.torque;
+  else anticipated_.reset();
   d.entered_fallback = fallback && !in_fallback_;
   d.left_fallback = !fallback && in_fallback_;
   in_fallback_ = fallback;
@@ -271,6 +294,22 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
   had_standby_ = had_standby_ || ready;
   protected_ = ready;
   return d;
+}
+
+const CommandArbiter::Received* CommandArbiter::anticipation(std::uint64_t newest, std::uint64_t stance_first) const {
+  if (config_.anticipation_samples <= 0 || newest + 1 > stance_first + static_cast<std::uint64_t>(config_.anticipation_ticks)) return nullptr;
+  auto usable = [&](const Received& a) {
+    return a.command.impact_torque && a.command.mode == CommandMode::Torque && a.command.sensor_seq < stance_first &&
+           a.command.sensor_seq + static_cast<std::uint64_t>(config_.anticipation_samples) >= stance_first;
+  };
+  const auto owner = sources_.owner();
+  if (owner && usable(sources_.source(*owner)->answer)) return &sources_.source(*owner)->answer;
+  const Received* best = nullptr;
+  for (const auto& [id, s] : sources_.sources())
+    if (id != owner && s.has_answer && !s.degraded && !s.garbage && s.good_streak >= config_.ownership.rejoin_samples && usable(s.answer) &&
+        (!best || s.answer.command.sensor_seq > best->command.sensor_seq))
+      best = &s.answer;
+  return best;
 }
 
 CommandArbiter::Pairing CommandArbiter::pair(const JointCommandSample& c, std::uint64_t current_seq, double now, CommandVerdict* out) {
@@ -340,6 +379,7 @@ void CommandArbiter::reset() {
   have_last_torque_ = false;
   protected_ = false;
   in_bridge_ = false;
+  anticipated_.reset();
 }
 
 }  // namespace pivot

@@ -28,7 +28,7 @@ PlantEngine parse_engine(const std::string& s) {
 PlantServiceConfig load_plant_service_config(const std::string& path) {
   const YamlReader r = YamlReader::from_file(path);
   r.only_keys({"service", "robot", "robot_scale", "initial_states", "initial_state", "clock", "engine", "command_timeout_s", "damping_gain",
-               "max_damping_gain", "reject_factor", "lockstep_resend_s", "stance_grace_s", "sim_control", "physics", "command_writers", "backup_tick"});
+               "max_damping_gain", "reject_factor", "lockstep_resend_s", "stance_grace_s", "impact_anticipation", "sim_control", "physics", "command_writers", "backup_tick"});
   PlantServiceConfig c;
   const ServiceSection service = load_service_section(r, c.name);
   c.name = service.name;
@@ -60,6 +60,15 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   c.lockstep_resend_s = r.number("lockstep_resend_s", c.lockstep_resend_s);
   c.stance_grace_s = r.number("stance_grace_s", c.stance_grace_s);
   if (!(c.stance_grace_s >= 0 && c.stance_grace_s < 1.0 / c.physics.physics_rate_hz)) r.fail("stance_grace_s", "must be >= 0 and below one tick period");
+  if (r.has("impact_anticipation")) {
+    const YamlReader w = r.child("impact_anticipation");
+    w.only_keys({"samples", "ticks"});
+    const long samples = w.integer("samples", a.anticipation_samples), ticks = w.integer("ticks", a.anticipation_ticks);
+    if (samples < 0 || samples > 20) w.fail("samples", "must be 0 .. 20");
+    if (ticks < 0 || ticks > 20) w.fail("ticks", "must be 0 .. 20");
+    a.anticipation_samples = static_cast<int>(samples);
+    a.anticipation_ticks = static_cast<int>(ticks);
+  }
   if (a.command_timeout_s <= 0) r.fail("command_timeout_s", "must be > 0");
   if (a.damping_gain < 0) r.fail("damping_gain", "must be >= 0");
   if (a.max_damping_gain < a.damping_gain) r.fail("max_damping_gain", "must be >= damping_gain");

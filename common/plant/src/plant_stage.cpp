@@ -62,6 +62,10 @@ void PlantStage::tick(double now) {
     log::warn("the newest command is for the previous stance: damping until one for the new stance arrives (",
               arbiter_.standby_report(seq_, stance_first_seq_), ")");
   if (d.left_fallback) log::info("fresh commands again: torque control");
+  if (d.entered_anticipation)
+    log::info("impact: no answer for the new stance yet: the impact answer '", d.anticipation_sender, "' anticipated with its answer to sample ",
+              d.anticipation_seq, " (", stance_first_seq_ - d.anticipation_seq, " before the impact) drives the joints until it comes");
+  if (d.anticipation_error >= 0) log::info("the answer for the new stance came: it differs from the anticipated one by ", d.anticipation_error, " N m");
   if (d.entered_bridge)
     log::warn("impact: the owner '", d.sender, "' has not answered the new stance yet: the answer of '", d.bridge_sender,
               "' (proven, its agreement not yet) drives the joints until it does, instead of damping");
@@ -202,6 +206,9 @@ PlantStageCounters PlantStage::counters() const {
   c.redundancy_losses = a.redundancy_losses;
   c.unprotected_ticks = a.unprotected_ticks;
   c.stance_bridge_ticks = a.stance_bridge_ticks;
+  c.anticipated_ticks = a.anticipated_ticks;
+  c.anticipated_impacts = a.anticipated_impacts;
+  c.max_anticipation_error = a.max_anticipation_error;
   return c;
 }
 

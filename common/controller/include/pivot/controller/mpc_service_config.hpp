@@ -25,6 +25,9 @@ struct MpcServiceConfig {
   double damping_gain = 10.0;          // of the safe damping command [N m s/rad]
   std::int32_t ownership_strength = 10;
   double liveliness_lease_s = 0.02;
+  // Each command whose state has the swing foot reaching the ground within this long also
+  // carries the answer anticipated for the impact's sample (pivot/controller/impact_anticipation.hpp); 0: off.
+  double impact_anticipation_s = 0.002;
 };
 
 MpcServiceConfig load_mpc_service_config(const std::string& path);

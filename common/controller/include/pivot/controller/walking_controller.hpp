@@ -74,11 +74,17 @@ class MpcStage {
   ~MpcStage();
   ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                      const GaitPlan& plan, const StepStart& start);
+  // The answer update() gives at the first tick of a step, with the QP solved at once (not by
+  // the asynchronous worker); this stage's step, schedule and last solution are left as they were.
+  ControlStep first_tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const GaitPlan& plan, const StepStart& start);
   // MPC problem of the current tick from the outputs and the plan.
   MpcProblem mpc_problem(const OutputDynamics& o, const GaitPlan& plan) const;
   const ControllerConfig& config() const { return config_; }
 
  private:
+  OutputDynamics outputs_of(const GaitPlan& plan, const StepStart& start, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
+  void apply_torque_law(ControlStep& out) const;  // u from mu [PA eq. 31], clamped to u_max
+
   const BipedModel& model_;
   ControllerConfig config_;
   MpcSolver mpc_;

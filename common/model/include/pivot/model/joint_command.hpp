@@ -2,6 +2,7 @@
 // A torque command to the plant as the library sees it (the IDL JointCommand without DDS;
 // converted by pivot/dds/convert.hpp). Joint order as in the sensors (physical joints).
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "pivot/model/joint_map.hpp"
@@ -19,6 +20,10 @@ struct JointCommandSample {
   JointVector torque = JointVector::Zero();  // [N m], Torque mode
   double damping_gain = 0;       // [N m s/rad], Damping mode; <= 0: the plant's default
   std::string sender;
+  // The torque anticipated for the first sample after an impact the sender predicts (its
+  // answer to the predicted post-impact state, [PA eq. 4]): what the plant applies at that
+  // impact until the answer to the impact's own sample arrives. Empty: no impact predicted.
+  std::optional<JointVector> impact_torque;
   // From the transport, not the message: who wrote it (a DDS publication handle) and its rank,
   // the authority of the partition it writes in (pivot/dds/authority.hpp), never declared by it.
   std::uint64_t writer = 0;

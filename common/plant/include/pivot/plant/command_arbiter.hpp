@@ -23,6 +23,12 @@
 //     rejoin_samples good answers in a row, though it has not yet proven its agreement with the
 //     owner (just restarted, or the lanes' plans apart): its answer drives those ticks instead
 //     of damping (a bridge, counted), and the owner keeps its role.
+//     Else, if the newest command of the owner (or, without one, of a proven standby) answered
+//     one of the last anticipation_samples samples before the impact and carries an anticipated
+//     impact answer (impact_torque, [PA eq. 4]), that torque drives the first
+//     anticipation_ticks ticks of the stance instead of damping (counted). At the first tick
+//     driven by an answer for the new stance after such ticks, the largest difference between
+//     the answer and the anticipation is the anticipation error (the largest kept).
 //   * Writers (SourceArbitration, source_arbitration.hpp): each JointCommand writer's newest
 //     valid command is kept, ranked by the partition it matched in (the caller's writer_rank,
 //     bound to identities by DDS Security); an unranked writer is refused, its every sample
@@ -63,6 +69,8 @@ struct ArbiterConfig {
   double tick_s = 0.001;           // one sensor sample per tick
   ArbitrationConfig ownership;     // which writers may drive the joints, and when a standby takes over
   double agree_nm = 5;             // a standby agrees with the owner when their torques for one sample differ by at most this
+  int anticipation_samples = 3;    // an anticipated impact answer counts if computed from one of this many samples before the impact (0: never)
+  int anticipation_ticks = 5;      // and drives at most this many ticks of the new stance
   void validate() const;
 };
 
@@ -101,6 +109,11 @@ struct TickDecision {
   bool stance_bridged = false;    // the owner had no answer for the new stance: a standby's drove this tick
   bool entered_bridge = false;    // the first such tick of an impact
   std::string bridge_sender;
+  bool impact_anticipated = false;   // no answer for the new stance: an anticipated impact answer drove this tick
+  bool entered_anticipation = false; // the first such tick of an impact
+  std::string anticipation_sender;
+  std::uint64_t anticipation_seq = 0;  // the sample the anticipating command answered
+  double anticipation_error = -1;    // the first answered tick after anticipated ones: max |answer - anticipated| [N m]
   std::size_t ready_standbys = 0; // standbys that could take over now
   bool redundancy_lost = false;      // none ready now, one the tick before
   bool redundancy_restored = false;  // one ready now, none the tick before (after a loss)
@@ -118,6 +131,9 @@ struct ArbiterCounters {
   std::uint64_t watchdog_ticks = 0;
   std::uint64_t stance_ticks = 0;
   std::uint64_t stance_bridge_ticks = 0;  // ticks after an impact driven by a standby's answer for the new stance
+  std::uint64_t anticipated_ticks = 0;    // ticks after an impact driven by an anticipated impact answer
+  std::uint64_t anticipated_impacts = 0;  // impacts whose first tick an anticipated answer drove
+  double max_anticipation_error = 0;      // [N m], anticipated vs the answer that followed
   std::uint64_t command_damping_ticks = 0;  // ticks driven by the owner's own damping or zero command
   std::uint64_t source_switches = 0;
   std::uint64_t lockstep_old = 0;  // lockstep: answers to an already answered, re-published sample (not refused)
@@ -177,6 +193,9 @@ class CommandArbiter {
   void keep(const JointCommandSample& c, double now, CommandVerdict& v);
   // The arbitration's decision at `newest`, applied: switch bookkeeping into d.
   void decide(std::uint64_t newest, std::uint64_t stance_first, double now, std::optional<std::uint64_t> late_samples, TickDecision& d);
+  // The anticipated impact answer for the stance that began at stance_first: the owner's, else
+  // the freshest of a proven standby's (nullptr: none).
+  const Received* anticipation(std::uint64_t newest, std::uint64_t stance_first) const;
 
   ArbiterConfig config_;
   SourceArbitration<Received> sources_;
@@ -187,6 +206,7 @@ class CommandArbiter {
   std::uint64_t last_torque_seq_ = 0;  // the sample the last tick's command answered
   bool had_standby_ = false;   // a standby has been ready at least once
   bool in_bridge_ = false;     // the last tick was a stance bridge
+  std::optional<JointVector> anticipated_;  // the last tick's anticipated impact answer (it drove that tick)
   bool protected_ = false;     // a standby was ready at the last tick
 };
 

@@ -9,7 +9,9 @@
 //   * Real time: offer() hands each command to the arbiter; tick() steps the plant with the
 //     arbiter's torque, or, before the first command, holds the state (a new seq, no step).
 //     awaiting_stance_answer(): the tick after an impact has no answer for the new stance yet
-//     (the service waits up to stance_grace_s for one before it ticks, and damping).
+//     (the service waits up to stance_grace_s for one before it ticks; then an anticipated
+//     impact answer, else damping: command_arbiter.hpp). Each tick driven by an anticipation
+//     is logged at its impact's first, with the anticipation error when the answer comes.
 //   * Lockstep: answer() steps the plant once with the command answering the current sample
 //     (true: publish the next one); an answer to an older sample is skipped; one to a future
 //     sample refused; an invalid answer steps with damping. unanswered() at a resend steps with
@@ -65,6 +67,9 @@ struct PlantStageCounters {
   std::uint64_t redundancy_losses = 0;  // times no standby was ready to take over any more
   std::uint64_t unprotected_ticks = 0;  // ticks without a ready standby, after one had been
   std::uint64_t stance_bridge_ticks = 0;  // impact ticks a standby's answer drove instead of damping
+  std::uint64_t anticipated_ticks = 0;    // impact ticks an anticipated impact answer drove instead of damping
+  std::uint64_t anticipated_impacts = 0;
+  double max_anticipation_error = 0;      // [N m]
 };
 
 class PlantStage {
