@@ -21,6 +21,9 @@ pivot_gtest(model_test "unit" 300)
 add_executable(ode_physics_test ode_physics_test.cpp)
 target_link_libraries(ode_physics_test PRIVATE pivot_test_support pivot_ode_plant)
 pivot_gtest(ode_physics_test "physics" 300)
+add_executable(frictional_contact_test frictional_contact_test.cpp)
+target_link_libraries(frictional_contact_test PRIVATE pivot_test_support pivot_walking_sim pivot_controller_config pivot_initial_state_config)
+pivot_gtest(frictional_contact_test "physics;walking" 300)
 
 # The plant service over DDS (separate process; each test on its own domain id).
 add_executable(plant_service_test plant_service_test.cpp)

@@ -237,6 +237,40 @@ TEST(Outputs, ExactFormDifferentiatesThroughThePlanner) {
   std::printf("[ measured ] exact form: y_dot vs d/dt y %.2e, y_ddot vs Lf2 + LgLf u %.2e\n", worst_yd, worst_ydd);
 }
 
+TEST(Outputs, ThePivotMomentIsTheChangeOfAngularMomentumAboutTheBlockedAxisOnly) {
+  // L_dot = A qdd + b against a central difference of L along the model's motion; on the pinned
+  // model the ground's moment L_dot - tau_gravity lies along the blocked axis n ([PA eq. 1]), and
+  // m_n = Mn_u u + mn_0 is its size.
+  std::mt19937 rng(47);
+  const CanonicalState walking = load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking").state;
+  double worst_rate = 0, worst_perp = 0, worst_mn = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const CanonicalState s = perturbed_state(walking, rng, 0.3, 0.1);
+    const JointVector u = test::random_velocity(rng, 60.0).head(6);
+    const Eigen::VectorXd qdd = robot().forward_dynamics<double>(s.q, s.qd, u);
+    const GaitPlan plan = plan_step(GaitParameters{}, robot().params().gravity, WalkingController::step_start_of(robot(), s.q),
+                                    WalkingController::planner_state(robot(), s.q, s.qd));
+    const OutputDynamics o = output_dynamics(robot(), plan, s.q, s.qd);
+    const double h = 1e-5;
+    auto L_at = [&](double t) {
+      const Eigen::VectorXd q = s.q + t * s.qd + 0.5 * t * t * qdd, qd = s.qd + t * qdd;
+      return robot().angular_momentum<double>(q, qd);
+    };
+    const Eigen::Vector3d Ldot_fd = (L_at(h) - L_at(-h)) / (2 * h);
+    const Eigen::Vector3d Ldot = o.L_qdd * qdd + o.L_bias;
+    const double scale = std::max(1.0, Ldot_fd.norm());
+    worst_rate = std::max(worst_rate, (Ldot - Ldot_fd).norm() / scale);
+    const Eigen::Vector3d m = Ldot - o.gravity_moment;
+    worst_perp = std::max(worst_perp, m.cross(o.blocked_axis).norm() / std::max(1.0, m.norm()));
+    worst_mn = std::max(worst_mn, std::abs((o.Mn_u * u)(0) + o.mn_0 - m.dot(o.blocked_axis)) / std::max(1.0, m.norm()));
+  }
+  std::printf("[ measured ] pivot moment: L_dot vs central difference %.2e, off the blocked axis %.2e, m_n affine in u %.2e\n", worst_rate,
+              worst_perp, worst_mn);
+  EXPECT_LT(worst_rate, 1e-6);
+  EXPECT_LT(worst_perp, 1e-6) << "the pin holds a moment about n only";
+  EXPECT_LT(worst_mn, 1e-9);
+}
+
 TEST(Outputs, FeedbackLinearizationIsExactOnTheModel) {
   std::mt19937 rng(42);
   for (int k = 0; k < 20; ++k) {

@@ -91,3 +91,31 @@ TEST(Estimator, RejectsBadSensorData) {
   EXPECT_FALSE(e.valid);
   EXPECT_NE(e.reason.find("unit quaternion"), std::string::npos);
 }
+
+TEST(Estimator, TheSwingFootTakesStanceOnlyOnceItHasLeftTheGroundSinceTheLastSwitch) {
+  // On frictional ground the trailing foot stays loaded for a few samples after an impact: it
+  // must not take stance back. Right stance; the left foot is the swing foot.
+  StateEstimator est(robot(), EstimatorConfig{}, Leg::Right);
+  SensorSample both;
+  both.foot_contact[0] = both.foot_contact[1] = true;
+  both.foot_normal_force[0] = both.foot_normal_force[1] = 300;
+  EXPECT_FALSE(est.update(both).stance_switched) << "the swing foot has not left the ground since the start";
+  SensorSample right_only = both;
+  right_only.foot_contact[1] = false;
+  right_only.foot_normal_force[1] = 0;
+  EXPECT_FALSE(est.update(right_only).stance_switched);
+  Estimate e = est.update(both);  // the left foot lands
+  EXPECT_TRUE(e.stance_switched);
+  EXPECT_EQ(e.stance, Leg::Left);
+  EXPECT_EQ(e.step_index, 1u);
+  e = est.update(both);  // the right (trailing) foot still loaded
+  EXPECT_FALSE(e.stance_switched);
+  EXPECT_EQ(e.stance, Leg::Left);
+  SensorSample left_only = both;
+  left_only.foot_contact[0] = false;
+  left_only.foot_normal_force[0] = 0;
+  EXPECT_FALSE(est.update(left_only).stance_switched);
+  e = est.update(both);  // the right foot lands again after it lifted
+  EXPECT_TRUE(e.stance_switched);
+  EXPECT_EQ(e.stance, Leg::Right);
+}

@@ -257,7 +257,7 @@ LateLaneWalk walk_with_a_lane_late_at_impacts(int domain, const std::string& tag
     std::string line;
     while (std::getline(in, line))
       if (line.rfind("impact_anticipation_s:", 0) != 0) out << line << "\n";
-    out << "impact_anticipation_s: " << (anticipation ? "0.002" : "0") << "\n";
+    out << "impact_anticipation_s: " << (anticipation ? "0.005" : "0") << "\n";
   }
   dds::Participant p(domain);
   dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
@@ -308,6 +308,63 @@ TEST(Stack, ALaneLateAtEveryImpactIsCoveredByItsAnticipatedAnswer) {
   EXPECT_GE(control.damping_ticks, control.steps) << "without the anticipation each impact damps: " << control.plant_log;
   std::printf("[ measured ] the control, anticipation off: %u steps, %llu damping ticks\n", control.steps,
               static_cast<unsigned long long>(control.damping_ticks));
+}
+
+// The stack over DDS on frictional ground (plant.yaml physics.contact: frictional): 200 steps in
+// lockstep, the estimator switching stance from the feet's contact, GroundTruth carrying both
+// feet.
+TEST(Stack, FrictionalLockstepWalksTwoHundredSteps) {
+  constexpr int kDomain = 145;
+  constexpr unsigned kSteps = 200;
+  const std::string d = std::to_string(kDomain);
+  const std::string plant_config = log_path("frictional_plant.yaml");
+  {
+    std::ifstream in(PIVOT_DEPLOY_DIR "/config/plant.yaml");
+    std::ofstream out(plant_config);
+    std::string line;
+    bool replaced = false;
+    while (std::getline(in, line)) {
+      if (line.rfind("  contact: pinned", 0) == 0) line = "  contact: frictional", replaced = true;
+      if (line.rfind("robot:", 0) == 0) line = "robot: " PIVOT_DEPLOY_DIR "/config/robot.yaml";
+      if (line.rfind("initial_states:", 0) == 0) line = "initial_states: " PIVOT_DEPLOY_DIR "/config/initial_states.yaml";
+      out << line << "\n";
+    }
+    ASSERT_TRUE(replaced) << "plant.yaml names its contact model";
+  }
+  dds::Participant p(kDomain);
+  dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
+  ControllerServices controllers(d, "frictional");
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--initial", "walking", "--config", plant_config},
+                           log_path("frictional_plant.log"));
+  unsigned step = 0, both_feet = 0, swing_off = 0, samples = 0;
+  bool fallen = false;
+  std::string model;
+  double slip = 0, last_t = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 400s;
+  while (step < kSteps && !fallen && std::chrono::steady_clock::now() < deadline) {
+    truth.wait(100ms);
+    while (auto g = truth.take()) {
+      ++samples;
+      fallen = fallen || g->fallen;
+      step = std::max(step, g->step_index);
+      model = std::string(g->contact_model, strnlen(g->contact_model, sizeof g->contact_model));
+      const int st = g->stance == pivot_msg_LEG_RIGHT ? 0 : 1;
+      if (g->feet[0].contact && g->feet[1].contact) ++both_feet;
+      if (!g->feet[1 - st].contact) ++swing_off;
+      if (g->feet[st].contact) slip += std::hypot(g->feet[st].velocity.x, g->feet[st].velocity.y) * std::max(0.0, g->sim_time - last_t);
+      last_t = g->sim_time;
+    }
+  }
+  EXPECT_FALSE(fallen) << plant.log();
+  EXPECT_EQ(step, kSteps) << plant.log();
+  EXPECT_EQ(model, "frictional");
+  EXPECT_GT(swing_off, samples / 2) << "the swing foot is off the ground most of the time";
+  EXPECT_GT(both_feet, 0u) << "double support at the impacts";
+  std::printf("[ measured ] frictional lockstep over DDS: %u steps, %u samples, %u with both feet down, stance foot slip %.4f m\n", step,
+              samples, both_feet, slip);
+  EXPECT_EQ(plant.stop(), 0);
+  controllers.stop();
 }
 
 TEST(Stack, LockstepWithSensorNoise) {

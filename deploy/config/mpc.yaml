@@ -17,5 +17,5 @@ ownership_strength: 10        # declared on JointCommand, and ignored: the plant
 liveliness_lease_s: 0.02      # automatic liveliness lease of the command writer: a dead MPC loses the topic this fast
 reference_pairing: step_start  # the planner off the critical path, the same math (docs/performance.md):
                                # same_sample | step_start | previous_sample ($PIVOT_REFERENCE_PAIRING overrides)
-impact_anticipation_s: 0.002  # a state whose swing foot reaches the ground within this long: the command also carries the
+impact_anticipation_s: 0.005  # a state whose swing foot reaches the ground within this long: the command also carries the
                               # answer to the impact's sample, which the plant applies if the impact comes first (0: off)

@@ -38,14 +38,20 @@ lockstep_resend_s: 0.05       # lockstep: re-publish the sensor sample if unansw
 stance_grace_s: 0.0009        # real time: the first tick after an impact waits up to this long for the answer to the
                               #   impact's sample (its plan starts there) before damping; a driver holds the old torque as long
 impact_anticipation:          # real time, when no answer for a new stance has come by its first tick (after the grace):
-  samples: 3                  #   the impact answer a command anticipated from one of this many samples before the impact
-  ticks: 5                    #   drives at most this many ticks of the stance, instead of damping (0 samples: off)
+  samples: 5                  #   the impact answer a command anticipated from one of this many samples before the impact
+  ticks: 10                   #   drives at most this many ticks of the stance, instead of damping (0 samples: off)
 sim_control:
   max_per_tick: 8             # SimControl samples handled per physics tick (a flood cannot stall the loop)
   max_push_duration_s: 10.0
   max_push_force_n: 5000.0
   max_push_impulse_ns: 200.0  # |F| x duration; a longer or stronger push is refused (the push envelope is ~40 N s)
 physics:
+  contact: pinned             # pinned (the paper's pivot: any force, no slip) | frictional (feet in Coulomb contact, docs/robot.md)
+  foot_radius: 0.02           # frictional: the foot sphere [m]
+  patch_radius: 0.1           # frictional: torsional friction mu (2/3) patch_radius F_n; 0.03 cannot hold the turn after an impact
+  contact_stiffness: 1.0e6    # frictional: ground spring [N/m]
+  contact_damping: 2.0e4      # frictional: ground damper [N s/m]
+  touchdown_force: 30.0       # frictional: the lifted swing foot loaded above this is the impact [N]
   physics_rate_hz: 1000       # physics step and sensor rate
   impact_substep_s: 1.0e-5    # ODE step that resolves the inelastic impact impulse
   friction_coefficient: 0.7

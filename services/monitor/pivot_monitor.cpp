@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
       write_recording_header(*rec);
     }
     RunStatistics stats(cc.gait, 0.7);
+    bool started_contact = false;  // the contact model taken from the first GroundTruth
     std::map<std::uint64_t, pivot_msg_GaitReference> ref_by_seq;
     // Constant memory for a run of any length: histogram percentiles (1 % resolution).
     // The step's end-to-end latency at the plant; the monitor's own where the plant sends no receipts.
@@ -229,6 +230,7 @@ int main(int argc, char** argv) {
         const auto ref = ref_by_seq.find(g->seq);
         const TickRecord r = dds::tick_record(*g, ref != ref_by_seq.end() ? &ref->second : nullptr, model);
         while (!ref_by_seq.empty() && ref_by_seq.begin()->first + 100 < g->seq) ref_by_seq.erase(ref_by_seq.begin());
+        if (!started_contact) stats.set_contact(std::string(g->contact_model, strnlen(g->contact_model, sizeof g->contact_model))), started_contact = true;
         stats.add_tick(r);
         if (rec) write_recording_row(*rec, r);
         outcome = {g->step_index, g->sim_time, static_cast<bool>(g->fallen), g->fall_reason, g->clamped_commands};

@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
     if (engine_name != "ode" && engine_name != "model") throw ConfigError("--engine must be 'ode' or 'model'");
     WalkingSimulation sim(model, plant_model, setup.plant, setup.controller, engine_name == "model" ? PlantEngine::Model : PlantEngine::Ode);
     RunStatistics stats(setup.controller.gait, setup.plant.friction_coefficient);
+    stats.set_contact(contact_model_name(setup.plant.contact));
     sim.on_tick = [&](const TickRecord& r) {
       stats.add_tick(r);
       if (recording) write_recording_row(rec, r);

@@ -52,6 +52,8 @@ DesiredDerivatives exact_desired(const GaitParameters& gait, double g, const Ste
 struct Kinematics {
   Eigen::Vector3d rc, ac, rs, as;  // COM and swing foot, their J-dot qd
   Eigen::Matrix<double, 3, kNumQ> Jc, Js;
+  Eigen::Matrix<double, 3, kNumQ> LA;  // L_dot = LA qdd + Lb about the pivot
+  Eigen::Vector3d Lb;
   Eigen::MatrixXd MinvB;
   Eigen::VectorXd Minvh;
   double m = 0;
@@ -62,14 +64,23 @@ Kinematics kinematics(const BipedModel& model, const Eigen::VectorXd& q, const E
   const ChainPose<double> pose = model.pose<double>(q);
   const SerialChain& chain = model.pinned_chain();
   k.m = model.total_mass();
-  k.rc.setZero(); k.ac.setZero(); k.Jc.setZero();
+  k.rc.setZero(); k.ac.setZero(); k.Jc.setZero(); k.LA.setZero(); k.Lb.setZero();
   const ChainBiasAcceleration<double> bias = chain_bias_acceleration<double>(chain, pose, qd);
   for (std::size_t i = 0; i < chain.size(); ++i) {
     if (chain[i].mass == 0) continue;
     const double w = chain[i].mass / k.m;
+    const Eigen::Matrix<double, 6, Eigen::Dynamic> J = chain_jacobian<double>(chain, pose, i, pose.com[i]);
+    const Eigen::Vector3d a = bias.point(pose, i, pose.com[i]);
     k.rc += w * pose.com[i];
-    k.Jc += w * chain_jacobian<double>(chain, pose, i, pose.com[i]).topRows<3>();
-    k.ac += w * bias.point(pose, i, pose.com[i]);
+    k.Jc += w * J.topRows<3>();
+    k.ac += w * a;
+    // L about the pivot = sum m r x v + I w; its rate (the pivot fixed): sum m r x a + I w_dot + w x I w.
+    const Eigen::Matrix3d Iw = pose.R[i] * chain[i].inertia * pose.R[i].transpose();
+    Eigen::Matrix3d rx;
+    rx << 0, -pose.com[i].z(), pose.com[i].y(), pose.com[i].z(), 0, -pose.com[i].x(), -pose.com[i].y(), pose.com[i].x(), 0;
+    const Eigen::Vector3d& om = bias.omega[i];
+    k.LA += chain[i].mass * rx * J.topRows<3>() + Iw * J.bottomRows<3>();
+    k.Lb += chain[i].mass * pose.com[i].cross(a) + Iw * bias.alpha[i] + om.cross(Iw * om);
   }
   const std::size_t st = BipedModel::kLinkJoint[kSwingTibia];
   k.rs = chain_point(pose, st, model.swing_foot_local());
@@ -122,6 +133,13 @@ OutputDynamics assemble(const BipedModel& model, const Kinematics& k, const Desi
   // Newton for the whole robot: f = m (r_c_ddot + g z), r_c_ddot = J_c qdd + J-dot_c qd.
   o.F_u = k.m * k.Jc * k.MinvB;
   o.f_0 = k.m * (k.ac - k.Jc * k.Minvh + Eigen::Vector3d(0, 0, g));
+  // The ground's moment about the blocked axis: m_n = n . (L_dot - r_c x (-m g z)).
+  o.L_qdd = k.LA;
+  o.L_bias = k.Lb;
+  o.gravity_moment = k.rc.cross(Eigen::Vector3d(0, 0, -k.m * g));
+  o.blocked_axis = Eigen::Vector3d(0, -std::sin(q(0)), std::cos(q(0)));
+  o.Mn_u = o.blocked_axis.transpose() * k.LA * k.MinvB;
+  o.mn_0 = o.blocked_axis.dot(-k.LA * k.Minvh + k.Lb - o.gravity_moment);
   return o;
 }
 

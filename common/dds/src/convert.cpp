@@ -273,6 +273,13 @@ pivot_msg_GroundTruth to_msg(const GroundTruthSample& g) {
   m.max_lane_divergence = g.max_lane_divergence;
   m.damping_ticks = g.damping_ticks;
   m.estopped = g.estopped;
+  for (int i = 0; i < 2; ++i) {
+    m.feet[i].contact = g.feet[i].contact;
+    m.feet[i].force = vec(g.feet[i].force);
+    m.feet[i].velocity = vec(g.feet[i].velocity);
+    m.feet[i].yaw_moment = g.feet[i].yaw_moment;
+  }
+  set_string(m.contact_model, g.contact_model);
   return m;
 }
 
@@ -325,6 +332,13 @@ GroundTruthSample from_msg(const pivot_msg_GroundTruth& m) {
   g.max_lane_divergence = m.max_lane_divergence;
   g.damping_ticks = m.damping_ticks;
   g.estopped = m.estopped;
+  for (int i = 0; i < 2; ++i) {
+    g.feet[i].contact = m.feet[i].contact;
+    g.feet[i].force = vec(m.feet[i].force);
+    g.feet[i].velocity = vec(m.feet[i].velocity);
+    g.feet[i].yaw_moment = m.feet[i].yaw_moment;
+  }
+  g.contact_model = std::string(m.contact_model, strnlen(m.contact_model, sizeof m.contact_model));
   return g;
 }
 

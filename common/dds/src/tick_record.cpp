@@ -32,6 +32,12 @@ TickRecord tick_record(const pivot_msg_GroundTruth& g, const pivot_msg_GaitRefer
   r.com_vel = vec(g.com_velocity_stance);
   r.L = vec(g.angular_momentum);
   r.pivot_force = vec(g.pivot_force);
+  for (int i = 0; i < 2; ++i) {
+    r.feet[i].contact = g.feet[i].contact;
+    r.feet[i].force = vec(g.feet[i].force);
+    r.feet[i].velocity = vec(g.feet[i].velocity);
+    r.feet[i].yaw_moment = g.feet[i].yaw_moment;
+  }
   JointVector phys;
   for (int i = 0; i < kNumActuated; ++i) phys(i) = g.applied_torque[i];
   r.u = actuated_from_physical(phys, r.stance);

@@ -47,6 +47,7 @@ void StateEstimator::reset(Leg stance) {
   stance_ = stance;
   step_index_ = 0;
   have_previous_ = false;
+  swing_left_ground_ = false;
 }
 
 Estimate StateEstimator::update(const SensorSample& s) {
@@ -66,13 +67,17 @@ Estimate StateEstimator::update(const SensorSample& s) {
     e.step_index = step_index_;
     return e;
   }
-  // Stance: the swing foot takes over when it reports contact above the force threshold; the
-  // stance foot keeps stance while the other foot stays below it (hysteresis).
+  // Stance: the swing foot takes over when it reports contact above the force threshold, once it
+  // has left the ground since the last switch (on frictional ground the trailing foot is still
+  // loaded for a few samples after an impact); the stance foot keeps stance while the other
+  // foot stays below it (hysteresis).
   const int sw = stance_ == Leg::Right ? 1 : 0;
-  if (s.foot_contact[sw] && s.foot_normal_force[sw] >= config_.contact_force_on) {
+  if (!s.foot_contact[sw]) swing_left_ground_ = true;
+  if (swing_left_ground_ && s.foot_contact[sw] && s.foot_normal_force[sw] >= config_.contact_force_on) {
     stance_ = other(stance_);
     ++step_index_;
     e.stance_switched = true;
+    swing_left_ground_ = false;
   }
   e.stance = stance_;
   e.step_index = step_index_;

@@ -32,6 +32,8 @@ GroundTruthSample ground_truth(const Plant& plant, std::uint64_t seq, std::uint6
   g.rejected_commands = rejected_commands;
   g.fallen = plant.fallen();
   g.fall_reason = plant.fall_reason();
+  g.feet = plant.feet();
+  g.contact_model = contact_model_name(plant.config().contact);
   return g;
 }
 

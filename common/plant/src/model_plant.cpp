@@ -1,5 +1,7 @@
 #include "pivot/plant/model_plant.hpp"
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,6 +11,8 @@
 namespace pivot {
 
 ModelPlant::ModelPlant(const BipedModel& model, const PlantConfig& config) : Plant(model, config) {
+  if (config.contact != ContactModel::Pinned)
+    throw std::invalid_argument("the model plant is the paper's hybrid model: its stance foot is pinned (contact: pinned, or engine: ode)");
   reset(StanceFrame{}, Eigen::VectorXd::Zero(kNumQ), Eigen::VectorXd::Zero(kNumQ));
 }
 

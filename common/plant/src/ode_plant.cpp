@@ -66,9 +66,23 @@ struct OdePlant::Impl {
   dJointID knee[2] = {};  // hinge: femur y
   dJointID pivot = nullptr;
   dJointFeedback feedback{};
+  // Frictional contact: the ground plane and a sphere per foot ([0] right, [1] left), the
+  // contact joints of the current step and what they applied.
+  dSpaceID space = nullptr;
+  dGeomID ground = nullptr;
+  dGeomID foot[2] = {};
+  dJointGroupID contacts = nullptr;
+  dJointFeedback foot_feedback[2] = {};
+  bool touching[2] = {};
   ~Impl() { destroy(); }
   void destroy() {
+    if (contacts) dJointGroupDestroy(contacts);
+    if (space) dSpaceDestroy(space);  // destroys its geoms too
     if (world) dWorldDestroy(world);  // destroys bodies and joints too
+    contacts = nullptr;
+    space = nullptr;
+    ground = nullptr;
+    foot[0] = foot[1] = nullptr;
     world = nullptr;
     pivot = nullptr;
   }
@@ -90,7 +104,11 @@ void OdePlant::reset(const StanceFrame& frame, const Eigen::VectorXd& q, const E
   dWorldSetERP(m.world, config_.erp);
   dWorldSetCFM(m.world, config_.cfm);
 
-  const RobotBodies bodies = bodies_from_state(model_, frame, q, qd);
+  // Frictional: the foot sphere is centred on the foot point, so the stance foot rests one
+  // radius above the ground (the stance frame's origin stays the foot point).
+  StanceFrame placed = frame;
+  if (config_.contact == ContactModel::Frictional) placed.origin.z() += config_.foot_radius;
+  const RobotBodies bodies = bodies_from_state(model_, placed, q, qd);
   const LinkInertia inertia[kNumLinks] = {p.torso(), p.femur(), p.tibia(), p.femur(), p.tibia()};
   for (int l = 0; l < kNumLinks; ++l) {
     dBodyID b = dBodyCreate(m.world);
@@ -123,8 +141,28 @@ void OdePlant::reset(const StanceFrame& frame, const Eigen::VectorXd& q, const E
     dJointSetHingeAnchor(m.knee[leg], knee.x(), knee.y(), knee.z());
     dJointSetHingeAxis(m.knee[leg], a2.x(), a2.y(), a2.z());
   }
-  reset_common(frame, bodies);
-  attach_pivot(frame.stance);
+  reset_common(placed, bodies);
+  if (config_.contact == ContactModel::Pinned) {
+    attach_pivot(frame.stance);
+    return;
+  }
+  m.space = dSimpleSpaceCreate(nullptr);
+  m.ground = dCreatePlane(m.space, 0, 0, 1, 0);
+  m.contacts = dJointGroupCreate(0);
+  for (int leg = 0; leg < 2; ++leg) {
+    const int tibia = leg == 0 ? kPhysRightTibia : kPhysLeftTibia;
+    m.foot[leg] = dCreateSphere(m.space, config_.foot_radius);
+    dGeomSetBody(m.foot[leg], m.body[tibia]);
+    dGeomSetOffsetPosition(m.foot[leg], 0, 0, -(p.tibia_length - p.tibia_com));  // the foot point, tibia frame
+  }
+  update_contacts(StepEvents{});
+  // Nothing has been stepped yet: the sample published at a reset reports the initial state's
+  // stance foot carrying the weight (what the contact gives from the first step on), so an
+  // estimator can tell the stance from it.
+  FootContact& st = feet_[frame.stance == Leg::Right ? 0 : 1];
+  st.contact = true;
+  st.force = Eigen::Vector3d(0, 0, model_.total_mass() * p.gravity);
+  pivot_force_ = st.force;
 }
 
 void OdePlant::attach_pivot(Leg leg) {
@@ -161,6 +199,7 @@ StepEvents OdePlant::step(const JointVector& physical_torque, double dt) {
     return ev;
   }
   clamp_torque(physical_torque, ev);
+  if (config_.contact == ContactModel::Frictional) return frictional_step(dt, ev);
   const RobotBodies before = bodies();
   world_step(dt);
   const RobotBodies after = bodies();
@@ -199,6 +238,80 @@ StepEvents OdePlant::step(const JointVector& physical_torque, double dt) {
   return ev;
 }
 
+// One step on frictional ground: contacts from the feet's spheres against the ground plane, the
+// step, then what the contacts applied; the swing foot loaded above touchdown_force after it
+// has lifted is the impact, and the stance frame follows the stance foot (slip, rotation about
+// the vertical) at every step.
+StepEvents OdePlant::frictional_step(double dt, StepEvents& ev) {
+  Impl& m = *impl_;
+  const RobotBodies before = bodies();
+  dJointGroupEmpty(m.contacts);
+  const double kp = config_.contact_stiffness, kd = config_.contact_damping;
+  for (int leg = 0; leg < 2; ++leg) {
+    m.touching[leg] = false;
+    dContactGeom g;
+    if (dCollide(m.foot[leg], m.ground, 1, &g, sizeof g) < 1) continue;
+    dContact c{};
+    c.geom = g;
+    // Axis-dependent: mu and mu2 for the two tangents, rho and rho2 (rolling, none: the foot is a
+    // point with a patch, not a ball) apart from rhoN (spinning, the patch's torsional friction).
+    c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM | dContactRolling | dContactAxisDep;
+    c.surface.mu = c.surface.mu2 = config_.friction_coefficient;
+    c.surface.rho = c.surface.rho2 = 0;
+    c.surface.rhoN = config_.friction_coefficient * (2.0 / 3.0) * config_.patch_radius;  // torsional friction of a uniform disc
+    c.surface.soft_erp = dt * kp / (dt * kp + kd);
+    c.surface.soft_cfm = 1.0 / (dt * kp + kd);
+    dJointID j = dJointCreateContact(m.world, m.contacts, &c);
+    dJointAttach(j, m.body[leg == 0 ? kPhysRightTibia : kPhysLeftTibia], nullptr);
+    m.foot_feedback[leg] = dJointFeedback{};
+    dJointSetFeedback(j, &m.foot_feedback[leg]);
+    m.touching[leg] = true;
+  }
+  world_step(dt);
+  update_contacts(ev);
+  const Leg swing = other(frame_.stance);
+  const FootContact& sw = feet_[swing == Leg::Right ? 0 : 1];
+  // swing_max_height_: the highest the swing foot point has been in this step (check_fall).
+  if (sw.contact && sw.force.z() >= config_.touchdown_force && swing_max_height_ - config_.foot_radius > config_.lift_height) {
+    const RobotBodies after = bodies();
+    last_impact_.frame_minus = frame_;
+    last_impact_.bodies_minus = before;
+    last_impact_.minus = state_from_bodies(frame_, before);
+    frame_ = frame_at_foot(model_, after, swing);
+    impact_impulse_ = sw.force * dt;
+    last_impact_.frame_plus = frame_;
+    last_impact_.bodies_plus = after;
+    last_impact_.plus = state_from_bodies(frame_, after);
+    last_impact_.time = time_ + dt;
+    ++step_index_;
+    swing_max_height_ = foot_position(model_, after, other(frame_.stance)).z();
+    ev.impact = true;
+  } else {
+    frame_ = frame_at_foot(model_, bodies(), frame_.stance);  // the frame follows the stance foot
+  }
+  pivot_force_ = feet_[frame_.stance == Leg::Right ? 0 : 1].force;
+  torso_accel_ = (bodies()[kPhysTorso].v - before[kPhysTorso].v) / dt;
+  time_ += dt;
+  check_fall(ev);
+  return ev;
+}
+
+void OdePlant::update_contacts(const StepEvents&) {
+  Impl& m = *impl_;
+  const RobotBodies b = bodies();
+  for (int leg = 0; leg < 2; ++leg) {
+    FootContact& f = feet_[leg];
+    f.contact = m.touching[leg];
+    const Leg l = leg == 0 ? Leg::Right : Leg::Left;
+    f.force = m.touching[leg] ? vec(m.foot_feedback[leg].f1) : Eigen::Vector3d::Zero();
+    f.velocity = foot_velocity(model_, b, l);
+    // The contact acts at the sphere's lowest point; t1 is about the tibia's COM.
+    const Eigen::Vector3d at = foot_position(model_, b, l) - Eigen::Vector3d(0, 0, config_.foot_radius);
+    const BodyState& t = b[leg == 0 ? kPhysRightTibia : kPhysLeftTibia];
+    f.yaw_moment = m.touching[leg] ? (vec(m.foot_feedback[leg].t1) - (at - t.p).cross(f.force)).z() : 0.0;
+  }
+}
+
 void OdePlant::apply_torques() {
   Impl& m = *impl_;
   // Joint torques as equal and opposite body torques about the joint axes.
@@ -228,6 +341,11 @@ void OdePlant::world_step(double dt) {
   dWorldStep(impl_->world, dt);
   if (dt < nominal) dWorldSetERP(impl_->world, config_.erp);
   pivot_force_ = vec(impl_->feedback.f1);
+  if (impl_->pivot) {  // the pin's moment about the vertical through the foot point (t1 is about the tibia's COM)
+    dBodyID tib = dJointGetBody(impl_->pivot, 0);
+    const Eigen::Vector3d anchor = [&] { dVector3 a; dJointGetUniversalAnchor(impl_->pivot, a); return vec(a); }();
+    pivot_yaw_moment_ = (vec(impl_->feedback.t1) - (anchor - vec(dBodyGetPosition(tib))).cross(pivot_force_)).z();
+  }
   advance_push(dt);
 }
 

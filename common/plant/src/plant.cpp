@@ -17,10 +17,22 @@ void Plant::reset_common(const StanceFrame& frame, const RobotBodies& b) {
   fall_reason_.clear();
   swing_max_height_ = foot_position(model_, b, other(frame.stance)).z();
   pivot_force_.setZero();
+  feet_ = {};
+  pivot_yaw_moment_ = 0;
   impact_impulse_.setZero();
   torso_accel_.setZero();
   applied_torque_.setZero();
   push_remaining_ = 0;
+}
+
+std::array<FootContact, 2> Plant::feet() const {
+  if (config_.contact == ContactModel::Frictional) return feet_;
+  std::array<FootContact, 2> f;
+  FootContact& stance = f[frame_.stance == Leg::Right ? 0 : 1];
+  stance.contact = true;
+  stance.force = pivot_force_;
+  stance.yaw_moment = pivot_yaw_moment_;
+  return f;
 }
 
 void Plant::push(int physical_link, const Eigen::Vector3d& force, double duration) {
@@ -91,9 +103,11 @@ SensorSample Plant::sensors() {
   s.imu_orientation = Eigen::Quaterniond(torso.R).normalized();
   s.imu_angular_velocity = torso.R.transpose() * torso.w;
   s.imu_linear_acceleration = torso.R.transpose() * (torso_accel_ + Eigen::Vector3d(0, 0, model_.params().gravity));
-  const int st = frame_.stance == Leg::Right ? 0 : 1;
-  s.foot_contact[st] = true;
-  s.foot_normal_force[st] = std::max(0.0, pivot_force_.z());
+  const std::array<FootContact, 2> f = feet();
+  for (int i = 0; i < 2; ++i) {
+    s.foot_contact[i] = f[i].contact;
+    s.foot_normal_force[i] = f[i].contact ? std::max(0.0, f[i].force.z()) : 0.0;
+  }
   const SensorNoise& n = config_.noise;
   if (n.enabled()) {
     std::normal_distribution<double> g(0.0, 1.0);

@@ -12,10 +12,17 @@ void check(bool ok, const char* field, const char* rule, double v) {
 }
 }  // namespace
 
+const char* contact_model_name(ContactModel c) { return c == ContactModel::Pinned ? "pinned" : "frictional"; }
+
 void PlantConfig::validate() const {
   check(physics_rate_hz >= 100 && physics_rate_hz <= 100000, "physics_rate_hz", "must be in [100, 100000]", physics_rate_hz);
   check(impact_substep_s > 0 && impact_substep_s <= 1e-4, "impact_substep_s", "must be in (0, 1e-4]", impact_substep_s);
   check(friction_coefficient > 0, "friction_coefficient", "must be > 0", friction_coefficient);
+  check(foot_radius > 0 && foot_radius <= 0.1, "foot_radius", "must be in (0, 0.1] m", foot_radius);
+  check(patch_radius >= 0 && patch_radius <= 0.2, "patch_radius", "must be in [0, 0.2] m", patch_radius);
+  check(contact_stiffness > 0, "contact_stiffness", "must be > 0", contact_stiffness);
+  check(contact_damping >= 0, "contact_damping", "must be >= 0", contact_damping);
+  check(touchdown_force > 0, "touchdown_force", "must be > 0", touchdown_force);
   check(lift_height >= 0 && lift_height < 0.2, "lift_height", "must be in [0, 0.2)", lift_height);
   check(scuff_depth > 0 && scuff_depth < 0.2, "scuff_depth", "must be in (0, 0.2)", scuff_depth);
   check(min_torso_height > 0, "min_torso_height", "must be > 0", min_torso_height);

@@ -3,9 +3,18 @@
 namespace pivot {
 
 PlantConfig load_plant_config(const YamlReader& r) {
-  r.only_keys({"physics_rate_hz", "impact_substep_s", "friction_coefficient", "lift_height", "scuff_depth",
+  r.only_keys({"contact", "foot_radius", "patch_radius", "contact_stiffness", "contact_damping", "touchdown_force", "physics_rate_hz", "impact_substep_s", "friction_coefficient", "lift_height", "scuff_depth",
                "min_torso_height", "exact_impact_time", "erp", "cfm", "noise"});
   PlantConfig c;
+  const std::string contact = r.text("contact", contact_model_name(c.contact));
+  if (contact == "pinned") c.contact = ContactModel::Pinned;
+  else if (contact == "frictional") c.contact = ContactModel::Frictional;
+  else r.fail("contact", "must be pinned or frictional, not '" + contact + "'");
+  c.foot_radius = r.number("foot_radius", c.foot_radius);
+  c.patch_radius = r.number("patch_radius", c.patch_radius);
+  c.contact_stiffness = r.number("contact_stiffness", c.contact_stiffness);
+  c.contact_damping = r.number("contact_damping", c.contact_damping);
+  c.touchdown_force = r.number("touchdown_force", c.touchdown_force);
   c.physics_rate_hz = r.number("physics_rate_hz", c.physics_rate_hz);
   c.impact_substep_s = r.number("impact_substep_s", c.impact_substep_s);
   c.friction_coefficient = r.number("friction_coefficient", c.friction_coefficient);

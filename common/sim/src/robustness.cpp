@@ -61,6 +61,7 @@ TrialOutcome push_trial(const TrialSetup& s, const PushSpec& push, const Recover
   const Eigen::Vector3d dir(std::cos(heading + push.direction_rad), std::sin(heading + push.direction_rad), 0);
   sim.plant().push(push.body, dir * (push.impulse_ns / push.duration_s), push.duration_s);
   RunStatistics stats(s.controller.gait, s.plant.friction_coefficient);
+  stats.set_contact(contact_model_name(s.plant.contact));
   sim.on_tick = [&](const TickRecord& r) { stats.add_tick(r); };
   const unsigned goal = push.step + recovery.steps;
   while (out.steps < goal)
@@ -73,6 +74,7 @@ TrialOutcome model_error_trial(const TrialSetup& s, const std::vector<RobotScale
   const BipedModel model(s.robot), plant_model(scaled(s.robot, scales));
   WalkingSimulation sim(model, plant_model, s.plant, s.controller);
   RunStatistics stats(s.controller.gait, s.plant.friction_coefficient);
+  stats.set_contact(contact_model_name(s.plant.contact));
   sim.on_tick = [&](const TickRecord& r) { stats.add_tick(r); };
   sim.reset(s.stance, s.start);
   TrialOutcome out;

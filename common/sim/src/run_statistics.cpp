@@ -26,7 +26,15 @@ void RunStatistics::add_tick(const TickRecord& r) {
   if (r.t > 0 && !impact_tick) {
     min_fn_ = std::min(min_fn_, fn);
     if (fn > 0) max_ratio_ = std::max(max_ratio_, r.pivot_force.head<2>().norm() / fn);
+    const FootContact& st = r.feet[r.stance == Leg::Right ? 0 : 1];
+    if (st.contact && st.force.z() > 50) max_yaw_ratio_ = std::max(max_yaw_ratio_, std::abs(st.yaw_moment) / st.force.z());
   }
+  const double dt = ticks_ > 1 ? std::max(0.0, r.t - last_t_) : 0.0;
+  last_t_ = r.t;
+  for (const FootContact& f : r.feet)
+    if (f.contact) slip_m_ += f.velocity.head<2>().norm() * dt;
+  if (!r.feet[r.stance == Leg::Right ? 0 : 1].contact) stance_off_s_ += dt;
+  if (!r.feet[0].contact && !r.feet[1].contact) airborne_s_ += dt;
   if (r.control.solved) add_qp_solve(r.control.mpc.solve_time_us, r.control.mpc.status, r.control.mpc.slack);
   if (!have_start_) {
     com_start_ = r.figure[7];
@@ -124,6 +132,11 @@ std::string RunStatistics::summary_json(const RunOutcome& plant, double wall_sec
     << "  \"min_normal_force_n\": " << (min_fn_ < 1e299 ? min_fn_ : 0) << ",\n"
     << "  \"max_friction_ratio\": " << max_ratio_ << ",\n"
     << "  \"friction_coefficient\": " << mu_ << ",\n"
+    << "  \"contact\": \"" << contact_ << "\",\n"
+    << "  \"slip_distance_m\": " << slip_m_ << ",\n"
+    << "  \"stance_foot_off_ground_s\": " << stance_off_s_ << ",\n"
+    << "  \"airborne_s\": " << airborne_s_ << ",\n"
+    << "  \"max_yaw_moment_ratio_m\": " << max_yaw_ratio_ << ",\n"
     << "  \"step_period_cv\": " << step_period_cv(50) << ",\n"
     << "  \"mean_step_period_s\": " << mean_nonzero(last_values(steps_, 50, [](const StepRecord& s) { return s.period; })) << ",\n"
     << "  \"mean_step_length_m\": " << mean_nonzero(last_values(steps_, 50, [](const StepRecord& s) { return s.length; })) << ",\n"

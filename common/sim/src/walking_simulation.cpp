@@ -48,6 +48,7 @@ StepEvents WalkingSimulation::tick() {
   r.com_vel = plant_model_.com_velocity<double>(q, qd);
   r.L = plant_model_.angular_momentum<double>(q, qd);
   r.pivot_force = f.vector_from_world(plant_->pivot_force());
+  r.feet = plant_->feet();
   r.control = controller_->update(r.t, step, used.q, used.qd);
   r.u = r.control.u;
   r.figure = figure_points(plant_model_, f, q);

@@ -27,7 +27,7 @@ struct MpcServiceConfig {
   double liveliness_lease_s = 0.02;
   // Each command whose state has the swing foot reaching the ground within this long also
   // carries the answer anticipated for the impact's sample (pivot/controller/impact_anticipation.hpp); 0: off.
-  double impact_anticipation_s = 0.002;
+  double impact_anticipation_s = 0.005;
 };
 
 MpcServiceConfig load_mpc_service_config(const std::string& path);

@@ -27,6 +27,16 @@ struct OutputDynamics {
   // Ground reaction on the stance foot, affine in u: f = F_u u + f_0 (stance frame).
   Eigen::Matrix<double, 3, kNumActuated> F_u = Eigen::Matrix<double, 3, kNumActuated>::Zero();
   Eigen::Vector3d f_0 = Eigen::Vector3d::Zero();
+  // The moment the ground exerts about the pivot's blocked axis n = x × y_tibia = (0, -sin q1,
+  // cos q1), the rotation about the vertical a pin forbids and a real foot holds only by the
+  // torsional friction of its patch, affine in u: m_n = Mn_u u + mn_0 [N m]. From the change of
+  // the angular momentum about the pivot ([PA eq. 1]): L_dot = tau_gravity + m_n n, with
+  // L_dot = A qdd + b (A = dL/dqd from the chain Jacobians, b its velocity-product part).
+  Eigen::Matrix<double, 1, kNumActuated> Mn_u = Eigen::Matrix<double, 1, kNumActuated>::Zero();
+  double mn_0 = 0;
+  // L_dot = L_qdd qdd + L_bias about the pivot (stance frame), and the gravity moment, for checks.
+  Eigen::Matrix<double, 3, kNumQ> L_qdd = Eigen::Matrix<double, 3, kNumQ>::Zero();
+  Eigen::Vector3d L_bias = Eigen::Vector3d::Zero(), gravity_moment = Eigen::Vector3d::Zero(), blocked_axis = Eigen::Vector3d::UnitZ();
 };
 
 OutputDynamics output_dynamics(const BipedModel& model, const GaitPlan& plan, const Eigen::VectorXd& q,

@@ -53,6 +53,7 @@ class StateEstimator {
   Leg stance_;
   unsigned step_index_ = 0;
   bool have_previous_ = false;
+  bool swing_left_ground_ = false;  // the swing foot has reported no contact since the last switch
   Eigen::VectorXd qd_filtered_;
 };
 

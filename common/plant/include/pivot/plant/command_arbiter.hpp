@@ -69,8 +69,8 @@ struct ArbiterConfig {
   double tick_s = 0.001;           // one sensor sample per tick
   ArbitrationConfig ownership;     // which writers may drive the joints, and when a standby takes over
   double agree_nm = 5;             // a standby agrees with the owner when their torques for one sample differ by at most this
-  int anticipation_samples = 3;    // an anticipated impact answer counts if computed from one of this many samples before the impact (0: never)
-  int anticipation_ticks = 5;      // and drives at most this many ticks of the new stance
+  int anticipation_samples = 5;    // an anticipated impact answer counts if computed from one of this many samples before the impact (0: never)
+  int anticipation_ticks = 10;     // and drives at most this many ticks of the new stance
   void validate() const;
 };
 

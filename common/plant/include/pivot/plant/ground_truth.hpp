@@ -47,6 +47,8 @@ struct GroundTruthSample {
   double max_lane_divergence = 0;  // [N m]
   bool estopped = false;           // the e-stop is engaged (EStop)
   std::uint64_t damping_ticks = 0; // watchdog, stance-switch and the owner's own damping/zero-command ticks
+  std::array<FootContact, 2> feet; // [0] right, [1] left (world)
+  std::string contact_model;       // "pinned" | "frictional"
 };
 
 // The plant's ground truth now; `seq` is the sensor sample published with it.

@@ -1,9 +1,15 @@
 #pragma once
-// The five-link biped built from ODE rigid bodies and joints (issue 2). The stance foot is held
-// by a universal joint to the world at the foot point whose axes are the stance frame's x axis
-// and the tibia's y axis: no slip, no rotation about the vertical, exactly the paper's q1, q2.
-// When the swing foot reaches the ground moving down after it has lifted, the pivot joint moves
-// to it and ODE's constraint solver applies the perfectly inelastic impact impulse.
+// The five-link biped built from ODE rigid bodies and joints (issue 2).
+// contact: pinned. The stance foot is held by a universal joint to the world at the foot point
+// whose axes are the stance frame's x axis and the tibia's y axis: no slip, no rotation about
+// the vertical, exactly the paper's q1, q2. When the swing foot reaches the ground moving down
+// after it has lifted, the pivot joint moves to it and ODE's constraint solver applies the
+// perfectly inelastic impact impulse.
+// contact: frictional. Each foot is a sphere centred on the foot point, in unilateral contact
+// with the ground plane (ODE contact joints: Coulomb friction mu as a pyramid, torsional friction
+// of a contact patch, a spring-damper ground). The stance frame follows the stance foot each
+// step (its point and its tibia's heading); the swing foot, having lifted, loaded above
+// touchdown_force is the impact (the physics resolves its impulse within the step).
 #include <memory>
 #include <string>
 
@@ -30,6 +36,8 @@ class OdePlant : public Plant {
   void world_step(double dt);
   void restore(const RobotBodies& b);
   void do_impact(const RobotBodies& b, StepEvents& ev);
+  StepEvents frictional_step(double dt, StepEvents& ev);
+  void update_contacts(const StepEvents& ev);
 
   std::unique_ptr<Impl> impl_;
 };

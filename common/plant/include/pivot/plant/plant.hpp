@@ -1,8 +1,10 @@
 #pragma once
-// A simulated plant: the robot on the ground with a pinned stance foot, impacts and falls.
+// A simulated plant: the robot on the ground (a pinned stance foot, or feet in frictional
+// contact: plant_config.hpp), impacts and falls.
 // What every plant shares (torque clamping, sensors with noise, fall detection, the impact
 // record) lives here; OdePlant (ODE) and ModelPlant (the paper's hybrid model, RK4 and the
 // analytic impact map) implement the physics.
+#include <array>
 #include <memory>
 #include <random>
 #include <string>
@@ -12,6 +14,15 @@
 #include "pivot/plant/plant_config.hpp"
 
 namespace pivot {
+
+// One foot on the ground, as the plant's physics has it.
+struct FootContact {
+  bool contact = false;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();     // ground reaction on the foot, world [N]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // of the foot point, world [m/s]; in contact, its horizontal part is the slip
+  double yaw_moment = 0;  // the ground's moment on the foot about the vertical through the foot point [N m]
+                          // (pinned: what the pin holds; frictional: the patch's torsional friction)
+};
 
 struct StepEvents {
   bool impact = false;   // an impact (stance switch) happened during this step
@@ -51,6 +62,9 @@ class Plant {
   const std::string& fall_reason() const { return fall_reason_; }
   // Ground reaction force on the stance foot during the last step, world frame [N].
   const Eigen::Vector3d& pivot_force() const { return pivot_force_; }
+  // Both feet ([0] right, [1] left) during the last step. Pinned: the stance foot in contact
+  // with the pivot force, at rest; the swing foot off the ground.
+  std::array<FootContact, 2> feet() const;
   // Impulse of the last impact, world frame [N s].
   const Eigen::Vector3d& last_impact_impulse() const { return impact_impulse_; }
   const JointVector& applied_torque() const { return applied_torque_; }
@@ -84,11 +98,13 @@ class Plant {
   double swing_max_height_ = 0;
   std::string fall_reason_;
   Eigen::Vector3d pivot_force_ = Eigen::Vector3d::Zero();
+  double pivot_yaw_moment_ = 0;  // pinned: the pin's moment about the vertical (engines that know it)
   Eigen::Vector3d impact_impulse_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d torso_accel_ = Eigen::Vector3d::Zero();
   JointVector applied_torque_ = JointVector::Zero();
   std::uint64_t clamped_count_ = 0;
   ImpactRecord last_impact_;
+  std::array<FootContact, 2> feet_;  // frictional contact: set by the engine each step
   int push_link_ = -1;
   Eigen::Vector3d push_ = Eigen::Vector3d::Zero();
   double push_remaining_ = 0;

@@ -20,10 +20,25 @@ struct SensorNoise {
   }
 };
 
+// How the feet meet the ground. Pinned: the stance foot is held by a universal joint at the
+// foot point (the paper's pivot: no slip, no lift-off, no rotation about the vertical, any
+// force). Frictional: each foot is a small sphere in unilateral Coulomb contact with the ground
+// (ODE contact joints), with torsional friction from a contact patch; lift-off, slip, the
+// rotation about the vertical and the swing foot's impact come from the physics.
+enum class ContactModel { Pinned, Frictional };
+const char* contact_model_name(ContactModel c);
+
 struct PlantConfig {
+  ContactModel contact = ContactModel::Pinned;
   double physics_rate_hz = 1000;     // fixed physics step; sensors at the same rate
   double impact_substep_s = 1e-5;    // ODE step that resolves the inelastic impact impulse
-  double friction_coefficient = 0.7; // reported ratio |F_t|/F_n is checked against this
+  double friction_coefficient = 0.7; // Coulomb mu; pinned: the reported ratio |F_t|/F_n is checked against it
+  // Frictional contact.
+  double foot_radius = 0.02;         // the foot sphere, centred on the foot point [m]
+  double patch_radius = 0.1;         // contact patch: torsional friction mu (2/3) patch_radius F_n [m]
+  double contact_stiffness = 1e6;    // ground spring [N/m] (ODE soft ERP/CFM at the physics step)
+  double contact_damping = 2e4;      // ground damper [N s/m]
+  double touchdown_force = 30;       // the swing foot, having lifted, becomes the stance foot above this normal force [N]
   double lift_height = 0.005;        // swing foot must rise above this before an impact counts [m]
   double scuff_depth = 0.01;         // a foot deeper than this below ground (not an impact) is a fall [m]
   double min_torso_height = 0.45;    // torso COM below this is a fall [m]

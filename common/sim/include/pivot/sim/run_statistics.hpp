@@ -50,6 +50,16 @@ class RunStatistics {
   double postimpact_xc_err(std::size_t last) const;
   double postimpact_ly_err_rel(std::size_t last) const;
   double qp_slack_max() const { return slack_max_; }
+  // The feet (TickRecord::feet): how far the feet slid while in contact, how long the stance
+  // foot was off the ground and both were, and the largest moment about the vertical the
+  // stance foot's ground held per newton of normal force (the patch a foot needs: a pin's
+  // moment or a patch's torsional friction), outside impact ticks and above 50 N.
+  double slip_distance() const { return slip_m_; }
+  double stance_off_ground_seconds() const { return stance_off_s_; }
+  double airborne_seconds() const { return airborne_s_; }
+  double max_yaw_moment_ratio() const { return max_yaw_ratio_; }
+  // The contact model the figures come from ("pinned", "frictional"), for summary.json.
+  void set_contact(const std::string& model) { contact_ = model; }
   double mean_speed() const;
 
  private:
@@ -64,6 +74,8 @@ class RunStatistics {
   Eigen::Vector3d com_start_ = Eigen::Vector3d::Zero(), com_end_ = Eigen::Vector3d::Zero();
   double t_start_ = 0, t_end_ = 0;
   bool have_start_ = false;
+  double slip_m_ = 0, stance_off_s_ = 0, airborne_s_ = 0, max_yaw_ratio_ = 0, last_t_ = 0;
+  std::string contact_ = "pinned";
 };
 
 // recording.csv: one row per tick (pivot sim, pivot walk; read by pivot plot).

@@ -24,6 +24,7 @@ struct TickRecord {
   Eigen::Vector3d com_vel = Eigen::Vector3d::Zero();
   Eigen::Vector3d L = Eigen::Vector3d::Zero();         // about the pivot, stance frame
   Eigen::Vector3d pivot_force = Eigen::Vector3d::Zero();  // stance frame
+  std::array<FootContact, 2> feet;                      // [0] right, [1] left, world (the last step's)
   JointVector u = JointVector::Zero();                 // u1..u6 (q3..q8)
   ControlStep control;
   std::array<Eigen::Vector3d, kFigurePoints> figure;

@@ -1,0 +1,140 @@
+// The ODE plant on frictional ground (contact: frictional, common/plant/include/pivot/plant/ode_plant.hpp):
+// the feet in unilateral Coulomb contact with torsional friction, against the pinned plant and
+// the model. Lift-off, slip and the moment about the vertical come from the physics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "pivot/config/yaml_reader.hpp"
+#include "pivot/controller/controller_config_loader.hpp"
+#include "pivot/initial_state/initial_states_config.hpp"
+#include "pivot/plant/ground_truth.hpp"
+#include "pivot/sim/run_statistics.hpp"
+#include "test_support.hpp"
+
+using namespace pivot;
+using pivot::test::robot;
+
+namespace {
+
+PlantConfig frictional(double mu = 0.7) {
+  PlantConfig c;
+  c.contact = ContactModel::Frictional;
+  c.friction_coefficient = mu;
+  return c;
+}
+
+struct Walk {
+  RunStatistics stats{GaitParameters{}, 0.7};
+  unsigned steps = 0;
+  bool fallen = false;
+  std::string fall_reason;
+  double turn = 0;  // the largest rotation of the stance frame about the vertical within one stance [rad]
+};
+
+// Walks from the `walking` initial state for `seconds`; `each` sees every tick (pushes).
+Walk walk(const PlantConfig& plant, double seconds, const std::function<void(WalkingSimulation&)>& each = {}) {
+  const ControllerConfig cc = load_controller_config(resolve_config("controller.yaml"));
+  const auto start = load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking");
+  WalkingSimulation sim(robot(), plant, cc);
+  Walk w;
+  w.stats = RunStatistics(cc.gait, plant.friction_coefficient);
+  sim.on_tick = [&](const TickRecord& r) { w.stats.add_tick(r); };
+  sim.reset(start.stance, start.state);
+  double heading = sim.plant().frame().heading;
+  while (sim.plant().time() < seconds) {
+    if (each) each(sim);
+    const StepEvents ev = sim.tick();
+    const double h = sim.plant().frame().heading;
+    if (!ev.impact) w.turn = std::max(w.turn, std::abs(std::remainder(h - heading, 2 * M_PI)));  // within a stance
+    if (ev.impact) w.stats.add_impact(sim.plant(), robot()), heading = h;
+    if (ev.fell) break;
+  }
+  w.steps = sim.plant().step_index();
+  w.fallen = sim.plant().fallen();
+  w.fall_reason = sim.plant().fall_reason();
+  return w;
+}
+
+}  // namespace
+
+TEST(FrictionalContact, TheDefaultControllerWalksOnFrictionalGroundWithAFootPatch) {
+  const Walk w = walk(frictional(), 25.0);
+  std::printf("[ measured ] frictional, patch radius 0.1 m: %u steps in 25 s, slip %.4f m, stance foot off the ground %.3f s, "
+              "min F_n %.1f N, max |F_t|/F_n %.2f, max |M_z|/F_n %.4f m, largest turn about the stance foot in one stance %.3f rad\n",
+              w.steps, w.stats.slip_distance(), w.stats.stance_off_ground_seconds(), w.stats.min_normal_force(), w.stats.max_friction_ratio(),
+              w.stats.max_yaw_moment_ratio(), w.turn);
+  EXPECT_FALSE(w.fallen) << w.fall_reason;
+  EXPECT_GE(w.steps, 50u);
+  EXPECT_GT(w.stats.slip_distance(), 0) << "a real foot slides a little";
+}
+
+TEST(FrictionalContact, ASmallFootPatchCannotHoldTheTurnAtEachImpactThatThePinHolds) {
+  // What the pin hides: right after each impact the controller asks the ground for a moment
+  // about the vertical of up to ~0.17 m x F_n. A 3 cm patch holds 0.014 m x F_n: the robot spins
+  // about its stance foot and falls. The pinned plant reports the moment it held.
+  const Walk pinned = walk(PlantConfig{}, 3.0);
+  PlantConfig small = frictional();
+  small.patch_radius = 0.03;
+  const Walk spun = walk(small, 10.0);
+  std::printf("[ measured ] the pin holds max |M_z|/F_n %.3f m; a 3 cm patch: %u steps, %s\n", pinned.stats.max_yaw_moment_ratio(), spun.steps,
+              spun.fallen ? spun.fall_reason.c_str() : "no fall");
+  EXPECT_GT(pinned.stats.max_yaw_moment_ratio(), 0.1);
+  EXPECT_TRUE(spun.fallen);
+}
+
+TEST(FrictionalContact, OnLowFrictionTheStanceFootSlipsAndTheRecordShowsIt) {
+  const Walk grip = walk(frictional(0.7), 1.0), ice = walk(frictional(0.2), 1.0);
+  std::printf("[ measured ] slip in the first second: mu 0.7 %.4f m, mu 0.2 %.4f m\n", grip.stats.slip_distance(), ice.stats.slip_distance());
+  EXPECT_GT(ice.stats.slip_distance(), 3 * grip.stats.slip_distance());
+  EXPECT_GT(ice.stats.slip_distance(), 0.1);
+}
+
+TEST(FrictionalContact, AnUpwardPushLiftsTheStanceFootOffTheGroundAndTheSensorsSayIt) {
+  const PlantConfig plant = frictional();
+  const ControllerConfig cc = load_controller_config(resolve_config("controller.yaml"));
+  const auto start = load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking");
+  WalkingSimulation sim(robot(), plant, cc);
+  sim.reset(start.stance, start.state);
+  for (int k = 0; k < 200; ++k) sim.tick();  // mid-stance
+  const int st = sim.plant().frame().stance == Leg::Right ? 0 : 1;
+  ASSERT_TRUE(sim.plant().feet()[st].contact);
+  sim.plant().push(kPhysTorso, Eigen::Vector3d(0, 0, 2500), 0.05);  // more than the robot's weight
+  bool lifted = false, sensed = false;
+  for (int k = 0; k < 80 && !lifted; ++k) {
+    sim.tick();
+    lifted = !sim.plant().feet()[st].contact;
+    sensed = !sim.plant().sensors().foot_contact[st] && sim.plant().sensors().foot_normal_force[st] == 0;
+    const GroundTruthSample g = ground_truth(sim.plant(), 0, 0);
+    EXPECT_EQ(g.contact_model, "frictional");
+    EXPECT_EQ(g.feet[st].contact, sim.plant().feet()[st].contact);
+  }
+  EXPECT_TRUE(lifted) << "the stance foot left the ground";
+  EXPECT_TRUE(sensed) << "SensorState reports it";
+}
+
+TEST(FrictionalContact, ThePinsMomentAboutTheVerticalIsTheModelsBlockedAxisMoment) {
+  // The pinned ODE plant's measured moment about the vertical against the model's m_n along the
+  // blocked axis n ([PA eq. 1], outputs.hpp), projected on the vertical: n_z = cos q1.
+  const ControllerConfig cc = load_controller_config(resolve_config("controller.yaml"));
+  const auto start = load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking");
+  WalkingSimulation sim(robot(), PlantConfig{}, cc);
+  sim.reset(start.stance, start.state);
+  double worst = 0, largest = 0;
+  for (int k = 0; k < 400; ++k) {
+    const StepEvents ev = sim.tick();
+    if (ev.impact) break;
+    const TickRecord& r = sim.last();
+    const OutputDynamics& o = r.control.outputs;
+    const double predicted = ((o.Mn_u * r.u)(0) + o.mn_0) * o.blocked_axis.z();  // canonical (right-stance) frame
+    const double sigma = r.stance == Leg::Right ? 1.0 : -1.0;                  // a pseudo-vector's z in the mirrored frame
+    const double measured = sigma * sim.plant().feet()[r.stance == Leg::Right ? 0 : 1].yaw_moment;
+    if (k < 5) continue;  // the pin's ERP settles the placed state
+    worst = std::max(worst, std::abs(measured - predicted));
+    largest = std::max(largest, std::abs(predicted));
+  }
+  std::printf("[ measured ] pin moment about the vertical: ODE vs model max difference %.2f N m (largest %.1f N m)\n", worst, largest);
+  EXPECT_GT(largest, 20.0);
+  EXPECT_LT(worst, 0.05 * largest);
+}
