@@ -143,6 +143,8 @@ set_tests_properties(Docs.OneEquationTagForm PROPERTIES LABELS "unit" TIMEOUT 60
 # deploy/launch/topics.yaml (the permissions' source) and docs/architecture.md say the same.
 add_test(NAME Docs.ReadmeLayoutNamesEveryFolder COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_readme_layout.py)
 set_tests_properties(Docs.ReadmeLayoutNamesEveryFolder PROPERTIES LABELS "unit" TIMEOUT 60)
+add_test(NAME Format.TheTreeIsClangFormatted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_format.sh)
+set_tests_properties(Format.TheTreeIsClangFormatted PROPERTIES LABELS "unit" TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_test(NAME Docs.TopicGraphMatchesArchitecture COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_topic_graph.py)
 set_tests_properties(Docs.TopicGraphMatchesArchitecture PROPERTIES LABELS "unit" TIMEOUT 60)
 # pivot tap record / hz on a walking stack in real time: no sample lost, memory flat.

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Every C/C++ source of the tree is as clang-format (.clang-format) writes it. Lists the files that
+# are not and exits 1; `./deploy/pivot format` rewrites them.
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+cd "$ROOT"
+command -v clang-format >/dev/null || { echo "SKIP: clang-format not installed"; exit 77; }
+if git rev-parse --git-dir >/dev/null 2>&1; then
+  mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.c' '*.h')
+else
+  mapfile -t files < <(find common services tools tests -name '*.cpp' -o -name '*.hpp' -o -name '*.c' -o -name '*.h')
+fi
+bad=()
+for f in "${files[@]}"; do
+  clang-format --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
+done
+if [ ${#bad[@]} -gt 0 ]; then
+  printf 'not clang-formatted (./deploy/pivot format): %s\n' "${bad[@]}"
+  exit 1
+fi
+echo "${#files[@]} files clang-formatted"
