@@ -49,8 +49,10 @@ TEST(FoxgloveProtocol, ClientMessagesAreBounded) {
     return std::holds_alternative<Refused>(m) ? std::get<Refused>(m).reason : std::string();
   };
   EXPECT_TRUE(std::holds_alternative<ClientAdvertise>(parse_client_text(R"({"op":"advertise","channels":[]})")));  // the session decides
-  EXPECT_NE(refused(R"({"op":"advertise","channels":[{"id":1,"topic":7,"encoding":"cdr"}]})").find("'topic' must be a string"), std::string::npos);
-  EXPECT_NE(refused(R"({"op":"advertise","channels":[{"id":1,"topic":")" + std::string(300, 'a') + R"(","encoding":"cdr"}]})").find("256"), std::string::npos);
+  EXPECT_NE(refused(R"({"op":"advertise","channels":[{"id":1,"topic":7,"encoding":"cdr"}]})").find("'topic' must be a string"),
+            std::string::npos);
+  EXPECT_NE(refused(R"({"op":"advertise","channels":[{"id":1,"topic":")" + std::string(300, 'a') + R"(","encoding":"cdr"}]})").find("256"),
+            std::string::npos);
   const std::uint8_t bad_op[6] = {2, 0, 0, 0, 0, 0};
   EXPECT_TRUE(std::holds_alternative<Refused>(parse_client_binary(bad_op, sizeof bad_op)));
   EXPECT_NE(refused("not json").find("not a JSON object"), std::string::npos);
@@ -132,7 +134,8 @@ TEST(ClientSession, SubscribesRefusesAndQueuesPerSubscription) {
   EXPECT_EQ(c.queue().take_all().size(), 1u);
   const std::uint8_t frame[9] = {1, 5, 0, 0, 0, 0, 1, 0, 0};
   EXPECT_TRUE(std::holds_alternative<std::string>(c.on_binary(frame, sizeof frame)));  // reads only
-  const auto adv = c.on_text(R"({"op":"advertise","channels":[{"id":5,"topic":"SimControl","encoding":"cdr","schemaName":"pivot::msg::SimControl"}]})", exists);
+  const auto adv = c.on_text(
+      R"({"op":"advertise","channels":[{"id":5,"topic":"SimControl","encoding":"cdr","schemaName":"pivot::msg::SimControl"}]})", exists);
   ASSERT_EQ(adv.size(), 1u);
   EXPECT_NE(adv[0].find("reads only"), std::string::npos);
   EXPECT_EQ(c.refused(), 3u);
@@ -141,9 +144,14 @@ TEST(ClientSession, SubscribesRefusesAndQueuesPerSubscription) {
 TEST(ClientSession, PublishesOnlyOnTheAllowedTopics) {
   ClientSession c(4, {"SimControl"});
   const auto none = [](std::uint32_t) { return false; };
-  EXPECT_TRUE(c.on_text(R"({"op":"advertise","channels":[{"id":5,"topic":"SimControl","encoding":"cdr","schemaName":"pivot::msg::SimControl"}]})", none).empty());
-  const auto bad = c.on_text(R"({"op":"advertise","channels":[{"id":6,"topic":"JointCommand","encoding":"cdr","schemaName":"pivot::msg::JointCommand"},)"
-                             R"({"id":7,"topic":"SimControl","encoding":"json","schemaName":"x"}]})", none);
+  EXPECT_TRUE(
+      c.on_text(R"({"op":"advertise","channels":[{"id":5,"topic":"SimControl","encoding":"cdr","schemaName":"pivot::msg::SimControl"}]})",
+                none)
+          .empty());
+  const auto bad =
+      c.on_text(R"({"op":"advertise","channels":[{"id":6,"topic":"JointCommand","encoding":"cdr","schemaName":"pivot::msg::JointCommand"},)"
+                R"({"id":7,"topic":"SimControl","encoding":"json","schemaName":"x"}]})",
+                none);
   ASSERT_EQ(bad.size(), 2u);
   EXPECT_NE(bad[0].find("JointCommand is not allowed"), std::string::npos);
   EXPECT_NE(bad[1].find("only cdr"), std::string::npos);

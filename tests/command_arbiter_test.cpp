@@ -72,8 +72,8 @@ TEST(CommandArbiter, RefusesAnswersToSamplesFromTheFuture) {
 }
 
 TEST(CommandArbiter, RefusesAnswersToSamplesOlderThanTheTimeout) {
-  CommandArbiter a(ArbiterConfig{});  // 20 ms at 1 ms per sample
-  EXPECT_TRUE(a.offer(torque_command(80), 100, 0).accepted);   // 20 ms: at the limit
+  CommandArbiter a(ArbiterConfig{});                                     // 20 ms at 1 ms per sample
+  EXPECT_TRUE(a.offer(torque_command(80), 100, 0).accepted);             // 20 ms: at the limit
   EXPECT_EQ(a.offer(torque_command(79), 100, 0).refusal, Refusal::Old);  // 21 ms
   EXPECT_EQ(a.counters().refused_old, 1u);
 }
@@ -289,14 +289,14 @@ TEST(CommandArbiter, AwaitsTheNewStancesAnswerOnlyWhenNoWriterHasGivenIt) {
   a.offer(p, 99, 0.0);
   a.offer(b, 99, 0.0);
   a.tick(99, 0, 0.0005, kVelocity);
-  EXPECT_FALSE(a.awaiting_stance_answer(99, 0));     // no impact
-  EXPECT_TRUE(a.awaiting_stance_answer(100, 100));   // impact: 100 is the new stance's first, unanswered
+  EXPECT_FALSE(a.awaiting_stance_answer(99, 0));    // no impact
+  EXPECT_TRUE(a.awaiting_stance_answer(100, 100));  // impact: 100 is the new stance's first, unanswered
   b.sensor_seq = 100;
-  b.mode = CommandMode::Damping;                     // a damping answer is no answer
+  b.mode = CommandMode::Damping;  // a damping answer is no answer
   a.offer(b, 100, 0.0011);
   EXPECT_TRUE(a.awaiting_stance_answer(100, 100));
   b.mode = CommandMode::Torque;
-  a.offer(b, 100, 0.0012);                           // the standby's will do
+  a.offer(b, 100, 0.0012);  // the standby's will do
   EXPECT_FALSE(a.awaiting_stance_answer(100, 100));
 }
 

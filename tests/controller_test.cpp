@@ -58,18 +58,18 @@ TEST(Lip, TimeToImpactAndPositionMatchIntegration) {
   for (double x0 : {-0.2, -0.18, -0.1})
     for (double ly : {0.6, 0.7, 0.8}) {
       const double ly_minus = 0.75;
-      const double xm = x_at_momentum(lip, x0, ly, ly_minus);                 // (25)
-      const double T = time_to_impact(lip, x0, ly, xm, ly_minus);           // (24)
+      const double xm = x_at_momentum(lip, x0, ly, ly_minus);      // (25)
+      const double T = time_to_impact(lip, x0, ly, xm, ly_minus);  // (24)
       if (ly * ly - lip.g * lip.z0 * x0 * x0 > ly_minus * ly_minus) {
         // The momentum never drops to Ly- (it passes over the pivot faster): no impact.
         EXPECT_TRUE(std::isnan(xm));
         continue;
       }
       ASSERT_TRUE(std::isfinite(T) && T > 0) << x0 << " " << ly;
-      const auto [x, v] = integrate_lip(x0, ly / lip.z0, w2, T);            // l_y = z0 x_dot
+      const auto [x, v] = integrate_lip(x0, ly / lip.z0, w2, T);  // l_y = z0 x_dot
       EXPECT_NEAR(x, xm, 1e-9);
       EXPECT_NEAR(v * lip.z0, ly_minus, 1e-9);
-      const SagittalLip s = SagittalLip::from(lip, x0, ly);                  // [PA eq. 8] [PA eq. 9] [PA eq. 10] [PA eq. 11]
+      const SagittalLip s = SagittalLip::from(lip, x0, ly);  // [PA eq. 8] [PA eq. 9] [PA eq. 10] [PA eq. 11]
       EXPECT_NEAR(s.x(lip, T), xm, 1e-12);
       EXPECT_NEAR(s.ly(lip, T), ly_minus, 1e-12);
     }
@@ -106,7 +106,7 @@ TEST(MomentumTransfer, MatchesTheImpactMap) {
     const Eigen::Vector3d Lm = robot().angular_momentum<double>(pre.q, pre.qd);
     const Eigen::Vector3d rc = robot().com<double>(pre.q), vc = robot().com_velocity<double>(pre.q, pre.qd);
     const Eigen::Vector3d rs = robot().swing_foot<double>(pre.q);
-    const MomentumTransfer mt = momentum_transfer(Lm, rc, vc, rs, m);      // [PA eq. 13] [PA eq. 14]
+    const MomentumTransfer mt = momentum_transfer(Lm, rc, vc, rs, m);  // [PA eq. 13] [PA eq. 14]
     // The model's post-impact L and r_c in the new frame, expressed in the old frame's axes.
     const Eigen::Vector3d Lp = f.pseudo_from_world(r.frame.pseudo_to_world(robot().angular_momentum<double>(r.q, r.qd)));
     const Eigen::Vector3d rcp = f.vector_from_world(r.frame.vector_to_world(robot().com<double>(r.q)));
@@ -161,8 +161,10 @@ TEST(Outputs, LieDerivativesPredictTheOdePlantsOutputAcceleration) {
     for (int mode = 0; mode < 2; ++mode) {
       JointVector u;
       OutputVector mu = test::random_velocity(rng, 3.0).head(6);
-      if (mode == 0) u = test::random_velocity(rng, 40.0).head(6);
-      else u = feedback_linearization(output_dynamics(robot(), plan, q, qd), mu);  // (31) at the start state
+      if (mode == 0)
+        u = test::random_velocity(rng, 40.0).head(6);
+      else
+        u = feedback_linearization(output_dynamics(robot(), plan, q, qd), mu);  // (31) at the start state
       plant.reset(StanceFrame{}, q, qd);
       const double h = 1e-5;
       for (int i = 0; i < 39; ++i) plant.step(physical_from_actuated(u, Leg::Right), h);
@@ -297,7 +299,10 @@ TEST(Mpc, RandomProblemsRespectTorqueBoundsAndTheEquality) {
   int ipopt_used = 0;
   for (int k = 0; k < 30; ++k) {
     MpcProblem p;
-    for (int i = 0; i < 6; ++i) { p.y(i) = 0.02 * u(rng); p.y_dot(i) = 0.2 * u(rng); }
+    for (int i = 0; i < 6; ++i) {
+      p.y(i) = 0.02 * u(rng);
+      p.y_dot(i) = 0.2 * u(rng);
+    }
     p.horizon = 5 + k % 20;
     p.equality_target = -0.13;
     Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Random() * 3 + 10 * Eigen::Matrix<double, 6, 6>::Identity();
@@ -351,7 +356,10 @@ TEST(Mpc, FirstStepQpMatchesIpoptOnRandomProblemsWithActiveBounds) {
   int bounded = 0, with_contact = 0;
   for (int k = 0; k < 40; ++k) {
     MpcProblem p;
-    for (int i = 0; i < 6; ++i) { p.y(i) = 0.03 * u(rng); p.y_dot(i) = 0.3 * u(rng); }
+    for (int i = 0; i < 6; ++i) {
+      p.y(i) = 0.03 * u(rng);
+      p.y_dot(i) = 0.3 * u(rng);
+    }
     p.horizon = 3 + k % 25;
     p.equality_target = -0.13;
     const Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Random() * 3 + 10 * Eigen::Matrix<double, 6, 6>::Identity();
@@ -376,8 +384,9 @@ TEST(Mpc, FirstStepQpMatchesIpoptOnRandomProblemsWithActiveBounds) {
     // few 1e-6 inside the active bounds, where the cost is flat enough that mu_0 differs by
     // ~1e-2 while the cost agrees to 1e-7; Hildreth's answer lies on the bound and is never
     // worse than Ipopt's.
-    EXPECT_LE(a.cost, b.cost + 1e-9 * std::max(1.0, std::abs(b.cost))) << "problem " << k << ": Hildreth " << a.iterations
-        << " iterations, cost " << a.cost << "; Ipopt " << b.iterations << " iterations, cost " << b.cost;
+    EXPECT_LE(a.cost, b.cost + 1e-9 * std::max(1.0, std::abs(b.cost)))
+        << "problem " << k << ": Hildreth " << a.iterations << " iterations, cost " << a.cost << "; Ipopt " << b.iterations
+        << " iterations, cost " << b.cost;
     EXPECT_NEAR(a.cost, b.cost, 1e-6 * std::max(1.0, std::abs(b.cost))) << "problem " << k;
     EXPECT_NE(a.active_bounds, 0u) << "problem " << k;
   }

@@ -16,7 +16,10 @@ namespace {
 std::mt19937 rng(3);
 double r() { return std::uniform_real_distribution<double>(-10, 10)(rng); }
 
-template <class T> bool same_bytes(const T& a, const T& b) { return std::memcmp(&a, &b, sizeof(T)) == 0; }
+template <class T>
+bool same_bytes(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
 
 }  // namespace
 
@@ -24,7 +27,11 @@ TEST(Convert, SensorStateRoundTrip) {
   pivot_msg_SensorState m{};
   m.seq = 12345;
   m.stamp_ns = -77;
-  for (int i = 0; i < 6; ++i) { m.joint_position[i] = r(); m.joint_velocity[i] = r(); m.joint_torque[i] = r(); }
+  for (int i = 0; i < 6; ++i) {
+    m.joint_position[i] = r();
+    m.joint_velocity[i] = r();
+    m.joint_torque[i] = r();
+  }
   m.imu_orientation = {0.5, -0.5, 0.5, 0.5};
   m.imu_angular_velocity = {r(), r(), r()};
   m.imu_linear_acceleration = {r(), r(), r()};
@@ -77,7 +84,12 @@ TEST(Convert, RobotStateRoundTripAndProblems) {
   m.stamp_ns = 5000000;
   m.stance = pivot_msg_LEG_LEFT;
   m.step_index = 17;
-  for (int i = 0; i < kNumQ; ++i) { m.q[i] = r(); m.qd[i] = r(); m.q_std[i] = r(); m.qd_std[i] = r(); }
+  for (int i = 0; i < kNumQ; ++i) {
+    m.q[i] = r();
+    m.qd[i] = r();
+    m.q_std[i] = r();
+    m.qd_std[i] = r();
+  }
   m.com_stance = {r(), r(), r()};
   m.com_velocity_stance = {r(), r(), r()};
   m.angular_momentum = {r(), r(), r()};
@@ -104,8 +116,14 @@ TEST(Convert, GaitReferenceRoundTripAndProblems) {
   m.step_index = 3;
   m.stance = pivot_msg_LEG_RIGHT;
   m.time_to_impact = 0.31;
-  m.xL_minus = r(); m.yL_minus = r(); m.Lx_minus = r(); m.yc_star = r();
-  m.xs_target = r(); m.ys_target = r(); m.zc_dot_target = r(); m.xc_plus = r();
+  m.xL_minus = r();
+  m.yL_minus = r();
+  m.Lx_minus = r();
+  m.yc_star = r();
+  m.xs_target = r();
+  m.ys_target = r();
+  m.zc_dot_target = r();
+  m.xc_plus = r();
   for (auto& k : m.kx) k = r();
   for (auto& k : m.ky) k = r();
   for (auto& k : m.kz) k = r();
@@ -161,7 +179,8 @@ TEST(Convert, MpcDiagnosticsFromASolution) {
 
 TEST(Convert, GroundTruthCommandReceiptsStayInsideTheirArray) {
   GroundTruthSample g;
-  for (std::uint64_t k = 0; k < GroundTruthSample::kMaxCommandReceipts + 3; ++k) g.command_receipts.push_back({k, 10 + static_cast<std::int64_t>(k)});
+  for (std::uint64_t k = 0; k < GroundTruthSample::kMaxCommandReceipts + 3; ++k)
+    g.command_receipts.push_back({k, 10 + static_cast<std::int64_t>(k)});
   pivot_msg_GroundTruth m = dds::to_msg(g);
   EXPECT_EQ(m.command_receipt_count, GroundTruthSample::kMaxCommandReceipts);
   EXPECT_EQ(m.command_receipts_dropped, 3u);  // the ones that did not fit: counted

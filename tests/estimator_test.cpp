@@ -60,7 +60,8 @@ TEST(Estimator, TracksStanceAndStateWhileWalkingWithSensorNoise) {
   while (sim.plant().step_index() < 30 && !sim.plant().fallen()) {
     const Estimate e = probe.update(sim.plant().sensors());
     const CanonicalState truth = sim.plant().state();
-    if (e.stance != sim.plant().frame().stance || e.step_index != sim.plant().step_index()) ++stance_errors;
+    if (e.stance != sim.plant().frame().stance || e.step_index != sim.plant().step_index())
+      ++stance_errors;
     else {
       se_q += (e.state.q - truth.q).cwiseAbs2();
       se_qd += (e.state.qd - truth.qd).cwiseAbs2();
@@ -71,9 +72,20 @@ TEST(Estimator, TracksStanceAndStateWhileWalkingWithSensorNoise) {
   ASSERT_FALSE(sim.plant().fallen()) << "walking with sensor noise: " << sim.plant().fall_reason();
   EXPECT_EQ(stance_errors, 0);
   const Eigen::VectorXd rms_q = (se_q / n).cwiseSqrt(), rms_qd = (se_qd / n).cwiseSqrt();
-  std::printf("[ measured ] estimator RMS over %d samples, 30 steps with noise:\n  q  [rad]   %s\n  qd [rad/s] %s\n", n,
-              [&] { std::ostringstream o; o << rms_q.transpose(); return o.str(); }().c_str(),
-              [&] { std::ostringstream o; o << rms_qd.transpose(); return o.str(); }().c_str());
+  std::printf(
+      "[ measured ] estimator RMS over %d samples, 30 steps with noise:\n  q  [rad]   %s\n  qd [rad/s] %s\n", n,
+      [&] {
+        std::ostringstream o;
+        o << rms_q.transpose();
+        return o.str();
+      }()
+          .c_str(),
+      [&] {
+        std::ostringstream o;
+        o << rms_qd.transpose();
+        return o.str();
+      }()
+          .c_str());
   EXPECT_LT(rms_q.maxCoeff(), 1e-4);
   EXPECT_LT(rms_qd.maxCoeff(), 0.05);
 }

@@ -51,12 +51,14 @@ std::string log_path(const std::string& name) {
 // Latest ServiceStatus per service name.
 struct StatusWatch {
   explicit StatusWatch(const dds::Participant& p)
-      : topic(p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status()), reader(p, topic, dds::qos::partitioned(dds::qos::stream_history(256), {"*"})) {}
+      : topic(p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status()),
+        reader(p, topic, dds::qos::partitioned(dds::qos::stream_history(256), {"*"})) {}
   void poll() {
     while (auto s = reader.take()) latest[s->name] = *s;
   }
   // Waits until `pred` holds for service `name`.
-  template <class Pred> bool wait_for(const std::string& name, Pred pred, std::chrono::milliseconds timeout) {
+  template <class Pred>
+  bool wait_for(const std::string& name, Pred pred, std::chrono::milliseconds timeout) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < end) {
       poll();
@@ -71,7 +73,8 @@ struct StatusWatch {
   std::map<std::string, pivot_msg_ServiceStatus> latest;
 };
 
-template <class T> void wait_matched(const dds::Writer<T>& w) {
+template <class T>
+void wait_matched(const dds::Writer<T>& w) {
   const auto end = std::chrono::steady_clock::now() + 10s;
   while (w.matched() == 0 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(10ms);
   ASSERT_GT(w.matched(), 0u);
@@ -121,7 +124,8 @@ TEST(Faults, EstimatorRejectsNonFiniteAndOutOfRangeSensorState) {
     ++bad;
     std::this_thread::sleep_for(20ms);
   }
-  ASSERT_TRUE(status.wait_for("estimator", [&](const auto& s) { return s.rejected >= static_cast<std::uint64_t>(bad); }, 5s))
+  ASSERT_TRUE(status.wait_for(
+      "estimator", [&](const auto& s) { return s.rejected >= static_cast<std::uint64_t>(bad); }, 5s))
       << est.log();
   EXPECT_TRUE(est.running());
   std::printf("[ measured ] estimator: %llu of %d bad SensorState samples rejected; last error: %s\n",
@@ -179,8 +183,12 @@ TEST(Faults, PlannerAndMpcRejectBadRobotStateGaitReferenceAndParameters) {
   pivot_msg_GaitParameters g2{0.9, 0.1, 0.08, 0.7, 0.5, 0.0, 0.01, 0.06, 250};
   g2.z0 = -1;
   wp.write(g2);
-  ASSERT_TRUE(planner_status.wait_for("planner", [](const auto& st) { return st.rejected >= 3; }, 10s)) << planner.log();
-  ASSERT_TRUE(mpc_status.wait_for("mpc", [](const auto& st) { return st.rejected >= 2; }, 10s)) << mpc.log();
+  ASSERT_TRUE(planner_status.wait_for(
+      "planner", [](const auto& st) { return st.rejected >= 3; }, 10s))
+      << planner.log();
+  ASSERT_TRUE(mpc_status.wait_for(
+      "mpc", [](const auto& st) { return st.rejected >= 2; }, 10s))
+      << mpc.log();
   // The MPC answered both bad inputs with safe damping commands, never torque.
   int damping = 0, torque = 0;
   const auto end = std::chrono::steady_clock::now() + 5s;
@@ -210,7 +218,9 @@ TEST(Faults, ARepublishedSampleIsAnsweredAgainUnchanged) {
   test::ChildProcess planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", d}, log_path("repeat_planner.log"));
   test::ChildProcess mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", d}, log_path("repeat_mpc.log"));
   for (const char* name : {"estimator", "planner", "mpc"})
-    ASSERT_TRUE(status.wait_for(name, [](const auto&) { return true; }, 15s)) << name;
+    ASSERT_TRUE(status.wait_for(
+        name, [](const auto&) { return true; }, 15s))
+        << name;
   dds::Topic ts(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
   dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
   dds::Writer<pivot_msg_SensorState> w(p, ts, dds::qos::stream());
@@ -276,11 +286,15 @@ TEST(Faults, AStandbyDeclaringStrength1000IsNeverObeyedWhileThePrimaryIsLive) {
       }
     }
   });
-  ASSERT_TRUE(status.wait_for("plant", [](const auto& s) { return s.state == pivot_msg_STATE_RUNNING; }, 15s)) << plant.log();
+  ASSERT_TRUE(status.wait_for(
+      "plant", [](const auto& s) { return s.state == pivot_msg_STATE_RUNNING; }, 15s))
+      << plant.log();
   const test::RogueResult r = test::run_rogue_writer(p, "RobotState", dds::kStandbyPartition, 1000, 6.0);
   done = true;
   watch.join();
-  ASSERT_TRUE(status.wait_for("plant", [&](const auto& s) { return s.input_writers == 1; }, 5s)) << plant.log();
+  ASSERT_TRUE(status.wait_for(
+      "plant", [&](const auto& s) { return s.input_writers == 1; }, 5s))
+      << plant.log();
   const pivot_msg_ServiceStatus ps = status.latest["plant"];
   EXPECT_GT(r.written, 1000u);
   EXPECT_GE(r.matched_readers, 1u);  // it reached the plant
@@ -288,11 +302,12 @@ TEST(Faults, AStandbyDeclaringStrength1000IsNeverObeyedWhileThePrimaryIsLive) {
   EXPECT_FALSE(fallen) << plant.log();
   EXPECT_GE(last_step, first_step + 5) << "the walk did not go on";
   EXPECT_EQ(ps.source_switches, 0u);
-  std::printf("[ measured ] standby-partition writer (strength 1000): %llu commands written; plant: %llu rejected, %llu of %llu ticks "
-              "obeyed it, %llu owner switches, steps %u -> %u, fallen %d; log: \"%s\"\n",
-              static_cast<unsigned long long>(r.written), static_cast<unsigned long long>(ps.rejected),
-              static_cast<unsigned long long>(obeyed), static_cast<unsigned long long>(ticks),
-              static_cast<unsigned long long>(ps.source_switches), first_step, last_step, fallen, ps.last_error);
+  std::printf(
+      "[ measured ] standby-partition writer (strength 1000): %llu commands written; plant: %llu rejected, %llu of %llu ticks "
+      "obeyed it, %llu owner switches, steps %u -> %u, fallen %d; log: \"%s\"\n",
+      static_cast<unsigned long long>(r.written), static_cast<unsigned long long>(ps.rejected), static_cast<unsigned long long>(obeyed),
+      static_cast<unsigned long long>(ticks), static_cast<unsigned long long>(ps.source_switches), first_step, last_step, fallen,
+      ps.last_error);
   EXPECT_EQ(plant.stop(), 0);
   EXPECT_EQ(mpc.stop(), 0);
   EXPECT_EQ(planner.stop(), 0);
@@ -329,7 +344,9 @@ TEST(Faults, PlantRejectsBadJointCommandAndSimControl) {
   k2.push_force = {10, 0, 0};
   k2.push_duration = 1e9;  // out of range
   wk.write(k2);
-  ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.rejected >= 5; }, 5s)) << plant.log();
+  ASSERT_TRUE(status.wait_for(
+      "plant", [](const auto& st) { return st.rejected >= 5; }, 5s))
+      << plant.log();
   EXPECT_TRUE(plant.running());
   std::printf("[ measured ] plant rejected %llu (last: %s)\n", static_cast<unsigned long long>(rejected(status, "plant")),
               status.latest["plant"].last_error);
@@ -345,7 +362,8 @@ TEST(Faults, CommandWritersOfEitherPartitionAreCountedNotAConflict) {
   dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
   auto first = std::make_unique<dds::Writer<pivot_msg_JointCommand>>(p, tc, dds::qos::command_stream_writer(dds::kPrimaryPartition, 0.02));
   wait_matched(*first);
-  ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.input_writers == 1; }, 5s));
+  ASSERT_TRUE(status.wait_for(
+      "plant", [](const auto& st) { return st.input_writers == 1; }, 5s));
   // Two controller lanes write JointCommand: which one drives is decided by their partitions and
   // answers (pivot::SourceArbitration), so a second writer, standby or primary, is counted and the
   // plant stays RUNNING; one in the default partition is no writer of the plant's at all.
@@ -353,11 +371,14 @@ TEST(Faults, CommandWritersOfEitherPartitionAreCountedNotAConflict) {
   dds::Topic tc2(other, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
   {
     dds::Writer<pivot_msg_JointCommand> weaker(other, tc2, dds::qos::command_stream_writer(dds::kStandbyPartition, 0.02));
-    ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.input_writers == 2; }, 5s));
+    ASSERT_TRUE(status.wait_for(
+        "plant", [](const auto& st) { return st.input_writers == 2; }, 5s));
   }
   dds::Writer<pivot_msg_JointCommand> outside(other, tc2, dds::qos::stream());  // the default partition
   dds::Writer<pivot_msg_JointCommand> equal(other, tc2, dds::qos::command_stream_writer(dds::kPrimaryPartition, 0.02));
-  ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.input_writers == 2; }, 5s)) << plant.log();
+  ASSERT_TRUE(status.wait_for(
+      "plant", [](const auto& st) { return st.input_writers == 2; }, 5s))
+      << plant.log();
   EXPECT_EQ(outside.matched(), 0u);
   std::this_thread::sleep_for(300ms);
   status.poll();
@@ -373,7 +394,11 @@ TEST(Faults, MalformedConfigsStopEveryServiceWithAClearError) {
   // a message that names the file (and the key), before any DDS traffic.
   const auto dir = std::filesystem::temp_directory_path() / "pivot_fault_test";
   std::filesystem::create_directories(dir);
-  struct Case { const char* name; const char* text; const char* expect; };
+  struct Case {
+    const char* name;
+    const char* text;
+    const char* expect;
+  };
   const Case cases[] = {{"syntax.yaml", "service: {name: x\n  domain: [1,\n", "syntax.yaml"},
                         {"unknown.yaml", "service:\n  name: x\nno_such_key: 1\n", "no_such_key"},
                         {"type.yaml", "service:\n  name: x\n  status_period_s: fast\n", "status_period_s"}};
@@ -405,9 +430,9 @@ TEST(Faults, MonitorLeavesOutNonFiniteSamples) {
   dds::Topic td(p, &pivot_msg_MpcDiagnostics_desc, "MpcDiagnostics", dds::qos::stream());
   dds::Writer<pivot_msg_GroundTruth> wg(p, tg, dds::qos::stream());
   dds::Writer<pivot_msg_MpcDiagnostics> wd(p, td, dds::qos::stream());
-  test::ChildProcess mon({PIVOT_BIN_DIR "/pivot_monitor", "--domain", std::to_string(kDomain), "--seconds", "0.1", "--timeout", "20",
-                          "--out", out.string()},
-                         log_path("monitor.log"));
+  test::ChildProcess mon(
+      {PIVOT_BIN_DIR "/pivot_monitor", "--domain", std::to_string(kDomain), "--seconds", "0.1", "--timeout", "20", "--out", out.string()},
+      log_path("monitor.log"));
   wait_matched(wg);
   wait_matched(wd);
   int bad = 0;
@@ -480,8 +505,12 @@ TEST(Faults, FloodOfCommandsLeavesTheTickRateAndIsCounted) {
   dds::Writer<pivot_msg_GaitParameters> wp(p, tp, dds::qos::stream());
   wait_matched(wk);
   wait_matched(wp);
-  ASSERT_TRUE(status.wait_for("plant", [](const auto&) { return true; }, 5s)) << plant.log();
-  ASSERT_TRUE(status.wait_for("planner", [](const auto&) { return true; }, 5s)) << planner.log();
+  ASSERT_TRUE(status.wait_for(
+      "plant", [](const auto&) { return true; }, 5s))
+      << plant.log();
+  ASSERT_TRUE(status.wait_for(
+      "planner", [](const auto&) { return true; }, 5s))
+      << planner.log();
   // The reference: the median of three 1 s windows (a shared machine has hiccups of its own).
   std::vector<double> ref;
   for (int i = 0; i < 3; ++i) ref.push_back(sensor_rate(sensors, 1000ms));
@@ -519,15 +548,20 @@ TEST(Faults, FloodOfCommandsLeavesTheTickRateAndIsCounted) {
   const double flood_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::this_thread::sleep_for(1s);  // what was queued is drained and counted
   status.poll();
-  ASSERT_TRUE(status.wait_for("plant", [](const auto& st) { return st.rejected > 0; }, 3s)) << plant.log();
-  ASSERT_TRUE(status.wait_for("planner", [](const auto& st) { return st.rejected > 0; }, 3s)) << planner.log();
+  ASSERT_TRUE(status.wait_for(
+      "plant", [](const auto& st) { return st.rejected > 0; }, 3s))
+      << plant.log();
+  ASSERT_TRUE(status.wait_for(
+      "planner", [](const auto& st) { return st.rejected > 0; }, 3s))
+      << planner.log();
   const auto& ps = status.latest["plant"];
   const auto& qs = status.latest["planner"];
-  std::printf("[ measured ] %ld SimControl + %ld GaitParametersCommand written in %.2f s; plant SensorState rate %.1f Hz before, "
-              "%.1f Hz during (%.1f %%); plant refused %llu (read %llu), planner refused %llu (read %llu)\n",
-              written.load(), written.load(), flood_s, before, during, 100 * (during - before) / before, static_cast<unsigned long long>(ps.rejected),
-              static_cast<unsigned long long>(ps.messages_in), static_cast<unsigned long long>(qs.rejected),
-              static_cast<unsigned long long>(qs.messages_in));
+  std::printf(
+      "[ measured ] %ld SimControl + %ld GaitParametersCommand written in %.2f s; plant SensorState rate %.1f Hz before, "
+      "%.1f Hz during (%.1f %%); plant refused %llu (read %llu), planner refused %llu (read %llu)\n",
+      written.load(), written.load(), flood_s, before, during, 100 * (during - before) / before,
+      static_cast<unsigned long long>(ps.rejected), static_cast<unsigned long long>(ps.messages_in),
+      static_cast<unsigned long long>(qs.rejected), static_cast<unsigned long long>(qs.messages_in));
   EXPECT_GT(during, 0.95 * before) << "the flood slowed the plant's loop";
   // Nothing is taken without being counted: every SimControl read was refused (bad push).
   EXPECT_GE(ps.rejected, ps.messages_in) << "a flood sample was taken and not counted";

@@ -61,10 +61,11 @@ Walk walk(const PlantConfig& plant, double seconds, const std::function<void(Wal
 
 TEST(FrictionalContact, TheDefaultControllerWalksOnFrictionalGroundWithAFootPatch) {
   const Walk w = walk(frictional(), 25.0);
-  std::printf("[ measured ] frictional, patch radius 0.1 m: %u steps in 25 s, slip %.4f m, stance foot off the ground %.3f s, "
-              "min F_n %.1f N, max |F_t|/F_n %.2f, max |M_z|/F_n %.4f m, largest turn about the stance foot in one stance %.3f rad\n",
-              w.steps, w.stats.slip_distance(), w.stats.stance_off_ground_seconds(), w.stats.min_normal_force(), w.stats.max_friction_ratio(),
-              w.stats.max_yaw_moment_ratio(), w.turn);
+  std::printf(
+      "[ measured ] frictional, patch radius 0.1 m: %u steps in 25 s, slip %.4f m, stance foot off the ground %.3f s, "
+      "min F_n %.1f N, max |F_t|/F_n %.2f, max |M_z|/F_n %.4f m, largest turn about the stance foot in one stance %.3f rad\n",
+      w.steps, w.stats.slip_distance(), w.stats.stance_off_ground_seconds(), w.stats.min_normal_force(), w.stats.max_friction_ratio(),
+      w.stats.max_yaw_moment_ratio(), w.turn);
   EXPECT_FALSE(w.fallen) << w.fall_reason;
   EXPECT_GE(w.steps, 50u);
   EXPECT_GT(w.stats.slip_distance(), 0) << "a real foot slides a little";
@@ -78,15 +79,16 @@ TEST(FrictionalContact, ASmallFootPatchCannotHoldTheTurnAtEachImpactThatThePinHo
   PlantConfig small = frictional();
   small.patch_radius = 0.03;
   const Walk spun = walk(small, 10.0);
-  std::printf("[ measured ] the pin holds max |M_z|/F_n %.3f m; a 3 cm patch: %u steps, %s\n", pinned.stats.max_yaw_moment_ratio(), spun.steps,
-              spun.fallen ? spun.fall_reason.c_str() : "no fall");
+  std::printf("[ measured ] the pin holds max |M_z|/F_n %.3f m; a 3 cm patch: %u steps, %s\n", pinned.stats.max_yaw_moment_ratio(),
+              spun.steps, spun.fallen ? spun.fall_reason.c_str() : "no fall");
   EXPECT_GT(pinned.stats.max_yaw_moment_ratio(), 0.1);
   EXPECT_TRUE(spun.fallen);
 }
 
 TEST(FrictionalContact, OnLowFrictionTheStanceFootSlipsAndTheRecordShowsIt) {
   const Walk grip = walk(frictional(0.7), 1.0), ice = walk(frictional(0.2), 1.0);
-  std::printf("[ measured ] slip in the first second: mu 0.7 %.4f m, mu 0.2 %.4f m\n", grip.stats.slip_distance(), ice.stats.slip_distance());
+  std::printf("[ measured ] slip in the first second: mu 0.7 %.4f m, mu 0.2 %.4f m\n", grip.stats.slip_distance(),
+              ice.stats.slip_distance());
   EXPECT_GT(ice.stats.slip_distance(), 3 * grip.stats.slip_distance());
   EXPECT_GT(ice.stats.slip_distance(), 0.1);
 }
@@ -128,7 +130,7 @@ TEST(FrictionalContact, ThePinsMomentAboutTheVerticalIsTheModelsBlockedAxisMomen
     const TickRecord& r = sim.last();
     const OutputDynamics& o = r.control.outputs;
     const double predicted = ((o.Mn_u * r.u)(0) + o.mn_0) * o.blocked_axis.z();  // canonical (right-stance) frame
-    const double sigma = r.stance == Leg::Right ? 1.0 : -1.0;                  // a pseudo-vector's z in the mirrored frame
+    const double sigma = r.stance == Leg::Right ? 1.0 : -1.0;                    // a pseudo-vector's z in the mirrored frame
     const double measured = sigma * sim.plant().feet()[r.stance == Leg::Right ? 0 : 1].yaw_moment;
     if (k < 5) continue;  // the pin's ERP settles the placed state
     worst = std::max(worst, std::abs(measured - predicted));

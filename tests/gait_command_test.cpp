@@ -52,9 +52,15 @@ TEST(GaitCommandLine, ChangesOnlyWhatIsNamedAndSpeedLast) {
 
 TEST(GaitCommandLine, EveryMalformedLineIsRefusedWithItsReason) {
   const GaitParameters g;
-  for (const std::vector<std::string>& w : std::vector<std::vector<std::string>>{
-           {}, {"--speed"}, {"--speed", "fast"}, {"--speed", "1.0x"}, {"--speed", "nan"}, {"--walk", "1"},
-           {"--z0", "2.0"}, {"--x-star", "0.1"}, {"--speed", "40"}}) {
+  for (const std::vector<std::string>& w : std::vector<std::vector<std::string>>{{},
+                                                                                 {"--speed"},
+                                                                                 {"--speed", "fast"},
+                                                                                 {"--speed", "1.0x"},
+                                                                                 {"--speed", "nan"},
+                                                                                 {"--walk", "1"},
+                                                                                 {"--z0", "2.0"},
+                                                                                 {"--x-star", "0.1"},
+                                                                                 {"--speed", "40"}}) {
     EXPECT_THROW(parse_gait_command(w, g, 9.81), std::invalid_argument) << (w.empty() ? "(empty)" : w[0]);
   }
 }

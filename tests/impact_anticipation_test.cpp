@@ -80,10 +80,11 @@ TEST(ImpactAnticipation, TheAnticipatedAnswerIsCloseToTheControllersAnswerAfterE
     for (const JointVector& e : step_answers) worst_earliest = std::max(worst_earliest, (e - answer).cwiseAbs().maxCoeff() / err_damping);
     EXPECT_LT((last->state.qd - after.qd).cwiseAbs().maxCoeff(), 0.5) << "the predicted post-impact velocities";
   }
-  std::printf("[ measured ] %d impacts, %d anticipated from the sample before; anticipated vs real answer max %.2f N m "
-              "(damping vs real answer max %.1f N m; worst ratio %.3f, %.3f for the earliest of the horizon); at most %d samples of a step "
-              "carried one\n",
-              impacts, anticipated, worst, worst_damping, worst_ratio, worst_earliest, max_answers_per_step);
+  std::printf(
+      "[ measured ] %d impacts, %d anticipated from the sample before; anticipated vs real answer max %.2f N m "
+      "(damping vs real answer max %.1f N m; worst ratio %.3f, %.3f for the earliest of the horizon); at most %d samples of a step "
+      "carried one\n",
+      impacts, anticipated, worst, worst_damping, worst_ratio, worst_earliest, max_answers_per_step);
   EXPECT_EQ(anticipated, impacts) << "every impact foreseen from the sample just before it";
   EXPECT_LE(max_answers_per_step, 6) << "only the last samples before an impact (a 5 ms horizon at 1 ms samples), none at a step's start";
   EXPECT_GE(max_answers_per_step, 4);

@@ -21,9 +21,7 @@
 using namespace pivot;
 
 namespace {
-ServiceSection section(const std::string& yaml) {
-  return load_service_section(YamlReader::from_string(yaml, "test.yaml"), "svc");
-}
+ServiceSection section(const std::string& yaml) { return load_service_section(YamlReader::from_string(yaml, "test.yaml"), "svc"); }
 }  // namespace
 
 TEST(ServiceSection, DeliveryAndPlacementDefaultsAndKeys) {
@@ -158,7 +156,7 @@ TEST(HopTiming, EachRowFromTheStampsOfOneSample) {
   const HopTiming::EndToEndUs e2e = h.command(7, 90'000, 97'000, 120'000);
   ASSERT_TRUE(e2e.at_monitor);
   EXPECT_NEAR(*e2e.at_monitor, 120.0, 1e-9);
-  EXPECT_FALSE(e2e.at_plant);                         // the plant's receipt is not in yet
+  EXPECT_FALSE(e2e.at_plant);  // the plant's receipt is not in yet
   EXPECT_EQ(h.row(HopTiming::EndToEnd).count(), 0u);
   const auto at_plant = h.plant_received(7, 110'000);
   ASSERT_TRUE(at_plant);
@@ -205,11 +203,16 @@ TEST(HopTiming, OnlyTheFirstAnswerCountsAndMemoryIsBounded) {
 namespace {
 // Two participants on one domain: a writer, and a reader fed through an InputPump.
 struct PumpFixture {
-  explicit PumpFixture(int domain) : p(domain), topic(p, &pivot_msg_SensorState_desc, "PumpTest", dds::qos::stream()),
-        reader(p, topic, dds::qos::stream_history(64)), wp(domain), wtopic(wp, &pivot_msg_SensorState_desc, "PumpTest", dds::qos::stream()),
+  explicit PumpFixture(int domain)
+      : p(domain),
+        topic(p, &pivot_msg_SensorState_desc, "PumpTest", dds::qos::stream()),
+        reader(p, topic, dds::qos::stream_history(64)),
+        wp(domain),
+        wtopic(wp, &pivot_msg_SensorState_desc, "PumpTest", dds::qos::stream()),
         writer(wp, wtopic, dds::qos::stream()) {}
   bool matched() {
-    for (int i = 0; i < 200 && (writer.matched() == 0 || reader.matched() == 0); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (int i = 0; i < 200 && (writer.matched() == 0 || reader.matched() == 0); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     return writer.matched() > 0;
   }
   void write(std::uint64_t seq) {
@@ -239,7 +242,9 @@ TEST(InputPump, ListenerRunsTheHandlerInTheReceiveThreadWithoutThePump) {
   ASSERT_TRUE(f.matched());
   // Written from another thread (in one process Cyclone delivers in the writer's thread; across
   // processes in its receive thread): the handler never runs in this test's own thread.
-  std::thread([&] { for (std::uint64_t s = 1; s <= 20; ++s) f.write(s); }).join();
+  std::thread([&] {
+    for (std::uint64_t s = 1; s <= 20; ++s) f.write(s);
+  }).join();
   for (int i = 0; i < 200 && taken < 20; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));  // pump() never called
   EXPECT_EQ(taken.load(), 20);
   const auto lock = pump.lock();

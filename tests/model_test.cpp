@@ -59,8 +59,9 @@ TEST(Model, KinematicsAtZero) {
   const RobotParameters& p = robot().params();
   const Eigen::Vector3d foot = robot().swing_foot<double>(zero8);
   EXPECT_TRUE(foot.isApprox(Eigen::Vector3d(0, 2 * p.hip_half_width, 0), 1e-12)) << foot.transpose();
-  const double zc = (p.torso_mass * (0.8 + p.torso_com_height) + 2 * p.femur_mass * (0.8 - p.femur_com) +
-                     2 * p.tibia_mass * (0.4 - p.tibia_com)) / robot().total_mass();
+  const double zc =
+      (p.torso_mass * (0.8 + p.torso_com_height) + 2 * p.femur_mass * (0.8 - p.femur_com) + 2 * p.tibia_mass * (0.4 - p.tibia_com)) /
+      robot().total_mass();
   const Eigen::Vector3d c = robot().com<double>(zero8);
   EXPECT_NEAR(c.x(), 0, 1e-12);
   EXPECT_NEAR(c.y(), p.hip_half_width, 1e-12);
@@ -72,7 +73,10 @@ TEST(Model, KinematicsHandComputedPoses) {
   // the hip is at knee + 0.4 (sin(a+b), 0, cos(a+b)); torso pitched back to upright.
   const double a = 0.2, b = -0.5, c = 0.3;  // q2, q3, swing hip pitch q7
   Eigen::VectorXd q = zero8;
-  q(1) = a; q(2) = b; q(3) = -(a + b); q(6) = c;
+  q(1) = a;
+  q(2) = b;
+  q(3) = -(a + b);
+  q(6) = c;
   const Eigen::Vector3d knee(0.4 * std::sin(a), 0, 0.4 * std::cos(a));
   const Eigen::Vector3d hip = knee + 0.4 * Eigen::Vector3d(std::sin(a + b), 0, std::cos(a + b));
   // Swing leg: the femur pitched by c hangs from the swing hip (0.2 m to the left).
@@ -139,8 +143,11 @@ TEST(Model, LeftStanceIsTheMirrorImage) {
   const RobotBodies l = bodies_from_state(robot(), frame_of(Leg::Left, 0, Eigen::Vector3d::Zero()), q, qd);
   const Eigen::Matrix3d S = Eigen::Vector3d(1, -1, 1).asDiagonal();
   // Right tibia of right stance mirrors onto the left tibia of left stance, and so on.
-  const int pairs[kNumLinks][2] = {{kPhysTorso, kPhysTorso}, {kPhysRightFemur, kPhysLeftFemur}, {kPhysRightTibia, kPhysLeftTibia},
-                                   {kPhysLeftFemur, kPhysRightFemur}, {kPhysLeftTibia, kPhysRightTibia}};
+  const int pairs[kNumLinks][2] = {{kPhysTorso, kPhysTorso},
+                                   {kPhysRightFemur, kPhysLeftFemur},
+                                   {kPhysRightTibia, kPhysLeftTibia},
+                                   {kPhysLeftFemur, kPhysRightFemur},
+                                   {kPhysLeftTibia, kPhysRightTibia}};
   for (const auto& pr : pairs) {
     EXPECT_TRUE(l[pr[1]].p.isApprox(S * r[pr[0]].p, 1e-12));
     EXPECT_TRUE(l[pr[1]].v.isApprox(S * r[pr[0]].v, 1e-12));

@@ -77,8 +77,8 @@ TEST(OdeVsModel, JointAccelerationsAgreeWithinOnePercent) {
       EXPECT_LT(ferr, 0.01);
       worst_force = std::max(worst_force, ferr);
     }
-  std::printf("[ measured ] qdd relative error: settled %.2e (one step from placement %.2e); pivot force %.2e\n", worst,
-              worst_one_step, worst_force);
+  std::printf("[ measured ] qdd relative error: settled %.2e (one step from placement %.2e); pivot force %.2e\n", worst, worst_one_step,
+              worst_force);
 }
 
 TEST(OdeVsModel, MomentumRateIsEquationTwoAlongATrajectory) {
@@ -112,15 +112,16 @@ TEST(OdeVsModel, MomentumRateIsEquationTwoAlongATrajectory) {
   for (std::size_t i = 1; i + 1 < L.size(); ++i) {
     const Eigen::Vector3d Ld = (L[i + 1] - L[i - 1]) / (2 * dt);
     const double rx = -m * g * rc[i].y(), ry = m * g * rc[i].x();
-    se_x += std::pow(Ld.x() - rx, 2); ss_x += rx * rx;
-    se_y += std::pow(Ld.y() - ry, 2); ss_y += ry * ry;
+    se_x += std::pow(Ld.x() - rx, 2);
+    ss_x += rx * rx;
+    se_y += std::pow(Ld.y() - ry, 2);
+    ss_y += ry * ry;
     // Exact along the second pivot axis a2 = Rx(q1) e_y.
     const Eigen::Vector3d a2(0, std::cos(q1[i]), std::sin(q1[i]));
     se_exact += std::pow(Ld.dot(a2) - ry * std::cos(q1[i]), 2);
   }
   const double ex = std::sqrt(se_x / ss_x), ey = std::sqrt(se_y / ss_y), ea = std::sqrt(se_exact / ss_y);
-  std::printf("[ measured ] eq. (2) RMS relative error over %zu samples: L_x %.2e, L_y %.2e (along a2: %.2e)\n",
-              L.size(), ex, ey, ea);
+  std::printf("[ measured ] eq. (2) RMS relative error over %zu samples: L_x %.2e, L_y %.2e (along a2: %.2e)\n", L.size(), ex, ey, ea);
   EXPECT_LT(ex, 0.01);
   EXPECT_LT(ey, 0.01);
   EXPECT_LT(ea, 0.01);

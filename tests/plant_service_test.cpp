@@ -44,7 +44,8 @@ struct Bus {
   dds::Reader<pivot_msg_ServiceStatus> status;
   dds::Writer<pivot_msg_JointCommand> command;
 
-  template <class T> std::optional<T> next(const dds::Reader<T>& r, std::chrono::milliseconds timeout) {
+  template <class T>
+  std::optional<T> next(const dds::Reader<T>& r, std::chrono::milliseconds timeout) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < end) {
       if (auto s = r.take()) return s;
@@ -93,9 +94,14 @@ TEST(PlantService, LockstepSequenceTorquesAndRejections) {
     if (expected > 0 && answered != 101 && answered != 201) {  // after a good command
       for (int i = 0; i < 6; ++i) EXPECT_NEAR(g->applied_torque[i], torque[i], 1e-12) << "seq " << s->seq;
     }
-    if (answered == 100) { bus.answer(s->seq, nan_torque); ++rejected_sent; }
-    else if (answered == 200) { bus.answer(s->seq, huge_torque); ++rejected_sent; }
-    else bus.answer(s->seq, torque);
+    if (answered == 100) {
+      bus.answer(s->seq, nan_torque);
+      ++rejected_sent;
+    } else if (answered == 200) {
+      bus.answer(s->seq, huge_torque);
+      ++rejected_sent;
+    } else
+      bus.answer(s->seq, torque);
     ++expected;
     ++answered;
   }

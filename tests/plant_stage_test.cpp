@@ -55,8 +55,8 @@ TEST(PlantStage, HoldsTheInitialStateUntilTheFirstCommand) {
   Stage s;
   const CanonicalState before = s.stage->sample().truth.state;
   for (int i = 0; i < 5; ++i) s.stage->tick(0.001 * i);
-  EXPECT_EQ(s.stage->seq(), 5u);                 // a new sample every tick
-  EXPECT_EQ(s.stage->counters().steps, 0u);      // but no physics step
+  EXPECT_EQ(s.stage->seq(), 5u);             // a new sample every tick
+  EXPECT_EQ(s.stage->counters().steps, 0u);  // but no physics step
   EXPECT_EQ(s.stage->plant().time(), 0.0);
   EXPECT_EQ(s.stage->sample().truth.state.q, before.q);
   EXPECT_TRUE(s.errors.empty());
@@ -362,8 +362,10 @@ TEST(BackedUpTickSchedule, TheConfigKeyItsOverridesAndItsLimits) {
   unsetenv("PIVOT_BACKUP_TICK");
   setenv("PIVOT_PLACEMENT", "off", 1);  // a pinned SCHED_FIFO thread is a placement
   EXPECT_EQ(load("backup_tick: {cpu: 1}\n").backup_tick.cpu, -1);
-  if (placement) setenv("PIVOT_PLACEMENT", saved.c_str(), 1);
-  else unsetenv("PIVOT_PLACEMENT");
+  if (placement)
+    setenv("PIVOT_PLACEMENT", saved.c_str(), 1);
+  else
+    unsetenv("PIVOT_PLACEMENT");
 }
 
 TEST(SimControlHandler, RefusesWhatItCannotDoAndKeepsTheState) {
@@ -491,5 +493,6 @@ TEST(PlantStage, AnEStopDampsEveryTickWhateverCommandComesUntilItsRelease) {
   s.stage->tick(0.012);
   EXPECT_FALSE(s.stage->sample().truth.estopped);
   EXPECT_EQ(s.stage->counters().estop_ticks, 5u);
-  EXPECT_TRUE(std::any_of(s.errors.begin(), s.errors.end(), [](const std::string& m) { return m.find("E-STOP ENGAGED") != std::string::npos; }));
+  EXPECT_TRUE(
+      std::any_of(s.errors.begin(), s.errors.end(), [](const std::string& m) { return m.find("E-STOP ENGAGED") != std::string::npos; }));
 }

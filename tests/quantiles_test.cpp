@@ -25,8 +25,7 @@ TEST(StreamingQuantiles, WithinTheResolutionOfTheExactPercentiles) {
     q.add(v);
     all.push_back(v);
   }
-  for (const double p : {1.0, 10.0, 50.0, 90.0, 99.0, 99.9})
-    EXPECT_NEAR(q.percentile(p), exact(all, p), 0.01 * exact(all, p)) << "p" << p;
+  for (const double p : {1.0, 10.0, 50.0, 90.0, 99.0, 99.9}) EXPECT_NEAR(q.percentile(p), exact(all, p), 0.01 * exact(all, p)) << "p" << p;
   EXPECT_EQ(q.percentile(0), *std::min_element(all.begin(), all.end()));
   EXPECT_EQ(q.percentile(100), *std::max_element(all.begin(), all.end()));
   EXPECT_EQ(q.count(), all.size());
@@ -35,8 +34,8 @@ TEST(StreamingQuantiles, WithinTheResolutionOfTheExactPercentiles) {
 TEST(StreamingQuantiles, OutOfRangeAndEmpty) {
   StreamingQuantiles q(1.0, 100.0);
   EXPECT_EQ(q.percentile(50), 0);
-  q.add(0.01);  // below lo: first bin, min exact
-  q.add(1e6);   // above hi: last bin, max exact
+  q.add(0.01);          // below lo: first bin, min exact
+  q.add(1e6);           // above hi: last bin, max exact
   q.add(std::nan(""));  // ignored
   EXPECT_EQ(q.count(), 2u);
   EXPECT_EQ(q.percentile(0), 0.01);

@@ -43,8 +43,9 @@ TEST(RobotScaling, EachFactorScalesItsParameterAndTheKinematicsFollow) {
   EXPECT_NEAR(l.femur_com / l.femur_length, p.femur_com / p.femur_length, 1e-12);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(kNumQ);
   const double Lf = l.femur_length, Lt = l.tibia_length;
-  const double zc = (l.torso_mass * (Lf + Lt + l.torso_com_height) + 2 * l.femur_mass * (Lf + Lt - l.femur_com) +
-                     2 * l.tibia_mass * (Lt - l.tibia_com)) / l.total_mass();
+  const double zc =
+      (l.torso_mass * (Lf + Lt + l.torso_com_height) + 2 * l.femur_mass * (Lf + Lt - l.femur_com) + 2 * l.tibia_mass * (Lt - l.tibia_com)) /
+      l.total_mass();
   EXPECT_NEAR(BipedModel(l).com<double>(zero).z(), zc, 1e-12);
   const RobotParameters h = scaled(p, parse_robot_scales("torso_com_height=1.5,hip_half_width=0.8"));
   EXPECT_NEAR(h.torso_com_height, 1.5 * p.torso_com_height, 1e-12);

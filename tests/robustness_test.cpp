@@ -21,7 +21,12 @@ TrialSetup setup() {
 
 TEST(Bisection, BracketsTheThresholdWithinTheTolerance) {
   int calls = 0;
-  const Bisection b = bisect_largest_passing([&](double x) { ++calls; return x <= 13.3; }, 5, 80, 0.5);
+  const Bisection b = bisect_largest_passing(
+      [&](double x) {
+        ++calls;
+        return x <= 13.3;
+      },
+      5, 80, 0.5);
   EXPECT_LE(b.largest_passing, 13.3);
   EXPECT_GT(b.smallest_failing, 13.3);
   EXPECT_LE(b.smallest_failing - b.largest_passing, 0.5);

@@ -20,7 +20,8 @@ struct RogueResult {
   std::uint32_t matched_readers = 0;  // the most seen at once
 };
 
-inline RogueResult run_rogue_writer(const dds::Participant& p, const std::string& state_topic, const std::string& partition, std::int32_t strength, double seconds) {
+inline RogueResult run_rogue_writer(const dds::Participant& p, const std::string& state_topic, const std::string& partition,
+                                    std::int32_t strength, double seconds) {
   dds::Topic ts(p, &pivot_msg_RobotState_desc, state_topic, dds::qos::stream());
   dds::Topic tc(p, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream());
   dds::Reader<pivot_msg_RobotState> states(p, ts, dds::qos::stream_history(64));

@@ -53,9 +53,7 @@ const fs::path& work_dir() {
   return d;
 }
 
-std::string keys_cmd(const std::string& args) {
-  return "/usr/bin/python3 " PIVOT_DEPLOY_DIR "/tools/pivot_keys.py " + args;
-}
+std::string keys_cmd(const std::string& args) { return "/usr/bin/python3 " PIVOT_DEPLOY_DIR "/tools/pivot_keys.py " + args; }
 
 // Runs a command; its exit code and combined output.
 std::pair<int, std::string> run(const std::string& cmd) {
@@ -75,9 +73,9 @@ std::string make_keystore(const std::string& name, const std::string& init_args 
   EXPECT_EQ(rc, 0) << out;
   // The canary MPC (tests/config/mpc_canary.yaml) heartbeats under its own name, which only
   // an identity granted ServiceStatus in that partition may do.
-  const auto [rc2, out2] = run(keys_cmd("add " + std::string(kCanary) + " --dir " + d +
-                                        " --publish JointCommand@primary MpcDiagnostics ServiceStatus@" + kCanary +
-                                        " --subscribe RobotState GaitReference"));
+  const auto [rc2, out2] =
+      run(keys_cmd("add " + std::string(kCanary) + " --dir " + d + " --publish JointCommand@primary MpcDiagnostics ServiceStatus@" +
+                   kCanary + " --subscribe RobotState GaitReference"));
   EXPECT_EQ(rc2, 0) << out2;
   return d;
 }
@@ -138,9 +136,9 @@ struct Stack {
                                                    (work_dir() / (tag + "estimator-b.log")).string(), e);
     }
     std::this_thread::sleep_for(500ms);
-    plant = std::make_unique<test::ChildProcess>(
-        std::vector<std::string>{PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep"},
-        (work_dir() / (tag + "plant.log")).string(), env("plant"));
+    plant =
+        std::make_unique<test::ChildProcess>(std::vector<std::string>{PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep"},
+                                             (work_dir() / (tag + "plant.log")).string(), env("plant"));
   }
   void stop() {
     EXPECT_EQ(plant->stop(), 0) << plant->log();
@@ -163,9 +161,11 @@ struct Observation {
 };
 struct Monitor {
   explicit Monitor(int domain)
-      : p(participant(domain, "monitor")), tt(*p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream()),
+      : p(participant(domain, "monitor")),
+        tt(*p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream()),
         tst(*p, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status()),
-        truth(*p, tt, dds::qos::stream_history(4096)), status(*p, tst, dds::qos::partitioned(dds::qos::stream_history(256), {"*"})) {}
+        truth(*p, tt, dds::qos::stream_history(4096)),
+        status(*p, tst, dds::qos::partitioned(dds::qos::stream_history(256), {"*"})) {}
   Observation watch(std::chrono::seconds how_long) {
     Observation o;
     const auto end = std::chrono::steady_clock::now() + how_long;
@@ -181,7 +181,8 @@ struct Monitor {
     return o;
   }
   // The plant's newest heartbeat once `done` holds for it (or the last one after `timeout`).
-  std::optional<pivot_msg_ServiceStatus> plant(std::chrono::seconds timeout, const std::function<bool(const pivot_msg_ServiceStatus&)>& done) {
+  std::optional<pivot_msg_ServiceStatus> plant(std::chrono::seconds timeout,
+                                               const std::function<bool(const pivot_msg_ServiceStatus&)>& done) {
     std::optional<pivot_msg_ServiceStatus> ps;
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < end) {
@@ -265,17 +266,17 @@ TEST(Security, AnUnsecuredParticipantSeesNothingAndCannotCommand) {
   EXPECT_EQ(plant_status->source_switches, 0u);
   EXPECT_EQ(plant_status->input_writers, 1u);  // the MPC only
   EXPECT_EQ(plant_status->rejected, 0u);
-  std::printf("[ measured ] outsider (no identity), 8 s: %llu stack samples received, %llu writers matched, its "
-              "strength-1000 JointCommand writer matched %llu readers; plant (%llu GroundTruth samples meanwhile): "
-              "%u command writer(s), %llu owner switches, %llu rejected, %llu rogue torques applied\n",
-              static_cast<unsigned long long>(received), static_cast<unsigned long long>(writers),
-              static_cast<unsigned long long>(readers), static_cast<unsigned long long>(truths), plant_status->input_writers,
-              static_cast<unsigned long long>(plant_status->source_switches), static_cast<unsigned long long>(plant_status->rejected),
-              static_cast<unsigned long long>(rogue_applied));
+  std::printf(
+      "[ measured ] outsider (no identity), 8 s: %llu stack samples received, %llu writers matched, its "
+      "strength-1000 JointCommand writer matched %llu readers; plant (%llu GroundTruth samples meanwhile): "
+      "%u command writer(s), %llu owner switches, %llu rejected, %llu rogue torques applied\n",
+      static_cast<unsigned long long>(received), static_cast<unsigned long long>(writers), static_cast<unsigned long long>(readers),
+      static_cast<unsigned long long>(truths), plant_status->input_writers, static_cast<unsigned long long>(plant_status->source_switches),
+      static_cast<unsigned long long>(plant_status->rejected), static_cast<unsigned long long>(rogue_applied));
   // The tap identity reads (pivot tap, as a user runs it), but may not write commands.
-  test::ChildProcess hz({PIVOT_BIN_DIR "/pivot_tap", "hz", "SensorState", "--identity", "tap", "--domain", std::to_string(kDomain),
-                         "--seconds", "2"},
-                        (work_dir() / "tap_hz.log").string(), {{"PIVOT_KEYS", keystore()}});
+  test::ChildProcess hz(
+      {PIVOT_BIN_DIR "/pivot_tap", "hz", "SensorState", "--identity", "tap", "--domain", std::to_string(kDomain), "--seconds", "2"},
+      (work_dir() / "tap_hz.log").string(), {{"PIVOT_KEYS", keystore()}});
   EXPECT_EQ(hz.wait(20s), 0);
   EXPECT_NE(hz.log().find("total: rate"), std::string::npos) << hz.log();
   EXPECT_EQ(hz.log().find("no samples"), std::string::npos) << hz.log();
@@ -339,12 +340,13 @@ TEST(Security, AStandbyIdentityDeclaringStrength100IsNeverObeyedWhileThePrimaryI
   EXPECT_GE(last_step, first_step + 5);
   EXPECT_EQ(ps->source_switches, 0u);
   stack.stop();
-  std::printf("[ measured ] mpc-b identity: JointCommand writer in partition 'primary': %s; in 'standby' declaring strength 100: "
-              "%llu commands written (to %llu RobotState_b samples), matched %llu reader(s); plant: %llu of %llu ticks obeyed it, "
-              "%llu owner switches, steps %u -> %u\n",
-              primary.c_str(), static_cast<unsigned long long>(written), static_cast<unsigned long long>(seen),
-              static_cast<unsigned long long>(matched), static_cast<unsigned long long>(obeyed),
-              static_cast<unsigned long long>(ticks), static_cast<unsigned long long>(ps->source_switches), first_step, last_step);
+  std::printf(
+      "[ measured ] mpc-b identity: JointCommand writer in partition 'primary': %s; in 'standby' declaring strength 100: "
+      "%llu commands written (to %llu RobotState_b samples), matched %llu reader(s); plant: %llu of %llu ticks obeyed it, "
+      "%llu owner switches, steps %u -> %u\n",
+      primary.c_str(), static_cast<unsigned long long>(written), static_cast<unsigned long long>(seen),
+      static_cast<unsigned long long>(matched), static_cast<unsigned long long>(obeyed), static_cast<unsigned long long>(ticks),
+      static_cast<unsigned long long>(ps->source_switches), first_step, last_step);
 }
 
 // The fastest wiring is securable too: the composed chain (pivot up --compose) runs as one
@@ -355,7 +357,8 @@ TEST(Security, TheComposedChainWalksAsOneIdentity) {
   constexpr int kDomain = 199;
   const std::string d = std::to_string(kDomain);
   keystore();
-  test::ChildProcess wrong({PIVOT_BIN_DIR "/pivot_chain", "--domain", d}, (work_dir() / "chain_as_estimator.log").string(), as("estimator"));
+  test::ChildProcess wrong({PIVOT_BIN_DIR "/pivot_chain", "--domain", d}, (work_dir() / "chain_as_estimator.log").string(),
+                           as("estimator"));
   EXPECT_NE(wrong.wait(20s), 0) << wrong.log();
   EXPECT_NE(wrong.log().find("Not Allowed By Security"), std::string::npos) << wrong.log();
   test::ChildProcess chain({PIVOT_BIN_DIR "/pivot_chain", "--domain", d}, (work_dir() / "chain.log").string(), as("chain"));
@@ -370,14 +373,17 @@ TEST(Security, TheComposedChainWalksAsOneIdentity) {
   std::map<std::string, int> heartbeats;
   while (auto s = monitor.status.take()) ++heartbeats[s->name];
   for (const char* c : {"estimator", "planner", "mpc"}) EXPECT_GT(heartbeats[c], 0) << c;
-  std::printf("[ measured ] composed chain as identity 'chain': %llu ticks, steps %u -> %u, heartbeats estimator %d planner %d "
-              "mpc %d; as identity 'estimator': \"%s\"\n",
-              static_cast<unsigned long long>(o.ticks), o.first_step, o.last_step, heartbeats["estimator"], heartbeats["planner"],
-              heartbeats["mpc"], [&] {
-                const std::string l = wrong.log();
-                const auto at = l.find("fatal");
-                return at == std::string::npos ? std::string("?") : l.substr(at, l.find('\n', at) - at);
-              }().c_str());
+  std::printf(
+      "[ measured ] composed chain as identity 'chain': %llu ticks, steps %u -> %u, heartbeats estimator %d planner %d "
+      "mpc %d; as identity 'estimator': \"%s\"\n",
+      static_cast<unsigned long long>(o.ticks), o.first_step, o.last_step, heartbeats["estimator"], heartbeats["planner"],
+      heartbeats["mpc"],
+      [&] {
+        const std::string l = wrong.log();
+        const auto at = l.find("fatal");
+        return at == std::string::npos ? std::string("?") : l.substr(at, l.find('\n', at) - at);
+      }()
+          .c_str());
   EXPECT_EQ(plant.stop(), 0);
   EXPECT_EQ(chain.stop(), 0);
 }
@@ -440,9 +446,10 @@ TEST(Security, AStageFakingAnotherStagesHeartbeatIsRefused) {
   EXPECT_EQ(log.find("\nmpc 4242"), std::string::npos) << log;
   EXPECT_NE(log.find("refused heartbeat #1 naming 'mpc' (pid 4242) from a writer in partition 'planner'"), std::string::npos) << log;
   const auto at = log.find("stopped; ");
-  std::printf("[ measured ] planner identity: ServiceStatus writer in partition 'mpc': %s; heartbeats named 'mpc' in its own "
-              "partition: refused by the supervisor's watcher (\"%s\"), its own accepted\n",
-              in_mpc_partition.c_str(), at == std::string::npos ? "?" : log.substr(at, log.find('\n', at) - at).c_str());
+  std::printf(
+      "[ measured ] planner identity: ServiceStatus writer in partition 'mpc': %s; heartbeats named 'mpc' in its own "
+      "partition: refused by the supervisor's watcher (\"%s\"), its own accepted\n",
+      in_mpc_partition.c_str(), at == std::string::npos ? "?" : log.substr(at, log.find('\n', at) - at).c_str());
 }
 
 TEST(Security, ForgedExpiredAndAlteredCredentialsAreRefused) {
@@ -483,8 +490,8 @@ TEST(Security, ForgedExpiredAndAlteredCredentialsAreRefused) {
     const std::string log = plant.log();
     EXPECT_NE(log.find(std::string("as identity '") + who + "'"), std::string::npos) << log;
     EXPECT_NE(log.find("keys check"), std::string::npos) << log;
-    std::printf("[ measured ] identity '%s': keys check says \"%s\"; the plant exits %d:\n%s", who,
-                out.substr(0, out.find('\n')).c_str(), exit_code, log.c_str());
+    std::printf("[ measured ] identity '%s': keys check says \"%s\"; the plant exits %d:\n%s", who, out.substr(0, out.find('\n')).c_str(),
+                exit_code, log.c_str());
   }
   const auto [rc, out] = run(keys_cmd("check plant --dir " + k));
   EXPECT_EQ(rc, 0) << out;
@@ -538,8 +545,10 @@ TEST(Security, ARevokedIdentityIsRefusedEvenFromAKeptCopy) {
   const std::string r1 = (work_dir() / "revoked_local.txt").string(), r2 = (work_dir() / "revoked_kept.txt").string(),
                     r3 = (work_dir() / "friend_kept.txt").string();
   std::vector<pid_t> children;
-  for (const auto& [id, keys, base, out] : std::vector<std::tuple<std::string, std::string, std::uint64_t, std::string>>{
-           {"rogue", k, 1'000'000'000ULL, r1}, {"rogue", kept.string(), 2'000'000'000ULL, r2}, {"friend", kept.string(), 3'000'000'000ULL, r3}}) {
+  for (const auto& [id, keys, base, out] :
+       std::vector<std::tuple<std::string, std::string, std::uint64_t, std::string>>{{"rogue", k, 1'000'000'000ULL, r1},
+                                                                                     {"rogue", kept.string(), 2'000'000'000ULL, r2},
+                                                                                     {"friend", kept.string(), 3'000'000'000ULL, r3}}) {
     const pid_t c = fork();  // before this process has any participant
     if (c == 0) {
       sensor_writer(kDomain, id, keys, base, 6.0, out);
@@ -562,10 +571,11 @@ TEST(Security, ARevokedIdentityIsRefusedEvenFromAKeptCopy) {
   EXPECT_EQ(kept_rogue, "0\n") << "the kept copy of the revoked identity matched a reader";
   EXPECT_EQ(from_rogue, 0u);
   EXPECT_GT(from_friend, 100u) << "the control (the same grant, not revoked) got nothing through: " << kept_friend;
-  std::printf("[ measured ] revoked identity from the keystore: %s[ measured ] its kept copy without the list: %s reader(s) "
-              "matched, %llu samples received; the control: %s reader(s), %llu samples\n",
-              local.c_str(), kept_rogue.substr(0, kept_rogue.size() - 1).c_str(), static_cast<unsigned long long>(from_rogue),
-              kept_friend.substr(0, kept_friend.size() - 1).c_str(), static_cast<unsigned long long>(from_friend));
+  std::printf(
+      "[ measured ] revoked identity from the keystore: %s[ measured ] its kept copy without the list: %s reader(s) "
+      "matched, %llu samples received; the control: %s reader(s), %llu samples\n",
+      local.c_str(), kept_rogue.substr(0, kept_rogue.size() - 1).c_str(), static_cast<unsigned long long>(from_rogue),
+      kept_friend.substr(0, kept_friend.size() - 1).c_str(), static_cast<unsigned long long>(from_friend));
   fs::remove_all(fs::path(k) / "identities" / "rogue");
 }
 
@@ -583,8 +593,10 @@ TEST(Security, AnEncryptedKeyNeedsItsPassword) {
     const std::string result = (work_dir() / (with_password ? "pw_yes.txt" : "pw_no.txt")).string();
     const pid_t c = fork();
     if (c == 0) {
-      if (with_password) setenv("PIVOT_KEY_PASSWORD_FILE", pw.c_str(), 1);
-      else unsetenv("PIVOT_KEY_PASSWORD_FILE");
+      if (with_password)
+        setenv("PIVOT_KEY_PASSWORD_FILE", pw.c_str(), 1);
+      else
+        unsetenv("PIVOT_KEY_PASSWORD_FILE");
       try {
         auto p = participant(kDomain, "plant", k);
         std::ofstream(result) << "started\n";
@@ -650,9 +662,10 @@ TEST(Security, TheWireCarriesNoPlaintext) {
   // Topic names are no secret: each permissions document lists its identity's topics, and it
   // is sent in clear during the authentication handshake (docs/security.md). Data, type names
   // and the endpoints' discovery are protected.
-  std::printf("[ measured ] 'JointCommand' (a topic name) in the capture: unsecured %zu times, secured %zu times "
-              "(the permissions documents exchanged at authentication)\n",
-              count(captures[false], "JointCommand"), count(captures[true], "JointCommand"));
+  std::printf(
+      "[ measured ] 'JointCommand' (a topic name) in the capture: unsecured %zu times, secured %zu times "
+      "(the permissions documents exchanged at authentication)\n",
+      count(captures[false], "JointCommand"), count(captures[true], "JointCommand"));
   // The canary is in every JointCommand (its sender) and heartbeat: thousands of times in the
   // clear unsecured. Secured, it is also the MPC's identity, so its certificate (CN) and its
   // permissions document (its heartbeat's partition) carry it in the handshake, a few times;
@@ -665,7 +678,6 @@ TEST(Security, TheWireCarriesNoPlaintext) {
       EXPECT_EQ(count(captures[true], plain), 0u) << plain;
     }
     std::printf("[ measured ] '%s' in the plant's packet capture: unsecured %zu times (%zu bytes), secured %zu times (%zu bytes)\n",
-                plain.c_str(), count(captures[false], plain), captures[false].size(), count(captures[true], plain),
-                captures[true].size());
+                plain.c_str(), count(captures[false], plain), captures[false].size(), count(captures[true], plain), captures[true].size());
   }
 }

@@ -61,7 +61,7 @@ TEST(SourceArbitration, WithOnlyFallbackAnswersTheStrongestSourceIsObeyed) {
   x.garbage(3, 9, 0);
   EXPECT_EQ(x.decide(0, 0, 0).owner, 2u);  // its damping is what the plant gets
   x.agree(1, true), x.agree(1, true);
-  x.answer(1, 5, 1, 0, false, 0.001);      // good, but not yet proven
+  x.answer(1, 5, 1, 0, false, 0.001);  // good, but not yet proven
   x.answer(2, 8, 1, 0, true, 0.001);
   EXPECT_FALSE(x.decide(1, 0, 0.0015).switched);
   x.answer(1, 5, 2, 0, false, 0.002);
@@ -138,7 +138,7 @@ TEST(SourceArbitration, LateSamplesToleratesAnOwnerThatFarBehind) {
   x.answer(2, 10, 5, 5, false, 0.005);
   EXPECT_FALSE(x.decide(5, 0, 0.0055).switched);  // the owner answered 3: 2 behind, on time
   x.answer(2, 10, 6, 6, false, 0.006);
-  EXPECT_TRUE(x.decide(6, 0, 0.0065).switched);   // 3 behind
+  EXPECT_TRUE(x.decide(6, 0, 0.0065).switched);                       // 3 behind
   EXPECT_FALSE(x.decide(6, 0, 0.007, /*late override*/ 0).switched);  // the new owner answered 6
 }
 
@@ -250,7 +250,12 @@ TEST(SourceArbitration, ALongSilentStandbyIsForgotten) {
   for (std::uint64_t k = 3; k <= 13; ++k) x.answer(1, 10, k, 0, false, 0.001 * k), x.decide(k, 0, 0.001 * k);
   EXPECT_EQ(x.sources().size(), 1u) << "b's newest answer (2) is 11 samples behind 13";
   EXPECT_EQ(x.owner(), 1u);
-  EXPECT_THROW(SourceArbitration<int>([] { ArbitrationConfig b; b.forget_samples = b.absent_samples; return b; }()), std::invalid_argument);
+  EXPECT_THROW(SourceArbitration<int>([] {
+                 ArbitrationConfig b;
+                 b.forget_samples = b.absent_samples;
+                 return b;
+               }()),
+               std::invalid_argument);
 }
 
 // The primary drives whenever it is live: a higher-ranked source that came back and proved

@@ -103,8 +103,10 @@ void lockstep_walk_like_one_process(int domain, const std::string& tag, const st
   std::optional<ControllerServices> separate;
   std::optional<ComposedControllers> chain;
   ASSERT_TRUE(!composed || keystore.empty()) << "pivot_chain runs unsecured";
-  if (composed) chain.emplace(d, tag);
-  else separate.emplace(d, tag, "", keystore);
+  if (composed)
+    chain.emplace(d, tag);
+  else
+    separate.emplace(d, tag, "", keystore);
   test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--initial", "walking"},
                            log_path(tag + "_plant.log"), identity(keystore, "plant"));
   std::vector<PostImpact> dist;
@@ -128,7 +130,10 @@ void lockstep_walk_like_one_process(int domain, const std::string& tag, const st
       if (g->step_index > step) {
         step = g->step_index;
         CanonicalState c;
-        for (int i = 0; i < kNumQ; ++i) { c.q(i) = g->q[i]; c.qd(i) = g->qd[i]; }
+        for (int i = 0; i < kNumQ; ++i) {
+          c.q(i) = g->q[i];
+          c.qd(i) = g->qd[i];
+        }
         dist.push_back({g->sim_time, post_state(c)});
       }
     }
@@ -140,8 +145,10 @@ void lockstep_walk_like_one_process(int domain, const std::string& tag, const st
   EXPECT_GT(min_fn, 0);
   EXPECT_LT(max_ratio, 0.7);
   EXPECT_EQ(plant.stop(), 0);
-  if (chain) chain->stop();
-  else separate->stop();
+  if (chain)
+    chain->stop();
+  else
+    separate->stop();
   // The one-process wiring with the estimator, from the same initial state.
   const PlantConfig pc = load_plant_config(YamlReader::from_file(resolve_config("plant.yaml")).child("physics"));
   WalkingSimulation sim(robot(), pc, load_controller_config(resolve_config("controller.yaml")));
@@ -159,9 +166,11 @@ void lockstep_walk_like_one_process(int domain, const std::string& tag, const st
   // GroundTruth carries doubles exactly; the services compute what the one process computes.
   EXPECT_LT(worst, 1e-6);
   EXPECT_LT(worst_t, 1e-6);
-  std::printf("[ measured ] lockstep stack%s%s, %u steps: max|u| %.1f, min F_n %.1f N, max ratio %.3f; "
-              "vs one process: post-impact %.2e, impact times %.2e s\n",
-              composed ? " (composed: pivot_chain)" : "", keystore.empty() ? "" : " (DDS Security)", step, max_u, min_fn, max_ratio, worst, worst_t);
+  std::printf(
+      "[ measured ] lockstep stack%s%s, %u steps: max|u| %.1f, min F_n %.1f N, max ratio %.3f; "
+      "vs one process: post-impact %.2e, impact times %.2e s\n",
+      composed ? " (composed: pivot_chain)" : "", keystore.empty() ? "" : " (DDS Security)", step, max_u, min_fn, max_ratio, worst,
+      worst_t);
 }
 
 TEST(Stack, LockstepWalksHundredStepsLikeTheOneProcessWiring) { lockstep_walk_like_one_process(140, "stack", ""); }
@@ -170,7 +179,8 @@ TEST(Stack, LockstepWalksHundredStepsLikeTheOneProcessWiring) { lockstep_walk_li
 // permissions from deploy/launch/topics.yaml: the same trajectory as without security.
 TEST(Stack, SecureLockstepWalksLikeTheOneProcessWiring) {
   const std::string keys = (std::filesystem::temp_directory_path() / "pivot_stack_keys").string();
-  ASSERT_EQ(std::system(("/usr/bin/python3 " PIVOT_DEPLOY_DIR "/tools/pivot_keys.py init --force --dir " + keys + " >/dev/null").c_str()), 0);
+  ASSERT_EQ(std::system(("/usr/bin/python3 " PIVOT_DEPLOY_DIR "/tools/pivot_keys.py init --force --dir " + keys + " >/dev/null").c_str()),
+            0);
   lockstep_walk_like_one_process(192, "stack_secure", keys);
 }
 
@@ -228,9 +238,10 @@ TEST(Stack, RealtimeWalksTwentySeconds) {
   EXPECT_GT(steps, 35u);
   std::sort(latency_us.begin(), latency_us.end());
   const auto pct = [&](double q) { return latency_us.empty() ? 0.0 : latency_us[static_cast<std::size_t>(q * (latency_us.size() - 1))]; };
-  std::printf("[ measured ] realtime stack: %.1f s simulated in %.1f s, %u steps, command rate %.0f Hz, "
-              "sensor->command latency p50 %.0f us p99 %.0f us max %.0f us\n",
-              sim_time, wall, steps, commands_seen / wall, pct(0.5), pct(0.99), pct(1.0));
+  std::printf(
+      "[ measured ] realtime stack: %.1f s simulated in %.1f s, %u steps, command rate %.0f Hz, "
+      "sensor->command latency p50 %.0f us p99 %.0f us max %.0f us\n",
+      sim_time, wall, steps, commands_seen / wall, pct(0.5), pct(0.99), pct(1.0));
   EXPECT_EQ(plant.stop(), 0);
   controllers.stop();
   EXPECT_NE(plant.log().find("impact: step 30"), std::string::npos);
@@ -335,8 +346,9 @@ TEST(Stack, FrictionalLockstepWalksTwoHundredSteps) {
   dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
   dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
   ControllerServices controllers(d, "frictional");
-  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--initial", "walking", "--config", plant_config},
-                           log_path("frictional_plant.log"));
+  test::ChildProcess plant(
+      {PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--initial", "walking", "--config", plant_config},
+      log_path("frictional_plant.log"));
   unsigned step = 0, both_feet = 0, swing_off = 0, samples = 0;
   bool fallen = false;
   std::string model;
@@ -379,9 +391,9 @@ TEST(Stack, LockstepWithSensorNoise) {
   dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
   dds::Reader<pivot_msg_RobotState> states(p, tr, dds::qos::stream_history(4096));
   ControllerServices controllers(d, "noise", PIVOT_TEST_CONFIG_DIR "/estimator_noise.yaml");
-  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--config",
-                            PIVOT_TEST_CONFIG_DIR "/plant_noise.yaml"},
-                           log_path("noise_plant.log"));
+  test::ChildProcess plant(
+      {PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--config", PIVOT_TEST_CONFIG_DIR "/plant_noise.yaml"},
+      log_path("noise_plant.log"));
   std::map<std::uint64_t, pivot_msg_GroundTruth> gt;
   Eigen::VectorXd se_q = Eigen::VectorXd::Zero(kNumQ), se_qd = Eigen::VectorXd::Zero(kNumQ);
   int n = 0, stance_mismatch = 0;
@@ -398,7 +410,10 @@ TEST(Stack, LockstepWithSensorNoise) {
     while (auto s = states.take()) {
       const auto it = gt.find(s->sensor_seq);
       if (it == gt.end()) continue;
-      if (s->stance != it->second.stance) { ++stance_mismatch; continue; }
+      if (s->stance != it->second.stance) {
+        ++stance_mismatch;
+        continue;
+      }
       for (int i = 0; i < kNumQ; ++i) {
         se_q(i) += std::pow(s->q[i] - it->second.q[i], 2);
         se_qd(i) += std::pow(s->qd[i] - it->second.qd[i], 2);
@@ -414,8 +429,8 @@ TEST(Stack, LockstepWithSensorNoise) {
   const Eigen::VectorXd rms_q = (se_q / n).cwiseSqrt(), rms_qd = (se_qd / n).cwiseSqrt();
   std::ostringstream o;
   o << "q [rad] " << rms_q.transpose() << "\n  qd [rad/s] " << rms_qd.transpose();
-  std::printf("[ measured ] lockstep stack with sensor noise, %u steps, RobotState vs GroundTruth RMS over %d samples:\n  %s\n",
-              step, n, o.str().c_str());
+  std::printf("[ measured ] lockstep stack with sensor noise, %u steps, RobotState vs GroundTruth RMS over %d samples:\n  %s\n", step, n,
+              o.str().c_str());
   EXPECT_LT(rms_q.maxCoeff(), 1e-4);
   EXPECT_LT(rms_qd.maxCoeff(), 0.05);
   EXPECT_EQ(plant.stop(), 0);

@@ -154,7 +154,7 @@ TEST(StateReferenceJoin, PreviousSampleWaitsForAReferenceStillOnItsWay) {
   j.add_reference(1, 1);
   ASSERT_TRUE(j.next(0.0));
   j.add_state(2, "s2", 0.001, 0);
-  ASSERT_TRUE(j.next(0.001));  // with reference 1
+  ASSERT_TRUE(j.next(0.001));      // with reference 1
   j.add_state(3, "s3", 0.002, 0);  // needs reference 2, not here yet
   EXPECT_FALSE(j.next(0.002));
   j.add_reference(3, 3);
@@ -192,7 +192,7 @@ TEST(StateReferenceJoin, StepStartNeverPairsAStateWithAReferenceOfAnOldStepNumbe
   j.add_state(100, "s100", 0.0, 5);
   j.add_reference(100, 100, 5);
   ASSERT_TRUE(j.next(0.0));
-  j.add_reference(101, 101, 6);  // the planner's reference of the next step arrives early
+  j.add_reference(101, 101, 6);      // the planner's reference of the next step arrives early
   j.add_state(200, "s200", 1.0, 0);  // the restarted numbering: step 0
   j.add_reference(200, 200, 0);
   auto p = j.next(1.0);

@@ -29,11 +29,13 @@ Walk walk(const CanonicalState& start, unsigned steps, const ControllerConfig& c
   sim.reset(Leg::Right, start);
   while (!sim.plant().fallen() && sim.plant().step_index() < steps)
     if (sim.tick().impact) stats.add_impact(sim.plant(), robot());
-  return {stats.steps(), sim.plant().fallen(), sim.plant().fall_reason(), stats.max_abs_torque(), stats.min_normal_force(),
-          stats.max_friction_ratio()};
+  return {stats.steps(),          sim.plant().fallen(),     sim.plant().fall_reason(),
+          stats.max_abs_torque(), stats.min_normal_force(), stats.max_friction_ratio()};
 }
 
-Walk walk(const CanonicalState& start, unsigned steps) { return walk(start, steps, load_controller_config(resolve_config("controller.yaml"))); }
+Walk walk(const CanonicalState& start, unsigned steps) {
+  return walk(start, steps, load_controller_config(resolve_config("controller.yaml")));
+}
 
 const CanonicalState& nominal_start() {
   static const CanonicalState s = load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking").state;
@@ -66,9 +68,10 @@ TEST(Walking, HundredStepsFromTheNominalStateWithinAllLimits) {
   const StepRecord& last = w.steps.back();
   EXPECT_NEAR(last.xc, g.x_star, 2e-3);
   EXPECT_NEAR(last.ly, g.Ly_star, 0.02 * g.Ly_star);
-  std::printf("[ measured ] 100 steps: max|u| %.1f N m, min F_n %.1f N, max |F_t|/F_n %.3f, post-impact drift %.2e, "
-              "x_c+ %.4f, L_y+/m %.4f, y_c+ %.4f, L_x+/m %.4f\n",
-              w.max_u, w.min_fn, w.max_ratio, drift, last.xc, last.ly, last.yc, last.lx);
+  std::printf(
+      "[ measured ] 100 steps: max|u| %.1f N m, min F_n %.1f N, max |F_t|/F_n %.3f, post-impact drift %.2e, "
+      "x_c+ %.4f, L_y+/m %.4f, y_c+ %.4f, L_x+/m %.4f\n",
+      w.max_u, w.min_fn, w.max_ratio, drift, last.xc, last.ly, last.yc, last.lx);
 }
 
 TEST(Walking, PerturbedStartsConvergeOntoTheSameOrbit) {
@@ -105,9 +108,10 @@ TEST(Walking, ThePapersControllerReachesAPeriodicOrbit) {
   EXPECT_NEAR(last.xc, paper.gait.x_star, 2e-3);
   EXPECT_NEAR(last.ly, paper.gait.Ly_star, 0.02 * paper.gait.Ly_star);
   EXPECT_LE(w.max_u, paper.gait.u_max + 1e-9);
-  std::printf("[ measured ] paper.yaml, 40 steps: y_c+ %.4f, L_x+/m %.4f, drift %.2e, max|u| %.1f N m, min F_n %.1f N, "
-              "max |F_t|/F_n %.2f (no contact constraints in the paper's QP)\n",
-              last.yc, last.lx, drift, w.max_u, w.min_fn, w.max_ratio);
+  std::printf(
+      "[ measured ] paper.yaml, 40 steps: y_c+ %.4f, L_x+/m %.4f, drift %.2e, max|u| %.1f N m, min F_n %.1f N, "
+      "max |F_t|/F_n %.2f (no contact constraints in the paper's QP)\n",
+      last.yc, last.lx, drift, w.max_u, w.min_fn, w.max_ratio);
 }
 
 // [PA eq. 34] as printed, y_c* = y_c^d - rho((L_x-)^2 - (L_x^d)^2), narrows the step when the

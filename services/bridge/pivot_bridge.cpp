@@ -16,7 +16,6 @@
 #include <sstream>
 #include <thread>
 
-
 #include <websocketpp/config/asio_no_tls.hpp>
 #include <websocketpp/server.hpp>
 
@@ -91,7 +90,8 @@ class Bridge {
     ws_.set_close_handler([this](Hdl h) { close(h); });
     ws_.set_message_handler([this](Hdl h, Server::message_ptr m) { message(h, m); });
     ws_.set_http_handler([this](Hdl h) { http(h); });
-    channels_[kSceneChannel] = {kSceneChannel, kSceneTopic, "json", viz::kSceneUpdateSchemaName, viz::scene_update_json_schema(), "jsonschema"};
+    channels_[kSceneChannel] = {kSceneChannel, kSceneTopic, "json", viz::kSceneUpdateSchemaName, viz::scene_update_json_schema(),
+                                "jsonschema"};
     channels_[kViewChannel] = {kViewChannel, kViewTopic, "json", viz::kViewSchemaName, viz::view_json_schema(), "jsonschema"};
     asio::error_code ec;
     ws_.listen(asio::ip::tcp::endpoint(asio::ip::make_address(o.address), o.port), ec);
@@ -149,8 +149,8 @@ class Bridge {
           newest = viz::pose_from_estimate(model_, dds::from_msg(*r));
       const double now_s = std::chrono::duration<double>(now - start).count();
       while (auto h = status.take())
-        table.heartbeat({h->name, state_name(h->state), h->pid, h->uptime_s, h->loop_rate_hz, h->rejected,
-                         h->inputs_lost, h->fallbacks, h->source_switches, h->last_error},
+        table.heartbeat({h->name, state_name(h->state), h->pid, h->uptime_s, h->loop_rate_hz, h->rejected, h->inputs_lost, h->fallbacks,
+                         h->source_switches, h->last_error},
                         now_s);
       if (newest && now >= next_scene) {
         const GroundTruthSample& g = *newest;
@@ -173,7 +173,8 @@ class Bridge {
 
  private:
   // The gate's verdict on a request; a refusal is logged (throttled) and answered 403.
-  template <class Con> bool admitted(const Con& con, std::size_t open_clients) {
+  template <class Con>
+  bool admitted(const Con& con, std::size_t open_clients) {
     const bridge::AccessVerdict v =
         gate_.check(con->get_resource(), con->get_request_header("Origin"), open_clients, con->get_request_header("Cookie"));
     if (v.allowed) return true;
@@ -289,8 +290,11 @@ class Bridge {
     std::ifstream f(file, std::ios::binary);
     const std::string body((std::istreambuf_iterator<char>(f)), {});
     const std::string ext = file.extension().string();
-    const char* type = ext == ".html" ? "text/html; charset=utf-8" : ext == ".js" || ext == ".mjs" ? "text/javascript" :
-                       ext == ".css" ? "text/css" : ext == ".png" ? "image/png" : "application/octet-stream";
+    const char* type = ext == ".html"                  ? "text/html; charset=utf-8"
+                       : ext == ".js" || ext == ".mjs" ? "text/javascript"
+                       : ext == ".css"                 ? "text/css"
+                       : ext == ".png"                 ? "image/png"
+                                                       : "application/octet-stream";
     con->append_header("Content-Type", type);
     con->append_header("Cache-Control", "no-store");
     if (!o_.access.token.empty())  // the page's own scripts and WebSocket carry it; no other site's page gets it
@@ -369,8 +373,8 @@ class Bridge {
     }
     log::info(clients_.size(), " client(s), ", channels_.size(), " channels; sent ", sent, ", dropped for slow clients ", dropped,
               "; refused ", gate_.refused(bridge::Refusal::Token), " without the token, ", gate_.refused(bridge::Refusal::Origin),
-              " of another origin, ", gate_.refused(bridge::Refusal::Full), " beyond ", o_.access.max_clients, " clients; ",
-              idle_closed_, " closed idle");
+              " of another origin, ", gate_.refused(bridge::Refusal::Full), " beyond ", o_.access.max_clients, " clients; ", idle_closed_,
+              " closed idle");
   }
 
   BridgeOptions o_;
@@ -397,15 +401,20 @@ class Bridge {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const dds::ServiceSpec spec{"bridge", "", "Foxglove WebSocket bridge of the DDS domain (read only), and the live view.",
-                              {{"--port", "TCP port (default 8765)"}, {"--address", "address to bind (default 127.0.0.1)"},
-                               {"--web", "folder of the live view's page"}, {"--identity", "DDS Security identity (e.g. bridge)"},
-                               {"--allow-publish", "topics clients may publish on, comma-separated (e.g. SimControl,GaitParametersCommand)"},
-                               {"--token-file", "write the access token to this file (0600), for scripts"},
-                               {"--token", "random (default: a new token each start) | none (any program or page on this host may read every topic)"},
-                               {"--allow-origin", "further allowed browser origins, comma-separated (default: the bridge's own)"},
-                               {"--max-clients", "connections at most (default 16)"},
-                               {"--idle-s", "close a connection without a subscription after this long (default 60)"}}};
+  const dds::ServiceSpec spec{
+      "bridge",
+      "",
+      "Foxglove WebSocket bridge of the DDS domain (read only), and the live view.",
+      {{"--port", "TCP port (default 8765)"},
+       {"--address", "address to bind (default 127.0.0.1)"},
+       {"--web", "folder of the live view's page"},
+       {"--identity", "DDS Security identity (e.g. bridge)"},
+       {"--allow-publish", "topics clients may publish on, comma-separated (e.g. SimControl,GaitParametersCommand)"},
+       {"--token-file", "write the access token to this file (0600), for scripts"},
+       {"--token", "random (default: a new token each start) | none (any program or page on this host may read every topic)"},
+       {"--allow-origin", "further allowed browser origins, comma-separated (default: the bridge's own)"},
+       {"--max-clients", "connections at most (default 16)"},
+       {"--idle-s", "close a connection without a subscription after this long (default 60)"}}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
     log::service_name() = "bridge";
     BridgeOptions o;
@@ -425,8 +434,10 @@ int main(int argc, char** argv) {
     if (auto id = args.option("--identity")) setenv("PIVOT_IDENTITY", id->c_str(), 1);
     const std::string token_mode = args.option("--token").value_or("random");
     if (token_mode != "random" && token_mode != "none") throw std::invalid_argument("--token must be random or none");
-    if (token_mode == "none") log::warn("--token none: any program, and any web page open in a browser on this host, may read every topic");
-    else o.access.token = bridge::random_token();
+    if (token_mode == "none")
+      log::warn("--token none: any program, and any web page open in a browser on this host, may read every topic");
+    else
+      o.access.token = bridge::random_token();
     o.access.origins = {"http://127.0.0.1:" + std::to_string(o.port), "http://localhost:" + std::to_string(o.port),
                         "http://" + o.address + ":" + std::to_string(o.port)};
     if (auto list = args.option("--allow-origin")) {

@@ -60,7 +60,8 @@ const char* kUsage =
 int main(int argc, char** argv) {
   log::service_name() = "chain";
   dds::install_stop_handlers();
-  if (dds::install_fault_switch()) log::warn("fault injection armed ($PIVOT_FAULT_INJECTION=1): SIGUSR1 toggles garbage answers, SIGUSR2 mute");
+  if (dds::install_fault_switch())
+    log::warn("fault injection armed ($PIVOT_FAULT_INJECTION=1): SIGUSR1 toggles garbage answers, SIGUSR2 mute");
   std::vector<Component> components{{services::estimator_spec(), services::run_estimator, ""},
                                     {services::planner_spec(), services::run_planner, ""},
                                     {services::mpc_spec(), services::run_mpc, ""}};
@@ -130,7 +131,9 @@ int main(int argc, char** argv) {
     });
   log::info("running estimator, planner and MPC as components of one process (pid ", ::getpid(), ")");
   for (std::thread& t : threads) t.join();
-  if (code != 0) log::error("stopped: the ", first_failed, " failed (exit status ", code, ")");
-  else log::info("stopped");
+  if (code != 0)
+    log::error("stopped: the ", first_failed, " failed (exit status ", code, ")");
+  else
+    log::info("stopped");
   return code;
 }

@@ -42,7 +42,8 @@ int run_estimator(const dds::ServiceArgs& args) {
   dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(16));
   dds::Writer<pivot_msg_RobotState> writer(p, t_state, dds::qos::stream());
   // Off unless the config asks for it: tests delay a fraction of the RobotState samples.
-  const dds::DelayInjection delay = cfg.has("fault_injection") ? dds::load_delay_injection(cfg.child("fault_injection")) : dds::DelayInjection{};
+  const dds::DelayInjection delay =
+      cfg.has("fault_injection") ? dds::load_delay_injection(cfg.child("fault_injection")) : dds::DelayInjection{};
   dds::DelayLine<pivot_msg_RobotState> states(writer, delay);
   if (delay.active())
     log::warn("fault injection: ", delay.fraction * 100, " % of the RobotState samples delayed by ", delay.delay_s * 1e3, " ms");
@@ -69,7 +70,7 @@ int run_estimator(const dds::ServiceArgs& args) {
       counters.inputs_lost = input_seq.lost();
       const auto seen = answers.classify(m->seq);
       if (seen == AnswerCache<RobotStateSample>::Kind::Old) continue;  // out of order
-      if (seen == AnswerCache<RobotStateSample>::Kind::Repeat) {   // re-published (lockstep): an answer was lost
+      if (seen == AnswerCache<RobotStateSample>::Kind::Repeat) {       // re-published (lockstep): an answer was lost
         answers.count_repeat();
         write(answers.last(), taken_ns);
         continue;

@@ -56,13 +56,20 @@ int main(int argc, char** argv) {
   int domain = dds::domain_from_env(0);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) out = argv[++i];
-    else if (a == "--seconds" && i + 1 < argc) seconds = std::stod(argv[++i]);
-    else if (a == "--timeout" && i + 1 < argc) timeout = std::stod(argv[++i]);
-    else if (a == "--domain" && i + 1 < argc) domain = std::stoi(argv[++i]);
-    else if (a == "--csv") csv = true;
-    else if (a == "--fifo" && i + 1 < argc) fifo = std::stoi(argv[++i]);
-    else if (a == "--light") light = true;
+    if (a == "--out" && i + 1 < argc)
+      out = argv[++i];
+    else if (a == "--seconds" && i + 1 < argc)
+      seconds = std::stod(argv[++i]);
+    else if (a == "--timeout" && i + 1 < argc)
+      timeout = std::stod(argv[++i]);
+    else if (a == "--domain" && i + 1 < argc)
+      domain = std::stoi(argv[++i]);
+    else if (a == "--csv")
+      csv = true;
+    else if (a == "--fifo" && i + 1 < argc)
+      fifo = std::stoi(argv[++i]);
+    else if (a == "--light")
+      light = true;
     else {
       std::cerr << "usage: pivot_monitor [--out DIR] [--seconds S] [--timeout S] [--domain N] [--csv] [--fifo P] [--light]\n"
                    "  --light: GroundTruth and ServiceStatus only (no latency, no QP figures): a lockstep run's own speed\n"
@@ -123,8 +130,7 @@ int main(int argc, char** argv) {
     HopTiming hops;
     std::uint64_t rejected = 0;
     auto reject = [&](const char* what, std::uint64_t seq) {
-      if (rejected++ < 10 || rejected % 1000 == 0)
-        log::warn(what, " ", seq, " has non-finite values: left out (", rejected, " so far)");
+      if (rejected++ < 10 || rejected % 1000 == 0) log::warn(what, " ", seq, " has non-finite values: left out (", rejected, " so far)");
     };
     std::uint64_t commands = 0, deadline_misses = 0;
     std::uint64_t truth_seq = 0, truth_lost = 0;  // GroundTruth sequence seen last, samples lost to this monitor
@@ -132,7 +138,7 @@ int main(int argc, char** argv) {
     std::uint64_t source_switches = 0, damping_ticks = 0;
     double max_switch_jump = 0, max_lane_divergence = 0;
     std::string command_source;
-    std::vector<unsigned> late_steps;             // steps whose impact sample was lost
+    std::vector<unsigned> late_steps;  // steps whose impact sample was lost
     Clock::time_point first_command{}, last_command{};
     // The chain's samples in Cyclone's receive thread (listener): each arrival time is taken
     // when the sample arrives, not when this loop wakes. Source time stamps and the stages'
@@ -170,8 +176,8 @@ int main(int argc, char** argv) {
     Clock::time_point first_truth{};  // the real-time factor counts from the first sample (start-up left out)
     double first_sim_time = 0;
     const auto t0 = Clock::now();
-    std::printf("pivot walk: %5s %8s %9s %8s %8s %8s %9s %10s\n", "step", "t [s]", "speed m/s", "x_c+[m]", "L_y/m", "max|u|",
-                "QP ms p50", "DDS us p50");
+    std::printf("pivot walk: %5s %8s %9s %8s %8s %8s %9s %10s\n", "step", "t [s]", "speed m/s", "x_c+[m]", "L_y/m", "max|u|", "QP ms p50",
+                "DDS us p50");
     while (!dds::stop_requested() && outcome.sim_seconds < seconds && !outcome.fallen) {
       if (Clock::now() - t0 > std::chrono::duration<double>(timeout) && !started) {
         log::error("no GroundTruth after ", timeout, " s: is the stack up (pivot up) on domain ", domain, "?");
@@ -184,8 +190,8 @@ int main(int argc, char** argv) {
         arrived_refs.swap(new_refs);
       }
       for (const auto& r : arrived_refs) {
-        if (!std::isfinite(r.time_to_impact) || !std::isfinite(r.xL_minus) || !std::isfinite(r.yL_minus) ||
-            !std::isfinite(r.yc_star) || !std::isfinite(r.zc_dot_target)) {
+        if (!std::isfinite(r.time_to_impact) || !std::isfinite(r.xL_minus) || !std::isfinite(r.yL_minus) || !std::isfinite(r.yc_star) ||
+            !std::isfinite(r.zc_dot_target)) {
           reject("GaitReference", r.sensor_seq);
           continue;
         }
@@ -225,12 +231,16 @@ int main(int argc, char** argv) {
           for (const CommandReceipt& c : dds::command_receipts(*g))
             if (const auto us = hops.plant_received(c.sensor_seq, c.received_ns)) step_latency.add(*us);
         }
-        if (!started) { first_truth = Clock::now(); first_sim_time = g->sim_time; }
+        if (!started) {
+          first_truth = Clock::now();
+          first_sim_time = g->sim_time;
+        }
         started = true;
         const auto ref = ref_by_seq.find(g->seq);
         const TickRecord r = dds::tick_record(*g, ref != ref_by_seq.end() ? &ref->second : nullptr, model);
         while (!ref_by_seq.empty() && ref_by_seq.begin()->first + 100 < g->seq) ref_by_seq.erase(ref_by_seq.begin());
-        if (!started_contact) stats.set_contact(std::string(g->contact_model, strnlen(g->contact_model, sizeof g->contact_model))), started_contact = true;
+        if (!started_contact)
+          stats.set_contact(std::string(g->contact_model, strnlen(g->contact_model, sizeof g->contact_model))), started_contact = true;
         stats.add_tick(r);
         if (rec) write_recording_row(*rec, r);
         outcome = {g->step_index, g->sim_time, static_cast<bool>(g->fallen), g->fall_reason, g->clamped_commands};
@@ -241,7 +251,8 @@ int main(int argc, char** argv) {
                       " GroundTruth samples were lost; its post-impact state is recorded up to ", gap, " ticks late");
           }
           step = g->step_index;
-          stats.add_impact(step, g->sim_time, r.state, Eigen::Vector3d(g->pivot_position.x, g->pivot_position.y, g->pivot_position.z), model);
+          stats.add_impact(step, g->sim_time, r.state, Eigen::Vector3d(g->pivot_position.x, g->pivot_position.y, g->pivot_position.z),
+                           model);
           const StepRecord& s = stats.steps().back();
           std::printf("pivot walk: %5u %8.2f %9.3f %8.3f %8.3f %8.1f %9.3f %10.0f\n", s.index, s.t, stats.mean_speed(), s.xc, s.ly,
                       s.max_abs_u, step_qp.percentile(50), [&] {
@@ -277,7 +288,8 @@ int main(int argc, char** argv) {
                   supervisor_restarts().c_str());
     std::string extras = extra;
     // real_time_factor counts the start-up (from this monitor's start); this one from the first sample on.
-    extras += ",\n  \"running_real_time_factor\": " + std::to_string(running_wall > 0 ? (outcome.sim_seconds - first_sim_time) / running_wall : 0);
+    extras += ",\n  \"running_real_time_factor\": " +
+              std::to_string(running_wall > 0 ? (outcome.sim_seconds - first_sim_time) / running_wall : 0);
     extras += ",\n  \"backup_ticks\": " + std::to_string(backup_ticks);
     extras += ",\n  \"damping_ticks\": " + std::to_string(damping_ticks);
     extras += ",\n  \"source_switches\": " + std::to_string(source_switches);
@@ -308,7 +320,8 @@ int main(int argc, char** argv) {
     std::printf("\nper hop [us]      %10s %10s %10s\n", "p50", "p99", "max");
     for (int r = 0; r < HopTiming::kRows; ++r) {
       const StreamingQuantiles& q = hops.row(static_cast<HopTiming::Row>(r));
-      std::printf("  %-22s %8.1f %10.1f %10.1f\n", HopTiming::row_name(static_cast<HopTiming::Row>(r)), q.percentile(50), q.percentile(99), q.percentile(100));
+      std::printf("  %-22s %8.1f %10.1f %10.1f\n", HopTiming::row_name(static_cast<HopTiming::Row>(r)), q.percentile(50), q.percentile(99),
+                  q.percentile(100));
     }
     std::printf("deadline misses (plant): %llu in %.1f s of wall time (%.1f per minute; this machine's own floor: pivot_jitter)\n",
                 static_cast<unsigned long long>(deadline_misses), wall, wall > 0 ? deadline_misses * 60.0 / wall : 0.0);
@@ -316,16 +329,18 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(late_command_ticks));
     std::printf("backup ticks (plant): %llu ticks served from the plant's other core (its own core was late)\n",
                 static_cast<unsigned long long>(backup_ticks));
-    std::printf("command source (plant): %s at the end, %llu switches (largest torque jump %.3f N m, lanes differ by at most %.3f N m), "
-                "%llu damping ticks\n", command_source.empty() ? "none" : command_source.c_str(), static_cast<unsigned long long>(source_switches),
-                max_switch_jump, max_lane_divergence, static_cast<unsigned long long>(damping_ticks));
+    std::printf(
+        "command source (plant): %s at the end, %llu switches (largest torque jump %.3f N m, lanes differ by at most %.3f N m), "
+        "%llu damping ticks\n",
+        command_source.empty() ? "none" : command_source.c_str(), static_cast<unsigned long long>(source_switches), max_switch_jump,
+        max_lane_divergence, static_cast<unsigned long long>(damping_ticks));
     const std::string summary = stats.summary_json(outcome, wall, extras);
     std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
     std::ofstream sf(std::filesystem::path(out) / "steps.csv");
     sf << "step,t,xc,yc,lx,ly,period,length,max_abs_u,pivot_x,pivot_y,pivot_z\n";
     for (const StepRecord& s : stats.steps())
-      sf << s.index << ',' << s.t << ',' << s.xc << ',' << s.yc << ',' << s.lx << ',' << s.ly << ',' << s.period << ','
-         << s.length << ',' << s.max_abs_u << ',' << s.pivot.x() << ',' << s.pivot.y() << ',' << s.pivot.z() << '\n';
+      sf << s.index << ',' << s.t << ',' << s.xc << ',' << s.yc << ',' << s.lx << ',' << s.ly << ',' << s.period << ',' << s.length << ','
+         << s.max_abs_u << ',' << s.pivot.x() << ',' << s.pivot.y() << ',' << s.pivot.z() << '\n';
     std::printf("\nsummary (%s/summary.json):\n%s", out.c_str(), summary.c_str());
     if (outcome.fallen) std::printf("FELL: %s\n", outcome.fall_reason.c_str());
     return outcome.fallen ? 4 : 0;

@@ -57,7 +57,8 @@ int run_mpc(const dds::ServiceArgs& args) {
   const BipedModel model(load_robot_parameters(cfg.robot));
   const ControllerConfig& cc = cfg.controller;
   if (cc.async_qp) log::info("asynchronous QP: closed form at once, Ipopt in a worker thread when a bound binds");
-  if (cc.exact_lie_derivatives) log::warn("controller.yaml asks for exact Lie derivatives; the service uses the planner's published (frozen) coefficients");
+  if (cc.exact_lie_derivatives)
+    log::warn("controller.yaml asks for exact Lie derivatives; the service uses the planner's published (frozen) coefficients");
   MpcStage mpc(model, cc);
   dds::place_service(cfg.service.placement, FifoAt::Later);  // SCHED_FIFO once started: enter_realtime below
   dds::Participant p(domain);
@@ -79,8 +80,8 @@ int run_mpc(const dds::ServiceArgs& args) {
   AnswerCache<JointCommandSample> answers;  // a lockstep re-publication gets the same command again
   bool degraded = false;
   std::optional<std::pair<std::uint32_t, StepStart>> local_start;  // step_start: a step's start from its first state
-  std::uint64_t local_starts = 0;  // states answered before the planner's reference of their step came
-  std::int64_t inputs_taken_ns = 0;  // when the inputs of the sample being answered were complete
+  std::uint64_t local_starts = 0;                                  // states answered before the planner's reference of their step came
+  std::int64_t inputs_taken_ns = 0;                                // when the inputs of the sample being answered were complete
 
   auto write_command = [&](const JointCommandSample& cmd) {
     pivot_msg_JointCommand msg = dds::to_msg(cmd);
@@ -129,7 +130,7 @@ int run_mpc(const dds::ServiceArgs& args) {
       ++counters.messages_in;
       input_seq.add(s->sensor_seq);
       counters.inputs_lost = input_seq.lost();
-      inputs_taken_ns = dds::wall_ns();  // answered at once if a repeat or invalid
+      inputs_taken_ns = dds::wall_ns();                                                        // answered at once if a repeat or invalid
       if (answers.classify(s->sensor_seq) == AnswerCache<JointCommandSample>::Kind::Repeat) {  // its command was lost
         answers.count_repeat();
         write_command(answers.last());
@@ -157,14 +158,16 @@ int run_mpc(const dds::ServiceArgs& args) {
     if (!pair) return;
     const RobotStateSample& s = pair->state;
     if (!pair->reference) {
-      send(s.sensor_seq, s.stance, nullptr, "no GaitReference for sensor sample " + std::to_string(pair->reference_seq) + " within the timeout");
+      send(s.sensor_seq, s.stance, nullptr,
+           "no GaitReference for sensor sample " + std::to_string(pair->reference_seq) + " within the timeout");
       return;
     }
     const auto problem = dds::gait_reference_problem(*pair->reference);
     GaitReferenceSample ref = dds::from_msg(*pair->reference, cc.gait);
     if (problem || (pair->own_step && (ref.step_index != s.step_index || ref.stance != s.stance))) {
       ++counters.rejected;
-      send(s.sensor_seq, s.stance, nullptr, "GaitReference " + std::to_string(pair->reference_seq) + (problem ? ": " + *problem : " is for another step/stance"));
+      send(s.sensor_seq, s.stance, nullptr,
+           "GaitReference " + std::to_string(pair->reference_seq) + (problem ? ": " + *problem : " is for another step/stance"));
       return;
     }
     // step_start: the plan of this sample from its step's start, as the planner computes it.
@@ -172,7 +175,8 @@ int run_mpc(const dds::ServiceArgs& args) {
     // from the step's first state, by the planner's own function, and the newest parameters.
     if (cfg.reference_pairing == ReferencePairing::StepStart) {
       if (!pair->own_step) {
-        if (!local_start || local_start->first != s.step_index) local_start.emplace(s.step_index, WalkingController::step_start_of(model, s.q));
+        if (!local_start || local_start->first != s.step_index)
+          local_start.emplace(s.step_index, WalkingController::step_start_of(model, s.q));
         ref.start = local_start->second;
         ++local_starts;
       }
@@ -192,9 +196,9 @@ int run_mpc(const dds::ServiceArgs& args) {
   inputs.attach(states);
   inputs.attach(refs);
   dds::enter_realtime(cfg.service.placement);
-  log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand in partition '", dds::command_partition(cfg.service.lane), "' (declared strength ", strength,
-            ", liveliness lease ", lease * 1e3, " ms, ", input_delivery_name(cfg.service.delivery), " delivery, reference pairing ",
-            reference_pairing_name(cfg.reference_pairing), ")");
+  log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand in partition '",
+            dds::command_partition(cfg.service.lane), "' (declared strength ", strength, ", liveliness lease ", lease * 1e3, " ms, ",
+            input_delivery_name(cfg.service.delivery), " delivery, reference pairing ", reference_pairing_name(cfg.reference_pairing), ")");
   const auto start = Clock::now();
   while (!dds::stop_requested()) {
     if (args.max_seconds > 0 && Clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
@@ -207,8 +211,9 @@ int run_mpc(const dds::ServiceArgs& args) {
   status.tick(pivot_msg_STATE_STOPPING, counters, true);
   log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
             " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", local_starts,
-            " answered before their step's reference came (the step start their own), ", anticipated, " carrying an anticipated impact answer, ", answers.repeats(), " re-published samples answered again, ", silence.silenced(), " left unanswered by fault injection, ",
-            input_seq.lost(), " RobotState samples never received)");
+            " answered before their step's reference came (the step start their own), ", anticipated,
+            " carrying an anticipated impact answer, ", answers.repeats(), " re-published samples answered again, ", silence.silenced(),
+            " left unanswered by fault injection, ", input_seq.lost(), " RobotState samples never received)");
   return 0;
 }
 

@@ -100,14 +100,15 @@ int run_planner(const dds::ServiceArgs& args) {
       ++counters.messages_in;
       if (n >= kMaxParameterChangesPerCycle) {
         ++counters.rejected;
-        if (throttle.admit("flood", dds::steady_seconds())) log::warn("rejected gait parameters: more than ", kMaxParameterChangesPerCycle, " in one cycle (a flood?)");
+        if (throttle.admit("flood", dds::steady_seconds()))
+          log::warn("rejected gait parameters: more than ", kMaxParameterChangesPerCycle, " in one cycle (a flood?)");
         continue;
       }
       try {
         const GaitParameters g = dds::from_msg(*m, planner.gait());
         planner.set_gait(g);
-        log::info("gait parameters changed: z0 ", g.z0, " x* ", g.x_star, " yc_d ", g.yc_d, " Ly* ", g.Ly_star, " Ly- ",
-                  g.Ly_minus, " Lx_d ", g.Lx_d, " rho ", g.rho, " zs_max ", g.zs_max, " u_max ", g.u_max);
+        log::info("gait parameters changed: z0 ", g.z0, " x* ", g.x_star, " yc_d ", g.yc_d, " Ly* ", g.Ly_star, " Ly- ", g.Ly_minus,
+                  " Lx_d ", g.Lx_d, " rho ", g.rho, " zs_max ", g.zs_max, " u_max ", g.u_max);
       } catch (const std::invalid_argument& e) {
         ++counters.rejected;
         status.set_error(std::string("rejected gait parameters: ") + e.what());

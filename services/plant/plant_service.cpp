@@ -33,19 +33,22 @@ using Clock = std::chrono::steady_clock;
 class PlantService {
  public:
   PlantService(const PlantServiceConfig& cfg, const BipedModel& model, InitialStates states)
-      : cfg_(cfg), participant_(cfg.domain),
+      : cfg_(cfg),
+        participant_(cfg.domain),
         t_sensor_(participant_, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream()),
         t_truth_(participant_, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream()),
         t_command_(participant_, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream()),
         t_control_(participant_, &pivot_msg_SimControl_desc, "SimControl", dds::qos::command()),
         t_estop_(participant_, &pivot_msg_EStop_desc, "EStop", dds::qos::command()),
-        w_sensor_(participant_, t_sensor_, dds::qos::stream()), w_truth_(participant_, t_truth_, dds::qos::stream()),
+        w_sensor_(participant_, t_sensor_, dds::qos::stream()),
+        w_truth_(participant_, t_truth_, dds::qos::stream()),
         r_command_(participant_, t_command_, dds::qos::command_stream_reader()),
         r_control_(participant_, t_control_, dds::qos::command_reader()),
-        r_estop_(participant_, t_estop_, dds::qos::command_reader()), status_(participant_, cfg.name, cfg.status_period_s),
+        r_estop_(participant_, t_estop_, dds::qos::command_reader()),
+        status_(participant_, cfg.name, cfg.status_period_s),
         stage_(cfg, model, std::move(states), [this](const std::string& e) { status_.set_error(e); }),
-        schedule_(cfg.physics.physics_rate_hz, std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                                   std::chrono::duration<double>(cfg.backup_tick.grace_s))),
+        schedule_(cfg.physics.physics_rate_hz,
+                  std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(cfg.backup_tick.grace_s))),
         commands_(participant_, cfg.delivery, [this] { on_commands(); }) {}
 
   int run(double max_seconds) {
@@ -78,7 +81,7 @@ class PlantService {
       auto lock = commands_.lock();
       take_sim_control();
       if (!stage_.lockstep()) {  // SimControl switched the clock to real time
-        lock.unlock();  // the lock order is tick_mutex_, then the pump's
+        lock.unlock();           // the lock order is tick_mutex_, then the pump's
         const std::lock_guard tick(tick_mutex_);
         realtime_ = true;
         continue;
@@ -107,14 +110,15 @@ class PlantService {
     status_.tick(pivot_msg_STATE_STOPPING, counters(), true);
     const PlantStageCounters c = stage_.counters();
     log::info("stopped after ", c.steps, " steps (", stage_.plant().time(), " s simulated); ", c.late_commands,
-              " ticks stepped before their command arrived, ", schedule_.misses(), " deadline misses, ", c.fallbacks,
-              " damping ticks, ", c.source_switches, " command source switches, ", stance_waits_,
-              " impacts waited for (", stance_waits_expired_, " in vain, grace ", cfg_.stance_grace_s * 1e3, " ms), ",
-              c.redundancy_losses, " losses of redundancy (", c.unprotected_ticks, " ticks without a ready standby), ",
-              c.stance_bridge_ticks, " impact ticks bridged by a standby, ", c.anticipated_ticks, " driven by an anticipated impact answer (",
-              c.anticipated_impacts, " impacts, anticipation error max ", c.max_anticipation_error, " N m)",
-              stage_.lockstep() ? "" : "; ticks served by the backup: " + std::to_string(schedule_.ticks_by_backup()) + " of " +
-                                           std::to_string(schedule_.ticks_by_primary() + schedule_.ticks_by_backup()));
+              " ticks stepped before their command arrived, ", schedule_.misses(), " deadline misses, ", c.fallbacks, " damping ticks, ",
+              c.source_switches, " command source switches, ", stance_waits_, " impacts waited for (", stance_waits_expired_,
+              " in vain, grace ", cfg_.stance_grace_s * 1e3, " ms), ", c.redundancy_losses, " losses of redundancy (", c.unprotected_ticks,
+              " ticks without a ready standby), ", c.stance_bridge_ticks, " impact ticks bridged by a standby, ", c.anticipated_ticks,
+              " driven by an anticipated impact answer (", c.anticipated_impacts, " impacts, anticipation error max ",
+              c.max_anticipation_error, " N m)",
+              stage_.lockstep() ? ""
+                                : "; ticks served by the backup: " + std::to_string(schedule_.ticks_by_backup()) + " of " +
+                                      std::to_string(schedule_.ticks_by_primary() + schedule_.ticks_by_backup()));
     return 0;
   }
 
@@ -194,8 +198,10 @@ class PlantService {
     log::info("backup tick: serves a tick not started ", cfg_.backup_tick.grace_s * 1e6, " us after it was due, from core ",
               cfg_.backup_tick.cpu);
     while (running()) {
-      if (realtime_) serve_ticks(TickServer::Backup, running);
-      else std::this_thread::sleep_for(std::chrono::milliseconds(5));  // lockstep: the run loop serves
+      if (realtime_)
+        serve_ticks(TickServer::Backup, running);
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));  // lockstep: the run loop serves
     }
   }
 
@@ -215,8 +221,10 @@ class PlantService {
 
   // The pump's handler (under its lock).
   void on_commands() {
-    if (stage_.lockstep()) answer_commands();
-    else offer_commands();
+    if (stage_.lockstep())
+      answer_commands();
+    else
+      offer_commands();
   }
 
   // Real time: every command to the arbiter; the tick uses the owner's newest.
@@ -308,7 +316,7 @@ class PlantService {
   dds::StatusPublisher status_;
   PlantStage stage_;
   BackedUpTickSchedule schedule_;
-  std::mutex tick_mutex_;         // one tick at a time, whichever thread serves it
+  std::mutex tick_mutex_;  // one tick at a time, whichever thread serves it
   std::atomic<bool> stop_{false};
   std::atomic<bool> realtime_{false};  // the clock: set under tick_mutex_
   dds::ServiceCounters counters_;
@@ -316,15 +324,19 @@ class PlantService {
   dds::WriterPartitions partitions_;  // of each JointCommand writer: its rank
   Clock::time_point published_at_{};
   std::uint64_t stance_waits_ = 0, stance_waits_expired_ = 0;  // first ticks of a stance that waited for their answer; in vain
-  dds::InputPump commands_;  // last: its listener goes first
+  dds::InputPump commands_;                                    // last: its listener goes first
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const dds::ServiceSpec spec{"plant", "plant.yaml", "The simulated plant (ODE or the paper's hybrid model) at 1 kHz.",
-                              {{"--clock", "realtime | lockstep"}, {"--initial", "initial state name"},
-                               {"--engine", "ode | model"}, {"--noise-seed", "sensor noise seed"},
+  const dds::ServiceSpec spec{"plant",
+                              "plant.yaml",
+                              "The simulated plant (ODE or the paper's hybrid model) at 1 kHz.",
+                              {{"--clock", "realtime | lockstep"},
+                               {"--initial", "initial state name"},
+                               {"--engine", "ode | model"},
+                               {"--noise-seed", "sensor noise seed"},
                                {"--robot", "the robot file the plant simulates (model error; the controller keeps its own)"},
                                {"--robot-scale", "factors on the plant's robot, e.g. torso_mass=1.1,femur_length=0.95"}}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
@@ -337,7 +349,8 @@ int main(int argc, char** argv) {
     const BipedModel model(plant_robot_parameters(cfg));
     if (!cfg.robot_scale.empty()) log::info("model error: the plant simulates ", cfg.robot, " scaled by ", to_string(cfg.robot_scale));
     InitialStates states = load_initial_states(cfg.initial_states, model);
-    if (!states.count(cfg.initial_state)) throw ConfigError("initial_state '" + cfg.initial_state + "' is not defined in " + cfg.initial_states);
+    if (!states.count(cfg.initial_state))
+      throw ConfigError("initial_state '" + cfg.initial_state + "' is not defined in " + cfg.initial_states);
     log::info("DDS config ", dds::ensure_loopback_config());
     if (cfg.lockstep && (!cfg.placement.cpus.empty() || cfg.placement.fifo_priority > 0 || cfg.placement.receive_fifo_priority > 0 ||
                          cfg.placement.lock_memory)) {

@@ -24,7 +24,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::vector<std::pair<std::string, std::string>> cols;
     pivot::tap::flatten(v, "", cols);
     (void)pivot::tap::to_json(v);
-  } catch (const pivot::tap::CdrError&) {
-  }
+  } catch (const pivot::tap::CdrError&) {}
   return 0;
 }

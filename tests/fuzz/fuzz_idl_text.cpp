@@ -14,8 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const pivot::tap::TypePtr t = pivot::tap::parse_idl(idl, root);
       const std::string again = pivot::tap::emit_idl(*t);
       pivot::tap::parse_idl(again, t->name.empty() ? root : t->name);
-    } catch (const pivot::tap::IdlError&) {
-    }
+    } catch (const pivot::tap::IdlError&) {}
   }
   return 0;
 }

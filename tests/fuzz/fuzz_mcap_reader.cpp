@@ -20,20 +20,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (it == schemas.end()) return;
     try {
       types[c.id] = parse_idl(it->second.data, it->second.name);
-    } catch (const IdlError&) {
-    }
+    } catch (const IdlError&) {}
   };
   h.message = [&](const mcap::Message& m) {
     auto it = types.find(m.channel_id);
     if (it == types.end()) return;
     try {
       (void)to_json(decode_sample(m.data, *it->second));
-    } catch (const CdrError&) {
-    }
+    } catch (const CdrError&) {}
   };
   try {
     mcap::read_bytes(std::span<const std::uint8_t>(data, size), h);
-  } catch (const mcap::Error&) {
-  }
+  } catch (const mcap::Error&) {}
   return 0;
 }

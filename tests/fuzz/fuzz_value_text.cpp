@@ -40,8 +40,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       try {
         const auto bytes = encode_sample(v, *t, version);
         if (to_json(decode_sample(bytes, *t)) != json) std::abort();  // the round trip must hold
-      } catch (const EncodeError&) {
-      }
+      } catch (const EncodeError&) {}
     }
   }
   return 0;

@@ -44,8 +44,8 @@ static void json(std::FILE* f, const foreign_Telemetry& t) {
   static const char* modes[] = {"MODE_IDLE", "MODE_ACTIVE", "MODE_FAULT"};
   std::fprintf(f, "{\"id\":%d,\"label\":\"%s\",\"mode\":\"%s\",\"samples\":[", t.id, t.label, modes[t.mode]);
   for (uint32_t k = 0; k < t.samples._length; ++k) std::fprintf(f, "%s%.17g", k ? "," : "", t.samples._buffer[k]);
-  std::fprintf(f, "],\"corner\":{\"x\":%.9g,\"y\":%.9g},\"weights\":[%.9g,%.9g,%.9g],", t.corner.x, t.corner.y,
-               t.weights[0], t.weights[1], t.weights[2]);
+  std::fprintf(f, "],\"corner\":{\"x\":%.9g,\"y\":%.9g},\"weights\":[%.9g,%.9g,%.9g],", t.corner.x, t.corner.y, t.weights[0], t.weights[1],
+               t.weights[2]);
   std::fprintf(f, "\"s\":%d,\"o\":%u,\"flag\":%s,\"c\":\"%c\",\"big\":%llu,\"extra\":{\"a\":%d,\"note\":\"%s\"}}\n", t.s, t.o,
                t.flag ? "true" : "false", t.c, static_cast<unsigned long long>(t.big), t.extra.a, t.extra.note);
 }
@@ -66,7 +66,10 @@ int main(int argc, char** argv) {
     pivot::dds::Writer<foreign_Telemetry> w(p, topic, q);
     const auto wait_end = steady_clock::now() + seconds(20);
     while (w.matched() == 0 && steady_clock::now() < wait_end) std::this_thread::sleep_for(milliseconds(10));
-    if (w.matched() == 0) { std::fprintf(stderr, "tap_probe: no reader matched\n"); return 4; }
+    if (w.matched() == 0) {
+      std::fprintf(stderr, "tap_probe: no reader matched\n");
+      return 4;
+    }
     std::this_thread::sleep_for(milliseconds(200));
     std::FILE* out = std::fopen(argv[5], "w");
     const auto start = steady_clock::now();

@@ -29,7 +29,8 @@ struct Bytes {
     a = std::min(a, max_align);
     while ((b.size() - 4) % a) b.push_back(0);
   }
-  template <class T> Bytes& put(T v) {
+  template <class T>
+  Bytes& put(T v) {
     align(sizeof(T));
     std::uint8_t raw[sizeof(T)];
     std::memcpy(raw, &v, sizeof(T));
@@ -75,7 +76,7 @@ TEST(TapCdr, FinalStructXcdr2AlignsEightByteMembersToFour) {
 
 TEST(TapCdr, AppendableXcdr2HasDheadersAndEnumValues) {
   const TypePtr t = parse_idl(kIdl, "demo::Tagged");
-  Bytes w(0x0009, 4);  // D_CDR2_LE
+  Bytes w(0x0009, 4);       // D_CDR2_LE
   w.put<std::uint32_t>(0);  // DHEADER, patched below
   w.put<std::int32_t>(42).str("abc");
   w.put<std::uint32_t>(0);  // DHEADER of the sequence of (non-primitive) structs
@@ -84,16 +85,15 @@ TEST(TapCdr, AppendableXcdr2HasDheadersAndEnumValues) {
   w.patch_u32(seq_start - 4, static_cast<std::uint32_t>(w.size() - seq_start));
   w.put<std::int32_t>(5);  // GREEN
   w.patch_u32(0, static_cast<std::uint32_t>(w.size() - 4));
-  EXPECT_EQ(to_json(decode_sample(w.b, *t)),
-            R"({"id":42,"tag":"abc","path":[{"x":1,"y":2},{"x":3,"y":4}],"color":"GREEN"})");
+  EXPECT_EQ(to_json(decode_sample(w.b, *t)), R"({"id":42,"tag":"abc","path":[{"x":1,"y":2},{"x":3,"y":4}],"color":"GREEN"})");
 }
 
 TEST(TapCdr, MutableXcdr2ReadsMembersByIdAndSkipsUnknownOnes) {
   const TypePtr t = parse_idl(kIdl, "demo::Opts");
   Bytes w(0x000b, 4);  // PL_CDR2_LE
   w.put<std::uint32_t>(0);
-  w.put<std::uint32_t>((1u << 28) | 3u).put<std::int16_t>(-7);   // id 3, LC 1 (2 bytes)
-  w.put<std::uint32_t>((2u << 28) | 77u).put<std::int32_t>(1);   // id 77: unknown, skipped
+  w.put<std::uint32_t>((1u << 28) | 3u).put<std::int16_t>(-7);            // id 3, LC 1 (2 bytes)
+  w.put<std::uint32_t>((2u << 28) | 77u).put<std::int32_t>(1);            // id 77: unknown, skipped
   w.put<std::uint32_t>((4u << 28) | 9u).put<std::uint32_t>(7).str("hi");  // id 9, LC 4 (NEXTINT = 4 + 3)
   w.patch_u32(0, static_cast<std::uint32_t>(w.size() - 4));
   EXPECT_EQ(to_json(decode_sample(w.b, *t)), R"({"a":-7,"note":"hi"})");
@@ -104,7 +104,7 @@ TEST(TapCdr, BigEndianAndMalformedInput) {
   std::vector<std::uint8_t> be = {0, 0, 0, 0, 0x3f, 0xc0, 0, 0, 0, 0, 0, 0, 0xc0, 0x02, 0, 0, 0, 0, 0, 0};
   EXPECT_EQ(to_json(decode_sample(be, *t)), R"({"x":1.5,"y":-2.25})");
   be.resize(14);
-  EXPECT_THROW(decode_sample(be, *t), CdrError);                                      // truncated
+  EXPECT_THROW(decode_sample(be, *t), CdrError);                                        // truncated
   EXPECT_THROW(decode_sample(std::vector<std::uint8_t>{0, 0x42, 0, 0}, *t), CdrError);  // unknown encoding
   const TypePtr tagged = parse_idl(kIdl, "demo::Tagged");
   Bytes w(0x0001, 8);
@@ -257,9 +257,9 @@ TEST(TapIdl, HostileTextGivesIdlErrors) {
   std::string seq = "struct S { ";
   for (int i = 0; i < 10000; ++i) seq += "sequence<";
   EXPECT_THROW(parse_idl(seq + "long", "S"), IdlError);
-  EXPECT_THROW(parse_idl("struct A { long x[99999999999]; };", "A"), IdlError);        // beyond 32 bits
+  EXPECT_THROW(parse_idl("struct A { long x[99999999999]; };", "A"), IdlError);  // beyond 32 bits
   EXPECT_THROW(parse_idl("struct A { long x[-1]; };", "A"), IdlError);
-  EXPECT_THROW(parse_idl("struct A { @id(zz) long x; };", "A"), IdlError);            // std::stoul would throw invalid_argument
+  EXPECT_THROW(parse_idl("struct A { @id(zz) long x; };", "A"), IdlError);  // std::stoul would throw invalid_argument
   EXPECT_THROW(parse_idl("@bit_bound(0) enum E { A };", "E"), IdlError);
   EXPECT_THROW(parse_idl(std::string(kMaxIdlBytes + 1, ' '), "A"), IdlError);
 }
@@ -268,7 +268,10 @@ TEST(TapIdl, HostileTextGivesIdlErrors) {
 // and what it writes decodes back to the same sample.
 TEST(TapEncode, WritesTheHandAssembledBytesOfEveryExtensibility) {
   auto body_of = [](std::vector<std::uint8_t> v) { return std::vector<std::uint8_t>(v.begin() + 4, v.end()); };
-  auto padded = [](Bytes w) { while (w.b.size() % 4) w.b.push_back(0); return std::vector<std::uint8_t>(w.b.begin() + 4, w.b.end()); };
+  auto padded = [](Bytes w) {
+    while (w.b.size() % 4) w.b.push_back(0);
+    return std::vector<std::uint8_t>(w.b.begin() + 4, w.b.end());
+  };
   const TypePtr point = parse_idl(kIdl, "demo::Point");
   const Value p = value_from_text("{x: 1.5, y: -2.25}", *point);
   Bytes x1(0x0001, 8);
@@ -314,8 +317,7 @@ module m {
   const TypePtr c = parse_idl(idl, "m::Control");
   EXPECT_EQ(to_json(value_from_text("{command: PUSH, force: [0, 120, 0], duration: 0.5}", *c)),
             R"({"seq":0,"command":"PUSH","name":[" "," "," "," "],"force":[0,120,0],"duration":0.5,"on":false})");
-  EXPECT_EQ(to_json(value_from_text(R"({"command": 1})", *c)),
-            to_json(value_from_text("{command: PAUSE}", *c)));
+  EXPECT_EQ(to_json(value_from_text(R"({"command": 1})", *c)), to_json(value_from_text("{command: PAUSE}", *c)));
   EXPECT_EQ(to_json(value_from_text("", *c)), to_json(zero_value(*c)));
   // The enum of bit bound 8 takes one byte: 8 (seq) + 1 + 4 chars, padded to 8, 3 doubles, 1 double, 1 bool.
   const std::vector<std::uint8_t> b = encode_sample(value_from_text("{command: PUSH, on: true}", *c), *c, 1);

@@ -40,9 +40,14 @@ int main(int argc, char** argv) {
   int steps = 20;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) out = argv[++i];
-    else if (a == "--steps" && i + 1 < argc) steps = std::stoi(argv[++i]);
-    else { std::cerr << "usage: pivot_bench [--out DIR] [--steps N]\n"; return 2; }
+    if (a == "--out" && i + 1 < argc)
+      out = argv[++i];
+    else if (a == "--steps" && i + 1 < argc)
+      steps = std::stoi(argv[++i]);
+    else {
+      std::cerr << "usage: pivot_bench [--out DIR] [--steps N]\n";
+      return 2;
+    }
   }
   try {
     const analysis::Setup setup = analysis::load_setup("controller.yaml", "plant.yaml");
@@ -76,8 +81,12 @@ int main(int argc, char** argv) {
         qp_used.add(c.mpc.solve_time_us);
         horizon.add(c.mpc.horizon);
         used_by_n[bin(c.mpc.horizon)].add(c.mpc.solve_time_us);
-        if (c.mpc.status == MpcStatus::ClosedForm) qp_closed.add(c.mpc.solve_time_us);
-        else { qp_ipopt.add(c.mpc.solve_time_us); it_ipopt.add(c.mpc.iterations); }
+        if (c.mpc.status == MpcStatus::ClosedForm)
+          qp_closed.add(c.mpc.solve_time_us);
+        else {
+          qp_ipopt.add(c.mpc.solve_time_us);
+          it_ipopt.add(c.mpc.iterations);
+        }
         // The literal dense QP of [PA eq. 33] with Ipopt on the same problem (every 10th solve).
         if (dense_every++ % 10 == 0) {
           const MpcSolution d = dense.solve_with_ipopt(mpc.mpc_problem(c.outputs, p));
@@ -90,11 +99,21 @@ int main(int argc, char** argv) {
       plant.step(physical_from_actuated(c.u, e.stance));
       ode.add(us_since(t0));
     }
-    struct Row { const char* name; const Series* s; const char* unit; };
-    const Row rows[] = {{"ode_step_us", &ode, "us"}, {"estimator_us", &est, "us"}, {"planner_us", &plan, "us"},
-                        {"mpc_tick_us", &tick, "us"}, {"qp_us", &qp_used, "us"}, {"qp_closed_form_us", &qp_closed, "us"},
-                        {"qp_bounded_us", &qp_ipopt, "us"}, {"qp_bounded_iterations", &it_ipopt, ""},
-                        {"qp_dense_ipopt_us", &qp_dense, "us"}, {"qp_dense_ipopt_iterations", &it_dense, ""},
+    struct Row {
+      const char* name;
+      const Series* s;
+      const char* unit;
+    };
+    const Row rows[] = {{"ode_step_us", &ode, "us"},
+                        {"estimator_us", &est, "us"},
+                        {"planner_us", &plan, "us"},
+                        {"mpc_tick_us", &tick, "us"},
+                        {"qp_us", &qp_used, "us"},
+                        {"qp_closed_form_us", &qp_closed, "us"},
+                        {"qp_bounded_us", &qp_ipopt, "us"},
+                        {"qp_bounded_iterations", &it_ipopt, ""},
+                        {"qp_dense_ipopt_us", &qp_dense, "us"},
+                        {"qp_dense_ipopt_iterations", &it_dense, ""},
                         {"qp_horizon_N", &horizon, ""}};
     std::printf("%-28s %10s %10s %10s %8s\n", "figure", "p50", "p99", "max", "count");
     std::filesystem::create_directories(out);

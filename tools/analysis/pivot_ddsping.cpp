@@ -29,15 +29,29 @@ int main(int argc, char** argv) {
   std::string json;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    if (i + 1 >= argc) { std::fprintf(stderr, "pivot_ddsping: %s needs a value\n", a.c_str()); return 2; }
-    if (a == "--domain") domain = std::stoi(argv[++i]);
-    else if (a == "--count") count = std::stoi(argv[++i]);
-    else if (a == "--rate") rate = std::stod(argv[++i]);
-    else if (a == "--seconds") seconds = std::stod(argv[++i]);
-    else if (a == "--json") json = argv[++i];
-    else { std::fprintf(stderr, "pivot_ddsping: unknown option %s\n", a.c_str()); return 2; }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "pivot_ddsping: %s needs a value\n", a.c_str());
+      return 2;
+    }
+    if (a == "--domain")
+      domain = std::stoi(argv[++i]);
+    else if (a == "--count")
+      count = std::stoi(argv[++i]);
+    else if (a == "--rate")
+      rate = std::stod(argv[++i]);
+    else if (a == "--seconds")
+      seconds = std::stod(argv[++i]);
+    else if (a == "--json")
+      json = argv[++i];
+    else {
+      std::fprintf(stderr, "pivot_ddsping: unknown option %s\n", a.c_str());
+      return 2;
+    }
   }
-  if (count <= 0 || rate <= 0) { std::fprintf(stderr, "pivot_ddsping: --count and --rate must be positive\n"); return 2; }
+  if (count <= 0 || rate <= 0) {
+    std::fprintf(stderr, "pivot_ddsping: --count and --rate must be positive\n");
+    return 2;
+  }
   dds::install_stop_handlers();
   try {
     dds::Participant p(domain);
@@ -51,7 +65,10 @@ int main(int argc, char** argv) {
       long n = 0;
       while (!dds::stop_requested() && (seconds <= 0 || Clock::now() - start < std::chrono::duration<double>(seconds))) {
         if (!in.wait(std::chrono::milliseconds(50))) continue;
-        while (auto s = in.take()) { out.write(*s); ++n; }
+        while (auto s = in.take()) {
+          out.write(*s);
+          ++n;
+        }
       }
       std::fprintf(stderr, "pivot_ddsping: echoed %ld samples\n", n);
       return 0;
@@ -60,7 +77,10 @@ int main(int argc, char** argv) {
     dds::Reader<pivot_msg_SensorState> in(p, t_pong, dds::qos::stream_history(64));
     const auto wait_end = Clock::now() + std::chrono::seconds(20);
     while ((out.matched() == 0 || in.matched() == 0) && Clock::now() < wait_end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (out.matched() == 0 || in.matched() == 0) { std::fprintf(stderr, "pivot_ddsping: no pong on domain %d\n", domain); return 4; }
+    if (out.matched() == 0 || in.matched() == 0) {
+      std::fprintf(stderr, "pivot_ddsping: no pong on domain %d\n", domain);
+      return 4;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     std::vector<double> rtt;
     int lost = 0;
@@ -77,15 +97,18 @@ int main(int argc, char** argv) {
         while (auto r = in.take())
           if (r->seq == s.seq) got = true;
       }
-      if (got) rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-      else ++lost;
+      if (got)
+        rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      else
+        ++lost;
       next += period;
       std::this_thread::sleep_until(next);
     }
     std::sort(rtt.begin(), rtt.end());
     auto pct = [&](double q) { return rtt.empty() ? 0.0 : rtt[std::min(rtt.size() - 1, static_cast<std::size_t>(q / 100 * rtt.size()))]; };
-    std::printf("DDS round trip (SensorState, %zu bytes in memory) on domain %d: p50 %.1f us  p99 %.1f us  max %.1f us  (%zu replies, %d lost)\n",
-                sizeof(pivot_msg_SensorState), domain, pct(50), pct(99), rtt.empty() ? 0.0 : rtt.back(), rtt.size(), lost);
+    std::printf(
+        "DDS round trip (SensorState, %zu bytes in memory) on domain %d: p50 %.1f us  p99 %.1f us  max %.1f us  (%zu replies, %d lost)\n",
+        sizeof(pivot_msg_SensorState), domain, pct(50), pct(99), rtt.empty() ? 0.0 : rtt.back(), rtt.size(), lost);
     if (!json.empty()) {
       std::ofstream j(json);
       j << "{\"p50\": " << pct(50) << ", \"p99\": " << pct(99) << ", \"max\": " << (rtt.empty() ? 0.0 : rtt.back())

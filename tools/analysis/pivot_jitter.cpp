@@ -112,9 +112,12 @@ int main(int argc, char** argv) {
   place.lock_memory = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);
-    else if (a == "--cpu" && i + 1 < argc) place.cpus = {std::atoi(argv[++i])};
-    else if (a == "--fifo" && i + 1 < argc) place.fifo_priority = std::atoi(argv[++i]);
+    if (a == "--seconds" && i + 1 < argc)
+      seconds = std::atof(argv[++i]);
+    else if (a == "--cpu" && i + 1 < argc)
+      place.cpus = {std::atoi(argv[++i])};
+    else if (a == "--fifo" && i + 1 < argc)
+      place.fifo_priority = std::atoi(argv[++i]);
     else if (a == "--cores" && i + 1 < argc) {
       const std::string v = argv[++i];
       const auto comma = v.find(',');
@@ -123,8 +126,8 @@ int main(int argc, char** argv) {
         return 2;
       }
       cores = {std::atoi(v.substr(0, comma).c_str()), std::atoi(v.substr(comma + 1).c_str())};
-    }
-    else if (a == "--json" && i + 1 < argc) json = argv[++i];
+    } else if (a == "--json" && i + 1 < argc)
+      json = argv[++i];
     else {
       std::fprintf(stderr, "usage: pivot_jitter [--seconds S] [--cpu N] [--cores A,B] [--fifo P (0: normal scheduler)] [--json FILE]\n");
       return 2;
@@ -163,10 +166,11 @@ int main(int argc, char** argv) {
               seconds / 2, late.percentile(50), late.percentile(99), late.percentile(100), static_cast<unsigned long long>(misses),
               misses * per_min);
   if (!cores.empty())
-    std::printf("1 kHz timer on cores %d and %d at once (%.0f s): core %d alone %llu misses (%.0f per minute); both late at once "
-                "%llu (%.0f per minute); the earlier of the two wakes late by p50 %.1f us, p99 %.1f us\n",
-                cores[0], cores[1], seconds / 2, cores[0], static_cast<unsigned long long>(two.misses_first), two.misses_first * per_min,
-                static_cast<unsigned long long>(two.misses_either), two.misses_either * per_min, two.either_p50, two.either_p99);
+    std::printf(
+        "1 kHz timer on cores %d and %d at once (%.0f s): core %d alone %llu misses (%.0f per minute); both late at once "
+        "%llu (%.0f per minute); the earlier of the two wakes late by p50 %.1f us, p99 %.1f us\n",
+        cores[0], cores[1], seconds / 2, cores[0], static_cast<unsigned long long>(two.misses_first), two.misses_first * per_min,
+        static_cast<unsigned long long>(two.misses_either), two.misses_either * per_min, two.either_p50, two.either_p99);
   if (!json.empty()) {
     char buf[1024];
     std::snprintf(buf, sizeof buf,

@@ -73,24 +73,39 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= argc) { std::cerr << "pivot_poincare: " << a << " needs a value\n"; std::exit(2); }
+      if (i + 1 >= argc) {
+        std::cerr << "pivot_poincare: " << a << " needs a value\n";
+        std::exit(2);
+      }
       return argv[++i];
     };
     try {
-      if (a == "--out") out = value();
-      else if (a == "--iterations") iterations = std::stoi(value());
-      else if (a == "--newton") newton = std::stoi(value());
-      else if (a == "--delta") delta = std::stod(value());
-      else if (a == "--controller") controller = value();
-      else if (a == "--plant") plant_cfg = value();
-      else if (a == "--initial") initial = value();
-      else if (a == "--engine") engine_name = value();
-      else if (a == "--speed") speed = std::stod(value());
+      if (a == "--out")
+        out = value();
+      else if (a == "--iterations")
+        iterations = std::stoi(value());
+      else if (a == "--newton")
+        newton = std::stoi(value());
+      else if (a == "--delta")
+        delta = std::stod(value());
+      else if (a == "--controller")
+        controller = value();
+      else if (a == "--plant")
+        plant_cfg = value();
+      else if (a == "--initial")
+        initial = value();
+      else if (a == "--engine")
+        engine_name = value();
+      else if (a == "--speed")
+        speed = std::stod(value());
       else if (a == "-h" || a == "--help") {
         std::cerr << "usage: pivot_poincare [--out DIR] [--iterations N] [--newton N] [--delta D] [--initial NAME] [--engine ode|model]\n"
                      "                      [--controller FILE] [--plant FILE] [--speed V (L_y*, L_y- for the LIP speed V)]\n";
         return 0;
-      } else { std::cerr << "pivot_poincare: unknown argument '" << a << "'\n"; return 2; }
+      } else {
+        std::cerr << "pivot_poincare: unknown argument '" << a << "'\n";
+        return 2;
+      }
     } catch (const std::logic_error&) {
       std::cerr << "pivot_poincare: bad value for " << a << "\n";
       return 2;
@@ -119,8 +134,10 @@ int main(int argc, char** argv) {
       const double r1 = (p1 - x).norm(), r2 = (p2 - x).norm();
       if (r2 < 0.1 * r1 && r1 > 1e-3) {
         P.period = 2;
-        std::printf("  |P(x) - x| = %.3e but |P(P(x)) - x| = %.3e: a period-2 orbit (left and right steps differ);\n"
-                    "  analysing its return map P^2\n", r1, r2);
+        std::printf(
+            "  |P(x) - x| = %.3e but |P(P(x)) - x| = %.3e: a period-2 orbit (left and right steps differ);\n"
+            "  analysing its return map P^2\n",
+            r1, r2);
       }
     }
     // Converge on the orbit by iterating its return map, then polish with Newton steps on
@@ -150,15 +167,15 @@ int main(int argc, char** argv) {
     std::vector<std::complex<double>> ev(es.eigenvalues().data(), es.eigenvalues().data() + kDim);
     std::sort(ev.begin(), ev.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
     const double max_abs = std::abs(ev.front());
-    std::printf("\norbit period: %d step(s); fixed point residual |P(x*) - x*| = %.3e (%d step evaluations)\n", P.period,
-                residual, P.evaluations);
+    std::printf("\norbit period: %d step(s); fixed point residual |P(x*) - x*| = %.3e (%d step evaluations)\n", P.period, residual,
+                P.evaluations);
     std::printf("eigenvalues of the Poincare map's Jacobian (by magnitude):\n");
     for (const auto& l : ev) std::printf("  %+.5f %+.5fi   |%.5f|\n", l.real(), l.imag(), std::abs(l));
     std::printf("max |lambda| = %.4f  -> %s\n", max_abs, max_abs < 1 ? "locally exponentially stable orbit" : "NOT stable");
     const Eigen::Vector3d c = model.com<double>(x.head(kNumQ));
     const Eigen::Vector3d L = model.angular_momentum<double>(x.head(kNumQ), x.tail(kNumQ)) / model.total_mass();
-    std::printf("fixed point: x_c+ = %.4f m, y_c+ = %.4f m, z_c+ = %.4f m, L_x+/m = %.4f, L_y+/m = %.4f m^2/s\n", c.x(),
-                c.y(), c.z(), L.x(), L.y());
+    std::printf("fixed point: x_c+ = %.4f m, y_c+ = %.4f m, z_c+ = %.4f m, L_x+/m = %.4f, L_y+/m = %.4f m^2/s\n", c.x(), c.y(), c.z(),
+                L.x(), L.y());
     std::filesystem::create_directories(out);
     std::ofstream j(std::filesystem::path(out) / "poincare.json");
     j.precision(9);

@@ -80,8 +80,10 @@ std::string run_job(const Job& j, const Options& o, const TrialSetup& setup) {
         [&](double impulse) {
           push.impulse_ns = impulse;
           const TrialOutcome t = push_trial(setup, push, rec);
-          if (!t.recovered) last_reason = t.reason;
-          else at_limit = t;
+          if (!t.recovered)
+            last_reason = t.reason;
+          else
+            at_limit = t;
           return t.recovered;
         },
         5.0, o.max_impulse, o.impulse_tolerance);
@@ -96,8 +98,10 @@ std::string run_job(const Job& j, const Options& o, const TrialSetup& setup) {
     const Bisection b = bisect_largest_passing(
         [&](double error) {
           const TrialOutcome t = model_error_trial(setup, {{j.parameter, 1 + j.sign * error}}, rec);
-          if (!t.recovered) last_reason = t.reason;
-          else at_limit = t;
+          if (!t.recovered)
+            last_reason = t.reason;
+          else
+            at_limit = t;
           return t.recovered;
         },
         0.05, o.max_error, o.error_tolerance);
@@ -111,8 +115,10 @@ std::string run_job(const Job& j, const Options& o, const TrialSetup& setup) {
 
 std::string describe(const Job& j) {
   char buf[160];
-  if (j.push) std::snprintf(buf, sizeof buf, "%s push %3.0f deg phase %.2f", j.config.c_str(), j.direction_deg, j.phase);
-  else std::snprintf(buf, sizeof buf, "%s %s %s", j.config.c_str(), j.parameter.c_str(), j.sign > 0 ? "+" : "-");
+  if (j.push)
+    std::snprintf(buf, sizeof buf, "%s push %3.0f deg phase %.2f", j.config.c_str(), j.direction_deg, j.phase);
+  else
+    std::snprintf(buf, sizeof buf, "%s %s %s", j.config.c_str(), j.parameter.c_str(), j.sign > 0 ? "+" : "-");
   return buf;
 }
 
@@ -127,28 +133,54 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= argc) { std::cerr << "pivot_robustness: " << a << " needs a value\n"; std::exit(2); }
+      if (i + 1 >= argc) {
+        std::cerr << "pivot_robustness: " << a << " needs a value\n";
+        std::exit(2);
+      }
       return argv[++i];
     };
     try {
-      if (a == "--out") out = value();
-      else if (a == "--controller") o.controllers.push_back(value());
-      else if (a == "--jobs") o.jobs = std::stoi(value());
-      else if (a == "--directions") o.directions = std::stoi(value());
-      else if (a == "--phases") { o.phases.clear(); for (const auto& p : split(value())) o.phases.push_back(std::stod(p)); }
-      else if (a == "--duration") o.duration = std::stod(value());
-      else if (a == "--recover-steps") o.recover_steps = static_cast<unsigned>(std::stoul(value()));
-      else if (a == "--max-impulse") o.max_impulse = std::stod(value());
-      else if (a == "--impulse-tolerance") o.impulse_tolerance = std::stod(value());
-      else if (a == "--parameters") o.parameters = split(value());
-      else if (a == "--model-steps") o.model_steps = static_cast<unsigned>(std::stoul(value()));
-      else if (a == "--max-error") o.max_error = std::stod(value());
-      else if (a == "--error-tolerance") o.error_tolerance = std::stod(value());
-      else if (a == "--no-push") o.do_push = false;
-      else if (a == "--no-model") o.do_model = false;
-      else if (a == "--friction-cone") o.friction_cone = true;
-      else if (a == "-h" || a == "--help") { usage(); return 0; }
-      else { std::cerr << "pivot_robustness: unknown argument '" << a << "'\n"; usage(); return 2; }
+      if (a == "--out")
+        out = value();
+      else if (a == "--controller")
+        o.controllers.push_back(value());
+      else if (a == "--jobs")
+        o.jobs = std::stoi(value());
+      else if (a == "--directions")
+        o.directions = std::stoi(value());
+      else if (a == "--phases") {
+        o.phases.clear();
+        for (const auto& p : split(value())) o.phases.push_back(std::stod(p));
+      } else if (a == "--duration")
+        o.duration = std::stod(value());
+      else if (a == "--recover-steps")
+        o.recover_steps = static_cast<unsigned>(std::stoul(value()));
+      else if (a == "--max-impulse")
+        o.max_impulse = std::stod(value());
+      else if (a == "--impulse-tolerance")
+        o.impulse_tolerance = std::stod(value());
+      else if (a == "--parameters")
+        o.parameters = split(value());
+      else if (a == "--model-steps")
+        o.model_steps = static_cast<unsigned>(std::stoul(value()));
+      else if (a == "--max-error")
+        o.max_error = std::stod(value());
+      else if (a == "--error-tolerance")
+        o.error_tolerance = std::stod(value());
+      else if (a == "--no-push")
+        o.do_push = false;
+      else if (a == "--no-model")
+        o.do_model = false;
+      else if (a == "--friction-cone")
+        o.friction_cone = true;
+      else if (a == "-h" || a == "--help") {
+        usage();
+        return 0;
+      } else {
+        std::cerr << "pivot_robustness: unknown argument '" << a << "'\n";
+        usage();
+        return 2;
+      }
     } catch (const std::logic_error&) {
       std::cerr << "pivot_robustness: bad value for " << a << "\n";
       return 2;
@@ -162,7 +194,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   for (double p : o.phases)
-    if (!(p >= 0 && p < 1)) { std::cerr << "pivot_robustness: phases must be in [0, 1)\n"; return 2; }
+    if (!(p >= 0 && p < 1)) {
+      std::cerr << "pivot_robustness: phases must be in [0, 1)\n";
+      return 2;
+    }
   if (out.empty()) out = analysis::default_run_dir() + "-robustness";
   try {
     for (const std::string& p : o.parameters) parse_robot_scales(p + "=1");  // names checked before any work
@@ -194,8 +229,8 @@ int main(int argc, char** argv) {
           for (int sign : {-1, 1}) jobs.push_back({c, false, 0, 0, p, sign});
     }
     std::filesystem::create_directories(out);
-    std::printf("pivot robustness: %zu bisections (%zu configurations) on %d worker processes -> %s/robustness.json\n",
-                jobs.size(), o.controllers.size(), o.jobs, out.c_str());
+    std::printf("pivot robustness: %zu bisections (%zu configurations) on %d worker processes -> %s/robustness.json\n", jobs.size(),
+                o.controllers.size(), o.jobs, out.c_str());
     std::fflush(stdout);
     std::vector<std::string> results(jobs.size());
     std::map<pid_t, std::pair<std::size_t, int>> running;  // pid -> (job, read end of its pipe)
@@ -261,18 +296,25 @@ int main(int argc, char** argv) {
       << ", \"step\": 2, \"stance\": \"right\", \"recover_steps\": " << o.recover_steps
       << ", \"friction_cone\": " << (o.friction_cone ? "true" : "false") << ", \"max_impulse_ns\": " << o.max_impulse
       << ", \"tolerance_ns\": " << o.impulse_tolerance << ", \"direction\": \"0 deg forward, 90 deg to the robot's left\"},\n"
-      << "  \"model_error\": {\"steps\": " << o.model_steps << ", \"max_error\": " << o.max_error << ", \"tolerance\": " << o.error_tolerance
+      << "  \"model_error\": {\"steps\": " << o.model_steps << ", \"max_error\": " << o.max_error
+      << ", \"tolerance\": " << o.error_tolerance
       << ", \"meaning\": \"the plant's parameter times (1 + sign * tolerated); the controller keeps robot.yaml\"},\n"
       << "  \"configurations\": [\n";
     for (std::size_t c = 0; c < o.controllers.size(); ++c) {
       f << "    {\"controller\": \"" << o.controllers[c] << "\",\n     \"pushes\": [";
       bool first = true;
       for (std::size_t j = 0; j < jobs.size(); ++j)
-        if (jobs[j].config == o.controllers[c] && jobs[j].push) { f << (first ? "\n       " : ",\n       ") << results[j]; first = false; }
+        if (jobs[j].config == o.controllers[c] && jobs[j].push) {
+          f << (first ? "\n       " : ",\n       ") << results[j];
+          first = false;
+        }
       f << "],\n     \"model_errors\": [";
       first = true;
       for (std::size_t j = 0; j < jobs.size(); ++j)
-        if (jobs[j].config == o.controllers[c] && !jobs[j].push) { f << (first ? "\n       " : ",\n       ") << results[j]; first = false; }
+        if (jobs[j].config == o.controllers[c] && !jobs[j].push) {
+          f << (first ? "\n       " : ",\n       ") << results[j];
+          first = false;
+        }
       f << "]}" << (c + 1 < o.controllers.size() ? "," : "") << "\n";
     }
     f << "  ]\n}\n";

@@ -46,7 +46,8 @@ std::uint64_t u64(const Value& v) {
   if (const auto* i = std::get_if<std::int64_t>(&v.v)) return static_cast<std::uint64_t>(*i);
   throw Missing("not an integer");
 }
-template <std::size_t N> void array(const Value& v, double (&out)[N]) {
+template <std::size_t N>
+void array(const Value& v, double (&out)[N]) {
   const auto* l = std::get_if<Value::List>(&v.v);
   if (!l || l->items.size() != N) throw Missing("array of the wrong size");
   for (std::size_t i = 0; i < N; ++i) out[i] = num(l->items[i]);
@@ -138,7 +139,10 @@ int main(int argc, char** argv) {
           return;
         }
         const pivot_msg_GroundTruth g = ground_truth(v);
-        if (!dds::finite_truth(g)) { ++bad; return; }
+        if (!dds::finite_truth(g)) {
+          ++bad;
+          return;
+        }
         // The GaitReference of a sample is computed after it and so recorded later: a tick
         // waits for kReferenceLag newer ticks before it is paired and written.
         pending.push_back(g);

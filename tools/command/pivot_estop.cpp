@@ -31,12 +31,18 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
     try {
-      if (a == "--release") cmd.engage = false;
-      else if (a == "--reason" && has_value) cmd.reason = argv[++i];
-      else if (a == "--domain" && has_value) domain = std::stoi(argv[++i]);
-      else if (a == "--wait" && has_value) wait_s = std::stod(argv[++i]);
-      else if (a == "-h" || a == "--help") return std::printf("%s", kUsage), 0;
-      else throw std::invalid_argument("unknown argument '" + a + "'");
+      if (a == "--release")
+        cmd.engage = false;
+      else if (a == "--reason" && has_value)
+        cmd.reason = argv[++i];
+      else if (a == "--domain" && has_value)
+        domain = std::stoi(argv[++i]);
+      else if (a == "--wait" && has_value)
+        wait_s = std::stod(argv[++i]);
+      else if (a == "-h" || a == "--help")
+        return std::printf("%s", kUsage), 0;
+      else
+        throw std::invalid_argument("unknown argument '" + a + "'");
     } catch (const std::exception& e) {
       std::fprintf(stderr, "pivot estop: %s\n%s", e.what(), kUsage);
       return 2;
@@ -82,7 +88,8 @@ int main(int argc, char** argv) {
       std::printf("pivot estop: %s acknowledged on domain %d (no GroundTruth: a hardware driver?)\n", cmd.engage ? "engage" : "release", d);
       return 0;
     }
-    std::fprintf(stderr, "pivot estop: the plant acknowledged but GroundTruth does not show the e-stop %s\n", cmd.engage ? "engaged" : "released");
+    std::fprintf(stderr, "pivot estop: the plant acknowledged but GroundTruth does not show the e-stop %s\n",
+                 cmd.engage ? "engaged" : "released");
     return 4;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pivot estop: %s\n", e.what());

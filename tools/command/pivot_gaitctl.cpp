@@ -42,12 +42,15 @@ int main(int argc, char** argv) {
   std::vector<std::string> words;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--domain" && i + 1 < argc) domain = std::atoi(argv[++i]);
-    else if (a == "--wait" && i + 1 < argc) wait_s = std::atof(argv[++i]);
+    if (a == "--domain" && i + 1 < argc)
+      domain = std::atoi(argv[++i]);
+    else if (a == "--wait" && i + 1 < argc)
+      wait_s = std::atof(argv[++i]);
     else if (a == "-h" || a == "--help") {
       std::printf("usage: pivot_gaitctl [--domain N] [--wait S] %s\n", gait_command_usage().c_str());
       return 0;
-    } else words.push_back(a);
+    } else
+      words.push_back(a);
   }
   try {
     const double gravity = load_robot_parameters(resolve_config("robot.yaml")).gravity;

@@ -24,9 +24,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> words;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--domain" && i + 1 < argc) domain = std::atoi(argv[++i]);
-    else if (a == "--wait" && i + 1 < argc) wait_s = std::atof(argv[++i]);
-    else words.push_back(a);
+    if (a == "--domain" && i + 1 < argc)
+      domain = std::atoi(argv[++i]);
+    else if (a == "--wait" && i + 1 < argc)
+      wait_s = std::atof(argv[++i]);
+    else
+      words.push_back(a);
   }
   SimControlSample cmd;
   try {

@@ -54,8 +54,7 @@ int main(int argc, char** argv) {
                       "': a heartbeat is only its service's from the partition of its name");
           continue;
         }
-        std::printf("%s %d %s %.3f %lld\n", name.c_str(), s->pid, state_name(s->state), s->uptime_s,
-                    static_cast<long long>(s->stamp_ns));
+        std::printf("%s %d %s %.3f %lld\n", name.c_str(), s->pid, state_name(s->state), s->uptime_s, static_cast<long long>(s->stamp_ns));
       }
       std::fflush(stdout);
     }

@@ -94,19 +94,33 @@ Args parse(int argc, char** argv) {
       if (i + 1 >= argc) throw UsageError(s + " needs a value");
       return argv[++i];
     };
-    if (s == "--seconds") a.seconds = number(s, value());
-    else if (s == "--count") a.count = static_cast<long>(number(s, value()));
-    else if (s == "--rate") { a.rate = number(s, value()); a.rate_given = true; }
-    else if (s == "--strength") a.strength = static_cast<long>(number(s, value()));
-    else if (s == "--wait") a.wait = number(s, value());
-    else if (s == "--discovery-timeout") a.discovery_timeout = number(s, value());
-    else if (s == "--domain") a.domain = static_cast<int>(number(s, value()));
-    else if (s == "--identity") setenv("PIVOT_IDENTITY", value().c_str(), 1);
-    else if (s == "-o" || s == "--output") a.out = value();
-    else if (s == "--csv") a.csv = value();
-    else if (s == "--topic") a.topics.push_back(value());
-    else if (s.rfind("-", 0) == 0) throw UsageError("unknown option " + s);
-    else a.positional.push_back(s);
+    if (s == "--seconds")
+      a.seconds = number(s, value());
+    else if (s == "--count")
+      a.count = static_cast<long>(number(s, value()));
+    else if (s == "--rate") {
+      a.rate = number(s, value());
+      a.rate_given = true;
+    } else if (s == "--strength")
+      a.strength = static_cast<long>(number(s, value()));
+    else if (s == "--wait")
+      a.wait = number(s, value());
+    else if (s == "--discovery-timeout")
+      a.discovery_timeout = number(s, value());
+    else if (s == "--domain")
+      a.domain = static_cast<int>(number(s, value()));
+    else if (s == "--identity")
+      setenv("PIVOT_IDENTITY", value().c_str(), 1);
+    else if (s == "-o" || s == "--output")
+      a.out = value();
+    else if (s == "--csv")
+      a.csv = value();
+    else if (s == "--topic")
+      a.topics.push_back(value());
+    else if (s.rfind("-", 0) == 0)
+      throw UsageError("unknown option " + s);
+    else
+      a.positional.push_back(s);
   }
   if (a.rate <= 0) throw UsageError("--rate must be positive");
   if (a.domain > 232) throw UsageError("--domain must be 0..232");
@@ -127,7 +141,9 @@ int list(const Args& a) {
   std::printf("%-28s %-40s %7s %7s %s\n", "TOPIC", "TYPE", "WRITERS", "READERS", "TYPE INFO");
   for (const auto& [name, s] : topics)
     std::printf("%-28s %-40s %7d %7d %s\n", name.c_str(), s.type_name.c_str(), s.writers, s.readers,
-                s.writers == 0 ? "-" : s.type_info ? "yes" : "no");
+                s.writers == 0 ? "-"
+                : s.type_info  ? "yes"
+                               : "no");
   std::fprintf(stderr, "%zu topics on domain %d\n", topics.size(), a.domain);
   return 0;
 }
@@ -270,8 +286,12 @@ int record(const Args& a) {
     const auto& t = *taps[i];
     const auto id = static_cast<std::uint16_t>(i + 1);
     w.add_schema({id, t.type()->name.empty() ? t.type_name() : t.type()->name, "omgidl", emit_idl(*t.type())});
-    w.add_channel({id, id, t.topic(), "cdr",
-                   {{"dds.type_name", t.type_name()}, {"dds.reliability", reliability_name(t.reliable())},
+    w.add_channel({id,
+                   id,
+                   t.topic(),
+                   "cdr",
+                   {{"dds.type_name", t.type_name()},
+                    {"dds.reliability", reliability_name(t.reliable())},
                     {"dds.ownership", t.exclusive() ? "exclusive" : "shared"},
                     {"dds.keyed", has_key(*t.type()) ? "true" : "false"}}});
   }
@@ -319,9 +339,10 @@ int record(const Args& a) {
 
 void warn_if_cut_short(const std::string& path, const mcap::ReadReport& r) {
   if (r.truncated || !r.footer)
-    std::fprintf(stderr, "pivot tap: warning: %s was cut short (%s; the recorder was killed?): recovered %llu complete "
-                 "chunks, %llu messages, up to byte %llu\n", path.c_str(), r.truncated ? "it ends inside a record" : "no footer",
-                 static_cast<unsigned long long>(r.chunks),
+    std::fprintf(stderr,
+                 "pivot tap: warning: %s was cut short (%s; the recorder was killed?): recovered %llu complete "
+                 "chunks, %llu messages, up to byte %llu\n",
+                 path.c_str(), r.truncated ? "it ends inside a record" : "no footer", static_cast<unsigned long long>(r.chunks),
                  static_cast<unsigned long long>(r.messages), static_cast<unsigned long long>(r.valid_bytes));
 }
 
@@ -351,8 +372,8 @@ int pub(const Args& a) {
     return kNotFound;
   }
   std::fprintf(stderr, "pub %s (%s, XCDR%d, %s%s, %u reader(s)): %s\n", a.positional[0].c_str(), out.type_name().c_str(),
-               out.xcdr_version(), out.reliable() ? "reliable" : "best effort", out.exclusive() ? ", exclusive" : "",
-               out.matched_readers(), to_json(sample).c_str());
+               out.xcdr_version(), out.reliable() ? "reliable" : "best effort", out.exclusive() ? ", exclusive" : "", out.matched_readers(),
+               to_json(sample).c_str());
   const long count = a.rate_given ? a.count : (a.count > 0 ? a.count : 1);
   const auto start = steady_clock::now();
   long written = 0;
@@ -397,7 +418,10 @@ int replay(const Args& a) {
     // The representation of the recorded samples decides the writer's data representation.
     int version = 1;
     for (const auto& m : f.messages)
-      if (m.channel_id == id) { version = encapsulation_of(m.data).xcdr_version; break; }
+      if (m.channel_id == id) {
+        version = encapsulation_of(m.data).xcdr_version;
+        break;
+      }
     dds_qos_t* q = dds_create_qos();
     const bool reliable = ch.metadata.count("dds.reliability") == 0 || ch.metadata.at("dds.reliability") == "reliable";
     dds_qset_reliability(q, reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
@@ -482,8 +506,10 @@ mcap::ReadReport stream_recording(const std::string& path, std::map<std::uint16_
   h.channel = [&](const mcap::Channel& c) {
     ChannelType ct{c, "", nullptr, ""};
     auto it = schemas.find(c.schema_id);
-    if (it == schemas.end()) ct.problem = "unknown schema " + std::to_string(c.schema_id);
-    else if (it->second.encoding != "omgidl") ct.problem = "schema encoding " + it->second.encoding;
+    if (it == schemas.end())
+      ct.problem = "unknown schema " + std::to_string(c.schema_id);
+    else if (it->second.encoding != "omgidl")
+      ct.problem = "schema encoding " + it->second.encoding;
     else {
       ct.schema_name = it->second.name;
       try {
@@ -573,7 +599,9 @@ int export_csv(const Args& a) {
     const Table& t = tables[id];
     std::fprintf(stderr, "%s: %ld rows -> %s\n", ct.channel.topic.c_str(), t.rows,
                  (std::filesystem::path(a.csv) / file_name_of(ct.channel.topic)).string().c_str());
-    if (t.bad) std::fprintf(stderr, "%s: %ld samples could not be decoded and were left out (first: %s)\n", ct.channel.topic.c_str(), t.bad, t.first_error.c_str());
+    if (t.bad)
+      std::fprintf(stderr, "%s: %ld samples could not be decoded and were left out (first: %s)\n", ct.channel.topic.c_str(), t.bad,
+                   t.first_error.c_str());
     bad += t.bad;
   }
   return bad ? kBadInput : 0;
@@ -601,7 +629,9 @@ int info(const Args& a) {
                 c.n, span > 0 ? (c.n - 1) / span : 0.0);
   }
   std::printf("%llu chunks, %llu messages%s\n", static_cast<unsigned long long>(r.chunks), static_cast<unsigned long long>(r.messages),
-              r.truncated ? ", CUT SHORT inside a record (recovered up to the last complete one)" : r.footer ? "" : ", CUT SHORT (no footer)");
+              r.truncated ? ", CUT SHORT inside a record (recovered up to the last complete one)"
+              : r.footer  ? ""
+                          : ", CUT SHORT (no footer)");
   warn_if_cut_short(a.positional[0], r);
   return 0;
 }

@@ -73,7 +73,8 @@ AccessVerdict AccessGate::check(const std::string& resource, const std::string& 
     if (!t) return refuse(Refusal::Token, "no token (the bridge prints its URL with ?token=... at start)");
     if (!same_in_constant_time(*t, config_.token)) return refuse(Refusal::Token, "wrong token");
   }
-  if (!origin.empty() && !config_.origins.count(origin)) return refuse(Refusal::Origin, "Origin '" + origin.substr(0, 100) + "' is not allowed");
+  if (!origin.empty() && !config_.origins.count(origin))
+    return refuse(Refusal::Origin, "Origin '" + origin.substr(0, 100) + "' is not allowed");
   if (open_clients >= config_.max_clients)
     return refuse(Refusal::Full, "already " + std::to_string(open_clients) + " clients (max " + std::to_string(config_.max_clients) + ")");
   return {true, Refusal::None, ""};

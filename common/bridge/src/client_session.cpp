@@ -27,11 +27,16 @@ std::vector<std::string> ClientSession::on_text(const std::string& frame, const 
   } else if (const auto* a = std::get_if<ClientAdvertise>(&m)) {
     for (const auto& c : a->channels) {
       std::string why;
-      if (publish_topics_.empty()) why = "the bridge reads only: client publishing is not enabled (pivot bridge --allow-publish TOPICS)";
-      else if (!publish_topics_.count(c.topic)) why = "publishing on " + c.topic + " is not allowed";
-      else if (c.encoding != "cdr") why = "encoding " + c.encoding + ": only cdr";
-      else if (c.schema_name.empty()) why = "a channel needs its schemaName (the DDS type name)";
-      else if (advertised_.size() >= kMaxSubscriptionsPerFrame && !advertised_.count(c.id)) why = "too many channels";
+      if (publish_topics_.empty())
+        why = "the bridge reads only: client publishing is not enabled (pivot bridge --allow-publish TOPICS)";
+      else if (!publish_topics_.count(c.topic))
+        why = "publishing on " + c.topic + " is not allowed";
+      else if (c.encoding != "cdr")
+        why = "encoding " + c.encoding + ": only cdr";
+      else if (c.schema_name.empty())
+        why = "a channel needs its schemaName (the DDS type name)";
+      else if (advertised_.size() >= kMaxSubscriptionsPerFrame && !advertised_.count(c.id))
+        why = "too many channels";
       if (!why.empty()) {
         ++refused_;
         replies.push_back(status_json(2, why));
@@ -51,10 +56,14 @@ std::vector<std::string> ClientSession::on_text(const std::string& frame, const 
 std::variant<Publication, std::string> ClientSession::on_binary(const std::uint8_t* data, std::size_t size) {
   const auto d = parse_client_binary(data, size);
   std::string why;
-  if (const auto* r = std::get_if<Refused>(&d)) why = r->reason;
-  else if (publish_topics_.empty()) why = "binary client messages (client publishing) are not enabled: the bridge reads only";
-  else if (!advertised_.count(std::get<ClientData>(d).channel_id)) why = "no advertised client channel " + std::to_string(std::get<ClientData>(d).channel_id);
-  else if (std::get<ClientData>(d).payload.size() < 4) why = "a CDR payload starts with its 4-byte encapsulation header";
+  if (const auto* r = std::get_if<Refused>(&d))
+    why = r->reason;
+  else if (publish_topics_.empty())
+    why = "binary client messages (client publishing) are not enabled: the bridge reads only";
+  else if (!advertised_.count(std::get<ClientData>(d).channel_id))
+    why = "no advertised client channel " + std::to_string(std::get<ClientData>(d).channel_id);
+  else if (std::get<ClientData>(d).payload.size() < 4)
+    why = "a CDR payload starts with its 4-byte encapsulation header";
   if (!why.empty()) {
     ++refused_;
     return status_json(2, why);

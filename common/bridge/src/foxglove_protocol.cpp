@@ -6,20 +6,27 @@ namespace pivot::bridge {
 
 using nlohmann::json;
 
-std::string server_info_json(const std::string& name, const std::string& session_id, bool client_publish,
-                             const std::string& dds_security) {
+std::string server_info_json(const std::string& name, const std::string& session_id, bool client_publish, const std::string& dds_security) {
   const json caps = client_publish ? json::array({"clientPublish"}) : json::array();
   const json encodings = client_publish ? json::array({"cdr"}) : json::array();
-  return json{{"op", "serverInfo"}, {"name", name}, {"capabilities", caps}, {"supportedEncodings", encodings},
-              {"metadata", dds_security.empty() ? json::object() : json{{"dds_security", dds_security}}}, {"sessionId", session_id}}
+  return json{{"op", "serverInfo"},
+              {"name", name},
+              {"capabilities", caps},
+              {"supportedEncodings", encodings},
+              {"metadata", dds_security.empty() ? json::object() : json{{"dds_security", dds_security}}},
+              {"sessionId", session_id}}
       .dump();
 }
 
 std::string advertise_json(const std::vector<Channel>& channels) {
   json list = json::array();
   for (const Channel& c : channels)
-    list.push_back({{"id", c.id}, {"topic", c.topic}, {"encoding", c.encoding}, {"schemaName", c.schema_name},
-                    {"schema", c.schema}, {"schemaEncoding", c.schema_encoding}});
+    list.push_back({{"id", c.id},
+                    {"topic", c.topic},
+                    {"encoding", c.encoding},
+                    {"schemaName", c.schema_name},
+                    {"schema", c.schema},
+                    {"schemaEncoding", c.schema_encoding}});
   return json{{"op", "advertise"}, {"channels", list}}.dump();
 }
 

@@ -73,20 +73,23 @@ ServiceSection load_service_section(const YamlReader& config, const std::string&
   if (const char* d = std::getenv("PIVOT_DELIVERY"); d && *d) out.delivery = parse_input_delivery(d);
   if (const char* p = std::getenv("PIVOT_PLACEMENT"); p && std::string(p) == "off") out.placement = CpuPlacement{};
   if (const char* p = std::getenv("PIVOT_IDLE_POLL"); p && config.has("service") && config.child("service").has("idle_poll_cpus"))
-    out.placement.idle_poll_cpus = parse_cpus(YamlReader::from_string(std::string("idle_poll_cpus: \"") + p + "\"", "$PIVOT_IDLE_POLL"), "idle_poll_cpus");
+    out.placement.idle_poll_cpus =
+        parse_cpus(YamlReader::from_string(std::string("idle_poll_cpus: \"") + p + "\"", "$PIVOT_IDLE_POLL"), "idle_poll_cpus");
   // A controller lane (docs/operations.md, redundant lanes): PIVOT_LANE=NAME appends "-NAME" to
   // the service's name and puts its lane-internal topics under lane_topic(); PIVOT_CPUS=LIST
   // places it on other cores (a standby lane on the core the primary does not use).
   if (const char* l = std::getenv("PIVOT_LANE"); l && *l) {
     const std::string lane = l;
-    const bool ok = lane.size() <= 8 && std::all_of(lane.begin(), lane.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); });
+    const bool ok =
+        lane.size() <= 8 && std::all_of(lane.begin(), lane.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); });
     if (!ok) YamlReader::from_string("lane: " + lane, "$PIVOT_LANE").fail("lane", "must be 1..8 characters a-z, 0-9");
     out.lane = lane;
     out.name += "-" + lane;
   }
   if (const char* c = std::getenv("PIVOT_CPUS"); c && *c && !out.placement.cpus.empty())
     out.placement.cpus = parse_cpus(YamlReader::from_string(std::string("cpus: \"") + c + "\"", "$PIVOT_CPUS"), "cpus");
-  if (const char* p = std::getenv("PIVOT_RECEIVE_FIFO"); p && *p && config.has("service") && config.child("service").has("receive_fifo_priority")) {
+  if (const char* p = std::getenv("PIVOT_RECEIVE_FIFO");
+      p && *p && config.has("service") && config.child("service").has("receive_fifo_priority")) {
     const YamlReader r = YamlReader::from_string(std::string("receive_fifo_priority: ") + p, "$PIVOT_RECEIVE_FIFO");
     out.placement.receive_fifo_priority = static_cast<int>(r.integer("receive_fifo_priority", 0));
     if (out.placement.receive_fifo_priority < 0 || out.placement.receive_fifo_priority > 98)
@@ -95,7 +98,8 @@ ServiceSection load_service_section(const YamlReader& config, const std::string&
   // PIVOT_RECEIVE_CPUS=LIST: the receive threads' cores, for a placed service (the plant beside
   // a standby lane: pivot up --standby sets it, deploy/launch/stack.yaml standby_env).
   if (const char* c = std::getenv("PIVOT_RECEIVE_CPUS"); c && *c && !out.placement.cpus.empty())
-    out.placement.receive_cpus = parse_cpus(YamlReader::from_string(std::string("receive_cpus: \"") + c + "\"", "$PIVOT_RECEIVE_CPUS"), "receive_cpus");
+    out.placement.receive_cpus =
+        parse_cpus(YamlReader::from_string(std::string("receive_cpus: \"") + c + "\"", "$PIVOT_RECEIVE_CPUS"), "receive_cpus");
   return out;
 }
 

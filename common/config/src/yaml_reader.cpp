@@ -30,7 +30,8 @@ YamlReader YamlReader::from_string(const std::string& text, const std::string& o
 
 YamlReader::YamlReader(YAML::Node node, std::string origin, std::string path)
     : node_(std::move(node)), origin_(std::move(origin)), path_(std::move(path)) {
-  if (node_ && !node_.IsNull() && !node_.IsMap()) throw ConfigError(origin_ + ": '" + (path_.empty() ? "<top>" : path_) + "' must be a map");
+  if (node_ && !node_.IsNull() && !node_.IsMap())
+    throw ConfigError(origin_ + ": '" + (path_.empty() ? "<top>" : path_) + "' must be a map");
 }
 
 std::string YamlReader::where(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
@@ -98,9 +99,7 @@ std::string YamlReader::text(const std::string& key) const {
   if (!node_[key].IsScalar()) fail(key, "must be a string");
   return node_[key].as<std::string>();
 }
-std::string YamlReader::text(const std::string& key, const std::string& fallback) const {
-  return has(key) ? text(key) : fallback;
-}
+std::string YamlReader::text(const std::string& key, const std::string& fallback) const { return has(key) ? text(key) : fallback; }
 
 Eigen::VectorXd YamlReader::vector(const std::string& key, int size) const {
   if (!has(key)) fail(key, "is missing");

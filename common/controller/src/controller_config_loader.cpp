@@ -16,10 +16,14 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
   g.u_max = r.number("u_max", g.u_max);
   g.lateral_gain = r.number("lateral_gain", g.lateral_gain);
   const std::string law = r.text("lateral_law", "paper");
-  if (law == "paper") g.lateral_law = LateralLaw::Paper;
-  else if (law == "paper_as_printed") g.lateral_law = LateralLaw::PaperAsPrinted;
-  else if (law == "capture") g.lateral_law = LateralLaw::Capture;
-  else r.fail("lateral_law", "must be 'paper', 'paper_as_printed' or 'capture', got '" + law + "'");
+  if (law == "paper")
+    g.lateral_law = LateralLaw::Paper;
+  else if (law == "paper_as_printed")
+    g.lateral_law = LateralLaw::PaperAsPrinted;
+  else if (law == "capture")
+    g.lateral_law = LateralLaw::Capture;
+  else
+    r.fail("lateral_law", "must be 'paper', 'paper_as_printed' or 'capture', got '" + law + "'");
   return r.validated(g);
 }
 

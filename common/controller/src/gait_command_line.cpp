@@ -27,17 +27,28 @@ GaitParameters parse_gait_command(const std::vector<std::string>& w, const GaitP
     } catch (const std::logic_error&) {
       used = 0;
     }
-    if (used == 0 || used != w[i + 1].size() || !std::isfinite(v)) throw std::invalid_argument(opt + ": '" + w[i + 1] + "' is not a number");
-    if (opt == "--speed") speed = v;
-    else if (opt == "--z0") g.z0 = v;
-    else if (opt == "--x-star") g.x_star = v;
-    else if (opt == "--yc-d") g.yc_d = v;
-    else if (opt == "--ly-star") g.Ly_star = v;
-    else if (opt == "--ly-minus") g.Ly_minus = v;
-    else if (opt == "--lx-d") g.Lx_d = v;
-    else if (opt == "--rho") g.rho = v;
-    else if (opt == "--zs-max") g.zs_max = v;
-    else throw std::invalid_argument("unknown option '" + opt + "' (" + gait_command_usage() + ")");
+    if (used == 0 || used != w[i + 1].size() || !std::isfinite(v))
+      throw std::invalid_argument(opt + ": '" + w[i + 1] + "' is not a number");
+    if (opt == "--speed")
+      speed = v;
+    else if (opt == "--z0")
+      g.z0 = v;
+    else if (opt == "--x-star")
+      g.x_star = v;
+    else if (opt == "--yc-d")
+      g.yc_d = v;
+    else if (opt == "--ly-star")
+      g.Ly_star = v;
+    else if (opt == "--ly-minus")
+      g.Ly_minus = v;
+    else if (opt == "--lx-d")
+      g.Lx_d = v;
+    else if (opt == "--rho")
+      g.rho = v;
+    else if (opt == "--zs-max")
+      g.zs_max = v;
+    else
+      throw std::invalid_argument("unknown option '" + opt + "' (" + gait_command_usage() + ")");
   }
   if (speed) g = with_lip_speed(g, *speed, gravity);
   g.validate();

@@ -6,7 +6,8 @@ namespace pivot {
 
 void GaitParameters::validate() const {
   auto check = [](bool ok, const char* name, double v) {
-    if (!ok || !std::isfinite(v)) throw std::invalid_argument(std::string("gait parameter '") + name + "' out of range: " + std::to_string(v));
+    if (!ok || !std::isfinite(v))
+      throw std::invalid_argument(std::string("gait parameter '") + name + "' out of range: " + std::to_string(v));
   };
   check(z0 > 0.3 && z0 < 1.0, "z0", z0);
   check(x_star < 0 && x_star > -0.5, "x_star", x_star);

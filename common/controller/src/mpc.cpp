@@ -16,7 +16,8 @@ constexpr int kOut = 6;
 
 void MpcConfig::validate() const {
   auto check = [](bool ok, const char* name, double v) {
-    if (!ok || !std::isfinite(v)) throw std::invalid_argument(std::string("mpc parameter '") + name + "' out of range: " + std::to_string(v));
+    if (!ok || !std::isfinite(v))
+      throw std::invalid_argument(std::string("mpc parameter '") + name + "' out of range: " + std::to_string(v));
   };
   check(dt > 0 && dt < 0.2, "dt", dt);
   check(epsilon > 0, "epsilon", epsilon);
@@ -65,11 +66,11 @@ void MpcProblem::inequalities(Eigen::MatrixXd& G, Eigen::VectorXd& h) const {
 // (H_eq and the term of linear_term() add the softened equality [PA eq. 23] for the z_c output).
 struct MpcSolver::Condensed {
   int N = 0;
-  Eigen::MatrixXd H, H_eq;          // Hessians without / with the softened equality
-  Eigen::MatrixXd W;                // f = 2 W eta0 (N x 2)
-  Eigen::Matrix2d C;                // constant part: eta0' C eta0
+  Eigen::MatrixXd H, H_eq;  // Hessians without / with the softened equality
+  Eigen::MatrixXd W;        // f = 2 W eta0 (N x 2)
+  Eigen::Matrix2d C;        // constant part: eta0' C eta0
   Eigen::LLT<Eigen::MatrixXd> llt, llt_eq;
-  Eigen::VectorXd e;                // y_dot_N = y_dot_0 + e' mu
+  Eigen::VectorXd e;  // y_dot_N = y_dot_0 + e' mu
 };
 
 MpcSolver::MpcSolver(const MpcConfig& config) : config_(config) {
@@ -174,17 +175,19 @@ class CoupledQp : public Ipopt::TNLP {
   Eigen::MatrixXd result;  // 6 x N
   bool ok = false;
 
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
-                    IndexStyleEnum& style) override {
-    n = kOut * N_; m = R_ * K_;
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
+    n = kOut * N_;
+    m = R_ * K_;
     nnz_jac = R_ * kOut * K_;
     nnz_h = kOut * N_ * (N_ + 1) / 2;
     style = C_STYLE;
     return true;
   }
-  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index, Ipopt::Number* gl,
-                       Ipopt::Number* gu) override {
-    for (int i = 0; i < n; ++i) { xl[i] = -2e19; xu[i] = 2e19; }
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index, Ipopt::Number* gl, Ipopt::Number* gu) override {
+    for (int i = 0; i < n; ++i) {
+      xl[i] = -2e19;
+      xu[i] = 2e19;
+    }
     for (int k = 0; k < K_; ++k)
       for (int j = 0; j < R_; ++j) {
         gl[R_ * k + j] = -2e19;
@@ -192,8 +195,8 @@ class CoupledQp : public Ipopt::TNLP {
       }
     return true;
   }
-  bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
-                          bool, Ipopt::Number*) override {
+  bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool,
+                          Ipopt::Number*) override {
     for (int k = 0; k < N_; ++k)
       for (int i = 0; i < kOut; ++i) x[kOut * k + i] = start_(i, k);
     return true;
@@ -227,31 +230,39 @@ class CoupledQp : public Ipopt::TNLP {
     }
     return true;
   }
-  bool eval_jac_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index, Ipopt::Index* rows,
-                  Ipopt::Index* cols, Ipopt::Number* values) override {
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols,
+                  Ipopt::Number* values) override {
     int n = 0;
     for (int k = 0; k < K_; ++k)
       for (int j = 0; j < R_; ++j)
         for (int i = 0; i < kOut; ++i, ++n) {
-          if (values) values[n] = G_(j, i);
-          else { rows[n] = R_ * k + j; cols[n] = kOut * k + i; }
+          if (values)
+            values[n] = G_(j, i);
+          else {
+            rows[n] = R_ * k + j;
+            cols[n] = kOut * k + i;
+          }
         }
     return true;
   }
-  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number obj_factor, Ipopt::Index, const Ipopt::Number*,
-              bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
+  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number obj_factor, Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index,
+              Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
     int n = 0;
     for (int i = 0; i < kOut; ++i)
       for (int k = 0; k < N_; ++k)
         for (int l = 0; l <= k; ++l, ++n) {
-          if (values) values[n] = obj_factor * H(i)(k, l);
-          else { rows[n] = kOut * k + i; cols[n] = kOut * l + i; }
+          if (values)
+            values[n] = obj_factor * H(i)(k, l);
+          else {
+            rows[n] = kOut * k + i;
+            cols[n] = kOut * l + i;
+          }
         }
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index, const Ipopt::Number* x, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index, const Ipopt::Number* x, const Ipopt::Number*, const Ipopt::Number*,
+                         Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
     ok = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
     for (int k = 0; k < N_; ++k)
       for (int i = 0; i < kOut; ++i) result(i, k) = x[kOut * k + i];
@@ -301,8 +312,9 @@ MpcSolution MpcSolver::ipopt(const MpcProblem& p, const Condensed& c, const MpcS
   } else {
     const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
     s.iterations = IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
-    s.status = st == Ipopt::Solve_Succeeded ? MpcStatus::IpoptOptimal
-               : st == Ipopt::Solved_To_Acceptable_Level ? MpcStatus::IpoptAcceptable : MpcStatus::Fallback;
+    s.status = st == Ipopt::Solve_Succeeded              ? MpcStatus::IpoptOptimal
+               : st == Ipopt::Solved_To_Acceptable_Level ? MpcStatus::IpoptAcceptable
+                                                         : MpcStatus::Fallback;
   }
   s.mu = nlp->result;
   if (s.status == MpcStatus::Fallback || !s.mu.allFinite()) {

@@ -11,8 +11,8 @@ namespace {
 // Desired values of outputs 1-4 as functions of p = (x_c, y_c, l_x, l_y): gradient and Hessian.
 struct DesiredDerivatives {
   Eigen::Vector4d H = Eigen::Vector4d::Zero();
-  Eigen::Matrix4d grad = Eigen::Matrix4d::Zero();       // row i: dH_i/dp
-  std::array<Eigen::Matrix4d, 4> hess{};                 // d2H_i/dp2
+  Eigen::Matrix4d grad = Eigen::Matrix4d::Zero();  // row i: dH_i/dp
+  std::array<Eigen::Matrix4d, 4> hess{};           // d2H_i/dp2
 };
 
 // Frozen coefficients: H_i depends on p only through the phase variable x_c.
@@ -37,7 +37,10 @@ DesiredDerivatives exact_desired(const GaitParameters& gait, double g, const Ste
     for (int j = 0; j < 4; ++j) x[i].derivatives()(j).derivatives() = Eigen::Vector4d::Zero();
   }
   PlannerStateT<AD2> s;
-  s.xc = x[0]; s.yc = x[1]; s.lx = x[2]; s.ly = x[3];
+  s.xc = x[0];
+  s.yc = x[1];
+  s.lx = x[2];
+  s.ly = x[3];
   const GaitPlanT<AD2> plan = plan_step<AD2>(gait, g, start, s);
   const AD2 H[4] = {plan.xs_d.value(x[0]), plan.ys_d.value(x[0]), plan.zs_d.value(x[0]), plan.zc_d.value(x[0])};
   DesiredDerivatives d;
@@ -64,7 +67,11 @@ Kinematics kinematics(const BipedModel& model, const Eigen::VectorXd& q, const E
   const ChainPose<double> pose = model.pose<double>(q);
   const SerialChain& chain = model.pinned_chain();
   k.m = model.total_mass();
-  k.rc.setZero(); k.ac.setZero(); k.Jc.setZero(); k.LA.setZero(); k.Lb.setZero();
+  k.rc.setZero();
+  k.ac.setZero();
+  k.Jc.setZero();
+  k.LA.setZero();
+  k.Lb.setZero();
   const ChainBiasAcceleration<double> bias = chain_bias_acceleration<double>(chain, pose, qd);
   for (std::size_t i = 0; i < chain.size(); ++i) {
     if (chain[i].mass == 0) continue;
@@ -87,8 +94,7 @@ Kinematics kinematics(const BipedModel& model, const Eigen::VectorXd& q, const E
   k.Js = chain_jacobian<double>(chain, pose, st, k.rs).topRows<3>();
   k.as = bias.point(pose, st, k.rs);
   const Eigen::MatrixXd M = chain_mass_matrix<double>(chain, pose);
-  const Eigen::VectorXd h =
-      chain_inverse_dynamics<double>(chain, pose, qd, Eigen::VectorXd::Zero(kNumQ), model.params().gravity);
+  const Eigen::VectorXd h = chain_inverse_dynamics<double>(chain, pose, qd, Eigen::VectorXd::Zero(kNumQ), model.params().gravity);
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(M);
   k.MinvB = ldlt.solve(Eigen::MatrixXd(BipedModel::actuation()));
   k.Minvh = ldlt.solve(h);
@@ -97,8 +103,8 @@ Kinematics kinematics(const BipedModel& model, const Eigen::VectorXd& q, const E
 
 // y = h(q) - H(p(q, qd)) with p = (x_c, y_c, l_x, l_y), dp/dt = (x_c_dot, y_c_dot, -g y_c, g x_c)
 // ([PA eq. 2]), d2p/dt2 = (x_c_ddot, y_c_ddot, -g y_c_dot, g x_c_dot).
-OutputDynamics assemble(const BipedModel& model, const Kinematics& k, const DesiredDerivatives& d,
-                        const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+OutputDynamics assemble(const BipedModel& model, const Kinematics& k, const DesiredDerivatives& d, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& qd) {
   OutputDynamics o;
   const double g = model.params().gravity;
   const Eigen::Vector3d vc = k.Jc * qd;
@@ -110,7 +116,8 @@ OutputDynamics assemble(const BipedModel& model, const Kinematics& k, const Desi
   const Eigen::Vector4d bp(k.ac.x(), k.ac.y(), -g * vc.y(), g * vc.x());
   const Eigen::Vector3d h_pos(k.rs.x(), k.rs.y(), k.rs.z());
   for (int i = 0; i < 4; ++i) {
-    const Eigen::Matrix<double, 1, kNumQ> Jh = i < 3 ? Eigen::Matrix<double, 1, kNumQ>(k.Js.row(i)) : Eigen::Matrix<double, 1, kNumQ>(k.Jc.row(2));
+    const Eigen::Matrix<double, 1, kNumQ> Jh =
+        i < 3 ? Eigen::Matrix<double, 1, kNumQ>(k.Js.row(i)) : Eigen::Matrix<double, 1, kNumQ>(k.Jc.row(2));
     const double hq = i < 3 ? h_pos(i) : k.rc.z();
     const double hb = i < 3 ? k.as(i) : k.ac.z();
     o.y(i) = hq - d.H(i);
@@ -145,14 +152,13 @@ OutputDynamics assemble(const BipedModel& model, const Kinematics& k, const Desi
 
 }  // namespace
 
-OutputDynamics output_dynamics(const BipedModel& model, const GaitPlan& plan, const Eigen::VectorXd& q,
-                               const Eigen::VectorXd& qd) {
+OutputDynamics output_dynamics(const BipedModel& model, const GaitPlan& plan, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   const Kinematics k = kinematics(model, q, qd);
   return assemble(model, k, frozen_desired(plan, k.rc.x()), q, qd);
 }
 
-OutputDynamics output_dynamics_exact(const BipedModel& model, const GaitParameters& gait, const StepStart& start,
-                                     const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+OutputDynamics output_dynamics_exact(const BipedModel& model, const GaitParameters& gait, const StepStart& start, const Eigen::VectorXd& q,
+                                     const Eigen::VectorXd& qd) {
   const Kinematics k = kinematics(model, q, qd);
   const Eigen::Vector3d L = model.angular_momentum<double>(q, qd) / k.m;
   const Eigen::Vector4d p(k.rc.x(), k.rc.y(), L.x(), L.y());

@@ -40,7 +40,9 @@ struct MpcStage::Worker {
   bool take(MpcSolution& s, double& time, unsigned& step) {
     std::lock_guard<std::mutex> l(m);
     if (!has_result) return false;
-    s = result; time = result_time; step = result_step;
+    s = result;
+    time = result_time;
+    step = result_step;
     has_result = false;
     return true;
   }
@@ -56,7 +58,9 @@ struct MpcStage::Worker {
       l.unlock();
       const MpcSolution s = solver.solve(p);
       l.lock();
-      result = s; result_time = t; result_step = st;
+      result = s;
+      result_time = t;
+      result_step = st;
       has_result = true;
     }
   }
@@ -129,7 +133,8 @@ MpcProblem MpcStage::mpc_problem(const OutputDynamics& o, const GaitPlan& plan) 
   return p;
 }
 
-OutputDynamics MpcStage::outputs_of(const GaitPlan& plan, const StepStart& start, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+OutputDynamics MpcStage::outputs_of(const GaitPlan& plan, const StepStart& start, const Eigen::VectorXd& q,
+                                    const Eigen::VectorXd& qd) const {
   return config_.exact_lie_derivatives ? output_dynamics_exact(model_, config_.gait, start, q, qd) : output_dynamics(model_, plan, q, qd);
 }
 
@@ -145,8 +150,8 @@ void MpcStage::apply_torque_law(ControlStep& out) const {
   }
 }
 
-ControlStep MpcStage::update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                             const GaitPlan& plan, const StepStart& start) {
+ControlStep MpcStage::update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const GaitPlan& plan,
+                             const StepStart& start) {
   if (!started_ || step_index != step_index_) {
     step_index_ = step_index;
     started_ = true;

@@ -4,15 +4,15 @@
 
 namespace pivot::dds {
 
-std::string command_partition(const std::string& lane) {
-  return lane.empty() || lane == "a" ? kPrimaryPartition : kStandbyPartition;
-}
+std::string command_partition(const std::string& lane) { return lane.empty() || lane == "a" ? kPrimaryPartition : kStandbyPartition; }
 
 int command_rank(const std::vector<std::string>& writer_partitions) {
   int rank = 0;
   for (const std::string& p : writer_partitions) {
-    if (p == kPrimaryPartition) rank = std::max(rank, 2);
-    else if (p == kStandbyPartition) rank = std::max(rank, 1);
+    if (p == kPrimaryPartition)
+      rank = std::max(rank, 2);
+    else if (p == kStandbyPartition)
+      rank = std::max(rank, 1);
   }
   return rank;
 }

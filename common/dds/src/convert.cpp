@@ -212,8 +212,8 @@ pivot_msg_GaitReference to_msg(const GaitReferenceSample& r) {
 }
 
 std::optional<std::string> gait_reference_problem(const pivot_msg_GaitReference& r) {
-  const double v[] = {r.time_to_impact, r.zc_dot_target, r.kx[0], r.kx[1], r.ky[0], r.ky[1], r.kz[0], r.kz[1], r.kz[2],
-                      r.kc[0], r.kc[1], r.kc[2], r.kc[3]};
+  const double v[] = {r.time_to_impact, r.zc_dot_target, r.kx[0], r.kx[1], r.ky[0], r.ky[1], r.kz[0],
+                      r.kz[1],          r.kz[2],         r.kc[0], r.kc[1], r.kc[2], r.kc[3]};
   for (double x : v)
     if (!std::isfinite(x)) return "non-finite coefficients";
   // The step's start and parameters: the MPC evaluates every later sample's plan from them (step_start pairing).
@@ -376,8 +376,10 @@ SimControlSample from_msg(const pivot_msg_SimControl& m) {
   c.push_force = vec(m.push_force);
   c.push_duration = m.push_duration;
   c.push_body = raw_enum(m.push_body);
-  if (raw_enum(m.clock_mode) == pivot_msg_CLOCK_LOCKSTEP) c.lockstep = true;
-  else if (raw_enum(m.clock_mode) == pivot_msg_CLOCK_REALTIME) c.lockstep = false;
+  if (raw_enum(m.clock_mode) == pivot_msg_CLOCK_LOCKSTEP)
+    c.lockstep = true;
+  else if (raw_enum(m.clock_mode) == pivot_msg_CLOCK_REALTIME)
+    c.lockstep = false;
   return c;
 }
 
@@ -399,8 +401,10 @@ pivot_msg_SimControl to_msg(const SimControlSample& c) {
   // The mode is read for SIM_SET_CLOCK only, but Cyclone refuses to write a sample holding a
   // value that is not an enumerator ("Bad Parameter"): any other command carries REALTIME. A
   // SetClock without a mode keeps the out-of-range value (an unknown mode, refused by the writer).
-  if (c.lockstep) m.clock_mode = *c.lockstep ? pivot_msg_CLOCK_LOCKSTEP : pivot_msg_CLOCK_REALTIME;
-  else m.clock_mode = c.command == SimCommand::SetClock ? static_cast<pivot_msg_ClockMode>(0xff) : pivot_msg_CLOCK_REALTIME;
+  if (c.lockstep)
+    m.clock_mode = *c.lockstep ? pivot_msg_CLOCK_LOCKSTEP : pivot_msg_CLOCK_REALTIME;
+  else
+    m.clock_mode = c.command == SimCommand::SetClock ? static_cast<pivot_msg_ClockMode>(0xff) : pivot_msg_CLOCK_REALTIME;
   return m;
 }
 

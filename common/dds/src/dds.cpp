@@ -127,8 +127,7 @@ Participant::Participant(int domain) : domain_(domain) {
   if (id) log::info("DDS Security: participant on domain ", domain, " as identity '", id->name, "' of ", id->keystore);
 }
 
-Topic::Topic(const Participant& p, const dds_topic_descriptor_t* desc, const std::string& name, const Qos& q)
-    : name_(name) {
+Topic::Topic(const Participant& p, const dds_topic_descriptor_t* desc, const std::string& name, const Qos& q) : name_(name) {
   const dds_entity_t t = dds_create_topic(p.get(), desc, name.c_str(), q.get(), nullptr);
   if (t < 0) throw DdsError("create topic " + name, t);
   e_ = Entity(t);

@@ -27,8 +27,7 @@ bool eqkey(const struct ddsi_serdata*, const struct ddsi_serdata*) { return true
 uint32_t get_size(const struct ddsi_serdata* d) { return static_cast<uint32_t>(raw(d)->bytes.size()); }
 
 // A received sample arrives as a chain of fragments of the RTPS messages: concatenate them.
-struct ddsi_serdata* from_ser(const struct ddsi_sertype* type, enum ddsi_serdata_kind kind, const struct nn_rdata* frag,
-                              size_t size) {
+struct ddsi_serdata* from_ser(const struct ddsi_sertype* type, enum ddsi_serdata_kind kind, const struct nn_rdata* frag, size_t size) {
   RawSerdata* s = new_sample(type, kind);
   s->bytes.reserve(size);
   std::uint32_t off = 0;
@@ -56,11 +55,11 @@ struct ddsi_serdata* from_keyhash(const struct ddsi_sertype* type, const struct 
   return &new_sample(type, SDK_KEY)->c;
 }
 
-struct ddsi_serdata* from_sample(const struct ddsi_sertype*, enum ddsi_serdata_kind, const void*) { return nullptr; }
-
-void to_ser(const struct ddsi_serdata* d, size_t off, size_t sz, void* buf) {
-  std::memcpy(buf, raw(d)->bytes.data() + off, sz);
+struct ddsi_serdata* from_sample(const struct ddsi_sertype*, enum ddsi_serdata_kind, const void*) {
+  return nullptr;
 }
+
+void to_ser(const struct ddsi_serdata* d, size_t off, size_t sz, void* buf) { std::memcpy(buf, raw(d)->bytes.data() + off, sz); }
 
 struct ddsi_serdata* to_ser_ref(const struct ddsi_serdata* d, size_t off, size_t sz, ddsrt_iovec_t* ref) {
   ref->iov_base = raw(d)->bytes.data() + off;
@@ -88,11 +87,25 @@ size_t print(const struct ddsi_sertype*, const struct ddsi_serdata* d, char* buf
 
 void get_keyhash(const struct ddsi_serdata*, struct ddsi_keyhash* buf, bool) { std::memset(buf, 0, sizeof *buf); }
 
-const struct ddsi_serdata_ops kSerdataOps = {
-    eqkey, get_size, from_ser, from_ser_iov, from_keyhash, from_sample, to_ser, to_ser_ref, to_ser_unref,
-    to_sample, to_untyped, untyped_to_sample, free_sample, print, get_keyhash
+const struct ddsi_serdata_ops kSerdataOps = {eqkey,
+                                             get_size,
+                                             from_ser,
+                                             from_ser_iov,
+                                             from_keyhash,
+                                             from_sample,
+                                             to_ser,
+                                             to_ser_ref,
+                                             to_ser_unref,
+                                             to_sample,
+                                             to_untyped,
+                                             untyped_to_sample,
+                                             free_sample,
+                                             print,
+                                             get_keyhash
 #ifdef DDS_HAS_SHM
-    , nullptr, nullptr
+                                             ,
+                                             nullptr,
+                                             nullptr
 #endif
 };
 
@@ -109,9 +122,8 @@ void free_samples(const struct ddsi_sertype*, void**, size_t, dds_free_op_t) {}
 bool equal(const struct ddsi_sertype* a, const struct ddsi_sertype* b) { return a == b; }
 uint32_t hash(const struct ddsi_sertype* t) { return static_cast<uint32_t>(reinterpret_cast<uintptr_t>(t) >> 3); }
 
-const struct ddsi_sertype_ops kSertypeOps = {
-    ddsi_sertype_v0, nullptr, free_type, zero_samples, realloc_samples, free_samples, equal, hash,
-    nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+const struct ddsi_sertype_ops kSertypeOps = {ddsi_sertype_v0, nullptr, free_type, zero_samples, realloc_samples, free_samples, equal, hash,
+                                             nullptr,         nullptr, nullptr,   nullptr,      nullptr,         nullptr};
 
 }  // namespace
 
@@ -122,8 +134,7 @@ struct ddsi_sertype* make_raw_cdr_type(const std::string& type_name, bool keyed)
   return t;
 }
 
-struct ddsi_serdata* make_raw_cdr_sample(const struct ddsi_sertype* type, const std::vector<std::uint8_t>& bytes,
-                                         dds_time_t source_time) {
+struct ddsi_serdata* make_raw_cdr_sample(const struct ddsi_sertype* type, const std::vector<std::uint8_t>& bytes, dds_time_t source_time) {
   RawSerdata* s = new_sample(type, SDK_DATA);
   s->bytes = bytes;
   s->c.timestamp.v = source_time;

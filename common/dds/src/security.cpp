@@ -22,8 +22,13 @@ struct KeystoreFiles {
 
 KeystoreFiles files_of(const SecurityIdentity& id) {
   const fs::path k(id.keystore), me = k / "identities" / id.name;
-  return {k / "ca" / "identity_ca.pem", k / "ca" / "permissions_ca.pem", k / "governance.p7s",
-          me / "cert.pem", me / "key.pem", me / "permissions.p7s", k / "ca" / "crl.pem"};
+  return {k / "ca" / "identity_ca.pem",
+          k / "ca" / "permissions_ca.pem",
+          k / "governance.p7s",
+          me / "cert.pem",
+          me / "key.pem",
+          me / "permissions.p7s",
+          k / "ca" / "crl.pem"};
 }
 
 }  // namespace
@@ -32,8 +37,7 @@ std::optional<SecurityIdentity> security_identity_from_env() {
   const char* name = std::getenv("PIVOT_IDENTITY");
   if (!name || !*name) return std::nullopt;
   const char* keys = std::getenv("PIVOT_KEYS");
-  if (!keys || !*keys)
-    throw std::runtime_error(std::string("PIVOT_IDENTITY is '") + name + "' but PIVOT_KEYS (the keystore) is not set");
+  if (!keys || !*keys) throw std::runtime_error(std::string("PIVOT_IDENTITY is '") + name + "' but PIVOT_KEYS (the keystore) is not set");
   SecurityIdentity id{fs::absolute(keys).string(), name};
   if (!fs::is_directory(fs::path(id.keystore) / "identities" / id.name))
     throw std::runtime_error("no identity '" + id.name + "' in the keystore " + id.keystore + " (deploy/pivot keys list)");

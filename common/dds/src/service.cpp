@@ -91,13 +91,9 @@ std::optional<ServiceArgs> parse_service_args(int argc, char** argv, const Servi
   return a;
 }
 
-void place_service(const CpuPlacement& placement, FifoAt fifo) {
-  log_placement(apply_cpu_placement(placement, fifo));
-}
+void place_service(const CpuPlacement& placement, FifoAt fifo) { log_placement(apply_cpu_placement(placement, fifo)); }
 
-void enter_realtime(const CpuPlacement& placement) {
-  log_placement(enter_fifo(placement));
-}
+void enter_realtime(const CpuPlacement& placement) { log_placement(enter_fifo(placement)); }
 
 void place_receive_threads(const CpuPlacement& placement) {
   const std::vector<std::string> names = {"recv", "recvUC", "recvMC"};
@@ -121,9 +117,7 @@ void place_receive_threads(const CpuPlacement& placement) {
   }
 }
 
-void place_thread(const CpuPlacement& placement, const std::string& thread) {
-  log_placement(apply_cpu_placement(placement), thread);
-}
+void place_thread(const CpuPlacement& placement, const std::string& thread) { log_placement(apply_cpu_placement(placement), thread); }
 
 int service_main(int argc, char** argv, const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body) {
   log::service_name() = spec.name;

@@ -21,8 +21,10 @@ void StatusPublisher::tick(pivot_msg_ServiceState state, const ServiceCounters& 
   const double dt = std::chrono::duration<double>(now - last_).count();
   if (const InjectedFault f = injected_fault(); f != fault_) {  // pivot fault STAGE garbage|mute
     fault_ = f;
-    if (f == InjectedFault::None) log::warn("fault injection: off, answering normally");
-    else log::warn("fault injection: ", injected_fault_name(f), f == InjectedFault::Garbage ? " answers" : ": answering nothing");
+    if (f == InjectedFault::None)
+      log::warn("fault injection: off, answering normally");
+    else
+      log::warn("fault injection: ", injected_fault_name(f), f == InjectedFault::Garbage ? " answers" : ": answering nothing");
     if (f != InjectedFault::None) set_error(std::string("fault injected: ") + injected_fault_name(f));
   }
   pivot_msg_ServiceStatus s{};

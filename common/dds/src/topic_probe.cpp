@@ -103,8 +103,10 @@ TopicTap::TopicTap(dds_entity_t participant, TypeResolver& types, const std::str
   // Accept both encodings (a reader left to the default would take XCDR1 only).
   const dds_data_representation_id_t reprs[2] = {DDS_DATA_REPRESENTATION_XCDR1, DDS_DATA_REPRESENTATION_XCDR2};
   dds_qset_data_representation(rq, 2, reprs);
-  if (keep_all) dds_qset_history(rq, DDS_HISTORY_KEEP_ALL, 0);
-  else dds_qset_history(rq, DDS_HISTORY_KEEP_LAST, 256);
+  if (keep_all)
+    dds_qset_history(rq, DDS_HISTORY_KEEP_ALL, 0);
+  else
+    dds_qset_history(rq, DDS_HISTORY_KEEP_LAST, 256);
   // Read through the raw-bytes type: samples stay as the writer serialized them, and any type
   // works (Cyclone 0.10's dynamic topic descriptors reject e.g. bounded-string keys).
   struct ddsi_sertype* st = make_raw_cdr_type(type_name_, has_key(*type_));

@@ -22,8 +22,8 @@ bool accepts(const dds_qos_t* q, dds_data_representation_id_t r) {
 
 }  // namespace
 
-TopicPublisher::TopicPublisher(dds_entity_t participant, TypeResolver& types, const std::string& topic,
-                               std::chrono::milliseconds timeout, std::int32_t ownership_strength)
+TopicPublisher::TopicPublisher(dds_entity_t participant, TypeResolver& types, const std::string& topic, std::chrono::milliseconds timeout,
+                               std::int32_t ownership_strength)
     : topic_(topic) {
   const dds_entity_t subs = dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
   const dds_entity_t pubs = dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
@@ -71,7 +71,8 @@ TopicPublisher::TopicPublisher(dds_entity_t participant, TypeResolver& types, co
           if (dds_qget_partition(ep->qos, &np, &ps)) {
             for (uint32_t k = 0; k < np; ++k) {
               const std::string name = ps[k];  // a reader's wildcard ("*": a tap) names no partition to write in
-              if (name.find_first_of("*?") == std::string::npos && std::find(partitions.begin(), partitions.end(), name) == partitions.end())
+              if (name.find_first_of("*?") == std::string::npos &&
+                  std::find(partitions.begin(), partitions.end(), name) == partitions.end())
                 partitions.push_back(name);
               dds_free(ps[k]);
             }
@@ -79,7 +80,8 @@ TopicPublisher::TopicPublisher(dds_entity_t participant, TypeResolver& types, co
           }
           xcdr1 = xcdr1 && accepts(ep->qos, DDS_DATA_REPRESENTATION_XCDR1);
           xcdr2 = xcdr2 && accepts(ep->qos, DDS_DATA_REPRESENTATION_XCDR2);
-          if (settle == std::chrono::steady_clock::time_point::max()) settle = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+          if (settle == std::chrono::steady_clock::time_point::max())
+            settle = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
         } else if (typed) {
           any_writer_type = true;
         }

@@ -37,10 +37,8 @@ TypePtr TypeResolver::from_id(const DDS_XTypes_TypeIdentifier& id) {
   switch (id._d) {
     case DDS_XTypes_TI_STRING8_SMALL: return string_type(id._u.string_sdefn.bound);
     case DDS_XTypes_TI_STRING8_LARGE: return string_type(id._u.string_ldefn.bound);
-    case DDS_XTypes_TI_PLAIN_SEQUENCE_SMALL:
-      return sequence_of(from_id(*id._u.seq_sdefn.element_identifier), id._u.seq_sdefn.bound);
-    case DDS_XTypes_TI_PLAIN_SEQUENCE_LARGE:
-      return sequence_of(from_id(*id._u.seq_ldefn.element_identifier), id._u.seq_ldefn.bound);
+    case DDS_XTypes_TI_PLAIN_SEQUENCE_SMALL: return sequence_of(from_id(*id._u.seq_sdefn.element_identifier), id._u.seq_sdefn.bound);
+    case DDS_XTypes_TI_PLAIN_SEQUENCE_LARGE: return sequence_of(from_id(*id._u.seq_ldefn.element_identifier), id._u.seq_ldefn.bound);
     case DDS_XTypes_TI_PLAIN_ARRAY_SMALL: {
       std::vector<std::uint32_t> dims(id._u.array_sdefn.array_bound_seq._buffer,
                                       id._u.array_sdefn.array_bound_seq._buffer + id._u.array_sdefn.array_bound_seq._length);
@@ -82,9 +80,9 @@ TypePtr TypeResolver::from_object(const DDS_XTypes_CompleteTypeObject& o) {
       auto t = std::make_shared<Type>();
       t->kind = Kind::Struct;
       t->name = s.header.detail.type_name;
-      t->extensibility = (s.struct_flags & DDS_XTypes_IS_MUTABLE) ? Extensibility::Mutable
+      t->extensibility = (s.struct_flags & DDS_XTypes_IS_MUTABLE)      ? Extensibility::Mutable
                          : (s.struct_flags & DDS_XTypes_IS_APPENDABLE) ? Extensibility::Appendable
-                                                                     : Extensibility::Final;
+                                                                       : Extensibility::Final;
       if (s.header.base_type._d != DDS_XTypes_TK_NONE) t->members = from_id(s.header.base_type)->members;
       for (std::uint32_t i = 0; i < s.member_seq._length; ++i) {
         const auto& m = s.member_seq._buffer[i];
@@ -115,8 +113,7 @@ TypePtr TypeResolver::from_object(const DDS_XTypes_CompleteTypeObject& o) {
       const auto& b = o._u.array_type.header.common.bound_seq;
       return array_of(from_id(o._u.array_type.element.common.type), std::vector<std::uint32_t>(b._buffer, b._buffer + b._length));
     }
-    default:
-      throw std::runtime_error("type kind " + std::to_string(o._d) + " (unions, bitmasks, maps) is not supported by pivot tap");
+    default: throw std::runtime_error("type kind " + std::to_string(o._d) + " (unions, bitmasks, maps) is not supported by pivot tap");
   }
 }
 

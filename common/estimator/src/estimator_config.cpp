@@ -3,8 +3,8 @@
 namespace pivot {
 
 EstimatorConfig load_estimator_config(const YamlReader& e) {
-  e.only_keys({"contact_force_on", "velocity_cutoff_hz", "sample_rate_hz", "encoder_resolution", "encoder_velocity_std",
-               "imu_angle_std", "gyro_std"});
+  e.only_keys({"contact_force_on", "velocity_cutoff_hz", "sample_rate_hz", "encoder_resolution", "encoder_velocity_std", "imu_angle_std",
+               "gyro_std"});
   EstimatorConfig c;
   c.contact_force_on = e.number("contact_force_on", c.contact_force_on);
   c.velocity_cutoff_hz = e.number("velocity_cutoff_hz", c.velocity_cutoff_hz);

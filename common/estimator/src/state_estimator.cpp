@@ -7,7 +7,8 @@ namespace pivot {
 
 void EstimatorConfig::validate() const {
   auto check = [](bool ok, const char* name, double v) {
-    if (!ok || !std::isfinite(v)) throw std::invalid_argument(std::string("estimator parameter '") + name + "' out of range: " + std::to_string(v));
+    if (!ok || !std::isfinite(v))
+      throw std::invalid_argument(std::string("estimator parameter '") + name + "' out of range: " + std::to_string(v));
   };
   check(contact_force_on >= 0, "contact_force_on", contact_force_on);
   check(velocity_cutoff_hz >= 0, "velocity_cutoff_hz", velocity_cutoff_hz);
@@ -92,8 +93,10 @@ Estimate StateEstimator::update(const SensorSample& s) {
   // Optional low-pass on qd (reset at stance switch: the coordinates change meaning).
   if (config_.velocity_cutoff_hz > 0) {
     const double a = 1 - std::exp(-2 * M_PI * config_.velocity_cutoff_hz / config_.sample_rate_hz);
-    if (!have_previous_ || e.stance_switched) qd_filtered_ = e.state.qd;
-    else qd_filtered_ += a * (e.state.qd - qd_filtered_);
+    if (!have_previous_ || e.stance_switched)
+      qd_filtered_ = e.state.qd;
+    else
+      qd_filtered_ += a * (e.state.qd - qd_filtered_);
     e.state.qd = qd_filtered_;
   }
   have_previous_ = true;

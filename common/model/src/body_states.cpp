@@ -46,8 +46,7 @@ RobotBodies bodies_from_links(const StanceFrame& frame, const LinkPoses<double>&
   return out;
 }
 
-RobotBodies bodies_from_state(const BipedModel& model, const StanceFrame& frame, const Eigen::VectorXd& q,
-                              const Eigen::VectorXd& qd) {
+RobotBodies bodies_from_state(const BipedModel& model, const StanceFrame& frame, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   return bodies_from_links(frame, model.link_poses<double>(q), model.link_twists<double>(q, qd));
 }
 

@@ -13,8 +13,7 @@ Eigen::VectorXd embed(const Eigen::VectorXd& x) {
 
 }  // namespace
 
-ImpactResult impact(const BipedModel& model, const StanceFrame& frame, const Eigen::VectorXd& q_minus,
-                    const Eigen::VectorXd& qd_minus) {
+ImpactResult impact(const BipedModel& model, const StanceFrame& frame, const Eigen::VectorXd& q_minus, const Eigen::VectorXd& qd_minus) {
   const SerialChain& chain = model.floating_chain();
   const int off = BipedModel::kFloatingOffset;
   const int swing_tibia = BipedModel::kLinkJoint[kSwingTibia] + off;

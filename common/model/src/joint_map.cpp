@@ -5,8 +5,7 @@
 namespace pivot {
 
 const char* physical_joint_name(int joint) {
-  static const char* names[] = {"right_hip_roll", "right_hip_pitch", "right_knee",
-                                "left_hip_roll", "left_hip_pitch", "left_knee"};
+  static const char* names[] = {"right_hip_roll", "right_hip_pitch", "right_knee", "left_hip_roll", "left_hip_pitch", "left_knee"};
   return (joint >= 0 && joint < kNumActuated) ? names[joint] : "?";
 }
 

@@ -17,8 +17,7 @@ LinkInertia uniform_cylinder(double m, double r, double l) {
 
 void require_positive(double v, const char* name) {
   if (!std::isfinite(v) || v <= 0)
-    throw std::invalid_argument(std::string("robot parameter '") + name +
-                                "' must be a positive finite number, got " + std::to_string(v));
+    throw std::invalid_argument(std::string("robot parameter '") + name + "' must be a positive finite number, got " + std::to_string(v));
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 namespace pivot {
 
 const std::vector<std::string>& robot_scale_parameters() {
-  static const std::vector<std::string> names = {"torso_mass",  "torso_com_height", "femur_mass",    "femur_length",
-                                                 "tibia_mass",  "tibia_length",     "hip_half_width"};
+  static const std::vector<std::string> names = {"torso_mass", "torso_com_height", "femur_mass",    "femur_length",
+                                                 "tibia_mass", "tibia_length",     "hip_half_width"};
   return names;
 }
 
@@ -46,14 +46,24 @@ std::vector<RobotScale> parse_robot_scales(const std::string& text) {
 RobotParameters scaled(RobotParameters p, const std::vector<RobotScale>& scales) {
   for (const RobotScale& s : scales) {
     const double k = s.factor;
-    if (s.parameter == "torso_mass") p.torso_mass *= k;
-    else if (s.parameter == "torso_com_height") p.torso_com_height *= k;
-    else if (s.parameter == "femur_mass") p.femur_mass *= k;
-    else if (s.parameter == "femur_length") { p.femur_length *= k; p.femur_com *= k; }
-    else if (s.parameter == "tibia_mass") p.tibia_mass *= k;
-    else if (s.parameter == "tibia_length") { p.tibia_length *= k; p.tibia_com *= k; }
-    else if (s.parameter == "hip_half_width") p.hip_half_width *= k;
-    else throw std::invalid_argument("'" + s.parameter + "' is not a scalable parameter");
+    if (s.parameter == "torso_mass")
+      p.torso_mass *= k;
+    else if (s.parameter == "torso_com_height")
+      p.torso_com_height *= k;
+    else if (s.parameter == "femur_mass")
+      p.femur_mass *= k;
+    else if (s.parameter == "femur_length") {
+      p.femur_length *= k;
+      p.femur_com *= k;
+    } else if (s.parameter == "tibia_mass")
+      p.tibia_mass *= k;
+    else if (s.parameter == "tibia_length") {
+      p.tibia_length *= k;
+      p.tibia_com *= k;
+    } else if (s.parameter == "hip_half_width")
+      p.hip_half_width *= k;
+    else
+      throw std::invalid_argument("'" + s.parameter + "' is not a scalable parameter");
   }
   p.validate();
   return p;

@@ -15,7 +15,8 @@ void ArbiterConfig::validate() const {
   if (!(max_damping_gain >= damping_gain)) throw std::invalid_argument("max_damping_gain must be >= damping_gain");
   if (!(tick_s > 0)) throw std::invalid_argument("tick must be > 0");
   if (!(agree_nm >= 0)) throw std::invalid_argument("agree_nm must be >= 0");
-  if (anticipation_samples < 0 || anticipation_ticks < 0) throw std::invalid_argument("anticipation_samples and anticipation_ticks must be >= 0");
+  if (anticipation_samples < 0 || anticipation_ticks < 0)
+    throw std::invalid_argument("anticipation_samples and anticipation_ticks must be >= 0");
   ownership.validate();
 }
 
@@ -71,7 +72,7 @@ CommandVerdict check_command(const JointCommandSample& c, const ArbiterConfig& c
       if (!std::isfinite((*c.impact_torque)(i))) return refuse(Refusal::NonFinite, "non-finite impact_torque[" + std::to_string(i) + "]");
       if (std::abs((*c.impact_torque)(i)) > cfg.torque_limit)
         return refuse(Refusal::OutOfRange, "impact_torque[" + std::to_string(i) + "] = " + std::to_string((*c.impact_torque)(i)) +
-                                              " N m is beyond the limit (an anticipated answer is sent within it)");
+                                               " N m is beyond the limit (an anticipated answer is sent within it)");
     }
   v.accepted = true;
   return v;
@@ -107,10 +108,9 @@ std::string CommandArbiter::standby_report(std::uint64_t newest, std::uint64_t s
   for (const auto& [id, s] : sources_.sources()) {
     if (o == id || !s.has_answer) continue;
     const LostRole h = sources_.health(id, newest, stance_first);
-    out += (out.empty() ? "" : "; ") + std::string("'") + s.answer.command.sender + "' answered " +
-           std::to_string(s.seq) + " (" + std::to_string(newest >= s.seq ? newest - s.seq : 0) + " behind, " +
-           (h == LostRole::None ? "healthy" : lost_role_name(h)) + ", " + std::to_string(s.good_streak) + " good and " +
-           std::to_string(s.agree_streak) + " agreeing in a row)";
+    out += (out.empty() ? "" : "; ") + std::string("'") + s.answer.command.sender + "' answered " + std::to_string(s.seq) + " (" +
+           std::to_string(newest >= s.seq ? newest - s.seq : 0) + " behind, " + (h == LostRole::None ? "healthy" : lost_role_name(h)) +
+           ", " + std::to_string(s.good_streak) + " good and " + std::to_string(s.agree_streak) + " agreeing in a row)";
   }
   return out.empty() ? "no standby" : out;
 }
@@ -123,10 +123,14 @@ std::optional<std::string> CommandArbiter::owner_name() const {
 
 CommandVerdict CommandArbiter::refuse(CommandVerdict v) {
   ++counters_.refused;
-  if (v.refusal == Refusal::Old) ++counters_.refused_old;
-  else if (v.refusal == Refusal::Future) ++counters_.refused_future;
-  else if (v.refusal == Refusal::Unranked) ++counters_.refused_unranked;
-  else ++counters_.refused_invalid;
+  if (v.refusal == Refusal::Old)
+    ++counters_.refused_old;
+  else if (v.refusal == Refusal::Future)
+    ++counters_.refused_future;
+  else if (v.refusal == Refusal::Unranked)
+    ++counters_.refused_unranked;
+  else
+    ++counters_.refused_invalid;
   return v;
 }
 
@@ -183,8 +187,8 @@ CommandVerdict CommandArbiter::offer(const JointCommandSample& c, std::uint64_t 
   const double age = static_cast<double>(newest_seq - c.sensor_seq) * config_.tick_s;
   if (age > config_.command_timeout_s) {
     v.refusal = Refusal::Old;
-    v.reason = "JointCommand for sensor sample " + std::to_string(c.sensor_seq) + " is " + std::to_string(age * 1e3) +
-               " ms old (limit " + std::to_string(config_.command_timeout_s * 1e3) + " ms)";
+    v.reason = "JointCommand for sensor sample " + std::to_string(c.sensor_seq) + " is " + std::to_string(age * 1e3) + " ms old (limit " +
+               std::to_string(config_.command_timeout_s * 1e3) + " ms)";
     sources_.garbage(c.writer, c.writer_rank, now);
     return refuse(v);
   }
@@ -266,13 +270,17 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
   in_bridge_ = d.stance_bridged;
   const bool fallback = d.source != TickSource::Command;
   d.sensor_seq = used->command.sensor_seq;
-  d.torque = fallback ? damping(joint_velocity) : d.impact_anticipated ? *used->command.impact_torque : torque_of(used->command, joint_velocity);
+  d.torque = fallback               ? damping(joint_velocity)
+             : d.impact_anticipated ? *used->command.impact_torque
+                                    : torque_of(used->command, joint_velocity);
   if (anticipated_ && !fallback && !d.impact_anticipated) {  // the answer the anticipation stood in for
     d.anticipation_error = (d.torque - *anticipated_).cwiseAbs().maxCoeff();
     counters_.max_anticipation_error = std::max(counters_.max_anticipation_error, d.anticipation_error);
   }
-  if (d.impact_anticipated) anticipated_ = d.torque;
-  else anticipated_.reset();
+  if (d.impact_anticipated)
+    anticipated_ = d.torque;
+  else
+    anticipated_.reset();
   d.entered_fallback = fallback && !in_fallback_;
   d.left_fallback = !fallback && in_fallback_;
   in_fallback_ = fallback;
@@ -297,7 +305,8 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
 }
 
 const CommandArbiter::Received* CommandArbiter::anticipation(std::uint64_t newest, std::uint64_t stance_first) const {
-  if (config_.anticipation_samples <= 0 || newest + 1 > stance_first + static_cast<std::uint64_t>(config_.anticipation_ticks)) return nullptr;
+  if (config_.anticipation_samples <= 0 || newest + 1 > stance_first + static_cast<std::uint64_t>(config_.anticipation_ticks))
+    return nullptr;
   auto usable = [&](const Received& a) {
     return a.command.impact_torque && a.command.mode == CommandMode::Torque && a.command.sensor_seq < stance_first &&
            a.command.sensor_seq + static_cast<std::uint64_t>(config_.anticipation_samples) >= stance_first;

@@ -40,8 +40,8 @@ Eigen::VectorXd ModelPlant::acceleration(const Eigen::VectorXd& q, const Eigen::
   }
   const ChainPose<double> p = model_.pose<double>(q);
   const Eigen::MatrixXd M = chain_mass_matrix<double>(model_.pinned_chain(), p);
-  const Eigen::VectorXd h = chain_inverse_dynamics<double>(model_.pinned_chain(), p, qd, Eigen::VectorXd::Zero(kNumQ),
-                                                         model_.params().gravity);
+  const Eigen::VectorXd h =
+      chain_inverse_dynamics<double>(model_.pinned_chain(), p, qd, Eigen::VectorXd::Zero(kNumQ), model_.params().gravity);
   return M.ldlt().solve(tau - h);
 }
 
@@ -82,7 +82,13 @@ StepEvents ModelPlant::step(const JointVector& physical_torque, double dt) {
       integrate(h, u);
       const double z = foot_position(model_, bodies(), other(frame_.stance)).z();
       if (std::abs(z) < 1e-10) break;
-      if (z > 0) { lo = h; zlo = z; } else { hi = h; zhi = z; }
+      if (z > 0) {
+        lo = h;
+        zlo = z;
+      } else {
+        hi = h;
+        zhi = z;
+      }
     }
     last_impact_.frame_minus = frame_;
     last_impact_.minus = {q_, qd_};

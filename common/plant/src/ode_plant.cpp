@@ -171,7 +171,7 @@ void OdePlant::attach_pivot(Leg leg) {
   const RobotBodies b = bodies();
   dBodyID tib = m.body[leg == Leg::Right ? kPhysRightTibia : kPhysLeftTibia];
   const Eigen::Vector3d foot = foot_position(model_, b, leg);
-  const Eigen::Vector3d a1 = rotation(tib).col(1);                  // tibia y (q2 axis)
+  const Eigen::Vector3d a1 = rotation(tib).col(1);                     // tibia y (q2 axis)
   const Eigen::Vector3d a2 = frame_.yaw() * Eigen::Vector3d::UnitX();  // stance frame x (q1 axis)
   m.pivot = dJointCreateUniversal(m.world, nullptr);
   dJointAttach(m.pivot, tib, nullptr);
@@ -217,7 +217,13 @@ StepEvents OdePlant::step(const JointVector& physical_torque, double dt) {
         restore(before);
         world_step(h);
         const double z = foot_position(model_, bodies(), other(frame_.stance)).z();
-        if (z > 0) { lo = h; zlo = z; } else { hi = h; zhi = z; }
+        if (z > 0) {
+          lo = h;
+          zlo = z;
+        } else {
+          hi = h;
+          zhi = z;
+        }
         done = h;
         if (std::abs(z) < 1e-9) break;
       }
@@ -343,7 +349,11 @@ void OdePlant::world_step(double dt) {
   pivot_force_ = vec(impl_->feedback.f1);
   if (impl_->pivot) {  // the pin's moment about the vertical through the foot point (t1 is about the tibia's COM)
     dBodyID tib = dJointGetBody(impl_->pivot, 0);
-    const Eigen::Vector3d anchor = [&] { dVector3 a; dJointGetUniversalAnchor(impl_->pivot, a); return vec(a); }();
+    const Eigen::Vector3d anchor = [&] {
+      dVector3 a;
+      dJointGetUniversalAnchor(impl_->pivot, a);
+      return vec(a);
+    }();
     pivot_yaw_moment_ = (vec(impl_->feedback.t1) - (anchor - vec(dBodyGetPosition(tib))).cross(pivot_force_)).z();
   }
   advance_push(dt);

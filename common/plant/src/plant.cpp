@@ -41,9 +41,7 @@ void Plant::push(int physical_link, const Eigen::Vector3d& force, double duratio
   push_remaining_ = duration;
 }
 
-Eigen::Vector3d Plant::push_force(int link) const {
-  return (push_remaining_ > 0 && link == push_link_) ? push_ : Eigen::Vector3d::Zero();
-}
+Eigen::Vector3d Plant::push_force(int link) const { return (push_remaining_ > 0 && link == push_link_) ? push_ : Eigen::Vector3d::Zero(); }
 
 void Plant::advance_push(double dt) {
   if (push_remaining_ > 0) push_remaining_ -= dt;

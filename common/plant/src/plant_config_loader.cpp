@@ -3,13 +3,17 @@
 namespace pivot {
 
 PlantConfig load_plant_config(const YamlReader& r) {
-  r.only_keys({"contact", "foot_radius", "patch_radius", "contact_stiffness", "contact_damping", "touchdown_force", "physics_rate_hz", "impact_substep_s", "friction_coefficient", "lift_height", "scuff_depth",
-               "min_torso_height", "exact_impact_time", "erp", "cfm", "noise"});
+  r.only_keys({"contact", "foot_radius", "patch_radius", "contact_stiffness", "contact_damping", "touchdown_force", "physics_rate_hz",
+               "impact_substep_s", "friction_coefficient", "lift_height", "scuff_depth", "min_torso_height", "exact_impact_time", "erp",
+               "cfm", "noise"});
   PlantConfig c;
   const std::string contact = r.text("contact", contact_model_name(c.contact));
-  if (contact == "pinned") c.contact = ContactModel::Pinned;
-  else if (contact == "frictional") c.contact = ContactModel::Frictional;
-  else r.fail("contact", "must be pinned or frictional, not '" + contact + "'");
+  if (contact == "pinned")
+    c.contact = ContactModel::Pinned;
+  else if (contact == "frictional")
+    c.contact = ContactModel::Frictional;
+  else
+    r.fail("contact", "must be pinned or frictional, not '" + contact + "'");
   c.foot_radius = r.number("foot_radius", c.foot_radius);
   c.patch_radius = r.number("patch_radius", c.patch_radius);
   c.contact_stiffness = r.number("contact_stiffness", c.contact_stiffness);
@@ -26,8 +30,7 @@ PlantConfig load_plant_config(const YamlReader& r) {
   c.cfm = r.number("cfm", c.cfm);
   if (r.has("noise")) {
     const YamlReader n = r.child("noise");
-    n.only_keys({"encoder_resolution", "encoder_velocity_std", "gyro_std", "gyro_bias", "accel_std", "accel_bias",
-                 "torque_std", "seed"});
+    n.only_keys({"encoder_resolution", "encoder_velocity_std", "gyro_std", "gyro_bias", "accel_std", "accel_bias", "torque_std", "seed"});
     SensorNoise& s = c.noise;
     s.encoder_resolution = n.number("encoder_resolution", 0);
     s.encoder_velocity_std = n.number("encoder_velocity_std", 0);

@@ -28,7 +28,8 @@ PlantEngine parse_engine(const std::string& s) {
 PlantServiceConfig load_plant_service_config(const std::string& path) {
   const YamlReader r = YamlReader::from_file(path);
   r.only_keys({"service", "robot", "robot_scale", "initial_states", "initial_state", "clock", "engine", "command_timeout_s", "damping_gain",
-               "max_damping_gain", "reject_factor", "lockstep_resend_s", "stance_grace_s", "impact_anticipation", "sim_control", "physics", "command_writers", "backup_tick"});
+               "max_damping_gain", "reject_factor", "lockstep_resend_s", "stance_grace_s", "impact_anticipation", "sim_control", "physics",
+               "command_writers", "backup_tick"});
   PlantServiceConfig c;
   const ServiceSection service = load_service_section(r, c.name);
   c.name = service.name;
@@ -59,7 +60,8 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   a.reject_factor = r.number("reject_factor", a.reject_factor);
   c.lockstep_resend_s = r.number("lockstep_resend_s", c.lockstep_resend_s);
   c.stance_grace_s = r.number("stance_grace_s", c.stance_grace_s);
-  if (!(c.stance_grace_s >= 0 && c.stance_grace_s < 1.0 / c.physics.physics_rate_hz)) r.fail("stance_grace_s", "must be >= 0 and below one tick period");
+  if (!(c.stance_grace_s >= 0 && c.stance_grace_s < 1.0 / c.physics.physics_rate_hz))
+    r.fail("stance_grace_s", "must be >= 0 and below one tick period");
   if (r.has("impact_anticipation")) {
     const YamlReader w = r.child("impact_anticipation");
     w.only_keys({"samples", "ticks"});
@@ -150,9 +152,8 @@ RobotParameters plant_robot_parameters(const PlantServiceConfig& c) {
   }
 }
 
-void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std::string>& clock,
-                                 const std::optional<std::string>& initial, const std::optional<std::string>& engine,
-                                 const std::optional<std::string>& noise_seed) {
+void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std::string>& clock, const std::optional<std::string>& initial,
+                                 const std::optional<std::string>& engine, const std::optional<std::string>& noise_seed) {
   if (clock) c.lockstep = parse_clock(*clock);
   if (initial) c.initial_state = *initial;
   if (engine) c.engine = parse_engine(*engine);

@@ -6,8 +6,12 @@
 namespace pivot {
 
 PlantStage::PlantStage(const PlantServiceConfig& config, const BipedModel& model, InitialStates states, ErrorSink error)
-    : config_(config), plant_(make_plant(config.engine, model, config.physics)), arbiter_(config.arbiter),
-      control_(*plant_, std::move(states), config.control), error_(std::move(error)), lockstep_(config.lockstep) {
+    : config_(config),
+      plant_(make_plant(config.engine, model, config.physics)),
+      arbiter_(config.arbiter),
+      control_(*plant_, std::move(states), config.control),
+      error_(std::move(error)),
+      lockstep_(config.lockstep) {
   const SimControlResult r = control_.reset(config.initial_state);
   if (r.rejected) throw std::invalid_argument(r.message);
   log::info(r.message);
@@ -30,9 +34,8 @@ void PlantStage::note(const CommandVerdict& v, const JointCommandSample& c, doub
 void PlantStage::note_switch(const TickDecision& d) {
   if (!d.source_switch) return;
   const std::string what = "command source switched from '" + d.previous_sender + "' (" + lost_role_name(d.switch_cause) + ") to '" +
-                           d.sender + "' " + log::cat(d.switch_gap_s * 1e3) + " ms after the last good command of '" +
-                           d.previous_sender + "', " +
-                           (d.switch_jump >= 0 ? "torque jump " + log::cat(d.switch_jump) + " N m" : std::string("at an impact"));
+                           d.sender + "' " + log::cat(d.switch_gap_s * 1e3) + " ms after the last good command of '" + d.previous_sender +
+                           "', " + (d.switch_jump >= 0 ? "torque jump " + log::cat(d.switch_jump) + " N m" : std::string("at an impact"));
   log::warn(what);
   if (error_) error_(what);
 }
@@ -41,8 +44,10 @@ void PlantStage::receipt(const JointCommandSample& c) {
   if (!c.received_ns || (any_receipt_ && c.sensor_seq <= last_receipt_seq_)) return;  // unstamped, or not the first answer
   any_receipt_ = true;
   last_receipt_seq_ = c.sensor_seq;
-  if (receipts_.size() < GroundTruthSample::kMaxCommandReceipts) receipts_.push_back({c.sensor_seq, c.received_ns});
-  else ++receipts_dropped_;
+  if (receipts_.size() < GroundTruthSample::kMaxCommandReceipts)
+    receipts_.push_back({c.sensor_seq, c.received_ns});
+  else
+    ++receipts_dropped_;
 }
 
 void PlantStage::offer(const JointCommandSample& c, double now) {
@@ -53,7 +58,8 @@ void PlantStage::offer(const JointCommandSample& c, double now) {
 
 void PlantStage::tick(double now) {
   const TickDecision d = arbiter_.tick(seq_, stance_first_seq_, now, joint_velocity());
-  if (!d.sender.empty() && first_owner_.empty()) log::info("command source: '", first_owner_ = d.sender, "' drives the joints (the first good answer)");
+  if (!d.sender.empty() && first_owner_.empty())
+    log::info("command source: '", first_owner_ = d.sender, "' drives the joints (the first good answer)");
   note_switch(d);
   if (d.entered_fallback && d.source == TickSource::Watchdog)
     log::warn("commands stale for more than ", config_.arbiter.command_timeout_s, " s: damping (",
@@ -63,9 +69,11 @@ void PlantStage::tick(double now) {
               arbiter_.standby_report(seq_, stance_first_seq_), ")");
   if (d.left_fallback) log::info("fresh commands again: torque control");
   if (d.entered_anticipation)
-    log::info("impact: no answer for the new stance yet: the impact answer '", d.anticipation_sender, "' anticipated with its answer to sample ",
-              d.anticipation_seq, " (", stance_first_seq_ - d.anticipation_seq, " before the impact) drives the joints until it comes");
-  if (d.anticipation_error >= 0) log::info("the answer for the new stance came: it differs from the anticipated one by ", d.anticipation_error, " N m");
+    log::info("impact: no answer for the new stance yet: the impact answer '", d.anticipation_sender,
+              "' anticipated with its answer to sample ", d.anticipation_seq, " (", stance_first_seq_ - d.anticipation_seq,
+              " before the impact) drives the joints until it comes");
+  if (d.anticipation_error >= 0)
+    log::info("the answer for the new stance came: it differs from the anticipated one by ", d.anticipation_error, " N m");
   if (d.entered_bridge)
     log::warn("impact: the owner '", d.sender, "' has not answered the new stance yet: the answer of '", d.bridge_sender,
               "' (proven, its agreement not yet) drives the joints until it does, instead of damping");
@@ -77,8 +85,8 @@ void PlantStage::tick(double now) {
     if (error_) error_(what.substr(0, 200));  // ServiceStatus.last_error: the operator sees the redundancy is gone
   }
   if (d.redundancy_restored) {
-    const std::string what = "redundancy restored: " + std::to_string(d.ready_standbys) + " standby ready to take over from '" +
-                             d.sender + "' after " + log::cat(now - unprotected_since_) + " s without one";
+    const std::string what = "redundancy restored: " + std::to_string(d.ready_standbys) + " standby ready to take over from '" + d.sender +
+                             "' after " + log::cat(now - unprotected_since_) + " s without one";
     log::info(what);
     if (error_) error_(what);
   }
@@ -135,8 +143,10 @@ bool PlantStage::control(const SimControlSample& s, double now) {
     return false;
   }
   const SimControlResult r = control_.apply(s);
-  if (r.rejected) report("simcontrol", r.message, now);
-  else if (!r.message.empty()) log::info(r.message);
+  if (r.rejected)
+    report("simcontrol", r.message, now);
+  else if (!r.message.empty())
+    log::info(r.message);
   if (r.lockstep) lockstep_ = *r.lockstep;
   if (!r.reset) return false;
   // Commands computed before the reset are for another state: the arbiter forgets them, and

@@ -49,8 +49,8 @@ SimControlResult SimControlHandler::apply(const SimControlSample& c) {
                       std::to_string(config_.max_push_force_n) + " N");
       if (const double impulse = c.push_force.norm() * c.push_duration; impulse > config_.max_push_impulse_ns)
         return refuse("push of " + std::to_string(impulse) + " N s (" + std::to_string(c.push_force.norm()) + " N for " +
-                      std::to_string(c.push_duration) + " s) is above the impulse limit of " +
-                      std::to_string(config_.max_push_impulse_ns) + " N s");
+                      std::to_string(c.push_duration) + " s) is above the impulse limit of " + std::to_string(config_.max_push_impulse_ns) +
+                      " N s");
       if (c.push_body < 0 || c.push_body >= kNumLinks) return refuse("push on unknown body " + std::to_string(c.push_body));
       plant_.push(c.push_body, c.push_force, c.push_duration);
       std::ostringstream os;

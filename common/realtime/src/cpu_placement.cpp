@@ -13,8 +13,10 @@ namespace pivot {
 
 namespace {
 void lock_memory(PlacementOutcome& out) {
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) out.applied.push_back("memory locked (mlockall)");
-  else out.skipped.push_back(std::string("mlockall not permitted (") + std::strerror(errno) + "): memory may page");
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0)
+    out.applied.push_back("memory locked (mlockall)");
+  else
+    out.skipped.push_back(std::string("mlockall not permitted (") + std::strerror(errno) + "): memory may page");
 }
 }  // namespace
 
@@ -29,8 +31,10 @@ PlacementOutcome apply_cpu_placement(const CpuPlacement& p, FifoAt fifo) {
       if (!list.empty()) list += ',';
       list += std::to_string(c);
     }
-    if (sched_setaffinity(0, sizeof set, &set) == 0) out.applied.push_back("pinned to cores " + list);
-    else out.skipped.push_back("pinning to cores " + list + " failed (" + std::strerror(errno) + "): any core");
+    if (sched_setaffinity(0, sizeof set, &set) == 0)
+      out.applied.push_back("pinned to cores " + list);
+    else
+      out.skipped.push_back("pinning to cores " + list + " failed (" + std::strerror(errno) + "): any core");
   }
   if (p.fifo_priority > 0 && fifo == FifoAt::Later) {
     if (p.lock_memory) lock_memory(out);
@@ -42,8 +46,11 @@ PlacementOutcome apply_cpu_placement(const CpuPlacement& p, FifoAt fifo) {
     if (p.lock_memory) lock_memory(out);
     sched_param sp{};
     sp.sched_priority = p.fifo_priority;
-    if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) out.applied.push_back("SCHED_FIFO priority " + std::to_string(p.fifo_priority));
-    else out.skipped.push_back("SCHED_FIFO " + std::to_string(p.fifo_priority) + " not permitted (" + std::strerror(errno) + "): normal scheduler");
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0)
+      out.applied.push_back("SCHED_FIFO priority " + std::to_string(p.fifo_priority));
+    else
+      out.skipped.push_back("SCHED_FIFO " + std::to_string(p.fifo_priority) + " not permitted (" + std::strerror(errno) +
+                            "): normal scheduler");
   } else if (p.lock_memory) {
     lock_memory(out);
   }
@@ -86,8 +93,10 @@ PlacementOutcome set_thread_priority(const std::vector<std::string>& names, int 
     sched_param sp{};
     sp.sched_priority = priority;
     const std::string what = "thread " + comm + " (" + std::to_string(tid) + ") at SCHED_FIFO " + std::to_string(priority);
-    if (sched_setscheduler(tid, SCHED_FIFO, &sp) == 0) out.applied.push_back(what);
-    else out.skipped.push_back(what + " not permitted (" + std::strerror(errno) + ")");
+    if (sched_setscheduler(tid, SCHED_FIFO, &sp) == 0)
+      out.applied.push_back(what);
+    else
+      out.skipped.push_back(what + " not permitted (" + std::strerror(errno) + ")");
   }
   if (out.threads_found == 0) {
     std::string list;
@@ -115,8 +124,10 @@ PlacementOutcome set_thread_cpus(const std::vector<std::string>& names, const st
     ++out.threads_found;
     const pid_t tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
     const std::string what = "thread " + comm + " (" + std::to_string(tid) + ") on cores " + list;
-    if (sched_setaffinity(tid, sizeof set, &set) == 0) out.applied.push_back(what);
-    else out.skipped.push_back(what + " not permitted (" + std::strerror(errno) + ")");
+    if (sched_setaffinity(tid, sizeof set, &set) == 0)
+      out.applied.push_back(what);
+    else
+      out.skipped.push_back(what + " not permitted (" + std::strerror(errno) + ")");
   }
   if (out.threads_found == 0) out.skipped.push_back("no receive thread in this process: cores " + list + " not set");
   return out;

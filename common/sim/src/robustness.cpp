@@ -54,7 +54,10 @@ TrialOutcome push_trial(const TrialSetup& s, const PushSpec& push, const Recover
   const double t_push = last_impact + push.phase * period;
   while (sim.plant().time() + 0.5 * s.plant.dt() < t_push) {
     const StepEvents ev = sim.tick();
-    if (ev.fell) { out.reason = sim.plant().fall_reason(); return out; }
+    if (ev.fell) {
+      out.reason = sim.plant().fall_reason();
+      return out;
+    }
     if (ev.impact) ++out.steps;  // a phase close to 1 may meet the next impact first
   }
   const double heading = sim.plant().frame().heading;
@@ -89,9 +92,15 @@ Bisection bisect_largest_passing(const std::function<bool(double)>& passes, doub
   double lo = 0, hi = x_max, x = std::min(first, x_max);
   for (;;) {  // expand
     ++b.trials;
-    if (!passes(x)) { hi = x; break; }
+    if (!passes(x)) {
+      hi = x;
+      break;
+    }
     lo = x;
-    if (x >= x_max) { b.reached_max = true; break; }
+    if (x >= x_max) {
+      b.reached_max = true;
+      break;
+    }
     x = std::min(2 * x, x_max);
   }
   while (!b.reached_max && hi - lo > tolerance) {

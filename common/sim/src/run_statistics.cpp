@@ -51,8 +51,10 @@ RunOutcome outcome_of(const Plant& plant) {
 
 void RunStatistics::add_qp_solve(double solve_time_us, MpcStatus status, double slack) {
   qp_ms_.add(solve_time_us * 1e-3);
-  if (status == MpcStatus::Fallback) ++fallbacks_;
-  else if (status != MpcStatus::ClosedForm) ++bounded_solves_;
+  if (status == MpcStatus::Fallback)
+    ++fallbacks_;
+  else if (status != MpcStatus::ClosedForm)
+    ++bounded_solves_;
   slack_max_ = std::max(slack_max_, std::abs(slack));
 }
 
@@ -60,14 +62,16 @@ void RunStatistics::add_impact(const Plant& plant, const BipedModel& model) {
   add_impact(plant.step_index(), plant.time(), plant.state(), plant.frame().origin, model);
 }
 
-void RunStatistics::add_impact(unsigned index, double t, const CanonicalState& s, const Eigen::Vector3d& pivot,
-                               const BipedModel& model) {
+void RunStatistics::add_impact(unsigned index, double t, const CanonicalState& s, const Eigen::Vector3d& pivot, const BipedModel& model) {
   StepRecord st;
   st.index = index;
   st.t = t;
   const Eigen::Vector3d c = model.com<double>(s.q);
   const Eigen::Vector3d L = model.angular_momentum<double>(s.q, s.qd) / model.total_mass();
-  st.xc = c.x(); st.yc = c.y(); st.lx = L.x(); st.ly = L.y();
+  st.xc = c.x();
+  st.yc = c.y();
+  st.lx = L.x();
+  st.ly = L.y();
   st.pivot = pivot;
   st.max_abs_u = step_max_u_;
   step_max_u_ = 0;
@@ -79,7 +83,8 @@ void RunStatistics::add_impact(unsigned index, double t, const CanonicalState& s
 }
 
 namespace {
-template <class F> std::vector<double> last_values(const std::vector<StepRecord>& s, std::size_t n, F f) {
+template <class F>
+std::vector<double> last_values(const std::vector<StepRecord>& s, std::size_t n, F f) {
   std::vector<double> v;
   for (std::size_t i = s.size() > n ? s.size() - n : 0; i < s.size(); ++i) v.push_back(f(s[i]));
   return v;
@@ -163,7 +168,8 @@ void write_recording_header(std::ostream& f) {
   for (int i = 1; i <= 6; ++i) f << ",u" << i;
   for (int i = 1; i <= 6; ++i) f << ",y" << i;
   f << ",T,xL,yL,yc_star,zc_dot_target,qp_solved,qp_ms,qp_status,qp_N,qp_slack";
-  const char* pts[kFigurePoints] = {"stance_foot", "stance_knee", "stance_hip", "swing_hip", "swing_knee", "swing_foot", "torso_top", "com"};
+  const char* pts[kFigurePoints] = {"stance_foot", "stance_knee", "stance_hip", "swing_hip",
+                                    "swing_knee",  "swing_foot",  "torso_top",  "com"};
   for (const char* p : pts) f << ',' << p << "_x," << p << "_y," << p << "_z";
   f << '\n';
 }
@@ -185,10 +191,21 @@ void write_recording_row(std::ostream& f, const TickRecord& r) {
   for (int i = 0; i < 6; ++i) put(r.u(i));
   for (int i = 0; i < 6; ++i) put(r.control.outputs.y(i));
   const GaitPlan& p = r.control.plan;
-  put(p.T); put(p.xL_minus); put(p.yL_minus); put(p.yc_star); put(p.zc_dot_target);
-  put(r.control.solved); put(r.control.solved ? r.control.mpc.solve_time_us * 1e-3 : 0);
-  put(static_cast<int>(r.control.mpc.status)); put(r.control.mpc.horizon); put(r.control.mpc.slack);
-  for (const auto& pt : r.figure) { put(pt.x()); put(pt.y()); put(pt.z()); }
+  put(p.T);
+  put(p.xL_minus);
+  put(p.yL_minus);
+  put(p.yc_star);
+  put(p.zc_dot_target);
+  put(r.control.solved);
+  put(r.control.solved ? r.control.mpc.solve_time_us * 1e-3 : 0);
+  put(static_cast<int>(r.control.mpc.status));
+  put(r.control.mpc.horizon);
+  put(r.control.mpc.slack);
+  for (const auto& pt : r.figure) {
+    put(pt.x());
+    put(pt.y());
+    put(pt.z());
+  }
   f << '\n';
 }
 
@@ -196,7 +213,11 @@ std::array<Eigen::Vector3d, kFigurePoints> figure_points(const BipedModel& model
   const ChainPose<double> p = model.pose<double>(q);
   const RobotParameters& rp = model.params();
   const Eigen::Vector3d pts[kFigurePoints] = {
-      Eigen::Vector3d::Zero(), p.origin[2], p.origin[3], p.origin[5], p.origin[7],
+      Eigen::Vector3d::Zero(),
+      p.origin[2],
+      p.origin[3],
+      p.origin[5],
+      p.origin[7],
       chain_point(p, 7, model.swing_foot_local()),
       p.origin[4] + p.R[4] * Eigen::Vector3d(0, rp.hip_half_width, rp.torso_com_height + rp.torso_box.z() / 2),
       model.com<double>(q)};

@@ -10,7 +10,10 @@ WalkingSimulation::WalkingSimulation(const BipedModel& model, const PlantConfig&
 
 WalkingSimulation::WalkingSimulation(const BipedModel& model, const BipedModel& plant_model, const PlantConfig& plant,
                                      const ControllerConfig& controller, PlantEngine engine)
-    : model_(model), plant_model_(plant_model), controller_config_(controller), plant_(make_plant(engine, plant_model, plant)),
+    : model_(model),
+      plant_model_(plant_model),
+      controller_config_(controller),
+      plant_(make_plant(engine, plant_model, plant)),
       controller_(std::make_unique<WalkingController>(model, controller)) {}
 
 void WalkingSimulation::reset(Leg stance, const CanonicalState& s) {

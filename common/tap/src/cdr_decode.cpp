@@ -23,7 +23,8 @@ class Reader {
     a = std::min<std::size_t>(a, e_.xcdr_version == 2 ? 4 : 8);
     if (a > 1) pos_ = (pos_ + a - 1) / a * a;
   }
-  template <class T> T read() {
+  template <class T>
+  T read() {
     align(sizeof(T));
     need(sizeof(T));
     T v;
@@ -43,8 +44,8 @@ class Reader {
   }
   void need(std::size_t n) const {
     if (pos_ + n > d_.size())
-      throw CdrError("sample truncated: need " + std::to_string(n) + " bytes at offset " + std::to_string(pos_) +
-                     " of " + std::to_string(d_.size()));
+      throw CdrError("sample truncated: need " + std::to_string(n) + " bytes at offset " + std::to_string(pos_) + " of " +
+                     std::to_string(d_.size()));
   }
   std::size_t pos() const { return pos_; }
   void seek(std::size_t p) {
@@ -99,7 +100,8 @@ class Reader {
   }
 
  private:
-  template <class T> static T swap(T v) {
+  template <class T>
+  static T swap(T v) {
     std::uint8_t b[sizeof(T)];
     std::memcpy(b, &v, sizeof(T));
     std::reverse(b, b + sizeof(T));
@@ -152,8 +154,7 @@ class Reader {
   Value array(const Type& t, std::size_t dim) {
     Value::List l;
     l.items.reserve(t.dims[dim]);
-    for (std::uint32_t i = 0; i < t.dims[dim]; ++i)
-      l.items.push_back(dim + 1 < t.dims.size() ? array(t, dim + 1) : value(*t.element));
+    for (std::uint32_t i = 0; i < t.dims[dim]; ++i) l.items.push_back(dim + 1 < t.dims.size() ? array(t, dim + 1) : value(*t.element));
     return {std::move(l)};
   }
 
@@ -177,8 +178,14 @@ class Reader {
           len = std::size_t{1} << lc;
         } else {
           const auto next = read<std::uint32_t>();
-          if (lc == 4) { len = next; member_start = pos_; }
-          else { len = 4 + std::size_t{next} * (lc == 5 ? 1 : lc == 6 ? 4 : 8); member_start = start_after_header; pos_ = start_after_header; }
+          if (lc == 4) {
+            len = next;
+            member_start = pos_;
+          } else {
+            len = 4 + std::size_t{next} * (lc == 5 ? 1 : lc == 6 ? 4 : 8);
+            member_start = start_after_header;
+            pos_ = start_after_header;
+          }
         }
         std::size_t k = t.members.size();
         for (std::size_t c = 0; c < t.members.size(); ++c)
@@ -191,8 +198,10 @@ class Reader {
       }
       seek(end);
       for (std::size_t k = 0; k < t.members.size(); ++k)
-        if (slot[k]) o.fields.emplace_back(t.members[k].name, std::move(*slot[k]));
-        else if (t.members[k].optional) o.fields.emplace_back(t.members[k].name, Value{});
+        if (slot[k])
+          o.fields.emplace_back(t.members[k].name, std::move(*slot[k]));
+        else if (t.members[k].optional)
+          o.fields.emplace_back(t.members[k].name, Value{});
       return {std::move(o)};
     }
     std::size_t end = 0;
@@ -228,8 +237,7 @@ Encapsulation encapsulation_of(std::span<const std::uint8_t> sample) {
   if (sample.size() < 4) throw CdrError("sample shorter than its 4-byte encapsulation header");
   Encapsulation e;
   e.id = static_cast<std::uint16_t>(sample[0] << 8 | sample[1]);
-  if (e.id > 0x000b || e.id == 0x0004 || e.id == 0x0005)
-    throw CdrError("unknown encapsulation 0x" + std::to_string(e.id));
+  if (e.id > 0x000b || e.id == 0x0004 || e.id == 0x0005) throw CdrError("unknown encapsulation 0x" + std::to_string(e.id));
   e.little_endian = (e.id & 1) != 0;
   e.xcdr_version = e.id >= 0x0006 ? 2 : 1;
   e.parameter_list = e.id == 0x0002 || e.id == 0x0003;

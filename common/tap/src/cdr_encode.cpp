@@ -19,7 +19,8 @@ class Writer {
     a = std::min<std::size_t>(a, version_ == 2 ? 4 : 8);
     while (a > 1 && out_.size() % a) out_.push_back(0);
   }
-  template <class T> void put(T v) {
+  template <class T>
+  void put(T v) {
     align(sizeof(T));
     std::uint8_t b[sizeof(T)];
     std::memcpy(b, &v, sizeof(T));  // little endian hosts only (checked in encode_sample)
@@ -103,7 +104,8 @@ class Writer {
     throw EncodeError((path.empty() ? std::string("sample") : path) + ": " + what);
   }
 
-  template <class T> static T integer(const Value& v, const std::string& path) {
+  template <class T>
+  static T integer(const Value& v, const std::string& path) {
     if (const auto* i = std::get_if<std::int64_t>(&v.v)) {
       if (*i < 0 && !std::numeric_limits<T>::is_signed) fail(path, "negative value for an unsigned member");
       if (std::numeric_limits<T>::is_signed ? (*i < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
@@ -130,7 +132,10 @@ class Writer {
     bool found = false;
     if (const auto* s = std::get_if<std::string>(&v.v)) {
       for (const auto& [name, val] : t.enumerators)
-        if (name == *s) { value = val; found = true; }
+        if (name == *s) {
+          value = val;
+          found = true;
+        }
       if (!found) fail(path, "'" + *s + "' is not an enumerator of " + t.name);
     } else {
       value = integer<std::int32_t>(v, path);
@@ -151,8 +156,10 @@ class Writer {
       fail(path, "the array takes exactly " + std::to_string(t.dims[dim]) + " elements, got " + std::to_string(l->items.size()));
     for (std::size_t i = 0; i < l->items.size(); ++i) {
       const std::string p = path + "[" + std::to_string(i) + "]";
-      if (dim + 1 < t.dims.size()) array(l->items[i], t, dim + 1, p);
-      else value(l->items[i], *t.element, p);
+      if (dim + 1 < t.dims.size())
+        array(l->items[i], t, dim + 1, p);
+      else
+        value(l->items[i], *t.element, p);
     }
   }
 

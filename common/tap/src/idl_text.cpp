@@ -31,9 +31,9 @@ struct Emitter {
   std::string spell(const Type& t) {
     switch (t.kind) {
       case Kind::String: return t.bound ? "string<" + std::to_string(t.bound) + ">" : "string";
-      case Kind::Enum: case Kind::Struct: return t.name;  // scoped, resolved outward from the use
-      case Kind::Sequence:
-        return "sequence<" + spell(*t.element) + (t.bound ? ", " + std::to_string(t.bound) : "") + ">";
+      case Kind::Enum:
+      case Kind::Struct: return t.name;  // scoped, resolved outward from the use
+      case Kind::Sequence: return "sequence<" + spell(*t.element) + (t.bound ? ", " + std::to_string(t.bound) : "") + ">";
       case Kind::Array: return spell(*t.element);  // dimensions follow the member name
       default: return idl_name(t.kind);
     }
@@ -65,7 +65,9 @@ struct Emitter {
       }
       out << " };\n";
     } else {
-      const char* ext = t.extensibility == Extensibility::Final ? "@final" : t.extensibility == Extensibility::Appendable ? "@appendable" : "@mutable";
+      const char* ext = t.extensibility == Extensibility::Final        ? "@final"
+                        : t.extensibility == Extensibility::Appendable ? "@appendable"
+                                                                       : "@mutable";
       out << "  " << ext << " struct " << local << " {\n";
       for (const auto& m : t.members) {
         out << "    ";
@@ -93,20 +95,30 @@ struct Token {
 };
 
 std::vector<Token> tokenize(const std::string& s) {
-  if (s.size() > kMaxIdlBytes) throw IdlError("IDL text of " + std::to_string(s.size()) + " bytes exceeds the limit of " + std::to_string(kMaxIdlBytes));
+  if (s.size() > kMaxIdlBytes)
+    throw IdlError("IDL text of " + std::to_string(s.size()) + " bytes exceeds the limit of " + std::to_string(kMaxIdlBytes));
   std::vector<Token> tokens;
   std::size_t i = 0;
   while (i < s.size()) {
     const char c = s[i];
-    if (std::isspace(static_cast<unsigned char>(c))) { ++i; continue; }
-    if (s.compare(i, 2, "//") == 0) { while (i < s.size() && s[i] != '\n') ++i; continue; }
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+      continue;
+    }
+    if (s.compare(i, 2, "//") == 0) {
+      while (i < s.size() && s[i] != '\n') ++i;
+      continue;
+    }
     if (s.compare(i, 2, "/*") == 0) {
       const auto e = s.find("*/", i + 2);
       if (e == std::string::npos) throw IdlError("unterminated comment");
       i = e + 2;
       continue;
     }
-    if (c == '#') { while (i < s.size() && s[i] != '\n') ++i; continue; }  // preprocessor lines
+    if (c == '#') {
+      while (i < s.size() && s[i] != '\n') ++i;
+      continue;
+    }  // preprocessor lines
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
       std::size_t j = i;
       while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_')) ++j;
@@ -114,14 +126,19 @@ std::vector<Token> tokenize(const std::string& s) {
       i = j;
       continue;
     }
-    if (std::isdigit(static_cast<unsigned char>(c)) || (c == '-' && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])))) {
+    if (std::isdigit(static_cast<unsigned char>(c)) ||
+        (c == '-' && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])))) {
       std::size_t j = i + 1;
       while (j < s.size() && std::isalnum(static_cast<unsigned char>(s[j]))) ++j;
       tokens.push_back({s.substr(i, j - i), false, true});
       i = j;
       continue;
     }
-    if (s.compare(i, 2, "::") == 0) { tokens.push_back({"::"}); i += 2; continue; }
+    if (s.compare(i, 2, "::") == 0) {
+      tokens.push_back({"::"});
+      i += 2;
+      continue;
+    }
     tokens.push_back({std::string(1, c)});
     ++i;
   }
@@ -162,7 +179,10 @@ class Parser {
     if (got != s) throw IdlError("expected '" + s + "' but found '" + got + "'");
   }
   bool accept(const std::string& s) {
-    if (i_ < t_.size() && t_[i_].text == s) { ++i_; return true; }
+    if (i_ < t_.size() && t_[i_].text == s) {
+      ++i_;
+      return true;
+    }
     return false;
   }
   std::uint32_t number() {
@@ -217,8 +237,11 @@ class Parser {
         int depth = 1;
         while (depth) {
           const std::string tk = next();
-          if (tk == "(") ++depth;
-          else if (tk == ")") { if (--depth == 0) break; }
+          if (tk == "(")
+            ++depth;
+          else if (tk == ")") {
+            if (--depth == 0) break;
+          }
           arg += tk;
         }
       }
@@ -279,7 +302,8 @@ class Parser {
         m.key = ma.has("key");
         m.optional = ma.has("optional");
         m.id = ma.has("id") ? to_uint32(ma.values.at("id")) : next_id;
-        if (t->members.size() >= kMaxIdlMembers) throw IdlError("struct " + t->name + " has more than " + std::to_string(kMaxIdlMembers) + " members");
+        if (t->members.size() >= kMaxIdlMembers)
+          throw IdlError("struct " + t->name + " has more than " + std::to_string(kMaxIdlMembers) + " members");
         next_id = m.id + 1;
         t->members.push_back(std::move(m));
         if (!accept(",")) break;
@@ -342,10 +366,9 @@ class Parser {
     const Nest nest(depth_);
     const std::string w = peek().text;
     static const std::map<std::string, Kind> simple = {
-        {"boolean", Kind::Bool}, {"char", Kind::Char}, {"octet", Kind::Octet}, {"short", Kind::Int16},
-        {"float", Kind::Float32}, {"double", Kind::Float64}, {"uint8", Kind::Octet},
-        {"int16", Kind::Int16}, {"uint16", Kind::UInt16}, {"int32", Kind::Int32}, {"uint32", Kind::UInt32},
-        {"int64", Kind::Int64}, {"uint64", Kind::UInt64}};
+        {"boolean", Kind::Bool},   {"char", Kind::Char},   {"octet", Kind::Octet},  {"short", Kind::Int16},   {"float", Kind::Float32},
+        {"double", Kind::Float64}, {"uint8", Kind::Octet}, {"int16", Kind::Int16},  {"uint16", Kind::UInt16}, {"int32", Kind::Int32},
+        {"uint32", Kind::UInt32},  {"int64", Kind::Int64}, {"uint64", Kind::UInt64}};
     if (w == "unsigned") {
       ++i_;
       const std::string a = next();
@@ -358,11 +381,17 @@ class Parser {
       if (accept("double")) throw IdlError("long double is not supported");
       return accept("long") ? primitive(Kind::Int64) : primitive(Kind::Int32);
     }
-    if (auto it = simple.find(w); it != simple.end()) { ++i_; return primitive(it->second); }
+    if (auto it = simple.find(w); it != simple.end()) {
+      ++i_;
+      return primitive(it->second);
+    }
     if (w == "string") {
       ++i_;
       std::uint32_t bound = 0;
-      if (accept("<")) { bound = number(); expect(">"); }
+      if (accept("<")) {
+        bound = number();
+        expect(">");
+      }
       return string_type(bound);
     }
     if (w == "sequence") {

@@ -11,13 +11,23 @@ namespace {
 
 constexpr char kMagic[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 enum Op : std::uint8_t {
-  kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
-  kMessageIndex = 0x07, kChunkIndex = 0x08, kStatistics = 0x0b, kSummaryOffset = 0x0e, kDataEnd = 0x0f
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kMessageIndex = 0x07,
+  kChunkIndex = 0x08,
+  kStatistics = 0x0b,
+  kSummaryOffset = 0x0e,
+  kDataEnd = 0x0f
 };
 constexpr std::uint64_t kMaxRecordBytes = kMaxChunkBytes;  // any record, chunks included
 
 // All MCAP integers are little-endian.
-template <class T> void put(std::string& b, T v) {
+template <class T>
+void put(std::string& b, T v) {
   for (std::size_t i = 0; i < sizeof(T); ++i) b += static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xff);
 }
 void put_string(std::string& b, const std::string& s) {
@@ -37,7 +47,8 @@ std::string record_bytes(std::uint8_t op, const std::string& body) {
 class Cursor {
  public:
   Cursor(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
-  template <class T> T get() {
+  template <class T>
+  T get() {
     need(sizeof(T));
     std::uint64_t v = 0;
     for (std::size_t i = 0; i < sizeof(T); ++i) v |= std::uint64_t{p_[pos_ + i]} << (8 * i);
@@ -53,7 +64,10 @@ class Cursor {
   std::string string() { return bytes(get<std::uint32_t>()); }
   std::size_t left() const { return n_ - pos_; }
   const std::uint8_t* here() const { return p_ + pos_; }
-  void skip(std::uint64_t n) { need(n); pos_ += static_cast<std::size_t>(n); }
+  void skip(std::uint64_t n) {
+    need(n);
+    pos_ += static_cast<std::size_t>(n);
+  }
 
  private:
   void need(std::uint64_t n) const {
@@ -215,7 +229,10 @@ ReadReport read_source(Source& src, const std::string& what, const Handlers& han
   std::vector<std::uint8_t> body;
   bool data_end = false;
   while (src.left() > 0 && !report.footer) {
-    if (src.left() < 9) { report.truncated = true; break; }
+    if (src.left() < 9) {
+      report.truncated = true;
+      break;
+    }
     std::uint8_t head[9];
     src.read(head, 9);
     Cursor h(head, 9);
@@ -223,7 +240,10 @@ ReadReport read_source(Source& src, const std::string& what, const Handlers& han
     const auto len = h.get<std::uint64_t>();
     if (len > kMaxRecordBytes)
       throw Error(what + ": MCAP record of " + std::to_string(len) + " bytes exceeds the limit of " + std::to_string(kMaxRecordBytes));
-    if (len > src.left()) { report.truncated = true; break; }  // cut off while this record was written
+    if (len > src.left()) {
+      report.truncated = true;
+      break;
+    }                                     // cut off while this record was written
     if (op == kDataEnd) data_end = true;  // the summary repeats schemas and channels: not handed out twice
     if (op == kFooter || (!data_end && (op == kMessage || op == kChunk || op == kSchema || op == kChannel))) {
       body.resize(static_cast<std::size_t>(len));
@@ -257,8 +277,7 @@ Writer::Writer(const std::string& path, const WriterOptions& options, const std:
 Writer::~Writer() {
   try {
     close();
-  } catch (...) {
-  }
+  } catch (...) {}
 }
 
 void Writer::record(std::uint8_t op, const std::string& body) {

@@ -33,17 +33,27 @@ TypePtr array_of(TypePtr element, std::vector<std::uint32_t> dims) {
 
 bool is_primitive(const Type& t) {
   switch (t.kind) {
-    case Kind::String: case Kind::Struct: case Kind::Sequence: case Kind::Array: return false;
+    case Kind::String:
+    case Kind::Struct:
+    case Kind::Sequence:
+    case Kind::Array: return false;
     default: return true;
   }
 }
 
 std::size_t primitive_size(const Type& t, int xcdr_version) {
   switch (t.kind) {
-    case Kind::Bool: case Kind::Char: case Kind::Octet: return 1;
-    case Kind::Int16: case Kind::UInt16: return 2;
-    case Kind::Int32: case Kind::UInt32: case Kind::Float32: return 4;
-    case Kind::Int64: case Kind::UInt64: case Kind::Float64: return 8;
+    case Kind::Bool:
+    case Kind::Char:
+    case Kind::Octet: return 1;
+    case Kind::Int16:
+    case Kind::UInt16: return 2;
+    case Kind::Int32:
+    case Kind::UInt32:
+    case Kind::Float32: return 4;
+    case Kind::Int64:
+    case Kind::UInt64:
+    case Kind::Float64: return 8;
     case Kind::Enum:
       if (xcdr_version == 2) return t.bit_bound <= 8 ? 1 : t.bit_bound <= 16 ? 2 : 4;
       return 4;

@@ -37,31 +37,38 @@ void quote(const std::string& s, std::string& out) {
 }
 
 void json(const Value& v, std::string& out) {
-  std::visit([&](const auto& x) -> void {
-    using X = std::decay_t<decltype(x)>;
-    if constexpr (std::is_same_v<X, std::monostate>) out += "null";
-    else if constexpr (std::is_same_v<X, bool>) out += x ? "true" : "false";
-    else if constexpr (std::is_same_v<X, std::int64_t> || std::is_same_v<X, std::uint64_t>) out += std::to_string(x);
-    else if constexpr (std::is_same_v<X, double>) out += number(x);
-    else if constexpr (std::is_same_v<X, std::string>) quote(x, out);
-    else if constexpr (std::is_same_v<X, Value::List>) {
-      out += '[';
-      for (std::size_t i = 0; i < x.items.size(); ++i) {
-        if (i) out += ',';
-        json(x.items[i], out);
-      }
-      out += ']';
-    } else {
-      out += '{';
-      for (std::size_t i = 0; i < x.fields.size(); ++i) {
-        if (i) out += ',';
-        quote(x.fields[i].first, out);
-        out += ':';
-        json(x.fields[i].second, out);
-      }
-      out += '}';
-    }
-  }, v.v);
+  std::visit(
+      [&](const auto& x) -> void {
+        using X = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<X, std::monostate>)
+          out += "null";
+        else if constexpr (std::is_same_v<X, bool>)
+          out += x ? "true" : "false";
+        else if constexpr (std::is_same_v<X, std::int64_t> || std::is_same_v<X, std::uint64_t>)
+          out += std::to_string(x);
+        else if constexpr (std::is_same_v<X, double>)
+          out += number(x);
+        else if constexpr (std::is_same_v<X, std::string>)
+          quote(x, out);
+        else if constexpr (std::is_same_v<X, Value::List>) {
+          out += '[';
+          for (std::size_t i = 0; i < x.items.size(); ++i) {
+            if (i) out += ',';
+            json(x.items[i], out);
+          }
+          out += ']';
+        } else {
+          out += '{';
+          for (std::size_t i = 0; i < x.fields.size(); ++i) {
+            if (i) out += ',';
+            quote(x.fields[i].first, out);
+            out += ':';
+            json(x.fields[i].second, out);
+          }
+          out += '}';
+        }
+      },
+      v.v);
 }
 
 }  // namespace

@@ -48,8 +48,8 @@ double to_real(const std::string& s, const std::string& path) {
 
 Value from_node(const YAML::Node& n, const Type& t, const std::string& path, int depth);
 
-Value list_of(const YAML::Node& n, const Type& element, const std::string& path, int depth, std::size_t max, bool exact,
-              const Type& array, std::size_t dim) {
+Value list_of(const YAML::Node& n, const Type& element, const std::string& path, int depth, std::size_t max, bool exact, const Type& array,
+              std::size_t dim) {
   if (!n.IsSequence()) fail(path, "expected a list");
   if (n.size() > max || (exact && n.size() != max))
     fail(path, (exact ? "the array takes exactly " : "at most ") + std::to_string(max) + " elements, got " + std::to_string(n.size()));
@@ -78,9 +78,15 @@ Value from_node(const YAML::Node& n, const Type& t, const std::string& path, int
       if (s.size() != 1) fail(path, "expected one character");
       return {s};
     }
-    case Kind::Octet: case Kind::UInt16: case Kind::UInt32: case Kind::UInt64: return {to_uint(scalar(n, path), path)};
-    case Kind::Int16: case Kind::Int32: case Kind::Int64: return {to_int(scalar(n, path), path)};
-    case Kind::Float32: case Kind::Float64: return {to_real(scalar(n, path), path)};
+    case Kind::Octet:
+    case Kind::UInt16:
+    case Kind::UInt32:
+    case Kind::UInt64: return {to_uint(scalar(n, path), path)};
+    case Kind::Int16:
+    case Kind::Int32:
+    case Kind::Int64: return {to_int(scalar(n, path), path)};
+    case Kind::Float32:
+    case Kind::Float64: return {to_real(scalar(n, path), path)};
     case Kind::String: {
       const std::string s = scalar(n, path);
       if (t.bound && s.size() > t.bound) fail(path, "longer than the string's bound of " + std::to_string(t.bound));
@@ -116,16 +122,17 @@ Value from_node(const YAML::Node& n, const Type& t, const std::string& path, int
       const std::string prefix = path.empty() ? "" : path + ".";
       for (const auto& m : t.members) {
         const YAML::Node c = n[m.name];
-        if (!c) o.fields.emplace_back(m.name, m.optional ? Value{} : zero_value(*m.type));
-        else if (m.optional && c.IsNull()) o.fields.emplace_back(m.name, Value{});
-        else o.fields.emplace_back(m.name, from_node(c, *m.type, prefix + m.name, depth + 1));
+        if (!c)
+          o.fields.emplace_back(m.name, m.optional ? Value{} : zero_value(*m.type));
+        else if (m.optional && c.IsNull())
+          o.fields.emplace_back(m.name, Value{});
+        else
+          o.fields.emplace_back(m.name, from_node(c, *m.type, prefix + m.name, depth + 1));
       }
       return {std::move(o)};
     }
-    case Kind::Sequence:
-      return list_of(n, *t.element, path, depth, t.bound ? t.bound : std::size_t{1} << 20, false, t, 0);
-    case Kind::Array:
-      return list_of(n, *t.element, path, depth, t.dims[0], true, t, 0);
+    case Kind::Sequence: return list_of(n, *t.element, path, depth, t.bound ? t.bound : std::size_t{1} << 20, false, t, 0);
+    case Kind::Array: return list_of(n, *t.element, path, depth, t.dims[0], true, t, 0);
   }
   fail(path, "unknown type kind");
 }
@@ -144,9 +151,15 @@ Value zero_of(const Type& t, int depth) {
   switch (t.kind) {
     case Kind::Bool: return {false};
     case Kind::Char: return {std::string(1, ' ')};
-    case Kind::Octet: case Kind::UInt16: case Kind::UInt32: case Kind::UInt64: return {std::uint64_t{0}};
-    case Kind::Int16: case Kind::Int32: case Kind::Int64: return {std::int64_t{0}};
-    case Kind::Float32: case Kind::Float64: return {0.0};
+    case Kind::Octet:
+    case Kind::UInt16:
+    case Kind::UInt32:
+    case Kind::UInt64: return {std::uint64_t{0}};
+    case Kind::Int16:
+    case Kind::Int32:
+    case Kind::Int64: return {std::int64_t{0}};
+    case Kind::Float32:
+    case Kind::Float64: return {0.0};
     case Kind::String: return {std::string()};
     case Kind::Enum: return t.enumerators.empty() ? Value{std::int64_t{0}} : Value{t.enumerators.front().first};
     case Kind::Struct: {
@@ -174,8 +187,10 @@ Value value_from_text(const std::string& text, const Type& type) {
   // yaml-cpp recurses per nesting level while parsing: refuse deep nesting before it does.
   int open = 0, deepest = 0;
   for (char c : text) {
-    if (c == '{' || c == '[') deepest = std::max(deepest, ++open);
-    else if ((c == '}' || c == ']') && open > 0) --open;
+    if (c == '{' || c == '[')
+      deepest = std::max(deepest, ++open);
+    else if ((c == '}' || c == ']') && open > 0)
+      --open;
   }
   if (deepest > kMaxValueTextDepth) throw ValueTextError("sample text nested deeper than " + std::to_string(kMaxValueTextDepth));
   YAML::Node root;

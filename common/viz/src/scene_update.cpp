@@ -18,7 +18,9 @@ std::string v3(const Eigen::Vector3d& v) { return "{\"x\":" + num(v.x()) + ",\"y
 std::string quat(const Eigen::Quaterniond& q) {
   return "{\"x\":" + num(q.x()) + ",\"y\":" + num(q.y()) + ",\"z\":" + num(q.z()) + ",\"w\":" + num(q.w()) + "}";
 }
-std::string pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) { return "{\"position\":" + v3(p) + ",\"orientation\":" + quat(q) + "}"; }
+std::string pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+  return "{\"position\":" + v3(p) + ",\"orientation\":" + quat(q) + "}";
+}
 std::string color(double r, double g, double b, double a) {
   return "{\"r\":" + num(r) + ",\"g\":" + num(g) + ",\"b\":" + num(b) + ",\"a\":" + num(a) + "}";
 }
@@ -62,20 +64,22 @@ std::string scene_update_json(const GroundTruthSample& g, const RobotParameters&
   std::ostringstream o;
   o << "{\"deletions\":[],\"entities\":[{\"timestamp\":" << stamp
     << ",\"frame_id\":\"world\",\"id\":\"robot\",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":false,"
-    << "\"metadata\":[{\"key\":\"step\",\"value\":\"" << g.step_index << "\"},{\"key\":\"stance\",\"value\":\""
-    << leg_name(g.stance) << "\"}],\"arrows\":[],\"cubes\":[" << cubes.str() << "],\"spheres\":[" << spheres
-    << "],\"cylinders\":[" << cylinders.str() << "],\"lines\":[],\"triangles\":[],\"texts\":[],\"models\":[]}]}";
+    << "\"metadata\":[{\"key\":\"step\",\"value\":\"" << g.step_index << "\"},{\"key\":\"stance\",\"value\":\"" << leg_name(g.stance)
+    << "\"}],\"arrows\":[],\"cubes\":[" << cubes.str() << "],\"spheres\":[" << spheres << "],\"cylinders\":[" << cylinders.str()
+    << "],\"lines\":[],\"triangles\":[],\"texts\":[],\"models\":[]}]}";
   return o.str();
 }
 
 const std::string& scene_update_json_schema() {
   static const std::string s = [] {
     const std::string vec3 = R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})";
-    const std::string quat = R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}})";
+    const std::string quat =
+        R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}})";
     const std::string pose = R"({"type":"object","properties":{"position":)" + vec3 + R"(,"orientation":)" + quat + "}}";
-    const std::string color = R"({"type":"object","properties":{"r":{"type":"number"},"g":{"type":"number"},"b":{"type":"number"},"a":{"type":"number"}}})";
-    const std::string prim = R"({"type":"array","items":{"type":"object","properties":{"pose":)" + pose + R"(,"size":)" + vec3 +
-                             R"(,"color":)" + color + "}}}";
+    const std::string color =
+        R"({"type":"object","properties":{"r":{"type":"number"},"g":{"type":"number"},"b":{"type":"number"},"a":{"type":"number"}}})";
+    const std::string prim =
+        R"({"type":"array","items":{"type":"object","properties":{"pose":)" + pose + R"(,"size":)" + vec3 + R"(,"color":)" + color + "}}}";
     const std::string time = R"({"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}})";
     const std::string empty = R"({"type":"array","items":{}})";
     return R"({"title":"foxglove.SceneUpdate","type":"object","properties":{"deletions":)" + empty +

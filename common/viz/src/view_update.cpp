@@ -18,10 +18,18 @@ std::string view_json(const GroundTruthSample& g, double total_mass, double torq
   for (int i = 0; i < g.applied_torque.size(); ++i) torque.push_back(finite(g.applied_torque(i)));
   json svc = json::array();
   for (const auto& [name, s] : services)
-    svc.push_back({{"name", name}, {"state", s.state}, {"loop_rate_hz", finite(s.loop_rate_hz)}, {"rejected", s.rejected},
+    svc.push_back({{"name", name},
+                   {"state", s.state},
+                   {"loop_rate_hz", finite(s.loop_rate_hz)},
+                   {"rejected", s.rejected},
                    {"inputs_lost", s.inputs_lost},
-                   {"fallbacks", s.fallbacks}, {"source_switches", s.source_switches}, {"last_error", s.last_error},
-                   {"age_s", finite(s.age_s)}, {"pid", s.pid}, {"uptime_s", finite(s.uptime_s)}, {"restarts", s.restarts},
+                   {"fallbacks", s.fallbacks},
+                   {"source_switches", s.source_switches},
+                   {"last_error", s.last_error},
+                   {"age_s", finite(s.age_s)},
+                   {"pid", s.pid},
+                   {"uptime_s", finite(s.uptime_s)},
+                   {"restarts", s.restarts},
                    {"since_restart_s", finite(s.since_restart_s)}});
   return json{{"seq", g.seq},
               {"stamp_ns", g.stamp_ns},
@@ -48,20 +56,31 @@ std::string view_json(const GroundTruthSample& g, double total_mass, double torq
 }
 
 const std::string& view_json_schema() {
-  static const std::string s = json{
-      {"title", "pivot.View"},
-      {"type", "object"},
-      {"properties",
-       {{"seq", {{"type", "integer"}}}, {"stamp_ns", {{"type", "integer"}}}, {"sim_time", {{"type", "number"}}},
-        {"step", {{"type", "integer"}}}, {"stance", {{"type", "string"}}}, {"speed", {{"type", "number"}}},
-        {"com_height", {{"type", "number"}}}, {"x_c", {{"type", "number"}}}, {"y_c", {{"type", "number"}}},
-        {"Lx_per_m", {{"type", "number"}}}, {"Ly_per_m", {{"type", "number"}}},
-        {"torque", {{"type", "array"}, {"items", {{"type", "number"}}}}}, {"torque_limit", {{"type", "number"}}},
-        {"fallen", {{"type", "boolean"}}}, {"fall_reason", {{"type", "string"}}},
-        {"late_command_ticks", {{"type", "integer"}}}, {"command_source", {{"type", "string"}}},
-        {"source_switches", {{"type", "integer"}}}, {"damping_ticks", {{"type", "integer"}}}, {"estopped", {{"type", "boolean"}}},
-        {"services", {{"type", "array"}, {"items", {{"type", "object"}}}}}}}}
-                                  .dump();
+  static const std::string s = json{{"title", "pivot.View"},
+                                    {"type", "object"},
+                                    {"properties",
+                                     {{"seq", {{"type", "integer"}}},
+                                      {"stamp_ns", {{"type", "integer"}}},
+                                      {"sim_time", {{"type", "number"}}},
+                                      {"step", {{"type", "integer"}}},
+                                      {"stance", {{"type", "string"}}},
+                                      {"speed", {{"type", "number"}}},
+                                      {"com_height", {{"type", "number"}}},
+                                      {"x_c", {{"type", "number"}}},
+                                      {"y_c", {{"type", "number"}}},
+                                      {"Lx_per_m", {{"type", "number"}}},
+                                      {"Ly_per_m", {{"type", "number"}}},
+                                      {"torque", {{"type", "array"}, {"items", {{"type", "number"}}}}},
+                                      {"torque_limit", {{"type", "number"}}},
+                                      {"fallen", {{"type", "boolean"}}},
+                                      {"fall_reason", {{"type", "string"}}},
+                                      {"late_command_ticks", {{"type", "integer"}}},
+                                      {"command_source", {{"type", "string"}}},
+                                      {"source_switches", {{"type", "integer"}}},
+                                      {"damping_ticks", {{"type", "integer"}}},
+                                      {"estopped", {{"type", "boolean"}}},
+                                      {"services", {{"type", "array"}, {"items", {{"type", "object"}}}}}}}}
+                                   .dump();
   return s;
 }
 

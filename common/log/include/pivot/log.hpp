@@ -50,13 +50,23 @@ inline void write(const char* level, const std::string& msg) {
   std::fflush(stderr);
 }
 
-template <class... A> std::string cat(const A&... a) {
+template <class... A>
+std::string cat(const A&... a) {
   std::ostringstream os;
   (os << ... << a);
   return os.str();
 }
-template <class... A> void info(const A&... a) { write("INFO", cat(a...)); }
-template <class... A> void warn(const A&... a) { write("WARN", cat(a...)); }
-template <class... A> void error(const A&... a) { write("ERROR", cat(a...)); }
+template <class... A>
+void info(const A&... a) {
+  write("INFO", cat(a...));
+}
+template <class... A>
+void warn(const A&... a) {
+  write("WARN", cat(a...));
+}
+template <class... A>
+void error(const A&... a) {
+  write("ERROR", cat(a...));
+}
 
 }  // namespace pivot::log

@@ -25,8 +25,8 @@
 namespace pivot::bridge {
 
 struct AccessConfig {
-  std::string token;                 // empty: no token needed (--no-token: a warning at start)
-  std::set<std::string> origins;     // allowed Origin values
+  std::string token;              // empty: no token needed (--no-token: a warning at start)
+  std::set<std::string> origins;  // allowed Origin values
   std::size_t max_clients = 16;
   double idle_s = 60;
 };
@@ -55,8 +55,7 @@ class AccessGate {
 
   // A page request or a WebSocket upgrade: `resource` (path and query), its Origin and Cookie
   // headers ("" if none), the connections open now.
-  AccessVerdict check(const std::string& resource, const std::string& origin, std::size_t open_clients,
-                      const std::string& cookie = "");
+  AccessVerdict check(const std::string& resource, const std::string& origin, std::size_t open_clients, const std::string& cookie = "");
   // Whether a connection opened at `opened`, with `subscriptions` now, is idle at `now`
   // (its last subscription ended at `last_subscribed`, or never: < 0).
   bool idle(double opened, double last_subscribed, std::size_t subscriptions, double now) const;

@@ -30,8 +30,8 @@ std::string unadvertise_json(const std::vector<std::uint32_t>& channel_ids);
 // level: 0 info, 1 warning, 2 error.
 std::string status_json(int level, const std::string& message);
 // Binary frame: op 0x01, subscription id (u32 LE), timestamp ns (u64 LE), payload.
-std::vector<std::uint8_t> message_data_frame(std::uint32_t subscription_id, std::uint64_t timestamp_ns,
-                                             const std::uint8_t* payload, std::size_t size);
+std::vector<std::uint8_t> message_data_frame(std::uint32_t subscription_id, std::uint64_t timestamp_ns, const std::uint8_t* payload,
+                                             std::size_t size);
 
 struct Subscribe {
   struct Entry {

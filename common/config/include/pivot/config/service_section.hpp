@@ -15,13 +15,13 @@ const char* input_delivery_name(InputDelivery d);
 
 // Where and how a service's threads run (pivot/realtime/cpu_placement.hpp carries it out).
 struct CpuPlacement {
-  std::vector<int> cpus;      // empty: any core
-  int fifo_priority = 0;      // SCHED_FIFO priority 1..98; 0: the normal scheduler
-  int receive_fifo_priority = 0;  // SCHED_FIFO priority of the DDS receive threads (recv, recvUC) once
-                                  // they exist; 0: fifo_priority, like every thread of the service
-  std::vector<int> receive_cpus;  // cores of the DDS receive threads once they exist; empty: the service's cpus
-                                  // (the plant's: "0,1", so a stalled core 0 does not hold up a standby lane's commands)
-  bool lock_memory = false;   // mlockall(MCL_CURRENT | MCL_FUTURE)
+  std::vector<int> cpus;            // empty: any core
+  int fifo_priority = 0;            // SCHED_FIFO priority 1..98; 0: the normal scheduler
+  int receive_fifo_priority = 0;    // SCHED_FIFO priority of the DDS receive threads (recv, recvUC) once
+                                    // they exist; 0: fifo_priority, like every thread of the service
+  std::vector<int> receive_cpus;    // cores of the DDS receive threads once they exist; empty: the service's cpus
+                                    // (the plant's: "0,1", so a stalled core 0 does not hold up a standby lane's commands)
+  bool lock_memory = false;         // mlockall(MCL_CURRENT | MCL_FUTURE)
   std::vector<int> idle_poll_cpus;  // cores kept out of their idle halt (pivot/realtime/idle_poller.hpp); empty: none
 };
 

@@ -25,7 +25,7 @@ class YamlReader {
 
   bool has(const std::string& key) const;
   YamlReader child(const std::string& key) const;  // required map entry
-  std::vector<std::string> keys() const;            // keys of a map node
+  std::vector<std::string> keys() const;           // keys of a map node
   // Throws if the map holds a key not in `allowed`.
   void only_keys(const std::set<std::string>& allowed) const;
 

@@ -21,7 +21,7 @@ struct GaitParameters {
   double zs_max = 0.05;    // swing foot apex height of [PA eq. 30] [m]
   double u_max = 250;      // torque limit [N m]
   LateralLaw lateral_law = LateralLaw::Paper;
-  double lateral_gain = 0.5;   // width regulation of the capture law [m/s]
+  double lateral_gain = 0.5;  // width regulation of the capture law [m/s]
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };

@@ -12,26 +12,36 @@ namespace pivot {
 
 // Values latched at the start of the step (just after impact), stance frame.
 struct StepStart {
-  double xc_plus = -0.18;     // x_c+ [m]
-  double xs_plus = -0.39;     // swing foot at the start of the step [m]
+  double xc_plus = -0.18;  // x_c+ [m]
+  double xs_plus = -0.39;  // swing foot at the start of the step [m]
   double ys_plus = 0.21;
 };
 
 // Current state used by the planner, stance frame, momenta per unit mass.
-template <class S> struct PlannerStateT {
-  S xc = S(0), yc = S(0);   // [m]
-  S lx = S(0), ly = S(0);   // L_x/m, L_y/m [m^2/s]
+template <class S>
+struct PlannerStateT {
+  S xc = S(0), yc = S(0);  // [m]
+  S lx = S(0), ly = S(0);  // L_x/m, L_y/m [m^2/s]
 };
 using PlannerState = PlannerStateT<double>;
 
 // A polynomial in x_c, highest power first, with its first two derivatives.
-template <int N, class S = double> struct PhasePolynomial {
+template <int N, class S = double>
+struct PhasePolynomial {
   S k[N];
   PhasePolynomial() {
     for (auto& c : k) c = S(0);  // AutoDiff scalars are not zeroed by value-initialisation
   }
-  S value(const S& x) const { S v = S(0); for (int i = 0; i < N; ++i) v = v * x + k[i]; return v; }
-  S d1(const S& x) const { S v = S(0); for (int i = 0; i < N - 1; ++i) v = v * x + S(N - 1 - i) * k[i]; return v; }
+  S value(const S& x) const {
+    S v = S(0);
+    for (int i = 0; i < N; ++i) v = v * x + k[i];
+    return v;
+  }
+  S d1(const S& x) const {
+    S v = S(0);
+    for (int i = 0; i < N - 1; ++i) v = v * x + S(N - 1 - i) * k[i];
+    return v;
+  }
   S d2(const S& x) const {
     S v = S(0);
     for (int i = 0; i < N - 2; ++i) v = v * x + S((N - 1 - i) * (N - 2 - i)) * k[i];
@@ -39,7 +49,8 @@ template <int N, class S = double> struct PhasePolynomial {
   }
 };
 
-template <class S> struct GaitPlanT {
+template <class S>
+struct GaitPlanT {
   bool valid = false;
   std::string reason;          // why not valid (the plan then holds the last sensible numbers)
   S T = S(0);                  // time to impact, [PA eq. 24] [s]

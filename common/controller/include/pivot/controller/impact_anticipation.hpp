@@ -33,13 +33,14 @@ class ImpactAnticipation {
   std::optional<double> time_to_impact(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
 
   struct Answer {
-    JointVector torque;          // physical joints, for the new stance
-    Leg stance = Leg::Right;     // the new stance
-    CanonicalState state;        // the predicted post-impact state, in the new stance frame
-    double in_s = 0;             // the impact predicted this far ahead
+    JointVector torque;       // physical joints, for the new stance
+    Leg stance = Leg::Right;  // the new stance
+    CanonicalState state;     // the predicted post-impact state, in the new stance frame
+    double in_s = 0;          // the impact predicted this far ahead
   };
   // `gait`: the parameters in force (the newest reference's).
-  std::optional<Answer> answer(Leg stance, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const GaitParameters& gait);
+  std::optional<Answer> answer(Leg stance, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                               const GaitParameters& gait);
 
   double horizon_s() const { return horizon_s_; }
 

@@ -11,7 +11,10 @@ namespace pivot {
 
 // Plain value of a (possibly nested AutoDiff) scalar.
 inline double value_of(double x) { return x; }
-template <class S> double value_of(const S& x) { return value_of(x.value()); }
+template <class S>
+double value_of(const S& x) {
+  return value_of(x.value());
+}
 
 struct Lip {
   double z0 = 0.7;
@@ -21,7 +24,8 @@ struct Lip {
 };
 
 // Sagittal LIP x(t) = c1 e^{lt} + c2 e^{-lt} with coefficients from (x_c, l_y), [PA eq. 9] [PA eq. 10].
-template <class S> struct SagittalLipT {
+template <class S>
+struct SagittalLipT {
   S c1 = S(0), c2 = S(0);
   static SagittalLipT from(const Lip& lip, const S& x, const S& ly) {
     SagittalLipT s;
@@ -44,7 +48,8 @@ using SagittalLip = SagittalLipT<double>;
 // Lateral LIP y(t) with l_x = -z0 y_dot:
 //   y(t) = (y/2 - l_x/(2 lambda z0)) e^{lt} + (y/2 + l_x/(2 lambda z0)) e^{-lt}
 // ([PA eq. 26] with the signs of the l_x terms corrected for l_x = -z0 y_dot).
-template <class S> struct LateralLipT {
+template <class S>
+struct LateralLipT {
   S a = S(0), b = S(0);  // y(t) = a e^{lt} + b e^{-lt}
   static LateralLipT from(const Lip& lip, const S& y, const S& lx) {
     LateralLipT s;
@@ -66,7 +71,8 @@ using LateralLip = LateralLipT<double>;
 
 // [PA eq. 25]: the COM position at which the LIP reaches momentum ly_minus (orbital energy
 // l_y^2/(g z0) - x^2 is conserved). NaN if the LIP never reaches it ahead of the pivot.
-template <class S> S x_at_momentum(const Lip& lip, const S& x, const S& ly, double ly_minus) {
+template <class S>
+S x_at_momentum(const Lip& lip, const S& x, const S& ly, double ly_minus) {
   using std::sqrt;
   const double gz0 = lip.g * lip.z0;
   const S r = (S(ly_minus * ly_minus) - ly * ly) / S(gz0) + x * x;
@@ -74,7 +80,8 @@ template <class S> S x_at_momentum(const Lip& lip, const S& x, const S& ly, doub
 }
 
 // [PA eq. 24]: time for the LIP at (x, l_y) to reach (x_minus, ly_minus). NaN if unreachable.
-template <class S> S time_to_impact(const Lip& lip, const S& x, const S& ly, const S& x_minus, double ly_minus) {
+template <class S>
+S time_to_impact(const Lip& lip, const S& x, const S& ly, const S& x_minus, double ly_minus) {
   using std::log;
   const S num = x_minus * S(lip.sqrt_gz0()) - S(ly_minus);
   const S den = x * S(lip.sqrt_gz0()) - ly;

@@ -25,11 +25,11 @@
 namespace pivot {
 
 struct MpcConfig {
-  double dt = 0.02;            // Delta T of [PA eq. 32] [s]
-  double epsilon = 100;        // I_eps = diag(eps, 1)
-  double r = 0.001;            // R = r I
-  int max_horizon = 40;        // cap on N = ceil(T / dT)
-  double slack_weight = 1e8;   // weight of the softened equality [PA eq. 23]
+  double dt = 0.02;           // Delta T of [PA eq. 32] [s]
+  double epsilon = 100;       // I_eps = diag(eps, 1)
+  double r = 0.001;           // R = r I
+  int max_horizon = 40;       // cap on N = ceil(T / dT)
+  double slack_weight = 1e8;  // weight of the softened equality [PA eq. 23]
   int ipopt_max_iter = 50;
   double bound_tolerance = 1e-6;  // |u| may exceed u_max by this before Ipopt is called [N m]
   // Where the inequalities apply: at every k with A_0, b_0 (the paper; coupled QP by Ipopt), or
@@ -46,11 +46,11 @@ const char* mpc_status_name(MpcStatus s);
 struct MpcProblem {
   Eigen::Matrix<double, 6, 1> y = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> y_dot = Eigen::Matrix<double, 6, 1>::Zero();
-  int horizon = 1;                         // N
-  double last_step = 0;                    // length of the last interval (<= dT; 0: dT), so the
-                                           // horizon ends exactly at the predicted impact T
-  int equality_output = 3;                 // the z_c output carries [PA eq. 23]; -1: none
-  double equality_target = 0;              // y_dot of that output at k = N
+  int horizon = 1;             // N
+  double last_step = 0;        // length of the last interval (<= dT; 0: dT), so the
+                               // horizon ends exactly at the predicted impact T
+  int equality_output = 3;     // the z_c output carries [PA eq. 23]; -1: none
+  double equality_target = 0;  // y_dot of that output at k = N
   Eigen::Matrix<double, 6, 6> A0 = Eigen::Matrix<double, 6, 6>::Identity();
   Eigen::Matrix<double, 6, 1> b0 = Eigen::Matrix<double, 6, 1>::Zero();
   double u_max = 250;
@@ -58,24 +58,24 @@ struct MpcProblem {
   bool contact = false;
   Eigen::Matrix<double, 3, 6> F_mu = Eigen::Matrix<double, 3, 6>::Zero();
   Eigen::Vector3d f_0 = Eigen::Vector3d::Zero();
-  double fz_min = 0;           // [N]
-  double friction = 0.6;       // cone used by the QP (inner pyramid)
+  double fz_min = 0;      // [N]
+  double friction = 0.6;  // cone used by the QP (inner pyramid)
   // All inequalities as G mu_k <= h (torque bounds first: rows 0-11).
   void inequalities(Eigen::MatrixXd& G, Eigen::VectorXd& h) const;
 };
 
 struct MpcSolution {
   MpcStatus status = MpcStatus::ClosedForm;
-  Eigen::MatrixXd mu;                      // 6 x N: mu_k in column k
+  Eigen::MatrixXd mu;  // 6 x N: mu_k in column k
   Eigen::Matrix<double, 6, 1> mu0 = Eigen::Matrix<double, 6, 1>::Zero();
   int horizon = 0;
   int iterations = 0;
   double solve_time_us = 0;
-  double slack = 0;                        // y_dot_zc(N) - target
-  unsigned active_bounds = 0;              // bit i: joint i at its bound at k = 0
+  double slack = 0;            // y_dot_zc(N) - target
+  unsigned active_bounds = 0;  // bit i: joint i at its bound at k = 0
   double cost = 0;
-  double max_abs_torque = 0;               // max_k |A0 mu_k + b0|
-  double max_violation = 0;                // max_k max(G mu_k - h) (<= 0 when feasible)
+  double max_abs_torque = 0;                         // max_k |A0 mu_k + b0|
+  double max_violation = 0;                          // max_k max(G mu_k - h) (<= 0 when feasible)
   Eigen::Vector3d force0 = Eigen::Vector3d::Zero();  // predicted ground reaction at k = 0
 };
 

@@ -12,17 +12,17 @@
 namespace pivot {
 
 struct MpcServiceConfig {
-  ServiceSection service;              // name "mpc" unless the file says otherwise
-  std::string robot;                   // resolved path
-  ControllerConfig controller;         // async_qp from this file overrides controller.yaml
-  double reference_timeout_s = 0.5;    // a state without its GaitReference this long: damping
+  ServiceSection service;            // name "mpc" unless the file says otherwise
+  std::string robot;                 // resolved path
+  ControllerConfig controller;       // async_qp from this file overrides controller.yaml
+  double reference_timeout_s = 0.5;  // a state without its GaitReference this long: damping
   // same_sample: each state waits for the reference of its own sensor sample (the planner on the
   // critical path); step_start: the earliest reference of the state's step, from which the MPC
   // evaluates the plan of its own sample (the same math, the planner off the path but at a
   // step's first sample); previous_sample: within a step, the reference of the sample before
   // (pivot/controller/state_reference_join.hpp). $PIVOT_REFERENCE_PAIRING overrides the file.
   ReferencePairing reference_pairing = ReferencePairing::SameSample;
-  double damping_gain = 10.0;          // of the safe damping command [N m s/rad]
+  double damping_gain = 10.0;  // of the safe damping command [N m s/rad]
   std::int32_t ownership_strength = 10;
   double liveliness_lease_s = 0.02;
   // Each command whose state has the swing foot reaching the ground within this long also

@@ -23,7 +23,7 @@ struct OutputDynamics {
   Eigen::Matrix<double, kNumOutputs, kNumOutputs> LgLf = Eigen::Matrix<double, kNumOutputs, kNumOutputs>::Zero();
   OutputVector Lf2 = OutputVector::Zero();
   Eigen::Matrix<double, kNumOutputs, kNumQ> J = Eigen::Matrix<double, kNumOutputs, kNumQ>::Zero();  // dy/dq
-  OutputVector J_dot_qd = OutputVector::Zero();  // y_ddot at qdd = 0
+  OutputVector J_dot_qd = OutputVector::Zero();                                                     // y_ddot at qdd = 0
   // Ground reaction on the stance foot, affine in u: f = F_u u + f_0 (stance frame).
   Eigen::Matrix<double, 3, kNumActuated> F_u = Eigen::Matrix<double, 3, kNumActuated>::Zero();
   Eigen::Vector3d f_0 = Eigen::Vector3d::Zero();
@@ -39,10 +39,9 @@ struct OutputDynamics {
   Eigen::Vector3d L_bias = Eigen::Vector3d::Zero(), gravity_moment = Eigen::Vector3d::Zero(), blocked_axis = Eigen::Vector3d::UnitZ();
 };
 
-OutputDynamics output_dynamics(const BipedModel& model, const GaitPlan& plan, const Eigen::VectorXd& q,
-                               const Eigen::VectorXd& qd);
-OutputDynamics output_dynamics_exact(const BipedModel& model, const GaitParameters& gait, const StepStart& start,
-                                     const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+OutputDynamics output_dynamics(const BipedModel& model, const GaitPlan& plan, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+OutputDynamics output_dynamics_exact(const BipedModel& model, const GaitParameters& gait, const StepStart& start, const Eigen::VectorXd& q,
+                                     const Eigen::VectorXd& qd);
 
 // [PA eq. 31]: u = (L_g L_f y)^-1 (-L_f^2 y + mu).
 Eigen::Matrix<double, kNumActuated, 1> feedback_linearization(const OutputDynamics& o, const OutputVector& mu);

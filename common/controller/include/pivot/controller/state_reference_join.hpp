@@ -41,15 +41,16 @@ namespace pivot {
 
 struct JoinCounters {
   std::uint64_t answered = 0;
-  std::uint64_t stale_states = 0;     // at or below the last answered sample
-  std::uint64_t superseded = 0;       // overtaken by a newer answerable state
-  std::uint64_t timed_out = 0;        // answered without a reference
+  std::uint64_t stale_states = 0;        // at or below the last answered sample
+  std::uint64_t superseded = 0;          // overtaken by a newer answerable state
+  std::uint64_t timed_out = 0;           // answered without a reference
   std::uint64_t dropped_references = 0;  // beyond max_references
 };
 
 enum class ReferencePairing { SameSample, PreviousSample, StepStart };
 
-template <class State, class Reference> class StateReferenceJoin {
+template <class State, class Reference>
+class StateReferenceJoin {
  public:
   struct Pair {
     std::uint64_t seq = 0;
@@ -70,8 +71,8 @@ template <class State, class Reference> class StateReferenceJoin {
       ++counters_.stale_states;
       return false;
     }
-    const bool continues = pairing_ == ReferencePairing::PreviousSample && have_previous_ && seq == previous_seq_ + 1 &&
-                           step == previous_step_;
+    const bool continues =
+        pairing_ == ReferencePairing::PreviousSample && have_previous_ && seq == previous_seq_ + 1 && step == previous_step_;
     if (!have_previous_ || seq > previous_seq_) {
       previous_seq_ = seq;
       previous_step_ = step;
@@ -172,7 +173,8 @@ template <class State, class Reference> class StateReferenceJoin {
         return n;
       }();
       for (auto it = references_.begin(); it != references_.end();)
-        it = it != newest_past && it->second.step != last_answered_step_ && it->first <= last_answered_ ? references_.erase(it) : std::next(it);
+        it = it != newest_past && it->second.step != last_answered_step_ && it->first <= last_answered_ ? references_.erase(it)
+                                                                                                        : std::next(it);
       return;
     }
     while (!references_.empty() && references_.begin()->first < oldest_useful()) references_.erase(references_.begin());

@@ -13,12 +13,12 @@ namespace pivot {
 struct ControllerConfig {
   GaitParameters gait;
   MpcConfig mpc;
-  int qp_period_ticks = 5;     // QP every 5 ticks of 1 ms: 200 Hz; the torque law runs every tick
-  bool async_qp = false;       // real time: closed form at once, Ipopt in a worker thread
+  int qp_period_ticks = 5;             // QP every 5 ticks of 1 ms: 200 Hz; the torque law runs every tick
+  bool async_qp = false;               // real time: closed form at once, Ipopt in a worker thread
   bool exact_lie_derivatives = false;  // differentiate through the planner's k(q, qd) (outputs.hpp)
-  bool contact_constraints = true;  // unilateral contact and friction in the QP
-  double fz_min = 50;          // minimum normal force the QP keeps [N]
-  double friction = 0.6;       // friction coefficient the QP uses (below the plant's 0.7)
+  bool contact_constraints = true;     // unilateral contact and friction in the QP
+  double fz_min = 50;                  // minimum normal force the QP keeps [N]
+  double friction = 0.6;               // friction coefficient the QP uses (below the plant's 0.7)
   double tick_s = 0.001;
   void validate() const;
 };
@@ -27,10 +27,10 @@ struct ControlStep {
   Eigen::Matrix<double, kNumActuated, 1> u = Eigen::Matrix<double, kNumActuated, 1>::Zero();  // u1..u6 (q3..q8)
   GaitPlan plan;
   OutputDynamics outputs;
-  MpcSolution mpc;             // the latest QP solution
+  MpcSolution mpc;                         // the latest QP solution
   OutputVector mu = OutputVector::Zero();  // mu applied this tick
-  bool solved = false;         // a QP was solved this tick
-  bool clamped = false;        // u was clamped to u_max
+  bool solved = false;                     // a QP was solved this tick
+  bool clamped = false;                    // u was clamped to u_max
 };
 
 // The planner's half: latches the step start at every impact and plans every tick.
@@ -56,8 +56,8 @@ class GaitPlannerStage {
   void validate_for_robot(const GaitParameters& g) const {
     g.validate();
     if (g.u_max > model_.params().torque_limit)
-      throw std::invalid_argument("gait parameter 'u_max' out of range: " + std::to_string(g.u_max) + " N m is above the robot's limit of " +
-                                  std::to_string(model_.params().torque_limit) + " N m");
+      throw std::invalid_argument("gait parameter 'u_max' out of range: " + std::to_string(g.u_max) +
+                                  " N m is above the robot's limit of " + std::to_string(model_.params().torque_limit) + " N m");
   }
   const BipedModel& model_;
   GaitParameters gait_;
@@ -72,8 +72,8 @@ class MpcStage {
  public:
   MpcStage(const BipedModel& model, const ControllerConfig& config);
   ~MpcStage();
-  ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                     const GaitPlan& plan, const StepStart& start);
+  ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const GaitPlan& plan,
+                     const StepStart& start);
   // The answer update() gives at the first tick of a step, with the QP solved at once (not by
   // the asynchronous worker); this stage's step, schedule and last solution are left as they were.
   ControlStep first_tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const GaitPlan& plan, const StepStart& start);
@@ -101,8 +101,7 @@ class MpcStage {
 // Both halves in one object (one process).
 class WalkingController {
  public:
-  WalkingController(const BipedModel& model, const ControllerConfig& config)
-      : planner_(model, config.gait), mpc_(model, config) {}
+  WalkingController(const BipedModel& model, const ControllerConfig& config) : planner_(model, config.gait), mpc_(model, config) {}
   // (q, qd) in the stance frame; step_index increments at every impact.
   ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
     ControlStep out = mpc_.update(time, step_index, q, qd, planner_.update(step_index, q, qd), planner_.step_start());

@@ -74,7 +74,8 @@ pivot_msg_SimControl to_msg(const SimControlSample& c);
 // The integer an enum field of a received sample holds. A peer (or a hostile one) can send any
 // value; loading it through the C enum type is undefined behaviour in C++ when it is not an
 // enumerator (UBSan: "not a valid value for type"), so its bytes are read instead.
-template <class E> int raw_enum(const E& e) {
+template <class E>
+int raw_enum(const E& e) {
   static_assert(std::is_enum_v<E>);
   std::underlying_type_t<E> v;
   std::memcpy(&v, &e, sizeof v);

@@ -33,7 +33,10 @@ class Entity {
   ~Entity() { reset(); }
   Entity(Entity&& o) noexcept : e_(std::exchange(o.e_, 0)) {}
   Entity& operator=(Entity&& o) noexcept {
-    if (this != &o) { reset(); e_ = std::exchange(o.e_, 0); }
+    if (this != &o) {
+      reset();
+      e_ = std::exchange(o.e_, 0);
+    }
     return *this;
   }
   Entity(const Entity&) = delete;
@@ -128,7 +131,8 @@ class Topic {
   std::string name_;
 };
 
-template <class T> class Writer {
+template <class T>
+class Writer {
  public:
   Writer(const Participant& p, const Topic& t, const Qos& q) : e_(dds_create_writer(p.get(), t.get(), q.get(), nullptr)) {
     if (e_.get() < 0) throw DdsError("create writer on " + t.name(), e_.get());
@@ -149,7 +153,8 @@ template <class T> class Writer {
   Entity e_;
 };
 
-template <class T> class Reader {
+template <class T>
+class Reader {
  public:
   Reader(const Participant& p, const Topic& t, const Qos& q) : e_(dds_create_reader(p.get(), t.get(), q.get(), nullptr)) {
     if (e_.get() < 0) throw DdsError("create reader on " + t.name(), e_.get());
@@ -187,7 +192,8 @@ template <class T> class Reader {
   Entity waitset_;  // triggers while the reader holds any sample
 };
 
-template <class T> bool Reader<T>::wait(std::chrono::nanoseconds timeout) const {
+template <class T>
+bool Reader<T>::wait(std::chrono::nanoseconds timeout) const {
   return dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count()) > 0;
 }
 
@@ -195,7 +201,10 @@ template <class T> bool Reader<T>::wait(std::chrono::nanoseconds timeout) const 
 class WaitSet {
  public:
   explicit WaitSet(const Participant& p) : ws_(dds_create_waitset(p.get())) {}
-  template <class T> void attach(const Reader<T>& r) { attach_entity(r.get()); }
+  template <class T>
+  void attach(const Reader<T>& r) {
+    attach_entity(r.get());
+  }
   void attach_entity(dds_entity_t reader) {
     const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
     dds_waitset_attach(ws_.get(), cond, 0);
@@ -212,7 +221,8 @@ class WaitSet {
 std::uint64_t rejected_samples(dds_entity_t reader);
 
 // Copies a std::string into a bounded IDL string (char[N+1]), truncating.
-template <std::size_t N> void set_string(char (&dst)[N], const std::string& src) {
+template <std::size_t N>
+void set_string(char (&dst)[N], const std::string& src) {
   const std::size_t n = std::min(src.size(), N - 1);
   src.copy(dst, n);
   dst[n] = '\0';

@@ -21,7 +21,8 @@ struct DelayInjection {
 // The `fault_injection:` section of a service config (delay_fraction, delay_s, seed).
 DelayInjection load_delay_injection(const YamlReader& section);
 
-template <class T> class DelayLine {
+template <class T>
+class DelayLine {
  public:
   using Clock = std::chrono::steady_clock;
   DelayLine(const Writer<T>& w, DelayInjection cfg) : w_(w), cfg_(cfg), rng_(cfg.seed) {}

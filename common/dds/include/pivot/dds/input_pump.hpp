@@ -25,7 +25,10 @@ class InputPump {
   InputPump(const InputPump&) = delete;
   InputPump& operator=(const InputPump&) = delete;
 
-  template <class T> void attach(const Reader<T>& r) { attach_entity(r.get()); }
+  template <class T>
+  void attach(const Reader<T>& r) {
+    attach_entity(r.get());
+  }
   // Listener: sleeps up to `timeout` (the handler runs in the receive thread meanwhile).
   // Waitset: waits up to `timeout` for data on any attached reader, then runs the handler.
   void pump(std::chrono::nanoseconds timeout);

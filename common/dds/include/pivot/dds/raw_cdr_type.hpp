@@ -19,8 +19,7 @@ namespace pivot::tap {
 struct ddsi_sertype* make_raw_cdr_type(const std::string& type_name, bool keyed);
 // A serdata of `type` holding `bytes` as they are, for dds_writecdr (which takes the reference).
 // The bytes of any serdata of this type: raw_cdr_bytes.
-struct ddsi_serdata* make_raw_cdr_sample(const struct ddsi_sertype* type, const std::vector<std::uint8_t>& bytes,
-                                         dds_time_t source_time);
+struct ddsi_serdata* make_raw_cdr_sample(const struct ddsi_sertype* type, const std::vector<std::uint8_t>& bytes, dds_time_t source_time);
 
 const std::vector<std::uint8_t>& raw_cdr_bytes(const struct ddsi_serdata* sample);
 

@@ -22,16 +22,16 @@
 namespace pivot::dds {
 
 struct ServiceSpec {
-  std::string name;            // log name and program name ("plant" -> pivot_plant)
-  std::string default_config;  // file name under deploy/config (resolve_config)
-  std::string description;     // one line for --help
+  std::string name;                                          // log name and program name ("plant" -> pivot_plant)
+  std::string default_config;                                // file name under deploy/config (resolve_config)
+  std::string description;                                   // one line for --help
   std::vector<std::pair<std::string, std::string>> options;  // service-specific: flag, help
 };
 
 struct ServiceArgs {
-  std::string config;          // YAML config path (resolved)
-  std::optional<int> domain;   // overrides the config
-  double max_seconds = 0;      // run for at most this long (0: until stopped)
+  std::string config;                          // YAML config path (resolved)
+  std::optional<int> domain;                   // overrides the config
+  double max_seconds = 0;                      // run for at most this long (0: until stopped)
   std::map<std::string, std::string> options;  // given service-specific options
   std::optional<std::string> option(const std::string& flag) const {
     auto it = options.find(flag);

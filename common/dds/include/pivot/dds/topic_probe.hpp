@@ -35,8 +35,7 @@ struct RawSample {
 // information; throws std::runtime_error if none shows up within `timeout`.
 class TopicTap {
  public:
-  TopicTap(dds_entity_t participant, TypeResolver& types, const std::string& topic, std::chrono::milliseconds timeout,
-           bool keep_all);
+  TopicTap(dds_entity_t participant, TypeResolver& types, const std::string& topic, std::chrono::milliseconds timeout, bool keep_all);
   ~TopicTap();
   TopicTap(const TopicTap&) = delete;
   TopicTap& operator=(const TopicTap&) = delete;

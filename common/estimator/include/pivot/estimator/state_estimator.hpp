@@ -19,21 +19,21 @@ struct EstimatorConfig {
   // Sensor quality for the reported standard deviations.
   double encoder_resolution = 0;  // [rad]
   double encoder_velocity_std = 0;
-  double imu_angle_std = 0;       // [rad]
-  double gyro_std = 0;            // [rad/s]
+  double imu_angle_std = 0;  // [rad]
+  double gyro_std = 0;       // [rad/s]
   void validate() const;
 };
 
 struct Estimate {
   bool valid = false;
-  std::string reason;             // why not valid
+  std::string reason;  // why not valid
   Leg stance = Leg::Right;
   unsigned step_index = 0;
-  bool stance_switched = false;   // this sample started a new step
+  bool stance_switched = false;  // this sample started a new step
   CanonicalState state;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();       // stance frame
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  // stance frame
   Eigen::Vector3d com_vel = Eigen::Vector3d::Zero();
-  Eigen::Vector3d L = Eigen::Vector3d::Zero();         // about the pivot, stance frame
+  Eigen::Vector3d L = Eigen::Vector3d::Zero();  // about the pivot, stance frame
   Eigen::Matrix<double, kNumQ, 1> q_std = Eigen::Matrix<double, kNumQ, 1>::Zero();
   Eigen::Matrix<double, kNumQ, 1> qd_std = Eigen::Matrix<double, kNumQ, 1>::Zero();
 };

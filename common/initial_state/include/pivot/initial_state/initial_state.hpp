@@ -10,11 +10,11 @@
 namespace pivot {
 
 struct PostImpactTargets {
-  Eigen::Vector3d com{-0.18, 0.10, 0.70};            // (x_c, y_c, z_c) in the stance frame [m]
-  Eigen::Vector2d momentum_per_mass{0.18, 0.70};     // (L_x/m, L_y/m) about the pivot [m^2/s]
-  double com_vertical_velocity = 0.0;                // z_c dot [m/s]
-  Eigen::Vector3d swing_foot{-0.39, 0.21, 0.0};      // r_s; x_s is a soft target [m]
-  Eigen::Vector3d swing_foot_velocity{0, 0, 0.1};    // dr_s/dt [m/s]
+  Eigen::Vector3d com{-0.18, 0.10, 0.70};                // (x_c, y_c, z_c) in the stance frame [m]
+  Eigen::Vector2d momentum_per_mass{0.18, 0.70};         // (L_x/m, L_y/m) about the pivot [m^2/s]
+  double com_vertical_velocity = 0.0;                    // z_c dot [m/s]
+  Eigen::Vector3d swing_foot{-0.39, 0.21, 0.0};          // r_s; x_s is a soft target [m]
+  Eigen::Vector3d swing_foot_velocity{0, 0, 0.1};        // dr_s/dt [m/s]
   Eigen::VectorXd guess = Eigen::VectorXd::Zero(kNumQ);  // starting q for the solver
 };
 

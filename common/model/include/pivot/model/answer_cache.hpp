@@ -15,7 +15,8 @@
 
 namespace pivot {
 
-template <class Answer> class AnswerCache {
+template <class Answer>
+class AnswerCache {
  public:
   enum class Kind { New, Repeat, Old };
 

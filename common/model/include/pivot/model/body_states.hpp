@@ -30,8 +30,7 @@ struct CanonicalState {
 };
 
 // Forward kinematics of (q, qd) in `frame` to world bodies.
-RobotBodies bodies_from_state(const BipedModel& model, const StanceFrame& frame, const Eigen::VectorXd& q,
-                              const Eigen::VectorXd& qd);
+RobotBodies bodies_from_state(const BipedModel& model, const StanceFrame& frame, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
 // Canonical links (stance-frame R, COM, omega, v) mapped to the world through `frame`.
 RobotBodies bodies_from_links(const StanceFrame& frame, const LinkPoses<double>& poses, const LinkTwists<double>& twists);
 // The paper's q, qd of world bodies in `frame` (uses link orientations and angular velocities).

@@ -9,16 +9,15 @@
 namespace pivot {
 
 struct ImpactResult {
-  StanceFrame frame;             // new stance frame (at the old swing foot, other leg)
-  Eigen::VectorXd q;             // q+ in the new frame (relabeled q-)
-  Eigen::VectorXd qd;            // qd+ = Delta(q-) qd- in the new frame
-  Eigen::Vector3d impulse;       // impulsive force on the new stance foot, world [N s]
+  StanceFrame frame;                       // new stance frame (at the old swing foot, other leg)
+  Eigen::VectorXd q;                       // q+ in the new frame (relabeled q-)
+  Eigen::VectorXd qd;                      // qd+ = Delta(q-) qd- in the new frame
+  Eigen::Vector3d impulse;                 // impulsive force on the new stance foot, world [N s]
   Eigen::Vector3d trailing_foot_velocity;  // old stance foot velocity after impact, world
 };
 
 // Impact at the swing foot from the pre-impact state (q-, qd-) in `frame`.
-ImpactResult impact(const BipedModel& model, const StanceFrame& frame, const Eigen::VectorXd& q_minus,
-                    const Eigen::VectorXd& qd_minus);
+ImpactResult impact(const BipedModel& model, const StanceFrame& frame, const Eigen::VectorXd& q_minus, const Eigen::VectorXd& qd_minus);
 // Delta(q-) of [PA eq. 4]: qd+ = Delta(q-) qd- (the map is linear in qd-).
 Eigen::MatrixXd impact_matrix(const BipedModel& model, const StanceFrame& frame, const Eigen::VectorXd& q_minus);
 

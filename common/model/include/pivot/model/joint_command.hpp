@@ -16,9 +16,9 @@ struct JointCommandSample {
   std::uint64_t sensor_seq = 0;  // the sensor sample it answers
   std::int64_t stamp_ns = 0;     // the sender's clock when computed
   CommandMode mode = CommandMode::Zero;
-  int raw_mode = 0;              // the mode as received (shown when it is Unknown)
+  int raw_mode = 0;                          // the mode as received (shown when it is Unknown)
   JointVector torque = JointVector::Zero();  // [N m], Torque mode
-  double damping_gain = 0;       // [N m s/rad], Damping mode; <= 0: the plant's default
+  double damping_gain = 0;                   // [N m s/rad], Damping mode; <= 0: the plant's default
   std::string sender;
   // The torque anticipated for the first sample after an impact the sender predicts (its
   // answer to the predicted post-impact state, [PA eq. 4]): what the plant applies at that

@@ -17,7 +17,7 @@ struct RobotStateSample {
   std::uint32_t step_index = 0;
   StateVector q = StateVector::Zero(), qd = StateVector::Zero();
   StateVector q_std = StateVector::Zero(), qd_std = StateVector::Zero();
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();      // relative to the pivot, stance frame [m]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  // relative to the pivot, stance frame [m]
   Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d angular_momentum = Eigen::Vector3d::Zero();  // about the pivot [kg m^2/s]
   bool valid = false;

@@ -18,7 +18,7 @@ enum class JointKind { Revolute, Prismatic };
 struct ChainJoint {
   JointKind kind = JointKind::Revolute;
   JointAxis axis = JointAxis::X;
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // joint origin in the parent link frame
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();   // joint origin in the parent link frame
   double mass = 0;                                    // link after the joint (0: massless frame)
   Eigen::Vector3d com = Eigen::Vector3d::Zero();      // link COM in the link frame
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the COM, link frame
@@ -27,7 +27,8 @@ struct ChainJoint {
 using SerialChain = std::vector<ChainJoint>;
 
 // World-frame pose of every link of a chain at configuration q.
-template <class S> struct ChainPose {
+template <class S>
+struct ChainPose {
   std::vector<Mat3<S>> R;       // link orientation
   std::vector<Vec3<S>> origin;  // joint origin (world)
   std::vector<Vec3<S>> axis;    // joint axis (world)
@@ -36,18 +37,22 @@ template <class S> struct ChainPose {
 
 namespace detail {
 inline Eigen::Vector3d unit(JointAxis a) {
-  return a == JointAxis::X ? Eigen::Vector3d::UnitX()
-         : a == JointAxis::Y ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+  return a == JointAxis::X ? Eigen::Vector3d::UnitX() : a == JointAxis::Y ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
 }
-template <class S> Mat3<S> joint_rotation(JointAxis a, const S& q) {
+template <class S>
+Mat3<S> joint_rotation(JointAxis a, const S& q) {
   return a == JointAxis::X ? rot_x(q) : a == JointAxis::Y ? rot_y(q) : rot_z(q);
 }
 }  // namespace detail
 
-template <class S> ChainPose<S> chain_pose(const SerialChain& chain, const VecX<S>& q) {
+template <class S>
+ChainPose<S> chain_pose(const SerialChain& chain, const VecX<S>& q) {
   const std::size_t n = chain.size();
   ChainPose<S> p;
-  p.R.resize(n); p.origin.resize(n); p.axis.resize(n); p.com.resize(n);
+  p.R.resize(n);
+  p.origin.resize(n);
+  p.axis.resize(n);
+  p.com.resize(n);
   Mat3<S> R = Mat3<S>::Identity();
   Vec3<S> o = Vec3<S>::Zero();
   for (std::size_t i = 0; i < n; ++i) {
@@ -76,8 +81,8 @@ Vec3<S> chain_point(const ChainPose<S>& p, std::size_t link, const Eigen::Vector
 // Geometric Jacobian (rows 0-2 linear velocity of a world point on `link`, rows 3-5 angular
 // velocity of `link`) with respect to the chain's joint rates.
 template <class S>
-Eigen::Matrix<S, 6, Eigen::Dynamic> chain_jacobian(const SerialChain& chain, const ChainPose<S>& p,
-                                                   std::size_t link, const Vec3<S>& point) {
+Eigen::Matrix<S, 6, Eigen::Dynamic> chain_jacobian(const SerialChain& chain, const ChainPose<S>& p, std::size_t link,
+                                                   const Vec3<S>& point) {
   Eigen::Matrix<S, 6, Eigen::Dynamic> J(6, chain.size());
   J.setZero();
   for (std::size_t j = 0; j <= link; ++j) {
@@ -92,7 +97,8 @@ Eigen::Matrix<S, 6, Eigen::Dynamic> chain_jacobian(const SerialChain& chain, con
 }
 
 // Link velocities (world): angular velocity and COM velocity of every link.
-template <class S> struct ChainVelocity {
+template <class S>
+struct ChainVelocity {
   std::vector<Vec3<S>> omega;
   std::vector<Vec3<S>> v_com;
 };
@@ -101,14 +107,17 @@ template <class S>
 ChainVelocity<S> chain_velocity(const SerialChain& chain, const ChainPose<S>& p, const VecX<S>& qd) {
   const std::size_t n = chain.size();
   ChainVelocity<S> v;
-  v.omega.resize(n); v.v_com.resize(n);
+  v.omega.resize(n);
+  v.v_com.resize(n);
   Vec3<S> w = Vec3<S>::Zero();
-  Vec3<S> vo = Vec3<S>::Zero();   // velocity of the current joint origin
+  Vec3<S> vo = Vec3<S>::Zero();  // velocity of the current joint origin
   Vec3<S> prev_o = Vec3<S>::Zero();
   for (std::size_t i = 0; i < n; ++i) {
     vo = vo + w.cross(p.origin[i] - prev_o);  // origin i rides on link i-1
-    if (chain[i].kind == JointKind::Revolute) w = w + p.axis[i] * qd(i);
-    else vo = vo + p.axis[i] * qd(i);
+    if (chain[i].kind == JointKind::Revolute)
+      w = w + p.axis[i] * qd(i);
+    else
+      vo = vo + p.axis[i] * qd(i);
     prev_o = p.origin[i];
     v.omega[i] = w;
     v.v_com[i] = vo + w.cross(p.com[i] - p.origin[i]);
@@ -118,7 +127,8 @@ ChainVelocity<S> chain_velocity(const SerialChain& chain, const ChainPose<S>& p,
 
 // Velocity-product ("J-dot qd") accelerations: with qdd = 0 and no gravity, the angular
 // acceleration of every link and the linear acceleration of every joint origin.
-template <class S> struct ChainBiasAcceleration {
+template <class S>
+struct ChainBiasAcceleration {
   std::vector<Vec3<S>> omega, alpha, a_origin;
   // Acceleration of a point rigidly attached to `link`.
   Vec3<S> point(const ChainPose<S>& p, std::size_t link, const Vec3<S>& world_point) const {
@@ -131,7 +141,9 @@ template <class S>
 ChainBiasAcceleration<S> chain_bias_acceleration(const SerialChain& chain, const ChainPose<S>& p, const VecX<S>& qd) {
   const std::size_t n = chain.size();
   ChainBiasAcceleration<S> b;
-  b.omega.resize(n); b.alpha.resize(n); b.a_origin.resize(n);
+  b.omega.resize(n);
+  b.alpha.resize(n);
+  b.a_origin.resize(n);
   Vec3<S> w = Vec3<S>::Zero(), dw = Vec3<S>::Zero(), ao = Vec3<S>::Zero(), prev_o = Vec3<S>::Zero();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3<S> d = p.origin[i] - prev_o;
@@ -144,7 +156,9 @@ ChainBiasAcceleration<S> chain_bias_acceleration(const SerialChain& chain, const
       ao = ao + S(2) * w.cross(z * qd(i));
     }
     prev_o = p.origin[i];
-    b.omega[i] = w; b.alpha[i] = dw; b.a_origin[i] = ao;
+    b.omega[i] = w;
+    b.alpha[i] = dw;
+    b.a_origin[i] = ao;
   }
   return b;
 }
@@ -153,8 +167,8 @@ ChainBiasAcceleration<S> chain_bias_acceleration(const SerialChain& chain, const
 // the base exerts on link 0 (world frame, at the base origin) in base_force if given.
 // gravity is the magnitude of g along -z (0 turns gravity off).
 template <class S>
-VecX<S> chain_inverse_dynamics(const SerialChain& chain, const ChainPose<S>& p, const VecX<S>& qd,
-                               const VecX<S>& qdd, const S& gravity, Vec3<S>* base_force = nullptr) {
+VecX<S> chain_inverse_dynamics(const SerialChain& chain, const ChainPose<S>& p, const VecX<S>& qd, const VecX<S>& qdd, const S& gravity,
+                               Vec3<S>* base_force = nullptr) {
   const std::size_t n = chain.size();
   std::vector<Vec3<S>> w(n), dw(n), a_com(n);
   Vec3<S> wi = Vec3<S>::Zero(), dwi = Vec3<S>::Zero();
@@ -198,7 +212,8 @@ VecX<S> chain_inverse_dynamics(const SerialChain& chain, const ChainPose<S>& p, 
 }
 
 // Joint-space mass matrix by columns of the RNEA (zero velocity, no gravity).
-template <class S> MatX<S> chain_mass_matrix(const SerialChain& chain, const ChainPose<S>& p) {
+template <class S>
+MatX<S> chain_mass_matrix(const SerialChain& chain, const ChainPose<S>& p) {
   const Eigen::Index n = static_cast<Eigen::Index>(chain.size());
   MatX<S> M(n, n);
   const VecX<S> zero = VecX<S>::Zero(n);

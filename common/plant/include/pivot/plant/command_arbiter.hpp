@@ -61,16 +61,17 @@
 namespace pivot {
 
 struct ArbiterConfig {
-  double torque_limit = 250;       // [N m]
-  double reject_factor = 4;        // |torque| above reject_factor x limit is garbage
+  double torque_limit = 250;  // [N m]
+  double reject_factor = 4;   // |torque| above reject_factor x limit is garbage
   double command_timeout_s = 0.02;
-  double damping_gain = 10;        // the plant's safe damping [N m s/rad]
-  double max_damping_gain = 200;   // a commanded gain above this is refused
-  double tick_s = 0.001;           // one sensor sample per tick
-  ArbitrationConfig ownership;     // which writers may drive the joints, and when a standby takes over
-  double agree_nm = 5;             // a standby agrees with the owner when their torques for one sample differ by at most this
-  int anticipation_samples = 5;    // an anticipated impact answer counts if computed from one of this many samples before the impact (0: never)
-  int anticipation_ticks = 10;     // and drives at most this many ticks of the new stance
+  double damping_gain = 10;       // the plant's safe damping [N m s/rad]
+  double max_damping_gain = 200;  // a commanded gain above this is refused
+  double tick_s = 0.001;          // one sensor sample per tick
+  ArbitrationConfig ownership;    // which writers may drive the joints, and when a standby takes over
+  double agree_nm = 5;            // a standby agrees with the owner when their torques for one sample differ by at most this
+  int anticipation_samples =
+      5;  // an anticipated impact answer counts if computed from one of this many samples before the impact (0: never)
+  int anticipation_ticks = 10;  // and drives at most this many ticks of the new stance
   void validate() const;
 };
 
@@ -81,7 +82,7 @@ struct CommandVerdict {
   bool accepted = false;
   bool clamped = false;  // accepted, some torque beyond the limit (the plant clamps it)
   Refusal refusal = Refusal::None;
-  std::string reason;    // why it was refused or clamped
+  std::string reason;          // why it was refused or clamped
   bool standby = false;        // from a live writer that is not the owner: ignored, not refused
   bool source_switch = false;  // accepted from another sender than the previous command
   double switch_gap_s = 0;     // time since the previous sender's last accepted command
@@ -97,51 +98,51 @@ const char* tick_source_name(TickSource s);
 struct TickDecision {
   TickSource source = TickSource::Hold;
   JointVector torque = JointVector::Zero();  // physical joints; meaningless for Hold
-  std::uint64_t sensor_seq = 0;  // the sample the newest accepted command answers (not Hold)
-  bool entered_fallback = false;  // Watchdog or StanceSwitch now, a command the tick before
-  bool left_fallback = false;     // a command now, Watchdog or StanceSwitch the tick before
-  bool source_switch = false;     // a standby took over this tick
-  std::string sender, previous_sender;  // the owner's sender name; at a switch the previous owner's
+  std::uint64_t sensor_seq = 0;              // the sample the newest accepted command answers (not Hold)
+  bool entered_fallback = false;             // Watchdog or StanceSwitch now, a command the tick before
+  bool left_fallback = false;                // a command now, Watchdog or StanceSwitch the tick before
+  bool source_switch = false;                // a standby took over this tick
+  std::string sender, previous_sender;       // the owner's sender name; at a switch the previous owner's
   LostRole switch_cause = LostRole::None;
-  double switch_gap_s = 0;        // at a switch: time since the previous owner's newest good answer
-  double switch_jump = 0;         // at a switch: max |torque - torque of the previous tick| [N m]; -1: not
-                                  // measured (the previous tick answered the previous stance)
-  bool stance_bridged = false;    // the owner had no answer for the new stance: a standby's drove this tick
-  bool entered_bridge = false;    // the first such tick of an impact
+  double switch_gap_s = 0;      // at a switch: time since the previous owner's newest good answer
+  double switch_jump = 0;       // at a switch: max |torque - torque of the previous tick| [N m]; -1: not
+                                // measured (the previous tick answered the previous stance)
+  bool stance_bridged = false;  // the owner had no answer for the new stance: a standby's drove this tick
+  bool entered_bridge = false;  // the first such tick of an impact
   std::string bridge_sender;
-  bool impact_anticipated = false;   // no answer for the new stance: an anticipated impact answer drove this tick
-  bool entered_anticipation = false; // the first such tick of an impact
+  bool impact_anticipated = false;    // no answer for the new stance: an anticipated impact answer drove this tick
+  bool entered_anticipation = false;  // the first such tick of an impact
   std::string anticipation_sender;
   std::uint64_t anticipation_seq = 0;  // the sample the anticipating command answered
-  double anticipation_error = -1;    // the first answered tick after anticipated ones: max |answer - anticipated| [N m]
-  std::size_t ready_standbys = 0; // standbys that could take over now
-  bool redundancy_lost = false;      // none ready now, one the tick before
-  bool redundancy_restored = false;  // one ready now, none the tick before (after a loss)
+  double anticipation_error = -1;      // the first answered tick after anticipated ones: max |answer - anticipated| [N m]
+  std::size_t ready_standbys = 0;      // standbys that could take over now
+  bool redundancy_lost = false;        // none ready now, one the tick before
+  bool redundancy_restored = false;    // one ready now, none the tick before (after a loss)
 };
 
 struct ArbiterCounters {
   std::uint64_t accepted = 0;
-  std::uint64_t refused = 0;       // all causes
+  std::uint64_t refused = 0;  // all causes
   std::uint64_t refused_old = 0;
   std::uint64_t refused_future = 0;
-  std::uint64_t refused_invalid = 0;  // mode, non-finite, range, damping gain
-  std::uint64_t refused_unranked = 0; // samples of writers in no partition the plant obeys
-  std::uint64_t standby = 0;          // samples of live writers that are not the owner
+  std::uint64_t refused_invalid = 0;   // mode, non-finite, range, damping gain
+  std::uint64_t refused_unranked = 0;  // samples of writers in no partition the plant obeys
+  std::uint64_t standby = 0;           // samples of live writers that are not the owner
   std::uint64_t clamped = 0;
   std::uint64_t watchdog_ticks = 0;
   std::uint64_t stance_ticks = 0;
-  std::uint64_t stance_bridge_ticks = 0;  // ticks after an impact driven by a standby's answer for the new stance
-  std::uint64_t anticipated_ticks = 0;    // ticks after an impact driven by an anticipated impact answer
-  std::uint64_t anticipated_impacts = 0;  // impacts whose first tick an anticipated answer drove
-  double max_anticipation_error = 0;      // [N m], anticipated vs the answer that followed
+  std::uint64_t stance_bridge_ticks = 0;    // ticks after an impact driven by a standby's answer for the new stance
+  std::uint64_t anticipated_ticks = 0;      // ticks after an impact driven by an anticipated impact answer
+  std::uint64_t anticipated_impacts = 0;    // impacts whose first tick an anticipated answer drove
+  double max_anticipation_error = 0;        // [N m], anticipated vs the answer that followed
   std::uint64_t command_damping_ticks = 0;  // ticks driven by the owner's own damping or zero command
   std::uint64_t source_switches = 0;
-  std::uint64_t lockstep_old = 0;  // lockstep: answers to an already answered, re-published sample (not refused)
+  std::uint64_t lockstep_old = 0;        // lockstep: answers to an already answered, re-published sample (not refused)
   std::uint64_t lockstep_takeovers = 0;  // lockstep: a standby's answer used, the owner's missing at a resend
   std::uint64_t redundancy_losses = 0;   // times no standby was ready any more (after one had been)
   std::uint64_t unprotected_ticks = 0;   // ticks without a ready standby (after one had been)
-  double max_switch_jump = 0;      // [N m], over all switches
-  double max_divergence = 0;       // [N m], standby vs owner on the same sample
+  double max_switch_jump = 0;            // [N m], over all switches
+  double max_divergence = 0;             // [N m], standby vs owner on the same sample
 };
 
 class CommandArbiter {
@@ -203,11 +204,11 @@ class CommandArbiter {
   bool in_fallback_ = false;
   JointVector last_torque_ = JointVector::Zero();
   bool have_last_torque_ = false;
-  std::uint64_t last_torque_seq_ = 0;  // the sample the last tick's command answered
-  bool had_standby_ = false;   // a standby has been ready at least once
-  bool in_bridge_ = false;     // the last tick was a stance bridge
+  std::uint64_t last_torque_seq_ = 0;       // the sample the last tick's command answered
+  bool had_standby_ = false;                // a standby has been ready at least once
+  bool in_bridge_ = false;                  // the last tick was a stance bridge
   std::optional<JointVector> anticipated_;  // the last tick's anticipated impact answer (it drove that tick)
-  bool protected_ = false;     // a standby was ready at the last tick
+  bool protected_ = false;                  // a standby was ready at the last tick
 };
 
 }  // namespace pivot

@@ -26,13 +26,18 @@ class EStopLatch {
   };
   Result apply(const EStopSample& s, double now) {
     const std::string who = "'" + (s.sender.empty() ? std::string("?") : s.sender) + "'" + (s.reason.empty() ? "" : " (" + s.reason + ")");
-    if (s.engage == engaged_) return {false, std::string(s.engage ? "e-stop already engaged; " : "e-stop not engaged; ") + (s.engage ? "engage" : "release") + " from " + who + " changes nothing"};
+    if (s.engage == engaged_)
+      return {false, std::string(s.engage ? "e-stop already engaged; " : "e-stop not engaged; ") + (s.engage ? "engage" : "release") +
+                         " from " + who + " changes nothing"};
     engaged_ = s.engage;
     since_ = now;
     reason_ = s.reason;
-    if (s.engage) ++engages_;
-    else ++releases_;
-    return {true, std::string(s.engage ? "E-STOP ENGAGED by " : "e-stop released by ") + who + (s.engage ? ": damping every joint until a release" : "")};
+    if (s.engage)
+      ++engages_;
+    else
+      ++releases_;
+    return {true, std::string(s.engage ? "E-STOP ENGAGED by " : "e-stop released by ") + who +
+                      (s.engage ? ": damping every joint until a release" : "")};
   }
   bool engaged() const { return engaged_; }
   double since() const { return since_; }

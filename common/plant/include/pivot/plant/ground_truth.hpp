@@ -41,14 +41,14 @@ struct GroundTruthSample {
   std::uint64_t late_command_ticks = 0;
   std::uint64_t backup_ticks = 0;  // real time: ticks served by the backup thread (the primary core was late)
   // Redundant lanes (pivot::CommandArbiter), since start.
-  std::string command_source;      // the owner's sender name
+  std::string command_source;  // the owner's sender name
   std::uint64_t source_switches = 0;
-  double max_switch_jump = 0;      // [N m]
-  double max_lane_divergence = 0;  // [N m]
-  bool estopped = false;           // the e-stop is engaged (EStop)
-  std::uint64_t damping_ticks = 0; // watchdog, stance-switch and the owner's own damping/zero-command ticks
-  std::array<FootContact, 2> feet; // [0] right, [1] left (world)
-  std::string contact_model;       // "pinned" | "frictional"
+  double max_switch_jump = 0;       // [N m]
+  double max_lane_divergence = 0;   // [N m]
+  bool estopped = false;            // the e-stop is engaged (EStop)
+  std::uint64_t damping_ticks = 0;  // watchdog, stance-switch and the owner's own damping/zero-command ticks
+  std::array<FootContact, 2> feet;  // [0] right, [1] left (world)
+  std::string contact_model;        // "pinned" | "frictional"
 };
 
 // The plant's ground truth now; `seq` is the sensor sample published with it.

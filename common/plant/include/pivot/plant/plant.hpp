@@ -20,8 +20,8 @@ struct FootContact {
   bool contact = false;
   Eigen::Vector3d force = Eigen::Vector3d::Zero();     // ground reaction on the foot, world [N]
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // of the foot point, world [m/s]; in contact, its horizontal part is the slip
-  double yaw_moment = 0;  // the ground's moment on the foot about the vertical through the foot point [N m]
-                          // (pinned: what the pin holds; frictional: the patch's torsional friction)
+  double yaw_moment = 0;                               // the ground's moment on the foot about the vertical through the foot point [N m]
+                                                       // (pinned: what the pin holds; frictional: the patch's torsional friction)
 };
 
 struct StepEvents {
@@ -55,7 +55,7 @@ class Plant {
   const PlantConfig& config() const { return config_; }
   const StanceFrame& frame() const { return frame_; }
   CanonicalState state() const { return state_from_bodies(frame_, bodies()); }  // the paper's q, qd
-  SensorSample sensors();                // current sensor readings (noise per config)
+  SensorSample sensors();                                                       // current sensor readings (noise per config)
   double time() const { return time_; }
   unsigned step_index() const { return step_index_; }
   bool fallen() const { return !fall_reason_.empty(); }

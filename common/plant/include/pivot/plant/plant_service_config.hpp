@@ -26,25 +26,24 @@ struct PlantServiceConfig {
   double status_period_s = 0.5;
   InputDelivery delivery = InputDelivery::Listener;  // of JointCommand in lockstep (realtime takes it at the tick)
   CpuPlacement placement;
-  BackupTickConfig backup_tick;  // backup_tick: cpu, grace_s ($PIVOT_BACKUP_TICK=off|CPU; off with $PIVOT_PLACEMENT=off)
-  std::string robot = "robot.yaml";                  // resolved against the file's folder
-  std::vector<RobotScale> robot_scale;               // model error: factors on the plant's robot only
+  BackupTickConfig backup_tick;         // backup_tick: cpu, grace_s ($PIVOT_BACKUP_TICK=off|CPU; off with $PIVOT_PLACEMENT=off)
+  std::string robot = "robot.yaml";     // resolved against the file's folder
+  std::vector<RobotScale> robot_scale;  // model error: factors on the plant's robot only
   std::string initial_states = "initial_states.yaml";
   std::string initial_state = "walking";
   bool lockstep = false;
   PlantEngine engine = PlantEngine::Ode;
   double lockstep_resend_s = 0.05;
   double stance_grace_s = 0.0009;  // real time: the first tick of a new stance waits this long for its answer before damping
-  ArbiterConfig arbiter;        // command_timeout_s, damping_gain, max_damping_gain, reject_factor
-  SimControlConfig control;     // sim_control: max_per_tick, max_push_duration_s, max_push_force_n
+  ArbiterConfig arbiter;           // command_timeout_s, damping_gain, max_damping_gain, reject_factor
+  SimControlConfig control;        // sim_control: max_per_tick, max_push_duration_s, max_push_force_n
   PlantConfig physics;
 };
 
 PlantServiceConfig load_plant_service_config(const std::string& path);
 // --clock, --initial, --engine, --noise-seed; throws ConfigError on a bad value.
-void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std::string>& clock,
-                                 const std::optional<std::string>& initial, const std::optional<std::string>& engine,
-                                 const std::optional<std::string>& noise_seed);
+void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std::string>& clock, const std::optional<std::string>& initial,
+                                 const std::optional<std::string>& engine, const std::optional<std::string>& noise_seed);
 // --robot FILE (relative to the working directory or the config folder) and --robot-scale LIST
 // (appended to plant.yaml's robot_scale); throws ConfigError on a bad value.
 void apply_plant_robot_options(PlantServiceConfig& c, const std::optional<std::string>& robot,

@@ -60,16 +60,16 @@ struct PlantStageCounters {
   std::uint64_t rejected = 0;   // commands, SimControl and SimControl floods
   std::uint64_t fallbacks = 0;  // watchdog and stance-switch ticks
   std::uint64_t source_switches = 0;
-  std::uint64_t flooded = 0;    // SimControl beyond max_per_tick
-  std::uint64_t unanswered = 0; // lockstep resends
-  std::uint64_t late_commands = 0;  // ticks stepped before the answer to the previous sample arrived
-  std::uint64_t estop_ticks = 0;    // ticks damped by the e-stop
-  std::uint64_t redundancy_losses = 0;  // times no standby was ready to take over any more
-  std::uint64_t unprotected_ticks = 0;  // ticks without a ready standby, after one had been
+  std::uint64_t flooded = 0;              // SimControl beyond max_per_tick
+  std::uint64_t unanswered = 0;           // lockstep resends
+  std::uint64_t late_commands = 0;        // ticks stepped before the answer to the previous sample arrived
+  std::uint64_t estop_ticks = 0;          // ticks damped by the e-stop
+  std::uint64_t redundancy_losses = 0;    // times no standby was ready to take over any more
+  std::uint64_t unprotected_ticks = 0;    // ticks without a ready standby, after one had been
   std::uint64_t stance_bridge_ticks = 0;  // impact ticks a standby's answer drove instead of damping
   std::uint64_t anticipated_ticks = 0;    // impact ticks an anticipated impact answer drove instead of damping
   std::uint64_t anticipated_impacts = 0;
-  double max_anticipation_error = 0;      // [N m]
+  double max_anticipation_error = 0;  // [N m]
 };
 
 class PlantStage {
@@ -120,7 +120,7 @@ class PlantStage {
   CommandArbiter arbiter_;
   SimControlHandler control_;
   EStopLatch estop_;
-  std::string first_owner_;  // logged once
+  std::string first_owner_;       // logged once
   double unprotected_since_ = 0;  // when the last loss of redundancy began
   std::uint64_t estop_ticks_ = 0;
   ErrorSink error_;

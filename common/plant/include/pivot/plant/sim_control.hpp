@@ -26,15 +26,15 @@ struct SimControlSample {
   std::uint64_t seq = 0;
   SimCommand command = SimCommand::Unknown;
   int raw_command = 0;
-  std::string initial_state;  // Reset ("" = the current one)
+  std::string initial_state;                             // Reset ("" = the current one)
   Eigen::Vector3d push_force = Eigen::Vector3d::Zero();  // world frame [N]
-  double push_duration = 0;   // [s]
-  int push_body = 0;          // PhysicalLink
-  std::optional<bool> lockstep;  // SetClock: true lockstep, false realtime, none: unknown mode
+  double push_duration = 0;                              // [s]
+  int push_body = 0;                                     // PhysicalLink
+  std::optional<bool> lockstep;                          // SetClock: true lockstep, false realtime, none: unknown mode
 };
 
 struct SimControlConfig {
-  int max_per_tick = 8;             // SimControl samples handled per physics tick
+  int max_per_tick = 8;  // SimControl samples handled per physics tick
   double max_push_duration_s = 10;
   double max_push_force_n = 5000;
   double max_push_impulse_ns = 200;  // |F| x duration: the push envelope is ~40 N s; 200 N s stops a 68 kg robot at 3 m/s

@@ -54,12 +54,12 @@ namespace pivot {
 
 struct ArbitrationConfig {
   std::int32_t min_rank = 1;
-  std::int32_t max_rank = 2;         // the plant: 2 the primary partition, 1 the standby partition
-  std::uint64_t late_samples = 0;    // an owner this many samples behind is still on time
-  std::uint64_t rejoin_samples = 20; // good answers in a row before a standby may take over
-  std::uint64_t absent_samples = 20; // an answer this many samples after the source's previous one starts a new streak
-  std::uint64_t forget_samples = 2000; // a non-owner whose newest answer is this far behind is forgotten (a dead process)
-  std::uint64_t return_samples = 20; // a higher rank takes the role back only this early in a stance
+  std::int32_t max_rank = 2;            // the plant: 2 the primary partition, 1 the standby partition
+  std::uint64_t late_samples = 0;       // an owner this many samples behind is still on time
+  std::uint64_t rejoin_samples = 20;    // good answers in a row before a standby may take over
+  std::uint64_t absent_samples = 20;    // an answer this many samples after the source's previous one starts a new streak
+  std::uint64_t forget_samples = 2000;  // a non-owner whose newest answer is this far behind is forgotten (a dead process)
+  std::uint64_t return_samples = 20;    // a higher rank takes the role back only this early in a stance
   std::size_t max_sources = 8;
   void validate() const {
     if (min_rank > max_rank) throw std::invalid_argument("min source rank must be <= the max");
@@ -83,20 +83,21 @@ inline const char* lost_role_name(LostRole r) {
   return "?";
 }
 
-template <class Answer> class SourceArbitration {
+template <class Answer>
+class SourceArbitration {
  public:
   using Id = std::uint64_t;
   enum class Role { Owner, Standby, Unranked };
   struct Source {
     std::int32_t rank = 0;
-    std::uint64_t seq = 0;         // the sample its newest valid answer answers
-    Answer answer{};               // its newest valid answer
+    std::uint64_t seq = 0;  // the sample its newest valid answer answers
+    Answer answer{};        // its newest valid answer
     bool has_answer = false;
-    bool degraded = false;         // the newest valid answer is a fallback
-    bool garbage = false;          // garbage since the newest valid answer
-    std::uint64_t good_streak = 0; // good answers in a row
-    std::uint64_t agree_streak = 0; // answers in a row that agreed with the owner's to the same sample
-    double last_good = -1;         // when its newest good answer arrived
+    bool degraded = false;           // the newest valid answer is a fallback
+    bool garbage = false;            // garbage since the newest valid answer
+    std::uint64_t good_streak = 0;   // good answers in a row
+    std::uint64_t agree_streak = 0;  // answers in a row that agreed with the owner's to the same sample
+    double last_good = -1;           // when its newest good answer arrived
     double last_seen = -1;
   };
   struct Decision {
@@ -119,8 +120,10 @@ template <class Answer> class SourceArbitration {
     s->has_answer = true;
     s->degraded = degraded;
     s->garbage = false;
-    if (degraded) s->good_streak = 0;
-    else ++s->good_streak, s->last_good = now;
+    if (degraded)
+      s->good_streak = 0;
+    else
+      ++s->good_streak, s->last_good = now;
     if (!owner_ && !degraded) owner_ = id;
     return owner_ == id ? Role::Owner : Role::Standby;
   }
@@ -144,7 +147,7 @@ template <class Answer> class SourceArbitration {
     const std::uint64_t late = late_samples.value_or(config_.late_samples);
     for (auto it = sources_.begin(); it != sources_.end();)
       it = owner_ != it->first && it->second.has_answer && it->second.seq + config_.forget_samples < newest ? sources_.erase(it)
-                                                                                                         : std::next(it);
+                                                                                                            : std::next(it);
     Decision d;
     if (!owner_) {
       for (const auto& [id, s] : sources_)
@@ -166,7 +169,8 @@ template <class Answer> class SourceArbitration {
       }
     } else if (newest < stance_first + config_.return_samples) {  // early in a stance: the primary takes the role back
       const std::int32_t rank = sources_.at(*owner_).rank;
-      if (const auto next = highest_ranked(newest, stance_first, late, /*need_streak*/ true, owner_); next && sources_.at(*next).rank > rank) {
+      if (const auto next = highest_ranked(newest, stance_first, late, /*need_streak*/ true, owner_);
+          next && sources_.at(*next).rank > rank) {
         d.switched = true;
         d.previous = owner_;
         d.why = LostRole::Outranked;
@@ -214,7 +218,7 @@ template <class Answer> class SourceArbitration {
   // The highest-ranked healthy source but `except`; a late one qualifies too if its answer is newer
   // than `fresher_than`.
   std::optional<Id> highest_ranked(std::uint64_t newest, std::uint64_t stance_first, std::uint64_t late, bool need_streak,
-                              std::optional<Id> except, std::uint64_t fresher_than = UINT64_MAX) const {
+                                   std::optional<Id> except, std::uint64_t fresher_than = UINT64_MAX) const {
     std::optional<Id> best;
     for (const auto& [id, s] : sources_) {
       if (except == id) continue;

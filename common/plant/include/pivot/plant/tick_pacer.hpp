@@ -16,8 +16,7 @@ class TickPacer {
  public:
   using TimePoint = std::chrono::steady_clock::time_point;
 
-  explicit TickPacer(double rate_hz)
-      : period_(std::chrono::nanoseconds(static_cast<long long>(1e9 / rate_hz))) {}
+  explicit TickPacer(double rate_hz) : period_(std::chrono::nanoseconds(static_cast<long long>(1e9 / rate_hz))) {}
 
   void restart(TimePoint now) { next_ = now; }
   // The time at which the next tick is due (sleep until then).

@@ -33,19 +33,28 @@ namespace pivot {
 class HopTiming {
  public:
   enum Row {
-    PlantToEstimator, EstimatorCompute, EstimatorToPlanner, PlannerCompute, MpcInputs, MpcCompute,
-    MpcToPlant, EndToEnd, MpcToMonitor, EndToEndMonitor, kRows
+    PlantToEstimator,
+    EstimatorCompute,
+    EstimatorToPlanner,
+    PlannerCompute,
+    MpcInputs,
+    MpcCompute,
+    MpcToPlant,
+    EndToEnd,
+    MpcToMonitor,
+    EndToEndMonitor,
+    kRows
   };
   static const char* row_name(Row r) {
-    static const char* names[kRows] = {"plant -> estimator", "estimator compute", "estimator -> planner", "planner compute",
-                                       "MPC inputs complete", "MPC compute", "MPC -> plant", "end to end",
-                                       "MPC -> monitor", "end to end, monitor"};
+    static const char* names[kRows] = {"plant -> estimator",  "estimator compute",  "estimator -> planner", "planner compute",
+                                       "MPC inputs complete", "MPC compute",        "MPC -> plant",         "end to end",
+                                       "MPC -> monitor",      "end to end, monitor"};
     return names[r];
   }
   static const char* row_key(Row r) {
     static const char* keys[kRows] = {"plant_to_estimator", "estimator_compute", "estimator_to_planner", "planner_compute",
-                                      "mpc_inputs", "mpc_compute", "mpc_to_plant", "end_to_end",
-                                      "mpc_to_monitor", "end_to_end_monitor"};
+                                      "mpc_inputs",         "mpc_compute",       "mpc_to_plant",         "end_to_end",
+                                      "mpc_to_monitor",     "end_to_end_monitor"};
     return keys[r];
   }
 
@@ -125,7 +134,8 @@ class HopTiming {
   }
   std::uint64_t window_;
   std::map<std::uint64_t, Sample> samples_;
-  template <std::size_t... I> static std::array<StreamingQuantiles, kRows> make_rows(std::index_sequence<I...>) {
+  template <std::size_t... I>
+  static std::array<StreamingQuantiles, kRows> make_rows(std::index_sequence<I...>) {
     return {((void)I, StreamingQuantiles(0.1, 1e8))...};
   }
   std::array<StreamingQuantiles, kRows> rows_ = make_rows(std::make_index_sequence<kRows>{});

@@ -14,7 +14,8 @@ class StreamingQuantiles {
  public:
   // Bins of relative width `resolution` (0.01: a percentile is within 1 % of the exact one).
   StreamingQuantiles(double lo, double hi, double resolution = 0.01)
-      : lo_(lo), log_step_(std::log1p(resolution)),
+      : lo_(lo),
+        log_step_(std::log1p(resolution)),
         bins_(static_cast<std::size_t>(std::ceil(std::log(hi / lo) / std::log1p(resolution))) + 1, 0) {}
 
   void add(double v) {
@@ -42,7 +43,8 @@ class StreamingQuantiles {
   }
   std::uint64_t count() const { return n_; }
   // Every non-empty bin as f(lower edge, upper edge, count), in increasing order (histograms).
-  template <class F> void for_each_bin(F f) const {
+  template <class F>
+  void for_each_bin(F f) const {
     for (std::size_t i = 0; i < bins_.size(); ++i)
       if (bins_[i]) f(lo_ * std::exp(i * log_step_), lo_ * std::exp((i + 1) * log_step_), bins_[i]);
   }

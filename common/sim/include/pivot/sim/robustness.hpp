@@ -17,7 +17,7 @@ struct TrialSetup {
   PlantConfig plant;
   ControllerConfig controller;
   Leg stance = Leg::Right;
-  CanonicalState start;    // the post-impact state the walk starts from
+  CanonicalState start;  // the post-impact state the walk starts from
 };
 
 // A push on a body for `duration_s` during step `step` (counted from the start; even steps
@@ -25,9 +25,9 @@ struct TrialSetup {
 // after that step's impact. The direction is horizontal, in the robot's heading frame: 0 is
 // forward, pi/2 to the robot's left.
 struct PushSpec {
-  double impulse_ns = 0;    // |F| duration [N s]
+  double impulse_ns = 0;  // |F| duration [N s]
   double direction_rad = 0;
-  double phase = 0;         // [0, 1)
+  double phase = 0;  // [0, 1)
   double duration_s = 0.1;
   unsigned step = 2;
   int body = kPhysTorso;
@@ -46,8 +46,8 @@ struct Recovery {
 
 struct TrialOutcome {
   bool recovered = false;
-  unsigned steps = 0;       // steps walked in all
-  std::string reason;       // why not recovered: the fall, a step that never came, the contact
+  unsigned steps = 0;             // steps walked in all
+  std::string reason;             // why not recovered: the fall, a step that never came, the contact
   double min_normal_force = 0;    // [N], from the push (or the start) on
   double max_friction_ratio = 0;  // |F_t|/F_n
 };
@@ -62,9 +62,9 @@ TrialOutcome model_error_trial(const TrialSetup& s, const std::vector<RobotScale
 // above it: from `first`, doubled until a failure (or x_max), then bisected until the bracket
 // is narrower than `tolerance`. `trials` counts the calls. passes(0) is not called.
 struct Bisection {
-  double largest_passing = 0;  // the bracket's lower end (0 if `first` already fails and so on down)
-  double smallest_failing = 0; // its upper end; x_max if nothing failed
-  bool reached_max = false;    // passes(x_max): the true limit is beyond the range searched
+  double largest_passing = 0;   // the bracket's lower end (0 if `first` already fails and so on down)
+  double smallest_failing = 0;  // its upper end; x_max if nothing failed
+  bool reached_max = false;     // passes(x_max): the true limit is beyond the range searched
   int trials = 0;
 };
 Bisection bisect_largest_passing(const std::function<bool(double)>& passes, double first, double x_max, double tolerance);

@@ -13,12 +13,12 @@ namespace pivot {
 
 struct StepRecord {
   unsigned index = 0;
-  double t = 0;                 // time of the impact that started the step [s]
-  double xc = 0, yc = 0;        // post-impact COM, stance frame [m]
-  double lx = 0, ly = 0;        // post-impact L/m [m^2/s]
-  double period = 0;            // duration of the previous step [s]
-  double length = 0;            // distance between the last two pivots [m]
-  double max_abs_u = 0;         // over the previous step [N m]
+  double t = 0;                                     // time of the impact that started the step [s]
+  double xc = 0, yc = 0;                            // post-impact COM, stance frame [m]
+  double lx = 0, ly = 0;                            // post-impact L/m [m^2/s]
+  double period = 0;                                // duration of the previous step [s]
+  double length = 0;                                // distance between the last two pivots [m]
+  double max_abs_u = 0;                             // over the previous step [N m]
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();  // world
 };
 
@@ -68,7 +68,7 @@ class RunStatistics {
   std::vector<StepRecord> steps_;
   StreamingQuantiles qp_ms_{1e-4, 1e4};  // QP solve times [ms], constant memory
   double max_u_ = 0, min_fn_ = 1e300, max_ratio_ = 0, slack_max_ = 0, step_max_u_ = 0;
-  unsigned tick_step_ = 0;        // step index of the previous tick (impact ticks: index changed)
+  unsigned tick_step_ = 0;  // step index of the previous tick (impact ticks: index changed)
   bool have_tick_step_ = false;
   std::size_t bounded_solves_ = 0, fallbacks_ = 0, ticks_ = 0;
   Eigen::Vector3d com_start_ = Eigen::Vector3d::Zero(), com_end_ = Eigen::Vector3d::Zero();

@@ -20,12 +20,12 @@ struct TickRecord {
   unsigned step = 0;
   Leg stance = Leg::Right;
   CanonicalState state;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();       // r_c, stance frame
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  // r_c, stance frame
   Eigen::Vector3d com_vel = Eigen::Vector3d::Zero();
-  Eigen::Vector3d L = Eigen::Vector3d::Zero();         // about the pivot, stance frame
+  Eigen::Vector3d L = Eigen::Vector3d::Zero();            // about the pivot, stance frame
   Eigen::Vector3d pivot_force = Eigen::Vector3d::Zero();  // stance frame
-  std::array<FootContact, 2> feet;                      // [0] right, [1] left, world (the last step's)
-  JointVector u = JointVector::Zero();                 // u1..u6 (q3..q8)
+  std::array<FootContact, 2> feet;                        // [0] right, [1] left, world (the last step's)
+  JointVector u = JointVector::Zero();                    // u1..u6 (q3..q8)
   ControlStep control;
   std::array<Eigen::Vector3d, kFigurePoints> figure;
 };
@@ -37,8 +37,8 @@ class WalkingSimulation {
   // Model error: the plant simulates plant_model (its masses, lengths) while the controller and
   // the estimator keep `model` (robot.yaml). Both models must outlive the simulation. The tick
   // records' COM, momentum and figure are the plant's truth (plant_model).
-  WalkingSimulation(const BipedModel& model, const BipedModel& plant_model, const PlantConfig& plant,
-                    const ControllerConfig& controller, PlantEngine engine = PlantEngine::Ode);
+  WalkingSimulation(const BipedModel& model, const BipedModel& plant_model, const PlantConfig& plant, const ControllerConfig& controller,
+                    PlantEngine engine = PlantEngine::Ode);
   void reset(Leg stance, const CanonicalState& s);
   // Feed the controller from the estimator on the plant's sensors instead of its exact state
   // (the wiring of the distributed stack, in one process).
@@ -68,7 +68,6 @@ class WalkingSimulation {
 // Perturbation of a post-impact state for robustness tests: joint velocities scaled by up to
 // +-velocity_fraction, torso roll and pitch changed by up to +-torso_angle with the swing leg's
 // orientation kept (q4, q5 changed, q7, q6 compensating), so the pinned-foot state stays valid.
-CanonicalState perturbed_state(const CanonicalState& s, std::mt19937& rng, double velocity_fraction = 0.1,
-                               double torso_angle = 0.03);
+CanonicalState perturbed_state(const CanonicalState& s, std::mt19937& rng, double velocity_fraction = 0.1, double torso_angle = 0.03);
 
 }  // namespace pivot

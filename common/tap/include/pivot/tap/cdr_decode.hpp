@@ -18,7 +18,7 @@ struct CdrError : std::runtime_error {
 };
 
 // Bounds on what a sample and its (untrusted) type may ask of the decoder.
-constexpr int kMaxCdrDepth = 64;                   // nested types
+constexpr int kMaxCdrDepth = 64;                      // nested types
 constexpr std::uint64_t kMaxEmptyElements = 1 << 20;  // elements of a type that takes no bytes
 
 struct Encapsulation {

@@ -86,7 +86,7 @@ class Writer {
   std::ofstream out_;
   WriterOptions options_;
   std::uint64_t offset_ = 0;
-  std::string chunk_;  // records of the open chunk, uncompressed
+  std::string chunk_;                                                                             // records of the open chunk, uncompressed
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_messages_;  // (log time, offset in chunk_)
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   std::vector<ChunkIndex> index_;
@@ -99,9 +99,9 @@ class Writer {
 
 // What a read found besides the records handed out.
 struct ReadReport {
-  bool footer = false;         // the file ends with a footer: it was closed properly
-  bool truncated = false;      // the file ends inside a record (a recording cut short)
-  std::uint64_t chunks = 0;    // complete chunks read
+  bool footer = false;       // the file ends with a footer: it was closed properly
+  bool truncated = false;    // the file ends inside a record (a recording cut short)
+  std::uint64_t chunks = 0;  // complete chunks read
   std::uint64_t messages = 0;
   std::uint64_t valid_bytes = 0;  // where the last complete record ends
 };

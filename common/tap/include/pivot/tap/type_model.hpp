@@ -10,10 +10,7 @@
 
 namespace pivot::tap {
 
-enum class Kind {
-  Bool, Char, Octet, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64,
-  String, Enum, Struct, Sequence, Array
-};
+enum class Kind { Bool, Char, Octet, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64, String, Enum, Struct, Sequence, Array };
 enum class Extensibility { Final, Appendable, Mutable };
 
 struct Type;

@@ -11,8 +11,12 @@ namespace pivot::tap {
 
 struct Value {
   struct Field;  // (name, value); complete below
-  struct List { std::vector<Value> items; };
-  struct Object { std::vector<Field> fields; };
+  struct List {
+    std::vector<Value> items;
+  };
+  struct Object {
+    std::vector<Field> fields;
+  };
   std::variant<std::monostate, bool, std::int64_t, std::uint64_t, double, std::string, List, Object> v;
 };
 

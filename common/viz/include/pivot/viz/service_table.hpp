@@ -28,7 +28,7 @@ struct Heartbeat {
 };
 
 struct ServiceTableConfig {
-  double silent_s = 1.5;   // ServiceStatus is published at >= 2 Hz
+  double silent_s = 1.5;  // ServiceStatus is published at >= 2 Hz
   double forget_s = 60;
   std::size_t max_services = 64;
 };
