@@ -161,6 +161,16 @@ TEST(CommandArbiter, AnAnticipationDrivesOnlyTheFirstTicksOfTheStanceItWasMadeFo
     EXPECT_EQ(d.torque, -10 * kVelocity);
   }
   {
+    CommandArbiter a(cfg);  // a lane far behind: at the stance's first tick its newest command is too old
+    JointCommandSample c = torque_command(95);
+    a.offer(c, 95, 0.0);
+    EXPECT_EQ(a.tick(100, 100, 0.001, kVelocity).source, TickSource::StanceSwitch);
+    c = torque_command(98);
+    c.impact_torque = JointVector::Constant(-40);
+    a.offer(c, 101, 0.0015);  // its anticipation arrives a tick after the impact
+    EXPECT_EQ(a.tick(101, 100, 0.002, kVelocity).source, TickSource::StanceSwitch) << "not started after the first tick";
+  }
+  {
     cfg.anticipation_samples = 0;  // off
     CommandArbiter a(cfg);
     JointCommandSample c = torque_command(99);

@@ -307,6 +307,9 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
 const CommandArbiter::Received* CommandArbiter::anticipation(std::uint64_t newest, std::uint64_t stance_first) const {
   if (config_.anticipation_samples <= 0 || newest + 1 > stance_first + static_cast<std::uint64_t>(config_.anticipation_ticks))
     return nullptr;
+  // It stands in from the stance's first tick on, or not at all: one that comes later (a lane
+  // far behind) answers a state the damped ticks since have left.
+  if (newest != stance_first && !anticipated_) return nullptr;
   auto usable = [&](const Received& a) {
     return a.command.impact_torque && a.command.mode == CommandMode::Torque && a.command.sensor_seq < stance_first &&
            a.command.sensor_seq + static_cast<std::uint64_t>(config_.anticipation_samples) >= stance_first;

@@ -26,7 +26,8 @@
 //     Else, if the newest command of the owner (or, without one, of a proven standby) answered
 //     one of the last anticipation_samples samples before the impact and carries an anticipated
 //     impact answer (impact_torque, [PA eq. 4]), that torque drives the first
-//     anticipation_ticks ticks of the stance instead of damping (counted). At the first tick
+//     anticipation_ticks ticks of the stance instead of damping (counted), from the stance's first
+//     tick on: one not in hand at that tick is never used (a lane far behind). At the first tick
 //     driven by an answer for the new stance after such ticks, the largest difference between
 //     the answer and the anticipation is the anticipation error (the largest kept).
 //   * Writers (SourceArbitration, source_arbitration.hpp): each JointCommand writer's newest
