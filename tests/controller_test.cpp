@@ -58,8 +58,8 @@ TEST(Lip, TimeToImpactAndPositionMatchIntegration) {
   for (double x0 : {-0.2, -0.18, -0.1})
     for (double ly : {0.6, 0.7, 0.8}) {
       const double ly_minus = 0.75;
-      const double xm = x_at_momentum(lip, x0, ly, ly_minus);      // (25)
-      const double T = time_to_impact(lip, x0, ly, xm, ly_minus);  // (24)
+      const double xm = x_at_momentum(lip, x0, ly, ly_minus);      // [PA eq. 25]
+      const double T = time_to_impact(lip, x0, ly, xm, ly_minus);  // [PA eq. 24]
       if (ly * ly - lip.g * lip.z0 * x0 * x0 > ly_minus * ly_minus) {
         // The momentum never drops to Ly- (it passes over the pivot faster): no impact.
         EXPECT_TRUE(std::isnan(xm));

@@ -15,6 +15,8 @@ BAD = [
     (re.compile(r"\b[Ee]quations?\s*\(?\d"), "equation N"),
     (re.compile(r"\(\d{1,2}\)\s*[-–]\s*\(\d{1,2}\)"), "a range (N)-(M)"),
     (re.compile(r"\[PA eq\. \d+\s*[-–,]"), "a range or list inside one tag"),
+    # A bare equation number: "(24)" ending a comment, or before ":" or " in" ("(20): x_s- = ...").
+    (re.compile(r"(^|\s)\([1-9]\d?\)(?=\s*$|:|\s+in\s)"), "a bare (N)"),
 ]
 
 

@@ -17,7 +17,7 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
     plan.reason = "L_y/m cannot reach Ly_minus on the LIP";
     xL = std::abs(value_of(s.xc)) > 0.05 ? (value_of(s.xc) > 0 ? s.xc : S(-s.xc)) : S(0.05);
   }
-  S T = time_to_impact<S>(lip, s.xc, s.ly, xL, p.Ly_minus);  // (24)
+  S T = time_to_impact<S>(lip, s.xc, s.ly, xL, p.Ly_minus);  // [PA eq. 24]
   if (!std::isfinite(value_of(T)) || value_of(T) < 0) {
     if (plan.reason.empty()) plan.reason = "no finite time to impact";
     T = S(0);
@@ -28,12 +28,12 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
   const LateralLipT<S> lat = LateralLipT<S>::from(lip, s.yc, s.lx);
   plan.yL_minus = lat.y(lip, T);
   plan.lx_minus = lat.lx(lip, T);
-  // Pre-impact targets. (20): x_s- = x_c- - x*. (23): z_c_dot- = (Ly* - Ly-) / (x_c- - x*).
+  // Pre-impact targets. [PA eq. 20]: x_s- = x_c- - x*. [PA eq. 23]: z_c_dot- = (Ly* - Ly-) / (x_c- - x*).
   plan.xs_target = xL - S(p.x_star);
   plan.zc_dot_target = S(p.Ly_star - p.Ly_minus) / (xL - S(p.x_star));
   if (p.lateral_law == LateralLaw::Paper) {
     // [PA eq. 34] with the sign that widens the step as |L_x-| grows (docs/controller.md), and
-    // (21) in the mirrored stance frame: the next step's y_c+ (its own frame) = -(y_c- - y_s-),
+    // [PA eq. 21] in the mirrored stance frame: the next step's y_c+ (its own frame) = -(y_c- - y_s-),
     // so y_s- = y_c- + y_c*.
     plan.yc_star = S(p.yc_d) + S(p.rho) * (plan.lx_minus * plan.lx_minus - S(p.Lx_d * p.Lx_d));
   } else if (p.lateral_law == LateralLaw::PaperAsPrinted) {

@@ -29,15 +29,15 @@ struct SagittalLipT {
   S c1 = S(0), c2 = S(0);
   static SagittalLipT from(const Lip& lip, const S& x, const S& ly) {
     SagittalLipT s;
-    s.c2 = S(0.5) * x - ly / S(2 * lip.lambda() * lip.z0);  // (9)
-    s.c1 = x - s.c2;                                        // (10)
+    s.c2 = S(0.5) * x - ly / S(2 * lip.lambda() * lip.z0);  // [PA eq. 9]
+    s.c1 = x - s.c2;                                        // [PA eq. 10]
     return s;
   }
-  S x(const Lip& lip, const S& t) const {  // (8)
+  S x(const Lip& lip, const S& t) const {  // [PA eq. 8]
     using std::exp;
     return c1 * exp(S(lip.lambda()) * t) + c2 * exp(S(-lip.lambda()) * t);
   }
-  S ly(const Lip& lip, const S& t) const {  // (11)
+  S ly(const Lip& lip, const S& t) const {  // [PA eq. 11]
     using std::exp;
     const double l = lip.lambda();
     return S(lip.z0 * l) * (c1 * exp(S(l) * t) - c2 * exp(S(-l) * t));

@@ -17,12 +17,12 @@ inline MomentumTransfer momentum_transfer(const Eigen::Vector3d& L_minus, const 
 }
 
 // Planar forms on flat ground (z_s- = 0): [PA eq. 15] [PA eq. 16] sagittal, [PA eq. 17] [PA eq. 18] lateral.
-inline double xc_plus(double xc_minus, double xs_minus) { return xc_minus - xs_minus; }   // (15)
-inline double Ly_plus(double Ly_minus, double xs_minus, double zc_dot_minus, double m) {  // (16)
+inline double xc_plus(double xc_minus, double xs_minus) { return xc_minus - xs_minus; }   // [PA eq. 15]
+inline double Ly_plus(double Ly_minus, double xs_minus, double zc_dot_minus, double m) {  // [PA eq. 16]
   return Ly_minus + m * xs_minus * zc_dot_minus;
 }
-inline double yc_plus(double yc_minus, double ys_minus) { return yc_minus - ys_minus; }   // (17)
-inline double Lx_plus(double Lx_minus, double ys_minus, double zc_dot_minus, double m) {  // (18)
+inline double yc_plus(double yc_minus, double ys_minus) { return yc_minus - ys_minus; }   // [PA eq. 17]
+inline double Lx_plus(double Lx_minus, double ys_minus, double zc_dot_minus, double m) {  // [PA eq. 18]
   return Lx_minus - m * ys_minus * zc_dot_minus;
 }
 

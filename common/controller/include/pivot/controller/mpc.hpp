@@ -1,9 +1,9 @@
 #pragma once
 // Model Predictive Control of Sec. IV-E, [PA eq. 32] [PA eq. 33]: after feedback linearization [PA eq. 31] the
 // outputs are decoupled double integrators eta_i = (y_i, y_i_dot),
-//   eta_{k+1} = F eta_k + G mu_k,  F = [1 dT; 0 1],  G = [0; dT]                       (32)
+//   eta_{k+1} = F eta_k + G mu_k,  F = [1 dT; 0 1],  G = [0; dT]                       [PA eq. 32]
 // and the QP
-//   min sum_{k=1..N} eta_k' P_eps eta_k + sum_{k=0..N-1} mu_k' R mu_k                  (33)
+//   min sum_{k=1..N} eta_k' P_eps eta_k + sum_{k=0..N-1} mu_k' R mu_k                  [PA eq. 33]
 //   s.t. |A_0 mu_k + b_0| <= u_max  (torques, A_0 = LgLf^-1, b_0 = -LgLf^-1 Lf2)
 //        y_dot_zc(N) = z_c_dot target of [PA eq. 23], softened by a heavily weighted slack,
 // extended (like the torque bounds, with the current state's matrices at every k) by the
