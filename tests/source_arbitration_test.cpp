@@ -83,6 +83,7 @@ TEST(SourceArbitration, ALateOwnerHandsOverToAProvenStandbyAndComesBackAsAStandb
   EXPECT_EQ(d.previous, 1u);
   EXPECT_EQ(d.why, LostRole::Late);
   EXPECT_NEAR(d.since_previous_good_s, 0.0059 - 0.004, 1e-12);
+  EXPECT_EQ(d.samples_since_previous_good, 1u) << "its last good answer was to sample 4; 5 is the newest (the plant's time)";
   // 1 comes back on time: a standby, however many good answers it gives.
   both(x, 6, 30);
   EXPECT_EQ(x.owner(), 2u);

@@ -65,6 +65,9 @@ d, name = sys.argv[1], sys.argv[2]
 s = json.load(open(f"{d}/summary.json"))
 faults = sum(1 for l in open(f"{d}/faults.log") if re.match(r"[0-9:.]+ (killed|stopped|garbage|mute|starved) ", l))
 gaps = [float(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"' ([0-9.]+) ms after the last good command", l)] if m]
+# The same gaps in the plant's own time (samples at 1 kHz), as its 20 ms command timeout counts:
+# a stall of the plant itself lengthens the wall-clock gap, not the robot's.
+gap_samples = [int(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"of '[^']+' \((\d+) samples\)", l)] if m]
 repairs = [float(m.group(1)) for l in open(f"{d}/faults.log") for m in [re.search(r"standby ready again ([0-9.]+) s after", l)] if m]
 print(f"RESULT {name}: {faults} faults, {s['steps']} steps, fallen {s['fallen']}, damping ticks {s['damping_ticks']}, "
       f"{s['source_switches']} switches (gap p50 {sorted(gaps)[len(gaps) // 2] if gaps else 0:.1f} ms, max {max(gaps, default=0):.1f} ms), "
@@ -72,7 +75,9 @@ print(f"RESULT {name}: {faults} faults, {s['steps']} steps, fallen {s['fallen']}
       f"max {max(repairs, default=0):.1f} s, deadline misses {s['deadline_misses']}")
 assert not s["fallen"], f"the robot fell: {s['fall_reason']}"
 assert s["damping_ticks"] == 0, f"the plant damped {s['damping_ticks']} ticks"
-assert max(gaps, default=0) < 20, f"a switch {max(gaps)} ms after the owner's last good command"
+print(f"switch gaps in samples: p50 {sorted(gap_samples)[len(gap_samples) // 2] if gap_samples else 0}, max {max(gap_samples, default=0)}")
+assert len(gap_samples) == len(gaps), "every switch line gives its gap in samples"
+assert max(gap_samples, default=0) < 20, f"a switch {max(gap_samples)} samples (ms of the plant's time) after the owner's last good command"
 assert s["source_switches"] >= 1, "no fault made a standby take over"
 PY
 }

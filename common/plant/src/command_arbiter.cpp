@@ -219,6 +219,7 @@ void CommandArbiter::decide(std::uint64_t newest, std::uint64_t stance_first, do
   d.source_switch = true;
   d.switch_cause = dec.why;
   d.switch_gap_s = dec.since_previous_good_s;
+  d.switch_gap_samples = dec.samples_since_previous_good;
   d.previous_sender = sources_.source(*dec.previous)->answer.command.sender;
 }
 

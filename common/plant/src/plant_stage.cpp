@@ -35,7 +35,8 @@ void PlantStage::note_switch(const TickDecision& d) {
   if (!d.source_switch) return;
   const std::string what = "command source switched from '" + d.previous_sender + "' (" + lost_role_name(d.switch_cause) + ") to '" +
                            d.sender + "' " + log::cat(d.switch_gap_s * 1e3) + " ms after the last good command of '" + d.previous_sender +
-                           "', " + (d.switch_jump >= 0 ? "torque jump " + log::cat(d.switch_jump) + " N m" : std::string("at an impact"));
+                           "' (" + std::to_string(d.switch_gap_samples) + " samples), " +
+                           (d.switch_jump >= 0 ? "torque jump " + log::cat(d.switch_jump) + " N m" : std::string("at an impact"));
   log::warn(what);
   if (error_) error_(what);
 }

@@ -105,11 +105,12 @@ struct TickDecision {
   bool source_switch = false;                // a standby took over this tick
   std::string sender, previous_sender;       // the owner's sender name; at a switch the previous owner's
   LostRole switch_cause = LostRole::None;
-  double switch_gap_s = 0;      // at a switch: time since the previous owner's newest good answer
-  double switch_jump = 0;       // at a switch: max |torque - torque of the previous tick| [N m]; -1: not
-                                // measured (the previous tick answered the previous stance)
-  bool stance_bridged = false;  // the owner had no answer for the new stance: a standby's drove this tick
-  bool entered_bridge = false;  // the first such tick of an impact
+  double switch_gap_s = 0;               // at a switch: time since the previous owner's newest good answer
+  std::uint64_t switch_gap_samples = 0;  // at a switch: samples published since the one it last answered well
+  double switch_jump = 0;                // at a switch: max |torque - torque of the previous tick| [N m]; -1: not
+                                         // measured (the previous tick answered the previous stance)
+  bool stance_bridged = false;           // the owner had no answer for the new stance: a standby's drove this tick
+  bool entered_bridge = false;           // the first such tick of an impact
   std::string bridge_sender;
   bool impact_anticipated = false;    // no answer for the new stance: an anticipated impact answer drove this tick
   bool entered_anticipation = false;  // the first such tick of an impact

@@ -93,11 +93,12 @@ class SourceArbitration {
     std::uint64_t seq = 0;  // the sample its newest valid answer answers
     Answer answer{};        // its newest valid answer
     bool has_answer = false;
-    bool degraded = false;           // the newest valid answer is a fallback
-    bool garbage = false;            // garbage since the newest valid answer
-    std::uint64_t good_streak = 0;   // good answers in a row
-    std::uint64_t agree_streak = 0;  // answers in a row that agreed with the owner's to the same sample
-    double last_good = -1;           // when its newest good answer arrived
+    bool degraded = false;            // the newest valid answer is a fallback
+    bool garbage = false;             // garbage since the newest valid answer
+    std::uint64_t good_streak = 0;    // good answers in a row
+    std::uint64_t agree_streak = 0;   // answers in a row that agreed with the owner's to the same sample
+    double last_good = -1;            // when its newest good answer arrived
+    std::uint64_t last_good_seq = 0;  // the sample its newest good answer answers
     double last_seen = -1;
   };
   struct Decision {
@@ -105,7 +106,8 @@ class SourceArbitration {
     bool switched = false;
     std::optional<Id> previous;
     LostRole why = LostRole::None;
-    double since_previous_good_s = 0;  // time since the previous owner's newest good answer
+    double since_previous_good_s = 0;               // time since the previous owner's newest good answer
+    std::uint64_t samples_since_previous_good = 0;  // samples published since the one it answered (the plant's time)
   };
 
   explicit SourceArbitration(const ArbitrationConfig& config) : config_(config) { config_.validate(); }
@@ -123,7 +125,7 @@ class SourceArbitration {
     if (degraded)
       s->good_streak = 0;
     else
-      ++s->good_streak, s->last_good = now;
+      ++s->good_streak, s->last_good = now, s->last_good_seq = seq;
     if (!owner_ && !degraded) owner_ = id;
     return owner_ == id ? Role::Owner : Role::Standby;
   }
@@ -165,6 +167,7 @@ class SourceArbitration {
         d.why = why;
         const Source& old = sources_.at(*owner_);
         d.since_previous_good_s = old.last_good >= 0 ? now - old.last_good : 0;
+        d.samples_since_previous_good = old.last_good >= 0 && newest > old.last_good_seq ? newest - old.last_good_seq : 0;
         owner_ = next;
       }
     } else if (newest < stance_first + config_.return_samples) {  // early in a stance: the primary takes the role back
