@@ -257,3 +257,10 @@ foreach(_t IN LISTS _pivot_tests)
   set_property(TEST "${_t}" APPEND PROPERTY ENVIRONMENT "PIVOT_PLACEMENT=off" "PIVOT_INSECURE=1")
 endforeach()
 set_property(TEST "Stack.RealtimeWalksTwentySeconds" "Bridge.FiftyClientsOnEveryTopicLeaveTheTickRate" APPEND PROPERTY ENVIRONMENT "PIVOT_PLACEMENT=on")
+
+# The MuJoCo plant's driver rules and its model against Pivot's kinematics (services/mujoco_plant).
+add_executable(mujoco_plant_test mujoco_plant_test.cpp)
+target_link_libraries(mujoco_plant_test PRIVATE pivot_test_support pivot_mujoco_driver)
+target_compile_definitions(mujoco_plant_test PRIVATE PIVOT_MJCF="${CMAKE_BINARY_DIR}/share/pivot_biped.xml")
+add_dependencies(mujoco_plant_test pivot_mjcf_model)
+pivot_gtest(mujoco_plant_test "unit;physics;mujoco" 120)

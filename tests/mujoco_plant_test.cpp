@@ -1,0 +1,197 @@
+// The MuJoCo plant's pieces (services/mujoco_plant): the driver's rules of docs/hardware.md case
+// by case, and the MuJoCo model against Pivot's own kinematics and momentum (two engines, one
+// convention: the encoder angles of a keyframe put MuJoCo's links where the model puts them).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "command_gate.hpp"
+#include "mujoco_biped.hpp"
+#include "push_request.hpp"
+#include "stance_tracker.hpp"
+#include "test_support.hpp"
+
+using namespace pivot;
+using namespace pivot::mujoco;
+
+namespace {
+
+pivot_msg_JointCommand torque_command(std::uint64_t sensor_seq, double u) {
+  pivot_msg_JointCommand c{};
+  c.sensor_seq = sensor_seq;
+  c.mode = pivot_msg_MODE_TORQUE;
+  for (double& t : c.torque) t = u;
+  std::snprintf(c.sender, sizeof c.sender, "mpc");
+  return c;
+}
+const Torques kStill{};
+
+}  // namespace
+
+TEST(MujocoCommandGate, AppliesTheNewestCommandAndClampsToTheLimit) {
+  CommandGate g{GateConfig{}};
+  ASSERT_TRUE(g.offer(torque_command(4, 10)));
+  EXPECT_EQ(g.decide(4, kStill).torque[0], 10);
+  EXPECT_EQ(g.decide(4, kStill).source, TickSource::Command);
+  EXPECT_FALSE(g.offer(torque_command(3, 20))) << "older than the newest";
+  EXPECT_EQ(g.counters().superseded, 1u);
+  ASSERT_TRUE(g.offer(torque_command(5, 300)));
+  EXPECT_EQ(g.decide(5, kStill).torque[2], 250);
+  EXPECT_EQ(g.counters().clamped, 1u);
+}
+
+TEST(MujocoCommandGate, RejectsGarbageAndKeepsThePreviousCommand) {
+  CommandGate g{GateConfig{}};
+  ASSERT_TRUE(g.offer(torque_command(1, 5)));
+  pivot_msg_JointCommand nan = torque_command(2, 5);
+  nan.torque[3] = std::nan("");
+  EXPECT_FALSE(g.offer(nan));
+  EXPECT_FALSE(g.offer(torque_command(2, 1001))) << "beyond 4 x the limit";
+  pivot_msg_JointCommand mode = torque_command(2, 5);
+  mode.mode = static_cast<pivot_msg_CommandMode>(7);
+  EXPECT_FALSE(g.offer(mode));
+  pivot_msg_JointCommand gain = torque_command(2, 5);
+  gain.mode = pivot_msg_MODE_DAMPING;
+  gain.damping_gain = 500;
+  EXPECT_FALSE(g.offer(gain));
+  EXPECT_EQ(g.counters().rejected, 4u);
+  EXPECT_NE(g.last_error().find("rejected"), std::string::npos);
+  EXPECT_EQ(g.decide(2, kStill).torque[0], 5) << "the previous command holds";
+}
+
+TEST(MujocoCommandGate, DampsWhenTheNewestCommandAnswersASampleOlderThanTheTimeout) {
+  CommandGate g{GateConfig{}};
+  const Torques qd{1, 0, 0, 0, 0, -2};
+  EXPECT_TRUE(g.decide(0, qd).fallback) << "no command yet";
+  ASSERT_TRUE(g.offer(torque_command(10, 7)));
+  EXPECT_EQ(g.decide(30, qd).source, TickSource::Command) << "20 samples old: held";
+  const TickTorques t = g.decide(31, qd);
+  EXPECT_TRUE(t.fallback);
+  EXPECT_DOUBLE_EQ(t.torque[0], -10);
+  EXPECT_DOUBLE_EQ(t.torque[5], 20);
+  EXPECT_EQ(g.counters().fallback_ticks, 2u);
+}
+
+TEST(MujocoCommandGate, ACommandFromBeforeTheImpactDrivesOnlyThroughItsAnticipatedAnswer) {
+  CommandGate g{GateConfig{}};
+  pivot_msg_JointCommand c = torque_command(97, 40);
+  c.has_impact_torque = true;
+  for (double& u : c.impact_torque) u = -60;
+  ASSERT_TRUE(g.offer(c));
+  g.new_stance(100);
+  EXPECT_FALSE(g.answers_current_stance());
+  for (std::uint64_t due = 100; due < 110; ++due) {
+    const TickTorques t = g.decide(due, kStill);
+    EXPECT_EQ(t.source, TickSource::ImpactAnswer);
+    EXPECT_EQ(t.torque[1], -60) << "never the previous stance's torque";
+  }
+  EXPECT_TRUE(g.decide(110, kStill).fallback) << "10 ticks at most";
+  ASSERT_TRUE(g.offer(torque_command(100, 3)));
+  EXPECT_TRUE(g.answers_current_stance());
+  EXPECT_EQ(g.decide(110, kStill).torque[0], 3);
+
+  CommandGate early{GateConfig{}};
+  pivot_msg_JointCommand old = c;
+  old.sensor_seq = 94;  // 6 samples before the impact: beyond the 5
+  ASSERT_TRUE(early.offer(old));
+  early.new_stance(100);
+  EXPECT_TRUE(early.decide(100, kStill).fallback);
+  CommandGate plain{GateConfig{}};
+  ASSERT_TRUE(plain.offer(torque_command(99, 40)));
+  plain.new_stance(100);
+  EXPECT_TRUE(plain.decide(100, kStill).fallback) << "no anticipated answer: damp, never the old torque";
+}
+
+TEST(MujocoCommandGate, TheEStopLatchesDampingWhateverArrivesAndSurvivesAClear) {
+  CommandGate g{GateConfig{}};
+  g.set_estop(true);
+  ASSERT_TRUE(g.offer(torque_command(1, 50)));
+  EXPECT_EQ(g.decide(1, Torques{2, 0, 0, 0, 0, 0}).source, TickSource::EStop);
+  EXPECT_DOUBLE_EQ(g.decide(1, Torques{2, 0, 0, 0, 0, 0}).torque[0], -20);
+  g.clear();
+  EXPECT_TRUE(g.estopped());
+  g.set_estop(false);
+  ASSERT_TRUE(g.offer(torque_command(2, 50)));
+  EXPECT_EQ(g.decide(2, kStill).torque[0], 50);
+}
+
+TEST(MujocoStanceTracker, SwitchesOnlyAfterTheSwingFootLeftTheGroundAndLoadsAboveTheThreshold) {
+  StanceTracker s(30);
+  s.reset(0);
+  bool both[2] = {true, true}, stance_only[2] = {true, false};
+  double loaded[2] = {600, 100}, light[2] = {600, 20};
+  EXPECT_FALSE(s.update(both, loaded)) << "the trailing foot still loaded after a reset: not an impact";
+  EXPECT_FALSE(s.update(stance_only, loaded));
+  EXPECT_FALSE(s.update(both, light)) << "below the touchdown force";
+  EXPECT_TRUE(s.update(both, loaded));
+  EXPECT_EQ(s.stance(), 1);
+  EXPECT_EQ(s.step_index(), 1u);
+  EXPECT_FALSE(s.update(both, loaded)) << "the old stance foot has not left the ground yet";
+}
+
+TEST(MujocoPushRequest, RefusesPushesBeyondTheLimits) {
+  pivot_msg_SimControl c{};
+  c.command = pivot_msg_SIM_PUSH;
+  c.push_force = {100, 0, 0};
+  c.push_duration = 0.1;
+  EXPECT_EQ(push_refusal(c, PushLimits{}), "");
+  c.push_duration = 3;  // 300 N s
+  EXPECT_NE(push_refusal(c, PushLimits{}).find("impulse"), std::string::npos);
+  c.push_force = {std::nan(""), 0, 0};
+  EXPECT_NE(push_refusal(c, PushLimits{}), "");
+  c.push_force = {6000, 0, 0};
+  c.push_duration = 0.01;
+  EXPECT_NE(push_refusal(c, PushLimits{}).find("force"), std::string::npos);
+}
+
+// The MJCF the build generated (deploy/pivot mjcf): MuJoCo's forward kinematics of a keyframe's
+// encoder angles against Pivot's, and MuJoCo's momentum about the pivot against the state's
+// post-impact targets (initial_states.yaml).
+TEST(MujocoBiped, AKeyframePutsTheLinksWhereThePivotModelPutsThem) {
+  MujocoBiped b(PIVOT_MJCF);
+  const BipedModel& model = test::robot();
+  const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
+  const PlantConfig physics = load_plant_config(YamlReader::from_file(resolve_config("plant.yaml")).child("physics"));
+  for (const char* name : {"walking", "walking_left", "crouched"}) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(b.reset(name));
+    const InitialState& s = states.at(name);
+    StanceFrame frame;
+    frame.stance = s.stance;
+    frame.origin = Eigen::Vector3d(0, 0, physics.foot_radius);
+    const RobotBodies bodies = bodies_from_state(model, frame, s.state.q, s.state.qd);
+    pivot_msg_GroundTruth g{};
+    b.truth(g, s.stance == Leg::Right ? 0 : 1);
+    for (int l = 0; l < kNumLinks; ++l) {
+      const auto& p = g.links[l].position;
+      EXPECT_LT((Eigen::Vector3d(p.x, p.y, p.z) - bodies[l].p).norm(), 1e-9) << physical_link_name(l);
+      const auto& o = g.links[l].orientation;
+      const Eigen::Matrix3d R = Eigen::Quaterniond(o.w, o.x, o.y, o.z).toRotationMatrix();
+      EXPECT_LT((R - bodies[l].R).norm(), 1e-9) << physical_link_name(l);
+    }
+    const double m = model.params().total_mass();
+    const Eigen::Vector3d L = model.angular_momentum<double>(s.state.q, s.state.qd);
+    EXPECT_NEAR(g.angular_momentum.x, L.x(), 1e-6 * m);
+    EXPECT_NEAR(g.angular_momentum.y, L.y(), 1e-6 * m);
+    EXPECT_NEAR(g.angular_momentum.z, L.z(), 1e-6 * m);
+    std::printf("[ measured ] %s: MuJoCo L/m about the pivot (%.4f, %.4f, %.4f), the model's (%.4f, %.4f, %.4f)\n", name,
+                g.angular_momentum.x / m, g.angular_momentum.y / m, g.angular_momentum.z / m, L.x() / m, L.y() / m, L.z() / m);
+  }
+}
+
+TEST(MujocoBiped, StandingOnBothFeetTheGroundCarriesTheWeightAndTheAccelerometerReadsGravity) {
+  MujocoBiped b(PIVOT_MJCF);
+  ASSERT_TRUE(b.reset("upright"));
+  for (int i = 0; i < 50; ++i) b.step(Torques{}, 0.001);  // straight legs: the knees cannot bend forward on their own in 50 ms
+  const double weight = test::robot().params().total_mass() * test::robot().params().gravity;
+  const double fz = b.foot(0).force[2] + b.foot(1).force[2];
+  EXPECT_NEAR(fz, weight, 0.02 * weight);
+  EXPECT_TRUE(b.foot(0).contact && b.foot(1).contact);
+  pivot_msg_SensorState s{};
+  b.sense(s);
+  EXPECT_NEAR(s.imu_linear_acceleration.z, test::robot().params().gravity, 0.3);
+  EXPECT_NEAR(s.imu_orientation.w, 1.0, 1e-3);
+  std::printf("[ measured ] upright after 50 ms: feet carry %.1f N of %.1f N, accelerometer z %.3f m/s^2\n", fz, weight,
+              s.imu_linear_acceleration.z);
+}
