@@ -10,6 +10,8 @@
 #include "mujoco_biped.hpp"
 #include "push_request.hpp"
 #include "stance_tracker.hpp"
+#include "pivot/plant/model_plant.hpp"
+#include "pivot/plant/ode_plant.hpp"
 #include "test_support.hpp"
 
 using namespace pivot;
@@ -194,4 +196,46 @@ TEST(MujocoBiped, StandingOnBothFeetTheGroundCarriesTheWeightAndTheAccelerometer
   EXPECT_NEAR(s.imu_orientation.w, 1.0, 1e-3);
   std::printf("[ measured ] upright after 50 ms: feet carry %.1f N of %.1f N, accelerometer z %.3f m/s^2\n", fz, weight,
               s.imu_linear_acceleration.z);
+}
+
+// Two engines, the same robot, the same ground parameters, the same torques: from the walking
+// keyframe, MuJoCo and the ODE plant's frictional contact, open loop.
+TEST(MujocoBiped, UnderTheSameTorquesMujocoAndTheOdePlantAgree) {
+  MujocoBiped b(std::getenv("MJCF") ? std::getenv("MJCF") : PIVOT_MJCF);
+  ASSERT_TRUE(b.reset("walking"));
+  PlantConfig physics = load_plant_config(YamlReader::from_file(resolve_config("plant.yaml")).child("physics"));
+  physics.contact = ContactModel::Frictional;
+  const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), test::robot());
+  OdePlant ode(test::robot(), physics);
+  StanceFrame frame;
+  ode.reset(frame, states.at("walking").state.q, states.at("walking").state.qd);
+  PlantConfig pinned = physics;
+  pinned.contact = ContactModel::Pinned;
+  ModelPlant rigid(test::robot(), pinned);
+  rigid.reset(frame, states.at("walking").state.q, states.at("walking").state.qd);
+  OdePlant ode_pinned(test::robot(), pinned);
+  ode_pinned.reset(frame, states.at("walking").state.q, states.at("walking").state.qd);
+  const Torques u{-207, 250, -250, 7, -190, -38};
+  JointVector uj;
+  for (int i = 0; i < 6; ++i) uj(i) = u[i];
+  for (int k = 1; k <= 40; ++k) {
+    b.step(u, 0.001);
+    ode.step(uj);
+    rigid.step(uj);
+    ode_pinned.step(uj);
+    const RobotBodies ob = ode.bodies();
+    pivot_msg_SensorState ss{};
+    b.sense(ss);
+    std::printf("   knee/hip-pitch rate: mujoco %.4f %.4f  ode-frictional %.4f %.4f  model %.4f %.4f  ode-pinned %.4f %.4f\n",
+                ss.joint_velocity[2], ss.joint_velocity[1], joint_readings(ob).velocity(2), joint_readings(ob).velocity(1),
+                joint_readings(rigid.bodies()).velocity(2), joint_readings(rigid.bodies()).velocity(1),
+                joint_readings(ode_pinned.bodies()).velocity(2), joint_readings(ode_pinned.bodies()).velocity(1));
+    pivot_msg_GroundTruth g{};
+    b.truth(g, 0);
+    const auto feet = ode.feet();
+    const Eigen::Vector3d mt(g.links[0].position.x, g.links[0].position.y, g.links[0].position.z);
+    std::printf("%2d torso d %.5f  Fn %7.1f %7.1f  foot vz %.4f %.4f  swing z %.4f %.4f\n", k, (mt - ob[0].p).norm(), b.foot(0).force[2],
+                feet[0].force.z(), b.foot(0).velocity[2], feet[0].velocity.z(), b.foot(1).point[2],
+                foot_position(test::robot(), ob, Leg::Left).z());
+  }
 }

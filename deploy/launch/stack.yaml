@@ -1,7 +1,8 @@
 # The Pivot stack: started in this order, each waited for until it is ready: `ready: status`
 # (the default) is its first ServiceStatus heartbeat in a ready/running state; a text instead
 # waits for that text in its log (for a program that publishes no ServiceStatus).
-# ${clock} is replaced by `pivot up --clock`, ${engine} by `pivot up --plant ode|model`;
+# ${clock} is replaced by `pivot up --clock`, ${engine} by `pivot up --plant ode|model`, ${build}
+# by the build folder; a `role: plant` service runs for the `engines` it lists (default ode, model);
 # services with `role: plant` are left out by `pivot up --plant none` (an external plant,
 # e.g. a hardware driver, is expected then); services of a `lane` other than the primary's
 # run only with --standby (a second controller lane: $PIVOT_LANE names it, its services are
@@ -67,3 +68,10 @@ services:
     # tick on core 1 serves a tick core 0 has not started in time, and the DDS receive threads
     # may run on either core, so lane b's answers still arrive (pivot fault core0 stall).
     standby_env: {PIVOT_BACKUP_TICK: "1", PIVOT_RECEIVE_CPUS: "0,1"}
+  # pivot up --plant mujoco: the MuJoCo plant (services/mujoco_plant), the same name and identity;
+  # its model is the MJCF the build generates from the configs (deploy/pivot mjcf).
+  - name: plant
+    role: plant
+    engines: [mujoco]
+    command: [pivot_mujoco_plant, --clock, "${clock}", --model, "${build}/share/pivot_biped.xml"]
+    ready: status

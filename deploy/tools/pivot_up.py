@@ -52,7 +52,7 @@ def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False)
     for i, s in enumerate(doc["services"]):
         if not isinstance(s, dict) or "name" not in s or "command" not in s:
             raise LaunchError(f"{path}: services[{i}] needs 'name' and 'command'")
-        bad = set(s) - {"name", "command", "ready", "role", "components", "lane", "cpus", "standby_env"}
+        bad = set(s) - {"name", "command", "ready", "role", "components", "lane", "cpus", "standby_env", "engines"}
         if bad:
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): unknown keys {sorted(bad)}")
         if not isinstance(s["command"], list) or not s["command"]:
@@ -70,18 +70,26 @@ def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False)
             continue  # run as a component of the composed process
         if plant == "none" and s.get("role") == "plant":
             continue
+        engines = s.get("engines", ["ode", "model"]) if s.get("role") == "plant" else []
+        if not isinstance(engines, list) or not set(engines) <= {"ode", "model", "mujoco"} or ("engines" in s and s.get("role") != "plant"):
+            raise LaunchError(f"{path}: services[{i}] ({s['name']}): engines (a plant's) must list ode, model or mujoco")
+        if s.get("role") == "plant" and plant not in engines:
+            continue  # another engine's plant (pivot up --plant ode|model|mujoco)
         if lane and not standby:
             continue
         engine = plant if plant in ("ode", "model") else "ode"
-        cmd = [str(c).replace("${clock}", clock).replace("${engine}", engine) for c in s["command"]]
-        exe = os.path.join(os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build")), "bin", cmd[0])
+        build = os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build"))
+        cmd = [str(c).replace("${clock}", clock).replace("${engine}", engine).replace("${build}", build) for c in s["command"]]
+        exe = os.path.join(build, "bin", cmd[0])
         if not os.path.exists(exe):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): {exe} not found (deploy/pivot build)")
         cmd[0] = exe
         senv = s.get("standby_env") or {}
         if not isinstance(senv, dict) or not all(isinstance(k, str) and k.isupper() and k.replace("_", "").isalnum() for k in senv):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): standby_env must map NAMES_LIKE_THIS to values")
-        if s.get("role") == "plant":
+        if s.get("role") == "plant" and plant_args:
+            if "mujoco" in engines:
+                raise LaunchError("--plant-robot / --plant-scale: the MuJoCo plant simulates its MJCF (deploy/pivot mjcf --robot FILE)")
             cmd += list(plant_args)  # model error: --robot FILE / --robot-scale LIST to the plant only
         services.append({"name": s["name"], "cmd": cmd, "ready": s.get("ready", "status"), "role": s.get("role"),
                          "components": [str(c) for c in s.get("components") or []], "lane": lane,
@@ -218,8 +226,9 @@ def secure_mode(a, env):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--launch", default=os.path.join(ROOT, "deploy", "launch", "stack.yaml"))
-    ap.add_argument("--plant", default="ode", choices=["ode", "model", "none"],
-                    help="ode: the ODE plant; model: the paper's hybrid model (RK4 + impact map); none: an external plant")
+    ap.add_argument("--plant", default="ode", choices=["ode", "model", "mujoco", "none"],
+                    help="ode: the ODE plant; model: the paper's hybrid model (RK4 + impact map); mujoco: the MuJoCo plant "
+                         "(services/mujoco_plant, written against docs/hardware.md); none: an external plant")
     ap.add_argument("--clock", default="realtime", choices=["realtime", "lockstep"])
     ap.add_argument("--domain", type=int, default=None)
     ap.add_argument("--log-dir", default=None)

@@ -80,7 +80,7 @@ struct Options {
 int usage(int code) {
   std::fprintf(code ? stderr : stdout,
                "usage: pivot_mujoco_plant --model MJCF [--clock realtime|lockstep] [--initial KEYFRAME] [--domain N]\n"
-               "                          [--name NAME] [--duration S] [--insecure]\n"
+               "                          [--name NAME] [--max-seconds S] [--insecure]\n"
                "  The biped in MuJoCo on DDS (docs/hardware.md). The model: build/share/pivot_biped.xml (deploy/pivot mjcf).\n"
                "  DDS Security from PIVOT_IDENTITY and PIVOT_KEYS (the keystore); --insecure (PIVOT_INSECURE=1) joins unsecured.\n");
   return code;
@@ -500,7 +500,7 @@ int main(int argc, char** argv) {
         o.domain = std::stoi(value());
       else if (a == "--name")
         g_name = value();
-      else if (a == "--duration")
+      else if (a == "--max-seconds")
         o.duration_s = std::stod(value());
       else if (a == "--insecure")
         setenv("PIVOT_INSECURE", "1", 1);
