@@ -199,43 +199,55 @@ TEST(MujocoBiped, StandingOnBothFeetTheGroundCarriesTheWeightAndTheAccelerometer
 }
 
 // Two engines, the same robot, the same ground parameters, the same torques: from the walking
-// keyframe, MuJoCo and the ODE plant's frictional contact, open loop.
+// keyframe, open loop, MuJoCo against the ODE plant's frictional contact, and both against the
+// rigid pin (the paper's model and the ODE pin, which agree with each other).
 TEST(MujocoBiped, UnderTheSameTorquesMujocoAndTheOdePlantAgree) {
-  MujocoBiped b(std::getenv("MJCF") ? std::getenv("MJCF") : PIVOT_MJCF);
+  MujocoBiped b(PIVOT_MJCF);
   ASSERT_TRUE(b.reset("walking"));
   PlantConfig physics = load_plant_config(YamlReader::from_file(resolve_config("plant.yaml")).child("physics"));
   physics.contact = ContactModel::Frictional;
   const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), test::robot());
+  const CanonicalState& x0 = states.at("walking").state;
   OdePlant ode(test::robot(), physics);
-  StanceFrame frame;
-  ode.reset(frame, states.at("walking").state.q, states.at("walking").state.qd);
+  const StanceFrame frame;
+  ode.reset(frame, x0.q, x0.qd);
   PlantConfig pinned = physics;
   pinned.contact = ContactModel::Pinned;
   ModelPlant rigid(test::robot(), pinned);
-  rigid.reset(frame, states.at("walking").state.q, states.at("walking").state.qd);
+  rigid.reset(frame, x0.q, x0.qd);
   OdePlant ode_pinned(test::robot(), pinned);
-  ode_pinned.reset(frame, states.at("walking").state.q, states.at("walking").state.qd);
-  const Torques u{-207, 250, -250, 7, -190, -38};
+  ode_pinned.reset(frame, x0.q, x0.qd);
+  const Torques u{-207, 250, -250, 7, -190, -38};  // the controller's first command from this state
   JointVector uj;
   for (int i = 0; i < 6; ++i) uj(i) = u[i];
+  double torso_apart = 0, force_apart = 0, rate_mujoco = 0, rate_ode = 0, rate_pins = 0;
   for (int k = 1; k <= 40; ++k) {
     b.step(u, 0.001);
     ode.step(uj);
     rigid.step(uj);
     ode_pinned.step(uj);
-    const RobotBodies ob = ode.bodies();
-    pivot_msg_SensorState ss{};
-    b.sense(ss);
-    std::printf("   knee/hip-pitch rate: mujoco %.4f %.4f  ode-frictional %.4f %.4f  model %.4f %.4f  ode-pinned %.4f %.4f\n",
-                ss.joint_velocity[2], ss.joint_velocity[1], joint_readings(ob).velocity(2), joint_readings(ob).velocity(1),
-                joint_readings(rigid.bodies()).velocity(2), joint_readings(rigid.bodies()).velocity(1),
-                joint_readings(ode_pinned.bodies()).velocity(2), joint_readings(ode_pinned.bodies()).velocity(1));
     pivot_msg_GroundTruth g{};
     b.truth(g, 0);
-    const auto feet = ode.feet();
+    pivot_msg_SensorState s{};
+    b.sense(s);
+    const RobotBodies ob = ode.bodies();
     const Eigen::Vector3d mt(g.links[0].position.x, g.links[0].position.y, g.links[0].position.z);
-    std::printf("%2d torso d %.5f  Fn %7.1f %7.1f  foot vz %.4f %.4f  swing z %.4f %.4f\n", k, (mt - ob[0].p).norm(), b.foot(0).force[2],
-                feet[0].force.z(), b.foot(0).velocity[2], feet[0].velocity.z(), b.foot(1).point[2],
-                foot_position(test::robot(), ob, Leg::Left).z());
+    torso_apart = std::max(torso_apart, (mt - ob[kPhysTorso].p).norm());
+    if (k >= 5) force_apart = std::max(force_apart, std::abs(b.foot(0).force[2] - ode.feet()[0].force.z()) / ode.feet()[0].force.z());
+    // The stance leg's joints (the swing foot starts on the ground, which the pins do not have).
+    JointVector qd_mujoco;
+    for (int j = 0; j < 6; ++j) qd_mujoco(j) = s.joint_velocity[j];
+    const JointVector qd_rigid = joint_readings(rigid.bodies()).velocity;
+    rate_mujoco = std::max(rate_mujoco, (qd_mujoco - qd_rigid).head(3).cwiseAbs().maxCoeff());
+    rate_ode = std::max(rate_ode, (joint_readings(ob).velocity - qd_rigid).head(3).cwiseAbs().maxCoeff());
+    rate_pins = std::max(rate_pins, (joint_readings(ode_pinned.bodies()).velocity - qd_rigid).head(3).cwiseAbs().maxCoeff());
   }
+  EXPECT_LT(torso_apart, 1e-3) << "[m] over 40 ms";
+  EXPECT_LT(force_apart, 0.05) << "normal force, from 5 ms on";
+  EXPECT_LT(rate_pins, 0.02) << "the two pins";
+  EXPECT_LT(rate_mujoco, rate_ode) << "MuJoCo's ground is the stiffer one: nearer the rigid pin";
+  std::printf(
+      "[ measured ] same torques for 40 ms: torso %.2f mm apart, normal force %.1f %% apart; stance-leg joint rates off the rigid pin: "
+      "MuJoCo %.3f, ODE frictional %.3f, ODE pinned %.4f rad/s\n",
+      torso_apart * 1e3, force_apart * 100, rate_mujoco, rate_ode, rate_pins);
 }
