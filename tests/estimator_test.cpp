@@ -104,9 +104,10 @@ TEST(Estimator, RejectsBadSensorData) {
   EXPECT_NE(e.reason.find("unit quaternion"), std::string::npos);
 }
 
-TEST(Estimator, TheSwingFootTakesStanceOnlyOnceItHasLeftTheGroundSinceTheLastSwitch) {
-  // On frictional ground the trailing foot stays loaded for a few samples after an impact: it
-  // must not take stance back. Right stance; the left foot is the swing foot.
+TEST(Estimator, TheSwingFootTakesStanceOnlyOnceItHasLeftTheGroundAndTheStanceLastedItsMinimum) {
+  // On frictional ground the trailing foot stays loaded for a few samples after an impact, and on
+  // stiff ground it can bounce back: it must not take stance back. Right stance; the left foot is
+  // the swing foot.
   StateEstimator est(robot(), EstimatorConfig{}, Leg::Right);
   SensorSample both;
   both.foot_contact[0] = both.foot_contact[1] = true;
@@ -116,6 +117,8 @@ TEST(Estimator, TheSwingFootTakesStanceOnlyOnceItHasLeftTheGroundSinceTheLastSwi
   right_only.foot_contact[1] = false;
   right_only.foot_normal_force[1] = 0;
   EXPECT_FALSE(est.update(right_only).stance_switched);
+  EXPECT_FALSE(est.update(both).stance_switched) << "back within min_stance_s (50 ms) of the stance's start: a bounce";
+  for (int k = 0; k < 50; ++k) ASSERT_FALSE(est.update(right_only).stance_switched);
   Estimate e = est.update(both);  // the left foot lands
   EXPECT_TRUE(e.stance_switched);
   EXPECT_EQ(e.stance, Leg::Left);
@@ -127,6 +130,8 @@ TEST(Estimator, TheSwingFootTakesStanceOnlyOnceItHasLeftTheGroundSinceTheLastSwi
   left_only.foot_contact[0] = false;
   left_only.foot_normal_force[0] = 0;
   EXPECT_FALSE(est.update(left_only).stance_switched);
+  EXPECT_FALSE(est.update(both).stance_switched) << "the trailing foot bouncing back 3 ms after the impact";
+  for (int k = 0; k < 50; ++k) ASSERT_FALSE(est.update(left_only).stance_switched);
   e = est.update(both);  // the right foot lands again after it lifted
   EXPECT_TRUE(e.stance_switched);
   EXPECT_EQ(e.stance, Leg::Right);

@@ -118,18 +118,21 @@ TEST(MujocoCommandGate, TheEStopLatchesDampingWhateverArrivesAndSurvivesAClear) 
   EXPECT_EQ(g.decide(2, kStill).torque[0], 50);
 }
 
-TEST(MujocoStanceTracker, SwitchesOnlyAfterTheSwingFootLeftTheGroundAndLoadsAboveTheThreshold) {
-  StanceTracker s(30);
+TEST(MujocoStanceTracker, SwitchesOnlyAfterTheSwingFootLeftTheGroundAndLoadsAboveTheThresholdPastTheMinimumStance) {
+  StanceTracker s(30, 50);
   s.reset(0);
   bool both[2] = {true, true}, stance_only[2] = {true, false};
   double loaded[2] = {600, 100}, light[2] = {600, 20};
   EXPECT_FALSE(s.update(both, loaded)) << "the trailing foot still loaded after a reset: not an impact";
   EXPECT_FALSE(s.update(stance_only, loaded));
+  EXPECT_FALSE(s.update(both, loaded)) << "back within the first 50 samples of the stance: a bounce";
+  for (int k = 0; k < 50; ++k) ASSERT_FALSE(s.update(stance_only, loaded));
   EXPECT_FALSE(s.update(both, light)) << "below the touchdown force";
   EXPECT_TRUE(s.update(both, loaded));
   EXPECT_EQ(s.stance(), 1);
   EXPECT_EQ(s.step_index(), 1u);
-  EXPECT_FALSE(s.update(both, loaded)) << "the old stance foot has not left the ground yet";
+  double swapped[2] = {100, 600};
+  for (int k = 0; k < 60; ++k) EXPECT_FALSE(s.update(both, swapped)) << "the old stance foot has not left the ground yet";
 }
 
 TEST(MujocoPushRequest, RefusesPushesBeyondTheLimits) {

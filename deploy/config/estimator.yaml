@@ -11,6 +11,7 @@ service:
 robot: robot.yaml
 estimator:
   contact_force_on: 30.0      # the swing foot takes stance above this normal force [N]
+  min_stance_s: 0.05          # ... once the stance has lasted this long: a trailing foot bouncing back after an impact is no step
   velocity_cutoff_hz: 0.0     # low-pass on qd; 0: off (use e.g. 200 with sensor noise on)
   sample_rate_hz: 1000.0
   encoder_resolution: 0.0     # sensor quality, for RobotState.q_std / qd_std

@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
           continue;
         }
         step_qp.add(d->solve_time_us * 1e-3);
-        stats.add_qp_solve(d->solve_time_us, static_cast<MpcStatus>(dds::raw_enum(d->status)), d->slack);
+        stats.add_qp_solve(d->solve_time_us, static_cast<MpcStatus>(dds::raw_enum(d->status)), d->slack, d->yaw_limit_dropped);
       }
       while (auto st = status.take())
         if (std::string(st->name) == "plant") deadline_misses = st->deadline_misses;

@@ -70,12 +70,14 @@ void MujocoBiped::set_push(int body, const double force[3]) {
 
 void MujocoBiped::clear_push() { std::memset(data_->xfrc_applied, 0, sizeof(mjtNum) * 6 * model_->nbody); }
 
-void MujocoBiped::step(const std::array<double, 6>& torque, double tick_s) {
+bool MujocoBiped::step(const std::array<double, 6>& torque, double tick_s) {
   for (int j = 0; j < 6; ++j) data_->ctrl[actuator_[j]] = torque[j];
+  const int unstable = data_->warning[mjWARN_BADQACC].number;
   const int n = std::max(1, static_cast<int>(std::lround(tick_s / model_->opt.timestep)));
   for (int i = 0; i < n; ++i) mj_step(model_, data_);
   mj_forward(model_, data_);  // positions, contacts and forces at the tick's end
   read_feet();
+  return data_->warning[mjWARN_BADQACC].number == unstable;
 }
 
 void MujocoBiped::read_feet() {

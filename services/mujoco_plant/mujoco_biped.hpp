@@ -32,7 +32,8 @@ class MujocoBiped {
   // Resets to the keyframe `name`; false if the model has none of that name.
   bool reset(const std::string& name);
   // One tick of `tick_s` with these motor torques (SensorState joint order), in MuJoCo steps.
-  void step(const std::array<double, 6>& torque, double tick_s);
+  // False if MuJoCo found the simulation unstable (it then resets its data: the tick is lost).
+  bool step(const std::array<double, 6>& torque, double tick_s);
   // A force at a link's COM (IDL Body order), world [N], until cleared.
   void set_push(int body, const double force[3]);
   void clear_push();

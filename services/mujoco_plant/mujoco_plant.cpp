@@ -4,6 +4,7 @@
 // JointCommand (partition `primary`), SimControl, EStop. Wiring only: what it applies is
 // CommandGate, the stance StanceTracker, the physics MujocoBiped.
 #include <dds/dds.h>
+#include <dirent.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
@@ -73,6 +74,7 @@ struct Options {
   double min_torso_height = 0.45;  // a fall [m]
   double status_period_s = 0.5;
   double touchdown_force = 30;  // [N]
+  int cpu = 0;                  // the tick's core (the chain's, docs/hardware.md); -1: not pinned
   GateConfig gate;
   PushLimits push;
 };
@@ -80,7 +82,7 @@ struct Options {
 int usage(int code) {
   std::fprintf(code ? stderr : stdout,
                "usage: pivot_mujoco_plant --model MJCF [--clock realtime|lockstep] [--initial KEYFRAME] [--domain N]\n"
-               "                          [--name NAME] [--max-seconds S] [--insecure]\n"
+               "                          [--name NAME] [--max-seconds S] [--cpu N] [--insecure]\n"
                "  The biped in MuJoCo on DDS (docs/hardware.md). The model: build/share/pivot_biped.xml (deploy/pivot mjcf).\n"
                "  DDS Security from PIVOT_IDENTITY and PIVOT_KEYS (the keystore); --insecure (PIVOT_INSECURE=1) joins unsecured.\n");
   return code;
@@ -211,7 +213,7 @@ class MujocoPlant {
         std::this_thread::sleep_until(next);
         lock.lock();
         // The first tick of a stance waits up to the grace for the answer to its first sample.
-        if (seq_ == stance_first_seq_ && seq_ > 0 && !gate_.answers_current_stance()) {
+        if (seq_ == stance_first_seq_ && gate_.newest_answered() && !gate_.answers_current_stance()) {
           ++stance_waits_;
           answered_.wait_until(lock, next + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o_.stance_grace_s)),
                                [&] { return gate_.answers_current_stance(); });
@@ -257,6 +259,7 @@ class MujocoPlant {
     stance_first_seq_ = seq_;
     gate_.new_stance(seq_);
     fallen_ = false;
+    unstable_ = false;
     fall_reason_.clear();
     push_until_ = -1;
     biped_.clear_push();
@@ -354,6 +357,13 @@ class MujocoPlant {
   // One physics tick on the torques the gate gives for the last published sample; then the
   // next sample. Called with mutex_ held.
   void tick() {
+    if (!gate_.newest_answered()) {  // no command yet since the start or a reset: the robot is held
+      ++seq_;
+      stance_first_seq_ = seq_;
+      gate_.new_stance(seq_);
+      publish();
+      return;
+    }
     if (!answered()) ++late_ticks_;
     const TickTorques t = gate_.decide(seq_, biped_.joint_velocity());
     if (t.fallback) fallback_in_period_ = true;
@@ -362,7 +372,12 @@ class MujocoPlant {
       biped_.clear_push();
       push_until_ = -1;
     }
-    biped_.step(t.torque, 1.0 / o_.rate_hz);
+    if (!unstable_ && !biped_.step(t.torque, 1.0 / o_.rate_hz)) {
+      unstable_ = true;  // MuJoCo reset its data: the robot is held where it is until a SimControl reset
+      fallen_ = true;
+      fall_reason_ = "MuJoCo: simulation unstable";
+      log_line("WARN", "MuJoCo found the simulation unstable at step ", std::to_string(tracker_.step_index()), ": held until a reset");
+    }
     ++seq_;
     bool contact[2];
     double force[2];
@@ -450,13 +465,53 @@ class MujocoPlant {
     dds_write(w_status_, &st);
   }
 
+  // docs/hardware.md: the tick above every controller stage on its core (SCHED_FIFO 88, on the
+  // chain's core), Cyclone's receive threads above it (90), memory locked. Refused: logged.
   void set_realtime_priority() {
     if (const char* p = std::getenv("PIVOT_PLACEMENT"); p && std::string(p) == "off") return;
+    if (o_.cpu >= 0) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(o_.cpu, &set);
+      if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0)
+        log_line("WARN", "cannot pin the tick to CPU ", std::to_string(o_.cpu));
+    }
     sched_param sp{};
-    sp.sched_priority = 88;  // above every controller stage (docs/hardware.md)
+    sp.sched_priority = 88;
     if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
       log_line("WARN", "SCHED_FIFO 88 not permitted: the tick runs at the normal priority");
     if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) log_line("WARN", "mlockall not permitted");
+    // The receive threads name themselves once they run.
+    int raised = 0;
+    for (int attempt = 0; attempt < 50 && raised == 0; ++attempt) {
+      raised = raise_receive_threads(90);
+      if (raised == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    log_line(raised > 0 ? "INFO" : "WARN", "tick at SCHED_FIFO 88 on CPU ", std::to_string(o_.cpu), ", ", std::to_string(raised),
+             " DDS receive threads at SCHED_FIFO 90");
+  }
+
+  static int raise_receive_threads(int priority) {
+    int raised = 0;
+    DIR* dir = opendir("/proc/self/task");
+    if (!dir) return 0;
+    while (dirent* e = readdir(dir)) {
+      if (e->d_name[0] == '.') continue;
+      std::FILE* f = std::fopen(("/proc/self/task/" + std::string(e->d_name) + "/comm").c_str(), "r");
+      if (!f) continue;
+      char comm[32] = "";
+      const bool read = std::fgets(comm, sizeof comm, f) != nullptr;
+      std::fclose(f);
+      if (!read) continue;
+      comm[strcspn(comm, "\n")] = 0;
+      const std::string name = comm;
+      if (name != "recv" && name != "recvUC" && name != "recvMC") continue;
+      sched_param sp{};
+      sp.sched_priority = priority;
+      if (sched_setscheduler(std::atoi(e->d_name), SCHED_FIFO, &sp) == 0) ++raised;
+    }
+    closedir(dir);
+    return raised;
   }
 
   Options o_;
@@ -468,7 +523,7 @@ class MujocoPlant {
   std::condition_variable answered_;
   std::uint64_t seq_ = 0, stance_first_seq_ = 0;
   Torques applied_{};
-  bool realtime_ = true, paused_ = false, fallen_ = false, fallback_in_period_ = false;
+  bool realtime_ = true, paused_ = false, fallen_ = false, unstable_ = false, fallback_in_period_ = false;
   std::string fall_reason_, last_error_, last_logged_error_;
   double push_until_ = -1, slip_m_ = 0;
   pivot_msg_CommandReceipt receipts_[4]{};
@@ -517,6 +572,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "pivot_mujoco_plant: %s\n", e.what());
     return usage(2);
   }
+  // MuJoCo's warnings to the log, not to a MUJOCO_LOG.TXT in the working folder.
+  mju_user_warning = [](const char* msg) { log_line("WARN", "MuJoCo: ", msg); };
   if (!std::getenv("CYCLONEDDS_URI")) setenv("CYCLONEDDS_URI", "file://" PIVOT_DEFAULT_DDS_CONFIG, 1);  // loopback only
   std::signal(SIGINT, [](int) { g_stop = true; });
   std::signal(SIGTERM, [](int) { g_stop = true; });

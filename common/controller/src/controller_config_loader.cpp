@@ -51,10 +51,11 @@ ControllerConfig load_controller_config(const YamlReader& r) {
   c.async_qp = r.boolean("async_qp", c.async_qp);
   if (r.has("contact")) {
     const YamlReader k = r.child("contact");
-    k.only_keys({"enabled", "fz_min", "friction"});
+    k.only_keys({"enabled", "fz_min", "friction", "torsional_friction"});
     c.contact_constraints = k.boolean("enabled", c.contact_constraints);
     c.fz_min = k.number("fz_min", c.fz_min);
     c.friction = k.number("friction", c.friction);
+    c.torsional_friction = k.number("torsional_friction", c.torsional_friction);
   }
   return r.validated(c);
 }

@@ -39,7 +39,7 @@ const char* mpc_status_name(MpcStatus s) {
 }
 
 void MpcProblem::inequalities(Eigen::MatrixXd& G, Eigen::VectorXd& h) const {
-  const int rows = 12 + (contact ? 5 : 0);
+  const int rows = 12 + (contact ? 5 : 0) + (contact && torsional > 0 ? 2 : 0);
   G.resize(rows, 6);
   h.resize(rows);
   G.topRows(6) = A0;
@@ -57,6 +57,13 @@ void MpcProblem::inequalities(Eigen::MatrixXd& G, Eigen::VectorXd& h) const {
         const int r = 13 + 2 * a + (sgn > 0);
         G.row(r) = sgn * F_mu.row(a) - c * F_mu.row(2);
         h(r) = -(sgn * f_0(a) - c * f_0.z());
+      }
+    // +-m_n - torsional f_z <= 0: the yaw moment the foot's patch can hold.
+    if (torsional > 0)
+      for (int sgn = -1; sgn <= 1; sgn += 2) {
+        const int r = 17 + (sgn > 0);
+        G.row(r) = sgn * M_mu - torsional * F_mu.row(2);
+        h(r) = -(sgn * m_0 - torsional * f_0.z());
       }
   }
 }
@@ -386,7 +393,16 @@ MpcSolution MpcSolver::solve(const MpcProblem& problem) {
     Eigen::MatrixXd G;
     Eigen::VectorXd h;
     p.inequalities(G, h);
-    if ((G * s.mu.col(0) - h).maxCoeff() > config_.bound_tolerance) s = first_step_qp(p, c, s);
+    if ((G * s.mu.col(0) - h).maxCoeff() > config_.bound_tolerance) {
+      const MpcSolution un = s;
+      s = first_step_qp(p, c, un);
+      if (s.status == MpcStatus::Fallback && p.torsional > 0) {  // the yaw limit cannot hold with the others: without it
+        MpcProblem relaxed = p;
+        relaxed.torsional = 0;
+        s = first_step_qp(relaxed, c, un);
+        s.yaw_limit_dropped = true;
+      }
+    }
   } else if (s.max_violation > config_.bound_tolerance) {
     s = ipopt(p, c, s, c.N);
   }

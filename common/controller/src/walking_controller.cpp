@@ -14,6 +14,7 @@ void ControllerConfig::validate() const {
   if (!(tick_s > 0)) throw std::invalid_argument("controller 'tick_s' must be > 0");
   if (!(fz_min >= 0)) throw std::invalid_argument("controller 'fz_min' must be >= 0");
   if (!(friction > 0)) throw std::invalid_argument("controller 'friction' must be > 0");
+  if (!(torsional_friction >= 0)) throw std::invalid_argument("controller 'torsional_friction' must be >= 0");
 }
 
 struct MpcStage::Worker {
@@ -129,6 +130,10 @@ MpcProblem MpcStage::mpc_problem(const OutputDynamics& o, const GaitPlan& plan) 
     p.f_0 = o.F_u * p.b0 + o.f_0;
     p.fz_min = config_.fz_min;
     p.friction = config_.friction;
+    // m_n = Mn_u u + mn_0 with u = A0 mu + b0.
+    p.torsional = config_.torsional_friction;
+    p.M_mu = o.Mn_u * p.A0;
+    p.m_0 = (o.Mn_u * p.b0)(0) + o.mn_0;
   }
   return p;
 }

@@ -426,6 +426,7 @@ pivot_msg_MpcDiagnostics to_msg(const MpcSolution& s, std::uint64_t sensor_seq, 
   d.active_bounds = s.active_bounds;
   d.cost = s.cost;
   for (int i = 0; i < kNumActuated; ++i) d.mu[i] = s.mu0(i);
+  d.yaw_limit_dropped = s.yaw_limit_dropped;
   return d;
 }
 

@@ -11,6 +11,7 @@ void EstimatorConfig::validate() const {
       throw std::invalid_argument(std::string("estimator parameter '") + name + "' out of range: " + std::to_string(v));
   };
   check(contact_force_on >= 0, "contact_force_on", contact_force_on);
+  check(min_stance_s >= 0 && min_stance_s < 1, "min_stance_s", min_stance_s);
   check(velocity_cutoff_hz >= 0, "velocity_cutoff_hz", velocity_cutoff_hz);
   check(sample_rate_hz > 0, "sample_rate_hz", sample_rate_hz);
   check(encoder_resolution >= 0, "encoder_resolution", encoder_resolution);
@@ -49,6 +50,7 @@ void StateEstimator::reset(Leg stance) {
   step_index_ = 0;
   have_previous_ = false;
   swing_left_ground_ = false;
+  samples_in_stance_ = 0;
 }
 
 Estimate StateEstimator::update(const SensorSample& s) {
@@ -70,15 +72,19 @@ Estimate StateEstimator::update(const SensorSample& s) {
   }
   // Stance: the swing foot takes over when it reports contact above the force threshold, once it
   // has left the ground since the last switch (on frictional ground the trailing foot is still
-  // loaded for a few samples after an impact); the stance foot keeps stance while the other
-  // foot stays below it (hysteresis).
+  // loaded for a few samples after an impact) and the stance has lasted min_stance_s (on stiff
+  // ground the trailing foot can bounce back within a few ms); the stance foot keeps stance
+  // while the other foot stays below it (hysteresis).
   const int sw = stance_ == Leg::Right ? 1 : 0;
   if (!s.foot_contact[sw]) swing_left_ground_ = true;
-  if (swing_left_ground_ && s.foot_contact[sw] && s.foot_normal_force[sw] >= config_.contact_force_on) {
+  ++samples_in_stance_;
+  const bool long_enough = samples_in_stance_ > config_.min_stance_s * config_.sample_rate_hz;
+  if (swing_left_ground_ && long_enough && s.foot_contact[sw] && s.foot_normal_force[sw] >= config_.contact_force_on) {
     stance_ = other(stance_);
     ++step_index_;
     e.stance_switched = true;
     swing_left_ground_ = false;
+    samples_in_stance_ = 0;
   }
   e.stance = stance_;
   e.step_index = step_index_;

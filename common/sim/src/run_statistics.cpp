@@ -35,7 +35,8 @@ void RunStatistics::add_tick(const TickRecord& r) {
     if (f.contact) slip_m_ += f.velocity.head<2>().norm() * dt;
   if (!r.feet[r.stance == Leg::Right ? 0 : 1].contact) stance_off_s_ += dt;
   if (!r.feet[0].contact && !r.feet[1].contact) airborne_s_ += dt;
-  if (r.control.solved) add_qp_solve(r.control.mpc.solve_time_us, r.control.mpc.status, r.control.mpc.slack);
+  if (r.control.solved)
+    add_qp_solve(r.control.mpc.solve_time_us, r.control.mpc.status, r.control.mpc.slack, r.control.mpc.yaw_limit_dropped);
   if (!have_start_) {
     com_start_ = r.figure[7];
     t_start_ = r.t;
@@ -49,8 +50,9 @@ RunOutcome outcome_of(const Plant& plant) {
   return {plant.step_index(), plant.time(), plant.fallen(), plant.fall_reason(), plant.clamped_count()};
 }
 
-void RunStatistics::add_qp_solve(double solve_time_us, MpcStatus status, double slack) {
+void RunStatistics::add_qp_solve(double solve_time_us, MpcStatus status, double slack, bool yaw_limit_dropped) {
   qp_ms_.add(solve_time_us * 1e-3);
+  if (yaw_limit_dropped) ++yaw_limit_dropped_;
   if (status == MpcStatus::Fallback)
     ++fallbacks_;
   else if (status != MpcStatus::ClosedForm)
@@ -150,6 +152,7 @@ std::string RunStatistics::summary_json(const RunOutcome& plant, double wall_sec
     << "  \"qp_solves\": " << qp_ms_.count() << ",\n"
     << "  \"qp_bounded_solves\": " << bounded_solves_ << ",\n"
     << "  \"qp_fallbacks\": " << fallbacks_ << ",\n"
+    << "  \"qp_yaw_limit_dropped\": " << yaw_limit_dropped_ << ",\n"
     << "  \"qp_solve_ms_p50\": " << qp_percentile_ms(50) << ",\n"
     << "  \"qp_solve_ms_p99\": " << qp_percentile_ms(99) << ",\n"
     << "  \"qp_solve_ms_max\": " << qp_percentile_ms(100) << ",\n"

@@ -60,6 +60,11 @@ struct MpcProblem {
   Eigen::Vector3d f_0 = Eigen::Vector3d::Zero();
   double fz_min = 0;      // [N]
   double friction = 0.6;  // cone used by the QP (inner pyramid)
+  // Moment of the ground about the pin's blocked (near-vertical) axis, affine in mu, and the
+  // torsional friction it must stay within: |m_n| <= torsional f_z [m]; 0: no such rows.
+  Eigen::Matrix<double, 1, 6> M_mu = Eigen::Matrix<double, 1, 6>::Zero();
+  double m_0 = 0;
+  double torsional = 0;
   // All inequalities as G mu_k <= h (torque bounds first: rows 0-11).
   void inequalities(Eigen::MatrixXd& G, Eigen::VectorXd& h) const;
 };
@@ -77,6 +82,7 @@ struct MpcSolution {
   double max_abs_torque = 0;                         // max_k |A0 mu_k + b0|
   double max_violation = 0;                          // max_k max(G mu_k - h) (<= 0 when feasible)
   Eigen::Vector3d force0 = Eigen::Vector3d::Zero();  // predicted ground reaction at k = 0
+  bool yaw_limit_dropped = false;                    // the torsional rows made the QP infeasible and were left out
 };
 
 class MpcSolver {

@@ -19,6 +19,7 @@ struct ControllerConfig {
   bool contact_constraints = true;     // unilateral contact and friction in the QP
   double fz_min = 50;                  // minimum normal force the QP keeps [N]
   double friction = 0.6;               // friction coefficient the QP uses (below the plant's 0.7)
+  double torsional_friction = 0;       // |yaw moment| <= this x f_z in the QP [m]; 0: off (the pin holds any)
   double tick_s = 0.001;
   void validate() const;
 };

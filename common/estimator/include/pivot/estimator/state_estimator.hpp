@@ -14,6 +14,7 @@ namespace pivot {
 
 struct EstimatorConfig {
   double contact_force_on = 30;   // the swing foot becomes the stance foot above this force [N]
+  double min_stance_s = 0.05;     // ... once the stance has lasted this long (a trailing foot bouncing after an impact is no step) [s]
   double velocity_cutoff_hz = 0;  // first-order low-pass on qd; 0: off
   double sample_rate_hz = 1000;
   // Sensor quality for the reported standard deviations.
@@ -52,6 +53,7 @@ class StateEstimator {
   EstimatorConfig config_;
   Leg stance_;
   unsigned step_index_ = 0;
+  unsigned samples_in_stance_ = 0;
   bool have_previous_ = false;
   bool swing_left_ground_ = false;  // the swing foot has reported no contact since the last switch
   Eigen::VectorXd qd_filtered_;

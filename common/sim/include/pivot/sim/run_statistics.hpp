@@ -36,7 +36,7 @@ class RunStatistics {
  public:
   RunStatistics(const GaitParameters& gait, double friction_coefficient);
   void add_tick(const TickRecord& r);  // includes the QP solve if r.control.solved
-  void add_qp_solve(double solve_time_us, MpcStatus status, double slack);
+  void add_qp_solve(double solve_time_us, MpcStatus status, double slack, bool yaw_limit_dropped = false);
   void add_impact(const Plant& plant, const BipedModel& model);
   void add_impact(unsigned index, double t, const CanonicalState& s, const Eigen::Vector3d& pivot, const BipedModel& model);
   const std::vector<StepRecord>& steps() const { return steps_; }
@@ -70,7 +70,7 @@ class RunStatistics {
   double max_u_ = 0, min_fn_ = 1e300, max_ratio_ = 0, slack_max_ = 0, step_max_u_ = 0;
   unsigned tick_step_ = 0;  // step index of the previous tick (impact ticks: index changed)
   bool have_tick_step_ = false;
-  std::size_t bounded_solves_ = 0, fallbacks_ = 0, ticks_ = 0;
+  std::size_t bounded_solves_ = 0, fallbacks_ = 0, yaw_limit_dropped_ = 0, ticks_ = 0;
   Eigen::Vector3d com_start_ = Eigen::Vector3d::Zero(), com_end_ = Eigen::Vector3d::Zero();
   double t_start_ = 0, t_end_ = 0;
   bool have_start_ = false;
