@@ -53,8 +53,9 @@ pivot_gtest(estimator_test "unit;estimator" 300)
 # The distributed stack over DDS (separate processes).
 add_executable(stack_test stack_test.cpp)
 target_link_libraries(stack_test PRIVATE pivot_test_support pivot_walking_sim pivot_dds)
-target_compile_definitions(stack_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" PIVOT_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config" PIVOT_DEPLOY_DIR="${PIVOT_DEPLOY_DIR}")
-add_dependencies(stack_test pivot_plant pivot_estimator pivot_planner pivot_mpc)
+target_compile_definitions(stack_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" PIVOT_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config" PIVOT_DEPLOY_DIR="${PIVOT_DEPLOY_DIR}"
+                                              PIVOT_MJCF="${CMAKE_BINARY_DIR}/share/pivot_biped.xml")
+add_dependencies(stack_test pivot_plant pivot_estimator pivot_planner pivot_mpc pivot_mujoco_plant pivot_mjcf_model)
 pivot_gtest(stack_test "integration;dds;walking;realtime" 600)
 
 # The supervisor (pivot up): bad launch files, restarts, clean stop.

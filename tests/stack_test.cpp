@@ -379,6 +379,54 @@ TEST(Stack, FrictionalLockstepWalksTwoHundredSteps) {
   controllers.stop();
 }
 
+// The MuJoCo plant (services/mujoco_plant, written against docs/hardware.md) driven by the
+// unchanged stack over DDS in lockstep: 200 steps on MuJoCo's frictional ground, its own stance
+// tracking and GroundTruth.
+TEST(Stack, MujocoLockstepWalksTwoHundredSteps) {
+  constexpr int kDomain = 146;
+  constexpr unsigned kSteps = 200;
+  const std::string d = std::to_string(kDomain);
+  dds::Participant p(kDomain);
+  dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
+  ControllerServices controllers(d, "mujoco");
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_mujoco_plant", "--domain", d, "--clock", "lockstep", "--model", PIVOT_MJCF},
+                           log_path("mujoco_plant.log"));
+  unsigned step = 0, samples = 0, swing_off = 0, stance_off = 0;
+  bool fallen = false;
+  std::string model;
+  double slip = 0, last_t = 0, min_period = 1e9, step_started = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 300s;
+  while (step < kSteps && !fallen && std::chrono::steady_clock::now() < deadline) {
+    truth.wait(100ms);
+    while (auto g = truth.take()) {
+      ++samples;
+      fallen = fallen || g->fallen;
+      if (g->step_index > step) {
+        if (step > 0) min_period = std::min(min_period, g->sim_time - step_started);
+        step_started = g->sim_time;
+        step = g->step_index;
+      }
+      model = std::string(g->contact_model, strnlen(g->contact_model, sizeof g->contact_model));
+      const int st = g->stance == pivot_msg_LEG_RIGHT ? 0 : 1;
+      if (!g->feet[1 - st].contact) ++swing_off;
+      if (!g->feet[st].contact) ++stance_off;
+      if (g->feet[st].contact) slip += std::hypot(g->feet[st].velocity.x, g->feet[st].velocity.y) * std::max(0.0, g->sim_time - last_t);
+      last_t = g->sim_time;
+    }
+  }
+  EXPECT_FALSE(fallen) << plant.log();
+  EXPECT_EQ(step, kSteps) << plant.log();
+  EXPECT_EQ(model, "mujoco");
+  EXPECT_GT(swing_off, samples / 2) << "the swing foot is off the ground most of the time";
+  EXPECT_GT(min_period, 0.3) << "[s] no step shorter than most of a period: no stance switch on a bounce";
+  std::printf(
+      "[ measured ] MuJoCo lockstep over DDS: %u steps, %u samples, stance foot off the ground in %u, slip %.3f m, shortest step %.3f s\n",
+      step, samples, stance_off, slip, min_period);
+  EXPECT_EQ(plant.stop(), 0);
+  controllers.stop();
+}
+
 TEST(Stack, LockstepWithSensorNoise) {
   // Plant with encoder quantisation, encoder-rate, gyro and accelerometer noise and gyro bias;
   // the estimator service filters qd. RMS errors of RobotState against GroundTruth by sample.
