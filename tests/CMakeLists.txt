@@ -146,6 +146,9 @@ add_test(NAME Docs.ReadmeLayoutNamesEveryFolder COMMAND /usr/bin/python3 ${CMAKE
 set_tests_properties(Docs.ReadmeLayoutNamesEveryFolder PROPERTIES LABELS "unit" TIMEOUT 60)
 add_test(NAME Format.TheTreeIsClangFormatted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_format.sh)
 set_tests_properties(Format.TheTreeIsClangFormatted PROPERTIES LABELS "unit" TIMEOUT 120 SKIP_RETURN_CODE 77)
+# Every figure in the docs names the plant and contact that produced it.
+add_test(NAME Docs.EveryFigureNamesItsPlantAndContact COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_figure_labels.py)
+set_tests_properties(Docs.EveryFigureNamesItsPlantAndContact PROPERTIES LABELS "unit" TIMEOUT 60)
 add_test(NAME Docs.TopicGraphMatchesArchitecture COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_topic_graph.py)
 set_tests_properties(Docs.TopicGraphMatchesArchitecture PROPERTIES LABELS "unit" TIMEOUT 60)
 # pivot tap record / hz on a walking stack in real time: no sample lost, memory flat.

@@ -33,9 +33,9 @@ struct Walk {
   double turn = 0;  // the largest rotation of the stance frame about the vertical within one stance [rad]
 };
 
-// Walks from the `walking` initial state for `seconds`; `each` sees every tick (pushes).
-Walk walk(const PlantConfig& plant, double seconds, const std::function<void(WalkingSimulation&)>& each = {}) {
-  const ControllerConfig cc = load_controller_config(resolve_config("controller.yaml"));
+// Walks from the `walking` initial state for `seconds` with controller `cc`; `each` sees every
+// tick (pushes).
+Walk walk(const PlantConfig& plant, double seconds, const ControllerConfig& cc, const std::function<void(WalkingSimulation&)>& each = {}) {
   const auto start = load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking");
   WalkingSimulation sim(robot(), plant, cc);
   Walk w;
@@ -57,6 +57,10 @@ Walk walk(const PlantConfig& plant, double seconds, const std::function<void(Wal
   return w;
 }
 
+Walk walk(const PlantConfig& plant, double seconds, const std::function<void(WalkingSimulation&)>& each = {}) {
+  return walk(plant, seconds, load_controller_config(resolve_config("controller.yaml")), each);
+}
+
 }  // namespace
 
 TEST(FrictionalContact, TheDefaultControllerWalksOnFrictionalGroundWithAFootPatch) {
@@ -71,17 +75,29 @@ TEST(FrictionalContact, TheDefaultControllerWalksOnFrictionalGroundWithAFootPatc
   EXPECT_GT(w.stats.slip_distance(), 0) << "a real foot slides a little";
 }
 
-TEST(FrictionalContact, ASmallFootPatchCannotHoldTheTurnAtEachImpactThatThePinHolds) {
-  // What the pin hides: right after each impact the controller asks the ground for a moment
-  // about the vertical of up to ~0.17 m x F_n. A 3 cm patch holds 0.014 m x F_n: the robot spins
-  // about its stance foot and falls. The pinned plant reports the moment it held.
+TEST(FrictionalContact, ASmallFootPatchCannotHoldTheTurnThePinHoldsAndTheControllerKeepsItWithinItsLimit) {
+  // What the pin hides: right after each impact the paper's QP asks the ground for a moment about
+  // the vertical of up to ~0.19 m x F_n. With controller.yaml's torsional_friction the QP keeps
+  // it within 0.04 m x F_n, inside the 10 cm patch's 0.047 m; a 3 cm patch holds 0.014 m x F_n,
+  // less than that: the robot spins about its stance foot and falls. The pinned plant reports the
+  // moment it held.
+  ControllerConfig unlimited = load_controller_config(resolve_config("controller.yaml"));
+  const double limit = unlimited.torsional_friction;
+  ASSERT_GT(limit, 0) << "controller.yaml sets a torsional friction";
+  unlimited.torsional_friction = 0;
+  const Walk pin_unlimited = walk(PlantConfig{}, 3.0, unlimited);
   const Walk pinned = walk(PlantConfig{}, 3.0);
   PlantConfig small = frictional();
   small.patch_radius = 0.03;
   const Walk spun = walk(small, 10.0);
-  std::printf("[ measured ] the pin holds max |M_z|/F_n %.3f m; a 3 cm patch: %u steps, %s\n", pinned.stats.max_yaw_moment_ratio(),
-              spun.steps, spun.fallen ? spun.fall_reason.c_str() : "no fall");
-  EXPECT_GT(pinned.stats.max_yaw_moment_ratio(), 0.1);
+  std::printf(
+      "[ measured ] the pin holds max |M_z|/F_n %.3f m without the QP's torsional rows, %.4f m with them (limit %.3f m); "
+      "a 3 cm patch: %u steps, %s\n",
+      pin_unlimited.stats.max_yaw_moment_ratio(), pinned.stats.max_yaw_moment_ratio(), limit, spun.steps,
+      spun.fallen ? spun.fall_reason.c_str() : "no fall");
+  EXPECT_GT(pin_unlimited.stats.max_yaw_moment_ratio(), 0.1);
+  EXPECT_LT(pinned.stats.max_yaw_moment_ratio(), frictional().friction_coefficient * (2.0 / 3.0) * frictional().patch_radius)
+      << "within what the default patch holds (the rows hold at the QP ticks, the torque law runs between them)";
   EXPECT_TRUE(spun.fallen);
 }
 
@@ -102,9 +118,12 @@ TEST(FrictionalContact, AnUpwardPushLiftsTheStanceFootOffTheGroundAndTheSensorsS
   for (int k = 0; k < 200; ++k) sim.tick();  // mid-stance
   const int st = sim.plant().frame().stance == Leg::Right ? 0 : 1;
   ASSERT_TRUE(sim.plant().feet()[st].contact);
-  sim.plant().push(kPhysTorso, Eigen::Vector3d(0, 0, 2500), 0.05);  // more than the robot's weight
+  // More than the robot's weight, for 0.1 s: the controller extends the stance leg to keep the
+  // foot down (the QP keeps f_z >= fz_min) until the leg can follow no more (measured: 76 ms).
+  sim.plant().push(kPhysTorso, Eigen::Vector3d(0, 0, 2500), 0.1);
   bool lifted = false, sensed = false;
-  for (int k = 0; k < 80 && !lifted; ++k) {
+  int k = 0;
+  for (; k < 100 && !lifted; ++k) {
     sim.tick();
     lifted = !sim.plant().feet()[st].contact;
     sensed = !sim.plant().sensors().foot_contact[st] && sim.plant().sensors().foot_normal_force[st] == 0;
@@ -112,6 +131,7 @@ TEST(FrictionalContact, AnUpwardPushLiftsTheStanceFootOffTheGroundAndTheSensorsS
     EXPECT_EQ(g.contact_model, "frictional");
     EXPECT_EQ(g.feet[st].contact, sim.plant().feet()[st].contact);
   }
+  std::printf("[ measured ] 2500 N up on the torso: the stance foot left the ground after %d ms\n", k);
   EXPECT_TRUE(lifted) << "the stance foot left the ground";
   EXPECT_TRUE(sensed) << "SensorState reports it";
 }

@@ -37,6 +37,6 @@ contact:             # the point foot's unilateral contact and friction as QP co
   enabled: true
   fz_min: 50.0       # keep at least this normal force [N]
   friction: 0.6      # friction pyramid used by the QP (the plant's coefficient is 0.7)
-  torsional_friction: 0.04  # |yaw moment about the blocked axis| <= this x f_z [m]: what a foot's patch holds (the plant's
+  torsional_friction: 0.045  # |yaw moment about the blocked axis| <= this x f_z [m]: what a foot's patch holds (the plant's
                             #   0.7 x (2/3) x 0.1 m = 0.047); 0: off, the pin's yaw moment unbounded (a frictional foot then spins:
                             #   MuJoCo falls within 2 steps). Rows dropped when infeasible (counted: qp_yaw_limit_dropped)
