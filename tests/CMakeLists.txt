@@ -28,8 +28,10 @@ pivot_gtest(frictional_contact_test "physics;walking" 300)
 # The plant service over DDS (separate process; each test on its own domain id).
 add_executable(plant_service_test plant_service_test.cpp)
 target_link_libraries(plant_service_test PRIVATE pivot_test_support pivot_dds)
-target_compile_definitions(plant_service_test PRIVATE PIVOT_PLANT_BIN="$<TARGET_FILE:pivot_plant>")
-add_dependencies(plant_service_test pivot_plant)
+target_compile_definitions(plant_service_test PRIVATE PIVOT_PLANT_BIN="$<TARGET_FILE:pivot_plant>"
+                                                      PIVOT_MUJOCO_PLANT_BIN="$<TARGET_FILE:pivot_mujoco_plant>"
+                                                      PIVOT_MJCF="${CMAKE_BINARY_DIR}/share/pivot_biped.xml")
+add_dependencies(plant_service_test pivot_plant pivot_mujoco_plant pivot_mjcf_model)
 pivot_gtest(plant_service_test "integration;dds" 120)
 
 # The controller's pieces (LIP, momentum transfer, planner, Lie derivatives, FL, MPC).

@@ -71,10 +71,11 @@ test::ChildProcess start_plant(int domain, const std::string& clock, const std::
 
 }  // namespace
 
-TEST(PlantService, LockstepSequenceTorquesAndRejections) {
-  constexpr int kDomain = 110;
-  Bus bus(kDomain);
-  test::ChildProcess plant = start_plant(kDomain, "lockstep", "plant_lockstep.log");
+// The lockstep contract of a plant process on `domain`: every sample answered in order steps it
+// with that torque; a NaN and a garbage torque are rejected, counted in GroundTruth and
+// ServiceStatus, logged with these words, and the plant goes on.
+void lockstep_sequence_torques_and_rejections(int kDomain, Bus& bus, test::ChildProcess& plant, const std::string& nan_words,
+                                              const std::string& garbage_words) {
   const double torque[6] = {5, -4, 3, -2, 1, 0.5};
   std::uint64_t expected = 0;
   int answered = 0, rejected_sent = 0;
@@ -119,8 +120,25 @@ TEST(PlantService, LockstepSequenceTorquesAndRejections) {
   EXPECT_EQ(st->rejected, 2u);
   EXPECT_EQ(plant.stop(), 0);
   const std::string log = plant.log();
-  EXPECT_NE(log.find("non-finite torque[0]"), std::string::npos) << log;
-  EXPECT_NE(log.find("out of range"), std::string::npos) << log;
+  EXPECT_NE(log.find(nan_words), std::string::npos) << log;
+  EXPECT_NE(log.find(garbage_words), std::string::npos) << log;
+}
+
+TEST(PlantService, LockstepSequenceTorquesAndRejections) {
+  constexpr int kDomain = 110;
+  Bus bus(kDomain);
+  test::ChildProcess plant = start_plant(kDomain, "lockstep", "plant_lockstep.log");
+  lockstep_sequence_torques_and_rejections(kDomain, bus, plant, "non-finite torque[0]", "out of range");
+}
+
+// The same contract kept by the MuJoCo plant (services/mujoco_plant, written from docs/hardware.md).
+TEST(PlantService, TheMujocoPlantKeepsTheSameLockstepContract) {
+  constexpr int kDomain = 112;
+  Bus bus(kDomain);
+  test::ChildProcess plant(
+      {PIVOT_MUJOCO_PLANT_BIN, "--domain", std::to_string(kDomain), "--clock", "lockstep", "--initial", "crouched", "--model", PIVOT_MJCF},
+      tmp_path("mujoco_plant_lockstep.log"));
+  lockstep_sequence_torques_and_rejections(kDomain, bus, plant, "torque 0 not finite", "torque 2 = 10000");
 }
 
 TEST(PlantService, RealtimeStaleCommandsLeadToDamping) {

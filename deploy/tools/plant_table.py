@@ -36,7 +36,8 @@ def row(d):
     dist = math.hypot(float(g[-1]["com_position.x"]) - float(g[i0]["com_position.x"]),
                       float(g[-1]["com_position.y"]) - float(g[i0]["com_position.y"]))
     fn, ratio, off, slip = [], [], 0, 0.0
-    for k, x in enumerate(g):
+    for k in range(i0, len(g)):  # from the first impact: the reset sample and the held ticks carry no walk
+        x = g[k]
         st = 0 if x["stance"] == "LEG_RIGHT" else 1
         f = [float(x[f"feet[{st}].force.{a}"]) for a in "xyz"]
         fn.append(f[2])
@@ -44,7 +45,7 @@ def row(d):
             ratio.append(math.hypot(f[0], f[1]) / f[2])
         if x[f"feet[{st}].contact"] != "true":
             off += 1
-        elif k:
+        else:
             slip += math.hypot(float(x[f"feet[{st}].velocity.x"]), float(x[f"feet[{st}].velocity.y"])) * (t[k] - t[k - 1])
     qp = []
     mp = os.path.join(d, "MpcDiagnostics.csv")
@@ -55,7 +56,7 @@ def row(d):
             "period_s": round(sum(periods) / len(periods), 4) if periods else None,
             "min_fn_n": round(min(fn), 1), "fn_p01_n": round(quantile(fn, 0.01), 1),
             "max_ft_over_fn": round(max(ratio), 3) if ratio else None,
-            "stance_off_ground_pct": round(100.0 * off / len(g), 2), "slip_m_per_step": round(slip / max(1, steps), 4),
+            "stance_off_ground_pct": round(100.0 * off / (len(g) - i0), 2), "slip_m_per_step": round(slip / max(1, steps), 4),
             "qp_ms_p50": round(quantile(qp, 0.5), 4) if qp else None, "qp_ms_p99": round(quantile(qp, 0.99), 4) if qp else None}
 
 

@@ -225,7 +225,7 @@ class MujocoPlant {
         }
       } else {
         const auto resend_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o_.resend_s));
-        if (!answered_.wait_until(lock, resend_at, [&] { return answered(); })) {
+        if (!answered_.wait_until(lock, resend_at, [&] { return lockstep_answered(); })) {
           publish();  // unanswered: the controller may have joined late
           continue;
         }
@@ -244,7 +244,10 @@ class MujocoPlant {
   }
 
  private:
+  // The sample due has its answer; in lockstep a rejected answer also ends the wait (the tick
+  // goes on with what the gate holds, as for a late controller).
   bool answered() const { return gate_.newest_answered() && *gate_.newest_answered() >= seq_; }
+  bool lockstep_answered() const { return answered() || rejected_answer_seq_ == seq_; }
 
   bool reset(const std::string& name) {
     if (!biped_.reset(name)) return false;
@@ -280,6 +283,8 @@ class MujocoPlant {
         if (!info[i].valid_data) continue;
         ++messages_in_;
         if (!gate_.offer(buf[i])) {
+          if (gate_.counters().rejected > rejected_seen_) rejected_answer_seq_ = buf[i].sensor_seq;
+          rejected_seen_ = gate_.counters().rejected;
           if (gate_.last_error() != last_logged_error_) log_line("WARN", last_logged_error_ = gate_.last_error());
           continue;
         }
@@ -521,7 +526,7 @@ class MujocoPlant {
   dds_entity_t participant_ = 0, w_sensor_ = 0, w_truth_ = 0, w_status_ = 0, r_command_ = 0, r_control_ = 0, r_estop_ = 0;
   std::mutex mutex_;  // the gate, the receipts, the physics: the receive thread and the tick
   std::condition_variable answered_;
-  std::uint64_t seq_ = 0, stance_first_seq_ = 0;
+  std::uint64_t seq_ = 0, stance_first_seq_ = 0, rejected_answer_seq_ = ~std::uint64_t{0}, rejected_seen_ = 0;
   Torques applied_{};
   bool realtime_ = true, paused_ = false, fallen_ = false, unstable_ = false, fallback_in_period_ = false;
   std::string fall_reason_, last_error_, last_logged_error_;
