@@ -22,12 +22,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
-def one_speed(bin_dir, out, v, steps, controller):
+def one_speed(bin_dir, out, v, steps, controller, plant):
     d = os.path.join(out, f"v{v:.2f}")
     os.makedirs(d, exist_ok=True)
     r = {"lip_speed_mps": v}
     sim = subprocess.run([os.path.join(bin_dir, "pivot_sim"), "--speed", f"{v}", "--steps", str(steps), "--controller", controller,
-                          "--quiet", "--no-recording", "--out", d], capture_output=True, text=True)
+                          "--plant", plant, "--quiet", "--no-recording", "--out", d], capture_output=True, text=True)
     if sim.returncode == 3:  # a configuration error: e.g. a speed the LIP cannot reach
         r.update(walks=False, reason=(sim.stderr.strip().splitlines() or ["configuration error"])[-1])
         return r
@@ -35,7 +35,8 @@ def one_speed(bin_dir, out, v, steps, controller):
         s = json.load(f)
     rows = list(csv.DictReader(open(os.path.join(d, "steps.csv"))))
     r.update(walks=not s["fallen"] and s["steps"] >= steps, steps=s["steps"], reason=s.get("fall_reason", ""),
-             max_abs_torque_nm=s["max_abs_torque_nm"], min_normal_force_n=s["min_normal_force_n"],
+             max_abs_torque_nm=s["max_abs_torque_nm"], min_normal_force_n=s["min_normal_force_n"], stance_off_ground_s=s.get("stance_foot_off_ground_s", 0),
+             slip_distance_m=s.get("slip_distance_m", 0), contact=s.get("contact", "pinned"),
              max_friction_ratio=s["max_friction_ratio"])
     last = rows[-11:]
     if len(last) >= 3:
@@ -123,6 +124,7 @@ def main():
     ap.add_argument("--step", type=float, default=0.1)
     ap.add_argument("--steps", type=int, default=60, help="steps per walk")
     ap.add_argument("--controller", default="controller.yaml")
+    ap.add_argument("--plant", default="plant.yaml", help="the plant.yaml whose physics the walks use (e.g. contact: frictional)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     a = ap.parse_args()
     if a.step <= 0 or a.hi < a.lo or a.steps < 12 or a.jobs < 1:
@@ -137,7 +139,7 @@ def main():
     t0 = time.monotonic()
     results = {}
     with cf.ThreadPoolExecutor(a.jobs) as pool:
-        futs = {pool.submit(one_speed, bin_dir, out, v, a.steps, a.controller): v for v in speeds}
+        futs = {pool.submit(one_speed, bin_dir, out, v, a.steps, a.controller, a.plant): v for v in speeds}
         for k, f in enumerate(cf.as_completed(futs), 1):
             r = f.result()
             results[r["lip_speed_mps"]] = r
@@ -145,7 +147,7 @@ def main():
                     f"period {r.get('orbit_period')}, contraction {r.get('empirical_rate') or float('nan'):.3f}, peak |u| on the orbit "
                     f"{r.get('orbit_max_abs_torque_nm', float('nan')):.0f} N m") if r["walks"] else f"falls: {r.get('reason')} ({r.get('steps', 0)} steps)"
             print(f"  [{k:2d}/{len(speeds)}] {r['lip_speed_mps']:.2f} m/s: {what}   ({time.monotonic() - t0:.0f} s)", flush=True)
-    doc = {"controller": a.controller, "steps": a.steps, "speeds": [results[v] for v in speeds]}
+    doc = {"controller": a.controller, "plant": a.plant, "steps": a.steps, "speeds": [results[v] for v in speeds]}
     walk = [r["lip_speed_mps"] for r in doc["speeds"] if r["walks"]]
     doc["walking_range_mps"] = [min(walk), max(walk)] if walk else None
     with open(os.path.join(out, "speed_sweep.json"), "w") as f:

@@ -25,7 +25,7 @@ void usage() {
   std::cerr << "usage: pivot_robustness [--out DIR] [--controller FILE].. [--jobs N] [--directions N] [--phases LIST]\n"
                "                        [--duration S] [--recover-steps N] [--max-impulse NS] [--impulse-tolerance NS]\n"
                "                        [--parameters LIST] [--model-steps N] [--max-error F] [--error-tolerance F]\n"
-               "                        [--no-push] [--no-model] [--friction-cone]\n"
+               "                        [--no-push] [--no-model] [--friction-cone] [--plant FILE] [--push-step N]\n"
                "  Push envelope: for N directions (0 = forward, 90 = left) and each phase of a right-stance step,\n"
                "  the largest torso impulse [N s] after which the robot walks --recover-steps more steps.\n"
                "  Model error: per robot parameter, the largest factor error (plant only) walked --model-steps steps.\n"
@@ -33,7 +33,9 @@ void usage() {
                "  10 recovery steps, impulses to 80 N s within 0.5 N s; torso_mass torso_com_height femur_mass\n"
                "  femur_length tibia_mass tibia_length, errors to 50 % within 1 %, 20 steps.\n"
                "  --friction-cone: recovered also needs the pivot force of a real point foot (F_n > 0, |F_t|/F_n <= mu)\n"
-               "  from the push on (the simulated pin holds whatever the force).\n";
+               "  from the push on (the simulated pin holds whatever the force).\n"
+               "  --plant FILE: the plant.yaml whose physics the trials use (e.g. contact: frictional).\n"
+               "  --push-step N: push in the stance after N impacts (even: a right stance; default 2; 20 for the converged orbit).\n";
 }
 
 struct Job {
@@ -54,6 +56,8 @@ struct Options {
   double max_error = 0.5, error_tolerance = 0.01;
   bool do_push = true, do_model = true;
   bool friction_cone = false;
+  std::string plant = "plant.yaml";
+  unsigned push_step = 2;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -73,6 +77,7 @@ std::string run_job(const Job& j, const Options& o, const TrialSetup& setup) {
     push.direction_rad = j.direction_deg * M_PI / 180;
     push.phase = j.phase;
     push.duration_s = o.duration;
+    push.step = o.push_step;
     std::string last_reason;
     TrialOutcome at_limit;
     const Recovery rec{o.recover_steps, 2.0, o.friction_cone};
@@ -173,6 +178,10 @@ int main(int argc, char** argv) {
         o.do_model = false;
       else if (a == "--friction-cone")
         o.friction_cone = true;
+      else if (a == "--plant")
+        o.plant = value();
+      else if (a == "--push-step")
+        o.push_step = static_cast<unsigned>(std::stoul(value()));
       else if (a == "-h" || a == "--help") {
         usage();
         return 0;
@@ -188,9 +197,9 @@ int main(int argc, char** argv) {
   }
   if (o.controllers.empty()) o.controllers = {"controller.yaml", "paper.yaml"};
   if (o.jobs < 1 || o.directions < 1 || o.phases.empty() || o.duration <= 0 || o.max_impulse <= 0 || o.impulse_tolerance <= 0 ||
-      o.max_error <= 0 || o.max_error >= 1 || o.error_tolerance <= 0 || o.recover_steps < 1 || o.model_steps < 1) {
+      o.max_error <= 0 || o.max_error >= 1 || o.error_tolerance <= 0 || o.recover_steps < 1 || o.model_steps < 1 || o.push_step % 2 != 0) {
     std::cerr << "pivot_robustness: --jobs, --directions, --duration, the tolerances and step counts must be positive, "
-                 "--max-error in (0, 1)\n";
+                 "--max-error in (0, 1), --push-step even\n";
     return 2;
   }
   for (double p : o.phases)
@@ -208,7 +217,7 @@ int main(int argc, char** argv) {
   try {
     std::map<std::string, TrialSetup> setups;
     for (const std::string& c : o.controllers) {
-      const analysis::Setup s = analysis::load_setup(c, "plant.yaml");
+      const analysis::Setup s = analysis::load_setup(c, o.plant);
       TrialSetup t;
       t.robot = s.robot;
       t.plant = s.plant;
@@ -292,8 +301,9 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::ofstream f(std::filesystem::path(out) / "robustness.json");
-    f << "{\n  \"wall_s\": " << wall << ", \"jobs\": " << o.jobs << ",\n  \"push\": {\"body\": \"torso\", \"duration_s\": " << o.duration
-      << ", \"step\": 2, \"stance\": \"right\", \"recover_steps\": " << o.recover_steps
+    f << "{\n  \"wall_s\": " << wall << ", \"jobs\": " << o.jobs << ", \"contact\": \""
+      << contact_model_name(setups.begin()->second.plant.contact) << "\",\n  \"push\": {\"body\": \"torso\", \"duration_s\": " << o.duration
+      << ", \"step\": " << o.push_step << ", \"stance\": \"right\", \"recover_steps\": " << o.recover_steps
       << ", \"friction_cone\": " << (o.friction_cone ? "true" : "false") << ", \"max_impulse_ns\": " << o.max_impulse
       << ", \"tolerance_ns\": " << o.impulse_tolerance << ", \"direction\": \"0 deg forward, 90 deg to the robot's left\"},\n"
       << "  \"model_error\": {\"steps\": " << o.model_steps << ", \"max_error\": " << o.max_error
