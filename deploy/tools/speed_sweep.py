@@ -63,8 +63,8 @@ def one_speed(bin_dir, out, v, steps, controller, plant):
         r["settled_distance"] = dist[-1] if dist else None
         # delta 1e-6: at the low speeds the default 1e-4 straddles a switch of the QP's active set
         # (a kink of the step map) and gives eigenvalues the walk itself does not show.
-        p = subprocess.run([os.path.join(bin_dir, "pivot_poincare"), "--speed", f"{v}", "--controller", controller, "--out", d,
-                            "--delta", "1e-6"],
+        p = subprocess.run([os.path.join(bin_dir, "pivot_poincare"), "--speed", f"{v}", "--controller", controller, "--plant", plant,
+                            "--out", d, "--delta", "1e-6"],
                            capture_output=True, text=True)
         pj = os.path.join(d, "poincare.json")
         if os.path.exists(pj):  # written also when the Jacobian's eigenvalues leave the unit circle
