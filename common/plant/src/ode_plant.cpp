@@ -381,12 +381,14 @@ void OdePlant::do_impact(const RobotBodies& b, StepEvents& ev) {
   // ERP off for this step: with h tiny, ERP * (accumulated joint drift) / h would inject
   // spurious velocities; the step must be the pure velocity-level (inelastic) constraint.
   const double h = config_.impact_substep_s;
-  const Eigen::Vector3d keep_force = pivot_force_;
   dWorldSetERP(impl_->world, 0);
   dWorldStep(impl_->world, h);
   dWorldSetERP(impl_->world, config_.erp);
   impact_impulse_ = vec(impl_->feedback.f1) * h;
-  pivot_force_ = keep_force;
+  // The sample that ends at the impact reports the new stance foot loaded with the impulse over
+  // the tick (what a 1 kHz load cell integrates at touchdown), not the old foot's last force: a
+  // pulling or light old stance must not hide the touchdown from the estimator (contact_force_on).
+  pivot_force_ = impact_impulse_ / config_.dt();
   time_ += h;
   last_impact_.frame_plus = frame_;
   last_impact_.bodies_plus = bodies();

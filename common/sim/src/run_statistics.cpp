@@ -18,7 +18,7 @@ void RunStatistics::add_tick(const TickRecord& r) {
   step_max_u_ = std::max(step_max_u_, u);
   const double fn = r.pivot_force.z();
   // The force of the first step is not defined yet, and the tick that ends at an impact
-  // reports the impulsive force of the impact sub-step (the impulse over 10 us), not a
+  // reports the impact impulse over the tick (the new foot at touchdown), not a
   // contact force of either stance: both are left out of the contact statistics.
   const bool impact_tick = have_tick_step_ && r.step != tick_step_;
   tick_step_ = r.step;
