@@ -128,9 +128,15 @@ if late:
     print(f"left out: steps {sorted(late)}, whose impact sample the monitor lost ({summary.get('ground_truth_lost')} samples lost)")
 rows = [r for r in rows if int(r["step"]) not in late and int(r["step"]) - 1 not in late]
 post = {int(r["step"]): (float(r["xc"]), abs(float(r["yc"])), abs(float(r["lx"])), float(r["ly"])) for r in rows}
-last = [post[k] for k in sorted(post)[-10:]]
-fixed = [sum(v[i] for v in last) / len(last) for i in range(4)]
-dev = {k: max(abs(v[i] - fixed[i]) for i in range(4)) for k, v in post.items()}
+# The orbit: period 1, or 2 when the left and right steps differ (as Walking.* accept): each
+# step against the mean of its parity's steps among the last 10.
+fixed_of = {}
+for parity in (0, 1):
+    last = [post[k] for k in sorted(post) if k % 2 == parity][-5:]
+    fixed_of[parity] = [sum(v[i] for v in last) / len(last) for i in range(4)]
+fixed = [(fixed_of[0][i] + fixed_of[1][i]) / 2 for i in range(4)]
+dev = {k: max(abs(v[i] - fixed_of[k % 2][i]) for i in range(4)) for k, v in post.items()}
+print(f"orbit: left and right steps differ by {max(abs(fixed_of[0][i] - fixed_of[1][i]) for i in range(4)):.2e} (period 2 above 1e-6)")
 seen = max(dev.get(k, 0) for k in range(push_step + 1, push_step + 4))
 after = max(dev[k] for k in dev if push_step + 15 <= k)
 print(f"push at step {push_step}: largest post-impact deviation in the next 3 steps {seen:.4f}; "
