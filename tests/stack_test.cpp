@@ -110,7 +110,7 @@ void lockstep_walk_like_one_process(int domain, const std::string& tag, const st
   test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_plant", "--domain", d, "--clock", "lockstep", "--initial", "walking"},
                            log_path(tag + "_plant.log"), identity(keystore, "plant"));
   std::vector<PostImpact> dist;
-  double max_u = 0, min_fn = 1e9, max_ratio = 0;
+  double max_u = 0, min_fn = 1e9, max_ratio = 0, max_impact_ratio = 0;
   std::uint64_t last_seq = 0, gaps = 0;
   unsigned step = 0;
   bool fallen = false;
@@ -123,10 +123,15 @@ void lockstep_walk_like_one_process(int domain, const std::string& tag, const st
       last_seq = g->seq;
       fallen = fallen || g->fallen;
       for (double u : g->applied_torque) max_u = std::max(max_u, std::abs(u));
-      if (g->seq > 1) {
+      // The sample that ends at an impact carries the impact impulse over the tick, not a contact
+      // force (RunStatistics leaves it out the same way); its ratio is reported apart.
+      const bool impact_sample = g->step_index > step;
+      if (g->seq > 1 && !impact_sample) {
         min_fn = std::min(min_fn, g->pivot_force.z);
         if (g->pivot_force.z > 0) max_ratio = std::max(max_ratio, std::hypot(g->pivot_force.x, g->pivot_force.y) / g->pivot_force.z);
       }
+      if (impact_sample && g->pivot_force.z > 0)
+        max_impact_ratio = std::max(max_impact_ratio, std::hypot(g->pivot_force.x, g->pivot_force.y) / g->pivot_force.z);
       if (g->step_index > step) {
         step = g->step_index;
         CanonicalState c;
@@ -167,10 +172,10 @@ void lockstep_walk_like_one_process(int domain, const std::string& tag, const st
   EXPECT_LT(worst, 1e-6);
   EXPECT_LT(worst_t, 1e-6);
   std::printf(
-      "[ measured ] lockstep stack%s%s, %u steps: max|u| %.1f, min F_n %.1f N, max ratio %.3f; "
+      "[ measured ] lockstep stack%s%s, %u steps: max|u| %.1f, min F_n %.1f N, max ratio %.3f (the impact impulses' %.2f); "
       "vs one process: post-impact %.2e, impact times %.2e s\n",
-      composed ? " (composed: pivot_chain)" : "", keystore.empty() ? "" : " (DDS Security)", step, max_u, min_fn, max_ratio, worst,
-      worst_t);
+      composed ? " (composed: pivot_chain)" : "", keystore.empty() ? "" : " (DDS Security)", step, max_u, min_fn, max_ratio,
+      max_impact_ratio, worst, worst_t);
 }
 
 TEST(Stack, LockstepWalksHundredStepsLikeTheOneProcessWiring) { lockstep_walk_like_one_process(140, "stack", ""); }

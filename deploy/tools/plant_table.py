@@ -40,6 +40,8 @@ def row(d):
         x = g[k]
         st = 0 if x["stance"] == "LEG_RIGHT" else 1
         f = [float(x[f"feet[{st}].force.{a}"]) for a in "xyz"]
+        if x["step_index"] != g[k - 1]["step_index"]:
+            continue  # the sample that ends at an impact: the ODE pin reports the impact impulse there, not a contact force
         fn.append(f[2])
         if f[2] > 50:
             ratio.append(math.hypot(f[0], f[1]) / f[2])
