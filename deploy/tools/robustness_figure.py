@@ -40,10 +40,11 @@ def push_figure(doc, out):
         ax.set_title(f"{label(c)}: largest recovered push [N s]", pad=14, fontsize=11)
     axes[-1].legend(loc="upper left", bbox_to_anchor=(1.05, 1.0), fontsize=9, title="step phase")
     p = doc["push"]
-    fig.suptitle(f"Torso push, {p['duration_s']} s, during a right-stance step; recovered = "
+    fig.suptitle(f"ODE, {doc.get('contact', 'pinned')}: torso push, {p['duration_s']} s, in the right stance after "
+                 f"{p.get('step', 2)} impacts;\nrecovered = "
                  f"{p['recover_steps']} more steps{' inside the friction cone' if p.get('friction_cone') else ' with no fall'}",
-                 fontsize=10, y=0.03)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
+                 fontsize=10, y=0.1)
+    fig.tight_layout(rect=(0, 0.12, 1, 1))
     path = os.path.join(out, "push_envelope.png")
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -80,7 +81,8 @@ def model_figure(doc, out):
     ax.set_xlabel("plant-only parameter error walked [%] (controller keeps robot.yaml)")
     ax.invert_yaxis()
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=len(confs), fontsize=9, frameon=False)
-    ax.set_title(f"Tolerated model error: {doc['model_error']['steps']} steps with no fall (range ±{100 * mx:.0f} %)", fontsize=11)
+    ax.set_title(f"ODE, {doc.get('contact', 'pinned')}: tolerated model error, {doc['model_error']['steps']} steps with no fall "
+                 f"(range ±{100 * mx:.0f} %)", fontsize=11)
     fig.tight_layout()
     path = os.path.join(out, "model_error.png")
     fig.savefig(path, dpi=110)
