@@ -110,7 +110,8 @@ def figure(doc, path):
     axs[2].legend(fontsize=8)
     for ax in axs:
         ax.grid(alpha=0.3)
-    axs[0].set_title(f"Speed range ({os.path.basename(doc['controller'])}, {doc['steps']} steps from the nominal start)")
+    contact = next((r.get("contact") for r in doc["speeds"] if r.get("contact")), "pinned")
+    axs[0].set_title(f"Speed range, ODE {contact} ({os.path.basename(doc['controller'])}, {doc['steps']} steps from the nominal start)")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
