@@ -1,4 +1,5 @@
 add_subdirectory(log)
+add_subdirectory(cli)
 add_subdirectory(model)
 add_subdirectory(initial_state)
 add_subdirectory(controller)

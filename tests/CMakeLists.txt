@@ -270,3 +270,11 @@ target_link_libraries(mujoco_plant_test PRIVATE pivot_test_support pivot_mujoco_
 target_compile_definitions(mujoco_plant_test PRIVATE PIVOT_MJCF="${CMAKE_BINARY_DIR}/share/pivot_biped.xml")
 add_dependencies(mujoco_plant_test pivot_mjcf_model)
 pivot_gtest(mujoco_plant_test "unit;physics;mujoco" 120)
+# The command line of every program: CLI11 with one exit-code rule (common/cli), and each
+# program's bad value refused with exit 2 (tests/tools/check_command_lines.py).
+add_executable(command_line_test cli/command_line_test.cpp)
+target_link_libraries(command_line_test PRIVATE pivot_cli pivot_dds GTest::gtest GTest::gtest_main)
+pivot_gtest(command_line_test "unit" 60)
+add_test(NAME CommandLine.EveryProgramRefusesABadValueWithExitTwo
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_command_lines.py ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(CommandLine.EveryProgramRefusesABadValueWithExitTwo PROPERTIES LABELS "unit" TIMEOUT 120)

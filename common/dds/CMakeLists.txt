@@ -1,7 +1,7 @@
 # The small DDS layer: RAII wrappers, QoS profiles, loopback default config.
 add_library(pivot_dds src/dds.cpp src/status.cpp src/service.cpp src/writer_count.cpp src/authority.cpp src/security.cpp src/input_pump.cpp src/fault_switch.cpp)
 target_include_directories(pivot_dds PUBLIC include)
-target_link_libraries(pivot_dds PUBLIC CycloneDDS::ddsc pivot_msgs pivot_yaml pivot_log pivot_realtime)
+target_link_libraries(pivot_dds PUBLIC CycloneDDS::ddsc pivot_msgs pivot_yaml pivot_log pivot_realtime pivot_cli)
 target_compile_definitions(pivot_dds PRIVATE PIVOT_DEFAULT_DDS_CONFIG="${PIVOT_DEPLOY_DIR}/dds/loopback.xml")
 # Cyclone's DDS Security plugins (Debian: a folder beside libddsc, or libddsc's own folder).
 get_target_property(_ddsc_location CycloneDDS::ddsc IMPORTED_LOCATION_RELEASE)

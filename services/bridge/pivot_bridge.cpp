@@ -405,25 +405,22 @@ int main(int argc, char** argv) {
       "bridge",
       "",
       "Foxglove WebSocket bridge of the DDS domain (read only), and the live view.",
-      {{"--port", "TCP port (default 8765)"},
+      {{"--port", "TCP port (default 8765)", CLI::Range(1, 65535)},
        {"--address", "address to bind (default 127.0.0.1)"},
        {"--web", "folder of the live view's page"},
        {"--identity", "DDS Security identity (e.g. bridge)"},
        {"--allow-publish", "topics clients may publish on, comma-separated (e.g. SimControl,GaitParametersCommand)"},
        {"--token-file", "write the access token to this file (0600), for scripts"},
-       {"--token", "random (default: a new token each start) | none (any program or page on this host may read every topic)"},
        {"--allow-origin", "further allowed browser origins, comma-separated (default: the bridge's own)"},
-       {"--max-clients", "connections at most (default 16)"},
-       {"--idle-s", "close a connection without a subscription after this long (default 60)"}}};
+       {"--max-clients", "connections at most (default 16)", CLI::Range(1, 1000)},
+       {"--idle-s", "close a connection without a subscription after this long (default 60)", cli::Positive & CLI::Range(0.0, 86400.0)},
+       {"--token", "random (default: a new token each start) | none (any program or page on this host may read every topic)",
+        CLI::IsMember({"random", "none"})}}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
     log::service_name() = "bridge";
     BridgeOptions o;
     if (auto a = args.option("--address")) o.address = *a;
-    if (auto p = args.option("--port")) {
-      const long v = std::stol(*p);
-      if (v < 1 || v > 65535) throw std::invalid_argument("--port must be 1..65535");
-      o.port = static_cast<std::uint16_t>(v);
-    }
+    if (auto p = args.option("--port")) o.port = static_cast<std::uint16_t>(std::stol(*p));  // checked: 1..65535
     if (auto w = args.option("--web")) o.web_dir = *w;
     if (auto t = args.option("--allow-publish")) {
       std::stringstream list(*t);
@@ -433,7 +430,6 @@ int main(int argc, char** argv) {
     }
     if (auto id = args.option("--identity")) setenv("PIVOT_IDENTITY", id->c_str(), 1);
     const std::string token_mode = args.option("--token").value_or("random");
-    if (token_mode != "random" && token_mode != "none") throw std::invalid_argument("--token must be random or none");
     if (token_mode == "none")
       log::warn("--token none: any program, and any web page open in a browser on this host, may read every topic");
     else
@@ -445,18 +441,10 @@ int main(int argc, char** argv) {
       for (std::string origin; std::getline(in, origin, ',');)
         if (!origin.empty()) o.access.origins.insert(origin);
     }
-    if (auto m = args.option("--max-clients")) {
-      const long v = std::stol(*m);
-      if (v < 1 || v > 1000) throw std::invalid_argument("--max-clients must be 1..1000");
-      o.access.max_clients = static_cast<std::size_t>(v);
-    }
-    if (auto i = args.option("--idle-s")) {
-      const double v = std::stod(*i);
-      if (!(v > 0 && v <= 86400)) throw std::invalid_argument("--idle-s must be in (0, 86400]");
-      o.access.idle_s = v;
-    }
+    if (auto m = args.option("--max-clients")) o.access.max_clients = static_cast<std::size_t>(std::stol(*m));  // checked: 1..1000
+    if (auto i = args.option("--idle-s")) o.access.idle_s = std::stod(*i);                                      // checked: (0, 86400]
     if (!o.publish_topics.empty() && o.access.token.empty())
-      throw std::invalid_argument("--allow-publish needs the token: not with --token none");
+      throw dds::UsageError("--allow-publish needs the token: not with --token none");
     if (auto f = args.option("--token-file")) {
       std::ofstream out(*f, std::ios::trunc);
       if (!out) throw std::runtime_error("cannot write the token file " + *f);

@@ -50,11 +50,6 @@ struct Component {
   std::string config;  // --<name>-config, else the component's default
 };
 
-const char* kUsage =
-    "usage: pivot_chain [--domain N] [--max-seconds S] [--estimator-config FILE] [--planner-config FILE] [--mpc-config FILE]\n"
-    "  estimator, planner and MPC as components of one process (each with its own DDS participant,\n"
-    "  ServiceStatus and log name); with DDS Security as the one identity $PIVOT_IDENTITY (chain, chain-b)\n";
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -65,44 +60,29 @@ int main(int argc, char** argv) {
   std::vector<Component> components{{services::estimator_spec(), services::run_estimator, ""},
                                     {services::planner_spec(), services::run_planner, ""},
                                     {services::mpc_spec(), services::run_mpc, ""}};
-  std::vector<std::string> common;  // --domain, --max-seconds: given to every component
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    if (s == "-h" || s == "--help") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (i + 1 >= argc) {
-      std::cerr << "pivot_chain: " << s << " needs a value\n" << kUsage;
-      return 2;
-    }
-    const std::string v = argv[++i];
-    bool known = s == "--domain" || s == "--max-seconds";
-    if (known) common.insert(common.end(), {s, v});
-    for (Component& c : components)
-      if (s == "--" + c.spec.name + "-config") c.config = v, known = true;
-    if (!known) {
-      std::cerr << "pivot_chain: unknown argument '" << s << "'\n" << kUsage;
-      return 2;
-    }
-  }
+  CLI::App app(
+      "Estimator, planner and MPC as components of one process (each with its own DDS participant, ServiceStatus and log name); "
+      "with DDS Security as the one identity $PIVOT_IDENTITY (chain, chain-b).",
+      "pivot_chain");
+  dds::ServiceArgs given;  // --domain, --max-seconds: given to every component
+  bool insecure = false;
+  app.add_option("--domain", given.domain, "DDS domain id (overrides the configs)")->check(cli::DomainId);
+  app.add_option("--max-seconds", given.max_seconds, "run for at most this long (0: until stopped)")->check(cli::NonNegative);
+  app.add_flag("--insecure", insecure, "DDS Security off for this process (it warns)");
+  for (Component& c : components)
+    app.add_option("--" + c.spec.name + "-config", c.config,
+                   "the " + c.spec.name + "'s YAML file (default deploy/config/" + c.spec.default_config + ")");
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
+  if (insecure) setenv("PIVOT_INSECURE", "1", 1);  // pivot/dds/security.hpp
   // Under DDS Security every participant of the process is the one identity $PIVOT_IDENTITY
   // (`chain`, or `chain-b` on lane b): Cyclone checks a topic's creation against a process's
   // first participant, so the identity holds its components' grants (deploy/launch/topics.yaml),
   // each heartbeat still in its component's partition.
   std::vector<dds::ServiceArgs> args;
   for (const Component& c : components) {
-    std::vector<std::string> a{"pivot_" + c.spec.name};
-    a.insert(a.end(), common.begin(), common.end());
-    if (!c.config.empty()) a.insert(a.end(), {"--config", c.config});
-    std::vector<char*> av;
-    for (std::string& x : a) av.push_back(x.data());
-    try {
-      args.push_back(*dds::parse_service_args(static_cast<int>(av.size()), av.data(), c.spec));
-    } catch (const std::exception& e) {
-      std::cerr << "pivot_chain: " << c.spec.name << ": " << e.what() << "\n" << kUsage;
-      return 2;
-    }
+    dds::ServiceArgs a = given;
+    a.config = resolve_config(c.config.empty() ? c.spec.default_config : c.config);
+    args.push_back(a);
   }
   // The domain's receive threads, with the MPC's placement (above).
   std::optional<dds::Participant> first;

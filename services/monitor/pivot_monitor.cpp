@@ -54,30 +54,23 @@ int main(int argc, char** argv) {
   int fifo = 0;
   bool light = false;
   int domain = dds::domain_from_env(0);
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc)
-      out = argv[++i];
-    else if (a == "--seconds" && i + 1 < argc)
-      seconds = std::stod(argv[++i]);
-    else if (a == "--timeout" && i + 1 < argc)
-      timeout = std::stod(argv[++i]);
-    else if (a == "--domain" && i + 1 < argc)
-      domain = std::stoi(argv[++i]);
-    else if (a == "--csv")
-      csv = true;
-    else if (a == "--fifo" && i + 1 < argc)
-      fifo = std::stoi(argv[++i]);
-    else if (a == "--light")
-      light = true;
-    else {
-      std::cerr << "usage: pivot_monitor [--out DIR] [--seconds S] [--timeout S] [--domain N] [--csv] [--fifo P] [--light]\n"
-                   "  --light: GroundTruth and ServiceStatus only (no latency, no QP figures): a lockstep run's own speed\n"
-                   "  --fifo P: SCHED_FIFO priority P where permitted, so a real-time stack at SCHED_FIFO does not delay\n"
-                   "            the arrival stamps of the per-hop timing\n";
-      return 2;
-    }
-  }
+  CLI::App app(
+      "Watches a walk on the domain: writes DIR/steps.csv, DIR/summary.json and the per-hop latency figures; ends "
+      "at a fall, after --seconds, or when the plant goes quiet for --timeout.",
+      "pivot_monitor");
+  app.add_option("--out", out, "run folder")->capture_default_str();
+  app.add_option("--seconds", seconds, "walk time to watch [s]")->check(cli::Positive)->capture_default_str();
+  app.add_option("--timeout", timeout, "give up when no GroundTruth arrives for this long [s]")
+      ->check(cli::Positive)
+      ->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id (default $PIVOT_DOMAIN or 0)")->check(cli::DomainId);
+  app.add_flag("--csv", csv, "also the tick table DIR/recording.csv");
+  app.add_option("--fifo", fifo,
+                 "SCHED_FIFO priority where permitted, so a real-time stack at SCHED_FIFO does not delay the arrival stamps "
+                 "of the per-hop timing (0: normal scheduler)")
+      ->check(CLI::Range(0, 99));
+  app.add_flag("--light", light, "GroundTruth and ServiceStatus only (no latency, no QP figures): a lockstep run's own speed");
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
   dds::install_stop_handlers();
   try {
     const BipedModel model(load_robot_parameters(resolve_config("robot.yaml")));

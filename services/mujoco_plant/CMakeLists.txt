@@ -9,6 +9,6 @@ target_include_directories(pivot_mujoco_driver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_include_directories(pivot_mujoco_driver SYSTEM PUBLIC ${PIVOT_MUJOCO_INCLUDE})
 target_link_libraries(pivot_mujoco_driver PUBLIC pivot_msgs ${PIVOT_MUJOCO_LIBRARY})
 add_executable(pivot_mujoco_plant mujoco_plant.cpp)
-target_link_libraries(pivot_mujoco_plant PRIVATE pivot_mujoco_driver CycloneDDS::ddsc)
+target_link_libraries(pivot_mujoco_plant PRIVATE pivot_mujoco_driver CycloneDDS::ddsc CLI11::CLI11)
 target_compile_definitions(pivot_mujoco_plant PRIVATE PIVOT_DDS_SECURITY_PLUGIN_DIR="${PIVOT_DDS_SECURITY_PLUGIN_DIR}"
                                                       PIVOT_DEFAULT_DDS_CONFIG="${PIVOT_DEPLOY_DIR}/dds/loopback.xml")

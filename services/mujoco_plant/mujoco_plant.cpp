@@ -3,6 +3,7 @@
 // of that document. Publishes SensorState (1 kHz), GroundTruth, ServiceStatus; subscribes
 // JointCommand (partition `primary`), SimControl, EStop. Wiring only: what it applies is
 // CommandGate, the stance StanceTracker, the physics MujocoBiped.
+#include <CLI/CLI.hpp>
 #include <dds/dds.h>
 #include <dirent.h>
 #include <pthread.h>
@@ -14,10 +15,13 @@
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <iostream>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -78,15 +82,6 @@ struct Options {
   GateConfig gate;
   PushLimits push;
 };
-
-int usage(int code) {
-  std::fprintf(code ? stderr : stdout,
-               "usage: pivot_mujoco_plant --model MJCF [--clock realtime|lockstep] [--initial KEYFRAME] [--domain N]\n"
-               "                          [--name NAME] [--max-seconds S] [--cpu N] [--insecure]\n"
-               "  The biped in MuJoCo on DDS (docs/hardware.md). The model: build/share/pivot_biped.xml (deploy/pivot mjcf).\n"
-               "  DDS Security from PIVOT_IDENTITY and PIVOT_KEYS (the keystore); --insecure (PIVOT_INSECURE=1) joins unsecured.\n");
-  return code;
-}
 
 // DDS Security: the standard plugin properties on the participant (docs/security.md, "A hardware
 // driver's identity"); the keystore layout is `deploy/pivot keys`'.
@@ -513,7 +508,7 @@ class MujocoPlant {
       if (name != "recv" && name != "recvUC" && name != "recvMC") continue;
       sched_param sp{};
       sp.sched_priority = priority;
-      if (sched_setscheduler(std::atoi(e->d_name), SCHED_FIFO, &sp) == 0) ++raised;
+      if (sched_setscheduler(static_cast<pid_t>(std::strtol(e->d_name, nullptr, 10)), SCHED_FIFO, &sp) == 0) ++raised;
     }
     closedir(dir);
     return raised;
@@ -542,41 +537,48 @@ class MujocoPlant {
 
 int main(int argc, char** argv) {
   Options o;
-  if (const char* d = std::getenv("PIVOT_DOMAIN"); d && *d) o.domain = std::atoi(d);
+  // The command line on CLI11 (Debian's libcli11-dev), with Pivot's rule: bad line, exit 2.
+  CLI::App app(
+      "The biped in MuJoCo on DDS (docs/hardware.md). DDS Security from PIVOT_IDENTITY and PIVOT_KEYS (the keystore); "
+      "--insecure (PIVOT_INSECURE=1) joins unsecured.",
+      "pivot_mujoco_plant");
+  const auto whole = [](long lo, long hi) {
+    return CLI::Validator(
+        [lo, hi](std::string& v) -> std::string {
+          char* end = nullptr;
+          errno = 0;
+          const long n = std::strtol(v.c_str(), &end, 10);
+          if (v.empty() || *end || errno || n < lo || n > hi)
+            return "'" + v + "' is not a whole number in " + std::to_string(lo) + ".." + std::to_string(hi);
+          return {};
+        },
+        std::to_string(lo) + ".." + std::to_string(hi));
+  };
+  bool insecure = false;
+  app.add_option("--model", o.model, "the MJCF (build/share/pivot_biped.xml, deploy/pivot mjcf)")->required();
+  app.add_option("--clock", o.clock, "realtime | lockstep")->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
+  app.add_option("--initial", o.initial, "the keyframe to start from")->capture_default_str();
+  app.add_option("--domain", o.domain, "DDS domain id (default $PIVOT_DOMAIN or 0)")->check(whole(0, 232))->envname("PIVOT_DOMAIN");
+  app.add_option("--name", g_name, "the ServiceStatus name (1..32 characters)")
+      ->check([](const std::string& n) { return n.empty() || n.size() > 32 ? std::string("1..32 characters") : std::string(); })
+      ->capture_default_str();
+  app.add_option("--max-seconds", o.duration_s, "stop after this long (0: until stopped)")->check([](const std::string& v) {
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    return v.empty() || *end || !std::isfinite(d) || d < 0 ? "'" + v + "' is not a finite number >= 0" : std::string();
+  });
+  app.add_option("--cpu", o.cpu, "the tick's core (-1: not pinned)")->check(whole(-1, 1023))->capture_default_str();
+  app.add_flag("--insecure", insecure, "join unsecured (DDS Security off)");
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      const auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--model")
-        o.model = value();
-      else if (a == "--clock")
-        o.clock = value();
-      else if (a == "--initial")
-        o.initial = value();
-      else if (a == "--domain")
-        o.domain = std::stoi(value());
-      else if (a == "--name")
-        g_name = value();
-      else if (a == "--max-seconds")
-        o.duration_s = std::stod(value());
-      else if (a == "--insecure")
-        setenv("PIVOT_INSECURE", "1", 1);
-      else if (a == "-h" || a == "--help")
-        return usage(0);
-      else
-        throw std::invalid_argument("unknown argument " + a);
-    }
-    if (o.model.empty()) throw std::invalid_argument("--model MJCF is required");
-    if (o.clock != "realtime" && o.clock != "lockstep") throw std::invalid_argument("--clock must be realtime or lockstep");
-    if (o.domain < 0 || o.domain > 232) throw std::invalid_argument("--domain must be 0..232");
-    if (g_name.empty() || g_name.size() > 32) throw std::invalid_argument("--name must be 1..32 characters");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pivot_mujoco_plant: %s\n", e.what());
-    return usage(2);
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "pivot_mujoco_plant: %s\n(pivot_mujoco_plant --help lists the options)\n", e.what());
+    return 2;
   }
+  if (insecure) setenv("PIVOT_INSECURE", "1", 1);
   // MuJoCo's warnings to the log, not to a MUJOCO_LOG.TXT in the working folder.
   mju_user_warning = [](const char* msg) { log_line("WARN", "MuJoCo: ", msg); };
   if (!std::getenv("CYCLONEDDS_URI")) setenv("CYCLONEDDS_URI", "file://" PIVOT_DEFAULT_DDS_CONFIG, 1);  // loopback only

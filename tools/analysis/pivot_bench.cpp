@@ -38,17 +38,10 @@ int main(int argc, char** argv) {
   log::service_name() = "bench";
   std::string out = "run/bench";
   int steps = 20;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc)
-      out = argv[++i];
-    else if (a == "--steps" && i + 1 < argc)
-      steps = std::stoi(argv[++i]);
-    else {
-      std::cerr << "usage: pivot_bench [--out DIR] [--steps N]\n";
-      return 2;
-    }
-  }
+  CLI::App app("The one-process wiring timed stage by stage (estimator, planner, MPC, QP formulations), with figures.", "pivot_bench");
+  app.add_option("--out", out, "output folder")->capture_default_str();
+  app.add_option("--steps", steps, "walking steps")->check(cli::PositiveInteger)->capture_default_str();
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
   try {
     const analysis::Setup setup = analysis::load_setup("controller.yaml", "plant.yaml");
     const BipedModel model(setup.robot);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "SensorState.h"
+#include "pivot/cli/command_line.hpp"
 #include "pivot/dds/dds.hpp"
 #include "pivot/dds/service.hpp"
 
@@ -19,39 +20,22 @@ using namespace pivot;
 using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
-  if (argc < 2 || (std::string(argv[1]) != "ping" && std::string(argv[1]) != "pong")) {
-    std::fprintf(stderr, "usage: pivot_ddsping ping|pong [--domain N] [--count N] [--rate HZ] [--seconds S] [--json FILE]\n");
-    return 2;
-  }
-  const bool ping = std::string(argv[1]) == "ping";
+  CLI::App app(
+      "The bare DDS round trip of SensorState-sized samples: `pong` echoes PivotPing on PivotPong, `ping` times "
+      "each round trip.",
+      "pivot_ddsping");
+  std::string role;
   int domain = dds::domain_from_env(0), count = 2000;
   double rate = 1000, seconds = 0;
   std::string json;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "pivot_ddsping: %s needs a value\n", a.c_str());
-      return 2;
-    }
-    if (a == "--domain")
-      domain = std::stoi(argv[++i]);
-    else if (a == "--count")
-      count = std::stoi(argv[++i]);
-    else if (a == "--rate")
-      rate = std::stod(argv[++i]);
-    else if (a == "--seconds")
-      seconds = std::stod(argv[++i]);
-    else if (a == "--json")
-      json = argv[++i];
-    else {
-      std::fprintf(stderr, "pivot_ddsping: unknown option %s\n", a.c_str());
-      return 2;
-    }
-  }
-  if (count <= 0 || rate <= 0) {
-    std::fprintf(stderr, "pivot_ddsping: --count and --rate must be positive\n");
-    return 2;
-  }
+  app.add_option("role", role, "ping | pong")->required()->check(CLI::IsMember({"ping", "pong"}));
+  app.add_option("--domain", domain, "DDS domain id (default $PIVOT_DOMAIN or 0)")->check(cli::DomainId);
+  app.add_option("--count", count, "round trips")->check(cli::PositiveInteger)->capture_default_str();
+  app.add_option("--rate", rate, "samples per second")->check(cli::Positive)->capture_default_str();
+  app.add_option("--seconds", seconds, "stop after this long (0: after --count)")->check(cli::NonNegative);
+  app.add_option("--json", json, "write the figures to this file");
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
+  const bool ping = role == "ping";
   dds::install_stop_handlers();
   try {
     dds::Participant p(domain);

@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "pivot/cli/command_line.hpp"
 #include "pivot/realtime/cpu_placement.hpp"
 #include "pivot/sim/quantiles.hpp"
 
@@ -110,29 +111,23 @@ int main(int argc, char** argv) {
   place.cpus = {0};
   place.fifo_priority = 80;
   place.lock_memory = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--seconds" && i + 1 < argc)
-      seconds = std::atof(argv[++i]);
-    else if (a == "--cpu" && i + 1 < argc)
-      place.cpus = {std::atoi(argv[++i])};
-    else if (a == "--fifo" && i + 1 < argc)
-      place.fifo_priority = std::atoi(argv[++i]);
-    else if (a == "--cores" && i + 1 < argc) {
-      const std::string v = argv[++i];
-      const auto comma = v.find(',');
-      if (comma == std::string::npos) {
-        std::fprintf(stderr, "pivot_jitter: --cores takes two cores, e.g. 0,1\n");
-        return 2;
-      }
-      cores = {std::atoi(v.substr(0, comma).c_str()), std::atoi(v.substr(comma + 1).c_str())};
-    } else if (a == "--json" && i + 1 < argc)
-      json = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: pivot_jitter [--seconds S] [--cpu N] [--cores A,B] [--fifo P (0: normal scheduler)] [--json FILE]\n");
-      return 2;
-    }
-  }
+  CLI::App app(
+      "The machine's floor under deadline misses: the core taken away from a spinning SCHED_FIFO thread, and 1 kHz "
+      "timer lateness; with --cores A,B also how often both cores are late at once.",
+      "pivot_jitter");
+  int cpu = 0;
+  app.add_option("--seconds", seconds, "measure this long")->check(pivot::cli::Positive)->capture_default_str();
+  app.add_option("--cpu", cpu, "the core of the one-core phase")->check(pivot::cli::NonNegativeInteger)->capture_default_str();
+  app.add_option("--cores", cores, "two cores, e.g. 0,1: the two-core phase")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(pivot::cli::NonNegativeInteger);
+  app.add_option("--fifo", place.fifo_priority, "SCHED_FIFO priority (0: normal scheduler)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
+  app.add_option("--json", json, "write the figures to this file");
+  if (const std::optional<int> exit = pivot::cli::parse(app, argc, argv)) return *exit;
+  place.cpus = {cpu};
   const pivot::PlacementOutcome o = pivot::apply_cpu_placement(place);
   for (const auto& s : o.applied) std::printf("pivot_jitter: %s\n", s.c_str());
   for (const auto& s : o.skipped) std::printf("pivot_jitter: skipped: %s\n", s.c_str());

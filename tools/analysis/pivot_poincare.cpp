@@ -67,59 +67,28 @@ Eigen::MatrixXd jacobian(StepMap& P, const Eigen::VectorXd& x, double delta) {
 
 int main(int argc, char** argv) {
   log::service_name() = "poincare";
-  std::string out, controller = "controller.yaml", plant_cfg = "plant.yaml", initial = "walking", engine_name = "ode";
+  CLI::App app(
+      "The step-to-step (Poincare) map of the walk: its fixed point by iteration and Newton steps, its Jacobian by "
+      "central differences and the eigenvalues (the orbit's stability).",
+      "pivot_poincare");
+  std::string out, initial = "walking";
   int iterations = 30, newton = 1;
-  double delta = 1e-4, speed = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "pivot_poincare: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    try {
-      if (a == "--out")
-        out = value();
-      else if (a == "--iterations")
-        iterations = std::stoi(value());
-      else if (a == "--newton")
-        newton = std::stoi(value());
-      else if (a == "--delta")
-        delta = std::stod(value());
-      else if (a == "--controller")
-        controller = value();
-      else if (a == "--plant")
-        plant_cfg = value();
-      else if (a == "--initial")
-        initial = value();
-      else if (a == "--engine")
-        engine_name = value();
-      else if (a == "--speed")
-        speed = std::stod(value());
-      else if (a == "-h" || a == "--help") {
-        std::cerr << "usage: pivot_poincare [--out DIR] [--iterations N] [--newton N] [--delta D] [--initial NAME] [--engine ode|model]\n"
-                     "                      [--controller FILE] [--plant FILE] [--speed V (L_y*, L_y- for the LIP speed V)]\n";
-        return 0;
-      } else {
-        std::cerr << "pivot_poincare: unknown argument '" << a << "'\n";
-        return 2;
-      }
-    } catch (const std::logic_error&) {
-      std::cerr << "pivot_poincare: bad value for " << a << "\n";
-      return 2;
-    }
-  }
+  double delta = 1e-4;
+  analysis::SetupFlags flags;
+  app.add_option("--out", out, "run folder (default run/DATE-TIME)");
+  app.add_option("--iterations", iterations, "iterations of the map before Newton")->check(cli::NonNegativeInteger)->capture_default_str();
+  app.add_option("--newton", newton, "Newton steps on the fixed point")->check(cli::NonNegativeInteger)->capture_default_str();
+  app.add_option("--delta", delta, "central-difference step of the Jacobian")->check(cli::Positive)->capture_default_str();
+  app.add_option("--initial", initial, "initial state (initial_states.yaml)")->capture_default_str();
+  analysis::add_setup_flags(app, flags, false);
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
   if (out.empty()) out = analysis::default_run_dir();
   try {
-    analysis::Setup setup = analysis::load_setup(controller, plant_cfg);
-    if (speed > 0) analysis::set_speed(setup, speed);
+    const analysis::Setup setup = analysis::load_setup(flags);
     const BipedModel model(setup.robot);
     const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
     if (!states.count(initial)) throw ConfigError("unknown initial state '" + initial + "'");
-    if (engine_name != "ode" && engine_name != "model") throw ConfigError("--engine must be 'ode' or 'model'");
-    StepMap P(model, setup.plant, setup.controller, engine_name == "model" ? PlantEngine::Model : PlantEngine::Ode);
+    StepMap P(model, setup.plant, setup.controller, analysis::engine_of(flags));
     Eigen::VectorXd x = pack(states.at(initial).state);
     std::printf("pivot poincare: iterating the step-to-step map %d times from '%s'\n", iterations, initial.c_str());
     for (int k = 0; k < iterations; ++k) {

@@ -21,23 +21,6 @@ using namespace pivot;
 
 namespace {
 
-void usage() {
-  std::cerr << "usage: pivot_robustness [--out DIR] [--controller FILE].. [--jobs N] [--directions N] [--phases LIST]\n"
-               "                        [--duration S] [--recover-steps N] [--max-impulse NS] [--impulse-tolerance NS]\n"
-               "                        [--parameters LIST] [--model-steps N] [--max-error F] [--error-tolerance F]\n"
-               "                        [--no-push] [--no-model] [--friction-cone] [--plant FILE] [--push-step N]\n"
-               "  Push envelope: for N directions (0 = forward, 90 = left) and each phase of a right-stance step,\n"
-               "  the largest torso impulse [N s] after which the robot walks --recover-steps more steps.\n"
-               "  Model error: per robot parameter, the largest factor error (plant only) walked --model-steps steps.\n"
-               "  Defaults: controller.yaml and paper.yaml, 8 directions, phases 0,0.25,0.5,0.75, 0.1 s pushes,\n"
-               "  10 recovery steps, impulses to 80 N s within 0.5 N s; torso_mass torso_com_height femur_mass\n"
-               "  femur_length tibia_mass tibia_length, errors to 50 % within 1 %, 20 steps.\n"
-               "  --friction-cone: recovered also needs the pivot force of a real point foot (F_n > 0, |F_t|/F_n <= mu)\n"
-               "  from the push on (the simulated pin holds whatever the force).\n"
-               "  --plant FILE: the plant.yaml whose physics the trials use (e.g. contact: frictional).\n"
-               "  --push-step N: push in the stance after N impacts (even: a right stance; default 2; 20 for the converged orbit).\n";
-}
-
 struct Job {
   std::string config;  // controller file
   bool push = true;
@@ -59,14 +42,6 @@ struct Options {
   std::string plant = "plant.yaml";
   unsigned push_step = 2;
 };
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string t; std::getline(ss, t, ',');)
-    if (!t.empty()) out.push_back(t);
-  return out;
-}
 
 // One bisection in this (child) process; its result as one JSON object.
 std::string run_job(const Job& j, const Options& o, const TrialSetup& setup) {
@@ -135,78 +110,49 @@ int main(int argc, char** argv) {
   std::string out;
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);
   o.jobs = cores > 0 ? static_cast<int>(cores) : 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "pivot_robustness: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    try {
-      if (a == "--out")
-        out = value();
-      else if (a == "--controller")
-        o.controllers.push_back(value());
-      else if (a == "--jobs")
-        o.jobs = std::stoi(value());
-      else if (a == "--directions")
-        o.directions = std::stoi(value());
-      else if (a == "--phases") {
-        o.phases.clear();
-        for (const auto& p : split(value())) o.phases.push_back(std::stod(p));
-      } else if (a == "--duration")
-        o.duration = std::stod(value());
-      else if (a == "--recover-steps")
-        o.recover_steps = static_cast<unsigned>(std::stoul(value()));
-      else if (a == "--max-impulse")
-        o.max_impulse = std::stod(value());
-      else if (a == "--impulse-tolerance")
-        o.impulse_tolerance = std::stod(value());
-      else if (a == "--parameters")
-        o.parameters = split(value());
-      else if (a == "--model-steps")
-        o.model_steps = static_cast<unsigned>(std::stoul(value()));
-      else if (a == "--max-error")
-        o.max_error = std::stod(value());
-      else if (a == "--error-tolerance")
-        o.error_tolerance = std::stod(value());
-      else if (a == "--no-push")
-        o.do_push = false;
-      else if (a == "--no-model")
-        o.do_model = false;
-      else if (a == "--friction-cone")
-        o.friction_cone = true;
-      else if (a == "--plant")
-        o.plant = value();
-      else if (a == "--push-step")
-        o.push_step = static_cast<unsigned>(std::stoul(value()));
-      else if (a == "-h" || a == "--help") {
-        usage();
-        return 0;
-      } else {
-        std::cerr << "pivot_robustness: unknown argument '" << a << "'\n";
-        usage();
-        return 2;
-      }
-    } catch (const std::logic_error&) {
-      std::cerr << "pivot_robustness: bad value for " << a << "\n";
-      return 2;
-    }
-  }
+  CLI::App app(
+      "Push envelope: for N directions (0 = forward, 90 = left) and each phase of a right-stance step, the largest "
+      "torso impulse [N s] after which the robot walks --recover-steps more steps. Model error: per robot parameter, "
+      "the largest factor error (plant only) walked --model-steps steps. Bisections in forked workers.",
+      "pivot_robustness");
+  bool no_push = false, no_model = false;
+  app.add_option("--out", out, "run folder (default run/DATE-TIME-robustness)");
+  app.add_option("--controller", o.controllers, "controller file, repeatable (default controller.yaml and paper.yaml)");
+  app.add_option("--jobs", o.jobs, "worker processes (default: the cores)")->check(cli::PositiveInteger);
+  app.add_option("--directions", o.directions, "push directions")->check(cli::PositiveInteger)->capture_default_str();
+  app.add_option("--phases", o.phases, "phases of the step, comma-separated, each in [0, 1)")
+      ->delimiter(',')
+      ->check(cli::number_check(
+          "[0,1)", [](double p) { return p >= 0 && p < 1; }, "a phase in [0, 1)"))
+      ->capture_default_str();
+  app.add_option("--duration", o.duration, "push duration [s]")->check(cli::Positive)->capture_default_str();
+  app.add_option("--recover-steps", o.recover_steps, "steps to walk after the push")->check(cli::PositiveInteger)->capture_default_str();
+  app.add_option("--max-impulse", o.max_impulse, "largest impulse tried [N s]")->check(cli::Positive)->capture_default_str();
+  app.add_option("--impulse-tolerance", o.impulse_tolerance, "bisection tolerance [N s]")->check(cli::Positive)->capture_default_str();
+  app.add_option("--parameters", o.parameters, "robot parameters, comma-separated")->delimiter(',')->capture_default_str();
+  app.add_option("--model-steps", o.model_steps, "steps a model error must walk")->check(cli::PositiveInteger)->capture_default_str();
+  app.add_option("--max-error", o.max_error, "largest factor error tried, in (0, 1)")
+      ->check(cli::number_check(
+          "(0,1)", [](double e) { return e > 0 && e < 1; }, "a factor error in (0, 1)"))
+      ->capture_default_str();
+  app.add_option("--error-tolerance", o.error_tolerance, "bisection tolerance of the factor")->check(cli::Positive)->capture_default_str();
+  app.add_flag("--no-push", no_push, "no push envelope");
+  app.add_flag("--no-model", no_model, "no model-error tolerances");
+  app.add_flag("--friction-cone", o.friction_cone,
+               "recovered also needs the pivot force of a real point foot (F_n > 0, |F_t|/F_n <= mu) from the push on "
+               "(the simulated pin holds whatever the force)");
+  app.add_option("--plant", o.plant, "the plant.yaml whose physics the trials use (e.g. contact: frictional)")->capture_default_str();
+  app.add_option("--push-step", o.push_step, "push in the stance after N impacts (even: a right stance; 20 for the converged orbit)")
+      ->check(cli::NonNegativeInteger)
+      ->capture_default_str();
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
+  o.do_push = !no_push;
+  o.do_model = !no_model;
   if (o.controllers.empty()) o.controllers = {"controller.yaml", "paper.yaml"};
-  if (o.jobs < 1 || o.directions < 1 || o.phases.empty() || o.duration <= 0 || o.max_impulse <= 0 || o.impulse_tolerance <= 0 ||
-      o.max_error <= 0 || o.max_error >= 1 || o.error_tolerance <= 0 || o.recover_steps < 1 || o.model_steps < 1 || o.push_step % 2 != 0) {
-    std::cerr << "pivot_robustness: --jobs, --directions, --duration, the tolerances and step counts must be positive, "
-                 "--max-error in (0, 1), --push-step even\n";
-    return 2;
+  if (o.push_step % 2 != 0) {
+    std::cerr << "pivot_robustness: --push-step must be even (a right stance)\n";
+    return cli::kUsageExit;
   }
-  for (double p : o.phases)
-    if (!(p >= 0 && p < 1)) {
-      std::cerr << "pivot_robustness: phases must be in [0, 1)\n";
-      return 2;
-    }
   if (out.empty()) out = analysis::default_run_dir() + "-robustness";
   try {
     for (const std::string& p : o.parameters) parse_robot_scales(p + "=1");  // names checked before any work

@@ -10,91 +10,35 @@
 
 using namespace pivot;
 
-namespace {
-
-void usage() {
-  std::cerr << "usage: pivot_sim [--steps N | --seconds S] [--initial NAME] [--seed N] [--out DIR]\n"
-               "                 [--controller FILE] [--plant FILE] [--engine ode|model] [--estimator] [--quiet] [--no-recording]\n"
-               "                 [--plant-robot FILE] [--plant-scale LIST] [--speed V]\n"
-               "  Walks the ODE plant with the mechanics-based controller in one process.\n"
-            << analysis::plant_robot_usage()
-            << "  --seed N perturbs the initial state (joint velocities +-10 %, torso +-0.03 rad).\n"
-               "  --estimator feeds the controller from the state estimator on the plant's sensors.\n"
-               "  --speed V sets L_y* and L_y- for the LIP speed V [m/s] (as pivot gait --speed).\n";
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   log::service_name() = "sim";
+  CLI::App app(
+      "Walks the ODE plant with the mechanics-based controller in one process (no DDS). Writes DIR/recording.csv "
+      "(every tick), DIR/steps.csv and DIR/summary.json.",
+      "pivot_sim");
   int steps = 0;
   double seconds = 0;
-  std::string initial = "walking", out, controller = "controller.yaml", plant_cfg = "plant.yaml";
+  std::string initial = "walking", out;
   long seed = -1;
-  double speed = 0;
-  bool quiet = false, recording = true, estimator = false;
-  std::string engine_name = "ode", plant_robot, plant_scale;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "pivot_sim: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    try {
-      if (a == "--steps")
-        steps = std::stoi(value());
-      else if (a == "--seconds")
-        seconds = std::stod(value());
-      else if (a == "--initial")
-        initial = value();
-      else if (a == "--seed")
-        seed = std::stol(value());
-      else if (a == "--out")
-        out = value();
-      else if (a == "--controller")
-        controller = value();
-      else if (a == "--plant")
-        plant_cfg = value();
-      else if (a == "--quiet")
-        quiet = true;
-      else if (a == "--no-recording")
-        recording = false;
-      else if (a == "--estimator")
-        estimator = true;
-      else if (a == "--engine")
-        engine_name = value();
-      else if (a == "--plant-robot")
-        plant_robot = value();
-      else if (a == "--speed")
-        speed = std::stod(value());
-      else if (a == "--plant-scale")
-        plant_scale += (plant_scale.empty() ? "" : ",") + value();
-      else if (a == "-h" || a == "--help") {
-        usage();
-        return 0;
-      } else {
-        std::cerr << "pivot_sim: unknown argument '" << a << "'\n";
-        usage();
-        return 2;
-      }
-    } catch (const std::logic_error&) {
-      std::cerr << "pivot_sim: bad value for " << a << "\n";
-      return 2;
-    }
-  }
+  bool quiet = false, no_recording = false, estimator = false;
+  analysis::SetupFlags flags;
+  auto* steps_opt = app.add_option("--steps", steps, "walk this many steps (default 200)")->check(cli::PositiveInteger);
+  app.add_option("--seconds", seconds, "walk this long [s]")->check(cli::Positive)->excludes(steps_opt);
+  app.add_option("--initial", initial, "initial state (initial_states.yaml)")->capture_default_str();
+  app.add_option("--seed", seed, "perturbs the initial state (joint velocities +-10 %, torso +-0.03 rad)")->check(cli::NonNegativeInteger);
+  app.add_option("--out", out, "run folder (default run/DATE-TIME)");
+  analysis::add_setup_flags(app, flags);
+  app.add_flag("--estimator", estimator, "feed the controller from the state estimator on the plant's sensors");
+  app.add_flag("--quiet", quiet, "no line per step");
+  app.add_flag("--no-recording", no_recording, "no recording.csv");
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
+  const bool recording = !no_recording;
+  const std::string& plant_robot = flags.plant_robot;
+  const std::string plant_scale = analysis::joined(flags.plant_scale);
   if (steps <= 0 && seconds <= 0) steps = 200;
-  if (steps < 0 || seconds < 0) {
-    std::cerr << "pivot_sim: --steps and --seconds must be positive\n";
-    return 2;
-  }
   if (out.empty()) out = analysis::default_run_dir();
   try {
-    analysis::Setup setup = analysis::load_setup(controller, plant_cfg);
-    analysis::set_plant_robot(setup, plant_robot, plant_scale);
-    if (speed > 0) analysis::set_speed(setup, speed);
+    const analysis::Setup setup = analysis::load_setup(flags);
     const BipedModel model(setup.robot), plant_model(setup.plant_robot);
     const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
     const auto it = states.find(initial);
@@ -110,9 +54,7 @@ int main(int argc, char** argv) {
       rec.open(std::filesystem::path(out) / "recording.csv");
       write_recording_header(rec);
     }
-    if (engine_name != "ode" && engine_name != "model") throw ConfigError("--engine must be 'ode' or 'model'");
-    WalkingSimulation sim(model, plant_model, setup.plant, setup.controller,
-                          engine_name == "model" ? PlantEngine::Model : PlantEngine::Ode);
+    WalkingSimulation sim(model, plant_model, setup.plant, setup.controller, analysis::engine_of(flags));
     RunStatistics stats(setup.controller.gait, setup.plant.friction_coefficient);
     stats.set_contact(contact_model_name(setup.plant.contact));
     sim.on_tick = [&](const TickRecord& r) {

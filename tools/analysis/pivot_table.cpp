@@ -11,6 +11,7 @@
 #include <string>
 
 #include "pivot/model/robot_parameters_config.hpp"
+#include "pivot/cli/command_line.hpp"
 #include "pivot/dds/tick_record.hpp"
 #include "pivot/sim/run_statistics.hpp"
 #include "pivot/tap/cdr_decode.hpp"
@@ -90,20 +91,21 @@ pivot_msg_GaitReference gait_reference(const Value& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::fprintf(stderr, "usage: pivot_table RECORDING.mcap OUT.csv [--last S]\n");
-    return 2;
-  }
+  CLI::App app("The tick table of a walk (recording.csv's columns) from its MCAP recording: pivot plot's input.", "pivot_table");
+  std::string recording, table;
   double last = 0;
-  if (argc == 5 && std::string(argv[3]) == "--last") last = std::stod(argv[4]);
+  app.add_option("recording", recording, "the walk's MCAP recording")->required();
+  app.add_option("table", table, "the CSV to write")->required();
+  app.add_option("--last", last, "only the ticks of the last S seconds (0: all)")->check(cli::NonNegative);
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
   try {
     const BipedModel model(load_robot_parameters(resolve_config("robot.yaml")));
     std::map<std::uint16_t, tap::mcap::Schema> schemas;
     std::map<std::uint16_t, std::pair<std::string, tap::TypePtr>> channels;  // id -> topic, type
     std::map<std::uint64_t, pivot_msg_GaitReference> refs;
     std::deque<TickRecord> window;  // --last: the ticks of the last S seconds
-    std::ofstream out(argv[2]);
-    if (!out) throw std::runtime_error(std::string("cannot write ") + argv[2]);
+    std::ofstream out(table);
+    if (!out) throw std::runtime_error("cannot write " + table);
     write_recording_header(out);
     long rows = 0, bad = 0;
     std::deque<pivot_msg_GroundTruth> pending;
@@ -153,14 +155,15 @@ int main(int argc, char** argv) {
         ++bad;
       }
     };
-    const tap::mcap::ReadReport rep = tap::mcap::read_stream(argv[1], h);
+    const tap::mcap::ReadReport rep = tap::mcap::read_stream(recording, h);
     while (!pending.empty()) emit();
     for (const TickRecord& r : window) {
       write_recording_row(out, r);
       ++rows;
     }
-    if (channels.empty()) throw std::runtime_error(std::string(argv[1]) + " has no GroundTruth channel");
-    std::fprintf(stderr, "pivot_table: %ld ticks from %s%s%s\n", rows, argv[1], rep.footer ? "" : " (cut short: complete chunks only)",
+    if (channels.empty()) throw std::runtime_error(recording + " has no GroundTruth channel");
+    std::fprintf(stderr, "pivot_table: %ld ticks from %s%s%s\n", rows, recording.c_str(),
+                 rep.footer ? "" : " (cut short: complete chunks only)",
                  bad ? (", " + std::to_string(bad) + " samples left out (undecodable or non-finite)").c_str() : "");
     return rows > 0 ? 0 : 3;
   } catch (const std::exception& e) {

@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
+
+#include "pivot/cli/command_line.hpp"
 
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/model/robot_scaling.hpp"
@@ -54,12 +57,47 @@ inline void set_speed(Setup& s, double speed) {
   }
 }
 
-// The flags' help text, the same in every tool that takes them.
-inline const char* plant_robot_usage() {
-  return "  --plant-robot FILE   the plant simulates this robot file; the controller keeps robot.yaml (model error)\n"
-         "  --plant-scale LIST   factors on the plant's parameters, e.g. torso_mass=1.1,femur_length=0.95\n"
-         "                       (torso_mass torso_com_height femur_mass femur_length tibia_mass tibia_length hip_half_width)\n";
+// The flags every one-process tool that runs the walk takes, on its CLI11 command line.
+struct SetupFlags {
+  std::string controller = "controller.yaml";
+  std::string plant = "plant.yaml";
+  std::string engine = "ode";  // ode | model
+  std::string plant_robot;
+  std::vector<std::string> plant_scale;  // "name=factor" lists, joined
+  double speed = 0;                      // 0: controller.yaml's L_y*, L_y-
+};
+
+// --controller, --plant, --engine, --speed, and with `model_error` --plant-robot, --plant-scale.
+inline void add_setup_flags(CLI::App& app, SetupFlags& f, bool model_error = true) {
+  app.add_option("--controller", f.controller, "controller file (deploy/config)")->capture_default_str();
+  app.add_option("--plant", f.plant, "plant file (deploy/config): its physics section")->capture_default_str();
+  app.add_option("--engine", f.engine, "the plant: ode | model (the paper's hybrid model)")
+      ->check(CLI::IsMember({"ode", "model"}))
+      ->capture_default_str();
+  app.add_option("--speed", f.speed, "L_y* and L_y- for the LIP speed V [m/s] (as pivot gait --speed)")->check(cli::Positive);
+  if (!model_error) return;
+  app.add_option("--plant-robot", f.plant_robot, "the plant simulates this robot file; the controller keeps robot.yaml (model error)");
+  app.add_option("--plant-scale", f.plant_scale,
+                 "factors on the plant's parameters, e.g. torso_mass=1.1,femur_length=0.95 (torso_mass torso_com_height "
+                 "femur_mass femur_length tibia_mass tibia_length hip_half_width)")
+      ->delimiter(',');
 }
+
+inline std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+
+// load_setup with the flags applied (model error, speed). Throws ConfigError naming the problem.
+inline Setup load_setup(const SetupFlags& f) {
+  Setup s = load_setup(f.controller, f.plant);
+  set_plant_robot(s, f.plant_robot, joined(f.plant_scale));
+  if (f.speed > 0) set_speed(s, f.speed);
+  return s;
+}
+
+inline PlantEngine engine_of(const SetupFlags& f) { return f.engine == "model" ? PlantEngine::Model : PlantEngine::Ode; }
 
 inline std::string default_run_dir() {
   const std::time_t t = std::time(nullptr);

@@ -10,6 +10,7 @@
 
 #include "EStop.h"
 #include "GroundTruth.h"
+#include "pivot/cli/command_line.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/dds.hpp"
 #include "pivot/dds/service.hpp"
@@ -17,41 +18,28 @@
 using namespace pivot;
 using Clock = std::chrono::steady_clock;
 
-namespace {
-const char* kUsage = "usage: pivot_estop [--release] [--reason TEXT] [--domain N] [--wait S]\n";
-}
-
 int main(int argc, char** argv) {
   std::optional<int> domain;
   double wait_s = 5;
   EStopSample cmd;
   cmd.reason = "operator";
   cmd.sender = "pivot estop";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    try {
-      if (a == "--release")
-        cmd.engage = false;
-      else if (a == "--reason" && has_value)
-        cmd.reason = argv[++i];
-      else if (a == "--domain" && has_value)
-        domain = std::stoi(argv[++i]);
-      else if (a == "--wait" && has_value)
-        wait_s = std::stod(argv[++i]);
-      else if (a == "-h" || a == "--help")
-        return std::printf("%s", kUsage), 0;
-      else
-        throw std::invalid_argument("unknown argument '" + a + "'");
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "pivot estop: %s\n%s", e.what(), kUsage);
-      return 2;
-    }
-  }
-  if (cmd.reason.size() > 63 || (domain && (*domain < 0 || *domain > 232)) || !(wait_s > 0 && wait_s <= 60)) {
-    std::fprintf(stderr, "pivot estop: --reason at most 63 characters, --domain 0..232, --wait in (0, 60] s\n%s", kUsage);
-    return 2;
-  }
+  CLI::App app(
+      "Engages (or with --release releases) the emergency stop of every plant on the domain; waits for the plants' "
+      "acknowledgement.",
+      "pivot_estop");
+  bool release = false;
+  app.add_flag("--release", release, "release the stop instead");
+  app.add_option("--reason", cmd.reason, "why, for the plants' logs (at most 63 characters)")
+      ->check([](const std::string& r) { return r.size() > 63 ? std::string("at most 63 characters") : std::string(); })
+      ->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id (default $PIVOT_DOMAIN or 0)")->check(cli::DomainId);
+  app.add_option("--wait", wait_s, "wait this long for the plants [s], (0, 60]")
+      ->check(cli::number_check(
+          "(0,60]", [](double w) { return w > 0 && w <= 60; }, "a wait in (0, 60] s"))
+      ->capture_default_str();
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
+  cmd.engage = !release;
   cmd.seq = static_cast<std::uint64_t>(dds::wall_ns());
   try {
     dds::ensure_loopback_config();

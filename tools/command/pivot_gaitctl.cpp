@@ -14,6 +14,7 @@
 #include "pivot/config/yaml_reader.hpp"
 #include "pivot/controller/gait_command_line.hpp"
 #include "pivot/controller/gait_speed.hpp"
+#include "pivot/cli/command_line.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/dds.hpp"
 #include "pivot/dds/service.hpp"
@@ -40,18 +41,15 @@ int main(int argc, char** argv) {
   int domain = dds::domain_from_env(0);
   double wait_s = 5;
   std::vector<std::string> words;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--domain" && i + 1 < argc)
-      domain = std::atoi(argv[++i]);
-    else if (a == "--wait" && i + 1 < argc)
-      wait_s = std::atof(argv[++i]);
-    else if (a == "-h" || a == "--help") {
-      std::printf("usage: pivot_gaitctl [--domain N] [--wait S] %s\n", gait_command_usage().c_str());
-      return 0;
-    } else
-      words.push_back(a);
-  }
+  CLI::App app("Changes the gait parameters of the running planner (GaitParametersCommand) and waits until they are in force.",
+               "pivot_gaitctl");
+  app.add_option("--domain", domain, "DDS domain id (default $PIVOT_DOMAIN or 0)")->check(cli::DomainId);
+  app.add_option("--wait", wait_s, "wait this long for the stack [s]")->check(cli::Positive)->capture_default_str();
+  app.allow_extras();  // the command's own words (gait_command_usage())
+  app.footer("COMMAND: " + gait_command_usage());
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
+  words = app.remaining();
+
   try {
     const double gravity = load_robot_parameters(resolve_config("robot.yaml")).gravity;
     // The command line is checked against the defaults before any DDS work.

@@ -10,6 +10,7 @@
 
 #include "ServiceStatus.h"
 #include "SimControl.h"
+#include "pivot/cli/command_line.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/dds.hpp"
 #include "pivot/dds/service.hpp"
@@ -22,15 +23,16 @@ int main(int argc, char** argv) {
   int domain = dds::domain_from_env(0);
   double wait_s = 5;
   std::vector<std::string> words;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--domain" && i + 1 < argc)
-      domain = std::atoi(argv[++i]);
-    else if (a == "--wait" && i + 1 < argc)
-      wait_s = std::atof(argv[++i]);
-    else
-      words.push_back(a);
-  }
+  CLI::App app(
+      "One SimControl command to a running simulated plant (push, pause, resume, reset, clock); waits for the plant and reports a refusal.",
+      "pivot_simctl");
+  app.add_option("--domain", domain, "DDS domain id (default $PIVOT_DOMAIN or 0)")->check(cli::DomainId);
+  app.add_option("--wait", wait_s, "wait this long for the stack [s]")->check(cli::Positive)->capture_default_str();
+  app.allow_extras();  // the command's own words (sim_command_usage())
+  app.footer("COMMAND: " + sim_command_usage());
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
+  words = app.remaining();
+
   SimControlSample cmd;
   try {
     cmd = parse_sim_command(words);

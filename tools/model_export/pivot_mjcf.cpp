@@ -15,6 +15,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "pivot/cli/command_line.hpp"
 #include "pivot/config/yaml_reader.hpp"
 #include "pivot/initial_state/initial_states_config.hpp"
 #include "pivot/log.hpp"
@@ -121,42 +122,19 @@ std::string mjcf(const RobotParameters& p, const PlantConfig& physics, const Ini
   return o.str();
 }
 
-int usage(int code) {
-  std::fprintf(code ? stderr : stdout,
-               "usage: pivot_mjcf [-o FILE] [--robot FILE] [--plant FILE] [--initial-states FILE]\n"
-               "  The MuJoCo model of the biped (services/mujoco_plant's input), from robot.yaml, plant.yaml's\n"
-               "  physics section and initial_states.yaml (one keyframe per state). Default output: stdout.\n");
-  return code;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app(
+      "The MuJoCo model of the biped (services/mujoco_plant's input), from robot.yaml, plant.yaml's physics section "
+      "and initial_states.yaml (one keyframe per state).",
+      "pivot_mjcf");
   std::string out = "-", robot = "robot.yaml", plant = "plant.yaml", initial = "initial_states.yaml";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "-o" || a == "--out")
-        out = value();
-      else if (a == "--robot")
-        robot = value();
-      else if (a == "--plant")
-        plant = value();
-      else if (a == "--initial-states")
-        initial = value();
-      else if (a == "-h" || a == "--help")
-        return usage(0);
-      else
-        return usage(2);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "pivot_mjcf: %s\n", e.what());
-      return 2;
-    }
-  }
+  app.add_option("-o,--out", out, "output file (-: stdout)")->capture_default_str();
+  app.add_option("--robot", robot, "robot file (deploy/config)")->capture_default_str();
+  app.add_option("--plant", plant, "plant file (deploy/config): its physics section")->capture_default_str();
+  app.add_option("--initial-states", initial, "initial states file (deploy/config)")->capture_default_str();
+  if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
   try {
     const RobotParameters p = load_robot_parameters(resolve_config(robot));
     const YamlReader plant_yaml = YamlReader::from_file(resolve_config(plant));

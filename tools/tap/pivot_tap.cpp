@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "pivot/cli/command_line.hpp"
 #include "pivot/dds/dds.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/tap/cdr_decode.hpp"
@@ -35,26 +36,6 @@ using namespace pivot::tap;
 
 constexpr int kUsage = 2, kBadInput = 3, kNotFound = 4;
 
-const char* kHelp = R"(pivot tap: the stack's DDS tool (any topic, types learnt from XTypes discovery)
-
-  pivot tap list [--seconds S]                       topics, types, writers and readers
-  pivot tap echo TOPIC [--count N] [--seconds S]     one JSON object per sample on stdout
-  pivot tap hz TOPIC [--seconds S]                   sample rate and inter-arrival times
-  pivot tap pub TOPIC 'JSON or YAML' [--rate HZ] [--count N] [--seconds S] [--strength N]
-                                                     publish a sample typed in (members left out are zero);
-                                                     once, or at HZ until N samples / S seconds / Ctrl-C
-  pivot tap record -o FILE [--seconds S] [--count N] TOPIC...
-                                                     serialized samples into an MCAP file
-  pivot tap replay FILE [--rate R] [--topic T]... [--wait S]
-                                                     samples back onto the bus, original timing
-  pivot tap export FILE --csv DIR                    one CSV per topic (decoded from the IDL schemas)
-  pivot tap info FILE                                channels, sample counts and duration
-
-common options: --domain N (default $PIVOT_DOMAIN or 0), --discovery-timeout S (default 10),
-                --identity NAME (DDS Security: an identity of the keystore $PIVOT_KEYS, e.g. tap)
-DDS config: $CYCLONEDDS_URI, else the project's loopback-only deploy/dds/loopback.xml
-)";
-
 struct Args {
   std::string command;
   std::vector<std::string> positional;
@@ -71,60 +52,70 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-double number(const std::string& flag, const std::string& v) {
-  std::size_t used = 0;
-  double d = 0;
-  try {
-    d = std::stod(v, &used);
-  } catch (...) {
-    used = 0;
+// The command line: one CLI11 subcommand per command, the common options on the top level
+// (given before or after the command). `a` receives the values; its command is the one chosen.
+std::unique_ptr<CLI::App> command_line(Args& a) {
+  using pivot::cli::NonNegative;
+  using pivot::cli::NonNegativeInteger;
+  auto app = std::make_unique<CLI::App>(
+      "The stack's DDS tool: any topic, its type learnt from XTypes discovery. DDS config: "
+      "$CYCLONEDDS_URI, else the project's loopback-only deploy/dds/loopback.xml.",
+      "pivot tap");
+  app->require_subcommand(1);
+  app->add_option("--domain", a.domain, "DDS domain id (default $PIVOT_DOMAIN or 0)")->check(pivot::cli::DomainId);
+  app->add_option("--discovery-timeout", a.discovery_timeout, "wait this long for a topic's writers [s]")
+      ->check(NonNegative)
+      ->capture_default_str();
+  app->add_option_function<std::string>(
+      "--identity", [](const std::string& id) { setenv("PIVOT_IDENTITY", id.c_str(), 1); },
+      "DDS Security: an identity of the keystore $PIVOT_KEYS, e.g. tap");
+  const auto seconds = [&](CLI::App* c, const std::string& what) { c->add_option("--seconds", a.seconds, what)->check(NonNegative); };
+  const auto count = [&](CLI::App* c, const std::string& what) { c->add_option("--count", a.count, what)->check(NonNegativeInteger); };
+  const auto words = [&](CLI::App* c, const std::string& name, const std::string& what) {
+    c->add_option(name, a.positional, what)->required();
+  };
+  CLI::App* list = app->add_subcommand("list", "topics, types, writers and readers");
+  seconds(list, "survey this long (default 2)");
+  CLI::App* echo = app->add_subcommand("echo", "one JSON object per sample on stdout");
+  words(echo, "TOPIC", "the topic");
+  count(echo, "stop after N samples");
+  seconds(echo, "stop after S seconds");
+  CLI::App* hz = app->add_subcommand("hz", "sample rate and inter-arrival times");
+  words(hz, "TOPIC", "the topic");
+  seconds(hz, "stop after S seconds");
+  CLI::App* pub = app->add_subcommand("pub",
+                                      "publish a sample typed in (members left out are zero): once, or at --rate until "
+                                      "--count samples / --seconds / Ctrl-C");
+  words(pub, "TOPIC SAMPLE", "the topic and the sample ('{member: value, ...}', JSON or YAML)");
+  pub->add_option("--rate", a.rate, "samples per second")->check(pivot::cli::Positive);
+  count(pub, "samples to publish");
+  seconds(pub, "publish this long");
+  pub->add_option("--strength", a.strength, "ownership strength on an EXCLUSIVE topic")->check(NonNegativeInteger)->capture_default_str();
+  pub->add_option("--wait", a.wait, "wait this long for a reader [s]")->check(NonNegative)->capture_default_str();
+  CLI::App* record = app->add_subcommand("record", "serialized samples into an MCAP file");
+  words(record, "TOPIC", "the topics");
+  record->add_option("-o,--output", a.out, "the MCAP file")->required();
+  seconds(record, "record this long");
+  count(record, "stop after N samples in all");
+  CLI::App* replay = app->add_subcommand("replay", "samples back onto the bus, original timing");
+  words(replay, "FILE", "the MCAP recording");
+  replay->add_option("--rate", a.rate, "speed factor on the original timing")->check(pivot::cli::Positive)->capture_default_str();
+  replay->add_option("--topic", a.topics, "replay only this topic (repeatable)");
+  replay->add_option("--wait", a.wait, "wait this long for readers [s]")->check(NonNegative)->capture_default_str();
+  CLI::App* export_csv = app->add_subcommand("export", "one CSV per topic (decoded from the IDL schemas)");
+  words(export_csv, "FILE", "the MCAP recording");
+  export_csv->add_option("--csv", a.csv, "the folder of the CSV files")->required();
+  CLI::App* info = app->add_subcommand("info", "channels, sample counts and duration");
+  words(info, "FILE", "the MCAP recording");
+  for (CLI::App* c : {list, echo, hz, pub, record, replay, export_csv, info}) {
+    c->fallthrough();
+    c->callback([&a, c] { a.command = c->get_name(); });
   }
-  if (used != v.size() || !std::isfinite(d) || d < 0) throw UsageError(flag + " needs a non-negative number, got '" + v + "'");
-  return d;
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
-  a.domain = pivot::dds::domain_from_env(0);
-  if (argc < 2) throw UsageError("missing command");
-  a.command = argv[1];
-  for (int i = 2; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(s + " needs a value");
-      return argv[++i];
-    };
-    if (s == "--seconds")
-      a.seconds = number(s, value());
-    else if (s == "--count")
-      a.count = static_cast<long>(number(s, value()));
-    else if (s == "--rate") {
-      a.rate = number(s, value());
-      a.rate_given = true;
-    } else if (s == "--strength")
-      a.strength = static_cast<long>(number(s, value()));
-    else if (s == "--wait")
-      a.wait = number(s, value());
-    else if (s == "--discovery-timeout")
-      a.discovery_timeout = number(s, value());
-    else if (s == "--domain")
-      a.domain = static_cast<int>(number(s, value()));
-    else if (s == "--identity")
-      setenv("PIVOT_IDENTITY", value().c_str(), 1);
-    else if (s == "-o" || s == "--output")
-      a.out = value();
-    else if (s == "--csv")
-      a.csv = value();
-    else if (s == "--topic")
-      a.topics.push_back(value());
-    else if (s.rfind("-", 0) == 0)
-      throw UsageError("unknown option " + s);
-    else
-      a.positional.push_back(s);
-  }
-  if (a.rate <= 0) throw UsageError("--rate must be positive");
-  if (a.domain > 232) throw UsageError("--domain must be 0..232");
-  return a;
+  pub->callback([&a, pub] {
+    a.command = "pub";
+    a.rate_given = pub->count("--rate") > 0;
+  });
+  return app;
 }
 
 // Secured with --identity / $PIVOT_IDENTITY (pivot/dds/security.hpp), like every Pivot participant.
@@ -639,12 +630,11 @@ int info(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  Args a;
+  a.domain = pivot::dds::domain_from_env(0);
+  const std::unique_ptr<CLI::App> app = command_line(a);
+  if (const std::optional<int> exit = pivot::cli::parse(*app, argc, argv)) return *exit;
   try {
-    if (argc >= 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help")) {
-      std::fputs(kHelp, stdout);
-      return 0;
-    }
-    const Args a = parse(argc, argv);
     pivot::dds::ensure_loopback_config();
     pivot::dds::install_stop_handlers();
     if (a.command == "list") return list(a);
@@ -657,7 +647,7 @@ int main(int argc, char** argv) {
     if (a.command == "info") return info(a);
     throw UsageError("unknown command '" + a.command + "'");
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "pivot tap: %s\n\n%s", e.what(), kHelp);
+    std::fprintf(stderr, "pivot tap: %s\n(pivot tap %s --help lists its options)\n", e.what(), a.command.c_str());
     return kUsage;
   } catch (const mcap::Error& e) {
     std::fprintf(stderr, "pivot tap: %s\n", e.what());

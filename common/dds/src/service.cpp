@@ -11,6 +11,7 @@
 #include <iostream>
 #include <thread>
 
+#include "pivot/cli/command_line.hpp"
 #include "pivot/config/yaml_reader.hpp"
 #include "pivot/log.hpp"
 #include "pivot/realtime/cpu_placement.hpp"
@@ -19,18 +20,6 @@ namespace pivot::dds {
 namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
-
-double number(const std::string& flag, const std::string& v) {
-  std::size_t used = 0;
-  double d = 0;
-  try {
-    d = std::stod(v, &used);
-  } catch (const std::logic_error&) {
-    used = 0;
-  }
-  if (used != v.size() || !std::isfinite(d)) throw UsageError("bad value '" + v + "' for " + flag);
-  return d;
-}
 
 void log_placement(const PlacementOutcome& o, const std::string& thread = "") {
   const std::string prefix = thread.empty() ? "placement: " : "placement of " + thread + ": ";
@@ -52,43 +41,47 @@ double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::string service_usage(const ServiceSpec& spec) {
-  std::string u = "usage: pivot_" + spec.name + " [--config FILE] [--domain N] [--max-seconds S] [--insecure]";
-  for (const auto& [flag, help] : spec.options) u += " [" + flag + " VALUE]";
-  u += "\n  " + spec.description + " Defaults from deploy/config/" + spec.default_config + ".\n";
-  for (const auto& [flag, help] : spec.options) u += "  " + flag + ": " + help + "\n";
-  return u;
-}
+namespace {
+// The service's command line on CLI11 (pivot/cli/command_line.hpp); the body's options are strings
+// it checks itself (a UsageError from the body exits 2 like a parse error).
+struct ServiceCommandLine {
+  CLI::App app;
+  ServiceArgs args;
+  std::string config;
+  std::map<std::string, std::string> given;
+  bool insecure = false;
+
+  explicit ServiceCommandLine(const ServiceSpec& spec)
+      : app(spec.description + " Defaults from deploy/config/" + spec.default_config + ".", "pivot_" + spec.name) {
+    args.config = resolve_config(spec.default_config);
+    app.add_option("--config", config, "the service's YAML file (default deploy/config/" + spec.default_config + ")");
+    app.add_option("--domain", args.domain, "DDS domain id (overrides the config)")->check(cli::DomainId);
+    app.add_option("--max-seconds", args.max_seconds, "run for at most this long (0: until stopped)")->check(cli::NonNegative);
+    app.add_flag("--insecure", insecure, "DDS Security off for this process (it warns)");
+    for (const ServiceOption& o : spec.options) app.add_option(o.flag, given[o.flag], o.help)->check(o.check);
+  }
+  ServiceArgs finish() {
+    if (!config.empty()) args.config = resolve_config(config);
+    if (insecure) setenv("PIVOT_INSECURE", "1", 1);  // pivot/dds/security.hpp
+    for (const auto& [flag, value] : given)
+      if (app.count(flag) > 0) args.options[flag] = value;
+    return args;
+  }
+};
+}  // namespace
+
+std::string service_usage(const ServiceSpec& spec) { return ServiceCommandLine(spec).app.help(); }
 
 std::optional<ServiceArgs> parse_service_args(int argc, char** argv, const ServiceSpec& spec) {
-  ServiceArgs a;
-  a.config = resolve_config(spec.default_config);
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    if (s == "-h" || s == "--help") return std::nullopt;
-    if (s == "--insecure") {  // DDS Security off for this process: it warns (pivot/dds/security.hpp)
-      setenv("PIVOT_INSECURE", "1", 1);
-      continue;
-    }
-    if (i + 1 >= argc) throw UsageError(s.rfind("--", 0) == 0 ? s + " needs a value" : "unknown argument '" + s + "'");
-    const std::string v = argv[++i];
-    if (s == "--config") {
-      a.config = resolve_config(v);
-    } else if (s == "--domain") {
-      const double d = number(s, v);
-      if (d < 0 || d > 232 || d != std::floor(d)) throw UsageError("--domain must be an integer 0..232");
-      a.domain = static_cast<int>(d);
-    } else if (s == "--max-seconds") {
-      a.max_seconds = number(s, v);
-      if (a.max_seconds < 0) throw UsageError("--max-seconds must be >= 0");
-    } else {
-      bool known = false;
-      for (const auto& o : spec.options) known = known || o.first == s;
-      if (!known) throw UsageError("unknown argument '" + s + "'");
-      a.options[s] = v;
-    }
+  ServiceCommandLine c(spec);
+  try {
+    c.app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    return std::nullopt;
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(e.what());
   }
-  return a;
+  return c.finish();
 }
 
 void place_service(const CpuPlacement& placement, FifoAt fifo) { log_placement(apply_cpu_placement(placement, fifo)); }
@@ -127,8 +120,8 @@ int service_main(int argc, char** argv, const ServiceSpec& spec, const std::func
   try {
     args = parse_service_args(argc, argv, spec);
   } catch (const UsageError& e) {
-    std::cerr << "pivot_" << spec.name << ": " << e.what() << "\n" << service_usage(spec);
-    return 2;
+    std::cerr << "pivot_" << spec.name << ": " << e.what() << "\n(pivot_" << spec.name << " --help lists the options)\n";
+    return cli::kUsageExit;
   }
   if (!args) {
     std::cout << service_usage(spec);
@@ -141,8 +134,8 @@ int run_service_body(const ServiceSpec& spec, const std::function<int(const Serv
   try {
     return body(args);
   } catch (const UsageError& e) {
-    std::cerr << "pivot_" << spec.name << ": " << e.what() << "\n" << service_usage(spec);
-    return 2;
+    std::cerr << "pivot_" << spec.name << ": " << e.what() << "\n(pivot_" << spec.name << " --help lists the options)\n";
+    return cli::kUsageExit;
   } catch (const ConfigError& e) {
     log::error("configuration error: ", e.what());
     return 3;

@@ -4,7 +4,7 @@
 // wall clock of message time stamps.
 //
 // Exit codes of service_main: what the body returns (0: stopped normally); 2: bad command
-// line (usage printed); 3: configuration error (file and key named in the log); 1: any other
+// line (pivot/cli/command_line.hpp: the error and a pointer to --help); 3: configuration error (file and key named in the log); 1: any other
 // fatal error (logged).
 #include <atomic>
 #include <chrono>
@@ -15,17 +15,26 @@
 #include <utility>
 #include <vector>
 
+#include "pivot/cli/command_line.hpp"
 #include "pivot/config/service_section.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/realtime/cpu_placement.hpp"
 
 namespace pivot::dds {
 
+// A service-specific option: "--flag VALUE", checked by `check` at parse time (a CLI11 validator,
+// e.g. CLI::Range(1, 65535) or cli::Positive; none: any text, which the body checks).
+struct ServiceOption {
+  std::string flag;
+  std::string help;
+  CLI::Validator check{};
+};
+
 struct ServiceSpec {
-  std::string name;                                          // log name and program name ("plant" -> pivot_plant)
-  std::string default_config;                                // file name under deploy/config (resolve_config)
-  std::string description;                                   // one line for --help
-  std::vector<std::pair<std::string, std::string>> options;  // service-specific: flag, help
+  std::string name;                    // log name and program name ("plant" -> pivot_plant)
+  std::string default_config;          // file name under deploy/config (resolve_config)
+  std::string description;             // one line for --help
+  std::vector<ServiceOption> options;  // service-specific
 };
 
 struct ServiceArgs {
