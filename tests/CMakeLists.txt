@@ -278,3 +278,10 @@ pivot_gtest(command_line_test "unit" 60)
 add_test(NAME CommandLine.EveryProgramRefusesABadValueWithExitTwo
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_command_lines.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(CommandLine.EveryProgramRefusesABadValueWithExitTwo PROPERTIES LABELS "unit" TIMEOUT 120)
+# The run folder (summary.json, steps.csv) pivot sim and the monitor write.
+add_executable(run_folder_test sim/run_folder_test.cpp)
+target_link_libraries(run_folder_test PRIVATE pivot_test_support pivot_walking_sim)
+pivot_gtest(run_folder_test "unit" 60)
+# deploy/pivot skips setup and build when nothing changed (stamps), and redoes each after a change.
+add_test(NAME Deploy.PivotSkipsSetupAndBuildWhenNothingChanged COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/stamps_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(Deploy.PivotSkipsSetupAndBuildWhenNothingChanged PROPERTIES LABELS "unit" TIMEOUT 300)

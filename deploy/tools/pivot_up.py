@@ -161,7 +161,7 @@ class StatusWatch:
             f = line.split()
             if len(f) == 5:
                 try:
-                    self.lines.put((f[0], int(f[1]), f[2], time.monotonic()))
+                    self.lines.put((f[0], int(f[1]), f[2].lower(), time.monotonic()))  # RUNNING -> running
                 except ValueError:
                     pass
 

@@ -50,17 +50,6 @@ constexpr std::uint32_t kSceneChannel = 1, kViewChannel = 2;
 constexpr const char* kSceneTopic = "/pivot/scene";
 constexpr const char* kViewTopic = "/pivot/view";
 
-const char* state_name(const pivot_msg_ServiceState& s) {
-  switch (pivot::dds::raw_enum(s)) {  // any value a peer sends, read without undefined behaviour
-    case pivot_msg_STATE_STARTING: return "STARTING";
-    case pivot_msg_STATE_READY: return "READY";
-    case pivot_msg_STATE_RUNNING: return "RUNNING";
-    case pivot_msg_STATE_DEGRADED: return "DEGRADED";
-    case pivot_msg_STATE_STOPPING: return "STOPPING";
-    case pivot_msg_STATE_FAULT: return "FAULT";
-  }
-  return "?";
-}
 constexpr double kSceneRateHz = 30;
 
 struct BridgeOptions {
@@ -149,8 +138,8 @@ class Bridge {
           newest = viz::pose_from_estimate(model_, dds::from_msg(*r));
       const double now_s = std::chrono::duration<double>(now - start).count();
       while (auto h = status.take())
-        table.heartbeat({h->name, state_name(h->state), h->pid, h->uptime_s, h->loop_rate_hz, h->rejected, h->inputs_lost, h->fallbacks,
-                         h->source_switches, h->last_error},
+        table.heartbeat({h->name, dds::service_state_name(h->state), h->pid, h->uptime_s, h->loop_rate_hz, h->rejected, h->inputs_lost,
+                         h->fallbacks, h->source_switches, h->last_error},
                         now_s);
       if (newest && now >= next_scene) {
         const GroundTruthSample& g = *newest;

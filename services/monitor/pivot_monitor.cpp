@@ -28,6 +28,7 @@
 #include "pivot/dds/tick_record.hpp"
 #include "pivot/log.hpp"
 #include "pivot/sim/hop_timing.hpp"
+#include "pivot/sim/run_folder.hpp"
 #include "pivot/sim/run_statistics.hpp"
 
 using namespace pivot;
@@ -35,14 +36,16 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 // Restarts counted by the supervisor (pivot up writes them to $PIVOT_SUPERVISOR_STATUS).
-std::string supervisor_restarts() {
+// null when there is no supervisor or no such line.
+nlohmann::ordered_json supervisor_restarts() {
   const char* path = std::getenv("PIVOT_SUPERVISOR_STATUS");
-  if (!path) return "null";
+  if (!path) return nullptr;
   std::ifstream f(path);
-  std::string key, value;
+  std::string key;
+  unsigned long long value = 0;
   while (f >> key >> value)
     if (key == "restarts") return value;
-  return "null";
+  return nullptr;
 }
 }  // namespace
 
@@ -269,42 +272,34 @@ int main(int argc, char** argv) {
     // sends none (waitset delivery, hardware without them) leaves this observer's.
     const bool at_plant = hops.row(HopTiming::EndToEnd).count() > 0;
     const StreamingQuantiles& e2e = hops.row(at_plant ? HopTiming::EndToEnd : HopTiming::EndToEndMonitor);
-    char extra[768];
-    std::snprintf(extra, sizeof extra,
-                  ",\n  \"control_rate_hz\": %.1f,\n  \"latency_us_p50\": %.1f,\n  \"latency_us_p99\": %.1f,\n"
-                  "  \"latency_us_max\": %.1f,\n  \"latency_measured_at\": \"%s\",\n  \"deadline_misses\": %llu,\n"
-                  "  \"late_command_ticks\": %llu,\n  \"command_receipts_dropped\": %llu,\n  \"rejected_samples\": %llu,\n"
-                  "  \"service_restarts\": %s",
-                  rate, e2e.percentile(50), e2e.percentile(99), e2e.percentile(100), at_plant ? "plant" : "monitor",
-                  static_cast<unsigned long long>(deadline_misses), static_cast<unsigned long long>(late_command_ticks),
-                  static_cast<unsigned long long>(receipts_dropped), static_cast<unsigned long long>(rejected),
-                  supervisor_restarts().c_str());
-    std::string extras = extra;
-    // real_time_factor counts the start-up (from this monitor's start); this one from the first sample on.
-    extras += ",\n  \"running_real_time_factor\": " +
-              std::to_string(running_wall > 0 ? (outcome.sim_seconds - first_sim_time) / running_wall : 0);
-    extras += ",\n  \"backup_ticks\": " + std::to_string(backup_ticks);
-    extras += ",\n  \"damping_ticks\": " + std::to_string(damping_ticks);
-    extras += ",\n  \"source_switches\": " + std::to_string(source_switches);
-    std::string source_name = command_source;  // a writer-declared name: only [A-Za-z0-9_.-] reaches the JSON
-    for (char& ch : source_name)
-      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.') ch = '?';
-    extras += ",\n  \"command_source\": \"" + source_name + "\"";
-    extras += ",\n  \"max_switch_jump_nm\": " + std::to_string(max_switch_jump);
-    extras += ",\n  \"max_lane_divergence_nm\": " + std::to_string(max_lane_divergence);
-    extras += ",\n  \"ground_truth_lost\": " + std::to_string(truth_lost) + ",\n  \"late_steps\": [";
-    for (std::size_t i = 0; i < late_steps.size(); ++i) extras += (i ? ", " : "") + std::to_string(late_steps[i]);
-    extras += "]";
-    extras += ",\n  \"hops_us\": {";
+    nlohmann::ordered_json extra = {
+        {"control_rate_hz", rate},
+        {"latency_us_p50", e2e.percentile(50)},
+        {"latency_us_p99", e2e.percentile(99)},
+        {"latency_us_max", e2e.percentile(100)},
+        {"latency_measured_at", at_plant ? "plant" : "monitor"},
+        {"deadline_misses", deadline_misses},
+        {"late_command_ticks", late_command_ticks},
+        {"command_receipts_dropped", receipts_dropped},
+        {"rejected_samples", rejected},
+        {"service_restarts", supervisor_restarts()},
+        // real_time_factor counts the start-up (from this monitor's start); this one from the first sample on.
+        {"running_real_time_factor", running_wall > 0 ? (outcome.sim_seconds - first_sim_time) / running_wall : 0},
+        {"backup_ticks", backup_ticks},
+        {"damping_ticks", damping_ticks},
+        {"source_switches", source_switches},
+        {"command_source", command_source},  // a writer-declared name: escaped by the writer
+        {"max_switch_jump_nm", max_switch_jump},
+        {"max_lane_divergence_nm", max_lane_divergence},
+        {"ground_truth_lost", truth_lost},
+        {"late_steps", late_steps},
+    };
+    nlohmann::ordered_json& hops_us = extra["hops_us"] = nlohmann::ordered_json::object();
     for (int r = 0; r < HopTiming::kRows; ++r) {
       const StreamingQuantiles& q = hops.row(static_cast<HopTiming::Row>(r));
-      char row[256];
-      std::snprintf(row, sizeof row, "%s\n    \"%s\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f, \"count\": %llu}", r ? "," : "",
-                    HopTiming::row_key(static_cast<HopTiming::Row>(r)), q.percentile(50), q.percentile(99), q.percentile(100),
-                    static_cast<unsigned long long>(q.count()));
-      extras += row;
+      hops_us[HopTiming::row_key(static_cast<HopTiming::Row>(r))] = {
+          {"p50", q.percentile(50)}, {"p99", q.percentile(99)}, {"max", q.percentile(100)}, {"count", q.count()}};
     }
-    extras += "\n  }";
     {  // the end-to-end histogram (pivot bench and pivot walk draw it)
       std::ofstream h(std::filesystem::path(out) / "latency_histogram.csv");
       h << "lower_us,upper_us,count\n";
@@ -327,13 +322,9 @@ int main(int argc, char** argv) {
         "%llu damping ticks\n",
         command_source.empty() ? "none" : command_source.c_str(), static_cast<unsigned long long>(source_switches), max_switch_jump,
         max_lane_divergence, static_cast<unsigned long long>(damping_ticks));
-    const std::string summary = stats.summary_json(outcome, wall, extras);
-    std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
-    std::ofstream sf(std::filesystem::path(out) / "steps.csv");
-    sf << "step,t,xc,yc,lx,ly,period,length,max_abs_u,pivot_x,pivot_y,pivot_z\n";
-    for (const StepRecord& s : stats.steps())
-      sf << s.index << ',' << s.t << ',' << s.xc << ',' << s.yc << ',' << s.lx << ',' << s.ly << ',' << s.period << ',' << s.length << ','
-         << s.max_abs_u << ',' << s.pivot.x() << ',' << s.pivot.y() << ',' << s.pivot.z() << '\n';
+    const RunFolder folder(out);
+    const std::string summary = folder.write_summary(stats, outcome, wall, extra);
+    folder.write_steps(stats.steps());
     std::printf("\nsummary (%s/summary.json):\n%s", out.c_str(), summary.c_str());
     if (outcome.fallen) std::printf("FELL: %s\n", outcome.fall_reason.c_str());
     return outcome.fallen ? 4 : 0;

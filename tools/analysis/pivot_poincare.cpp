@@ -9,6 +9,7 @@
 
 #include "pivot/log.hpp"
 #include "pivot/sim/walking_simulation.hpp"
+#include "pivot/cli/program_main.hpp"
 #include "run_options.hpp"
 
 using namespace pivot;
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
   analysis::add_setup_flags(app, flags, false);
   if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
   if (out.empty()) out = analysis::default_run_dir();
-  try {
+  return cli::run_body("pivot_poincare", [&] {
     const analysis::Setup setup = analysis::load_setup(flags);
     const BipedModel model(setup.robot);
     const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
@@ -159,11 +160,5 @@ int main(int argc, char** argv) {
       << ",\n  \"step_evaluations\": " << P.evaluations << "\n}\n";
     std::printf("wrote %s/poincare.json\n", out.c_str());
     return max_abs < 1 ? 0 : 5;
-  } catch (const ConfigError& e) {
-    log::error("configuration error: ", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    log::error("fatal: ", e.what());
-    return 1;
-  }
+  });
 }

@@ -15,6 +15,7 @@
 
 #include "pivot/log.hpp"
 #include "pivot/sim/robustness.hpp"
+#include "pivot/cli/program_main.hpp"
 #include "run_options.hpp"
 
 using namespace pivot;
@@ -149,18 +150,16 @@ int main(int argc, char** argv) {
   o.do_push = !no_push;
   o.do_model = !no_model;
   if (o.controllers.empty()) o.controllers = {"controller.yaml", "paper.yaml"};
-  if (o.push_step % 2 != 0) {
-    std::cerr << "pivot_robustness: --push-step must be even (a right stance)\n";
-    return cli::kUsageExit;
-  }
   if (out.empty()) out = analysis::default_run_dir() + "-robustness";
-  try {
-    for (const std::string& p : o.parameters) parse_robot_scales(p + "=1");  // names checked before any work
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "pivot_robustness: --parameters: " << e.what() << "\n";
-    return 2;
-  }
-  try {
+  return cli::run_body("pivot_robustness", [&] {
+    if (o.push_step % 2 != 0) throw cli::UsageError("--push-step must be even (a right stance)");
+    for (const std::string& p : o.parameters) {  // names checked before any work
+      try {
+        parse_robot_scales(p + "=1");
+      } catch (const std::invalid_argument& e) {
+        throw cli::UsageError(std::string("--parameters: ") + e.what());
+      }
+    }
     std::map<std::string, TrialSetup> setups;
     for (const std::string& c : o.controllers) {
       const analysis::Setup s = analysis::load_setup(c, o.plant);
@@ -276,11 +275,5 @@ int main(int argc, char** argv) {
     f << "  ]\n}\n";
     std::printf("pivot robustness: %zu bisections in %.0f s (%d failed) -> %s/robustness.json\n", jobs.size(), wall, failures, out.c_str());
     return failures ? 1 : 0;
-  } catch (const ConfigError& e) {
-    log::error("configuration error: ", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    log::error("fatal: ", e.what());
-    return 1;
-  }
+  });
 }

@@ -5,7 +5,9 @@
 #include <iostream>
 
 #include "pivot/log.hpp"
+#include "pivot/sim/run_folder.hpp"
 #include "pivot/sim/run_statistics.hpp"
+#include "pivot/cli/program_main.hpp"
 #include "run_options.hpp"
 
 using namespace pivot;
@@ -37,7 +39,7 @@ int main(int argc, char** argv) {
   const std::string plant_scale = analysis::joined(flags.plant_scale);
   if (steps <= 0 && seconds <= 0) steps = 200;
   if (out.empty()) out = analysis::default_run_dir();
-  try {
+  return cli::run_body("pivot_sim", [&] {
     const analysis::Setup setup = analysis::load_setup(flags);
     const BipedModel model(setup.robot), plant_model(setup.plant_robot);
     const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
@@ -88,25 +90,16 @@ int main(int argc, char** argv) {
       if (ev.fell) std::printf("FELL at t = %.3f s: %s\n", sim.plant().time(), sim.plant().fall_reason().c_str());
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    const std::string summary = stats.summary_json(
-        outcome_of(sim.plant()), wall,
-        ",\n  \"initial_state\": \"" + initial + "\",\n  \"seed\": " + std::to_string(seed) + ",\n  \"plant_robot\": \"" + plant_robot +
-            "\",\n  \"plant_scale\": \"" + to_string(parse_robot_scales(plant_scale)) + "\"" +
-            ",\n  \"lip_speed_mps\": " + std::to_string(lip_speed(setup.controller.gait, setup.robot.gravity)) +
-            ",\n  \"qp_rate_hz\": " + std::to_string(1.0 / (setup.controller.qp_period_ticks * setup.controller.tick_s)));
-    std::ofstream(std::filesystem::path(out) / "summary.json") << summary;
-    std::ofstream sf(std::filesystem::path(out) / "steps.csv");
-    sf << "step,t,xc,yc,lx,ly,period,length,max_abs_u,pivot_x,pivot_y,pivot_z\n";
-    for (const StepRecord& s : stats.steps())
-      sf << s.index << ',' << s.t << ',' << s.xc << ',' << s.yc << ',' << s.lx << ',' << s.ly << ',' << s.period << ',' << s.length << ','
-         << s.max_abs_u << ',' << s.pivot.x() << ',' << s.pivot.y() << ',' << s.pivot.z() << '\n';
+    const RunFolder folder(out);
+    const std::string summary = folder.write_summary(stats, outcome_of(sim.plant()), wall,
+                                                     {{"initial_state", initial},
+                                                      {"seed", seed},
+                                                      {"plant_robot", plant_robot},
+                                                      {"plant_scale", to_string(parse_robot_scales(plant_scale))},
+                                                      {"lip_speed_mps", lip_speed(setup.controller.gait, setup.robot.gravity)},
+                                                      {"qp_rate_hz", 1.0 / (setup.controller.qp_period_ticks * setup.controller.tick_s)}});
+    folder.write_steps(stats.steps());
     std::printf("\nsummary (%s/summary.json):\n%s", out.c_str(), summary.c_str());
     return sim.plant().fallen() ? 4 : 0;
-  } catch (const ConfigError& e) {
-    log::error("configuration error: ", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    log::error("fatal: ", e.what());
-    return 1;
-  }
+  });
 }

@@ -9,23 +9,10 @@
 #include "ServiceStatus.h"
 #include "pivot/dds/authority.hpp"
 #include "pivot/dds/service.hpp"
+#include "pivot/dds/status.hpp"
 #include "pivot/log.hpp"
 
 using namespace pivot;
-
-namespace {
-const char* state_name(pivot_msg_ServiceState s) {
-  switch (s) {
-    case pivot_msg_STATE_STARTING: return "starting";
-    case pivot_msg_STATE_READY: return "ready";
-    case pivot_msg_STATE_RUNNING: return "running";
-    case pivot_msg_STATE_DEGRADED: return "degraded";
-    case pivot_msg_STATE_STOPPING: return "stopping";
-    case pivot_msg_STATE_FAULT: return "fault";
-  }
-  return "unknown";
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   const dds::ServiceSpec spec{"status_watch", "plant.yaml", "Prints ServiceStatus heartbeats, one line each.", {}};
@@ -54,7 +41,8 @@ int main(int argc, char** argv) {
                       "': a heartbeat is only its service's from the partition of its name");
           continue;
         }
-        std::printf("%s %d %s %.3f %lld\n", name.c_str(), s->pid, state_name(s->state), s->uptime_s, static_cast<long long>(s->stamp_ns));
+        std::printf("%s %d %s %.3f %lld\n", name.c_str(), s->pid, dds::service_state_name(s->state), s->uptime_s,
+                    static_cast<long long>(s->stamp_ns));
       }
       std::fflush(stdout);
     }

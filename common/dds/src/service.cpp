@@ -131,18 +131,7 @@ int service_main(int argc, char** argv, const ServiceSpec& spec, const std::func
 }
 
 int run_service_body(const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body, const ServiceArgs& args) {
-  try {
-    return body(args);
-  } catch (const UsageError& e) {
-    std::cerr << "pivot_" << spec.name << ": " << e.what() << "\n(pivot_" << spec.name << " --help lists the options)\n";
-    return cli::kUsageExit;
-  } catch (const ConfigError& e) {
-    log::error("configuration error: ", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    log::error("fatal: ", e.what());
-    return 1;
-  }
+  return cli::run_body("pivot_" + spec.name, [&] { return body(args); });
 }
 
 }  // namespace pivot::dds

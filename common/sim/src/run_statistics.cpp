@@ -124,43 +124,40 @@ double RunStatistics::mean_speed() const {
   return dt > 0 ? (com_end_ - com_start_).head<2>().norm() / dt : 0;
 }
 
-std::string RunStatistics::summary_json(const RunOutcome& plant, double wall_seconds, const std::string& extra) const {
-  std::ostringstream o;
-  o.precision(6);
+nlohmann::ordered_json RunStatistics::summary(const RunOutcome& plant, double wall_seconds) const {
   const unsigned steps = plant.steps;
-  o << "{\n"
-    << "  \"steps\": " << steps << ",\n"
-    << "  \"sim_seconds\": " << plant.sim_seconds << ",\n"
-    << "  \"fallen\": " << (plant.fallen ? "true" : "false") << ",\n"
-    << "  \"fall_reason\": \"" << plant.fall_reason << "\",\n"
-    << "  \"mean_speed_mps\": " << mean_speed() << ",\n"
-    << "  \"max_abs_torque_nm\": " << max_u_ << ",\n"
-    << "  \"torque_limit_nm\": " << gait_.u_max << ",\n"
-    << "  \"min_normal_force_n\": " << (min_fn_ < 1e299 ? min_fn_ : 0) << ",\n"
-    << "  \"max_friction_ratio\": " << max_ratio_ << ",\n"
-    << "  \"friction_coefficient\": " << mu_ << ",\n"
-    << "  \"contact\": \"" << contact_ << "\",\n"
-    << "  \"slip_distance_m\": " << slip_m_ << ",\n"
-    << "  \"stance_foot_off_ground_s\": " << stance_off_s_ << ",\n"
-    << "  \"airborne_s\": " << airborne_s_ << ",\n"
-    << "  \"max_yaw_moment_ratio_m\": " << max_yaw_ratio_ << ",\n"
-    << "  \"step_period_cv\": " << step_period_cv(50) << ",\n"
-    << "  \"mean_step_period_s\": " << mean_nonzero(last_values(steps_, 50, [](const StepRecord& s) { return s.period; })) << ",\n"
-    << "  \"mean_step_length_m\": " << mean_nonzero(last_values(steps_, 50, [](const StepRecord& s) { return s.length; })) << ",\n"
-    << "  \"postimpact_xc_err_m\": " << postimpact_xc_err(50) << ",\n"
-    << "  \"postimpact_Ly_err_rel\": " << postimpact_ly_err_rel(50) << ",\n"
-    << "  \"qp_solves\": " << qp_ms_.count() << ",\n"
-    << "  \"qp_bounded_solves\": " << bounded_solves_ << ",\n"
-    << "  \"qp_fallbacks\": " << fallbacks_ << ",\n"
-    << "  \"qp_yaw_limit_dropped\": " << yaw_limit_dropped_ << ",\n"
-    << "  \"qp_solve_ms_p50\": " << qp_percentile_ms(50) << ",\n"
-    << "  \"qp_solve_ms_p99\": " << qp_percentile_ms(99) << ",\n"
-    << "  \"qp_solve_ms_max\": " << qp_percentile_ms(100) << ",\n"
-    << "  \"qp_slack_max\": " << slack_max_ << ",\n"
-    << "  \"clamped_commands\": " << plant.clamped_commands << ",\n"
-    << "  \"real_time_factor\": " << (wall_seconds > 0 ? plant.sim_seconds / wall_seconds : 0) << extra << "\n"
-    << "}\n";
-  return o.str();
+  nlohmann::ordered_json j;
+  j["steps"] = steps;
+  j["sim_seconds"] = plant.sim_seconds;
+  j["fallen"] = plant.fallen;
+  j["fall_reason"] = plant.fall_reason;
+  j["mean_speed_mps"] = mean_speed();
+  j["max_abs_torque_nm"] = max_u_;
+  j["torque_limit_nm"] = gait_.u_max;
+  j["min_normal_force_n"] = min_fn_ < 1e299 ? min_fn_ : 0;
+  j["max_friction_ratio"] = max_ratio_;
+  j["friction_coefficient"] = mu_;
+  j["contact"] = contact_;
+  j["slip_distance_m"] = slip_m_;
+  j["stance_foot_off_ground_s"] = stance_off_s_;
+  j["airborne_s"] = airborne_s_;
+  j["max_yaw_moment_ratio_m"] = max_yaw_ratio_;
+  j["step_period_cv"] = step_period_cv(50);
+  j["mean_step_period_s"] = mean_nonzero(last_values(steps_, 50, [](const StepRecord& s) { return s.period; }));
+  j["mean_step_length_m"] = mean_nonzero(last_values(steps_, 50, [](const StepRecord& s) { return s.length; }));
+  j["postimpact_xc_err_m"] = postimpact_xc_err(50);
+  j["postimpact_Ly_err_rel"] = postimpact_ly_err_rel(50);
+  j["qp_solves"] = qp_ms_.count();
+  j["qp_bounded_solves"] = bounded_solves_;
+  j["qp_fallbacks"] = fallbacks_;
+  j["qp_yaw_limit_dropped"] = yaw_limit_dropped_;
+  j["qp_solve_ms_p50"] = qp_percentile_ms(50);
+  j["qp_solve_ms_p99"] = qp_percentile_ms(99);
+  j["qp_solve_ms_max"] = qp_percentile_ms(100);
+  j["qp_slack_max"] = slack_max_;
+  j["clamped_commands"] = plant.clamped_commands;
+  j["real_time_factor"] = wall_seconds > 0 ? plant.sim_seconds / wall_seconds : 0;
+  return j;
 }
 
 void write_recording_header(std::ostream& f) {

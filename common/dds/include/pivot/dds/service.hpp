@@ -3,9 +3,8 @@
 // service's own --flag VALUE options), SIGINT/SIGTERM, the stop flag, the exit codes and the
 // wall clock of message time stamps.
 //
-// Exit codes of service_main: what the body returns (0: stopped normally); 2: bad command
-// line (pivot/cli/command_line.hpp: the error and a pointer to --help); 3: configuration error (file and key named in the log); 1: any other
-// fatal error (logged).
+// Exit codes of service_main: those of every Pivot program (pivot/cli/program_main.hpp): what the
+// body returns (0: stopped normally); 2: bad command line; 3: configuration error; 1: any other.
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "pivot/cli/command_line.hpp"
+#include "pivot/cli/program_main.hpp"
 #include "pivot/config/service_section.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/realtime/cpu_placement.hpp"
@@ -48,9 +48,7 @@ struct ServiceArgs {
   }
 };
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using UsageError = cli::UsageError;  // exits 2 (pivot/cli/program_main.hpp)
 
 // Parses the command line; throws UsageError (bad flag or value), returns nothing for --help.
 std::optional<ServiceArgs> parse_service_args(int argc, char** argv, const ServiceSpec& spec);

@@ -1,6 +1,8 @@
 #pragma once
 // ServiceStatus heartbeat of a service (name-keyed, transient-local).
 #include <chrono>
+#include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "ServiceStatus.h"
@@ -8,6 +10,23 @@
 #include "pivot/dds/fault_switch.hpp"
 
 namespace pivot::dds {
+
+// The name of a ServiceStatus.state as the IDL spells it without its prefix (RUNNING, FAULT, ...);
+// "UNKNOWN" for a value no enumerator has (a peer may send any: its bytes are read, not the enum).
+inline const char* service_state_name(const pivot_msg_ServiceState& s) {
+  std::int32_t v = 0;
+  static_assert(sizeof v == sizeof s);
+  std::memcpy(&v, &s, sizeof v);
+  switch (v) {
+    case pivot_msg_STATE_STARTING: return "STARTING";
+    case pivot_msg_STATE_READY: return "READY";
+    case pivot_msg_STATE_RUNNING: return "RUNNING";
+    case pivot_msg_STATE_DEGRADED: return "DEGRADED";
+    case pivot_msg_STATE_STOPPING: return "STOPPING";
+    case pivot_msg_STATE_FAULT: return "FAULT";
+  }
+  return "UNKNOWN";
+}
 
 struct ServiceCounters {
   std::uint64_t messages_in = 0;

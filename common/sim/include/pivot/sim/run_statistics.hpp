@@ -1,6 +1,8 @@
 #pragma once
 // Figures of a walking run for summary.json: torques, contact forces, QP solve times, the
 // step-to-step behaviour of the post-impact state.
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -40,8 +42,8 @@ class RunStatistics {
   void add_impact(const Plant& plant, const BipedModel& model);
   void add_impact(unsigned index, double t, const CanonicalState& s, const Eigen::Vector3d& pivot, const BipedModel& model);
   const std::vector<StepRecord>& steps() const { return steps_; }
-  // summary.json; wall_seconds for the real-time factor.
-  std::string summary_json(const RunOutcome& run, double wall_seconds, const std::string& extra = "") const;
+  // summary.json's figures of the run (RunFolder writes them); wall_seconds for the real-time factor.
+  nlohmann::ordered_json summary(const RunOutcome& run, double wall_seconds) const;
   double qp_percentile_ms(double p) const;
   double max_abs_torque() const { return max_u_; }
   double min_normal_force() const { return min_fn_; }
