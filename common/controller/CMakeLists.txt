@@ -1,6 +1,7 @@
 # The walking controller of Secs. III-IV (no DDS): LIP, momentum transfer, gait planner,
 # outputs and Lie derivatives, feedback linearization, MPC.
-add_library(pivot_controller src/gait_planner.cpp src/gait_speed.cpp src/gait_command_line.cpp src/outputs.cpp src/mpc.cpp src/walking_controller.cpp src/impact_anticipation.cpp)
+add_library(pivot_controller src/gait_planner.cpp src/gait_speed.cpp src/gait_command_line.cpp src/outputs.cpp src/mpc.cpp src/walking_controller.cpp src/impact_anticipation.cpp
+                             src/mpc_responder.cpp)
 target_include_directories(pivot_controller PUBLIC include)
 find_package(Threads REQUIRED)
 target_link_libraries(pivot_controller PUBLIC pivot_model Threads::Threads PRIVATE PkgConfig::IPOPT)

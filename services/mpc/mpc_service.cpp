@@ -1,6 +1,6 @@
-// The MPC service: RobotState + GaitReference -> JointCommand (+ MpcDiagnostics): outputs [PA eq. 19]
-// with the planner's published (frozen) coefficients, the QP [PA eq. 32] [PA eq. 33], feedback
-// linearization [PA eq. 31]. A missing, stale or bad input gives a damping command, never garbage.
+// The MPC service: RobotState + GaitReference -> JointCommand (+ MpcDiagnostics). Wiring: the
+// join pairs each state with its reference (state_reference_join.hpp), the responder decides
+// the answer (mpc_responder.hpp: torque, or damping for a missing, stale or bad input).
 #include "mpc_component.hpp"
 
 #include <algorithm>
@@ -13,7 +13,7 @@
 #include "JointCommand.h"
 #include "MpcDiagnostics.h"
 #include "RobotState.h"
-#include "pivot/controller/impact_anticipation.hpp"
+#include "pivot/controller/mpc_responder.hpp"
 #include "pivot/controller/mpc_service_config.hpp"
 #include "pivot/controller/state_reference_join.hpp"
 #include "pivot/dds/convert.hpp"
@@ -59,7 +59,6 @@ int run_mpc(const dds::ServiceArgs& args) {
   if (cc.async_qp) log::info("asynchronous QP: closed form at once, Ipopt in a worker thread when a bound binds");
   if (cc.exact_lie_derivatives)
     log::warn("controller.yaml asks for exact Lie derivatives; the service uses the planner's published (frozen) coefficients");
-  MpcStage mpc(model, cc);
   dds::place_service(cfg.service.placement, FifoAt::Later);  // SCHED_FIFO once started: enter_realtime below
   dds::Participant p(domain);
   dds::Topic t_state(p, &pivot_msg_RobotState_desc, lane_topic("RobotState", cfg.service.lane), dds::qos::stream());
@@ -76,12 +75,10 @@ int run_mpc(const dds::ServiceArgs& args) {
   // and its cases: pivot/controller/state_reference_join.hpp).
   StateReferenceJoin<RobotStateSample, pivot_msg_GaitReference> join(reference_timeout, cfg.reference_pairing);
   const auto seconds_now = [start = Clock::now()] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-  std::uint64_t command_seq = 0;
   AnswerCache<JointCommandSample> answers;  // a lockstep re-publication gets the same command again
-  bool degraded = false;
-  std::optional<std::pair<std::uint32_t, StepStart>> local_start;  // step_start: a step's start from its first state
-  std::uint64_t local_starts = 0;                                  // states answered before the planner's reference of their step came
-  std::int64_t inputs_taken_ns = 0;                                // when the inputs of the sample being answered were complete
+  // The answer to each paired sample (its cases: pivot/controller/mpc_responder.hpp).
+  MpcResponder responder(model, cc, {name, damping_gain, cfg.reference_pairing, cfg.impact_anticipation_s});
+  std::int64_t inputs_taken_ns = 0;  // when the inputs of the sample being answered were complete
 
   auto write_command = [&](const JointCommandSample& cmd) {
     pivot_msg_JointCommand msg = dds::to_msg(cmd);
@@ -92,33 +89,16 @@ int run_mpc(const dds::ServiceArgs& args) {
     commands.write(msg);
     ++counters.messages_out;
   };
-  ImpactAnticipation anticipation(model, cc, cfg.impact_anticipation_s);
   dds::StepStartSilence silence(dds::step_start_silence());
   if (const int n = dds::step_start_silence()) log::warn("fault injection: the first ", n, " samples of every step go unanswered");
-  std::uint64_t anticipated = 0;  // commands that carried an anticipated impact answer
-  auto send = [&](std::uint64_t sensor_seq, Leg stance, const ControlStep* c, const std::string& why,
-                  const std::optional<JointVector>& impact_torque = std::nullopt) {
-    JointCommandSample cmd;
-    cmd.seq = command_seq++;
-    cmd.sensor_seq = sensor_seq;
-    cmd.stamp_ns = dds::wall_ns();
-    cmd.sender = name;
-    if (c) {
-      cmd.mode = CommandMode::Torque;
-      cmd.torque = physical_from_actuated(c->u, stance);
-      cmd.impact_torque = impact_torque;
-      if (degraded) log::info("inputs valid again: torque control");
-      degraded = false;
-    } else {
-      cmd.mode = CommandMode::Damping;
-      cmd.damping_gain = damping_gain;
-      ++counters.fallbacks;
-      if (!degraded) log::warn("safe damping command: ", why);
-      status.set_error(why);
-      degraded = true;
-    }
-    answers.remember(sensor_seq, cmd);
-    write_command(cmd);
+  auto send = [&](const MpcResponse& r) {
+    if (r.change == MpcResponse::Change::Recovered) log::info("inputs valid again: torque control");
+    if (r.change == MpcResponse::Change::Degraded) log::warn("safe damping command: ", r.damping_reason);
+    if (!r.damping_reason.empty()) ++counters.fallbacks, status.set_error(r.damping_reason);
+    if (r.input_rejected) ++counters.rejected;
+    answers.remember(r.command.sensor_seq, r.command);
+    write_command(r.command);
+    if (r.control && r.control->solved) diags.write(dds::to_msg(r.control->mpc, r.command.sensor_seq, dds::wall_ns()));
   };
 
   // Everything taken, then the newest answerable sample answered: bounded work (one
@@ -138,7 +118,8 @@ int run_mpc(const dds::ServiceArgs& args) {
       }
       if (const auto why = dds::robot_state_problem(*s)) {  // no reference will come for it (the planner rejects it too): damping now
         ++counters.rejected;
-        send(s->sensor_seq, dds::leg_from_msg(s->stance), nullptr, "RobotState " + std::to_string(s->sensor_seq) + ": " + *why);
+        send(responder.damping(s->sensor_seq, dds::leg_from_msg(s->stance), "RobotState " + std::to_string(s->sensor_seq) + ": " + *why,
+                               dds::wall_ns()));
         join.mark_answered(s->sensor_seq);
         continue;
       }
@@ -157,40 +138,13 @@ int run_mpc(const dds::ServiceArgs& args) {
     counters.rejected += join.counters().superseded - superseded_before;
     if (!pair) return;
     const RobotStateSample& s = pair->state;
-    if (!pair->reference) {
-      send(s.sensor_seq, s.stance, nullptr,
-           "no GaitReference for sensor sample " + std::to_string(pair->reference_seq) + " within the timeout");
-      return;
-    }
-    const auto problem = dds::gait_reference_problem(*pair->reference);
-    GaitReferenceSample ref = dds::from_msg(*pair->reference, cc.gait);
-    if (problem || (pair->own_step && (ref.step_index != s.step_index || ref.stance != s.stance))) {
-      ++counters.rejected;
-      send(s.sensor_seq, s.stance, nullptr,
-           "GaitReference " + std::to_string(pair->reference_seq) + (problem ? ": " + *problem : " is for another step/stance"));
-      return;
-    }
-    // step_start: the plan of this sample from its step's start, as the planner computes it.
-    // A step's first samples, before the planner's reference of the step is here: the start
-    // from the step's first state, by the planner's own function, and the newest parameters.
-    if (cfg.reference_pairing == ReferencePairing::StepStart) {
-      if (!pair->own_step) {
-        if (!local_start || local_start->first != s.step_index)
-          local_start.emplace(s.step_index, WalkingController::step_start_of(model, s.q));
-        ref.start = local_start->second;
-        ++local_starts;
-      }
-      ref.plan = plan_of_sample(model, ref.params, ref.start, s.q, s.qd);
-    }
-    const ControlStep c = mpc.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{});
     if (silence.silence(s.step_index)) return;  // pivot's fault: late at every impact (fault_switch.hpp)
-    std::optional<JointVector> impact_torque;
-    if (const auto a = anticipation.answer(s.stance, s.step_index, s.q, s.qd, ref.params)) impact_torque = a->torque, ++anticipated;
-    send(s.sensor_seq, s.stance, &c, "", impact_torque);
-    if (c.solved) {
-      diags.write(dds::to_msg(c.mpc, s.sensor_seq, dds::wall_ns()));
-    }
-    ++counters.loops;
+    std::optional<GaitReferenceSample> ref;
+    std::optional<std::string> problem;
+    if (pair->reference) problem = dds::gait_reference_problem(*pair->reference), ref = dds::from_msg(*pair->reference, cc.gait);
+    const MpcResponse r = responder.respond(s, ref, pair->reference_seq, pair->own_step, problem, dds::wall_ns());
+    send(r);
+    if (r.control) ++counters.loops;
   };
   dds::InputPump inputs(p, cfg.service.delivery, on_inputs);
   inputs.attach(states);
@@ -204,14 +158,15 @@ int run_mpc(const dds::ServiceArgs& args) {
     if (args.max_seconds > 0 && Clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
     inputs.pump(std::chrono::milliseconds(5));
     const auto lock = inputs.lock();
-    status.tick(degraded ? pivot_msg_STATE_DEGRADED : (counters.loops ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY), counters);
+    status.tick(responder.degraded() ? pivot_msg_STATE_DEGRADED : (counters.loops ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY),
+                counters);
     if (inputs.delivery() == InputDelivery::Listener) on_inputs();  // a reference timeout without new data
   }
   const auto lock = inputs.lock();
   status.tick(pivot_msg_STATE_STOPPING, counters, true);
   log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
-            " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", local_starts,
-            " answered before their step's reference came (the step start their own), ", anticipated,
+            " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", responder.local_starts(),
+            " answered before their step's reference came (the step start their own), ", responder.anticipated(),
             " carrying an anticipated impact answer, ", answers.repeats(), " re-published samples answered again, ", silence.silenced(),
             " left unanswered by fault injection, ", input_seq.lost(), " RobotState samples never received)");
   return 0;
