@@ -13,20 +13,20 @@ target_include_directories(pivot_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(pivot_test_support INTERFACE pivot_robot_config pivot_plant_config pivot_controller_config pivot_initial_state_config GTest::gtest GTest::gtest_main)
 
 # Unit tests of the math (no DDS).
-add_executable(model_test model_test.cpp)
+add_executable(model_test model/model_test.cpp)
 target_link_libraries(model_test PRIVATE pivot_test_support)
 pivot_gtest(model_test "unit" 300)
 
 # Physics cross-checks: the analytic model against the ODE plant.
-add_executable(ode_physics_test ode_physics_test.cpp)
+add_executable(ode_physics_test plant/ode_physics_test.cpp)
 target_link_libraries(ode_physics_test PRIVATE pivot_test_support pivot_ode_plant)
 pivot_gtest(ode_physics_test "physics" 300)
-add_executable(frictional_contact_test frictional_contact_test.cpp)
+add_executable(frictional_contact_test plant/frictional_contact_test.cpp)
 target_link_libraries(frictional_contact_test PRIVATE pivot_test_support pivot_walking_sim pivot_controller_config pivot_initial_state_config)
 pivot_gtest(frictional_contact_test "physics;walking" 300)
 
 # The plant service over DDS (separate process; each test on its own domain id).
-add_executable(plant_service_test plant_service_test.cpp)
+add_executable(plant_service_test plant/plant_service_test.cpp)
 target_link_libraries(plant_service_test PRIVATE pivot_test_support pivot_dds)
 target_compile_definitions(plant_service_test PRIVATE PIVOT_PLANT_BIN="$<TARGET_FILE:pivot_plant>"
                                                       PIVOT_MUJOCO_PLANT_BIN="$<TARGET_FILE:pivot_mujoco_plant>"
@@ -35,25 +35,25 @@ add_dependencies(plant_service_test pivot_plant pivot_mujoco_plant pivot_mjcf_mo
 pivot_gtest(plant_service_test "integration;dds" 120)
 
 # The controller's pieces (LIP, momentum transfer, planner, Lie derivatives, FL, MPC).
-add_executable(controller_test controller_test.cpp)
+add_executable(controller_test controller/controller_test.cpp)
 target_link_libraries(controller_test PRIVATE pivot_test_support pivot_walking_sim)
 pivot_gtest(controller_test "unit;controller" 300)
-add_executable(impact_anticipation_test impact_anticipation_test.cpp)
+add_executable(impact_anticipation_test controller/impact_anticipation_test.cpp)
 target_link_libraries(impact_anticipation_test PRIVATE pivot_test_support pivot_walking_sim pivot_controller_config pivot_initial_state_config)
 pivot_gtest(impact_anticipation_test "unit;controller;physics" 300)
 
 # Walking on the ODE plant (run alone with: ctest -L walking).
-add_executable(walking_test walking_test.cpp)
+add_executable(walking_test sim/walking_test.cpp)
 target_link_libraries(walking_test PRIVATE pivot_test_support pivot_walking_sim)
 pivot_gtest(walking_test "walking" 600)
 
 # The state estimator (sensors only).
-add_executable(estimator_test estimator_test.cpp)
+add_executable(estimator_test estimator/estimator_test.cpp)
 target_link_libraries(estimator_test PRIVATE pivot_test_support pivot_walking_sim)
 pivot_gtest(estimator_test "unit;estimator" 300)
 
 # The distributed stack over DDS (separate processes).
-add_executable(stack_test stack_test.cpp)
+add_executable(stack_test stack/stack_test.cpp)
 target_link_libraries(stack_test PRIVATE pivot_test_support pivot_walking_sim pivot_dds)
 target_compile_definitions(stack_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" PIVOT_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config" PIVOT_DEPLOY_DIR="${PIVOT_DEPLOY_DIR}"
                                               PIVOT_MJCF="${CMAKE_BINARY_DIR}/share/pivot_biped.xml")
@@ -61,7 +61,7 @@ add_dependencies(stack_test pivot_plant pivot_estimator pivot_planner pivot_mpc 
 pivot_gtest(stack_test "integration;dds;walking;realtime" 600)
 
 # The supervisor (pivot up): bad launch files, restarts, clean stop.
-add_test(NAME Supervisor.LaunchRestartStop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_test.sh)
+add_test(NAME Supervisor.LaunchRestartStop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/supervisor_test.sh)
 set_tests_properties(Supervisor.LaunchRestartStop PROPERTIES LABELS "integration;supervisor" TIMEOUT 180)
 
 # pivot tap: unit tests of the DDS-free half (CDR, IDL text, MCAP) ...
@@ -77,11 +77,11 @@ add_test(NAME Tap.EchoRecordReplayExport COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR
 set_tests_properties(Tap.EchoRecordReplayExport PROPERTIES LABELS "integration;dds;tap" TIMEOUT 180)
 
 # The estimator on recorded sensor data (sensor-replay plant = pivot tap replay).
-add_test(NAME Estimator.ReplayOfRecordedSensors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/estimator_replay_test.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME Estimator.ReplayOfRecordedSensors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/estimator/estimator_replay_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Estimator.ReplayOfRecordedSensors PROPERTIES LABELS "integration;dds;estimator;realtime" TIMEOUT 120)
 
 # Faults and bad input (bad values in every consumed message type, a second command writer).
-add_executable(fault_test fault_test.cpp)
+add_executable(fault_test stack/fault_test.cpp)
 target_link_libraries(fault_test PRIVATE pivot_test_support pivot_dds)
 target_compile_definitions(fault_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(fault_test pivot_plant pivot_estimator pivot_planner pivot_mpc pivot_monitor)
@@ -91,21 +91,21 @@ set_tests_properties(Faults.FloodOfCommandsLeavesTheTickRateAndIsCounted PROPERT
 # It walks a stack for 6 s and expects steps: too slow unoptimised.
 set_tests_properties(Faults.AStandbyDeclaringStrength1000IsNeverObeyedWhileThePrimaryIsLive PROPERTIES LABELS "integration;dds;faults;walking")
 # Faults in a walking stack: hot standby takeover, killed MPC / estimator, lost packets.
-add_test(NAME Faults.KillStandbyAndPacketLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_kill_test.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME Faults.KillStandbyAndPacketLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stack/fault_kill_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Faults.KillStandbyAndPacketLoss PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 300)
 # No single stage can drop the robot: faults of every stage of both lanes in a real-time walk (pivot up --standby).
-add_test(NAME Faults.StandbyLaneSurvivesEveryStageFault COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/standby_fault_test.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME Faults.StandbyLaneSurvivesEveryStageFault COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stack/standby_fault_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Faults.StandbyLaneSurvivesEveryStageFault PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 480)
 # Core 0 taken away 20 times for 50 ms (a SCHED_FIFO 99 spinner): lane b and the plant's backup tick answer.
-add_test(NAME Faults.CoreZeroStallsAreAnsweredFromCoreOne COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core_stall_test.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME Faults.CoreZeroStallsAreAnsweredFromCoreOne COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stack/core_stall_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Faults.CoreZeroStallsAreAnsweredFromCoreOne PROPERTIES LABELS "integration;dds;faults;walking;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)
 # A lane's host cut off the network and joined again (pivot up --standby-host: three namespaces; needs root).
-add_test(NAME MultiHost.PartitionOfALaneHostIsSurvived COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/partition_test.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME MultiHost.PartitionOfALaneHostIsSurvived COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stack/partition_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(MultiHost.PartitionOfALaneHostIsSurvived PROPERTIES LABELS "integration;dds;multihost;faults;walking;realtime" TIMEOUT 240 SKIP_RETURN_CODE 77)
 # Two hosts in two network namespaces joined by a veth pair (needs root: skipped otherwise).
-add_test(NAME MultiHost.PlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME MultiHost.PlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stack/multihost_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(MultiHost.PlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost;walking;realtime" TIMEOUT 120 SKIP_RETURN_CODE 77)
-add_test(NAME MultiHost.SecuredPlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_BINARY_DIR}/bin --secure)
+add_test(NAME MultiHost.SecuredPlantAndControllersInTwoNamespaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stack/multihost_test.sh ${CMAKE_BINARY_DIR}/bin --secure)
 set_tests_properties(MultiHost.SecuredPlantAndControllersInTwoNamespaces PROPERTIES LABELS "integration;dds;multihost;walking;realtime;security" TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # Fuzzing of everything pivot tap parses from outside (CDR, IDL text, MCAP): the targets are
@@ -116,28 +116,28 @@ add_test(NAME Fuzz.ParsersBoundedRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fu
 set_tests_properties(Fuzz.ParsersBoundedRun PROPERTIES LABELS "fuzz" TIMEOUT 420)
 
 # Decisions of the services as pure classes (no DDS, injected time).
-add_executable(state_reference_join_test state_reference_join_test.cpp)
+add_executable(state_reference_join_test controller/state_reference_join_test.cpp)
 target_link_libraries(state_reference_join_test PRIVATE pivot_test_support pivot_controller)
 pivot_gtest(state_reference_join_test "unit" 60)
-add_executable(command_arbiter_test command_arbiter_test.cpp)
+add_executable(command_arbiter_test plant/command_arbiter_test.cpp)
 target_link_libraries(command_arbiter_test PRIVATE pivot_test_support pivot_ode_plant)
 pivot_gtest(command_arbiter_test "unit" 60)
-add_executable(source_arbitration_test source_arbitration_test.cpp)
+add_executable(source_arbitration_test plant/source_arbitration_test.cpp)
 target_link_libraries(source_arbitration_test PRIVATE pivot_test_support pivot_ode_plant)
 pivot_gtest(source_arbitration_test "unit" 60)
-add_executable(authority_test authority_test.cpp)
+add_executable(authority_test dds/authority_test.cpp)
 target_link_libraries(authority_test PRIVATE pivot_test_support pivot_dds)
 pivot_gtest(authority_test "unit" 60)
-add_executable(fault_switch_test fault_switch_test.cpp)
+add_executable(fault_switch_test dds/fault_switch_test.cpp)
 target_link_libraries(fault_switch_test PRIVATE pivot_test_support pivot_dds)
 pivot_gtest(fault_switch_test "unit" 60)
-add_executable(convert_test convert_test.cpp)
+add_executable(convert_test dds/convert_test.cpp)
 target_link_libraries(convert_test PRIVATE pivot_test_support pivot_dds_convert)
 pivot_gtest(convert_test "unit" 60)
 # The supervisor's decisions (deploy/tools/supervision.py): ready, hung, restart, budget.
-add_test(NAME Supervision.Decisions COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/supervision_test.py)
+add_test(NAME Supervision.Decisions COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/supervision_test.py)
 set_tests_properties(Supervision.Decisions PROPERTIES LABELS "unit;supervisor" TIMEOUT 60)
-add_executable(quantiles_test quantiles_test.cpp)
+add_executable(quantiles_test sim/quantiles_test.cpp)
 target_link_libraries(quantiles_test PRIVATE pivot_test_support pivot_walking_sim)
 pivot_gtest(quantiles_test "unit" 60)
 # One tag form for the paper's equations in code and docs ([PA eq. N]).
@@ -156,17 +156,17 @@ set_tests_properties(Docs.TopicGraphMatchesArchitecture PROPERTIES LABELS "unit"
 # pivot tap record / hz on a walking stack in real time: no sample lost, memory flat.
 add_test(NAME Tap.RecordAWalkWithoutLoss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tap/record_walk_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Tap.RecordAWalkWithoutLoss PROPERTIES LABELS "integration;dds;tap;realtime" TIMEOUT 240)
-add_executable(plant_stage_test plant_stage_test.cpp)
+add_executable(plant_stage_test plant/plant_stage_test.cpp)
 target_link_libraries(plant_stage_test PRIVATE pivot_test_support pivot_plant_stage)
 pivot_gtest(plant_stage_test "unit" 120)
-add_executable(answer_cache_test answer_cache_test.cpp)
+add_executable(answer_cache_test model/answer_cache_test.cpp)
 target_link_libraries(answer_cache_test PRIVATE pivot_test_support)
 pivot_gtest(answer_cache_test "unit" 60)
-add_executable(sequence_gaps_test sequence_gaps_test.cpp)
+add_executable(sequence_gaps_test model/sequence_gaps_test.cpp)
 target_link_libraries(sequence_gaps_test PRIVATE pivot_test_support)
 pivot_gtest(sequence_gaps_test "unit" 60)
 # DDS Security: outsiders, read-only identities, refused credentials, the wire (domains 193-196).
-add_executable(security_test security_test.cpp)
+add_executable(security_test stack/security_test.cpp)
 target_link_libraries(security_test PRIVATE pivot_test_support pivot_dds)
 target_compile_definitions(security_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" PIVOT_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config" PIVOT_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                  PIVOT_DEPLOY_DIR="${PIVOT_DEPLOY_DIR}")
@@ -175,7 +175,7 @@ pivot_gtest(security_test "integration;dds;security" 180)
 # These walk a stack and count its samples: too slow unoptimised (left out of the sanitized runs).
 set_tests_properties(Security.AnUnsecuredParticipantSeesNothingAndCannotCommand Security.AStandbyIdentityDeclaringStrength100IsNeverObeyedWhileThePrimaryIsLive
                      Security.TheWireCarriesNoPlaintext Security.TheComposedChainWalksAsOneIdentity PROPERTIES LABELS "integration;dds;security;walking")
-add_executable(bridge_test bridge_test.cpp)
+add_executable(bridge_test bridge/bridge_test.cpp)
 target_link_libraries(bridge_test PRIVATE pivot_test_support pivot_bridge_core pivot_viz)
 pivot_gtest(bridge_test "unit" 60)
 # A DDS program that is not Pivot's (C, Cyclone and idl/ only) reads the secured stack.
@@ -184,10 +184,10 @@ target_link_libraries(sensor_reader PRIVATE pivot_msgs CycloneDDS::ddsc)
 set_target_properties(sensor_reader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME Security.APlainCycloneProgramReadsTheSecuredStack COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/external/external_reader_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Security.APlainCycloneProgramReadsTheSecuredStack PROPERTIES LABELS "integration;dds;security" TIMEOUT 60)
-add_executable(access_gate_test access_gate_test.cpp)
+add_executable(access_gate_test bridge/access_gate_test.cpp)
 target_link_libraries(access_gate_test PRIVATE pivot_test_support pivot_bridge_core)
 pivot_gtest(access_gate_test "unit;security" 60)
-add_executable(service_table_test service_table_test.cpp)
+add_executable(service_table_test viz/service_table_test.cpp)
 target_link_libraries(service_table_test PRIVATE pivot_test_support pivot_viz)
 pivot_gtest(service_table_test "unit" 60)
 # pivot bridge on a walking stack: the Foxglove reference client, a client that never reads.
@@ -202,40 +202,40 @@ set_tests_properties(Urdf.MatchesRobotYaml PROPERTIES LABELS "unit" TIMEOUT 60)
 
 # Issue 11's decisions: delivery and placement keys, placement's skip-and-say, the per-hop
 # table, the input pump in both deliveries (domains 147, 148).
-add_executable(latency_plumbing_test latency_plumbing_test.cpp)
+add_executable(latency_plumbing_test dds/latency_plumbing_test.cpp)
 target_link_libraries(latency_plumbing_test PRIVATE pivot_test_support pivot_dds pivot_realtime pivot_walking_sim)
 pivot_gtest(latency_plumbing_test "unit;dds" 60)
 
 # Model error factors and a plant that differs from the controller's model.
-add_executable(robot_scaling_test robot_scaling_test.cpp)
+add_executable(robot_scaling_test model/robot_scaling_test.cpp)
 target_link_libraries(robot_scaling_test PRIVATE pivot_test_support pivot_walking_sim)
 pivot_gtest(robot_scaling_test "unit" 120)
 
 # Push and model-error trials, and the bisection of pivot robustness.
-add_executable(robustness_test robustness_test.cpp)
+add_executable(robustness_test sim/robustness_test.cpp)
 target_link_libraries(robustness_test PRIVATE pivot_test_support pivot_walking_sim)
 pivot_gtest(robustness_test "walking" 300)
 
 # Walking speed as a gait parameter and what a `pivot gait` line means.
-add_executable(gait_command_test gait_command_test.cpp)
+add_executable(gait_command_test controller/gait_command_test.cpp)
 target_link_libraries(gait_command_test PRIVATE pivot_test_support pivot_controller)
 pivot_gtest(gait_command_test "unit" 60)
 
 # What a SimControl command line means (pivot push / pause / resume / reset / clock).
-add_executable(sim_command_line_test sim_command_line_test.cpp)
+add_executable(sim_command_line_test plant/sim_command_line_test.cpp)
 target_link_libraries(sim_command_line_test PRIVATE pivot_test_support pivot_sim_command)
 pivot_gtest(sim_command_line_test "unit" 60)
 
 # pivot push / pause / resume on a lockstep walk through pivot_simctl (domain 156).
-add_test(NAME Live.PushPauseResumeOnALockstepWalk COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/live_commands_test.py ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME Live.PushPauseResumeOnALockstepWalk COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/stack/live_commands_test.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Live.PushPauseResumeOnALockstepWalk PROPERTIES LABELS "integration;dds;walking" TIMEOUT 240)
 
 # pivot gait --speed on a lockstep walk through pivot_gaitctl: on the new orbit within 15 steps (domain 157).
-add_test(NAME Live.SpeedChangeConvergesOntoTheNewOrbit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/speed_change_test.py ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME Live.SpeedChangeConvergesOntoTheNewOrbit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/stack/speed_change_test.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Live.SpeedChangeConvergesOntoTheNewOrbit PROPERTIES LABELS "integration;dds;walking" TIMEOUT 240)
 
 # The plant's backup tick (plant.yaml: backup_tick, off by default) against its core taken away for 4 ms 50 times (domain 189; SCHED_FIFO: skipped where not permitted).
-add_test(NAME Plant.BackupTickServesTheTicksOfAStalledCore COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/backup_tick_test.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME Plant.BackupTickServesTheTicksOfAStalledCore COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plant/backup_tick_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Plant.BackupTickServesTheTicksOfAStalledCore PROPERTIES LABELS "integration;dds;realtime" TIMEOUT 60 SKIP_RETURN_CODE 77)
 
 # The attacker suite (docs/security.md, "Attacks"): each a real program doing what an attacker
@@ -265,7 +265,7 @@ endforeach()
 set_property(TEST "Stack.RealtimeWalksTwentySeconds" "Bridge.FiftyClientsOnEveryTopicLeaveTheTickRate" APPEND PROPERTY ENVIRONMENT "PIVOT_PLACEMENT=on")
 
 # The MuJoCo plant's driver rules and its model against Pivot's kinematics (services/mujoco_plant).
-add_executable(mujoco_plant_test mujoco_plant_test.cpp)
+add_executable(mujoco_plant_test mujoco_plant/mujoco_plant_test.cpp)
 target_link_libraries(mujoco_plant_test PRIVATE pivot_test_support pivot_mujoco_driver pivot_ode_plant)
 target_compile_definitions(mujoco_plant_test PRIVATE PIVOT_MJCF="${CMAKE_BINARY_DIR}/share/pivot_biped.xml")
 add_dependencies(mujoco_plant_test pivot_mjcf_model)

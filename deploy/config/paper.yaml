@@ -16,7 +16,7 @@ gait:
   zs_max: 0.05       # swing foot apex [m]
   u_max: 250.0       # torque limit [N m]
   # [PA eq. 34] with its sign corrected so the step widens with |L_x-| (the printed sign is
-  # lateral_law: paper_as_printed, which diverges: tests/walking_test.cpp).
+  # lateral_law: paper_as_printed, which diverges: tests/sim/walking_test.cpp).
   lateral_law: paper
 mpc:
   dt: 0.02           # Delta T of [PA eq. 32] [s]

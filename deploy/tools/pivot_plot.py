@@ -185,7 +185,7 @@ def postimpact(runs, out):
 
 def speed_per_step(steps, run):
     """Forward speed of every step (the pivot's advance along x over the step's period); a
-    speed_change.json beside it (tests/speed_change_test.py) marks the change and convergence."""
+    speed_change.json beside it (tests/stack/speed_change_test.py) marks the change and convergence."""
     if steps is None or len(steps["step"]) < 3 or "pivot_x" not in steps:
         return
     k = steps["step"][1:]

@@ -1,6 +1,6 @@
 """When the supervisor (pivot up) calls a service ready, hung or dead, and when it restarts it
 or gives up. Pure: no processes, no DDS; time is passed in (seconds of any monotonic clock).
-Unit-tested case by case in tests/supervision_test.py.
+Unit-tested case by case in tests/supervisor/supervision_test.py.
 
 Behaviour:
   * ready: the first ServiceStatus heartbeat from the service's current process (its pid) in a

@@ -1,4 +1,4 @@
-# The estimator for a plant with sensor noise (tests/stack_test.cpp).
+# The estimator for a plant with sensor noise (tests/stack/stack_test.cpp).
 service:
   name: estimator
   domain: 0

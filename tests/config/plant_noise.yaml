@@ -1,4 +1,4 @@
-# The plant with sensor noise on (tests/stack_test.cpp).
+# The plant with sensor noise on (tests/stack/stack_test.cpp).
 service:
   name: plant
   domain: 0                   # DDS domain; $PIVOT_DOMAIN overrides

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Makes tests/data/walk_noisy_sensors.mcap, the recorded input and output of the estimator
-# regression test (tests/estimator_replay_test.sh): the whole stack walks in real time on the
+# regression test (tests/estimator/estimator_replay_test.sh): the whole stack walks in real time on the
 # ODE plant with sensor noise on (tests/config/plant_noise.yaml), and pivot tap records
 # SensorState (the estimator's only input) and RobotState (its output) for 1.5 s after the
 # robot has walked for 3 s. Rerun it when a change of the estimator is intended; the test

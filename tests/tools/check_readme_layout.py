@@ -29,6 +29,17 @@ def main():
         m2 = re.match(r"^  ([a-z_]+)/\s", line)
         if m2 and not any(os.path.isdir(os.path.join(ROOT, t, m2.group(1))) for t in ("common", "services", "tools")):
             problems.append(f"README.md's layout names {m2.group(1)}/, which does not exist")
+    # Tests mirror the layout (DEVELOPERS.md, "Where things go"): every test source is in a
+    # folder named for a folder of common/, services/ or tools/, or one of the stack-wide ones.
+    stack_wide = {"deploy", "supervisor", "stack", "tools", "fuzz", "config", "data", "external"}
+    tree = {d for t in ("common", "services", "tools") for d in os.listdir(os.path.join(ROOT, t))
+            if os.path.isdir(os.path.join(ROOT, t, d))}
+    tests = os.path.join(ROOT, "tests")
+    for f in sorted(os.listdir(tests)):
+        if f.endswith(("_test.cpp", "_test.sh", "_test.py")):
+            problems.append(f"tests/{f} is not in a folder that mirrors the tree (tests/<lib or program>/)")
+        elif os.path.isdir(os.path.join(tests, f)) and f not in tree | stack_wide and not f.startswith("__"):
+            problems.append(f"tests/{f}/ names no folder of common/, services/ or tools/ (nor a stack-wide one)")
     for p in problems:
         print(p)
     print(f"{len(problems)} differences")

@@ -3,7 +3,7 @@
 // Origin must be the bridge's own, and connections are capped and closed when idle. Pure: the
 // bridge passes in what the request says and the time.
 //
-// Behaviour, case by case (tests/access_gate_test.cpp):
+// Behaviour, case by case (tests/bridge/access_gate_test.cpp):
 //   * The token is random (32 hex digits from the OS), made once per bridge; a request carries
 //     it as ?token=... in its resource, or in the cookie the page was served with
 //     (kTokenCookie: the page's own scripts and its WebSocket). Compared in constant time; a

@@ -3,7 +3,7 @@
 // of samples waiting to be sent. Pure (no sockets): the bridge feeds it frames and samples
 // and sends what it hands back.
 //
-// Behaviour (tests/bridge_test.cpp, ClientSession.*):
+// Behaviour (tests/bridge/bridge_test.cpp, ClientSession.*):
 //   * subscribe: to an advertised channel, at most kMaxSubscriptionsPerFrame subscriptions in
 //     all; an unknown channel or one too many is refused with a warning status.
 //   * unsubscribe: forgets the subscription and its waiting samples.

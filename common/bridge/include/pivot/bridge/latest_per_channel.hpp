@@ -5,7 +5,7 @@
 // never queued without bound: the memory a client costs is capped by its subscriptions, and
 // the DDS side never waits for it. Pure.
 //
-// Behaviour (tests/bridge_test.cpp):
+// Behaviour (tests/bridge/bridge_test.cpp):
 //   * put() appends; beyond `capacity` pending for that subscription the oldest is dropped.
 //   * take_all() hands out every pending sample in the order they were put, and empties.
 //   * forget() drops a subscription's pending samples (unsubscribe), not counted as dropped.

@@ -7,7 +7,7 @@
 // outputs [PA eq. 19], QP [PA eq. 32], torque law [PA eq. 31]). The plant applies it only at
 // that impact and only until the real answer comes (pivot/plant/command_arbiter.hpp).
 //
-// Behaviour, case by case (tests/impact_anticipation_test.cpp):
+// Behaviour, case by case (tests/controller/impact_anticipation_test.cpp):
 //   * time_to_impact(): the swing foot descending (z' < 0) reaches z = 0 (flat ground, the stance
 //     frame's) within horizon_s at its current velocity -> the seconds until then; rising, or
 //     farther than the horizon, or horizon_s = 0 -> nothing.

@@ -3,7 +3,7 @@
 // sample (both carry its sequence number). Pure: no DDS, time passed in (seconds of any
 // monotonic clock).
 //
-// Behaviour, case by case (tests/state_reference_join_test.cpp):
+// Behaviour, case by case (tests/controller/state_reference_join_test.cpp):
 //   * Before any state: next() gives nothing; references are kept (a reference may arrive
 //     before its state: the planner can be faster than the MPC's own RobotState delivery).
 //   * A state whose reference is here is answered with it.

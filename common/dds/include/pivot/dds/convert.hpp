@@ -3,7 +3,7 @@
 #include <type_traits>
 // Message <-> library type translators, one pair per message, used by the writing and the
 // reading service alike (never a second copy of a conversion). Round trips are tested in
-// tests/convert_test.cpp. Unknown enumerator values survive as CommandMode::Unknown (with the
+// tests/dds/convert_test.cpp. Unknown enumerator values survive as CommandMode::Unknown (with the
 // raw value) or are reported by the validity checks next to them.
 #include <optional>
 #include <string>

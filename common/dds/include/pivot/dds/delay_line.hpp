@@ -1,7 +1,7 @@
 #pragma once
 // Fault injection for tests, off by default: a writer that holds a random fraction of its
 // samples back for a fixed time before writing them, so that they arrive late and after
-// newer ones (tests/fault_kill_test.sh; this kernel has no netem to delay packets).
+// newer ones (tests/stack/fault_kill_test.sh; this kernel has no netem to delay packets).
 #include <chrono>
 #include <cstdint>
 #include <deque>

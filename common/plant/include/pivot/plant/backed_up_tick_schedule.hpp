@@ -6,7 +6,7 @@
 // the tick is then late by the grace instead of missed. Pure: the time is passed in, and the
 // caller holds one lock from wake() through claim() and from claim() to done().
 //
-// Behaviour (tests/plant_stage_test.cpp):
+// Behaviour (tests/plant/plant_stage_test.cpp):
 //   * restart(first_due): the next tick is due at first_due, without the miss rule (a pause, a
 //     change of clock); a claimed tick ends there; tick numbers go on.
 //   * wake(Primary) is the due time of the next tick, wake(Backup) that time plus the grace;

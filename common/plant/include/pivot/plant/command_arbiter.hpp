@@ -3,7 +3,7 @@
 // tick, and when it falls back to damping. Pure: no DDS, time passed in (seconds of any
 // monotonic clock), joint velocities passed in.
 //
-// Behaviour, case by case (tests/command_arbiter_test.cpp):
+// Behaviour, case by case (tests/plant/command_arbiter_test.cpp):
 //   * Before the first command: hold (the plant keeps its initial state and publishes).
 //   * A command is refused when
 //       - its mode is unknown, a number in it is not finite, a torque is beyond

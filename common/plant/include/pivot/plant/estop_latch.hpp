@@ -1,7 +1,7 @@
 #pragma once
 // The plant's emergency stop (EStop, pivot estop; docs/hardware.md). Pure: no DDS, time passed in.
 //
-// Behaviour, case by case (tests/plant_stage_test.cpp, EStopLatch.*):
+// Behaviour, case by case (tests/plant/plant_stage_test.cpp, EStopLatch.*):
 //   * engage latches: from then on every tick damps, whatever command arrives, late or new.
 //   * Only a release undoes it; a release while not engaged, or an engage while engaged, is
 //     noted (message) and changes nothing.

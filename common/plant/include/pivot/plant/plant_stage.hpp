@@ -3,7 +3,7 @@
 // CommandArbiter and controlled by SimControl, in real time or lockstep. The plant service
 // (services/plant) only moves messages in and out of it. Pure: no DDS, time passed in.
 //
-// Behaviour, case by case (tests/plant_stage_test.cpp):
+// Behaviour, case by case (tests/plant/plant_stage_test.cpp):
 //   * sample() is what the service publishes: sensor readings and ground truth with seq().
 //     seq() advances by one at every tick, held or stepped.
 //   * Real time: offer() hands each command to the arbiter; tick() steps the plant with the

@@ -9,7 +9,7 @@
 //   reset [INITIAL_STATE]      (none: the plant's current initial state)
 //   clock realtime|lockstep
 //
-// Behaviour (tests/sim_command_line_test.cpp): every number must be finite and complete
+// Behaviour (tests/plant/sim_command_line_test.cpp): every number must be finite and complete
 // ("3x" is refused), the duration >= 0, the force three numbers; unknown words, bodies and
 // flags are refused; the plant's own limits (force, duration) are checked by the plant.
 #include <string>

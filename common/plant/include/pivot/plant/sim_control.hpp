@@ -2,7 +2,7 @@
 // What a simulated plant does with a SimControl command (reset, pause, resume, push, clock
 // mode). Pure: no DDS; acts on the Plant it is given.
 //
-// Behaviour, case by case (tests/plant_stage_test.cpp):
+// Behaviour, case by case (tests/plant/plant_stage_test.cpp):
 //   * reset: to the named initial state, or the current one if no name is given; an unknown
 //     name is refused and the state kept.
 //   * pause / resume: paused() tells the service to stop stepping.

@@ -5,7 +5,7 @@
 // half-working one answers late, old samples, garbage or a fallback. Pure: sources are opaque
 // ids (DDS publication handles), answers any type, sample numbers and time passed in.
 //
-// Behaviour, case by case (tests/source_arbitration_test.cpp):
+// Behaviour, case by case (tests/plant/source_arbitration_test.cpp):
 //   * Each source has a rank, its authority, given by the caller from what the transport
 //     authenticates (the plant: the DDS partition a writer matched in, pivot/dds/authority.hpp),
 //     never from what the source declares. A rank outside [min_rank, max_rank] is unranked:

@@ -2,7 +2,7 @@
 // The real-time schedule of a fixed-rate loop: when to wake for the next tick, and which
 // wake-ups count as deadline misses. Pure: the time is passed in.
 //
-// Behaviour (tests/plant_stage_test.cpp):
+// Behaviour (tests/plant/plant_stage_test.cpp):
 //   * Ticks are due every 1/rate after the schedule's start, without drift.
 //   * Asked more than one period after the tick that was due, the tick is a deadline miss:
 //     counted, and the schedule restarts from now (no burst of catch-up ticks).

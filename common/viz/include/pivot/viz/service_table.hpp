@@ -2,7 +2,7 @@
 // The live view's table of services, from their ServiceStatus heartbeats alone: what each
 // service is doing, and what the stack repaired. Pure: heartbeats and time passed in.
 //
-// Behaviour, case by case (tests/service_table_test.cpp):
+// Behaviour, case by case (tests/viz/service_table_test.cpp):
 //   * The newest heartbeat of each service name is its row; its age is the time since it came.
 //   * A heartbeat of a known name from another pid is a restart (a new process under the
 //     name: the supervisor restarted it): counted per name, with the time since the newest.

@@ -6,7 +6,7 @@
 # Real time, the plant alone (domain 189, loopback only), bounded: two 6 s runs.
 set -euo pipefail
 BIN=${1:?bin dir}
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
 export PIVOT_PLACEMENT=on  # the test environment turns placement off; this test is about it
 unset PIVOT_BACKUP_TICK

@@ -2,7 +2,7 @@
 # Supervisor (pivot up): a bad launch file is refused with a clear error; a killed service is
 # restarted; SIGTERM stops everything and leaves no process behind. Bounded in time.
 set -u
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 UP="/usr/bin/python3 $ROOT/deploy/tools/pivot_up.py"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -13,7 +13,7 @@ import threading
 import time
 
 BIN = sys.argv[1]
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 D = 156
 W = tempfile.mkdtemp(prefix="pivot-live-")
 env = dict(os.environ, PIVOT_DOMAIN=str(D), CYCLONEDDS_URI="file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))

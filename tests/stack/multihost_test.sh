@@ -11,7 +11,7 @@ set -euo pipefail
 BIN=${1:?bin dir}
 SECURE=0
 [ "${2:-}" = "--secure" ] && SECURE=1
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 SECONDS_WALK=${PIVOT_MULTIHOST_SECONDS:-15}
 if [ "$(id -u)" -ne 0 ] || ! command -v ip >/dev/null; then
   echo "SKIP: needs root and iproute2 to create network namespaces"; exit 77

@@ -15,7 +15,7 @@ import threading
 import time
 
 BIN = sys.argv[1]
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 D = 157
 SPEED = 1.0            # m/s (LIP speed); the default gait's is 0.84
 CHANGE_AT = 10         # step

@@ -6,7 +6,7 @@
 # recorded estimator had run for 3 s already) and are compared only for stance. Domain 164.
 set -euo pipefail
 BIN=${1:?bin dir}
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
 D=164
 W=$(mktemp -d)

@@ -11,7 +11,7 @@
 # Prints each fault and the switch it caused (the plant's log), then RESULT lines.
 set -euo pipefail
 BIN=${1:?bin dir}
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
 export PIVOT_BUILD_DIR=$(dirname "$BIN")
 # The shipped placement (lane a on core 0, lane b on core 1, SCHED_FIFO where permitted): the

@@ -7,7 +7,7 @@
 # on a fall or a damping tick. Real time, domain 175, bounded; needs root (skips otherwise).
 set -euo pipefail
 BIN=${1:?bin dir}
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 export PIVOT_BUILD_DIR=$(dirname "$BIN")
 export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
 if [ "$(id -u)" -ne 0 ] || ! command -v ip >/dev/null; then echo "SKIP: needs root and iproute2"; exit 77; fi

@@ -14,7 +14,7 @@
 # (tc netem is not available in this kernel, so losses and delays are injected in the stack.)
 set -euo pipefail
 BIN=${1:?bin dir}
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
 export PIVOT_BUILD_DIR=$(dirname "$BIN")   # the supervisor starts the binaries of this build
 W=$(mktemp -d)

@@ -8,7 +8,7 @@
 # (pivot_jitter --cores 0,1, 10 s, after the walk). Domain 176, loopback only, bounded (~50 s).
 set -euo pipefail
 BIN=${1:?bin dir}
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 export CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
 export PIVOT_BUILD_DIR=$(dirname "$BIN")
 export PIVOT_PLACEMENT=on  # the test environment turns placement off; this test is about it

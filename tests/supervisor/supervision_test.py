@@ -4,7 +4,7 @@ import os
 import sys
 import unittest
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "deploy", "tools"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "deploy", "tools"))
 from supervision import Policy, Supervision  # noqa: E402
 
 
@@ -143,7 +143,7 @@ class LaunchTest(unittest.TestCase):
 
     def test_compose_replaces_the_components_by_the_composed_process(self):
         import pivot_up
-        stack = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "deploy", "launch", "stack.yaml")
+        stack = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "deploy", "launch", "stack.yaml")
         separate = [s["name"] for s in pivot_up.load_launch(stack, "lockstep", "ode", True)["services"]]
         composed = pivot_up.load_launch(stack, "lockstep", "ode", True, compose=True)["services"]
         self.assertEqual(separate, ["estimator", "planner", "mpc", "estimator-b", "planner-b", "mpc-b", "plant"])
