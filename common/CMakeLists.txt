@@ -1,5 +1,7 @@
 add_subdirectory(log)
 add_subdirectory(cli)
+add_subdirectory(stream)
+add_subdirectory(latency)
 add_subdirectory(model)
 add_subdirectory(initial_state)
 add_subdirectory(controller)

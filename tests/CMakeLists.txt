@@ -82,7 +82,7 @@ set_tests_properties(Estimator.ReplayOfRecordedSensors PROPERTIES LABELS "integr
 
 # Faults and bad input (bad values in every consumed message type, a second command writer).
 add_executable(fault_test stack/fault_test.cpp)
-target_link_libraries(fault_test PRIVATE pivot_test_support pivot_dds)
+target_link_libraries(fault_test PRIVATE pivot_test_support pivot_dds pivot_stream)
 target_compile_definitions(fault_test PRIVATE PIVOT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(fault_test pivot_plant pivot_estimator pivot_planner pivot_mpc pivot_monitor)
 pivot_gtest(fault_test "integration;dds;faults" 120)
@@ -137,8 +137,8 @@ pivot_gtest(convert_test "unit" 60)
 # The supervisor's decisions (deploy/tools/supervision.py): ready, hung, restart, budget.
 add_test(NAME Supervision.Decisions COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/supervision_test.py)
 set_tests_properties(Supervision.Decisions PROPERTIES LABELS "unit;supervisor" TIMEOUT 60)
-add_executable(quantiles_test sim/quantiles_test.cpp)
-target_link_libraries(quantiles_test PRIVATE pivot_test_support pivot_walking_sim)
+add_executable(quantiles_test latency/quantiles_test.cpp)
+target_link_libraries(quantiles_test PRIVATE pivot_test_support pivot_latency)
 pivot_gtest(quantiles_test "unit" 60)
 # One tag form for the paper's equations in code and docs ([PA eq. N]).
 add_test(NAME Docs.OneEquationTagForm COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_equation_tags.py)
@@ -159,11 +159,11 @@ set_tests_properties(Tap.RecordAWalkWithoutLoss PROPERTIES LABELS "integration;d
 add_executable(plant_stage_test plant/plant_stage_test.cpp)
 target_link_libraries(plant_stage_test PRIVATE pivot_test_support pivot_plant_stage)
 pivot_gtest(plant_stage_test "unit" 120)
-add_executable(answer_cache_test model/answer_cache_test.cpp)
-target_link_libraries(answer_cache_test PRIVATE pivot_test_support)
+add_executable(answer_cache_test stream/answer_cache_test.cpp)
+target_link_libraries(answer_cache_test PRIVATE pivot_test_support pivot_stream)
 pivot_gtest(answer_cache_test "unit" 60)
-add_executable(sequence_gaps_test model/sequence_gaps_test.cpp)
-target_link_libraries(sequence_gaps_test PRIVATE pivot_test_support)
+add_executable(sequence_gaps_test stream/sequence_gaps_test.cpp)
+target_link_libraries(sequence_gaps_test PRIVATE pivot_test_support pivot_stream)
 pivot_gtest(sequence_gaps_test "unit" 60)
 # DDS Security: outsiders, read-only identities, refused credentials, the wire (domains 193-196).
 add_executable(security_test stack/security_test.cpp)
@@ -203,7 +203,7 @@ set_tests_properties(Urdf.MatchesRobotYaml PROPERTIES LABELS "unit" TIMEOUT 60)
 # Issue 11's decisions: delivery and placement keys, placement's skip-and-say, the per-hop
 # table, the input pump in both deliveries (domains 147, 148).
 add_executable(latency_plumbing_test dds/latency_plumbing_test.cpp)
-target_link_libraries(latency_plumbing_test PRIVATE pivot_test_support pivot_dds pivot_realtime pivot_walking_sim)
+target_link_libraries(latency_plumbing_test PRIVATE pivot_test_support pivot_dds pivot_realtime pivot_walking_sim pivot_stream pivot_latency)
 pivot_gtest(latency_plumbing_test "unit;dds" 60)
 
 # Model error factors and a plant that differs from the controller's model.

@@ -1,5 +1,5 @@
 add_library(pivot_estimator_component STATIC estimator_service.cpp)
 target_include_directories(pivot_estimator_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pivot_estimator_component PUBLIC pivot_estimator_config pivot_robot_config pivot_dds pivot_dds_convert pivot_log)
+target_link_libraries(pivot_estimator_component PUBLIC pivot_estimator_config pivot_robot_config pivot_dds pivot_dds_convert pivot_stream pivot_log)
 add_executable(pivot_estimator estimator_main.cpp)
 target_link_libraries(pivot_estimator PRIVATE pivot_estimator_component)

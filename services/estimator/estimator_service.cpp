@@ -16,8 +16,8 @@
 #include "pivot/dds/status.hpp"
 #include "pivot/estimator/estimator_config.hpp"
 #include "pivot/log.hpp"
-#include "pivot/model/answer_cache.hpp"
-#include "pivot/model/sequence_gaps.hpp"
+#include "pivot/stream/answer_cache.hpp"
+#include "pivot/stream/sequence_gaps.hpp"
 
 using namespace pivot;
 

@@ -27,7 +27,7 @@
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/tick_record.hpp"
 #include "pivot/log.hpp"
-#include "pivot/sim/hop_timing.hpp"
+#include "pivot/latency/hop_timing.hpp"
 #include "pivot/sim/run_folder.hpp"
 #include "pivot/sim/run_statistics.hpp"
 
@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
     Clock::time_point first_command{}, last_command{};
     // The chain's samples in Cyclone's receive thread (listener): each arrival time is taken
     // when the sample arrives, not when this loop wakes. Source time stamps and the stages'
-    // input_taken_ns give the per-hop table (pivot/sim/hop_timing.hpp).
+    // input_taken_ns give the per-hop table (pivot/latency/hop_timing.hpp).
     std::vector<pivot_msg_GaitReference> new_refs;  // handed from the listener to the loop
     auto on_chain = [&] {
       dds_sample_info_t info;

@@ -1,5 +1,5 @@
 add_library(pivot_mpc_component STATIC mpc_service.cpp)
 target_include_directories(pivot_mpc_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pivot_mpc_component PUBLIC pivot_controller pivot_controller_config pivot_dds pivot_dds_convert pivot_log)
+target_link_libraries(pivot_mpc_component PUBLIC pivot_controller pivot_controller_config pivot_dds pivot_dds_convert pivot_stream pivot_log)
 add_executable(pivot_mpc mpc_main.cpp)
 target_link_libraries(pivot_mpc PRIVATE pivot_mpc_component)

@@ -23,8 +23,8 @@
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/log.hpp"
-#include "pivot/model/answer_cache.hpp"
-#include "pivot/model/sequence_gaps.hpp"
+#include "pivot/stream/answer_cache.hpp"
+#include "pivot/stream/sequence_gaps.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/model/joint_map.hpp"
 

@@ -1,5 +1,5 @@
 add_library(pivot_planner_component STATIC planner_service.cpp)
 target_include_directories(pivot_planner_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pivot_planner_component PUBLIC pivot_controller pivot_controller_config pivot_dds pivot_dds_convert pivot_log)
+target_link_libraries(pivot_planner_component PUBLIC pivot_controller pivot_controller_config pivot_dds pivot_dds_convert pivot_stream pivot_log)
 add_executable(pivot_planner planner_main.cpp)
 target_link_libraries(pivot_planner PRIVATE pivot_planner_component)

@@ -11,7 +11,7 @@
 #include "RobotState.h"
 #include "pivot/config/service_section.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
-#include "pivot/model/sequence_gaps.hpp"
+#include "pivot/stream/sequence_gaps.hpp"
 #include "pivot/controller/controller_config_loader.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/fault_switch.hpp"

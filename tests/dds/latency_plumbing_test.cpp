@@ -16,7 +16,7 @@
 #include "pivot/dds/input_pump.hpp"
 #include "pivot/realtime/cpu_placement.hpp"
 #include "pivot/realtime/idle_poller.hpp"
-#include "pivot/sim/hop_timing.hpp"
+#include "pivot/latency/hop_timing.hpp"
 
 using namespace pivot;
 

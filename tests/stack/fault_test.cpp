@@ -208,7 +208,7 @@ TEST(Faults, PlannerAndMpcRejectBadRobotStateGaitReferenceAndParameters) {
 }
 
 // Lockstep recovers a lost answer at any hop: the plant re-publishes an unanswered sample and
-// every stage answers the repeat with its first answer, unchanged (pivot/model/answer_cache.hpp).
+// every stage answers the repeat with its first answer, unchanged (pivot/stream/answer_cache.hpp).
 TEST(Faults, ARepublishedSampleIsAnsweredAgainUnchanged) {
   constexpr int kDomain = 191;
   const std::string d = std::to_string(kDomain);

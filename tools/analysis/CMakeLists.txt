@@ -14,7 +14,7 @@ add_executable(pivot_table pivot_table.cpp)
 target_link_libraries(pivot_table PRIVATE pivot_cli pivot_dds_records pivot_tap_core pivot_robot_config pivot_log)
 # The machine's floor under deadline misses: core taken away from a spinning thread, 1 kHz timer lateness.
 add_executable(pivot_jitter pivot_jitter.cpp)
-target_link_libraries(pivot_jitter PRIVATE pivot_cli pivot_realtime pivot_walking_sim)
+target_link_libraries(pivot_jitter PRIVATE pivot_cli pivot_realtime pivot_latency)
 # Push envelope and plant-only model-error tolerances by bisection, in forked workers (pivot robustness).
 add_executable(pivot_robustness pivot_robustness.cpp)
 target_link_libraries(pivot_robustness PRIVATE pivot_cli pivot_walking_sim pivot_initial_state_config pivot_plant_config pivot_controller_config pivot_log)

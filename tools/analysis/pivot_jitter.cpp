@@ -22,7 +22,7 @@
 
 #include "pivot/cli/command_line.hpp"
 #include "pivot/realtime/cpu_placement.hpp"
-#include "pivot/sim/quantiles.hpp"
+#include "pivot/latency/quantiles.hpp"
 
 namespace {
 using Clock = std::chrono::steady_clock;

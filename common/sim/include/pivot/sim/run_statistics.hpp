@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "pivot/sim/quantiles.hpp"
+#include "pivot/latency/quantiles.hpp"
 #include "pivot/sim/walking_simulation.hpp"
 
 #include <iosfwd>

@@ -6,7 +6,7 @@
 // the chain recovers from a loss at any hop without computing twice (the estimator is stateful;
 // a re-published sample's sensor noise is drawn anew). Pure; header-only.
 //
-// Behaviour (tests/model/answer_cache_test.cpp):
+// Behaviour (tests/stream/answer_cache_test.cpp):
 //   * A sample newer than the last answered one is New: compute, then remember(seq, answer).
 //   * The last answered sample again is a Repeat: send last() again.
 //   * An older one is Old: drop it.

@@ -26,7 +26,7 @@
 #include <string>
 #include <utility>
 
-#include "pivot/sim/quantiles.hpp"
+#include "pivot/latency/quantiles.hpp"
 
 namespace pivot {
 

@@ -1,9 +1,9 @@
-// A chain stage's answer to a re-published sample (common/model/include/pivot/model/answer_cache.hpp).
+// A chain stage's answer to a re-published sample (common/stream/include/pivot/stream/answer_cache.hpp).
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "pivot/model/answer_cache.hpp"
+#include "pivot/stream/answer_cache.hpp"
 
 using pivot::AnswerCache;
 

@@ -5,7 +5,7 @@
 // keep-last-1 history could no longer repair) or in its own keep-last-1 cache (it took too
 // late). ServiceStatus.inputs_lost reports the count, so no loss is silent. Pure; header-only.
 //
-// Behaviour (tests/model/sequence_gaps_test.cpp):
+// Behaviour (tests/stream/sequence_gaps_test.cpp):
 //   * The first sample only sets the origin: nothing before it counts as lost.
 //   * seq = last + k, k >= 1: k - 1 lost.
 //   * seq = last: a repeat (lockstep re-publication), counted apart, not a loss.

@@ -1,7 +1,7 @@
 // pivot::SequenceGaps, case by case (the behaviour listed in its header).
 #include <gtest/gtest.h>
 
-#include "pivot/model/sequence_gaps.hpp"
+#include "pivot/stream/sequence_gaps.hpp"
 
 namespace pivot {
 

@@ -1,10 +1,10 @@
-// Streaming percentiles (pivot/sim/quantiles.hpp) against exact ones on sorted data.
+// Streaming percentiles (pivot/latency/quantiles.hpp) against exact ones on sorted data.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
-#include "pivot/sim/quantiles.hpp"
+#include "pivot/latency/quantiles.hpp"
 
 using pivot::StreamingQuantiles;
 
