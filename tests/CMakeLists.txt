@@ -289,3 +289,7 @@ set_tests_properties(Deploy.PivotSkipsSetupAndBuildWhenNothingChanged PROPERTIES
 add_executable(mpc_responder_test controller/mpc_responder_test.cpp)
 target_link_libraries(mpc_responder_test PRIVATE pivot_test_support)
 pivot_gtest(mpc_responder_test "unit;controller" 120)
+# The plant's clock and threads on a fake transport.
+add_executable(plant_tick_server_test plant/plant_tick_server_test.cpp)
+target_link_libraries(plant_tick_server_test PRIVATE pivot_test_support pivot_plant_stage)
+pivot_gtest(plant_tick_server_test "unit" 60)

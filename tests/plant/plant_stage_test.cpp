@@ -230,7 +230,7 @@ TEST(PlantStage, ReportsAFallOnceUntilAReset) {
 TEST(PlantStage, AnUnknownInitialStateIsAnError) {
   PlantServiceConfig c;
   c.initial_state = "no-such-state";
-  EXPECT_THROW(PlantStage(c, test::robot(), states(), nullptr), std::invalid_argument);
+  EXPECT_THROW(PlantStage(c, test::robot(), states(), nullptr), ConfigError) << "a configuration error: the service exits 3 naming the file";
 }
 
 TEST(TickPacer, TicksEveryPeriodWithoutDrift) {
@@ -495,4 +495,26 @@ TEST(PlantStage, AnEStopDampsEveryTickWhateverCommandComesUntilItsRelease) {
   EXPECT_EQ(s.stage->counters().estop_ticks, 5u);
   EXPECT_TRUE(
       std::any_of(s.errors.begin(), s.errors.end(), [](const std::string& m) { return m.find("E-STOP ENGAGED") != std::string::npos; }));
+}
+
+TEST(PlantServiceConfig, LockstepClearsThePlacementAndTheBackupTickRealTimeKeepsThem) {
+  PlantServiceConfig c;
+  c.placement.cpus = {0};
+  c.placement.fifo_priority = 80;
+  c.placement.receive_fifo_priority = 90;
+  c.placement.lock_memory = true;
+  c.backup_tick.cpu = 1;
+  c.lockstep = false;
+  PlantServiceConfig realtime = c;
+  EXPECT_FALSE(clear_placement_in_lockstep(realtime));
+  EXPECT_EQ(realtime.placement.cpus, std::vector<int>{0});
+  EXPECT_EQ(realtime.backup_tick.cpu, 1);
+  c.lockstep = true;
+  EXPECT_TRUE(clear_placement_in_lockstep(c));
+  EXPECT_TRUE(c.placement.cpus.empty());
+  EXPECT_EQ(c.placement.fifo_priority, 0);
+  EXPECT_EQ(c.placement.receive_fifo_priority, 0);
+  EXPECT_FALSE(c.placement.lock_memory);
+  EXPECT_EQ(c.backup_tick.cpu, -1);
+  EXPECT_FALSE(clear_placement_in_lockstep(c)) << "nothing left to clear";
 }

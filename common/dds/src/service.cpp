@@ -110,6 +110,14 @@ void place_receive_threads(const CpuPlacement& placement) {
   }
 }
 
+std::unique_ptr<IdlePoller> keep_cores_awake(const CpuPlacement& placement) {
+  if (placement.idle_poll_cpus.empty()) return nullptr;
+  auto p = std::make_unique<IdlePoller>(placement.idle_poll_cpus);
+  log::info("placement: ", p->spinners(), " core(s) kept out of their idle halt (idle_poll_cpus)");
+  for (const std::string& pr : p->problems()) log::warn("placement: ", pr);
+  return p;
+}
+
 void place_thread(const CpuPlacement& placement, const std::string& thread) { log_placement(apply_cpu_placement(placement), thread); }
 
 int service_main(int argc, char** argv, const ServiceSpec& spec, const std::function<int(const ServiceArgs&)>& body) {

@@ -168,4 +168,16 @@ void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std:
   }
 }
 
+bool clear_placement_in_lockstep(PlantServiceConfig& c) {
+  if (!c.lockstep) return false;
+  CpuPlacement& p = c.placement;
+  const bool set = !p.cpus.empty() || p.fifo_priority > 0 || p.receive_fifo_priority > 0 || p.lock_memory || c.backup_tick.cpu >= 0;
+  p.cpus.clear();
+  p.fifo_priority = 0;
+  p.receive_fifo_priority = 0;
+  p.lock_memory = false;
+  c.backup_tick.cpu = -1;
+  return set;
+}
+
 }  // namespace pivot

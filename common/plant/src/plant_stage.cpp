@@ -1,5 +1,6 @@
 #include "pivot/plant/plant_stage.hpp"
 
+#include "pivot/config/yaml_reader.hpp"
 #include "pivot/log.hpp"
 #include "pivot/model/joint_map.hpp"
 
@@ -13,7 +14,7 @@ PlantStage::PlantStage(const PlantServiceConfig& config, const BipedModel& model
       error_(std::move(error)),
       lockstep_(config.lockstep) {
   const SimControlResult r = control_.reset(config.initial_state);
-  if (r.rejected) throw std::invalid_argument(r.message);
+  if (r.rejected) throw ConfigError("initial_state '" + config.initial_state + "' of " + config.initial_states + ": " + r.message);
   log::info(r.message);
 }
 

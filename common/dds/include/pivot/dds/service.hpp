@@ -9,6 +9,7 @@
 #include <chrono>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -19,6 +20,7 @@
 #include "pivot/config/service_section.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/realtime/cpu_placement.hpp"
+#include "pivot/realtime/idle_poller.hpp"
 
 namespace pivot::dds {
 
@@ -73,6 +75,10 @@ void place_receive_threads(const CpuPlacement& placement);
 // A thread the service starts later (e.g. the plant's backup tick) on its own cores and
 // priority: the calling thread only; logged like place_service, each line naming `thread`.
 void place_thread(const CpuPlacement& placement, const std::string& thread);
+
+// The placement's idle_poll_cpus kept out of their idle halt for as long as the result lives
+// (none: null), logged like place_service.
+std::unique_ptr<IdlePoller> keep_cores_awake(const CpuPlacement& placement);
 
 // Installs SIGINT/SIGTERM handlers that set the stop flag.
 void install_stop_handlers();

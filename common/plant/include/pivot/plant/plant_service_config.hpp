@@ -48,6 +48,10 @@ void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std:
 // (appended to plant.yaml's robot_scale); throws ConfigError on a bad value.
 void apply_plant_robot_options(PlantServiceConfig& c, const std::optional<std::string>& robot,
                                const std::optional<std::string>& robot_scale);
+// Lockstep runs flat out: at SCHED_FIFO, pinned, it would starve every other process on its
+// cores. In lockstep the placement (cores, SCHED_FIFO, receive-thread priority, mlockall) and
+// the backup tick are cleared; true if anything was set. Real time: unchanged, false.
+bool clear_placement_in_lockstep(PlantServiceConfig& c);
 // The robot the plant simulates: c.robot with c.robot_scale applied.
 RobotParameters plant_robot_parameters(const PlantServiceConfig& c);
 
