@@ -14,10 +14,14 @@ def read_histogram(path):
 
 
 def draw(runs, out_png, title="sensor -> command latency (end to end)"):
-    """runs: list of (label, run folder holding latency_histogram.csv). Left: the histogram;
-    right: the fraction of commands later than x (log-log), where p99 is the crossing of 1 %."""
+    """runs: list of (label, run folder holding latency_histogram.csv[, colour]). Left: the
+    histogram; right: the fraction of commands later than x (log-log), where p99 is the crossing
+    of 1 %. A run's colour is its own (pivot bench gives each lever one for every figure), else
+    the n-th of the list, whether or not an earlier run had a histogram."""
     fig, (ax, tail) = plt.subplots(1, 2, figsize=(11, 4.2), dpi=110)
-    for label, folder in runs:
+    for n, run in enumerate(runs):
+        label, folder = run[0], run[1]
+        colour = run[2] if len(run) > 2 else f"C{n % 10}"
         path = os.path.join(folder, "latency_histogram.csv")
         if not os.path.exists(path):
             continue
@@ -29,7 +33,7 @@ def draw(runs, out_png, title="sensor -> command latency (end to end)"):
             chunk = bins[i:i + 10]
             xs.append((chunk[0][0] * chunk[-1][1]) ** 0.5)
             ys.append(sum(n for _, _, n in chunk) / total)
-        line, = ax.step(xs, ys, where="mid", label=label)
+        line, = ax.step(xs, ys, where="mid", label=label, color=colour)
         later, cx, cy = total, [], []
         for lo, hi, n in bins:
             later -= n

@@ -281,8 +281,10 @@ def main():
     import latency_figure
     runs = [("stack, real time (" + os.path.basename(rt_dir) + ")", rt_dir)]
     if levers:
-        runs = [(levers[k]["label"], os.path.join(a.out, "levers", k, "realtime"))
-                for k in ("before", "listener", "default", "default_backup_tick", "default_idle_poll", "default_shm", "default_compose")]
+        colour = {key: f"C{n % 10}" for n, (key, _, _, _) in enumerate(LEVERS)}  # one colour per lever, in every figure
+        runs = [(levers[k]["label"], os.path.join(a.out, "levers", k, "realtime"), colour.get(k, "k"))
+                for k in ("before", "listener", "default", "default_backup_tick", "default_idle_poll", "default_shm", "default_compose")
+                if k in levers]
     latency_figure.draw(runs, os.path.join(a.out, "latency_histogram.png"))
 
     print("\n%-34s %10s %10s %10s" % ("figure", "p50", "p99", "max"))

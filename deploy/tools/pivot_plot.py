@@ -86,6 +86,45 @@ def mass_from(rec):
     return 67.7
 
 
+def config_label(summary, run):
+    """What produced a run, for titles: its plant and contact, the controller file, the start."""
+    plant = {"ode": "ODE", "model": "the paper's hybrid model", "mujoco": "MuJoCo"}.get(summary.get("plant_engine"), "")
+    contact = summary.get("contact", "")
+    parts = [", ".join(x for x in (plant, contact) if x)]
+    if summary.get("controller"):
+        parts.append(summary["controller"])
+    if summary.get("plant_scale"):
+        parts.append("plant scaled " + summary["plant_scale"])
+    if summary.get("seed", -1) >= 0:
+        parts.append(f"start perturbed, seed {summary['seed']}")
+    parts = [x for x in parts if x]
+    return "; ".join(parts) if parts else os.path.basename(os.path.normpath(run))
+
+
+def run_label(summary, run, main):
+    """A run in a legend, in words: its start (and whether it fell), never its folder name."""
+    if summary.get("seed", -1) >= 0:
+        lab = f"perturbed start (seed {summary['seed']})"
+    elif summary.get("plant_scale"):
+        lab = "plant scaled " + summary["plant_scale"]
+    else:
+        lab = "nominal start" if main else os.path.basename(os.path.normpath(run))
+    if summary.get("fallen"):
+        lab += f", fell at step {summary.get('steps', '?')}"
+    return lab
+
+
+def mark_fall(ax, summary, x=None):
+    """A fall, where the data ends: a red line at x (the last step or time) named with the reason."""
+    if not summary.get("fallen"):
+        return
+    reason = summary.get("fall_reason", "") or "fell"
+    if x is not None:
+        ax.axvline(x, color="tab:red", lw=1.5, label=f"fell: {reason}")
+    else:
+        ax.text(0.5, 0.02, f"FELL: {reason}", transform=ax.transAxes, ha="center", color="tab:red", fontsize=9)
+
+
 def save(fig, run, name):
     path = os.path.join(run, name)
     fig.savefig(path, dpi=110, bbox_inches="tight")
@@ -93,7 +132,7 @@ def save(fig, run, name):
     print(f"  wrote {path}")
 
 
-def phase_space(rec, run, z0):
+def phase_space(rec, run, z0, summary):
     m = mass_from(rec)
     fig, ax = plt.subplots(figsize=(6.5, 5))
     x = np.linspace(-0.35, 0.35, 50)
@@ -111,11 +150,12 @@ def phase_space(rec, run, z0):
     ax.plot([], [], "rx", ms=5, label="pre-impact (jump: momentum transfer)")
     ax.set_xlabel(r"$x_c$ [m]")
     ax.set_ylabel(r"$L_y/m$ [m$^2$/s]")
-    ax.set_title("Angular-momentum LIP phase space (Fig. 2), last steps")
+    ax.set_title("Angular-momentum LIP phase space (Fig. 2), last steps\n" + config_label(summary, run), fontsize=10)
     ax.set_xlim(-0.3, 0.3)
     ax.set_ylim(0, 1.2)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right", fontsize=8)
+    mark_fall(ax, summary)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=8)
     save(fig, run, "phase_space.png")
 
 
@@ -134,12 +174,12 @@ def postimpact(runs, out):
     """Post-impact states step by step (top), and the continuous flow of the main run's last
     step (bottom), each in its own panel: nothing covers the data, for any run length."""
     fig, axs = plt.subplots(2, 2, figsize=(11, 8.2), gridspec_kw={"height_ratios": [1.35, 1]})
-    for k, (name, rec, steps) in enumerate(runs):
+    for k, (name, rec, steps, summary) in enumerate(runs):
         if steps is None or len(steps["step"]) == 0:
             continue
         main = k == 0
         col = "k" if main else plt.cm.tab10(k % 10)
-        lab = "nominal start" if main else os.path.basename(os.path.normpath(name))
+        lab = run_label(summary, name, main)
         m = mass_from(rec)
         # The initial state (first recorded tick), then the post-impact state of every step.
         xc = np.concatenate([[rec["xc"][0]], steps["xc"]])
@@ -152,6 +192,9 @@ def postimpact(runs, out):
         axs[0, 1].plot(yc, lx, style, color=col, ms=2 if many else 3, lw=0.8, label=lab)
         axs[0, 0].plot(xc[0], ly[0], "s", color=col, ms=6)
         axs[0, 1].plot(yc[0], lx[0], "s", color=col, ms=6)
+        if summary.get("fallen"):  # its last post-impact state, before the fall
+            axs[0, 0].plot(xc[-1], ly[-1], "X", color="tab:red", ms=8, mec="k", mew=0.5)
+            axs[0, 1].plot(yc[-1], lx[-1], "X", color="tab:red", ms=8, mec="k", mew=0.5)
     # The continuous flow of the last complete step of the main run, with its impact states.
     rec = runs[0][1]
     a, b = step_ranges(rec)[-2]
@@ -166,6 +209,10 @@ def postimpact(runs, out):
     axs[0, 0].set_ylabel(r"$L_y^+/m$ [m$^2$/s]")
     axs[0, 1].set_xlabel(r"post-impact $y_c^+$ [m] (stance frame)")
     axs[0, 1].set_ylabel(r"$L_x^+/m$ [m$^2$/s]")
+    if any(r[3].get("fallen") for r in runs):
+        axs[0, 0].plot([], [], "X", color="tab:red", ms=8, mec="k", mew=0.5, label="last post-impact state before a fall")
+    fig.suptitle("Post-impact states and the last step's flow (Fig. 3, left column): " + config_label(runs[0][3], runs[0][0]),
+                 fontsize=11)
     axs[0, 0].set_title("sagittal post-impact state, step by step (squares: initial state)", fontsize=10)
     axs[0, 1].set_title("lateral post-impact state, step by step", fontsize=10)
     axs[1, 0].set_xlabel(r"$x_c$ [m]")
@@ -177,13 +224,14 @@ def postimpact(runs, out):
     for ax in axs.flat:
         ax.grid(alpha=0.3)
         readable_axis(ax)
-    axs[0, 0].legend(fontsize=7, loc="best")
-    axs[1, 0].legend(fontsize=7, loc="best")
+    # The legends below their panels: nothing covers the data.
+    axs[0, 0].legend(fontsize=7, loc="upper center", bbox_to_anchor=(1.1, -0.13), ncol=3)
+    axs[1, 0].legend(fontsize=7, loc="upper center", bbox_to_anchor=(1.1, -0.16), ncol=2)
     fig.tight_layout()
     save(fig, out, "postimpact.png")
 
 
-def speed_per_step(steps, run):
+def speed_per_step(steps, run, summary):
     """Forward speed of every step (the pivot's advance along x over the step's period); a
     speed_change.json beside it (tests/stack/speed_change_test.py) marks the change and convergence."""
     if steps is None or len(steps["step"]) < 3 or "pivot_x" not in steps:
@@ -204,14 +252,15 @@ def speed_per_step(steps, run):
         ax.axhline(c["speed_after_mps"], color="0.6", lw=0.8)
     ax.set_xlabel("step")
     ax.set_ylabel("forward speed [m/s]")
-    ax.set_title("Speed per step")
+    mark_fall(ax, summary, k[-1] if len(k) else None)
+    ax.set_title("Speed per step: " + config_label(summary, run), fontsize=10)
     ax.grid(alpha=0.3)
     readable_axis(ax)
     ax.legend(fontsize=8, loc="best")
     save(fig, run, "speed_per_step.png")
 
 
-def orbits(rec, run):
+def orbits(rec, run, summary):
     ranges = step_ranges(rec)[-10:]
     a = ranges[0][0]
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -225,10 +274,13 @@ def orbits(rec, run):
     axs[1].set_title("stance roll orbit (last 10 steps)")
     for ax in axs:
         ax.grid(alpha=0.3)
+        mark_fall(ax, summary)
+    fig.suptitle("Stance-leg orbits (Fig. 3, middle column): " + config_label(summary, run), fontsize=10)
+    fig.tight_layout()
     save(fig, run, "orbits.png")
 
 
-def torques(rec, run, umax):
+def torques(rec, run, umax, summary):
     ranges = step_ranges(rec)
     a = ranges[-3][0] if len(ranges) >= 3 else 0
     b = ranges[-2][1] if len(ranges) >= 3 else len(rec["t"])
@@ -244,13 +296,14 @@ def torques(rec, run, umax):
     ax.axvline(rec["t"][imp] - rec["t"][a], color="k", ls=":", lw=1, label="impact")
     ax.set_xlabel("time [s] (two steps on the orbit)")
     ax.set_ylabel("torque [N m]")
-    ax.set_title("joint torques from the MPC (Fig. 3, top right)")
-    ax.legend(fontsize=7, ncol=2)
+    mark_fall(ax, summary)
+    ax.set_title("Joint torques from the MPC (Fig. 3, top right): " + config_label(summary, run), fontsize=10)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # beside the plot, over no data
     ax.grid(alpha=0.3)
     save(fig, run, "torques.png")
 
 
-def com_height(rec, run, z0):
+def com_height(rec, run, z0, summary):
     ranges = step_ranges(rec)
     a = ranges[-5][0] if len(ranges) >= 5 else 0
     t = rec["t"][a:]
@@ -258,7 +311,7 @@ def com_height(rec, run, z0):
     axs[0].plot(t, rec["zc"][a:], lw=1)
     axs[0].axhline(z0, color="k", ls="--", lw=0.8, label=r"$z_0$")
     axs[0].set_ylabel(r"$z_c$ [m]")
-    axs[0].legend(fontsize=8)
+    axs[0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     axs[1].plot(t, rec["zc_dot"][a:], lw=1, label=r"$\dot z_c$")
     axs[1].plot(t, rec["zc_dot_target"][a:], "r--", lw=0.8, label=r"target of [PA eq. 23]")
     for s, _ in ranges[-4:]:
@@ -266,10 +319,11 @@ def com_height(rec, run, z0):
         axs[1].axvline(rec["t"][s], color="k", ls=":", lw=0.6)
     axs[1].set_ylabel(r"$\dot z_c$ [m/s]")
     axs[1].set_xlabel("time [s]")
-    axs[1].legend(fontsize=8)
-    axs[0].set_title("vertical COM (Fig. 3, bottom right); dotted: impacts")
+    axs[1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    axs[0].set_title("Vertical COM (Fig. 3, bottom right); dotted: impacts\n" + config_label(summary, run), fontsize=10)
     for ax in axs:
         ax.grid(alpha=0.3)
+        mark_fall(ax, summary)
     save(fig, run, "com_height.png")
 
 
@@ -338,20 +392,24 @@ def main():
         with open(os.path.join(a.run, "steps.csv")) as f:
             sn = next(csv.reader(f))
         print(f"pivot plot: {a.run} (steps.csv only, {len(s)} steps)")
-        speed_per_step({n: s[:, i] for i, n in enumerate(sn)}, a.run)
+        summary = {}
+        if os.path.exists(os.path.join(a.run, "summary.json")):
+            with open(os.path.join(a.run, "summary.json")) as f:
+                summary = json.load(f)
+        speed_per_step({n: s[:, i] for i, n in enumerate(sn)}, a.run, summary)
         return
-    rec, steps, _ = load(a.run, a.last)
+    rec, steps, summary = load(a.run, a.last)
     print(f"pivot plot: {a.run} ({len(rec['t'])} ticks, {int(rec['step'][-1])} steps)")
-    phase_space(rec, a.run, a.z0)
-    runs = [(a.run, rec, steps)]
+    phase_space(rec, a.run, a.z0, summary)
+    runs = [(a.run, rec, steps, summary)]
     for r in a.more:
-        rr, ss, _ = load(r, a.last)
-        runs.append((r, rr, ss))
+        rr, ss, su = load(r, a.last)
+        runs.append((r, rr, ss, su))
     postimpact(runs, a.run)
-    speed_per_step(steps, a.run)
-    orbits(rec, a.run)
-    torques(rec, a.run, a.umax)
-    com_height(rec, a.run, a.z0)
+    speed_per_step(steps, a.run, summary)
+    orbits(rec, a.run, summary)
+    torques(rec, a.run, a.umax, summary)
+    com_height(rec, a.run, a.z0, summary)
     if os.path.exists(os.path.join(a.run, "latency_histogram.csv")):  # a stack run: its sensor->command latency
         import latency_figure
         print("pivot plot:", latency_figure.draw([(os.path.basename(os.path.normpath(a.run)), a.run)],

@@ -38,22 +38,11 @@ const dds::ServiceSpec& mpc_spec() {
   return spec;
 }
 
-namespace {
-// The lane's authority partition (the plant ranks by it); the declared strength is only
-// declared: nobody outranks the primary by a bigger number (pivot/dds/authority.hpp).
-dds::Qos command_writer_qos(const std::string& lane, std::int32_t strength, double lease) {
-  dds::Qos q = dds::qos::command_stream_writer(dds::command_partition(lane), lease);
-  dds_qset_ownership_strength(q.get(), strength);
-  return q;
-}
-}  // namespace
-
 int run_mpc(const dds::ServiceArgs& args) {
   const MpcServiceConfig cfg = load_mpc_service_config(args.config);
   const int domain = dds::domain_from_env(args.domain.value_or(cfg.service.domain));
   const std::string& name = cfg.service.name;
-  const double reference_timeout = cfg.reference_timeout_s, damping_gain = cfg.damping_gain, lease = cfg.liveliness_lease_s;
-  const std::int32_t strength = cfg.ownership_strength;
+  const double lease = cfg.liveliness_lease_s;
   const BipedModel model(load_robot_parameters(cfg.robot));
   const ControllerConfig& cc = cfg.controller;
   if (cc.async_qp) log::info("asynchronous QP: closed form at once, Ipopt in a worker thread when a bound binds");
@@ -67,17 +56,18 @@ int run_mpc(const dds::ServiceArgs& args) {
   dds::Topic t_diag(p, &pivot_msg_MpcDiagnostics_desc, lane_topic("MpcDiagnostics", cfg.service.lane), dds::qos::stream());
   dds::Reader<pivot_msg_RobotState> states(p, t_state, dds::qos::stream_history(16));
   dds::Reader<pivot_msg_GaitReference> refs(p, t_ref, dds::qos::stream_history(16));
-  dds::Writer<pivot_msg_JointCommand> commands(p, t_cmd, command_writer_qos(cfg.service.lane, strength, lease));
+  // In the lane's authority partition (the plant ranks by it; the declared strength is only declared).
+  dds::Writer<pivot_msg_JointCommand> commands(
+      p, t_cmd, dds::qos::command_stream_writer(dds::command_partition(cfg.service.lane), lease, cfg.ownership_strength));
   dds::Writer<pivot_msg_MpcDiagnostics> diags(p, t_diag, dds::qos::stream());
   dds::StatusPublisher status(p, name, cfg.service.status_period_s);
   dds::ServiceCounters counters;
-  // Pairs each RobotState with the GaitReference of the same sensor sample (the decision
-  // and its cases: pivot/controller/state_reference_join.hpp).
-  StateReferenceJoin<RobotStateSample, pivot_msg_GaitReference> join(reference_timeout, cfg.reference_pairing);
+  // Pairs each RobotState with its GaitReference (the cases: pivot/controller/state_reference_join.hpp).
+  StateReferenceJoin<RobotStateSample, pivot_msg_GaitReference> join(cfg.reference_timeout_s, cfg.reference_pairing);
   const auto seconds_now = [start = Clock::now()] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   AnswerCache<JointCommandSample> answers;  // a lockstep re-publication gets the same command again
   // The answer to each paired sample (its cases: pivot/controller/mpc_responder.hpp).
-  MpcResponder responder(model, cc, {name, damping_gain, cfg.reference_pairing, cfg.impact_anticipation_s});
+  MpcResponder responder(model, cc, {name, cfg.damping_gain, cfg.reference_pairing, cfg.impact_anticipation_s});
   std::int64_t inputs_taken_ns = 0;  // when the inputs of the sample being answered were complete
 
   auto write_command = [&](const JointCommandSample& cmd) {
@@ -151,8 +141,9 @@ int run_mpc(const dds::ServiceArgs& args) {
   inputs.attach(refs);
   dds::enter_realtime(cfg.service.placement);
   log::info("running on domain ", domain, ": RobotState + GaitReference -> JointCommand in partition '",
-            dds::command_partition(cfg.service.lane), "' (declared strength ", strength, ", liveliness lease ", lease * 1e3, " ms, ",
-            input_delivery_name(cfg.service.delivery), " delivery, reference pairing ", reference_pairing_name(cfg.reference_pairing), ")");
+            dds::command_partition(cfg.service.lane), "' (declared strength ", cfg.ownership_strength, ", liveliness lease ", lease * 1e3,
+            " ms, ", input_delivery_name(cfg.service.delivery), " delivery, reference pairing ",
+            reference_pairing_name(cfg.reference_pairing), ")");
   const auto start = Clock::now();
   while (!dds::stop_requested()) {
     if (args.max_seconds > 0 && Clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;

@@ -199,3 +199,14 @@ TEST(ViewUpdate, CarriesThePlantsLateCommandTicksAndItsServices) {
   const json schema = json::parse(viz::view_json_schema());
   EXPECT_EQ(schema["properties"]["late_command_ticks"]["type"], "integer");
 }
+
+TEST(ViewUpdate, NamesTheJointOfEachTorque) {
+  GroundTruthSample g;
+  g.applied_torque << 1, 2, 3, 4, 5, 6;
+  const json v = json::parse(viz::view_json(g, 67.7, 250, {}));
+  ASSERT_EQ(v["torque_joints"].size(), v["torque"].size());
+  EXPECT_EQ(v["torque_joints"][0], "right_hip_roll");
+  EXPECT_EQ(v["torque_joints"][5], "left_knee");
+  EXPECT_EQ(v["torque"][2], 3.0);
+  EXPECT_EQ(json::parse(viz::view_json_schema())["properties"]["torque_joints"]["items"]["type"], "string");
+}

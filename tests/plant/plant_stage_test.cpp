@@ -230,7 +230,8 @@ TEST(PlantStage, ReportsAFallOnceUntilAReset) {
 TEST(PlantStage, AnUnknownInitialStateIsAnError) {
   PlantServiceConfig c;
   c.initial_state = "no-such-state";
-  EXPECT_THROW(PlantStage(c, test::robot(), states(), nullptr), ConfigError) << "a configuration error: the service exits 3 naming the file";
+  EXPECT_THROW(PlantStage(c, test::robot(), states(), nullptr), ConfigError)
+      << "a configuration error: the service exits 3 naming the file";
 }
 
 TEST(TickPacer, TicksEveryPeriodWithoutDrift) {

@@ -442,7 +442,7 @@ TEST(Security, AStageFakingAnotherStagesHeartbeatIsRefused) {
   std::this_thread::sleep_for(500ms);
   EXPECT_EQ(watch.stop(), 0);
   const std::string log = watch.log();
-  EXPECT_NE(log.find("\nplanner 4343 running"), std::string::npos) << log;
+  EXPECT_NE(log.find("\nplanner 4343 RUNNING"), std::string::npos) << log;
   EXPECT_EQ(log.find("\nmpc 4242"), std::string::npos) << log;
   EXPECT_NE(log.find("refused heartbeat #1 naming 'mpc' (pid 4242) from a writer in partition 'planner'"), std::string::npos) << log;
   const auto at = log.find("stopped; ");

@@ -92,7 +92,10 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     const RunFolder folder(out);
     const std::string summary = folder.write_summary(stats, outcome_of(sim.plant()), wall,
-                                                     {{"initial_state", initial},
+                                                     {{"controller", flags.controller},
+                                                      {"plant_file", flags.plant},
+                                                      {"plant_engine", flags.engine},
+                                                      {"initial_state", initial},
                                                       {"seed", seed},
                                                       {"plant_robot", plant_robot},
                                                       {"plant_scale", to_string(parse_robot_scales(plant_scale))},

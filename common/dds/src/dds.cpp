@@ -49,8 +49,9 @@ Qos partitioned(const Qos& base, const std::vector<std::string>& partitions) {
   dds_qset_partition(q.get(), static_cast<uint32_t>(names.size()), names.data());
   return q;
 }
-Qos command_stream_writer(const std::string& partition, double liveliness_lease_s) {
+Qos command_stream_writer(const std::string& partition, double liveliness_lease_s, std::int32_t declared_strength) {
   Qos q = partitioned(stream(), {partition});
+  if (declared_strength != 0) dds_qset_ownership_strength(q.get(), declared_strength);
   dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);  // the plant arbitrates itself (pivot::SourceArbitration)
   dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(liveliness_lease_s * 1e9));
   return q;

@@ -15,7 +15,11 @@ double finite(double v) { return std::isfinite(v) ? v : 0.0; }
 std::string view_json(const GroundTruthSample& g, double total_mass, double torque_limit,
                       const std::map<std::string, ServiceView>& services) {
   json torque = json::array();
-  for (int i = 0; i < g.applied_torque.size(); ++i) torque.push_back(finite(g.applied_torque(i)));
+  json joints = json::array();  // the torque's order: the physical joints (pivot/model/joint_map.hpp)
+  for (int i = 0; i < g.applied_torque.size(); ++i) {
+    torque.push_back(finite(g.applied_torque(i)));
+    joints.push_back(physical_joint_name(i));
+  }
   json svc = json::array();
   for (const auto& [name, s] : services)
     svc.push_back({{"name", name},
@@ -43,6 +47,7 @@ std::string view_json(const GroundTruthSample& g, double total_mass, double torq
               {"Lx_per_m", finite(g.angular_momentum.x() / total_mass)},
               {"Ly_per_m", finite(g.angular_momentum.y() / total_mass)},
               {"torque", torque},
+              {"torque_joints", joints},
               {"torque_limit", torque_limit},
               {"fallen", g.fallen},
               {"fall_reason", g.fall_reason},
@@ -71,6 +76,7 @@ const std::string& view_json_schema() {
                                       {"Lx_per_m", {{"type", "number"}}},
                                       {"Ly_per_m", {{"type", "number"}}},
                                       {"torque", {{"type", "array"}, {"items", {{"type", "number"}}}}},
+                                      {"torque_joints", {{"type", "array"}, {"items", {{"type", "string"}}}}},
                                       {"torque_limit", {{"type", "number"}}},
                                       {"fallen", {{"type", "boolean"}}},
                                       {"fall_reason", {{"type", "string"}}},

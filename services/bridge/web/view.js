@@ -65,22 +65,46 @@ resize();
 })();
 
 // ---- plots ----
-const torqueHistory = [], phase = [];
+const torqueHistory = [], phase = [];  // torqueHistory: {t: sim time [s], u: torques} of the last kTorqueSeconds
+const kTorqueSeconds = 3;
 const colors = ["#e8743b", "#f2b134", "#b6d957", "#19a979", "#5899da", "#945ecf"];
+// The legend: one coloured name per joint, above the strip (never over the data).
+function drawTorqueLegend(names) {
+  const el = $("torque-legend");
+  if (el.dataset.names === names.join()) return;
+  el.dataset.names = names.join();
+  el.innerHTML = names.map((n, j) => `<span style="color:${colors[j]}">━ ${n.replace(/_/g, " ")}</span>`).join(" ");
+}
 function drawTorques(limit) {
   const c = $("torques").getContext("2d"), w = c.canvas.width, h = c.canvas.height;
+  const left = 34, bottom = 16, pw = w - left - 4, ph = h - bottom - 4;
   c.clearRect(0, 0, w, h);
-  const y = (u) => h / 2 - (u / (limit * 1.15)) * (h / 2);
+  if (!torqueHistory.length) return;
+  const now = torqueHistory[torqueHistory.length - 1].t;
+  const x = (t) => left + (1 - (now - t) / kTorqueSeconds) * pw;
+  const y = (u) => 4 + ph / 2 - (u / (limit * 1.15)) * (ph / 2);
+  c.font = "10px sans-serif";
+  c.fillStyle = "#aab";
+  c.strokeStyle = "#333";
+  for (const u of [limit, 0, -limit]) {  // torque axis: the limits and zero
+    c.fillText(`${u}`, 2, y(u) + 3);
+    if (u === 0) { c.beginPath(); c.moveTo(left, y(0)); c.lineTo(w - 4, y(0)); c.stroke(); }
+  }
+  for (let s = 0; s <= kTorqueSeconds; ++s) {  // time axis: seconds before now
+    const xs = x(now - s);
+    c.beginPath(); c.moveTo(xs, 4); c.lineTo(xs, 4 + ph); c.stroke();
+    c.fillText(s ? `−${s} s` : "now", xs - (s ? 10 : 20), h - 4);
+  }
   c.strokeStyle = "#a44";
   c.setLineDash([4, 4]);
   for (const u of [limit, -limit]) {
-    c.beginPath(); c.moveTo(0, y(u)); c.lineTo(w, y(u)); c.stroke();
+    c.beginPath(); c.moveTo(left, y(u)); c.lineTo(w - 4, y(u)); c.stroke();
   }
   c.setLineDash([]);
   for (let j = 0; j < 6; ++j) {
     c.strokeStyle = colors[j];
     c.beginPath();
-    torqueHistory.forEach((t, i) => (i ? c.lineTo : c.moveTo).call(c, (i / 299) * w, y(t[j])));
+    torqueHistory.forEach((p, i) => (i ? c.lineTo : c.moveTo).call(c, x(p.t), y(p.u[j])));
     c.stroke();
   }
 }
@@ -88,8 +112,8 @@ function drawPhase() {
   const c = $("phase").getContext("2d"), w = c.canvas.width, h = c.canvas.height;
   c.clearRect(0, 0, w, h);
   const half = w / 2;
-  const panels = [["x_c", "Ly_per_m", "#5899da"], ["y_c", "Lx_per_m", "#e8743b"]];
-  panels.forEach(([xk, yk, color], k) => {
+  const panels = [["x_c", "Ly_per_m", "#5899da", "x_c", "L_y/m"], ["y_c", "Lx_per_m", "#e8743b", "y_c", "L_x/m"]];
+  panels.forEach(([xk, yk, color, xlabel, ylabel], k) => {
     // Axes through zero, scaled to the largest value seen so far.
     let xr = 1e-3, yr = 1e-3;
     for (const s of phase) {
@@ -103,7 +127,7 @@ function drawPhase() {
     c.fillStyle = color;
     for (const s of phase) c.fillRect(ox + half / 2 + (s[xk] / xr) * (half / 2 - 8), h / 2 - (s[yk] / yr) * (h / 2 - 8), 1.5, 1.5);
     c.fillStyle = "#aab";
-    c.fillText(`→ ${xk} ±${xr.toFixed(2)} m  ↑ ${yk} ±${yr.toFixed(2)}`, ox + 10, 16);
+    c.fillText(`→ ${xlabel} ±${xr.toFixed(2)} m  ↑ ${ylabel} ±${yr.toFixed(2)} m²/s`, ox + 10, 16);
   });
 }
 function drawView(v) {
@@ -113,8 +137,10 @@ function drawView(v) {
   $("stance").textContent = v.stance;
   $("late").textContent = v.late_command_ticks ?? "–";
   $("fallen").textContent = v.fallen ? `FALLEN: ${v.fall_reason}` : "";
-  torqueHistory.push(v.torque);
-  if (torqueHistory.length > 300) torqueHistory.shift();
+  if (torqueHistory.length && v.sim_time < torqueHistory[torqueHistory.length - 1].t) torqueHistory.length = 0;  // a reset
+  torqueHistory.push({t: v.sim_time, u: v.torque});
+  while (torqueHistory.length && torqueHistory[0].t < v.sim_time - kTorqueSeconds) torqueHistory.shift();
+  if (v.torque_joints) drawTorqueLegend(v.torque_joints);
   phase.push(v);
   if (phase.length > 20000) phase.shift();
   drawTorques(v.torque_limit);

@@ -85,8 +85,9 @@ Qos command_reader();
 // a writer declares: a controller writes in its lane's authority partition (command_partition:
 // "primary" or "standby"), DDS Security grants each partition to the identities topics.yaml
 // names, and the plant ranks a writer by the partition it matched in (pivot/dds/authority.hpp,
-// docs/security.md "Authority"). A declared ownership strength is ignored.
-Qos command_stream_writer(const std::string& partition, double liveliness_lease_s);
+// docs/security.md "Authority"). A declared ownership strength (`declared_strength`, shown to
+// DDS tools) is ignored.
+Qos command_stream_writer(const std::string& partition, double liveliness_lease_s, std::int32_t declared_strength = 0);
 // The plant's side: keep-last-depth, both authority partitions.
 Qos command_stream_reader(int depth = 1);
 // A reader of JointCommand that only watches (monitor, tests): every partition.
