@@ -19,7 +19,7 @@ FIGURES = ["phase_space", "postimpact", "orbits", "torques", "com_height"]
 def sim(out, controller, steps, seed=None):
     cmd = [os.path.join(BIN, "pivot_sim"), "--controller", controller, "--steps", str(steps), "--out", out, "--quiet"]
     if seed is not None:
-        cmd += ["--seed", str(seed), "--no-recording"]
+        cmd += ["--seed", str(seed)]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode not in (0, 4):  # 4: the walk fell, a result like any other
         sys.exit(f"pivot figures: {' '.join(cmd)} failed ({r.returncode}):\n{r.stderr}")

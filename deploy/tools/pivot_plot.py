@@ -173,7 +173,13 @@ def readable_axis(ax):
 def postimpact(runs, out):
     """Post-impact states step by step (top), and the continuous flow of the main run's last
     step (bottom), each in its own panel: nothing covers the data, for any run length."""
-    fig, axs = plt.subplots(2, 2, figsize=(11, 8.2), gridspec_kw={"height_ratios": [1.35, 1]})
+    # Two rows of panels, each with a row of its own below it for the legend: nothing covers data.
+    fig = plt.figure(figsize=(11, 9.4))
+    gs = fig.add_gridspec(4, 2, height_ratios=[1.35, 0.28, 1, 0.12])
+    axs = np.array([[fig.add_subplot(gs[r, c]) for c in range(2)] for r in (0, 2)])
+    legend_axes = {1: fig.add_subplot(gs[1, :]), 3: fig.add_subplot(gs[3, :])}
+    for legend_ax in legend_axes.values():
+        legend_ax.axis("off")
     for k, (name, rec, steps, summary) in enumerate(runs):
         if steps is None or len(steps["step"]) == 0:
             continue
@@ -224,9 +230,9 @@ def postimpact(runs, out):
     for ax in axs.flat:
         ax.grid(alpha=0.3)
         readable_axis(ax)
-    # The legends below their panels: nothing covers the data.
-    axs[0, 0].legend(fontsize=7, loc="upper center", bbox_to_anchor=(1.1, -0.13), ncol=3)
-    axs[1, 0].legend(fontsize=7, loc="upper center", bbox_to_anchor=(1.1, -0.16), ncol=2)
+    for row, ncol in ((1, 3), (3, 2)):
+        handles, labels = axs[0 if row == 1 else 1, 0].get_legend_handles_labels()
+        legend_axes[row].legend(handles, labels, fontsize=7, loc="center", ncol=ncol)
     fig.tight_layout()
     save(fig, out, "postimpact.png")
 
