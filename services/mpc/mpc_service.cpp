@@ -3,10 +3,7 @@
 // the answer (mpc_responder.hpp: torque, or damping for a missing, stale or bad input).
 #include "mpc_component.hpp"
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <limits>
 #include <optional>
 
 #include "GaitReference.h"
@@ -23,10 +20,8 @@
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/log.hpp"
-#include "pivot/stream/answer_cache.hpp"
 #include "pivot/stream/sequence_gaps.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
-#include "pivot/model/joint_map.hpp"
 
 using namespace pivot;
 using Clock = std::chrono::steady_clock;
@@ -64,8 +59,6 @@ int run_mpc(const dds::ServiceArgs& args) {
   dds::ServiceCounters counters;
   // Pairs each RobotState with its GaitReference (the cases: pivot/controller/state_reference_join.hpp).
   StateReferenceJoin<RobotStateSample, pivot_msg_GaitReference> join(cfg.reference_timeout_s, cfg.reference_pairing);
-  const auto seconds_now = [start = Clock::now()] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-  AnswerCache<JointCommandSample> answers;  // a lockstep re-publication gets the same command again
   // The answer to each paired sample (its cases: pivot/controller/mpc_responder.hpp).
   MpcResponder responder(model, cc, {name, cfg.damping_gain, cfg.reference_pairing, cfg.impact_anticipation_s});
   std::int64_t inputs_taken_ns = 0;  // when the inputs of the sample being answered were complete
@@ -86,7 +79,6 @@ int run_mpc(const dds::ServiceArgs& args) {
     if (r.change == MpcResponse::Change::Degraded) log::warn("safe damping command: ", r.damping_reason);
     if (!r.damping_reason.empty()) ++counters.fallbacks, status.set_error(r.damping_reason);
     if (r.input_rejected) ++counters.rejected;
-    answers.remember(r.command.sensor_seq, r.command);
     write_command(r.command);
     if (r.control && r.control->solved) diags.write(dds::to_msg(r.control->mpc, r.command.sensor_seq, dds::wall_ns()));
   };
@@ -100,10 +92,9 @@ int run_mpc(const dds::ServiceArgs& args) {
       ++counters.messages_in;
       input_seq.add(s->sensor_seq);
       counters.inputs_lost = input_seq.lost();
-      inputs_taken_ns = dds::wall_ns();                                                        // answered at once if a repeat or invalid
-      if (answers.classify(s->sensor_seq) == AnswerCache<JointCommandSample>::Kind::Repeat) {  // its command was lost
-        answers.count_repeat();
-        write_command(answers.last());
+      inputs_taken_ns = dds::wall_ns();                                            // answered at once if a repeat or invalid
+      if (const JointCommandSample* again = responder.repeat_of(s->sensor_seq)) {  // its command was lost
+        write_command(*again);
         continue;
       }
       if (const auto why = dds::robot_state_problem(*s)) {  // no reference will come for it (the planner rejects it too): damping now
@@ -113,7 +104,7 @@ int run_mpc(const dds::ServiceArgs& args) {
         join.mark_answered(s->sensor_seq);
         continue;
       }
-      if (!join.add_state(s->sensor_seq, dds::from_msg(*s), seconds_now(), s->step_index)) {
+      if (!join.add_state(s->sensor_seq, dds::from_msg(*s), dds::steady_seconds(), s->step_index)) {
         ++counters.rejected;
         status.set_error("stale RobotState " + std::to_string(s->sensor_seq) + " (a newer sample was answered)");
       }
@@ -124,7 +115,7 @@ int run_mpc(const dds::ServiceArgs& args) {
     }
     inputs_taken_ns = dds::wall_ns();  // the inputs of what next() answers are complete now
     const std::uint64_t superseded_before = join.counters().superseded;
-    const auto pair = join.next(seconds_now());
+    const auto pair = join.next(dds::steady_seconds());
     counters.rejected += join.counters().superseded - superseded_before;
     if (!pair) return;
     const RobotStateSample& s = pair->state;
@@ -155,10 +146,8 @@ int run_mpc(const dds::ServiceArgs& args) {
   }
   const auto lock = inputs.lock();
   status.tick(pivot_msg_STATE_STOPPING, counters, true);
-  log::info("stopped after ", counters.loops, " commands (", counters.fallbacks, " damping, ", join.counters().superseded,
-            " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", responder.local_starts(),
-            " answered before their step's reference came (the step start their own), ", responder.anticipated(),
-            " carrying an anticipated impact answer, ", answers.repeats(), " re-published samples answered again, ", silence.silenced(),
+  log::info("stopped after ", counters.loops, " commands (", responder.summary(), ", ", join.counters().superseded,
+            " states superseded before their reference arrived, ", join.counters().stale_states, " stale, ", silence.silenced(),
             " left unanswered by fault injection, ", input_seq.lost(), " RobotState samples never received)");
   return 0;
 }

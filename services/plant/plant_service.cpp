@@ -16,8 +16,6 @@
 #include "pivot/dds/status.hpp"
 #include "pivot/initial_state/initial_states_config.hpp"
 #include "pivot/log.hpp"
-#include "pivot/model/robot_parameters_config.hpp"
-#include "pivot/plant/plant_stage.hpp"
 #include "pivot/plant/plant_tick_server.hpp"
 
 namespace {
@@ -46,8 +44,6 @@ class PlantService final : public PlantTransport {
         commands_(participant_, cfg.delivery, [this] { server_.on_commands(); }) {}
 
   int run(double max_seconds) {
-    log::info("running: ", stage_.plant().engine(), " plant, ", stage_.lockstep() ? "lockstep" : "realtime", " clock, ",
-              cfg_.physics.physics_rate_hz, " Hz, domain ", cfg_.domain, ", initial state '", stage_.current_state(), "'");
     // Listener delivery: commands are taken in Cyclone's receive thread as they arrive, stamped
     // with their reception time (take_command); the tick server answers or offers them there.
     if (cfg_.delivery == InputDelivery::Listener) commands_.attach(r_command_);

@@ -131,3 +131,21 @@ TEST(MpcResponder, BeforeTheStepsReferenceTheStepStartIsTheStepsFirstState) {
   EXPECT_EQ(before_own.local_starts(), 1u);
   EXPECT_EQ(with_own.local_starts(), 0u);
 }
+
+TEST(MpcResponder, ARepublishedSampleGetsItsFirstAnswerAgain) {
+  const Walking w;
+  const RobotStateSample s = w.state();
+  MpcResponder r = w.responder();
+  EXPECT_EQ(r.repeat_of(s.sensor_seq), nullptr) << "nothing answered yet";
+  const MpcResponse a = r.respond(s, w.reference(s), 41, true, std::nullopt, 5);
+  const JointCommandSample* again = r.repeat_of(s.sensor_seq);
+  ASSERT_NE(again, nullptr);
+  EXPECT_EQ(again->seq, a.command.seq) << "the same command, not a new one";
+  EXPECT_EQ(again->torque, a.command.torque);
+  EXPECT_EQ(r.repeats(), 1u);
+  EXPECT_EQ(r.repeat_of(s.sensor_seq + 1), nullptr) << "a newer sample is answered anew";
+  EXPECT_EQ(r.repeat_of(s.sensor_seq - 1), nullptr) << "an older one is not the newest answered";
+  r.damping(s.sensor_seq + 1, s.stance, "stale", 6);
+  ASSERT_NE(r.repeat_of(s.sensor_seq + 1), nullptr) << "a damping answer is remembered too";
+  EXPECT_EQ(r.repeat_of(s.sensor_seq + 1)->mode, CommandMode::Damping);
+}

@@ -24,6 +24,23 @@ MpcResponse::Change MpcResponder::set_degraded(bool degraded) {
   return MpcResponse::Change::None;
 }
 
+MpcResponse MpcResponder::answered(MpcResponse r) {
+  answers_.remember(r.command.sensor_seq, r.command);
+  return r;
+}
+
+const JointCommandSample* MpcResponder::repeat_of(std::uint64_t sensor_seq) {
+  if (answers_.classify(sensor_seq) != AnswerCache<JointCommandSample>::Kind::Repeat) return nullptr;
+  answers_.count_repeat();
+  return &answers_.last();
+}
+
+std::string MpcResponder::summary() const {
+  return std::to_string(damping_answers_) + " damping, " + std::to_string(local_starts_) +
+         " answered before their step's reference came (the step start their own), " + std::to_string(anticipated_) +
+         " carrying an anticipated impact answer, " + std::to_string(answers_.repeats()) + " re-published samples answered again";
+}
+
 MpcResponse MpcResponder::damping(std::uint64_t sensor_seq, Leg, const std::string& why, std::int64_t now_ns) {
   MpcResponse r;
   r.command = command(sensor_seq, now_ns);
@@ -32,7 +49,7 @@ MpcResponse MpcResponder::damping(std::uint64_t sensor_seq, Leg, const std::stri
   r.damping_reason = why;
   r.change = set_degraded(true);
   ++damping_answers_;
-  return r;
+  return answered(std::move(r));
 }
 
 MpcResponse MpcResponder::respond(const RobotStateSample& s, const std::optional<GaitReferenceSample>& reference,
@@ -70,7 +87,7 @@ MpcResponse MpcResponder::respond(const RobotStateSample& s, const std::optional
     ++anticipated_;
   }
   r.change = set_degraded(false);
-  return r;
+  return answered(std::move(r));
 }
 
 }  // namespace pivot

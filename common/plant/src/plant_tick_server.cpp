@@ -27,6 +27,8 @@ PlantTickServer::PlantTickServer(const PlantServiceConfig& config, PlantStage& s
                 std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(config.backup_tick.grace_s))) {}
 
 void PlantTickServer::run(double max_seconds, const std::function<bool()>& stopped) {
+  log::info("running: ", stage_.plant().engine(), " plant, ", stage_.lockstep() ? "lockstep" : "realtime", " clock, ",
+            cfg_.physics.physics_rate_hz, " Hz, domain ", cfg_.domain, ", initial state '", stage_.current_state(), "'");
   const auto end = Clock::now() + ticks_of(std::chrono::duration<double>(max_seconds));
   const auto running = [&] { return !stop_ && !stopped() && !(max_seconds > 0 && Clock::now() > end); };
   {

@@ -16,7 +16,8 @@
 //   start for its own step; before the planner's reference of a new step is here, the start
 //   from that step's first state (the planner's own function) with the newest parameters.
 // A bad input (damping) makes the responder degraded; the next torque answer ends it. Each
-// answer says whether it changed that state, for the log.
+// answer says whether it changed that state, for the log. A sample answered before and
+// re-published (lockstep: its command was lost) gets that same answer again (repeat_of).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,6 +29,7 @@
 #include "pivot/controller/walking_controller.hpp"
 #include "pivot/model/joint_command.hpp"
 #include "pivot/model/robot_state.hpp"
+#include "pivot/stream/answer_cache.hpp"
 
 namespace pivot {
 
@@ -58,20 +60,31 @@ class MpcResponder {
   MpcResponse respond(const RobotStateSample& s, const std::optional<GaitReferenceSample>& reference, std::uint64_t reference_seq,
                       bool own_step, const std::optional<std::string>& reference_problem, std::int64_t now_ns);
 
+  // The answer already given to `sensor_seq` if it is the newest answered sample again (counted),
+  // else null.
+  const JointCommandSample* repeat_of(std::uint64_t sensor_seq);
+
+  // For the service's last log line: damping answers, step starts of their own, anticipated
+  // impact answers, re-published samples answered again.
+  std::string summary() const;
+
   bool degraded() const { return degraded_; }
   std::uint64_t damping_answers() const { return damping_answers_; }
   std::uint64_t local_starts() const { return local_starts_; }  // answered from their own step start
   std::uint64_t anticipated() const { return anticipated_; }    // torque answers carrying an impact answer
+  std::uint64_t repeats() const { return answers_.repeats(); }
 
  private:
   JointCommandSample command(std::uint64_t sensor_seq, std::int64_t now_ns);
   MpcResponse::Change set_degraded(bool degraded);
+  MpcResponse answered(MpcResponse r);  // remembered for a repeat
 
   const BipedModel& model_;
   MpcResponderConfig config_;
   MpcStage mpc_;
   ImpactAnticipation anticipation_;
   std::optional<std::pair<std::uint32_t, StepStart>> local_start_;  // a step's start from its first state
+  AnswerCache<JointCommandSample> answers_;
   std::uint64_t next_seq_ = 0, damping_answers_ = 0, local_starts_ = 0, anticipated_ = 0;
   bool degraded_ = false;
 };
