@@ -86,14 +86,13 @@ int main(int argc, char** argv) {
   }
   // The domain's receive threads, with the MPC's placement (above).
   std::optional<dds::Participant> first;
-  try {
+  const int started = cli::run_body("pivot_chain", [&] {
     const MpcServiceConfig mpc = load_mpc_service_config(args[2].config);
     dds::place_service(mpc.service.placement, FifoAt::Later);  // each component enters SCHED_FIFO once started
     first.emplace(dds::domain_from_env(args[2].domain.value_or(mpc.service.domain)));
-  } catch (const std::exception& e) {
-    log::error("fatal: ", e.what());
-    return dynamic_cast<const ConfigError*>(&e) ? 3 : 1;
-  }
+    return 0;
+  });
+  if (started != 0) return started;
   std::mutex m;
   int code = 0;
   std::string first_failed;
