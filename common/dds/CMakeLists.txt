@@ -19,7 +19,7 @@ endif()
 target_compile_definitions(pivot_dds PRIVATE PIVOT_DDS_SECURITY_PLUGIN_DIR="${PIVOT_DDS_SECURITY_PLUGIN_DIR}")
 
 # Message <-> library type translators (one pair per message).
-add_library(pivot_dds_convert src/convert.cpp)
+add_library(pivot_dds_convert src/convert.cpp src/command_intake.cpp)
 target_include_directories(pivot_dds_convert PUBLIC include)
 target_link_libraries(pivot_dds_convert PUBLIC pivot_dds pivot_controller pivot_model pivot_ode_plant)
 

@@ -8,7 +8,8 @@ three hosts (pivot up --standby-host) takes partitions of 1, 5 and 10 s of each 
 walk has core 0 taken away 20 x 50 ms (pivot fault core0 stall).
 
 Per stage and kind it prints and writes to DIR/fault_bench.json: faults, falls, damping ticks
-(entries of the plant's watchdog or stance-switch damping within 3 s of the fault), how often
+(entries of the plant's watchdog or stance-switch damping within 3 s of the fault, and of them
+the ones no source could have covered: deploy/tools/damping_events.py), how often
 the faulted lane owned the joints, the switch time (the owner's last good command to the
 switch, from the plant's log) p50 / max, and the largest torque jump at those switches. Then
 the latency of the stack with and without the standby lane (two walks in the same command),
@@ -26,6 +27,7 @@ import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import damping_events  # noqa: E402
 import pivot_fault  # noqa: E402
 from pivot_bench import BIN, ROOT, as_identity, run_stack  # noqa: E402
 
@@ -60,8 +62,8 @@ def plant_events(log_path):
                             line):
             events.append((t, "switch", {"from": m.group(1), "cause": m.group(2), "to": m.group(3), "gap_ms": float(m.group(4)),
                                          "jump_nm": float(m.group(6)) if m.group(6) else None}))
-        elif "commands stale for more than" in line or "for the previous stance: damping" in line:
-            events.append((t, "damping", {}))
+        elif d := damping_events.judge_line(line):
+            events.append((t, "damping", {"covered": d["covered"], "why": d["why"]}))
         elif "robot fell at" in line:
             events.append((t, "fell", {}))
     return events
@@ -185,6 +187,8 @@ def judge(record, logs):
         f["jump_nm"] = switch["jump_nm"] if switch and f["owned"] else None
         window = (f["t"], f["t"] + 3 + (10 if "10 s" in f["kind"] else 5 if "5 s" in f["kind"] else 1))
         f["damping"] = sum(1 for te, k, _ in events if k == "damping" and window[0] <= te <= window[1])
+        # of those, the ones no source could have covered: the live lane stalled too (damping_events.py)
+        f["damping_uncovered"] = sum(1 for te, k, e in events if k == "damping" and window[0] <= te <= window[1] and not e["covered"])
     # A fall: charged to the last fault before it; the faults after it hit a fallen robot and are left out.
     fall = next((te for te, k, _ in events if k == "fell"), None)
     for f in record:
@@ -206,7 +210,8 @@ def table(rows):
         jumps = [r["jump_nm"] for r in rs if r["jump_nm"] is not None]
         repairs = [r["repair_s"] for r in rs if r.get("repair_s")]
         out.append({"stage": stage, "kind": kind, "faults": len(rs), "falls": sum(r.get("fell", False) for r in rs),
-                    "damping": sum(r["damping"] for r in rs), "owned": sum(r["owned"] for r in rs),
+                    "damping": sum(r["damping"] for r in rs), "damping_uncovered": sum(r.get("damping_uncovered", 0) for r in rs),
+                    "owned": sum(r["owned"] for r in rs),
                     "switch_ms_p50": statistics.median(sw) if sw else None, "switch_ms_max": max(sw) if sw else None,
                     "jump_nm_max": max(jumps) if jumps else None, "repair_s_max": max(repairs) if repairs else None})
     return out
@@ -292,7 +297,8 @@ def main():
     unrepaired = sum(1 for r in rows if r["rc"] == 0 and r.get("repair_s") is None)
     print(f"repairs (a ready standby again): p50 {statistics.median(rep) if rep else 0:.2f} s, max {max(rep, default=0):.2f} s over {len(rep)}; "
           f"{unrepaired} not repaired within {REPAIR_LIMIT_S:g} s")
-    print(f"\n{len(rows)} faults: {sum(w['fallen'] for w in walks)} falls, {sum(w['damping_ticks'] for w in walks)} damping ticks; "
+    print(f"\n{len(rows)} faults: {sum(w['fallen'] for w in walks)} falls, {sum(w['damping_ticks'] for w in walks)} damping ticks "
+          f"in {sum(r['damping'] for r in rows)} events ({sum(r.get('damping_uncovered', 0) for r in rows)} with every source stalled or failed); "
           f"switch p50 {statistics.median(sw) if sw else 0:.1f} ms, max {max(sw, default=0):.1f} ms over {len(sw)} switches of an owning lane")
     for name, v in lat.items():
         e = v["end_to_end_us"]

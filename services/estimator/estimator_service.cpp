@@ -54,9 +54,7 @@ int run_estimator(const dds::ServiceArgs& args) {
   auto write = [&](const RobotStateSample& r, std::int64_t taken_ns) {
     pivot_msg_RobotState msg = dds::to_msg(r);
     msg.input_taken_ns = taken_ns;
-    const dds::InjectedFault fault = dds::injected_fault();  // pivot fault estimator garbage|mute
-    if (fault == dds::InjectedFault::Mute) return;
-    if (fault == dds::InjectedFault::Garbage) msg.q[0] = std::numeric_limits<double>::quiet_NaN();
+    if (!dds::with_injected_fault(msg)) return;  // pivot fault estimator garbage|mute
     states.write(msg);
     ++counters.messages_out;
   };

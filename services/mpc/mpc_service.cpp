@@ -24,7 +24,6 @@
 #include "pivot/model/robot_parameters_config.hpp"
 
 using namespace pivot;
-using Clock = std::chrono::steady_clock;
 
 namespace pivot::services {
 
@@ -66,14 +65,11 @@ int run_mpc(const dds::ServiceArgs& args) {
   auto write_command = [&](const JointCommandSample& cmd) {
     pivot_msg_JointCommand msg = dds::to_msg(cmd);
     msg.input_taken_ns = inputs_taken_ns;
-    const dds::InjectedFault fault = dds::injected_fault();  // pivot fault mpc garbage|mute
-    if (fault == dds::InjectedFault::Mute) return;
-    if (fault == dds::InjectedFault::Garbage) msg.mode = pivot_msg_MODE_TORQUE, msg.torque[0] = 1e4;  // 40 x the limit
+    if (!dds::with_injected_fault(msg)) return;  // pivot fault mpc garbage|mute
     commands.write(msg);
     ++counters.messages_out;
   };
   dds::StepStartSilence silence(dds::step_start_silence());
-  if (const int n = dds::step_start_silence()) log::warn("fault injection: the first ", n, " samples of every step go unanswered");
   auto send = [&](const MpcResponse& r) {
     if (r.change == MpcResponse::Change::Recovered) log::info("inputs valid again: torque control");
     if (r.change == MpcResponse::Change::Degraded) log::warn("safe damping command: ", r.damping_reason);
@@ -135,9 +131,8 @@ int run_mpc(const dds::ServiceArgs& args) {
             dds::command_partition(cfg.service.lane), "' (declared strength ", cfg.ownership_strength, ", liveliness lease ", lease * 1e3,
             " ms, ", input_delivery_name(cfg.service.delivery), " delivery, reference pairing ",
             reference_pairing_name(cfg.reference_pairing), ")");
-  const auto start = Clock::now();
-  while (!dds::stop_requested()) {
-    if (args.max_seconds > 0 && Clock::now() - start > std::chrono::duration<double>(args.max_seconds)) break;
+  const double start = dds::steady_seconds();
+  while (!dds::stop_requested() && !(args.max_seconds > 0 && dds::steady_seconds() - start > args.max_seconds)) {
     inputs.pump(std::chrono::milliseconds(5));
     const auto lock = inputs.lock();
     status.tick(responder.degraded() ? pivot_msg_STATE_DEGRADED : (counters.loops ? pivot_msg_STATE_RUNNING : pivot_msg_STATE_READY),

@@ -72,9 +72,7 @@ int run_planner(const dds::ServiceArgs& args) {
       const GaitReferenceSample ref{r.sensor_seq, r.stamp_ns, r.step_index, r.stance, plan, planner.gait(), planner.step_start()};
       pivot_msg_GaitReference msg = dds::to_msg(ref);
       msg.input_taken_ns = taken_ns;
-      const dds::InjectedFault fault = dds::injected_fault();  // pivot fault planner garbage|mute
-      if (fault == dds::InjectedFault::Garbage) msg.params.Ly_star = std::numeric_limits<double>::quiet_NaN();
-      if (fault != dds::InjectedFault::Mute) refs.write(msg);
+      if (dds::with_injected_fault(msg)) refs.write(msg);  // pivot fault planner garbage|mute
       ++counters.messages_out;
       ++counters.loops;
       running = true;

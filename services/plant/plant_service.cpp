@@ -6,12 +6,9 @@
 #include <mutex>
 
 #include "EStop.h"
-#include "JointCommand.h"
 #include "SimControl.h"
+#include "pivot/dds/command_intake.hpp"
 #include "pivot/dds/convert.hpp"
-#include "pivot/dds/input_pump.hpp"
-#include "pivot/dds/authority.hpp"
-#include "pivot/dds/writer_count.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/dds/status.hpp"
 #include "pivot/initial_state/initial_states_config.hpp"
@@ -30,12 +27,10 @@ class PlantService final : public PlantTransport {
         participant_(cfg.domain),
         t_sensor_(participant_, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream()),
         t_truth_(participant_, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream()),
-        t_command_(participant_, &pivot_msg_JointCommand_desc, "JointCommand", dds::qos::stream()),
         t_control_(participant_, &pivot_msg_SimControl_desc, "SimControl", dds::qos::command()),
         t_estop_(participant_, &pivot_msg_EStop_desc, "EStop", dds::qos::command()),
         w_sensor_(participant_, t_sensor_, dds::qos::stream()),
         w_truth_(participant_, t_truth_, dds::qos::stream()),
-        r_command_(participant_, t_command_, dds::qos::command_stream_reader()),
         r_control_(participant_, t_control_, dds::qos::command_reader()),
         r_estop_(participant_, t_estop_, dds::qos::command_reader()),
         status_(participant_, cfg.name, cfg.status_period_s),
@@ -46,7 +41,7 @@ class PlantService final : public PlantTransport {
   int run(double max_seconds) {
     // Listener delivery: commands are taken in Cyclone's receive thread as they arrive, stamped
     // with their reception time (take_command); the tick server answers or offers them there.
-    if (cfg_.delivery == InputDelivery::Listener) commands_.attach(r_command_);
+    commands_.start();
     server_.run(max_seconds, dds::stop_requested);
     const auto lock = commands_.lock();
     status_.tick(pivot_msg_STATE_STOPPING, counters(), true);
@@ -57,19 +52,8 @@ class PlantService final : public PlantTransport {
  private:
   std::unique_lock<std::mutex> lock_inputs() override { return commands_.lock(); }
 
-  // The next JointCommand with who wrote it (the stage arbitrates between writers) and, taken
-  // by the listener, when it arrived (wall clock, as DDS source stamps).
-  std::optional<JointCommandSample> take_command() override {
-    dds_sample_info_t info;
-    const auto m = r_command_.take(info);
-    if (!m) return std::nullopt;
-    ++counters_.messages_in;
-    JointCommandSample c = dds::from_msg(*m);
-    if (cfg_.delivery == InputDelivery::Listener) c.received_ns = dds::wall_ns();
-    c.writer = info.publication_handle;
-    c.writer_rank = dds::command_rank(partitions_.of(r_command_.get(), info.publication_handle));
-    return c;
-  }
+  // The next JointCommand with who wrote it and its authenticated rank (the stage arbitrates).
+  std::optional<JointCommandSample> take_command() override { return commands_.take(); }
 
   // Everything queued is taken each cycle; the stage carries out max_per_tick and refuses the
   // rest as a flood, so the queue (resource limits) never stays full.
@@ -88,18 +72,19 @@ class PlantService final : public PlantTransport {
   dds::ServiceCounters counters() {
     const PlantStageCounters s = stage_.counters();
     dds::ServiceCounters c = counters_;
+    c.messages_in += commands_.taken();
     c.messages_out = 2 * server_.samples_out();
     c.loops = s.steps;
     c.deadline_misses = server_.deadline_misses();
-    c.rejected = s.rejected + dds::rejected_samples(r_control_.get()) + dds::rejected_samples(r_command_.get());
+    c.rejected = s.rejected + dds::rejected_samples(r_control_.get()) + commands_.rejected();
     c.fallbacks = s.fallbacks;
     c.source_switches = s.source_switches;
     return c;
   }
 
   void heartbeat() override {
-    if (writers_.check(r_command_.get())) log::info(writers_.writers(), " JointCommand writer(s)");
-    counters_.input_writers = writers_.writers();
+    if (const auto n = commands_.writers_changed()) log::info(*n, " JointCommand writer(s)");
+    counters_.input_writers = commands_.writers();
     status_.tick(stage_.degraded() ? pivot_msg_STATE_DEGRADED : pivot_msg_STATE_RUNNING, counters());
   }
 
@@ -110,23 +95,20 @@ class PlantService final : public PlantTransport {
     w_sensor_.write(dds::to_msg(s.sensors, s.truth.seq, s.truth.stamp_ns));
   }
   void deliver_inputs(std::chrono::milliseconds for_at_most) override { commands_.pump(for_at_most); }
-  void wait_for_command(std::chrono::nanoseconds at_most) override { r_command_.wait(at_most); }
+  void wait_for_command(std::chrono::nanoseconds at_most) override { commands_.wait(at_most); }
 
   PlantServiceConfig cfg_;
   dds::Participant participant_;
-  dds::Topic t_sensor_, t_truth_, t_command_, t_control_, t_estop_;
+  dds::Topic t_sensor_, t_truth_, t_control_, t_estop_;
   dds::Writer<pivot_msg_SensorState> w_sensor_;
   dds::Writer<pivot_msg_GroundTruth> w_truth_;
-  dds::Reader<pivot_msg_JointCommand> r_command_;
   dds::Reader<pivot_msg_SimControl> r_control_;
   dds::Reader<pivot_msg_EStop> r_estop_;
   dds::StatusPublisher status_;
   PlantStage stage_;
   PlantTickServer server_;
   dds::ServiceCounters counters_;
-  dds::WriterCount writers_;
-  dds::WriterPartitions partitions_;  // of each JointCommand writer: its rank
-  dds::InputPump commands_;           // last: its listener goes first
+  dds::CommandIntake commands_;  // last: its listener goes first
 };
 
 }  // namespace
@@ -143,9 +125,8 @@ int main(int argc, char** argv) {
                                {"--robot-scale", "factors on the plant's robot, e.g. torso_mass=1.1,femur_length=0.95"}}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
     PlantServiceConfig cfg = load_plant_service_config(args.config);
-    apply_plant_service_options(cfg, args.option("--clock"), args.option("--initial"), args.option("--engine"),
-                                args.option("--noise-seed"));
-    apply_plant_robot_options(cfg, args.option("--robot"), args.option("--robot-scale"));
+    apply_plant_options(cfg, {args.option("--clock"), args.option("--initial"), args.option("--engine"), args.option("--noise-seed"),
+                              args.option("--robot"), args.option("--robot-scale")});
     cfg.domain = dds::domain_from_env(args.domain.value_or(cfg.domain));
     log::service_name() = cfg.name;
     const BipedModel model(plant_robot_parameters(cfg));

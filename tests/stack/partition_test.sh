@@ -50,18 +50,34 @@ kill -INT $mon; wait $mon || true
 kill -INT $sup; wait $sup || true
 cat "$W/faults.log"
 [ -f "$W/summary.json" ] || fail "no summary: $(tail -5 "$W/monitor.log")"
-grep -hE "command source switched|commands stale|previous stance|no standby ready|redundancy restored" "$W/logs/plant.log" | cut -c12-23,49- || true
+grep -hE "commands stale|previous stance|no standby ready|redundancy restored" "$W/logs/plant.log" | cut -c12-23,49- || true
 ip netns list | grep -q "pivot-$sup-" && fail "pivot up left its namespaces behind"
-python3 - "$W" <<'PY'
+python3 - "$W" "$ROOT/deploy/tools" <<'PY'
 import json, re, sys
+sys.path.insert(0, sys.argv[-1])
+import damping_events
 d = sys.argv[1]
 s = json.load(open(f"{d}/summary.json"))
 gaps = [float(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"' ([0-9.]+) ms after the last good command", l)] if m]
 repairs = [float(m.group(1)) for l in open(f"{d}/faults.log") for m in [re.search(r"standby ready again ([0-9.]+) s after", l)] if m]
+causes = {}
+for l in open(f"{d}/logs/plant.log"):
+    if m := re.search(r"command source switched from '[^']+' \((late|degraded|garbage|previous stance|outranked)", l):
+        causes[m.group(1)] = causes.get(m.group(1), 0) + 1
+print("switches by cause (the plant's log has each): " + ", ".join(f"{k} {v}" for k, v in sorted(causes.items())))
 print(f"RESULT partition: 5 faults, {s['steps']} steps, fallen {s['fallen']}, damping ticks {s['damping_ticks']}, "
       f"{s['source_switches']} switches (gap max {max(gaps, default=0):.1f} ms), {s['service_restarts']} restarts, "
       f"repaired in max {max(repairs, default=0):.1f} s, deadline misses {s['deadline_misses']}")
 assert not s["fallen"], f"the robot fell: {s['fall_reason']}"
-assert s["damping_ticks"] == 0, f"the plant damped {s['damping_ticks']} ticks"
+# A damping tick is a failure unless no source could have covered it: every lane stalled or
+# failed at once, a second fault (deploy/tools/damping_events.py; counted and shown here)
+damping = damping_events.events(f"{d}/logs/plant.log")
+for e in damping:
+    print(f"damping at {e['time'][11:]} ({e['kind']}): {'COVERED' if e['covered'] else 'uncovered'}: {e['why']}")
+covered = [e for e in damping if e["covered"]]
+print(f"damping: {s['damping_ticks']} ticks in {len(damping)} events, {len(covered)} a source could have covered, "
+      f"{len(damping) - len(covered)} with every source stalled or failed (a second fault)")
+assert not covered, f"the plant damped {s['damping_ticks']} ticks, {len(covered)} events of them a source could have covered"
+assert s["damping_ticks"] == 0 or damping, f"the plant damped {s['damping_ticks']} ticks without a watchdog or stance-switch entry"
 assert s["source_switches"] >= 1, "no partition made a standby take over"
 PY

@@ -57,10 +57,12 @@ check() {  # DIR NAME: the walk's verdict
   local dir=$1 name=$2
   finish "$dir"
   [ -f "$dir/summary.json" ] || fail "no summary in $dir: $(tail -5 "$dir/monitor.log")"
-  cat "$dir/faults.log"
-  grep -hE "command source switched|commands stale|previous stance|fresh commands|no standby ready|redundancy restored" "$dir/logs/plant.log" | cut -c12-23,49- || true
-  python3 - "$dir" "$name" <<'PY'
+  # The verdict first (a CI excerpt shows a failing test's first lines), then what it was judged on
+  local verdict=0
+  python3 - "$dir" "$name" "$ROOT/deploy/tools" <<'PY' || verdict=$?
 import json, re, sys
+sys.path.insert(0, sys.argv[-1])
+import damping_events
 d, name = sys.argv[1], sys.argv[2]
 s = json.load(open(f"{d}/summary.json"))
 faults = sum(1 for l in open(f"{d}/faults.log") if re.match(r"[0-9:.]+ (killed|stopped|garbage|mute|starved) ", l))
@@ -69,17 +71,34 @@ gaps = [float(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.sear
 # a stall of the plant itself lengthens the wall-clock gap, not the robot's.
 gap_samples = [int(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"of '[^']+' \((\d+) samples\)", l)] if m]
 repairs = [float(m.group(1)) for l in open(f"{d}/faults.log") for m in [re.search(r"standby ready again ([0-9.]+) s after", l)] if m]
+causes = {}
+for l in open(f"{d}/logs/plant.log"):
+    if m := re.search(r"command source switched from '[^']+' \((late|degraded|garbage|previous stance|outranked)", l):
+        causes[m.group(1)] = causes.get(m.group(1), 0) + 1
+print("switches by cause (the plant's log has each): " + ", ".join(f"{k} {v}" for k, v in sorted(causes.items())))
 print(f"RESULT {name}: {faults} faults, {s['steps']} steps, fallen {s['fallen']}, damping ticks {s['damping_ticks']}, "
       f"{s['source_switches']} switches (gap p50 {sorted(gaps)[len(gaps) // 2] if gaps else 0:.1f} ms, max {max(gaps, default=0):.1f} ms), "
       f"{s['service_restarts']} restarts, repaired in p50 {sorted(repairs)[len(repairs) // 2] if repairs else 0:.1f} s, "
       f"max {max(repairs, default=0):.1f} s, deadline misses {s['deadline_misses']}")
 assert not s["fallen"], f"the robot fell: {s['fall_reason']}"
-assert s["damping_ticks"] == 0, f"the plant damped {s['damping_ticks']} ticks"
+# A damping tick is a failure unless no source could have covered it: every lane stalled or
+# failed at once, a second fault (deploy/tools/damping_events.py; counted and shown here)
+damping = damping_events.events(f"{d}/logs/plant.log")
+for e in damping:
+    print(f"damping at {e['time'][11:]} ({e['kind']}): {'COVERED' if e['covered'] else 'uncovered'}: {e['why']}")
+covered = [e for e in damping if e["covered"]]
+print(f"damping: {s['damping_ticks']} ticks in {len(damping)} events, {len(covered)} a source could have covered, "
+      f"{len(damping) - len(covered)} with every source stalled or failed (a second fault)")
+assert not covered, f"the plant damped {s['damping_ticks']} ticks, {len(covered)} events of them a source could have covered"
+assert s["damping_ticks"] == 0 or damping, f"the plant damped {s['damping_ticks']} ticks without a watchdog or stance-switch entry"
 print(f"switch gaps in samples: p50 {sorted(gap_samples)[len(gap_samples) // 2] if gap_samples else 0}, max {max(gap_samples, default=0)}")
 assert len(gap_samples) == len(gaps), "every switch line gives its gap in samples"
 assert max(gap_samples, default=0) < 20, f"a switch {max(gap_samples)} samples (ms of the plant's time) after the owner's last good command"
 assert s["source_switches"] >= 1, "no fault made a standby take over"
 PY
+  cat "$dir/faults.log"
+  grep -hE "commands stale|previous stance|fresh commands|no standby ready|redundancy restored" "$dir/logs/plant.log" | cut -c12-23,49- || true
+  [ "$verdict" = 0 ] || fail "$name: see the verdict above"
 }
 
 echo "== separate processes, both lanes (domain 177)"

@@ -3,8 +3,11 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "pivot/log.hpp"
 
 namespace pivot::dds {
 
@@ -47,6 +50,29 @@ InjectedFault injected_fault() {
     case 2: return InjectedFault::Mute;
     default: return InjectedFault::None;
   }
+}
+
+StepStartSilence::StepStartSilence(int samples) : samples_(samples) {
+  if (samples > 0) log::warn("fault injection: the first ", samples, " samples of every step go unanswered");
+}
+
+namespace {
+template <class Msg, class Garble>
+bool apply(Msg& m, Garble garble) {
+  const InjectedFault f = injected_fault();
+  if (f == InjectedFault::Garbage) garble(m);
+  return f != InjectedFault::Mute;
+}
+}  // namespace
+
+bool with_injected_fault(pivot_msg_RobotState& m) {
+  return apply(m, [](auto& x) { x.q[0] = std::numeric_limits<double>::quiet_NaN(); });
+}
+bool with_injected_fault(pivot_msg_GaitReference& m) {
+  return apply(m, [](auto& x) { x.params.Ly_star = std::numeric_limits<double>::quiet_NaN(); });
+}
+bool with_injected_fault(pivot_msg_JointCommand& m) {
+  return apply(m, [](auto& x) { x.mode = pivot_msg_MODE_TORQUE, x.torque[0] = 1e4; });
 }
 
 }  // namespace pivot::dds

@@ -115,6 +115,14 @@ std::string CommandArbiter::standby_report(std::uint64_t newest, std::uint64_t s
   return out.empty() ? "no standby" : out;
 }
 
+std::string CommandArbiter::owner_report(std::uint64_t newest) const {
+  const auto o = sources_.owner();
+  if (!o || !sources_.source(*o)->has_answer) return "no owner";
+  const auto& s = *sources_.source(*o);
+  return "'" + s.answer.command.sender + "' answered " + std::to_string(s.seq) + " (" +
+         std::to_string(newest >= s.seq ? newest - s.seq : 0) + " behind)";
+}
+
 std::optional<std::string> CommandArbiter::owner_name() const {
   const auto o = sources_.owner();
   if (!o || !sources_.source(*o)->has_answer) return std::nullopt;

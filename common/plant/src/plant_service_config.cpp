@@ -168,6 +168,11 @@ void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std:
   }
 }
 
+void apply_plant_options(PlantServiceConfig& c, const PlantOptions& o) {
+  apply_plant_service_options(c, o.clock, o.initial, o.engine, o.noise_seed);
+  apply_plant_robot_options(c, o.robot, o.robot_scale);
+}
+
 bool clear_placement_in_lockstep(PlantServiceConfig& c) {
   if (!c.lockstep) return false;
   CpuPlacement& p = c.placement;

@@ -64,11 +64,11 @@ void PlantStage::tick(double now) {
     log::info("command source: '", first_owner_ = d.sender, "' drives the joints (the first good answer)");
   note_switch(d);
   if (d.entered_fallback && d.source == TickSource::Watchdog)
-    log::warn("commands stale for more than ", config_.arbiter.command_timeout_s, " s: damping (",
-              arbiter_.standby_report(seq_, stance_first_seq_), ")");
+    log::warn("commands stale for more than ", config_.arbiter.command_timeout_s, " s: damping at sample ", seq_, " (owner ",
+              arbiter_.owner_report(seq_), "; ", arbiter_.standby_report(seq_, stance_first_seq_), ")");
   if (d.entered_fallback && d.source == TickSource::StanceSwitch)
-    log::warn("the newest command is for the previous stance: damping until one for the new stance arrives (",
-              arbiter_.standby_report(seq_, stance_first_seq_), ")");
+    log::warn("the newest command is for the previous stance: damping until one for the new stance arrives (stance since sample ",
+              stance_first_seq_, ", owner ", arbiter_.owner_report(seq_), "; ", arbiter_.standby_report(seq_, stance_first_seq_), ")");
   if (d.left_fallback) log::info("fresh commands again: torque control");
   if (d.entered_anticipation)
     log::info("impact: no answer for the new stance yet: the impact answer '", d.anticipation_sender,

@@ -8,6 +8,10 @@
 // stage on a robot into a fault. A signal-safe atomic; the status heartbeat logs each change.
 #include <cstdint>
 
+#include "GaitReference.h"
+#include "JointCommand.h"
+#include "RobotState.h"
+
 namespace pivot::dds {
 
 enum class InjectedFault { None, Garbage, Mute };
@@ -17,6 +21,12 @@ const char* injected_fault_name(InjectedFault f);
 bool install_fault_switch();
 InjectedFault injected_fault();
 
+// A stage's answer under the injected fault: false when muted (write nothing); garbage turns
+// it into one the next stage must refuse, unchanged otherwise (tests/dds/fault_switch_test.cpp).
+bool with_injected_fault(pivot_msg_RobotState& m);     // the estimator: q[0] NaN
+bool with_injected_fault(pivot_msg_GaitReference& m);  // the planner: Ly_star NaN
+bool with_injected_fault(pivot_msg_JointCommand& m);   // the MPC: a torque command of 1e4 N m on joint 0, 40 x the limit
+
 // A lane late at every impact, for tests of the plant's impact anticipation: with
 // $PIVOT_FAULT_INJECTION=1, $PIVOT_FAULT_STEP_START_SILENCE=N makes the MPC answer nothing to
 // the first N samples of every step (0 without both; N outside 0..20 throws std::invalid_argument).
@@ -25,7 +35,7 @@ int step_start_silence();
 // Which samples that fault leaves unanswered, by the step index of the state answered.
 class StepStartSilence {
  public:
-  explicit StepStartSilence(int samples) : samples_(samples) {}
+  explicit StepStartSilence(int samples);  // logs the fault when samples > 0
   // True: this sample is one of the first `samples` of its step (counted).
   bool silence(std::uint32_t step_index) {
     if (!started_ || step_index != step_) step_ = step_index, started_ = true, seen_ = 0;

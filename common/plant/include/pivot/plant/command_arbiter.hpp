@@ -180,6 +180,10 @@ class CommandArbiter {
   // Why no standby took over at `newest` (for the log of a fallback): each standby's newest
   // answer, its health and its good and agreeing answers in a row; "no standby" if none.
   std::string standby_report(std::uint64_t newest, std::uint64_t stance_first) const;
+  // The owner's newest answer at `newest` (for the same log): "'mpc' answered N (k behind)", or
+  // "no owner". With standby_report it tells a fallback no source could cover (every one stalled)
+  // from one a source could have (tests/stack/damping_events.py reads both).
+  std::string owner_report(std::uint64_t newest) const;
   std::optional<std::string> owner_name() const;
   bool in_fallback() const { return in_fallback_; }  // the last tick damped (watchdog or stance switch)
   const ArbiterConfig& config() const { return config_; }

@@ -48,6 +48,12 @@ void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std:
 // (appended to plant.yaml's robot_scale); throws ConfigError on a bad value.
 void apply_plant_robot_options(PlantServiceConfig& c, const std::optional<std::string>& robot,
                                const std::optional<std::string>& robot_scale);
+// The plant service's command-line options, each unset when not given.
+struct PlantOptions {
+  std::optional<std::string> clock, initial, engine, noise_seed, robot, robot_scale;
+};
+// All of them: apply_plant_service_options, then apply_plant_robot_options.
+void apply_plant_options(PlantServiceConfig& c, const PlantOptions& o);
 // Lockstep runs flat out: at SCHED_FIFO, pinned, it would starve every other process on its
 // cores. In lockstep the placement (cores, SCHED_FIFO, receive-thread priority, mlockall) and
 // the backup tick are cleared; true if anything was set. Real time: unchanged, false.
