@@ -68,6 +68,9 @@ set_tests_properties(Supervisor.LaunchRestartStop PROPERTIES LABELS "integration
 add_executable(tap_unit_test tap/tap_unit_test.cpp)
 target_link_libraries(tap_unit_test PRIVATE pivot_test_support pivot_tap_core)
 pivot_gtest(tap_unit_test "unit;tap" 300)
+add_executable(recording_player_test tap/recording_player_test.cpp)
+target_link_libraries(recording_player_test PRIVATE pivot_test_support pivot_tap_core)
+pivot_gtest(recording_player_test "unit;tap" 60)
 # ... and the tool against a type it was not compiled with (tests/tap/Telemetry.idl), with an
 # independent MCAP reader under Node.js (tests/tap/node).
 idlc_generate(TARGET foreign_msgs FILES tap/Telemetry.idl WARNINGS no-implicit-extensibility)
@@ -195,6 +198,8 @@ add_test(NAME Bridge.FoxgloveClientAndASlowClient COMMAND bash ${CMAKE_CURRENT_S
 set_tests_properties(Bridge.FoxgloveClientAndASlowClient PROPERTIES LABELS "integration;dds;bridge;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)
 add_test(NAME Bridge.LiveViewInHeadlessChromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/view_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Bridge.LiveViewInHeadlessChromium PROPERTIES LABELS "integration;dds;bridge;walking" TIMEOUT 180 SKIP_RETURN_CODE 77)
+add_test(NAME Bridge.ViewPlaysARecordingInHeadlessChromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/playback_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Bridge.ViewPlaysARecordingInHeadlessChromium PROPERTIES LABELS "integration;dds;bridge;walking" TIMEOUT 240 SKIP_RETURN_CODE 77)
 add_test(NAME Bridge.FiftyClientsOnEveryTopicLeaveTheTickRate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/crowd_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Bridge.FiftyClientsOnEveryTopicLeaveTheTickRate PROPERTIES LABELS "integration;dds;bridge;realtime" TIMEOUT 150 SKIP_RETURN_CODE 77)
 add_test(NAME Urdf.MatchesRobotYaml COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_urdf.py)

@@ -30,6 +30,6 @@ target_link_libraries(pivot_dds_records PUBLIC pivot_dds_convert pivot_walking_s
 
 # The typeless side of DDS (discovery survey, raw-CDR readers and writers of any topic, XTypes
 # type objects): pivot_tap and pivot_bridge.
-add_library(pivot_dds_tap STATIC src/topic_probe.cpp src/topic_publisher.cpp src/type_objects.cpp src/raw_cdr_type.cpp)
+add_library(pivot_dds_tap STATIC src/topic_probe.cpp src/topic_publisher.cpp src/type_objects.cpp src/raw_cdr_type.cpp src/recording_writers.cpp src/recording_playback.cpp)
 target_include_directories(pivot_dds_tap PUBLIC include)
 target_link_libraries(pivot_dds_tap PUBLIC pivot_tap_core pivot_dds)

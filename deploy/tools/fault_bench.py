@@ -29,6 +29,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import damping_events  # noqa: E402
 import pivot_fault  # noqa: E402
+import stack_run  # noqa: E402
 from pivot_bench import BIN, ROOT, as_identity, run_stack  # noqa: E402
 
 SEPARATE = ["estimator", "planner", "mpc", "estimator-b", "planner-b", "mpc-b"]
@@ -110,35 +111,19 @@ def hosts_walk(out, domain, faults, env, keys):
     """The partition faults: pivot up --standby-host (three hosts as network namespaces), the
     monitor on the robot host; the same record as fault_walk."""
     logs = os.path.join(out, "logs")
-    os.makedirs(logs, exist_ok=True)
-    e = dict(env, PIVOT_DOMAIN=str(domain))
     seconds = 6 + sum(s + REPAIR_GUESS_S + 4 + GAP_S + 0.5 for _, _, s in faults) + 4
-    sup = subprocess.Popen([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_up.py"), "--domain", str(domain),
-                            "--log-dir", logs, "--quiet", "--standby-host", *(["--secure", "--keys", keys] if keys else [])], stdout=open(os.path.join(out, "up.log"), "w"),
-                           stderr=subprocess.STDOUT, env=e)
+    walk = stack_run.StackRun(out, seconds, domain=domain, env=env, keys=keys, up_args=["--standby-host"], monitor_host="robot",
+                              monitor_log=os.path.join(out, "monitor.txt"))
     record, ready = [], []
     try:
-        status = os.path.join(logs, "supervisor.status")
-        deadline = time.time() + 90
-        while time.time() < deadline and not (os.path.exists(status) and "state running" in open(status).read()):
-            time.sleep(0.2)
-        with open(os.path.join(logs, "hosts.json")) as f:
-            hosts = json.load(f)["hosts"]
-        net = {"CYCLONEDDS_URI": "file://" + os.path.join(ROOT, "deploy", "dds", "unicast.xml"),
-               "PIVOT_DDS_ADDRESS": hosts["robot"]["address"], "PIVOT_DDS_PEER": hosts["a"]["address"],
-               "PIVOT_DDS_PEER2": hosts["b"]["address"], "PIVOT_SUPERVISOR_STATUS": status}
+        walk.start()
         th = threading.Thread(target=inject, args=(faults, logs, ready, record), daemon=True)
         th.start()
-        subprocess.run(["ip", "netns", "exec", hosts["robot"]["netns"], os.path.join(BIN, "pivot_monitor"), "--domain", str(domain),
-                        "--seconds", str(seconds), "--out", out], stdout=open(os.path.join(out, "monitor.txt"), "w"),
-                       stderr=subprocess.STDOUT, env=as_identity(dict(e, **net), keys, "monitor"), timeout=seconds * 20 + 60)
+        walk.wait(timeout=seconds * 20 + 60)
         th.join(timeout=60)
     finally:
-        sup.terminate()
-        sup.wait(30)
-    with open(os.path.join(out, "summary.json")) as f:
-        summary = json.load(f)
-    return summary, judge(record, logs)
+        walk.shut_down()
+    return walk.summary(), judge(record, logs)
 
 
 def stall_walk(out, domain, env, keys, stalls=20):

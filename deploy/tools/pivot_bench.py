@@ -21,15 +21,9 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BIN = os.path.join(os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build")), "bin")
-
-
-def as_identity(env, keys, name):
-    """The environment of a process with DDS Security identity `name` of keystore `keys` (None: unsecured)."""
-    e = dict(env)
-    e.pop("PIVOT_IDENTITY", None)
-    if keys:
-        e.update(PIVOT_KEYS=keys, PIVOT_IDENTITY=name)
-    return e
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import stack_run  # noqa: E402
+from stack_run import as_identity  # noqa: E402,F401  (fault_bench's too)
 
 
 SHM_URI = "file://" + os.path.join(ROOT, "deploy", "dds", "loopback_shm.xml")
@@ -74,9 +68,10 @@ def cpu_seconds(pid):
 
 
 def run_stack(out, domain, clock, seconds, env, keys=None, bridge=None, up_args=(), monitor_args=()):
-    """pivot up + pivot_monitor for `seconds` of simulated time; returns the monitor's summary.
-    bridge: None, "idle" (pivot_bridge running, no client) or "client" (plus the Foxglove
-    reference client subscribed to SensorState, GroundTruth and the scene)."""
+    """One walk through the stack harness (stack_run.py) for `seconds` of simulated time;
+    returns the monitor's summary. bridge: None, "idle" (pivot_bridge running, no client) or
+    "client" (plus the Foxglove reference client subscribed to SensorState, GroundTruth and the
+    scene), with the bridge's CPU share in the summary."""
     os.makedirs(os.path.join(out, "logs"), exist_ok=True)
     e = dict(env, PIVOT_DOMAIN=str(domain))
     if "--shm" in up_args:
@@ -97,24 +92,19 @@ def run_stack(out, domain, clock, seconds, env, keys=None, bridge=None, up_args=
             side.append(subprocess.Popen(["node", "client.mjs", f"ws://127.0.0.1:{port}/?token={token}", str(seconds + 5),
                                           os.path.join(out, "client.json")], cwd=node_dir, stdout=subprocess.DEVNULL,
                                          stderr=subprocess.STDOUT))
-    secure = ["--secure", "--keys", keys] if keys else []
-    sup = subprocess.Popen([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_up.py"), "--clock", clock,
-                            "--domain", str(domain), "--log-dir", os.path.join(out, "logs"), "--quiet", *secure, *up_args],
-                           stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, env=e)
+    walk = stack_run.StackRun(out, seconds, clock=clock, domain=domain, env=e, keys=keys, up_args=up_args, monitor_args=monitor_args,
+                              monitor_log=os.path.join(out, "monitor.txt"))
     try:
+        walk.start()
         cpu0, t0 = (cpu_seconds(side[0].pid), time.monotonic()) if side else (0, 0)
-        mon = subprocess.run([os.path.join(BIN, "pivot_monitor"), "--domain", str(domain), "--seconds", str(seconds),
-                              "--out", out, *monitor_args], stdout=open(os.path.join(out, "monitor.txt"), "w"), stderr=subprocess.STDOUT,
-                             env=as_identity(e, keys, "monitor"), timeout=seconds * 20 + 60)
+        walk.wait(timeout=seconds * 20 + 60)
         bridge_cpu = (cpu_seconds(side[0].pid) - cpu0) / (time.monotonic() - t0) if side else None
     finally:
+        walk.shut_down()
         for p in reversed(side):
             p.terminate()
             p.wait(10)
-        sup.terminate()
-        sup.wait(30)
-    with open(os.path.join(out, "summary.json")) as f:
-        summary = json.load(f)
+    summary = walk.summary()
     if bridge_cpu is not None:
         summary["bridge_cpu_fraction"] = bridge_cpu
     return summary

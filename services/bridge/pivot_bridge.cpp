@@ -4,6 +4,11 @@
 // GroundTruth (on hardware: from RobotState and the model). Each client gets, per subscription, the newest sample it can take
 // (pivot::bridge::LatestPerChannel): a slow client drops samples, never slows the stack.
 // With --web DIR the same port serves the live view (pivot view). Binds 127.0.0.1 by default.
+// With --play FILE.mcap it joins no DDS domain: it plays the recording (pivot::tap::
+// RecordingPlayer: play, pause, seek, step, speed, from the page through POST /playback) onto
+// an isolated domain of its own, where its readers decode the samples as they would live.
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -19,18 +24,22 @@
 #include <websocketpp/config/asio_no_tls.hpp>
 #include <websocketpp/server.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "GroundTruth.h"
 #include "RobotState.h"
 #include "ServiceStatus.h"
 #include "pivot/bridge/access_gate.hpp"
 #include "pivot/bridge/foxglove_protocol.hpp"
 #include "pivot/bridge/client_session.hpp"
+#include "pivot/config/yaml_reader.hpp"
 #include "pivot/dds/convert.hpp"
 #include "pivot/dds/dds.hpp"
 #include "pivot/dds/service.hpp"
 #include "pivot/log.hpp"
 #include "pivot/log_throttle.hpp"
 #include "pivot/dds/raw_cdr_type.hpp"
+#include "pivot/dds/recording_playback.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/tap/idl_text.hpp"
 #include "pivot/viz/estimate_pose.hpp"
@@ -60,14 +69,19 @@ struct BridgeOptions {
   std::set<std::string> publish_topics;     // --allow-publish: topics clients may publish on
   bridge::AccessConfig access;              // token, origins, max clients, idle timeout
   std::string token_file;                   // --token-file: the token written there (0600)
+  std::string play;                         // --play: an MCAP recording instead of a domain
 };
+
+constexpr int kPlaybackDomain = 232;  // the isolated domain a recording is played onto (in this process only)
 
 class Bridge {
  public:
   // `p` bridges the topics (typeless readers); `scene` reads GroundTruth typed, for the scene
   // (a participant cannot hold two types of one topic).
-  Bridge(const BridgeOptions& o, const dds::Participant& p, const dds::Participant& scene, const RobotParameters& robot)
-      : o_(o), p_(p), scene_p_(scene), robot_(robot), model_(robot), types_(p.get()), gate_(o.access) {
+  // `playback`: the recording played instead of a domain (--play), or null.
+  Bridge(const BridgeOptions& o, const dds::Participant& p, const dds::Participant& scene, const RobotParameters& robot,
+         tap::RecordingPlayback* playback = nullptr)
+      : o_(o), p_(p), scene_p_(scene), robot_(robot), model_(robot), types_(p.get()), gate_(o.access), playback_(playback) {
     ws_.clear_access_channels(websocketpp::log::alevel::all);
     ws_.clear_error_channels(websocketpp::log::elevel::all);
     ws_.init_asio();
@@ -115,6 +129,8 @@ class Bridge {
     dds::Topic tr(scene_p_, &pivot_msg_RobotState_desc, "RobotState", dds::qos::stream());
     dds::Reader<pivot_msg_RobotState> estimates(scene_p_, tr, dds::qos::stream_history(4));
     auto last_truth = start - std::chrono::seconds(10);
+    std::optional<GroundTruthSample> newest, shown;  // the next to show, the last shown
+    auto shown_at = start;
     while (!dds::stop_requested() && !(seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(seconds))) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= next_survey) {
@@ -128,8 +144,7 @@ class Bridge {
           deliver(id, s.receive_ns, s.bytes.data(), s.bytes.size());
           any = true;
         }
-      std::optional<GroundTruthSample> newest;
-      while (auto g = truth.take()) {
+      while (auto g = truth.take()) {  // the newest waits for the next scene time (a paused playback's last one too)
         newest = dds::from_msg(*g);
         last_truth = now;
       }
@@ -141,13 +156,18 @@ class Bridge {
         table.heartbeat({h->name, dds::service_state_name(h->state), h->pid, h->uptime_s, h->loop_rate_hz, h->rejected, h->inputs_lost,
                          h->fallbacks, h->source_switches, h->last_error},
                         now_s);
+      // Without a new sample for a second (a paused playback, a stalled plant), the last picture
+      // again, with the services' table as it is now: a client that came since sees the robot.
+      if (!newest && shown && now - shown_at > std::chrono::seconds(1)) newest = shown;
       if (newest && now >= next_scene) {
         const GroundTruthSample& g = *newest;
+        shown = newest, shown_at = now;
         const std::string scene = viz::scene_update_json(g, robot_);
         deliver(kSceneChannel, dds::wall_ns(), reinterpret_cast<const std::uint8_t*>(scene.data()), scene.size());
         const std::string view = viz::view_json(g, robot_.total_mass(), robot_.torque_limit, table.rows(now_s));
         deliver(kViewChannel, dds::wall_ns(), reinterpret_cast<const std::uint8_t*>(view.data()), view.size());
         next_scene = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1 / kSceneRateHz));
+        newest.reset();
         any = true;
       }
       if (any) ws_.get_io_service().post([this] { flush(); });
@@ -197,7 +217,9 @@ class Bridge {
       opened_[h] = {dds::steady_seconds(), -1};
       for (const auto& [id, c] : channels_) list.push_back(c);
     }
-    const std::string security = p_.identity().empty() ? "off (--insecure)" : "secured as identity " + p_.identity();
+    const std::string security = playback_               ? "not on DDS: playing " + o_.play
+                                 : p_.identity().empty() ? "off (--insecure)"
+                                                         : "secured as identity " + p_.identity();
     send_text(h, bridge::server_info_json("pivot bridge", std::to_string(dds::wall_ns()), !o_.publish_topics.empty(), security));
     send_text(h, bridge::advertise_json(list));
     log::info("client connected (", clients_.size(), " now)");
@@ -266,6 +288,25 @@ class Bridge {
     if (!admitted(con, 0)) return;
     std::string path = con->get_resource();
     if (const auto q = path.find('?'); q != std::string::npos) path.resize(q);
+    if (path == "/playback") {  // the timeline: GET its state, POST a command (pivot::tap::RecordingPlayer::control)
+      con->append_header("Content-Type", "application/json");
+      con->append_header("Cache-Control", "no-store");
+      if (!playback_) {
+        con->set_status(websocketpp::http::status_code::not_found);
+        con->set_body("{\"error\":\"not playing a recording\"}");
+        return;
+      }
+      if (con->get_request().get_method() == "POST") {
+        const auto [ok, reply] = playback_->control(con->get_request_body());
+        con->set_status(ok ? websocketpp::http::status_code::ok : websocketpp::http::status_code::bad_request);
+        con->set_body(ok ? reply : nlohmann::json{{"error", reply}}.dump());
+        if (!ok && throttle_.admit("playback", dds::steady_seconds())) log::warn("playback command refused: ", reply);
+        return;
+      }
+      con->set_status(websocketpp::http::status_code::ok);
+      con->set_body(playback_->state());
+      return;
+    }
     if (path == "/") path = "/index.html";
     const fs::path file = fs::weakly_canonical(fs::path(o_.web_dir) / path.substr(1));
     const fs::path root = fs::weakly_canonical(o_.web_dir);
@@ -385,6 +426,7 @@ class Bridge {
   std::map<std::string, std::pair<dds_entity_t, struct ddsi_sertype*>> writers_;  // --allow-publish
   log::Throttle throttle_;
   std::uint32_t next_channel_ = 3;
+  tap::RecordingPlayback* playback_;
 };
 
 }  // namespace
@@ -404,7 +446,8 @@ int main(int argc, char** argv) {
        {"--max-clients", "connections at most (default 16)", CLI::Range(1, 1000)},
        {"--idle-s", "close a connection without a subscription after this long (default 60)", cli::Positive & CLI::Range(0.0, 86400.0)},
        {"--token", "random (default: a new token each start) | none (any program or page on this host may read every topic)",
-        CLI::IsMember({"random", "none"})}}};
+        CLI::IsMember({"random", "none"})},
+       {"--play", "an MCAP recording to play instead of a DDS domain (pivot view FILE.mcap): a timeline on the page", CLI::ExistingFile}}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
     log::service_name() = "bridge";
     BridgeOptions o;
@@ -441,10 +484,19 @@ int main(int argc, char** argv) {
       out << o.access.token << "\n";
     }
     if (o.address != "127.0.0.1" && o.address != "localhost") log::warn("binding ", o.address, ": reachable beyond this host");
+    const RobotParameters robot = load_robot_parameters(resolve_config("robot.yaml"));
+    if (auto file = args.option("--play")) {  // no domain joined: the recording onto an isolated one
+      if (!o.publish_topics.empty()) throw dds::UsageError("--allow-publish: a recording takes no publications");
+      o.play = *file;
+      const dds::Participant p = dds::Participant::isolated(kPlaybackDomain), scene = dds::Participant::isolated(kPlaybackDomain);
+      tap::RecordingPlayback playback(p, *file);
+      Bridge b(o, p, scene, robot, &playback);
+      b.run(args.max_seconds);
+      return 0;
+    }
     log::info("DDS config ", dds::ensure_loopback_config());
     const int domain = dds::domain_from_env(args.domain.value_or(0));
     const dds::Participant p(domain), scene(domain);
-    const RobotParameters robot = load_robot_parameters(resolve_config("robot.yaml"));
     Bridge b(o, p, scene, robot);
     b.run(args.max_seconds);
     return 0;

@@ -200,6 +200,16 @@ TEST(ViewUpdate, CarriesThePlantsLateCommandTicksAndItsServices) {
   EXPECT_EQ(schema["properties"]["late_command_ticks"]["type"], "integer");
 }
 
+TEST(ViewUpdate, GivesTheComAndTheStanceFootInTheWorld) {
+  GroundTruthSample g;
+  g.com = Eigen::Vector3d(1.5, -0.1, 0.9);
+  g.frame.origin = Eigen::Vector3d(1.2, -0.08, 0.0);
+  const json v = json::parse(viz::view_json(g, 67.7, 250, {}));
+  EXPECT_EQ(v["com"], json::array({1.5, -0.1, 0.9}));
+  EXPECT_EQ(v["stance_foot"], json::array({1.2, -0.08, 0.0}));
+  EXPECT_EQ(json::parse(viz::view_json_schema())["properties"]["stance_foot"]["type"], "array");
+}
+
 TEST(ViewUpdate, NamesTheJointOfEachTorque) {
   GroundTruthSample g;
   g.applied_torque << 1, 2, 3, 4, 5, 6;

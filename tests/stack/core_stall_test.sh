@@ -19,21 +19,17 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 /usr/bin/python3 -c "import os; os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))" 2>/dev/null \
   || { echo "SKIP: SCHED_FIFO not permitted here"; exit 77; }
 
-mkdir -p "$W/logs"
-PIVOT_DOMAIN=176 /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --domain 176 --seconds 60 --standby \
-  --log-dir "$W/logs" --quiet > "$W/up.log" 2>&1 &
-sup=$!
+# The stack harness (deploy/tools/stack_run.py): supervisor, then the monitor once the plant is ready
+PIVOT_DOMAIN=176 /usr/bin/python3 "$ROOT/deploy/tools/stack_run.py" --out "$W" --domain 176 --seconds 200 \
+  -- --seconds 60 --standby > "$W/harness.log" 2>&1 &
+harness=$!
 for _ in $(seq 150); do grep -q "plant ready" "$W/up.log" 2>/dev/null && break; sleep 0.2; done
-grep -q "plant ready" "$W/up.log" || fail "stack did not start: $(cat "$W/up.log")"
-PIVOT_SUPERVISOR_STATUS=$W/logs/supervisor.status timeout 60 "$BIN/pivot_monitor" --domain 176 --seconds 200 \
-  --out "$W" > "$W/monitor.log" 2>&1 &
-mon=$!
+grep -q "plant ready" "$W/up.log" || fail "stack did not start: $(cat "$W/up.log" "$W/harness.log")"
 sleep 6  # on the orbit, both lanes ready
 /usr/bin/python3 "$ROOT/deploy/tools/pivot_fault.py" core0 stall --for 0.05 --times 20 --every 1 --logs "$W/logs" \
   | tee "$W/faults.log" || fail "pivot fault core0 stall"
 sleep 3
-kill -INT $mon; wait $mon || true
-kill -INT $sup; wait $sup || true
+kill -INT $harness; wait $harness || true
 [ -f "$W/summary.json" ] || fail "no summary: $(tail -5 "$W/monitor.log")"
 grep -hE "command source switched|commands stale|previous stance|backup tick" "$W/logs/plant.log" | cut -c12-23,49- | head -60 || true
 "$BIN/pivot_jitter" --seconds 10 --cores 0,1 --json "$W/jitter.json" > /dev/null

@@ -4,7 +4,8 @@
 # and `pivot fault STAGE partition` takes a lane's host off the link (ip link set down) for 1 s
 # and 5 s, then joins it again; a kill on lane b's host shows the supervisor repairing across
 # hosts. Each fault comes 2 s after the previous one was repaired (a ready standby again). Fails
-# on a fall or a damping tick. Real time, domain 175, bounded; needs root (skips otherwise).
+# on a fall or on a damping tick a source could have covered (deploy/tools/damping_events.py).
+# Real time, domain 175, bounded; needs root (skips otherwise).
 set -euo pipefail
 BIN=${1:?bin dir}
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
@@ -14,24 +15,14 @@ if [ "$(id -u)" -ne 0 ] || ! command -v ip >/dev/null; then echo "SKIP: needs ro
 W=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; sleep 1; if [ -n "${PIVOT_TEST_KEEP:-}" ]; then echo "logs kept in $W"; else rm -rf "$W"; fi' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-mkdir -p "$W/logs"
-PIVOT_DOMAIN=175 /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --domain 175 --seconds 300 --standby-host \
-  --log-dir "$W/logs" --quiet > "$W/up.log" 2>&1 &
-sup=$!
+# The stack harness (deploy/tools/stack_run.py): pivot up on three hosts, then the monitor on the robot host
+PIVOT_DOMAIN=175 /usr/bin/python3 "$ROOT/deploy/tools/stack_run.py" --out "$W" --domain 175 --seconds 250 --monitor-host robot \
+  -- --seconds 300 --standby-host > "$W/harness.log" 2>&1 &
+harness=$!
 for _ in $(seq 200); do grep -q "plant ready" "$W/up.log" 2>/dev/null && break; sleep 0.2; done
-grep -q "plant ready" "$W/up.log" || fail "stack did not start: $(tail -20 "$W/up.log")"
+grep -q "plant ready" "$W/up.log" || fail "stack did not start: $(tail -20 "$W/up.log" "$W/harness.log")"
 grep "standby-host" "$W/up.log"
-# The monitor on the robot host, with its DDS settings
-eval "$(python3 - "$W/logs/hosts.json" <<'PY'
-import json, sys
-h = json.load(open(sys.argv[1]))["hosts"]
-print(f"NS={h['robot']['netns']} ADDR={h['robot']['address']} PEER={h['a']['address']} PEER2={h['b']['address']}")
-PY
-)"
-ip netns exec "$NS" env CYCLONEDDS_URI=file://$ROOT/deploy/dds/unicast.xml PIVOT_DDS_ADDRESS=$ADDR PIVOT_DDS_PEER=$PEER \
-  PIVOT_DDS_PEER2=$PEER2 PIVOT_SUPERVISOR_STATUS=$W/logs/supervisor.status timeout 280 "$BIN/pivot_monitor" --domain 175 \
-  --seconds 250 --out "$W" > "$W/monitor.log" 2>&1 &
-mon=$!
+sup=$(pgrep -f "pivot_up.py --clock realtime --domain 175" | head -1)
 sleep 6
 fault() {  # STAGE KIND [SECONDS]
   local args=()
@@ -46,10 +37,9 @@ fault estimator partition 5
 fault planner-b partition 5
 fault mpc-b kill
 sleep 3
-kill -INT $mon; wait $mon || true
-kill -INT $sup; wait $sup || true
+kill -INT $harness; wait $harness || true
 cat "$W/faults.log"
-[ -f "$W/summary.json" ] || fail "no summary: $(tail -5 "$W/monitor.log")"
+[ -f "$W/summary.json" ] || fail "no summary: $(tail -5 "$W/monitor.log" "$W/harness.log")"
 grep -hE "commands stale|previous stance|no standby ready|redundancy restored" "$W/logs/plant.log" | cut -c12-23,49- || true
 ip netns list | grep -q "pivot-$sup-" && fail "pivot up left its namespaces behind"
 python3 - "$W" "$ROOT/deploy/tools" <<'PY'

@@ -2,7 +2,9 @@
 # No single stage can drop the robot (docs/operations.md, failure table): a real-time walk with
 # the standby lane (pivot up --standby) takes faults of every stage of both lanes, injected
 # with `pivot fault` as a user would, each 2 s after the plant had a ready standby again (the
-# previous fault repaired: pivot fault --wait-repaired); the robot must not fall and the plant must not damp a single tick.
+# previous fault repaired: pivot fault --wait-repaired); the robot must not fall, and the plant
+# must not damp a tick that a source could have covered (deploy/tools/damping_events.py: one
+# where every source had stalled or failed at once is a second fault, counted and shown).
 #   separate processes (domain 177): kill, SIGSTOP 0.1 s, 1 s, 10 s, garbage answers, mute
 #     (heartbeat kept, no answers) and starve (10 % of the CPU time) of estimator, planner and
 #     MPC of lane a and lane b;
@@ -23,26 +25,22 @@ trap 'kill $(jobs -p) 2>/dev/null || true; sleep 0.5; if [ -n "${PIVOT_TEST_KEEP
 fail() { echo "FAIL: $*" >&2; exit 1; }
 summary() { python3 -c "import json,sys; d=json.load(open('$1/summary.json')); print(d$2)"; }
 
-# walk DIR DOMAIN [pivot up args]: supervisor + monitor in the background, walking until finish()
+# walk DIR DOMAIN [pivot up args]: the stack harness (deploy/tools/stack_run.py: supervisor, then
+# the monitor once the plant is ready) in the background, walking until finish()
 walk() {
   local dir=$1 dom=$2; shift 2
-  mkdir -p "$dir/logs"
-  PIVOT_DOMAIN=$dom /usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --domain "$dom" --seconds 400 \
-    --log-dir "$dir/logs" --quiet --standby --fault-injection "$@" > "$dir/up.log" 2>&1 &
-  echo $! > "$dir/sup.pid"
+  mkdir -p "$dir"
+  PIVOT_DOMAIN=$dom /usr/bin/python3 "$ROOT/deploy/tools/stack_run.py" --out "$dir" --domain "$dom" --seconds 360 \
+    -- --seconds 400 --standby --fault-injection "$@" > "$dir/harness.log" 2>&1 &
+  echo $! > "$dir/harness.pid"
   for _ in $(seq 150); do grep -q "plant ready" "$dir/up.log" 2>/dev/null && break; sleep 0.2; done
-  grep -q "plant ready" "$dir/up.log" || fail "stack did not start: $(cat "$dir/up.log")"
-  PIVOT_SUPERVISOR_STATUS=$dir/logs/supervisor.status timeout 380 "$BIN/pivot_monitor" --domain "$dom" \
-    --seconds 360 --out "$dir" > "$dir/monitor.log" 2>&1 &
-  echo $! > "$dir/monitor.pid"
+  grep -q "plant ready" "$dir/up.log" || fail "stack did not start: $(cat "$dir/up.log" "$dir/harness.log")"
 }
 finish() {  # DIR: 3 s more of walking after the last repair, then the monitor's summary, then the stack stops
   local dir=$1
   sleep 3
-  kill -INT "$(cat "$dir/monitor.pid")" 2>/dev/null || true
-  wait "$(cat "$dir/monitor.pid")" || true
-  kill -INT "$(cat "$dir/sup.pid")" 2>/dev/null || true
-  wait "$(cat "$dir/sup.pid")" || true
+  kill -INT "$(cat "$dir/harness.pid")" 2>/dev/null || true
+  wait "$(cat "$dir/harness.pid")" || true
 }
 # DIR STAGE kill|stop|garbage|mute [SECONDS]: one fault, then the wait for its repair (the plant
 # has a ready standby again: the next fault is a single fault again), then 2 s
@@ -56,7 +54,7 @@ fault() {
 check() {  # DIR NAME: the walk's verdict
   local dir=$1 name=$2
   finish "$dir"
-  [ -f "$dir/summary.json" ] || fail "no summary in $dir: $(tail -5 "$dir/monitor.log")"
+  [ -f "$dir/summary.json" ] || fail "no summary in $dir: $(tail -5 "$dir/monitor.log" "$dir/harness.log")"
   # The verdict first (a CI excerpt shows a failing test's first lines), then what it was judged on
   local verdict=0
   python3 - "$dir" "$name" "$ROOT/deploy/tools" <<'PY' || verdict=$?

@@ -26,6 +26,7 @@
 #include "pivot/tap/idl_text.hpp"
 #include "pivot/tap/mcap.hpp"
 #include "pivot/dds/raw_cdr_type.hpp"
+#include "pivot/dds/recording_writers.hpp"
 #include "pivot/dds/topic_probe.hpp"
 #include "pivot/dds/topic_publisher.hpp"
 
@@ -386,61 +387,14 @@ int replay(const Args& a) {
   const mcap::File f = mcap::read_file(a.positional[0]);
   warn_if_cut_short(a.positional[0], f.report);
   Participant p(a.domain);
-  struct Out {
-    dds_entity_t topic = 0, writer = 0;
-    struct ddsi_sertype* type = nullptr;
-    long written = 0;
-  };
-  std::map<std::uint16_t, Out> outs;
-  for (const auto& [id, ch] : f.channels) {
-    if (!a.topics.empty() && std::find(a.topics.begin(), a.topics.end(), ch.topic) == a.topics.end()) continue;
-    if (ch.message_encoding != "cdr") {
-      std::fprintf(stderr, "skipping channel %s: message encoding %s is not CDR\n", ch.topic.c_str(), ch.message_encoding.c_str());
-      continue;
-    }
-    auto it = ch.metadata.find("dds.type_name");
-    const std::string type_name = it != ch.metadata.end() ? it->second : f.schemas.at(ch.schema_id).name;
-    Out o;
-    o.type = make_raw_cdr_type(type_name, ch.metadata.count("dds.keyed") && ch.metadata.at("dds.keyed") == "true");
-    struct ddsi_sertype* st = o.type;
-    o.topic = dds_create_topic_sertype(p.get(), ch.topic.c_str(), &st, nullptr, nullptr, nullptr);
-    if (o.topic < 0) throw std::runtime_error("cannot create topic " + ch.topic + ": " + dds_strretcode(o.topic));
-    o.type = st;
-    // The representation of the recorded samples decides the writer's data representation.
-    int version = 1;
-    for (const auto& m : f.messages)
-      if (m.channel_id == id) {
-        version = encapsulation_of(m.data).xcdr_version;
-        break;
-      }
-    dds_qos_t* q = dds_create_qos();
-    const bool reliable = ch.metadata.count("dds.reliability") == 0 || ch.metadata.at("dds.reliability") == "reliable";
-    dds_qset_reliability(q, reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
-    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-    if (ch.metadata.count("dds.ownership") && ch.metadata.at("dds.ownership") == "exclusive")
-      dds_qset_ownership(q, DDS_OWNERSHIP_EXCLUSIVE);
-    dds_data_representation_id_t repr = version == 2 ? DDS_DATA_REPRESENTATION_XCDR2 : DDS_DATA_REPRESENTATION_XCDR1;
-    dds_qset_data_representation(q, 1, &repr);
-    o.writer = dds_create_writer(p.get(), o.topic, q, nullptr);
-    dds_delete_qos(q);
-    if (o.writer < 0) throw std::runtime_error("cannot create a writer on " + ch.topic + ": " + dds_strretcode(o.writer));
-    outs[id] = o;
-  }
+  RecordingWriters outs(p, f, a.topics);  // one writer per CDR channel, its QoS as recorded
+  for (const auto& why : outs.skipped()) std::fprintf(stderr, "skipping channel %s\n", why.c_str());
   if (outs.empty()) throw UsageError("no channel of the recording to replay");
   // Give readers time to match (a replay into nobody is almost always a mistake).
-  const auto wait_end = steady_clock::now() + duration<double>(a.wait);
-  for (auto& [id, o] : outs) {
-    dds_publication_matched_status_t s{};
-    while (steady_clock::now() < wait_end && !pivot::dds::stop_requested()) {
-      dds_get_publication_matched_status(o.writer, &s);
-      if (s.current_count > 0) break;
-      std::this_thread::sleep_for(milliseconds(10));
-    }
-    if (s.current_count == 0) std::fprintf(stderr, "warning: nobody reads %s\n", f.channels.at(id).topic.c_str());
-  }
+  for (const auto& topic : outs.wait_for_readers(a.wait)) std::fprintf(stderr, "warning: nobody reads %s\n", topic.c_str());
   std::vector<const mcap::Message*> order;
   for (const auto& m : f.messages)
-    if (outs.count(m.channel_id)) order.push_back(&m);
+    if (outs.has(m.channel_id)) order.push_back(&m);
   std::stable_sort(order.begin(), order.end(), [](auto* x, auto* y) { return x->log_time < y->log_time; });
   std::fprintf(stderr, "replaying %zu samples from %s at rate %.2f\n", order.size(), a.positional[0].c_str(), a.rate);
   const auto start = steady_clock::now();
@@ -451,17 +405,14 @@ int replay(const Args& a) {
     if (pivot::dds::stop_requested()) break;
     const auto due = start + duration_cast<steady_clock::duration>(duration<double>((m->log_time - t0) * 1e-9 / a.rate));
     std::this_thread::sleep_until(due);
-    Out& o = outs.at(m->channel_id);
-    const dds_return_t rc = dds_writecdr(o.writer, make_raw_cdr_sample(o.type, m->data, static_cast<dds_time_t>(m->publish_time)));
-    if (rc < 0) throw std::runtime_error("write failed on " + f.channels.at(m->channel_id).topic + ": " + dds_strretcode(rc));
-    ++o.written;
+    outs.write(*m);
     ++written;
     if (steady_clock::now() - last_report >= seconds(1)) {
       std::fprintf(stderr, "replayed %ld of %zu samples\n", written, order.size());
       last_report = steady_clock::now();
     }
   }
-  for (auto& [id, o] : outs) dds_wait_for_acks(o.writer, DDS_SECS(5));
+  outs.wait_for_acks(5);
   std::fprintf(stderr, "replayed %ld samples in %.2f s\n", written, duration<double>(steady_clock::now() - start).count());
   return 0;
 }

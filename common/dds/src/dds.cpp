@@ -1,11 +1,13 @@
 #include "pivot/dds/dds.hpp"
 
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <set>
+
 #include "pivot/dds/authority.hpp"
 #include "pivot/dds/security.hpp"
 #include "pivot/log.hpp"
-
-#include <cstdlib>
-#include <filesystem>
 
 #ifndef PIVOT_DEFAULT_DDS_CONFIG
 #define PIVOT_DEFAULT_DDS_CONFIG "deploy/dds/loopback.xml"
@@ -126,6 +128,24 @@ Participant::Participant(int domain) : domain_(domain) {
   e_ = Entity(p);
   identity_ = id ? id->name : "";
   if (id) log::info("DDS Security: participant on domain ", domain, " as identity '", id->name, "' of ", id->keystore);
+}
+
+Participant Participant::isolated(int domain) {
+  static std::set<int> created;  // this process's isolated domains
+  static std::mutex mutex;
+  std::lock_guard lock(mutex);
+  if (!created.count(domain)) {
+    const char* config =
+        "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
+        "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>none</ParticipantIndex></Discovery>"
+        "</Domain></CycloneDDS>";
+    const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(domain), config);
+    if (d < 0) throw DdsError("create the isolated domain " + std::to_string(domain) + " (in use in this process already?)", d);
+    created.insert(domain);
+  }
+  const dds_entity_t p = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  if (p < 0) throw DdsError("create a participant on the isolated domain " + std::to_string(domain), p);
+  return Participant(domain, p);
 }
 
 Topic::Topic(const Participant& p, const dds_topic_descriptor_t* desc, const std::string& name, const Qos& q) : name_(name) {

@@ -1,6 +1,8 @@
 // pivot view: a Foxglove WebSocket protocol client (foxglove.websocket.v1) of pivot bridge.
 // It subscribes to the bridge's JSON channels /pivot/scene (foxglove.SceneUpdate of the
-// robot) and /pivot/view (step, speed, torques, LIP state, services) and draws them.
+// robot) and /pivot/view (step, speed, torques, LIP state, services, the COM and the stance
+// foot) and draws them. Playing a recording (pivot view FILE.mcap) it also shows a timeline
+// (GET/POST /playback on the same server).
 import * as THREE from "three";
 
 const $ = (id) => document.getElementById(id);
@@ -51,6 +53,46 @@ function drawScene(update) {
   camera.position.set(torso.x + 0.6, torso.y - 3.4, 1.6);
   camera.lookAt(torso.x + 0.3, torso.y, 0.7);
 }
+// ---- footprints and the centre of mass's ground projection ----
+// Unlit colours: what is drawn is what the legend says. A footprint per step where its stance
+// foot stood; the COM projected straight down, a line up to it, and its trail on the ground.
+const marks = new THREE.Group();
+scene.add(marks);
+const printGeometry = new THREE.CylinderGeometry(0.045, 0.045, 0.004, 24).rotateX(Math.PI / 2);
+const printMaterial = { right: new THREE.MeshBasicMaterial({ color: 0xf2a07e }), left: new THREE.MeshBasicMaterial({ color: 0x7fb9e0 }) };
+const prints = new Map();  // step -> its footprint
+const comMaterial = new THREE.MeshBasicMaterial({ color: 0xffd21f });
+const comDot = new THREE.Mesh(new THREE.CylinderGeometry(0.03, 0.03, 0.006, 24).rotateX(Math.PI / 2), comMaterial);
+const comLine = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0xffd21f }));
+const kTrail = 3000;
+const trailPositions = new Float32Array(kTrail * 3);
+const trail = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0xffd21f }));
+trail.geometry.setAttribute("position", new THREE.BufferAttribute(trailPositions, 3));
+let trailCount = 0;
+comLine.frustumCulled = trail.frustumCulled = false;  // their bounds change every frame
+marks.add(comDot, comLine, trail);
+function drawMarks(v, reset) {
+  if (!v.com || !v.stance_foot) return;
+  if (reset) {  // back in time (a seek or a reset): the prints of later steps and the trail go
+    for (const [k, m] of prints) if (k > v.step) marks.remove(m), prints.delete(k);
+    trailCount = 0;
+  }
+  if (!prints.has(v.step)) {
+    const m = new THREE.Mesh(printGeometry, printMaterial[v.stance] ?? printMaterial.right);
+    m.position.set(v.stance_foot[0], v.stance_foot[1], 0.002);
+    marks.add(m);
+    prints.set(v.step, m);
+  }
+  const [x, y, z] = v.com;
+  comDot.position.set(x, y, 0.004);
+  comLine.geometry.setFromPoints([new THREE.Vector3(x, y, 0.004), new THREE.Vector3(x, y, z)]);
+  if (trailCount === kTrail) trailPositions.copyWithin(0, 3), --trailCount;
+  trailPositions.set([x, y, 0.003], trailCount * 3);
+  ++trailCount;
+  trail.geometry.setDrawRange(0, trailCount);
+  trail.geometry.attributes.position.needsUpdate = true;
+}
+
 function resize() {
   const el = $("scene");
   renderer.setSize(el.clientWidth, el.clientHeight, false);
@@ -137,7 +179,9 @@ function drawView(v) {
   $("stance").textContent = v.stance;
   $("late").textContent = v.late_command_ticks ?? "–";
   $("fallen").textContent = v.fallen ? `FALLEN: ${v.fall_reason}` : "";
-  if (torqueHistory.length && v.sim_time < torqueHistory[torqueHistory.length - 1].t) torqueHistory.length = 0;  // a reset
+  const back = torqueHistory.length && v.sim_time < torqueHistory[torqueHistory.length - 1].t;  // a reset, or a seek back
+  if (back) torqueHistory.length = 0, phase.length = 0;
+  drawMarks(v, back);
   torqueHistory.push({t: v.sim_time, u: v.torque});
   while (torqueHistory.length && torqueHistory[0].t < v.sim_time - kTorqueSeconds) torqueHistory.shift();
   if (v.torque_joints) drawTorqueLegend(v.torque_joints);
@@ -202,3 +246,43 @@ function connect() {
   };
 }
 connect();
+
+// ---- the timeline of a played recording (pivot view FILE.mcap: GET/POST /playback) ----
+// Live, /playback answers 404 and the timeline stays hidden.
+let timeline = null, dragging = false;
+async function playback(command) {
+  const r = await fetch("/playback", command ? { method: "POST", body: command } : {});
+  const s = await r.json();
+  if (!r.ok) throw new Error(s.error || r.statusText);
+  return s;
+}
+function showTimeline(s) {
+  timeline = s;
+  $("timeline").hidden = false;
+  $("scrub").max = s.duration_s;
+  if (!dragging) $("scrub").value = s.position_s;
+  $("pos").textContent = `${s.position_s.toFixed(3)} / ${s.duration_s.toFixed(1)} s`;
+  $("playpause").textContent = s.paused ? "play" : "pause";
+}
+const command = (c) => playback(c).then(showTimeline).catch((e) => ($("pos").textContent = e.message));
+async function pollTimeline() {
+  try {
+    showTimeline(await playback());
+  } catch {
+    return;  // live: no timeline
+  }
+  setTimeout(pollTimeline, 200);
+}
+$("playpause").onclick = () => command(timeline && timeline.paused ? "play" : "pause");
+$("back").onclick = () => command("step -1");
+$("fwd").onclick = () => command("step 1");
+$("rate").onchange = () => command(`speed ${$("rate").value}`);
+$("scrub").oninput = () => (dragging = true);
+$("scrub").onchange = () => { dragging = false; command(`seek ${$("scrub").value}`); };
+window.addEventListener("keydown", (e) => {
+  if (!timeline) return;
+  if (e.key === " ") command(timeline.paused ? "play" : "pause"), e.preventDefault();
+  if (e.key === "ArrowLeft") command("step -1");
+  if (e.key === "ArrowRight") command("step 1");
+});
+pollTimeline();

@@ -110,11 +110,19 @@ class Participant {
  public:
   // Secured with the identity of $PIVOT_IDENTITY / $PIVOT_KEYS if set (pivot/dds/security.hpp).
   explicit Participant(int domain);
+  // A participant no other process can discover or reach, on `domain` of this process alone
+  // (created here from a configuration without discovery: loopback, no multicast, no peers,
+  // ParticipantIndex none). For Cyclone's own decoding of recorded samples inside one process
+  // (pivot view FILE.mcap: the recording written and read back in the bridge). Unsecured:
+  // nothing outside the process reaches it. The domain must not be in use in this process yet
+  // (other isolated participants on it are fine).
+  static Participant isolated(int domain);
   dds_entity_t get() const { return e_.get(); }
   int domain() const { return domain_; }
   const std::string& identity() const { return identity_; }  // "" unsecured
 
  private:
+  Participant(int domain, dds_entity_t created) : e_(created), domain_(domain) {}
   Entity e_;
   int domain_;
   std::string identity_;

@@ -3,7 +3,8 @@
 // (channel /pivot/view of the bridge): the step counter, speed and sim time, the applied
 // torques with their limit, the angular-momentum LIP state of Fig. 2 (x_c, L_y/m sagittal;
 // y_c, L_x/m lateral; [PA eq. 1]), the services' table (service_table.hpp) and which writer
-// drives the joints (GroundTruth.command_source). Pure.
+// drives the joints (GroundTruth.command_source), and the COM and the stance foot in the world
+// (the page draws the COM's ground projection and a footprint per step). Pure.
 #include <map>
 #include <string>
 
