@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -40,11 +41,13 @@ namespace {
 nlohmann::ordered_json supervisor_restarts() {
   const char* path = std::getenv("PIVOT_SUPERVISOR_STATUS");
   if (!path) return nullptr;
-  std::ifstream f(path);
-  std::string key;
-  unsigned long long value = 0;
-  while (f >> key >> value)
-    if (key == "restarts") return value;
+  std::ifstream f(path);  // "state running", "restarts N", then one line per service
+  for (std::string line; std::getline(f, line);) {
+    std::istringstream in(line);
+    std::string key;
+    unsigned long long value = 0;
+    if (in >> key && key == "restarts" && in >> value) return value;
+  }
   return nullptr;
 }
 }  // namespace

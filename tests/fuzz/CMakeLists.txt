@@ -1,5 +1,6 @@
 # libFuzzer targets for everything `pivot tap` parses from outside: CDR samples against a
-# type, OMG IDL text (MCAP schemas), MCAP files, samples typed in for tap pub (JSON/YAML). A project of its own, built with clang
+# type, OMG IDL text (MCAP schemas), MCAP files, samples typed in for tap pub (JSON/YAML); and
+# the bridge's: its clients' frames, the timeline commands of a played recording. A project of its own, built with clang
 # (-fsanitize=fuzzer,address,undefined) by tests/fuzz/run_fuzz.sh; it compiles the DDS-free
 # tap library's sources directly, so nothing else of Pivot needs clang.
 cmake_minimum_required(VERSION 3.25)
@@ -25,6 +26,12 @@ foreach(t fuzz_cdr_decode fuzz_idl_text fuzz_mcap_reader fuzz_value_text)
   target_link_options(${t} PRIVATE ${SAN})
   target_link_libraries(${t} PRIVATE tap_core_fuzz PkgConfig::ZSTD yaml-cpp)
 endforeach()
+
+# The timeline's commands of a played recording (POST /playback, the bridge's --play).
+add_executable(fuzz_playback_control fuzz_playback_control.cpp ${TAP}/src/recording_player.cpp)
+target_include_directories(fuzz_playback_control PRIVATE ${TAP}/include)
+target_compile_options(fuzz_playback_control PRIVATE ${SAN})
+target_link_options(fuzz_playback_control PRIVATE ${SAN})
 
 # The bridge's client input (Foxglove protocol JSON, nlohmann-json).
 find_package(nlohmann_json REQUIRED)

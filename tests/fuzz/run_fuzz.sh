@@ -14,7 +14,8 @@ cmake -S "$HERE" -B "$OUT" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug
 cmake --build "$OUT" -j "$(nproc)" >/dev/null
 mkdir -p "$OUT/artifacts"
 status=0
-for t in cdr:fuzz_cdr_decode idl:fuzz_idl_text mcap:fuzz_mcap_reader text:fuzz_value_text bridge:fuzz_bridge_client; do
+for t in cdr:fuzz_cdr_decode idl:fuzz_idl_text mcap:fuzz_mcap_reader text:fuzz_value_text bridge:fuzz_bridge_client \
+  playback:fuzz_playback_control; do
   corpus=${t%%:*} bin=${t#*:}
   work=$(mktemp -d)
   cp "$HERE/corpus/$corpus"/* "$work/"
