@@ -31,7 +31,9 @@ max_damping_gain: 200.0       # a JointCommand asking for more damping than this
 reject_factor: 4.0            # |torque| > reject_factor * torque_limit: command rejected as garbage
 command_writers:              # JointCommand is read SHARED in the partitions 'primary' and 'standby'; the plant picks the owner
                               #   itself (pivot::SourceArbitration), ranking a writer by its partition (granted to identities, docs/security.md)
-  late_samples: 0             # an owner that has not answered the sample due by the tick (0 behind) hands over to a standby that has
+  late_samples: 2             # an owner more than 2 samples behind the one due hands over to a standby that is not (0: at
+                              #   the first sample late; measured 2026-12-18: 0 gave 37-58 switches in 30 s and jumps to 63 N m,
+                              #   2 gives 11-21 and at most 16 N m, for twice the late command ticks; docs/operations.md)
   rejoin_samples: 20          # good answers in a row before a standby may take over (a lane that just failed proves itself first)
   return_samples: 20          # the primary, back and proven, takes the role back within this many samples of an impact
 lockstep_resend_s: 0.05       # lockstep: re-publish the sensor sample if unanswered this long

@@ -135,8 +135,9 @@ grep -h "running on domain" "$C/logs/estimator.log" | tail -1
 echo "RESULT kill estimator: restarted, plant damped; steps $(summary "$C" "['steps']"), fallen $(summary "$C" "['fallen']")"
 
 # walk10 DIR DOMAIN [estimator args]: the four services started by hand (the estimator with
-# $EST_URI as its DDS config if set) and a monitored 10 s walk; leaves DIR/summary.json and
-# with READ_STATUS set DIR/status.jsonl (every service's last ServiceStatus, read before they stop).
+# $EST_URI as its DDS config if set) and a monitored 10 s walk ($WALK_S seconds if set: the cases
+# that only check for a safe outcome); leaves DIR/summary.json and with READ_STATUS set
+# DIR/status.jsonl (every service's last ServiceStatus, read before they stop).
 walk10() {
   local dir=$1 dom=$2
   shift 2
@@ -144,8 +145,9 @@ walk10() {
   "$BIN/pivot_planner" --domain "$dom" > "$dir/planner.log" 2>&1 &
   "$BIN/pivot_mpc" --domain "$dom" > "$dir/mpc.log" 2>&1 &
   sleep 1.5
-  "$BIN/pivot_plant" --domain "$dom" --clock realtime --max-seconds 14 > "$dir/plant.log" 2>&1 &
-  timeout 40 "$BIN/pivot_monitor" --domain "$dom" --seconds 10 --out "$dir" > "$dir/monitor.log" 2>&1 || true
+  local secs=${WALK_S:-10}
+  "$BIN/pivot_plant" --domain "$dom" --clock realtime --max-seconds $((secs + 4)) > "$dir/plant.log" 2>&1 &
+  timeout 40 "$BIN/pivot_monitor" --domain "$dom" --seconds "$secs" --out "$dir" > "$dir/monitor.log" 2>&1 || true
   [ -z "${READ_STATUS:-}" ] || timeout 10 "$BIN/pivot_tap" echo ServiceStatus --domain "$dom" --seconds 1 > "$dir/status.jsonl" 2>/dev/null || true
   kill $(jobs -p) 2>/dev/null || true
   wait 2>/dev/null || true
@@ -180,7 +182,9 @@ for loss in 10 50 200 500 700; do
   mkdir -p "$D"
   sed "s|</Domain>|  <Internal><Test><XmitLossiness>$loss</XmitLossiness></Test></Internal>\n  </Domain>|" \
     "$ROOT/deploy/dds/loopback.xml" > "$D/lossy.xml"
-  EST_URI=file://$D/lossy.xml READ_STATUS=1 walk10 "$D" $dom
+  walk_s=10
+  [ "$loss" -ge 500 ] && walk_s=5  # 50 %, 70 %: only a safe outcome is checked
+  WALK_S=$walk_s EST_URI=file://$D/lossy.xml READ_STATUS=1 walk10 "$D" $dom
   stale=$(grep -c "commands stale" "$D/plant.log" || true)
   read -r received lost < <(received_lost "$D" planner)
   lost_pct=$(python3 -c "print(f'{100 * $lost / max(1, $received + $lost):.1f}')")
@@ -211,7 +215,9 @@ for spec in "0.1 0.005" "0.5 0.002" "1.0 0.010" "1.0 0.030"; do
   D=$W/delay$dom
   mkdir -p "$D"
   printf 'service:\n  name: estimator\nfault_injection:\n  delay_fraction: %s\n  delay_s: %s\n' "$1" "$2" > "$D/estimator.yaml"
-  walk10 "$D" $dom --config "$D/estimator.yaml"
+  walk_s=10
+  [ "$2" = "0.030" ] && walk_s=5  # every command refused: the refusal and no step are checked
+  WALK_S=$walk_s walk10 "$D" $dom --config "$D/estimator.yaml"
   grep -q "fault injection" "$D/estimator.log" || fail "the estimator did not take the fault injection config"
   stale=$(grep -c "commands stale" "$D/plant.log" || true)
   echo "RESULT delay $(python3 -c "print(f'{$1*100:.0f} % of RobotState by {$2*1e3:.0f} ms')"): steps $(summary "$D" "['steps']"), fallen $(summary "$D" "['fallen']"), latency p50 $(summary "$D" "['latency_us_p50']") us, plant watchdog fallbacks: $stale"
