@@ -291,6 +291,9 @@ pivot_gtest(run_folder_test "unit" 60)
 # deploy/pivot skips setup and build when nothing changed (stamps), and redoes each after a change.
 add_test(NAME Deploy.PivotSkipsSetupAndBuildWhenNothingChanged COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/stamps_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(Deploy.PivotSkipsSetupAndBuildWhenNothingChanged PROPERTIES LABELS "unit" TIMEOUT 300)
+# The fault tests' judge of a damping entry (deploy/tools/damping_events.py), case by case.
+add_test(NAME Deploy.DampingEntriesAreJudgedCoveredOrUncovered COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/damping_events_test.py)
+set_tests_properties(Deploy.DampingEntriesAreJudgedCoveredOrUncovered PROPERTIES LABELS "unit;faults" TIMEOUT 30)
 # What the MPC answers each paired sample with (the MPC service's decisions).
 add_executable(mpc_responder_test controller/mpc_responder_test.cpp)
 target_link_libraries(mpc_responder_test PRIVATE pivot_test_support)
