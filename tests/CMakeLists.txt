@@ -221,6 +221,9 @@ pivot_gtest(robot_scaling_test "unit" 120)
 add_executable(robustness_test sim/robustness_test.cpp)
 target_link_libraries(robustness_test PRIVATE pivot_test_support pivot_walking_sim)
 pivot_gtest(robustness_test "walking" 300)
+add_executable(scheduled_push_test sim/scheduled_push_test.cpp)
+target_link_libraries(scheduled_push_test PRIVATE pivot_test_support pivot_walking_sim)
+pivot_gtest(scheduled_push_test "walking" 120)
 
 # Walking speed as a gait parameter and what a `pivot gait` line means.
 add_executable(gait_command_test controller/gait_command_test.cpp)

@@ -15,6 +15,17 @@ inline const BipedModel& robot() {
   return model;
 }
 
+// plant.yaml's physics section (frictional contact by default).
+inline PlantConfig plant_physics() { return load_plant_config(YamlReader::from_file(resolve_config("plant.yaml")).child("physics")); }
+
+// The same with the paper's pinned pivot: for the tests of the paper's model (exact momentum
+// transfer, the post-impact drift, the orbit's multipliers), which a sliding foot does not have.
+inline PlantConfig pinned_plant_physics() {
+  PlantConfig c = plant_physics();
+  c.contact = ContactModel::Pinned;
+  return c;
+}
+
 // Random configuration near a walking posture (angles within +-spread of a crouch), with the
 // swing foot and every body above the ground.
 inline Eigen::VectorXd random_posture(std::mt19937& rng, double spread = 0.25) {

@@ -48,7 +48,7 @@ sim_control:
   max_push_force_n: 5000.0
   max_push_impulse_ns: 200.0  # |F| x duration; a longer or stronger push is refused (the push envelope is ~40 N s)
 physics:
-  contact: pinned             # pinned (the paper's pivot: any force, no slip) | frictional (feet in Coulomb contact, docs/robot.md)
+  contact: frictional         # frictional (feet in unilateral Coulomb contact, docs/robot.md) | pinned (the paper's pivot: any force, no slip)
   foot_radius: 0.02           # frictional: the foot sphere [m]
   patch_radius: 0.1           # frictional: torsional friction mu (2/3) patch_radius F_n; 0.03 cannot hold the turn after an impact
   contact_stiffness: 1.0e6    # frictional: ground spring [N/m]

@@ -12,8 +12,9 @@ export PIVOT_INSECURE=1 PIVOT_PLACEMENT=off CYCLONEDDS_URI=file://$ROOT/deploy/d
 D=230
 mkdir -p "$OUT"
 sed "s#^robot: .*#robot: $ROOT/deploy/config/robot.yaml#; s#^initial_states: .*#initial_states: $ROOT/deploy/config/initial_states.yaml#" \
-  "$ROOT/deploy/config/plant.yaml" > "$OUT/pinned.yaml"
-sed 's/^  contact: pinned/  contact: frictional/' "$OUT/pinned.yaml" > "$OUT/frictional.yaml"
+  "$ROOT/deploy/config/plant.yaml" > "$OUT/plant.yaml"
+sed 's/^  contact: [a-z]*/  contact: pinned/' "$OUT/plant.yaml" > "$OUT/pinned.yaml"
+sed 's/^  contact: [a-z]*/  contact: frictional/' "$OUT/plant.yaml" > "$OUT/frictional.yaml"
 walk() {  # NAME PLANT-COMMAND...
   local name=$1; shift
   echo "cross_plant: $name, ${SECONDS_EACH} s" >&2

@@ -89,7 +89,8 @@ def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False)
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): standby_env must map NAMES_LIKE_THIS to values")
         if s.get("role") == "plant" and plant_args:
             if "mujoco" in engines:
-                raise LaunchError("--plant-robot / --plant-scale: the MuJoCo plant simulates its MJCF (deploy/pivot mjcf --robot FILE)")
+                raise LaunchError("--plant-robot / --plant-scale / --contact: the MuJoCo plant simulates its MJCF "
+                                  "(deploy/pivot mjcf --robot FILE; its feet are always frictional)")
             cmd += list(plant_args)  # model error: --robot FILE / --robot-scale LIST to the plant only
         services.append({"name": s["name"], "cmd": cmd, "ready": s.get("ready", "status"), "role": s.get("role"),
                          "components": [str(c) for c in s.get("components") or []], "lane": lane,
@@ -257,12 +258,16 @@ def main():
                     help="model error: the plant simulates this robot file, the controller keeps robot.yaml")
     ap.add_argument("--plant-scale", action="append", default=[], metavar="LIST",
                     help="model error: factors on the plant's robot only, e.g. torso_mass=1.1,femur_length=0.95")
+    ap.add_argument("--contact", choices=("pinned", "frictional"), default=None,
+                    help="the ODE plant's feet: frictional (plant.yaml's default, unilateral Coulomb contact) or pinned "
+                         "(the paper's pivot)")
     ap.add_argument("--keys", default=os.environ.get("PIVOT_KEYS", pivot_keys.DEFAULT_DIR), help="keystore (pivot keys init)")
     a = ap.parse_args()
     a.standby = a.standby or a.standby_host
     try:
         plant_args = (["--robot", os.path.abspath(a.plant_robot)] if a.plant_robot else []) + \
-            (["--robot-scale", ",".join(a.plant_scale)] if a.plant_scale else [])
+            (["--robot-scale", ",".join(a.plant_scale)] if a.plant_scale else []) + \
+            (["--contact", a.contact] if a.contact else [])
         launch = load_launch(a.launch, a.clock, a.plant, a.standby, plant_args, a.compose)
     except LaunchError as e:
         print(f"pivot up: {e}", file=sys.stderr)

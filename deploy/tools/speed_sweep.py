@@ -22,12 +22,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
-def one_speed(bin_dir, out, v, steps, controller, plant):
+def one_speed(bin_dir, out, v, steps, controller, plant, contact=None):
     d = os.path.join(out, f"v{v:.2f}")
     os.makedirs(d, exist_ok=True)
     r = {"lip_speed_mps": v}
+    contact_args = ["--contact", contact] if contact else []
     sim = subprocess.run([os.path.join(bin_dir, "pivot_sim"), "--speed", f"{v}", "--steps", str(steps), "--controller", controller,
-                          "--plant", plant, "--quiet", "--no-recording", "--out", d], capture_output=True, text=True)
+                          "--plant", plant, *contact_args, "--quiet", "--no-recording", "--out", d], capture_output=True, text=True)
     if sim.returncode == 3:  # a configuration error: e.g. a speed the LIP cannot reach
         r.update(walks=False, reason=(sim.stderr.strip().splitlines() or ["configuration error"])[-1])
         return r
@@ -64,12 +65,14 @@ def one_speed(bin_dir, out, v, steps, controller, plant):
         # delta 1e-6: at the low speeds the default 1e-4 straddles a switch of the QP's active set
         # (a kink of the step map) and gives eigenvalues the walk itself does not show.
         p = subprocess.run([os.path.join(bin_dir, "pivot_poincare"), "--speed", f"{v}", "--controller", controller, "--plant", plant,
-                            "--out", d, "--delta", "1e-6"],
+                            *contact_args, "--out", d, "--delta", "1e-6"],
                            capture_output=True, text=True)
         pj = os.path.join(d, "poincare.json")
         if os.path.exists(pj):  # written also when the Jacobian's eigenvalues leave the unit circle
             with open(pj) as f:
-                r["max_abs_eig"] = json.load(f)["max_abs_eig"]
+                pj_doc = json.load(f)
+                r["max_abs_eig"] = pj_doc["max_abs_eig"]
+                r["poincare_contact"] = pj_doc.get("contact", "pinned")  # the map is of the pinned plant unless --contact frictional
     return r
 
 
@@ -126,6 +129,7 @@ def main():
     ap.add_argument("--steps", type=int, default=60, help="steps per walk")
     ap.add_argument("--controller", default="controller.yaml")
     ap.add_argument("--plant", default="plant.yaml", help="the plant.yaml whose physics the walks use (e.g. contact: frictional)")
+    ap.add_argument("--contact", choices=("pinned", "frictional"), help="the ODE plant's foot contact, over the plant file's")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     a = ap.parse_args()
     if a.step <= 0 or a.hi < a.lo or a.steps < 12 or a.jobs < 1:
@@ -140,7 +144,7 @@ def main():
     t0 = time.monotonic()
     results = {}
     with cf.ThreadPoolExecutor(a.jobs) as pool:
-        futs = {pool.submit(one_speed, bin_dir, out, v, a.steps, a.controller, a.plant): v for v in speeds}
+        futs = {pool.submit(one_speed, bin_dir, out, v, a.steps, a.controller, a.plant, a.contact): v for v in speeds}
         for k, f in enumerate(cf.as_completed(futs), 1):
             r = f.result()
             results[r["lip_speed_mps"]] = r
@@ -148,7 +152,7 @@ def main():
                     f"period {r.get('orbit_period')}, contraction {r.get('empirical_rate') or float('nan'):.3f}, peak |u| on the orbit "
                     f"{r.get('orbit_max_abs_torque_nm', float('nan')):.0f} N m") if r["walks"] else f"falls: {r.get('reason')} ({r.get('steps', 0)} steps)"
             print(f"  [{k:2d}/{len(speeds)}] {r['lip_speed_mps']:.2f} m/s: {what}   ({time.monotonic() - t0:.0f} s)", flush=True)
-    doc = {"controller": a.controller, "plant": a.plant, "steps": a.steps, "speeds": [results[v] for v in speeds]}
+    doc = {"controller": a.controller, "plant": a.plant, "contact": a.contact or "the plant file's", "steps": a.steps, "speeds": [results[v] for v in speeds]}
     walk = [r["lip_speed_mps"] for r in doc["speeds"] if r["walks"]]
     doc["walking_range_mps"] = [min(walk), max(walk)] if walk else None
     with open(os.path.join(out, "speed_sweep.json"), "w") as f:

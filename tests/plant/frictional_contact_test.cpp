@@ -102,6 +102,37 @@ TEST(FrictionalContact, ASmallFootPatchCannotHoldTheTurnThePinHoldsAndTheControl
   EXPECT_TRUE(spun.fallen);
 }
 
+TEST(FrictionalContact, EveryFootForceStaysInTheCoulombConeAtTouchdownToo) {
+  // ODE's LCP alone put the touchdown's forces outside the cone (|F_t|/F_n up to 1.37 at mu 0.7,
+  // OdePlant::resolve_coulomb); the re-solve keeps both feet within mu on every tick, impacts
+  // and double support included, and the touchdown still slides (a foot on the cone).
+  const PlantConfig plant = frictional(0.7);
+  const auto start = load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking");
+  WalkingSimulation sim(robot(), plant, load_controller_config(resolve_config("controller.yaml")));
+  sim.reset(start.stance, start.state);
+  double worst = 0;
+  unsigned on_cone = 0, ticks = 0;
+  while (sim.plant().step_index() < 10 && !sim.plant().fallen()) {
+    sim.tick();
+    ++ticks;
+    for (const FootContact& f : sim.plant().feet()) {
+      if (!f.contact || f.force.z() < 1.0) continue;
+      const double ratio = std::hypot(f.force.x(), f.force.y()) / f.force.z();
+      worst = std::max(worst, ratio);
+      if (ratio > 0.7 * (1 - 1e-3)) ++on_cone;
+    }
+  }
+  const Plant::CoulombCounts c = sim.plant().coulomb_counts();
+  std::printf(
+      "[ measured ] 10 steps, %u ticks: max |F_t|/F_n %.6f (mu 0.7), %u foot-ticks on the cone, %llu ticks re-solved, %llu unresolved\n",
+      ticks, worst, on_cone, static_cast<unsigned long long>(c.resolved), static_cast<unsigned long long>(c.unresolved));
+  ASSERT_FALSE(sim.plant().fallen()) << sim.plant().fall_reason();
+  EXPECT_LE(worst, 0.7 * (1 + kCoulombTolerance));
+  EXPECT_GT(c.resolved, 0u) << "the touchdowns need the re-solve";
+  EXPECT_EQ(c.unresolved, 0u);
+  EXPECT_GT(on_cone, 10u) << "the feet slide at touchdown";
+}
+
 TEST(FrictionalContact, OnLowFrictionTheStanceFootSlipsAndTheRecordShowsIt) {
   const Walk grip = walk(frictional(0.7), 1.0), ice = walk(frictional(0.2), 1.0);
   std::printf("[ measured ] slip in the first second: mu 0.7 %.4f m, mu 0.2 %.4f m\n", grip.stats.slip_distance(),

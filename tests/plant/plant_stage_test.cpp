@@ -519,3 +519,18 @@ TEST(PlantServiceConfig, LockstepClearsThePlacementAndTheBackupTickRealTimeKeeps
   EXPECT_EQ(c.backup_tick.cpu, -1);
   EXPECT_FALSE(clear_placement_in_lockstep(c)) << "nothing left to clear";
 }
+
+TEST(PlantServiceConfig, ContactOptionOverridesThePlantFileAndRefusesAnythingElse) {
+  PlantServiceConfig c;
+  c.physics.contact = ContactModel::Frictional;
+  PlantOptions o;
+  o.contact = "pinned";
+  apply_plant_options(c, o);
+  EXPECT_EQ(c.physics.contact, ContactModel::Pinned);
+  o.contact = "frictional";
+  apply_plant_options(c, o);
+  EXPECT_EQ(c.physics.contact, ContactModel::Frictional);
+  o.contact = "sticky";
+  EXPECT_THROW(apply_plant_options(c, o), ConfigError);
+  EXPECT_EQ(c.physics.contact, ContactModel::Frictional) << "a refused option changes nothing";
+}

@@ -1,4 +1,5 @@
-// Walking on the ODE plant with the mechanics-based controller (one-process wiring): 100 steps
+// Walking on the ODE plant's pinned pivot (the paper's model) with the mechanics-based
+// controller (one-process wiring): 100 steps
 // from the nominal initial state within all limits, and convergence onto the same orbit from
 // five seeded perturbed initial states.
 #include <gtest/gtest.h>
@@ -22,7 +23,7 @@ struct Walk {
 };
 
 Walk walk(const CanonicalState& start, unsigned steps, const ControllerConfig& ctl) {
-  const PlantConfig plant = load_plant_config(YamlReader::from_file(resolve_config("plant.yaml")).child("physics"));
+  const PlantConfig plant = test::pinned_plant_physics();  // the paper's pivot (docs/robot.md)
   WalkingSimulation sim(robot(), plant, ctl);
   RunStatistics stats(ctl.gait, plant.friction_coefficient);
   sim.on_tick = [&](const TickRecord& r) { stats.add_tick(r); };

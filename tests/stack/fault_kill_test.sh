@@ -96,7 +96,7 @@ kill -9 "$(pid_of "$B" mpc)"
 t_kill=$(date +%s%N)
 wait $rec
 wait_monitor "$B"
-grep -h "commands stale" "$B/logs/plant.log" || fail "the plant did not fall back to damping"
+grep -h "commands stale" "$B/logs/plant.log" || fail "the plant did not fall back to damping; the plant's log ends: $(tail -n 15 "$B/logs/plant.log"); the monitor's summary: $(head -c 600 "$B/summary.json")"
 restarted "$B" mpc || fail "supervisor did not restart the MPC: $(cat "$B/logs/supervisor.status")"
 "$BIN/pivot_tap" export "$B/sensors.mcap" --csv "$B/csv" 2>/dev/null
 python3 - "$B/csv/SensorState.csv" "$t_kill" <<'PY'

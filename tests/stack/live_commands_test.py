@@ -40,6 +40,9 @@ def tap_pub(topic, text):
 
 
 sup = subprocess.Popen([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_up.py"), "--clock", "lockstep", "--domain", str(D),
+                        # the paper's pin: its post-impact state is a clean section of the orbit (1e-3 below); on
+                        # frictional ground the touchdown sample is mid-impact (docs/robot.md)
+                        "--contact", "pinned",
                         "--log-dir", os.path.join(W, "logs"), "--quiet"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
 mon = subprocess.Popen([os.path.join(BIN, "pivot_monitor"), "--domain", str(D), "--seconds", "40", "--out", os.path.join(W, "run")],
                        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)

@@ -148,7 +148,7 @@ void lockstep_walk_like_one_process(int domain, const std::string& tag, const st
   EXPECT_EQ(gaps, 0u) << "GroundTruth samples were lost (the comparison below needs all)";
   EXPECT_LE(max_u, 250 + 1e-9);
   EXPECT_GT(min_fn, 0);
-  EXPECT_LT(max_ratio, 0.7);
+  EXPECT_LE(max_ratio, 0.7 * (1 + kCoulombTolerance));  // a sliding foot is on the cone (docs/robot.md)
   EXPECT_EQ(plant.stop(), 0);
   if (chain)
     chain->stop();
@@ -326,7 +326,7 @@ TEST(Stack, ALaneLateAtEveryImpactIsCoveredByItsAnticipatedAnswer) {
               static_cast<unsigned long long>(control.damping_ticks));
 }
 
-// The stack over DDS on frictional ground (plant.yaml physics.contact: frictional): 200 steps in
+// The stack over DDS on frictional ground (plant.yaml's default, physics.contact: frictional): 200 steps in
 // lockstep, the estimator switching stance from the feet's contact, GroundTruth carrying both
 // feet.
 TEST(Stack, FrictionalLockstepWalksTwoHundredSteps) {
@@ -338,14 +338,14 @@ TEST(Stack, FrictionalLockstepWalksTwoHundredSteps) {
     std::ifstream in(PIVOT_DEPLOY_DIR "/config/plant.yaml");
     std::ofstream out(plant_config);
     std::string line;
-    bool replaced = false;
+    bool frictional = false;
     while (std::getline(in, line)) {
-      if (line.rfind("  contact: pinned", 0) == 0) line = "  contact: frictional", replaced = true;
+      if (line.rfind("  contact: frictional", 0) == 0) frictional = true;
       if (line.rfind("robot:", 0) == 0) line = "robot: " PIVOT_DEPLOY_DIR "/config/robot.yaml";
       if (line.rfind("initial_states:", 0) == 0) line = "initial_states: " PIVOT_DEPLOY_DIR "/config/initial_states.yaml";
       out << line << "\n";
     }
-    ASSERT_TRUE(replaced) << "plant.yaml names its contact model";
+    ASSERT_TRUE(frictional) << "plant.yaml's default contact is frictional";
   }
   dds::Participant p(kDomain);
   dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());

@@ -85,7 +85,13 @@ int main(int argc, char** argv) {
   if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
   if (out.empty()) out = analysis::default_run_dir();
   return cli::run_body("pivot_poincare", [&] {
-    const analysis::Setup setup = analysis::load_setup(flags);
+    analysis::Setup setup = analysis::load_setup(flags);
+    if (setup.plant.contact == ContactModel::Frictional && flags.contact.empty()) {
+      // The section is the 16 numbers of the canonical state: a frictional foot's contact state
+      // (penetration, slip) is not in it, and from its own reset that map does not return.
+      setup.plant.contact = ContactModel::Pinned;
+      std::printf("pivot poincare: the map of the pinned plant (the section holds no contact state; --contact frictional to try)\n");
+    }
     const BipedModel model(setup.robot);
     const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
     if (!states.count(initial)) throw ConfigError("unknown initial state '" + initial + "'");
@@ -157,7 +163,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < kNumQ; ++i) j << (i ? ", " : "") << x(kNumQ + i);
     j << "], \"xc\": " << c.x() << ", \"yc\": " << c.y() << ", \"zc\": " << c.z() << ", \"Lx_per_m\": " << L.x()
       << ", \"Ly_per_m\": " << L.y() << "},\n  \"fixed_point_residual\": " << residual << ",\n  \"fd_delta\": " << delta
-      << ",\n  \"step_evaluations\": " << P.evaluations << "\n}\n";
+      << ",\n  \"step_evaluations\": " << P.evaluations << ",\n  \"contact\": \"" << contact_model_name(setup.plant.contact) << "\"\n}\n";
     std::printf("wrote %s/poincare.json\n", out.c_str());
     return max_abs < 1 ? 0 : 5;
   });

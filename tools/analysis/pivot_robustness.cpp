@@ -41,6 +41,7 @@ struct Options {
   bool do_push = true, do_model = true;
   bool friction_cone = false;
   std::string plant = "plant.yaml";
+  std::string contact;  // "": the plant file's
   unsigned push_step = 2;
 };
 
@@ -143,6 +144,8 @@ int main(int argc, char** argv) {
                "recovered also needs the pivot force of a real point foot (F_n > 0, |F_t|/F_n <= mu) from the push on "
                "(the simulated pin holds whatever the force)");
   app.add_option("--plant", o.plant, "the plant.yaml whose physics the trials use (e.g. contact: frictional)")->capture_default_str();
+  app.add_option("--contact", o.contact, "pinned | frictional: the ODE plant's foot contact, over the plant file's")
+      ->check(CLI::IsMember({"pinned", "frictional"}));
   app.add_option("--push-step", o.push_step, "push in the stance after N impacts (even: a right stance; 20 for the converged orbit)")
       ->check(cli::NonNegativeInteger)
       ->capture_default_str();
@@ -166,6 +169,7 @@ int main(int argc, char** argv) {
       TrialSetup t;
       t.robot = s.robot;
       t.plant = s.plant;
+      if (!o.contact.empty()) t.plant.contact = o.contact == "pinned" ? ContactModel::Pinned : ContactModel::Frictional;
       t.controller = s.controller;
       const BipedModel model(s.robot);
       const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);

@@ -3,10 +3,12 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "pivot/log.hpp"
 #include "pivot/sim/run_folder.hpp"
 #include "pivot/sim/run_statistics.hpp"
+#include "pivot/sim/scheduled_push.hpp"
 #include "pivot/cli/program_main.hpp"
 #include "run_options.hpp"
 
@@ -20,7 +22,7 @@ int main(int argc, char** argv) {
       "pivot_sim");
   int steps = 0;
   double seconds = 0;
-  std::string initial = "walking", out;
+  std::string initial = "walking", out, push_text;
   long seed = -1;
   bool quiet = false, no_recording = false, estimator = false;
   analysis::SetupFlags flags;
@@ -30,6 +32,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "perturbs the initial state (joint velocities +-10 %, torso +-0.03 rad)")->check(cli::NonNegativeInteger);
   app.add_option("--out", out, "run folder (default run/DATE-TIME)");
   analysis::add_setup_flags(app, flags);
+  app.add_option("--push", push_text,
+                 "STEP,PHASE,DIRECTION_DEG,IMPULSE_NS: push the torso for 0.1 s, PHASE of the last period after impact STEP "
+                 "(0 deg forward, 90 left; as pivot robustness)");
   app.add_flag("--estimator", estimator, "feed the controller from the state estimator on the plant's sensors");
   app.add_flag("--quiet", quiet, "no line per step");
   app.add_flag("--no-recording", no_recording, "no recording.csv");
@@ -58,13 +63,18 @@ int main(int argc, char** argv) {
     }
     WalkingSimulation sim(model, plant_model, setup.plant, setup.controller, analysis::engine_of(flags));
     RunStatistics stats(setup.controller.gait, setup.plant.friction_coefficient);
-    stats.set_contact(contact_model_name(setup.plant.contact));
+    stats.set_contact(contact_model_name(sim.plant().config().contact));  // the model plant is pinned whatever plant.yaml says
     sim.on_tick = [&](const TickRecord& r) {
       stats.add_tick(r);
       if (recording) write_recording_row(rec, r);
     };
     if (estimator) sim.use_estimator(EstimatorConfig{});
     sim.reset(it->second.stance, start);
+    std::optional<ScheduledPush> push;
+    if (!push_text.empty()) {
+      push.emplace(parse_push_spec(push_text), setup.plant.dt());
+      push->poll(sim.plant(), false);
+    }
     if (!plant_scale.empty() || !plant_robot.empty())
       std::printf("pivot sim: model error: the plant is %s%s%s, the controller robot.yaml\n",
                   plant_robot.empty() ? "robot.yaml" : plant_robot.c_str(), plant_scale.empty() ? "" : " scaled by ", plant_scale.c_str());
@@ -80,6 +90,8 @@ int main(int argc, char** argv) {
       if (steps > 0 && sim.plant().step_index() >= static_cast<unsigned>(steps)) break;
       if (seconds > 0 && sim.plant().time() >= seconds) break;
       const StepEvents ev = sim.tick();
+      if (push && push->poll(sim.plant(), ev.impact))
+        std::printf("pivot sim: pushed at t = %.3f s (step %u): %s\n", sim.plant().time(), sim.plant().step_index(), push_text.c_str());
       if (ev.impact) {
         stats.add_impact(sim.plant(), sim.plant().model());  // the plant's truth
         const StepRecord& s = stats.steps().back();
@@ -97,6 +109,7 @@ int main(int argc, char** argv) {
                                                       {"plant_engine", flags.engine},
                                                       {"initial_state", initial},
                                                       {"seed", seed},
+                                                      {"push", push_text},
                                                       {"plant_robot", plant_robot},
                                                       {"plant_scale", to_string(parse_robot_scales(plant_scale))},
                                                       {"lip_speed_mps", lip_speed(setup.controller.gait, setup.robot.gravity)},

@@ -65,6 +65,7 @@ struct SetupFlags {
   std::string plant_robot;
   std::vector<std::string> plant_scale;  // "name=factor" lists, joined
   double speed = 0;                      // 0: controller.yaml's L_y*, L_y-
+  std::string contact;                   // "": the plant file's; pinned | frictional
 };
 
 // --controller, --plant, --engine, --speed, and with `model_error` --plant-robot, --plant-scale.
@@ -75,6 +76,8 @@ inline void add_setup_flags(CLI::App& app, SetupFlags& f, bool model_error = tru
       ->check(CLI::IsMember({"ode", "model"}))
       ->capture_default_str();
   app.add_option("--speed", f.speed, "L_y* and L_y- for the LIP speed V [m/s] (as pivot gait --speed)")->check(cli::Positive);
+  app.add_option("--contact", f.contact, "pinned | frictional: the ODE plant's foot contact, over the plant file's")
+      ->check(CLI::IsMember({"pinned", "frictional"}));
   if (!model_error) return;
   app.add_option("--plant-robot", f.plant_robot, "the plant simulates this robot file; the controller keeps robot.yaml (model error)");
   app.add_option("--plant-scale", f.plant_scale,
@@ -94,6 +97,7 @@ inline Setup load_setup(const SetupFlags& f) {
   Setup s = load_setup(f.controller, f.plant);
   set_plant_robot(s, f.plant_robot, joined(f.plant_scale));
   if (f.speed > 0) set_speed(s, f.speed);
+  if (!f.contact.empty()) s.plant.contact = f.contact == "pinned" ? ContactModel::Pinned : ContactModel::Frictional;
   return s;
 }
 

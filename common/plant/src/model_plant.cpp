@@ -117,7 +117,11 @@ StepEvents ModelPlant::step(const JointVector& physical_torque, double dt) {
 }
 
 std::unique_ptr<Plant> make_plant(PlantEngine engine, const BipedModel& model, const PlantConfig& config) {
-  if (engine == PlantEngine::Model) return std::make_unique<ModelPlant>(model, config);
+  if (engine == PlantEngine::Model) {  // the paper's hybrid model: pinned whatever plant.yaml's (ODE's) contact
+    PlantConfig pinned = config;
+    pinned.contact = ContactModel::Pinned;
+    return std::make_unique<ModelPlant>(model, pinned);
+  }
   return std::make_unique<OdePlant>(model, config);
 }
 

@@ -249,32 +249,12 @@ StepEvents OdePlant::step(const JointVector& physical_torque, double dt) {
 // has lifted is the impact, and the stance frame follows the stance foot (slip, rotation about
 // the vertical) at every step.
 StepEvents OdePlant::frictional_step(double dt, StepEvents& ev) {
-  Impl& m = *impl_;
   const RobotBodies before = bodies();
-  dJointGroupEmpty(m.contacts);
-  const double kp = config_.contact_stiffness, kd = config_.contact_damping;
-  for (int leg = 0; leg < 2; ++leg) {
-    m.touching[leg] = false;
-    dContactGeom g;
-    if (dCollide(m.foot[leg], m.ground, 1, &g, sizeof g) < 1) continue;
-    dContact c{};
-    c.geom = g;
-    // Axis-dependent: mu and mu2 for the two tangents, rho and rho2 (rolling, none: the foot is a
-    // point with a patch, not a ball) apart from rhoN (spinning, the patch's torsional friction).
-    c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM | dContactRolling | dContactAxisDep;
-    c.surface.mu = c.surface.mu2 = config_.friction_coefficient;
-    c.surface.rho = c.surface.rho2 = 0;
-    c.surface.rhoN = config_.friction_coefficient * (2.0 / 3.0) * config_.patch_radius;  // torsional friction of a uniform disc
-    c.surface.soft_erp = dt * kp / (dt * kp + kd);
-    c.surface.soft_cfm = 1.0 / (dt * kp + kd);
-    dJointID j = dJointCreateContact(m.world, m.contacts, &c);
-    dJointAttach(j, m.body[leg == 0 ? kPhysRightTibia : kPhysLeftTibia], nullptr);
-    m.foot_feedback[leg] = dJointFeedback{};
-    dJointSetFeedback(j, &m.foot_feedback[leg]);
-    m.touching[leg] = true;
-  }
-  world_step(dt);
+  make_foot_contacts(dt, nullptr);
+  solve_step(dt);
   update_contacts(ev);
+  resolve_coulomb(dt, before, ev);
+  advance_push(dt);
   const Leg swing = other(frame_.stance);
   const FootContact& sw = feet_[swing == Leg::Right ? 0 : 1];
   // swing_max_height_: the highest the swing foot point has been in this step (check_fall).
@@ -300,6 +280,97 @@ StepEvents OdePlant::frictional_step(double dt, StepEvents& ev) {
   time_ += dt;
   check_fall(ev);
   return ev;
+}
+
+// The feet's contact joints for one step of dt. bound == nullptr: ODE's friction pyramid with
+// its rows indexed to the normal row (dContactApprox1). Otherwise the re-solve of
+// resolve_coulomb: per foot, the first friction direction along `bound->dir`, its row bounded in
+// force by bound->t1 [N], the second by bound->t2, the spin by bound->spin [N m].
+void OdePlant::make_foot_contacts(double dt, const FrictionBound* bound) {
+  Impl& m = *impl_;
+  dJointGroupEmpty(m.contacts);
+  const double kp = config_.contact_stiffness, kd = config_.contact_damping;
+  const double spin = config_.friction_coefficient * (2.0 / 3.0) * config_.patch_radius;  // torsional friction of a uniform disc
+  for (int leg = 0; leg < 2; ++leg) {
+    m.touching[leg] = false;
+    dContactGeom g;
+    if (dCollide(m.foot[leg], m.ground, 1, &g, sizeof g) < 1) continue;
+    dContact c{};
+    c.geom = g;
+    // Axis-dependent: mu and mu2 for the two tangents, rho and rho2 (rolling, none: the foot is a
+    // point with a patch, not a ball) apart from rhoN (spinning, the patch's torsional friction).
+    c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactRolling | dContactAxisDep;
+    if (bound) {
+      const FrictionBound& b = bound[leg];
+      c.surface.mode |= dContactFDir1;
+      c.fdir1[0] = b.dir.x(), c.fdir1[1] = b.dir.y(), c.fdir1[2] = b.dir.z();
+      c.surface.mu = b.t1;
+      c.surface.mu2 = b.t2;
+      c.surface.rhoN = b.spin;
+    } else {
+      c.surface.mode |= dContactApprox1;
+      c.surface.mu = c.surface.mu2 = config_.friction_coefficient;
+      c.surface.rhoN = spin;
+    }
+    c.surface.rho = c.surface.rho2 = 0;
+    c.surface.soft_erp = dt * kp / (dt * kp + kd);
+    c.surface.soft_cfm = 1.0 / (dt * kp + kd);
+    dJointID j = dJointCreateContact(m.world, m.contacts, &c);
+    dJointAttach(j, m.body[leg == 0 ? kPhysRightTibia : kPhysLeftTibia], nullptr);
+    m.foot_feedback[leg] = dJointFeedback{};
+    dJointSetFeedback(j, &m.foot_feedback[leg]);
+    m.touching[leg] = true;
+  }
+}
+
+// ODE's LCP (dWorldStep) bounds a friction row indexed to its normal row by mu times the normal
+// force known when the row enters the pivoting, not the final one. Where the normal force changes
+// within the solve (a touchdown, the ticks after it) the result leaves the cone: measured
+// |F_t|/F_n up to 1.37 at mu 0.7. Then the step is redone from the same state with each foot's
+// friction bounded in force, b along the tangential force of the last solve and nothing across
+// it (the spin mu (2/3) patch_radius b / mu), and b is solved for b = mu F_n(b) by the secant
+// method: until every foot either sticks inside the cone or slides with b within kCoulombTolerance / 2 of
+// mu F_n (at most kCoulombPasses solves; a step still off it is counted in coulomb_unresolved_).
+void OdePlant::resolve_coulomb(double dt, const RobotBodies& before, StepEvents& ev) {
+  constexpr int kCoulombPasses = 8;
+  const double mu = config_.friction_coefficient, spin = (2.0 / 3.0) * config_.patch_radius;
+  auto tangential = [](const FootContact& f) { return std::hypot(f.force.x(), f.force.y()); };
+  auto normal = [](const FootContact& f) { return std::max(f.force.z(), 0.0); };
+  bool outside = false;
+  for (const FootContact& f : feet_) outside |= f.contact && tangential(f) > mu * normal(f) * (1 + kCoulombTolerance);
+  if (!outside) return;
+  ++coulomb_resolves_;
+  FrictionBound bound[2];
+  double b_prev[2] = {}, g_prev[2] = {};
+  bool secant[2] = {false, false};
+  for (int leg = 0; leg < 2; ++leg) bound[leg].t1 = mu * normal(feet_[leg]);
+  for (int pass = 0; pass < kCoulombPasses; ++pass) {
+    for (int leg = 0; leg < 2; ++leg) {
+      const Eigen::Vector3d& f = feet_[leg].force;
+      const double ft = tangential(feet_[leg]);
+      if (ft > 1e-9) bound[leg].dir = Eigen::Vector3d(f.x() / ft, f.y() / ft, 0);
+      bound[leg].t2 = 0;
+      bound[leg].spin = spin * bound[leg].t1;
+    }
+    restore(before);
+    make_foot_contacts(dt, bound);
+    solve_step(dt);
+    update_contacts(ev);
+    bool settled = true;
+    for (int leg = 0; leg < 2; ++leg) {
+      const FootContact& f = feet_[leg];
+      if (!f.contact) continue;
+      const double b = bound[leg].t1, g = mu * normal(f) - b;
+      const bool sliding = tangential(f) >= b * (1 - 1e-6) - 1e-9;
+      if (sliding ? std::abs(g) > 0.5 * kCoulombTolerance * b : tangential(f) > mu * normal(f) * (1 + kCoulombTolerance)) settled = false;
+      double next = mu * normal(f);  // the fixed point's step; the secant's once two slides are known
+      if (sliding && secant[leg] && std::abs(g - g_prev[leg]) > 1e-12) next = b - g * (b - b_prev[leg]) / (g - g_prev[leg]);
+      b_prev[leg] = b, g_prev[leg] = g, secant[leg] = sliding;
+      bound[leg].t1 = std::max(next, 0.0);
+    }
+    if (settled) return;
+  }
+  ++coulomb_unresolved_;
 }
 
 void OdePlant::update_contacts(const StepEvents&) {
@@ -338,7 +409,7 @@ void OdePlant::apply_torques() {
   }
 }
 
-void OdePlant::world_step(double dt) {
+void OdePlant::solve_step(double dt) {
   apply_torques();
   // ODE corrects joint drift with velocity ERP * error / dt; scale ERP with shorter steps so the
   // correction stays what a full step applies.
@@ -346,6 +417,10 @@ void OdePlant::world_step(double dt) {
   if (dt < nominal) dWorldSetERP(impl_->world, config_.erp * dt / nominal);
   dWorldStep(impl_->world, dt);
   if (dt < nominal) dWorldSetERP(impl_->world, config_.erp);
+}
+
+void OdePlant::world_step(double dt) {
+  solve_step(dt);
   pivot_force_ = vec(impl_->feedback.f1);
   if (impl_->pivot) {  // the pin's moment about the vertical through the foot point (t1 is about the tibia's COM)
     dBodyID tib = dJointGetBody(impl_->pivot, 0);

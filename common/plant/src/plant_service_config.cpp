@@ -171,6 +171,14 @@ void apply_plant_service_options(PlantServiceConfig& c, const std::optional<std:
 void apply_plant_options(PlantServiceConfig& c, const PlantOptions& o) {
   apply_plant_service_options(c, o.clock, o.initial, o.engine, o.noise_seed);
   apply_plant_robot_options(c, o.robot, o.robot_scale);
+  if (o.contact) {
+    if (*o.contact == "pinned")
+      c.physics.contact = ContactModel::Pinned;
+    else if (*o.contact == "frictional")
+      c.physics.contact = ContactModel::Frictional;
+    else
+      throw ConfigError("--contact must be pinned or frictional, got '" + *o.contact + "'");
+  }
 }
 
 bool clear_placement_in_lockstep(PlantServiceConfig& c) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pivot/sim/run_statistics.hpp"
+#include "pivot/sim/scheduled_push.hpp"
 
 namespace pivot {
 namespace {
@@ -31,7 +32,7 @@ void finish(const RunStatistics& stats, const Recovery& recovery, double mu, Tri
   out.min_normal_force = stats.min_normal_force();
   out.max_friction_ratio = stats.max_friction_ratio();
   out.recovered = true;
-  if (recovery.friction_cone && (out.min_normal_force <= 0 || out.max_friction_ratio > mu)) {
+  if (recovery.friction_cone && (out.min_normal_force <= 0 || out.max_friction_ratio > mu * (1 + kCoulombTolerance))) {
     out.recovered = false;
     out.reason = out.min_normal_force <= 0 ? "the ground pulled on the pivot (F_n < 0)" : "the pivot force left the friction cone";
   }
@@ -40,35 +41,34 @@ void finish(const RunStatistics& stats, const Recovery& recovery, double mu, Tri
 }  // namespace
 
 TrialOutcome push_trial(const TrialSetup& s, const PushSpec& push, const Recovery& recovery) {
-  const double max_step_s = recovery.max_step_s;
   const BipedModel model(s.robot);
   WalkingSimulation sim(model, s.plant, s.controller);
   sim.reset(s.stance, s.start);
   TrialOutcome out;
-  double last_impact = 0, period = 0;
-  for (unsigned k = 0; k < push.step; ++k) {
-    if (!next_step(sim, max_step_s, out)) return out;
-    period = sim.plant().time() - last_impact;
-    last_impact = sim.plant().time();
-  }
-  const double t_push = last_impact + push.phase * period;
-  while (sim.plant().time() + 0.5 * s.plant.dt() < t_push) {
+  ScheduledPush scheduled(push, s.plant.dt());
+  scheduled.poll(sim.plant(), false);
+  double last_impact = 0;
+  while (!scheduled.pushed()) {
     const StepEvents ev = sim.tick();
     if (ev.fell) {
       out.reason = sim.plant().fall_reason();
       return out;
     }
-    if (ev.impact) ++out.steps;  // a phase close to 1 may meet the next impact first
+    if (ev.impact) {
+      ++out.steps;  // a phase close to 1 may meet the next impact first
+      last_impact = sim.plant().time();
+    } else if (sim.plant().time() - last_impact > recovery.max_step_s) {
+      out.reason = "no impact within " + std::to_string(recovery.max_step_s) + " s";
+      return out;
+    }
+    scheduled.poll(sim.plant(), ev.impact);
   }
-  const double heading = sim.plant().frame().heading;
-  const Eigen::Vector3d dir(std::cos(heading + push.direction_rad), std::sin(heading + push.direction_rad), 0);
-  sim.plant().push(push.body, dir * (push.impulse_ns / push.duration_s), push.duration_s);
   RunStatistics stats(s.controller.gait, s.plant.friction_coefficient);
   stats.set_contact(contact_model_name(s.plant.contact));
   sim.on_tick = [&](const TickRecord& r) { stats.add_tick(r); };
   const unsigned goal = push.step + recovery.steps;
   while (out.steps < goal)
-    if (!next_step(sim, max_step_s, out)) return out;
+    if (!next_step(sim, recovery.max_step_s, out)) return out;
   finish(stats, recovery, s.plant.friction_coefficient, out);
   return out;
 }

@@ -47,7 +47,8 @@ void RunStatistics::add_tick(const TickRecord& r) {
 }
 
 RunOutcome outcome_of(const Plant& plant) {
-  return {plant.step_index(), plant.time(), plant.fallen(), plant.fall_reason(), plant.clamped_count()};
+  const Plant::CoulombCounts c = plant.coulomb_counts();
+  return {plant.step_index(), plant.time(), plant.fallen(), plant.fall_reason(), plant.clamped_count(), c.resolved, c.unresolved};
 }
 
 void RunStatistics::add_qp_solve(double solve_time_us, MpcStatus status, double slack, bool yaw_limit_dropped) {
@@ -156,6 +157,8 @@ nlohmann::ordered_json RunStatistics::summary(const RunOutcome& plant, double wa
   j["qp_solve_ms_max"] = qp_percentile_ms(100);
   j["qp_slack_max"] = slack_max_;
   j["clamped_commands"] = plant.clamped_commands;
+  j["coulomb_resolved_ticks"] = plant.coulomb_resolved_ticks;
+  j["coulomb_unresolved_ticks"] = plant.coulomb_unresolved_ticks;
   j["real_time_factor"] = wall_seconds > 0 ? plant.sim_seconds / wall_seconds : 0;
   return j;
 }

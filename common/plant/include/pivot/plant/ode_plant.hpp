@@ -10,6 +10,7 @@
 // of a contact patch, a spring-damper ground). The stance frame follows the stance foot each
 // step (its point and its tibia's heading); the swing foot, having lifted, loaded above
 // touchdown_force is the impact (the physics resolves its impulse within the step).
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -28,18 +29,29 @@ class OdePlant : public Plant {
   RobotBodies bodies() const override;
   const char* engine() const override { return "ode"; }
   bool prepare_thread() override;  // dAllocateODEDataForThread
+  // Steps whose first solve left the friction cone and were solved again with the friction
+  // bounded in force (resolve_coulomb), and those whose normal force had not settled after it.
+  CoulombCounts coulomb_counts() const override { return {coulomb_resolves_, coulomb_unresolved_}; }
 
  private:
   struct Impl;
   void attach_pivot(Leg leg);
   void apply_torques();
+  struct FrictionBound {
+    Eigen::Vector3d dir = Eigen::Vector3d::UnitX();  // the first friction direction
+    double t1 = 0, t2 = 0, spin = 0;                 // force bounds [N], [N], [N m]
+  };
+  void solve_step(double dt);  // torques applied, one dWorldStep
   void world_step(double dt);
+  void make_foot_contacts(double dt, const FrictionBound* bound);
+  void resolve_coulomb(double dt, const RobotBodies& before, StepEvents& ev);
   void restore(const RobotBodies& b);
   void do_impact(const RobotBodies& b, StepEvents& ev);
   StepEvents frictional_step(double dt, StepEvents& ev);
   void update_contacts(const StepEvents& ev);
 
   std::unique_ptr<Impl> impl_;
+  std::uint64_t coulomb_resolves_ = 0, coulomb_unresolved_ = 0;
 };
 
 }  // namespace pivot

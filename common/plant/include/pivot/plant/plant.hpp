@@ -77,6 +77,12 @@ class Plant {
   };
   const ImpactRecord& last_impact() const { return last_impact_; }
   std::uint64_t clamped_count() const { return clamped_count_; }
+  // Frictional contact (the ODE plant): steps whose contact forces were solved again to hold the
+  // Coulomb cone, and those still outside it after the last pass. 0 for a pinned foot.
+  struct CoulombCounts {
+    std::uint64_t resolved = 0, unresolved = 0;
+  };
+  virtual CoulombCounts coulomb_counts() const { return {}; }
 
  protected:
   // Clamps to the torque limit into applied_torque_, counting.
@@ -112,7 +118,8 @@ class Plant {
 };
 
 enum class PlantEngine { Ode, Model };
-// The plant of the given engine ("ode" or "model").
+// The plant of the given engine ("ode" or "model"). The model plant's stance foot is the paper's
+// pin: `config.contact` (the ODE plant's) does not apply to it.
 std::unique_ptr<Plant> make_plant(PlantEngine engine, const BipedModel& model, const PlantConfig& config);
 
 }  // namespace pivot

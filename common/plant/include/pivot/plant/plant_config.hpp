@@ -26,6 +26,9 @@ struct SensorNoise {
 // (ODE contact joints), with torsional friction from a contact patch; lift-off, slip, the
 // rotation about the vertical and the swing foot's impact come from the physics.
 enum class ContactModel { Pinned, Frictional };
+// The frictional ODE plant holds each foot's |F_t| <= mu F_n (1 + kCoulombTolerance)
+// (OdePlant::resolve_coulomb): a sliding foot is on the cone, to this relative tolerance.
+constexpr double kCoulombTolerance = 1e-4;
 const char* contact_model_name(ContactModel c);
 
 struct PlantConfig {

@@ -51,6 +51,7 @@ void apply_plant_robot_options(PlantServiceConfig& c, const std::optional<std::s
 // The plant service's command-line options, each unset when not given.
 struct PlantOptions {
   std::optional<std::string> clock, initial, engine, noise_seed, robot, robot_scale;
+  std::optional<std::string> contact;  // pinned | frictional: physics.contact (the ODE plant's)
 };
 // All of them: apply_plant_service_options, then apply_plant_robot_options.
 void apply_plant_options(PlantServiceConfig& c, const PlantOptions& o);

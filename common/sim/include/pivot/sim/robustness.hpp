@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pivot/model/robot_scaling.hpp"
+#include "pivot/sim/scheduled_push.hpp"
 #include "pivot/sim/walking_simulation.hpp"
 
 namespace pivot {
@@ -18,19 +19,6 @@ struct TrialSetup {
   ControllerConfig controller;
   Leg stance = Leg::Right;
   CanonicalState start;  // the post-impact state the walk starts from
-};
-
-// A push on a body for `duration_s` during step `step` (counted from the start; even steps
-// are right-stance steps from a right-stance start), `phase` of the previous step's period
-// after that step's impact. The direction is horizontal, in the robot's heading frame: 0 is
-// forward, pi/2 to the robot's left.
-struct PushSpec {
-  double impulse_ns = 0;  // |F| duration [N s]
-  double direction_rad = 0;
-  double phase = 0;  // [0, 1)
-  double duration_s = 0.1;
-  unsigned step = 2;
-  int body = kPhysTorso;
 };
 
 // What counts as recovered. Always: the steps are walked with no fall, each within max_step_s

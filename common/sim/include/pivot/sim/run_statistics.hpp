@@ -31,6 +31,7 @@ struct RunOutcome {
   bool fallen = false;
   std::string fall_reason;
   std::uint64_t clamped_commands = 0;
+  std::uint64_t coulomb_resolved_ticks = 0, coulomb_unresolved_ticks = 0;  // Plant::coulomb_counts
 };
 RunOutcome outcome_of(const Plant& plant);
 
