@@ -62,6 +62,9 @@ def one_speed(bin_dir, out, v, steps, controller, plant, contact=None):
             n += 1
         r["empirical_rate"] = (dist[n] / dist[1]) ** (1.0 / (n - 1)) if n >= 3 and dist[1] > 0 else None
         r["settled_distance"] = dist[-1] if dist else None
+        if r["contact"] != "pinned":  # the 16-number section holds no contact state (docs/robot.md)
+            r["max_abs_eig"] = None
+            return r
         # delta 1e-6: at the low speeds the default 1e-4 straddles a switch of the QP's active set
         # (a kink of the step map) and gives eigenvalues the walk itself does not show.
         p = subprocess.run([os.path.join(bin_dir, "pivot_poincare"), "--speed", f"{v}", "--controller", controller, "--plant", plant,
@@ -72,7 +75,6 @@ def one_speed(bin_dir, out, v, steps, controller, plant, contact=None):
             with open(pj) as f:
                 pj_doc = json.load(f)
                 r["max_abs_eig"] = pj_doc["max_abs_eig"]
-                r["poincare_contact"] = pj_doc.get("contact", "pinned")  # the map is of the pinned plant unless --contact frictional
     return r
 
 
@@ -90,7 +92,7 @@ def figure(doc, path):
     axs[0].plot([], [], color="tab:red", alpha=0.25, lw=6, label="falls")
     axs[0].set_ylabel("measured speed [m/s]")
     axs[0].legend(fontsize=8, loc="upper left")
-    axs[1].plot(v, [r.get("max_abs_eig", float("nan")) for r in ok], "o-", color="tab:blue", label=r"max$|\lambda|$, Jacobian by central differences")
+    axs[1].plot(v, [r.get("max_abs_eig") if r.get("max_abs_eig") is not None else float("nan") for r in ok], "o-", color="tab:blue", label=r"max$|\lambda|$, Jacobian by central differences")
     axs[1].plot(v, [r.get("empirical_rate") or float("nan") for r in ok], "s--", color="tab:green", ms=4,
                 label="step-to-step contraction seen in the walk")
     axs[1].axhline(1, color="tab:red", lw=0.8)
@@ -108,7 +110,8 @@ def figure(doc, path):
         if r.get("orbit_period") == 2:
             axs[1].annotate("2", (r["lip_speed_mps"], r.get("max_abs_eig", 1)), textcoords="offset points", xytext=(0, 6),
                             ha="center", fontsize=7, color="tab:blue")
-    axs[1].set_title("numbers: orbits of period 2 (left and right steps differ)", fontsize=9)
+    axs[1].set_title("numbers: orbits of period 2 (left and right steps differ)" if any(r.get("max_abs_eig") is not None for r in ok)
+                     else "max|λ| not computed: frictional ground (the Poincaré section holds no contact state)", fontsize=9)
     axs[2].set_xlabel("commanded (LIP) speed [m/s]")
     axs[2].legend(fontsize=8)
     for ax in axs:
@@ -148,7 +151,7 @@ def main():
         for k, f in enumerate(cf.as_completed(futs), 1):
             r = f.result()
             results[r["lip_speed_mps"]] = r
-            what = (f"walks at {r.get('measured_speed_mps', 0):.3f} m/s, max|lambda| {r.get('max_abs_eig', float('nan')):.3f}, "
+            what = (f"walks at {r.get('measured_speed_mps', 0):.3f} m/s, max|lambda| {r.get('max_abs_eig') if r.get('max_abs_eig') is not None else float('nan'):.3f}, "
                     f"period {r.get('orbit_period')}, contraction {r.get('empirical_rate') or float('nan'):.3f}, peak |u| on the orbit "
                     f"{r.get('orbit_max_abs_torque_nm', float('nan')):.0f} N m") if r["walks"] else f"falls: {r.get('reason')} ({r.get('steps', 0)} steps)"
             print(f"  [{k:2d}/{len(speeds)}] {r['lip_speed_mps']:.2f} m/s: {what}   ({time.monotonic() - t0:.0f} s)", flush=True)

@@ -173,6 +173,11 @@ void PlantStage::step(const JointVector& torque, double now) {
   const StepEvents ev = plant_->step(torque);
   ++steps_;
   if (ev.clamped) report("clamp", "commanded torque beyond the limit: clamped", now);
+  if (const std::uint64_t unresolved = plant_->coulomb_counts().unresolved; unresolved > coulomb_unresolved_seen_) {
+    coulomb_unresolved_seen_ = unresolved;
+    report("coulomb", log::cat("a step's foot forces were still off the friction cone after the re-solves (", unresolved, " such steps)"),
+           now);
+  }
   if (ev.impact) {
     stance_first_seq_ = seq_ + 1;  // the sample published next is the new stance's first
     log::info("impact: step ", plant_->step_index(), " at t = ", plant_->time(), " s, stance ", leg_name(plant_->frame().stance));

@@ -129,7 +129,8 @@ class PlantStage {
   bool fall_reported_ = false;
   int controls_this_cycle_ = 0;
   std::uint64_t seq_ = 0, stance_first_seq_ = 0, steps_ = 0, flooded_ = 0, unanswered_ = 0;
-  std::vector<CommandReceipt> receipts_;  // since the previous sample
+  std::uint64_t coulomb_unresolved_seen_ = 0;  // Plant::coulomb_counts().unresolved already reported
+  std::vector<CommandReceipt> receipts_;       // since the previous sample
   std::uint64_t receipts_dropped_ = 0, late_ticks_ = 0, last_receipt_seq_ = 0;
   bool any_receipt_ = false;
 };
