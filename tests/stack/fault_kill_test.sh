@@ -92,11 +92,17 @@ sleep 5
 timeout 20 "$BIN/pivot_tap" record --domain 175 --seconds 2.5 -o "$B/sensors.mcap" SensorState 2>/dev/null &
 rec=$!
 sleep 1
+# Kill right after an impact, so the next one (~0.47 s on) cannot come within the watchdog's 20 ms
+# (the frictional period put an impact 19 ms after a kill at a fixed time: 2026-12-18).
+n0=$(grep -c "impact:" "$B/logs/plant.log" || true)
+for _ in $(seq 400); do [ "$(grep -c "impact:" "$B/logs/plant.log" || true)" -gt "$n0" ] && break; sleep 0.002; done
 kill -9 "$(pid_of "$B" mpc)"
 t_kill=$(date +%s%N)
 wait $rec
 wait_monitor "$B"
-grep -h "commands stale" "$B/logs/plant.log" || fail "the plant did not fall back to damping; the plant's log ends: $(tail -n 15 "$B/logs/plant.log"); the monitor's summary: $(head -c 600 "$B/summary.json")"
+# The plant damps on stale commands (20 ms), or sooner when an impact comes first: "the newest
+# command is for the previous stance: damping" (a kill within 20 ms of an impact, 2026-12-18).
+grep -hE "commands stale|previous stance: damping" "$B/logs/plant.log" || fail "the plant did not fall back to damping; the plant's log ends: $(tail -n 15 "$B/logs/plant.log"); the monitor's summary: $(head -c 600 "$B/summary.json")"
 restarted "$B" mpc || fail "supervisor did not restart the MPC: $(cat "$B/logs/supervisor.status")"
 "$BIN/pivot_tap" export "$B/sensors.mcap" --csv "$B/csv" 2>/dev/null
 python3 - "$B/csv/SensorState.csv" "$t_kill" <<'PY'
