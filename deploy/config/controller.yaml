@@ -17,6 +17,21 @@ gait:
   # deploy/config/paper.yaml is the paper's controller as a whole.
   lateral_law: capture
   lateral_gain: 0.5  # width regulation of the capture law [m/s]
+  # Step adaptation from the momentum LIP (docs/controller.md "Step adaptation"): off the nominal
+  # orbit, the impact stays within impact_window of the nominal x_c-, the step ends early when the
+  # lateral placement would be wider than step_width_max, and x_c+ goes where the next
+  # step has the nominal orbit's energy, with z_c_dot- of [PA eq. 16] held to [zc_dot_min,
+  # zc_dot_max]. Every bound holds on the nominal orbit, which it leaves unchanged.
+  step_adaptation:
+    enabled: true
+    impact_window: 0.03    # [m]
+    zc_dot_min: -0.3       # [m/s]
+    zc_dot_max: 0.1        # [m/s]
+    xc_plus_min: -0.32     # [m]
+    xc_plus_max: -0.06     # [m]
+    step_width_max: 0.34   # [m]
+    min_step_advance: 0.2  # x_c- - x_c+ of the step, at least [m]
+    due_overshoot: 0.02    # a step due now: its swing ends this far behind x_c [m]
 mpc:
   dt: 0.02           # Delta T of [PA eq. 32] [s]
   epsilon: 100       # I_eps = diag(eps, 1): position errors weighted by eps

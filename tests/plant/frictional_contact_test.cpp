@@ -79,8 +79,9 @@ TEST(FrictionalContact, ASmallFootPatchCannotHoldTheTurnThePinHoldsAndTheControl
   // What the pin hides: right after each impact the paper's QP asks the ground for a moment about
   // the vertical of up to ~0.19 m x F_n. With controller.yaml's torsional_friction the QP keeps
   // it within 0.045 m x F_n, about what the 10 cm patch holds (0.047 m); a 3 cm patch holds
-  // 0.014 m x F_n, less than that: the robot spins about its stance foot and falls. The pinned
-  // plant reports the moment it held.
+  // 0.014 m x F_n, less than that: the robot spins about its stance foot (measured: 0.41 rad in
+  // one stance, against 0.006 rad on the 10 cm patch). Before the step adaptation it then fell;
+  // with it, it walks on, turned. The pinned plant reports the moment it held.
   ControllerConfig unlimited = load_controller_config(resolve_config("controller.yaml"));
   const double limit = unlimited.torsional_friction;
   ASSERT_GT(limit, 0) << "controller.yaml sets a torsional friction";
@@ -90,16 +91,18 @@ TEST(FrictionalContact, ASmallFootPatchCannotHoldTheTurnThePinHoldsAndTheControl
   PlantConfig small = frictional();
   small.patch_radius = 0.03;
   const Walk spun = walk(small, 10.0);
+  const Walk held = walk(frictional(), 10.0);
   std::printf(
       "[ measured ] the pin holds max |M_z|/F_n %.3f m without the QP's torsional rows, %.4f m with them (limit %.3f m); "
-      "a 3 cm patch: %u steps, %s\n",
+      "a 3 cm patch: %u steps, %s, largest turn in one stance %.3f rad (10 cm patch: %.3f rad)\n",
       pin_unlimited.stats.max_yaw_moment_ratio(), pinned.stats.max_yaw_moment_ratio(), limit, spun.steps,
-      spun.fallen ? spun.fall_reason.c_str() : "no fall");
+      spun.fallen ? spun.fall_reason.c_str() : "no fall", spun.turn, held.turn);
   EXPECT_GT(pin_unlimited.stats.max_yaw_moment_ratio(), 0.1);
   // The rows hold at the QP ticks (200 Hz); the torque law [PA eq. 31] runs every tick between
   // them on the last QP's mu, which moves the moment a little (measured: 0.0467 m at 0.045 m).
   EXPECT_LT(pinned.stats.max_yaw_moment_ratio(), 1.05 * limit) << "the QP keeps the yaw moment within its limit";
-  EXPECT_TRUE(spun.fallen);
+  EXPECT_LT(held.turn, 0.02) << "the 10 cm patch holds the turn";
+  EXPECT_GT(spun.turn, 0.1) << "the 3 cm patch cannot: the robot spins about its stance foot";
 }
 
 TEST(FrictionalContact, EveryFootForceStaysInTheCoulombConeAtTouchdownToo) {

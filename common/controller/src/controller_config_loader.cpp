@@ -3,7 +3,8 @@
 namespace pivot {
 
 GaitParameters load_gait_parameters(const YamlReader& r) {
-  r.only_keys({"z0", "x_star", "yc_d", "Ly_star", "Ly_minus", "Lx_d", "rho", "zs_max", "u_max", "lateral_law", "lateral_gain"});
+  r.only_keys(
+      {"z0", "x_star", "yc_d", "Ly_star", "Ly_minus", "Lx_d", "rho", "zs_max", "u_max", "lateral_law", "lateral_gain", "step_adaptation"});
   GaitParameters g;
   g.z0 = r.number("z0", g.z0);
   g.x_star = r.number("x_star", g.x_star);
@@ -24,6 +25,21 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
     g.lateral_law = LateralLaw::Capture;
   else
     r.fail("lateral_law", "must be 'paper', 'paper_as_printed' or 'capture', got '" + law + "'");
+  if (r.has("step_adaptation")) {
+    const YamlReader a = r.child("step_adaptation");
+    a.only_keys({"enabled", "impact_window", "zc_dot_min", "zc_dot_max", "xc_plus_min", "xc_plus_max", "step_width_max", "min_step_advance",
+                 "due_overshoot"});
+    StepAdaptation& s = g.adaptation;
+    s.enabled = a.boolean("enabled", s.enabled);
+    s.impact_window = a.number("impact_window", s.impact_window);
+    s.zc_dot_min = a.number("zc_dot_min", s.zc_dot_min);
+    s.zc_dot_max = a.number("zc_dot_max", s.zc_dot_max);
+    s.xc_plus_min = a.number("xc_plus_min", s.xc_plus_min);
+    s.xc_plus_max = a.number("xc_plus_max", s.xc_plus_max);
+    s.step_width_max = a.number("step_width_max", s.step_width_max);
+    s.min_step_advance = a.number("min_step_advance", s.min_step_advance);
+    s.due_overshoot = a.number("due_overshoot", s.due_overshoot);
+  }
   return r.validated(g);
 }
 

@@ -21,6 +21,15 @@ void GaitParameters::validate() const {
   check(zs_max > 0 && zs_max < 0.3, "zs_max", zs_max);
   check(u_max > 0 && u_max <= 1000, "u_max", u_max);
   check(lateral_gain >= 0 && lateral_gain <= 5, "lateral_gain", lateral_gain);
+  const StepAdaptation& a = adaptation;
+  check(a.impact_window >= 0 && a.impact_window <= 0.2, "step_adaptation.impact_window", a.impact_window);
+  check(a.zc_dot_min >= -2 && a.zc_dot_min <= 0, "step_adaptation.zc_dot_min", a.zc_dot_min);
+  check(a.zc_dot_max >= 0 && a.zc_dot_max <= 2, "step_adaptation.zc_dot_max", a.zc_dot_max);
+  check(a.xc_plus_min > -0.6 && a.xc_plus_min <= x_star, "step_adaptation.xc_plus_min", a.xc_plus_min);
+  check(a.xc_plus_max >= x_star && a.xc_plus_max < 0, "step_adaptation.xc_plus_max", a.xc_plus_max);
+  check(a.min_step_advance >= 0 && a.min_step_advance <= 0.5, "step_adaptation.min_step_advance", a.min_step_advance);
+  check(a.due_overshoot >= 0 && a.due_overshoot <= 0.1, "step_adaptation.due_overshoot", a.due_overshoot);
+  check(a.step_width_max > 0 && a.step_width_max <= 0.8, "step_adaptation.step_width_max", a.step_width_max);
 }
 
 template GaitPlanT<double> plan_step<double>(const GaitParameters&, double, const StepStart&, const PlannerStateT<double>&);

@@ -24,7 +24,11 @@ for (let i = 0; i < 100; ++i) {
   if (v.timeline && Number.isFinite(Number(v.step))) break;
 }
 if (!v.timeline || !Number.isFinite(Number(v.step))) fail(`no timeline or no step on the page: ${JSON.stringify(v)}`);
-if ((await state()).paused) await click("playpause");  // at the end already: from the start again
+// The bridge has played since it started, and a cold Chromium can take longer to load the page
+// than the recording lasts: back to the start with the scrub bar, then play, as a user would.
+await page.evaluate("(() => { const s = document.getElementById('scrub'); s.value = 0; s.dispatchEvent(new Event('change')); })()");
+await sleep(300);
+if ((await state()).paused) await click("playpause");
 await sleep(1500);
 report.playing = { state: await state(), seen: await seen() };
 await page.shoot(join(shots, "playback_playing.png"));

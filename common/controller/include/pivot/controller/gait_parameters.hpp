@@ -10,6 +10,24 @@ namespace pivot {
 // capture onto a symmetric lateral orbit.
 enum class LateralLaw { Paper, PaperAsPrinted, Capture };
 
+// Step adaptation from the momentum LIP (docs/controller.md "Step adaptation"); off is the paper's
+// L_y trigger [PA eq. 24] [PA eq. 25] with x_c+ = x* [PA eq. 20]. On, the nominal orbit is unchanged
+// (every bound below holds on it) and, off it:
+//   * the impact is kept within `impact_window` of the nominal orbit's pre-impact x_c;
+//   * the step ends early when the lateral placement needed at the impact would be wider than
+//     step_width_max (a long step lets the lateral LIP diverge);
+//   * x_c+ is placed so that the post-impact state has the nominal orbit's energy, with the
+//     pre-impact z_c_dot of [PA eq. 16] bounded to what the torques can give.
+struct StepAdaptation {
+  bool enabled = false;
+  double impact_window = 0.03;                      // |x_c- - nominal x_c-| bound [m]
+  double zc_dot_min = -0.3, zc_dot_max = 0.1;       // pre-impact z_c_dot range [m/s]
+  double xc_plus_min = -0.32, xc_plus_max = -0.06;  // post-impact x_c range [m]
+  double step_width_max = 0.34;                     // a wider y_s- ends the step early [m]
+  double min_step_advance = 0.2;                    // x_c- - x_c+ of this step, at least [m]
+  double due_overshoot = 0.02;                      // a due step's swing ends this far behind x_c [m]
+};
+
 struct GaitParameters {
   double z0 = 0.7;         // nominal COM height [m]
   double x_star = -0.18;   // desired post-impact x_c [m]
@@ -22,6 +40,7 @@ struct GaitParameters {
   double u_max = 250;      // torque limit [N m]
   LateralLaw lateral_law = LateralLaw::Paper;
   double lateral_gain = 0.5;  // width regulation of the capture law [m/s]
+  StepAdaptation adaptation;
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };

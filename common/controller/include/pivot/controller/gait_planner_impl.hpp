@@ -3,42 +3,31 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pivot/controller/step_adaptation.hpp"
+
 namespace pivot {
+namespace detail {
 
 template <class S>
-GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart& start, const PlannerStateT<S>& s) {
-  GaitPlanT<S> plan;
-  const Lip lip{p.z0, gravity};
-  plan.xc_plus = start.xc_plus;
-  // [PA eq. 25]; if the LIP cannot reach Ly_minus ahead of the pivot (too little momentum), aim at
-  // the pivot's far side symmetric to where we are, which keeps the trajectories defined.
-  S xL = x_at_momentum<S>(lip, s.xc, s.ly, p.Ly_minus);
-  if (!std::isfinite(value_of(xL))) {
-    plan.reason = "L_y/m cannot reach Ly_minus on the LIP";
-    xL = std::abs(value_of(s.xc)) > 0.05 ? (value_of(s.xc) > 0 ? s.xc : S(-s.xc)) : S(0.05);
-  }
-  S T = time_to_impact<S>(lip, s.xc, s.ly, xL, p.Ly_minus);  // [PA eq. 24]
-  if (!std::isfinite(value_of(T)) || value_of(T) < 0) {
-    if (plan.reason.empty()) plan.reason = "no finite time to impact";
-    T = S(0);
-  }
-  plan.xL_minus = xL;
-  plan.T = T;
-  // Lateral plane at the predicted impact time.
-  const LateralLipT<S> lat = LateralLipT<S>::from(lip, s.yc, s.lx);
-  plan.yL_minus = lat.y(lip, T);
-  plan.lx_minus = lat.lx(lip, T);
-  // Pre-impact targets. [PA eq. 20]: x_s- = x_c- - x*. [PA eq. 23]: z_c_dot- = (Ly* - Ly-) / (x_c- - x*).
-  plan.xs_target = xL - S(p.x_star);
-  plan.zc_dot_target = S(p.Ly_star - p.Ly_minus) / (xL - S(p.x_star));
+struct LateralTarget {
+  S yL_minus = S(0), lx_minus = S(0), yc_star = S(0);
+  S ys() const { return yL_minus + yc_star; }  // [PA eq. 21] in the mirrored stance frame
+};
+
+// The lateral plane at an impact T from now, [PA eq. 26], and the next step's y_c+.
+template <class S>
+LateralTarget<S> lateral_target(const GaitParameters& p, const Lip& lip, const LateralLipT<S>& lat, const S& T, const S& zc_dot) {
+  LateralTarget<S> t;
+  t.yL_minus = lat.y(lip, T);
+  t.lx_minus = lat.lx(lip, T);
   if (p.lateral_law == LateralLaw::Paper) {
     // [PA eq. 34] with the sign that widens the step as |L_x-| grows (docs/controller.md), and
     // [PA eq. 21] in the mirrored stance frame: the next step's y_c+ (its own frame) = -(y_c- - y_s-),
     // so y_s- = y_c- + y_c*.
-    plan.yc_star = S(p.yc_d) + S(p.rho) * (plan.lx_minus * plan.lx_minus - S(p.Lx_d * p.Lx_d));
+    t.yc_star = S(p.yc_d) + S(p.rho) * (t.lx_minus * t.lx_minus - S(p.Lx_d * p.Lx_d));
   } else if (p.lateral_law == LateralLaw::PaperAsPrinted) {
     // [PA eq. 34] as printed: y_c* = y_c^d - rho ((L_x-)^2 - (L_x^d)^2).
-    plan.yc_star = S(p.yc_d) - S(p.rho) * (plan.lx_minus * plan.lx_minus - S(p.Lx_d * p.Lx_d));
+    t.yc_star = S(p.yc_d) - S(p.rho) * (t.lx_minus * t.lx_minus - S(p.Lx_d * p.Lx_d));
   } else {
     // LIP capture with width regulation (docs/controller.md). In the next step's frame,
     // y+ = y_s - y_c- (17) and l_x+ = -(l_x- - y_s z_dot-) [PA eq. 18], so C = l_x+ - z_dot- y+ =
@@ -48,13 +37,130 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
     const double xn = x_at_momentum<double>(lip, p.x_star, p.Ly_star, p.Ly_minus);
     const double Tn = time_to_impact<double>(lip, p.x_star, p.Ly_star, xn, p.Ly_minus);
     const double kappa = lip.lambda() * p.z0 * std::tanh(0.5 * lip.lambda() * Tn);
-    const S C = -plan.lx_minus + plan.zc_dot_target * plan.yL_minus;
-    plan.yc_star = (C + S(p.lateral_gain * p.yc_d)) / (S(kappa + p.lateral_gain) - plan.zc_dot_target);
+    const S C = -t.lx_minus + zc_dot * t.yL_minus;
+    t.yc_star = (C + S(p.lateral_gain * p.yc_d)) / (S(kappa + p.lateral_gain) - zc_dot);
   }
-  plan.ys_target = plan.yL_minus + plan.yc_star;
+  return t;
+}
+
+// The impact of this step: when (T), where (x_c-), and the next step's x_c+ and z_c_dot-.
+template <class S>
+struct ImpactPlan {
+  S T = S(0), xL = S(0), xc_plus = S(0), zc_dot = S(0);
+  S x_touchdown = S(0);  // where the swing trajectories reach the ground (xL, or behind x_c when due)
+  LateralTarget<S> lateral;
+};
+
+// The paper: impact when L_y reaches L_y- [PA eq. 24] [PA eq. 25], x_c+ = x* [PA eq. 20], z_c_dot-
+// from [PA eq. 23].
+template <class S>
+ImpactPlan<S> paper_impact(const GaitParameters& p, const Lip& lip, const PlannerStateT<S>& s, std::string& reason) {
+  ImpactPlan<S> im;
+  // [PA eq. 25]; if the LIP cannot reach Ly_minus ahead of the pivot (too little momentum), aim at
+  // the pivot's far side symmetric to where we are, which keeps the trajectories defined.
+  S xL = x_at_momentum<S>(lip, s.xc, s.ly, p.Ly_minus);
+  if (!std::isfinite(value_of(xL))) {
+    reason = "L_y/m cannot reach Ly_minus on the LIP";
+    xL = std::abs(value_of(s.xc)) > 0.05 ? (value_of(s.xc) > 0 ? s.xc : S(-s.xc)) : S(0.05);
+  }
+  S T = time_to_impact<S>(lip, s.xc, s.ly, xL, p.Ly_minus);  // [PA eq. 24]
+  if (!std::isfinite(value_of(T)) || value_of(T) < 0) {
+    if (reason.empty()) reason = "no finite time to impact";
+    T = S(0);
+  }
+  im.T = T;
+  im.xL = xL;
+  im.x_touchdown = xL;
+  im.xc_plus = S(p.x_star);
+  im.zc_dot = S(p.Ly_star - p.Ly_minus) / (xL - S(p.x_star));  // [PA eq. 23]
+  im.lateral = lateral_target<S>(p, lip, LateralLipT<S>::from(lip, s.yc, s.lx), T, im.zc_dot);
+  return im;
+}
+
+// With step adaptation (step_adaptation.hpp): the paper's impact x_c- kept within the window about
+// the nominal one, the step ended early when the lateral placement would be wider than the bound
+// (but not before x_c has advanced min_step_advance from the step's start: the first
+// milliseconds after a touchdown are mid-impact, and their momenta are not the LIP's), and x_c+
+// from place_step. Where the LIP does not reach the window, the paper's impact.
+template <class S>
+ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const StepStart& start, const PlannerStateT<S>& s,
+                             std::string& reason) {
+  const StepAdaptation& a = p.adaptation;
+  const SagittalLipT<S> sag = SagittalLipT<S>::from(lip, s.xc, s.ly);
+  const LateralLipT<S> lat = LateralLipT<S>::from(lip, s.yc, s.lx);
+  const auto at = [&](const S& T) {  // the impact T from now on the LIP
+    ImpactPlan<S> im;
+    im.T = T;
+    im.xL = sag.x(lip, T);
+    im.x_touchdown = im.xL;
+    const StepPlacement<S> pl = place_step<S>(p, lip, im.xL, sag.ly(lip, T));
+    im.xc_plus = pl.xc_plus;
+    im.zc_dot = pl.zc_dot;
+    im.lateral = lateral_target<S>(p, lip, lat, T, im.zc_dot);
+    return im;
+  };
+  const double xn = nominal_impact_x(p, lip);
+  // [PA eq. 25]; NaN when L_y never equals L_y- ahead of the pivot: past it already (pushed
+  // forward: the trigger has come, the window's start) or short of it (the window's end).
+  S xL = x_at_momentum<S>(lip, s.xc, s.ly, p.Ly_minus);
+  xL = std::isfinite(value_of(xL)) ? clamp_scalar<S>(xL, xn - a.impact_window, xn + a.impact_window)
+                                   : S(value_of(s.ly) > p.Ly_minus ? xn - a.impact_window : xn + a.impact_window);
+  S T = S(0);
+  if (value_of(s.xc) < value_of(xL)) {
+    T = time_to_reach<S>(lip, sag, xL);
+    if (!std::isfinite(value_of(T))) return paper_impact<S>(p, lip, s, reason);
+  }
+  ImpactPlan<S> im = at(T);
+  // The step-width bound: if the placement at T is wider, end the step where it reaches the bound
+  // (bisection in double, then one Newton step in S so the derivatives are those of the root). A
+  // narrower placement (pushed toward the stance foot) waits: the LIP turns the COM back.
+  if (value_of(im.lateral.ys()) > a.step_width_max) {
+    const auto f = [&](double t) { return value_of(at(S(t)).lateral.ys()) - a.step_width_max; };
+    double lo = 0, hi = value_of(T);
+    if (f(lo) >= 0) {
+      im = at(S(0));  // beyond the bound already: the step is due now
+    } else {
+      for (int i = 0; i < 40 && hi - lo > 1e-6; ++i) (f(0.5 * (lo + hi)) > 0 ? hi : lo) = 0.5 * (lo + hi);
+      const double t0 = 0.5 * (lo + hi), h = 1e-5;
+      const double df = (f(t0 + h) - f(std::max(t0 - h, 0.0))) / (t0 + h - std::max(t0 - h, 0.0));
+      const S ft = at(S(t0)).lateral.ys() - S(a.step_width_max);
+      im = at(std::abs(df) > 1e-9 ? S(t0) - ft / S(df) : S(t0));
+    }
+    const double x_earliest = start.xc_plus + a.min_step_advance;
+    if (value_of(im.xL) < x_earliest) {
+      const S t = value_of(s.xc) < x_earliest ? time_to_reach<S>(lip, sag, S(x_earliest)) : S(0);
+      im = std::isfinite(value_of(t)) ? at(t) : at(S(0));
+    }
+  }
+  // Due now and the foot not down yet: the swing trajectories end just behind x_c, so z_s^d is below
+  // the ground and the foot goes down (as the paper's trigger does once L_y has passed L_y-).
+  if (value_of(im.T) <= 0) im.x_touchdown = s.xc - S(a.due_overshoot);
+  return im;
+}
+
+}  // namespace detail
+
+template <class S>
+GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart& start, const PlannerStateT<S>& s) {
+  GaitPlanT<S> plan;
+  const Lip lip{p.z0, gravity};
+  plan.xc_plus = start.xc_plus;
+  const detail::ImpactPlan<S> im =
+      p.adaptation.enabled ? detail::adapted_impact<S>(p, lip, start, s, plan.reason) : detail::paper_impact<S>(p, lip, s, plan.reason);
+  const S xL = im.xL;
+  plan.T = im.T;
+  plan.xL_minus = xL;
+  plan.yL_minus = im.lateral.yL_minus;
+  plan.lx_minus = im.lateral.lx_minus;
+  plan.yc_star = im.lateral.yc_star;
+  // Pre-impact targets. [PA eq. 20]: x_s- = x_c- - x* (x_c+ for x* with step adaptation).
+  // [PA eq. 23]: z_c_dot- = (Ly* - Ly-) / (x_c- - x*).
+  plan.xs_target = xL - im.xc_plus;
+  plan.zc_dot_target = im.zc_dot;
+  plan.ys_target = im.lateral.ys();
   // Desired trajectories in x_c from the step's start to the predicted impact.
   const double x0 = start.xc_plus;
-  S span = xL - S(x0);
+  S span = im.x_touchdown - S(x0);
   if (value_of(span) < 0.02) {
     if (plan.reason.empty()) plan.reason = "predicted impact too close to the step start";
     span = S(0.02);

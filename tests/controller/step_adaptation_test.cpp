@@ -1,0 +1,172 @@
+// Step adaptation from the momentum LIP (common/controller step_adaptation.hpp, plan_step): on the
+// nominal orbit it changes nothing; off it, each of its rules case by case, and its derivatives
+// (the planner is differentiated for exact Lie derivatives) against finite differences.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "pivot/controller/gait_planner.hpp"
+
+namespace pivot {
+namespace {
+
+constexpr double kG = 9.81;
+
+GaitParameters adaptive() {
+  GaitParameters g;
+  g.lateral_law = LateralLaw::Capture;
+  g.adaptation.enabled = true;
+  return g;
+}
+
+GaitParameters paper_trigger() {
+  GaitParameters g = adaptive();
+  g.adaptation.enabled = false;
+  return g;
+}
+
+const StepStart kStart{-0.18, -0.39, 0.21};
+
+// The state t after the step's start on the nominal orbit's LIP, lateral included.
+PlannerState on_orbit(const GaitParameters& g, double t) {
+  const Lip lip{g.z0, kG};
+  const SagittalLip sag = SagittalLip::from(lip, g.x_star, g.Ly_star);
+  const LateralLip lat = LateralLip::from(lip, 0.112, 0.226);  // the walked orbit's post-impact lateral state
+  return {sag.x(lip, t), lat.y(lip, t), lat.lx(lip, t), sag.ly(lip, t)};
+}
+
+TEST(StepAdaptation, TheLipReachesTheTimeItWasAskedFor) {
+  const Lip lip{0.7, kG};
+  for (const double ly : {0.5, 0.7, 1.0}) {
+    const SagittalLip sag = SagittalLip::from(lip, -0.18, ly);
+    for (const double x : {-0.05, 0.1, 0.25}) {
+      const double t = time_to_reach<double>(lip, sag, x);
+      ASSERT_TRUE(std::isfinite(t)) << ly << " " << x;
+      EXPECT_NEAR(sag.x(lip, t), x, 1e-12);
+      EXPECT_GT(t, 0);
+    }
+  }
+  // Too little momentum to pass over the pivot: x = 0.1 is never reached.
+  EXPECT_TRUE(std::isnan(time_to_reach<double>(lip, SagittalLip::from(lip, -0.18, 0.3), 0.1)));
+}
+
+TEST(StepAdaptation, OnTheNominalOrbitThePlanIsThePapers) {
+  const GaitParameters on = adaptive(), off = paper_trigger();
+  for (const double t : {0.0, 0.1, 0.2, 0.3, 0.4}) {
+    const PlannerState s = on_orbit(on, t);
+    const GaitPlan a = plan_step(on, kG, kStart, s), b = plan_step(off, kG, kStart, s);
+    EXPECT_NEAR(a.T, b.T, 1e-9) << t;
+    EXPECT_NEAR(a.xL_minus, b.xL_minus, 1e-9) << t;
+    EXPECT_NEAR(a.xs_target, b.xs_target, 1e-9) << t;
+    EXPECT_NEAR(a.ys_target, b.ys_target, 1e-9) << t;
+    EXPECT_NEAR(a.zc_dot_target, b.zc_dot_target, 1e-9) << t;
+  }
+}
+
+TEST(StepAdaptation, PushedForwardTheImpactComesNoEarlierThanTheWindowAndLandsFurther) {
+  const GaitParameters on = adaptive(), off = paper_trigger();
+  const double xn = nominal_impact_x(on, Lip{on.z0, kG});
+  // +0.08: the paper's trigger comes before the window; +0.25 (a ~17 N s push on the torso): L_y
+  // is past L_y- already, and the paper's plan falls back to its "cannot reach" guess.
+  for (const double push : {0.08, 0.25}) {
+    PlannerState s = on_orbit(on, 0.05);
+    s.ly += push;
+    const GaitPlan a = plan_step(on, kG, kStart, s), b = plan_step(off, kG, kStart, s);
+    EXPECT_NEAR(a.xL_minus, xn - on.adaptation.impact_window, 1e-9) << push;
+    EXPECT_GT(a.T, 0.05) << push;
+    if (push < 0.1) {
+      EXPECT_LT(b.xL_minus, xn - on.adaptation.impact_window) << "the paper's trigger comes early";
+      EXPECT_NEAR(a.xs_target, a.xL_minus - on.x_star, 1e-9) << "z_c_dot- within its bounds: x_c+ = x*";
+    } else {
+      // z_c_dot- at its bound: x_c+ further behind the new foot than x*, a longer step.
+      EXPECT_NEAR(a.zc_dot_target, on.adaptation.zc_dot_min, 1e-9);
+      EXPECT_GT(a.xs_target, a.xL_minus - on.x_star + 0.01);
+    }
+    EXPECT_GE(a.zc_dot_target, on.adaptation.zc_dot_min) << push;
+    EXPECT_LT(a.zc_dot_target, b.zc_dot_target) << "the momentum the impact will have, not L_y-: " << push;
+  }
+}
+
+TEST(StepAdaptation, PushedBackTheImpactComesNoLaterThanTheWindow) {
+  const GaitParameters on = adaptive(), off = paper_trigger();
+  PlannerState s = on_orbit(on, 0.05);
+  s.ly -= 0.1;
+  s.lx = 0.17;  // and little lateral momentum, so only the window acts
+  const GaitPlan a = plan_step(on, kG, kStart, s), b = plan_step(off, kG, kStart, s);
+  const double xn = nominal_impact_x(on, Lip{on.z0, kG});
+  EXPECT_GT(b.xL_minus, xn + on.adaptation.impact_window);
+  EXPECT_NEAR(a.xL_minus, xn + on.adaptation.impact_window, 1e-9);
+  EXPECT_LT(a.T, b.T);
+  EXPECT_LT(a.xs_target, b.xs_target) << "a shorter step";
+}
+
+TEST(StepAdaptation, ALateralPushOutwardEndsTheStepAtTheWidthBound) {
+  const GaitParameters on = adaptive(), off = paper_trigger();
+  PlannerState s = on_orbit(on, 0.05);
+  s.lx -= 0.12;  // pushed away from the stance foot (l_x = -z0 y_dot)
+  const GaitPlan a = plan_step(on, kG, kStart, s), b = plan_step(off, kG, kStart, s);
+  EXPECT_GT(b.ys_target, on.adaptation.step_width_max);
+  EXPECT_NEAR(a.ys_target, on.adaptation.step_width_max, 1e-6);
+  EXPECT_LT(a.T, b.T);
+  EXPECT_TRUE(a.valid) << a.reason;
+}
+
+TEST(StepAdaptation, ALateralPushInwardWaits) {
+  const GaitParameters on = adaptive(), off = paper_trigger();
+  PlannerState s = on_orbit(on, 0.05);
+  s.lx += 0.12;
+  const GaitPlan a = plan_step(on, kG, kStart, s), b = plan_step(off, kG, kStart, s);
+  EXPECT_NEAR(a.T, b.T, 1e-9);
+  EXPECT_NEAR(a.ys_target, b.ys_target, 1e-9);
+}
+
+TEST(StepAdaptation, ThePlacementPutsTheNextStepOnTheNominalEnergy) {
+  const GaitParameters g = adaptive();
+  const Lip lip{g.z0, kG};
+  const double gz0 = kG * g.z0, energy = g.Ly_star * g.Ly_star - gz0 * g.x_star * g.x_star;
+  for (const double ly : {0.85, 0.95, 1.05}) {
+    const StepPlacement<double> p = place_step<double>(g, lip, 0.18, ly);
+    EXPECT_DOUBLE_EQ(p.zc_dot, g.adaptation.zc_dot_min) << "the bound holds";
+    const double ly_plus = ly + (0.18 - p.xc_plus) * p.zc_dot;  // [PA eq. 16]
+    if (p.xc_plus > g.adaptation.xc_plus_min) {
+      EXPECT_NEAR(ly_plus * ly_plus - gz0 * p.xc_plus * p.xc_plus, energy, 1e-6) << ly;
+    }
+    EXPECT_LT(p.xc_plus, g.x_star);
+  }
+  const StepPlacement<double> nominal = place_step<double>(g, lip, nominal_impact_x(g, lip), g.Ly_minus);
+  EXPECT_NEAR(nominal.xc_plus, g.x_star, 1e-12);
+}
+
+TEST(StepAdaptation, TheAdaptedPlanHasTheDerivativesOfItsFiniteDifferences) {
+  // The width-bounded case (a root in the impact time) and the window case, in AutoDiff against
+  // central differences of the plain plan: T, x_c-, x_s- and y_s- in each of (x_c, y_c, l_x, l_y).
+  using AD = Eigen::AutoDiffScalar<Eigen::Vector4d>;
+  const GaitParameters g = adaptive();
+  PlannerState wide = on_orbit(g, 0.05);
+  wide.lx -= 0.12;
+  PlannerState fast = on_orbit(g, 0.05);
+  fast.ly += 0.25;
+  for (const PlannerState& s0 : {wide, fast}) {
+    PlannerStateT<AD> s;
+    const double v[4] = {s0.xc, s0.yc, s0.lx, s0.ly};
+    AD* f[4] = {&s.xc, &s.yc, &s.lx, &s.ly};
+    for (int i = 0; i < 4; ++i) *f[i] = AD(v[i], 4, i);
+    const GaitPlanT<AD> p = plan_step<AD>(g, kG, kStart, s);
+    for (int i = 0; i < 4; ++i) {
+      const double h = 1e-6;
+      double vp[4] = {v[0], v[1], v[2], v[3]}, vm[4] = {v[0], v[1], v[2], v[3]};
+      vp[i] += h;
+      vm[i] -= h;
+      const GaitPlan a = plan_step(g, kG, kStart, PlannerState{vp[0], vp[1], vp[2], vp[3]});
+      const GaitPlan b = plan_step(g, kG, kStart, PlannerState{vm[0], vm[1], vm[2], vm[3]});
+      EXPECT_NEAR(p.T.derivatives()(i), (a.T - b.T) / (2 * h), 1e-4) << i;
+      EXPECT_NEAR(p.xL_minus.derivatives()(i), (a.xL_minus - b.xL_minus) / (2 * h), 1e-4) << i;
+      EXPECT_NEAR(p.xs_target.derivatives()(i), (a.xs_target - b.xs_target) / (2 * h), 1e-4) << i;
+      EXPECT_NEAR(p.ys_target.derivatives()(i), (a.ys_target - b.ys_target) / (2 * h), 1e-4) << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pivot
