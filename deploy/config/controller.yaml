@@ -25,7 +25,7 @@ gait:
   step_adaptation:
     enabled: true
     impact_window: 0.03    # [m]
-    zc_dot_min: -0.3       # [m/s]
+    zc_dot_min: -1.0       # [m/s]
     zc_dot_max: 0.1        # [m/s]
     xc_plus_min: -0.32     # [m]
     xc_plus_max: -0.06     # [m]

@@ -67,9 +67,9 @@ TEST(StepAdaptation, OnTheNominalOrbitThePlanIsThePapers) {
 TEST(StepAdaptation, PushedForwardTheImpactComesNoEarlierThanTheWindowAndLandsFurther) {
   const GaitParameters on = adaptive(), off = paper_trigger();
   const double xn = nominal_impact_x(on, Lip{on.z0, kG});
-  // +0.08: the paper's trigger comes before the window; +0.25 (a ~17 N s push on the torso): L_y
-  // is past L_y- already, and the paper's plan falls back to its "cannot reach" guess.
-  for (const double push : {0.08, 0.25}) {
+  // +0.08: the paper's trigger comes before the window; +0.6: L_y is past L_y- already (the
+  // paper's plan falls back to its "cannot reach" guess), by more than z_c_dot- can take back.
+  for (const double push : {0.08, 0.6}) {
     PlannerState s = on_orbit(on, 0.05);
     s.ly += push;
     const GaitPlan a = plan_step(on, kG, kStart, s), b = plan_step(off, kG, kStart, s);
@@ -125,7 +125,7 @@ TEST(StepAdaptation, ThePlacementPutsTheNextStepOnTheNominalEnergy) {
   const GaitParameters g = adaptive();
   const Lip lip{g.z0, kG};
   const double gz0 = kG * g.z0, energy = g.Ly_star * g.Ly_star - gz0 * g.x_star * g.x_star;
-  for (const double ly : {0.85, 0.95, 1.05}) {
+  for (const double ly : {1.3, 1.5, 1.7}) {
     const StepPlacement<double> p = place_step<double>(g, lip, 0.18, ly);
     EXPECT_DOUBLE_EQ(p.zc_dot, g.adaptation.zc_dot_min) << "the bound holds";
     const double ly_plus = ly + (0.18 - p.xc_plus) * p.zc_dot;  // [PA eq. 16]

@@ -21,7 +21,7 @@ enum class LateralLaw { Paper, PaperAsPrinted, Capture };
 struct StepAdaptation {
   bool enabled = false;
   double impact_window = 0.03;                      // |x_c- - nominal x_c-| bound [m]
-  double zc_dot_min = -0.3, zc_dot_max = 0.1;       // pre-impact z_c_dot range [m/s]
+  double zc_dot_min = -1.0, zc_dot_max = 0.1;       // pre-impact z_c_dot range [m/s]
   double xc_plus_min = -0.32, xc_plus_max = -0.06;  // post-impact x_c range [m]
   double step_width_max = 0.34;                     // a wider y_s- ends the step early [m]
   double min_step_advance = 0.2;                    // x_c- - x_c+ of this step, at least [m]

@@ -42,10 +42,12 @@ S time_to_reach(const Lip& lip, const SagittalLipT<S>& sag, const S& x_target) {
   return log(u) / S(lip.lambda());
 }
 
-// Where the next step starts for an impact at (x_c-, l_y-): x_c+ on the nominal orbit's energy
-// level l_y^2 - g z0 x^2 (conserved on the LIP), with l_y+ from [PA eq. 16] and [PA eq. 15] and
-// z_c_dot- = (L_y* - L_y-) / (x_c- - x_c+) ([PA eq. 23] with x_c+ for x*) bounded. On the nominal
-// orbit z_c_dot- is within its bounds, l_y+ = L_y* and x_c+ = x*: nothing changes.
+// Where the next step starts for an impact at (x_c-, l_y-): [PA eq. 23] with x_c+ for x*,
+// z_c_dot- = (L_y* - l_y-) / (x_c- - x_c+), within its bounds. On the nominal orbit it is within
+// them, l_y+ = L_y* by [PA eq. 16] and x_c+ = x*: nothing changes. Beyond a bound z, l_y+ = a - z x_c+
+// with a = l_y- + z x_c- ([PA eq. 16], [PA eq. 15]), and x_c+ is put where the next step starts on
+// the nominal orbit's energy level l_y^2 - g z0 x^2 = E (conserved on the LIP): the negative root
+// of (g z0 - z^2) x^2 + 2 a z x - (a^2 - E) = 0; then x_c+ within its bounds.
 template <class S>
 struct StepPlacement {
   S xc_plus = S(0);  // post-impact x_c of the next step [m]
@@ -60,13 +62,18 @@ StepPlacement<S> place_step(const GaitParameters& p, const Lip& lip, const S& x_
   const double energy = p.Ly_star * p.Ly_star - gz0 * p.x_star * p.x_star;
   StepPlacement<S> r;
   r.xc_plus = S(p.x_star);
-  for (int i = 0; i < 10; ++i) {  // a contraction (gain ~0.15 at the bounds): 10 passes, ~1e-9 m
-    r.zc_dot = clamp_scalar<S>((S(p.Ly_star) - ly_minus) / (x_minus - r.xc_plus), a.zc_dot_min, a.zc_dot_max);
-    const S ly_plus = ly_minus + (x_minus - r.xc_plus) * r.zc_dot;  // [PA eq. 16] per unit mass
-    const S x2 = (ly_plus * ly_plus - S(energy)) / S(gz0);
-    r.xc_plus = value_of(x2) > a.xc_plus_max * a.xc_plus_max ? S(-sqrt(x2)) : S(a.xc_plus_max);
-    r.xc_plus = clamp_scalar<S>(r.xc_plus, a.xc_plus_min, a.xc_plus_max);
+  r.zc_dot = (S(p.Ly_star) - ly_minus) / (x_minus - r.xc_plus);  // [PA eq. 23]
+  if (value_of(r.zc_dot) >= a.zc_dot_min && value_of(r.zc_dot) <= a.zc_dot_max) return r;
+  const double z = value_of(r.zc_dot) < a.zc_dot_min ? a.zc_dot_min : a.zc_dot_max;
+  const S lin = ly_minus + S(z) * x_minus;
+  const S qa = S(gz0 - z * z), qb = S(2 * z) * lin, qc = S(energy) - lin * lin;
+  const S disc = qb * qb - S(4) * qa * qc;
+  if (value_of(qc) < 0 && value_of(disc) >= 0 && value_of(qa) > 0) {
+    r.xc_plus = (-qb - sqrt(disc)) / (S(2) * qa);
+  } else {
+    r.xc_plus = S(a.xc_plus_max);  // not even the nominal energy after the impact: the shortest step
   }
+  r.xc_plus = clamp_scalar<S>(r.xc_plus, a.xc_plus_min, a.xc_plus_max);
   r.zc_dot = clamp_scalar<S>((S(p.Ly_star) - ly_minus) / (x_minus - r.xc_plus), a.zc_dot_min, a.zc_dot_max);
   return r;
 }
