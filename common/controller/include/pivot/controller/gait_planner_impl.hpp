@@ -85,6 +85,7 @@ ImpactPlan<S> paper_impact(const GaitParameters& p, const Lip& lip, const Planne
 template <class S>
 ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const StepStart& start, const PlannerStateT<S>& s,
                              std::string& reason) {
+  using std::sqrt;
   const StepAdaptation& a = p.adaptation;
   const SagittalLipT<S> sag = SagittalLipT<S>::from(lip, s.xc, s.ly);
   const LateralLipT<S> lat = LateralLipT<S>::from(lip, s.yc, s.lx);
@@ -105,11 +106,22 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
   S xL = x_at_momentum<S>(lip, s.xc, s.ly, p.Ly_minus);
   xL = std::isfinite(value_of(xL)) ? clamp_scalar<S>(xL, xn - a.impact_window, xn + a.impact_window)
                                    : S(value_of(s.ly) > p.Ly_minus ? xn - a.impact_window : xn + a.impact_window);
-  S T = S(0);
-  if (value_of(s.xc) < value_of(xL)) {
-    T = time_to_reach<S>(lip, sag, xL);
-    if (!std::isfinite(value_of(T))) return paper_impact<S>(p, lip, s, reason);
+  if (value_of(s.xc) >= value_of(xL)) {
+    // Past the window's x_c- and the foot not down yet: the impact stays planned where it was, behind
+    // the COM (l_y- there from the LIP's energy), so z_s^d is below the ground and the foot goes
+    // down, as the paper's trigger does once L_y has passed L_y-. A target that moved on with the
+    // COM would make the step's end depend on when the foot lands (the Poincare map then diverged).
+    ImpactPlan<S> im = at(S(0));
+    im.xL = im.x_touchdown = xL;
+    const S ly2 = s.ly * s.ly + S(lip.g * lip.z0) * (xL * xL - s.xc * s.xc);
+    const StepPlacement<S> pl = place_step<S>(p, lip, xL, value_of(ly2) > 0 ? S(sqrt(ly2)) : s.ly);
+    im.xc_plus = pl.xc_plus;
+    im.zc_dot = pl.zc_dot;
+    im.lateral = lateral_target<S>(p, lip, lat, S(0), im.zc_dot);
+    return im;
   }
+  const S T = time_to_reach<S>(lip, sag, xL);
+  if (!std::isfinite(value_of(T))) return paper_impact<S>(p, lip, s, reason);
   ImpactPlan<S> im = at(T);
   // The step-width bound: if the placement at T is wider, end the step where it reaches the bound
   // (bisection in double, then one Newton step in S so the derivatives are those of the root). A
@@ -132,8 +144,8 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
       im = std::isfinite(value_of(t)) ? at(t) : at(S(0));
     }
   }
-  // Due now and the foot not down yet: the swing trajectories end just behind x_c, so z_s^d is below
-  // the ground and the foot goes down (as the paper's trigger does once L_y has passed L_y-).
+  // Ended by the width bound and due now: the swing trajectories end just behind x_c, so z_s^d is
+  // below the ground and the foot goes down.
   if (value_of(im.T) <= 0) im.x_touchdown = s.xc - S(a.due_overshoot);
   return im;
 }
