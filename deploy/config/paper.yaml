@@ -1,8 +1,9 @@
 # The paper's controller (Powell & Ames, Sec. IV and V-A) with only the documented sign
 # corrections (docs/controller.md "Signs"): pivot sim --controller paper.yaml. It differs from
-# controller.yaml (Pivot's default) in three ways: the lateral law [PA eq. 34] instead of LIP
+# controller.yaml (Pivot's default) in four ways: the lateral law [PA eq. 34] instead of LIP
 # capture, the torque bounds at every step of the horizon (A_k = A_0, as the paper's simulation),
-# and exact Lie derivatives (the coefficients k(q, qd) move with the state, Sec. IV-C). The QP
+# exact Lie derivatives (the coefficients k(q, qd) move with the state, Sec. IV-C), and no step
+# adaptation (the impact when L_y reaches L_y- [PA eq. 24] [PA eq. 25], x_c+ = x* [PA eq. 20]). The QP
 # has only the paper's constraints: torque bounds and the momentum transfer [PA eq. 23], no
 # contact constraints. docs/results.md compares the two.
 gait:
