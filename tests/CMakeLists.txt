@@ -40,7 +40,7 @@ target_link_libraries(controller_test PRIVATE pivot_test_support pivot_walking_s
 pivot_gtest(controller_test "unit;controller" 300)
 
 add_executable(step_adaptation_test controller/step_adaptation_test.cpp)
-target_link_libraries(step_adaptation_test PRIVATE pivot_test_support pivot_controller)
+target_link_libraries(step_adaptation_test PRIVATE pivot_test_support pivot_controller_config)
 pivot_gtest(step_adaptation_test "unit;controller" 60)
 add_executable(impact_anticipation_test controller/impact_anticipation_test.cpp)
 target_link_libraries(impact_anticipation_test PRIVATE pivot_test_support pivot_walking_sim pivot_controller_config pivot_initial_state_config)

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "pivot/controller/controller_config_loader.hpp"
 #include "pivot/controller/gait_planner.hpp"
 
 namespace pivot {
@@ -166,6 +167,44 @@ TEST(StepAdaptation, TheAdaptedPlanHasTheDerivativesOfItsFiniteDifferences) {
       EXPECT_NEAR(p.ys_target.derivatives()(i), (a.ys_target - b.ys_target) / (2 * h), 1e-4) << i;
     }
   }
+}
+
+}  // namespace
+}  // namespace pivot
+
+namespace pivot {
+namespace {
+
+TEST(StepAdaptation, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
+  const GaitParameters g = load_gait_parameters(YamlReader::from_string(
+      "step_adaptation: {enabled: true, impact_window: 0.02, zc_dot_min: -0.8, zc_dot_max: 0.2, xc_plus_min: -0.3,\n"
+      "                  xc_plus_max: -0.05, step_width_max: 0.3, min_step_advance: 0.1, due_overshoot: 0.01}\n",
+      "test"));
+  EXPECT_TRUE(g.adaptation.enabled);
+  EXPECT_DOUBLE_EQ(g.adaptation.impact_window, 0.02);
+  EXPECT_DOUBLE_EQ(g.adaptation.zc_dot_min, -0.8);
+  EXPECT_DOUBLE_EQ(g.adaptation.zc_dot_max, 0.2);
+  EXPECT_DOUBLE_EQ(g.adaptation.xc_plus_min, -0.3);
+  EXPECT_DOUBLE_EQ(g.adaptation.xc_plus_max, -0.05);
+  EXPECT_DOUBLE_EQ(g.adaptation.step_width_max, 0.3);
+  EXPECT_DOUBLE_EQ(g.adaptation.min_step_advance, 0.1);
+  EXPECT_DOUBLE_EQ(g.adaptation.due_overshoot, 0.01);
+  EXPECT_FALSE(load_gait_parameters(YamlReader::from_string("z0: 0.7\n", "test")).adaptation.enabled) << "off unless asked";
+  EXPECT_THROW(load_gait_parameters(YamlReader::from_string("step_adaptation: {enable: true}\n", "test")), std::exception)
+      << "a misspelt key is refused";
+  const auto refused = [](const char* yaml, const char* name) {
+    try {
+      load_gait_parameters(YamlReader::from_string(yaml, "test"));
+      ADD_FAILURE() << name << " accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  };
+  refused("step_adaptation: {impact_window: 1.0}\n", "impact_window");
+  refused("step_adaptation: {zc_dot_min: 0.5}\n", "zc_dot_min");
+  refused("step_adaptation: {xc_plus_max: -0.5}\n", "xc_plus_max");
+  refused("step_adaptation: {step_width_max: 5}\n", "step_width_max");
+  refused("step_adaptation: {min_step_advance: -1}\n", "min_step_advance");
 }
 
 }  // namespace
