@@ -309,3 +309,12 @@ pivot_gtest(mpc_responder_test "unit;controller" 120)
 add_executable(plant_tick_server_test plant/plant_tick_server_test.cpp)
 target_link_libraries(plant_tick_server_test PRIVATE pivot_test_support pivot_plant_stage)
 pivot_gtest(plant_tick_server_test "unit" 60)
+
+# The terrain (terrain.yaml): heights, friction, the grid, the loader; the ODE plant's ground.
+add_executable(terrain_test terrain/terrain_test.cpp)
+target_link_libraries(terrain_test PRIVATE pivot_terrain GTest::gtest GTest::gtest_main)
+pivot_gtest(terrain_test "unit" 60)
+add_executable(ode_ground_test plant/ode_ground_test.cpp)
+target_include_directories(ode_ground_test PRIVATE ${PROJECT_SOURCE_DIR}/common/plant/src)
+target_link_libraries(ode_ground_test PRIVATE pivot_ode_plant PkgConfig::ODE GTest::gtest GTest::gtest_main)
+pivot_gtest(ode_ground_test "unit;physics" 60)

@@ -32,6 +32,14 @@ gait:
     step_width_max: 0.34   # [m]
     min_step_advance: 0.2  # x_c- - x_c+ of the step, at least [m]
     due_overshoot: 0.02    # a step due now: its swing ends this far behind x_c [m]
+  # Late touchdown (docs/controller.md "Blind walking"): the foot not down where the plan ends its
+  # trajectories (a step down, a downhill slope; the controller is never told the terrain): the
+  # swing foot stops reaching forward within swing_reach of x_c and keeps going down at the rate
+  # it was landing with. Off: the paper's polynomials go on.
+  late_touchdown:
+    enabled: true
+    swing_reach: 0.05      # [m]
+    descent_slope: 1.5     # the swing foot goes down at least this fast per unit of x_c [m/m]
 mpc:
   dt: 0.02           # Delta T of [PA eq. 32] [s]
   epsilon: 100       # I_eps = diag(eps, 1): position errors weighted by eps

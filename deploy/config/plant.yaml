@@ -23,6 +23,7 @@ backup_tick:                  # real time: a second plant thread serves a tick i
                               #   would have answered in time, and turns them into late commands
 robot: robot.yaml
 initial_states: initial_states.yaml
+terrain: terrain.yaml         # the ground (slopes, steps, rough ground, friction patches); the controller never reads it
 initial_state: walking
 clock: realtime               # realtime | lockstep
 command_timeout_s: 0.02       # realtime: no fresh command for this long -> damping

@@ -32,7 +32,9 @@ MujocoBiped::MujocoBiped(const std::string& path) {
   if (!model_) throw std::runtime_error("cannot load the MJCF " + path + ": " + error);
   data_ = mj_makeData(model_);
   torso_ = id_of(model_, mjOBJ_BODY, "torso", "body");
-  ground_ = id_of(model_, mjOBJ_GEOM, "ground", "geom");
+  bool ground = false;
+  for (int g = 0; g < model_->ngeom; ++g) ground |= is_ground(g);
+  if (!ground) throw std::runtime_error("the MJCF has no geom named 'ground' or 'ground_...' (docs/hardware.md, The MuJoCo plant)");
   for (int l = 0; l < 5; ++l) links_[l] = id_of(model_, mjOBJ_BODY, kLinks[l], "body");
   for (int k = 0; k < 2; ++k) foot_geom_[k] = id_of(model_, mjOBJ_GEOM, kFeet[k], "geom");
   for (int j = 0; j < 6; ++j) {
@@ -80,14 +82,20 @@ bool MujocoBiped::step(const std::array<double, 6>& torque, double tick_s) {
   return data_->warning[mjWARN_BADQACC].number == unstable;
 }
 
+bool MujocoBiped::is_ground(int geom) const {
+  const char* name = mj_id2name(model_, mjOBJ_GEOM, geom);
+  return name && (std::strcmp(name, "ground") == 0 || std::strncmp(name, "ground_", 7) == 0);
+}
+
 void MujocoBiped::read_feet() {
   for (int k = 0; k < 2; ++k) {
     FootReading& f = feet_[k];
     f = FootReading{};
+    double deepest = 1e9;
     for (int i = 0; i < data_->ncon; ++i) {
       const mjContact& c = data_->contact[i];
       const bool is1 = c.geom1 == foot_geom_[k], is2 = c.geom2 == foot_geom_[k];
-      if (!(is1 || is2) || (c.geom1 != ground_ && c.geom2 != ground_)) continue;
+      if (!(is1 || is2) || !is_ground(is1 ? c.geom2 : c.geom1)) continue;
       mjtNum local[6];
       mj_contactForce(model_, data_, i, local);  // contact frame: normal, two tangents, torsion
       // The force on geom2 along the frame's axes (the rows of c.frame; the normal from geom1 to
@@ -95,8 +103,12 @@ void MujocoBiped::read_feet() {
       const double sign = is2 ? 1.0 : -1.0;
       for (int a = 0; a < 3; ++a) f.force[a] += sign * (c.frame[a] * local[0] + c.frame[3 + a] * local[1] + c.frame[6 + a] * local[2]);
       if (c.dim >= 4) f.yaw_moment += sign * c.frame[2] * local[3];
+      if (c.dist < deepest) {  // the normal from the ground to the foot
+        deepest = c.dist;
+        for (int a = 0; a < 3; ++a) f.normal[a] = sign * c.frame[a];
+      }
     }
-    f.contact = f.force[2] > 0;
+    f.contact = f.normal_force() > 0;
     mjtNum vel[6];
     mj_objectVelocity(model_, data_, mjOBJ_GEOM, foot_geom_[k], vel, 0);  // world: angular, linear
     for (int a = 0; a < 3; ++a) {
@@ -133,7 +145,7 @@ void MujocoBiped::sense(pivot_msg_SensorState& s) const {
                                R[2] * f[0] + R[5] * f[1] + R[8] * f[2]};
   for (int k = 0; k < 2; ++k) {
     s.foot_contact[k] = feet_[k].contact;
-    s.foot_normal_force[k] = std::max(0.0, feet_[k].force[2]);
+    s.foot_normal_force[k] = std::max(0.0, feet_[k].normal_force());
   }
 }
 
@@ -157,7 +169,7 @@ void MujocoBiped::truth(pivot_msg_GroundTruth& g, int stance) const {
   // axis (x = y_tibia x z), mirrored in y for the left leg (docs/robot.md).
   const FootReading& f = feet_[stance];
   const double radius = model_->geom_size[3 * foot_geom_[stance]];
-  const V3 p{f.point[0], f.point[1], f.point[2] - radius};
+  const V3 p{f.point[0] - radius * f.normal[0], f.point[1] - radius * f.normal[1], f.point[2] - radius * f.normal[2]};
   g.pivot_position = {p.x, p.y, p.z};
   const mjtNum* Rt = d->ximat + 9 * links_[stance == 0 ? 2 : 4];
   const V3 x = cross({Rt[1], Rt[4], Rt[7]}, {0, 0, 1});
@@ -179,6 +191,7 @@ void MujocoBiped::truth(pivot_msg_GroundTruth& g, int stance) const {
     g.feet[k].force = {feet_[k].force[0], feet_[k].force[1], feet_[k].force[2]};
     g.feet[k].velocity = {feet_[k].velocity[0], feet_[k].velocity[1], feet_[k].velocity[2]};
     g.feet[k].yaw_moment = feet_[k].yaw_moment;
+    g.feet[k].normal = {feet_[k].normal[0], feet_[k].normal[1], feet_[k].normal[2]};
   }
 }
 

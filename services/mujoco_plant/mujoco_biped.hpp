@@ -19,6 +19,8 @@ struct FootReading {
   double velocity[3] = {0, 0, 0};  // of the foot point, world [m/s]
   double yaw_moment = 0;           // the ground's moment about the normal [N m]
   double point[3] = {0, 0, 0};     // the foot point (sphere centre), world [m]
+  double normal[3] = {0, 0, 1};    // the ground's unit normal at the (deepest) contact, world
+  double normal_force() const { return force[0] * normal[0] + force[1] * normal[1] + force[2] * normal[2]; }
 };
 
 class MujocoBiped {
@@ -51,7 +53,8 @@ class MujocoBiped {
   void read_feet();
   mjModel* model_ = nullptr;
   mjData* data_ = nullptr;
-  int torso_ = -1, ground_ = -1;
+  bool is_ground(int geom) const;  // a geom named "ground" or "ground_..." (docs/hardware.md)
+  int torso_ = -1;
   int links_[5] = {-1, -1, -1, -1, -1};  // torso, right femur, right tibia, left femur, left tibia
   int foot_geom_[2] = {-1, -1};
   int qpos_[6], dof_[6], actuator_[6];

@@ -383,7 +383,7 @@ class MujocoPlant {
     double force[2];
     for (int k = 0; k < 2; ++k) {
       contact[k] = biped_.foot(k).contact;
-      force[k] = std::max(0.0, biped_.foot(k).force[2]);
+      force[k] = std::max(0.0, biped_.foot(k).normal_force());
     }
     if (tracker_.update(contact, force)) {
       stance_first_seq_ = seq_;

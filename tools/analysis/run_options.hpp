@@ -32,6 +32,7 @@ inline Setup load_setup(const std::string& controller_path, const std::string& p
   s.robot = load_robot_parameters(resolve_config("robot.yaml"));
   const YamlReader plant = YamlReader::from_file(resolve_config(plant_path));
   if (plant.has("physics")) s.plant = load_plant_config(plant.child("physics"));
+  if (const std::string t = plant_terrain_path(plant, resolve_config(plant_path)); !t.empty()) set_terrain_file(s.plant, t);
   s.controller = load_controller_config(resolve_config(controller_path));
   s.plant_robot = s.robot;
   return s;
@@ -66,6 +67,7 @@ struct SetupFlags {
   std::vector<std::string> plant_scale;  // "name=factor" lists, joined
   double speed = 0;                      // 0: controller.yaml's L_y*, L_y-
   std::string contact;                   // "": the plant file's; pinned | frictional
+  std::string terrain;                   // "": the plant file's; a terrain file
 };
 
 // --controller, --plant, --engine, --speed, and with `model_error` --plant-robot, --plant-scale.
@@ -78,6 +80,7 @@ inline void add_setup_flags(CLI::App& app, SetupFlags& f, bool model_error = tru
   app.add_option("--speed", f.speed, "L_y* and L_y- for the LIP speed V [m/s] (as pivot gait --speed)")->check(cli::Positive);
   app.add_option("--contact", f.contact, "pinned | frictional: the ODE plant's foot contact, over the plant file's")
       ->check(CLI::IsMember({"pinned", "frictional"}));
+  app.add_option("--terrain", f.terrain, "the ground: a terrain file (deploy/config/terrain/*.yaml), over the plant file's");
   if (!model_error) return;
   app.add_option("--plant-robot", f.plant_robot, "the plant simulates this robot file; the controller keeps robot.yaml (model error)");
   app.add_option("--plant-scale", f.plant_scale,
@@ -98,6 +101,15 @@ inline Setup load_setup(const SetupFlags& f) {
   set_plant_robot(s, f.plant_robot, joined(f.plant_scale));
   if (f.speed > 0) set_speed(s, f.speed);
   if (!f.contact.empty()) s.plant.contact = f.contact == "pinned" ? ContactModel::Pinned : ContactModel::Frictional;
+  if (!f.terrain.empty()) {
+    set_terrain_file(s.plant, resolve_config(f.terrain));
+  } else {
+    try {
+      s.plant.validate();  // --contact pinned on the plant file's terrain
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(std::string("--contact: ") + e.what());
+    }
+  }
   return s;
 }
 

@@ -3,8 +3,8 @@
 namespace pivot {
 
 GaitParameters load_gait_parameters(const YamlReader& r) {
-  r.only_keys(
-      {"z0", "x_star", "yc_d", "Ly_star", "Ly_minus", "Lx_d", "rho", "zs_max", "u_max", "lateral_law", "lateral_gain", "step_adaptation"});
+  r.only_keys({"z0", "x_star", "yc_d", "Ly_star", "Ly_minus", "Lx_d", "rho", "zs_max", "u_max", "lateral_law", "lateral_gain",
+               "step_adaptation", "late_touchdown"});
   GaitParameters g;
   g.z0 = r.number("z0", g.z0);
   g.x_star = r.number("x_star", g.x_star);
@@ -39,6 +39,13 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
     s.step_width_max = a.number("step_width_max", s.step_width_max);
     s.min_step_advance = a.number("min_step_advance", s.min_step_advance);
     s.due_overshoot = a.number("due_overshoot", s.due_overshoot);
+  }
+  if (r.has("late_touchdown")) {
+    const YamlReader a = r.child("late_touchdown");
+    a.only_keys({"enabled", "swing_reach", "descent_slope"});
+    g.late_touchdown.enabled = a.boolean("enabled", g.late_touchdown.enabled);
+    g.late_touchdown.swing_reach = a.number("swing_reach", g.late_touchdown.swing_reach);
+    g.late_touchdown.descent_slope = a.number("descent_slope", g.late_touchdown.descent_slope);
   }
   return r.validated(g);
 }

@@ -30,6 +30,9 @@ void GaitParameters::validate() const {
   check(a.min_step_advance >= 0 && a.min_step_advance <= 0.5, "step_adaptation.min_step_advance", a.min_step_advance);
   check(a.due_overshoot >= 0 && a.due_overshoot <= 0.1, "step_adaptation.due_overshoot", a.due_overshoot);
   check(a.step_width_max > 0 && a.step_width_max <= 0.8, "step_adaptation.step_width_max", a.step_width_max);
+  check(late_touchdown.swing_reach > 0 && late_touchdown.swing_reach <= 0.3, "late_touchdown.swing_reach", late_touchdown.swing_reach);
+  check(late_touchdown.descent_slope >= 0 && late_touchdown.descent_slope <= 10, "late_touchdown.descent_slope",
+        late_touchdown.descent_slope);
 }
 
 template GaitPlanT<double> plan_step<double>(const GaitParameters&, double, const StepStart&, const PlannerStateT<double>&);

@@ -18,11 +18,13 @@ struct DesiredDerivatives {
 // Frozen coefficients: H_i depends on p only through the phase variable x_c.
 DesiredDerivatives frozen_desired(const GaitPlan& plan, double xc) {
   DesiredDerivatives d;
-  d.H << plan.xs_d.value(xc), plan.ys_d.value(xc), plan.zs_d.value(xc), plan.zc_d.value(xc);
-  d.grad.col(0) << plan.xs_d.d1(xc), plan.ys_d.d1(xc), plan.zs_d.d1(xc), plan.zc_d.d1(xc);
+  const std::array<PhaseValue<double>, 4> h = desired_outputs(plan, xc);
   for (auto& m : d.hess) m.setZero();
-  d.hess[2](0, 0) = plan.zs_d.d2(xc);
-  d.hess[3](0, 0) = plan.zc_d.d2(xc);
+  for (int i = 0; i < 4; ++i) {
+    d.H(i) = h[i].v;
+    d.grad(i, 0) = h[i].d1;
+    d.hess[i](0, 0) = h[i].d2;
+  }
   return d;
 }
 
@@ -42,7 +44,8 @@ DesiredDerivatives exact_desired(const GaitParameters& gait, double g, const Ste
   s.lx = x[2];
   s.ly = x[3];
   const GaitPlanT<AD2> plan = plan_step<AD2>(gait, g, start, s);
-  const AD2 H[4] = {plan.xs_d.value(x[0]), plan.ys_d.value(x[0]), plan.zs_d.value(x[0]), plan.zc_d.value(x[0])};
+  const std::array<PhaseValue<AD2>, 4> h = desired_outputs<AD2>(plan, x[0]);
+  const AD2 H[4] = {h[0].v, h[1].v, h[2].v, h[3].v};
   DesiredDerivatives d;
   for (int i = 0; i < 4; ++i) {
     d.H(i) = H[i].value().value();

@@ -179,6 +179,9 @@ GaitReferenceSample from_msg(const pivot_msg_GaitReference& m, const GaitParamet
   }
   for (int i = 0; i < 3; ++i) p.zs_d.k[i] = m.kz[i];
   for (int i = 0; i < 4; ++i) p.zc_d.k[i] = m.kc[i];
+  p.x_end = m.x_end;
+  p.swing_reach = m.swing_reach;
+  p.descent_slope = m.descent_slope;
   r.params = from_msg(m.params, base);
   return r;
 }
@@ -207,15 +210,20 @@ pivot_msg_GaitReference to_msg(const GaitReferenceSample& r) {
   }
   for (int i = 0; i < 3; ++i) m.kz[i] = p.zs_d.k[i];
   for (int i = 0; i < 4; ++i) m.kc[i] = p.zc_d.k[i];
+  m.x_end = p.x_end;
+  m.swing_reach = p.swing_reach;
+  m.descent_slope = p.descent_slope;
   m.params = to_msg(r.params);
   return m;
 }
 
 std::optional<std::string> gait_reference_problem(const pivot_msg_GaitReference& r) {
   const double v[] = {r.time_to_impact, r.zc_dot_target, r.kx[0], r.kx[1], r.ky[0], r.ky[1], r.kz[0],
-                      r.kz[1],          r.kz[2],         r.kc[0], r.kc[1], r.kc[2], r.kc[3]};
+                      r.kz[1],          r.kz[2],         r.kc[0], r.kc[1], r.kc[2], r.kc[3], r.x_end};
   for (double x : v)
     if (!std::isfinite(x)) return "non-finite coefficients";
+  if (!(r.swing_reach >= 0 && r.swing_reach <= 0.3)) return "swing_reach outside 0 .. 0.3 m";
+  if (!(r.descent_slope >= 0 && r.descent_slope <= 10)) return "descent_slope outside 0 .. 10";
   // The step's start and parameters: the MPC evaluates every later sample's plan from them (step_start pairing).
   const double start[] = {r.xL_minus, r.yL_minus, r.Lx_minus, r.yc_star, r.xs_target, r.ys_target, r.xc_plus, r.xs_plus, r.ys_plus};
   for (double x : start)
@@ -278,6 +286,7 @@ pivot_msg_GroundTruth to_msg(const GroundTruthSample& g) {
     m.feet[i].force = vec(g.feet[i].force);
     m.feet[i].velocity = vec(g.feet[i].velocity);
     m.feet[i].yaw_moment = g.feet[i].yaw_moment;
+    m.feet[i].normal = vec(g.feet[i].normal);
   }
   set_string(m.contact_model, g.contact_model);
   return m;
@@ -337,6 +346,7 @@ GroundTruthSample from_msg(const pivot_msg_GroundTruth& m) {
     g.feet[i].force = vec(m.feet[i].force);
     g.feet[i].velocity = vec(m.feet[i].velocity);
     g.feet[i].yaw_moment = m.feet[i].yaw_moment;
+    g.feet[i].normal = vec(m.feet[i].normal);
   }
   g.contact_model = std::string(m.contact_model, strnlen(m.contact_model, sizeof m.contact_model));
   return g;

@@ -37,6 +37,7 @@ TickRecord tick_record(const pivot_msg_GroundTruth& g, const pivot_msg_GaitRefer
     r.feet[i].force = vec(g.feet[i].force);
     r.feet[i].velocity = vec(g.feet[i].velocity);
     r.feet[i].yaw_moment = g.feet[i].yaw_moment;
+    r.feet[i].normal = vec(g.feet[i].normal);
   }
   JointVector phys;
   for (int i = 0; i < kNumActuated; ++i) phys(i) = g.applied_torque[i];

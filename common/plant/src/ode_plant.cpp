@@ -1,5 +1,7 @@
 #include "pivot/plant/ode_plant.hpp"
 
+#include "ode_ground.hpp"
+
 #include <ode/ode.h>
 
 #include <cmath>
@@ -69,8 +71,10 @@ struct OdePlant::Impl {
   // Frictional contact: the ground plane and a sphere per foot ([0] right, [1] left), the
   // contact joints of the current step and what they applied.
   dSpaceID space = nullptr;
-  dGeomID ground = nullptr;
+  std::unique_ptr<OdeGround> ground;
   dGeomID foot[2] = {};
+  double mu[2] = {};  // each foot's friction where it touches (terrain.yaml's patches)
+  Eigen::Vector3d normal[2] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ()};  // the ground's, where it touches
   dJointGroupID contacts = nullptr;
   dJointFeedback foot_feedback[2] = {};
   bool touching[2] = {};
@@ -78,10 +82,10 @@ struct OdePlant::Impl {
   void destroy() {
     if (contacts) dJointGroupDestroy(contacts);
     if (space) dSpaceDestroy(space);  // destroys its geoms too
+    ground.reset();                   // the height field's data, after its geom
     if (world) dWorldDestroy(world);  // destroys bodies and joints too
     contacts = nullptr;
     space = nullptr;
-    ground = nullptr;
     foot[0] = foot[1] = nullptr;
     world = nullptr;
     pivot = nullptr;
@@ -147,7 +151,7 @@ void OdePlant::reset(const StanceFrame& frame, const Eigen::VectorXd& q, const E
     return;
   }
   m.space = dSimpleSpaceCreate(nullptr);
-  m.ground = dCreatePlane(m.space, 0, 0, 1, 0);
+  m.ground = std::make_unique<OdeGround>(config_.terrain, m.space);
   m.contacts = dJointGroupCreate(0);
   for (int leg = 0; leg < 2; ++leg) {
     const int tibia = leg == 0 ? kPhysRightTibia : kPhysLeftTibia;
@@ -258,7 +262,7 @@ StepEvents OdePlant::frictional_step(double dt, StepEvents& ev) {
   const Leg swing = other(frame_.stance);
   const FootContact& sw = feet_[swing == Leg::Right ? 0 : 1];
   // swing_max_height_: the highest the swing foot point has been in this step (check_fall).
-  if (sw.contact && sw.force.z() >= config_.touchdown_force && swing_max_height_ - config_.foot_radius > config_.lift_height) {
+  if (sw.contact && sw.normal_force() >= config_.touchdown_force && swing_max_height_ - config_.foot_radius > config_.lift_height) {
     const RobotBodies after = bodies();
     last_impact_.frame_minus = frame_;
     last_impact_.bodies_minus = before;
@@ -270,7 +274,7 @@ StepEvents OdePlant::frictional_step(double dt, StepEvents& ev) {
     last_impact_.plus = state_from_bodies(frame_, after);
     last_impact_.time = time_ + dt;
     ++step_index_;
-    swing_max_height_ = foot_position(model_, after, other(frame_.stance)).z();
+    swing_max_height_ = clearance(foot_position(model_, after, other(frame_.stance)));
     ev.impact = true;
   } else {
     frame_ = frame_at_foot(model_, bodies(), frame_.stance);  // the frame follows the stance foot
@@ -290,13 +294,17 @@ void OdePlant::make_foot_contacts(double dt, const FrictionBound* bound) {
   Impl& m = *impl_;
   dJointGroupEmpty(m.contacts);
   const double kp = config_.contact_stiffness, kd = config_.contact_damping;
-  const double spin = config_.friction_coefficient * (2.0 / 3.0) * config_.patch_radius;  // torsional friction of a uniform disc
+  const double spin = (2.0 / 3.0) * config_.patch_radius;  // torsional friction of a uniform disc, per mu F_n
   for (int leg = 0; leg < 2; ++leg) {
     m.touching[leg] = false;
-    dContactGeom g;
-    if (dCollide(m.foot[leg], m.ground, 1, &g, sizeof g) < 1) continue;
+    const std::optional<dContactGeom> g = m.ground->contact(m.foot[leg]);
+    if (!g) continue;
+    if (!bound) {
+      m.mu[leg] = config_.terrain.friction_at(g->pos[0], g->pos[1], config_.friction_coefficient);
+      m.normal[leg] = Eigen::Vector3d(g->normal[0], g->normal[1], g->normal[2]).normalized();
+    }
     dContact c{};
-    c.geom = g;
+    c.geom = *g;
     // Axis-dependent: mu and mu2 for the two tangents, rho and rho2 (rolling, none: the foot is a
     // point with a patch, not a ball) apart from rhoN (spinning, the patch's torsional friction).
     c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactRolling | dContactAxisDep;
@@ -309,8 +317,8 @@ void OdePlant::make_foot_contacts(double dt, const FrictionBound* bound) {
       c.surface.rhoN = b.spin;
     } else {
       c.surface.mode |= dContactApprox1;
-      c.surface.mu = c.surface.mu2 = config_.friction_coefficient;
-      c.surface.rhoN = spin;
+      c.surface.mu = c.surface.mu2 = m.mu[leg];
+      c.surface.rhoN = m.mu[leg] * spin;
     }
     c.surface.rho = c.surface.rho2 = 0;
     c.surface.soft_erp = dt * kp / (dt * kp + kd);
@@ -333,22 +341,28 @@ void OdePlant::make_foot_contacts(double dt, const FrictionBound* bound) {
 // mu F_n (at most kCoulombPasses solves; a step still off it is counted in coulomb_unresolved_).
 void OdePlant::resolve_coulomb(double dt, const RobotBodies& before, StepEvents& ev) {
   constexpr int kCoulombPasses = 8;
-  const double mu = config_.friction_coefficient, spin = (2.0 / 3.0) * config_.patch_radius;
-  auto tangential = [](const FootContact& f) { return std::hypot(f.force.x(), f.force.y()); };
-  auto normal = [](const FootContact& f) { return std::max(f.force.z(), 0.0); };
+  const double* mu = impl_->mu;  // each foot's, where it touches
+  const double spin = (2.0 / 3.0) * config_.patch_radius;
+  auto tangential = [](const FootContact& f) { return f.tangential_force(); };
+  auto normal = [](const FootContact& f) { return std::max(f.normal_force(), 0.0); };
   bool outside = false;
-  for (const FootContact& f : feet_) outside |= f.contact && tangential(f) > mu * normal(f) * (1 + kCoulombTolerance);
+  for (int leg = 0; leg < 2; ++leg) {
+    const FootContact& f = feet_[leg];
+    outside |= f.contact && tangential(f) > mu[leg] * normal(f) * (1 + kCoulombTolerance);
+  }
   if (!outside) return;
   ++coulomb_resolves_;
   FrictionBound bound[2];
   double b_prev[2] = {}, g_prev[2] = {};
   bool secant[2] = {false, false};
-  for (int leg = 0; leg < 2; ++leg) bound[leg].t1 = mu * normal(feet_[leg]);
+  for (int leg = 0; leg < 2; ++leg) bound[leg].t1 = mu[leg] * normal(feet_[leg]);
   for (int pass = 0; pass < kCoulombPasses; ++pass) {
     for (int leg = 0; leg < 2; ++leg) {
       const Eigen::Vector3d& f = feet_[leg].force;
-      const double ft = tangential(feet_[leg]);
-      if (ft > 1e-9) bound[leg].dir = Eigen::Vector3d(f.x() / ft, f.y() / ft, 0);
+      const Eigen::Vector3d& n = impl_->normal[leg];
+      const Eigen::Vector3d t = f - f.dot(n) * n;                      // in the ground's tangent plane
+      const Eigen::Vector3d x = Eigen::Vector3d::UnitX() - n.x() * n;  // no tangential force yet: any tangent
+      bound[leg].dir = t.norm() > 1e-9 ? t.normalized() : x.normalized();
       bound[leg].t2 = 0;
       bound[leg].spin = spin * bound[leg].t1;
     }
@@ -360,10 +374,11 @@ void OdePlant::resolve_coulomb(double dt, const RobotBodies& before, StepEvents&
     for (int leg = 0; leg < 2; ++leg) {
       const FootContact& f = feet_[leg];
       if (!f.contact) continue;
-      const double b = bound[leg].t1, g = mu * normal(f) - b;
+      const double b = bound[leg].t1, g = mu[leg] * normal(f) - b;
       const bool sliding = tangential(f) >= b * (1 - 1e-6) - 1e-9;
-      if (sliding ? std::abs(g) > 0.5 * kCoulombTolerance * b : tangential(f) > mu * normal(f) * (1 + kCoulombTolerance)) settled = false;
-      double next = mu * normal(f);  // the fixed point's step; the secant's once two slides are known
+      if (sliding ? std::abs(g) > 0.5 * kCoulombTolerance * b : tangential(f) > mu[leg] * normal(f) * (1 + kCoulombTolerance))
+        settled = false;
+      double next = mu[leg] * normal(f);  // the fixed point's step; the secant's once two slides are known
       if (sliding && secant[leg] && std::abs(g - g_prev[leg]) > 1e-12) next = b - g * (b - b_prev[leg]) / (g - g_prev[leg]);
       b_prev[leg] = b, g_prev[leg] = g, secant[leg] = sliding;
       bound[leg].t1 = std::max(next, 0.0);
@@ -379,11 +394,12 @@ void OdePlant::update_contacts(const StepEvents&) {
   for (int leg = 0; leg < 2; ++leg) {
     FootContact& f = feet_[leg];
     f.contact = m.touching[leg];
+    f.normal = m.touching[leg] ? m.normal[leg] : Eigen::Vector3d::UnitZ();
     const Leg l = leg == 0 ? Leg::Right : Leg::Left;
     f.force = m.touching[leg] ? vec(m.foot_feedback[leg].f1) : Eigen::Vector3d::Zero();
     f.velocity = foot_velocity(model_, b, l);
     // The contact acts at the sphere's lowest point; t1 is about the tibia's COM.
-    const Eigen::Vector3d at = foot_position(model_, b, l) - Eigen::Vector3d(0, 0, config_.foot_radius);
+    const Eigen::Vector3d at = foot_position(model_, b, l) - config_.foot_radius * f.normal;
     const BodyState& t = b[leg == 0 ? kPhysRightTibia : kPhysLeftTibia];
     f.yaw_moment = m.touching[leg] ? (vec(m.foot_feedback[leg].t1) - (at - t.p).cross(f.force)).z() : 0.0;
   }
@@ -470,7 +486,7 @@ void OdePlant::do_impact(const RobotBodies& b, StepEvents& ev) {
   last_impact_.plus = state_from_bodies(frame_, last_impact_.bodies_plus);
   last_impact_.time = time_;
   ++step_index_;
-  swing_max_height_ = foot_position(model_, last_impact_.bodies_plus, other(swing)).z();
+  swing_max_height_ = clearance(foot_position(model_, last_impact_.bodies_plus, other(swing)));
   ev.impact = true;
 }
 

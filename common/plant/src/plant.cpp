@@ -15,7 +15,7 @@ void Plant::reset_common(const StanceFrame& frame, const RobotBodies& b) {
   time_ = 0;
   step_index_ = 0;
   fall_reason_.clear();
-  swing_max_height_ = foot_position(model_, b, other(frame.stance)).z();
+  swing_max_height_ = clearance(foot_position(model_, b, other(frame.stance)));
   pivot_force_.setZero();
   feet_ = {};
   pivot_yaw_moment_ = 0;
@@ -57,11 +57,15 @@ void Plant::clamp_torque(const JointVector& physical_torque, StepEvents& ev) {
   if (ev.clamped) ++clamped_count_;
 }
 
+double Plant::clearance(const Eigen::Vector3d& p) const {
+  return config_.terrain.flat() ? p.z() : p.z() - config_.terrain.height(p.x(), p.y());
+}
+
 bool Plant::impact_condition(const RobotBodies& b, double* foot_z) const {
   const Leg swing = other(frame_.stance);
   const Eigen::Vector3d foot = foot_position(model_, b, swing);
   if (foot_z) *foot_z = foot.z();
-  const double lifted = std::max(swing_max_height_, foot.z());
+  const double lifted = std::max(swing_max_height_, clearance(foot));
   return lifted > config_.lift_height && foot.z() <= 0 && foot_velocity(model_, b, swing).z() < 0;
 }
 
@@ -69,24 +73,28 @@ void Plant::check_fall(StepEvents& ev) {
   const RobotBodies b = bodies();
   const Leg swing = other(frame_.stance);
   const Eigen::Vector3d foot = foot_position(model_, b, swing);
-  swing_max_height_ = std::max(swing_max_height_, foot.z());
+  swing_max_height_ = std::max(swing_max_height_, clearance(foot));
   const RobotParameters& p = model_.params();
   const BodyState& torso = b[kPhysTorso];
-  if (torso.p.z() < config_.min_torso_height) fall_reason_ = "torso below min_torso_height";
+  if (clearance(torso.p) < config_.min_torso_height) fall_reason_ = "torso below min_torso_height";
   for (int sx = -1; sx <= 1 && fall_reason_.empty(); sx += 2)
     for (int sy = -1; sy <= 1; sy += 2)
       for (int sz = -1; sz <= 1; sz += 2) {
         // The torso box is centred on the torso COM (uniform-solid inertia).
         const Eigen::Vector3d corner = torso.p + torso.R * (0.5 * p.torso_box.cwiseProduct(Eigen::Vector3d(sx, sy, sz)));
-        if (corner.z() < 0) fall_reason_ = "torso touches the ground";
+        if (clearance(corner) < 0) fall_reason_ = "torso touches the ground";
       }
   const int femur[2] = {kPhysRightFemur, kPhysLeftFemur};
   for (int leg = 0; leg < 2 && fall_reason_.empty(); ++leg) {
     const BodyState& f = b[femur[leg]];
     const Eigen::Vector3d knee = f.p - f.R * Eigen::Vector3d(0, 0, p.femur_length - p.femur_com);
-    if (knee.z() < 0) fall_reason_ = std::string(leg == 0 ? "right" : "left") + " knee touches the ground";
+    if (clearance(knee) < 0) fall_reason_ = std::string(leg == 0 ? "right" : "left") + " knee touches the ground";
   }
-  if (fall_reason_.empty() && foot.z() < -config_.scuff_depth) fall_reason_ = std::string(leg_name(swing)) + " foot scuffs the ground";
+  if (fall_reason_.empty() && clearance(foot) < -config_.scuff_depth)
+    fall_reason_ = std::string(leg_name(swing)) + " foot scuffs the ground";
+  const Eigen::Vector3d stance = foot_position(model_, b, frame_.stance);
+  if (fall_reason_.empty() && !config_.terrain.flat() && !config_.terrain.inside(stance.x(), stance.y()))
+    fall_reason_ = "the stance foot left the terrain's extent";
   if (!fall_reason_.empty()) ev.fell = true;
 }
 
@@ -104,7 +112,7 @@ SensorSample Plant::sensors() {
   const std::array<FootContact, 2> f = feet();
   for (int i = 0; i < 2; ++i) {
     s.foot_contact[i] = f[i].contact;
-    s.foot_normal_force[i] = f[i].contact ? std::max(0.0, f[i].force.z()) : 0.0;
+    s.foot_normal_force[i] = f[i].contact ? std::max(0.0, f[i].normal_force()) : 0.0;
   }
   const SensorNoise& n = config_.noise;
   if (n.enabled()) {

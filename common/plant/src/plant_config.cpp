@@ -35,6 +35,10 @@ void PlantConfig::validate() const {
   check(noise.torque_std >= 0, "noise.torque_std", "must be >= 0", noise.torque_std);
   check(true, "noise.gyro_bias", "must be finite", noise.gyro_bias);
   check(true, "noise.accel_bias", "must be finite", noise.accel_bias);
+  terrain.validate();
+  if (!terrain.flat() && contact == ContactModel::Pinned)
+    throw std::invalid_argument(
+        "plant config: a terrain with slopes, steps or rough ground needs contact: frictional (the pin has no ground)");
 }
 
 }  // namespace pivot

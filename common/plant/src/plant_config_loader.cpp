@@ -1,5 +1,9 @@
 #include "pivot/plant/plant_config_loader.hpp"
 
+#include <filesystem>
+
+#include "pivot/terrain/terrain_loader.hpp"
+
 namespace pivot {
 
 PlantConfig load_plant_config(const YamlReader& r) {
@@ -42,6 +46,21 @@ PlantConfig load_plant_config(const YamlReader& r) {
     s.seed = static_cast<std::uint64_t>(n.integer("seed", 1));
   }
   return r.validated(c);
+}
+
+void set_terrain_file(PlantConfig& c, const std::string& path) {
+  c.terrain = load_terrain_file(path);
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(path + ": " + e.what());
+  }
+}
+
+std::string plant_terrain_path(const YamlReader& plant_file, const std::string& plant_path) {
+  if (!plant_file.has("terrain")) return "";
+  const std::filesystem::path p = plant_file.text("terrain");
+  return p.is_absolute() ? p.string() : (std::filesystem::path(plant_path).parent_path() / p).string();
 }
 
 }  // namespace pivot

@@ -29,7 +29,7 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   const YamlReader r = YamlReader::from_file(path);
   r.only_keys({"service", "robot", "robot_scale", "initial_states", "initial_state", "clock", "engine", "command_timeout_s", "damping_gain",
                "max_damping_gain", "reject_factor", "lockstep_resend_s", "stance_grace_s", "impact_anticipation", "sim_control", "physics",
-               "command_writers", "backup_tick"});
+               "command_writers", "backup_tick", "terrain"});
   PlantServiceConfig c;
   const ServiceSection service = load_service_section(r, c.name);
   c.name = service.name;
@@ -102,6 +102,7 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
     w.validated(o);
   }
   if (r.has("physics")) c.physics = load_plant_config(r.child("physics"));
+  if (const std::string terrain = plant_terrain_path(r, path); !terrain.empty()) set_terrain_file(c.physics, terrain);
   if (r.has("backup_tick")) {
     const YamlReader b = r.child("backup_tick");
     b.only_keys({"cpu", "grace_s"});
@@ -178,6 +179,15 @@ void apply_plant_options(PlantServiceConfig& c, const PlantOptions& o) {
       c.physics.contact = ContactModel::Frictional;
     else
       throw ConfigError("--contact must be pinned or frictional, got '" + *o.contact + "'");
+  }
+  if (o.terrain) {
+    set_terrain_file(c.physics, resolve_config(*o.terrain));
+  } else {
+    try {
+      c.physics.validate();  // --contact pinned on plant.yaml's terrain
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(std::string("--contact: ") + e.what());
+    }
   }
 }
 

@@ -16,7 +16,8 @@ void RunStatistics::add_tick(const TickRecord& r) {
   const double u = r.u.cwiseAbs().maxCoeff();
   max_u_ = std::max(max_u_, u);
   step_max_u_ = std::max(step_max_u_, u);
-  const double fn = r.pivot_force.z();
+  const FootContact& st = r.feet[r.stance == Leg::Right ? 0 : 1];
+  const double fn = st.normal_force();  // along the ground's normal (terrain.yaml's slopes)
   // The force of the first step is not defined yet, and the tick that ends at an impact
   // reports the impact impulse over the tick (the new foot at touchdown), not a
   // contact force of either stance: both are left out of the contact statistics.
@@ -25,9 +26,8 @@ void RunStatistics::add_tick(const TickRecord& r) {
   have_tick_step_ = true;
   if (r.t > 0 && !impact_tick) {
     min_fn_ = std::min(min_fn_, fn);
-    if (fn > 0) max_ratio_ = std::max(max_ratio_, r.pivot_force.head<2>().norm() / fn);
-    const FootContact& st = r.feet[r.stance == Leg::Right ? 0 : 1];
-    if (st.contact && st.force.z() > 50) max_yaw_ratio_ = std::max(max_yaw_ratio_, std::abs(st.yaw_moment) / st.force.z());
+    if (fn > 0) max_ratio_ = std::max(max_ratio_, st.tangential_force() / fn);
+    if (st.contact && fn > 50) max_yaw_ratio_ = std::max(max_yaw_ratio_, std::abs(st.yaw_moment) / fn);
   }
   const double dt = ticks_ > 1 ? std::max(0.0, r.t - last_t_) : 0.0;
   last_t_ = r.t;

@@ -28,6 +28,18 @@ struct StepAdaptation {
   double due_overshoot = 0.02;                      // a due step's swing ends this far behind x_c [m]
 };
 
+// Late touchdown (docs/controller.md "Blind walking"): the swing foot not on the ground where the
+// plan ends its trajectories (x_end: a step down, a downhill slope the controller is not told of).
+// The paper's polynomials would go on: x_s^d reaching ever further forward until the leg is
+// straight, z_c^d and z_s^d on their curves. On, the swing foot comes to rest horizontally within
+// swing_reach of x_c past x_end and keeps going down at the rate it was landing with, and the COM
+// height follows its tangent (gait_planner.hpp, desired_outputs). Off is the paper's.
+struct LateTouchdown {
+  bool enabled = false;
+  double swing_reach = 0.05;   // x_c past x_end within which the swing foot stops reaching forward [m]
+  double descent_slope = 1.5;  // the swing foot goes down at least this fast per unit of x_c [m/m]
+};
+
 struct GaitParameters {
   double z0 = 0.7;         // nominal COM height [m]
   double x_star = -0.18;   // desired post-impact x_c [m]
@@ -41,6 +53,7 @@ struct GaitParameters {
   LateralLaw lateral_law = LateralLaw::Paper;
   double lateral_gain = 0.5;  // width regulation of the capture law [m/s]
   StepAdaptation adaptation;
+  LateTouchdown late_touchdown;
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };

@@ -187,6 +187,9 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
   plan.zs_d.k[1] = -a * (S(x0) + x1);
   plan.zs_d.k[2] = a * S(x0) * x1;
   plan.zc_d.k[3] = S(p.z0);
+  plan.x_end = x1;
+  plan.swing_reach = p.late_touchdown.enabled ? p.late_touchdown.swing_reach : 0.0;
+  plan.descent_slope = p.late_touchdown.descent_slope;
   plan.valid = plan.reason.empty();
   return plan;
 }

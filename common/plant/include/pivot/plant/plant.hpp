@@ -22,6 +22,9 @@ struct FootContact {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // of the foot point, world [m/s]; in contact, its horizontal part is the slip
   double yaw_moment = 0;                               // the ground's moment on the foot about the vertical through the foot point [N m]
                                                        // (pinned: what the pin holds; frictional: the patch's torsional friction)
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   // the ground's unit normal at the contact, world (terrain.yaml's slopes)
+  double normal_force() const { return force.dot(normal); }
+  double tangential_force() const { return (force - normal_force() * normal).norm(); }
 };
 
 struct StepEvents {
@@ -84,6 +87,9 @@ class Plant {
   };
   virtual CoulombCounts coulomb_counts() const { return {}; }
 
+  // The height of p above the terrain's ground beneath it [m] (p.z() on flat ground).
+  double clearance(const Eigen::Vector3d& p) const;
+
  protected:
   // Clamps to the torque limit into applied_torque_, counting.
   void clamp_torque(const JointVector& physical_torque, StepEvents& ev);
@@ -101,7 +107,7 @@ class Plant {
   StanceFrame frame_;
   double time_ = 0;
   unsigned step_index_ = 0;
-  double swing_max_height_ = 0;
+  double swing_max_height_ = 0;  // the swing foot point's highest clearance in this step
   std::string fall_reason_;
   Eigen::Vector3d pivot_force_ = Eigen::Vector3d::Zero();
   double pivot_yaw_moment_ = 0;  // pinned: the pin's moment about the vertical (engines that know it)

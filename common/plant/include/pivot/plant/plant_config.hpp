@@ -2,6 +2,8 @@
 // Settings of the simulated plant (deploy/config/plant.yaml).
 #include <cstdint>
 
+#include "pivot/terrain/terrain.hpp"
+
 namespace pivot {
 
 // Sensor imperfections; all zero (off) by default.
@@ -49,6 +51,7 @@ struct PlantConfig {
   double erp = 0.2;                // ODE error reduction parameter
   double cfm = 1e-10;              // ODE constraint force mixing
   SensorNoise noise;
+  Terrain terrain;  // the ground (terrain.yaml); anything but flat needs frictional contact
   double dt() const { return 1.0 / physics_rate_hz; }
   // Throws std::invalid_argument naming the field if a value is out of range.
   void validate() const;
