@@ -31,7 +31,27 @@ class LaunchError(Exception):
     pass
 
 
-def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False):
+def resolve_config(name):
+    """A config file as the C++ tools find it: the path if it exists, else deploy/config/NAME."""
+    if os.path.exists(name):
+        return os.path.abspath(name)
+    path = os.path.join(os.environ.get("PIVOT_CONFIG_DIR", os.path.join(ROOT, "deploy", "config")), name)
+    if not os.path.exists(path):
+        raise LaunchError(f"--terrain: no file {name} (nor {path})")
+    return path
+
+
+def terrain_mjcf(terrain, log_dir):
+    """The MuJoCo model for a terrain (pivot_mjcf), beside the run's logs; its path."""
+    build = os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build"))
+    out = os.path.join(os.path.dirname(os.path.abspath(log_dir)), "mujoco_terrain.xml")
+    r = subprocess.run([os.path.join(build, "bin", "pivot_mjcf"), "-o", out, "--terrain", terrain], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise LaunchError(f"--terrain: pivot_mjcf failed: {r.stderr.strip()}")
+    return out
+
+
+def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False, terrain=None, mjcf=None):
     try:
         with open(path) as f:
             doc = yaml.safe_load(f)
@@ -80,6 +100,13 @@ def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False)
         engine = plant if plant in ("ode", "model") else "ode"
         build = os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build"))
         cmd = [str(c).replace("${clock}", clock).replace("${engine}", engine).replace("${build}", build) for c in s["command"]]
+        if s.get("role") == "plant" and terrain:
+            if "mujoco" in engines:  # the MuJoCo plant's ground is in its MJCF: one generated for the terrain
+                if not mjcf:
+                    raise LaunchError("--terrain: the MuJoCo plant needs an MJCF generated for it")
+                cmd = [mjcf if c.endswith("/share/pivot_biped.xml") else c for c in cmd]
+            else:
+                cmd += ["--terrain", terrain]
         exe = os.path.join(build, "bin", cmd[0])
         if not os.path.exists(exe):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): {exe} not found (deploy/pivot build)")
@@ -261,6 +288,9 @@ def main():
     ap.add_argument("--contact", choices=("pinned", "frictional"), default=None,
                     help="the ODE plant's feet: frictional (plant.yaml's default, unilateral Coulomb contact) or pinned "
                          "(the paper's pivot)")
+    ap.add_argument("--terrain", default=None, metavar="FILE",
+                    help="the ground (docs/terrain.md): a terrain file, e.g. terrain/steps_down_5cm.yaml (deploy/config); "
+                         "the controller is never told it")
     ap.add_argument("--keys", default=os.environ.get("PIVOT_KEYS", pivot_keys.DEFAULT_DIR), help="keystore (pivot keys init)")
     a = ap.parse_args()
     a.standby = a.standby or a.standby_host
@@ -268,12 +298,17 @@ def main():
         plant_args = (["--robot", os.path.abspath(a.plant_robot)] if a.plant_robot else []) + \
             (["--robot-scale", ",".join(a.plant_scale)] if a.plant_scale else []) + \
             (["--contact", a.contact] if a.contact else [])
-        launch = load_launch(a.launch, a.clock, a.plant, a.standby, plant_args, a.compose)
+        log_dir = a.log_dir or os.path.join(ROOT, "run", time.strftime("up-%Y%m%d-%H%M%S"), "logs")
+        os.makedirs(log_dir, exist_ok=True)
+        terrain = mjcf = None
+        if a.terrain:
+            terrain = resolve_config(a.terrain)
+            if a.plant == "mujoco":
+                mjcf = terrain_mjcf(terrain, log_dir)
+        launch = load_launch(a.launch, a.clock, a.plant, a.standby, plant_args, a.compose, terrain, mjcf)
     except LaunchError as e:
         print(f"pivot up: {e}", file=sys.stderr)
         return 3
-    log_dir = a.log_dir or os.path.join(ROOT, "run", time.strftime("up-%Y%m%d-%H%M%S"), "logs")
-    os.makedirs(log_dir, exist_ok=True)
     env = dict(os.environ)
     roudi = None
     env.setdefault("CYCLONEDDS_URI", "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))

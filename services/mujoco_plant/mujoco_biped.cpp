@@ -124,7 +124,15 @@ std::array<double, 6> MujocoBiped::joint_velocity() const {
   return v;
 }
 
-double MujocoBiped::torso_height() const { return data_->xipos[3 * torso_ + 2]; }
+double MujocoBiped::torso_height() const {
+  // Above the ground beneath it: a ray down onto the ground's geoms (group 2, docs/hardware.md).
+  const mjtNum* p = data_->xipos + 3 * torso_;
+  const mjtNum from[3] = {p[0], p[1], p[2] + 10.0}, down[3] = {0, 0, -1};
+  const mjtByte ground_group[mjNGROUP] = {0, 0, 1, 0, 0, 0};
+  int geom = -1;
+  const mjtNum d = mj_ray(model_, data_, from, down, ground_group, 1, -1, &geom);
+  return d < 0 ? p[2] : p[2] - (from[2] - d);  // no ground beneath: the height above z = 0
+}
 
 void MujocoBiped::sense(pivot_msg_SensorState& s) const {
   for (int j = 0; j < 6; ++j) {

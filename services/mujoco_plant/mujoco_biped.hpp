@@ -46,7 +46,7 @@ class MujocoBiped {
   std::array<double, 6> joint_velocity() const;
   const FootReading& foot(int leg) const { return feet_[leg]; }
   double time() const { return data_->time; }
-  double torso_height() const;
+  double torso_height() const;  // the torso COM above the ground beneath it [m]
   double timestep() const { return model_->opt.timestep; }
 
  private:
