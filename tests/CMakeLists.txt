@@ -318,3 +318,8 @@ add_executable(ode_ground_test plant/ode_ground_test.cpp)
 target_include_directories(ode_ground_test PRIVATE ${PROJECT_SOURCE_DIR}/common/plant/src)
 target_link_libraries(ode_ground_test PRIVATE pivot_ode_plant PkgConfig::ODE GTest::gtest GTest::gtest_main)
 pivot_gtest(ode_ground_test "unit;physics" 60)
+
+# Blind walking over deploy/config/terrain/ (the ODE plant; the controller never reads the terrain).
+add_executable(terrain_walk_test sim/terrain_walk_test.cpp)
+target_link_libraries(terrain_walk_test PRIVATE pivot_test_support pivot_walking_sim)
+pivot_gtest(terrain_walk_test "physics;walking" 300)

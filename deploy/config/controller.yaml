@@ -59,7 +59,9 @@ lie_derivatives: frozen
 contact:             # the point foot's unilateral contact and friction as QP constraints
   enabled: true
   fz_min: 50.0       # keep at least this normal force [N]
-  friction: 0.6      # friction pyramid used by the QP (the plant's coefficient is 0.7)
+  friction: 0.3      # friction pyramid used by the QP: the least the robot may meet, blind (terrain.yaml's patches go
+                     #   to 0.3; the plant's default is 0.7). 0.6 walked 5 steps onto mu 0.3; push envelope 17.5 (min) and 25 of 32 cells
+                     #   >= 30 N s at 0.3 against 17.8 and 25 at 0.6 (docs/results.md)
   torsional_friction: 0.045  # |yaw moment about the blocked axis| <= this x f_z [m]: what a foot's patch holds (the plant's
                             #   0.7 x (2/3) x 0.1 m = 0.047); 0: off, the pin's yaw moment unbounded (a frictional foot then spins:
                             #   MuJoCo falls within 2 steps). Rows dropped when infeasible (counted: qp_yaw_limit_dropped)
