@@ -280,8 +280,8 @@ set_property(TEST "Stack.RealtimeWalksTwentySeconds" "Bridge.FiftyClientsOnEvery
 # The MuJoCo plant's driver rules and its model against Pivot's kinematics (services/mujoco_plant).
 add_executable(mujoco_plant_test mujoco_plant/mujoco_plant_test.cpp)
 target_link_libraries(mujoco_plant_test PRIVATE pivot_test_support pivot_mujoco_driver pivot_ode_plant)
-target_compile_definitions(mujoco_plant_test PRIVATE PIVOT_MJCF="${CMAKE_BINARY_DIR}/share/pivot_biped.xml")
-add_dependencies(mujoco_plant_test pivot_mjcf_model)
+target_compile_definitions(mujoco_plant_test PRIVATE PIVOT_MJCF="${CMAKE_BINARY_DIR}/share/pivot_biped.xml" PIVOT_MJCF_BIN="$<TARGET_FILE:pivot_mjcf>")
+add_dependencies(mujoco_plant_test pivot_mjcf_model pivot_mjcf)
 pivot_gtest(mujoco_plant_test "unit;physics;mujoco" 120)
 # The command line of every program: CLI11 with one exit-code rule (common/cli), and each
 # program's bad value refused with exit 2 (tests/tools/check_command_lines.py).

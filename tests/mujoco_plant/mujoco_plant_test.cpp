@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "command_gate.hpp"
 #include "mujoco_biped.hpp"
@@ -12,6 +15,7 @@
 #include "stance_tracker.hpp"
 #include "pivot/plant/model_plant.hpp"
 #include "pivot/plant/ode_plant.hpp"
+#include "pivot/terrain/terrain_loader.hpp"
 #include "test_support.hpp"
 
 using namespace pivot;
@@ -253,4 +257,54 @@ TEST(MujocoBiped, UnderTheSameTorquesMujocoAndTheOdePlantAgree) {
       "[ measured ] same torques for 40 ms: torso %.2f mm apart, normal force %.1f %% apart; stance-leg joint rates off the rigid pin: "
       "MuJoCo %.3f, ODE frictional %.3f, ODE pinned %.4f rad/s\n",
       torso_apart * 1e3, force_apart * 100, rate_mujoco, rate_ode, rate_pins);
+}
+
+// The terrain in the MJCF (pivot mjcf --terrain, docs/terrain.md): MuJoCo's height field and the
+// friction patches' boxes put the ground where terrain.yaml does, the walk starts on it, and the
+// torso's height is measured from the ground beneath it.
+TEST(MujocoBiped, TheTerrainOfTheMjcfIsWhereTheTerrainFilePutsIt) {
+  const std::string dir = ::testing::TempDir() + "pivot_mjcf_terrain";
+  std::filesystem::create_directories(dir);
+  const std::string terrain = dir + "/terrain.yaml", mjcf = dir + "/model.xml";
+  {
+    std::ofstream f(terrain);
+    f << "extent: {x: [-2, 12], y: [-1.5, 2]}\nfeatures:\n  - slope: {from_x: 6, angle_deg: 10}\n  - step: {x: 2, height: 0.05}\n"
+         "  - step: {x: 4, height: -0.08}\n  - rough: {from_x: 9, to_x: 11, amplitude: 0.02, wavelength: 0.4, seed: 2}\n"
+         "  - friction: {from_x: 0.5, to_x: 1.5, mu: 0.3}\n";
+  }
+  ASSERT_EQ(std::system((std::string(PIVOT_MJCF_BIN) + " -o " + mjcf + " --terrain " + terrain + " 2>/dev/null").c_str()), 0);
+  const Terrain t = load_terrain_file(terrain);
+  MujocoBiped b(mjcf);
+  ASSERT_TRUE(b.reset("walking"));
+  b.step(Torques{}, 0.001);
+  EXPECT_TRUE(b.foot(0).contact || b.foot(1).contact) << "the walk starts on the ground";
+  EXPECT_NEAR(b.torso_height(), 0.7 + 0.25, 0.3) << "the torso's COM above the ground beneath it, not above z = 0";
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(mjcf.c_str(), nullptr, error, sizeof error);
+  ASSERT_TRUE(m) << error;
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  const mjtByte ground[mjNGROUP] = {0, 0, 1, 0, 0, 0};
+  int checked = 0;
+  for (int k = 0; k < 300; ++k) {
+    const double x = -1.9 + 13.8 * ((k * 37) % 300) / 300.0, y = -1.4 + 3.3 * ((k * 53) % 300) / 300.0;
+    bool near_edge = false;
+    for (const TerrainStep& s : t.steps) near_edge |= std::abs(x - s.x) < 0.03;
+    if (near_edge) continue;  // a step's edge is one sample wide
+    const mjtNum from[3] = {x, y, 5.0}, down[3] = {0, 0, -1};
+    int geom = -1;
+    const mjtNum dist = mj_ray(m, d, from, down, ground, 1, -1, &geom);
+    ASSERT_GE(dist, 0) << "no ground at " << x << ", " << y;
+    const bool patch = x >= 0.5 && x <= 1.5;
+    EXPECT_NEAR(5.0 - dist, t.height(x, y) + (patch ? 0.001 : 0.0), 2e-4) << x << ", " << y;
+    EXPECT_EQ(std::string(mj_id2name(m, mjOBJ_GEOM, geom)), patch ? "ground_patch_0" : "ground");
+    ++checked;
+  }
+  EXPECT_GT(checked, 250);
+  const int patch = mj_name2id(m, mjOBJ_GEOM, "ground_patch_0");
+  ASSERT_GE(patch, 0);
+  EXPECT_NEAR(m->geom_friction[3 * patch], 0.3, 1e-12);
+  EXPECT_EQ(m->geom_priority[patch], 1) << "a contact takes the ground's friction, not the larger of the two";
+  mj_deleteData(d);
+  mj_deleteModel(m);
 }
