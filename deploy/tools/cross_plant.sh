@@ -11,7 +11,7 @@ OUT=${2:-$ROOT/run/cross_plant}
 export PIVOT_INSECURE=1 PIVOT_PLACEMENT=off CYCLONEDDS_URI=file://$ROOT/deploy/dds/loopback.xml
 D=230
 mkdir -p "$OUT"
-sed "s#^robot: .*#robot: $ROOT/deploy/config/robot.yaml#; s#^initial_states: .*#initial_states: $ROOT/deploy/config/initial_states.yaml#" \
+sed "s#^robot: .*#robot: $ROOT/deploy/config/robot.yaml#; s#^initial_states: .*#initial_states: $ROOT/deploy/config/initial_states.yaml#; s#^terrain: [^ ]*#terrain: $ROOT/deploy/config/terrain.yaml#" \
   "$ROOT/deploy/config/plant.yaml" > "$OUT/plant.yaml"
 sed 's/^  contact: [a-z]*/  contact: pinned/' "$OUT/plant.yaml" > "$OUT/pinned.yaml"
 sed 's/^  contact: [a-z]*/  contact: frictional/' "$OUT/plant.yaml" > "$OUT/frictional.yaml"

@@ -343,6 +343,7 @@ TEST(Stack, FrictionalLockstepWalksTwoHundredSteps) {
       if (line.rfind("  contact: frictional", 0) == 0) frictional = true;
       if (line.rfind("robot:", 0) == 0) line = "robot: " PIVOT_DEPLOY_DIR "/config/robot.yaml";
       if (line.rfind("initial_states:", 0) == 0) line = "initial_states: " PIVOT_DEPLOY_DIR "/config/initial_states.yaml";
+      if (line.rfind("terrain:", 0) == 0) line = "terrain: " PIVOT_DEPLOY_DIR "/config/terrain.yaml";
       out << line << "\n";
     }
     ASSERT_TRUE(frictional) << "plant.yaml's default contact is frictional";
