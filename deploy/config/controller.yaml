@@ -32,14 +32,6 @@ gait:
     step_width_max: 0.34   # [m]
     min_step_advance: 0.2  # x_c- - x_c+ of the step, at least [m]
     due_overshoot: 0.02    # a step due now: its swing ends this far behind x_c [m]
-  # Late touchdown (docs/controller.md "Blind walking"): the foot not down where the plan ends its
-  # trajectories (a step down, a downhill slope; the controller is never told the terrain): the
-  # swing foot stops reaching forward within swing_reach of x_c and keeps going down at the rate
-  # it was landing with. Off: the paper's polynomials go on.
-  late_touchdown:
-    enabled: true
-    swing_reach: 0.05      # [m]
-    descent_slope: 1.5     # the swing foot goes down at least this fast per unit of x_c [m/m]
 mpc:
   dt: 0.02           # Delta T of [PA eq. 32] [s]
   epsilon: 100       # I_eps = diag(eps, 1): position errors weighted by eps
@@ -59,9 +51,7 @@ lie_derivatives: frozen
 contact:             # the point foot's unilateral contact and friction as QP constraints
   enabled: true
   fz_min: 50.0       # keep at least this normal force [N]
-  friction: 0.3      # friction pyramid used by the QP: the least the robot may meet, blind (terrain.yaml's patches go
-                     #   to 0.3; the plant's default is 0.7). 0.6 walked 5 steps onto mu 0.3; push envelope 17.5 (min) and 25 of 32 cells
-                     #   >= 30 N s at 0.3 against 17.8 and 25 at 0.6 (docs/results.md)
+  friction: 0.6      # friction pyramid used by the QP (the plant's coefficient is 0.7; blind.yaml: 0.3)
   torsional_friction: 0.045  # |yaw moment about the blocked axis| <= this x f_z [m]: what a foot's patch holds (the plant's
                             #   0.7 x (2/3) x 0.1 m = 0.047); 0: off, the pin's yaw moment unbounded (a frictional foot then spins:
                             #   MuJoCo falls within 2 steps). Rows dropped when infeasible (counted: qp_yaw_limit_dropped)

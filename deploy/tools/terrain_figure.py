@@ -77,7 +77,7 @@ def main():
         ax.set_ylabel("z [m]")
         ax.legend(loc="upper left", fontsize=7)
     axes[-1, 0].set_xlabel("x [m] (world, the walk's start at 0)")
-    fig.suptitle("Blind walks over terrain (ODE, frictional), the default controller", fontsize=10)
+    fig.suptitle(f"Blind walks over terrain (ODE, frictional), {summary.get('controller', '')}", fontsize=10)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     print(f"wrote {out}")

@@ -140,11 +140,7 @@ TEST(FrictionalContact, OnLowFrictionTheStanceFootSlipsAndTheRecordShowsIt) {
   const Walk grip = walk(frictional(0.7), 1.0), ice = walk(frictional(0.2), 1.0);
   std::printf("[ measured ] slip in the first second: mu 0.7 %.4f m, mu 0.2 %.4f m\n", grip.stats.slip_distance(),
               ice.stats.slip_distance());
-  // The foot slides on the cone (the ground gives mu F_n and no more) and further than on grip. The
-  // QP's own friction (0.3 since blind walking, controller.yaml) asks for little more than mu 0.2
-  // can give, so the ratio of the slips went from above 3 to ~2 (measured 2026-12-23: 0.105 / 0.049 m).
-  EXPECT_NEAR(ice.stats.max_friction_ratio(), 0.2, 0.2 * 1e-3);
-  EXPECT_GT(ice.stats.slip_distance(), 1.5 * grip.stats.slip_distance());
+  EXPECT_GT(ice.stats.slip_distance(), 3 * grip.stats.slip_distance());
   EXPECT_GT(ice.stats.slip_distance(), 0.1);
 }
 

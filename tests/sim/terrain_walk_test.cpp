@@ -1,4 +1,5 @@
-// Blind walking (docs/terrain.md): the default controller on the ODE plant's frictional ground
+// Blind walking (docs/terrain.md): the blind configuration (blind.yaml: the default with late
+// touchdown and the QP's friction at 0.3) on the ODE plant's frictional ground
 // over the test grounds of deploy/config/terrain/, never told the terrain. Each walk is 100 steps
 // from the `walking` initial state; the figures are printed for docs/results.md.
 #include <gtest/gtest.h>
@@ -29,7 +30,7 @@ TerrainWalk walk(const std::string& terrain, unsigned steps) {
   PlantConfig plant;
   plant.contact = ContactModel::Frictional;
   set_terrain_file(plant, resolve_config(terrain));
-  const ControllerConfig cc = load_controller_config(resolve_config("controller.yaml"));
+  const ControllerConfig cc = load_controller_config(resolve_config("blind.yaml"));
   const auto start = load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking");
   WalkingSimulation sim(robot(), plant, cc);
   RunStatistics stats(cc.gait, plant.friction_coefficient);
