@@ -1,7 +1,8 @@
 # The default controller (controller.yaml) for ground it is not told of (docs/terrain.md,
 # docs/controller.md "Blind walking"): late touchdown, and the QP's friction at the least the
-# robot may meet (0.3). Not the default yet: with it, Faults.StandbyLaneSurvivesEveryStageFault
-# damps in 1-3 events where both lanes are late at once (measured 2026-12-23; issue 21).
+# robot may meet (0.3). Not the default yet: with it in the default, Faults.StandbyLaneSurvivesEveryStageFault
+# damped in events where both lanes were late at once (2026-12-23; issue 21) - but the next fresh-clone CI,
+# with the default back as before, damped there too: the cause is not established.
 # Momenta per unit mass.
 gait:
   z0: 0.7            # nominal COM height [m]
