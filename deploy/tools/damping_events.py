@@ -20,6 +20,14 @@ covered is a fault of the redundancy itself (arbitration, bridge, impact anticip
     anticipation).
 A line without the owner's state (an older plant) is judged covered: it cannot be shown not to be.
 
+5 ticks after a damping ended, the plant logs how long each sender's answers that came during
+it (or in those ticks) had been in transit ("the last damping: ... in transit (...) up to: 'mpc'
+26.6 ms, 'mpc-b' 0.1 ms"). A sender whose answers were held at least the command timeout had
+computed them in time; the plant did not take them in: its one DDS receive thread was on a core
+that stalled (an intake stall), or the network held them, or the sender stalled between computing
+and sending. Such an event is named (`held`: those senders; `intake`: any); how it was judged
+above stands.
+
 Used by tests/stack/standby_fault_test.sh and partition_test.sh, and by fault_bench.py.
   damping_events.py PLANT_LOG [--timeout-samples 20] [--rejoin 20] [--anticipation 5]
 prints one line per event and a count; exits 1 if any event was covered.
@@ -80,12 +88,31 @@ def judge_line(line, timeout_samples=20, rejoin=20, anticipation=5):
     return event
 
 
-def events(plant_log, **kw):
+_TRANSIT_LINE = re.compile(r"the last damping: the answers that arrived during it .* up to: (.*)$")
+_TRANSIT = re.compile(r"'([^']+)' ([0-9.]+) ms")
+
+
+def events(plant_log, timeout_samples=20, **kw):
+    """The damping events of a plant log, each judged (judge_line), with the transit of the
+    answers that came during it (`transit_ms`: {sender: ms}, None if not logged), `held` (the
+    senders held the command timeout or longer) and `intake` (any)."""
     out = []
     for line in open(plant_log, errors="replace"):
-        e = judge_line(line, **kw)
+        e = judge_line(line, timeout_samples=timeout_samples, **kw)
         if e:
+            e.update(transit_ms=None, held=[], intake=False)
             out.append(e)
+        elif out and out[-1]["transit_ms"] is None and "the last damping: the answers" in line:
+            m = _TRANSIT_LINE.search(line)
+            if not m:
+                continue
+            last = out[-1]
+            last["transit_ms"] = {name: float(ms) for name, ms in _TRANSIT.findall(m.group(1))}
+            last["held"] = sorted(n for n, ms in last["transit_ms"].items() if ms >= timeout_samples)  # 1 ms samples
+            if last["held"]:
+                last["intake"] = True  # named, never excused: a covered event stays covered
+                last["why"] += "; computed in time and held in transit: " + ", ".join(
+                    f"'{n}' {last['transit_ms'][n]:.1f} ms" for n in last["held"]) + " (the plant's intake stalled, or the network)"
     return out
 
 
@@ -100,7 +127,9 @@ def main():
     for e in evs:
         print(f"{e['time'][11:]} {e['kind']} damping, {'COVERED' if e['covered'] else 'uncovered'}: {e['why']}")
     covered = sum(e["covered"] for e in evs)
-    print(f"damping events: {len(evs)} ({covered} a source could have covered, {len(evs) - covered} with every source stalled or failed)")
+    intake = sum(e["intake"] for e in evs)
+    print(f"damping events: {len(evs)} ({covered} a source could have covered, {len(evs) - covered} with every source stalled or failed, "
+          f"{intake} of them an intake stall)")
     return 1 if covered else 0
 
 

@@ -179,9 +179,10 @@ def stall(a):
             for k in range(a.times):
                 while time.monotonic() < t0 + k * a.every:
                     time.sleep(0.001)
-                t = time.monotonic()
+                t, began = time.monotonic(), stamp()
                 while time.monotonic() - t < secs:
                     pass
+                print(f"{began} core {core} stalled until {stamp()} ({k + 1} of {a.times})", flush=True)  # each window, for the judges
         except PermissionError:
             code = 5
         os._exit(code)
@@ -195,7 +196,7 @@ def stall(a):
 
 def stamp():
     t = time.time()
-    return time.strftime("%H:%M:%S", time.localtime(t)) + f".{int(t * 1000) % 1000:03d}"
+    return time.strftime("%H:%M:%S", time.gmtime(t)) + f".{int(t * 1000) % 1000:03d}"  # UTC, as the services' logs
 
 
 def main(argv=None):

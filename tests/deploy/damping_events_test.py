@@ -51,4 +51,37 @@ for line, covered in cases:
     print(f"{'covered  ' if e['covered'] else 'uncovered'} {e['kind']:<8} {e['why']}")
     assert e["covered"] == covered, f"expected covered={covered}: {line}"
 assert damping_events.judge_line(P + "command source switched from 'mpc' (late) to 'mpc-b'") is None, "not a damping entry"
-print(f"damping_events: {len(cases)} cases as expected")
+
+# events(): the end of each damping says which senders' answers were held in transit the 20 ms
+# timeout or longer (computed in time, taken in late: the plant's intake stalled, or the network).
+import tempfile  # noqa: E402
+FRESH = P.replace("WARN", "INFO") + ("the last damping: the answers that arrived during it and the 5 ticks after it had been in "
+                                     "transit (their sender's stamp to the plant) up to: {ms}")
+log = "\n".join([
+    WATCHDOG.format(n=100, owner="'mpc' answered 79 (21 behind)", standbys="'mpc-b' answered 79 (21 behind, late, 500 good and 400 agreeing in a row)"),
+    P + "command source switched from 'mpc' (late) to 'mpc-b' 24.5 ms after the last good command of 'mpc' (23 samples)",
+    FRESH.format(ms="'mpc' 25.2 ms, 'mpc-b' 24.100000 ms"),
+    WATCHDOG.format(n=900, owner="'mpc' answered 879 (21 behind)", standbys="'mpc-b' answered 860 (40 behind, late, 500 good and 400 agreeing in a row)"),
+    FRESH.format(ms="'mpc' 25.2 ms, 'mpc-b' 0.3 ms"),
+    FRESH.format(ms="'mpc' 30 ms, 'mpc-b' 30 ms"),  # a later end without a damping before it belongs to none
+    WATCHDOG.format(n=2000, owner="'mpc' answered 1978 (22 behind)", standbys="'mpc-b' answered 1995 (5 behind, late, 500 good and 400 agreeing in a row)"),
+    FRESH.format(ms="'mpc' 26 ms, 'mpc-b' 27 ms"),
+    WATCHDOG.format(n=3000, owner="'mpc' answered 2979 (21 behind)", standbys="no standby"),
+    FRESH.format(ms="'mpc' 26 ms"),  # one sender: its own core or the intake, not told apart
+]) + "\n"
+with tempfile.NamedTemporaryFile("w", suffix=".log", delete=False) as f:
+    f.write(log)
+evs = damping_events.events(f.name)
+os.unlink(f.name)
+assert [e["transit_ms"] for e in evs] == [{"mpc": 25.2, "mpc-b": 24.1}, {"mpc": 25.2, "mpc-b": 0.3}, {"mpc": 26, "mpc-b": 27},
+                                          {"mpc": 26}], evs
+assert [e["held"] for e in evs] == [["mpc", "mpc-b"], ["mpc"], ["mpc", "mpc-b"], ["mpc"]], evs
+assert [e["covered"] for e in evs] == [False, False, True, False], "an intake stall is named, never excused: a covered event stays covered"
+assert "held in transit: 'mpc' 25.2 ms, 'mpc-b' 24.1 ms" in evs[0]["why"] and "'mpc-b' 0.3" not in evs[1]["why"]
+FRESH_FAST = FRESH.format(ms="'mpc' 0.2 ms, 'mpc-b' 0.3 ms")
+with tempfile.NamedTemporaryFile("w", suffix=".log", delete=False) as f:
+    f.write(WATCHDOG.format(n=100, owner="'mpc' answered 79 (21 behind)", standbys="no standby") + "\n" + FRESH_FAST + "\n")
+evs = damping_events.events(f.name)
+os.unlink(f.name)
+assert not evs[0]["intake"] and "transit" not in evs[0]["why"], "answers that arrived at once: the senders were late, nothing held"
+print(f"damping_events: {len(cases)} cases and 5 damping ends as expected")

@@ -95,6 +95,50 @@ TEST(CommandArbiter, WatchdogDampsWhenCommandsStopAndRecovers) {
   EXPECT_EQ(a.counters().watchdog_ticks, 2u);
 }
 
+// A damping's transit report: per sender, how long its answers that came during the damping
+// (and the kTransitReportTicks ticks after it) were in transit: held in the plant's intake
+// (computed in time, received late) or late from their senders. Reported once.
+TEST(CommandArbiter, ADampingReportsTheLongestTransitOfEachSendersAnswers) {
+  CommandArbiter a(ArbiterConfig{});
+  const auto stamped = [](std::uint64_t seq, std::int64_t computed_ms, std::int64_t received_ms, const std::string& sender = "mpc") {
+    JointCommandSample c = torque_command(seq, 10, sender);
+    c.writer = sender == "mpc" ? 1 : 2;  // two DDS writers
+    c.stamp_ns = computed_ms * 1'000'000;
+    c.received_ns = received_ms * 1'000'000;
+    return c;
+  };
+  a.offer(stamped(1, 1001, 1001), 1, 1.001);
+  a.offer(stamped(1, 1001, 1090, "mpc-b"), 1, 1.001);  // before the damping: not counted
+  EXPECT_TRUE(a.tick(22, 0, 1.022, kVelocity).entered_fallback);
+  // The backlog of a stalled intake: answers computed at once, received 25 ms later (2 too old)
+  EXPECT_EQ(a.offer(stamped(2, 1002, 1027), 27, 1.027).refusal, Refusal::Old);
+  EXPECT_TRUE(a.offer(stamped(26, 1026, 1027), 27, 1.027).accepted);
+  const TickDecision back = a.tick(27, 0, 1.027, kVelocity);
+  EXPECT_TRUE(back.left_fallback);
+  EXPECT_TRUE(back.damping_transits_s.empty());         // the other sender's backlog may still be coming
+  a.offer(stamped(3, 1003, 1027, "mpc-b"), 27, 1.027);  // it is: 24 ms
+  a.offer(stamped(26, 1026, 1027, "mpc-b"), 27, 1.027);
+  for (std::uint64_t n = 28; n < 27 + kTransitReportTicks; ++n)
+    EXPECT_TRUE(a.tick(n, 0, 1.0 + n * 1e-3, kVelocity).damping_transits_s.empty());
+  a.offer(stamped(30, 1030, 1031), 31, 1.031);  // 1 ms, within the report's ticks
+  const TickDecision report = a.tick(27 + kTransitReportTicks, 0, 1.032, kVelocity);
+  ASSERT_EQ(report.damping_transits_s.size(), 2u);
+  EXPECT_EQ(report.damping_transits_s[0].first, "mpc");
+  EXPECT_NEAR(report.damping_transits_s[0].second, 0.025, 1e-9);  // its longest
+  EXPECT_EQ(report.damping_transits_s[1].first, "mpc-b");
+  EXPECT_NEAR(report.damping_transits_s[1].second, 0.024, 1e-9);
+  a.offer(stamped(33, 1033, 1090), 33, 1.033);                              // after the report: not counted anywhere
+  EXPECT_TRUE(a.tick(33, 0, 1.033, kVelocity).damping_transits_s.empty());  // reported once
+  // A damping that begins before the last one's report is due reports that one at its entry
+  EXPECT_TRUE(a.tick(60, 0, 1.060, kVelocity).entered_fallback);
+  a.offer(stamped(61, 1061, 1062), 61, 1.062);
+  EXPECT_TRUE(a.tick(61, 0, 1.062, kVelocity).left_fallback);
+  const TickDecision next = a.tick(90, 0, 1.090, kVelocity);
+  EXPECT_TRUE(next.entered_fallback);
+  ASSERT_EQ(next.damping_transits_s.size(), 1u);
+  EXPECT_NEAR(next.damping_transits_s[0].second, 0.001, 1e-9);
+}
+
 TEST(CommandArbiter, NeverHoldsACommandAcrossTheStanceSwitch) {
   CommandArbiter a(ArbiterConfig{});
   a.offer(torque_command(99), 99, 0.0);
@@ -234,6 +278,9 @@ TEST(CommandArbiter, ALateOwnerHandsOverToAnOnTimeStandbyInTheSameTick) {
   EXPECT_EQ(d.sender, "mpc-b");
   EXPECT_EQ(d.switch_cause, LostRole::Late);
   EXPECT_NEAR(d.switch_gap_s, 0.0019, 1e-9);  // since the primary's answer to 4
+  // 6 good answers in a row, 5 agreeing (sample 5 has none of the owner's to agree with): proven
+  // (3 in a row) for the last 2
+  EXPECT_EQ(d.switch_proven_answers, 2u);
   EXPECT_DOUBLE_EQ(d.switch_jump, 1.0);
   EXPECT_EQ(a.counters().source_switches, 1u);
   EXPECT_EQ(a.counters().watchdog_ticks, 0u);
@@ -269,6 +316,7 @@ TEST(CommandArbiter, GarbageOrDampingFromTheOwnerHandsOverToAProvenStandby) {
   EXPECT_TRUE(d.source_switch);
   EXPECT_EQ(d.switch_cause, LostRole::Garbage);
   EXPECT_EQ(d.sender, "mpc-b");
+  EXPECT_EQ(d.switch_proven_answers, 1u);  // 4 good, 3 agreeing, rejoin 2
   // The new owner answers with damping (its inputs went bad); the old one is good again but
   // has not yet proven itself: the damping command stands.
   JointCommandSample damp = b;

@@ -67,7 +67,7 @@ faults = sum(1 for l in open(f"{d}/faults.log") if re.match(r"[0-9:.]+ (killed|s
 gaps = [float(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"' ([0-9.]+) ms after the last good command", l)] if m]
 # The same gaps in the plant's own time (samples at 1 kHz), as its 20 ms command timeout counts:
 # a stall of the plant itself lengthens the wall-clock gap, not the robot's.
-gap_samples = [int(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"of '[^']+' \((\d+) samples\)", l)] if m]
+gap_samples = [int(m.group(1)) for l in open(f"{d}/logs/plant.log") for m in [re.search(r"of '[^']+' \((\d+) samples[;)]", l)] if m]
 repairs = [float(m.group(1)) for l in open(f"{d}/faults.log") for m in [re.search(r"standby ready again ([0-9.]+) s after", l)] if m]
 causes = {}
 for l in open(f"{d}/logs/plant.log"):
@@ -86,12 +86,38 @@ for e in damping:
     print(f"damping at {e['time'][11:]} ({e['kind']}): {'COVERED' if e['covered'] else 'uncovered'}: {e['why']}")
 covered = [e for e in damping if e["covered"]]
 print(f"damping: {s['damping_ticks']} ticks in {len(damping)} events, {len(covered)} a source could have covered, "
-      f"{len(damping) - len(covered)} with every source stalled or failed (a second fault)")
+      f"{len(damping) - len(covered)} with every source stalled or failed (a second fault), "
+      f"{sum(e['intake'] for e in damping)} of them the plant's intake stalled (every sender's answers held in transit)")
 assert not covered, f"the plant damped {s['damping_ticks']} ticks, {len(covered)} events of them a source could have covered"
 assert s["damping_ticks"] == 0 or damping, f"the plant damped {s['damping_ticks']} ticks without a watchdog or stance-switch entry"
 print(f"switch gaps in samples: p50 {sorted(gap_samples)[len(gap_samples) // 2] if gap_samples else 0}, max {max(gap_samples, default=0)}")
 assert len(gap_samples) == len(gaps), "every switch line gives its gap in samples"
-assert max(gap_samples, default=0) < 20, f"a switch {max(gap_samples)} samples (ms of the plant's time) after the owner's last good command"
+# A switch 20 samples or more after the owner's last good command is a takeover too late unless
+# no standby could have taken over sooner: it ends a damping event judged uncovered above (every
+# source stalled or failed, or the intake held every sender's answers), or the new owner had
+# been proven (20 good and agreeing answers in a row) for fewer answers than it was late by (a
+# standby still proving itself after its own fault while the owner stalled: a second fault).
+from datetime import datetime
+def at(stamp):
+    return datetime.strptime(stamp[:23], "%Y-%m-%dT%H:%M:%S.%f")
+uncovered_at = [at(e["time"]) for e in damping if not e["covered"]]
+late = []
+for l in open(f"{d}/logs/plant.log"):
+    m = re.search(r"command source switched .*' ([0-9.]+) ms after the last good command of '[^']+' \((\d+) samples(?:; '[^']+' proven for (\d+) answers)?\)", l)
+    if not m or int(m.group(2)) < 20:
+        continue
+    t, gap_ms, gap = at(l), float(m.group(1)), int(m.group(2))
+    proven = int(m.group(3)) if m.group(3) is not None else None
+    ended = [u for u in uncovered_at if 0 <= (t - u).total_seconds() * 1e3 <= gap_ms + 2]
+    if ended:
+        why = "it ends the uncovered damping event at " + ended[0].strftime("%H:%M:%S.%f")[:12]
+    elif proven is not None and proven < gap - 19:
+        why = f"the new owner had been proven for {proven} answers: it could not have taken over within 20 samples"
+    else:
+        why = "LATE: " + (f"the new owner had been proven for {proven} answers" if proven is not None else "no proof count logged")
+        late.append(l.strip())
+    print(f"switch {gap} samples after the owner's last good command at {l[11:23]}: {why}")
+assert not late, f"{len(late)} switch(es) 20 or more samples after the owner's last good command without the damping event of a second fault: {late[0]}"
 assert s["source_switches"] >= 1, "no fault made a standby take over"
 PY
   cat "$dir/faults.log"

@@ -183,6 +183,14 @@ void CommandArbiter::keep(const JointCommandSample& c, double now, CommandVerdic
 CommandVerdict CommandArbiter::offer(const JointCommandSample& c, std::uint64_t newest_seq, double now) {
   CommandVerdict v;
   if (!admit(c, v)) return v;
+  if (collecting_transits_ && c.stamp_ns > 0 && c.received_ns > 0) {
+    const double transit = static_cast<double>(c.received_ns - c.stamp_ns) * 1e-9;
+    auto it = std::find_if(transits_s_.begin(), transits_s_.end(), [&](const auto& t) { return t.first == c.sender; });
+    if (it == transits_s_.end())
+      transits_s_.emplace_back(c.sender, transit);
+    else
+      it->second = std::max(it->second, transit);
+  }
   if (c.sensor_seq > newest_seq) {
     v.refusal = Refusal::Future;
     v.reason = "JointCommand answers sensor sample " + std::to_string(c.sensor_seq) + ", newer than the newest published (" +
@@ -229,6 +237,23 @@ void CommandArbiter::decide(std::uint64_t newest, std::uint64_t stance_first, do
   d.switch_gap_s = dec.since_previous_good_s;
   d.switch_gap_samples = dec.samples_since_previous_good;
   d.previous_sender = sources_.source(*dec.previous)->answer.command.sender;
+  const auto& owner = *sources_.source(*sources_.owner());
+  const std::uint64_t streak = std::min(owner.good_streak, owner.agree_streak), rejoin = config_.ownership.rejoin_samples;
+  d.switch_proven_answers = streak > rejoin ? streak - rejoin : 0;
+}
+
+// The transit report of a damping (TickDecision::damping_transits_s): collected from its first
+// tick until kTransitReportTicks ticks after its last, reported then (or when the next begins).
+void CommandArbiter::report_transits(TickDecision& d) {
+  const bool report =
+      collecting_transits_ && (d.entered_fallback || (d.source == TickSource::Command && !d.left_fallback && --transit_ticks_left_ <= 0));
+  if (report) {
+    d.damping_transits_s = std::move(transits_s_);
+    transits_s_.clear();
+    collecting_transits_ = false;
+  }
+  if (d.entered_fallback) collecting_transits_ = true;
+  if (d.left_fallback) transit_ticks_left_ = kTransitReportTicks;
 }
 
 TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance_first_seq, double now, const JointVector& joint_velocity) {
@@ -292,6 +317,7 @@ TickDecision CommandArbiter::tick(std::uint64_t newest_seq, std::uint64_t stance
     anticipated_.reset();
   d.entered_fallback = fallback && !in_fallback_;
   d.left_fallback = !fallback && in_fallback_;
+  report_transits(d);
   in_fallback_ = fallback;
   // The jump against the previous tick, within one stance: across an impact the joints swapped
   // roles and any controller's torque jumps, so such a switch is not measured (-1).
@@ -397,6 +423,8 @@ std::optional<JointCommandSample> CommandArbiter::lockstep_takeover(std::uint64_
 void CommandArbiter::reset() {
   sources_.forget_answers();
   in_fallback_ = false;
+  transits_s_.clear();
+  collecting_transits_ = false;
   have_last_torque_ = false;
   protected_ = false;
   in_bridge_ = false;

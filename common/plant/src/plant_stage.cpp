@@ -36,7 +36,8 @@ void PlantStage::note_switch(const TickDecision& d) {
   if (!d.source_switch) return;
   const std::string what = "command source switched from '" + d.previous_sender + "' (" + lost_role_name(d.switch_cause) + ") to '" +
                            d.sender + "' " + log::cat(d.switch_gap_s * 1e3) + " ms after the last good command of '" + d.previous_sender +
-                           "' (" + std::to_string(d.switch_gap_samples) + " samples), " +
+                           "' (" + std::to_string(d.switch_gap_samples) + " samples; '" + d.sender + "' proven for " +
+                           std::to_string(d.switch_proven_answers) + " answers), " +
                            (d.switch_jump >= 0 ? "torque jump " + log::cat(d.switch_jump) + " N m" : std::string("at an impact"));
   log::warn(what);
   if (error_) error_(what);
@@ -63,6 +64,13 @@ void PlantStage::tick(double now) {
   if (!d.sender.empty() && first_owner_.empty())
     log::info("command source: '", first_owner_ = d.sender, "' drives the joints (the first good answer)");
   note_switch(d);
+  if (!d.damping_transits_s.empty()) {  // before a new damping's entry: it reports the one before
+    std::string held;                   // per sender: how long its answers had been in transit
+    for (const auto& [sender, s] : d.damping_transits_s)
+      held += (held.empty() ? "" : ", ") + ("'" + sender + "' ") + std::to_string(s * 1e3) + " ms";
+    log::info("the last damping: the answers that arrived during it and the ", kTransitReportTicks,
+              " ticks after it had been in transit (their sender's stamp to the plant) up to: ", held);
+  }
   if (d.entered_fallback && d.source == TickSource::Watchdog)
     log::warn("commands stale for more than ", config_.arbiter.command_timeout_s, " s: damping at sample ", seq_, " (owner ",
               arbiter_.owner_report(seq_), "; ", arbiter_.standby_report(seq_, stance_first_seq_), ")");

@@ -55,6 +55,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "pivot/model/joint_command.hpp"
 #include "pivot/plant/source_arbitration.hpp"
@@ -96,21 +98,34 @@ CommandVerdict check_command(const JointCommandSample& c, const ArbiterConfig& c
 enum class TickSource { Hold, Command, Watchdog, StanceSwitch };
 const char* tick_source_name(TickSource s);
 
+// How many ticks after a damping ended the answers that arrive still count in its transit
+// report (TickDecision::damping_transits_s): a stalled intake hands in its backlog at once.
+inline constexpr int kTransitReportTicks = 5;
+
 struct TickDecision {
   TickSource source = TickSource::Hold;
   JointVector torque = JointVector::Zero();  // physical joints; meaningless for Hold
   std::uint64_t sensor_seq = 0;              // the sample the newest accepted command answers (not Hold)
   bool entered_fallback = false;             // Watchdog or StanceSwitch now, a command the tick before
   bool left_fallback = false;                // a command now, Watchdog or StanceSwitch the tick before
-  bool source_switch = false;                // a standby took over this tick
-  std::string sender, previous_sender;       // the owner's sender name; at a switch the previous owner's
+  // Once, kTransitReportTicks ticks after a damping ended (or when the next one begins), per
+  // sender that answered during it or in those ticks: the longest one of its answers had spent
+  // between its sender's stamp and its reception (both wall clocks; unstamped answers are not
+  // counted). Every sender's answers held about as long, each computed in time: the plant's
+  // intake (its receive thread) or the network stalled, not the senders.
+  std::vector<std::pair<std::string, double>> damping_transits_s;
+  bool source_switch = false;           // a standby took over this tick
+  std::string sender, previous_sender;  // the owner's sender name; at a switch the previous owner's
   LostRole switch_cause = LostRole::None;
   double switch_gap_s = 0;               // at a switch: time since the previous owner's newest good answer
   std::uint64_t switch_gap_samples = 0;  // at a switch: samples published since the one it last answered well
-  double switch_jump = 0;                // at a switch: max |torque - torque of the previous tick| [N m]; -1: not
-                                         // measured (the previous tick answered the previous stance)
-  bool stance_bridged = false;           // the owner had no answer for the new stance: a standby's drove this tick
-  bool entered_bridge = false;           // the first such tick of an impact
+  // At a switch: for how many answers the new owner had been proven (rejoin good and agreeing
+  // answers in a row) before it took over; 0: it became eligible at this very tick.
+  std::uint64_t switch_proven_answers = 0;
+  double switch_jump = 0;       // at a switch: max |torque - torque of the previous tick| [N m]; -1: not
+                                // measured (the previous tick answered the previous stance)
+  bool stance_bridged = false;  // the owner had no answer for the new stance: a standby's drove this tick
+  bool entered_bridge = false;  // the first such tick of an impact
   std::string bridge_sender;
   bool impact_anticipated = false;    // no answer for the new stance: an anticipated impact answer drove this tick
   bool entered_anticipation = false;  // the first such tick of an impact
@@ -198,6 +213,7 @@ class CommandArbiter {
   bool admit(const JointCommandSample& c, CommandVerdict& v);
   // A valid command of c.writer: stored; standby or owner noted in v.
   void keep(const JointCommandSample& c, double now, CommandVerdict& v);
+  void report_transits(TickDecision& d);
   // The arbitration's decision at `newest`, applied: switch bookkeeping into d.
   void decide(std::uint64_t newest, std::uint64_t stance_first, double now, std::optional<std::uint64_t> late_samples, TickDecision& d);
   // The anticipated impact answer for the stance that began at stance_first: the owner's, else
@@ -208,6 +224,9 @@ class CommandArbiter {
   SourceArbitration<Received> sources_;
   ArbiterCounters counters_;
   bool in_fallback_ = false;
+  std::vector<std::pair<std::string, double>> transits_s_;  // TickDecision::damping_transits_s, being collected
+  bool collecting_transits_ = false;
+  int transit_ticks_left_ = 0;  // after the damping ended
   JointVector last_torque_ = JointVector::Zero();
   bool have_last_torque_ = false;
   std::uint64_t last_torque_seq_ = 0;       // the sample the last tick's command answered
