@@ -319,6 +319,12 @@ target_include_directories(ode_ground_test PRIVATE ${PROJECT_SOURCE_DIR}/common/
 target_link_libraries(ode_ground_test PRIVATE pivot_ode_plant PkgConfig::ODE GTest::gtest GTest::gtest_main)
 pivot_gtest(ode_ground_test "unit;physics" 60)
 
+# An added sensor->command delay in the one-process wiring (pivot::CommandDelay): the plant's
+# arbiter on late answers; the default walks 100 steps at 5 ms.
+add_executable(command_delay_test sim/command_delay_test.cpp)
+target_link_libraries(command_delay_test PRIVATE pivot_test_support pivot_walking_sim pivot_plant_config pivot_controller_config)
+pivot_gtest(command_delay_test "physics;walking" 300)
+
 # Blind walking over deploy/config/terrain/ (the ODE plant; the controller never reads the terrain).
 add_executable(terrain_walk_test sim/terrain_walk_test.cpp)
 target_link_libraries(terrain_walk_test PRIVATE pivot_test_support pivot_walking_sim)

@@ -22,9 +22,10 @@ int main(int argc, char** argv) {
       "pivot_sim");
   int steps = 0;
   double seconds = 0;
-  std::string initial = "walking", out, push_text;
+  std::string initial = "walking", out, push_text, mpc_file = "mpc.yaml";
   long seed = -1;
   bool quiet = false, no_recording = false, estimator = false;
+  double delay_ms = 0;
   analysis::SetupFlags flags;
   auto* steps_opt = app.add_option("--steps", steps, "walk this many steps (default 200)")->check(cli::PositiveInteger);
   app.add_option("--seconds", seconds, "walk this long [s]")->check(cli::Positive)->excludes(steps_opt);
@@ -35,6 +36,11 @@ int main(int argc, char** argv) {
   app.add_option("--push", push_text,
                  "STEP,PHASE,DIRECTION_DEG,IMPULSE_NS: push the torso for 0.1 s, PHASE of the last period after impact STEP "
                  "(0 deg forward, 90 left; as pivot robustness)");
+  app.add_option("--delay-ms", delay_ms,
+                 "answers reach the plant this long after their sample [ms], judged as the plant service does (command "
+                 "timeout, damping, the anticipated impact answer of mpc.yaml): the distributed loop's latency in one process")
+      ->check(CLI::Range(0.0, 200.0));
+  app.add_option("--mpc", mpc_file, "with --delay-ms: the MPC file whose impact_anticipation_s the answers carry")->capture_default_str();
   app.add_flag("--estimator", estimator, "feed the controller from the state estimator on the plant's sensors");
   app.add_flag("--quiet", quiet, "no line per step");
   app.add_flag("--no-recording", no_recording, "no recording.csv");
@@ -69,6 +75,12 @@ int main(int argc, char** argv) {
       if (recording) write_recording_row(rec, r);
     };
     if (estimator) sim.use_estimator(EstimatorConfig{});
+    const CommandDelay delay = analysis::load_command_delay(delay_ms, flags.plant, mpc_file, setup.plant.dt());
+    if (delay.ticks > 0) {
+      sim.set_command_delay(delay);
+      std::printf("pivot sim: answers reach the plant %d ticks after their sample (impact anticipation %g s)\n", delay.ticks,
+                  delay.anticipation_s);
+    }
     sim.reset(it->second.stance, start);
     std::optional<ScheduledPush> push;
     if (!push_text.empty()) {
@@ -110,11 +122,19 @@ int main(int argc, char** argv) {
                                                       {"initial_state", initial},
                                                       {"seed", seed},
                                                       {"push", push_text},
+                                                      {"command_delay_ms", delay.ticks * setup.plant.dt() * 1e3},
                                                       {"plant_robot", plant_robot},
                                                       {"plant_scale", to_string(parse_robot_scales(plant_scale))},
                                                       {"lip_speed_mps", lip_speed(setup.controller.gait, setup.robot.gravity)},
                                                       {"qp_rate_hz", 1.0 / (setup.controller.qp_period_ticks * setup.controller.tick_s)}});
     folder.write_steps(stats.steps());
+    if (const ArbiterCounters* c = sim.command_counters())
+      std::printf(
+          "pivot sim: delayed answers: %llu damping ticks (%llu watchdog, %llu previous stance), %llu impacts driven by the "
+          "anticipated answer (%llu ticks), %llu answers refused as too old\n",
+          static_cast<unsigned long long>(c->watchdog_ticks + c->stance_ticks), static_cast<unsigned long long>(c->watchdog_ticks),
+          static_cast<unsigned long long>(c->stance_ticks), static_cast<unsigned long long>(c->anticipated_impacts),
+          static_cast<unsigned long long>(c->anticipated_ticks), static_cast<unsigned long long>(c->refused_old));
     std::printf("\nsummary (%s/summary.json):\n%s", out.c_str(), summary.c_str());
     return sim.plant().fallen() ? 4 : 0;
   });

@@ -1,6 +1,7 @@
 #pragma once
 // Command-line and config plumbing shared by the one-process analysis tools.
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +13,9 @@
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/model/robot_scaling.hpp"
 #include "pivot/plant/plant_config_loader.hpp"
+#include "pivot/plant/plant_service_config.hpp"
+#include "pivot/controller/mpc_service_config.hpp"
+#include "pivot/sim/walking_simulation.hpp"
 #include "pivot/controller/controller_config_loader.hpp"
 #include "pivot/controller/gait_speed.hpp"
 #include "pivot/initial_state/initial_states_config.hpp"
@@ -59,6 +63,18 @@ inline void set_speed(Setup& s, double speed) {
 }
 
 // The flags every one-process tool that runs the walk takes, on its CLI11 command line.
+// --delay-ms: answers reach the plant this long after their sample (pivot::CommandDelay), judged
+// by the plant file's arbiter (command timeout, damping, impact anticipation), carrying the
+// MPC's anticipated impact answer as the MPC file (mpc.yaml) configures it. Throws ConfigError on a bad value.
+inline CommandDelay load_command_delay(double delay_ms, const std::string& plant_path, const std::string& mpc_path, double tick_s) {
+  if (!(delay_ms >= 0 && delay_ms <= 200)) throw ConfigError("--delay-ms must be within 0..200 ms");
+  CommandDelay d;
+  d.ticks = static_cast<int>(std::lround(delay_ms * 1e-3 / tick_s));
+  d.arbiter = load_plant_service_config(resolve_config(plant_path)).arbiter;
+  d.anticipation_s = load_mpc_service_config(resolve_config(mpc_path)).impact_anticipation_s;
+  return d;
+}
+
 struct SetupFlags {
   std::string controller = "controller.yaml";
   std::string plant = "plant.yaml";

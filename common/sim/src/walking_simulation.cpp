@@ -1,5 +1,8 @@
 #include "pivot/sim/walking_simulation.hpp"
 
+#include <stdexcept>
+
+#include "pivot/model/joint_map.hpp"
 #include "pivot/sim/run_statistics.hpp"
 
 namespace pivot {
@@ -22,6 +25,58 @@ void WalkingSimulation::reset(Leg stance, const CanonicalState& s) {
   plant_->reset(f, s.q, s.qd);
   controller_ = std::make_unique<WalkingController>(model_, controller_config_);
   if (estimator_config_) estimator_ = std::make_unique<StateEstimator>(model_, *estimator_config_, stance);
+  reset_delay();
+}
+
+void WalkingSimulation::set_command_delay(const CommandDelay& delay) {
+  if (delay.ticks < 0) throw std::invalid_argument("command delay must be >= 0 ticks, not " + std::to_string(delay.ticks));
+  if (delay.anticipation_s < 0) throw std::invalid_argument("impact anticipation horizon must be >= 0 s");
+  delay.arbiter.validate();
+  delay_ = delay;
+  reset_delay();
+}
+
+void WalkingSimulation::reset_delay() {
+  in_flight_.clear();
+  seq_ = stance_first_seq_ = 0;
+  if (!delay_ || delay_->ticks == 0) {
+    arbiter_.reset();
+    anticipation_.reset();
+    return;
+  }
+  arbiter_.emplace(delay_->arbiter);
+  anticipation_ =
+      delay_->anticipation_s > 0 ? std::make_unique<ImpactAnticipation>(model_, controller_config_, delay_->anticipation_s) : nullptr;
+}
+
+// The delayed loop: this tick's answer leaves now and arrives delay ticks on; the plant's
+// arbiter decides with what has arrived (sample numbers as the plant service counts them).
+StepEvents WalkingSimulation::delayed_step(TickRecord& r, const CanonicalState& used, unsigned step, Leg stance) {
+  const std::uint64_t sample = seq_++;
+  JointCommandSample c;
+  c.seq = c.sensor_seq = sample;
+  c.mode = CommandMode::Torque;
+  c.torque = physical_from_actuated(r.control.u, stance);
+  c.sender = "sim";
+  c.writer = 1;
+  c.writer_rank = delay_->arbiter.ownership.max_rank;
+  if (anticipation_)
+    if (const auto a = anticipation_->answer(stance, step, used.q, used.qd, controller_->gait())) c.impact_torque = a->torque;
+  in_flight_.push_back(std::move(c));
+  const double now = plant_->time();
+  while (!in_flight_.empty() && in_flight_.front().sensor_seq + static_cast<std::uint64_t>(delay_->ticks) <= sample) {
+    arbiter_->offer(in_flight_.front(), sample, now);
+    in_flight_.pop_front();
+  }
+  const TickDecision d = arbiter_->tick(sample, stance_first_seq_, now, joint_readings(plant_->bodies()).velocity);
+  if (d.source == TickSource::Hold) {  // nothing arrived yet: the plant holds its state
+    r.u = JointVector::Zero();
+    return StepEvents{};
+  }
+  r.u = actuated_from_physical(d.torque, r.stance);
+  const StepEvents ev = plant_->step(d.torque);
+  if (ev.impact) stance_first_seq_ = seq_;  // the next sample is the new stance's first
+  return ev;
 }
 
 void WalkingSimulation::use_estimator(const EstimatorConfig& config) {
@@ -55,7 +110,7 @@ StepEvents WalkingSimulation::tick() {
   r.control = controller_->update(r.t, step, used.q, used.qd);
   r.u = r.control.u;
   r.figure = figure_points(plant_model_, f, q);
-  const StepEvents ev = plant_->step(physical_from_actuated(r.u, stance));
+  const StepEvents ev = arbiter_ ? delayed_step(r, used, step, stance) : plant_->step(physical_from_actuated(r.u, stance));
   if (on_tick) on_tick(r);
   return ev;
 }

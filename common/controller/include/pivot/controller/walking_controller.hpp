@@ -110,6 +110,7 @@ class WalkingController {
   }
   const StepStart& step_start() const { return planner_.step_start(); }
   const ControllerConfig& config() const { return mpc_.config(); }
+  const GaitParameters& gait() const { return planner_.gait(); }  // in force
   static PlannerState planner_state(const BipedModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
   static StepStart step_start_of(const BipedModel& model, const Eigen::VectorXd& q);
 
