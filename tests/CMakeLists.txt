@@ -325,6 +325,11 @@ add_executable(command_delay_test sim/command_delay_test.cpp)
 target_link_libraries(command_delay_test PRIVATE pivot_test_support pivot_walking_sim pivot_plant_config pivot_controller_config)
 pivot_gtest(command_delay_test "physics;walking" 300)
 
+# Sensor noise (deploy/config/noise/consumer.yaml) through the estimator, one-process wiring.
+add_executable(sensor_noise_test sim/sensor_noise_test.cpp)
+target_link_libraries(sensor_noise_test PRIVATE pivot_test_support pivot_walking_sim pivot_plant_config pivot_controller_config pivot_estimator_config)
+pivot_gtest(sensor_noise_test "physics;walking" 300)
+
 # Blind walking over deploy/config/terrain/ (the ODE plant; the controller never reads the terrain).
 add_executable(terrain_walk_test sim/terrain_walk_test.cpp)
 target_link_libraries(terrain_walk_test PRIVATE pivot_test_support pivot_walking_sim)

@@ -72,4 +72,6 @@ physics:
     accel_std: 0.0
     accel_bias: 0.0
     torque_std: 0.0
+    orientation_std: 0.0      # the IMU orientation's (AHRS) noise per sample [rad]
+    orientation_bias: 0.0     # a constant tilt about the torso's x and y axes [rad]
     seed: 1

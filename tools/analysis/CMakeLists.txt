@@ -1,7 +1,7 @@
 # Analysis tools: pivot_sim, pivot_poincare, pivot_bench wire the libraries in one process
 # without DDS; pivot_ddsping measures the DDS floor.
 add_executable(pivot_sim pivot_sim.cpp)
-target_link_libraries(pivot_sim PRIVATE pivot_cli pivot_walking_sim pivot_initial_state_config pivot_plant_config pivot_controller_config pivot_log)
+target_link_libraries(pivot_sim PRIVATE pivot_cli pivot_walking_sim pivot_initial_state_config pivot_plant_config pivot_controller_config pivot_estimator_config pivot_log)
 add_executable(pivot_poincare pivot_poincare.cpp)
 target_link_libraries(pivot_poincare PRIVATE pivot_cli pivot_walking_sim pivot_initial_state_config pivot_plant_config pivot_controller_config pivot_log)
 add_executable(pivot_bench pivot_bench.cpp)

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <optional>
 
+#include "pivot/estimator/estimator_config.hpp"
 #include "pivot/log.hpp"
 #include "pivot/sim/run_folder.hpp"
 #include "pivot/sim/run_statistics.hpp"
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
       "pivot_sim");
   int steps = 0;
   double seconds = 0;
-  std::string initial = "walking", out, push_text, mpc_file = "mpc.yaml";
+  std::string initial = "walking", out, push_text, mpc_file = "mpc.yaml", estimator_file;
   long seed = -1;
   bool quiet = false, no_recording = false, estimator = false;
   double delay_ms = 0;
@@ -41,7 +42,8 @@ int main(int argc, char** argv) {
                  "timeout, damping, the anticipated impact answer of mpc.yaml): the distributed loop's latency in one process")
       ->check(CLI::Range(0.0, 200.0));
   app.add_option("--mpc", mpc_file, "with --delay-ms: the MPC file whose impact_anticipation_s the answers carry")->capture_default_str();
-  app.add_flag("--estimator", estimator, "feed the controller from the state estimator on the plant's sensors");
+  app.add_flag("--estimator", estimator, "feed the controller from the state estimator on the plant's sensors (estimator.yaml)");
+  app.add_option("--estimator-file", estimator_file, "--estimator with this estimator file's `estimator:` section");
   app.add_flag("--quiet", quiet, "no line per step");
   app.add_flag("--no-recording", no_recording, "no recording.csv");
   if (const std::optional<int> exit = cli::parse(app, argc, argv)) return *exit;
@@ -74,7 +76,12 @@ int main(int argc, char** argv) {
       stats.add_tick(r);
       if (recording) write_recording_row(rec, r);
     };
-    if (estimator) sim.use_estimator(EstimatorConfig{});
+    if (estimator || !estimator_file.empty()) {
+      const std::string file = resolve_config(estimator_file.empty() ? "estimator.yaml" : estimator_file);
+      sim.use_estimator(load_estimator_config(YamlReader::from_file(file).child("estimator")));
+    } else if (setup.plant.noise.enabled()) {
+      std::printf("pivot sim: sensor noise is on, but the controller reads the exact state (--estimator reads the sensors)\n");
+    }
     const CommandDelay delay = analysis::load_command_delay(delay_ms, flags.plant, mpc_file, setup.plant.dt());
     if (delay.ticks > 0) {
       sim.set_command_delay(delay);
@@ -115,18 +122,21 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     const RunFolder folder(out);
-    const std::string summary = folder.write_summary(stats, outcome_of(sim.plant()), wall,
-                                                     {{"controller", flags.controller},
-                                                      {"plant_file", flags.plant},
-                                                      {"plant_engine", flags.engine},
-                                                      {"initial_state", initial},
-                                                      {"seed", seed},
-                                                      {"push", push_text},
-                                                      {"command_delay_ms", delay.ticks * setup.plant.dt() * 1e3},
-                                                      {"plant_robot", plant_robot},
-                                                      {"plant_scale", to_string(parse_robot_scales(plant_scale))},
-                                                      {"lip_speed_mps", lip_speed(setup.controller.gait, setup.robot.gravity)},
-                                                      {"qp_rate_hz", 1.0 / (setup.controller.qp_period_ticks * setup.controller.tick_s)}});
+    const std::string summary = folder.write_summary(
+        stats, outcome_of(sim.plant()), wall,
+        {{"controller", flags.controller},
+         {"plant_file", flags.plant},
+         {"plant_engine", flags.engine},
+         {"initial_state", initial},
+         {"seed", seed},
+         {"push", push_text},
+         {"estimator", estimator || !estimator_file.empty() ? (estimator_file.empty() ? "estimator.yaml" : estimator_file) : ""},
+         {"noise", flags.noise},
+         {"command_delay_ms", delay.ticks * setup.plant.dt() * 1e3},
+         {"plant_robot", plant_robot},
+         {"plant_scale", to_string(parse_robot_scales(plant_scale))},
+         {"lip_speed_mps", lip_speed(setup.controller.gait, setup.robot.gravity)},
+         {"qp_rate_hz", 1.0 / (setup.controller.qp_period_ticks * setup.controller.tick_s)}});
     folder.write_steps(stats.steps());
     if (const ArbiterCounters* c = sim.command_counters())
       std::printf(

@@ -126,6 +126,13 @@ SensorSample Plant::sensors() {
       s.imu_angular_velocity(k) += n.gyro_bias + n.gyro_std * g(rng_);
       s.imu_linear_acceleration(k) += n.accel_bias + n.accel_std * g(rng_);
     }
+    if (n.orientation_std > 0 || n.orientation_bias != 0) {  // a small rotation in the torso frame
+      Eigen::Vector3d e(n.orientation_bias, n.orientation_bias, 0);
+      if (n.orientation_std > 0)
+        for (int k = 0; k < 3; ++k) e(k) += n.orientation_std * g(rng_);
+      if (e.norm() > 0)
+        s.imu_orientation = (s.imu_orientation * Eigen::Quaterniond(Eigen::AngleAxisd(e.norm(), e.normalized()))).normalized();
+    }
   }
   return s;
 }

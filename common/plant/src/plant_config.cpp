@@ -35,6 +35,9 @@ void PlantConfig::validate() const {
   check(noise.torque_std >= 0, "noise.torque_std", "must be >= 0", noise.torque_std);
   check(true, "noise.gyro_bias", "must be finite", noise.gyro_bias);
   check(true, "noise.accel_bias", "must be finite", noise.accel_bias);
+  check(noise.orientation_std >= 0 && noise.orientation_std <= 0.5, "noise.orientation_std", "must be within 0..0.5 rad",
+        noise.orientation_std);
+  check(std::abs(noise.orientation_bias) <= 0.5, "noise.orientation_bias", "must be within -0.5..0.5 rad", noise.orientation_bias);
   terrain.validate();
   if (!terrain.flat() && contact == ContactModel::Pinned)
     throw std::invalid_argument(

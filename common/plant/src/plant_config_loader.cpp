@@ -32,20 +32,34 @@ PlantConfig load_plant_config(const YamlReader& r) {
   c.exact_impact_time = r.boolean("exact_impact_time", c.exact_impact_time);
   c.erp = r.number("erp", c.erp);
   c.cfm = r.number("cfm", c.cfm);
-  if (r.has("noise")) {
-    const YamlReader n = r.child("noise");
-    n.only_keys({"encoder_resolution", "encoder_velocity_std", "gyro_std", "gyro_bias", "accel_std", "accel_bias", "torque_std", "seed"});
-    SensorNoise& s = c.noise;
-    s.encoder_resolution = n.number("encoder_resolution", 0);
-    s.encoder_velocity_std = n.number("encoder_velocity_std", 0);
-    s.gyro_std = n.number("gyro_std", 0);
-    s.gyro_bias = n.number("gyro_bias", 0);
-    s.accel_std = n.number("accel_std", 0);
-    s.accel_bias = n.number("accel_bias", 0);
-    s.torque_std = n.number("torque_std", 0);
-    s.seed = static_cast<std::uint64_t>(n.integer("seed", 1));
-  }
+  if (r.has("noise")) c.noise = load_sensor_noise(r.child("noise"));
   return r.validated(c);
+}
+
+SensorNoise load_sensor_noise(const YamlReader& n) {
+  n.only_keys({"encoder_resolution", "encoder_velocity_std", "gyro_std", "gyro_bias", "accel_std", "accel_bias", "torque_std",
+               "orientation_std", "orientation_bias", "seed"});
+  SensorNoise s;
+  s.encoder_resolution = n.number("encoder_resolution", 0);
+  s.encoder_velocity_std = n.number("encoder_velocity_std", 0);
+  s.gyro_std = n.number("gyro_std", 0);
+  s.gyro_bias = n.number("gyro_bias", 0);
+  s.accel_std = n.number("accel_std", 0);
+  s.accel_bias = n.number("accel_bias", 0);
+  s.torque_std = n.number("torque_std", 0);
+  s.orientation_std = n.number("orientation_std", 0);
+  s.orientation_bias = n.number("orientation_bias", 0);
+  s.seed = static_cast<std::uint64_t>(n.integer("seed", 1));
+  return s;
+}
+
+void set_noise_file(PlantConfig& c, const std::string& path) {
+  c.noise = load_sensor_noise(YamlReader::from_file(path));
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(path + ": " + e.what());
+  }
 }
 
 void set_terrain_file(PlantConfig& c, const std::string& path) {

@@ -15,10 +15,15 @@ struct SensorNoise {
   double accel_std = 0;             // white noise [m/s^2]
   double accel_bias = 0;            // constant bias on every axis [m/s^2]
   double torque_std = 0;            // white noise on measured torques [N m]
+  // The IMU's orientation (an AHRS's estimate): white noise, a random rotation of this standard
+  // deviation about each torso axis per sample, and a constant tilt about the torso's x and y
+  // axes (a misaligned mount, an uncorrected AHRS drift) [rad]
+  double orientation_std = 0;
+  double orientation_bias = 0;
   std::uint64_t seed = 1;
   bool enabled() const {
     return encoder_resolution > 0 || encoder_velocity_std > 0 || gyro_std > 0 || gyro_bias != 0 || accel_std > 0 || accel_bias != 0 ||
-           torque_std > 0;
+           torque_std > 0 || orientation_std > 0 || orientation_bias != 0;
   }
 };
 
