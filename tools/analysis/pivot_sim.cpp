@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
                  "timeout, damping, the anticipated impact answer of mpc.yaml): the distributed loop's latency in one process")
       ->check(CLI::Range(0.0, 200.0));
   app.add_option("--mpc", mpc_file, "with --delay-ms: the MPC file whose impact_anticipation_s the answers carry")->capture_default_str();
+  app.add_option("--noise", flags.noise, "sensor noise: a noise file (deploy/config/noise/*.yaml) over the plant file's physics.noise");
   app.add_flag("--estimator", estimator, "feed the controller from the state estimator on the plant's sensors (estimator.yaml)");
   app.add_option("--estimator-file", estimator_file, "--estimator with this estimator file's `estimator:` section");
   app.add_flag("--quiet", quiet, "no line per step");

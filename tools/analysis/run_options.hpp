@@ -84,7 +84,7 @@ struct SetupFlags {
   double speed = 0;                      // 0: controller.yaml's L_y*, L_y-
   std::string contact;                   // "": the plant file's; pinned | frictional
   std::string terrain;                   // "": the plant file's; a terrain file
-  std::string noise;                     // "": the plant file's physics.noise; a noise file (deploy/config/noise/)
+  std::string noise;                     // "": the plant file's physics.noise; a noise file (deploy/config/noise/; pivot sim --noise)
 };
 
 // --controller, --plant, --engine, --speed, and with `model_error` --plant-robot, --plant-scale.
@@ -98,7 +98,6 @@ inline void add_setup_flags(CLI::App& app, SetupFlags& f, bool model_error = tru
   app.add_option("--contact", f.contact, "pinned | frictional: the ODE plant's foot contact, over the plant file's")
       ->check(CLI::IsMember({"pinned", "frictional"}));
   app.add_option("--terrain", f.terrain, "the ground: a terrain file (deploy/config/terrain/*.yaml), over the plant file's");
-  app.add_option("--noise", f.noise, "sensor noise: a noise file (deploy/config/noise/*.yaml), over the plant file's physics.noise");
   if (!model_error) return;
   app.add_option("--plant-robot", f.plant_robot, "the plant simulates this robot file; the controller keeps robot.yaml (model error)");
   app.add_option("--plant-scale", f.plant_scale,
