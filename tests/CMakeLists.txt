@@ -119,8 +119,8 @@ set_tests_properties(MultiHost.SecuredPlantAndControllersInTwoNamespaces PROPERT
 # built with clang and libFuzzer (tests/fuzz), each run for a bounded time on its seed corpus.
 add_executable(make_seeds fuzz/make_seeds.cpp)
 target_link_libraries(make_seeds PRIVATE pivot_tap_core)
-# 12 s per target (seven of them: the six of before at 14 s, the same 84 s) in the suite; deploy/pivot fuzz runs them longer.
-add_test(NAME Fuzz.ParsersBoundedRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR} 12)
+# 10 s per target (eight of them: 80 s, as the seven at 12 s were 84 s) in the suite; deploy/pivot fuzz runs them longer.
+add_test(NAME Fuzz.ParsersBoundedRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR} 10)
 set_tests_properties(Fuzz.ParsersBoundedRun PROPERTIES LABELS "fuzz" TIMEOUT 420)
 
 # Decisions of the services as pure classes (no DDS, injected time).

@@ -52,3 +52,14 @@ target_compile_definitions(fuzz_terrain PRIVATE PIVOT_DEFAULT_CONFIG_DIR="${CMAK
 target_compile_options(fuzz_terrain PRIVATE ${SAN})
 target_link_options(fuzz_terrain PRIVATE ${SAN})
 target_link_libraries(fuzz_terrain PRIVATE yaml-cpp Eigen3::Eigen)
+
+# plant.yaml's physics section and noise files: the plant config loader, its validation, the
+# terrain loader it names and the strict YAML reader.
+set(PLANT ${CMAKE_CURRENT_SOURCE_DIR}/../../common/plant)
+add_executable(fuzz_plant_physics fuzz_plant_physics.cpp ${PLANT}/src/plant_config.cpp ${PLANT}/src/plant_config_loader.cpp
+                                  ${TERRAIN}/src/terrain.cpp ${TERRAIN}/src/terrain_loader.cpp ${CONFIG}/src/yaml_reader.cpp)
+target_include_directories(fuzz_plant_physics PRIVATE ${PLANT}/include ${TERRAIN}/include ${CONFIG}/include)
+target_compile_definitions(fuzz_plant_physics PRIVATE PIVOT_DEFAULT_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config")
+target_compile_options(fuzz_plant_physics PRIVATE ${SAN})
+target_link_options(fuzz_plant_physics PRIVATE ${SAN})
+target_link_libraries(fuzz_plant_physics PRIVATE yaml-cpp Eigen3::Eigen)
