@@ -195,6 +195,9 @@ set_tests_properties(Security.APlainCycloneProgramReadsTheSecuredStack PROPERTIE
 add_executable(access_gate_test bridge/access_gate_test.cpp)
 target_link_libraries(access_gate_test PRIVATE pivot_test_support pivot_bridge_core)
 pivot_gtest(access_gate_test "unit;security" 60)
+add_executable(terrain_scene_test viz/terrain_scene_test.cpp)
+target_link_libraries(terrain_scene_test PRIVATE pivot_test_support pivot_viz nlohmann_json::nlohmann_json)
+pivot_gtest(terrain_scene_test "unit" 60)
 add_executable(service_table_test viz/service_table_test.cpp)
 target_link_libraries(service_table_test PRIVATE pivot_test_support pivot_viz)
 pivot_gtest(service_table_test "unit" 60)
@@ -203,6 +206,10 @@ add_test(NAME Bridge.FoxgloveClientAndASlowClient COMMAND bash ${CMAKE_CURRENT_S
 set_tests_properties(Bridge.FoxgloveClientAndASlowClient PROPERTIES LABELS "integration;dds;bridge;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)
 add_test(NAME Bridge.LiveViewInHeadlessChromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/view_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Bridge.LiveViewInHeadlessChromium PROPERTIES LABELS "integration;dds;bridge;walking" TIMEOUT 180 SKIP_RETURN_CODE 77)
+# The same on rough ground (issue 24): the bridge draws the terrain around the robot on /pivot/terrain.
+add_test(NAME Bridge.LiveViewDrawsTheTerrain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/view_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Bridge.LiveViewDrawsTheTerrain PROPERTIES LABELS "integration;dds;bridge;walking" TIMEOUT 180 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "PIVOT_VIEW_TERRAIN=terrain/rough_2cm.yaml;PIVOT_VIEW_DOMAIN=137")
 add_test(NAME Bridge.ViewPlaysARecordingInHeadlessChromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/playback_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Bridge.ViewPlaysARecordingInHeadlessChromium PROPERTIES LABELS "integration;dds;bridge;walking" TIMEOUT 240 SKIP_RETURN_CODE 77)
 add_test(NAME Bridge.FiftyClientsOnEveryTopicLeaveTheTickRate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/crowd_test.sh ${CMAKE_BINARY_DIR}/bin)

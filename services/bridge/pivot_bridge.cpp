@@ -43,7 +43,10 @@
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/tap/idl_text.hpp"
 #include "pivot/viz/estimate_pose.hpp"
+#include "pivot/plant/plant_config_loader.hpp"
+#include "pivot/terrain/terrain_loader.hpp"
 #include "pivot/viz/scene_update.hpp"
+#include "pivot/viz/terrain_scene.hpp"
 #include "pivot/viz/service_table.hpp"
 #include "pivot/viz/view_update.hpp"
 #include "pivot/dds/topic_probe.hpp"
@@ -55,7 +58,7 @@ using Server = websocketpp::server<websocketpp::config::asio>;
 using Hdl = websocketpp::connection_hdl;
 namespace fs = std::filesystem;
 
-constexpr std::uint32_t kSceneChannel = 1, kViewChannel = 2;
+constexpr std::uint32_t kSceneChannel = 1, kViewChannel = 2, kTerrainChannel = 3;
 constexpr const char* kSceneTopic = "/pivot/scene";
 constexpr const char* kViewTopic = "/pivot/view";
 
@@ -70,7 +73,10 @@ struct BridgeOptions {
   bridge::AccessConfig access;              // token, origins, max clients, idle timeout
   std::string token_file;                   // --token-file: the token written there (0600)
   std::string play;                         // --play: an MCAP recording instead of a domain
+  Terrain terrain;                          // the ground drawn on /pivot/terrain (--terrain, else plant.yaml's)
 };
+
+constexpr double kTerrainResendS = 2;  // a client that came since gets the ground within this long
 
 constexpr int kPlaybackDomain = 232;  // the isolated domain a recording is played onto (in this process only)
 
@@ -96,6 +102,9 @@ class Bridge {
     channels_[kSceneChannel] = {kSceneChannel, kSceneTopic, "json", viz::kSceneUpdateSchemaName, viz::scene_update_json_schema(),
                                 "jsonschema"};
     channels_[kViewChannel] = {kViewChannel, kViewTopic, "json", viz::kViewSchemaName, viz::view_json_schema(), "jsonschema"};
+    if (draws_terrain())
+      channels_[kTerrainChannel] = {
+          kTerrainChannel, viz::kTerrainSceneTopic, "json", viz::kSceneUpdateSchemaName, viz::terrain_scene_json_schema(), "jsonschema"};
     asio::error_code ec;
     ws_.listen(asio::ip::tcp::endpoint(asio::ip::make_address(o.address), o.port), ec);
     if (ec) throw std::runtime_error("cannot listen on " + o.address + ":" + std::to_string(o.port) + ": " + ec.message());
@@ -119,7 +128,9 @@ class Bridge {
 
   void run(double seconds) {
     const auto start = std::chrono::steady_clock::now();
-    auto next_survey = start, next_scene = start, next_report = start + std::chrono::seconds(5);
+    auto next_survey = start, next_scene = start, next_report = start + std::chrono::seconds(5), terrain_due = start;
+    viz::TerrainWindowTracker terrain_window(o_.terrain);
+    std::optional<viz::TerrainWindow> window;
     dds::Topic tt(scene_p_, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
     dds::Reader<pivot_msg_GroundTruth> truth(scene_p_, tt, dds::qos::stream_history(4));
     dds::Topic ts(scene_p_, &pivot_msg_ServiceStatus_desc, "ServiceStatus", dds::qos::status());
@@ -162,8 +173,19 @@ class Bridge {
       if (newest && now >= next_scene) {
         const GroundTruthSample& g = *newest;
         shown = newest, shown_at = now;
-        const std::string scene = viz::scene_update_json(g, robot_);
+        const std::string scene = viz::scene_update_json(g, robot_, o_.terrain.flat());
         deliver(kSceneChannel, dds::wall_ns(), reinterpret_cast<const std::uint8_t*>(scene.data()), scene.size());
+        // The ground around the robot: a new window as it walks on, the current one again for
+        // clients that came since
+        if (draws_terrain()) {
+          if (auto w = terrain_window.update(g.frame.origin.x(), g.frame.origin.y())) window = *w, terrain_due = now;
+          if (window && now >= terrain_due) {
+            const std::string t = viz::terrain_scene_json(o_.terrain, *window, dds::wall_ns());
+            deliver(kTerrainChannel, dds::wall_ns(), reinterpret_cast<const std::uint8_t*>(t.data()), t.size());
+            terrain_due =
+                now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(kTerrainResendS));
+          }
+        }
         const std::string view = viz::view_json(g, robot_.total_mass(), robot_.torque_limit, table.rows(now_s));
         deliver(kViewChannel, dds::wall_ns(), reinterpret_cast<const std::uint8_t*>(view.data()), view.size());
         next_scene = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1 / kSceneRateHz));
@@ -357,6 +379,10 @@ class Bridge {
     }
   }
 
+  // A ground with height features or friction patches has its own channel; flat ground of one
+  // friction is the robot scene's slab.
+  bool draws_terrain() const { return !o_.terrain.flat() || !o_.terrain.friction.empty(); }
+
   void deliver(std::uint32_t channel, std::int64_t stamp_ns, const std::uint8_t* data, std::size_t size) {
     std::lock_guard lock(mutex_);
     for (auto& [h, c] : clients_) c.deliver(channel, static_cast<std::uint64_t>(stamp_ns), data, size);
@@ -425,7 +451,7 @@ class Bridge {
   std::set<std::string> known_topics_, failed_topics_;
   std::map<std::string, std::pair<dds_entity_t, struct ddsi_sertype*>> writers_;  // --allow-publish
   log::Throttle throttle_;
-  std::uint32_t next_channel_ = 3;
+  std::uint32_t next_channel_ = 4;
   tap::RecordingPlayback* playback_;
 };
 
@@ -447,7 +473,8 @@ int main(int argc, char** argv) {
        {"--idle-s", "close a connection without a subscription after this long (default 60)", cli::Positive & CLI::Range(0.0, 86400.0)},
        {"--token", "random (default: a new token each start) | none (any program or page on this host may read every topic)",
         CLI::IsMember({"random", "none"})},
-       {"--play", "an MCAP recording to play instead of a DDS domain (pivot view FILE.mcap): a timeline on the page", CLI::ExistingFile}}};
+       {"--play", "an MCAP recording to play instead of a DDS domain (pivot view FILE.mcap): a timeline on the page", CLI::ExistingFile},
+       {"--terrain", "the ground to draw: a terrain file (deploy/config/terrain/*.yaml; default plant.yaml's terrain:)"}}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
     log::service_name() = "bridge";
     BridgeOptions o;
@@ -485,6 +512,13 @@ int main(int argc, char** argv) {
     }
     if (o.address != "127.0.0.1" && o.address != "localhost") log::warn("binding ", o.address, ": reachable beyond this host");
     const RobotParameters robot = load_robot_parameters(resolve_config("robot.yaml"));
+    {  // the ground the plant walks on, for the view (the controller never reads it)
+      const std::string plant = resolve_config("plant.yaml");
+      const std::string file =
+          args.option("--terrain") ? resolve_config(*args.option("--terrain")) : plant_terrain_path(YamlReader::from_file(plant), plant);
+      if (!file.empty()) o.terrain = load_terrain_file(file);
+      if (!o.terrain.flat() || !o.terrain.friction.empty()) log::info("drawing the terrain of ", file, " on ", viz::kTerrainSceneTopic);
+    }
     if (auto file = args.option("--play")) {  // no domain joined: the recording onto an isolated one
       if (!o.publish_topics.empty()) throw dds::UsageError("--allow-publish: a recording takes no publications");
       o.play = *file;

@@ -2,6 +2,8 @@
 # pivot view in headless Chromium (driven through the DevTools protocol, view_shots.mjs) during a
 # lockstep walk (domain 131): two screenshots four seconds apart; the 3D view is not blank (the robot's colours are on it) and the step counter
 # has advanced. The screenshots are kept in $PIVOT_VIEW_SHOTS (default: a temporary folder).
+# PIVOT_VIEW_TERRAIN=FILE (a terrain file, e.g. terrain/rough_2cm.yaml): the walk on that ground,
+# the bridge told it (--terrain), and the page must have drawn its heights (/pivot/terrain).
 set -euo pipefail
 BIN=${1:?bin dir}
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -18,19 +20,25 @@ CHROME=$(command -v chromium || command -v chromium-browser || true)
 WEB=$ROOT/services/bridge/web
 [ -f "$WEB/node_modules/three/build/three.module.min.js" ] || (cd "$WEB" && timeout 300 npm ci --no-audit --no-fund --loglevel=error) \
   || fail "npm ci in services/bridge/web"
-/usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --clock lockstep --domain 131 --seconds 60 --quiet --log-dir "$W/logs" > "$W/up.log" 2>&1 &
+TERRAIN=${PIVOT_VIEW_TERRAIN:-}
+ground=()
+[ -z "$TERRAIN" ] || ground=(--terrain "$TERRAIN")
+DOMAIN=${PIVOT_VIEW_DOMAIN:-131}
+PORT=$((18600 + DOMAIN))
+/usr/bin/python3 "$ROOT/deploy/tools/pivot_up.py" --clock lockstep --domain "$DOMAIN" --seconds 60 --quiet --log-dir "$W/logs" "${ground[@]}" > "$W/up.log" 2>&1 &
 pids+=($!)
-"$BIN/pivot_bridge" --domain 131 --port 18731 --web "$WEB" --max-seconds 60 --token-file "$W/token" > "$W/bridge.log" 2>&1 &
+"$BIN/pivot_bridge" --domain "$DOMAIN" --port "$PORT" --web "$WEB" --max-seconds 60 --token-file "$W/token" "${ground[@]}" > "$W/bridge.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do grep -q "advertising GroundTruth" "$W/bridge.log" && break; sleep 0.2; done
 grep -q "advertising GroundTruth" "$W/bridge.log" || fail "the bridge did not come up: $(tail -5 "$W/bridge.log")"
 (cd "$HERE/node" && [ -d node_modules ] || timeout 300 npm ci --no-audit --no-fund --loglevel=error) || fail "npm ci in tests/bridge/node"
-(cd "$HERE/node" && timeout 120 node view_shots.mjs "$CHROME" "http://127.0.0.1:18731/?token=$(cat "$W/token")" 4 "$SHOTS/view1.png" "$SHOTS/view2.png" "$W/steps.json") \
+(cd "$HERE/node" && timeout 120 node view_shots.mjs "$CHROME" "http://127.0.0.1:$PORT/?token=$(cat "$W/token")" 4 "$SHOTS/view1.png" "$SHOTS/view2.png" "$W/steps.json") \
   || fail "headless Chromium: $(tail -5 "$W/bridge.log")"
-/usr/bin/python3 - "$SHOTS/view1.png" "$SHOTS/view2.png" "$W/steps.json" <<'PY'
+/usr/bin/python3 - "$SHOTS/view1.png" "$SHOTS/view2.png" "$W/steps.json" "$TERRAIN" <<'PY'
 import json, sys
 from PIL import Image, ImageStat
-steps = json.load(open(sys.argv[3]))["steps"]
+shown = json.load(open(sys.argv[3]))
+steps, terrain = shown["steps"], sys.argv[4]
 for png in sys.argv[1:3]:
     img = Image.open(png).convert("RGB")
     view = img.crop((0, 44, img.width - 420, img.height))  # the 3D canvas
@@ -42,7 +50,9 @@ for png in sys.argv[1:3]:
     print(f"{png}: 3D view pixel spread {spread:.1f}, right-leg pixels {orange}, left-leg pixels {blue}")
     assert spread > 10, "the 3D view is blank"
     assert orange > 200 and blue > 200, "the robot is not on the 3D view"
-print(f"RESULT view: step counter {steps[0]} -> {steps[1]}")
+print(f"RESULT view: step counter {steps[0]} -> {steps[1]}" + (f", terrain {terrain}: drew {shown['terrain']!r} (height meshes, friction patches)" if terrain else ""))
 assert steps[1] > steps[0], "the step counter did not advance"
+if terrain:
+    assert shown["terrain"] and int(shown["terrain"].split()[0]) >= 1, "the page drew no height mesh of the terrain"
 PY
 echo "view test passed"

@@ -20,8 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const std::invalid_argument&) {
       std::abort();  // a loaded config is a valid one
     }
-  } catch (const ConfigError&) {
-  }
+  } catch (const ConfigError&) {}
   try {
     const SensorNoise n = load_sensor_noise(YamlReader::from_string(text, "noise file"));
     PlantConfig c;
@@ -32,7 +31,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       return 0;  // out of range: set_noise_file refuses it with a ConfigError
     }
     if (!std::isfinite(n.gyro_std + n.accel_std + n.orientation_std + n.orientation_bias + n.encoder_resolution)) std::abort();
-  } catch (const ConfigError&) {
-  }
+  } catch (const ConfigError&) {}
   return 0;
 }

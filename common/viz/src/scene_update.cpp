@@ -47,7 +47,7 @@ LinkPrimitive link_primitive(const GroundTruthSample& g, const RobotParameters& 
   return out;
 }
 
-std::string scene_update_json(const GroundTruthSample& g, const RobotParameters& p) {
+std::string scene_update_json(const GroundTruthSample& g, const RobotParameters& p, bool flat_ground) {
   const std::int64_t sec = g.stamp_ns / 1000000000, nsec = g.stamp_ns % 1000000000;
   const std::string stamp = "{\"sec\":" + std::to_string(sec) + ",\"nsec\":" + std::to_string(nsec) + "}";
   const std::string right = color(0.85, 0.33, 0.10, 1), left = color(0.0, 0.45, 0.74, 1);
@@ -57,8 +57,9 @@ std::string scene_update_json(const GroundTruthSample& g, const RobotParameters&
   const Eigen::Quaterniond id = Eigen::Quaterniond::Identity();
   // The ground (a thin slab under the pivot) and the stance foot.
   const Eigen::Vector3d ground_center(g.frame.origin.x(), g.frame.origin.y(), -0.005);
-  cubes << ",{\"pose\":" << pose(ground_center, id) << ",\"size\":" << v3(Eigen::Vector3d(6, 3, 0.01))
-        << ",\"color\":" << color(0.55, 0.6, 0.55, 1) << "}";
+  if (flat_ground)
+    cubes << ",{\"pose\":" << pose(ground_center, id) << ",\"size\":" << v3(Eigen::Vector3d(6, 3, 0.01))
+          << ",\"color\":" << color(0.55, 0.6, 0.55, 1) << "}";
   const std::string spheres = "{\"pose\":" + pose(g.frame.origin, id) + ",\"size\":" + v3(Eigen::Vector3d::Constant(0.06)) +
                               ",\"color\":" + (g.stance == Leg::Right ? right : left) + "}";
   std::ostringstream o;

@@ -1,7 +1,8 @@
 // pivot view: a Foxglove WebSocket protocol client (foxglove.websocket.v1) of pivot bridge.
 // It subscribes to the bridge's JSON channels /pivot/scene (foxglove.SceneUpdate of the
-// robot) and /pivot/view (step, speed, torques, LIP state, services, the COM and the stance
-// foot) and draws them. Playing a recording (pivot view FILE.mcap) it also shows a timeline
+// robot), /pivot/terrain (foxglove.SceneUpdate of the ground around it: heights and friction
+// patches, when the plant's terrain has any) and /pivot/view (step, speed, torques, LIP state,
+// services, the COM and the stance foot) and draws them. Playing a recording (pivot view FILE.mcap) it also shows a timeline
 // (GET/POST /playback on the same server).
 import * as THREE from "three";
 
@@ -49,9 +50,44 @@ function drawScene(update) {
     m.geometry = geometry;
     place(m, p);
   });
-  const torso = e.cubes[0].pose.position;
-  camera.position.set(torso.x + 0.6, torso.y - 3.4, 1.6);
-  camera.lookAt(torso.x + 0.3, torso.y, 0.7);
+  const torso = e.cubes[0].pose.position, foot = e.spheres[0]?.pose.position.z ?? 0;  // the stance foot: the ground's height
+  camera.position.set(torso.x + 0.6, torso.y - 3.4, foot + 1.6);
+  camera.lookAt(torso.x + 0.3, torso.y, foot + 0.7);
+}
+// ---- the terrain: its heights around the robot (one triangle list) and friction patches ----
+const terrain = new THREE.Group();
+scene.add(terrain);
+const terrainMaterial = new THREE.MeshStandardMaterial({ color: 0x808c80, flatShading: true, side: THREE.DoubleSide });
+let groundHeight = () => 0;  // the terrain's height under (x, y): the marks sit on it
+function drawTerrain(update) {
+  const e = update.entities[0];
+  while (terrain.children.length) {
+    const c = terrain.children.pop();
+    if (c.geometry !== box) c.geometry.dispose();
+  }
+  for (const t of e.triangles) {
+    const g = new THREE.BufferGeometry();
+    g.setAttribute("position", new THREE.Float32BufferAttribute(t.points.flatMap((p) => [p.x, p.y, p.z]), 3));
+    g.setIndex(t.indices);
+    g.computeVertexNormals();
+    terrain.add(new THREE.Mesh(g, terrainMaterial));
+    // heights on the window's grid, for the footprints and the COM's projection
+    const xs = t.points.map((p) => p.x), ys = t.points.map((p) => p.y);
+    const nx = xs.findIndex((x, i) => i > 0 && ys[i] !== ys[0]), x0 = xs[0], y0 = ys[0];
+    const dx = nx > 1 ? xs[1] - xs[0] : 1, ny = Math.round(t.points.length / Math.max(nx, 1));
+    groundHeight = (x, y) => {
+      const i = Math.min(Math.max(Math.round((x - x0) / dx), 0), nx - 1), j = Math.min(Math.max(Math.round((y - y0) / dx), 0), ny - 1);
+      return t.points[j * nx + i]?.z ?? 0;
+    };
+  }
+  for (const p of e.cubes) {
+    const m = new THREE.Mesh(box);
+    place(m, p);
+    terrain.add(m);
+  }
+  document.body.dataset.terrain = `${e.triangles.length} ${e.cubes.length}`;  // height meshes, friction patches (the view test reads it)
+  if (!e.triangles.length) groundHeight = () => 0;
+  grid.visible = e.triangles.length === 0;  // the grid at z = 0 would cut through sloped ground
 }
 // ---- footprints and the centre of mass's ground projection ----
 // Unlit colours: what is drawn is what the legend says. A footprint per step where its stance
@@ -79,15 +115,16 @@ function drawMarks(v, reset) {
   }
   if (!prints.has(v.step)) {
     const m = new THREE.Mesh(printGeometry, printMaterial[v.stance] ?? printMaterial.right);
-    m.position.set(v.stance_foot[0], v.stance_foot[1], 0.002);
+    m.position.set(v.stance_foot[0], v.stance_foot[1], (v.stance_foot[2] ?? 0) + 0.002);
     marks.add(m);
     prints.set(v.step, m);
   }
   const [x, y, z] = v.com;
-  comDot.position.set(x, y, 0.004);
-  comLine.geometry.setFromPoints([new THREE.Vector3(x, y, 0.004), new THREE.Vector3(x, y, z)]);
+  const h = groundHeight(x, y);
+  comDot.position.set(x, y, h + 0.004);
+  comLine.geometry.setFromPoints([new THREE.Vector3(x, y, h + 0.004), new THREE.Vector3(x, y, z)]);
   if (trailCount === kTrail) trailPositions.copyWithin(0, 3), --trailCount;
-  trailPositions.set([x, y, 0.003], trailCount * 3);
+  trailPositions.set([x, y, h + 0.003], trailCount * 3);
   ++trailCount;
   trail.geometry.setDrawRange(0, trailCount);
   trail.geometry.attributes.position.needsUpdate = true;
@@ -230,7 +267,7 @@ function connect() {
       if (m.op !== "advertise") return;
       const subs = [];
       for (const ch of m.channels) {
-        const draw = ch.topic === "/pivot/scene" ? drawScene : ch.topic === "/pivot/view" ? drawView : null;
+        const draw = { "/pivot/scene": drawScene, "/pivot/view": drawView, "/pivot/terrain": drawTerrain }[ch.topic] ?? null;
         if (!draw) continue;
         const id = nextSub++;
         handlers.set(id, draw);

@@ -1,6 +1,6 @@
 // Loads pivot view in headless Chromium (cdp.mjs): waits until the page shows a step number,
 // takes a screenshot, waits SECONDS, takes another. Writes {steps: [a, b]} to OUT.json and the
-// screenshots to SHOT1, SHOT2.
+// screenshots to SHOT1, SHOT2, and what the page drew of the terrain (`terrain`: "meshes patches", or "").
 // Usage: node view_shots.mjs CHROME URL SECONDS SHOT1 SHOT2 OUT.json
 import { writeFileSync } from "node:fs";
 import { openPage, sleep } from "./cdp.mjs";
@@ -22,7 +22,8 @@ await page.shoot(shot1);
 await sleep(Number(seconds) * 1000);
 const b = await step();
 await page.shoot(shot2);
-writeFileSync(out, JSON.stringify({ steps: [a, b] }));
+const terrain = await page.evaluate("document.body.dataset.terrain ?? ''");  // "meshes patches" once /pivot/terrain came
+writeFileSync(out, JSON.stringify({ steps: [a, b], terrain }));
 console.log(`steps ${a} -> ${b}`);
 page.close();
 process.exit(0);

@@ -22,7 +22,8 @@ struct LinkPrimitive {
 };
 LinkPrimitive link_primitive(const GroundTruthSample& g, const RobotParameters& p, int physical_link);
 
-// One SceneUpdate with entity "robot" (frame "world").
-std::string scene_update_json(const GroundTruthSample& g, const RobotParameters& p);
+// One SceneUpdate with entity "robot" (frame "world"), with a flat slab of ground under the
+// pivot unless `flat_ground` is false (the terrain's own entity draws the ground: terrain_scene.hpp).
+std::string scene_update_json(const GroundTruthSample& g, const RobotParameters& p, bool flat_ground = true);
 
 }  // namespace pivot::viz
