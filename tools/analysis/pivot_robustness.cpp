@@ -43,6 +43,7 @@ struct Options {
   std::string plant = "plant.yaml";
   std::string contact;  // "": the plant file's
   unsigned push_step = 2;
+  double delay_ms = 0;  // answers this late (pivot::CommandDelay)
 };
 
 // One bisection in this (child) process; its result as one JSON object.
@@ -146,6 +147,10 @@ int main(int argc, char** argv) {
   app.add_option("--plant", o.plant, "the plant.yaml whose physics the trials use (e.g. contact: frictional)")->capture_default_str();
   app.add_option("--contact", o.contact, "pinned | frictional: the ODE plant's foot contact, over the plant file's")
       ->check(CLI::IsMember({"pinned", "frictional"}));
+  app.add_option("--delay-ms", o.delay_ms,
+                 "answers reach the plant this long after their sample [ms], as pivot sim --delay-ms (the plant's arbiter, mpc.yaml's "
+                 "impact anticipation)")
+      ->check(CLI::Range(0.0, 200.0));
   app.add_option("--push-step", o.push_step, "push in the stance after N impacts (even: a right stance; 20 for the converged orbit)")
       ->check(cli::NonNegativeInteger)
       ->capture_default_str();
@@ -175,6 +180,7 @@ int main(int argc, char** argv) {
       const InitialStates states = load_initial_states(resolve_config("initial_states.yaml"), model);
       t.stance = states.at("walking").stance;
       t.start = states.at("walking").state;
+      t.delay = analysis::load_command_delay(o.delay_ms, o.plant, "mpc.yaml", t.plant.dt());
       setups[c] = t;
     }
     std::vector<Job> jobs;
@@ -250,7 +256,7 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::ofstream f(std::filesystem::path(out) / "robustness.json");
-    f << "{\n  \"wall_s\": " << wall << ", \"jobs\": " << o.jobs << ", \"contact\": \""
+    f << "{\n  \"wall_s\": " << wall << ", \"jobs\": " << o.jobs << ", \"command_delay_ms\": " << o.delay_ms << ", \"contact\": \""
       << contact_model_name(setups.begin()->second.plant.contact) << "\",\n  \"push\": {\"body\": \"torso\", \"duration_s\": " << o.duration
       << ", \"step\": " << o.push_step << ", \"stance\": \"right\", \"recover_steps\": " << o.recover_steps
       << ", \"friction_cone\": " << (o.friction_cone ? "true" : "false") << ", \"max_impulse_ns\": " << o.max_impulse

@@ -43,6 +43,7 @@ void finish(const RunStatistics& stats, const Recovery& recovery, double mu, Tri
 TrialOutcome push_trial(const TrialSetup& s, const PushSpec& push, const Recovery& recovery) {
   const BipedModel model(s.robot);
   WalkingSimulation sim(model, s.plant, s.controller);
+  if (s.delay.ticks > 0) sim.set_command_delay(s.delay);
   sim.reset(s.stance, s.start);
   TrialOutcome out;
   ScheduledPush scheduled(push, s.plant.dt());
@@ -76,6 +77,7 @@ TrialOutcome push_trial(const TrialSetup& s, const PushSpec& push, const Recover
 TrialOutcome model_error_trial(const TrialSetup& s, const std::vector<RobotScale>& scales, const Recovery& recovery) {
   const BipedModel model(s.robot), plant_model(scaled(s.robot, scales));
   WalkingSimulation sim(model, plant_model, s.plant, s.controller);
+  if (s.delay.ticks > 0) sim.set_command_delay(s.delay);
   RunStatistics stats(s.controller.gait, s.plant.friction_coefficient);
   stats.set_contact(contact_model_name(s.plant.contact));
   sim.on_tick = [&](const TickRecord& r) { stats.add_tick(r); };

@@ -19,6 +19,7 @@ struct TrialSetup {
   ControllerConfig controller;
   Leg stance = Leg::Right;
   CanonicalState start;  // the post-impact state the walk starts from
+  CommandDelay delay;    // answers this many ticks late (pivot sim --delay-ms; 0: the exact loop)
 };
 
 // What counts as recovered. Always: the steps are walked with no fall, each within max_step_s
