@@ -37,7 +37,7 @@ def resolve_config(name):
         return os.path.abspath(name)
     path = os.path.join(os.environ.get("PIVOT_CONFIG_DIR", os.path.join(ROOT, "deploy", "config")), name)
     if not os.path.exists(path):
-        raise LaunchError(f"--terrain: no file {name} (nor {path})")
+        raise LaunchError(f"no config file {name} (nor {path})")
     return path
 
 
@@ -116,8 +116,8 @@ def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False,
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): standby_env must map NAMES_LIKE_THIS to values")
         if s.get("role") == "plant" and plant_args:
             if "mujoco" in engines:
-                raise LaunchError("--plant-robot / --plant-scale / --contact: the MuJoCo plant simulates its MJCF "
-                                  "(deploy/pivot mjcf --robot FILE; its feet are always frictional)")
+                raise LaunchError("--plant-robot / --plant-scale / --contact / --noise: the MuJoCo plant simulates its MJCF "
+                                  "(deploy/pivot mjcf --robot FILE; its feet are always frictional; its sensors are exact)")
             cmd += list(plant_args)  # model error: --robot FILE / --robot-scale LIST to the plant only
         services.append({"name": s["name"], "cmd": cmd, "ready": s.get("ready", "status"), "role": s.get("role"),
                          "components": [str(c) for c in s.get("components") or []], "lane": lane,
@@ -291,18 +291,22 @@ def main():
     ap.add_argument("--terrain", default=None, metavar="FILE",
                     help="the ground (docs/terrain.md): a terrain file, e.g. terrain/steps_down_5cm.yaml (deploy/config); "
                          "the controller is never told it")
+    ap.add_argument("--noise", default=None, metavar="FILE",
+                    help="sensor noise on the plant's sensors: a noise file, e.g. noise/consumer.yaml (deploy/config); "
+                         "the estimator reads the noisy sensors (the ODE and model plants)")
     ap.add_argument("--keys", default=os.environ.get("PIVOT_KEYS", pivot_keys.DEFAULT_DIR), help="keystore (pivot keys init)")
     a = ap.parse_args()
     a.standby = a.standby or a.standby_host
     try:
         plant_args = (["--robot", os.path.abspath(a.plant_robot)] if a.plant_robot else []) + \
             (["--robot-scale", ",".join(a.plant_scale)] if a.plant_scale else []) + \
-            (["--contact", a.contact] if a.contact else [])
+            (["--contact", a.contact] if a.contact else []) + \
+            (["--noise", resolve_config(a.noise)] if a.noise else [])
         log_dir = a.log_dir or os.path.join(ROOT, "run", time.strftime("up-%Y%m%d-%H%M%S"), "logs")
         os.makedirs(log_dir, exist_ok=True)
         terrain = mjcf = None
         if a.terrain:
-            terrain = resolve_config(a.terrain)
+            terrain = resolve_config(a.terrain)  # LaunchError names the file
             if a.plant == "mujoco":
                 mjcf = terrain_mjcf(terrain, log_dir)
         launch = load_launch(a.launch, a.clock, a.plant, a.standby, plant_args, a.compose, terrain, mjcf)

@@ -124,11 +124,13 @@ int main(int argc, char** argv) {
                                {"--robot", "the robot file the plant simulates (model error; the controller keeps its own)"},
                                {"--robot-scale", "factors on the plant's robot, e.g. torso_mass=1.1,femur_length=0.95"},
                                {"--contact", "pinned | frictional: the ODE plant's feet (plant.yaml physics.contact)"},
-                               {"--terrain", "the ground: a terrain file (deploy/config/terrain/*.yaml) over plant.yaml's"}}};
+                               {"--terrain", "the ground: a terrain file (deploy/config/terrain/*.yaml) over plant.yaml's"},
+                               {"--noise", "sensor noise: a noise file (deploy/config/noise/*.yaml) over plant.yaml's physics.noise"}}};
   return dds::service_main(argc, argv, spec, [](const dds::ServiceArgs& args) {
     PlantServiceConfig cfg = load_plant_service_config(args.config);
     apply_plant_options(cfg, {args.option("--clock"), args.option("--initial"), args.option("--engine"), args.option("--noise-seed"),
-                              args.option("--robot"), args.option("--robot-scale"), args.option("--contact"), args.option("--terrain")});
+                              args.option("--robot"), args.option("--robot-scale"), args.option("--contact"), args.option("--terrain"),
+                              args.option("--noise")});
     cfg.domain = dds::domain_from_env(args.domain.value_or(cfg.domain));
     log::service_name() = cfg.name;
     const BipedModel model(plant_robot_parameters(cfg));

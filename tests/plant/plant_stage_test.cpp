@@ -534,3 +534,15 @@ TEST(PlantServiceConfig, ContactOptionOverridesThePlantFileAndRefusesAnythingEls
   EXPECT_THROW(apply_plant_options(c, o), ConfigError);
   EXPECT_EQ(c.physics.contact, ContactModel::Frictional) << "a refused option changes nothing";
 }
+
+TEST(PlantServiceConfig, NoiseOptionLoadsANoiseFileOverThePlantFilesNoise) {
+  PlantServiceConfig c;
+  EXPECT_FALSE(c.physics.noise.enabled());
+  PlantOptions o;
+  o.noise = "noise/consumer.yaml";  // deploy/config/noise/
+  apply_plant_options(c, o);
+  EXPECT_TRUE(c.physics.noise.enabled());
+  EXPECT_DOUBLE_EQ(c.physics.noise.orientation_bias, 0.0087);
+  o.noise = "no_such_noise.yaml";
+  EXPECT_THROW(apply_plant_options(c, o), ConfigError);
+}

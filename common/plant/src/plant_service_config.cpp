@@ -180,6 +180,7 @@ void apply_plant_options(PlantServiceConfig& c, const PlantOptions& o) {
     else
       throw ConfigError("--contact must be pinned or frictional, got '" + *o.contact + "'");
   }
+  if (o.noise) set_noise_file(c.physics, resolve_config(*o.noise));
   if (o.terrain) {
     set_terrain_file(c.physics, resolve_config(*o.terrain));
   } else {

@@ -53,6 +53,7 @@ struct PlantOptions {
   std::optional<std::string> clock, initial, engine, noise_seed, robot, robot_scale;
   std::optional<std::string> contact;  // pinned | frictional: physics.contact (the ODE plant's)
   std::optional<std::string> terrain;  // a terrain file over plant.yaml's `terrain:`
+  std::optional<std::string> noise;    // a sensor noise file over physics.noise (deploy/config/noise/)
 };
 // All of them: apply_plant_service_options, then apply_plant_robot_options.
 void apply_plant_options(PlantServiceConfig& c, const PlantOptions& o);
