@@ -135,6 +135,10 @@ int main(int argc, char** argv) {
     log::service_name() = cfg.name;
     const BipedModel model(plant_robot_parameters(cfg));
     if (!cfg.robot_scale.empty()) log::info("model error: the plant simulates ", cfg.robot, " scaled by ", to_string(cfg.robot_scale));
+    if (const SensorNoise& n = cfg.physics.noise; n.enabled())
+      log::info("sensor noise: encoders ", n.encoder_resolution, " rad, ", n.encoder_velocity_std, " rad/s; gyro ", n.gyro_std, " + ",
+                n.gyro_bias, " rad/s; accelerometer ", n.accel_std, " + ", n.accel_bias, " m/s^2; orientation ", n.orientation_std, " + ",
+                n.orientation_bias, " rad; torque ", n.torque_std, " N m (seed ", n.seed, ")");
     InitialStates states = load_initial_states(cfg.initial_states, model);  // the stage refuses an unknown initial_state
     log::info("DDS config ", dds::ensure_loopback_config());
     if (clear_placement_in_lockstep(cfg)) log::info("placement: skipped in lockstep (cores, SCHED_FIFO and mlockall are for real time)");
