@@ -145,5 +145,18 @@ TEST(TerrainFile, RefusesByNameWhatIsOutOfRangeOrMisspelt) {
   refused(many, "at most 64");
 }
 
+// Found by fuzz_plant_physics: a map or a list as a key (YAML's `? ...` complex keys) escaped the
+// strict reader as a yaml-cpp conversion error; every config file is read by it.
+TEST(TerrainFile, AKeyThatIsNotPlainTextIsAConfigError) {
+  EXPECT_THROW(parse("? {features: []}\n: 1\n"), ConfigError);
+  EXPECT_THROW(parse("? [a, b]\n: 1\n"), ConfigError);
+  try {
+    parse("features:\n  - ? {friction: 1}\n    : 2\n");
+    FAIL() << "a map as a key was taken";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("not plain text"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace pivot

@@ -50,7 +50,11 @@ YamlReader YamlReader::child(const std::string& key) const {
 std::vector<std::string> YamlReader::keys() const {
   std::vector<std::string> out;
   if (node_ && node_.IsMap())
-    for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+    for (const auto& kv : node_) {
+      if (!kv.first.IsScalar())  // `? {a: 1}: x`, `[a, b]: x`: YAML allows them, no config has them
+        throw ConfigError(origin_ + ": '" + (path_.empty() ? "<top>" : path_) + "' has a key that is not plain text (a list or a map)");
+      out.push_back(kv.first.as<std::string>());
+    }
   return out;
 }
 
