@@ -40,7 +40,7 @@ int run_planner(const dds::ServiceArgs& args) {
   const ServiceSection service = load_service_section(cfg, "planner");
   const int domain = dds::domain_from_env(args.domain.value_or(service.domain));
   const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
-  const ControllerConfig cc = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));
+  const ControllerConfig cc = load_controller_config(resolve_controller(cfg.text("controller", "controller.yaml")));
   GaitPlannerStage planner(model, cc.gait);
   dds::place_service(service.placement, FifoAt::Later);  // SCHED_FIFO once started: enter_realtime below
   dds::Participant p(domain);
@@ -68,7 +68,7 @@ int run_planner(const dds::ServiceArgs& args) {
         continue;
       }
       const RobotStateSample r = dds::from_msg(*s);
-      const GaitPlan plan = planner.update(r.step_index, r.q, r.qd);
+      const GaitPlan plan = planner.update(r.stamp_ns * 1e-9, r.step_index, r.q, r.qd);
       const GaitReferenceSample ref{r.sensor_seq, r.stamp_ns, r.step_index, r.stance, plan, planner.gait(), planner.step_start()};
       pivot_msg_GaitReference msg = dds::to_msg(ref);
       msg.input_taken_ns = taken_ns;

@@ -46,7 +46,7 @@ CanonicalState pre_impact_state(std::mt19937& rng) {
 
 GaitPlan nominal_plan(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   GaitParameters g;
-  const StepStart start = WalkingController::step_start_of(robot(), q);
+  const StepStart start = WalkingController::step_start_of(robot(), 0, q);
   return plan_step(g, robot().params().gravity, start, WalkingController::planner_state(robot(), q, qd));
 }
 
@@ -209,7 +209,7 @@ TEST(Outputs, ExactFormDifferentiatesThroughThePlanner) {
   for (int trial = 0; trial < 8; ++trial) {
     const CanonicalState s0 = perturbed_state(walking, rng);
     const Eigen::VectorXd q = s0.q, qd = s0.qd;
-    const StepStart start = WalkingController::step_start_of(robot(), q);
+    const StepStart start = WalkingController::step_start_of(robot(), 0, q);
     const JointVector u = test::random_velocity(rng, 40.0).head(6);
     plant.reset(StanceFrame{}, q, qd);
     const double h = 1e-5;
@@ -250,7 +250,7 @@ TEST(Outputs, ThePivotMomentIsTheChangeOfAngularMomentumAboutTheBlockedAxisOnly)
     const CanonicalState s = perturbed_state(walking, rng, 0.3, 0.1);
     const JointVector u = test::random_velocity(rng, 60.0).head(6);
     const Eigen::VectorXd qdd = robot().forward_dynamics<double>(s.q, s.qd, u);
-    const GaitPlan plan = plan_step(GaitParameters{}, robot().params().gravity, WalkingController::step_start_of(robot(), s.q),
+    const GaitPlan plan = plan_step(GaitParameters{}, robot().params().gravity, WalkingController::step_start_of(robot(), 0, s.q),
                                     WalkingController::planner_state(robot(), s.q, s.qd));
     const OutputDynamics o = output_dynamics(robot(), plan, s.q, s.qd);
     const double h = 1e-5;

@@ -36,7 +36,7 @@ struct Walking {
     r.sensor_seq = s.sensor_seq;
     r.step_index = s.step_index;
     r.stance = s.stance;
-    r.plan = planner.update(s.step_index, s.q, s.qd);
+    r.plan = planner.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd);
     r.params = cc.gait;
     r.start = planner.step_start();
     return r;
@@ -113,8 +113,8 @@ TEST(MpcResponder, BeforeTheStepsReferenceTheStepStartIsTheStepsFirstState) {
   const Walking w;
   const RobotStateSample s = w.state();
   GaitReferenceSample own = w.reference(s);
-  own.start = WalkingController::step_start_of(robot(), s.q);  // the start a reference of this step carries
-  GaitReferenceSample previous = own;                          // the previous step's reference: another start
+  own.start = WalkingController::step_start_of(robot(), s.stamp_ns * 1e-9, s.q);  // the start a reference of this step carries
+  GaitReferenceSample previous = own;                                             // the previous step's reference: another start
   previous.step_index = s.step_index - 1;
   previous.start.xc_plus += 0.05;
   MpcResponder with_own = w.responder(), before_own = w.responder();

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
       const Estimate e = estimator.update(plant.sensors());
       est.add(us_since(t0));
       t0 = Clock::now();
-      const GaitPlan p = planner.update(e.step_index, e.state.q, e.state.qd);
+      const GaitPlan p = planner.update(plant.time(), e.step_index, e.state.q, e.state.qd);
       plan.add(us_since(t0));
       t0 = Clock::now();
       const ControlStep c = mpc.update(plant.time(), e.step_index, e.state.q, e.state.qd, p, planner.step_start());

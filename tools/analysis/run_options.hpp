@@ -37,7 +37,7 @@ inline Setup load_setup(const std::string& controller_path, const std::string& p
   const YamlReader plant = YamlReader::from_file(resolve_config(plant_path));
   if (plant.has("physics")) s.plant = load_plant_config(plant.child("physics"));
   if (const std::string t = plant_terrain_path(plant, resolve_config(plant_path)); !t.empty()) set_terrain_file(s.plant, t);
-  s.controller = load_controller_config(resolve_config(controller_path));
+  s.controller = load_controller_config(resolve_controller(controller_path));
   s.plant_robot = s.robot;
   return s;
 }
@@ -89,7 +89,8 @@ struct SetupFlags {
 
 // --controller, --plant, --engine, --speed, and with `model_error` --plant-robot, --plant-scale.
 inline void add_setup_flags(CLI::App& app, SetupFlags& f, bool model_error = true) {
-  app.add_option("--controller", f.controller, "controller file (deploy/config)")->capture_default_str();
+  app.add_option("--controller", f.controller, "controller: default | paper | alip_footstep | blind, or a file (deploy/config)")
+      ->capture_default_str();
   app.add_option("--plant", f.plant, "plant file (deploy/config): its physics section")->capture_default_str();
   app.add_option("--engine", f.engine, "the plant: ode | model (the paper's hybrid model)")
       ->check(CLI::IsMember({"ode", "model"}))

@@ -4,7 +4,7 @@ namespace pivot {
 
 GaitParameters load_gait_parameters(const YamlReader& r) {
   r.only_keys({"z0", "x_star", "yc_d", "Ly_star", "Ly_minus", "Lx_d", "rho", "zs_max", "u_max", "lateral_law", "lateral_gain",
-               "step_adaptation", "late_touchdown"});
+               "step_adaptation", "late_touchdown", "alip_footstep"});
   GaitParameters g;
   g.z0 = r.number("z0", g.z0);
   g.x_star = r.number("x_star", g.x_star);
@@ -47,6 +47,17 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
     g.late_touchdown.swing_reach = a.number("swing_reach", g.late_touchdown.swing_reach);
     g.late_touchdown.descent_slope = a.number("descent_slope", g.late_touchdown.descent_slope);
   }
+  if (r.has("alip_footstep")) {
+    const YamlReader a = r.child("alip_footstep");
+    a.only_keys({"enabled", "step_time", "xc_plus_min", "xc_plus_max", "step_width_max", "due_overshoot"});
+    AlipFootstep& f = g.alip;
+    f.enabled = a.boolean("enabled", f.enabled);
+    f.step_time = a.number("step_time", f.step_time);
+    f.xc_plus_min = a.number("xc_plus_min", f.xc_plus_min);
+    f.xc_plus_max = a.number("xc_plus_max", f.xc_plus_max);
+    f.step_width_max = a.number("step_width_max", f.step_width_max);
+    f.due_overshoot = a.number("due_overshoot", f.due_overshoot);
+  }
   return r.validated(g);
 }
 
@@ -84,5 +95,11 @@ ControllerConfig load_controller_config(const YamlReader& r) {
 }
 
 ControllerConfig load_controller_config(const std::string& path) { return load_controller_config(YamlReader::from_file(path)); }
+
+std::string resolve_controller(const std::string& name_or_file) {
+  if (name_or_file == "default") return resolve_config("controller.yaml");
+  const bool bare = !name_or_file.empty() && name_or_file.find('/') == std::string::npos && name_or_file.find('.') == std::string::npos;
+  return resolve_config(bare ? name_or_file + ".yaml" : name_or_file);
+}
 
 }  // namespace pivot

@@ -30,6 +30,13 @@ void GaitParameters::validate() const {
   check(a.min_step_advance >= 0 && a.min_step_advance <= 0.5, "step_adaptation.min_step_advance", a.min_step_advance);
   check(a.due_overshoot >= 0 && a.due_overshoot <= 0.1, "step_adaptation.due_overshoot", a.due_overshoot);
   check(a.step_width_max > 0 && a.step_width_max <= 0.8, "step_adaptation.step_width_max", a.step_width_max);
+  check(alip.step_time == 0 || (alip.step_time >= 0.15 && alip.step_time <= 1.5), "alip_footstep.step_time", alip.step_time);
+  check(alip.xc_plus_min > -0.6 && alip.xc_plus_min < alip.xc_plus_max, "alip_footstep.xc_plus_min", alip.xc_plus_min);
+  check(alip.xc_plus_max < 0, "alip_footstep.xc_plus_max", alip.xc_plus_max);
+  check(alip.step_width_max > 0 && alip.step_width_max <= 0.8, "alip_footstep.step_width_max", alip.step_width_max);
+  check(alip.due_overshoot >= 0 && alip.due_overshoot <= 0.1, "alip_footstep.due_overshoot", alip.due_overshoot);
+  if (alip.enabled && adaptation.enabled)
+    throw std::invalid_argument("gait parameters: alip_footstep and step_adaptation are two step planners; enable one");
   check(late_touchdown.swing_reach > 0 && late_touchdown.swing_reach <= 0.3, "late_touchdown.swing_reach", late_touchdown.swing_reach);
   check(late_touchdown.descent_slope >= 0 && late_touchdown.descent_slope <= 10, "late_touchdown.descent_slope",
         late_touchdown.descent_slope);

@@ -39,8 +39,8 @@ std::optional<ImpactAnticipation::Answer> ImpactAnticipation::answer(Leg stance,
   frame.stance = stance;
   const Eigen::VectorXd q_minus = q + *t * qd;  // [PA eq. 4] at the predicted instant the foot reaches the ground
   const ImpactResult r = impact(model_, frame, q_minus, qd);
-  const StepStart start = WalkingController::step_start_of(model_, r.q);
-  const ControlStep c = stage_.first_tick(r.q, r.qd, plan_of_sample(model_, gait, start, r.q, r.qd), start);
+  const StepStart start = WalkingController::step_start_of(model_, 0, r.q);  // the first sample of the step: time 0 on its clock
+  const ControlStep c = stage_.first_tick(r.q, r.qd, plan_of_sample(model_, gait, start, 0, r.q, r.qd), start);
   Answer a;
   a.stance = r.frame.stance;
   a.torque = physical_from_actuated(c.u, a.stance);

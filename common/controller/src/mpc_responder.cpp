@@ -71,11 +71,11 @@ MpcResponse MpcResponder::respond(const RobotStateSample& s, const std::optional
   if (config_.pairing == ReferencePairing::StepStart) {
     if (!own_step) {
       if (!local_start_ || local_start_->first != s.step_index)
-        local_start_.emplace(s.step_index, WalkingController::step_start_of(model_, s.q));
+        local_start_.emplace(s.step_index, WalkingController::step_start_of(model_, s.stamp_ns * 1e-9, s.q));
       ref.start = local_start_->second;
       ++local_starts_;
     }
-    ref.plan = plan_of_sample(model_, ref.params, ref.start, s.q, s.qd);
+    ref.plan = plan_of_sample(model_, ref.params, ref.start, s.stamp_ns * 1e-9, s.q, s.qd);
   }
   MpcResponse r;
   r.control = mpc_.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{});

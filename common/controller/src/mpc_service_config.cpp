@@ -45,7 +45,7 @@ MpcServiceConfig load_mpc_service_config(const std::string& path) {
     cfg.fail("reference_pairing", e.what());
   }
   c.robot = resolve_config(cfg.text("robot", "robot.yaml"));
-  c.controller = load_controller_config(resolve_config(cfg.text("controller", "controller.yaml")));
+  c.controller = load_controller_config(resolve_controller(cfg.text("controller", "controller.yaml")));
   c.controller.async_qp = cfg.boolean("async_qp", c.controller.async_qp);
   return c;
 }

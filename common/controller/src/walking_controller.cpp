@@ -83,18 +83,20 @@ MpcStage::MpcStage(const BipedModel& model, const ControllerConfig& config) : mo
 
 MpcStage::~MpcStage() = default;
 
-GaitPlan GaitPlannerStage::update(unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+GaitPlan GaitPlannerStage::update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   if (!started_ || step_index != step_index_) {
-    start_ = WalkingController::step_start_of(model_, q);
+    start_ = WalkingController::step_start_of(model_, time, q);
     step_index_ = step_index;
     started_ = true;
   }
-  return plan_of_sample(model_, gait_, start_, q, qd);
+  return plan_of_sample(model_, gait_, start_, time, q, qd);
 }
 
-GaitPlan plan_of_sample(const BipedModel& model, const GaitParameters& gait, const StepStart& start, const Eigen::VectorXd& q,
+GaitPlan plan_of_sample(const BipedModel& model, const GaitParameters& gait, const StepStart& start, double time, const Eigen::VectorXd& q,
                         const Eigen::VectorXd& qd) {
-  return plan_step(gait, model.params().gravity, start, WalkingController::planner_state(model, q, qd));
+  PlannerState s = WalkingController::planner_state(model, q, qd);
+  s.t = time;
+  return plan_step(gait, model.params().gravity, start, s);
 }
 
 PlannerState WalkingController::planner_state(const BipedModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
@@ -103,10 +105,10 @@ PlannerState WalkingController::planner_state(const BipedModel& model, const Eig
   return {c.x(), c.y(), L.x(), L.y()};
 }
 
-StepStart WalkingController::step_start_of(const BipedModel& model, const Eigen::VectorXd& q) {
+StepStart WalkingController::step_start_of(const BipedModel& model, double time, const Eigen::VectorXd& q) {
   const Eigen::Vector3d c = model.com<double>(q);
   const Eigen::Vector3d s = model.swing_foot<double>(q);
-  return {c.x(), s.x(), s.y()};
+  return {c.x(), s.x(), s.y(), time};
 }
 
 MpcProblem MpcStage::mpc_problem(const OutputDynamics& o, const GaitPlan& plan) const {

@@ -11,4 +11,9 @@ GaitParameters load_gait_parameters(const YamlReader& r);
 ControllerConfig load_controller_config(const YamlReader& r);
 ControllerConfig load_controller_config(const std::string& path);
 
+// The controller a tool or service hosts, by name or file (docs/controller.md "Controllers"):
+// `default` (controller.yaml), `paper` (paper.yaml), `alip_footstep` (alip_footstep.yaml),
+// `blind` (blind.yaml): any NAME with a deploy/config/NAME.yaml; otherwise a file, as resolve_config.
+std::string resolve_controller(const std::string& name_or_file);
+
 }  // namespace pivot

@@ -40,6 +40,21 @@ struct LateTouchdown {
   double descent_slope = 1.5;  // the swing foot goes down at least this fast per unit of x_c [m/m]
 };
 
+// ALIP foot placement (docs/controller.md "ALIP baseline"), a baseline from Gong & Grizzle's
+// one-step-ahead prediction of the angular momentum about the contact point, not the paper's
+// controller: the step lasts step_time from its start; the angular momentum at its end, l-, is
+// predicted on the LIP from the state now; the impact keeps it (z_c_dot- = 0 in [PA eq. 23]), and
+// the next step's x_c+ and y_c+ are placed so that the LIP from them reaches, after step_time,
+// the end-of-step momenta of the symmetric orbit: l_y = Ly_minus, and l_x of the lateral orbit of
+// half-width yc_d. Enabled, it replaces both the paper's L_y trigger and step adaptation.
+struct AlipFootstep {
+  bool enabled = false;
+  double step_time = 0;                             // [s]; 0: the nominal orbit's (x*, L_y*) to L_y-
+  double xc_plus_min = -0.32, xc_plus_max = -0.06;  // post-impact x_c range [m]
+  double step_width_max = 0.34;                     // y_s- at most [m]
+  double due_overshoot = 0.02;                      // a step past its time: its swing ends this far behind x_c [m]
+};
+
 struct GaitParameters {
   double z0 = 0.7;         // nominal COM height [m]
   double x_star = -0.18;   // desired post-impact x_c [m]
@@ -54,6 +69,7 @@ struct GaitParameters {
   double lateral_gain = 0.5;  // width regulation of the capture law [m/s]
   StepAdaptation adaptation;
   LateTouchdown late_touchdown;
+  AlipFootstep alip;
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };

@@ -16,6 +16,7 @@ struct StepStart {
   double xc_plus = -0.18;  // x_c+ [m]
   double xs_plus = -0.39;  // swing foot at the start of the step [m]
   double ys_plus = 0.21;
+  double t_start = 0;  // time of the step's first sample [s] (the samples' clock; the ALIP step clock)
 };
 
 // Current state used by the planner, stance frame, momenta per unit mass.
@@ -23,6 +24,7 @@ template <class S>
 struct PlannerStateT {
   S xc = S(0), yc = S(0);  // [m]
   S lx = S(0), ly = S(0);  // L_x/m, L_y/m [m^2/s]
+  double t = 0;            // time of the sample [s] (the clock of StepStart::t_start)
 };
 using PlannerState = PlannerStateT<double>;
 

@@ -150,6 +150,43 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
   return im;
 }
 
+// ALIP foot placement (AlipFootstep, docs/controller.md "ALIP baseline"): a baseline, not the
+// paper's controller. The LIP of [PA eq. 8] is the ALIP; in closed form over a time t,
+//   l_y(t) = cosh(lt) l_y + z0 l sinh(lt) x_c,   l_x(t) = cosh(lt) l_x - z0 l sinh(lt) y_c.
+// The impact is step_time T_s after the step's start (T = T_s - elapsed, 0 once past it); there
+// l_y-, l_x- are the LIP's prediction from now (the one-step-ahead prediction of the angular
+// momentum about the contact point), kept by the impact: z_c_dot- = 0 in [PA eq. 23], so l_y+ = l_y-
+// by [PA eq. 16] and l_x+ = -l_x- by [PA eq. 18] (the next step's mirrored frame). The next step's
+// x_c+ and y_c+ are where the LIP from them reaches the symmetric orbit's end-of-step momenta
+// after T_s: l_y = Ly_minus, and l_x = -kappa yc_d, kappa = z0 l tanh(l T_s / 2) (the lateral orbit
+// of half-width yc_d). On that orbit both are fixed points.
+template <class S>
+ImpactPlan<S> alip_impact(const GaitParameters& p, const Lip& lip, const StepStart& start, const PlannerStateT<S>& s) {
+  const AlipFootstep& a = p.alip;
+  const double xn = nominal_impact_x(p, lip);
+  const double Ts = a.step_time > 0 ? a.step_time : time_to_impact<double>(lip, p.x_star, p.Ly_star, xn, p.Ly_minus);
+  const double Tr = std::max(0.0, Ts - (s.t - start.t_start));
+  const SagittalLipT<S> sag = SagittalLipT<S>::from(lip, s.xc, s.ly);
+  const LateralLipT<S> lat = LateralLipT<S>::from(lip, s.yc, s.lx);
+  const double l = lip.lambda(), zl = p.z0 * l, ch = std::cosh(l * Ts), sh = std::sinh(l * Ts);
+  ImpactPlan<S> im;
+  im.T = S(Tr);
+  im.xL = sag.x(lip, im.T);
+  // Past its time and the foot not down: the swing ends just behind x_c, so z_s^d is below the
+  // ground and the foot goes down (as step adaptation's due step).
+  im.x_touchdown = Tr > 0 ? im.xL : s.xc - S(a.due_overshoot);
+  const S ly_minus = sag.ly(lip, im.T);
+  im.xc_plus = clamp_scalar<S>((S(p.Ly_minus) - S(ch) * ly_minus) / S(zl * sh), a.xc_plus_min, a.xc_plus_max);
+  im.zc_dot = S(0);
+  LateralTarget<S>& t = im.lateral;
+  t.yL_minus = lat.y(lip, im.T);
+  t.lx_minus = lat.lx(lip, im.T);
+  const double kappa = zl * std::tanh(0.5 * l * Ts);
+  t.yc_star = (S(kappa * p.yc_d) - S(ch) * t.lx_minus) / S(zl * sh);
+  if (value_of(t.ys()) > a.step_width_max) t.yc_star = S(a.step_width_max) - t.yL_minus;
+  return im;
+}
+
 }  // namespace detail
 
 template <class S>
@@ -157,15 +194,16 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
   GaitPlanT<S> plan;
   const Lip lip{p.z0, gravity};
   plan.xc_plus = start.xc_plus;
-  const detail::ImpactPlan<S> im =
-      p.adaptation.enabled ? detail::adapted_impact<S>(p, lip, start, s, plan.reason) : detail::paper_impact<S>(p, lip, s, plan.reason);
+  const detail::ImpactPlan<S> im = p.alip.enabled         ? detail::alip_impact<S>(p, lip, start, s)
+                                   : p.adaptation.enabled ? detail::adapted_impact<S>(p, lip, start, s, plan.reason)
+                                                          : detail::paper_impact<S>(p, lip, s, plan.reason);
   const S xL = im.xL;
   plan.T = im.T;
   plan.xL_minus = xL;
   plan.yL_minus = im.lateral.yL_minus;
   plan.lx_minus = im.lateral.lx_minus;
   plan.yc_star = im.lateral.yc_star;
-  // Pre-impact targets. [PA eq. 20]: x_s- = x_c- - x* (x_c+ for x* with step adaptation).
+  // Pre-impact targets. [PA eq. 20]: x_s- = x_c- - x* (x_c+ for x* with step adaptation or ALIP).
   // [PA eq. 23]: z_c_dot- = (Ly* - Ly-) / (x_c- - x*).
   plan.xs_target = xL - im.xc_plus;
   plan.zc_dot_target = im.zc_dot;

@@ -38,13 +38,14 @@ struct ControlStep {
 // The plan of one sample: [PA eq. 24] .. [PA eq. 30], [PA eq. 34] from the step's start and the
 // state (what GaitPlannerStage::update returns once the start is latched; the MPC evaluates it
 // itself with reference_pairing: step_start).
-GaitPlan plan_of_sample(const BipedModel& model, const GaitParameters& gait, const StepStart& start, const Eigen::VectorXd& q,
+// `time` is the sample's [s], on the clock of start.t_start.
+GaitPlan plan_of_sample(const BipedModel& model, const GaitParameters& gait, const StepStart& start, double time, const Eigen::VectorXd& q,
                         const Eigen::VectorXd& qd);
 
 class GaitPlannerStage {
  public:
   GaitPlannerStage(const BipedModel& model, const GaitParameters& gait) : model_(model), gait_(gait) { validate_for_robot(gait_); }
-  GaitPlan update(unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  GaitPlan update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
   const StepStart& step_start() const { return start_; }
   const GaitParameters& gait() const { return gait_; }
   void set_gait(const GaitParameters& g) {
@@ -105,14 +106,14 @@ class WalkingController {
   WalkingController(const BipedModel& model, const ControllerConfig& config) : planner_(model, config.gait), mpc_(model, config) {}
   // (q, qd) in the stance frame; step_index increments at every impact.
   ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
-    ControlStep out = mpc_.update(time, step_index, q, qd, planner_.update(step_index, q, qd), planner_.step_start());
+    ControlStep out = mpc_.update(time, step_index, q, qd, planner_.update(time, step_index, q, qd), planner_.step_start());
     return out;
   }
   const StepStart& step_start() const { return planner_.step_start(); }
   const ControllerConfig& config() const { return mpc_.config(); }
   const GaitParameters& gait() const { return planner_.gait(); }  // in force
   static PlannerState planner_state(const BipedModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
-  static StepStart step_start_of(const BipedModel& model, const Eigen::VectorXd& q);
+  static StepStart step_start_of(const BipedModel& model, double time, const Eigen::VectorXd& q);
 
  private:
   GaitPlannerStage planner_;
