@@ -294,6 +294,9 @@ def main():
     ap.add_argument("--noise", default=None, metavar="FILE",
                     help="sensor noise on the plant's sensors: a noise file, e.g. noise/consumer.yaml (deploy/config); "
                          "the estimator reads the noisy sensors (the ODE and model plants)")
+    ap.add_argument("--controller", default=None, metavar="NAME",
+                    help="the controller the planner and the MPC host: default | paper | alip_footstep | blind, or a "
+                         "controller file (deploy/config); both read it from $PIVOT_CONTROLLER (docs/controller.md)")
     ap.add_argument("--keys", default=os.environ.get("PIVOT_KEYS", pivot_keys.DEFAULT_DIR), help="keystore (pivot keys init)")
     a = ap.parse_args()
     a.standby = a.standby or a.standby_host
@@ -309,12 +312,17 @@ def main():
             terrain = resolve_config(a.terrain)  # LaunchError names the file
             if a.plant == "mujoco":
                 mjcf = terrain_mjcf(terrain, log_dir)
+        if a.controller:  # fail here, not in two services at once
+            bare = "/" not in a.controller and "." not in a.controller
+            resolve_config("controller.yaml" if a.controller == "default" else a.controller + ".yaml" if bare else a.controller)
         launch = load_launch(a.launch, a.clock, a.plant, a.standby, plant_args, a.compose, terrain, mjcf)
     except LaunchError as e:
         print(f"pivot up: {e}", file=sys.stderr)
         return 3
     env = dict(os.environ)
     roudi = None
+    if a.controller:
+        env["PIVOT_CONTROLLER"] = a.controller
     env.setdefault("CYCLONEDDS_URI", "file://" + os.path.join(ROOT, "deploy", "dds", "loopback.xml"))
     secure = secure_mode(a, env)
     if a.shm:

@@ -39,6 +39,7 @@ int run_mpc(const dds::ServiceArgs& args) {
   const double lease = cfg.liveliness_lease_s;
   const BipedModel model(load_robot_parameters(cfg.robot));
   const ControllerConfig& cc = cfg.controller;
+  log::info("controller ", cfg.controller_file);
   if (cc.async_qp) log::info("asynchronous QP: closed form at once, Ipopt in a worker thread when a bound binds");
   if (cc.exact_lie_derivatives)
     log::warn("controller.yaml asks for exact Lie derivatives; the service uses the planner's published (frozen) coefficients");

@@ -40,7 +40,9 @@ int run_planner(const dds::ServiceArgs& args) {
   const ServiceSection service = load_service_section(cfg, "planner");
   const int domain = dds::domain_from_env(args.domain.value_or(service.domain));
   const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
-  const ControllerConfig cc = load_controller_config(resolve_controller(cfg.text("controller", "controller.yaml")));
+  const std::string controller_file = service_controller(cfg);
+  const ControllerConfig cc = load_controller_config(controller_file);
+  log::info("controller ", controller_file);
   GaitPlannerStage planner(model, cc.gait);
   dds::place_service(service.placement, FifoAt::Later);  // SCHED_FIFO once started: enter_realtime below
   dds::Participant p(domain);

@@ -1,5 +1,7 @@
 #include "pivot/controller/controller_config_loader.hpp"
 
+#include <cstdlib>
+
 namespace pivot {
 
 GaitParameters load_gait_parameters(const YamlReader& r) {
@@ -100,6 +102,11 @@ std::string resolve_controller(const std::string& name_or_file) {
   if (name_or_file == "default") return resolve_config("controller.yaml");
   const bool bare = !name_or_file.empty() && name_or_file.find('/') == std::string::npos && name_or_file.find('.') == std::string::npos;
   return resolve_config(bare ? name_or_file + ".yaml" : name_or_file);
+}
+
+std::string service_controller(const YamlReader& service_config) {
+  if (const char* e = std::getenv("PIVOT_CONTROLLER"); e && *e) return resolve_controller(e);
+  return resolve_controller(service_config.text("controller", "controller.yaml"));
 }
 
 }  // namespace pivot

@@ -45,7 +45,8 @@ MpcServiceConfig load_mpc_service_config(const std::string& path) {
     cfg.fail("reference_pairing", e.what());
   }
   c.robot = resolve_config(cfg.text("robot", "robot.yaml"));
-  c.controller = load_controller_config(resolve_controller(cfg.text("controller", "controller.yaml")));
+  c.controller_file = service_controller(cfg);
+  c.controller = load_controller_config(c.controller_file);
   c.controller.async_qp = cfg.boolean("async_qp", c.controller.async_qp);
   return c;
 }

@@ -15,5 +15,8 @@ ControllerConfig load_controller_config(const std::string& path);
 // `default` (controller.yaml), `paper` (paper.yaml), `alip_footstep` (alip_footstep.yaml),
 // `blind` (blind.yaml): any NAME with a deploy/config/NAME.yaml; otherwise a file, as resolve_config.
 std::string resolve_controller(const std::string& name_or_file);
+// A service's controller: $PIVOT_CONTROLLER if set (pivot up --controller NAME sets it for the
+// planner and the MPC alike), else its config's `controller:` key; resolved as resolve_controller.
+std::string service_controller(const YamlReader& service_config);
 
 }  // namespace pivot

@@ -15,6 +15,7 @@ struct MpcServiceConfig {
   ServiceSection service;            // name "mpc" unless the file says otherwise
   std::string robot;                 // resolved path
   ControllerConfig controller;       // async_qp from this file overrides controller.yaml
+  std::string controller_file;       // the controller file (service_controller: $PIVOT_CONTROLLER or `controller:`)
   double reference_timeout_s = 0.5;  // a state without its GaitReference this long: damping
   // same_sample: each state waits for the reference of its own sensor sample (the planner on the
   // critical path); step_start: the earliest reference of the state's step, from which the MPC
