@@ -67,3 +67,28 @@ TEST(RunFolder, StepsCsvHasAHeaderAndOneRowPerStep) {
   EXPECT_FALSE(std::getline(f, extra));
   std::filesystem::remove_all(dir);
 }
+
+// Cost of transport (RunStatistics::cost_of_transport): the joints' absolute work per weight and
+// horizontal distance of the COM; negative work counts as work, the unactuated joints do none.
+TEST(RunFolder, CostOfTransportIsTheJointsAbsoluteWorkPerWeightAndDistance) {
+  RunStatistics stats(GaitParameters{}, 0.7);
+  TickRecord r;
+  r.state.q = Eigen::VectorXd::Zero(8);
+  r.state.qd = Eigen::VectorXd::Zero(8);
+  r.state.qd(0) = 5;   // q1, unactuated: no work whatever the torque of u1
+  r.state.qd(2) = 2;   // q3, driven by u1
+  r.state.qd(7) = -1;  // q8, driven by u6: negative work, counted
+  r.u(0) = 10;
+  r.u(5) = 3;
+  for (int k = 0; k <= 1000; ++k) {  // 1 s at 1 ms; the COM moves 2 m
+    r.t = k * 1e-3;
+    r.figure[7] = Eigen::Vector3d(2.0 * k * 1e-3, 0, 0.7);
+    stats.add_tick(r);
+  }
+  EXPECT_TRUE(std::isnan(stats.cost_of_transport())) << "no mass set: no figure";
+  EXPECT_NEAR(stats.joint_work(), (10 * 2 + 3 * 1) * 1.0, 1e-9);
+  stats.set_robot(67.7, 9.81);
+  EXPECT_NEAR(stats.cost_of_transport(), 23.0 / (67.7 * 9.81 * 2.0), 1e-12);
+  const nlohmann::ordered_json j = stats.summary(RunOutcome{}, 1.0);
+  EXPECT_NEAR(j["cost_of_transport"].get<double>(), 23.0 / (67.7 * 9.81 * 2.0), 1e-12);
+}

@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
     }
     WalkingSimulation sim(model, plant_model, setup.plant, setup.controller, analysis::engine_of(flags));
     RunStatistics stats(setup.controller.gait, setup.plant.friction_coefficient);
+    stats.set_robot(model.total_mass(), setup.robot.gravity);
     stats.set_contact(contact_model_name(sim.plant().config().contact));  // the model plant is pinned whatever plant.yaml says
     sim.on_tick = [&](const TickRecord& r) {
       stats.add_tick(r);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <cstdio>
 #include <ostream>
@@ -34,6 +35,7 @@ void RunStatistics::add_tick(const TickRecord& r) {
   for (const FootContact& f : r.feet)
     if (f.contact) slip_m_ += f.velocity.head<2>().norm() * dt;
   if (!r.feet[r.stance == Leg::Right ? 0 : 1].contact) stance_off_s_ += dt;
+  work_j_ += (r.u.array() * r.state.qd.tail<kNumActuated>().array()).abs().sum() * dt;  // u_i drives q_{2+i}
   if (!r.feet[0].contact && !r.feet[1].contact) airborne_s_ += dt;
   if (r.control.solved)
     add_qp_solve(r.control.mpc.solve_time_us, r.control.mpc.status, r.control.mpc.slack, r.control.mpc.yaw_limit_dropped);
@@ -125,6 +127,11 @@ double RunStatistics::mean_speed() const {
   return dt > 0 ? (com_end_ - com_start_).head<2>().norm() / dt : 0;
 }
 
+double RunStatistics::cost_of_transport() const {
+  const double d = (com_end_ - com_start_).head<2>().norm();
+  return mass_kg_ > 0 && d > 1e-6 ? work_j_ / (mass_kg_ * gravity_ * d) : std::numeric_limits<double>::quiet_NaN();
+}
+
 nlohmann::ordered_json RunStatistics::summary(const RunOutcome& plant, double wall_seconds) const {
   const unsigned steps = plant.steps;
   nlohmann::ordered_json j;
@@ -140,6 +147,8 @@ nlohmann::ordered_json RunStatistics::summary(const RunOutcome& plant, double wa
   j["friction_coefficient"] = mu_;
   j["contact"] = contact_;
   j["slip_distance_m"] = slip_m_;
+  j["joint_work_j"] = work_j_;
+  if (const double cot = cost_of_transport(); std::isfinite(cot)) j["cost_of_transport"] = cot;
   j["stance_foot_off_ground_s"] = stance_off_s_;
   j["airborne_s"] = airborne_s_;
   j["max_yaw_moment_ratio_m"] = max_yaw_ratio_;

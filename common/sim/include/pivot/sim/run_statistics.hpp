@@ -64,6 +64,12 @@ class RunStatistics {
   // The contact model the figures come from ("pinned", "frictional"), for summary.json.
   void set_contact(const std::string& model) { contact_ = model; }
   double mean_speed() const;
+  // Mechanical cost of transport: the joints' absolute work, sum_i integral |u_i qd_i| dt over
+  // the actuated joints, per weight and horizontal distance of the COM. NaN until the robot's
+  // mass is set (set_robot) or before the COM has moved.
+  void set_robot(double mass_kg, double gravity) { mass_kg_ = mass_kg, gravity_ = gravity; }
+  double joint_work() const { return work_j_; }
+  double cost_of_transport() const;
 
  private:
   GaitParameters gait_;
@@ -77,6 +83,7 @@ class RunStatistics {
   Eigen::Vector3d com_start_ = Eigen::Vector3d::Zero(), com_end_ = Eigen::Vector3d::Zero();
   double t_start_ = 0, t_end_ = 0;
   bool have_start_ = false;
+  double work_j_ = 0, mass_kg_ = 0, gravity_ = 9.81;
   double slip_m_ = 0, stance_off_s_ = 0, airborne_s_ = 0, max_yaw_ratio_ = 0, last_t_ = 0;
   std::string contact_ = "pinned";
 };
