@@ -1,0 +1,354 @@
+#!/usr/bin/python3
+"""pivot compare: controllers x grounds x conditions x pushes on the orbit x seeded starts, each
+run a `pivot_sim` in one process (no DDS), farmed out to Dask distributed workers.
+
+The work is a list of tasks, each a pure function of its parameters (the simulation is
+deterministic), so the JSON is the same on one process, on a local cluster and on many machines;
+only the timing members differ. The reduction (success rates, push envelope, basin, cost of
+transport, speed error) happens here, after every task has come back, in task order.
+
+  --workers 0         every task in this process, in order (the reference)
+  --workers N         a Dask LocalCluster of N single-threaded worker processes on 127.0.0.1
+  --cluster ADDRESS   an existing Dask scheduler (dask-scheduler / dask-worker, dask-ssh, dask-mpi);
+                      each worker needs this checkout and its build at the same path
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+GROUNDS = ["flat", "slope_up_10", "slope_down_10", "steps_up_5cm", "steps_down_5cm", "friction_patches", "rough_2cm"]
+CONDITIONS = {"none": [], "noise_consumer": ["--noise", "noise/consumer.yaml", "--estimator"],
+              "delay_5ms": ["--delay-ms", "5"], "delay_10ms": ["--delay-ms", "10"]}
+DIRECTIONS = [0, 45, 90, 135, 180, 225, 270, 315]
+MAX_IMPULSE = 80.0  # [N s], the bisection's upper end
+
+
+def sim_binary():
+    build = os.environ.get("PIVOT_BUILD_DIR", os.path.join(ROOT, "build"))
+    return os.path.join(build, "bin", "pivot_sim")
+
+
+def run_sim(args, timeout_s=900):
+    """One pivot_sim; its summary.json as a dict, or an error record that names what failed."""
+    with tempfile.TemporaryDirectory(prefix="pivot_compare_") as d:
+        cmd = [sim_binary(), "--quiet", "--no-recording", "--out", d] + [str(a) for a in args]
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
+        path = os.path.join(d, "summary.json")
+        if p.returncode not in (0, 4) or not os.path.exists(path):  # 4: the robot fell (its summary says how)
+            return {"error": f"pivot_sim exited {p.returncode}: {(p.stderr or p.stdout).strip()[-300:]}", "command": " ".join(cmd[5:])}
+        with open(path) as f:
+            return json.load(f)
+
+
+def walked(s, steps):
+    return "error" not in s and not s["fallen"] and s["steps"] >= steps
+
+
+def task_walk(t):
+    """A controller on a ground under a condition: does it walk `steps` steps, and how."""
+    args = ["--controller", t["controller"], "--steps", t["steps"]] + CONDITIONS[t["condition"]]
+    if t["ground"] != "flat":
+        args += ["--terrain", f"terrain/{t['ground']}.yaml"]
+    s = run_sim(args)
+    if "error" in s:
+        return {"error": s["error"]}
+    return {"walked": walked(s, t["steps"]), "steps": s["steps"], "fall_reason": s["fall_reason"],
+            "speed_mps": s["mean_speed_mps"], "lip_speed_mps": s["lip_speed_mps"],
+            "cost_of_transport": s.get("cost_of_transport"), "min_normal_force_n": s["min_normal_force_n"],
+            "slip_m_per_step": s["slip_distance_m"] / max(1, s["steps"])}
+
+
+def task_push(t):
+    """The largest impulse survived, pushed at a phase of step push_step (on the orbit), in one
+    direction: bisection in [0, MAX_IMPULSE] N s to `resolution`; 10 steps after the push must walk."""
+    steps = t["push_step"] + 10
+
+    def survives(impulse):
+        s = run_sim(["--controller", t["controller"], "--steps", steps,
+                     "--push", f"{t['push_step']},{t['phase']},{t['direction']},{impulse:.4f}"])
+        if "error" in s:
+            raise RuntimeError(s["error"])
+        return walked(s, steps)
+
+    lo, hi, runs = 0.0, MAX_IMPULSE, 0
+    if survives(hi):
+        return {"impulse_ns": hi, "runs": 1, "capped": True}
+    while hi - lo > t["resolution"]:
+        mid = 0.5 * (lo + hi)
+        runs += 1
+        if survives(mid):
+            lo = mid
+        else:
+            hi = mid
+    return {"impulse_ns": lo, "runs": runs + 1, "capped": False}
+
+
+def task_basin(t):
+    """A seeded perturbed start (joint velocities +-10 %, torso +-0.03 rad): does it walk."""
+    s = run_sim(["--controller", t["controller"], "--steps", t["steps"], "--seed", t["seed"]])
+    if "error" in s:
+        return {"error": s["error"]}
+    return {"walked": walked(s, t["steps"]), "steps": s["steps"]}
+
+
+def task_poincare(t):
+    """max |lambda| of the step-to-step map (pivot_poincare, pinned)."""
+    build = os.path.dirname(sim_binary())
+    with tempfile.TemporaryDirectory(prefix="pivot_compare_") as d:
+        p = subprocess.run([os.path.join(build, "pivot_poincare"), "--controller", t["controller"], "--contact", "pinned",
+                            "--out", d], capture_output=True, text=True, timeout=1800)
+        path = os.path.join(d, "poincare.json")
+        if p.returncode != 0 or not os.path.exists(path):
+            return {"error": f"pivot_poincare exited {p.returncode}: {(p.stderr or p.stdout).strip()[-300:]}"}
+        with open(path) as f:
+            j = json.load(f)
+    return {"max_abs_lambda": j.get("max_abs_eig")}
+
+
+KINDS = {"walk": task_walk, "push": task_push, "basin": task_basin, "poincare": task_poincare}
+
+
+def run_task(t):
+    t0 = time.monotonic()
+    try:
+        r = KINDS[t["kind"]](t)
+    except Exception as e:  # a task that fails is a result that says so, never a lost one
+        r = {"error": f"{type(e).__name__}: {e}"}
+    return t, r, time.monotonic() - t0, f"{os.uname().nodename}:{os.getpid()}"
+
+
+def plan(a):
+    tasks = []
+    for c in a.controllers:
+        for g in a.grounds:
+            for cond in a.conditions:
+                if g != "flat" and cond != "none":
+                    continue  # terrain under the nominal condition; noise and delay on flat ground
+                tasks.append({"kind": "walk", "controller": c, "ground": g, "condition": cond, "steps": a.steps})
+        for d in a.directions:
+            for ph in a.phases:
+                tasks.append({"kind": "push", "controller": c, "direction": d, "phase": ph, "push_step": a.push_step,
+                              "resolution": a.resolution})
+        for seed in range(1, a.seeds + 1):
+            tasks.append({"kind": "basin", "controller": c, "seed": seed, "steps": a.basin_steps})
+        if a.poincare:
+            tasks.append({"kind": "poincare", "controller": c})
+    for i, t in enumerate(tasks):
+        t["id"] = i
+    return tasks
+
+
+def execute(tasks, a):
+    """Every task's result, by id. Progress on stderr as tasks come back."""
+    results, t_start, where = {}, time.monotonic(), {}
+
+    def progress(t, r, dt, process):
+        results[t["id"]] = r
+        where[process] = where.get(process, 0) + 1
+        what = " ".join(str(t[k]) for k in ("controller", "ground", "condition", "direction", "phase", "seed") if k in t)
+        short = r.get("error") or {k: (round(v, 3) if isinstance(v, float) else v) for k, v in r.items()
+                                   if k in ("walked", "steps", "impulse_ns", "max_abs_lambda")}
+        print(f"pivot compare: [{len(results)}/{len(tasks)}] {time.monotonic() - t_start:6.0f} s  {t['kind']} {what}: {short} "
+              f"({dt:.1f} s)", file=sys.stderr, flush=True)
+
+    if a.cluster is None and a.workers == 0:
+        for t in tasks:
+            progress(*run_task(t))
+        return results, {"engine": "serial", "workers": 1, "tasks_per_process": where}
+    from dask.distributed import Client, LocalCluster, as_completed  # Debian's python3-distributed
+    if a.cluster:
+        client = Client(a.cluster, timeout=30)
+        cluster = None
+    else:
+        cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               dashboard_address=None, silence_logs=40)
+        client = Client(cluster)
+    try:
+        n = len(client.scheduler_info()["workers"])
+        print(f"pivot compare: {len(tasks)} tasks on {n} Dask workers ({client.scheduler.address})", file=sys.stderr, flush=True)
+        # The longest first (a push bisection is ~8 runs, the map ~100 s), so no worker idles at the end.
+        weight = {"poincare": 0, "push": 1, "walk": 2, "basin": 3}
+        order = sorted(tasks, key=lambda t: (weight[t["kind"]], t["id"]))
+        futures = [client.submit(run_task, t, key=f"pivot-compare-{t['id']}", pure=False) for t in order]
+        for f in as_completed(futures):
+            progress(*f.result())
+        return results, {"engine": "dask.distributed", "workers": n, "scheduler": client.scheduler.address,
+                         "tasks_per_process": where}
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def reduce(tasks, results, a):
+    out = {"controllers": {}, "parameters": {k: getattr(a, k) for k in (
+        "controllers", "grounds", "conditions", "steps", "directions", "phases", "push_step", "resolution", "seeds", "basin_steps")}}
+    errors = []
+    for t in tasks:
+        r = results[t["id"]]
+        if "error" in r:
+            errors.append({"task": {k: v for k, v in t.items() if k != "id"}, "error": r["error"]})
+    for c in a.controllers:
+        mine = [(t, results[t["id"]]) for t in tasks if t["controller"] == c and "error" not in results[t["id"]]]
+        walks = {f"{t['ground']}/{t['condition']}": r for t, r in mine if t["kind"] == "walk"}
+        pushes = [dict(direction=t["direction"], phase=t["phase"], **r) for t, r in mine if t["kind"] == "push"]
+        basin = [r["walked"] for t, r in mine if t["kind"] == "basin"]
+        flat = walks.get("flat/none", {})
+        terrain = [r["walked"] for k, r in walks.items() if not k.startswith("flat/")]
+        cot = [r["cost_of_transport"] for r in walks.values() if r["walked"] and r.get("cost_of_transport") is not None]
+        entry = {
+            "walks": walks,
+            "terrain_success_rate": sum(terrain) / len(terrain) if terrain else None,
+            "push_envelope": pushes,
+            "push_min_ns": min((p["impulse_ns"] for p in pushes), default=None),
+            "push_mean_ns": sum(p["impulse_ns"] for p in pushes) / len(pushes) if pushes else None,
+            "basin_success_rate": sum(basin) / len(basin) if basin else None,
+            "basin_starts": len(basin),
+            "cost_of_transport_flat": flat.get("cost_of_transport"),
+            "speed_error_mps": abs(flat["speed_mps"] - flat["lip_speed_mps"]) if flat.get("walked") else None,
+        }
+        lam = [r for t, r in mine if t["kind"] == "poincare"]
+        if lam:
+            entry["max_abs_lambda"] = lam[0].get("max_abs_lambda")
+        out["controllers"][c] = entry
+    out["errors"] = errors
+    return out
+
+
+def fmt(v, digits=2, unit=""):
+    if v is None:
+        return "–"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    return f"{v:.{digits}f}{unit}"
+
+
+def table(res, a):
+    cs = a.controllers
+    lines = ["| | " + " | ".join(cs) + " |", "|---|" + "---|" * len(cs)]
+
+    def row(name, f):
+        lines.append(f"| {name} | " + " | ".join(f(res["controllers"][c]) for c in cs) + " |")
+
+    for g in a.grounds:
+        for cond in a.conditions:
+            if g != "flat" and cond != "none":
+                continue
+            key = f"{g}/{cond}"
+
+            def walk_cell(e, key=key):
+                w = e["walks"].get(key)
+                if w is None:
+                    return "error"
+                return f"{a.steps} steps" if w["walked"] else f"falls in step {w['steps'] + 1}"
+            row(f"{g}{'' if cond == 'none' else ', ' + cond}", walk_cell)
+    row("terrain success", lambda e: fmt(e["terrain_success_rate"] and 100 * e["terrain_success_rate"], 0, " %"))
+    row(f"push envelope, step {a.push_step}: min / mean [N s]", lambda e: f"{fmt(e['push_min_ns'], 1)} / {fmt(e['push_mean_ns'], 1)}")
+    row("basin: seeded starts that walk", lambda e: f"{fmt(e['basin_success_rate'] and 100 * e['basin_success_rate'], 0, ' %')} of {e['basin_starts']}")
+    row("cost of transport (flat)", lambda e: fmt(e["cost_of_transport_flat"], 3))
+    row("speed error vs the LIP speed [m/s]", lambda e: fmt(e["speed_error_mps"], 3))
+    if a.poincare:
+        row("max |λ| (pinned)", lambda e: fmt(e.get("max_abs_lambda"), 3))
+    return "\n".join(lines) + "\n"
+
+
+def figure(res, a, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig = plt.figure(figsize=(11, 4.8))
+    ax = fig.add_subplot(1, 2, 1, projection="polar")
+    for c in a.controllers:
+        pts = sorted((p["direction"], p["impulse_ns"]) for p in res["controllers"][c]["push_envelope"] if p["phase"] == a.phases[0])
+        if not pts:
+            continue
+        th = [math.radians(d) for d, _ in pts] + [math.radians(pts[0][0])]
+        r = [v for _, v in pts] + [pts[0][1]]
+        ax.plot(th, r, marker="o", label=c)
+    ax.set_title(f"push survived at step {a.push_step}, phase {a.phases[0]} [N s]\n(0° forward, 90° left)", fontsize=10)
+    ax.set_theta_zero_location("N")
+    ax.legend(loc="lower left", bbox_to_anchor=(-0.25, -0.15), fontsize=8)
+    ax2 = fig.add_subplot(1, 2, 2)
+    keys = [f"{g}/{c}" for g in a.grounds for c in a.conditions if g == "flat" or c == "none"]
+    import numpy as np
+    m = np.zeros((len(a.controllers), len(keys)))
+    for i, c in enumerate(a.controllers):
+        for j, k in enumerate(keys):
+            w = res["controllers"][c]["walks"].get(k)
+            m[i, j] = (w["steps"] / a.steps) if w else np.nan
+    im = ax2.imshow(m, vmin=0, vmax=1, cmap="RdYlGn", aspect="auto")
+    ax2.set_xticks(range(len(keys)))
+    ax2.set_xticklabels([k.replace("/none", "").replace("flat/", "flat, ") for k in keys], rotation=40, ha="right", fontsize=8)
+    ax2.set_yticks(range(len(a.controllers)))
+    ax2.set_yticklabels(a.controllers)
+    for i in range(m.shape[0]):
+        for j in range(m.shape[1]):
+            ax2.text(j, i, "–" if np.isnan(m[i, j]) else f"{int(round(m[i, j] * a.steps))}", ha="center", va="center", fontsize=8)
+    ax2.set_title(f"steps walked of {a.steps} (blind: the controller is not told the ground)", fontsize=10)
+    fig.colorbar(im, ax=ax2, fraction=0.03)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def main():
+    ap = argparse.ArgumentParser(prog="pivot compare", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default=os.path.join(ROOT, "run", time.strftime("compare-%Y%m%d-%H%M%S")))
+    ap.add_argument("--controllers", default="default,paper,alip_footstep", help="comma-separated controller names or files")
+    ap.add_argument("--grounds", default=",".join(GROUNDS), help="flat and terrain/NAME.yaml names")
+    ap.add_argument("--conditions", default=",".join(CONDITIONS), help="on flat ground: " + ", ".join(CONDITIONS))
+    ap.add_argument("--steps", type=int, default=100, help="steps each walk must make")
+    ap.add_argument("--directions", default=",".join(map(str, DIRECTIONS)), help="push directions [deg], 0 forward, 90 left")
+    ap.add_argument("--phases", default="0.5", help="push phases of the step period after impact")
+    ap.add_argument("--push-step", type=int, default=20, help="the push comes in this step: on the converged orbit")
+    ap.add_argument("--resolution", type=float, default=2.5, help="push bisection resolution [N s]")
+    ap.add_argument("--seeds", type=int, default=100, help="seeded perturbed starts (the basin)")
+    ap.add_argument("--basin-steps", type=int, default=25)
+    ap.add_argument("--poincare", action="store_true", help="also max |lambda| of each controller's step-to-step map (pinned)")
+    ap.add_argument("--workers", type=int, default=2, help="0: serial in this process; N: a local Dask cluster of N workers")
+    ap.add_argument("--cluster", default=None, metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://127.0.0.1:8786")
+    a = ap.parse_args()
+    a.controllers = [c for c in a.controllers.split(",") if c]
+    a.grounds = [g for g in a.grounds.split(",") if g]
+    a.conditions = [c for c in a.conditions.split(",") if c]
+    a.directions = [int(d) for d in a.directions.split(",") if d]
+    a.phases = [float(p) for p in a.phases.split(",") if p]
+    for c in a.conditions:
+        if c not in CONDITIONS:
+            ap.error(f"unknown condition '{c}' (one of {', '.join(CONDITIONS)})")
+    for g in a.grounds:
+        if g != "flat" and not os.path.exists(os.path.join(ROOT, "deploy", "config", "terrain", g + ".yaml")):
+            ap.error(f"unknown ground '{g}': no deploy/config/terrain/{g}.yaml")
+    if a.workers < 0 or a.seeds < 0 or a.steps <= 0:
+        ap.error("--workers and --seeds must be >= 0, --steps > 0")
+    if not os.path.exists(sim_binary()):
+        ap.error(f"{sim_binary()} not found (deploy/pivot build)")
+    os.makedirs(a.out, exist_ok=True)
+    tasks = plan(a)
+    t0 = time.monotonic()
+    results, engine = execute(tasks, a)
+    res = reduce(tasks, results, a)
+    wall = time.monotonic() - t0
+    with open(os.path.join(a.out, "compare.json"), "w") as f:
+        json.dump(res, f, indent=1, sort_keys=True)
+        f.write("\n")
+    with open(os.path.join(a.out, "timing.json"), "w") as f:  # apart: compare.json is the same on any engine
+        json.dump(dict(engine, tasks=len(tasks), wall_seconds=wall), f, indent=1)
+        f.write("\n")
+    with open(os.path.join(a.out, "table.md"), "w") as f:
+        f.write(table(res, a))
+    if res["controllers"] and any(e["push_envelope"] for e in res["controllers"].values()):
+        figure(res, a, os.path.join(a.out, "compare.png"))
+    print(table(res, a))
+    print(f"pivot compare: {len(tasks)} tasks in {wall:.0f} s on {engine['workers']} worker(s) ({engine['engine']}); "
+          f"{len(res['errors'])} failed; {a.out}/compare.json, table.md, compare.png", file=sys.stderr)
+    return 1 if res["errors"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
