@@ -123,7 +123,8 @@ def run_task(t):
     return t, r, time.monotonic() - t0, f"{os.uname().nodename}:{os.getpid()}"
 
 
-def plan(a):
+def plan_walks(a):
+    """The first round: every walk (grounds, conditions) and the step-to-step maps."""
     tasks = []
     for c in a.controllers:
         for g in a.grounds:
@@ -131,63 +132,112 @@ def plan(a):
                 if g != "flat" and cond != "none":
                     continue  # terrain under the nominal condition; noise and delay on flat ground
                 tasks.append({"kind": "walk", "controller": c, "ground": g, "condition": cond, "steps": a.steps})
+        if a.poincare:
+            tasks.append({"kind": "poincare", "controller": c})
+    return tasks
+
+
+def plan_perturbations(a, walks, results):
+    """The second round: pushes on the orbit and seeded starts, for each controller that walked
+    the flat ground (one that falls there has neither; `skipped` says why)."""
+    tasks, skipped = [], {}
+    for c in a.controllers:
+        flat = next((results[t["id"]] for t in walks if t["controller"] == c and t["kind"] == "walk"
+                     and t["ground"] == "flat" and t["condition"] == "none"), None)
+        if flat is None or not flat.get("walked"):
+            skipped[c] = ("no flat-ground walk in the plan" if flat is None else
+                          flat.get("error") or f"falls on flat ground in step {flat['steps'] + 1}")
+            continue
         for d in a.directions:
             for ph in a.phases:
                 tasks.append({"kind": "push", "controller": c, "direction": d, "phase": ph, "push_step": a.push_step,
                               "resolution": a.resolution})
         for seed in range(1, a.seeds + 1):
             tasks.append({"kind": "basin", "controller": c, "seed": seed, "steps": a.basin_steps})
-        if a.poincare:
-            tasks.append({"kind": "poincare", "controller": c})
-    for i, t in enumerate(tasks):
-        t["id"] = i
-    return tasks
+    return tasks, skipped
 
 
-def execute(tasks, a):
-    """Every task's result, by id. Progress on stderr as tasks come back."""
-    results, t_start, where = {}, time.monotonic(), {}
+def load(durations):
+    """The work's shape, for a projection to more workers: no run can end before its longest task
+    nor before sum / workers."""
+    return {"task_seconds_sum": sum(durations), "task_seconds_max": max(durations, default=0)}
 
-    def progress(t, r, dt, process):
-        results[t["id"]] = r
-        where[process] = where.get(process, 0) + 1
+
+class Engine:
+    """Where the tasks run: in this process (--workers 0), a LocalCluster on 127.0.0.1 (--workers
+    N), or an existing scheduler (--cluster). Progress on stderr as tasks come back."""
+
+    def __init__(self, a):
+        self.client = self.cluster = None
+        self.results, self.where, self.durations, self.t0, self.total = {}, {}, [], time.monotonic(), 0
+        if a.cluster is None and a.workers == 0:
+            self.info = {"engine": "serial", "workers": 1}
+            return
+        from dask.distributed import Client, LocalCluster  # Debian's python3-distributed
+        if a.cluster:
+            self.client = Client(a.cluster, timeout=30)
+        else:
+            self.cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                        dashboard_address=None, silence_logs=40)
+            self.client = Client(self.cluster)
+        n = len(self.client.scheduler_info()["workers"])
+        self.info = {"engine": "dask.distributed", "workers": n, "scheduler": self.client.scheduler.address}
+        print(f"pivot compare: {n} Dask workers ({self.client.scheduler.address})", file=sys.stderr, flush=True)
+
+    def progress(self, t, r, dt, process):
+        self.results[t["id"]] = r
+        self.where[process] = self.where.get(process, 0) + 1
+        self.durations.append(dt)
         what = " ".join(str(t[k]) for k in ("controller", "ground", "condition", "direction", "phase", "seed") if k in t)
         short = r.get("error") or {k: (round(v, 3) if isinstance(v, float) else v) for k, v in r.items()
                                    if k in ("walked", "steps", "impulse_ns", "max_abs_lambda")}
-        print(f"pivot compare: [{len(results)}/{len(tasks)}] {time.monotonic() - t_start:6.0f} s  {t['kind']} {what}: {short} "
-              f"({dt:.1f} s)", file=sys.stderr, flush=True)
+        print(f"pivot compare: [{len(self.results)}/{self.total}] {time.monotonic() - self.t0:6.0f} s  {t['kind']} {what}: "
+              f"{short} ({dt:.1f} s)", file=sys.stderr, flush=True)
 
-    if a.cluster is None and a.workers == 0:
-        for t in tasks:
-            progress(*run_task(t))
-        return results, {"engine": "serial", "workers": 1, "tasks_per_process": where}
-    from dask.distributed import Client, LocalCluster, as_completed  # Debian's python3-distributed
-    if a.cluster:
-        client = Client(a.cluster, timeout=30)
-        cluster = None
-    else:
-        cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None, silence_logs=40)
-        client = Client(cluster)
-    try:
-        n = len(client.scheduler_info()["workers"])
-        print(f"pivot compare: {len(tasks)} tasks on {n} Dask workers ({client.scheduler.address})", file=sys.stderr, flush=True)
-        # The longest first (a push bisection is ~8 runs, the map ~100 s), so no worker idles at the end.
+    def run(self, tasks):
+        """Runs the tasks (ids already given); their results land in self.results by id."""
+        self.total += len(tasks)
+        if self.client is None:
+            for t in tasks:
+                self.progress(*run_task(t))
+            return
+        from dask.distributed import as_completed
+        # The longest first (the map, a push bisection of ~6 runs), so no worker idles at the end.
         weight = {"poincare": 0, "push": 1, "walk": 2, "basin": 3}
         order = sorted(tasks, key=lambda t: (weight[t["kind"]], t["id"]))
-        futures = [client.submit(run_task, t, key=f"pivot-compare-{t['id']}", pure=False) for t in order]
+        futures = [self.client.submit(run_task, t, key=f"pivot-compare-{t['id']}", pure=False) for t in order]
         for f in as_completed(futures):
-            progress(*f.result())
-        return results, {"engine": "dask.distributed", "workers": n, "scheduler": client.scheduler.address,
-                         "tasks_per_process": where}
+            self.progress(*f.result())
+
+    def timing(self):
+        return dict(self.info, tasks_per_process=self.where, **load(self.durations))
+
+    def close(self):
+        if self.client is not None:
+            self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def execute(a):
+    """Both rounds; the tasks in plan order with their ids, the results by id, what was skipped."""
+    engine = Engine(a)
+    try:
+        walks = plan_walks(a)
+        for i, t in enumerate(walks):
+            t["id"] = i
+        engine.run(walks)
+        more, skipped = plan_perturbations(a, walks, engine.results)
+        for i, t in enumerate(more):
+            t["id"] = len(walks) + i
+        engine.run(more)
+        return walks + more, engine.results, skipped, engine.timing()
     finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        engine.close()
 
 
-def reduce(tasks, results, a):
-    out = {"controllers": {}, "parameters": {k: getattr(a, k) for k in (
+def reduce(tasks, results, skipped, a):
+    out = {"skipped": skipped, "controllers": {}, "parameters": {k: getattr(a, k) for k in (
         "controllers", "grounds", "conditions", "steps", "directions", "phases", "push_step", "resolution", "seeds", "basin_steps")}}
     errors = []
     for t in tasks:
@@ -249,8 +299,15 @@ def table(res, a):
                 return f"{a.steps} steps" if w["walked"] else f"falls in step {w['steps'] + 1}"
             row(f"{g}{'' if cond == 'none' else ', ' + cond}", walk_cell)
     row("terrain success", lambda e: fmt(e["terrain_success_rate"] and 100 * e["terrain_success_rate"], 0, " %"))
-    row(f"push envelope, step {a.push_step}: min / mean [N s]", lambda e: f"{fmt(e['push_min_ns'], 1)} / {fmt(e['push_mean_ns'], 1)}")
-    row("basin: seeded starts that walk", lambda e: f"{fmt(e['basin_success_rate'] and 100 * e['basin_success_rate'], 0, ' %')} of {e['basin_starts']}")
+    def unless_skipped(f):
+        def cell(e):
+            c = next(k for k, v in res["controllers"].items() if v is e)
+            return f"not run ({res['skipped'][c]})" if c in res["skipped"] else f(e)
+        return cell
+    row(f"push envelope, step {a.push_step}: min / mean [N s]",
+        unless_skipped(lambda e: f"{fmt(e['push_min_ns'], 1)} / {fmt(e['push_mean_ns'], 1)}"))
+    row("basin: seeded starts that walk",
+        unless_skipped(lambda e: f"{fmt(e['basin_success_rate'] and 100 * e['basin_success_rate'], 0, ' %')} of {e['basin_starts']}"))
     row("cost of transport (flat)", lambda e: fmt(e["cost_of_transport_flat"], 3))
     row("speed error vs the LIP speed [m/s]", lambda e: fmt(e["speed_error_mps"], 3))
     if a.poincare:
@@ -329,10 +386,9 @@ def main():
     if not os.path.exists(sim_binary()):
         ap.error(f"{sim_binary()} not found (deploy/pivot build)")
     os.makedirs(a.out, exist_ok=True)
-    tasks = plan(a)
     t0 = time.monotonic()
-    results, engine = execute(tasks, a)
-    res = reduce(tasks, results, a)
+    tasks, results, skipped, engine = execute(a)
+    res = reduce(tasks, results, skipped, a)
     wall = time.monotonic() - t0
     with open(os.path.join(a.out, "compare.json"), "w") as f:
         json.dump(res, f, indent=1, sort_keys=True)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # pivot compare scales out on an existing distributed engine (Dask): a scheduler and two worker
-# processes on 127.0.0.1, as a cluster of machines would run them (dask-scheduler, dask-worker),
+# processes on 127.0.0.1, as a cluster of machines would run them (dask scheduler, dask worker),
 # give the same compare.json as the serial run in this process, and both workers did tasks.
 # Bounded: a small plan (2 controllers, 2 grounds, 1 delay, 2 push directions, 4 seeds).
 set -euo pipefail
@@ -16,18 +16,18 @@ cleanup() {
 }
 trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; for f in "$W"/*.log; do echo "--- $f" >&2; tail -20 "$f" >&2; done; exit 1; }
-command -v dask-scheduler > /dev/null || fail "dask-scheduler not found (python3-distributed: deploy/pivot setup)"
+command -v dask > /dev/null || fail "dask not found (python3-distributed: deploy/pivot setup)"
 
 PLAN=(--controllers default,alip_footstep --grounds flat,rough_2cm --conditions none,delay_5ms --steps 20
       --directions 0,180 --push-step 12 --resolution 5 --seeds 4 --basin-steps 10)
 
 # The scheduler and the workers bind 127.0.0.1 only (no dashboard): the machine's loopback rule.
-timeout 300 dask-scheduler --host 127.0.0.1 --port 0 --no-dashboard --scheduler-file "$W/scheduler.json" > "$W/scheduler.log" 2>&1 &
+timeout 300 dask scheduler --host 127.0.0.1 --port 0 --no-dashboard --scheduler-file "$W/scheduler.json" > "$W/scheduler.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do [ -s "$W/scheduler.json" ] && break; sleep 0.1; done
 [ -s "$W/scheduler.json" ] || fail "the scheduler did not start"
 for i in 1 2; do
-  timeout 300 dask-worker --scheduler-file "$W/scheduler.json" --host 127.0.0.1 --nworkers 1 --nthreads 1 --no-dashboard \
+  timeout 300 dask worker --scheduler-file "$W/scheduler.json" --host 127.0.0.1 --nworkers 1 --nthreads 1 --no-dashboard \
     --local-directory "$W/worker$i" --name "worker$i" > "$W/worker$i.log" 2>&1 &
   pids+=($!)
 done
@@ -69,5 +69,5 @@ assert len(spread) == 2 and min(spread.values()) > 0, spread
 print("tasks per worker process", spread)
 print("serial", json.load(open(f"{w}/serial/timing.json"))["wall_seconds"], "s; cluster", t["wall_seconds"], "s")
 EOF
-grep -q "tasks on 2 Dask workers" "$W/cluster.log" || fail "the cluster run did not report its two workers"
+grep -q "pivot compare: 2 Dask workers" "$W/cluster.log" || fail "the cluster run did not report its two workers"
 echo "PASS: pivot compare on a scheduler and two workers equals the serial run"
