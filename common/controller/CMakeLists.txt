@@ -6,5 +6,5 @@ target_include_directories(pivot_controller PUBLIC include)
 find_package(Threads REQUIRED)
 target_link_libraries(pivot_controller PUBLIC pivot_model pivot_stream Threads::Threads PRIVATE PkgConfig::IPOPT)
 # controller.yaml and the MPC service's file (mpc.yaml), beside the controller.
-add_library(pivot_controller_config src/controller_config_loader.cpp src/mpc_service_config.cpp)
+add_library(pivot_controller_config src/controller_config_loader.cpp src/gait_parameters_loader.cpp src/mpc_service_config.cpp)
 target_link_libraries(pivot_controller_config PUBLIC pivot_controller pivot_robot_config pivot_yaml)

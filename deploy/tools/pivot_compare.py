@@ -260,7 +260,7 @@ def reduce(tasks, results, skipped, a):
             "push_mean_ns": sum(p["impulse_ns"] for p in pushes) / len(pushes) if pushes else None,
             "basin_success_rate": sum(basin) / len(basin) if basin else None,
             "basin_starts": len(basin),
-            "cost_of_transport_flat": flat.get("cost_of_transport"),
+            "cost_of_transport_flat": flat.get("cost_of_transport") if flat.get("walked") else None,  # not of a fall
             "speed_error_mps": abs(flat["speed_mps"] - flat["lip_speed_mps"]) if flat.get("walked") else None,
         }
         lam = [r for t, r in mine if t["kind"] == "poincare"]
@@ -322,13 +322,18 @@ def figure(res, a, path):
     fig = plt.figure(figsize=(11, 4.8))
     ax = fig.add_subplot(1, 2, 1, projection="polar")
     for c in a.controllers:
-        pts = sorted((p["direction"], p["impulse_ns"]) for p in res["controllers"][c]["push_envelope"] if p["phase"] == a.phases[0])
+        worst = {}
+        for p in res["controllers"][c]["push_envelope"]:  # the envelope: the least over the phases, per direction
+            worst[p["direction"]] = min(worst.get(p["direction"], math.inf), p["impulse_ns"])
+        pts = sorted(worst.items())
         if not pts:
             continue
         th = [math.radians(d) for d, _ in pts] + [math.radians(pts[0][0])]
         r = [v for _, v in pts] + [pts[0][1]]
         ax.plot(th, r, marker="o", label=c)
-    ax.set_title(f"push survived at step {a.push_step}, phase {a.phases[0]} [N s]\n(0° forward, 90° left)", fontsize=10)
+    phases = ", ".join(f"{p:g}" for p in a.phases)
+    ax.set_title(f"push survived at step {a.push_step} [N s], the least over phases {phases}\n(0° forward, 90° left; "
+                 f"ODE, frictional)", fontsize=10)
     ax.set_theta_zero_location("N")
     ax.legend(loc="lower left", bbox_to_anchor=(-0.25, -0.15), fontsize=8)
     ax2 = fig.add_subplot(1, 2, 2)
@@ -347,7 +352,7 @@ def figure(res, a, path):
     for i in range(m.shape[0]):
         for j in range(m.shape[1]):
             ax2.text(j, i, "–" if np.isnan(m[i, j]) else f"{int(round(m[i, j] * a.steps))}", ha="center", va="center", fontsize=8)
-    ax2.set_title(f"steps walked of {a.steps} (blind: the controller is not told the ground)", fontsize=10)
+    ax2.set_title(f"steps walked of {a.steps}, ODE, frictional (the controller is not told the ground)", fontsize=10)
     fig.colorbar(im, ax=ax2, fraction=0.03)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

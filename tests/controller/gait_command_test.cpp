@@ -104,3 +104,29 @@ TEST(GaitParameters, TheTorqueBoundIsNoHigherThanTheRobotsLimit) {
   }
   EXPECT_DOUBLE_EQ(planner.gait().u_max, GaitParameters{}.u_max) << "the gait in force is kept";
 }
+
+// Parameters in range but without a nominal orbit (found by fuzz_gait_parameters: L_y* 0.4 with
+// x* -0.18 never carries the LIP over the pivot, and the capture law's nominal step time was NaN):
+// the planner stage refuses them, by name, and keeps the gait in force.
+TEST(GaitParameters, AGaitWithoutANominalOrbitIsRefusedByName) {
+  const BipedModel model{RobotParameters{}};
+  GaitPlannerStage planner(model, GaitParameters{});
+  const auto refused = [&](GaitParameters g, const char* name) {
+    EXPECT_NO_THROW(g.validate()) << name << ": each number is in its range";
+    try {
+      planner.set_gait(g);
+      ADD_FAILURE() << name << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  };
+  GaitParameters slow;
+  slow.Ly_star = 0.4;  // below sqrt(g z0) |x*| = 0.47
+  refused(slow, "'Ly_star'");
+  GaitParameters early;
+  early.Ly_star = 0.9;
+  early.Ly_minus = 0.5;  // below the momentum over the pivot, sqrt(0.81 - 0.22) = 0.77
+  refused(early, "'Ly_minus'");
+  EXPECT_DOUBLE_EQ(planner.gait().Ly_star, GaitParameters{}.Ly_star) << "the gait in force is kept";
+  EXPECT_NO_THROW(GaitParameters{}.validate_orbit(9.81));
+}

@@ -63,3 +63,14 @@ target_compile_definitions(fuzz_plant_physics PRIVATE PIVOT_DEFAULT_CONFIG_DIR="
 target_compile_options(fuzz_plant_physics PRIVATE ${SAN})
 target_link_options(fuzz_plant_physics PRIVATE ${SAN})
 target_link_libraries(fuzz_plant_physics PRIVATE yaml-cpp Eigen3::Eigen)
+
+# controller.yaml's gait section: the gait loader, GaitParameters::validate, the step planners
+# (header-only, plan_step) and the strict YAML reader.
+set(CONTROLLER ${CMAKE_CURRENT_SOURCE_DIR}/../../common/controller)
+add_executable(fuzz_gait_parameters fuzz_gait_parameters.cpp ${CONTROLLER}/src/gait_parameters_loader.cpp
+                                    ${CONTROLLER}/src/gait_planner.cpp ${CONFIG}/src/yaml_reader.cpp)
+target_include_directories(fuzz_gait_parameters PRIVATE ${CONTROLLER}/include ${CONFIG}/include)
+target_compile_definitions(fuzz_gait_parameters PRIVATE PIVOT_DEFAULT_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config")
+target_compile_options(fuzz_gait_parameters PRIVATE ${SAN})
+target_link_options(fuzz_gait_parameters PRIVATE ${SAN})
+target_link_libraries(fuzz_gait_parameters PRIVATE yaml-cpp Eigen3::Eigen)

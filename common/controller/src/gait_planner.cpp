@@ -42,6 +42,21 @@ void GaitParameters::validate() const {
         late_touchdown.descent_slope);
 }
 
+void GaitParameters::validate_orbit(double gravity) const {
+  const Lip lip{z0, gravity};
+  const double energy = Ly_star * Ly_star - gravity * z0 * x_star * x_star;
+  if (!(energy > 0))
+    throw std::invalid_argument("gait parameter 'Ly_star' out of range: " + std::to_string(Ly_star) +
+                                " m^2/s does not carry the LIP from x_star over the pivot (at least " +
+                                std::to_string(std::sqrt(gravity * z0) * std::abs(x_star)) + ")");
+  const double xn = x_at_momentum<double>(lip, x_star, Ly_star, Ly_minus);
+  const double Tn = std::isfinite(xn) ? time_to_impact<double>(lip, x_star, Ly_star, xn, Ly_minus) : xn;
+  if (!(Ly_minus * Ly_minus > energy) || !std::isfinite(Tn) || !(Tn > 0))
+    throw std::invalid_argument("gait parameter 'Ly_minus' out of range: " + std::to_string(Ly_minus) +
+                                " m^2/s is never reached ahead of the pivot from (x_star, Ly_star) (above " +
+                                std::to_string(std::sqrt(energy)) + ")");
+}
+
 template GaitPlanT<double> plan_step<double>(const GaitParameters&, double, const StepStart&, const PlannerStateT<double>&);
 
 }  // namespace pivot

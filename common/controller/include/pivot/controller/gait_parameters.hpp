@@ -72,6 +72,11 @@ struct GaitParameters {
   AlipFootstep alip;
   // Throws std::invalid_argument naming the field.
   void validate() const;
+  // The nominal orbit exists under `gravity`: the LIP from (x*, L_y*) passes over the pivot
+  // (orbital energy L_y*^2 - g z0 x*^2 > 0) and reaches L_y- ahead of it, at a finite time
+  // [PA eq. 24] [PA eq. 25]. Without it the planners have no nominal step (time, lateral
+  // orbit) and plan NaN. Throws std::invalid_argument naming Ly_star or Ly_minus.
+  void validate_orbit(double gravity) const;
 };
 
 }  // namespace pivot

@@ -57,6 +57,7 @@ class GaitPlannerStage {
   // The ranges, and a torque bound no higher than the robot's own limit.
   void validate_for_robot(const GaitParameters& g) const {
     g.validate();
+    g.validate_orbit(model_.params().gravity);
     if (g.u_max > model_.params().torque_limit)
       throw std::invalid_argument("gait parameter 'u_max' out of range: " + std::to_string(g.u_max) +
                                   " N m is above the robot's limit of " + std::to_string(model_.params().torque_limit) + " N m");
