@@ -311,7 +311,7 @@ def table(res, a):
     row("cost of transport (flat)", lambda e: fmt(e["cost_of_transport_flat"], 3))
     row("speed error vs the LIP speed [m/s]", lambda e: fmt(e["speed_error_mps"], 3))
     if a.poincare:
-        row("max |λ| (pinned)", lambda e: fmt(e.get("max_abs_lambda"), 3))
+        row("max \\|λ\\| (pinned)", lambda e: fmt(e.get("max_abs_lambda"), 3))
     return "\n".join(lines) + "\n"
 
 
@@ -335,6 +335,8 @@ def figure(res, a, path):
     ax.set_title(f"push survived at step {a.push_step} [N s], the least over phases {phases}\n(0° forward, 90° left; "
                  f"ODE, frictional)", fontsize=10)
     ax.set_theta_zero_location("N")
+    ax.set_rlabel_position(112.5)  # the radial labels between two directions
+    ax.set_rticks([10, 20, 30, 40, 50, 60])
     ax.legend(loc="lower left", bbox_to_anchor=(-0.25, -0.15), fontsize=8)
     ax2 = fig.add_subplot(1, 2, 2)
     keys = [f"{g}/{c}" for g in a.grounds for c in a.conditions if g == "flat" or c == "none"]
@@ -374,7 +376,19 @@ def main():
     ap.add_argument("--poincare", action="store_true", help="also max |lambda| of each controller's step-to-step map (pinned)")
     ap.add_argument("--workers", type=int, default=2, help="0: serial in this process; N: a local Dask cluster of N workers")
     ap.add_argument("--cluster", default=None, metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://127.0.0.1:8786")
+    ap.add_argument("--replot", default=None, metavar="DIR", help="no runs: table.md and compare.png again from DIR/compare.json")
     a = ap.parse_args()
+    if a.replot:
+        with open(os.path.join(a.replot, "compare.json")) as f:
+            res = json.load(f)
+        for k, v in res["parameters"].items():
+            setattr(a, k, v)
+        a.poincare = any("max_abs_lambda" in e for e in res["controllers"].values())
+        with open(os.path.join(a.replot, "table.md"), "w") as f:
+            f.write(table(res, a))
+        figure(res, a, os.path.join(a.replot, "compare.png"))
+        print(table(res, a))
+        return 0
     a.controllers = [c for c in a.controllers.split(",") if c]
     a.grounds = [g for g in a.grounds.split(",") if g]
     a.conditions = [c for c in a.conditions.split(",") if c]
