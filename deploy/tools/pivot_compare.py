@@ -146,7 +146,7 @@ def plan_perturbations(a, walks, results):
                      and t["ground"] == "flat" and t["condition"] == "none"), None)
         if flat is None or not flat.get("walked"):
             skipped[c] = ("no flat-ground walk in the plan" if flat is None else
-                          flat.get("error") or f"falls on flat ground in step {flat['steps'] + 1}")
+                          flat.get("error") or f"falls on flat ground in step {flat['steps']}")
             continue
         for d in a.directions:
             for ph in a.phases:
@@ -296,7 +296,7 @@ def table(res, a):
                 w = e["walks"].get(key)
                 if w is None:
                     return "error"
-                return f"{a.steps} steps" if w["walked"] else f"falls in step {w['steps'] + 1}"
+                return f"{a.steps} steps" if w["walked"] else f"falls in step {w['steps']}"
             row(f"{g}{'' if cond == 'none' else ', ' + cond}", walk_cell)
     row("terrain success", lambda e: fmt(e["terrain_success_rate"] and 100 * e["terrain_success_rate"], 0, " %"))
     def unless_skipped(f):
