@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
@@ -118,6 +119,37 @@ TEST(AlipFootstep, PastItsTimeTheSwingGoesDownAndThePlacementIsBounded) {
   EXPECT_NEAR(q.ys_target, g.alip.step_width_max, 1e-12) << "y_s- within its bound";
 }
 
+TEST(AlipFootstep, WithTheTimingWindowAStepPushedForwardEndsEarly) {
+  const double T = 0.4;
+  GaitParameters g = alip(T);
+  g.alip.impact_window = 0.03;
+  const Lip lip{g.z0, kG};
+  const Orbit o = symmetric_orbit(g, T);
+  // On the orbit the window changes nothing.
+  const GaitPlan on = plan_step(g, kG, start_at(g, T, 0), on_orbit(g, T, 0, 0.1));
+  EXPECT_NEAR(on.T, T - 0.1, 1e-9);
+  EXPECT_NEAR(on.xL_minus, -o.x_plus, 1e-9);
+  // Pushed forward: without the window x_c- runs past it; with it the impact comes where x_c is
+  // the window past the orbit's x_c-, sooner, and the placement is the one-step-ahead one there.
+  PlannerState s = on_orbit(g, T, 0, 0.1);
+  s.ly += 0.3;
+  const GaitPlan fixed = plan_step(alip(T), kG, start_at(g, T, 0), s);
+  const GaitPlan early = plan_step(g, kG, start_at(g, T, 0), s);
+  EXPECT_GT(fixed.xL_minus, -o.x_plus + 0.03);
+  EXPECT_NEAR(early.xL_minus, -o.x_plus + 0.03, 1e-9);
+  EXPECT_LT(early.T, fixed.T);
+  const SagittalLip now = SagittalLip::from(lip, s.xc, s.ly);
+  EXPECT_NEAR(now.x(lip, early.T), early.xL_minus, 1e-9) << "the LIP's time to that x_c";
+  const double xc_plus = early.xL_minus - early.xs_target;
+  EXPECT_NEAR(SagittalLip::from(lip, xc_plus, now.ly(lip, early.T)).ly(lip, T), g.Ly_minus, 1e-9);
+  // Past that x_c already: due now, the swing ends behind x_c.
+  PlannerState past = s;
+  past.xc = -o.x_plus + 0.05;
+  const GaitPlan due = plan_step(g, kG, start_at(g, T, 0), past);
+  EXPECT_DOUBLE_EQ(due.T, 0);
+  EXPECT_NEAR(due.x_end, past.xc - g.alip.due_overshoot, 1e-12);
+}
+
 TEST(AlipFootstep, ThePlanHasTheDerivativesOfItsFiniteDifferences) {
   using AD = Eigen::AutoDiffScalar<Eigen::Vector4d>;
   const double T = 0.4;
@@ -126,13 +158,17 @@ TEST(AlipFootstep, ThePlanHasTheDerivativesOfItsFiniteDifferences) {
   PlannerState pushed = on_orbit(g, T, 0, 0.12);
   pushed.ly += 0.1;
   pushed.lx -= 0.03;
-  for (const PlannerState& s0 : {on_orbit(g, T, 0, 0.2), pushed}) {
+  GaitParameters windowed = g;
+  windowed.alip.impact_window = 0.03;
+  PlannerState fast = on_orbit(g, T, 0, 0.1);
+  fast.ly += 0.3;
+  for (const auto& [gp, s0] : {std::pair{g, on_orbit(g, T, 0, 0.2)}, std::pair{g, pushed}, std::pair{windowed, fast}}) {
     PlannerStateT<AD> s;
     const double v[4] = {s0.xc, s0.yc, s0.lx, s0.ly};
     AD* f[4] = {&s.xc, &s.yc, &s.lx, &s.ly};
     for (int i = 0; i < 4; ++i) *f[i] = AD(v[i], 4, i);
     s.t = s0.t;
-    const GaitPlanT<AD> p = plan_step<AD>(g, kG, start, s);
+    const GaitPlanT<AD> p = plan_step<AD>(gp, kG, start, s);
     for (int i = 0; i < 4; ++i) {
       const double h = 1e-6;
       double vp[4] = {v[0], v[1], v[2], v[3]}, vm[4] = {v[0], v[1], v[2], v[3]};
@@ -140,7 +176,7 @@ TEST(AlipFootstep, ThePlanHasTheDerivativesOfItsFiniteDifferences) {
       vm[i] -= h;
       PlannerState sp{vp[0], vp[1], vp[2], vp[3]}, sm{vm[0], vm[1], vm[2], vm[3]};
       sp.t = sm.t = s0.t;
-      const GaitPlan a = plan_step(g, kG, start, sp), b = plan_step(g, kG, start, sm);
+      const GaitPlan a = plan_step(gp, kG, start, sp), b = plan_step(gp, kG, start, sm);
       EXPECT_NEAR(p.xL_minus.derivatives()(i), (a.xL_minus - b.xL_minus) / (2 * h), 1e-5) << i;
       EXPECT_NEAR(p.xs_target.derivatives()(i), (a.xs_target - b.xs_target) / (2 * h), 1e-5) << i;
       EXPECT_NEAR(p.ys_target.derivatives()(i), (a.ys_target - b.ys_target) / (2 * h), 1e-5) << i;
@@ -152,7 +188,7 @@ TEST(AlipFootstep, ThePlanHasTheDerivativesOfItsFiniteDifferences) {
 TEST(AlipFootstep, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   const GaitParameters g = load_gait_parameters(YamlReader::from_string(
       "alip_footstep: {enabled: true, step_time: 0.42, xc_plus_min: -0.3, xc_plus_max: -0.05, step_width_max: 0.3,\n"
-      "                due_overshoot: 0.01}\n",
+      "                due_overshoot: 0.01, impact_window: 0.04}\n",
       "test"));
   EXPECT_TRUE(g.alip.enabled);
   EXPECT_DOUBLE_EQ(g.alip.step_time, 0.42);
@@ -160,6 +196,7 @@ TEST(AlipFootstep, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   EXPECT_DOUBLE_EQ(g.alip.xc_plus_max, -0.05);
   EXPECT_DOUBLE_EQ(g.alip.step_width_max, 0.3);
   EXPECT_DOUBLE_EQ(g.alip.due_overshoot, 0.01);
+  EXPECT_DOUBLE_EQ(g.alip.impact_window, 0.04);
   EXPECT_FALSE(load_gait_parameters(YamlReader::from_string("z0: 0.7\n", "test")).alip.enabled) << "off unless asked";
   const auto refused = [](const char* yaml, const char* name) {
     try {
@@ -172,6 +209,7 @@ TEST(AlipFootstep, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   refused("alip_footstep: {enable: true}\n", "enable");
   refused("alip_footstep: {enabled: true, step_time: 0.05}\n", "alip_footstep.step_time");
   refused("alip_footstep: {enabled: true, xc_plus_max: 0.1}\n", "alip_footstep.xc_plus_max");
+  refused("alip_footstep: {enabled: true, impact_window: -0.1}\n", "alip_footstep.impact_window");
   refused("alip_footstep: {enabled: true}\nstep_adaptation: {enabled: true}\n", "two step planners");
 }
 

@@ -49,7 +49,7 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
   }
   if (r.has("alip_footstep")) {
     const YamlReader a = r.child("alip_footstep");
-    a.only_keys({"enabled", "step_time", "xc_plus_min", "xc_plus_max", "step_width_max", "due_overshoot"});
+    a.only_keys({"enabled", "step_time", "xc_plus_min", "xc_plus_max", "step_width_max", "due_overshoot", "impact_window"});
     AlipFootstep& f = g.alip;
     f.enabled = a.boolean("enabled", f.enabled);
     f.step_time = a.number("step_time", f.step_time);
@@ -57,6 +57,7 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
     f.xc_plus_max = a.number("xc_plus_max", f.xc_plus_max);
     f.step_width_max = a.number("step_width_max", f.step_width_max);
     f.due_overshoot = a.number("due_overshoot", f.due_overshoot);
+    f.impact_window = a.number("impact_window", f.impact_window);
   }
   return r.validated(g);
 }

@@ -34,6 +34,7 @@ void GaitParameters::validate() const {
   check(alip.xc_plus_min > -0.6 && alip.xc_plus_min < alip.xc_plus_max, "alip_footstep.xc_plus_min", alip.xc_plus_min);
   check(alip.xc_plus_max < 0, "alip_footstep.xc_plus_max", alip.xc_plus_max);
   check(alip.step_width_max > 0 && alip.step_width_max <= 0.8, "alip_footstep.step_width_max", alip.step_width_max);
+  check(alip.impact_window >= 0 && alip.impact_window <= 0.2, "alip_footstep.impact_window", alip.impact_window);
   check(alip.due_overshoot >= 0 && alip.due_overshoot <= 0.1, "alip_footstep.due_overshoot", alip.due_overshoot);
   if (alip.enabled && adaptation.enabled)
     throw std::invalid_argument("gait parameters: alip_footstep and step_adaptation are two step planners; enable one");

@@ -53,6 +53,9 @@ struct AlipFootstep {
   double xc_plus_min = -0.32, xc_plus_max = -0.06;  // post-impact x_c range [m]
   double step_width_max = 0.34;                     // y_s- at most [m]
   double due_overshoot = 0.02;                      // a step past its time: its swing ends this far behind x_c [m]
+  // Step-timing adaptation: > 0, the impact comes no later than where x_c is this far past the
+  // symmetric orbit's x_c- (a step pushed forward ends early); 0: off, the step lasts step_time.
+  double impact_window = 0;  // [m]
 };
 
 struct GaitParameters {

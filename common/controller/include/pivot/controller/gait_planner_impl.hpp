@@ -169,21 +169,32 @@ ImpactPlan<S> alip_impact(const GaitParameters& p, const Lip& lip, const StepSta
   const SagittalLipT<S> sag = SagittalLipT<S>::from(lip, s.xc, s.ly);
   const LateralLipT<S> lat = LateralLipT<S>::from(lip, s.yc, s.lx);
   const double l = lip.lambda(), zl = p.z0 * l, ch = std::cosh(l * Ts), sh = std::sinh(l * Ts);
-  ImpactPlan<S> im;
-  im.T = S(Tr);
-  im.xL = sag.x(lip, im.T);
+  const double kappa = zl * std::tanh(0.5 * l * Ts);
+  const auto at = [&](const S& T) {  // the impact T from now, the placements for the next step
+    ImpactPlan<S> im;
+    im.T = T;
+    im.xL = im.x_touchdown = sag.x(lip, T);
+    const S ly_minus = sag.ly(lip, T);
+    im.xc_plus = clamp_scalar<S>((S(p.Ly_minus) - S(ch) * ly_minus) / S(zl * sh), a.xc_plus_min, a.xc_plus_max);
+    im.zc_dot = S(0);
+    LateralTarget<S>& t = im.lateral;
+    t.yL_minus = lat.y(lip, T);
+    t.lx_minus = lat.lx(lip, T);
+    t.yc_star = (S(kappa * p.yc_d) - S(ch) * t.lx_minus) / S(zl * sh);
+    if (value_of(t.ys()) > a.step_width_max) t.yc_star = S(a.step_width_max) - t.yL_minus;
+    return im;
+  };
+  ImpactPlan<S> im = at(S(Tr));
+  // Step-timing adaptation (impact_window > 0): the impact no further than impact_window past the
+  // symmetric orbit's x_c-, so a step pushed forward ends early, on the LIP's time to that x_c.
+  const double x_last = p.Ly_minus * std::tanh(0.5 * l * Ts) / zl + a.impact_window;
+  if (a.impact_window > 0 && value_of(im.xL) > x_last) {
+    const S T = value_of(s.xc) < x_last ? time_to_reach<S>(lip, sag, S(x_last)) : S(0);
+    if (std::isfinite(value_of(T))) im = at(T);
+  }
   // Past its time and the foot not down: the swing ends just behind x_c, so z_s^d is below the
   // ground and the foot goes down (as step adaptation's due step).
-  im.x_touchdown = Tr > 0 ? im.xL : s.xc - S(a.due_overshoot);
-  const S ly_minus = sag.ly(lip, im.T);
-  im.xc_plus = clamp_scalar<S>((S(p.Ly_minus) - S(ch) * ly_minus) / S(zl * sh), a.xc_plus_min, a.xc_plus_max);
-  im.zc_dot = S(0);
-  LateralTarget<S>& t = im.lateral;
-  t.yL_minus = lat.y(lip, im.T);
-  t.lx_minus = lat.lx(lip, im.T);
-  const double kappa = zl * std::tanh(0.5 * l * Ts);
-  t.yc_star = (S(kappa * p.yc_d) - S(ch) * t.lx_minus) / S(zl * sh);
-  if (value_of(t.ys()) > a.step_width_max) t.yc_star = S(a.step_width_max) - t.yL_minus;
+  if (value_of(im.T) <= 0) im.x_touchdown = s.xc - S(a.due_overshoot);
   return im;
 }
 
