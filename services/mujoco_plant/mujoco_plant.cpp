@@ -403,7 +403,7 @@ class MujocoPlant {
   void publish() {
     pivot_msg_SensorState s{};
     s.seq = seq_;
-    s.stamp_ns = ns_of(CLOCK_MONOTONIC);
+    s.stamp_ns = std::llround(biped_.time() * 1e9);  // the plant clock: simulated time, as the ODE plant (docs/messages.md)
     biped_.sense(s);
     if (dds_write(w_sensor_, &s) == DDS_RETCODE_OK) ++messages_out_;
     pivot_msg_GroundTruth g{};

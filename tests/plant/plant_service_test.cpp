@@ -87,11 +87,15 @@ void lockstep_sequence_torques_and_rejections(int kDomain, Bus& bus, test::Child
     ASSERT_EQ(bus.sensor.matched(), 1u) << "another SensorState writer is on domain " << kDomain;
     if (s->seq + 1 == expected) continue;  // a re-publication of the sample we already answered
     ASSERT_EQ(s->seq, expected) << "gap in SensorState sequence numbers";
+
     // GroundTruth of this sample reports the torque applied in the step that led to it.
     auto g = bus.next(bus.truth, 2000ms);
     while (g && g->seq < s->seq) g = bus.next(bus.truth, 2000ms);  // re-publications of answered samples
     ASSERT_TRUE(g);
     ASSERT_EQ(g->seq, s->seq);
+    // stamp_ns is the plant's clock (docs/messages.md): its simulated time, however fast lockstep
+    // runs (a time-based controller, alip_footstep, steps on it; the MuJoCo plant's was the wall clock).
+    EXPECT_NEAR(s->stamp_ns * 1e-9, g->sim_time, 1e-6) << "seq " << s->seq;
     if (expected > 0 && answered != 101 && answered != 201) {  // after a good command
       for (int i = 0; i < 6; ++i) EXPECT_NEAR(g->applied_torque[i], torque[i], 1e-12) << "seq " << s->seq;
     }
