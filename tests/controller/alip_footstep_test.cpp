@@ -45,7 +45,9 @@ PlannerState on_orbit(const GaitParameters& g, double T, double t0, double t) {
   return s;
 }
 
-StepStart start_at(const GaitParameters& g, double T, double t0) { return {symmetric_orbit(g, T).x_plus, -0.39, 0.21, t0}; }
+StepStart start_at(const GaitParameters& g, double T, double t0) {
+  return {.xc_plus = symmetric_orbit(g, T).x_plus, .xs_plus = -0.39, .ys_plus = 0.21, .t_start = t0};
+}
 
 TEST(AlipFootstep, ItsSymmetricOrbitIsAFixedPoint) {
   const double T = 0.4, t0 = 12.5;
@@ -71,7 +73,7 @@ TEST(AlipFootstep, TheDefaultStepTimeIsTheNominalOrbits) {
   const double Tn = time_to_impact<double>(lip, g.x_star, g.Ly_star, xn, g.Ly_minus);
   PlannerState s{g.x_star, 0.1, 0.2, g.Ly_star};
   s.t = 3.0;
-  EXPECT_NEAR(plan_step(g, kG, StepStart{g.x_star, -0.39, 0.21, 3.0}, s).T, Tn, 1e-9);
+  EXPECT_NEAR(plan_step(g, kG, StepStart{.xc_plus = g.x_star, .xs_plus = -0.39, .ys_plus = 0.21, .t_start = 3.0}, s).T, Tn, 1e-9);
   EXPECT_NEAR(Tn, 0.463, 1e-3);
 }
 

@@ -124,6 +124,9 @@ TEST(Convert, GaitReferenceRoundTripAndProblems) {
   m.ys_target = r();
   m.zc_dot_target = r();
   m.xc_plus = r();
+  m.xs_plus = r();
+  m.ys_plus = r();
+  m.zs_plus = r();
   for (auto& k : m.kx) k = r();
   for (auto& k : m.ky) k = r();
   for (auto& k : m.kz) k = r();

@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     PlannerState s{g.x_star, g.yc_d, 0.2, g.Ly_star};
     s.t = 0.05;
-    const GaitPlan p = plan_step(g, 9.81, StepStart{g.x_star, -0.39, 0.21, 0}, s);
+    const GaitPlan p = plan_step(g, 9.81, StepStart{.xc_plus = g.x_star, .xs_plus = -0.39, .ys_plus = 0.21}, s);
     if (!std::isfinite(p.T + p.xs_target + p.ys_target + p.zc_dot_target + p.x_end)) std::abort();
   } catch (const ConfigError&) {}
   return 0;

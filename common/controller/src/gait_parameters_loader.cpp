@@ -4,7 +4,7 @@ namespace pivot {
 
 GaitParameters load_gait_parameters(const YamlReader& r) {
   r.only_keys({"z0", "x_star", "yc_d", "Ly_star", "Ly_minus", "Lx_d", "rho", "zs_max", "u_max", "lateral_law", "lateral_gain",
-               "step_adaptation", "late_touchdown", "alip_footstep"});
+               "swing_profile", "step_adaptation", "late_touchdown", "alip_footstep"});
   GaitParameters g;
   g.z0 = r.number("z0", g.z0);
   g.x_star = r.number("x_star", g.x_star);
@@ -25,6 +25,15 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
     g.lateral_law = LateralLaw::Capture;
   else
     r.fail("lateral_law", "must be 'paper', 'paper_as_printed' or 'capture', got '" + law + "'");
+  const std::string profile = r.text("swing_profile", "linear");
+  if (profile == "linear")
+    g.swing_profile = SwingProfile::Linear;
+  else if (profile == "smooth")
+    g.swing_profile = SwingProfile::Smooth;
+  else if (profile == "landing")
+    g.swing_profile = SwingProfile::Landing;
+  else
+    r.fail("swing_profile", "must be 'linear', 'smooth' or 'landing', got '" + profile + "'");
   if (r.has("step_adaptation")) {
     const YamlReader a = r.child("step_adaptation");
     a.only_keys({"enabled", "impact_window", "zc_dot_min", "zc_dot_max", "xc_plus_min", "xc_plus_max", "step_width_max", "min_step_advance",
@@ -42,10 +51,11 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
   }
   if (r.has("late_touchdown")) {
     const YamlReader a = r.child("late_touchdown");
-    a.only_keys({"enabled", "swing_reach", "descent_slope"});
+    a.only_keys({"enabled", "swing_reach", "descent_slope", "lift_from_foot"});
     g.late_touchdown.enabled = a.boolean("enabled", g.late_touchdown.enabled);
     g.late_touchdown.swing_reach = a.number("swing_reach", g.late_touchdown.swing_reach);
     g.late_touchdown.descent_slope = a.number("descent_slope", g.late_touchdown.descent_slope);
+    g.late_touchdown.lift_from_foot = a.boolean("lift_from_foot", g.late_touchdown.lift_from_foot);
   }
   if (r.has("alip_footstep")) {
     const YamlReader a = r.child("alip_footstep");

@@ -172,8 +172,8 @@ GaitReferenceSample from_msg(const pivot_msg_GaitReference& m, const GaitParamet
   p.ys_target = m.ys_target;
   p.zc_dot_target = m.zc_dot_target;
   p.xc_plus = m.xc_plus;
-  r.start = {m.xc_plus, m.xs_plus, m.ys_plus, m.t_start};
-  for (int i = 0; i < 2; ++i) {
+  r.start = {.xc_plus = m.xc_plus, .xs_plus = m.xs_plus, .ys_plus = m.ys_plus, .zs_plus = m.zs_plus, .t_start = m.t_start};
+  for (int i = 0; i < 4; ++i) {
     p.xs_d.k[i] = m.kx[i];
     p.ys_d.k[i] = m.ky[i];
   }
@@ -204,8 +204,9 @@ pivot_msg_GaitReference to_msg(const GaitReferenceSample& r) {
   m.xc_plus = p.xc_plus;
   m.xs_plus = r.start.xs_plus;
   m.ys_plus = r.start.ys_plus;
+  m.zs_plus = r.start.zs_plus;
   m.t_start = r.start.t_start;
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < 4; ++i) {
     m.kx[i] = p.xs_d.k[i];
     m.ky[i] = p.ys_d.k[i];
   }
@@ -219,15 +220,15 @@ pivot_msg_GaitReference to_msg(const GaitReferenceSample& r) {
 }
 
 std::optional<std::string> gait_reference_problem(const pivot_msg_GaitReference& r) {
-  const double v[] = {r.time_to_impact, r.zc_dot_target, r.kx[0], r.kx[1], r.ky[0], r.ky[1], r.kz[0],
-                      r.kz[1],          r.kz[2],         r.kc[0], r.kc[1], r.kc[2], r.kc[3], r.x_end};
+  const double v[] = {r.time_to_impact, r.zc_dot_target, r.kx[0], r.kx[1], r.kx[2], r.kx[3], r.ky[0], r.ky[1], r.ky[2],
+                      r.ky[3],          r.kz[0],         r.kz[1], r.kz[2], r.kc[0], r.kc[1], r.kc[2], r.kc[3], r.x_end};
   for (double x : v)
     if (!std::isfinite(x)) return "non-finite coefficients";
   if (!(r.swing_reach >= 0 && r.swing_reach <= 0.3)) return "swing_reach outside 0 .. 0.3 m";
   if (!(r.descent_slope >= 0 && r.descent_slope <= 10)) return "descent_slope outside 0 .. 10";
   // The step's start and parameters: the MPC evaluates every later sample's plan from them (step_start pairing).
-  const double start[] = {r.xL_minus,  r.yL_minus, r.Lx_minus, r.yc_star, r.xs_target,
-                          r.ys_target, r.xc_plus,  r.xs_plus,  r.ys_plus, r.t_start};
+  const double start[] = {r.xL_minus, r.yL_minus, r.Lx_minus, r.yc_star, r.xs_target, r.ys_target,
+                          r.xc_plus,  r.xs_plus,  r.ys_plus,  r.zs_plus, r.t_start};
   for (double x : start)
     if (!std::isfinite(x)) return "non-finite step start or targets";
   const pivot_msg_GaitParameters& g = r.params;

@@ -10,6 +10,14 @@ namespace pivot {
 // capture onto a symmetric lateral orbit.
 enum class LateralLaw { Paper, PaperAsPrinted, Capture };
 
+// The swing foot's horizontal trajectories x_s^d, y_s^d in x_c from the step's start to the
+// touchdown: Linear as [PA eq. 19] has them (the foot lands moving at the slope times the COM's
+// speed, about 2 m/s forward on the nominal orbit), or Smooth: the smooth step
+// 3 s^2 - 2 s^3 of s = (x_c - x_c+) / span, leaving and reaching the ground at rest in the
+// stance frame (a foot on real ground that lands moving slides), or Landing: s + s^2 - s^3,
+// leaving as the linear one does and landing at rest.
+enum class SwingProfile { Linear, Smooth, Landing };
+
 // Step adaptation from the momentum LIP (docs/controller.md "Step adaptation"); off is the paper's
 // L_y trigger [PA eq. 24] [PA eq. 25] with x_c+ = x* [PA eq. 20]. On, the nominal orbit is unchanged
 // (every bound below holds on it) and, off it:
@@ -38,6 +46,11 @@ struct LateTouchdown {
   bool enabled = false;
   double swing_reach = 0.05;   // x_c past x_end within which the swing foot stops reaching forward [m]
   double descent_slope = 1.5;  // the swing foot goes down at least this fast per unit of x_c [m/m]
+  // z_s^d starts at the swing foot's height at the step's start (StepStart::zs_plus: above the
+  // stance foot after a step down or on a downhill slope, below it after a step up) and ends at
+  // the stance foot's level; false: it starts at the stance foot's level, as [PA eq. 27] [PA eq. 28]
+  // [PA eq. 29] [PA eq. 30]. Independent of `enabled`.
+  bool lift_from_foot = false;
 };
 
 // ALIP foot placement (docs/controller.md "ALIP baseline"), a baseline from Gong & Grizzle's
@@ -69,6 +82,7 @@ struct GaitParameters {
   double zs_max = 0.05;    // swing foot apex height of [PA eq. 30] [m]
   double u_max = 250;      // torque limit [N m]
   LateralLaw lateral_law = LateralLaw::Paper;
+  SwingProfile swing_profile = SwingProfile::Linear;
   double lateral_gain = 0.5;  // width regulation of the capture law [m/s]
   StepAdaptation adaptation;
   LateTouchdown late_touchdown;

@@ -16,6 +16,7 @@ struct StepStart {
   double xc_plus = -0.18;  // x_c+ [m]
   double xs_plus = -0.39;  // swing foot at the start of the step [m]
   double ys_plus = 0.21;
+  double zs_plus = 0;  // swing foot height above the stance foot at the start of the step [m]
   double t_start = 0;  // time of the step's first sample [s] (the samples' clock; the ALIP step clock)
 };
 
@@ -65,8 +66,8 @@ struct GaitPlanT {
   S ys_target = S(0);          // [PA eq. 21] [m]
   S zc_dot_target = S(0);      // [PA eq. 23] [m/s]
   double xc_plus = 0;          // x_c at the start of this step [m]
-  PhasePolynomial<2, S> xs_d;  // x_s^d(x_c)
-  PhasePolynomial<2, S> ys_d;  // y_s^d(x_c)
+  PhasePolynomial<4, S> xs_d;  // x_s^d(x_c): linear, or the smooth step of GaitParameters::swing_profile
+  PhasePolynomial<4, S> ys_d;  // y_s^d(x_c)
   PhasePolynomial<3, S> zs_d;  // z_s^d(x_c), [PA eq. 27] [PA eq. 28] [PA eq. 29] [PA eq. 30]
   PhasePolynomial<4, S> zc_d;  // z_c^d(x_c) (= z0)
   S x_end = S(0);              // x_c where the swing trajectories reach the ground (their span's end) [m]

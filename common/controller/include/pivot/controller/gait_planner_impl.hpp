@@ -198,6 +198,29 @@ ImpactPlan<S> alip_impact(const GaitParameters& p, const Lip& lip, const StepSta
   return im;
 }
 
+// x_s^d or y_s^d from v0 at x0 to v1 at x0 + span, in powers of x_c: linear, or
+// v0 + (v1 - v0) (3 s^2 - 2 s^3) with s = (x_c - x0) / span (zero slope at both ends).
+template <class S>
+PhasePolynomial<4, S> swing_polynomial(SwingProfile profile, double x0, const S& span, const S& v0, const S& v1) {
+  PhasePolynomial<4, S> p;
+  const S dv = v1 - v0;
+  if (profile == SwingProfile::Linear) {
+    p.k[2] = dv / span;
+    p.k[3] = v0 - p.k[2] * S(x0);
+    return p;
+  }
+  // v0 + dv h(s), h = c1 s + c2 s^2 + c3 s^3: Smooth 3 s^2 - 2 s^3; Landing s + s^2 - s^3 (the
+  // linear profile's slope at the start, zero at the end). In powers of x_c, u = x_c - x0 = s span.
+  const bool smooth = profile == SwingProfile::Smooth;
+  const S c1 = S(smooth ? 0.0 : 1.0) * dv / span, c2 = S(smooth ? 3.0 : 1.0) * dv / (span * span),
+          c3 = S(smooth ? -2.0 : -1.0) * dv / (span * span * span), a = S(x0);
+  p.k[0] = c3;
+  p.k[1] = c2 - S(3) * c3 * a;
+  p.k[2] = c1 - S(2) * c2 * a + S(3) * c3 * a * a;
+  p.k[3] = v0 - c1 * a + c2 * a * a - c3 * a * a * a;
+  return p;
+}
+
 }  // namespace detail
 
 template <class S>
@@ -226,15 +249,17 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
     if (plan.reason.empty()) plan.reason = "predicted impact too close to the step start";
     span = S(0.02);
   }
-  plan.xs_d.k[0] = (plan.xs_target - S(start.xs_plus)) / span;
-  plan.xs_d.k[1] = S(start.xs_plus) - plan.xs_d.k[0] * S(x0);
-  plan.ys_d.k[0] = (plan.ys_target - S(start.ys_plus)) / span;
-  plan.ys_d.k[1] = S(start.ys_plus) - plan.ys_d.k[0] * S(x0);
+  plan.xs_d = detail::swing_polynomial<S>(p.swing_profile, x0, span, S(start.xs_plus), plan.xs_target);
+  plan.ys_d = detail::swing_polynomial<S>(p.swing_profile, x0, span, S(start.ys_plus), plan.ys_target);
   // [PA eq. 27] [PA eq. 28] [PA eq. 29] [PA eq. 30]: zero at x0 and x0 + span, apex zs_max at the midpoint.
+  // With lift_from_foot, the parabola rides on the line from the foot's start height z0 at x0 to
+  // zero at x0 + span: z_s^d = a (x - x0)(x - x1) + z0 (x1 - x) / span.
   const S x1 = S(x0) + span, a = S(-4 * p.zs_max) / (span * span);
+  const double z0 = p.late_touchdown.lift_from_foot ? start.zs_plus : 0.0;
+  const S b = S(-z0) / span;
   plan.zs_d.k[0] = a;
-  plan.zs_d.k[1] = -a * (S(x0) + x1);
-  plan.zs_d.k[2] = a * S(x0) * x1;
+  plan.zs_d.k[1] = -a * (S(x0) + x1) + b;
+  plan.zs_d.k[2] = a * S(x0) * x1 - b * x1;
   plan.zc_d.k[3] = S(p.z0);
   plan.x_end = x1;
   plan.swing_reach = p.late_touchdown.enabled ? p.late_touchdown.swing_reach : 0.0;
