@@ -45,6 +45,10 @@ gait:
     enabled: true
     swing_reach: 0.05      # [m]
     descent_slope: 1.5     # the swing foot goes down at least this fast per unit of x_c [m/m]
+    # z_s^d from the trailing foot's height when it starts above the stance foot (a step down, a
+    # downhill slope), not pressed down to the stance level (docs/controller.md "Blind walking"):
+    # on ODE the slip down the 5 cm steps 5.6 -> 3.2 m in 100 steps; on MuJoCo 8 -> 57 steps down them.
+    lift_from_foot: true
 mpc:
   dt: 0.02           # Delta T of [PA eq. 32] [s]
   epsilon: 100       # I_eps = diag(eps, 1): position errors weighted by eps

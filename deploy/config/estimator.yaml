@@ -11,7 +11,8 @@ service:
 robot: robot.yaml
 estimator:
   contact_force_on: 30.0      # the swing foot takes stance above this normal force [N]
-  min_stance_s: 0.05          # ... once the stance has lasted this long: a trailing foot bouncing back after an impact is no step
+  min_stance_s: 0.12          # ... once the stance has lasted this long: a trailing foot bouncing back after an impact is no step
+                              #   (after a 5 cm step down on MuJoCo the trailing foot came back onto the upper level 57-60 ms in; steps last 0.3-0.6 s)
   velocity_cutoff_hz: 0.0     # low-pass on qd; 0: off (use e.g. 200 with sensor noise on)
   sample_rate_hz: 1000.0
   encoder_resolution: 0.0     # sensor quality, for RobotState.q_std / qd_std

@@ -9,7 +9,7 @@ namespace pivot::mujoco {
 
 class StanceTracker {
  public:
-  explicit StanceTracker(double touchdown_force_n = 30.0, unsigned min_stance_samples = 50)
+  explicit StanceTracker(double touchdown_force_n = 30.0, unsigned min_stance_samples = 120)
       : touchdown_force_(touchdown_force_n), min_stance_(min_stance_samples) {}
   // index 0: right, 1: left.
   void reset(int stance) {

@@ -58,15 +58,19 @@ TEST(SwingTrajectory, LiftFromFootStartsTheSwingHeightWhereTheFootIs) {
   EXPECT_NEAR(paper.zs_d.value(x0), 0, 1e-12) << "off: from the stance foot's level, whatever the foot's height";
   EXPECT_NEAR(paper.zs_d.value(xm), g.zs_max, 1e-12);
   g.late_touchdown.lift_from_foot = true;
-  for (const double z0 : {0.05, 0.0, -0.05}) {
+  for (const double z0 : {0.05, 0.02}) {
     StepStart start = kStart;
-    start.zs_plus = z0;  // after a step down, on flat ground, after a step up
+    start.zs_plus = z0;  // after a step down, on a downhill slope
     const GaitPlan p = plan_step(g, kG, start, kState);
     EXPECT_NEAR(p.zs_d.value(x0), z0, 1e-12) << "from the foot's height at the step's start";
     EXPECT_NEAR(p.zs_d.value(x1), 0, 1e-12) << "to the stance foot's level";
     EXPECT_NEAR(p.zs_d.value(xm), g.zs_max + 0.5 * z0, 1e-12) << "the apex rides on the line between them";
     EXPECT_NEAR(p.x_end, x1, 1e-12) << "the timing is the plan's, not the foot's";
   }
+  StepStart below = kStart;
+  below.zs_plus = -0.05;  // after a step up: lifted to the stance level at once, over the edge it stepped up
+  const GaitPlan up = plan_step(g, kG, below, kState);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(up.zs_d.k[i], paper.zs_d.k[i], 1e-12) << "a foot below the stance level: the paper's";
   StepStart flat = kStart;
   flat.zs_plus = 0;
   const GaitPlan on_flat = plan_step(g, kG, flat, kState);

@@ -109,6 +109,7 @@ TEST(Estimator, TheSwingFootTakesStanceOnlyOnceItHasLeftTheGroundAndTheStanceLas
   // stiff ground it can bounce back: it must not take stance back. Right stance; the left foot is
   // the swing foot.
   StateEstimator est(robot(), EstimatorConfig{}, Leg::Right);
+  const int min_stance = static_cast<int>(EstimatorConfig{}.min_stance_s * EstimatorConfig{}.sample_rate_hz);  // samples
   SensorSample both;
   both.foot_contact[0] = both.foot_contact[1] = true;
   both.foot_normal_force[0] = both.foot_normal_force[1] = 300;
@@ -117,8 +118,8 @@ TEST(Estimator, TheSwingFootTakesStanceOnlyOnceItHasLeftTheGroundAndTheStanceLas
   right_only.foot_contact[1] = false;
   right_only.foot_normal_force[1] = 0;
   EXPECT_FALSE(est.update(right_only).stance_switched);
-  EXPECT_FALSE(est.update(both).stance_switched) << "back within min_stance_s (50 ms) of the stance's start: a bounce";
-  for (int k = 0; k < 50; ++k) ASSERT_FALSE(est.update(right_only).stance_switched);
+  EXPECT_FALSE(est.update(both).stance_switched) << "back within min_stance_s of the stance's start: a bounce";
+  for (int k = 0; k < min_stance; ++k) ASSERT_FALSE(est.update(right_only).stance_switched);
   Estimate e = est.update(both);  // the left foot lands
   EXPECT_TRUE(e.stance_switched);
   EXPECT_EQ(e.stance, Leg::Left);
@@ -131,7 +132,7 @@ TEST(Estimator, TheSwingFootTakesStanceOnlyOnceItHasLeftTheGroundAndTheStanceLas
   left_only.foot_normal_force[0] = 0;
   EXPECT_FALSE(est.update(left_only).stance_switched);
   EXPECT_FALSE(est.update(both).stance_switched) << "the trailing foot bouncing back 3 ms after the impact";
-  for (int k = 0; k < 50; ++k) ASSERT_FALSE(est.update(left_only).stance_switched);
+  for (int k = 0; k < min_stance; ++k) ASSERT_FALSE(est.update(left_only).stance_switched);
   e = est.update(both);  // the right foot lands again after it lifted
   EXPECT_TRUE(e.stance_switched);
   EXPECT_EQ(e.stance, Leg::Right);

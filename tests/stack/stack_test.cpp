@@ -43,15 +43,22 @@ Env identity(const std::string& keystore, const std::string& name) {
 
 // The three controller services on a domain, with per-test log files.
 struct ControllerServices {
+  // `controller`: a controller by name for the planner and the MPC ($PIVOT_CONTROLLER); empty: their config's.
   ControllerServices(const std::string& domain, const std::string& tag, const std::string& estimator_config = "",
-                     const std::string& keystore = "")
+                     const std::string& keystore = "", const std::string& controller = "")
       : estimator(estimator_config.empty()
                       ? std::vector<std::string>{PIVOT_BIN_DIR "/pivot_estimator", "--domain", domain}
                       : std::vector<std::string>{PIVOT_BIN_DIR "/pivot_estimator", "--domain", domain, "--config", estimator_config},
                   log_path(tag + "_estimator.log"), identity(keystore, "estimator")),
-        planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", domain}, log_path(tag + "_planner.log"), identity(keystore, "planner")),
-        mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", domain}, log_path(tag + "_mpc.log"), identity(keystore, "mpc")) {
+        planner({PIVOT_BIN_DIR "/pivot_planner", "--domain", domain}, log_path(tag + "_planner.log"),
+                with_controller(identity(keystore, "planner"), controller)),
+        mpc({PIVOT_BIN_DIR "/pivot_mpc", "--domain", domain}, log_path(tag + "_mpc.log"),
+            with_controller(identity(keystore, "mpc"), controller)) {
     std::this_thread::sleep_for(500ms);  // let them discover each other before the plant starts
+  }
+  static Env with_controller(Env env, const std::string& controller) {
+    if (!controller.empty()) env.emplace_back("PIVOT_CONTROLLER", controller);
+    return env;
   }
   // Stops them, expecting clean exits.
   void stop() {
@@ -431,6 +438,56 @@ TEST(Stack, MujocoLockstepWalksTwoHundredSteps) {
       step, samples, stance_off, slip, min_period);
   EXPECT_EQ(plant.stop(), 0);
   controllers.stop();
+}
+
+// Blind walking on the MuJoCo plant (docs/results.md "Blind walking over terrain"): the MJCF made
+// for a terrain file by pivot mjcf, the unchanged stack over DDS in lockstep with blind.yaml,
+// never told the terrain.
+struct MujocoTerrainWalk {
+  unsigned steps = 0;
+  bool fallen = false;
+  double x = 0, z = 0;  // the stance foot at the end, world [m]
+};
+
+MujocoTerrainWalk mujoco_terrain_walk(int domain, const std::string& terrain, unsigned steps) {
+  const std::string d = std::to_string(domain), tag = "mujoco_" + terrain;
+  const std::string mjcf = log_path(tag + ".xml");
+  EXPECT_EQ(std::system((PIVOT_BIN_DIR "/pivot_mjcf --terrain terrain/" + terrain + ".yaml -o " + mjcf + " > /dev/null").c_str()), 0);
+  dds::Participant p(domain);
+  dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());
+  dds::Reader<pivot_msg_GroundTruth> truth(p, t, dds::qos::stream_history(4096));
+  ControllerServices controllers(d, tag, "", "", "blind");
+  test::ChildProcess plant({PIVOT_BIN_DIR "/pivot_mujoco_plant", "--domain", d, "--clock", "lockstep", "--model", mjcf},
+                           log_path(tag + "_plant.log"));
+  MujocoTerrainWalk w;
+  const auto deadline = std::chrono::steady_clock::now() + 200s;
+  while (w.steps < steps && !w.fallen && std::chrono::steady_clock::now() < deadline) {
+    truth.wait(100ms);
+    while (auto g = truth.take()) {
+      w.fallen = w.fallen || g->fallen;
+      w.steps = std::max(w.steps, static_cast<unsigned>(g->step_index));
+      w.x = g->pivot_position.x;
+      w.z = g->pivot_position.z;
+    }
+  }
+  std::printf("[ measured ] MuJoCo, %s, blind.yaml, lockstep over DDS: %u steps%s, stance foot at x %.2f m, z %.3f m\n", terrain.c_str(),
+              w.steps, w.fallen ? ", fell" : "", w.x, w.z);
+  EXPECT_FALSE(w.fallen) << plant.log();
+  EXPECT_EQ(plant.stop(), 0);
+  controllers.stop();
+  return w;
+}
+
+TEST(Stack, MujocoBlindWalksDownUnknownSteps) {
+  const MujocoTerrainWalk w = mujoco_terrain_walk(201, "steps_down_5cm", 40);
+  EXPECT_GE(w.steps, 40u);
+  EXPECT_LT(w.z, -0.25 + 0.02) << "down at least five of the 5 cm steps (one every 2 m from x = 1.5 m)";
+}
+
+TEST(Stack, MujocoBlindWalksUpAnUnknownSlope) {
+  const MujocoTerrainWalk w = mujoco_terrain_walk(202, "slope_up_10", 100);
+  EXPECT_GE(w.steps, 100u);
+  EXPECT_GT(w.z, 2.5) << "up the 10 degree slope from x = 1.5 m: the stance foot more than 2.5 m higher (14 m along it)";
 }
 
 TEST(Stack, LockstepWithSensorNoise) {

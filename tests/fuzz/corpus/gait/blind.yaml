@@ -8,6 +8,7 @@ rho: 0.75
 zs_max: 0.05
 u_max: 250.0
 lateral_law: capture
+swing_profile: smooth
 lateral_gain: 0.5
 step_adaptation:
   enabled: true
@@ -23,3 +24,4 @@ late_touchdown:
   enabled: true
   swing_reach: 0.05
   descent_slope: 1.5
+  lift_from_foot: true

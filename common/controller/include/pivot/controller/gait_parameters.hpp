@@ -46,10 +46,12 @@ struct LateTouchdown {
   bool enabled = false;
   double swing_reach = 0.05;   // x_c past x_end within which the swing foot stops reaching forward [m]
   double descent_slope = 1.5;  // the swing foot goes down at least this fast per unit of x_c [m/m]
-  // z_s^d starts at the swing foot's height at the step's start (StepStart::zs_plus: above the
-  // stance foot after a step down or on a downhill slope, below it after a step up) and ends at
-  // the stance foot's level; false: it starts at the stance foot's level, as [PA eq. 27] [PA eq. 28]
-  // [PA eq. 29] [PA eq. 30]. Independent of `enabled`.
+  // z_s^d starts at the swing foot's height at the step's start when that is above the stance
+  // foot (StepStart::zs_plus > 0: after a step down, on a downhill slope: the paper's z_s^d = 0
+  // there presses the trailing foot into the ground it stands on) and ends at the stance foot's
+  // level; a foot below the stance foot (after a step up) is lifted to that level at once, as by
+  // the paper's, to clear the edge it stepped over. false: [PA eq. 27] [PA eq. 28] [PA eq. 29]
+  // [PA eq. 30], from the stance foot's level. Independent of `enabled`.
   bool lift_from_foot = false;
 };
 

@@ -252,10 +252,10 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
   plan.xs_d = detail::swing_polynomial<S>(p.swing_profile, x0, span, S(start.xs_plus), plan.xs_target);
   plan.ys_d = detail::swing_polynomial<S>(p.swing_profile, x0, span, S(start.ys_plus), plan.ys_target);
   // [PA eq. 27] [PA eq. 28] [PA eq. 29] [PA eq. 30]: zero at x0 and x0 + span, apex zs_max at the midpoint.
-  // With lift_from_foot, the parabola rides on the line from the foot's start height z0 at x0 to
-  // zero at x0 + span: z_s^d = a (x - x0)(x - x1) + z0 (x1 - x) / span.
+  // With lift_from_foot, the parabola rides on the line from the foot's start height z0 (if above
+  // the stance foot) at x0 to zero at x0 + span: z_s^d = a (x - x0)(x - x1) + z0 (x1 - x) / span.
   const S x1 = S(x0) + span, a = S(-4 * p.zs_max) / (span * span);
-  const double z0 = p.late_touchdown.lift_from_foot ? start.zs_plus : 0.0;
+  const double z0 = p.late_touchdown.lift_from_foot ? std::max(start.zs_plus, 0.0) : 0.0;
   const S b = S(-z0) / span;
   plan.zs_d.k[0] = a;
   plan.zs_d.k[1] = -a * (S(x0) + x1) + b;

@@ -14,7 +14,7 @@ namespace pivot {
 
 struct EstimatorConfig {
   double contact_force_on = 30;   // the swing foot becomes the stance foot above this force [N]
-  double min_stance_s = 0.05;     // ... once the stance has lasted this long (a trailing foot bouncing after an impact is no step) [s]
+  double min_stance_s = 0.12;     // ... once the stance has lasted this long (a trailing foot bouncing after an impact is no step) [s]
   double velocity_cutoff_hz = 0;  // first-order low-pass on qd; 0: off
   double sample_rate_hz = 1000;
   // Sensor quality for the reported standard deviations.
