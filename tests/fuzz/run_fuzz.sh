@@ -13,10 +13,9 @@ command -v clang++ >/dev/null || { echo "clang++ is not installed (./deploy/pivo
 cmake -S "$HERE" -B "$OUT" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug >/dev/null
 cmake --build "$OUT" -j "$(nproc)" >/dev/null
 mkdir -p "$OUT/artifacts"
-status=0
-for t in cdr:fuzz_cdr_decode idl:fuzz_idl_text mcap:fuzz_mcap_reader text:fuzz_value_text bridge:fuzz_bridge_client \
-  playback:fuzz_playback_control terrain:fuzz_terrain physics:fuzz_plant_physics gait:fuzz_gait_parameters; do
-  corpus=${t%%:*} bin=${t#*:}
+# One target per core at a time: each is single-threaded, and each writes its own log.
+run_target() {  # CORPUS BIN
+  local corpus=$1 bin=$2 work log rc runs cov
   work=$(mktemp -d)
   cp "$HERE/corpus/$corpus"/* "$work/"
   log=$OUT/$bin.log
@@ -30,10 +29,23 @@ for t in cdr:fuzz_cdr_decode idl:fuzz_idl_text mcap:fuzz_mcap_reader text:fuzz_v
   if [ $rc -ne 0 ]; then
     echo "FAIL: $bin (exit $rc) after $runs runs; see $log"
     grep -E 'ERROR|SUMMARY|Test unit written' "$log" | head -5
-    status=1
   else
     echo "$bin: $runs inputs in ${SECONDS_EACH} s, coverage $cov edges, corpus $(ls "$work" | wc -l) inputs, no crash"
   fi
   rm -rf "$work"
+  return $rc
+}
+status=0
+jobs_max=$(nproc)
+pids=()
+for t in cdr:fuzz_cdr_decode idl:fuzz_idl_text mcap:fuzz_mcap_reader text:fuzz_value_text bridge:fuzz_bridge_client \
+  playback:fuzz_playback_control terrain:fuzz_terrain physics:fuzz_plant_physics gait:fuzz_gait_parameters; do
+  run_target "${t%%:*}" "${t#*:}" &
+  pids+=($!)
+  if [ ${#pids[@]} -ge "$jobs_max" ]; then
+    wait "${pids[0]}" || status=1
+    pids=("${pids[@]:1}")
+  fi
 done
+for pid in "${pids[@]}"; do wait "$pid" || status=1; done
 exit $status

@@ -10,10 +10,11 @@ if git rev-parse --git-dir >/dev/null 2>&1; then
 else
   mapfile -t files < <(find common services tools tests -name '*.cpp' -o -name '*.hpp' -o -name '*.c' -o -name '*.h')
 fi
-bad=()
-for f in "${files[@]}"; do
-  clang-format --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
-done
+clang-format --dump-config > /dev/null || { echo "clang-format cannot read .clang-format" >&2; exit 1; }
+# Batches of files, one clang-format per core; a file that is not as it would write it is named
+# in its "FILE:LINE:COL: error: code should be clang-formatted" lines.
+mapfile -t bad < <(printf '%s\0' "${files[@]}" | xargs -0 -n 16 -P "$(nproc)" clang-format --dry-run --Werror 2>&1 >/dev/null |
+  sed -nE 's/^(.+):[0-9]+:[0-9]+: error: .*clang-format.*/\1/p' | sort -u)
 if [ ${#bad[@]} -gt 0 ]; then
   printf 'not clang-formatted (./deploy/pivot format): %s\n' "${bad[@]}"
   exit 1
