@@ -78,6 +78,7 @@ struct Options {
   double min_torso_height = 0.45;  // a fall [m]
   double status_period_s = 0.5;
   double touchdown_force = 30;  // [N]
+  double min_stance_s = 0.12;   // a touchdown counts this far into the stance (estimator.yaml's min_stance_s) [s]
   int cpu = 0;                  // the tick's core (the chain's, docs/hardware.md); -1: not pinned
   GateConfig gate;
   PushLimits push;
@@ -136,7 +137,8 @@ dds_qos_t* command_qos() {
 
 class MujocoPlant {
  public:
-  MujocoPlant(const Options& o) : o_(o), biped_(o.model), gate_(o.gate), tracker_(o.touchdown_force) {
+  MujocoPlant(const Options& o)
+      : o_(o), biped_(o.model), gate_(o.gate), tracker_(o.touchdown_force, static_cast<unsigned>(std::lround(o.min_stance_s * o.rate_hz))) {
     if (!reset(o.initial)) throw std::runtime_error("the MJCF has no keyframe '" + o.initial + "'");
     dds_qos_t* pq = dds_create_qos();
     const bool secure = set_security(pq);
@@ -567,6 +569,10 @@ int main(int argc, char** argv) {
     const double d = std::strtod(v.c_str(), &end);
     return v.empty() || *end || !std::isfinite(d) || d < 0 ? "'" + v + "' is not a finite number >= 0" : std::string();
   });
+  app.add_option("--min-stance-s", o.min_stance_s,
+                 "a touchdown of the swing foot counts only this far into the stance, as the estimator's min_stance_s [s]")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   app.add_option("--cpu", o.cpu, "the tick's core (-1: not pinned)")->check(whole(-1, 1023))->capture_default_str();
   app.add_flag("--insecure", insecure, "join unsecured (DDS Security off)");
   try {
