@@ -51,7 +51,7 @@ def terrain_mjcf(terrain, log_dir):
     return out
 
 
-def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False, terrain=None, mjcf=None):
+def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False, terrain=None, mjcf=None, seed=None):
     try:
         with open(path) as f:
             doc = yaml.safe_load(f)
@@ -114,6 +114,10 @@ def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False,
         senv = s.get("standby_env") or {}
         if not isinstance(senv, dict) or not all(isinstance(k, str) and k.isupper() and k.replace("_", "").isalnum() for k in senv):
             raise LaunchError(f"{path}: services[{i}] ({s['name']}): standby_env must map NAMES_LIKE_THIS to values")
+        if s.get("role") == "plant" and seed is not None:
+            if "mujoco" not in engines:
+                raise LaunchError("--seed: only the MuJoCo plant perturbs its start (pivot sim --seed perturbs the ODE plant's)")
+            cmd += ["--seed", str(seed)]
         if s.get("role") == "plant" and plant_args:
             if "mujoco" in engines:
                 raise LaunchError("--plant-robot / --plant-scale / --contact / --noise: the MuJoCo plant simulates its MJCF "
@@ -291,6 +295,8 @@ def main():
     ap.add_argument("--terrain", default=None, metavar="FILE",
                     help="the ground (docs/terrain.md): a terrain file, e.g. terrain/steps_down_5cm.yaml (deploy/config); "
                          "the controller is never told it")
+    ap.add_argument("--seed", type=int, default=None, metavar="N",
+                    help="--plant mujoco: the start perturbed from its keyframe, joint velocities +-10 %% (docs/hardware.md)")
     ap.add_argument("--noise", default=None, metavar="FILE",
                     help="sensor noise on the plant's sensors: a noise file, e.g. noise/consumer.yaml (deploy/config); "
                          "the estimator reads the noisy sensors (the ODE and model plants)")
@@ -315,7 +321,7 @@ def main():
         if a.controller:  # fail here, not in two services at once
             bare = "/" not in a.controller and "." not in a.controller
             resolve_config("controller.yaml" if a.controller == "default" else a.controller + ".yaml" if bare else a.controller)
-        launch = load_launch(a.launch, a.clock, a.plant, a.standby, plant_args, a.compose, terrain, mjcf)
+        launch = load_launch(a.launch, a.clock, a.plant, a.standby, plant_args, a.compose, terrain, mjcf, a.seed)
     except LaunchError as e:
         print(f"pivot up: {e}", file=sys.stderr)
         return 3

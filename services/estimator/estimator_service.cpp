@@ -78,6 +78,9 @@ int run_estimator(const dds::ServiceArgs& args) {
         if (s.foot_contact[0] == s.foot_contact[1]) {
           ++counters.rejected;
           status.set_error("cannot tell the stance leg: both or no foot in contact");
+          if (counters.rejected == 1)
+            log::warn("SensorState ", m->seq,
+                      " rejected: cannot tell the stance leg: both or no foot in contact (counted in ServiceStatus)");
           continue;
         }
         est.emplace(model, ec, s.foot_contact[0] ? Leg::Right : Leg::Left);
@@ -113,8 +116,9 @@ int run_estimator(const dds::ServiceArgs& args) {
   }
   const auto lock = inputs.lock();
   status.tick(pivot_msg_STATE_STOPPING, counters, true);
+  const std::string rejected = counters.rejected ? ", " + std::to_string(counters.rejected) + " SensorState samples rejected" : "";
   log::info("stopped after ", counters.loops, " estimates (", answers.repeats(), " re-published samples answered again, ", input_seq.lost(),
-            " SensorState samples never received)");
+            " SensorState samples never received", rejected, ")");
   return 0;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <stdexcept>
 
 namespace pivot::mujoco {
@@ -62,6 +63,22 @@ bool MujocoBiped::reset(const std::string& name) {
   mj_forward(model_, data_);
   read_feet();
   return true;
+}
+
+void MujocoBiped::perturb_joint_velocities(unsigned seed, double fraction, int stance) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-fraction, fraction);
+  mjtNum before[6], after[6];  // the stance foot's velocity (angular, linear), world
+  mj_objectVelocity(model_, data_, mjOBJ_GEOM, foot_geom_[stance], before, 0);
+  for (int j = 0; j < 6; ++j) data_->qvel[dof_[j]] *= 1.0 + u(rng);
+  mj_forward(model_, data_);
+  mj_objectVelocity(model_, data_, mjOBJ_GEOM, foot_geom_[stance], after, 0);
+  // The free joint's linear velocity (world frame) moves every point alike: take the change of the
+  // stance foot's velocity back out of it, so the foot stays as it was on the ground.
+  const int base = model_->jnt_dofadr[model_->body_jntadr[torso_]];
+  for (int a = 0; a < 3; ++a) data_->qvel[base + a] -= after[3 + a] - before[3 + a];
+  mj_forward(model_, data_);
+  read_feet();
 }
 
 void MujocoBiped::set_push(int body, const double force[3]) {

@@ -33,6 +33,10 @@ class MujocoBiped {
 
   // Resets to the keyframe `name`; false if the model has none of that name.
   bool reset(const std::string& name);
+  // Scales each joint's velocity by 1 + u, u uniform in [-fraction, fraction] from this seed (a
+  // seeded start off the keyframe, for statistics over starts); the torso's linear velocity
+  // takes up the change so that the stance foot (0 right, 1 left) moves as before.
+  void perturb_joint_velocities(unsigned seed, double fraction, int stance);
   // One tick of `tick_s` with these motor torques (SensorState joint order), in MuJoCo steps.
   // False if MuJoCo found the simulation unstable (it then resets its data: the tick is lost).
   bool step(const std::array<double, 6>& torque, double tick_s);

@@ -17,6 +17,7 @@
 #include <csignal>
 #include <cerrno>
 #include <cmath>
+#include <random>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -70,6 +71,7 @@ std::int64_t ns_of(clockid_t id) {
 
 struct Options {
   std::string model, initial = "walking", clock = "realtime";
+  int seed = -1;  // >= 0: the start's joint velocities perturbed +-10 % (MujocoBiped::perturb_joint_velocities)
   int domain = 0;
   double duration_s = 0;
   double rate_hz = 1000;
@@ -140,6 +142,21 @@ class MujocoPlant {
   MujocoPlant(const Options& o)
       : o_(o), biped_(o.model), gate_(o.gate), tracker_(o.touchdown_force, static_cast<unsigned>(std::lround(o.min_stance_s * o.rate_hz))) {
     if (!reset(o.initial)) throw std::runtime_error("the MJCF has no keyframe '" + o.initial + "'");
+    if (o.seed >= 0) {
+      // Draws from the seed until the start keeps the keyframe's contacts (the stance foot down,
+      // the other not): the estimator takes its first stance from them.
+      std::mt19937 draws(static_cast<unsigned>(o.seed));
+      for (int attempt = 0;; ++attempt) {
+        if (attempt == 20)
+          throw std::runtime_error("no perturbed start of --seed " + std::to_string(o.seed) + " keeps one foot in contact");
+        reset(o.initial);
+        biped_.perturb_joint_velocities(draws(), 0.1, tracker_.stance());
+        pivot_msg_SensorState s{};
+        biped_.sense(s);
+        const int stance = tracker_.stance();
+        if (s.foot_contact[stance] && !s.foot_contact[1 - stance]) break;
+      }
+    }
     dds_qos_t* pq = dds_create_qos();
     const bool secure = set_security(pq);
     if (!secure) {
@@ -187,7 +204,9 @@ class MujocoPlant {
   int run() {
     realtime_ = o_.clock == "realtime";
     log_line("INFO", "running: MuJoCo plant (", o_.model, "), ", realtime_ ? "realtime" : "lockstep", " clock, ", num(o_.rate_hz),
-             " Hz, domain ", std::to_string(o_.domain), ", keyframe '", o_.initial, "', stance ", tracker_.stance() ? "left" : "right");
+             " Hz, domain ", std::to_string(o_.domain), ", keyframe '", o_.initial, "'",
+             o_.seed >= 0 ? " perturbed (seed " + std::to_string(o_.seed) + ")" : std::string(), ", stance ",
+             tracker_.stance() ? "left" : "right");
     set_realtime_priority();
     const auto start = Clock::now();
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / o_.rate_hz));
@@ -560,6 +579,9 @@ int main(int argc, char** argv) {
   app.add_option("--model", o.model, "the MJCF (build/share/pivot_biped.xml, deploy/pivot mjcf)")->required();
   app.add_option("--clock", o.clock, "realtime | lockstep")->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
   app.add_option("--initial", o.initial, "the keyframe to start from")->capture_default_str();
+  app.add_option("--seed", o.seed, "perturbs the start: joint velocities +-10 % (-1: the keyframe as it is)")
+      ->check(CLI::Range(-1, 1000000))
+      ->capture_default_str();
   app.add_option("--domain", o.domain, "DDS domain id (default $PIVOT_DOMAIN or 0)")->check(whole(0, 232))->envname("PIVOT_DOMAIN");
   app.add_option("--name", g_name, "the ServiceStatus name (1..32 characters)")
       ->check([](const std::string& n) { return n.empty() || n.size() > 32 ? std::string("1..32 characters") : std::string(); })

@@ -139,6 +139,36 @@ TEST(StepAdaptation, ThePlacementPutsTheNextStepOnTheNominalEnergy) {
   EXPECT_NEAR(nominal.xc_plus, g.x_star, 1e-12);
 }
 
+TEST(StepAdaptation, AFootExpectedHigherHasItsMomentumLossInThePlacement) {
+  // [PA eq. 16] with the next foot h higher: l_y+ = l_y- + z_c_dot- (x_c- - x_c+) - h l_y- / z0.
+  const GaitParameters g = adaptive();
+  const Lip lip{g.z0, kG};
+  const double x = nominal_impact_x(g, lip);
+  const StepPlacement<double> level = place_step<double>(g, lip, x, g.Ly_minus);
+  const StepPlacement<double> zero = place_step<double>(g, lip, x, g.Ly_minus, 0.0);
+  EXPECT_EQ(zero.zc_dot, level.zc_dot) << "level feet: the paper's, to the bit";
+  EXPECT_EQ(zero.xc_plus, level.xc_plus);
+  for (const double h : {0.03, -0.03, 0.06, -0.06}) {
+    const StepPlacement<double> p = place_step<double>(g, lip, x, g.Ly_minus, h);
+    ASSERT_GT(p.zc_dot, g.adaptation.zc_dot_min) << h;
+    ASSERT_LT(p.zc_dot, g.adaptation.zc_dot_max) << h;
+    EXPECT_NEAR(g.Ly_minus + p.zc_dot * (x - p.xc_plus) - h * g.Ly_minus / g.z0, g.Ly_star, 1e-12) << "l_y+ = L_y* about the higher foot";
+    EXPECT_EQ(p.zc_dot > level.zc_dot, h > 0) << "up: the COM rises into the impact; down: it falls into it";
+  }
+  // In the plan: the rise expected is rise_gain times the last one, -zs_plus (the trailing foot's height).
+  GaitParameters up = g;
+  up.adaptation.rise_gain = 1.0;
+  const PlannerState s = on_orbit(g, 0.05);
+  StepStart after_step_up = kStart;
+  after_step_up.zs_plus = -0.04;
+  const GaitPlan flat = plan_step(g, kG, after_step_up, s), expected = plan_step(up, kG, after_step_up, s);
+  const GaitPlan level_start = plan_step(up, kG, kStart, s);
+  EXPECT_EQ(level_start.zc_dot_target, flat.zc_dot_target) << "a level start expects a level foot";
+  EXPECT_GT(expected.zc_dot_target, flat.zc_dot_target + 0.03);
+  EXPECT_EQ(load_gait_parameters(YamlReader::from_string("step_adaptation: {rise_gain: 1.0}\n", "test")).adaptation.rise_gain, 1.0);
+  EXPECT_THROW(load_gait_parameters(YamlReader::from_string("step_adaptation: {rise_gain: 3.0}\n", "test")), std::exception);
+}
+
 TEST(StepAdaptation, TheAdaptedPlanHasTheDerivativesOfItsFiniteDifferences) {
   // The width-bounded case (a root in the impact time) and the window case, in AutoDiff against
   // central differences of the plain plan: T, x_c-, x_s- and y_s- in each of (x_c, y_c, l_x, l_y).

@@ -15,7 +15,7 @@ namespace {
 
 constexpr double kG = 9.81;
 const PlannerState kState{-0.18, 0.10, 0.18, 0.70};  // a post-impact state of Sec. V-A
-const StepStart kStart{.xc_plus = -0.18, .xs_plus = -0.39, .ys_plus = 0.21, .zs_plus = 0.05};
+const StepStart kStart{.xc_plus = -0.18, .xs_plus = -0.39, .ys_plus = 0.21, .zs_plus = 0.05, .zc_plus = 0.66};
 
 GaitParameters with_profile(SwingProfile profile) {
   GaitParameters g;
@@ -77,6 +77,32 @@ TEST(SwingTrajectory, LiftFromFootStartsTheSwingHeightWhereTheFootIs) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(on_flat.zs_d.k[i], paper.zs_d.k[i], 1e-12) << "a foot on the stance level: the paper's";
 }
 
+TEST(SwingTrajectory, ComFromStartRaisesALowComOverTheStep) {
+  GaitParameters g = with_profile(SwingProfile::Linear);
+  const GaitPlan paper = plan_step(g, kG, kStart, kState);
+  g.late_touchdown.com_from_start = true;
+  const double x0 = kStart.xc_plus, x1 = paper.x_end;
+  StepStart low = kStart;
+  low.zc_plus = g.z0 - 0.04;  // after a step up, uphill
+  const GaitPlan p = plan_step(g, kG, low, kState);
+  EXPECT_NEAR(p.zc_d.value(x0), low.zc_plus, 1e-12) << "from where the COM is";
+  EXPECT_NEAR(p.zc_d.value(x1), g.z0, 1e-12) << "to z0 at the plan's touchdown";
+  EXPECT_NEAR(p.zc_d.d1(x0), 0, 1e-9);
+  EXPECT_NEAR(p.zc_d.d1(x1), 0, 1e-9) << "at rest at both ends: late touchdown's tangent is level";
+  for (int k = 1; k < 50; ++k) EXPECT_GT(p.zc_d.d1(x0 + (x1 - x0) * k / 50.0), 0) << "rising throughout";
+  for (const double z : {g.z0 + 0.04, g.z0}) {  // a COM above z0 (after a step down) is brought down at once
+    StepStart high = kStart;
+    high.zc_plus = z;
+    const GaitPlan q = plan_step(g, kG, high, kState);
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(q.zc_d.k[i], paper.zc_d.k[i]) << "the paper's z_c^d = z0";
+  }
+  g.late_touchdown.com_from_start = false;
+  const GaitPlan off = plan_step(g, kG, low, kState);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(off.zc_d.k[i], paper.zc_d.k[i]) << "off: z0 whatever the COM's height";
+  EXPECT_TRUE(
+      load_gait_parameters(YamlReader::from_string("late_touchdown: {com_from_start: true}\n", "test")).late_touchdown.com_from_start);
+}
+
 TEST(SwingTrajectory, TheCoefficientsHaveTheDerivativesOfTheirFiniteDifferences) {
   // The exact Lie derivatives differentiate the plan in (x_c, y_c, l_x, l_y): each profile's
   // coefficients in AutoDiff against central differences of the plain plan.
@@ -84,6 +110,7 @@ TEST(SwingTrajectory, TheCoefficientsHaveTheDerivativesOfTheirFiniteDifferences)
   for (const SwingProfile profile : {SwingProfile::Linear, SwingProfile::Smooth, SwingProfile::Landing}) {
     GaitParameters g = with_profile(profile);
     g.late_touchdown.lift_from_foot = true;
+    g.late_touchdown.com_from_start = true;
     PlannerStateT<AD> s;
     const double v[4] = {kState.xc + 0.05, kState.yc, kState.lx, kState.ly};
     AD* f[4] = {&s.xc, &s.yc, &s.lx, &s.ly};
@@ -102,6 +129,8 @@ TEST(SwingTrajectory, TheCoefficientsHaveTheDerivativesOfTheirFiniteDifferences)
       }
       for (int k = 0; k < 3; ++k)
         EXPECT_NEAR(p.zs_d.k[k].derivatives()(i), (a.zs_d.k[k] - b.zs_d.k[k]) / (2 * h), 1e-3 * (1 + std::abs(a.zs_d.k[k]))) << k;
+      for (int k = 0; k < 4; ++k)
+        EXPECT_NEAR(p.zc_d.k[k].derivatives()(i), (a.zc_d.k[k] - b.zc_d.k[k]) / (2 * h), 1e-3 * (1 + std::abs(a.zc_d.k[k]))) << k;
     }
   }
 }

@@ -127,6 +127,7 @@ TEST(Convert, GaitReferenceRoundTripAndProblems) {
   m.xs_plus = r();
   m.ys_plus = r();
   m.zs_plus = r();
+  m.zc_plus = r();
   for (auto& k : m.kx) k = r();
   for (auto& k : m.ky) k = r();
   for (auto& k : m.kz) k = r();

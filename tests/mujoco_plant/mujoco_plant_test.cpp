@@ -308,3 +308,25 @@ TEST(MujocoBiped, TheTerrainOfTheMjcfIsWhereTheTerrainFilePutsIt) {
   mj_deleteData(d);
   mj_deleteModel(m);
 }
+
+TEST(MujocoBiped, APerturbedStartChangesTheJointVelocitiesAndKeepsTheStanceFootAsItWas) {
+  MujocoBiped b(PIVOT_MJCF);
+  ASSERT_TRUE(b.reset("walking"));
+  const std::array<double, 6> keyframe = b.joint_velocity();
+  const FootReading stance_before = b.foot(0);  // 'walking' stands on the right foot
+  b.perturb_joint_velocities(7, 0.1, 0);
+  const std::array<double, 6> perturbed = b.joint_velocity();
+  int changed = 0;
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_LE(std::abs(perturbed[j] - keyframe[j]), 0.1 * std::abs(keyframe[j]) + 1e-12) << j;
+    changed += std::abs(perturbed[j] - keyframe[j]) > 1e-3 * std::abs(keyframe[j]);
+  }
+  EXPECT_GE(changed, 5) << "every joint's velocity drawn anew";
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(b.foot(0).velocity[a], stance_before.velocity[a], 1e-9) << "the torso took up the change: the stance foot moves as before";
+    EXPECT_NEAR(b.foot(0).point[a], stance_before.point[a], 1e-12);
+  }
+  ASSERT_TRUE(b.reset("walking"));
+  b.perturb_joint_velocities(7, 0.1, 0);
+  EXPECT_EQ(b.joint_velocity(), perturbed) << "one seed, one start";
+}

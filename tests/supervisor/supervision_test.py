@@ -141,6 +141,17 @@ class LaunchTest(unittest.TestCase):
         self.assertEqual(cmds["plant"][1:], ["--clock", "lockstep", "--robot-scale", "torso_mass=1.1"])
         self.assertEqual(cmds["mpc"][1:], ["--config", "mpc.yaml"])
 
+    def test_seed_goes_to_the_mujoco_plant_only(self):
+        import pivot_up
+        stack = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "deploy", "launch", "stack.yaml")
+        services = pivot_up.load_launch(stack, "lockstep", "mujoco", seed=3)["services"]
+        plant = [s["cmd"] for s in services if s["role"] == "plant"]
+        self.assertEqual(len(plant), 1)
+        self.assertEqual(plant[0][-2:], ["--seed", "3"])
+        with self.assertRaises(pivot_up.LaunchError) as e:
+            pivot_up.load_launch(stack, "lockstep", "ode", seed=3)
+        self.assertIn("--seed", str(e.exception))
+
     def test_compose_replaces_the_components_by_the_composed_process(self):
         import pivot_up
         stack = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "deploy", "launch", "stack.yaml")

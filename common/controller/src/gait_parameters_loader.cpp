@@ -37,7 +37,7 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
   if (r.has("step_adaptation")) {
     const YamlReader a = r.child("step_adaptation");
     a.only_keys({"enabled", "impact_window", "zc_dot_min", "zc_dot_max", "xc_plus_min", "xc_plus_max", "step_width_max", "min_step_advance",
-                 "due_overshoot"});
+                 "due_overshoot", "rise_gain"});
     StepAdaptation& s = g.adaptation;
     s.enabled = a.boolean("enabled", s.enabled);
     s.impact_window = a.number("impact_window", s.impact_window);
@@ -48,14 +48,17 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
     s.step_width_max = a.number("step_width_max", s.step_width_max);
     s.min_step_advance = a.number("min_step_advance", s.min_step_advance);
     s.due_overshoot = a.number("due_overshoot", s.due_overshoot);
+    s.rise_gain = a.number("rise_gain", s.rise_gain);
+    if (!(s.rise_gain >= 0 && s.rise_gain <= 2)) a.fail("rise_gain", "must be in 0 .. 2");
   }
   if (r.has("late_touchdown")) {
     const YamlReader a = r.child("late_touchdown");
-    a.only_keys({"enabled", "swing_reach", "descent_slope", "lift_from_foot"});
+    a.only_keys({"enabled", "swing_reach", "descent_slope", "lift_from_foot", "com_from_start"});
     g.late_touchdown.enabled = a.boolean("enabled", g.late_touchdown.enabled);
     g.late_touchdown.swing_reach = a.number("swing_reach", g.late_touchdown.swing_reach);
     g.late_touchdown.descent_slope = a.number("descent_slope", g.late_touchdown.descent_slope);
     g.late_touchdown.lift_from_foot = a.boolean("lift_from_foot", g.late_touchdown.lift_from_foot);
+    g.late_touchdown.com_from_start = a.boolean("com_from_start", g.late_touchdown.com_from_start);
   }
   if (r.has("alip_footstep")) {
     const YamlReader a = r.child("alip_footstep");

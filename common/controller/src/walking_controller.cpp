@@ -108,7 +108,7 @@ PlannerState WalkingController::planner_state(const BipedModel& model, const Eig
 StepStart WalkingController::step_start_of(const BipedModel& model, double time, const Eigen::VectorXd& q) {
   const Eigen::Vector3d c = model.com<double>(q);
   const Eigen::Vector3d s = model.swing_foot<double>(q);
-  return {.xc_plus = c.x(), .xs_plus = s.x(), .ys_plus = s.y(), .zs_plus = s.z(), .t_start = time};
+  return {.xc_plus = c.x(), .xs_plus = s.x(), .ys_plus = s.y(), .zs_plus = s.z(), .zc_plus = c.z(), .t_start = time};
 }
 
 MpcProblem MpcStage::mpc_problem(const OutputDynamics& o, const GaitPlan& plan) const {

@@ -172,7 +172,8 @@ GaitReferenceSample from_msg(const pivot_msg_GaitReference& m, const GaitParamet
   p.ys_target = m.ys_target;
   p.zc_dot_target = m.zc_dot_target;
   p.xc_plus = m.xc_plus;
-  r.start = {.xc_plus = m.xc_plus, .xs_plus = m.xs_plus, .ys_plus = m.ys_plus, .zs_plus = m.zs_plus, .t_start = m.t_start};
+  r.start = {
+      .xc_plus = m.xc_plus, .xs_plus = m.xs_plus, .ys_plus = m.ys_plus, .zs_plus = m.zs_plus, .zc_plus = m.zc_plus, .t_start = m.t_start};
   for (int i = 0; i < 4; ++i) {
     p.xs_d.k[i] = m.kx[i];
     p.ys_d.k[i] = m.ky[i];
@@ -205,6 +206,7 @@ pivot_msg_GaitReference to_msg(const GaitReferenceSample& r) {
   m.xs_plus = r.start.xs_plus;
   m.ys_plus = r.start.ys_plus;
   m.zs_plus = r.start.zs_plus;
+  m.zc_plus = r.start.zc_plus;
   m.t_start = r.start.t_start;
   for (int i = 0; i < 4; ++i) {
     m.kx[i] = p.xs_d.k[i];
@@ -228,7 +230,7 @@ std::optional<std::string> gait_reference_problem(const pivot_msg_GaitReference&
   if (!(r.descent_slope >= 0 && r.descent_slope <= 10)) return "descent_slope outside 0 .. 10";
   // The step's start and parameters: the MPC evaluates every later sample's plan from them (step_start pairing).
   const double start[] = {r.xL_minus, r.yL_minus, r.Lx_minus, r.yc_star, r.xs_target, r.ys_target,
-                          r.xc_plus,  r.xs_plus,  r.ys_plus,  r.zs_plus, r.t_start};
+                          r.xc_plus,  r.xs_plus,  r.ys_plus,  r.zs_plus, r.zc_plus,   r.t_start};
   for (double x : start)
     if (!std::isfinite(x)) return "non-finite step start or targets";
   const pivot_msg_GaitParameters& g = r.params;

@@ -34,6 +34,11 @@ struct StepAdaptation {
   double step_width_max = 0.34;                     // a wider y_s- ends the step early [m]
   double min_step_advance = 0.2;                    // x_c- - x_c+ of this step, at least [m]
   double due_overshoot = 0.02;                      // a due step's swing ends this far behind x_c [m]
+  // [PA eq. 16] has level feet. A foot landing h higher takes m h x_c_dot- of the momentum about
+  // it (l_y+ = l_y- + z_c_dot- (x_c- - x_c+) - h x_c_dot-, x_c_dot- ~ l_y- / z0): the next foot is
+  // expected rise_gain times as far above this one as this one is above the trailing foot
+  // (place_step). 0: level feet, the paper's.
+  double rise_gain = 0;
 };
 
 // Late touchdown (docs/controller.md "Blind walking"): the swing foot not on the ground where the
@@ -53,6 +58,12 @@ struct LateTouchdown {
   // the paper's, to clear the edge it stepped over. false: [PA eq. 27] [PA eq. 28] [PA eq. 29]
   // [PA eq. 30], from the stance foot's level. Independent of `enabled`.
   bool lift_from_foot = false;
+  // When the COM starts the step below z0 (StepStart::zc_plus: after a step up, uphill), z_c^d
+  // starts there and comes to z0 at x_end on 3 s^2 - 2 s^3, at rest at both ends, instead of
+  // z0 at once. A COM above z0 (after a step down) is brought down at once, as by the paper's:
+  // raised gradually it stood on a near-straight leg (docs/controller.md). false: z_c^d = z0, the
+  // paper's. Independent of `enabled`.
+  bool com_from_start = false;
 };
 
 // ALIP foot placement (docs/controller.md "ALIP baseline"), a baseline from Gong & Grizzle's

@@ -16,8 +16,9 @@ struct StepStart {
   double xc_plus = -0.18;  // x_c+ [m]
   double xs_plus = -0.39;  // swing foot at the start of the step [m]
   double ys_plus = 0.21;
-  double zs_plus = 0;  // swing foot height above the stance foot at the start of the step [m]
-  double t_start = 0;  // time of the step's first sample [s] (the samples' clock; the ALIP step clock)
+  double zs_plus = 0;    // swing foot height above the stance foot at the start of the step [m]
+  double zc_plus = 0.7;  // COM height above the stance foot at the start of the step [m]
+  double t_start = 0;    // time of the step's first sample [s] (the samples' clock; the ALIP step clock)
 };
 
 // Current state used by the planner, stance frame, momenta per unit mass.
@@ -69,7 +70,7 @@ struct GaitPlanT {
   PhasePolynomial<4, S> xs_d;  // x_s^d(x_c): linear, or the smooth step of GaitParameters::swing_profile
   PhasePolynomial<4, S> ys_d;  // y_s^d(x_c)
   PhasePolynomial<3, S> zs_d;  // z_s^d(x_c), [PA eq. 27] [PA eq. 28] [PA eq. 29] [PA eq. 30]
-  PhasePolynomial<4, S> zc_d;  // z_c^d(x_c) (= z0)
+  PhasePolynomial<4, S> zc_d;  // z_c^d(x_c): z0, or from z_c+ to z0 (GaitParameters::late_touchdown.com_from_start)
   S x_end = S(0);              // x_c where the swing trajectories reach the ground (their span's end) [m]
   double swing_reach = 0;      // late touchdown (gait_parameters.hpp): past x_end, see desired_outputs; 0: off
   double descent_slope = 0;    // late touchdown: -dz_s^d/dx_c past x_end, at least [m/m]

@@ -89,12 +89,15 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
   const StepAdaptation& a = p.adaptation;
   const SagittalLipT<S> sag = SagittalLipT<S>::from(lip, s.xc, s.ly);
   const LateralLipT<S> lat = LateralLipT<S>::from(lip, s.yc, s.lx);
+  // The next foot expected rise_gain times as far above this one as this one is above the last
+  // (StepStart::zs_plus: the trailing foot's height, from the legs; no terrain).
+  const double rise = -a.rise_gain * start.zs_plus;
   const auto at = [&](const S& T) {  // the impact T from now on the LIP
     ImpactPlan<S> im;
     im.T = T;
     im.xL = sag.x(lip, T);
     im.x_touchdown = im.xL;
-    const StepPlacement<S> pl = place_step<S>(p, lip, im.xL, sag.ly(lip, T));
+    const StepPlacement<S> pl = place_step<S>(p, lip, im.xL, sag.ly(lip, T), rise);
     im.xc_plus = pl.xc_plus;
     im.zc_dot = pl.zc_dot;
     im.lateral = lateral_target<S>(p, lip, lat, T, im.zc_dot);
@@ -114,7 +117,7 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
     ImpactPlan<S> im = at(S(0));
     im.xL = im.x_touchdown = xL;
     const S ly2 = s.ly * s.ly + S(lip.g * lip.z0) * (xL * xL - s.xc * s.xc);
-    const StepPlacement<S> pl = place_step<S>(p, lip, xL, value_of(ly2) > 0 ? S(sqrt(ly2)) : s.ly);
+    const StepPlacement<S> pl = place_step<S>(p, lip, xL, value_of(ly2) > 0 ? S(sqrt(ly2)) : s.ly, rise);
     im.xc_plus = pl.xc_plus;
     im.zc_dot = pl.zc_dot;
     im.lateral = lateral_target<S>(p, lip, lat, S(0), im.zc_dot);
@@ -260,7 +263,12 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
   plan.zs_d.k[0] = a;
   plan.zs_d.k[1] = -a * (S(x0) + x1) + b;
   plan.zs_d.k[2] = a * S(x0) * x1 - b * x1;
-  plan.zc_d.k[3] = S(p.z0);
+  // z_c^d: z0, the paper's; with com_from_start and the COM below z0 at the step's start (after a
+  // step up, uphill), from there to z0 at x_end, at rest at both ends.
+  if (p.late_touchdown.com_from_start && start.zc_plus < p.z0)
+    plan.zc_d = detail::swing_polynomial<S>(SwingProfile::Smooth, x0, span, S(start.zc_plus), S(p.z0));
+  else
+    plan.zc_d.k[3] = S(p.z0);
   plan.x_end = x1;
   plan.swing_reach = p.late_touchdown.enabled ? p.late_touchdown.swing_reach : 0.0;
   plan.descent_slope = p.late_touchdown.descent_slope;

@@ -55,8 +55,9 @@ struct StepPlacement {
 };
 
 template <class S>
-StepPlacement<S> place_step(const GaitParameters& p, const Lip& lip, const S& x_minus, const S& ly_minus) {
+StepPlacement<S> place_step(const GaitParameters& p, const Lip& lip, const S& x_minus, const S& ly_minus_level, double rise = 0) {
   using std::sqrt;
+  const S ly_minus = ly_minus_level * S(1.0 - rise / lip.z0);
   const StepAdaptation& a = p.adaptation;
   const double gz0 = lip.g * lip.z0;
   const double energy = p.Ly_star * p.Ly_star - gz0 * p.x_star * p.x_star;
