@@ -16,7 +16,9 @@ covered is a fault of the redundancy itself (arbitration, bridge, impact anticip
   * watchdog: a proven source (rejoin good and agreeing answers in a row, neither garbage nor
     degraded) was less than the command timeout behind;
   * stance switch: the owner answered one of the anticipation window's samples before the
-    impact (its impact answer should have stood in), or a proven standby did (bridge or
+    impact (its impact answer should have stood in; if the damping began only after the
+    answer's anticipation ticks, plant.yaml impact_anticipation.ticks, it did stand in, and the
+    event is covered only if a proven source had answered the new stance), or a proven standby did (bridge or
     anticipation).
 A line without the owner's state (an older plant) is judged covered: it cannot be shown not to be.
 
@@ -45,7 +47,7 @@ def sources(text):
             for m in _SOURCE.finditer(text)]
 
 
-def judge_line(line, timeout_samples=20, rejoin=20, anticipation=5):
+def judge_line(line, timeout_samples=20, rejoin=20, anticipation=5, anticipation_ticks=10):
     """None if the line is no damping entry, else a dict: kind, sample or stance, owner, standbys,
     covered (bool) and why (words)."""
     watchdog = "commands stale for more than" in line
@@ -75,6 +77,17 @@ def judge_line(line, timeout_samples=20, rejoin=20, anticipation=5):
         return event
     first = int(re.search(r"stance since sample (\d+)", line).group(1))
     window = first - anticipation
+    entry = owner[0][1] + owner[0][2] if owner else None  # the sample the damping began at
+    if owner and owner[0][1] >= window and entry - first >= anticipation_ticks:
+        # The impact answer stood in for all the ticks it may (plant.yaml impact_anticipation.ticks);
+        # the damping began after them: covered only if a proven source had answered the new stance.
+        fresh = [s for s in standbys if s[1] >= first and proven(s)]
+        if fresh:
+            event.update(covered=True, why=f"the proven standby '{fresh[0][0]}' answered the new stance (sample {fresh[0][1]})")
+        else:
+            event.update(covered=False, why=f"the owner's impact answer drove its {anticipation_ticks} ticks from sample {first}; "
+                         "no source answered the new stance within them (every source stalled)")
+        return event
     if owner and owner[0][1] >= window:
         event.update(covered=True, why=f"the owner '{owner[0][0]}' answered sample {owner[0][1]}, {first - owner[0][1]} before the impact: "
                      "its impact answer should have stood in")

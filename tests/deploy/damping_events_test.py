@@ -38,6 +38,13 @@ cases = [
     # stance: the owner answered 2 before the impact: its impact answer should have stood in -> covered
     (STANCE.format(first=400, owner="'mpc' answered 398 (2 behind)",
                    standbys="'mpc-b' answered 380 (20 behind, late, 0 good and 0 agreeing in a row)"), True),
+    # stance: the owner's impact answer drove its 10 ticks (the damping began 10 after the stance,
+    # CI 2026-12-24) and both lanes were still 12 behind -> uncovered (every source stalled)
+    (STANCE.format(first=60666, owner="'mpc-b' answered 60664 (12 behind)",
+                   standbys="'mpc' answered 60664 (12 behind, late, 484 good and 473 agreeing in a row)"), False),
+    # stance: the same, but a proven standby had answered the new stance -> covered
+    (STANCE.format(first=60666, owner="'mpc-b' answered 60664 (12 behind)",
+                   standbys="'mpc' answered 60667 (9 behind, late, 484 good and 473 agreeing in a row)"), True),
     # stance: a proven standby answered the new stance (a bridge) -> covered
     (STANCE.format(first=400, owner="'mpc' answered 390 (10 behind)",
                    standbys="'mpc-b' answered 400 (0 behind, healthy, 300 good and 0 agreeing in a row)"), True),
