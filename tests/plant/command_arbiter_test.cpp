@@ -281,6 +281,7 @@ TEST(CommandArbiter, ALateOwnerHandsOverToAnOnTimeStandbyInTheSameTick) {
   // 6 good answers in a row, 5 agreeing (sample 5 has none of the owner's to agree with): proven
   // (3 in a row) for the last 2
   EXPECT_EQ(d.switch_proven_answers, 2u);
+  EXPECT_EQ(d.switch_standbys_as_late, 0u);  // the standby had sample 5 as soon as the primary was late
   EXPECT_DOUBLE_EQ(d.switch_jump, 1.0);
   EXPECT_EQ(a.counters().source_switches, 1u);
   EXPECT_EQ(a.counters().watchdog_ticks, 0u);

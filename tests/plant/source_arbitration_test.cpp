@@ -194,6 +194,42 @@ TEST(SourceArbitration, WhenBothAreLateTheFresherStandbyTakesOver) {
   EXPECT_FALSE(x.decide(9, 0, 0.0095).switched);
 }
 
+TEST(SourceArbitration, ASwitchCountsTheSamplesEveryProvenStandbyWasAsFarBehindAsTheLateOwner) {
+  Arbitration x(config(/*rejoin*/ 2, /*late*/ 2));
+  both(x, 0, 10);
+  // Both stall after answering 10: the owner is late from sample 13 on, and the standby has
+  // nothing newer to hand over at 13..17 (5 samples, each counted once however often decided).
+  for (std::uint64_t k = 11; k <= 17; ++k) {
+    EXPECT_FALSE(x.decide(k, 0, 0.001 * k).switched);
+    EXPECT_FALSE(x.decide(k, 0, 0.001 * k + 0.0005).switched);
+  }
+  x.answer(2, 10, 16, 16, false, 0.0181);  // the standby resumes first
+  const auto d = x.decide(18, 0, 0.0185);
+  ASSERT_TRUE(d.switched);
+  EXPECT_EQ(d.samples_since_previous_good, 8u);
+  EXPECT_EQ(d.samples_standbys_as_late, 5u) << "13..17: late owner, nothing newer from the standby";
+  // The count starts anew: the next late owner (2) with a standby (1) fresh at once counts 0.
+  both(x, 19, 25);
+  x.answer(1, 10, 28, 28, false, 0.0281);
+  const auto e = x.decide(28, 0, 0.0285);
+  ASSERT_TRUE(e.switched);
+  EXPECT_EQ(e.owner, 1u);
+  EXPECT_EQ(e.samples_standbys_as_late, 0u);
+}
+
+TEST(SourceArbitration, AStandbyStillProvingItselfIsNotCountedAsFarBehind) {
+  Arbitration x(config(/*rejoin*/ 3, /*late*/ 0));
+  both(x, 0, 1);                                  // 2 good answers in a row each: not yet proven (3)
+  EXPECT_FALSE(x.decide(2, 0, 0.0025).switched);  // the owner late, the standby not proven: not counted
+  EXPECT_FALSE(x.decide(3, 0, 0.0035).switched);
+  both(x, 4, 4);  // both proven now, the owner on time again
+  x.answer(2, 10, 5, 5, false, 0.0051);
+  const auto d = x.decide(5, 0, 0.0055);
+  ASSERT_TRUE(d.switched);
+  EXPECT_EQ(d.owner, 2u);
+  EXPECT_EQ(d.samples_standbys_as_late, 0u) << "at 2 and 3 the standby was not proven; at 5 it was newer";
+}
+
 TEST(SourceArbitration, AStandbyThatDisagreesWithTheOwnerIsNeverHandedTheRole) {
   Arbitration x(config(/*rejoin*/ 2));
   both(x, 0, 4);

@@ -48,7 +48,9 @@ fault() {
   local dir=$1 stage=$2 kind=$3 secs=${4:-1} args=()
   [ "$kind" = kill ] || args=(--for "$secs")
   /usr/bin/python3 "$ROOT/deploy/tools/pivot_fault.py" "$stage" "$kind" "${args[@]}" --logs "$dir/logs" \
-    --wait-repaired 40 >> "$dir/faults.log" || fail "$stage $kind: $(tail -3 "$dir/faults.log")"
+    --wait-repaired 40 >> "$dir/faults.log" 2>&1 || fail "$stage $kind: $(tail -3 "$dir/faults.log")
+the plant's last lines: $(tail -6 "$dir/logs/plant.log" | cut -c12-400)
+pivot up: $(tail -4 "$dir/up.log")"
   sleep 2
 }
 check() {  # DIR NAME: the walk's verdict
@@ -103,14 +105,19 @@ def at(stamp):
 uncovered_at = [at(e["time"]) for e in damping if not e["covered"]]
 late = []
 for l in open(f"{d}/logs/plant.log"):
-    m = re.search(r"command source switched .*' ([0-9.]+) ms after the last good command of '[^']+' \((\d+) samples(?:; '[^']+' proven for (\d+) answers)?\)", l)
+    m = re.search(r"command source switched .*' ([0-9.]+) ms after the last good command of '[^']+' \((\d+) samples(?:; '[^']+' proven for (\d+) answers)?(?:; every proven standby as far behind for (\d+) of those samples)?\)", l)
     if not m or int(m.group(2)) < 20:
         continue
     t, gap_ms, gap = at(l), float(m.group(1)), int(m.group(2))
     proven = int(m.group(3)) if m.group(3) is not None else None
+    as_late = int(m.group(4)) if m.group(4) is not None else 0
     ended = [u for u in uncovered_at if 0 <= (t - u).total_seconds() * 1e3 <= gap_ms + 2]
     if ended:
         why = "it ends the uncovered damping event at " + ended[0].strftime("%H:%M:%S.%f")[:12]
+    elif gap - as_late < 20:
+        # The arbiter hands over at the first sample a proven standby has something newer than the
+        # late owner: for as_late samples none had (every lane behind at once, a second fault)
+        why = f"every proven standby was as far behind as the owner for {as_late} of the {gap} samples: both lanes stalled at once"
     elif proven is not None and proven < gap - 19:
         why = f"the new owner had been proven for {proven} answers: it could not have taken over within 20 samples"
     else:

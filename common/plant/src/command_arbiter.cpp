@@ -236,6 +236,7 @@ void CommandArbiter::decide(std::uint64_t newest, std::uint64_t stance_first, do
   d.switch_cause = dec.why;
   d.switch_gap_s = dec.since_previous_good_s;
   d.switch_gap_samples = dec.samples_since_previous_good;
+  d.switch_standbys_as_late = dec.samples_standbys_as_late;
   d.previous_sender = sources_.source(*dec.previous)->answer.command.sender;
   const auto& owner = *sources_.source(*sources_.owner());
   const std::uint64_t streak = std::min(owner.good_streak, owner.agree_streak), rejoin = config_.ownership.rejoin_samples;

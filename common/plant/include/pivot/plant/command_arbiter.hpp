@@ -122,6 +122,9 @@ struct TickDecision {
   // At a switch: for how many answers the new owner had been proven (rejoin good and agreeing
   // answers in a row) before it took over; 0: it became eligible at this very tick.
   std::uint64_t switch_proven_answers = 0;
+  // At a switch from a late owner: of switch_gap_samples, the samples at which a proven standby
+  // had nothing newer than the owner either (every lane behind at once).
+  std::uint64_t switch_standbys_as_late = 0;
   double switch_jump = 0;       // at a switch: max |torque - torque of the previous tick| [N m]; -1: not
                                 // measured (the previous tick answered the previous stance)
   bool stance_bridged = false;  // the owner had no answer for the new stance: a standby's drove this tick

@@ -34,7 +34,9 @@
 //     lane that plans another step than the owner's is never handed the robot). With none eligible the owner stays
 //     (the caller's watchdog decides).
 //   * Each switch says why the owner lost its role (late, degraded, garbage, stance) and how
-//     long ago its newest good answer arrived.
+//     long ago its newest good answer arrived; after a late owner, also for how many of those
+//     samples every proven standby was as far behind as the owner (nothing newer to hand over:
+//     both stalled at once, a second fault, not a slow switch).
 //   * A ready standby is one that could take over now or within `within` samples: not the
 //     owner, its newest answer good and at most `within` samples behind, with rejoin_samples
 //     good and agreeing answers in a row (ready_standbys(): the redundancy left; 0 means one
@@ -108,6 +110,7 @@ class SourceArbitration {
     LostRole why = LostRole::None;
     double since_previous_good_s = 0;               // time since the previous owner's newest good answer
     std::uint64_t samples_since_previous_good = 0;  // samples published since the one it answered (the plant's time)
+    std::uint64_t samples_standbys_as_late = 0;     // of those, samples at which a proven standby had nothing newer than the owner
   };
 
   explicit SourceArbitration(const ArbitrationConfig& config) : config_(config) { config_.validate(); }
@@ -158,6 +161,7 @@ class SourceArbitration {
       return d;
     }
     const LostRole why = health(sources_.at(*owner_), newest, stance_first, late);
+    if (why != LostRole::Late) as_late_samples_ = 0, as_late_at_ = 0;
     if (why != LostRole::None) {
       const Source& o = sources_.at(*owner_);
       const std::uint64_t fresher_than = why == LostRole::Late && o.has_answer ? o.seq : UINT64_MAX;
@@ -168,7 +172,11 @@ class SourceArbitration {
         const Source& old = sources_.at(*owner_);
         d.since_previous_good_s = old.last_good >= 0 ? now - old.last_good : 0;
         d.samples_since_previous_good = old.last_good >= 0 && newest > old.last_good_seq ? newest - old.last_good_seq : 0;
+        d.samples_standbys_as_late = as_late_samples_;
         owner_ = next;
+        as_late_samples_ = 0, as_late_at_ = 0;
+      } else if (why == LostRole::Late && newest != as_late_at_ && proven_standby_not_fresher(fresher_than)) {
+        ++as_late_samples_, as_late_at_ = newest;
       }
     } else if (newest < stance_first + config_.return_samples) {  // early in a stance: the primary takes the role back
       const std::int32_t rank = sources_.at(*owner_).rank;
@@ -235,6 +243,14 @@ class SourceArbitration {
     }
     return best;
   }
+  // A standby proven to take over whose newest answer is no newer than `seq` (the late owner's).
+  bool proven_standby_not_fresher(std::uint64_t seq) const {
+    for (const auto& [id, s] : sources_)
+      if (owner_ != id && s.has_answer && !s.garbage && !s.degraded && s.seq <= seq && s.good_streak >= config_.rejoin_samples &&
+          s.agree_streak >= config_.rejoin_samples)
+        return true;
+    return false;
+  }
   Source* admit(Id id, std::int32_t rank, double now) {
     if (rank < config_.min_rank || rank > config_.max_rank) return nullptr;
     auto it = sources_.find(id);
@@ -256,6 +272,8 @@ class SourceArbitration {
   ArbitrationConfig config_;
   std::map<Id, Source> sources_;
   std::optional<Id> owner_;
+  std::uint64_t as_late_samples_ = 0;  // while the owner is late: samples a proven standby had nothing newer
+  std::uint64_t as_late_at_ = 0;       // the newest sample counted in it
 };
 
 }  // namespace pivot
