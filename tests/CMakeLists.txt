@@ -128,7 +128,7 @@ target_link_libraries(make_seeds PRIVATE pivot_tap_core)
 # pivot compare on a Dask scheduler and two workers (127.0.0.1) gives the serial run's JSON (issue 24).
 add_test(NAME Compare.ScaleOutEqualsTheSerialRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/compare_scaleout_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Compare.ScaleOutEqualsTheSerialRun PROPERTIES LABELS "integration;walking;compare" TIMEOUT 600)
-# 10 s per target (nine of them, one per core at a time: 50 s on 2 cores) in the suite; deploy/pivot fuzz runs them longer.
+# 10 s per target (ten of them, one per core at a time: 50 s on 2 cores) in the suite; deploy/pivot fuzz runs them longer.
 add_test(NAME Fuzz.ParsersBoundedRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR} 10)
 set_tests_properties(Fuzz.ParsersBoundedRun PROPERTIES LABELS "fuzz" TIMEOUT 420)
 
@@ -142,6 +142,9 @@ pivot_gtest(command_arbiter_test "unit" 60)
 add_executable(source_arbitration_test plant/source_arbitration_test.cpp)
 target_link_libraries(source_arbitration_test PRIVATE pivot_test_support pivot_ode_plant)
 pivot_gtest(source_arbitration_test "unit" 60)
+add_executable(command_ring_test plant/command_ring_test.cpp)
+target_link_libraries(command_ring_test PRIVATE pivot_test_support pivot_plant_stage)
+pivot_gtest(command_ring_test "unit" 60)
 add_executable(authority_test dds/authority_test.cpp)
 target_link_libraries(authority_test PRIVATE pivot_test_support pivot_dds)
 pivot_gtest(authority_test "unit" 60)

@@ -64,9 +64,12 @@ services:
     role: plant
     command: [pivot_plant, --clock, "${clock}", --engine, "${engine}"]
     ready: status
-    # With --standby the plant's ticks and intake must not stall with core 0 either: a backup
-    # tick on core 1 serves a tick core 0 has not started in time, and the DDS receive threads
-    # may run on either core, so lane b's answers still arrive (pivot fault core0 stall).
+    # With --standby the plant's ticks and intake must not stall with either core: a backup
+    # tick on core 1 serves a tick core 0 has not started in time, and a second intake (a relay
+    # process with its own DDS receive threads on core 1, plant.yaml backup_tick.second_intake)
+    # brings lane b's answers to it; the plant's own receive threads then stay on core 0, so a
+    # stall of core 1 holds lane a's answers no more (pivot fault core0 stall; docs/operations.md
+    # "A receive path per core"). PIVOT_RECEIVE_CPUS applies with PIVOT_SECOND_INTAKE=off.
     standby_env: {PIVOT_BACKUP_TICK: "1", PIVOT_RECEIVE_CPUS: "0,1"}
   # pivot up --plant mujoco: the MuJoCo plant (services/mujoco_plant), the same name and identity;
   # its model is the MJCF the build generates from the configs (deploy/pivot mjcf).

@@ -2,7 +2,14 @@
 // SensorState, GroundTruth and ServiceStatus (docs/architecture.md, docs/messages.md). Wiring
 // only: what it does with a command or a SimControl is pivot::PlantStage, when and on which
 // thread a tick runs pivot::PlantTickServer; this file is their DDS transport.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <memory>
 #include <mutex>
 
 #include "EStop.h"
@@ -13,11 +20,73 @@
 #include "pivot/dds/status.hpp"
 #include "pivot/initial_state/initial_states_config.hpp"
 #include "pivot/log.hpp"
+#include "pivot/plant/command_ring.hpp"
 #include "pivot/plant/plant_tick_server.hpp"
+
+extern char** environ;
 
 namespace {
 
 using namespace pivot;
+
+// The second intake (plant.yaml backup_tick.second_intake): the ring, and the relay process
+// that fills it from its own receive threads on the backup's core (services/command_relay).
+// Started with the plant; a relay that exits is started again, at most once a second (logged
+// and counted in the plant's last line).
+class SecondIntake {
+ public:
+  SecondIntake(const PlantServiceConfig& cfg) : cfg_(cfg), ring_(CommandRing::create(cfg.backup_tick.second_intake_records)) { spawn(); }
+  ~SecondIntake() {
+    if (pid_ > 0) kill(pid_, SIGTERM), waitpid(pid_, nullptr, 0);
+  }
+  std::optional<JointCommandSample> take() { return ring_.pop(); }
+  // At each heartbeat: a relay that exited is reaped and started again.
+  void check(double now) {
+    if (pid_ > 0) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) != pid_) return;
+      log::warn("second intake: the relay (pid ", pid_, ") ended (",
+                WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status)) : "status " + std::to_string(WEXITSTATUS(status)),
+                "): the plant's own receive threads only until it is back");
+      pid_ = -1, ended_at_ = now, ++restarts_;
+    }
+    if (now - ended_at_ >= 1.0) spawn();
+  }
+  std::uint64_t restarts() const { return restarts_; }
+  std::uint64_t dropped() const { return ring_.dropped(); }
+
+ private:
+  void spawn() {
+    const std::string exe = (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "pivot_command_relay").string();
+    std::vector<std::string> args = {exe,
+                                     "--ring-fd",
+                                     std::to_string(ring_.fd()),
+                                     "--cpu",
+                                     std::to_string(cfg_.backup_tick.cpu),
+                                     "--fifo",
+                                     std::to_string(cfg_.placement.receive_fifo_priority),
+                                     "--domain",
+                                     std::to_string(cfg_.domain)};
+    if (cfg_.placement.lock_memory) args.emplace_back("--lock-memory");
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = -1;
+    if (const int e = posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ); e != 0) {
+      log::warn("second intake: cannot start ", exe, ": ", std::strerror(e), " (the plant's own receive threads only)");
+      ended_at_ = 1e300;  // never again
+      return;
+    }
+    pid_ = pid;
+    log::info("second intake: relay pid ", pid_, " on core ", cfg_.backup_tick.cpu);
+  }
+
+  const PlantServiceConfig& cfg_;
+  CommandRing ring_;
+  pid_t pid_ = -1;
+  double ended_at_ = -1e300;
+  std::uint64_t restarts_ = 0;
+};
 
 // The DDS side of the plant: its topics, and the transport the tick server runs on.
 class PlantService final : public PlantTransport {
@@ -41,11 +110,16 @@ class PlantService final : public PlantTransport {
   int run(double max_seconds) {
     // Listener delivery: commands are taken in Cyclone's receive thread as they arrive, stamped
     // with their reception time (take_command); the tick server answers or offers them there.
+    if (cfg_.backup_tick.cpu >= 0 && cfg_.backup_tick.second_intake && !cfg_.lockstep)
+      second_intake_ = std::make_unique<SecondIntake>(cfg_);
     commands_.start();
     server_.run(max_seconds, dds::stop_requested);
     const auto lock = commands_.lock();
     status_.tick(pivot_msg_STATE_STOPPING, counters(), true);
     log::info("stopped after ", server_.summary());
+    if (second_intake_)
+      log::info("second intake: ", second_intake_->restarts(), " relay restarts, ", second_intake_->dropped(),
+                " commands dropped (the ring full)");
     return 0;
   }
 
@@ -54,6 +128,7 @@ class PlantService final : public PlantTransport {
 
   // The next JointCommand with who wrote it and its authenticated rank (the stage arbitrates).
   std::optional<JointCommandSample> take_command() override { return commands_.take(); }
+  std::optional<JointCommandSample> take_second_intake() override { return second_intake_ ? second_intake_->take() : std::nullopt; }
 
   // Everything queued is taken each cycle; the stage carries out max_per_tick and refuses the
   // rest as a flood, so the queue (resource limits) never stays full.
@@ -85,6 +160,7 @@ class PlantService final : public PlantTransport {
   void heartbeat() override {
     if (const auto n = commands_.writers_changed()) log::info(*n, " JointCommand writer(s)");
     counters_.input_writers = commands_.writers();
+    if (second_intake_ && ++heartbeats_ % 100 == 0) second_intake_->check(dds::steady_seconds());
     status_.tick(stage_.degraded() ? pivot_msg_STATE_DEGRADED : pivot_msg_STATE_RUNNING, counters());
   }
 
@@ -108,6 +184,8 @@ class PlantService final : public PlantTransport {
   PlantStage stage_;
   PlantTickServer server_;
   dds::ServiceCounters counters_;
+  std::unique_ptr<SecondIntake> second_intake_;
+  std::uint64_t heartbeats_ = 0;
   dds::CommandIntake commands_;  // last: its listener goes first
 };
 
@@ -144,6 +222,10 @@ int main(int argc, char** argv) {
     if (clear_placement_in_lockstep(cfg)) log::info("placement: skipped in lockstep (cores, SCHED_FIFO and mlockall are for real time)");
     dds::place_service(cfg.placement);
     const auto idle_poll = dds::keep_cores_awake(cfg.placement);
+    // With a second intake the plant's own receive threads stay on its core: a stall of the
+    // backup's core (the relay's) then holds neither lane's answers.
+    if (cfg.backup_tick.cpu >= 0 && cfg.backup_tick.second_intake && !cfg.lockstep && !cfg.placement.cpus.empty())
+      cfg.placement.receive_cpus = cfg.placement.cpus;
     PlantService service(cfg, model, std::move(states));
     dds::place_receive_threads(cfg.placement);  // the participant's threads exist now
     return service.run(args.max_seconds);

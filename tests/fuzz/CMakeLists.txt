@@ -74,3 +74,11 @@ target_compile_definitions(fuzz_gait_parameters PRIVATE PIVOT_DEFAULT_CONFIG_DIR
 target_compile_options(fuzz_gait_parameters PRIVATE ${SAN})
 target_link_options(fuzz_gait_parameters PRIVATE ${SAN})
 target_link_libraries(fuzz_gait_parameters PRIVATE yaml-cpp Eigen3::Eigen)
+
+# The plant's second intake: the shared-memory ring a relay process fills (records and counters
+# as the other process left them).
+add_executable(fuzz_command_ring fuzz_command_ring.cpp ${PLANT}/src/command_ring.cpp)
+target_include_directories(fuzz_command_ring PRIVATE ${PLANT}/include ${CMAKE_CURRENT_SOURCE_DIR}/../../common/model/include)
+target_compile_options(fuzz_command_ring PRIVATE ${SAN})
+target_link_options(fuzz_command_ring PRIVATE ${SAN})
+target_link_libraries(fuzz_command_ring PRIVATE Eigen3::Eigen)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (tap parsers, the bridge's client input, terrain.yaml, plant.yaml's physics and noise files, controller files' gait sections) with clang (ASan + UBSan) and runs each for a bounded time on a
+# Builds the libFuzzer targets (tap parsers, the bridge's client input, terrain.yaml, plant.yaml's physics and noise files, controller files' gait sections, the plant's second-intake ring) with clang (ASan + UBSan) and runs each for a bounded time on a
 # copy of its seed corpus (tests/fuzz/corpus/, made by make_seeds from a real recording).
 #   run_fuzz.sh BUILD_DIR [SECONDS_PER_TARGET]   (default 60; $PIVOT_FUZZ_SECONDS overrides)
 # Fails if any target finds a crash, a leak, a hang (> 5 s on one input) or runs out of memory;
@@ -39,7 +39,7 @@ status=0
 jobs_max=$(nproc)
 pids=()
 for t in cdr:fuzz_cdr_decode idl:fuzz_idl_text mcap:fuzz_mcap_reader text:fuzz_value_text bridge:fuzz_bridge_client \
-  playback:fuzz_playback_control terrain:fuzz_terrain physics:fuzz_plant_physics gait:fuzz_gait_parameters; do
+  playback:fuzz_playback_control terrain:fuzz_terrain physics:fuzz_plant_physics gait:fuzz_gait_parameters ring:fuzz_command_ring; do
   run_target "${t%%:*}" "${t#*:}" &
   pids+=($!)
   if [ ${#pids[@]} -ge "$jobs_max" ]; then

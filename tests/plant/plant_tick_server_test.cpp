@@ -27,6 +27,9 @@ struct FakeTransport final : PlantTransport {
   PlantStage* stage = nullptr;
   PlantTickServer* server = nullptr;
   bool answer = true;
+  bool second = false;                        // the second intake brings every answer too
+  std::optional<JointCommandSample> relayed;  // under out: its copy of the newest answer
+  std::uint64_t command_seq = 0;
   std::vector<SimControlSample> controls;                           // under inputs
   std::vector<std::pair<std::size_t, SimControlSample>> scheduled;  // each queued once this many samples are out
   std::mutex inputs, out;
@@ -46,23 +49,37 @@ struct FakeTransport final : PlantTransport {
     controls.clear();
   }
   void heartbeat() override {}
-  std::optional<JointCommandSample> take_command() override {
-    const std::lock_guard l(out);
-    if (!answer || !unanswered) return std::nullopt;
+  JointCommandSample make(std::uint64_t sensor_seq) {
     JointCommandSample c;
-    c.sensor_seq = *unanswered;
+    c.seq = ++command_seq;
+    c.sensor_seq = sensor_seq;
     c.mode = CommandMode::Torque;
     c.torque = JointVector::Constant(5);
     c.sender = "test";
+    c.writer = 1;
     c.writer_rank = 2;
+    return c;
+  }
+  std::optional<JointCommandSample> take_command() override {
+    const std::lock_guard l(out);
+    if (!answer || !unanswered) return std::nullopt;
     unanswered.reset();
+    return own_copy;
+  }
+  std::optional<JointCommandSample> take_second_intake() override {
+    const std::lock_guard l(out);
+    auto c = relayed;
+    relayed.reset();
     return c;
   }
   void write(const PlantSample& s) override {
     const std::lock_guard l(out);
     written.push_back(s.truth.seq);
     unanswered = s.truth.seq;
+    own_copy = make(s.truth.seq);
+    if (second) relayed = own_copy;
   }
+  JointCommandSample own_copy;
   void deliver_inputs(milliseconds d) override { std::this_thread::sleep_for(d); }
   void wait_for_command(nanoseconds d) override { std::this_thread::sleep_for(std::min<nanoseconds>(d, microseconds(100))); }
   std::size_t count() {
@@ -140,6 +157,28 @@ TEST(PlantTickServer, InRealTimeTicksNeverComeFasterThanTheRate) {
   EXPECT_GE(r.stage->counters().steps, 40u) << "each tick stepped with the command answering the sample before";
   EXPECT_EQ(r.server->ticks_by_backup(), 0u) << "no backup configured";
   EXPECT_EQ(r.server->samples_out(), seqs.size());
+}
+
+TEST(PlantTickServer, InRealTimeATickTakesTheSecondIntakesAnswersWhenItsOwnIntakeBringsNone) {
+  Rig r(false);
+  r.io.answer = false;  // the plant's own receive path stalled
+  r.io.second = true;   // the relay on the other core brings every answer
+  r.run_until(61);
+  const PlantStageCounters c = r.stage->counters();
+  EXPECT_GE(c.steps, 50u);
+  EXPECT_EQ(c.fallbacks, 0u) << "every tick had an answer, from the second intake";
+  EXPECT_GE(r.stage->intake_duplicates().second_passed(), 50u);
+  EXPECT_EQ(r.stage->intake_duplicates().duplicates(), 0u);
+}
+
+TEST(PlantTickServer, InRealTimeACommandBroughtByBothIntakesCountsOnce) {
+  Rig r(false);
+  r.io.second = true;
+  r.run_until(61);
+  const IntakeDuplicates& d = r.stage->intake_duplicates();
+  EXPECT_GE(d.duplicates(), 50u) << "the own intake takes each answer first (offer_commands), the relay's copy is the second";
+  EXPECT_EQ(d.second_passed(), 0u);
+  EXPECT_EQ(r.stage->counters().fallbacks, 0u);
 }
 
 TEST(PlantTickServer, ASimControlSwitchesTheClockEitherWayAndTheTicksGoOn) {

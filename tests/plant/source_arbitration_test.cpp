@@ -219,7 +219,7 @@ TEST(SourceArbitration, ASwitchCountsTheSamplesEveryProvenStandbyWasAsFarBehindA
 
 TEST(SourceArbitration, AStandbyStillProvingItselfIsNotCountedAsFarBehind) {
   Arbitration x(config(/*rejoin*/ 3, /*late*/ 0));
-  both(x, 0, 1);                                  // 2 good answers in a row each: not yet proven (3)
+  both(x, 0, 1);                                  // 2 good answers in a row each: not yet proven (rejoin is 3)
   EXPECT_FALSE(x.decide(2, 0, 0.0025).switched);  // the owner late, the standby not proven: not counted
   EXPECT_FALSE(x.decide(3, 0, 0.0035).switched);
   both(x, 4, 4);  // both proven now, the owner on time again

@@ -1,6 +1,7 @@
 #include "pivot/dds/authority.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace pivot::dds {
 
@@ -21,24 +22,38 @@ bool heartbeat_authorized(const std::string& name, const std::vector<std::string
   return !name.empty() && std::find(writer_partitions.begin(), writer_partitions.end(), name) != writer_partitions.end();
 }
 
-const std::vector<std::string>& WriterPartitions::of(dds_entity_t reader, dds_instance_handle_t writer) {
-  if (auto it = known_.find(writer); it != known_.end()) return it->second;
+const WriterPartitions::Known* WriterPartitions::lookup(dds_entity_t reader, dds_instance_handle_t writer) {
+  if (auto it = known_.find(writer); it != known_.end()) return &it->second;
   dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
-  if (!ep) return unknown_;
-  std::vector<std::string> names;
+  if (!ep) return nullptr;
+  Known k;
   uint32_t n = 0;
   char** ps = nullptr;
   if (dds_qget_partition(ep->qos, &n, &ps)) {
     for (uint32_t i = 0; i < n; ++i) {
-      names.emplace_back(ps[i]);
+      k.partitions.emplace_back(ps[i]);
       dds_free(ps[i]);
     }
     dds_free(ps);
   }
-  if (names.empty()) names.emplace_back("");  // the default partition
+  if (k.partitions.empty()) k.partitions.emplace_back("");  // the default partition
+  std::uint64_t hi = 0, lo = 0;
+  std::memcpy(&hi, ep->key.v, 8);
+  std::memcpy(&lo, ep->key.v + 8, 8);
+  k.id = hi ^ (lo * 0x9e3779b97f4a7c15ull);
   dds_builtintopic_free_endpoint(ep);
   if (known_.size() > 4096) known_.clear();  // bounded: writers come and go with restarts
-  return known_[writer] = std::move(names);
+  return &(known_[writer] = std::move(k));
+}
+
+const std::vector<std::string>& WriterPartitions::of(dds_entity_t reader, dds_instance_handle_t writer) {
+  const Known* k = lookup(reader, writer);
+  return k ? k->partitions : unknown_;
+}
+
+std::uint64_t WriterPartitions::id(dds_entity_t reader, dds_instance_handle_t writer) {
+  const Known* k = lookup(reader, writer);
+  return k ? k->id : writer;
 }
 
 }  // namespace pivot::dds

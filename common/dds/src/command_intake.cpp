@@ -22,7 +22,7 @@ std::optional<JointCommandSample> CommandIntake::take() {
   ++taken_;
   JointCommandSample c = from_msg(*m);
   if (delivery_ == InputDelivery::Listener) c.received_ns = wall_ns();
-  c.writer = info.publication_handle;
+  c.writer = partitions_.id(reader_.get(), info.publication_handle);  // the GUID: the same id in the plant and its relay
   c.writer_rank = command_rank(partitions_.of(reader_.get(), info.publication_handle));
   return c;
 }

@@ -105,10 +105,14 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   if (const std::string terrain = plant_terrain_path(r, path); !terrain.empty()) set_terrain_file(c.physics, terrain);
   if (r.has("backup_tick")) {
     const YamlReader b = r.child("backup_tick");
-    b.only_keys({"cpu", "grace_s"});
+    b.only_keys({"cpu", "grace_s", "second_intake", "second_intake_records"});
     BackupTickConfig& t = c.backup_tick;
     t.cpu = static_cast<int>(b.integer("cpu", t.cpu));
     t.grace_s = b.number("grace_s", t.grace_s);
+    t.second_intake = b.boolean("second_intake", t.second_intake);
+    const auto records = b.integer("second_intake_records", static_cast<long>(t.second_intake_records));
+    if (records < 16 || records > 65536) b.fail("second_intake_records", "must be in 16..65536");
+    t.second_intake_records = static_cast<std::uint64_t>(records);
     if (t.cpu < -1 || t.cpu >= CPU_SETSIZE) b.fail("cpu", "must be a core number, or -1 for none");
     if (!(t.grace_s > 0 && t.grace_s < 1.0 / c.physics.physics_rate_hz)) b.fail("grace_s", "must be > 0 and below one tick period");
   }
@@ -125,6 +129,8 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
     }
   }
   if (const char* p = std::getenv("PIVOT_PLACEMENT"); p && std::string(p) == "off") c.backup_tick.cpu = -1;
+  // $PIVOT_SECOND_INTAKE=off: the backup without a second intake (pivot bench --levers)
+  if (const char* e = std::getenv("PIVOT_SECOND_INTAKE"); e && std::string(e) == "off") c.backup_tick.second_intake = false;
   a.tick_s = 1.0 / c.physics.physics_rate_hz;
   a.torque_limit = load_robot_parameters(c.robot).torque_limit;
   return c;

@@ -56,7 +56,8 @@ void PlantStage::receipt(const JointCommandSample& c) {
     ++receipts_dropped_;
 }
 
-void PlantStage::offer(const JointCommandSample& c, double now) {
+void PlantStage::offer(const JointCommandSample& c, double now, Intake via) {
+  if (!duplicates_.pass(c.writer, c.seq, via)) return;  // the other intake brought it first
   const CommandVerdict v = arbiter_.offer(c, seq_, now);
   if (v.accepted && !v.standby) receipt(c);
   note(v, c, now);

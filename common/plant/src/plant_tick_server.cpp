@@ -111,6 +111,7 @@ void PlantTickServer::serve_tick() {
     return;
   }
   if (!listener_) offer_commands();
+  offer_second_intake();
   wait_for_stance_answer(lock);
   stage_.tick(seconds_());
   PlantSample s = next_sample();
@@ -133,6 +134,7 @@ void PlantTickServer::wait_for_stance_answer(std::unique_lock<std::mutex>& lock)
     lock.unlock();
     std::this_thread::sleep_for(std::chrono::microseconds(20));
     lock.lock();
+    offer_second_intake();
   }
   if (stage_.awaiting_stance_answer()) ++stance_waits_expired_;
 }
@@ -175,6 +177,10 @@ void PlantTickServer::on_commands() {
 // Real time: every command to the arbiter; the tick uses the owner's newest.
 void PlantTickServer::offer_commands() {
   while (auto c = io_.take_command()) stage_.offer(*c, seconds_());
+}
+
+void PlantTickServer::offer_second_intake() {
+  while (auto c = io_.take_second_intake()) stage_.offer(*c, seconds_(), Intake::Second);
 }
 
 // Lockstep, listener delivery (under the input lock): a command answering the current sample
@@ -227,6 +233,9 @@ std::string PlantTickServer::summary() const {
   if (!stage_.lockstep())
     s += "; ticks served by the backup: " + std::to_string(ticks_by_backup()) + " of " +
          std::to_string(ticks_by_primary() + ticks_by_backup());
+  if (const IntakeDuplicates& d = stage_.intake_duplicates(); d.second_passed() + d.duplicates() > 0)
+    s += "; second intake: " + std::to_string(d.second_passed()) + " commands it brought first, " + std::to_string(d.duplicates()) +
+         " second copies dropped";
   return s;
 }
 

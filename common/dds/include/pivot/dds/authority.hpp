@@ -6,6 +6,7 @@
 // "ServiceStatus@mpc"), and DDS Security checks the grant both where the writer is created and
 // where a remote writer is matched. Without security (--insecure) any program may write in any
 // partition: the partitions then only keep the lanes apart.
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -33,13 +34,23 @@ bool heartbeat_authorized(const std::string& name, const std::vector<std::string
 
 // The partitions each writer matched by a reader declared (discovery data, checked against the
 // writer's permissions by DDS Security), by publication handle, looked up once per writer.
+// Also the writer's id for arbitration: its GUID folded to 64 bits, the same in every process
+// that matches it (a publication handle is local to one process; the plant's second intake, a
+// relay process, must name a writer as the plant does).
 class WriterPartitions {
  public:
   // Empty when the writer's discovery data is not (yet) known: a sample may beat it.
   const std::vector<std::string>& of(dds_entity_t reader, dds_instance_handle_t writer);
+  // The writer's GUID folded to 64 bits; its publication handle while its discovery data is unknown.
+  std::uint64_t id(dds_entity_t reader, dds_instance_handle_t writer);
 
  private:
-  std::map<dds_instance_handle_t, std::vector<std::string>> known_;
+  struct Known {
+    std::vector<std::string> partitions;
+    std::uint64_t id = 0;
+  };
+  const Known* lookup(dds_entity_t reader, dds_instance_handle_t writer);
+  std::map<dds_instance_handle_t, Known> known_;
   std::vector<std::string> unknown_;
 };
 

@@ -18,6 +18,11 @@ namespace pivot {
 struct BackupTickConfig {
   int cpu = -1;           // the backup's core; -1: no backup
   double grace_s = 9e-4;  // how long after the due time the backup takes the tick (at the plant's SCHED_FIFO)
+  // A second intake on the backup's core (pivot_command_relay, pivot/plant/command_ring.hpp): the
+  // commands also come in through receive threads there, so a tick the backup serves while the
+  // plant's own receive threads are stalled with core 0 still has the other lane's answers.
+  bool second_intake = true;
+  std::uint64_t second_intake_records = 1024;  // the ring's capacity
 };
 
 struct PlantServiceConfig {

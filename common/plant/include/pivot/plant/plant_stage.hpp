@@ -45,6 +45,7 @@
 #include "pivot/plant/command_arbiter.hpp"
 #include "pivot/plant/estop_latch.hpp"
 #include "pivot/plant/ground_truth.hpp"
+#include "pivot/plant/intake_duplicates.hpp"
 #include "pivot/plant/plant_service_config.hpp"
 #include "pivot/plant/sim_control.hpp"
 
@@ -79,8 +80,10 @@ class PlantStage {
   PlantStage(const PlantServiceConfig& config, const BipedModel& model, InitialStates states, ErrorSink error);
 
   // Real time.
-  void offer(const JointCommandSample& c, double now);
+  // `via`: the intake it came through; the second copy of a command is dropped (counted).
+  void offer(const JointCommandSample& c, double now, Intake via = Intake::Own);
   void tick(double now);
+  const IntakeDuplicates& intake_duplicates() const { return duplicates_; }
   // Real time: this tick starts a new stance and no answer to its first sample is here yet.
   bool awaiting_stance_answer() const { return arbiter_.awaiting_stance_answer(seq_, stance_first_seq_); }
   // Lockstep.
@@ -118,6 +121,7 @@ class PlantStage {
   PlantServiceConfig config_;
   std::unique_ptr<Plant> plant_;
   CommandArbiter arbiter_;
+  IntakeDuplicates duplicates_;
   SimControlHandler control_;
   EStopLatch estop_;
   std::string first_owner_;       // logged once

@@ -7,6 +7,9 @@
 //     receive thread offers them as they arrive), the first tick of a new stance waiting up to
 //     stance_grace_s for its answer with the input lock released, one step, and its samples
 //     written outside the input lock (the receive thread must take the next answer at once).
+//     Each tick, and each look during that wait, also takes what the second intake brought
+//     (a relay on another core): a tick served while the receive thread's core is stalled
+//     still has the answers of the lane on the other core.
 //   Lockstep: a sample goes out; the command answering it steps the plant and the next goes
 //     out, in the receive thread (listener delivery) or in run()'s loop (waitset delivery); a
 //     sample unanswered for lockstep_resend_s is offered to the stage as unanswered (a
@@ -39,6 +42,9 @@ class PlantTransport {
   virtual void take_controls() = 0;
   virtual void heartbeat() = 0;
   virtual std::optional<JointCommandSample> take_command() = 0;
+  // Under the input lock, real time: the next command of the second intake (a relay's receive
+  // threads on another core, pivot/plant/command_ring.hpp); none without one.
+  virtual std::optional<JointCommandSample> take_second_intake() { return std::nullopt; }
   // Without the input lock: a sample written; the receive thread's turn for up to `for_at_most`
   // (listener delivery); waiting until a command may be there (waitset delivery).
   virtual void write(const PlantSample& s) = 0;
@@ -80,6 +86,7 @@ class PlantTickServer {
   template <class Running>
   void serve_backup(const Running& running);
   void offer_commands();
+  void offer_second_intake();
   void answer_commands();
   bool wait_lockstep_answer(const std::function<bool()>& stopped);
   PlantSample next_sample();

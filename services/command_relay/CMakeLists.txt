@@ -1,0 +1,2 @@
+add_executable(pivot_command_relay command_relay.cpp)
+target_link_libraries(pivot_command_relay PRIVATE pivot_plant_stage pivot_dds pivot_dds_convert pivot_log CLI11::CLI11)
