@@ -7,7 +7,7 @@
 # where every source had stalled or failed at once is a second fault, counted and shown).
 #   separate processes (domain 177): kill, SIGSTOP 0.1 s, 1 s, 10 s, garbage answers, mute
 #     (heartbeat kept, no answers) and starve (10 % of the CPU time) of estimator, planner and
-#     MPC of lane a and lane b;
+#     MPC of lane a and lane b, and a kill of the plant's second intake (its relay);
 #   composed (domain 178): kill, SIGSTOP, garbage and mute of chain and chain-b;
 #   lockstep (domain 179): kills and a SIGSTOP; a standby's answer steps the plant at the resend.
 # Prints each fault and the switch it caused (the plant's log), then RESULT lines.
@@ -51,6 +51,21 @@ fault() {
     --wait-repaired 40 >> "$dir/faults.log" 2>&1 || fail "$stage $kind: $(tail -3 "$dir/faults.log")
 the plant's last lines: $(tail -6 "$dir/logs/plant.log" | cut -c12-400)
 pivot up: $(tail -4 "$dir/up.log")"
+  sleep 2
+}
+# DIR: kill -9 of the plant's second intake (its relay process, pid from the plant's log); the
+# plant must log its end and start it again within 2 s, and the walk go on (the judge below)
+relay_kill() {
+  local dir=$1 pid n
+  pid=$(grep -o "second intake: relay pid [0-9]*" "$dir/logs/plant.log" | tail -1 | grep -o "[0-9]*$" || true)
+  [ -n "$pid" ] || fail "no second intake in the plant's log"
+  n=$(grep -c "second intake: relay pid" "$dir/logs/plant.log")
+  kill -9 "$pid"
+  echo "$(date +%H:%M:%S.%3N) killed relay (pid $pid)" >> "$dir/faults.log"
+  for _ in $(seq 40); do [ "$(grep -c "second intake: relay pid" "$dir/logs/plant.log")" -gt "$n" ] && break; sleep 0.1; done
+  grep -q "the relay (pid $pid) ended" "$dir/logs/plant.log" || fail "the plant did not log its relay's end"
+  [ "$(grep -c "second intake: relay pid" "$dir/logs/plant.log")" -gt "$n" ] || fail "the plant did not start its relay again within 4 s"
+  echo "$(date +%H:%M:%S.%3N) repaired: $(grep -o "second intake: relay pid [0-9]*" "$dir/logs/plant.log" | tail -1)" >> "$dir/faults.log"
   sleep 2
 }
 check() {  # DIR NAME: the walk's verdict
@@ -153,6 +168,7 @@ fault "$A" planner garbage 1   # NaN references
 fault "$A" estimator-b mute 1
 fault "$A" mpc starve 1        # runs 10 % of the time: late answers
 fault "$A" estimator-b starve 1
+relay_kill "$A"                # the plant's second intake: started again by the plant
 check "$A" separate
 
 echo "== composed chains (domain 178)"
