@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 
@@ -35,7 +36,11 @@ using namespace pivot;
 // and counted in the plant's last line).
 class SecondIntake {
  public:
-  SecondIntake(const PlantServiceConfig& cfg) : cfg_(cfg), ring_(CommandRing::create(cfg.backup_tick.second_intake_records)) { spawn(); }
+  // `error`: ServiceStatus.last_error (a relay's end is shown there and in the live view's table).
+  SecondIntake(const PlantServiceConfig& cfg, std::function<void(const std::string&)> error)
+      : cfg_(cfg), error_(std::move(error)), ring_(CommandRing::create(cfg.backup_tick.second_intake_records)) {
+    spawn();
+  }
   ~SecondIntake() {
     if (pid_ > 0) kill(pid_, SIGTERM), waitpid(pid_, nullptr, 0);
   }
@@ -45,9 +50,12 @@ class SecondIntake {
     if (pid_ > 0) {
       int status = 0;
       if (waitpid(pid_, &status, WNOHANG) != pid_) return;
-      log::warn("second intake: the relay (pid ", pid_, ") ended (",
-                WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status)) : "status " + std::to_string(WEXITSTATUS(status)),
-                "): the plant's own receive threads only until it is back");
+      const std::string what =
+          "second intake: the relay (pid " + std::to_string(pid_) + ") ended (" +
+          (WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status)) : "status " + std::to_string(WEXITSTATUS(status))) +
+          "): the plant's own receive threads only until it is back (restart " + std::to_string(restarts_ + 1) + ")";
+      log::warn(what);
+      if (error_) error_(what);
       pid_ = -1, ended_at_ = now, ++restarts_;
     }
     if (now - ended_at_ >= 1.0) spawn();
@@ -82,6 +90,7 @@ class SecondIntake {
   }
 
   const PlantServiceConfig& cfg_;
+  std::function<void(const std::string&)> error_;
   CommandRing ring_;
   pid_t pid_ = -1;
   double ended_at_ = -1e300;
@@ -111,7 +120,7 @@ class PlantService final : public PlantTransport {
     // Listener delivery: commands are taken in Cyclone's receive thread as they arrive, stamped
     // with their reception time (take_command); the tick server answers or offers them there.
     if (cfg_.backup_tick.cpu >= 0 && cfg_.backup_tick.second_intake && !cfg_.lockstep)
-      second_intake_ = std::make_unique<SecondIntake>(cfg_);
+      second_intake_ = std::make_unique<SecondIntake>(cfg_, [this](const std::string& e) { status_.set_error(e); });
     commands_.start();
     server_.run(max_seconds, dds::stop_requested);
     const auto lock = commands_.lock();
