@@ -320,6 +320,9 @@ set_tests_properties(Deploy.PivotSkipsSetupAndBuildWhenNothingChanged PROPERTIES
 # The fault tests' judge of a damping entry (deploy/tools/damping_events.py), case by case.
 add_test(NAME Deploy.DampingEntriesAreJudgedCoveredOrUncovered COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/damping_events_test.py)
 set_tests_properties(Deploy.DampingEntriesAreJudgedCoveredOrUncovered PROPERTIES LABELS "unit;faults" TIMEOUT 30)
+# How pivot bench --faults reads the plant's switch lines (deploy/tools/fault_bench.py).
+add_test(NAME Deploy.FaultBenchReadsEverySwitchLine COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/fault_bench_test.py)
+set_tests_properties(Deploy.FaultBenchReadsEverySwitchLine PROPERTIES LABELS "unit;faults" TIMEOUT 30)
 # What the MPC answers each paired sample with (the MPC service's decisions).
 add_executable(mpc_responder_test controller/mpc_responder_test.cpp)
 target_link_libraries(mpc_responder_test PRIVATE pivot_test_support)

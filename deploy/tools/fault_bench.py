@@ -49,6 +49,22 @@ def lane_of(stage):
     return "b" if stage.endswith("-b") else "a"
 
 
+# The plant's switch line (pivot::PlantStage::note_switch): the cause may hold parentheses of its
+# own ("outranked (a higher-ranked source is back)"), and the proof counts come before the jump.
+SWITCH = re.compile(r"command source switched from '([^']+)' \(((?:[^()]|\([^()]*\))*)\) to '([^']+)' ([0-9.e+-]+) ms after")
+JUMP = re.compile(r"\), torque jump ([0-9.e+-]+) N m$")
+
+
+def switch_line(line):
+    """{from, cause, to, gap_ms, jump_nm (None at an impact)} of a switch line, else None."""
+    m = SWITCH.search(line)
+    if not m:
+        return None
+    j = JUMP.search(line.rstrip())
+    return {"from": m.group(1), "cause": m.group(2), "to": m.group(3), "gap_ms": float(m.group(4)),
+            "jump_nm": float(j.group(1)) if j else None}
+
+
 def plant_events(log_path):
     """(time, kind, fields) of the plant's owner, switch and damping lines."""
     events = []
@@ -59,10 +75,8 @@ def plant_events(log_path):
             continue
         if m := re.search(r"command source: '([^']+)' drives", line):
             events.append((t, "owner", {"to": m.group(1)}))
-        elif m := re.search(r"command source switched from '([^']+)' \(([^)]*)\) to '([^']+)' ([0-9.e+-]+) ms after .*'(, torque jump ([0-9.e+-]+) N m)?",
-                            line):
-            events.append((t, "switch", {"from": m.group(1), "cause": m.group(2), "to": m.group(3), "gap_ms": float(m.group(4)),
-                                         "jump_nm": float(m.group(6)) if m.group(6) else None}))
+        elif sw := switch_line(line):
+            events.append((t, "switch", sw))
         elif d := damping_events.judge_line(line):
             events.append((t, "damping", {"covered": d["covered"], "why": d["why"]}))
         elif "robot fell at" in line:
@@ -210,7 +224,11 @@ def main():
     ap.add_argument("--rounds", type=int, default=2, help="each stage x kind this many times on separate processes (composed: +1)")
     ap.add_argument("--latency-seconds", type=float, default=30, help="each of the two latency walks")
     ap.add_argument("--insecure", action="store_true", help="the walks without DDS Security (by default each is secured)")
+    ap.add_argument("--rejudge", metavar="DIR", help="judge a run's faults again from its plant logs (DIR/fault_bench.json and "
+                    "DIR/{separate,composed,partition}/logs), rewrite its table and print it; nothing is run")
     a = ap.parse_args()
+    if a.rejudge:
+        return rejudge(a.rejudge)
     if not 1 <= a.rounds <= 10:
         print("pivot bench --faults: --rounds must be 1..10", file=sys.stderr)
         return 2
@@ -270,7 +288,29 @@ def main():
         floor = json.load(f)
     result = {"faults": len(rows), "walks": walks, "table": table(rows), "rows": rows, "latency": lat, "core0_stalls": stall,
               "machine_floor": floor}
-    with open(os.path.join(a.out, "fault_bench.json"), "w") as f:
+    return report(result, a.out)
+
+
+WIRING_DIRS = {"separate": "separate", "composed": "composed", "hosts": "partition"}
+
+
+def rejudge(out):
+    """The faults of a run judged again from its plant logs (a judge fixed after the run)."""
+    with open(os.path.join(out, "fault_bench.json")) as f:
+        result = json.load(f)
+    rows = []
+    for wiring, d in WIRING_DIRS.items():
+        record = [{k: r[k] for k in ("stage", "kind", "t", "rc", "repair_s")} for r in result["rows"] if r["wiring"] == wiring]
+        if record:
+            rows += [dict(r, wiring=wiring) for r in judge(record, os.path.join(out, d, "logs"))]
+    result["rows"], result["table"] = rows, table(rows)
+    return report(result, out)
+
+
+def report(result, out):
+    """Writes OUT/fault_bench.json and prints its tables."""
+    rows, walks, lat, stall, floor = result["rows"], result["walks"], result["latency"], result["core0_stalls"], result["machine_floor"]
+    with open(os.path.join(out, "fault_bench.json"), "w") as f:
         json.dump(result, f, indent=2)
     print(f"\n{'stage':<12} {'fault':<12} {'n':>3} {'falls':>5} {'damp':>4} {'owned':>5} {'switch p50':>10} {'max [ms]':>8} {'jump max [N m]':>14} {'repair max [s]':>14}")
     for r in result["table"]:
@@ -291,7 +331,7 @@ def main():
               f"  late commands {v['late_command_ticks']}  damping ticks {v['damping_ticks']}")
     print(f"core 0 stalled 20 x 50 ms: {json.dumps(stall)}")
     print(f"machine floor (pivot_jitter --cores 0,1): {json.dumps(floor)[:300]}")
-    print(f"wrote {os.path.join(a.out, 'fault_bench.json')}")
+    print(f"wrote {os.path.join(out, 'fault_bench.json')}")
     return 0
 
 
