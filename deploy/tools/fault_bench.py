@@ -52,17 +52,22 @@ def lane_of(stage):
 # The plant's switch line (pivot::PlantStage::note_switch): the cause may hold parentheses of its
 # own ("outranked (a higher-ranked source is back)"), and the proof counts come before the jump.
 SWITCH = re.compile(r"command source switched from '([^']+)' \(((?:[^()]|\([^()]*\))*)\) to '([^']+)' ([0-9.e+-]+) ms after")
-JUMP = re.compile(r"\), torque jump ([0-9.e+-]+) N m$")
+# Then (since 2026-12-24) how far apart the two lanes' answers were at the last sample both
+# answered: the part of the jump that was the lanes' own difference, not the state moving on.
+JUMP = re.compile(r"\), torque jump ([0-9.e+-]+) N m(?:,|$)")
+LANES = re.compile(r", the lanes ([0-9.e+-]+) N m apart at the last sample both answered$")
 
 
 def switch_line(line):
-    """{from, cause, to, gap_ms, jump_nm (None at an impact)} of a switch line, else None."""
+    """{from, cause, to, gap_ms, jump_nm (None at an impact), lanes_nm (None: none in common or not
+    logged)} of a switch line, else None."""
     m = SWITCH.search(line)
     if not m:
         return None
     j = JUMP.search(line.rstrip())
+    lanes = LANES.search(line.rstrip())
     return {"from": m.group(1), "cause": m.group(2), "to": m.group(3), "gap_ms": float(m.group(4)),
-            "jump_nm": float(j.group(1)) if j else None}
+            "jump_nm": float(j.group(1)) if j else None, "lanes_nm": float(lanes.group(1)) if lanes else None}
 
 
 def plant_events(log_path):
@@ -184,6 +189,7 @@ def judge(record, logs):
                        and lane_of(fe["from"]) == lane_of(f["stage"])), None)
         f["switch_ms"] = switch["gap_ms"] if switch and f["owned"] else None
         f["jump_nm"] = switch["jump_nm"] if switch and f["owned"] else None
+        f["lanes_nm"] = switch.get("lanes_nm") if switch and f["owned"] else None
         window = (f["t"], f["t"] + 3 + (10 if "10 s" in f["kind"] else 5 if "5 s" in f["kind"] else 1))
         f["damping"] = sum(1 for te, k, _ in events if k == "damping" and window[0] <= te <= window[1])
         # of those, the ones no source could have covered: the live lane stalled too (damping_events.py)
@@ -207,12 +213,14 @@ def table(rows):
         rs = [r for r in rows if r["stage"] == stage and r["kind"] == kind]
         sw = [r["switch_ms"] for r in rs if r["switch_ms"] is not None]
         jumps = [r["jump_nm"] for r in rs if r["jump_nm"] is not None]
+        lanes = [r["lanes_nm"] for r in rs if r.get("lanes_nm") is not None]
         repairs = [r["repair_s"] for r in rs if r.get("repair_s")]
         out.append({"stage": stage, "kind": kind, "faults": len(rs), "falls": sum(r.get("fell", False) for r in rs),
                     "damping": sum(r["damping"] for r in rs), "damping_uncovered": sum(r.get("damping_uncovered", 0) for r in rs),
                     "owned": sum(r["owned"] for r in rs),
                     "switch_ms_p50": statistics.median(sw) if sw else None, "switch_ms_max": max(sw) if sw else None,
-                    "jump_nm_max": max(jumps) if jumps else None, "repair_s_max": max(repairs) if repairs else None})
+                    "jump_nm_max": max(jumps) if jumps else None, "lanes_nm_max": max(lanes) if lanes else None,
+                    "repair_s_max": max(repairs) if repairs else None})
     return out
 
 
@@ -312,11 +320,11 @@ def report(result, out):
     rows, walks, lat, stall, floor = result["rows"], result["walks"], result["latency"], result["core0_stalls"], result["machine_floor"]
     with open(os.path.join(out, "fault_bench.json"), "w") as f:
         json.dump(result, f, indent=2)
-    print(f"\n{'stage':<12} {'fault':<12} {'n':>3} {'falls':>5} {'damp':>4} {'owned':>5} {'switch p50':>10} {'max [ms]':>8} {'jump max [N m]':>14} {'repair max [s]':>14}")
+    print(f"\n{'stage':<12} {'fault':<12} {'n':>3} {'falls':>5} {'damp':>4} {'owned':>5} {'switch p50':>10} {'max [ms]':>8} {'jump max [N m]':>14} {'lanes max':>9} {'repair max [s]':>14}")
     for r in result["table"]:
         fmt = lambda v, w: f"{v:{w}.1f}" if v is not None else f"{'-':>{w}}"
         print(f"{r['stage']:<12} {r['kind']:<12} {r['faults']:>3} {r['falls']:>5} {r['damping']:>4} {r['owned']:>5} "
-              f"{fmt(r['switch_ms_p50'], 10)} {fmt(r['switch_ms_max'], 8)} {fmt(r['jump_nm_max'], 14)} {fmt(r['repair_s_max'], 14)}")
+              f"{fmt(r['switch_ms_p50'], 10)} {fmt(r['switch_ms_max'], 8)} {fmt(r['jump_nm_max'], 14)} {fmt(r.get('lanes_nm_max'), 9)} {fmt(r['repair_s_max'], 14)}")
     sw = [r["switch_ms"] for r in rows if r["switch_ms"] is not None]
     rep = [r["repair_s"] for r in rows if r.get("repair_s")]
     unrepaired = sum(1 for r in rows if r["rc"] == 0 and r.get("repair_s") is None)

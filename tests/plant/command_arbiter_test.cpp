@@ -283,6 +283,7 @@ TEST(CommandArbiter, ALateOwnerHandsOverToAnOnTimeStandbyInTheSameTick) {
   EXPECT_EQ(d.switch_proven_answers, 2u);
   EXPECT_EQ(d.switch_standbys_as_late, 0u);  // the standby had sample 5 as soon as the primary was late
   EXPECT_DOUBLE_EQ(d.switch_jump, 1.0);
+  EXPECT_DOUBLE_EQ(d.switch_divergence, 0.0);  // both lanes gave 10 N m for sample 4: the jump is the state's
   EXPECT_EQ(a.counters().source_switches, 1u);
   EXPECT_EQ(a.counters().watchdog_ticks, 0u);
   // The primary comes back on time: a standby now, never a second owner.
@@ -292,6 +293,31 @@ TEST(CommandArbiter, ALateOwnerHandsOverToAnOnTimeStandbyInTheSameTick) {
   EXPECT_EQ(a.tick(6, 0, t + 0.0019, kVelocity).sender, "mpc-b");
   EXPECT_EQ(a.counters().source_switches, 1u);
   EXPECT_DOUBLE_EQ(a.counters().max_divergence, 1.0);  // 10 against 11 N m on sample 6
+}
+
+TEST(CommandArbiter, ASwitchSaysHowMuchOfItsJumpWasTheLanesDifference) {
+  ArbiterConfig cfg;
+  cfg.ownership.rejoin_samples = 3;
+  CommandArbiter a(cfg);
+  JointCommandSample p = torque_command(0, 10, "mpc"), b = torque_command(0, 13, "mpc-b");  // 3 N m apart: agreeing (agree_nm 5)
+  p.writer = 1, b.writer = 2;
+  p.writer_rank = b.writer_rank = 2;
+  double t = 1.0;
+  for (std::uint64_t k = 0; k < 6; ++k, t += 0.001) {
+    p.sensor_seq = b.sensor_seq = k;
+    a.offer(p, k, t);
+    a.offer(b, k, t + 0.0001);
+    a.tick(k, 0, t + 0.0009, kVelocity);
+  }
+  // The primary stops at sample 5; over the gap the state moved: the standby answers 8 with 20 N m.
+  b.sensor_seq = 8;
+  b.torque = JointVector::Constant(20);
+  a.offer(b, 8, t);
+  const TickDecision d = a.tick(8, 0, t + 0.0009, kVelocity);
+  ASSERT_TRUE(d.source_switch);
+  EXPECT_DOUBLE_EQ(d.switch_jump, 10.0);       // 10 -> 20 N m
+  EXPECT_DOUBLE_EQ(d.switch_divergence, 3.0);  // of which the lanes' own difference at sample 5
+  EXPECT_DOUBLE_EQ(a.counters().max_switch_divergence, 3.0);
 }
 
 TEST(CommandArbiter, GarbageOrDampingFromTheOwnerHandsOverToAProvenStandby) {

@@ -164,6 +164,7 @@ void CommandArbiter::keep(const JointCommandSample& c, double now, CommandVerdic
       if (s.answer.command.sensor_seq == owner.sensor_seq && owner.mode == CommandMode::Torque) {
         const double diff = (s.answer.command.torque - owner.torque).cwiseAbs().maxCoeff();
         counters_.max_divergence = std::max(counters_.max_divergence, diff);
+        divergence_[id] = diff;
         agreement.emplace_back(id, diff <= config_.agree_nm);
       }
     }
@@ -241,6 +242,11 @@ void CommandArbiter::decide(std::uint64_t newest, std::uint64_t stance_first, do
   const auto& owner = *sources_.source(*sources_.owner());
   const std::uint64_t streak = std::min(owner.good_streak, owner.agree_streak), rejoin = config_.ownership.rejoin_samples;
   d.switch_proven_answers = streak > rejoin ? streak - rejoin : 0;
+  if (const auto it = divergence_.find(*dec.owner); it != divergence_.end()) {
+    d.switch_divergence = it->second;
+    counters_.max_switch_divergence = std::max(counters_.max_switch_divergence, it->second);
+  }
+  divergence_.erase(*dec.owner);  // the owner has no divergence from itself; the old owner gets its own as a standby
 }
 
 // The transit report of a damping (TickDecision::damping_transits_s): collected from its first
@@ -430,6 +436,7 @@ void CommandArbiter::reset() {
   protected_ = false;
   in_bridge_ = false;
   anticipated_.reset();
+  divergence_.clear();
 }
 
 }  // namespace pivot

@@ -34,14 +34,17 @@ void PlantStage::note(const CommandVerdict& v, const JointCommandSample& c, doub
 
 void PlantStage::note_switch(const TickDecision& d) {
   if (!d.source_switch) return;
-  const std::string what = "command source switched from '" + d.previous_sender + "' (" + lost_role_name(d.switch_cause) + ") to '" +
-                           d.sender + "' " + log::cat(d.switch_gap_s * 1e3) + " ms after the last good command of '" + d.previous_sender +
-                           "' (" + std::to_string(d.switch_gap_samples) + " samples; '" + d.sender + "' proven for " +
-                           std::to_string(d.switch_proven_answers) + " answers" +
-                           (d.switch_standbys_as_late ? "; every proven standby as far behind for " +
-                                                            std::to_string(d.switch_standbys_as_late) + " of those samples"
-                                                      : std::string()) +
-                           "), " + (d.switch_jump >= 0 ? "torque jump " + log::cat(d.switch_jump) + " N m" : std::string("at an impact"));
+  const std::string what =
+      "command source switched from '" + d.previous_sender + "' (" + lost_role_name(d.switch_cause) + ") to '" + d.sender + "' " +
+      log::cat(d.switch_gap_s * 1e3) + " ms after the last good command of '" + d.previous_sender + "' (" +
+      std::to_string(d.switch_gap_samples) + " samples; '" + d.sender + "' proven for " + std::to_string(d.switch_proven_answers) +
+      " answers" +
+      (d.switch_standbys_as_late
+           ? "; every proven standby as far behind for " + std::to_string(d.switch_standbys_as_late) + " of those samples"
+           : std::string()) +
+      "), " + (d.switch_jump >= 0 ? "torque jump " + log::cat(d.switch_jump) + " N m" : std::string("at an impact")) +
+      (d.switch_divergence >= 0 ? ", the lanes " + log::cat(d.switch_divergence) + " N m apart at the last sample both answered"
+                                : std::string(", no sample both answered"));
   log::warn(what);
   if (error_) error_(what);
 }

@@ -41,8 +41,9 @@
 //     answer and the torque jump against the previous tick (not measured across an impact). A higher-ranked writer coming back is a standby, never a
 //     second owner, until the first samples of the next stance, where it takes the role back. The other writers' samples are standby samples (counted, not refused).
 //   * Warmth: when a standby answers the sample the owner's newest command answers, the
-//     largest difference of their torques is the lanes' divergence (the largest kept); within
-//     agree_nm it counts towards the standby's agreement, beyond it resets it (a standby takes
+//     largest difference of their torques is the lanes' divergence (the largest kept, and each
+//     standby's newest: at its switch, TickDecision::switch_divergence, the part of the torque
+//     jump the lanes' own difference made); within agree_nm it counts towards the standby's agreement, beyond it resets it (a standby takes
 //     over only after rejoin_samples agreeing answers in a row).
 //   * Redundancy: each tick counts the ready standbys (source_arbitration.hpp: proven, agreeing,
 //     answering within command_timeout_s). Once one has been ready, a tick with none is
@@ -53,6 +54,7 @@
 //     (re-published while their answer was on the way) are skipped and counted apart, answers
 //     to future ones refused; an invalid answer gives damping for that sample.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -125,8 +127,12 @@ struct TickDecision {
   // At a switch from a late owner: of switch_gap_samples, the samples at which a proven standby
   // had nothing newer than the owner either (every lane behind at once).
   std::uint64_t switch_standbys_as_late = 0;
-  double switch_jump = 0;       // at a switch: max |torque - torque of the previous tick| [N m]; -1: not
-                                // measured (the previous tick answered the previous stance)
+  double switch_jump = 0;  // at a switch: max |torque - torque of the previous tick| [N m]; -1: not
+                           // measured (the previous tick answered the previous stance)
+  // At a switch: max |new owner's torque - old owner's| at the newest sample both answered [N m];
+  // -1: none in common. Of switch_jump, this much is the lanes' own difference; the rest is what
+  // the old owner's next answer would have changed as well (the state moved over the gap).
+  double switch_divergence = -1;
   bool stance_bridged = false;  // the owner had no answer for the new stance: a standby's drove this tick
   bool entered_bridge = false;  // the first such tick of an impact
   std::string bridge_sender;
@@ -162,6 +168,7 @@ struct ArbiterCounters {
   std::uint64_t redundancy_losses = 0;   // times no standby was ready any more (after one had been)
   std::uint64_t unprotected_ticks = 0;   // ticks without a ready standby (after one had been)
   double max_switch_jump = 0;            // [N m], over all switches
+  double max_switch_divergence = 0;      // [N m], over all switches: TickDecision::switch_divergence
   double max_divergence = 0;             // [N m], standby vs owner on the same sample
 };
 
@@ -232,11 +239,12 @@ class CommandArbiter {
   int transit_ticks_left_ = 0;  // after the damping ended
   JointVector last_torque_ = JointVector::Zero();
   bool have_last_torque_ = false;
-  std::uint64_t last_torque_seq_ = 0;       // the sample the last tick's command answered
-  bool had_standby_ = false;                // a standby has been ready at least once
-  bool in_bridge_ = false;                  // the last tick was a stance bridge
-  std::optional<JointVector> anticipated_;  // the last tick's anticipated impact answer (it drove that tick)
-  bool protected_ = false;                  // a standby was ready at the last tick
+  std::uint64_t last_torque_seq_ = 0;           // the sample the last tick's command answered
+  bool had_standby_ = false;                    // a standby has been ready at least once
+  bool in_bridge_ = false;                      // the last tick was a stance bridge
+  std::optional<JointVector> anticipated_;      // the last tick's anticipated impact answer (it drove that tick)
+  bool protected_ = false;                      // a standby was ready at the last tick
+  std::map<std::uint64_t, double> divergence_;  // per standby writer: vs the owner at their newest common sample [N m]
 };
 
 }  // namespace pivot
