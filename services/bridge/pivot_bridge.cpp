@@ -165,7 +165,7 @@ class Bridge {
       const double now_s = std::chrono::duration<double>(now - start).count();
       while (auto h = status.take())
         table.heartbeat({h->name, dds::service_state_name(h->state), h->pid, h->uptime_s, h->loop_rate_hz, h->rejected, h->inputs_lost,
-                         h->fallbacks, h->source_switches, h->last_error},
+                         h->fallbacks, h->source_switches, h->last_error, h->helper_restarts},
                         now_s);
       // Without a new sample for a second (a paused playback, a stalled plant), the last picture
       // again, with the services' table as it is now: a client that came since sees the robot.

@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
     auto reject = [&](const char* what, std::uint64_t seq) {
       if (rejected++ < 10 || rejected % 1000 == 0) log::warn(what, " ", seq, " has non-finite values: left out (", rejected, " so far)");
     };
-    std::uint64_t commands = 0, deadline_misses = 0;
+    std::uint64_t commands = 0, deadline_misses = 0, helper_restarts = 0;
     std::uint64_t truth_seq = 0, truth_lost = 0;  // GroundTruth sequence seen last, samples lost to this monitor
     std::uint64_t late_command_ticks = 0, receipts_dropped = 0, backup_ticks = 0;  // the plant's, from GroundTruth
     std::uint64_t source_switches = 0, damping_ticks = 0;
@@ -205,7 +205,7 @@ int main(int argc, char** argv) {
         stats.add_qp_solve(d->solve_time_us, static_cast<MpcStatus>(dds::raw_enum(d->status)), d->slack, d->yaw_limit_dropped);
       }
       while (auto st = status.take())
-        if (std::string(st->name) == "plant") deadline_misses = st->deadline_misses;
+        if (std::string(st->name) == "plant") deadline_misses = st->deadline_misses, helper_restarts = st->helper_restarts;
       while (auto g = truth.take()) {
         if (!dds::finite_truth(*g)) {
           reject("GroundTruth", g->seq);
@@ -286,6 +286,7 @@ int main(int argc, char** argv) {
         {"command_receipts_dropped", receipts_dropped},
         {"rejected_samples", rejected},
         {"service_restarts", supervisor_restarts()},
+        {"plant_helper_restarts", helper_restarts},  // the plant's command relay started again
         // real_time_factor counts the start-up (from this monitor's start); this one from the first sample on.
         {"running_real_time_factor", running_wall > 0 ? (outcome.sim_seconds - first_sim_time) / running_wall : 0},
         {"backup_ticks", backup_ticks},

@@ -163,6 +163,7 @@ class PlantService final : public PlantTransport {
     c.rejected = s.rejected + dds::rejected_samples(r_control_.get()) + commands_.rejected();
     c.fallbacks = s.fallbacks;
     c.source_switches = s.source_switches;
+    if (second_intake_) c.helper_restarts = static_cast<std::uint32_t>(second_intake_->restarts());
     return c;
   }
 

@@ -109,6 +109,9 @@ assert not covered, f"the plant damped {s['damping_ticks']} ticks, {len(covered)
 assert s["damping_ticks"] == 0 or damping, f"the plant damped {s['damping_ticks']} ticks without a watchdog or stance-switch entry"
 print(f"switch gaps in samples: p50 {sorted(gap_samples)[len(gap_samples) // 2] if gap_samples else 0}, max {max(gap_samples, default=0)}")
 assert len(gap_samples) == len(gaps), "every switch line gives its gap in samples"
+relay_kills = sum(1 for l in open(f"{d}/faults.log") if " killed relay " in l)
+assert s.get("plant_helper_restarts", 0) >= relay_kills, \
+    f"{relay_kills} relay kills, {s.get('plant_helper_restarts')} counted in the plant's ServiceStatus.helper_restarts"
 # A switch 20 samples or more after the owner's last good command is a takeover too late unless
 # no standby could have taken over sooner: it ends a damping event judged uncovered above (every
 # source stalled or failed, or the intake held every sender's answers), or the new owner had

@@ -43,6 +43,18 @@ TEST(ServiceTable, AnotherPidUnderAKnownNameIsARestart) {
   EXPECT_EQ(t.restarts(), 2u);
 }
 
+TEST(ServiceTable, AHelperStartedAgainIsCountedApartFromTheServicesOwnRestarts) {
+  ServiceTable t;
+  Heartbeat h = beat("plant", 10);
+  t.heartbeat(h, 0.0);
+  h.helper_restarts = 2;  // the plant started its command relay again twice; the plant itself never
+  t.heartbeat(h, 1.0);
+  const auto rows = t.rows(1.0);
+  EXPECT_EQ(rows.at("plant").restarts, 0u);
+  EXPECT_EQ(rows.at("plant").helper_restarts, 2u);
+  EXPECT_EQ(t.restarts(), 2u);
+}
+
 TEST(ServiceTable, ASilentRowIsShownSilentThenForgotten) {
   ServiceTableConfig c;
   c.silent_s = 1.5;

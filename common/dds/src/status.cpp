@@ -42,6 +42,7 @@ void StatusPublisher::tick(pivot_msg_ServiceState state, const ServiceCounters& 
   s.fallbacks = c.fallbacks;
   s.input_writers = c.input_writers;
   s.source_switches = c.source_switches;
+  s.helper_restarts = c.helper_restarts;
   set_string(s.last_error, last_error_);
   writer_.write(s);
   last_ = now;

@@ -36,6 +36,7 @@ std::map<std::string, ServiceView> ServiceTable::rows(double now) {
     v.inputs_lost = r.last.inputs_lost;
     v.fallbacks = r.last.fallbacks;
     v.source_switches = r.last.source_switches;
+    v.helper_restarts = r.last.helper_restarts;
     v.last_error = r.last.last_error;
     v.age_s = age;
     v.pid = r.last.pid;
@@ -50,7 +51,7 @@ std::map<std::string, ServiceView> ServiceTable::rows(double now) {
 
 unsigned long long ServiceTable::restarts() const {
   unsigned long long n = 0;
-  for (const auto& [name, r] : rows_) n += r.restarts;
+  for (const auto& [name, r] : rows_) n += r.restarts + r.last.helper_restarts;
   return n;
 }
 

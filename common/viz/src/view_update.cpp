@@ -34,6 +34,7 @@ std::string view_json(const GroundTruthSample& g, double total_mass, double torq
                    {"pid", s.pid},
                    {"uptime_s", finite(s.uptime_s)},
                    {"restarts", s.restarts},
+                   {"helper_restarts", s.helper_restarts},
                    {"since_restart_s", finite(s.since_restart_s)}});
   return json{
       {"seq", g.seq},

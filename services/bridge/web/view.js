@@ -230,13 +230,13 @@ function drawView(v) {
   $("switches").textContent = v.source_switches ?? 0;
   $("damping").textContent = v.damping_ticks ?? 0;
   if (v.estopped) $("fallen").textContent = "E-STOP engaged";
-  $("restarts").textContent = v.services.reduce((n, s) => n + (s.restarts || 0), 0);
+  $("restarts").textContent = v.services.reduce((n, s) => n + (s.restarts || 0) + (s.helper_restarts || 0), 0);
   const esc = (t) => String(t).replace(/&/g, "&amp;").replace(/</g, "&lt;");
   const rows = v.services.map((s) => {
     const restarted = s.restarts ? ` class="restarted" title="last restart ${s.since_restart_s.toFixed(0)} s ago"` : "";
     const error = s.last_error ? `<tr class="error"><td colspan="8">${esc(s.last_error)}</td></tr>` : "";
     return `<tr${s.name === v.command_source ? ' class="owner" title="drives the joints"' : ""}><td>${esc(s.name)}</td>` +
-      `<td class="${esc(s.state)}">${esc(s.state)}</td><td>${s.pid}</td><td${restarted}>${s.restarts}</td>` +
+      `<td class="${esc(s.state)}">${esc(s.state)}</td><td>${s.pid}</td><td${restarted}>${s.restarts}${s.helper_restarts ? ` <span title="its own helper (the plant's command relay) started again">+${s.helper_restarts}</span>` : ""}</td>` +
       `<td>${s.loop_rate_hz.toFixed(0)}</td><td>${s.source_switches}</td><td>${s.rejected}</td><td>${s.inputs_lost}</td></tr>` + error;
   });
   $("services").innerHTML = "<tr><th>service</th><th>state</th><th>pid</th><th title='restarts seen: a new pid under the name'>restart</th>" +

@@ -38,6 +38,7 @@ struct ServiceCounters {
   std::uint64_t loops = 0;  // main loop iterations (for the rate)
   std::uint32_t input_writers = 0;
   std::uint64_t source_switches = 0;
+  std::uint32_t helper_restarts = 0;  // the service's helper processes started again (plant: pivot_command_relay)
 };
 
 class StatusPublisher {

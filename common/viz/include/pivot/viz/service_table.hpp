@@ -9,6 +9,8 @@
 //   * A row silent for longer than silent_s is shown as SILENT (hung, stopped or gone), whatever
 //     state its last heartbeat said; a row silent for forget_s is dropped (a service of an
 //     earlier run), its restarts with it.
+//   * A service's own helpers it started again (ServiceStatus.helper_restarts: the plant's
+//     command relay) are shown in its row and counted in the restarts, apart from its own.
 //   * At most max_services rows; a new name beyond that replaces the stalest row.
 #include <cstddef>
 #include <cstdint>
@@ -25,6 +27,7 @@ struct Heartbeat {
   double uptime_s = 0, loop_rate_hz = 0;
   unsigned long long rejected = 0, inputs_lost = 0, fallbacks = 0, source_switches = 0;
   std::string last_error;
+  unsigned long long helper_restarts = 0;  // ServiceStatus.helper_restarts (the plant's command relay)
 };
 
 struct ServiceTableConfig {
@@ -40,7 +43,7 @@ class ServiceTable {
   void heartbeat(const Heartbeat& h, double now);
   // The rows at `now` (age, SILENT, forgetting applied).
   std::map<std::string, ServiceView> rows(double now);
-  unsigned long long restarts() const;  // over all rows
+  unsigned long long restarts() const;  // over all rows: new processes and the helpers they started again
 
  private:
   struct Row {

@@ -20,8 +20,9 @@ struct ServiceView {
   double age_s = 0;  // since its last heartbeat
   int pid = 0;
   double uptime_s = 0;
-  unsigned long long restarts = 0;  // new processes under this name (service_table.hpp)
-  double since_restart_s = -1;      // since the newest restart; -1: none
+  unsigned long long restarts = 0;         // new processes under this name (service_table.hpp)
+  unsigned long long helper_restarts = 0;  // its own helpers it started again (ServiceStatus.helper_restarts)
+  double since_restart_s = -1;             // since the newest restart; -1: none
 };
 
 extern const char* const kViewSchemaName;  // "pivot.View"
