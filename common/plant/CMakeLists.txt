@@ -7,7 +7,7 @@ add_library(pivot_plant_config src/plant_config_loader.cpp src/plant_service_con
 target_link_libraries(pivot_plant_config PUBLIC pivot_ode_plant pivot_robot_config pivot_yaml)
 # The plant stage without transport (arbiter + SimControl + plant, real time or lockstep) and
 # its clock and threads (PlantTickServer).
-add_library(pivot_plant_stage src/plant_stage.cpp src/plant_tick_server.cpp src/command_ring.cpp)
+add_library(pivot_plant_stage src/plant_stage.cpp src/plant_tick_server.cpp src/command_ring.cpp src/relay_keeper.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(pivot_plant_stage PUBLIC pivot_plant_config pivot_log pivot_realtime Threads::Threads)
 # What a SimControl command line means (pivot push / pause / resume / reset / clock); no ODE.

@@ -21,11 +21,14 @@ backup_tick:                  # real time: a second plant thread serves a tick i
   grace_s: 0.0009             #   how long after the due time it takes the tick: a tick done more than 2 ms after it was due
                               #   is a deadline miss; a shorter grace takes ticks the chain (on core 0, above the plant)
                               #   would have answered in time, and turns them into late commands
-  second_intake: true         #   with a backup: JointCommand also through a relay process on its core (pivot_command_relay,
+  second_intake: lanes        #   with a backup: JointCommand also through a relay process on its core (pivot_command_relay,
                               #   its own DDS receive threads there, into a shared-memory ring): a tick the backup serves
                               #   while core 0 and the plant's own receive threads are stalled still has lane b's answers,
-                              #   and a stall of core 1 with the plant's receive threads no longer holds lane a's
-                              #   (docs/operations.md "A receive path per core"; $PIVOT_SECOND_INTAKE=off)
+                              #   and a stall of core 1 with the plant's receive threads no longer holds lane a's.
+                              #   lanes: the plant's own receive threads take lane a's answers only, the relay lane b's
+                              #   (each lane's on its own core; neither lane's traffic slows the other's intake); all: both
+                              #   intakes take both lanes; off: none (docs/operations.md "A receive path per core";
+                              #   $PIVOT_SECOND_INTAKE=lanes|all|off)
   second_intake_records: 1024 #   the ring's capacity (a full ring drops and counts)
 robot: robot.yaml
 initial_states: initial_states.yaml

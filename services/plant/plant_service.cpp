@@ -23,6 +23,7 @@
 #include "pivot/log.hpp"
 #include "pivot/plant/command_ring.hpp"
 #include "pivot/plant/plant_tick_server.hpp"
+#include "pivot/plant/relay_keeper.hpp"
 
 extern char** environ;
 
@@ -32,39 +33,57 @@ using namespace pivot;
 
 // The second intake (plant.yaml backup_tick.second_intake): the ring, and the relay process
 // that fills it from its own receive threads on the backup's core (services/command_relay).
-// Started with the plant; a relay that exits is started again, at most once a second (logged
-// and counted in the plant's last line).
+// Started with the plant; when it is started again, and when it is hung, pivot::RelayKeeper
+// decides (logged, counted in ServiceStatus.helper_restarts and the plant's last line).
 class SecondIntake {
  public:
-  // `error`: ServiceStatus.last_error (a relay's end is shown there and in the live view's table).
-  SecondIntake(const PlantServiceConfig& cfg, std::function<void(const std::string&)> error)
-      : cfg_(cfg), error_(std::move(error)), ring_(CommandRing::create(cfg.backup_tick.second_intake_records)) {
-    spawn();
+  // `lanes`: the partitions the relay takes; `error`: ServiceStatus.last_error (a relay's end is
+  // shown there and in the live view's table).
+  SecondIntake(const PlantServiceConfig& cfg, std::vector<std::string> lanes, std::function<void(const std::string&)> error)
+      : cfg_(cfg),
+        lanes_(std::move(lanes)),
+        error_(std::move(error)),
+        ring_(CommandRing::create(cfg.backup_tick.second_intake_records)),
+        keeper_(RelayKeeperConfig{cfg.backup_tick.relay_restart_s, cfg.backup_tick.relay_hung_s}) {
+    check();
   }
   ~SecondIntake() {
     if (pid_ > 0) kill(pid_, SIGTERM), waitpid(pid_, nullptr, 0);
   }
   std::optional<JointCommandSample> take() { return ring_.pop(); }
-  // At each heartbeat: a relay that exited is reaped and started again.
-  void check(double now) {
-    if (pid_ > 0) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) != pid_) return;
+  // At every 20th tick: a relay that ended is reaped, a hung one killed, and one started again.
+  void check() {
+    const double now = static_cast<double>(dds::wall_ns()) * 1e-9;  // the relay beats in wall time
+    int status = 0;
+    if (pid_ > 0 && waitpid(pid_, &status, WNOHANG) == pid_) {
       const std::string what =
           "second intake: the relay (pid " + std::to_string(pid_) + ") ended (" +
           (WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status)) : "status " + std::to_string(WEXITSTATUS(status))) +
-          "): the plant's own receive threads only until it is back (restart " + std::to_string(restarts_ + 1) + ")";
+          "): its lanes' answers only through the plant's own receive threads" + (cfg_.backup_tick.split_lanes ? " (lane a's)" : "") +
+          " until it is back (restart " + std::to_string(keeper_.ends() + 1) + ")";
       log::warn(what);
       if (error_) error_(what);
-      pid_ = -1, ended_at_ = now, ++restarts_;
+      keeper_.ended(now);
+      pid_ = -1;
     }
-    if (now - ended_at_ >= 1.0) spawn();
+    switch (keeper_.decide(now, pid_ > 0, static_cast<double>(ring_.heartbeat_ns()) * 1e-9)) {
+      case RelayKeeper::Action::Kill: {
+        const std::string what = "second intake: the relay (pid " + std::to_string(pid_) + ") gave no heartbeat for " +
+                                 log::cat(now - static_cast<double>(ring_.heartbeat_ns()) * 1e-9) + " s: hung, killed";
+        log::warn(what);
+        if (error_) error_(what);
+        kill(pid_, SIGKILL);
+        break;
+      }
+      case RelayKeeper::Action::Start: spawn(now); break;
+      case RelayKeeper::Action::None: break;
+    }
   }
-  std::uint64_t restarts() const { return restarts_; }
+  std::uint64_t restarts() const { return keeper_.ends(); }
   std::uint64_t dropped() const { return ring_.dropped(); }
 
  private:
-  void spawn() {
+  void spawn(double now) {
     const std::string exe = (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "pivot_command_relay").string();
     std::vector<std::string> args = {exe,
                                      "--ring-fd",
@@ -75,27 +94,48 @@ class SecondIntake {
                                      std::to_string(cfg_.placement.receive_fifo_priority),
                                      "--domain",
                                      std::to_string(cfg_.domain)};
+    for (const std::string& l : lanes_) args.insert(args.end(), {"--partition", l});
     if (cfg_.placement.lock_memory) args.emplace_back("--lock-memory");
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = -1;
     if (const int e = posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ); e != 0) {
-      log::warn("second intake: cannot start ", exe, ": ", std::strerror(e), " (the plant's own receive threads only)");
-      ended_at_ = 1e300;  // never again
+      const std::string what = "second intake: cannot start " + exe + ": " + std::strerror(e);
+      // At the start a clear error (backup_tick.second_intake: off runs without it); later the
+      // walk goes on with the plant's own intake, and the keeper tries again.
+      if (keeper_.ends() == 0 && !started_once_)
+        throw std::runtime_error(what + " (plant.yaml backup_tick.second_intake: off runs without it)");
+      log::warn(what);
+      if (error_) error_(what);
+      keeper_.started(now), keeper_.ended(now);
       return;
     }
+    started_once_ = true;
     pid_ = pid;
-    log::info("second intake: relay pid ", pid_, " on core ", cfg_.backup_tick.cpu);
+    keeper_.started(now);
+    log::info("second intake: relay pid ", pid_, " on core ", cfg_.backup_tick.cpu, ", JointCommand of partition(s) ",
+              lanes_.size() == 1 ? lanes_[0] : std::string("primary and standby"));
   }
 
   const PlantServiceConfig& cfg_;
+  std::vector<std::string> lanes_;
   std::function<void(const std::string&)> error_;
   CommandRing ring_;
+  RelayKeeper keeper_;
   pid_t pid_ = -1;
-  double ended_at_ = -1e300;
-  std::uint64_t restarts_ = 0;
+  bool started_once_ = false;
 };
+
+// With a second intake that splits the lanes, the plant's own receive threads take lane a's
+// (the primary partition), the relay lane b's; else both take both.
+bool splits_lanes(const PlantServiceConfig& c) {
+  return c.backup_tick.cpu >= 0 && c.backup_tick.second_intake && c.backup_tick.split_lanes && !c.lockstep;
+}
+std::vector<std::string> own_lanes(const PlantServiceConfig& c) {
+  if (splits_lanes(c)) return {dds::kPrimaryPartition};
+  return {dds::kPrimaryPartition, dds::kStandbyPartition};
+}
 
 // The DDS side of the plant: its topics, and the transport the tick server runs on.
 class PlantService final : public PlantTransport {
@@ -114,13 +154,16 @@ class PlantService final : public PlantTransport {
         status_(participant_, cfg.name, cfg.status_period_s),
         stage_(cfg, model, std::move(states), [this](const std::string& e) { status_.set_error(e); }),
         server_(cfg_, stage_, *this, dds::steady_seconds, cfg.delivery == InputDelivery::Listener),
-        commands_(participant_, cfg.delivery, [this] { server_.on_commands(); }) {}
+        commands_(
+            participant_, cfg.delivery, [this] { server_.on_commands(); }, own_lanes(cfg)) {}
 
   int run(double max_seconds) {
     // Listener delivery: commands are taken in Cyclone's receive thread as they arrive, stamped
     // with their reception time (take_command); the tick server answers or offers them there.
     if (cfg_.backup_tick.cpu >= 0 && cfg_.backup_tick.second_intake && !cfg_.lockstep)
-      second_intake_ = std::make_unique<SecondIntake>(cfg_, [this](const std::string& e) { status_.set_error(e); });
+      second_intake_ =
+          std::make_unique<SecondIntake>(cfg_, splits_lanes(cfg_) ? std::vector<std::string>{dds::kStandbyPartition} : own_lanes(cfg_),
+                                         [this](const std::string& e) { status_.set_error(e); });
     commands_.start();
     server_.run(max_seconds, dds::stop_requested);
     const auto lock = commands_.lock();
@@ -170,7 +213,7 @@ class PlantService final : public PlantTransport {
   void heartbeat() override {
     if (const auto n = commands_.writers_changed()) log::info(*n, " JointCommand writer(s)");
     counters_.input_writers = commands_.writers();
-    if (second_intake_ && ++heartbeats_ % 100 == 0) second_intake_->check(dds::steady_seconds());
+    if (second_intake_ && ++heartbeats_ % 20 == 0) second_intake_->check();
     status_.tick(stage_.degraded() ? pivot_msg_STATE_DEGRADED : pivot_msg_STATE_RUNNING, counters());
   }
 

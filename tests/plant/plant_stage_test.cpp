@@ -369,6 +369,29 @@ TEST(BackedUpTickSchedule, TheConfigKeyItsOverridesAndItsLimits) {
     unsetenv("PIVOT_PLACEMENT");
 }
 
+TEST(BackedUpTickSchedule, TheSecondIntakeSplitsTheLanesTakesBothOrIsOff) {
+  const std::string path = testing::TempDir() + "plant_second_intake.yaml";
+  auto load = [&](const std::string& extra) {
+    std::ofstream(path) << "robot: " << resolve_config("robot.yaml") << "\n" << extra;
+    return load_plant_service_config(path);
+  };
+  unsetenv("PIVOT_SECOND_INTAKE");
+  BackupTickConfig t = load("backup_tick: {cpu: 1}\n").backup_tick;
+  EXPECT_TRUE(t.second_intake && t.split_lanes) << "the default: each lane through its own intake";
+  t = load("backup_tick: {cpu: 1, second_intake: all}\n").backup_tick;
+  EXPECT_TRUE(t.second_intake && !t.split_lanes);
+  EXPECT_FALSE(load("backup_tick: {cpu: 1, second_intake: off}\n").backup_tick.second_intake);
+  EXPECT_THROW(load("backup_tick: {cpu: 1, second_intake: both}\n"), ConfigError);
+  setenv("PIVOT_SECOND_INTAKE", "all", 1);
+  t = load("backup_tick: {cpu: 1, second_intake: lanes}\n").backup_tick;
+  EXPECT_TRUE(t.second_intake && !t.split_lanes);
+  setenv("PIVOT_SECOND_INTAKE", "off", 1);
+  EXPECT_FALSE(load("backup_tick: {cpu: 1}\n").backup_tick.second_intake);
+  setenv("PIVOT_SECOND_INTAKE", "sometimes", 1);
+  EXPECT_THROW(load("backup_tick: {cpu: 1}\n"), ConfigError);
+  unsetenv("PIVOT_SECOND_INTAKE");
+}
+
 TEST(SimControlHandler, RefusesWhatItCannotDoAndKeepsTheState) {
   Stage s;
   SimControlSample reset = sim(SimCommand::Reset);

@@ -7,7 +7,7 @@
 # where every source had stalled or failed at once is a second fault, counted and shown).
 #   separate processes (domain 177): kill, SIGSTOP 0.1 s, 1 s, 10 s, garbage answers, mute
 #     (heartbeat kept, no answers) and starve (10 % of the CPU time) of estimator, planner and
-#     MPC of lane a and lane b, and a kill of the plant's second intake (its relay);
+#     MPC of lane a and lane b, and a kill and a SIGSTOP of the plant's second intake (its relay);
 #   composed (domain 178): kill, SIGSTOP, garbage and mute of chain and chain-b;
 #   lockstep (domain 179): kills and a SIGSTOP; a standby's answer steps the plant at the resend.
 # Prints each fault and the switch it caused (the plant's log), then RESULT lines.
@@ -53,15 +53,26 @@ the plant's last lines: $(tail -6 "$dir/logs/plant.log" | cut -c12-400)
 pivot up: $(tail -4 "$dir/up.log")"
   sleep 2
 }
-# DIR: kill -9 of the plant's second intake (its relay process, pid from the plant's log); the
-# plant must log its end and start it again within 2 s, and the walk go on (the judge below)
-relay_kill() {
-  local dir=$1 pid n
+# DIR kill|stop: kill -9 of the plant's second intake (its relay process, pid from the plant's
+# log), or SIGSTOP of it for 1 s (the plant must call it hung by its heartbeat, kill it, and
+# SIGCONT then finds it gone); the plant must log its end and start it again within 4 s, and the
+# walk go on (the judge below). With lanes split (plant.yaml second_intake: lanes) lane b is then
+# heard by no intake until the relay is back: a loss of redundancy, never a damping tick.
+relay_fault() {
+  local dir=$1 how=$2 pid n
   pid=$(grep -o "second intake: relay pid [0-9]*" "$dir/logs/plant.log" | tail -1 | grep -o "[0-9]*$" || true)
   [ -n "$pid" ] || fail "no second intake in the plant's log"
   n=$(grep -c "second intake: relay pid" "$dir/logs/plant.log")
-  kill -9 "$pid"
-  echo "$(date +%H:%M:%S.%3N) killed relay (pid $pid)" >> "$dir/faults.log"
+  if [ "$how" = kill ]; then
+    kill -9 "$pid"
+    echo "$(date +%H:%M:%S.%3N) killed relay (pid $pid)" >> "$dir/faults.log"
+  else
+    kill -STOP "$pid"
+    echo "$(date +%H:%M:%S.%3N) stopped relay (pid $pid) for 1 s" >> "$dir/faults.log"
+    sleep 1
+    kill -CONT "$pid" 2>/dev/null || true
+    grep -q "the relay (pid $pid) gave no heartbeat" "$dir/logs/plant.log" || fail "the plant did not call its stopped relay hung"
+  fi
   for _ in $(seq 40); do [ "$(grep -c "second intake: relay pid" "$dir/logs/plant.log")" -gt "$n" ] && break; sleep 0.1; done
   grep -q "the relay (pid $pid) ended" "$dir/logs/plant.log" || fail "the plant did not log its relay's end"
   [ "$(grep -c "second intake: relay pid" "$dir/logs/plant.log")" -gt "$n" ] || fail "the plant did not start its relay again within 4 s"
@@ -109,7 +120,7 @@ assert not covered, f"the plant damped {s['damping_ticks']} ticks, {len(covered)
 assert s["damping_ticks"] == 0 or damping, f"the plant damped {s['damping_ticks']} ticks without a watchdog or stance-switch entry"
 print(f"switch gaps in samples: p50 {sorted(gap_samples)[len(gap_samples) // 2] if gap_samples else 0}, max {max(gap_samples, default=0)}")
 assert len(gap_samples) == len(gaps), "every switch line gives its gap in samples"
-relay_kills = sum(1 for l in open(f"{d}/faults.log") if " killed relay " in l)
+relay_kills = sum(1 for l in open(f"{d}/faults.log") if re.search(r" (killed|stopped) relay ", l))
 assert s.get("plant_helper_restarts", 0) >= relay_kills, \
     f"{relay_kills} relay kills, {s.get('plant_helper_restarts')} counted in the plant's ServiceStatus.helper_restarts"
 # A switch 20 samples or more after the owner's last good command is a takeover too late unless
@@ -171,7 +182,8 @@ fault "$A" planner garbage 1   # NaN references
 fault "$A" estimator-b mute 1
 fault "$A" mpc starve 1        # runs 10 % of the time: late answers
 fault "$A" estimator-b starve 1
-relay_kill "$A"                # the plant's second intake: started again by the plant
+relay_fault "$A" kill          # the plant's second intake: started again by the plant
+relay_fault "$A" stop          # hung: killed by the plant (its heartbeat), started again
 check "$A" separate
 
 echo "== composed chains (domain 178)"

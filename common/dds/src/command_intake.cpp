@@ -5,10 +5,11 @@
 
 namespace pivot::dds {
 
-CommandIntake::CommandIntake(const Participant& p, InputDelivery delivery, std::function<void()> on_arrival)
+CommandIntake::CommandIntake(const Participant& p, InputDelivery delivery, std::function<void()> on_arrival,
+                             const std::vector<std::string>& partitions)
     : delivery_(delivery),
       topic_(p, &pivot_msg_JointCommand_desc, "JointCommand", qos::stream()),
-      reader_(p, topic_, qos::command_stream_reader()),
+      reader_(p, topic_, qos::command_stream_reader(1, partitions)),
       pump_(p, delivery, std::move(on_arrival)) {}
 
 void CommandIntake::start() {

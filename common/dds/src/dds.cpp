@@ -58,8 +58,9 @@ Qos command_stream_writer(const std::string& partition, double liveliness_lease_
   dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(liveliness_lease_s * 1e9));
   return q;
 }
-Qos command_stream_reader(int depth) {
-  Qos q = partitioned(stream(), {kPrimaryPartition, kStandbyPartition});
+Qos command_stream_reader(int depth) { return command_stream_reader(depth, {kPrimaryPartition, kStandbyPartition}); }
+Qos command_stream_reader(int depth, const std::vector<std::string>& partitions) {
+  Qos q = partitioned(stream(), partitions);
   dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
   dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);
   return q;

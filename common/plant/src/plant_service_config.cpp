@@ -17,6 +17,16 @@ bool parse_clock(const std::string& s) {
   throw ConfigError("clock must be 'realtime' or 'lockstep', got '" + s + "'");
 }
 
+// backup_tick.second_intake: lanes (each lane's answers through one intake) | all (both through
+// both) | off; `r` reports a bad value. Returns whether there is a second intake.
+bool set_second_intake(BackupTickConfig& t, const std::string& v, const YamlReader& r) {
+  if (v == "lanes" || v == "true") return t.split_lanes = true, true;
+  if (v == "all") return t.split_lanes = false, true;
+  if (v == "off" || v == "false") return false;
+  r.fail("second_intake", "must be lanes, all or off, not '" + v + "'");
+  return false;
+}
+
 PlantEngine parse_engine(const std::string& s) {
   if (s == "ode") return PlantEngine::Ode;
   if (s == "model") return PlantEngine::Model;
@@ -109,7 +119,7 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
     BackupTickConfig& t = c.backup_tick;
     t.cpu = static_cast<int>(b.integer("cpu", t.cpu));
     t.grace_s = b.number("grace_s", t.grace_s);
-    t.second_intake = b.boolean("second_intake", t.second_intake);
+    t.second_intake = set_second_intake(t, b.text("second_intake", t.second_intake ? (t.split_lanes ? "lanes" : "all") : "off"), b);
     const auto records = b.integer("second_intake_records", static_cast<long>(t.second_intake_records));
     if (records < 16 || records > 65536) b.fail("second_intake_records", "must be in 16..65536");
     t.second_intake_records = static_cast<std::uint64_t>(records);
@@ -130,7 +140,9 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   }
   if (const char* p = std::getenv("PIVOT_PLACEMENT"); p && std::string(p) == "off") c.backup_tick.cpu = -1;
   // $PIVOT_SECOND_INTAKE=off: the backup without a second intake (pivot bench --levers)
-  if (const char* e = std::getenv("PIVOT_SECOND_INTAKE"); e && std::string(e) == "off") c.backup_tick.second_intake = false;
+  if (const char* e = std::getenv("PIVOT_SECOND_INTAKE"); e && *e)
+    c.backup_tick.second_intake =
+        set_second_intake(c.backup_tick, e, YamlReader::from_string(std::string("second_intake: ") + e, "$PIVOT_SECOND_INTAKE"));
   a.tick_s = 1.0 / c.physics.physics_rate_hz;
   a.torque_limit = load_robot_parameters(c.robot).torque_limit;
   return c;

@@ -23,7 +23,9 @@ namespace pivot::dds {
 class CommandIntake {
  public:
   // `on_arrival` runs on each arrival (listener delivery: in the receive thread, under lock()).
-  CommandIntake(const Participant& p, InputDelivery delivery, std::function<void()> on_arrival);
+  // `partitions`: the lanes whose commands it takes (kPrimaryPartition, kStandbyPartition).
+  CommandIntake(const Participant& p, InputDelivery delivery, std::function<void()> on_arrival,
+                const std::vector<std::string>& partitions = {kPrimaryPartition, kStandbyPartition});
   // Listener delivery: from now on, arrivals run on_arrival.
   void start();
   std::optional<JointCommandSample> take();

@@ -89,7 +89,9 @@ Qos command_reader();
 // DDS tools) is ignored.
 Qos command_stream_writer(const std::string& partition, double liveliness_lease_s, std::int32_t declared_strength = 0);
 // The plant's side: keep-last-depth, both authority partitions.
+// JointCommand as a plant reads it: both lanes' partitions, or the ones given (authority.hpp).
 Qos command_stream_reader(int depth = 1);
+Qos command_stream_reader(int depth, const std::vector<std::string>& partitions);
 // A reader of JointCommand that only watches (monitor, tests): every partition.
 Qos command_stream_watcher(int depth = 1);
 // Heartbeats (ServiceStatus): reliable, keep-last-1 per key, transient-local so a late

@@ -22,7 +22,14 @@ struct BackupTickConfig {
   // commands also come in through receive threads there, so a tick the backup serves while the
   // plant's own receive threads are stalled with core 0 still has the other lane's answers.
   bool second_intake = true;
+  // With the second intake, each lane's answers through one intake: the plant's own receive
+  // threads take the primary lane's partition only, the relay the standby's (their cores are the
+  // lanes' cores, so a core's stall holds only the lane that stalled with it, and neither lane's
+  // traffic costs the other's intake). false: both intakes take both lanes (second_intake: all).
+  bool split_lanes = true;
   std::uint64_t second_intake_records = 1024;  // the ring's capacity
+  double relay_restart_s = 1.0;                // a relay that ended is started again after this
+  double relay_hung_s = 0.25;                  // a relay whose heartbeat is older than this is hung: killed
 };
 
 struct PlantServiceConfig {
