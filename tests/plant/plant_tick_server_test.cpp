@@ -93,12 +93,12 @@ struct FakeTransport final : PlantTransport {
 };
 
 struct Rig {
-  explicit Rig(bool lockstep) {
+  explicit Rig(bool lockstep, bool listener = false) {
     cfg.lockstep = lockstep;
     cfg.lockstep_resend_s = 0.01;
     stage = std::make_unique<PlantStage>(cfg, test::robot(), states(), nullptr);
     server = std::make_unique<PlantTickServer>(
-        cfg, *stage, io, [] { return 0.0; }, false);
+        cfg, *stage, io, [] { return 0.0; }, listener);
     io.stage = stage.get();
     io.server = server.get();
   }
@@ -144,6 +144,18 @@ TEST(PlantTickServer, InLockstepAnUnansweredSampleGoesOutAgain) {
   ASSERT_GE(seqs.size(), 3u) << "written at the start and again every 10 ms unanswered";
   EXPECT_TRUE(std::all_of(seqs.begin(), seqs.end(), [](std::uint64_t s) { return s == 0; })) << "the same sample, never a step";
   EXPECT_EQ(r.stage->counters().steps, 0u);
+}
+
+TEST(PlantTickServer, InLockstepTheSecondIntakesAnswersStepThePlantToo) {
+  Rig r(true, true);    // listener delivery, as the plant service: a plant switched to lockstep at run time
+  r.io.answer = false;  // its own intake takes lane a's answers only: none here
+  r.io.second = true;   // lane b's through the relay
+  r.run_until(30);
+  const std::vector<std::uint64_t> seqs = r.io.seqs();
+  ASSERT_GE(seqs.size(), 30u);
+  expect_consecutive(seqs);
+  EXPECT_GE(r.stage->counters().steps, 29u) << "each sample answered through the second intake";
+  EXPECT_GE(r.stage->intake_duplicates().second_passed(), 29u);
 }
 
 TEST(PlantTickServer, InRealTimeTicksNeverComeFasterThanTheRate) {

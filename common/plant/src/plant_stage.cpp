@@ -122,7 +122,8 @@ void PlantStage::tick(double now) {
   step(d.torque, now);
 }
 
-bool PlantStage::answer(const JointCommandSample& c, double now) {
+bool PlantStage::answer(const JointCommandSample& c, double now, Intake via) {
+  if (!duplicates_.pass(c.writer, c.seq, via)) return false;  // the other intake brought it first
   CommandVerdict v;
   const auto p = arbiter_.pair(c, seq_, now, &v);
   // An answer to an older, re-published sample, or a standby writer's: skipped.

@@ -189,6 +189,13 @@ void PlantTickServer::answer_commands() {
   if (stage_.paused()) return;  // taken when resumed
   while (auto c = io_.take_command())
     if (stage_.answer(*c, seconds_())) publish();
+  // A plant switched to lockstep at run time keeps its relay: lane b's answers come through it
+  // (polled, no listener: one step per look, the next answer is not in the ring yet anyway).
+  while (auto c = io_.take_second_intake())
+    if (stage_.answer(*c, seconds_(), Intake::Second)) {
+      publish();
+      break;
+    }
 }
 
 // Lockstep, waitset delivery: waits for the command answering the current sample (true: the

@@ -87,7 +87,8 @@ class PlantStage {
   // Real time: this tick starts a new stance and no answer to its first sample is here yet.
   bool awaiting_stance_answer() const { return arbiter_.awaiting_stance_answer(seq_, stance_first_seq_); }
   // Lockstep.
-  bool answer(const JointCommandSample& c, double now);
+  // `via` as offer()'s (a plant switched to lockstep at run time keeps its second intake).
+  bool answer(const JointCommandSample& c, double now, Intake via = Intake::Own);
   // The current sample unanswered at a resend: true if a standby's answer stepped the plant
   // (the owner's missing; publish the next sample), else a resend is noted.
   bool unanswered(double now);
