@@ -219,6 +219,9 @@ pivot_gtest(service_table_test "unit" 60)
 # pivot bridge on a walking stack: the Foxglove reference client, a client that never reads.
 add_test(NAME Bridge.FoxgloveClientAndASlowClient COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/bridge_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Bridge.FoxgloveClientAndASlowClient PROPERTIES LABELS "integration;dds;bridge;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)
+# --allow-publish on a secured domain needs an identity granted the topic (issue 22).
+add_test(NAME Bridge.AllowPublishNeedsAnIdentityGrantedTheTopic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/publish_identity_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Bridge.AllowPublishNeedsAnIdentityGrantedTheTopic PROPERTIES LABELS "integration;dds;bridge;security" TIMEOUT 60)
 add_test(NAME Bridge.LiveViewInHeadlessChromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bridge/view_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Bridge.LiveViewInHeadlessChromium PROPERTIES LABELS "integration;dds;bridge;walking" TIMEOUT 180 SKIP_RETURN_CODE 77)
 # The same on rough ground (issue 24): the bridge draws the terrain around the robot on /pivot/terrain.

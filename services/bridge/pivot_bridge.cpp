@@ -40,6 +40,7 @@
 #include "pivot/log_throttle.hpp"
 #include "pivot/dds/raw_cdr_type.hpp"
 #include "pivot/dds/recording_playback.hpp"
+#include "pivot/dds/security.hpp"
 #include "pivot/model/robot_parameters_config.hpp"
 #include "pivot/tap/idl_text.hpp"
 #include "pivot/viz/estimate_pose.hpp"
@@ -79,6 +80,22 @@ struct BridgeOptions {
 constexpr double kTerrainResendS = 2;  // a client that came since gets the ground within this long
 
 constexpr int kPlaybackDomain = 232;  // the isolated domain a recording is played onto (in this process only)
+
+// --allow-publish under DDS Security: the bridge's identity must be granted a writer on `topic`
+// (deploy/launch/topics.yaml; the `bridge` identity writes nothing, `operator` the operator's
+// topics), or a client's publication would fail at its first sample. Checked at the start with
+// a writer created and deleted at once (its type a placeholder: the grant is by topic name).
+void check_may_publish(const dds::Participant& p, const std::string& topic, const std::string& identity) {
+  struct ddsi_sertype* st = tap::make_raw_cdr_type("pivot::bridge::PublishCheck", false);
+  const dds_entity_t t = dds_create_topic_sertype(p.get(), topic.c_str(), &st, nullptr, nullptr, nullptr);
+  const dds_entity_t w = t < 0 ? t : dds_create_writer(p.get(), t, nullptr, nullptr);
+  if (w >= 0) dds_delete(w);
+  if (t >= 0) dds_delete(t);
+  if (w < 0)
+    throw dds::UsageError("--allow-publish " + topic + ": the identity '" + identity + "' may not publish it (" + dds_strretcode(w) +
+                          "; deploy/launch/topics.yaml: give the bridge an identity granted it, e.g. --identity operator)");
+  log::info("--allow-publish ", topic, ": the identity '", identity, "' is granted it");
+}
 
 class Bridge {
  public:
@@ -531,6 +548,8 @@ int main(int argc, char** argv) {
     log::info("DDS config ", dds::ensure_loopback_config());
     const int domain = dds::domain_from_env(args.domain.value_or(0));
     const dds::Participant p(domain), scene(domain);
+    if (const auto id = dds::security_identity_from_env())
+      for (const std::string& topic : o.publish_topics) check_may_publish(scene, topic, id->name);
     Bridge b(o, p, scene, robot);
     b.run(args.max_seconds);
     return 0;
