@@ -313,11 +313,47 @@ LateLaneWalk walk_with_a_lane_late_at_impacts(int domain, const std::string& tag
   return w;
 }
 
+// The plant's damping entries in its log: at an impact (the newest command for the previous
+// stance) and by the watchdog; of the watchdog's, those whose answers had all been held in transit
+// (the sender's stamp to the plant's reception, from the plant's report of each damping) for the
+// whole 20 ms timeout: the lane had answered in time and the machine held the answers (one lane
+// cannot cover that; the standby tests judge it with a second lane).
+struct DampingEntries {
+  unsigned at_impact = 0, watchdog = 0, held_in_transit = 0;
+};
+DampingEntries damping_entries(const std::string& log) {
+  DampingEntries e;
+  std::istringstream in(log);
+  bool open_watchdog = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("the newest command is for the previous stance: damping") != std::string::npos) ++e.at_impact, open_watchdog = false;
+    if (line.find("commands stale for more than") != std::string::npos) ++e.watchdog, open_watchdog = true;
+    const std::size_t at = line.find("in transit (their sender's stamp to the plant) up to: ");
+    if (open_watchdog && at != std::string::npos) {
+      open_watchdog = false;
+      const std::size_t ms = line.find("' ", at);
+      if (ms != std::string::npos && std::stod(line.substr(ms + 2)) >= 20.0) ++e.held_in_transit;
+    }
+  }
+  return e;
+}
+
 TEST(Stack, ALaneLateAtEveryImpactIsCoveredByItsAnticipatedAnswer) {
   const LateLaneWalk w = walk_with_a_lane_late_at_impacts(143, "late_lane", 8.0, true);
   EXPECT_FALSE(w.fallen) << w.plant_log;
   EXPECT_GE(w.steps, 14u);
-  EXPECT_EQ(w.damping_ticks, 0u) << w.plant_log;
+  // No damping at an impact (what the anticipation is for), and none by the watchdog unless the
+  // machine held the lane's answers in transit for the whole timeout (CI, 2026-12-24: answers
+  // computed in time reached the plant 30.8 ms after their stamps, mid-step: 11 damping ticks).
+  const DampingEntries e = damping_entries(w.plant_log);
+  EXPECT_EQ(e.at_impact, 0u) << w.plant_log;
+  EXPECT_EQ(e.watchdog, e.held_in_transit) << "a watchdog damping with the answers not held in transit: " << w.plant_log;
+  if (e.watchdog == 0) {
+    EXPECT_EQ(w.damping_ticks, 0u) << w.plant_log;
+  }
+  if (e.watchdog > 0)
+    std::printf("[ measured ] %u watchdog damping(s), %llu ticks, each with the lane's answers held in transit >= 20 ms (the machine)\n",
+                e.watchdog, static_cast<unsigned long long>(w.damping_ticks));
   const std::string key = " driven by an anticipated impact answer (";
   const std::size_t at = w.plant_log.find(key);
   ASSERT_NE(at, std::string::npos) << w.plant_log;
