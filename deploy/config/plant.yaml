@@ -30,6 +30,11 @@ backup_tick:                  # real time: a second plant thread serves a tick i
                               #   intakes take both lanes; off: none (docs/operations.md "A receive path per core";
                               #   $PIVOT_SECOND_INTAKE=lanes|all|off)
   second_intake_records: 1024 #   the ring's capacity (a full ring drops and counts)
+  lane_b_sensors: paced        #   with a backup: lane b's copy of each sensor sample (SensorState_b) written by a plant thread
+                              #   on its core, which looks for it when it is due, so the tick sends lane a's SensorState and
+                              #   goes on without waking anyone; woken: that thread woken by the tick for each sample (a system
+                              #   call and an interrupt on core 0); tick: the tick writes both (docs/operations.md "A receive
+                              #   path per core"; $PIVOT_LANE_B_SENSORS=paced|woken|tick)
 robot: robot.yaml
 initial_states: initial_states.yaml
 terrain: terrain.yaml         # the ground (slopes, steps, rough ground, friction patches); the controller never reads it

@@ -16,7 +16,7 @@
 # a console: it may command the simulation and the gait.
 identities:
   plant:
-    publish: [SensorState, GroundTruth, ServiceStatus@plant]
+    publish: [SensorState, SensorState_b, GroundTruth, ServiceStatus@plant]
     subscribe: [JointCommand, SimControl, EStop]
   estimator:
     publish: [RobotState, ServiceStatus@estimator]
@@ -27,9 +27,10 @@ identities:
   mpc:
     publish: [JointCommand@primary, MpcDiagnostics, ServiceStatus@mpc]
     subscribe: [RobotState, GaitReference]
-  estimator-b:                # the standby lane (pivot up --standby): the same stages on lane b's topics
+  estimator-b:                # the standby lane (pivot up --standby): the same stages on lane b's topics (SensorState_b: the
+                              # plant's copy of each sample for lane b)
     publish: [RobotState_b, ServiceStatus@estimator-b]
-    subscribe: [SensorState]
+    subscribe: [SensorState_b]
   planner-b:
     publish: [GaitReference_b, ServiceStatus@planner-b]
     subscribe: [RobotState_b, GaitParametersCommand]
@@ -43,7 +44,7 @@ identities:
   chain-b:
     publish: [RobotState_b, GaitReference_b, JointCommand@standby, MpcDiagnostics_b, ServiceStatus@estimator-b,
               ServiceStatus@planner-b, ServiceStatus@mpc-b]
-    subscribe: [SensorState, RobotState_b, GaitReference_b, GaitParametersCommand]
+    subscribe: [SensorState_b, RobotState_b, GaitReference_b, GaitParametersCommand]
   monitor:
     publish: []
     subscribe: [GroundTruth, GaitReference, MpcDiagnostics, SensorState, RobotState, JointCommand, ServiceStatus]

@@ -160,7 +160,7 @@ def domains_xml(indent):
 # The command and state topics: their submessages carry a MAC per receiving participant
 # (metadata ..._WITH_ORIGIN_AUTHENTICATION), so a reader holding the topic's data key (tap,
 # monitor, bridge) still cannot forge a sample another reader would accept.
-ORIGIN_TOPICS = ("JointCommand", "SensorState", "RobotState*", "GaitReference*", "SimControl", "GaitParametersCommand", "EStop")
+ORIGIN_TOPICS = ("JointCommand", "SensorState*", "RobotState*", "GaitReference*", "SimControl", "GaitParametersCommand", "EStop")
 
 
 def governance_xml(protection, origin_authentication=True):

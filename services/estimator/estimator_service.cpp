@@ -37,7 +37,10 @@ int run_estimator(const dds::ServiceArgs& args) {
   const BipedModel model(load_robot_parameters(resolve_config(cfg.text("robot", "robot.yaml"))));
   dds::place_service(service.placement, FifoAt::Later);  // SCHED_FIFO once started: enter_realtime below
   dds::Participant p(domain);
-  dds::Topic t_sensor(p, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream());
+  // A standby lane's estimator reads its own copy of the sensor stream (SensorState_b, written by
+  // the plant after lane a's, from another core where it has one), so lane b's reader costs
+  // lane a's sample nothing on the plant's tick.
+  dds::Topic t_sensor(p, &pivot_msg_SensorState_desc, lane_topic("SensorState", service.lane), dds::qos::stream());
   dds::Topic t_state(p, &pivot_msg_RobotState_desc, lane_topic("RobotState", service.lane), dds::qos::stream());
   dds::Reader<pivot_msg_SensorState> sensors(p, t_sensor, dds::qos::stream_history(16));
   dds::Writer<pivot_msg_RobotState> writer(p, t_state, dds::qos::stream());

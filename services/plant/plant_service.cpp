@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -24,6 +25,7 @@
 #include "pivot/plant/command_ring.hpp"
 #include "pivot/plant/plant_tick_server.hpp"
 #include "pivot/plant/relay_keeper.hpp"
+#include "pivot/realtime/latest_handoff.hpp"
 
 extern char** environ;
 
@@ -144,10 +146,12 @@ class PlantService final : public PlantTransport {
       : cfg_(cfg),
         participant_(cfg.domain),
         t_sensor_(participant_, &pivot_msg_SensorState_desc, "SensorState", dds::qos::stream()),
+        t_sensor_b_(participant_, &pivot_msg_SensorState_desc, lane_topic("SensorState", "b"), dds::qos::stream()),
         t_truth_(participant_, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream()),
         t_control_(participant_, &pivot_msg_SimControl_desc, "SimControl", dds::qos::command()),
         t_estop_(participant_, &pivot_msg_EStop_desc, "EStop", dds::qos::command()),
         w_sensor_(participant_, t_sensor_, dds::qos::stream()),
+        w_sensor_b_(participant_, t_sensor_b_, dds::qos::stream()),
         w_truth_(participant_, t_truth_, dds::qos::stream()),
         r_control_(participant_, t_control_, dds::qos::command_reader()),
         r_estop_(participant_, t_estop_, dds::qos::command_reader()),
@@ -164,8 +168,16 @@ class PlantService final : public PlantTransport {
       second_intake_ =
           std::make_unique<SecondIntake>(cfg_, splits_lanes(cfg_) ? std::vector<std::string>{dds::kStandbyPartition} : own_lanes(cfg_),
                                          [this](const std::string& e) { status_.set_error(e); });
+    if (cfg_.backup_tick.cpu >= 0 && cfg_.backup_tick.lane_b_sensors != LaneBSensors::Tick && !cfg_.lockstep) start_lane_b_sensors();
     commands_.start();
     server_.run(max_seconds, dds::stop_requested);
+    if (lane_b_sensors_) {
+      log::info("lane b's sensor samples from core ", cfg_.backup_tick.cpu, ": ", lane_b_sensors_->delivered(), " of ",
+                lane_b_sensors_->posted(), " handed over (", lane_b_sensors_->superseded(), " replaced by a newer one first; ",
+                cfg_.backup_tick.lane_b_sensors == LaneBSensors::Paced ? "paced" : "woken", ", ", lane_b_sensors_->wakes(),
+                " woken by the tick), written to SensorState_b when it had a reader; ", lane_b_write_errors_.load(), " writes failed");
+      lane_b_sensors_.reset();
+    }
     const auto lock = commands_.lock();
     status_.tick(pivot_msg_STATE_STOPPING, counters(), true);
     log::info("stopped after ", server_.summary());
@@ -219,17 +231,55 @@ class PlantService final : public PlantTransport {
 
   // Ground truth first: the sensor sample goes out last, as from hardware, and nothing of the
   // plant's own follows it on the chain's core. DDS writers are thread-safe: no lock needed.
+  // Lane b's copy (SensorState_b, read by the standby lane's estimator) after lane a's, from the
+  // backup's core when there is one (backup_tick.lane_b_sensors), so the tick is on its way
+  // before lane b's copy costs anything on core 0; written only while it has a reader.
   void write(const PlantSample& s) override {
     w_truth_.write(dds::to_msg(s.truth));
-    w_sensor_.write(dds::to_msg(s.sensors, s.truth.seq, s.truth.stamp_ns));
+    const pivot_msg_SensorState m = dds::to_msg(s.sensors, s.truth.seq, s.truth.stamp_ns);
+    w_sensor_.write(m);
+    if (lane_b_sensors_)
+      lane_b_sensors_->post(m);
+    else if (w_sensor_b_.matched() > 0)
+      w_sensor_b_.write(m);
+  }
+
+  // Paced by the tick: the thread looks for each sample when it is due, so the tick never pays
+  // for waking it (a system call and an interrupt to core 1, on core 0 before lane a's stages run).
+  HandoffPacing lane_b_pacing() const {
+    HandoffPacing p;
+    if (cfg_.backup_tick.lane_b_sensors == LaneBSensors::Woken) return p;
+    p.period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / cfg_.physics.physics_rate_hz));
+    return p;
+  }
+
+  // The thread on the backup's core, just below the tick's own priority (a backup tick preempts
+  // it; lane b's stages there do not).
+  void start_lane_b_sensors() {
+    CpuPlacement place;
+    place.cpus = {cfg_.backup_tick.cpu};
+    place.fifo_priority = cfg_.placement.fifo_priority > 1 ? cfg_.placement.fifo_priority - 1 : 0;
+    lane_b_sensors_ = std::make_unique<LatestHandoff<pivot_msg_SensorState>>(
+        [this](const pivot_msg_SensorState& m) {
+          if (w_sensor_b_.matched() == 0) return;
+          try {
+            w_sensor_b_.write(m);
+          } catch (const dds::DdsError& e) {
+            if (lane_b_write_errors_++ % 1000 == 0)
+              log::warn("SensorState_b ", m.seq, ": ", e.what(), " (", lane_b_write_errors_.load(), " so far)");
+          }
+        },
+        place, "plant-lane-b", lane_b_pacing());
+    for (const std::string& a : lane_b_sensors_->placement().applied) log::info("placement of lane b's sensor samples: ", a);
+    for (const std::string& w : lane_b_sensors_->placement().skipped) log::warn("placement of lane b's sensor samples: ", w);
   }
   void deliver_inputs(std::chrono::milliseconds for_at_most) override { commands_.pump(for_at_most); }
   void wait_for_command(std::chrono::nanoseconds at_most) override { commands_.wait(at_most); }
 
   PlantServiceConfig cfg_;
   dds::Participant participant_;
-  dds::Topic t_sensor_, t_truth_, t_control_, t_estop_;
-  dds::Writer<pivot_msg_SensorState> w_sensor_;
+  dds::Topic t_sensor_, t_sensor_b_, t_truth_, t_control_, t_estop_;
+  dds::Writer<pivot_msg_SensorState> w_sensor_, w_sensor_b_;
   dds::Writer<pivot_msg_GroundTruth> w_truth_;
   dds::Reader<pivot_msg_SimControl> r_control_;
   dds::Reader<pivot_msg_EStop> r_estop_;
@@ -239,6 +289,8 @@ class PlantService final : public PlantTransport {
   dds::ServiceCounters counters_;
   std::unique_ptr<SecondIntake> second_intake_;
   std::uint64_t heartbeats_ = 0;
+  std::unique_ptr<LatestHandoff<pivot_msg_SensorState>> lane_b_sensors_;  // before the writers go
+  std::atomic<std::uint64_t> lane_b_write_errors_{0};
   dds::CommandIntake commands_;  // last: its listener goes first
 };
 

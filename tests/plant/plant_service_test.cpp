@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <map>
+#include <regex>
 #include <fstream>
 
 #include "GroundTruth.h"
@@ -194,6 +196,76 @@ TEST(PlantService, RealtimeStaleCommandsLeadToDamping) {
   EXPECT_GT(st->fallbacks, 0u);
   EXPECT_EQ(plant.stop(), 0);
   EXPECT_NE(plant.log().find("stale"), std::string::npos);
+}
+
+// Lane b's copy of the sensor stream (SensorState_b, the standby lane's estimator's input): every
+// sample on SensorState is on SensorState_b too, field for field; in lockstep the tick writes it,
+// in real time with a backup tick the plant's thread on the backup's core does
+// (backup_tick.lane_b_sensors: backup_core, the default), and the plant says where it ran.
+bool same_sample(const pivot_msg_SensorState& a, const pivot_msg_SensorState& b) {
+  auto eq = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  return a.seq == b.seq && a.stamp_ns == b.stamp_ns && eq(a.joint_position, b.joint_position) && eq(a.joint_velocity, b.joint_velocity) &&
+         eq(a.joint_torque, b.joint_torque) && eq(a.imu_orientation, b.imu_orientation) &&
+         eq(a.imu_angular_velocity, b.imu_angular_velocity) && eq(a.imu_linear_acceleration, b.imu_linear_acceleration) &&
+         eq(a.foot_contact, b.foot_contact) && eq(a.foot_normal_force, b.foot_normal_force);
+}
+
+TEST(PlantService, LaneBsSensorStreamCarriesEverySampleOfLaneAs) {
+  constexpr int kDomain = 113;
+  for (const std::string clock : {"lockstep", "realtime"}) {
+    SCOPED_TRACE(clock);
+    Bus bus(kDomain);
+    dds::Topic t_b(bus.p, &pivot_msg_SensorState_desc, "SensorState_b", dds::qos::stream());
+    dds::Reader<pivot_msg_SensorState> lane_b(bus.p, t_b, dds::qos::stream_history(2000));
+    // Real time with the backup tick on core 1 and the shipped placement (SCHED_FIFO where permitted).
+    const std::vector<std::pair<std::string, std::string>> env =
+        clock == "realtime" ? std::vector<std::pair<std::string, std::string>>{{"PIVOT_PLACEMENT", ""}, {"PIVOT_BACKUP_TICK", "1"}}
+                            : std::vector<std::pair<std::string, std::string>>{};
+    test::ChildProcess plant({PIVOT_PLANT_BIN, "--domain", std::to_string(kDomain), "--clock", clock, "--initial", "crouched"},
+                             tmp_path("plant_lane_b_" + clock + ".log"), env);
+    std::map<std::uint64_t, pivot_msg_SensorState> a, b;
+    const double torque[6] = {0, 0, 0, 0, 0, 0};
+    const auto t0 = std::chrono::steady_clock::now();
+    while (a.size() < 300 && std::chrono::steady_clock::now() - t0 < 10s) {
+      auto s = bus.next(bus.sensor, 100ms);
+      if (!s) continue;
+      if (a.emplace(s->seq, *s).second && clock == "lockstep") bus.answer(s->seq, torque);
+      while (auto m = lane_b.take()) b.emplace(m->seq, *m);
+    }
+    ASSERT_GE(a.size(), 300u) << plant.log();
+    std::this_thread::sleep_for(50ms);
+    while (auto m = lane_b.take()) b.emplace(m->seq, *m);
+    int missing = 0, different = 0;
+    for (const auto& [seq, sample] : a) {
+      if (seq < 5) continue;  // before the second reader had matched
+      const auto it = b.find(seq);
+      if (it == b.end())
+        ++missing;
+      else if (!same_sample(sample, it->second))
+        ++different;
+    }
+    EXPECT_EQ(different, 0);
+    EXPECT_EQ(plant.stop(), 0);
+    const std::string log = plant.log();
+    if (clock == "realtime") {
+      EXPECT_NE(log.find("placement of lane b's sensor samples: pinned to cores 1"), std::string::npos) << log;
+      // A sample the thread had not taken when the next came (core 1 stalled) is replaced and
+      // counted, never lost silently: what is missing is at most what the plant counted.
+      const std::smatch m = [&] {
+        std::smatch r;
+        std::regex_search(log, r, std::regex(R"(lane b's sensor samples from core 1: (\d+) of (\d+) handed over \((\d+) replaced)"));
+        return r;
+      }();
+      ASSERT_EQ(m.size(), 4u) << log;
+      EXPECT_LE(missing, std::stoi(m[3])) << "samples of SensorState never on SensorState_b, of " << a.size();
+      EXPECT_LT(missing, static_cast<int>(a.size()) / 10);
+      std::printf("[ measured ] real time: %d of %zu samples not on SensorState_b; the plant: %s of %s handed over, %s replaced\n", missing,
+                  a.size(), m.str(1).c_str(), m.str(2).c_str(), m.str(3).c_str());
+    } else {
+      EXPECT_EQ(missing, 0) << "samples of SensorState never on SensorState_b, of " << a.size();
+      EXPECT_EQ(log.find("lane b's sensor samples from core"), std::string::npos) << "lockstep: the tick writes both\n" << log;
+    }
+  }
 }
 
 TEST(PlantService, BadConfigurationExitsWithAClearError) {

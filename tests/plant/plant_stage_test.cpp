@@ -392,6 +392,24 @@ TEST(BackedUpTickSchedule, TheSecondIntakeSplitsTheLanesTakesBothOrIsOff) {
   unsetenv("PIVOT_SECOND_INTAKE");
 }
 
+TEST(BackedUpTickSchedule, LaneBsSensorSamplesArePacedWokenOrWrittenByTheTick) {
+  const std::string path = testing::TempDir() + "plant_lane_b_sensors.yaml";
+  auto load = [&](const std::string& extra) {
+    std::ofstream(path) << "robot: " << resolve_config("robot.yaml") << "\n" << extra;
+    return load_plant_service_config(path).backup_tick.lane_b_sensors;
+  };
+  unsetenv("PIVOT_LANE_B_SENSORS");
+  EXPECT_EQ(load("backup_tick: {cpu: 1}\n"), LaneBSensors::Paced) << "the default: from the backup's core, paced by the tick";
+  EXPECT_EQ(load("backup_tick: {cpu: 1, lane_b_sensors: woken}\n"), LaneBSensors::Woken);
+  EXPECT_EQ(load("backup_tick: {cpu: 1, lane_b_sensors: tick}\n"), LaneBSensors::Tick);
+  EXPECT_THROW(load("backup_tick: {cpu: 1, lane_b_sensors: core1}\n"), ConfigError);
+  setenv("PIVOT_LANE_B_SENSORS", "tick", 1);
+  EXPECT_EQ(load("backup_tick: {cpu: 1, lane_b_sensors: paced}\n"), LaneBSensors::Tick);
+  setenv("PIVOT_LANE_B_SENSORS", "later", 1);
+  EXPECT_THROW(load("backup_tick: {cpu: 1}\n"), ConfigError);
+  unsetenv("PIVOT_LANE_B_SENSORS");
+}
+
 TEST(SimControlHandler, RefusesWhatItCannotDoAndKeepsTheState) {
   Stage s;
   SimControlSample reset = sim(SimCommand::Reset);

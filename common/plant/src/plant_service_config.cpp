@@ -27,6 +27,16 @@ bool set_second_intake(BackupTickConfig& t, const std::string& v, const YamlRead
   return false;
 }
 
+// backup_tick.lane_b_sensors: paced | woken | tick; `r` reports a bad value.
+LaneBSensors parse_lane_b_sensors(const std::string& v, const YamlReader& r) {
+  if (v == "paced") return LaneBSensors::Paced;
+  if (v == "woken") return LaneBSensors::Woken;
+  if (v == "tick") return LaneBSensors::Tick;
+  r.fail("lane_b_sensors", "must be paced, woken or tick, not '" + v + "'");
+  return LaneBSensors::Paced;
+}
+const char* lane_b_sensors_name(LaneBSensors l) { return l == LaneBSensors::Paced ? "paced" : l == LaneBSensors::Woken ? "woken" : "tick"; }
+
 PlantEngine parse_engine(const std::string& s) {
   if (s == "ode") return PlantEngine::Ode;
   if (s == "model") return PlantEngine::Model;
@@ -115,7 +125,7 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   if (const std::string terrain = plant_terrain_path(r, path); !terrain.empty()) set_terrain_file(c.physics, terrain);
   if (r.has("backup_tick")) {
     const YamlReader b = r.child("backup_tick");
-    b.only_keys({"cpu", "grace_s", "second_intake", "second_intake_records"});
+    b.only_keys({"cpu", "grace_s", "second_intake", "second_intake_records", "lane_b_sensors"});
     BackupTickConfig& t = c.backup_tick;
     t.cpu = static_cast<int>(b.integer("cpu", t.cpu));
     t.grace_s = b.number("grace_s", t.grace_s);
@@ -123,6 +133,7 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
     const auto records = b.integer("second_intake_records", static_cast<long>(t.second_intake_records));
     if (records < 16 || records > 65536) b.fail("second_intake_records", "must be in 16..65536");
     t.second_intake_records = static_cast<std::uint64_t>(records);
+    t.lane_b_sensors = parse_lane_b_sensors(b.text("lane_b_sensors", lane_b_sensors_name(t.lane_b_sensors)), b);
     if (t.cpu < -1 || t.cpu >= CPU_SETSIZE) b.fail("cpu", "must be a core number, or -1 for none");
     if (!(t.grace_s > 0 && t.grace_s < 1.0 / c.physics.physics_rate_hz)) b.fail("grace_s", "must be > 0 and below one tick period");
   }
@@ -143,6 +154,9 @@ PlantServiceConfig load_plant_service_config(const std::string& path) {
   if (const char* e = std::getenv("PIVOT_SECOND_INTAKE"); e && *e)
     c.backup_tick.second_intake =
         set_second_intake(c.backup_tick, e, YamlReader::from_string(std::string("second_intake: ") + e, "$PIVOT_SECOND_INTAKE"));
+  if (const char* e = std::getenv("PIVOT_LANE_B_SENSORS"); e && *e)
+    c.backup_tick.lane_b_sensors =
+        parse_lane_b_sensors(e, YamlReader::from_string(std::string("lane_b_sensors: ") + e, "$PIVOT_LANE_B_SENSORS"));
   a.tick_s = 1.0 / c.physics.physics_rate_hz;
   a.torque_limit = load_robot_parameters(c.robot).torque_limit;
   return c;

@@ -13,6 +13,8 @@
 
 namespace pivot {
 
+enum class LaneBSensors { Paced, Woken, Tick };
+
 // Real time: a second thread on another core that serves a tick the primary core has not
 // started within the grace (pivot/plant/backed_up_tick_schedule.hpp).
 struct BackupTickConfig {
@@ -30,6 +32,12 @@ struct BackupTickConfig {
   std::uint64_t second_intake_records = 1024;  // the ring's capacity
   double relay_restart_s = 1.0;                // a relay that ended is started again after this
   double relay_hung_s = 0.25;                  // a relay whose heartbeat is older than this is hung: killed
+  // Lane b's sensor samples (SensorState_b; backup_tick.lane_b_sensors): paced, written by a
+  // thread on the backup's core that looks for each sample when it is due (the tick, above lane
+  // a's stages on core 0, sends lane a's sample and goes on, paying for no wake-up); woken, the
+  // same thread woken by the tick for each sample; tick, the tick writes both. Without a backup,
+  // or in lockstep, the tick writes both.
+  LaneBSensors lane_b_sensors = LaneBSensors::Paced;
 };
 
 struct PlantServiceConfig {
