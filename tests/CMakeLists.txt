@@ -332,6 +332,9 @@ set_tests_properties(Deploy.DampingEntriesAreJudgedCoveredOrUncovered PROPERTIES
 # How pivot bench --faults reads the plant's switch lines (deploy/tools/fault_bench.py).
 add_test(NAME Deploy.FaultBenchReadsEverySwitchLine COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/fault_bench_test.py)
 set_tests_properties(Deploy.FaultBenchReadsEverySwitchLine PROPERTIES LABELS "unit;faults" TIMEOUT 30)
+# Its latency figure: alternating pairs of walks without and with the standby lane, medians.
+add_test(NAME Deploy.FaultBenchLatencyIsTheMedianOfAlternatingRounds COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/fault_bench_latency_test.py)
+set_tests_properties(Deploy.FaultBenchLatencyIsTheMedianOfAlternatingRounds PROPERTIES LABELS "unit;faults" TIMEOUT 30)
 # What the MPC answers each paired sample with (the MPC service's decisions).
 add_executable(mpc_responder_test controller/mpc_responder_test.cpp)
 target_link_libraries(mpc_responder_test PRIVATE pivot_test_support)

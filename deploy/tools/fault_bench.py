@@ -12,8 +12,8 @@ Per stage and kind it prints and writes to DIR/fault_bench.json: faults, falls, 
 the ones no source could have covered: deploy/tools/damping_events.py), how often
 the faulted lane owned the joints, the switch time (the owner's last good command to the
 switch, from the plant's log) p50 / max, and the largest torque jump at those switches. Then
-the latency of the stack with and without the standby lane (two walks in the same command),
-and the machine's floor (pivot_jitter --cores 0,1) beside them. Timing is informative, never
+the latency of the stack with and without the standby lane (--latency-rounds pairs of walks in
+the same command, their order alternating, medians over the rounds), and the machine's floor (pivot_jitter --cores 0,1) beside them. Timing is informative, never
 pass/fail; Faults.StandbyLaneSurvivesEveryStageFault is the pass/fail test."""
 import argparse
 import datetime
@@ -224,13 +224,38 @@ def table(rows):
     return out
 
 
+def latency_rounds(a, env, keys):
+    """The stack's latency without and with the standby lane: `a.latency_rounds` pairs of walks,
+    the pair's order alternating (the shared machine's load drifts over minutes), each figure
+    the median over the rounds, and every round's own beside it."""
+    walks = {"without standby": [], "with standby": []}
+    ups = {"without standby": [], "with standby": ["--standby"]}
+    for r in range(a.latency_rounds):
+        order = ["without standby", "with standby"] if r % 2 == 0 else ["with standby", "without standby"]
+        for name in order:
+            print(f"  latency round {r + 1} of {a.latency_rounds}: {name}", flush=True)
+            d = os.path.join(a.out, f"latency-{name.replace(' ', '-')}" + (f"-{r + 1}" if r else ""))
+            walks[name].append(run_stack(d, a.domain, "realtime", a.latency_seconds, env, keys, up_args=ups[name]))
+    lat = {}
+    for name, ss in walks.items():
+        e2e = [s["hops_us"]["end_to_end"] for s in ss]
+        lat[name] = {"end_to_end_us": {"p50": statistics.median(e["p50"] for e in e2e), "p99": statistics.median(e["p99"] for e in e2e),
+                                       "max": max(e["max"] for e in e2e), "count": sum(e["count"] for e in e2e)},
+                     "rounds": [{"p50": e["p50"], "p99": e["p99"]} for e in e2e],
+                     "plant_to_estimator_us_p50": statistics.median(s["hops_us"]["plant_to_estimator"]["p50"] for s in ss),
+                     "deadline_misses": sum(s["deadline_misses"] for s in ss), "late_command_ticks": sum(s["late_command_ticks"] for s in ss),
+                     "damping_ticks": sum(s["damping_ticks"] for s in ss), "minutes": len(ss) * a.latency_seconds / 60}
+    return lat
+
+
 def main():
     ap = argparse.ArgumentParser(prog="pivot bench --faults", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--faults", action="store_true", help="(the mode's flag, as pivot bench passes it)")
     ap.add_argument("--out", default=os.path.join(ROOT, "run", time.strftime("faults-%Y%m%d-%H%M%S")))
     ap.add_argument("--domain", type=int, default=int(os.environ.get("PIVOT_DOMAIN", "0")))
     ap.add_argument("--rounds", type=int, default=2, help="each stage x kind this many times on separate processes (composed: +1)")
-    ap.add_argument("--latency-seconds", type=float, default=30, help="each of the two latency walks")
+    ap.add_argument("--latency-seconds", type=float, default=30, help="each latency walk")
+    ap.add_argument("--latency-rounds", type=int, default=3, help="pairs of latency walks without and with the standby lane")
     ap.add_argument("--insecure", action="store_true", help="the walks without DDS Security (by default each is secured)")
     ap.add_argument("--rejudge", metavar="DIR", help="judge a run's faults again from its plant logs (DIR/fault_bench.json and "
                     "DIR/{separate,composed,partition}/logs), rewrite its table and print it; nothing is run")
@@ -239,6 +264,9 @@ def main():
         return rejudge(a.rejudge)
     if not 1 <= a.rounds <= 10:
         print("pivot bench --faults: --rounds must be 1..10", file=sys.stderr)
+        return 2
+    if not 1 <= a.latency_rounds <= 10:
+        print("pivot bench --faults: --latency-rounds must be 1..10", file=sys.stderr)
         return 2
     os.makedirs(a.out, exist_ok=True)
     env = dict(os.environ)
@@ -284,11 +312,7 @@ def main():
                                      "backup_ticks", "sim_seconds")}
     print(f"  {json.dumps(stall)}", flush=True)
     print("pivot bench --faults: latency without and with the standby lane, and the machine's floor", flush=True)
-    lat = {}
-    for name, up in (("without standby", []), ("with standby", ["--standby"])):
-        s = run_stack(os.path.join(a.out, "latency-" + name.replace(" ", "-")), a.domain, "realtime", a.latency_seconds, env, keys, up_args=up)
-        lat[name] = {"end_to_end_us": s["hops_us"]["end_to_end"], "deadline_misses": s["deadline_misses"],
-                     "late_command_ticks": s["late_command_ticks"], "damping_ticks": s["damping_ticks"], "minutes": a.latency_seconds / 60}
+    lat = latency_rounds(a, env, keys)
     jitter_json = os.path.join(a.out, "jitter.json")
     subprocess.run([os.path.join(BIN, "pivot_jitter"), "--seconds", "20", "--cores", "0,1", "--json", jitter_json], check=True, env=env,
                    stdout=subprocess.DEVNULL)
@@ -335,8 +359,12 @@ def report(result, out):
           f"switch p50 {statistics.median(sw) if sw else 0:.1f} ms, max {max(sw, default=0):.1f} ms over {len(sw)} switches of an owning lane")
     for name, v in lat.items():
         e = v["end_to_end_us"]
-        print(f"latency {name:<16} p50 {e['p50']:.1f} us  p99 {e['p99']:.1f} us  deadline misses {v['deadline_misses'] / v['minutes']:.0f}/min"
-              f"  late commands {v['late_command_ticks']}  damping ticks {v['damping_ticks']}")
+        rounds = ", ".join(f"{r['p50']:.0f}/{r['p99']:.0f}" for r in v.get("rounds", []))
+        print(f"latency {name:<16} p50 {e['p50']:.1f} us  p99 {e['p99']:.1f} us (median of rounds {rounds})  "
+              f"deadline misses {v['deadline_misses'] / v['minutes']:.0f}/min  late commands {v['late_command_ticks']}  damping ticks {v['damping_ticks']}")
+    if "without standby" in lat and "with standby" in lat:
+        w, s = lat["without standby"]["end_to_end_us"], lat["with standby"]["end_to_end_us"]
+        print(f"the standby lane's cost: p50 {100 * (s['p50'] / w['p50'] - 1):+.1f} %, p99 {100 * (s['p99'] / w['p99'] - 1):+.1f} %")
     print(f"core 0 stalled 20 x 50 ms: {json.dumps(stall)}")
     print(f"machine floor (pivot_jitter --cores 0,1): {json.dumps(floor)[:300]}")
     print(f"wrote {os.path.join(out, 'fault_bench.json')}")
