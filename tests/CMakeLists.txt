@@ -294,7 +294,9 @@ endforeach()
 
 # (Keep this last.) Tests check behaviour, not speed: no test pins cores or runs at SCHED_FIFO (a lockstep stack
 # at SCHED_FIFO would starve a test running beside it), except the real-time stack test, which
-# runs the shipped placement. Placement's own decisions: latency_plumbing_test.
+# runs the shipped placement, and PlantService.LaneBsSensorStreamCarriesEverySampleOfLaneAs,
+# whose real-time plant (1 kHz, a quarter of a core) runs it for a second: lane b's sensor
+# thread exists only with the backup tick, a placement. Placement's own decisions: latency_plumbing_test.
 # Every process is secure by default and refuses a domain without an identity; the tests of
 # behaviour other than security run their processes --insecure (PIVOT_INSECURE=1), the security
 # tests give each process its identity (security_test, Stack.SecureLockstepWalksLikeTheOneProcessWiring,

@@ -52,6 +52,10 @@ def terrain_mjcf(terrain, log_dir):
 
 
 def load_launch(path, clock, plant, standby=False, plant_args=(), compose=False, terrain=None, mjcf=None, seed=None):
+    if standby and plant == "mujoco":
+        # It reads JointCommand in partition primary only and writes no SensorState_b (docs/hardware.md).
+        raise LaunchError("--standby needs a plant with the standby arbitration (ode or model): the MuJoCo plant obeys the "
+                          "primary lane only and writes no SensorState_b for lane b (docs/hardware.md)")
     try:
         with open(path) as f:
             doc = yaml.safe_load(f)

@@ -152,6 +152,15 @@ class LaunchTest(unittest.TestCase):
             pivot_up.load_launch(stack, "lockstep", "ode", seed=3)
         self.assertIn("--seed", str(e.exception))
 
+    def test_the_mujoco_plant_takes_no_standby_lane(self):
+        import pivot_up
+        stack = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "deploy", "launch", "stack.yaml")
+        with self.assertRaises(pivot_up.LaunchError) as e:
+            pivot_up.load_launch(stack, "lockstep", "mujoco", standby=True)
+        self.assertIn("SensorState_b", str(e.exception))
+        names = [s["name"] for s in pivot_up.load_launch(stack, "lockstep", "ode", standby=True)["services"]]
+        self.assertIn("estimator-b", names)
+
     def test_compose_replaces_the_components_by_the_composed_process(self):
         import pivot_up
         stack = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "deploy", "launch", "stack.yaml")
