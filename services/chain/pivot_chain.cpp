@@ -15,12 +15,13 @@
 // A component that fails stops the others and the process exits with its code (2 usage, 3
 // configuration, 1 other), so the supervisor restarts the chain as one unit.
 //
-// DDS Security is refused: Cyclone 0.10.2 checks a topic's creation against the permissions of
-// the first participant of the process's domain, not of the participant creating it (measured:
-// with the estimator's participant created first, the planner's GaitReference is refused; with
-// the planner's first, the estimator may create GaitReference, which its own permissions do
-// not grant). The components' own grants would not be enforced, so secured stacks run the
-// stages as separate processes (pivot up refuses --compose --secure).
+// DDS Security: Cyclone 0.10.2 checks a topic's creation against the permissions of the first
+// participant of the process's domain, not of the participant creating it (measured: with the
+// estimator's participant created first, the planner's GaitReference is refused; with the
+// planner's first, the estimator may create GaitReference, which its own permissions do not
+// grant). So a secured chain is one identity, `chain` (or `chain-b`), holding its components'
+// grants (deploy/launch/topics.yaml; Security.TheComposedChainWalksAsOneIdentity): the process
+// is the unit of authority, as it is the unit of restart.
 #include <unistd.h>
 
 #include <cstdlib>

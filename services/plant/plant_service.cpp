@@ -25,7 +25,7 @@
 #include "pivot/plant/command_ring.hpp"
 #include "pivot/plant/plant_tick_server.hpp"
 #include "pivot/plant/relay_keeper.hpp"
-#include "pivot/realtime/latest_handoff.hpp"
+#include "pivot/realtime/sample_handoff.hpp"
 
 extern char** environ;
 
@@ -173,7 +173,7 @@ class PlantService final : public PlantTransport {
     server_.run(max_seconds, dds::stop_requested);
     if (lane_b_sensors_) {
       log::info("lane b's sensor samples from core ", cfg_.backup_tick.cpu, ": ", lane_b_sensors_->delivered(), " of ",
-                lane_b_sensors_->posted(), " handed over (", lane_b_sensors_->superseded(), " replaced by a newer one first; ",
+                lane_b_sensors_->posted(), " handed over (", lane_b_sensors_->dropped(), " dropped from a full queue or at the stop; ",
                 cfg_.backup_tick.lane_b_sensors == LaneBSensors::Paced ? "paced" : "woken", ", ", lane_b_sensors_->wakes(),
                 " woken by the tick), written to SensorState_b when it had a reader; ", lane_b_write_errors_.load(), " writes failed");
       lane_b_sensors_.reset();
@@ -259,7 +259,7 @@ class PlantService final : public PlantTransport {
     CpuPlacement place;
     place.cpus = {cfg_.backup_tick.cpu};
     place.fifo_priority = cfg_.placement.fifo_priority > 1 ? cfg_.placement.fifo_priority - 1 : 0;
-    lane_b_sensors_ = std::make_unique<LatestHandoff<pivot_msg_SensorState>>(
+    lane_b_sensors_ = std::make_unique<SampleHandoff<pivot_msg_SensorState>>(
         [this](const pivot_msg_SensorState& m) {
           if (w_sensor_b_.matched() == 0) return;
           try {
@@ -289,7 +289,7 @@ class PlantService final : public PlantTransport {
   dds::ServiceCounters counters_;
   std::unique_ptr<SecondIntake> second_intake_;
   std::uint64_t heartbeats_ = 0;
-  std::unique_ptr<LatestHandoff<pivot_msg_SensorState>> lane_b_sensors_;  // before the writers go
+  std::unique_ptr<SampleHandoff<pivot_msg_SensorState>> lane_b_sensors_;  // before the writers go
   std::atomic<std::uint64_t> lane_b_write_errors_{0};
   dds::CommandIntake commands_;  // last: its listener goes first
 };

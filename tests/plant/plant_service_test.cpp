@@ -249,17 +249,17 @@ TEST(PlantService, LaneBsSensorStreamCarriesEverySampleOfLaneAs) {
     const std::string log = plant.log();
     if (clock == "realtime") {
       EXPECT_NE(log.find("placement of lane b's sensor samples: pinned to cores 1"), std::string::npos) << log;
-      // A sample the thread had not taken when the next came (core 1 stalled) is replaced and
-      // counted, never lost silently: what is missing is at most what the plant counted.
+      // Every sample, in order; one lost only from a full queue (core 1 stalled 64 ms), counted,
+      // never silently: what is missing is at most what the plant counted.
       const std::smatch m = [&] {
         std::smatch r;
-        std::regex_search(log, r, std::regex(R"(lane b's sensor samples from core 1: (\d+) of (\d+) handed over \((\d+) replaced)"));
+        std::regex_search(log, r, std::regex(R"(lane b's sensor samples from core 1: (\d+) of (\d+) handed over \((\d+) dropped)"));
         return r;
       }();
       ASSERT_EQ(m.size(), 4u) << log;
       EXPECT_LE(missing, std::stoi(m[3])) << "samples of SensorState never on SensorState_b, of " << a.size();
       EXPECT_LT(missing, static_cast<int>(a.size()) / 10);
-      std::printf("[ measured ] real time: %d of %zu samples not on SensorState_b; the plant: %s of %s handed over, %s replaced\n", missing,
+      std::printf("[ measured ] real time: %d of %zu samples not on SensorState_b; the plant: %s of %s handed over, %s dropped\n", missing,
                   a.size(), m.str(1).c_str(), m.str(2).c_str(), m.str(3).c_str());
     } else {
       EXPECT_EQ(missing, 0) << "samples of SensorState never on SensorState_b, of " << a.size();

@@ -1,6 +1,7 @@
-// pivot::LatestHandoff: every value reaches the sink while it keeps up; a slow sink gets the
-// newest and the ones in between are counted, never queued; the poster never waits for the sink.
-#include "pivot/realtime/latest_handoff.hpp"
+// pivot::SampleHandoff: every value reaches the sink, in order, from the handoff's own thread;
+// a sink stalled past the queue's capacity loses the oldest values, counted; the poster never
+// waits for the sink.
+#include "pivot/realtime/sample_handoff.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,10 +27,10 @@ bool eventually(F f) {
 
 }  // namespace
 
-TEST(LatestHandoff, EveryValueReachesASinkThatKeepsUp) {
+TEST(SampleHandoff, EveryValueReachesASinkThatKeepsUp) {
   std::mutex m;
   std::vector<int> seen;
-  pivot::LatestHandoff<int> h(
+  pivot::SampleHandoff<int> h(
       [&](const int& v) {
         std::lock_guard lock(m);
         seen.push_back(v);
@@ -40,44 +41,46 @@ TEST(LatestHandoff, EveryValueReachesASinkThatKeepsUp) {
     ASSERT_TRUE(eventually([&] { return h.delivered() == static_cast<std::uint64_t>(i); })) << "value " << i;
   }
   EXPECT_EQ(h.posted(), 50u);
-  EXPECT_EQ(h.superseded(), 0u);
+  EXPECT_EQ(h.dropped(), 0u);
   std::lock_guard lock(m);
   ASSERT_EQ(seen.size(), 50u);
   for (int i = 0; i < 50; ++i) EXPECT_EQ(seen[i], i + 1);
 }
 
-TEST(LatestHandoff, ASlowSinkGetsTheNewestAndTheSkippedAreCounted) {
+TEST(SampleHandoff, ASlowSinkGetsEveryValueInOrderAndAFullQueueDropsTheOldest) {
   std::atomic<bool> release{false};
   std::atomic<int> in_sink{0};
   std::mutex m;
   std::vector<int> seen;
-  pivot::LatestHandoff<int> h(
+  pivot::SampleHandoff<int> h(
       [&](const int& v) {
         ++in_sink;
         while (!release) std::this_thread::sleep_for(1ms);
         std::lock_guard lock(m);
         seen.push_back(v);
       },
-      {}, "handoff-test");
+      {}, "handoff-test", {}, 4);
   h.post(1);
   ASSERT_TRUE(eventually([&] { return in_sink == 1; }));  // the thread holds 1 in the sink
   const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 2; i <= 10; ++i) h.post(i);  // 2..9 replaced one by the next, 10 waits
+  for (int i = 2; i <= 5; ++i) h.post(i);  // 2..5 wait: the queue holds 4
+  EXPECT_EQ(h.dropped(), 0u);
+  for (int i = 6; i <= 10; ++i) h.post(i);  // each pushes out the oldest waiting: 2..6
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s) << "post waited for the sink";
-  EXPECT_EQ(h.superseded(), 8u);
+  EXPECT_EQ(h.dropped(), 5u);
   release = true;
-  ASSERT_TRUE(eventually([&] { return h.delivered() == 2; }));
+  ASSERT_TRUE(eventually([&] { return h.delivered() == 5; }));
   EXPECT_EQ(h.posted(), 10u);
   std::lock_guard lock(m);
-  EXPECT_EQ(seen, (std::vector<int>{1, 10}));
+  EXPECT_EQ(seen, (std::vector<int>{1, 7, 8, 9, 10}));
 }
 
-TEST(LatestHandoff, StoppingLeavesOutAndCountsAValueNotYetTaken) {
+TEST(SampleHandoff, StoppingLeavesOutAndCountsAValueNotYetTaken) {
   std::atomic<bool> release{false};
   std::atomic<int> in_sink{0};
   std::thread releaser;
   {
-    pivot::LatestHandoff<int> h(
+    pivot::SampleHandoff<int> h(
         [&](const int&) {
           ++in_sink;
           while (!release) std::this_thread::sleep_for(1ms);
@@ -90,18 +93,18 @@ TEST(LatestHandoff, StoppingLeavesOutAndCountsAValueNotYetTaken) {
       std::this_thread::sleep_for(20ms);
       release = true;
     });
-    EXPECT_EQ(h.superseded(), 0u);
+    EXPECT_EQ(h.dropped(), 0u);
     // The destructor runs here: it waits for the sink's 1, and leaves 2 out.
   }
   releaser.join();
   EXPECT_EQ(in_sink, 1) << "a value posted before the stop was handed over after it";
 }
 
-TEST(LatestHandoff, ThePlacementIsAppliedToTheHandoffsThreadAndReported) {
+TEST(SampleHandoff, ThePlacementIsAppliedToTheHandoffsThreadAndReported) {
   pivot::CpuPlacement p;
   p.cpus = {0};
   std::atomic<int> cpu{-1};
-  pivot::LatestHandoff<int> h([&](const int&) { cpu = sched_getcpu(); }, p, "handoff-test");
+  pivot::SampleHandoff<int> h([&](const int&) { cpu = sched_getcpu(); }, p, "handoff-test");
   ASSERT_FALSE(h.placement().applied.empty()) << "pinning to core 0 is always permitted";
   EXPECT_EQ(h.placement().applied.front(), "pinned to cores 0");
   h.post(1);
@@ -111,11 +114,16 @@ TEST(LatestHandoff, ThePlacementIsAppliedToTheHandoffsThreadAndReported) {
 
 // Paced (a producer with a period): the thread looks for each value when it is due, the poster
 // pays for no wake-up while values come on time; a paused producer's next value wakes it.
-TEST(LatestHandoff, PacedTheThreadFindsEachValueAndOnlyAPauseCostsThePosterAWakeUp) {
-  std::atomic<int> last{0};
+TEST(SampleHandoff, PacedTheThreadFindsEachValueAndOnlyAPauseCostsThePosterAWakeUp) {
+  std::atomic<int> last{0}, out_of_order{0};
   pivot::HandoffPacing pacing;
   pacing.period = 1ms;
-  pivot::LatestHandoff<int> h([&](const int& v) { last = v; }, {}, "handoff-test", pacing);
+  pivot::SampleHandoff<int> h(
+      [&](const int& v) {
+        if (v != last + 1) ++out_of_order;
+        last = v;
+      },
+      {}, "handoff-test", pacing);
   std::this_thread::sleep_for(20ms);  // nothing posted: parked
   auto next = std::chrono::steady_clock::now();
   for (int i = 1; i <= 200; ++i) {
@@ -125,14 +133,15 @@ TEST(LatestHandoff, PacedTheThreadFindsEachValueAndOnlyAPauseCostsThePosterAWake
   }
   ASSERT_TRUE(eventually([&] { return last == 200; }));
   EXPECT_EQ(h.posted(), 200u);
-  EXPECT_EQ(h.delivered() + h.superseded(), 200u);
+  EXPECT_EQ(h.delivered(), 200u) << "every value";
+  EXPECT_EQ(out_of_order, 0) << "in order";
+  EXPECT_EQ(h.dropped(), 0u);
   // The first post woke the parked thread; the others were found by it. A stall of this test
   // process of more than park_after (5 ms) would cost one more: allow a few, not one per post.
   EXPECT_GE(h.wakes(), 1u);
   EXPECT_LE(h.wakes(), 5u) << "the poster woke the paced thread " << h.wakes() << " times in 200 posts";
-  std::printf("[ measured ] paced: %llu of 200 delivered, %llu replaced, %llu wake-ups paid by the poster\n",
-              static_cast<unsigned long long>(h.delivered()), static_cast<unsigned long long>(h.superseded()),
-              static_cast<unsigned long long>(h.wakes()));
+  std::printf("[ measured ] paced: %llu of 200 delivered, %llu wake-ups paid by the poster\n",
+              static_cast<unsigned long long>(h.delivered()), static_cast<unsigned long long>(h.wakes()));
   const std::uint64_t wakes = h.wakes();
   std::this_thread::sleep_for(30ms);  // the producer pauses: the thread parks
   const auto t0 = std::chrono::steady_clock::now();
@@ -142,9 +151,9 @@ TEST(LatestHandoff, PacedTheThreadFindsEachValueAndOnlyAPauseCostsThePosterAWake
   EXPECT_EQ(h.wakes(), wakes + 1) << "a value after a pause wakes the parked thread";
 }
 
-TEST(LatestHandoff, WokenEveryPostToASleepingThreadIsAWakeUp) {
+TEST(SampleHandoff, WokenEveryPostToASleepingThreadIsAWakeUp) {
   std::atomic<int> last{0};
-  pivot::LatestHandoff<int> h([&](const int& v) { last = v; }, {}, "handoff-test");
+  pivot::SampleHandoff<int> h([&](const int& v) { last = v; }, {}, "handoff-test");
   for (int i = 1; i <= 20; ++i) {
     std::this_thread::sleep_for(2ms);  // the thread is back asleep
     h.post(i);

@@ -1,9 +1,11 @@
 #pragma once
-// A thread of its own that hands the newest value posted to a sink: the poster (e.g. the
-// plant's tick, at a high SCHED_FIFO priority on its core) pays for a copy and a wake-up, the
-// sink's work (e.g. a second DDS write) runs on the handoff's core instead. One slot: a value
-// the thread has not taken yet when the next one is posted is replaced, and counted
-// (superseded), never queued, so a slow sink never holds up the poster or grows a backlog.
+// A thread of its own that hands every value posted to a sink, in order: the poster (e.g. the
+// plant's tick, at a high SCHED_FIFO priority on its core) pays for a copy, the sink's work
+// (e.g. a second DDS write) runs on the handoff's core instead. Every value, not the newest: a
+// standby controller lane fed through it must see the very samples the primary sees, or its
+// answers drift from the primary's (its QP runs every few samples it has taken). The queue is
+// bounded (`capacity`, allocated once): a value posted to a full queue pushes out the oldest
+// waiting one, counted (dropped), so a stalled sink never holds up the poster or grows memory.
 //
 // How the thread learns of a value (HandoffPacing): woken, post() wakes it, a system call and,
 // with the thread on another core, an interrupt sent, both paid by the poster; paced, for a
@@ -15,13 +17,14 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <mutex>
-#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "pivot/realtime/cpu_placement.hpp"
 
@@ -34,24 +37,25 @@ struct HandoffPacing {
 };
 
 template <class T>
-class LatestHandoff {
+class SampleHandoff {
  public:
   using Sink = std::function<void(const T&)>;
   using Clock = std::chrono::steady_clock;
 
   // Starts the thread; it applies `placement` to itself (pivot/realtime/cpu_placement.hpp) and
   // is named `thread_name` (at most 15 characters are kept). Returns once the thread is placed.
-  LatestHandoff(Sink sink, const CpuPlacement& placement, const std::string& thread_name, HandoffPacing pacing = {})
-      : sink_(std::move(sink)), pacing_(pacing), posted_at_(Clock::now()) {
+  SampleHandoff(Sink sink, const CpuPlacement& placement, const std::string& thread_name, HandoffPacing pacing = {},
+                std::size_t capacity = 64)
+      : sink_(std::move(sink)), pacing_(pacing), ring_(capacity < 1 ? 1 : capacity), posted_at_(Clock::now()) {
     thread_ = std::thread([this, placement, thread_name] { run(placement, thread_name); });
     std::unique_lock lock(mutex_);
     cv_.wait(lock, [this] { return placed_; });
   }
-  LatestHandoff(const LatestHandoff&) = delete;
-  LatestHandoff& operator=(const LatestHandoff&) = delete;
-  // Stops the thread after the value it is handing over, if any; a value posted and not yet
-  // taken is left out (counted as superseded).
-  ~LatestHandoff() {
+  SampleHandoff(const SampleHandoff&) = delete;
+  SampleHandoff& operator=(const SampleHandoff&) = delete;
+  // Stops the thread after the value it is handing over, if any; values still waiting are left
+  // out (counted as dropped).
+  ~SampleHandoff() {
     {
       std::lock_guard lock(mutex_);
       stop_ = true;
@@ -60,14 +64,19 @@ class LatestHandoff {
     thread_.join();
   }
 
-  // Never waits for the sink: at most the slot's lock, held by the thread only to take a copy;
+  // Never waits for the sink: at most the queue's lock, held by the thread only to take a copy;
   // paced, no system call unless the thread is parked.
   void post(const T& value) {
     bool wake;
     {
       std::lock_guard lock(mutex_);
-      if (slot_) ++superseded_;
-      slot_ = value;
+      if (count_ == ring_.size()) {  // full: the oldest waiting value makes room
+        head_ = (head_ + 1) % ring_.size();
+        --count_;
+        ++dropped_;
+      }
+      ring_[(head_ + count_) % ring_.size()] = value;
+      ++count_;
       ++posted_;
       posted_at_ = Clock::now();
       wake = pacing_.period.count() == 0 || parked_;
@@ -80,8 +89,8 @@ class LatestHandoff {
   const PlacementOutcome& placement() const { return placement_; }
   std::uint64_t posted() const { return counted(posted_); }
   std::uint64_t delivered() const { return counted(delivered_); }
-  // Values replaced by a newer one before the thread took them.
-  std::uint64_t superseded() const { return counted(superseded_); }
+  // Values pushed out of a full queue, or left waiting at the stop.
+  std::uint64_t dropped() const { return counted(dropped_); }
   // Posts that found the thread asleep and woke it (paced: only after it parked).
   std::uint64_t wakes() const { return counted(wakes_); }
 
@@ -95,25 +104,27 @@ class LatestHandoff {
       placed_ = true;
     }
     cv_.notify_all();
+    T value{};
     for (;;) {
-      std::optional<T> value;
       {
         std::unique_lock lock(mutex_);
         wait_for_value(lock);
         if (stop_) {
-          if (slot_) ++superseded_;
+          dropped_ += count_;
+          count_ = 0;
           return;
         }
-        value = std::move(slot_);
-        slot_.reset();
+        value = ring_[head_];
+        head_ = (head_ + 1) % ring_.size();
+        --count_;
       }
-      sink_(*value);
+      sink_(value);
       std::lock_guard lock(mutex_);
       ++delivered_;
     }
   }
   void wait_for_value(std::unique_lock<std::mutex>& lock) {
-    const auto ready = [this] { return stop_ || slot_.has_value(); };
+    const auto ready = [this] { return stop_ || count_ > 0; };
     if (pacing_.period.count() > 0) {
       const Clock::time_point due = posted_at_ + pacing_.period, park = due + pacing_.park_after;
       while (!ready()) {
@@ -139,11 +150,12 @@ class LatestHandoff {
   const HandoffPacing pacing_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
-  std::optional<T> slot_;
+  std::vector<T> ring_;  // the queue: count_ values from head_
+  std::size_t head_ = 0, count_ = 0;
   Clock::time_point posted_at_;  // of the newest value
   bool placed_ = false, stop_ = false, parked_ = false, waiting_ = false;
   PlacementOutcome placement_;
-  std::uint64_t posted_ = 0, delivered_ = 0, superseded_ = 0, wakes_ = 0;
+  std::uint64_t posted_ = 0, delivered_ = 0, dropped_ = 0, wakes_ = 0;
   std::thread thread_;  // started in the constructor, once the members above exist
 };
 
