@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <set>
 
 #include "pivot/controller/momentum_transfer.hpp"
 #include "pivot/controller/walking_controller.hpp"
@@ -408,4 +409,33 @@ TEST(Mpc, DefaultConfigEqualsTheDeployedConfig) {
   EXPECT_EQ(d.bound_tolerance, deployed.mpc.bound_tolerance);
   EXPECT_EQ(d.bounds_all_steps, deployed.mpc.bounds_all_steps);
   EXPECT_EQ(d.dual_max_iterations, deployed.mpc.dual_max_iterations);
+}
+
+// The QP's schedule: the first sample of a step, then every qp_period_ticks-th sample counted
+// from the step's first sample by time. A lane that missed a sample solves on the next one it
+// takes and then on the same samples as a lane that missed none (counting the samples taken,
+// one missed sample put the two lanes' QPs on different samples for the rest of the step, and
+// their answers apart: docs/operations.md "A receive path per core").
+TEST(Mpc, TheQpRunsOnTheSameSamplesWhicheverSamplesALaneMissed) {
+  const ControllerConfig config = load_controller_config(resolve_config("controller.yaml"));
+  ASSERT_EQ(config.qp_period_ticks, 5);
+  const CanonicalState walking = load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking").state;
+  const double t0 = 12.345;
+  const StepStart start = WalkingController::step_start_of(robot(), t0, walking.q);
+  const GaitPlan plan = nominal_plan(walking.q, walking.qd);
+  auto solved_on = [&](const std::set<int>& missed) {
+    MpcStage stage(robot(), config);
+    std::set<int> solved;
+    for (int k = 0; k <= 30; ++k) {
+      if (missed.count(k)) continue;
+      if (stage.update(t0 + k * config.tick_s, 3, walking.q, walking.qd, plan, start, t0).solved) solved.insert(k);
+    }
+    return solved;
+  };
+  const std::set<int> every{0, 5, 10, 15, 20, 25, 30};
+  EXPECT_EQ(solved_on({}), every);
+  EXPECT_EQ(solved_on({7}), every) << "a sample between two solves";
+  EXPECT_EQ(solved_on({5}), (std::set<int>{0, 6, 10, 15, 20, 25, 30})) << "the solve's own sample: the next one, then in step";
+  EXPECT_EQ(solved_on({0, 1}), (std::set<int>{2, 5, 10, 15, 20, 25, 30})) << "the step's first samples";
+  EXPECT_EQ(solved_on({11, 12, 13, 14, 15, 16}), (std::set<int>{0, 5, 10, 17, 20, 25, 30}));
 }

@@ -78,7 +78,7 @@ MpcResponse MpcResponder::respond(const RobotStateSample& s, const std::optional
     ref.plan = plan_of_sample(model_, ref.params, ref.start, s.stamp_ns * 1e-9, s.q, s.qd);
   }
   MpcResponse r;
-  r.control = mpc_.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{});
+  r.control = mpc_.update(s.stamp_ns * 1e-9, s.step_index, s.q, s.qd, ref.plan, StepStart{}, ref.start.t_start);
   r.command = command(s.sensor_seq, now_ns);
   r.command.mode = CommandMode::Torque;
   r.command.torque = physical_from_actuated(r.control->u, s.stance);

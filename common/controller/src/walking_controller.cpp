@@ -158,11 +158,12 @@ void MpcStage::apply_torque_law(ControlStep& out) const {
 }
 
 ControlStep MpcStage::update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const GaitPlan& plan,
-                             const StepStart& start) {
+                             const StepStart& start, double step_t_start) {
   if (!started_ || step_index != step_index_) {
     step_index_ = step_index;
     started_ = true;
-    tick_ = 0;  // re-solve at the first tick of every step
+    step_first_time_ = time;
+    next_qp_ = 0;  // re-solve at the first tick of every step
   }
   ControlStep out;
   out.plan = plan;
@@ -176,7 +177,14 @@ ControlStep MpcStage::update(double time, unsigned step_index, const Eigen::Vect
       solve_time_ = t;
     }
   }
-  if (tick_ % config_.qp_period_ticks == 0) {
+  // The sample's number in the step, from the step's first sample as the plan has it (the
+  // same for every lane that planned from it; within 0.1 s before the first this stage took,
+  // never a previous step's), else as this stage took it.
+  const bool planned = std::isfinite(step_t_start) && step_t_start <= time + 0.5 * config_.tick_s && step_t_start >= step_first_time_ - 0.1;
+  const double t0 = planned ? step_t_start : step_first_time_;
+  const long sample = std::lround((time - t0) / config_.tick_s);
+  if (sample >= next_qp_) {
+    next_qp_ = (std::max(sample, 0L) / config_.qp_period_ticks + 1) * config_.qp_period_ticks;
     const MpcProblem problem = mpc_problem(out.outputs, out.plan);
     if (worker_) {
       bool needs_ipopt = false;
@@ -188,7 +196,6 @@ ControlStep MpcStage::update(double time, unsigned step_index, const Eigen::Vect
     solve_time_ = time;
     out.solved = true;
   }
-  ++tick_;
   out.mpc = last_;
   // Hold the QP's input sequence between solves: mu_k for the k-th interval of dT.
   const int k = std::clamp(static_cast<int>((time - solve_time_) / config_.mpc.dt), 0, static_cast<int>(last_.mu.cols()) - 1);

@@ -6,6 +6,7 @@
 #include "pivot/controller/mpc.hpp"
 #include "pivot/controller/outputs.hpp"
 
+#include <limits>
 #include <memory>
 
 namespace pivot {
@@ -69,14 +70,18 @@ class GaitPlannerStage {
   unsigned step_index_ = 0;
 };
 
-// The MPC's half: outputs and Lie derivatives for a plan, the QP on its schedule (every
-// qp_period_ticks and at the first tick of each step), feedback linearization every tick.
+// The MPC's half: outputs and Lie derivatives for a plan, the QP on its schedule (at the first
+// tick of each step, then on the samples qp_period_ticks apart counted from the step's first
+// sample by their time, not by how many this stage took: two lanes, one of which missed a
+// sample, still solve on the same samples), feedback linearization every tick.
 class MpcStage {
  public:
   MpcStage(const BipedModel& model, const ControllerConfig& config);
   ~MpcStage();
+  // `step_t_start`: the time of the step's first sample as the plan has it (the QP's schedule
+  // counts from it); NaN: the first sample this stage took in the step.
   ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const GaitPlan& plan,
-                     const StepStart& start);
+                     const StepStart& start, double step_t_start = std::numeric_limits<double>::quiet_NaN());
   // The answer update() gives at the first tick of a step, with the QP solved at once (not by
   // the asynchronous worker); this stage's step, schedule and last solution are left as they were.
   ControlStep first_tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const GaitPlan& plan, const StepStart& start);
@@ -93,7 +98,8 @@ class MpcStage {
   MpcSolver mpc_;
   bool started_ = false;
   unsigned step_index_ = 0;
-  long tick_ = 0;
+  double step_first_time_ = 0;  // the first sample this stage took in the step
+  long next_qp_ = 0;            // the QP's next sample, counted from the step's first sample
   double solve_time_ = 0;
   MpcSolution last_;
   // Asynchronous Ipopt (async_qp): the newest problem that needs it, and its answer.
@@ -107,7 +113,8 @@ class WalkingController {
   WalkingController(const BipedModel& model, const ControllerConfig& config) : planner_(model, config.gait), mpc_(model, config) {}
   // (q, qd) in the stance frame; step_index increments at every impact.
   ControlStep update(double time, unsigned step_index, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
-    ControlStep out = mpc_.update(time, step_index, q, qd, planner_.update(time, step_index, q, qd), planner_.step_start());
+    const GaitPlan plan = planner_.update(time, step_index, q, qd);
+    ControlStep out = mpc_.update(time, step_index, q, qd, plan, planner_.step_start(), planner_.step_start().t_start);
     return out;
   }
   const StepStart& step_start() const { return planner_.step_start(); }
