@@ -21,7 +21,9 @@ gait:
   # orbit, the impact stays within impact_window of the nominal x_c-, the step ends early when the
   # lateral placement would be wider than step_width_max, and x_c+ goes where the next
   # step has the nominal orbit's energy, with z_c_dot- of [PA eq. 16] held to [zc_dot_min,
-  # zc_dot_max]. Every bound holds on the nominal orbit, which it leaves unchanged.
+  # zc_dot_max]. Pushed back so far that the LIP turns the COM back before the window, the step
+  # is due at once with the foot behind the COM (a step behind, catch_offset). Every bound holds on
+  # the nominal orbit, which it leaves unchanged.
   step_adaptation:
     enabled: true
     impact_window: 0.03    # [m]
@@ -30,7 +32,10 @@ gait:
     xc_plus_min: -0.32     # [m]
     xc_plus_max: -0.06     # [m]
     step_width_max: 0.34   # [m]
-    min_step_advance: 0.2  # x_c- - x_c+ of the step, at least [m]
+    min_step_advance: 0.2  # x_c- - x_c+ of a step the width bound ends, at least [m] ...
+    min_step_time: 0.15    # ... or this long after its start, if sooner [s]
+    low_energy_margin: 0.5 # below the nominal energy: x_c+ = -0.5 l_y+ / sqrt(g z0), the COM passes the next foot
+    catch_offset: 0.06     # the LIP turns the COM back short of the window: a step behind, due now, 6 cm behind the COM [m]
     due_overshoot: 0.02    # a step due now: its swing ends this far behind x_c [m]
 mpc:
   dt: 0.02           # Delta T of [PA eq. 32] [s]

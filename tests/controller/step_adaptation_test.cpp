@@ -169,6 +169,76 @@ TEST(StepAdaptation, AFootExpectedHigherHasItsMomentumLossInThePlacement) {
   EXPECT_THROW(load_gait_parameters(YamlReader::from_string("step_adaptation: {rise_gain: 3.0}\n", "test")), std::exception);
 }
 
+TEST(StepAdaptation, PushedBackSoFarThatTheComTurnsBackTheStepIsTakenBehindIt) {
+  GaitParameters g = adaptive();
+  g.adaptation.catch_offset = 0.06;
+  const GaitParameters without = adaptive();
+  const double k = std::sqrt(kG * g.z0);
+  PlannerState s = on_orbit(g, 0.05);
+  s.ly = 0.2;  // l_y^2 < g z0 x_c^2 with x_c < 0: the LIP turns the COM back before the pivot
+  ASSERT_LT(s.ly * s.ly, k * k * s.xc * s.xc);
+  const GaitPlan a = plan_step(g, kG, kStart, s), b = plan_step(without, kG, kStart, s);
+  EXPECT_TRUE(a.valid) << a.reason;
+  EXPECT_EQ(a.T, 0) << "due now";
+  EXPECT_NEAR(a.xs_target, s.xc - 0.06, 1e-12) << "the foot 6 cm behind the COM";
+  EXPECT_LT(value_of(a.x_end), s.xc) << "the swing trajectories end behind x_c";
+  EXPECT_LT(a.zs_d.value(s.xc), 0) << "so the foot goes down now";
+  EXPECT_EQ(a.zc_dot_target, 0);
+  EXPECT_GT(b.xs_target, 0) << "without it, the paper's impact ahead of the pivot, never reached";
+  // A COM already moving back: the foot further behind, so it does not pass back over it.
+  s.ly = -0.1;
+  EXPECT_NEAR(plan_step(g, kG, kStart, s).xs_target, s.xc - 0.06 - 0.1 / k, 1e-12);
+  // Not in the step's first catch_min_advance: the momenta there are the touchdown's.
+  PlannerState early = s;
+  early.xc = kStart.xc_plus + 0.5 * g.adaptation.catch_min_advance;
+  early.ly = 0.1;
+  EXPECT_GT(plan_step(g, kG, kStart, early).xs_target, 0);
+  // On the orbit, nothing changes.
+  for (const double t : {0.0, 0.2, 0.4}) {
+    const PlannerState o = on_orbit(g, t);
+    EXPECT_EQ(plan_step(g, kG, kStart, o).xs_target, plan_step(without, kG, kStart, o).xs_target) << t;
+  }
+}
+
+TEST(StepAdaptation, BelowTheNominalEnergyTheNextFootIsWhereTheComPassesItWithMargin) {
+  GaitParameters g = adaptive();
+  g.adaptation.low_energy_margin = 0.5;
+  const GaitParameters without = adaptive();
+  const Lip lip{g.z0, kG};
+  const double k = std::sqrt(kG * g.z0);
+  for (const double ly : {0.1, 0.16, 0.3}) {
+    const StepPlacement<double> p = place_step<double>(g, lip, 0.02, ly);
+    const double ly_plus = ly + (0.02 - p.xc_plus) * p.zc_dot;  // [PA eq. 16]
+    EXPECT_NEAR(p.xc_plus, -0.5 * ly_plus / k, 1e-12) << ly;
+    EXPECT_NEAR(ly_plus * ly_plus - k * k * p.xc_plus * p.xc_plus, 0.75 * ly_plus * ly_plus, 1e-12) << "the COM passes the foot";
+    EXPECT_EQ(place_step<double>(without, lip, 0.02, ly).xc_plus, without.adaptation.xc_plus_max) << ly;
+  }
+  const StepPlacement<double> nominal = place_step<double>(g, lip, nominal_impact_x(g, lip), g.Ly_minus);
+  EXPECT_NEAR(nominal.xc_plus, g.x_star, 1e-12) << "on the orbit, the paper's";
+}
+
+TEST(StepAdaptation, ASlowStepTheWidthBoundEndsWaitsMinStepTimeNotTheAdvance) {
+  GaitParameters g = adaptive(), unguarded = adaptive();
+  const GaitParameters without = adaptive();
+  g.adaptation.min_step_time = 0.25;
+  unguarded.adaptation.min_step_advance = 0;
+  PlannerState s;
+  s.xc = kStart.xc_plus + 0.03;  // 3 cm into the step, slow, and pushed outward
+  s.ly = 0.45;
+  s.yc = 0.1;
+  s.lx = -0.2;
+  s.t = 0.05;
+  const GaitPlan a = plan_step(g, kG, kStart, s), b = plan_step(without, kG, kStart, s);
+  const double t_width = plan_step(unguarded, kG, kStart, s).T;  // where the width bound alone ends it
+  ASSERT_LT(t_width, 0.20);
+  ASSERT_GT(b.ys_target, g.adaptation.step_width_max - 1e-9) << "the width bound acts";
+  EXPECT_NEAR(b.xL_minus, kStart.xc_plus + g.adaptation.min_step_advance, 1e-9) << "without: not before the advance";
+  EXPECT_NEAR(a.T, 0.20, 1e-9) << "with: 0.25 s after the step's start";
+  EXPECT_LT(a.T, b.T);
+  s.t = 0.15;  // 0.1 s left: the width bound's own time is later, and it holds
+  EXPECT_NEAR(plan_step(g, kG, kStart, s).T, t_width, 1e-9);
+}
+
 TEST(StepAdaptation, TheAdaptedPlanHasTheDerivativesOfItsFiniteDifferences) {
   // The width-bounded case (a root in the impact time) and the window case, in AutoDiff against
   // central differences of the plain plan: T, x_c-, x_s- and y_s- in each of (x_c, y_c, l_x, l_y).
@@ -178,19 +248,25 @@ TEST(StepAdaptation, TheAdaptedPlanHasTheDerivativesOfItsFiniteDifferences) {
   wide.lx -= 0.12;
   PlannerState fast = on_orbit(g, 0.05);
   fast.ly += 0.25;
-  for (const PlannerState& s0 : {wide, fast}) {
+  GaitParameters with_catch = g;
+  with_catch.adaptation.catch_offset = 0.06;
+  with_catch.adaptation.low_energy_margin = 0.5;
+  PlannerState back = on_orbit(g, 0.05);
+  back.ly = -0.1;
+  for (const PlannerState& s0 : {wide, fast, back}) {
     PlannerStateT<AD> s;
     const double v[4] = {s0.xc, s0.yc, s0.lx, s0.ly};
     AD* f[4] = {&s.xc, &s.yc, &s.lx, &s.ly};
     for (int i = 0; i < 4; ++i) *f[i] = AD(v[i], 4, i);
-    const GaitPlanT<AD> p = plan_step<AD>(g, kG, kStart, s);
+    const GaitParameters& gp = &s0 == &back ? with_catch : g;
+    const GaitPlanT<AD> p = plan_step<AD>(gp, kG, kStart, s);
     for (int i = 0; i < 4; ++i) {
       const double h = 1e-6;
       double vp[4] = {v[0], v[1], v[2], v[3]}, vm[4] = {v[0], v[1], v[2], v[3]};
       vp[i] += h;
       vm[i] -= h;
-      const GaitPlan a = plan_step(g, kG, kStart, PlannerState{vp[0], vp[1], vp[2], vp[3]});
-      const GaitPlan b = plan_step(g, kG, kStart, PlannerState{vm[0], vm[1], vm[2], vm[3]});
+      const GaitPlan a = plan_step(gp, kG, kStart, PlannerState{vp[0], vp[1], vp[2], vp[3]});
+      const GaitPlan b = plan_step(gp, kG, kStart, PlannerState{vm[0], vm[1], vm[2], vm[3]});
       EXPECT_NEAR(p.T.derivatives()(i), (a.T - b.T) / (2 * h), 1e-4) << i;
       EXPECT_NEAR(p.xL_minus.derivatives()(i), (a.xL_minus - b.xL_minus) / (2 * h), 1e-4) << i;
       EXPECT_NEAR(p.xs_target.derivatives()(i), (a.xs_target - b.xs_target) / (2 * h), 1e-4) << i;
@@ -208,7 +284,8 @@ namespace {
 TEST(StepAdaptation, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   const GaitParameters g = load_gait_parameters(YamlReader::from_string(
       "step_adaptation: {enabled: true, impact_window: 0.02, zc_dot_min: -0.8, zc_dot_max: 0.2, xc_plus_min: -0.3,\n"
-      "                  xc_plus_max: -0.05, step_width_max: 0.3, min_step_advance: 0.1, due_overshoot: 0.01}\n",
+      "                  xc_plus_max: -0.05, step_width_max: 0.3, min_step_advance: 0.1, due_overshoot: 0.01,\n"
+      "                  min_step_time: 0.2, low_energy_margin: 0.4, catch_offset: 0.05, catch_min_advance: 0.04}\n",
       "test"));
   EXPECT_TRUE(g.adaptation.enabled);
   EXPECT_DOUBLE_EQ(g.adaptation.impact_window, 0.02);
@@ -219,6 +296,10 @@ TEST(StepAdaptation, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   EXPECT_DOUBLE_EQ(g.adaptation.step_width_max, 0.3);
   EXPECT_DOUBLE_EQ(g.adaptation.min_step_advance, 0.1);
   EXPECT_DOUBLE_EQ(g.adaptation.due_overshoot, 0.01);
+  EXPECT_DOUBLE_EQ(g.adaptation.min_step_time, 0.2);
+  EXPECT_DOUBLE_EQ(g.adaptation.low_energy_margin, 0.4);
+  EXPECT_DOUBLE_EQ(g.adaptation.catch_offset, 0.05);
+  EXPECT_DOUBLE_EQ(g.adaptation.catch_min_advance, 0.04);
   EXPECT_FALSE(load_gait_parameters(YamlReader::from_string("z0: 0.7\n", "test")).adaptation.enabled) << "off unless asked";
   EXPECT_THROW(load_gait_parameters(YamlReader::from_string("step_adaptation: {enable: true}\n", "test")), std::exception)
       << "a misspelt key is refused";
@@ -235,6 +316,9 @@ TEST(StepAdaptation, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   refused("step_adaptation: {xc_plus_max: -0.5}\n", "xc_plus_max");
   refused("step_adaptation: {step_width_max: 5}\n", "step_width_max");
   refused("step_adaptation: {min_step_advance: -1}\n", "min_step_advance");
+  refused("step_adaptation: {min_step_time: 5}\n", "min_step_time");
+  refused("step_adaptation: {low_energy_margin: 1.5}\n", "low_energy_margin");
+  refused("step_adaptation: {catch_offset: -0.1}\n", "catch_offset");
 }
 
 }  // namespace

@@ -28,6 +28,10 @@ void GaitParameters::validate() const {
   check(a.xc_plus_min > -0.6 && a.xc_plus_min <= x_star, "step_adaptation.xc_plus_min", a.xc_plus_min);
   check(a.xc_plus_max >= x_star && a.xc_plus_max < 0, "step_adaptation.xc_plus_max", a.xc_plus_max);
   check(a.min_step_advance >= 0 && a.min_step_advance <= 0.5, "step_adaptation.min_step_advance", a.min_step_advance);
+  check(a.min_step_time >= 0 && a.min_step_time <= 1.0, "step_adaptation.min_step_time", a.min_step_time);
+  check(a.low_energy_margin >= 0 && a.low_energy_margin < 1, "step_adaptation.low_energy_margin", a.low_energy_margin);
+  check(a.catch_offset >= 0 && a.catch_offset <= 0.2, "step_adaptation.catch_offset", a.catch_offset);
+  check(a.catch_min_advance >= 0.01 && a.catch_min_advance <= 0.3, "step_adaptation.catch_min_advance", a.catch_min_advance);
   check(a.due_overshoot >= 0 && a.due_overshoot <= 0.1, "step_adaptation.due_overshoot", a.due_overshoot);
   check(a.step_width_max > 0 && a.step_width_max <= 0.8, "step_adaptation.step_width_max", a.step_width_max);
   check(alip.step_time == 0 || (alip.step_time >= 0.15 && alip.step_time <= 1.5), "alip_footstep.step_time", alip.step_time);

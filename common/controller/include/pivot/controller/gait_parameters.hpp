@@ -32,8 +32,17 @@ struct StepAdaptation {
   double zc_dot_min = -1.0, zc_dot_max = 0.1;       // pre-impact z_c_dot range [m/s]
   double xc_plus_min = -0.32, xc_plus_max = -0.06;  // post-impact x_c range [m]
   double step_width_max = 0.34;                     // a wider y_s- ends the step early [m]
-  double min_step_advance = 0.2;                    // x_c- - x_c+ of this step, at least [m]
-  double due_overshoot = 0.02;                      // a due step's swing ends this far behind x_c [m]
+  double min_step_advance = 0.2;                    // x_c- - x_c+ of a step the width bound ends, at least [m],
+  double min_step_time = 0;                         // or this long after its start if that comes sooner [s] (0: off)
+  // Below the nominal energy after the impact, x_c+ = -low_energy_margin l_y+ / sqrt(g z0): the COM
+  // passes over the next foot with (1 - margin^2) of its kinetic share left (0: xc_plus_max).
+  double low_energy_margin = 0;
+  // A step behind: when the LIP turns the COM back short of the impact window (pushed back), the
+  // step is due now and its foot lands catch_offset behind the COM (further if the COM moves back),
+  // once x_c has advanced catch_min_advance from x_c+ (catch_offset 0: off, the paper's impact).
+  double catch_offset = 0;          // [m]
+  double catch_min_advance = 0.03;  // [m]
+  double due_overshoot = 0.02;      // a due step's swing ends this far behind x_c [m]
   // [PA eq. 16] has level feet. A foot landing h higher takes m h x_c_dot- of the momentum about
   // it (l_y+ = l_y- + z_c_dot- (x_c- - x_c+) - h x_c_dot-, x_c_dot- ~ l_y- / z0): the next foot is
   // expected rise_gain times as far above this one as this one is above the trailing foot

@@ -79,9 +79,10 @@ ImpactPlan<S> paper_impact(const GaitParameters& p, const Lip& lip, const Planne
 
 // With step adaptation (step_adaptation.hpp): the paper's impact x_c- kept within the window about
 // the nominal one, the step ended early when the lateral placement would be wider than the bound
-// (but not before x_c has advanced min_step_advance from the step's start: the first
-// milliseconds after a touchdown are mid-impact, and their momenta are not the LIP's), and x_c+
-// from place_step. Where the LIP does not reach the window, the paper's impact.
+// (but not before x_c has advanced min_step_advance from the step's start, or min_step_time has
+// passed: the first milliseconds after a touchdown are mid-impact, and their momenta are not the
+// LIP's), and x_c+ from place_step. Where the LIP does not reach the window: a step behind
+// (catch_offset), else the paper's impact.
 template <class S>
 ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const StepStart& start, const PlannerStateT<S>& s,
                              std::string& reason) {
@@ -101,6 +102,22 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
     im.xc_plus = pl.xc_plus;
     im.zc_dot = pl.zc_dot;
     im.lateral = lateral_target<S>(p, lip, lat, T, im.zc_dot);
+    return im;
+  };
+  // A step behind, due now: the LIP turns the COM back short of the window (pushed back). The foot
+  // lands catch_offset behind the COM, plus what a COM moving back needs not to pass back over it
+  // (|l_y| / sqrt(g z0)), so the next stance starts with x_c+ > 0 and falls forward. No impact
+  // momentum is planned: z_c_dot- = 0 ([PA eq. 16] keeps l_y).
+  const auto catch_step = [&](const PlannerStateT<S>& st) {
+    ImpactPlan<S> im;
+    im.T = S(0);
+    im.xL = st.xc;
+    const S back = value_of(st.ly) < 0 ? S(-st.ly) / S(std::sqrt(lip.g * lip.z0)) : S(0);
+    im.xc_plus = S(a.catch_offset) + back;  // x_s- = x_c- - x_c+: behind the COM
+    im.zc_dot = S(0);
+    im.lateral = lateral_target<S>(p, lip, lat, S(0), im.zc_dot);
+    // The swing trajectories end just behind x_c, so z_s^d is below the ground and the foot goes down.
+    im.x_touchdown = value_of(st.xc) - a.due_overshoot > start.xc_plus + 0.02 ? st.xc - S(a.due_overshoot) : S(start.xc_plus + 0.02);
     return im;
   };
   const double xn = nominal_impact_x(p, lip);
@@ -124,7 +141,10 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
     return im;
   }
   const S T = time_to_reach<S>(lip, sag, xL);
-  if (!std::isfinite(value_of(T))) return paper_impact<S>(p, lip, s, reason);
+  if (!std::isfinite(value_of(T))) {
+    if (a.catch_offset > 0 && value_of(s.xc) >= start.xc_plus + a.catch_min_advance) return catch_step(s);
+    return paper_impact<S>(p, lip, s, reason);
+  }
   ImpactPlan<S> im = at(T);
   // The step-width bound: if the placement at T is wider, end the step where it reaches the bound
   // (bisection in double, then one Newton step in S so the derivatives are those of the root). A
@@ -141,9 +161,13 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
       const S ft = at(S(t0)).lateral.ys() - S(a.step_width_max);
       im = at(std::abs(df) > 1e-9 ? S(t0) - ft / S(df) : S(t0));
     }
+    // Not before x_c has advanced min_step_advance, or min_step_time has passed, whichever comes first:
+    // a slow step (pushed back) reaches x_earliest late, if at all.
     const double x_earliest = start.xc_plus + a.min_step_advance;
     if (value_of(im.xL) < x_earliest) {
-      const S t = value_of(s.xc) < x_earliest ? time_to_reach<S>(lip, sag, S(x_earliest)) : S(0);
+      S t = value_of(s.xc) < x_earliest ? time_to_reach<S>(lip, sag, S(x_earliest)) : S(0);
+      const double t_min = std::max(0.0, a.min_step_time - (s.t - start.t_start));
+      if (a.min_step_time > 0 && !(value_of(t) <= t_min)) t = value_of(im.T) > t_min ? im.T : S(t_min);
       im = std::isfinite(value_of(t)) ? at(t) : at(S(0));
     }
   }

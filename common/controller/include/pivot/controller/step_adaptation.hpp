@@ -47,7 +47,8 @@ S time_to_reach(const Lip& lip, const SagittalLipT<S>& sag, const S& x_target) {
 // them, l_y+ = L_y* by [PA eq. 16] and x_c+ = x*: nothing changes. Beyond a bound z, l_y+ = a - z x_c+
 // with a = l_y- + z x_c- ([PA eq. 16], [PA eq. 15]), and x_c+ is put where the next step starts on
 // the nominal orbit's energy level l_y^2 - g z0 x^2 = E (conserved on the LIP): the negative root
-// of (g z0 - z^2) x^2 + 2 a z x - (a^2 - E) = 0; then x_c+ within its bounds.
+// of (g z0 - z^2) x^2 + 2 a z x - (a^2 - E) = 0; then x_c+ within its bounds. Below that energy,
+// xc_plus_max, or with low_energy_margin m the foot that the COM passes with margin.
 template <class S>
 struct StepPlacement {
   S xc_plus = S(0);  // post-impact x_c of the next step [m]
@@ -71,6 +72,13 @@ StepPlacement<S> place_step(const GaitParameters& p, const Lip& lip, const S& x_
   const S disc = qb * qb - S(4) * qa * qc;
   if (value_of(qc) < 0 && value_of(disc) >= 0 && value_of(qa) > 0) {
     r.xc_plus = (-qb - sqrt(disc)) / (S(2) * qa);
+  } else if (a.low_energy_margin > 0) {
+    // Not even the nominal energy after the impact: the next foot where the COM passes over it with
+    // margin, x_c+ = -m l_y+ / sqrt(g z0) with l_y+ = lin - z x_c+ [PA eq. 16].
+    const double k = std::sqrt(gz0), m = a.low_energy_margin;
+    r.xc_plus = clamp_scalar<S>(S(-m) * lin / S(k - m * z), a.xc_plus_min, -0.01);
+    r.zc_dot = clamp_scalar<S>((S(p.Ly_star) - ly_minus) / (x_minus - r.xc_plus), a.zc_dot_min, a.zc_dot_max);
+    return r;
   } else {
     r.xc_plus = S(a.xc_plus_max);  // not even the nominal energy after the impact: the shortest step
   }
