@@ -161,13 +161,14 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
       const S ft = at(S(t0)).lateral.ys() - S(a.step_width_max);
       im = at(std::abs(df) > 1e-9 ? S(t0) - ft / S(df) : S(t0));
     }
-    // Not before x_c has advanced min_step_advance, or min_step_time has passed, whichever comes first:
-    // a slow step (pushed back) reaches x_earliest late, if at all.
+    // Not before x_c has advanced min_step_advance; a slow step (pushed back), which reaches that
+    // more than min_step_time from now if at all, not before min_step_time after its start.
     const double x_earliest = start.xc_plus + a.min_step_advance;
     if (value_of(im.xL) < x_earliest) {
       S t = value_of(s.xc) < x_earliest ? time_to_reach<S>(lip, sag, S(x_earliest)) : S(0);
+      // Slow: x_earliest more than min_step_time away (or never reached).
       const double t_min = std::max(0.0, a.min_step_time - (s.t - start.t_start));
-      if (a.min_step_time > 0 && !(value_of(t) <= t_min)) t = value_of(im.T) > t_min ? im.T : S(t_min);
+      if (a.min_step_time > 0 && !(value_of(t) <= a.min_step_time)) t = value_of(im.T) > t_min ? im.T : S(t_min);
       im = std::isfinite(value_of(t)) ? at(t) : at(S(0));
     }
   }
