@@ -32,6 +32,7 @@ gait:
     xc_plus_min: -0.32     # [m]
     xc_plus_max: -0.06     # [m]
     step_width_max: 0.34   # [m]
+    step_cross_max: 0.3    # a crossing step (y_s- < 0: in front of the stance leg) past -0.3 m ends early too [m]
     min_step_advance: 0.2  # x_c- - x_c+ of a step the width bound ends, at least [m] ...
     min_step_time: 0.15    # ... or this long after its start, if sooner [s]
     low_energy_margin: 0.5 # below the nominal energy: x_c+ = -0.5 l_y+ / sqrt(g z0), the COM passes the next foot

@@ -113,6 +113,24 @@ TEST(StepAdaptation, ALateralPushOutwardEndsTheStepAtTheWidthBound) {
   EXPECT_TRUE(a.valid) << a.reason;
 }
 
+TEST(StepAdaptation, ACrossingStepPastTheCrossBoundEndsTheStepThere) {
+  GaitParameters g = adaptive(), without = adaptive();
+  g.adaptation.step_cross_max = 0.3;
+  g.adaptation.min_step_advance = without.adaptation.min_step_advance = 0;  // the bound alone
+  PlannerState s = on_orbit(g, 0.05);
+  s.lx += 0.5;  // pushed hard toward and over the stance foot: the capture law crosses the legs
+  const GaitPlan a = plan_step(g, kG, kStart, s), b = plan_step(without, kG, kStart, s);
+  ASSERT_LT(b.ys_target, -0.3) << "without the bound, a crossing step past it";
+  EXPECT_NEAR(a.ys_target, -0.3, 1e-6) << "with it, the step ends where the placement reaches it";
+  EXPECT_LT(a.T, b.T);
+  EXPECT_TRUE(a.valid) << a.reason;
+  // A smaller crossing, and the orbit: unchanged.
+  PlannerState small = on_orbit(g, 0.05);
+  small.lx += 0.12;
+  EXPECT_EQ(plan_step(g, kG, kStart, small).T, plan_step(without, kG, kStart, small).T);
+  EXPECT_EQ(plan_step(g, kG, kStart, on_orbit(g, 0.1)).T, plan_step(without, kG, kStart, on_orbit(g, 0.1)).T);
+}
+
 TEST(StepAdaptation, ALateralPushInwardWaits) {
   const GaitParameters on = adaptive(), off = paper_trigger();
   PlannerState s = on_orbit(on, 0.05);
@@ -285,7 +303,8 @@ TEST(StepAdaptation, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   const GaitParameters g = load_gait_parameters(YamlReader::from_string(
       "step_adaptation: {enabled: true, impact_window: 0.02, zc_dot_min: -0.8, zc_dot_max: 0.2, xc_plus_min: -0.3,\n"
       "                  xc_plus_max: -0.05, step_width_max: 0.3, min_step_advance: 0.1, due_overshoot: 0.01,\n"
-      "                  min_step_time: 0.2, low_energy_margin: 0.4, catch_offset: 0.05, catch_min_advance: 0.04}\n",
+      "                  min_step_time: 0.2, low_energy_margin: 0.4, catch_offset: 0.05, catch_min_advance: 0.04,\n"
+      "                  step_cross_max: 0.25}\n",
       "test"));
   EXPECT_TRUE(g.adaptation.enabled);
   EXPECT_DOUBLE_EQ(g.adaptation.impact_window, 0.02);
@@ -300,6 +319,7 @@ TEST(StepAdaptation, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   EXPECT_DOUBLE_EQ(g.adaptation.low_energy_margin, 0.4);
   EXPECT_DOUBLE_EQ(g.adaptation.catch_offset, 0.05);
   EXPECT_DOUBLE_EQ(g.adaptation.catch_min_advance, 0.04);
+  EXPECT_DOUBLE_EQ(g.adaptation.step_cross_max, 0.25);
   EXPECT_FALSE(load_gait_parameters(YamlReader::from_string("z0: 0.7\n", "test")).adaptation.enabled) << "off unless asked";
   EXPECT_THROW(load_gait_parameters(YamlReader::from_string("step_adaptation: {enable: true}\n", "test")), std::exception)
       << "a misspelt key is refused";
@@ -319,6 +339,7 @@ TEST(StepAdaptation, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   refused("step_adaptation: {min_step_time: 5}\n", "min_step_time");
   refused("step_adaptation: {low_energy_margin: 1.5}\n", "low_energy_margin");
   refused("step_adaptation: {catch_offset: -0.1}\n", "catch_offset");
+  refused("step_adaptation: {step_cross_max: -0.1}\n", "step_cross_max");
 }
 
 }  // namespace

@@ -34,6 +34,7 @@ void GaitParameters::validate() const {
   check(a.catch_min_advance >= 0.01 && a.catch_min_advance <= 0.3, "step_adaptation.catch_min_advance", a.catch_min_advance);
   check(a.due_overshoot >= 0 && a.due_overshoot <= 0.1, "step_adaptation.due_overshoot", a.due_overshoot);
   check(a.step_width_max > 0 && a.step_width_max <= 0.8, "step_adaptation.step_width_max", a.step_width_max);
+  check(a.step_cross_max >= 0 && a.step_cross_max <= 0.8, "step_adaptation.step_cross_max", a.step_cross_max);
   check(alip.step_time == 0 || (alip.step_time >= 0.15 && alip.step_time <= 1.5), "alip_footstep.step_time", alip.step_time);
   check(alip.xc_plus_min > -0.6 && alip.xc_plus_min < alip.xc_plus_max, "alip_footstep.xc_plus_min", alip.xc_plus_min);
   check(alip.xc_plus_max < 0, "alip_footstep.xc_plus_max", alip.xc_plus_max);

@@ -149,8 +149,11 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
   // The step-width bound: if the placement at T is wider, end the step where it reaches the bound
   // (bisection in double, then one Newton step in S so the derivatives are those of the root). A
   // narrower placement (pushed toward the stance foot) waits: the LIP turns the COM back.
-  if (value_of(im.lateral.ys()) > a.step_width_max) {
-    const auto f = [&](double t) { return value_of(at(S(t)).lateral.ys()) - a.step_width_max; };
+  const bool crossing = a.step_cross_max > 0 && value_of(im.lateral.ys()) < -a.step_cross_max;
+  if (value_of(im.lateral.ys()) > a.step_width_max || crossing) {
+    // The bound reached: y_s- - step_width_max, or -step_cross_max - y_s- for a crossing step.
+    const double bound = crossing ? -a.step_cross_max : a.step_width_max, sign = crossing ? -1.0 : 1.0;
+    const auto f = [&](double t) { return sign * (value_of(at(S(t)).lateral.ys()) - bound); };
     double lo = 0, hi = value_of(T);
     if (f(lo) >= 0) {
       im = at(S(0));  // beyond the bound already: the step is due now
@@ -158,7 +161,7 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
       for (int i = 0; i < 40 && hi - lo > 1e-6; ++i) (f(0.5 * (lo + hi)) > 0 ? hi : lo) = 0.5 * (lo + hi);
       const double t0 = 0.5 * (lo + hi), h = 1e-5;
       const double df = (f(t0 + h) - f(std::max(t0 - h, 0.0))) / (t0 + h - std::max(t0 - h, 0.0));
-      const S ft = at(S(t0)).lateral.ys() - S(a.step_width_max);
+      const S ft = S(sign) * (at(S(t0)).lateral.ys() - S(bound));
       im = at(std::abs(df) > 1e-9 ? S(t0) - ft / S(df) : S(t0));
     }
     // Not before x_c has advanced min_step_advance; a slow step (pushed back), which reaches that
