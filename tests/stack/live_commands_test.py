@@ -141,11 +141,20 @@ fixed = [(fixed_of[0][i] + fixed_of[1][i]) / 2 for i in range(4)]
 dev = {k: max(abs(v[i] - fixed_of[k % 2][i]) for i in range(4)) for k, v in post.items()}
 print(f"orbit: left and right steps differ by {max(abs(fixed_of[0][i] - fixed_of[1][i]) for i in range(4)):.2e} (period 2 above 1e-6)")
 seen = max(dev.get(k, 0) for k in range(push_step + 1, push_step + 4))
-after = max(dev[k] for k in dev if push_step + 15 <= k)
+# Back on the orbit: the first step from which every later one is within 1e-3 of it. Mostly 5-10
+# steps after the push; a push that lands where the post-impact torque saturation lasts 20 ticks
+# instead of 16 (the QP runs every 5 ticks) leaves the walk near a second, slowly repelling fixed
+# point of the step map (period 0.477 s, |y_c+| 0.1335 m) for up to 22 steps: reproduced by
+# `pivot sim --contact pinned --push 10,0.9,90,12` (back 23 steps after the push; over 100 phases 0.00-0.99 the rest are back within 17). docs/results.md "Recovery time after a push".
+RETURN_STEPS = 28
+late_dev = [k for k in sorted(dev) if k > push_step and dev[k] > 1e-3]
+back = (late_dev[-1] + 1) if late_dev else push_step + 1
+after = max(dev[k] for k in dev if k >= push_step + RETURN_STEPS)
 print(f"push at step {push_step}: largest post-impact deviation in the next 3 steps {seen:.4f}; "
-      f"from step {push_step + 15} on {after:.2e} (fixed point x_c {fixed[0]:.4f} |y_c| {fixed[1]:.4f} L_y/m {fixed[3]:.4f})")
+      f"within 1e-3 of the orbit from step {back} on ({back - push_step} steps after the push); from step "
+      f"{push_step + RETURN_STEPS} on {after:.2e} (fixed point x_c {fixed[0]:.4f} |y_c| {fixed[1]:.4f} L_y/m {fixed[3]:.4f})")
 if seen < 5e-3:
     fail("the push did not show in the post-impact states")
 if after > 1e-3:
-    fail("the walk did not return to its orbit within 15 steps of the push")
+    fail(f"the walk did not return to its orbit within {RETURN_STEPS} steps of the push")
 print(f"live commands test passed ({summary['steps']} steps)")
