@@ -26,7 +26,7 @@ GROUNDS = ["flat", "slope_up_10", "slope_down_10", "steps_up_5cm", "steps_down_5
 CONDITIONS = {"none": [], "noise_consumer": ["--noise", "noise/consumer.yaml", "--estimator"],
               "delay_5ms": ["--delay-ms", "5"], "delay_10ms": ["--delay-ms", "10"]}
 DIRECTIONS = [0, 45, 90, 135, 180, 225, 270, 315]
-MAX_IMPULSE = 80.0  # [N s], the bisection's upper end
+MAX_IMPULSE = 80.0  # [N s], the largest push tried
 
 
 def sim_binary():
@@ -65,8 +65,12 @@ def task_walk(t):
 
 
 def task_push(t):
-    """The largest impulse survived, pushed at a phase of step push_step (on the orbit), in one
-    direction: bisection in [0, MAX_IMPULSE] N s to `resolution`; 10 steps after the push must walk."""
+    """The largest impulse below which every impulse tried is survived, pushed at a phase of step
+    push_step (on the orbit), in one direction: resolution, 2 resolution, ... up to the first
+    failure (or MAX_IMPULSE); 10 steps after the push must walk. The survived set need not be an
+    interval (23 N s can fall where 24-27 walk), so a bisection of [0, MAX_IMPULSE] could step over
+    a failure (pivot/sim/robustness.hpp scan_largest_passing, the same search without the final
+    bisection)."""
     steps = t["push_step"] + 10
 
     def survives(impulse):
@@ -76,17 +80,15 @@ def task_push(t):
             raise RuntimeError(s["error"])
         return walked(s, steps)
 
-    lo, hi, runs = 0.0, MAX_IMPULSE, 0
-    if survives(hi):
-        return {"impulse_ns": hi, "runs": 1, "capped": True}
-    while hi - lo > t["resolution"]:
-        mid = 0.5 * (lo + hi)
+    lo, runs = 0.0, 0
+    while True:
+        x = min(lo + t["resolution"], MAX_IMPULSE)
         runs += 1
-        if survives(mid):
-            lo = mid
-        else:
-            hi = mid
-    return {"impulse_ns": lo, "runs": runs + 1, "capped": False}
+        if not survives(x):
+            return {"impulse_ns": lo, "runs": runs, "capped": False}
+        lo = x
+        if lo >= MAX_IMPULSE:
+            return {"impulse_ns": lo, "runs": runs, "capped": True}
 
 
 def task_basin(t):
@@ -202,7 +204,7 @@ class Engine:
                 self.progress(*run_task(t))
             return
         from dask.distributed import as_completed
-        # The longest first (the map, a push bisection of ~6 runs), so no worker idles at the end.
+        # The longest first (the map, a push search of up to MAX_IMPULSE / resolution runs), so no worker idles at the end.
         weight = {"poincare": 0, "push": 1, "walk": 2, "basin": 3}
         order = sorted(tasks, key=lambda t: (weight[t["kind"]], t["id"]))
         futures = [self.client.submit(run_task, t, key=f"pivot-compare-{t['id']}", pure=False) for t in order]
@@ -370,7 +372,7 @@ def main():
     ap.add_argument("--directions", default=",".join(map(str, DIRECTIONS)), help="push directions [deg], 0 forward, 90 left")
     ap.add_argument("--phases", default="0.5", help="push phases of the step period after impact")
     ap.add_argument("--push-step", type=int, default=20, help="the push comes in this step: on the converged orbit")
-    ap.add_argument("--resolution", type=float, default=2.5, help="push bisection resolution [N s]")
+    ap.add_argument("--resolution", type=float, default=2.5, help="push impulses tried this far apart, up to the first failure [N s]")
     ap.add_argument("--seeds", type=int, default=100, help="seeded perturbed starts (the basin)")
     ap.add_argument("--basin-steps", type=int, default=25)
     ap.add_argument("--poincare", action="store_true", help="also max |lambda| of each controller's step-to-step map (pinned)")

@@ -21,26 +21,42 @@ TrialSetup setup() {
 
 TEST(Bisection, BracketsTheThresholdWithinTheTolerance) {
   int calls = 0;
-  const Bisection b = bisect_largest_passing(
+  const Bisection b = scan_largest_passing(
       [&](double x) {
         ++calls;
         return x <= 13.3;
       },
-      5, 80, 0.5);
+      1, 80, 0.25);
   EXPECT_LE(b.largest_passing, 13.3);
   EXPECT_GT(b.smallest_failing, 13.3);
-  EXPECT_LE(b.smallest_failing - b.largest_passing, 0.5);
+  EXPECT_LE(b.smallest_failing - b.largest_passing, 0.25);
   EXPECT_FALSE(b.reached_max);
+  EXPECT_DOUBLE_EQ(b.grid, 1);
   EXPECT_EQ(b.trials, calls);
-  // 5, 10, 20 (fails), then the bracket [10, 20] halves five times to 0.3125.
-  EXPECT_EQ(calls, 3 + 5);
+  // 1, 2, ..., 14 (fails), then the bracket [13, 14] halves twice to 0.25.
+  EXPECT_EQ(calls, 14 + 2);
+}
+
+TEST(Bisection, AFailureBelowPassingImpulsesIsTheLimitNotSteppedOver) {
+  // Recovered below 22.2 and again from 23.5 to 27 (as the left push at phase 0 of 2026-12-24):
+  // the limit is 22.2, not a value between 23.5 and 27 that doubling and bisecting can land on.
+  const auto passes = [](double x) { return x < 22.2 || (x > 23.5 && x < 27); };
+  const Bisection b = scan_largest_passing(passes, 1, 80, 0.1);
+  EXPECT_LT(b.largest_passing, 22.2);
+  EXPECT_GE(b.smallest_failing, 22.2);
+  EXPECT_LE(b.smallest_failing - b.largest_passing, 0.1);
+  EXPECT_GT(b.largest_passing, 22.0);
+  // A failing window narrower than the grid, between two of its points, is not seen.
+  const Bisection narrow = scan_largest_passing([](double x) { return x < 30 && !(x > 12.2 && x < 12.8); }, 1, 80, 0.1);
+  EXPECT_GT(narrow.largest_passing, 29.8);
 }
 
 TEST(Bisection, SaysWhenTheWholeRangePassesOrTheFirstTrialFails) {
-  const Bisection all = bisect_largest_passing([](double) { return true; }, 5, 80, 0.5);
+  const Bisection all = scan_largest_passing([](double) { return true; }, 5, 80, 0.5);
   EXPECT_TRUE(all.reached_max);
   EXPECT_DOUBLE_EQ(all.largest_passing, 80);
-  const Bisection none = bisect_largest_passing([](double x) { return x < 0.2; }, 5, 80, 0.5);
+  EXPECT_EQ(all.trials, 16);  // 5, 10, ..., 80
+  const Bisection none = scan_largest_passing([](double x) { return x < 0.2; }, 5, 80, 0.5);
   EXPECT_FALSE(none.reached_max);
   EXPECT_LT(none.largest_passing, 0.2 + 1e-12);
   EXPECT_LE(none.smallest_failing - none.largest_passing, 0.5);

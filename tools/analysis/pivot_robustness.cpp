@@ -1,7 +1,8 @@
 // pivot_robustness: how much the walk withstands, as a map. For each controller configuration:
-// the largest torso push recovered per horizontal direction and step phase, and the largest
-// plant-only error of each robot parameter, both directions (bisection, pivot/sim/robustness.hpp).
-// Each bisection is one job; jobs run in forked worker processes, --jobs at a time.
+// the largest torso push per horizontal direction and step phase below which every push tried is
+// recovered, and the same for the plant-only error of each robot parameter, both directions (a grid
+// up to the first failure, then bisection: scan_largest_passing, pivot/sim/robustness.hpp).
+// Each search is one job; jobs run in forked worker processes, --jobs at a time.
 // Writes DIR/robustness.json.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -34,10 +35,10 @@ struct Options {
   std::vector<std::string> controllers;
   int jobs = 2, directions = 8;
   std::vector<double> phases{0.0, 0.25, 0.5, 0.75};
-  double duration = 0.1, max_impulse = 80, impulse_tolerance = 0.5;
+  double duration = 0.1, max_impulse = 80, impulse_grid = 1.0, impulse_tolerance = 0.5;
   unsigned recover_steps = 10, model_steps = 20;
   std::vector<std::string> parameters{"torso_mass", "torso_com_height", "femur_mass", "femur_length", "tibia_mass", "tibia_length"};
-  double max_error = 0.5, error_tolerance = 0.01;
+  double max_error = 0.5, error_grid = 0.05, error_tolerance = 0.01;
   bool do_push = true, do_model = true;
   bool friction_cone = false;
   std::string plant = "plant.yaml";
@@ -46,7 +47,7 @@ struct Options {
   double delay_ms = 0;  // answers this late (pivot::CommandDelay)
 };
 
-// One bisection in this (child) process; its result as one JSON object.
+// One search in this (child) process; its result as one JSON object.
 std::string run_job(const Job& j, const Options& o, const TrialSetup& setup) {
   std::ostringstream r;
   r.precision(6);
@@ -59,7 +60,7 @@ std::string run_job(const Job& j, const Options& o, const TrialSetup& setup) {
     std::string last_reason;
     TrialOutcome at_limit;
     const Recovery rec{o.recover_steps, 2.0, o.friction_cone};
-    const Bisection b = bisect_largest_passing(
+    const Bisection b = scan_largest_passing(
         [&](double impulse) {
           push.impulse_ns = impulse;
           const TrialOutcome t = push_trial(setup, push, rec);
@@ -69,16 +70,16 @@ std::string run_job(const Job& j, const Options& o, const TrialSetup& setup) {
             at_limit = t;
           return t.recovered;
         },
-        5.0, o.max_impulse, o.impulse_tolerance);
+        o.impulse_grid, o.max_impulse, o.impulse_tolerance);
     r << "{\"direction_deg\": " << j.direction_deg << ", \"phase\": " << j.phase << ", \"recovered_ns\": " << b.largest_passing
       << ", \"failed_ns\": " << b.smallest_failing << ", \"beyond_range\": " << (b.reached_max ? "true" : "false")
-      << ", \"trials\": " << b.trials << ", \"failure\": \"" << last_reason << "\", \"min_normal_force_n\": " << at_limit.min_normal_force
-      << ", \"max_friction_ratio\": " << at_limit.max_friction_ratio << "}";
+      << ", \"grid_ns\": " << b.grid << ", \"trials\": " << b.trials << ", \"failure\": \"" << last_reason
+      << "\", \"min_normal_force_n\": " << at_limit.min_normal_force << ", \"max_friction_ratio\": " << at_limit.max_friction_ratio << "}";
   } else {
     std::string last_reason;
     TrialOutcome at_limit;
     const Recovery rec{o.model_steps, 2.0, o.friction_cone};
-    const Bisection b = bisect_largest_passing(
+    const Bisection b = scan_largest_passing(
         [&](double error) {
           const TrialOutcome t = model_error_trial(setup, {{j.parameter, 1 + j.sign * error}}, rec);
           if (!t.recovered)
@@ -87,9 +88,9 @@ std::string run_job(const Job& j, const Options& o, const TrialSetup& setup) {
             at_limit = t;
           return t.recovered;
         },
-        0.05, o.max_error, o.error_tolerance);
+        o.error_grid, o.max_error, o.error_tolerance);
     r << "{\"parameter\": \"" << j.parameter << "\", \"sign\": " << j.sign << ", \"tolerated\": " << b.largest_passing
-      << ", \"failed\": " << b.smallest_failing << ", \"beyond_range\": " << (b.reached_max ? "true" : "false")
+      << ", \"failed\": " << b.smallest_failing << ", \"beyond_range\": " << (b.reached_max ? "true" : "false") << ", \"grid\": " << b.grid
       << ", \"trials\": " << b.trials << ", \"failure\": \"" << last_reason << "\", \"min_normal_force_n\": " << at_limit.min_normal_force
       << ", \"max_friction_ratio\": " << at_limit.max_friction_ratio << "}";
   }
@@ -115,8 +116,9 @@ int main(int argc, char** argv) {
   o.jobs = cores > 0 ? static_cast<int>(cores) : 1;
   CLI::App app(
       "Push envelope: for N directions (0 = forward, 90 = left) and each phase of a right-stance step, the largest "
-      "torso impulse [N s] after which the robot walks --recover-steps more steps. Model error: per robot parameter, "
-      "the largest factor error (plant only) walked --model-steps steps. Bisections in forked workers.",
+      "torso impulse [N s] below which every impulse tried (--impulse-grid apart, then bisection) is followed by "
+      "--recover-steps more steps. Model error: per robot parameter, the same for the factor error (plant only) over "
+      "--model-steps steps. Searches in forked workers.",
       "pivot_robustness");
   bool no_push = false, no_model = false;
   app.add_option("--out", out, "run folder (default run/DATE-TIME-robustness)");
@@ -131,12 +133,19 @@ int main(int argc, char** argv) {
   app.add_option("--duration", o.duration, "push duration [s]")->check(cli::Positive)->capture_default_str();
   app.add_option("--recover-steps", o.recover_steps, "steps to walk after the push")->check(cli::PositiveInteger)->capture_default_str();
   app.add_option("--max-impulse", o.max_impulse, "largest impulse tried [N s]")->check(cli::Positive)->capture_default_str();
+  app.add_option("--impulse-grid", o.impulse_grid,
+                 "impulses tried from this one up in steps of it, until the first failure; then bisection [N s]")
+      ->check(cli::Positive)
+      ->capture_default_str();
   app.add_option("--impulse-tolerance", o.impulse_tolerance, "bisection tolerance [N s]")->check(cli::Positive)->capture_default_str();
   app.add_option("--parameters", o.parameters, "robot parameters, comma-separated")->delimiter(',')->capture_default_str();
   app.add_option("--model-steps", o.model_steps, "steps a model error must walk")->check(cli::PositiveInteger)->capture_default_str();
   app.add_option("--max-error", o.max_error, "largest factor error tried, in (0, 1)")
       ->check(cli::number_check(
           "(0,1)", [](double e) { return e > 0 && e < 1; }, "a factor error in (0, 1)"))
+      ->capture_default_str();
+  app.add_option("--error-grid", o.error_grid, "factor errors tried from this one up in steps of it, until the first failure")
+      ->check(cli::Positive)
       ->capture_default_str();
   app.add_option("--error-tolerance", o.error_tolerance, "bisection tolerance of the factor")->check(cli::Positive)->capture_default_str();
   app.add_flag("--no-push", no_push, "no push envelope");
@@ -260,8 +269,9 @@ int main(int argc, char** argv) {
       << contact_model_name(setups.begin()->second.plant.contact) << "\",\n  \"push\": {\"body\": \"torso\", \"duration_s\": " << o.duration
       << ", \"step\": " << o.push_step << ", \"stance\": \"right\", \"recover_steps\": " << o.recover_steps
       << ", \"friction_cone\": " << (o.friction_cone ? "true" : "false") << ", \"max_impulse_ns\": " << o.max_impulse
-      << ", \"tolerance_ns\": " << o.impulse_tolerance << ", \"direction\": \"0 deg forward, 90 deg to the robot's left\"},\n"
-      << "  \"model_error\": {\"steps\": " << o.model_steps << ", \"max_error\": " << o.max_error
+      << ", \"grid_ns\": " << o.impulse_grid << ", \"tolerance_ns\": " << o.impulse_tolerance
+      << ", \"direction\": \"0 deg forward, 90 deg to the robot's left\"},\n"
+      << "  \"model_error\": {\"steps\": " << o.model_steps << ", \"max_error\": " << o.max_error << ", \"grid\": " << o.error_grid
       << ", \"tolerance\": " << o.error_tolerance
       << ", \"meaning\": \"the plant's parameter times (1 + sign * tolerated); the controller keeps robot.yaml\"},\n"
       << "  \"configurations\": [\n";

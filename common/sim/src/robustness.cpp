@@ -89,10 +89,12 @@ TrialOutcome model_error_trial(const TrialSetup& s, const std::vector<RobotScale
   return out;
 }
 
-Bisection bisect_largest_passing(const std::function<bool(double)>& passes, double first, double x_max, double tolerance) {
+Bisection scan_largest_passing(const std::function<bool(double)>& passes, double grid, double x_max, double tolerance) {
   Bisection b;
-  double lo = 0, hi = x_max, x = std::min(first, x_max);
-  for (;;) {  // expand
+  b.grid = grid;
+  double lo = 0, hi = x_max;
+  for (int k = 1;; ++k) {  // the grid, up to the first failure
+    const double x = std::min(k * grid, x_max);
     ++b.trials;
     if (!passes(x)) {
       hi = x;
@@ -103,7 +105,6 @@ Bisection bisect_largest_passing(const std::function<bool(double)>& passes, doub
       b.reached_max = true;
       break;
     }
-    x = std::min(2 * x, x_max);
   }
   while (!b.reached_max && hi - lo > tolerance) {
     const double mid = 0.5 * (lo + hi);

@@ -1,7 +1,7 @@
 #pragma once
 // Robustness trials in the one-process wiring (pivot robustness, docs/results.md): a push on a
 // walking robot, or a plant whose parameters differ from the controller's, and whether the walk
-// survives it; the largest survivable magnitude by bisection.
+// survives it; the largest magnitude below which every magnitude tried is survived.
 #include <functional>
 #include <string>
 #include <vector>
@@ -47,15 +47,20 @@ TrialOutcome push_trial(const TrialSetup& s, const PushSpec& push, const Recover
 // A plant with `scales` applied while the controller keeps s.robot: `recovery.steps` steps.
 TrialOutcome model_error_trial(const TrialSetup& s, const std::vector<RobotScale>& scales, const Recovery& recovery);
 
-// The largest x in [0, x_max] with passes(x), assuming passes holds below a threshold and fails
-// above it: from `first`, doubled until a failure (or x_max), then bisected until the bracket
-// is narrower than `tolerance`. `trials` counts the calls. passes(0) is not called.
+// The largest x in [0, x_max] below which passes(x) held at every point tried: passes at grid,
+// 2 grid, 3 grid, ... until the first failure (or x_max), then bisection between the last passing
+// point and that failure until the bracket is narrower than `tolerance`. The recovered set need not
+// be an interval (a push of 23 N s can fall where 24-27 walk), so a search that doubles and bisects
+// could step over a failure and report a limit above it; this one cannot, for a failing window at
+// least `grid` wide. A narrower window between two grid points is not seen. `trials` counts the
+// calls; passes(0) is not called.
 struct Bisection {
-  double largest_passing = 0;   // the bracket's lower end (0 if `first` already fails and so on down)
+  double largest_passing = 0;   // the bracket's lower end (0 if the first grid point fails and so on down)
   double smallest_failing = 0;  // its upper end; x_max if nothing failed
-  bool reached_max = false;     // passes(x_max): the true limit is beyond the range searched
+  bool reached_max = false;     // passes at every grid point up to x_max: the true limit is beyond the range
+  double grid = 0;              // the spacing of the points tried before the bisection
   int trials = 0;
 };
-Bisection bisect_largest_passing(const std::function<bool(double)>& passes, double first, double x_max, double tolerance);
+Bisection scan_largest_passing(const std::function<bool(double)>& passes, double grid, double x_max, double tolerance);
 
 }  // namespace pivot
