@@ -33,8 +33,9 @@ gait:
     xc_plus_max: -0.06     # [m]
     step_width_max: 0.34   # [m]
     step_cross_max: 0.3    # a crossing step (y_s- < 0: in front of the stance leg) past -0.3 m ends early too [m]
+    land_on_bound: true    # a step a bound ends lands on it: y_s- held at 0.34 (or -0.3), not chasing the COM outward
     min_step_advance: 0.2  # x_c- - x_c+ of a step the width bound ends, at least [m] ...
-    min_step_time: 0.15    # ... or this long after its start, if sooner [s]
+    min_step_time: 0.15    # ... or this long after its start, if sooner; older than this, at once [s]
     low_energy_margin: 0.5 # below the nominal energy: x_c+ = -0.5 l_y+ / sqrt(g z0), the COM passes the next foot
     catch_offset: 0.06     # the LIP turns the COM back short of the window: a step behind, due now, 6 cm behind the COM [m]
     due_overshoot: 0.02    # a step due now: its swing ends this far behind x_c [m]

@@ -131,6 +131,31 @@ TEST(StepAdaptation, ACrossingStepPastTheCrossBoundEndsTheStepThere) {
   EXPECT_EQ(plan_step(g, kG, kStart, on_orbit(g, 0.1)).T, plan_step(without, kG, kStart, on_orbit(g, 0.1)).T);
 }
 
+TEST(StepAdaptation, AStepTheBoundEndsLandsOnTheBoundHoweverFarTheCaptureLawHasRun) {
+  GaitParameters g = adaptive();
+  g.adaptation.step_cross_max = 0.3;
+  g.adaptation.min_step_advance = 0;
+  g.adaptation.land_on_bound = true;
+  const GaitParameters paper = paper_trigger();
+  // Pushed so hard outward that the placement is past the bound already: due now, on the bound.
+  PlannerState out = on_orbit(g, 0.2);
+  out.lx -= 0.6;
+  ASSERT_GT(plan_step(paper, kG, kStart, out).ys_target, g.adaptation.step_width_max + 0.1) << "the capture law runs on";
+  const GaitPlan a = plan_step(g, kG, kStart, out);
+  EXPECT_EQ(a.T, 0.0);
+  EXPECT_NEAR(a.ys_target, g.adaptation.step_width_max, 1e-12);
+  GaitParameters chasing = g;
+  chasing.adaptation.land_on_bound = false;  // due now too, but the placement follows the capture law
+  EXPECT_GT(plan_step(chasing, kG, kStart, out).ys_target, g.adaptation.step_width_max + 0.005);
+  // And toward the stance foot, a crossing step past its bound: due now, on -step_cross_max.
+  PlannerState in = on_orbit(g, 0.2);
+  in.lx += 1.2;
+  ASSERT_LT(plan_step(paper, kG, kStart, in).ys_target, -0.4);
+  const GaitPlan c = plan_step(g, kG, kStart, in);
+  EXPECT_EQ(c.T, 0.0);
+  EXPECT_NEAR(c.ys_target, -0.3, 1e-12);
+}
+
 TEST(StepAdaptation, ALateralPushInwardWaits) {
   const GaitParameters on = adaptive(), off = paper_trigger();
   PlannerState s = on_orbit(on, 0.05);
@@ -257,6 +282,26 @@ TEST(StepAdaptation, ASlowStepTheWidthBoundEndsWaitsMinStepTimeNotTheAdvance) {
   EXPECT_NEAR(plan_step(g, kG, kStart, s).T, t_width, 1e-9);
 }
 
+TEST(StepAdaptation, PastMinStepTimeAStepTheWidthBoundEndsIsNotHeldForTheAdvance) {
+  GaitParameters g = adaptive(), held = adaptive();
+  g.adaptation.min_step_time = 0.15;  // controller.yaml's
+  g.adaptation.land_on_bound = true;
+  held.adaptation.min_step_time = 0;  // the advance alone
+  PlannerState s;
+  s.xc = kStart.xc_plus + 0.15;  // 5 cm short of min_step_advance, reached within 0.1 s
+  s.ly = 0.6;
+  s.yc = 0.15;
+  s.lx = -0.45;  // pushed outward: the placement is past the bound already
+  s.t = 0.2;     // past min_step_time (0.15 s) since the step's start
+  const GaitPlan a = plan_step(g, kG, kStart, s), b = plan_step(held, kG, kStart, s);
+  ASSERT_GT(b.T, 0.0) << "held for the advance";
+  ASSERT_LT(b.T, g.adaptation.min_step_time);
+  EXPECT_EQ(a.T, 0.0) << "due now";
+  EXPECT_NEAR(a.ys_target, g.adaptation.step_width_max, 1e-12);
+  s.t = 0.1;  // younger than min_step_time: held for the advance, as without the rule
+  EXPECT_NEAR(plan_step(g, kG, kStart, s).T, plan_step(held, kG, kStart, s).T, 1e-12);
+}
+
 TEST(StepAdaptation, TheAdaptedPlanHasTheDerivativesOfItsFiniteDifferences) {
   // The width-bounded case (a root in the impact time) and the window case, in AutoDiff against
   // central differences of the plain plan: T, x_c-, x_s- and y_s- in each of (x_c, y_c, l_x, l_y).
@@ -304,7 +349,7 @@ TEST(StepAdaptation, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
       "step_adaptation: {enabled: true, impact_window: 0.02, zc_dot_min: -0.8, zc_dot_max: 0.2, xc_plus_min: -0.3,\n"
       "                  xc_plus_max: -0.05, step_width_max: 0.3, min_step_advance: 0.1, due_overshoot: 0.01,\n"
       "                  min_step_time: 0.2, low_energy_margin: 0.4, catch_offset: 0.05, catch_min_advance: 0.04,\n"
-      "                  step_cross_max: 0.25}\n",
+      "                  step_cross_max: 0.25, land_on_bound: true}\n",
       "test"));
   EXPECT_TRUE(g.adaptation.enabled);
   EXPECT_DOUBLE_EQ(g.adaptation.impact_window, 0.02);
@@ -320,6 +365,7 @@ TEST(StepAdaptation, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   EXPECT_DOUBLE_EQ(g.adaptation.catch_offset, 0.05);
   EXPECT_DOUBLE_EQ(g.adaptation.catch_min_advance, 0.04);
   EXPECT_DOUBLE_EQ(g.adaptation.step_cross_max, 0.25);
+  EXPECT_TRUE(g.adaptation.land_on_bound);
   EXPECT_FALSE(load_gait_parameters(YamlReader::from_string("z0: 0.7\n", "test")).adaptation.enabled) << "off unless asked";
   EXPECT_THROW(load_gait_parameters(YamlReader::from_string("step_adaptation: {enable: true}\n", "test")), std::exception)
       << "a misspelt key is refused";

@@ -85,7 +85,8 @@ TEST(RobustnessTrials, AnExactPlantModelWalksAGrossErrorDoesNot) {
   const TrialOutcome exact = model_error_trial(s, {}, rec);
   EXPECT_TRUE(exact.recovered) << exact.reason;
   EXPECT_EQ(exact.steps, 8u);
-  // A gross error is not walked: a plant torso at 0.2 of the controller's mass.
-  const TrialOutcome gross = model_error_trial(s, {{"torso_mass", 0.2}}, rec);
+  // A gross error is not walked: a plant torso at 0.2 of the controller's mass (it falls in step 8
+  // or 9, so 20 steps are asked of it).
+  const TrialOutcome gross = model_error_trial(s, {{"torso_mass", 0.2}}, Recovery{20, 2.0, false});
   EXPECT_FALSE(gross.recovered);
 }

@@ -37,8 +37,8 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
   if (r.has("step_adaptation")) {
     const YamlReader a = r.child("step_adaptation");
     a.only_keys({"enabled", "impact_window", "zc_dot_min", "zc_dot_max", "xc_plus_min", "xc_plus_max", "step_width_max", "min_step_advance",
-                 "min_step_time", "low_energy_margin", "catch_offset", "catch_min_advance", "step_cross_max", "due_overshoot",
-                 "rise_gain"});
+                 "min_step_time", "low_energy_margin", "catch_offset", "catch_min_advance", "step_cross_max", "due_overshoot", "rise_gain",
+                 "land_on_bound"});
     StepAdaptation& s = g.adaptation;
     s.enabled = a.boolean("enabled", s.enabled);
     s.impact_window = a.number("impact_window", s.impact_window);
@@ -52,6 +52,7 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
     s.low_energy_margin = a.number("low_energy_margin", s.low_energy_margin);
     s.catch_offset = a.number("catch_offset", s.catch_offset);
     s.step_cross_max = a.number("step_cross_max", s.step_cross_max);
+    s.land_on_bound = a.boolean("land_on_bound", s.land_on_bound);
     s.catch_min_advance = a.number("catch_min_advance", s.catch_min_advance);
     s.due_overshoot = a.number("due_overshoot", s.due_overshoot);
     s.rise_gain = a.number("rise_gain", s.rise_gain);

@@ -33,8 +33,10 @@ struct StepAdaptation {
   double xc_plus_min = -0.32, xc_plus_max = -0.06;  // post-impact x_c range [m]
   double step_width_max = 0.34;                     // a wider y_s- ends the step early [m]
   double step_cross_max = 0;                        // so does a crossing step's y_s- < -this [m] (0: off)
+  bool land_on_bound = false;                       // a step a bound ends lands on it (its y_s- held there)
   double min_step_advance = 0.2;                    // x_c- - x_c+ of a step the width bound ends, at least [m],
-  double min_step_time = 0;                         // or this long after its start if that comes sooner [s] (0: off)
+  double min_step_time = 0;                         // or this long after its start if that comes sooner, and
+                                                    // older than this, at once [s] (0: off)
   // Below the nominal energy after the impact, x_c+ = -low_energy_margin l_y+ / sqrt(g z0): the COM
   // passes over the next foot with (1 - margin^2) of its kinetic share left (0: xc_plus_max).
   double low_energy_margin = 0;

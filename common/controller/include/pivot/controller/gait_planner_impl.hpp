@@ -164,16 +164,24 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
       const S ft = S(sign) * (at(S(t0)).lateral.ys() - S(bound));
       im = at(std::abs(df) > 1e-9 ? S(t0) - ft / S(df) : S(t0));
     }
-    // Not before x_c has advanced min_step_advance; a slow step (pushed back), which reaches that
-    // more than min_step_time from now if at all, not before min_step_time after its start.
+    // In its first min_step_time: not before x_c has advanced min_step_advance, and a slow step
+    // (pushed back), which reaches that more than min_step_time from now if at all, not before
+    // min_step_time after its start. Older than that, at once: a wait for the advance lets the
+    // lateral LIP run on past what the bound's width can catch.
     const double x_earliest = start.xc_plus + a.min_step_advance;
-    if (value_of(im.xL) < x_earliest) {
+    const bool young = !(a.min_step_time > 0 && s.t - start.t_start >= a.min_step_time);
+    if (value_of(im.xL) < x_earliest && young) {
       S t = value_of(s.xc) < x_earliest ? time_to_reach<S>(lip, sag, S(x_earliest)) : S(0);
       // Slow: x_earliest more than min_step_time away (or never reached).
       const double t_min = std::max(0.0, a.min_step_time - (s.t - start.t_start));
       if (a.min_step_time > 0 && !(value_of(t) <= a.min_step_time)) t = value_of(im.T) > t_min ? im.T : S(t_min);
       im = std::isfinite(value_of(t)) ? at(t) : at(S(0));
     }
+    // land_on_bound: the bound is the widest step taken, and a step it ends lands on it, however far
+    // the capture law has run on. Pushed hard sideways, the COM outruns the leg, and a foot that
+    // chases it stays up.
+    const S over = S(sign) * (im.lateral.ys() - S(bound));
+    if (a.land_on_bound && value_of(over) > 0) im.lateral.yc_star = im.lateral.yc_star - S(sign) * over;
   }
   // Ended by the width bound and due now: the swing trajectories end just behind x_c, so z_s^d is
   // below the ground and the foot goes down.
