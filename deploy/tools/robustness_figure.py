@@ -37,11 +37,12 @@ def push_figure(doc, out):
         ax.set_rlim(0, vmax * 1.1)
         ax.set_rlabel_position(157.5)  # the impulse scale between 135 deg and back, off the curves' tips
         ax.set_thetagrids(range(0, 360, 45), ["fwd", "45", "left", "135", "back", "225", "right", "315"])
-        ax.set_title(f"{label(c)}: largest recovered push [N s]", pad=14, fontsize=11)
+        ax.set_title(f"{label(c)}: every push up to it recovered [N s]" if "grid_ns" in doc["push"]
+                     else f"{label(c)}: largest recovered push [N s] (bisection)", pad=14, fontsize=11)
     axes[-1].legend(loc="upper left", bbox_to_anchor=(1.05, 1.0), fontsize=9, title="step phase")
     p = doc["push"]
     fig.suptitle(f"ODE, {doc.get('contact', 'pinned')}: torso push, {p['duration_s']} s, in the right stance after "
-                 f"{p.get('step', 2)} impacts;\nrecovered = "
+                 f"{p.get('step', 2)} impacts;\n{'pushes tried ' + str(p['grid_ns']) + ' N s apart; ' if 'grid_ns' in p else ''}recovered = "
                  f"{p['recover_steps']} more steps{' inside the friction cone' if p.get('friction_cone') else ' with no fall'}",
                  fontsize=10, y=0.1)
     fig.tight_layout(rect=(0, 0.12, 1, 1))
