@@ -39,6 +39,7 @@ gait:
     low_energy_margin: 0.5 # below the nominal energy: x_c+ = -0.5 l_y+ / sqrt(g z0), the COM passes the next foot
     catch_offset: 0.06     # the LIP turns the COM back short of the window: a step behind, due now, 6 cm behind the COM [m]
     due_overshoot: 0.02    # a step due now: its swing ends this far behind x_c [m]
+    due_on_target: true    # a step ended early and due now: x_s^d = x_c - x_c+, y_s^d = y_s- (its targets as they move), not the lines
 mpc:
   dt: 0.02           # Delta T of [PA eq. 32] [s]
   epsilon: 100       # I_eps = diag(eps, 1): position errors weighted by eps

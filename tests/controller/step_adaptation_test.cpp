@@ -156,6 +156,42 @@ TEST(StepAdaptation, AStepTheBoundEndsLandsOnTheBoundHoweverFarTheCaptureLawHasR
   EXPECT_NEAR(c.ys_target, -0.3, 1e-12);
 }
 
+TEST(StepAdaptation, ADueStepTheBoundEndsTracksItsTargetsAsTheyMove) {
+  GaitParameters g = adaptive();
+  g.adaptation.min_step_advance = 0;
+  g.adaptation.land_on_bound = true;
+  g.adaptation.due_on_target = true;
+  GaitParameters lines = g;
+  lines.adaptation.due_on_target = false;
+  PlannerState out = on_orbit(g, 0.2);
+  out.lx -= 0.6;  // pushed so hard outward that the step is due now, on the width bound
+  const GaitPlan a = plan_step(g, kG, kStart, out), b = plan_step(lines, kG, kStart, out);
+  ASSERT_EQ(a.T, 0.0);
+  ASSERT_EQ(b.T, 0.0);
+  EXPECT_EQ(a.xs_target, b.xs_target) << "the same targets";
+  EXPECT_EQ(a.ys_target, b.ys_target);
+  // The lines end just behind x_c, and at x_c they ask for the line's slope, here more than
+  // twice the target's own rate in x_c (x_s- = x_c - x_c+: 1).
+  EXPECT_GT(b.xs_d.d1(out.xc), 2.0);
+  // On target: x_s^d = x_c - x_c+, at the target now and moving with it; y_s^d at its target, flat.
+  EXPECT_NEAR(a.xs_d.value(out.xc), a.xs_target, 1e-12);
+  for (const double x : {out.xc - 0.05, out.xc, out.xc + 0.05}) {
+    EXPECT_NEAR(a.xs_d.d1(x), 1.0, 1e-12);
+    EXPECT_EQ(a.xs_d.d2(x), 0.0);
+    EXPECT_DOUBLE_EQ(a.ys_d.value(x), a.ys_target);
+    EXPECT_EQ(a.ys_d.d1(x), 0.0);
+  }
+  EXPECT_EQ(a.zs_d.value(out.xc), b.zs_d.value(out.xc)) << "z_s^d still goes below the ground";
+  EXPECT_LT(a.zs_d.value(out.xc), 0.0);
+  // A step that has come to the impact window's end (due too, not ended early) keeps its lines,
+  // and so does the nominal orbit.
+  PlannerState late = on_orbit(g, 0.6);
+  ASSERT_EQ(plan_step(g, kG, kStart, late).T, 0.0);
+  EXPECT_EQ(plan_step(g, kG, kStart, late).xs_d.d1(late.xc), plan_step(lines, kG, kStart, late).xs_d.d1(late.xc));
+  for (const double t : {0.05, 0.2, 0.35})
+    EXPECT_EQ(plan_step(g, kG, kStart, on_orbit(g, t)).xs_d.k[2], plan_step(lines, kG, kStart, on_orbit(g, t)).xs_d.k[2]);
+}
+
 TEST(StepAdaptation, ALateralPushInwardWaits) {
   const GaitParameters on = adaptive(), off = paper_trigger();
   PlannerState s = on_orbit(on, 0.05);
@@ -349,7 +385,7 @@ TEST(StepAdaptation, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
       "step_adaptation: {enabled: true, impact_window: 0.02, zc_dot_min: -0.8, zc_dot_max: 0.2, xc_plus_min: -0.3,\n"
       "                  xc_plus_max: -0.05, step_width_max: 0.3, min_step_advance: 0.1, due_overshoot: 0.01,\n"
       "                  min_step_time: 0.2, low_energy_margin: 0.4, catch_offset: 0.05, catch_min_advance: 0.04,\n"
-      "                  step_cross_max: 0.25, land_on_bound: true}\n",
+      "                  step_cross_max: 0.25, land_on_bound: true, due_on_target: true}\n",
       "test"));
   EXPECT_TRUE(g.adaptation.enabled);
   EXPECT_DOUBLE_EQ(g.adaptation.impact_window, 0.02);
@@ -366,6 +402,7 @@ TEST(StepAdaptation, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   EXPECT_DOUBLE_EQ(g.adaptation.catch_min_advance, 0.04);
   EXPECT_DOUBLE_EQ(g.adaptation.step_cross_max, 0.25);
   EXPECT_TRUE(g.adaptation.land_on_bound);
+  EXPECT_TRUE(g.adaptation.due_on_target);
   EXPECT_FALSE(load_gait_parameters(YamlReader::from_string("z0: 0.7\n", "test")).adaptation.enabled) << "off unless asked";
   EXPECT_THROW(load_gait_parameters(YamlReader::from_string("step_adaptation: {enable: true}\n", "test")), std::exception)
       << "a misspelt key is refused";

@@ -25,7 +25,7 @@ GaitParameters with_profile(SwingProfile profile) {
 }
 
 TEST(SwingTrajectory, EachProfileRunsFromTheStartToTheTargetWithItsSlopes) {
-  for (const SwingProfile profile : {SwingProfile::Linear, SwingProfile::Smooth, SwingProfile::Landing}) {
+  for (const SwingProfile profile : {SwingProfile::Linear, SwingProfile::Smooth, SwingProfile::Landing, SwingProfile::Lift}) {
     const GaitPlan p = plan_step(with_profile(profile), kG, kStart, kState);
     ASSERT_TRUE(p.valid) << p.reason;
     const double x0 = kStart.xc_plus, x1 = p.x_end, span = x1 - x0;
@@ -33,10 +33,12 @@ TEST(SwingTrajectory, EachProfileRunsFromTheStartToTheTargetWithItsSlopes) {
       const double mean_slope = (v1 - v0) / span;
       EXPECT_NEAR(poly.value(x0), v0, 1e-12);
       EXPECT_NEAR(poly.value(x1), v1, 1e-12);
-      const double start_slope = profile == SwingProfile::Smooth ? 0.0 : mean_slope;
-      const double end_slope = profile == SwingProfile::Linear ? mean_slope : 0.0;
+      const bool at_rest_start = profile == SwingProfile::Smooth || profile == SwingProfile::Lift;
+      const bool line_end = profile == SwingProfile::Linear || profile == SwingProfile::Lift;
+      const double start_slope = at_rest_start ? 0.0 : mean_slope;
+      const double end_slope = line_end ? mean_slope : 0.0;
       EXPECT_NEAR(poly.d1(x0), start_slope, 1e-9) << "leaves the ground as promised";
-      EXPECT_NEAR(poly.d1(x1), end_slope, 1e-9) << "lands at rest in the stance frame (or, linear, moving)";
+      EXPECT_NEAR(poly.d1(x1), end_slope, 1e-9) << "lands at rest in the stance frame (or, linear and lift, moving as the line)";
       // d1 and d2 are the polynomial's derivatives (central differences at mid-step).
       const double xm = x0 + 0.4 * span, h = 1e-6;
       EXPECT_NEAR(poly.d1(xm), (poly.value(xm + h) - poly.value(xm - h)) / (2 * h), 1e-6);
@@ -107,7 +109,7 @@ TEST(SwingTrajectory, TheCoefficientsHaveTheDerivativesOfTheirFiniteDifferences)
   // The exact Lie derivatives differentiate the plan in (x_c, y_c, l_x, l_y): each profile's
   // coefficients in AutoDiff against central differences of the plain plan.
   using AD = Eigen::AutoDiffScalar<Eigen::Vector4d>;
-  for (const SwingProfile profile : {SwingProfile::Linear, SwingProfile::Smooth, SwingProfile::Landing}) {
+  for (const SwingProfile profile : {SwingProfile::Linear, SwingProfile::Smooth, SwingProfile::Landing, SwingProfile::Lift}) {
     GaitParameters g = with_profile(profile);
     g.late_touchdown.lift_from_foot = true;
     g.late_touchdown.com_from_start = true;
@@ -142,6 +144,7 @@ TEST(SwingTrajectory, ItsSettingsAreReadFromTheControllerFileAndCheckedByName) {
   EXPECT_TRUE(g.late_touchdown.lift_from_foot);
   EXPECT_FALSE(g.late_touchdown.enabled) << "independent of late touchdown's own switch";
   EXPECT_EQ(load_gait_parameters(YamlReader::from_string("swing_profile: smooth\n", "test")).swing_profile, SwingProfile::Smooth);
+  EXPECT_EQ(load_gait_parameters(YamlReader::from_string("swing_profile: lift\n", "test")).swing_profile, SwingProfile::Lift);
   const GaitParameters paper = load_gait_parameters(YamlReader::from_string("z0: 0.7\n", "test"));
   EXPECT_EQ(paper.swing_profile, SwingProfile::Linear) << "the paper's unless asked";
   EXPECT_FALSE(paper.late_touchdown.lift_from_foot);

@@ -32,13 +32,15 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
     g.swing_profile = SwingProfile::Smooth;
   else if (profile == "landing")
     g.swing_profile = SwingProfile::Landing;
+  else if (profile == "lift")
+    g.swing_profile = SwingProfile::Lift;
   else
-    r.fail("swing_profile", "must be 'linear', 'smooth' or 'landing', got '" + profile + "'");
+    r.fail("swing_profile", "must be 'linear', 'smooth', 'landing' or 'lift', got '" + profile + "'");
   if (r.has("step_adaptation")) {
     const YamlReader a = r.child("step_adaptation");
     a.only_keys({"enabled", "impact_window", "zc_dot_min", "zc_dot_max", "xc_plus_min", "xc_plus_max", "step_width_max", "min_step_advance",
                  "min_step_time", "low_energy_margin", "catch_offset", "catch_min_advance", "step_cross_max", "due_overshoot", "rise_gain",
-                 "land_on_bound"});
+                 "land_on_bound", "due_on_target"});
     StepAdaptation& s = g.adaptation;
     s.enabled = a.boolean("enabled", s.enabled);
     s.impact_window = a.number("impact_window", s.impact_window);
@@ -55,6 +57,7 @@ GaitParameters load_gait_parameters(const YamlReader& r) {
     s.land_on_bound = a.boolean("land_on_bound", s.land_on_bound);
     s.catch_min_advance = a.number("catch_min_advance", s.catch_min_advance);
     s.due_overshoot = a.number("due_overshoot", s.due_overshoot);
+    s.due_on_target = a.boolean("due_on_target", s.due_on_target);
     s.rise_gain = a.number("rise_gain", s.rise_gain);
     if (!(s.rise_gain >= 0 && s.rise_gain <= 2)) a.fail("rise_gain", "must be in 0 .. 2");
   }

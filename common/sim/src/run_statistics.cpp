@@ -183,6 +183,9 @@ void write_recording_header(std::ostream& f) {
   const char* pts[kFigurePoints] = {"stance_foot", "stance_knee", "stance_hip", "swing_hip",
                                     "swing_knee",  "swing_foot",  "torso_top",  "com"};
   for (const char* p : pts) f << ',' << p << "_x," << p << "_y," << p << "_z";
+  for (int i = 1; i <= 6; ++i) f << ",yd" << i;
+  for (int i = 1; i <= 6; ++i) f << ",mu" << i;
+  f << ",qp_fz,stance_fn,swing_fn";
   f << '\n';
 }
 
@@ -218,6 +221,12 @@ void write_recording_row(std::ostream& f, const TickRecord& r) {
     put(pt.y());
     put(pt.z());
   }
+  for (int i = 0; i < 6; ++i) put(r.control.outputs.y_dot(i));
+  for (int i = 0; i < 6; ++i) put(r.control.mu(i));
+  put(r.control.mpc.force0.z());
+  const int stance = r.stance == Leg::Right ? 0 : 1;
+  put(r.feet[stance].normal_force());
+  put(r.feet[1 - stance].normal_force());
   f << '\n';
 }
 

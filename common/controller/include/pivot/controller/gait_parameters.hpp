@@ -15,8 +15,9 @@ enum class LateralLaw { Paper, PaperAsPrinted, Capture };
 // speed, about 2 m/s forward on the nominal orbit), or Smooth: the smooth step
 // 3 s^2 - 2 s^3 of s = (x_c - x_c+) / span, leaving and reaching the ground at rest in the
 // stance frame (a foot on real ground that lands moving slides), or Landing: s + s^2 - s^3,
-// leaving as the linear one does and landing at rest.
-enum class SwingProfile { Linear, Smooth, Landing };
+// leaving as the linear one does and landing at rest, or Lift: 2 s^2 - s^3, leaving at rest (the
+// trailing foot stood on the ground) and landing as the linear one does.
+enum class SwingProfile { Linear, Smooth, Landing, Lift };
 
 // Step adaptation from the momentum LIP (docs/controller.md "Step adaptation"); off is the paper's
 // L_y trigger [PA eq. 24] [PA eq. 25] with x_c+ = x* [PA eq. 20]. On, the nominal orbit is unchanged
@@ -46,6 +47,11 @@ struct StepAdaptation {
   double catch_offset = 0;          // [m]
   double catch_min_advance = 0.03;  // [m]
   double due_overshoot = 0.02;      // a due step's swing ends this far behind x_c [m]
+  // A step ended early and due now: x_s^d, y_s^d its targets as they move, x_s^d = x_c - x_c+
+  // (slope 1 in x_c, as x_s- = x_c- - x_c+ with x_c- = x_c) and y_s^d = y_s- (flat). Off, the
+  // lines of [PA eq. 19] re-planned every tick to end just behind x_c: their slope asks the foot
+  // for ~3 m/s forward while its target moves at x_c_dot (docs/controller.md "Step adaptation").
+  bool due_on_target = false;
   // [PA eq. 16] has level feet. A foot landing h higher takes m h x_c_dot- of the momentum about
   // it (l_y+ = l_y- + z_c_dot- (x_c- - x_c+) - h x_c_dot-, x_c_dot- ~ l_y- / z0): the next foot is
   // expected rise_gain times as far above this one as this one is above the trailing foot

@@ -47,7 +47,8 @@ LateralTarget<S> lateral_target(const GaitParameters& p, const Lip& lip, const L
 template <class S>
 struct ImpactPlan {
   S T = S(0), xL = S(0), xc_plus = S(0), zc_dot = S(0);
-  S x_touchdown = S(0);  // where the swing trajectories reach the ground (xL, or behind x_c when due)
+  S x_touchdown = S(0);      // where the swing trajectories reach the ground (xL, or behind x_c when due)
+  bool ended_early = false;  // due now short of the impact window: by the width or crossing bound, or a step behind
   LateralTarget<S> lateral;
 };
 
@@ -142,7 +143,11 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
   }
   const S T = time_to_reach<S>(lip, sag, xL);
   if (!std::isfinite(value_of(T))) {
-    if (a.catch_offset > 0 && value_of(s.xc) >= start.xc_plus + a.catch_min_advance) return catch_step(s);
+    if (a.catch_offset > 0 && value_of(s.xc) >= start.xc_plus + a.catch_min_advance) {
+      ImpactPlan<S> c = catch_step(s);
+      c.ended_early = true;
+      return c;
+    }
     return paper_impact<S>(p, lip, s, reason);
   }
   ImpactPlan<S> im = at(T);
@@ -182,6 +187,7 @@ ImpactPlan<S> adapted_impact(const GaitParameters& p, const Lip& lip, const Step
     // chases it stays up.
     const S over = S(sign) * (im.lateral.ys() - S(bound));
     if (a.land_on_bound && value_of(over) > 0) im.lateral.yc_star = im.lateral.yc_star - S(sign) * over;
+    im.ended_early = value_of(im.T) <= 0;
   }
   // Ended by the width bound and due now: the swing trajectories end just behind x_c, so z_s^d is
   // below the ground and the foot goes down.
@@ -250,9 +256,11 @@ PhasePolynomial<4, S> swing_polynomial(SwingProfile profile, double x0, const S&
   }
   // v0 + dv h(s), h = c1 s + c2 s^2 + c3 s^3: Smooth 3 s^2 - 2 s^3; Landing s + s^2 - s^3 (the
   // linear profile's slope at the start, zero at the end). In powers of x_c, u = x_c - x0 = s span.
-  const bool smooth = profile == SwingProfile::Smooth;
-  const S c1 = S(smooth ? 0.0 : 1.0) * dv / span, c2 = S(smooth ? 3.0 : 1.0) * dv / (span * span),
-          c3 = S(smooth ? -2.0 : -1.0) * dv / (span * span * span), a = S(x0);
+  // Lift: 2 s^2 - s^3, at rest where the foot leaves the ground, the line's slope where it lands.
+  const double h1 = profile == SwingProfile::Landing ? 1.0 : 0.0;
+  const double h2 = profile == SwingProfile::Smooth ? 3.0 : profile == SwingProfile::Lift ? 2.0 : 1.0;
+  const double h3 = profile == SwingProfile::Smooth ? -2.0 : -1.0;
+  const S c1 = S(h1) * dv / span, c2 = S(h2) * dv / (span * span), c3 = S(h3) * dv / (span * span * span), a = S(x0);
   p.k[0] = c3;
   p.k[1] = c2 - S(3) * c3 * a;
   p.k[2] = c1 - S(2) * c2 * a + S(3) * c3 * a * a;
@@ -290,6 +298,15 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
   }
   plan.xs_d = detail::swing_polynomial<S>(p.swing_profile, x0, span, S(start.xs_plus), plan.xs_target);
   plan.ys_d = detail::swing_polynomial<S>(p.swing_profile, x0, span, S(start.ys_plus), plan.ys_target);
+  if (p.adaptation.enabled && p.adaptation.due_on_target && im.ended_early) {
+    // Ended early and due now (step_adaptation.due_on_target): the targets as they move with the
+    // state, x_s- = x_c - x_c+ (slope 1 in x_c), y_s- flat.
+    plan.xs_d = PhasePolynomial<4, S>();
+    plan.ys_d = PhasePolynomial<4, S>();
+    plan.xs_d.k[2] = S(1);
+    plan.xs_d.k[3] = plan.xs_target - s.xc;
+    plan.ys_d.k[3] = plan.ys_target;
+  }
   // [PA eq. 27] [PA eq. 28] [PA eq. 29] [PA eq. 30]: zero at x0 and x0 + span, apex zs_max at the midpoint.
   // With lift_from_foot, the parabola rides on the line from the foot's start height z0 (if above
   // the stance foot) at x0 to zero at x0 + span: z_s^d = a (x - x0)(x - x1) + z0 (x1 - x) / span.
