@@ -296,16 +296,15 @@ GaitPlanT<S> plan_step(const GaitParameters& p, double gravity, const StepStart&
     if (plan.reason.empty()) plan.reason = "predicted impact too close to the step start";
     span = S(0.02);
   }
-  plan.xs_d = detail::swing_polynomial<S>(p.swing_profile, x0, span, S(start.xs_plus), plan.xs_target);
-  plan.ys_d = detail::swing_polynomial<S>(p.swing_profile, x0, span, S(start.ys_plus), plan.ys_target);
   if (p.adaptation.enabled && p.adaptation.due_on_target && im.ended_early) {
     // Ended early and due now (step_adaptation.due_on_target): the targets as they move with the
     // state, x_s- = x_c - x_c+ (slope 1 in x_c), y_s- flat.
-    plan.xs_d = PhasePolynomial<4, S>();
-    plan.ys_d = PhasePolynomial<4, S>();
     plan.xs_d.k[2] = S(1);
     plan.xs_d.k[3] = plan.xs_target - s.xc;
     plan.ys_d.k[3] = plan.ys_target;
+  } else {
+    plan.xs_d = detail::swing_polynomial<S>(p.swing_profile, x0, span, S(start.xs_plus), plan.xs_target);
+    plan.ys_d = detail::swing_polynomial<S>(p.swing_profile, x0, span, S(start.ys_plus), plan.ys_target);
   }
   // [PA eq. 27] [PA eq. 28] [PA eq. 29] [PA eq. 30]: zero at x0 and x0 + span, apex zs_max at the midpoint.
   // With lift_from_foot, the parabola rides on the line from the foot's start height z0 (if above
