@@ -3,6 +3,7 @@
 // the model. Lift-off, slip and the moment about the vertical come from the physics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -136,12 +137,67 @@ TEST(FrictionalContact, EveryFootForceStaysInTheCoulombConeAtTouchdownToo) {
   EXPECT_GT(on_cone, 10u) << "the feet slide at touchdown";
 }
 
+TEST(FrictionalContact, ASlidingFootsFrictionOpposesItsSlipOnTheCone) {
+  // Coulomb: a foot that slides is resisted by mu F_n against the slip of its contact point. ODE's
+  // pyramid put it on a corner (both tangents at mu F_n): measured 37 degrees off the slip with
+  // |F_t|/F_n 0.63 at mu 0.7, on a pushed robot's foot that then slid on at 2.4 m/s
+  // (OdePlant::resolve_coulomb). On mu 0.2 the feet slide through much of every stance.
+  const PlantConfig plant = frictional(0.2);
+  const ControllerConfig cc = load_controller_config(resolve_config("controller.yaml"));
+  const auto start = load_initial_states(resolve_config("initial_states.yaml"), robot()).at("walking");
+  WalkingSimulation sim(robot(), plant, cc);
+  sim.reset(start.stance, start.state);
+  unsigned sliding = 0;
+  double worst_angle = 0, worst_ratio_error = 0;
+  for (int k = 0; k < 1500 && !sim.plant().fallen(); ++k) {
+    const RobotBodies before = sim.plant().bodies();
+    sim.tick();
+    const RobotBodies after = sim.plant().bodies();
+    const std::array<FootContact, 2> feet = sim.plant().feet();
+    for (int leg = 0; leg < 2; ++leg) {
+      const FootContact& f = feet[leg];
+      if (!f.contact || f.normal_force() < 1.0) continue;
+      // The contact point's velocity in the ground plane, at the tick's start and end.
+      const auto slip = [&](const RobotBodies& b) {
+        const Eigen::Vector3d at = foot_position(robot(), b, leg == 0 ? Leg::Right : Leg::Left) - plant.foot_radius * f.normal;
+        const BodyState& t = b[leg == 0 ? kPhysRightTibia : kPhysLeftTibia];
+        const Eigen::Vector3d v = t.v + t.w.cross(at - t.p);
+        return Eigen::Vector3d(v - v.dot(f.normal) * f.normal);
+      };
+      const Eigen::Vector3d s0 = slip(before), s1 = slip(after);
+      // Sliding through the whole tick along the slip it started with (friction opposes the slip at
+      // the tick's start; a foot it stops along that direction is held inside the cone).
+      if (s0.norm() < 0.05 || s1.dot(s0.normalized()) < 0.05) continue;
+      ++sliding;
+      const Eigen::Vector3d ft = f.force - f.normal_force() * f.normal;
+      const double angle = std::acos(std::clamp(-ft.dot(s0) / (ft.norm() * s0.norm()), -1.0, 1.0));
+      worst_angle = std::max(worst_angle, angle);
+      worst_ratio_error = std::max(worst_ratio_error, std::abs(ft.norm() / f.normal_force() - 0.2));
+    }
+  }
+  std::printf("[ measured ] mu 0.2, 1.5 s: %u sliding foot-ticks; friction at most %.3f deg off the slip, |F_t|/F_n within %.2e of mu\n",
+              sliding, worst_angle * 180 / M_PI, worst_ratio_error);
+  EXPECT_GT(sliding, 50u) << "the feet slide on mu 0.2";
+  EXPECT_LT(worst_angle * 180 / M_PI, 1.0) << "the friction opposes the slip";
+  EXPECT_LT(worst_ratio_error, 0.2 * kCoulombTolerance) << "and sits on the cone";
+}
+
 TEST(FrictionalContact, OnLowFrictionTheStanceFootSlipsAndTheRecordShowsIt) {
-  const Walk grip = walk(frictional(0.7), 1.0), ice = walk(frictional(0.2), 1.0);
-  std::printf("[ measured ] slip in the first second: mu 0.7 %.4f m, mu 0.2 %.4f m\n", grip.stats.slip_distance(),
-              ice.stats.slip_distance());
+  // The record's slip is the contact point's (a sphere foot's centre also moves as it rolls). A
+  // bound of 0.1 m on mu 0.2 was dropped on 2026-12-25: it was measured (0.28 m) on the plant whose
+  // re-solve left a sliding foot free across its misdirected friction (ASlidingFoots... above).
+  unsigned sliding[2] = {0, 0};  // foot-ticks in contact with the contact point faster than 5 cm/s
+  const auto count = [&](int i) {
+    return [&sliding, i](WalkingSimulation& sim) {
+      for (const FootContact& f : sim.plant().feet())
+        if (f.contact && f.velocity.head<2>().norm() > 0.05) ++sliding[i];
+    };
+  };
+  const Walk grip = walk(frictional(0.7), 1.0, count(0)), ice = walk(frictional(0.2), 1.0, count(1));
+  std::printf("[ measured ] the first second: slip mu 0.7 %.4f m, mu 0.2 %.4f m; sliding foot-ticks %u, %u\n", grip.stats.slip_distance(),
+              ice.stats.slip_distance(), sliding[0], sliding[1]);
   EXPECT_GT(ice.stats.slip_distance(), 3 * grip.stats.slip_distance());
-  EXPECT_GT(ice.stats.slip_distance(), 0.1);
+  EXPECT_GT(sliding[1], 3 * sliding[0]);
 }
 
 TEST(FrictionalContact, AnUpwardPushLiftsTheStanceFootOffTheGroundAndTheSensorsSayIt) {

@@ -308,7 +308,7 @@ void OdePlant::make_foot_contacts(double dt, const FrictionBound* bound) {
     // Axis-dependent: mu and mu2 for the two tangents, rho and rho2 (rolling, none: the foot is a
     // point with a patch, not a ball) apart from rhoN (spinning, the patch's torsional friction).
     c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactRolling | dContactAxisDep;
-    if (bound) {
+    if (bound && !bound[leg].pyramid) {
       const FrictionBound& b = bound[leg];
       c.surface.mode |= dContactFDir1;
       c.fdir1[0] = b.dir.x(), c.fdir1[1] = b.dir.y(), c.fdir1[2] = b.dir.z();
@@ -331,26 +331,57 @@ void OdePlant::make_foot_contacts(double dt, const FrictionBound* bound) {
   }
 }
 
+// The velocity of foot `leg`'s contact point (the sphere's lowest point) in the ground's tangent
+// plane: what Coulomb friction opposes while the foot slides.
+Eigen::Vector3d OdePlant::slip_velocity(const RobotBodies& b, int leg) const {
+  const Eigen::Vector3d& n = impl_->normal[leg];
+  const Eigen::Vector3d at = foot_position(model_, b, leg == 0 ? Leg::Right : Leg::Left) - config_.foot_radius * n;
+  const BodyState& t = b[leg == 0 ? kPhysRightTibia : kPhysLeftTibia];
+  const Eigen::Vector3d v = t.v + t.w.cross(at - t.p);
+  return v - v.dot(n) * n;
+}
+
 // ODE's LCP (dWorldStep) bounds a friction row indexed to its normal row by mu times the normal
 // force known when the row enters the pivoting, not the final one. Where the normal force changes
 // within the solve (a touchdown, the ticks after it) the result leaves the cone: measured
-// |F_t|/F_n up to 1.37 at mu 0.7. Then the step is redone from the same state with each foot's
-// friction bounded in force, b along the tangential force of the last solve and nothing across
-// it (the spin mu (2/3) patch_radius b / mu), and b is solved for b = mu F_n(b) by the secant
-// method: until every foot either sticks inside the cone or slides with b within kCoulombTolerance / 2 of
-// mu F_n (at most kCoulombPasses solves; a step still off it is counted in coulomb_unresolved_).
+// |F_t|/F_n up to 1.37 at mu 0.7. Its pyramid also puts a sliding foot's friction on a corner
+// (both tangents at mu F_n), not against the slip: measured 37 degrees off it, with |F_t|/F_n 0.63
+// at mu 0.7, on a foot that then slid on at 2.4 m/s. Then the step is redone from the same state,
+// each foot in one of three ways:
+//   * sliding (its contact point faster than kSlideSpeed at the step's start): friction b against
+//     that slip and nothing across it (Coulomb's law for a sliding contact);
+//   * stopped within the step along that slip (the friction there below b): the pyramid again,
+//     which can hold it in both directions;
+//   * off the cone in the pyramid: b along the tangential force of the last solve, nothing across
+//     it (the spin mu (2/3) patch_radius b / mu throughout).
+// b is solved for b = mu F_n(b) by the secant method: until every foot sticks inside the cone, or
+// slides with b within kCoulombTolerance / 2 of mu F_n (at most kCoulombPasses solves; a step still
+// off it is counted in coulomb_unresolved_).
 void OdePlant::resolve_coulomb(double dt, const RobotBodies& before, StepEvents& ev) {
   constexpr int kCoulombPasses = 8;
-  const double* mu = impl_->mu;  // each foot's, where it touches
+  constexpr double kSlideSpeed = 0.01;  // [m/s]: below it, the ground's compliance, not a slide
+  const double* mu = impl_->mu;         // each foot's, where it touches
   const double spin = (2.0 / 3.0) * config_.patch_radius;
   auto tangential = [](const FootContact& f) { return f.tangential_force(); };
   auto normal = [](const FootContact& f) { return std::max(f.normal_force(), 0.0); };
-  bool outside = false;
+  enum class Mode { Pyramid, AgainstSlip, AlongForce };
+  Mode mode[2] = {Mode::Pyramid, Mode::Pyramid};
+  Eigen::Vector3d slip[2];
+  bool redo = false;
   for (int leg = 0; leg < 2; ++leg) {
     const FootContact& f = feet_[leg];
-    outside |= f.contact && tangential(f) > mu[leg] * normal(f) * (1 + kCoulombTolerance);
+    slip[leg] = slip_velocity(before, leg);
+    if (!f.contact) continue;
+    if (slip[leg].norm() > kSlideSpeed) {
+      const Eigen::Vector3d t = f.force - f.normal_force() * impl_->normal[leg];
+      const bool against = t.norm() > 0 && -t.dot(slip[leg]) >= t.norm() * slip[leg].norm() * (1 - kCoulombTolerance);
+      const bool on_cone = std::abs(tangential(f) - mu[leg] * normal(f)) <= kCoulombTolerance * mu[leg] * normal(f);
+      if (!against || !on_cone) mode[leg] = Mode::AgainstSlip, redo = true;
+    } else if (tangential(f) > mu[leg] * normal(f) * (1 + kCoulombTolerance)) {
+      mode[leg] = Mode::AlongForce, redo = true;
+    }
   }
-  if (!outside) return;
+  if (!redo) return;
   ++coulomb_resolves_;
   FrictionBound bound[2];
   double b_prev[2] = {}, g_prev[2] = {};
@@ -362,7 +393,8 @@ void OdePlant::resolve_coulomb(double dt, const RobotBodies& before, StepEvents&
       const Eigen::Vector3d& n = impl_->normal[leg];
       const Eigen::Vector3d t = f - f.dot(n) * n;                      // in the ground's tangent plane
       const Eigen::Vector3d x = Eigen::Vector3d::UnitX() - n.x() * n;  // no tangential force yet: any tangent
-      bound[leg].dir = t.norm() > 1e-9 ? t.normalized() : x.normalized();
+      bound[leg].pyramid = mode[leg] == Mode::Pyramid;
+      bound[leg].dir = mode[leg] == Mode::AgainstSlip ? slip[leg].normalized() : t.norm() > 1e-9 ? t.normalized() : x.normalized();
       bound[leg].t2 = 0;
       bound[leg].spin = spin * bound[leg].t1;
     }
@@ -375,7 +407,15 @@ void OdePlant::resolve_coulomb(double dt, const RobotBodies& before, StepEvents&
       const FootContact& f = feet_[leg];
       if (!f.contact) continue;
       const double b = bound[leg].t1, g = mu[leg] * normal(f) - b;
+      if (mode[leg] == Mode::Pyramid) {  // stopped: it must stay inside the cone
+        if (tangential(f) > mu[leg] * normal(f) * (1 + kCoulombTolerance)) mode[leg] = Mode::AlongForce, settled = false;
+        continue;
+      }
       const bool sliding = tangential(f) >= b * (1 - 1e-6) - 1e-9;
+      if (mode[leg] == Mode::AgainstSlip && !sliding) {  // stopped along its slip within the step
+        mode[leg] = Mode::Pyramid, settled = false;
+        continue;
+      }
       if (sliding ? std::abs(g) > 0.5 * kCoulombTolerance * b : tangential(f) > mu[leg] * normal(f) * (1 + kCoulombTolerance))
         settled = false;
       double next = mu[leg] * normal(f);  // the fixed point's step; the secant's once two slides are known
@@ -397,10 +437,11 @@ void OdePlant::update_contacts(const StepEvents&) {
     f.normal = m.touching[leg] ? m.normal[leg] : Eigen::Vector3d::UnitZ();
     const Leg l = leg == 0 ? Leg::Right : Leg::Left;
     f.force = m.touching[leg] ? vec(m.foot_feedback[leg].f1) : Eigen::Vector3d::Zero();
-    f.velocity = foot_velocity(model_, b, l);
-    // The contact acts at the sphere's lowest point; t1 is about the tibia's COM.
+    // The contact acts at the sphere's lowest point; t1 is about the tibia's COM. In contact the
+    // velocity is that point's (the slip; the foot point's also has the sphere's rolling).
     const Eigen::Vector3d at = foot_position(model_, b, l) - config_.foot_radius * f.normal;
     const BodyState& t = b[leg == 0 ? kPhysRightTibia : kPhysLeftTibia];
+    f.velocity = m.touching[leg] ? Eigen::Vector3d(t.v + t.w.cross(at - t.p)) : foot_velocity(model_, b, l);
     f.yaw_moment = m.touching[leg] ? (vec(m.foot_feedback[leg].t1) - (at - t.p).cross(f.force)).z() : 0.0;
   }
 }

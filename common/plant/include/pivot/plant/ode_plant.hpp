@@ -6,8 +6,9 @@
 // after it has lifted, the pivot joint moves to it and ODE's constraint solver applies the
 // perfectly inelastic impact impulse.
 // contact: frictional. Each foot is a sphere centred on the foot point, in unilateral contact
-// with the ground plane (ODE contact joints: Coulomb friction mu as a pyramid, torsional friction
-// of a contact patch, a spring-damper ground). The stance frame follows the stance foot each
+// with the ground plane (ODE contact joints: Coulomb friction mu, the pyramid re-solved onto the
+// cone and against a sliding foot's slip by resolve_coulomb, torsional friction of a contact
+// patch, a spring-damper ground). The stance frame follows the stance foot each
 // step (its point and its tibia's heading); the swing foot, having lifted, loaded above
 // touchdown_force is the impact (the physics resolves its impulse within the step).
 #include <cstdint>
@@ -40,11 +41,13 @@ class OdePlant : public Plant {
   struct FrictionBound {
     Eigen::Vector3d dir = Eigen::Vector3d::UnitX();  // the first friction direction
     double t1 = 0, t2 = 0, spin = 0;                 // force bounds [N], [N], [N m]
+    bool pyramid = false;                            // ODE's pyramid (mu F_n per tangent) instead
   };
   void solve_step(double dt);  // torques applied, one dWorldStep
   void world_step(double dt);
   void make_foot_contacts(double dt, const FrictionBound* bound);
   void resolve_coulomb(double dt, const RobotBodies& before, StepEvents& ev);
+  Eigen::Vector3d slip_velocity(const RobotBodies& b, int leg) const;
   void restore(const RobotBodies& b);
   void do_impact(const RobotBodies& b, StepEvents& ev);
   StepEvents frictional_step(double dt, StepEvents& ev);

@@ -19,7 +19,8 @@ namespace pivot {
 struct FootContact {
   bool contact = false;
   Eigen::Vector3d force = Eigen::Vector3d::Zero();     // ground reaction on the foot, world [N]
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // of the foot point, world [m/s]; in contact, its horizontal part is the slip
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // of the foot point, world [m/s]; in contact, of the point on the
+                                                       // ground (a sphere's lowest point): its horizontal part is the slip
   double yaw_moment = 0;                               // the ground's moment on the foot about the vertical through the foot point [N m]
                                                        // (pinned: what the pin holds; frictional: the patch's torsional friction)
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   // the ground's unit normal at the contact, world (terrain.yaml's slopes)
