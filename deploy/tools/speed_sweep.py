@@ -156,12 +156,25 @@ def main():
                     f"{r.get('orbit_max_abs_torque_nm', float('nan')):.0f} N m") if r["walks"] else f"falls: {r.get('reason')} ({r.get('steps', 0)} steps)"
             print(f"  [{k:2d}/{len(speeds)}] {r['lip_speed_mps']:.2f} m/s: {what}   ({time.monotonic() - t0:.0f} s)", flush=True)
     doc = {"controller": a.controller, "plant": a.plant, "contact": a.contact or "the plant file's", "steps": a.steps, "speeds": [results[v] for v in speeds]}
-    walk = [r["lip_speed_mps"] for r in doc["speeds"] if r["walks"]]
-    doc["walking_range_mps"] = [min(walk), max(walk)] if walk else None
+    # The walking range is the longest run of neighbouring speeds that all walk; a speed that walks
+    # beyond a fall (1.3 m/s past a fall at 1.2) is listed apart, not folded into the range.
+    runs, run = [], []
+    for r in doc["speeds"]:
+        if r["walks"]:
+            run.append(r["lip_speed_mps"])
+        elif run:
+            runs.append(run)
+            run = []
+    if run:
+        runs.append(run)
+    best = max(runs, key=len) if runs else None
+    doc["walking_range_mps"] = [best[0], best[-1]] if best else None
+    doc["walks_also_at_mps"] = [v for r in runs if r is not best for v in r]
     with open(os.path.join(out, "speed_sweep.json"), "w") as f:
         json.dump(doc, f, indent=1)
     figure(doc, os.path.join(out, "speed_sweep.png"))
-    print(f"pivot speeds: walks at commanded {doc['walking_range_mps']} m/s; wrote {out}/speed_sweep.json, speed_sweep.png")
+    also = f" (and, past a fall, at {doc['walks_also_at_mps']})" if doc["walks_also_at_mps"] else ""
+    print(f"pivot speeds: walks at commanded {doc['walking_range_mps']} m/s{also}; wrote {out}/speed_sweep.json, speed_sweep.png")
     return 0
 
 
