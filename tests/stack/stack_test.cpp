@@ -3,6 +3,7 @@
 // wiring's (estimator included) to numerical noise.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,8 @@
 #include <optional>
 #include <map>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "GroundTruth.h"
 #include "JointCommand.h"
@@ -314,26 +317,50 @@ LateLaneWalk walk_with_a_lane_late_at_impacts(int domain, const std::string& tag
 }
 
 // The plant's damping entries in its log: at an impact (the newest command for the previous
-// stance) and by the watchdog; of the watchdog's, those whose answers had all been held in transit
-// (the sender's stamp to the plant's reception, from the plant's report of each damping) for the
-// whole 20 ms timeout: the lane had answered in time and the machine held the answers (one lane
-// cannot cover that; the standby tests judge it with a second lane).
+// stance) and by the watchdog. A watchdog damping is the machine's, not the late lane's, when its
+// answers had all been held in transit (the sender's stamp to the plant's reception, from the
+// plant's report of each damping) for the whole 20 ms timeout: the lane had answered in time and
+// the machine held the answers; or when no impact falls within 25 ms of the stale window (from
+// the owner's last answer to the damping): the lane is late only at impacts, so a lane that went
+// silent mid-step was stalled by the machine. One lane cannot cover either; the standby tests
+// judge them with a second lane.
 struct DampingEntries {
-  unsigned at_impact = 0, watchdog = 0, held_in_transit = 0;
+  unsigned at_impact = 0, watchdog = 0, held_in_transit = 0, mid_step = 0;
 };
 DampingEntries damping_entries(const std::string& log) {
   DampingEntries e;
+  std::vector<double> impact_ms;                     // "impact: step N at t = X s", as sample numbers (1 kHz)
+  std::vector<std::pair<long, long>> stale_windows;  // [the owner's last answer, the damping's sample]
+  std::vector<bool> held;
   std::istringstream in(log);
   bool open_watchdog = false;
   for (std::string line; std::getline(in, line);) {
+    if (const std::size_t at = line.find("impact: step "); at != std::string::npos) {
+      const std::size_t t = line.find(" at t = ", at);
+      if (t != std::string::npos) impact_ms.push_back(1e3 * std::stod(line.substr(t + 8)));
+    }
     if (line.find("the newest command is for the previous stance: damping") != std::string::npos) ++e.at_impact, open_watchdog = false;
-    if (line.find("commands stale for more than") != std::string::npos) ++e.watchdog, open_watchdog = true;
+    if (const std::size_t at = line.find("commands stale for more than"); at != std::string::npos) {
+      ++e.watchdog, open_watchdog = true;
+      const std::size_t s = line.find("damping at sample ", at), a = line.find("' answered ", at);
+      const long damped = s == std::string::npos ? -1 : std::stol(line.substr(s + 18));
+      const long answered = a == std::string::npos ? damped : std::stol(line.substr(a + 11));
+      stale_windows.emplace_back(answered, damped);
+      held.push_back(false);
+    }
     const std::size_t at = line.find("in transit (their sender's stamp to the plant) up to: ");
     if (open_watchdog && at != std::string::npos) {
       open_watchdog = false;
       const std::size_t ms = line.find("' ", at);
-      if (ms != std::string::npos && std::stod(line.substr(ms + 2)) >= 20.0) ++e.held_in_transit;
+      if (ms != std::string::npos && std::stod(line.substr(ms + 2)) >= 20.0) ++e.held_in_transit, held.back() = true;
     }
+  }
+  for (std::size_t k = 0; k < stale_windows.size(); ++k) {
+    const auto [answered, damped] = stale_windows[k];
+    const bool near_impact = damped < 0 || std::any_of(impact_ms.begin(), impact_ms.end(), [&](double i) {
+                               return i >= static_cast<double>(answered) - 25 && i <= static_cast<double>(damped) + 25;
+                             });
+    if (!held[k] && !near_impact) ++e.mid_step;
   }
   return e;
 }
@@ -347,13 +374,16 @@ TEST(Stack, ALaneLateAtEveryImpactIsCoveredByItsAnticipatedAnswer) {
   // computed in time reached the plant 30.8 ms after their stamps, mid-step: 11 damping ticks).
   const DampingEntries e = damping_entries(w.plant_log);
   EXPECT_EQ(e.at_impact, 0u) << w.plant_log;
-  EXPECT_EQ(e.watchdog, e.held_in_transit) << "a watchdog damping with the answers not held in transit: " << w.plant_log;
+  EXPECT_EQ(e.watchdog, e.held_in_transit + e.mid_step)
+      << "a watchdog damping at an impact with the answers not held in transit: " << w.plant_log;
   if (e.watchdog == 0) {
     EXPECT_EQ(w.damping_ticks, 0u) << w.plant_log;
   }
   if (e.watchdog > 0)
-    std::printf("[ measured ] %u watchdog damping(s), %llu ticks, each with the lane's answers held in transit >= 20 ms (the machine)\n",
-                e.watchdog, static_cast<unsigned long long>(w.damping_ticks));
+    std::printf(
+        "[ measured ] %u watchdog damping(s), %llu ticks: %u with the lane's answers held in transit >= 20 ms, %u with the lane "
+        "silent mid-step, 25 ms or more from any impact (the machine)\n",
+        e.watchdog, static_cast<unsigned long long>(w.damping_ticks), e.held_in_transit, e.mid_step);
   const std::string key = " driven by an anticipated impact answer (";
   const std::size_t at = w.plant_log.find(key);
   ASSERT_NE(at, std::string::npos) << w.plant_log;
