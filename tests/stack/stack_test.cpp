@@ -329,9 +329,12 @@ struct DampingEntries {
 };
 DampingEntries damping_entries(const std::string& log) {
   DampingEntries e;
-  std::vector<double> impact_ms;                     // "impact: step N at t = X s", as sample numbers (1 kHz)
-  std::vector<std::pair<long, long>> stale_windows;  // [the owner's last answer, the damping's sample]
-  std::vector<bool> held;
+  std::vector<double> impact_ms;  // "impact: step N at t = X s", as sample numbers (1 kHz)
+  struct Stale {
+    long answered, damped;  // the owner's last answer, the damping's sample
+    bool held = false;      // its answers held in transit for the whole timeout
+  };
+  std::vector<Stale> stale;
   std::istringstream in(log);
   bool open_watchdog = false;
   for (std::string line; std::getline(in, line);) {
@@ -345,22 +348,20 @@ DampingEntries damping_entries(const std::string& log) {
       const std::size_t s = line.find("damping at sample ", at), a = line.find("' answered ", at);
       const long damped = s == std::string::npos ? -1 : std::stol(line.substr(s + 18));
       const long answered = a == std::string::npos ? damped : std::stol(line.substr(a + 11));
-      stale_windows.emplace_back(answered, damped);
-      held.push_back(false);
+      stale.push_back({answered, damped});
     }
     const std::size_t at = line.find("in transit (their sender's stamp to the plant) up to: ");
     if (open_watchdog && at != std::string::npos) {
       open_watchdog = false;
       const std::size_t ms = line.find("' ", at);
-      if (ms != std::string::npos && std::stod(line.substr(ms + 2)) >= 20.0) ++e.held_in_transit, held.back() = true;
+      if (ms != std::string::npos && std::stod(line.substr(ms + 2)) >= 20.0) ++e.held_in_transit, stale.back().held = true;
     }
   }
-  for (std::size_t k = 0; k < stale_windows.size(); ++k) {
-    const auto [answered, damped] = stale_windows[k];
-    const bool near_impact = damped < 0 || std::any_of(impact_ms.begin(), impact_ms.end(), [&](double i) {
-                               return i >= static_cast<double>(answered) - 25 && i <= static_cast<double>(damped) + 25;
+  for (const Stale& w : stale) {
+    const bool near_impact = w.damped < 0 || std::any_of(impact_ms.begin(), impact_ms.end(), [&](double i) {
+                               return i >= static_cast<double>(w.answered) - 25 && i <= static_cast<double>(w.damped) + 25;
                              });
-    if (!held[k] && !near_impact) ++e.mid_step;
+    if (!w.held && !near_impact) ++e.mid_step;
   }
   return e;
 }

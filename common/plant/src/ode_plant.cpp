@@ -331,14 +331,13 @@ void OdePlant::make_foot_contacts(double dt, const FrictionBound* bound) {
   }
 }
 
-// The velocity of foot `leg`'s contact point (the sphere's lowest point) in the ground's tangent
-// plane: what Coulomb friction opposes while the foot slides.
-Eigen::Vector3d OdePlant::slip_velocity(const RobotBodies& b, int leg) const {
-  const Eigen::Vector3d& n = impl_->normal[leg];
+// The velocity of the tibia's material point where foot `leg`'s sphere touches ground of normal n
+// (its lowest point): the slip, in the tangent plane, is what Coulomb friction opposes. The foot
+// point at the sphere's centre also moves as the sphere rolls.
+Eigen::Vector3d OdePlant::contact_point_velocity(const RobotBodies& b, int leg, const Eigen::Vector3d& n) const {
   const Eigen::Vector3d at = foot_position(model_, b, leg == 0 ? Leg::Right : Leg::Left) - config_.foot_radius * n;
   const BodyState& t = b[leg == 0 ? kPhysRightTibia : kPhysLeftTibia];
-  const Eigen::Vector3d v = t.v + t.w.cross(at - t.p);
-  return v - v.dot(n) * n;
+  return t.v + t.w.cross(at - t.p);
 }
 
 // ODE's LCP (dWorldStep) bounds a friction row indexed to its normal row by mu times the normal
@@ -370,10 +369,12 @@ void OdePlant::resolve_coulomb(double dt, const RobotBodies& before, StepEvents&
   bool redo = false;
   for (int leg = 0; leg < 2; ++leg) {
     const FootContact& f = feet_[leg];
-    slip[leg] = slip_velocity(before, leg);
     if (!f.contact) continue;
+    const Eigen::Vector3d& n = impl_->normal[leg];
+    const Eigen::Vector3d v = contact_point_velocity(before, leg, n);
+    slip[leg] = v - v.dot(n) * n;
     if (slip[leg].norm() > kSlideSpeed) {
-      const Eigen::Vector3d t = f.force - f.normal_force() * impl_->normal[leg];
+      const Eigen::Vector3d t = f.force - f.normal_force() * n;
       const bool against = t.norm() > 0 && -t.dot(slip[leg]) >= t.norm() * slip[leg].norm() * (1 - kCoulombTolerance);
       const bool on_cone = std::abs(tangential(f) - mu[leg] * normal(f)) <= kCoulombTolerance * mu[leg] * normal(f);
       if (!against || !on_cone) mode[leg] = Mode::AgainstSlip, redo = true;
@@ -438,10 +439,10 @@ void OdePlant::update_contacts(const StepEvents&) {
     const Leg l = leg == 0 ? Leg::Right : Leg::Left;
     f.force = m.touching[leg] ? vec(m.foot_feedback[leg].f1) : Eigen::Vector3d::Zero();
     // The contact acts at the sphere's lowest point; t1 is about the tibia's COM. In contact the
-    // velocity is that point's (the slip; the foot point's also has the sphere's rolling).
+    // velocity is that point's (the slip), else the foot point's.
     const Eigen::Vector3d at = foot_position(model_, b, l) - config_.foot_radius * f.normal;
     const BodyState& t = b[leg == 0 ? kPhysRightTibia : kPhysLeftTibia];
-    f.velocity = m.touching[leg] ? Eigen::Vector3d(t.v + t.w.cross(at - t.p)) : foot_velocity(model_, b, l);
+    f.velocity = m.touching[leg] ? contact_point_velocity(b, leg, f.normal) : foot_velocity(model_, b, l);
     f.yaw_moment = m.touching[leg] ? (vec(m.foot_feedback[leg].t1) - (at - t.p).cross(f.force)).z() : 0.0;
   }
 }

@@ -47,7 +47,7 @@ class OdePlant : public Plant {
   void world_step(double dt);
   void make_foot_contacts(double dt, const FrictionBound* bound);
   void resolve_coulomb(double dt, const RobotBodies& before, StepEvents& ev);
-  Eigen::Vector3d slip_velocity(const RobotBodies& b, int leg) const;
+  Eigen::Vector3d contact_point_velocity(const RobotBodies& b, int leg, const Eigen::Vector3d& n) const;
   void restore(const RobotBodies& b);
   void do_impact(const RobotBodies& b, StepEvents& ev);
   StepEvents frictional_step(double dt, StepEvents& ev);
