@@ -68,15 +68,14 @@ bool MujocoBiped::reset(const std::string& name) {
 void MujocoBiped::perturb_joint_velocities(unsigned seed, double fraction, int stance) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-fraction, fraction);
-  mjtNum before[6], after[6];  // the stance foot's velocity (angular, linear), world
-  mj_objectVelocity(model_, data_, mjOBJ_GEOM, foot_geom_[stance], before, 0);
+  const FootReading before = feet_[stance];  // its velocity: at the contact point when on the ground
   for (int j = 0; j < 6; ++j) data_->qvel[dof_[j]] *= 1.0 + u(rng);
   mj_forward(model_, data_);
-  mj_objectVelocity(model_, data_, mjOBJ_GEOM, foot_geom_[stance], after, 0);
+  read_feet();
   // The free joint's linear velocity (world frame) moves every point alike: take the change of the
   // stance foot's velocity back out of it, so the foot stays as it was on the ground.
   const int base = model_->jnt_dofadr[model_->body_jntadr[torso_]];
-  for (int a = 0; a < 3; ++a) data_->qvel[base + a] -= after[3 + a] - before[3 + a];
+  for (int a = 0; a < 3; ++a) data_->qvel[base + a] -= feet_[stance].velocity[a] - before.velocity[a];
   mj_forward(model_, data_);
   read_feet();
 }
@@ -131,6 +130,15 @@ void MujocoBiped::read_feet() {
     for (int a = 0; a < 3; ++a) {
       f.velocity[a] = vel[3 + a];
       f.point[a] = data_->geom_xpos[3 * foot_geom_[k] + a];
+    }
+    // In contact, the velocity of the foot's own point at the contact (radius r along -normal from the
+    // centre): v + w x (-r n). Its horizontal part is the slip; a foot rolling on the ground has none.
+    if (f.contact) {
+      const double r = model_->geom_size[3 * foot_geom_[k]];
+      const double d[3] = {-r * f.normal[0], -r * f.normal[1], -r * f.normal[2]};
+      f.velocity[0] += vel[1] * d[2] - vel[2] * d[1];
+      f.velocity[1] += vel[2] * d[0] - vel[0] * d[2];
+      f.velocity[2] += vel[0] * d[1] - vel[1] * d[0];
     }
   }
 }

@@ -16,7 +16,7 @@ namespace pivot::mujoco {
 struct FootReading {
   bool contact = false;
   double force[3] = {0, 0, 0};     // ground on the foot, world [N]
-  double velocity[3] = {0, 0, 0};  // of the foot point, world [m/s]
+  double velocity[3] = {0, 0, 0};  // of the foot point, world [m/s]; in contact, of the foot's point at the contact (the slip)
   double yaw_moment = 0;           // the ground's moment about the normal [N m]
   double point[3] = {0, 0, 0};     // the foot point (sphere centre), world [m]
   double normal[3] = {0, 0, 1};    // the ground's unit normal at the (deepest) contact, world

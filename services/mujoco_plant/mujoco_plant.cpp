@@ -251,11 +251,15 @@ class MujocoPlant {
     const std::lock_guard lock(mutex_);
     write_status(pivot_msg_STATE_STOPPING);
     const GateCounters& c = gate_.counters();
-    log_line("INFO", "stopped after ", num(std::uint64_t{tracker_.step_index()}), " steps (", num(biped_.time()), " s simulated), ",
-             fallen_ ? "fallen: " + fall_reason_ : "standing", "; ", num(c.accepted), " commands obeyed, ", num(c.rejected), " rejected, ",
-             num(c.clamped), " clamped, ", num(late_ticks_), " ticks stepped before their command arrived, ", num(c.fallback_ticks),
-             " damping ticks, ", num(c.impact_answer_ticks), " driven by an anticipated impact answer, ", num(deadline_misses_),
-             " deadline misses, ", num(stance_waits_), " impacts waited for; stance foot slip ", num(slip_m_), " m");
+    // A fallen walk is reported where it fell: after the fall its feet chatter (each contact a step
+    // to the tracker) and an unstable simulation restarts MuJoCo's clock.
+    const std::string end =
+        fallen_ ? "fallen at step " + num(std::uint64_t{fall_step_}) + " (" + num(fall_time_) + " s): " + fall_reason_ : "standing";
+    log_line("INFO", "stopped after ", num(std::uint64_t{tracker_.step_index()}), " steps (", num(sim_seconds_), " s simulated), ", end,
+             "; ", num(c.accepted), " commands obeyed, ", num(c.rejected), " rejected, ", num(c.clamped), " clamped, ", num(late_ticks_),
+             " ticks stepped before their command arrived, ", num(c.fallback_ticks), " damping ticks, ", num(c.impact_answer_ticks),
+             " driven by an anticipated impact answer, ", num(deadline_misses_), " deadline misses, ", num(stance_waits_),
+             " impacts waited for; stance foot slip ", num(slip_m_), " m");
     return 0;
   }
 
@@ -280,6 +284,7 @@ class MujocoPlant {
     fallen_ = false;
     unstable_ = false;
     fall_reason_.clear();
+    sim_seconds_ = 0;
     push_until_ = -1;
     biped_.clear_push();
     return true;
@@ -393,11 +398,15 @@ class MujocoPlant {
       biped_.clear_push();
       push_until_ = -1;
     }
-    if (!unstable_ && !biped_.step(t.torque, 1.0 / o_.rate_hz)) {
-      unstable_ = true;  // MuJoCo reset its data: the robot is held where it is until a SimControl reset
-      fallen_ = true;
-      fall_reason_ = "MuJoCo: simulation unstable";
-      log_line("WARN", "MuJoCo found the simulation unstable at step ", std::to_string(tracker_.step_index()), ": held until a reset");
+    if (!unstable_) {
+      if (biped_.step(t.torque, 1.0 / o_.rate_hz)) {
+        sim_seconds_ += 1.0 / o_.rate_hz;
+      } else {
+        unstable_ = true;  // MuJoCo reset its data: the robot is held where it is until a SimControl reset
+        log_line("WARN", "MuJoCo found the simulation unstable at step ", std::to_string(tracker_.step_index()),
+                 fallen_ ? " (after the fall)" : "", ": held until a reset");
+        if (!fallen_) fall("MuJoCo: simulation unstable");
+      }
     }
     ++seq_;
     bool contact[2];
@@ -412,13 +421,17 @@ class MujocoPlant {
     }
     const FootReading& f = biped_.foot(tracker_.stance());
     if (f.contact) slip_m_ += std::hypot(f.velocity[0], f.velocity[1]) / o_.rate_hz;
-    if (!fallen_ && biped_.torso_height() < o_.min_torso_height) {
-      fallen_ = true;
-      fall_reason_ = "torso COM below " + num(o_.min_torso_height) + " m";
-      log_line("WARN", "fallen at step ", std::to_string(tracker_.step_index()), ": ", fall_reason_);
-    }
+    if (!fallen_ && !unstable_ && biped_.torso_height() < o_.min_torso_height) fall("torso COM below " + num(o_.min_torso_height) + " m");
     ++ticks_in_period_;
     publish();
+  }
+
+  void fall(const std::string& reason) {
+    fallen_ = true;
+    fall_reason_ = reason;
+    fall_step_ = tracker_.step_index();
+    fall_time_ = sim_seconds_;
+    log_line("WARN", "fallen at step ", std::to_string(fall_step_), ": ", fall_reason_);
   }
 
   void publish() {
@@ -546,6 +559,9 @@ class MujocoPlant {
   Torques applied_{};
   bool realtime_ = true, paused_ = false, fallen_ = false, unstable_ = false, fallback_in_period_ = false;
   std::string fall_reason_, last_error_, last_logged_error_;
+  double sim_seconds_ = 0;  // simulated since the start or the last reset (MuJoCo's own clock restarts when unstable)
+  unsigned fall_step_ = 0;  // where and when it fell
+  double fall_time_ = 0;
   double push_until_ = -1, slip_m_ = 0;
   pivot_msg_CommandReceipt receipts_[4]{};
   int receipt_count_ = 0;

@@ -330,3 +330,31 @@ TEST(MujocoBiped, APerturbedStartChangesTheJointVelocitiesAndKeepsTheStanceFootA
   b.perturb_joint_velocities(7, 0.1, 0);
   EXPECT_EQ(b.joint_velocity(), perturbed) << "one seed, one start";
 }
+
+// GroundTruth's foot velocity in contact is the velocity of the foot's own point at the contact
+// (docs/hardware.md): the stance foot of the walking keyframe rolls on the ground as the robot
+// falls forward unactuated, its sphere's centre moving with it, and its contact point stays put.
+TEST(MujocoBiped, AStanceFootRollingOnTheGroundReportsNoSlip) {
+  MujocoBiped b(PIVOT_MJCF);
+  ASSERT_TRUE(b.reset("walking"));  // on the right foot
+  const double dt = 0.001;
+  double centre = 0, contact = 0;
+  int n = 0;
+  for (int i = 0; i < 60; ++i) {
+    const FootReading before = b.foot(0);  // a copy: the point before this tick
+    ASSERT_TRUE(b.step(kStill, dt));
+    const FootReading& f = b.foot(0);
+    // The first 10 ms: the contact settling. The keyframe's foot is lightly loaded (~90 N), and
+    // MuJoCo's soft contact lets it off the ground for single ticks: those are left out.
+    if (!f.contact || i < 10) continue;
+    centre += std::hypot(f.point[0] - before.point[0], f.point[1] - before.point[1]) / dt;
+    contact += std::hypot(f.velocity[0], f.velocity[1]);
+    ++n;
+  }
+  ASSERT_GE(n, 25) << "the stance foot stayed on the ground for most of the 50 ms";
+  centre /= n;
+  contact /= n;
+  std::printf("[ measured ] rolling stance foot over %d ms: sphere centre %.4f m/s, contact point %.5f m/s\n", n, centre, contact);
+  EXPECT_GT(centre, 0.01) << "the foot rolls: its centre moves";
+  EXPECT_LT(contact, 0.1 * centre) << "the contact point does not slide";
+}
