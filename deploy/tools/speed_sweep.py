@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""pivot speeds: the commanded speeds at which the robot walks. For each LIP speed V
+"""pivot speeds: the commanded speeds at which the robot walks (--steps steps with no fall, the last 10
+advancing along x at half the commanded speed or more: a walk that turned away does not count). For each LIP speed V
 (pivot sim --speed V: L_y* and L_y- scaled together, gait_speed.hpp) one walk of --steps steps
 from the nominal initial state in the one-process wiring, and where it walks the Poincare
 analysis at that speed (pivot poincare --speed V). Writes DIR/speed_sweep.json and
@@ -46,6 +47,10 @@ def one_speed(bin_dir, out, v, steps, controller, plant, contact=None):
         r["measured_speed_mps"] = dx / dt if dt > 0 else None
         r["step_period_s"] = dt / (len(last) - 1)
         r["step_length_m"] = dx / (len(last) - 1)
+    # A walk that turned away (no heading control: the last 10 steps advancing along x at less
+    # than half the commanded speed, e.g. -0.45 m/s after a 100 deg turn) does not walk at v.
+    if r["walks"] and not (r.get("measured_speed_mps") is not None and r["measured_speed_mps"] >= 0.5 * v):
+        r.update(walks=False, reason=f"turned away: the last 10 steps advanced along x at {r.get('measured_speed_mps') or 0:.2f} m/s")
     if r["walks"]:
         # Peak torque on the orbit (the last 20 steps), beside the run's peak (start-up included).
         r["orbit_max_abs_torque_nm"] = max(float(x["max_abs_u"]) for x in rows[-20:])
@@ -89,7 +94,7 @@ def figure(doc, path):
     for r in bad:
         for ax in axs:
             ax.axvline(r["lip_speed_mps"], color="tab:red", alpha=0.25, lw=6)
-    axs[0].plot([], [], color="tab:red", alpha=0.25, lw=6, label="falls")
+    axs[0].plot([], [], color="tab:red", alpha=0.25, lw=6, label="falls (or turns away)")
     axs[0].set_ylabel("measured speed [m/s]")
     axs[0].legend(fontsize=8, loc="upper left")
     axs[1].plot(v, [r.get("max_abs_eig") if r.get("max_abs_eig") is not None else float("nan") for r in ok], "o-", color="tab:blue", label=r"max$|\lambda|$, Jacobian by central differences")
@@ -108,7 +113,9 @@ def figure(doc, path):
         axs[2].set_title("the torque bound is reached in every step of the orbit at every speed", fontsize=9)
     for r in ok:
         if r.get("orbit_period") == 2:
-            axs[1].annotate("2", (r["lip_speed_mps"], r.get("max_abs_eig", 1)), textcoords="offset points", xytext=(0, 6),
+            # beside max|lambda|, or on frictional ground (none computed) beside the walk's contraction
+            y = r.get("max_abs_eig") if r.get("max_abs_eig") is not None else (r.get("empirical_rate") or 1)
+            axs[1].annotate("2", (r["lip_speed_mps"], y), textcoords="offset points", xytext=(0, 6),
                             ha="center", fontsize=7, color="tab:blue")
     axs[1].set_title("numbers: orbits of period 2 (left and right steps differ)" if any(r.get("max_abs_eig") is not None for r in ok)
                      else "max|λ| not computed: frictional ground (the Poincaré section holds no contact state)", fontsize=9)
@@ -153,7 +160,7 @@ def main():
             results[r["lip_speed_mps"]] = r
             what = (f"walks at {r.get('measured_speed_mps', 0):.3f} m/s, max|lambda| {r.get('max_abs_eig') if r.get('max_abs_eig') is not None else float('nan'):.3f}, "
                     f"period {r.get('orbit_period')}, contraction {r.get('empirical_rate') or float('nan'):.3f}, peak |u| on the orbit "
-                    f"{r.get('orbit_max_abs_torque_nm', float('nan')):.0f} N m") if r["walks"] else f"falls: {r.get('reason')} ({r.get('steps', 0)} steps)"
+                    f"{r.get('orbit_max_abs_torque_nm', float('nan')):.0f} N m") if r["walks"] else f"{'does not walk' if str(r.get('reason', '')).startswith('turned') else 'falls'}: {r.get('reason')} ({r.get('steps', 0)} steps)"
             print(f"  [{k:2d}/{len(speeds)}] {r['lip_speed_mps']:.2f} m/s: {what}   ({time.monotonic() - t0:.0f} s)", flush=True)
     doc = {"controller": a.controller, "plant": a.plant, "contact": a.contact or "the plant file's", "steps": a.steps, "speeds": [results[v] for v in speeds]}
     # The walking range is the longest run of neighbouring speeds that all walk; a speed that walks
