@@ -50,7 +50,8 @@ def one_speed(bin_dir, out, v, steps, controller, plant, contact=None):
     # A walk that turned away (no heading control: the last 10 steps advancing along x at less
     # than half the commanded speed, e.g. -0.45 m/s after a 100 deg turn) does not walk at v.
     if r["walks"] and not (r.get("measured_speed_mps") is not None and r["measured_speed_mps"] >= 0.5 * v):
-        r.update(walks=False, reason=f"turned away: the last 10 steps advanced along x at {r.get('measured_speed_mps') or 0:.2f} m/s")
+        r.update(walks=False, turned_away=True,
+                 reason=f"turned away: the last 10 steps advanced along x at {r.get('measured_speed_mps') or 0:.2f} m/s")
     if r["walks"]:
         # Peak torque on the orbit (the last 20 steps), beside the run's peak (start-up included).
         r["orbit_max_abs_torque_nm"] = max(float(x["max_abs_u"]) for x in rows[-20:])
@@ -160,7 +161,7 @@ def main():
             results[r["lip_speed_mps"]] = r
             what = (f"walks at {r.get('measured_speed_mps', 0):.3f} m/s, max|lambda| {r.get('max_abs_eig') if r.get('max_abs_eig') is not None else float('nan'):.3f}, "
                     f"period {r.get('orbit_period')}, contraction {r.get('empirical_rate') or float('nan'):.3f}, peak |u| on the orbit "
-                    f"{r.get('orbit_max_abs_torque_nm', float('nan')):.0f} N m") if r["walks"] else f"{'does not walk' if str(r.get('reason', '')).startswith('turned') else 'falls'}: {r.get('reason')} ({r.get('steps', 0)} steps)"
+                    f"{r.get('orbit_max_abs_torque_nm', float('nan')):.0f} N m") if r["walks"] else f"{'does not walk' if r.get('turned_away') else 'falls'}: {r.get('reason')} ({r.get('steps', 0)} steps)"
             print(f"  [{k:2d}/{len(speeds)}] {r['lip_speed_mps']:.2f} m/s: {what}   ({time.monotonic() - t0:.0f} s)", flush=True)
     doc = {"controller": a.controller, "plant": a.plant, "contact": a.contact or "the plant file's", "steps": a.steps, "speeds": [results[v] for v in speeds]}
     # The walking range is the longest run of neighbouring speeds that all walk; a speed that walks

@@ -134,11 +134,10 @@ void MujocoBiped::read_feet() {
     // In contact, the velocity of the foot's own point at the contact (radius r along -normal from the
     // centre): v + w x (-r n). Its horizontal part is the slip; a foot rolling on the ground has none.
     if (f.contact) {
-      const double r = model_->geom_size[3 * foot_geom_[k]];
-      const double d[3] = {-r * f.normal[0], -r * f.normal[1], -r * f.normal[2]};
-      f.velocity[0] += vel[1] * d[2] - vel[2] * d[1];
-      f.velocity[1] += vel[2] * d[0] - vel[0] * d[2];
-      f.velocity[2] += vel[0] * d[1] - vel[1] * d[0];
+      mjtNum d[3], w_x_d[3];
+      mju_scl3(d, f.normal, -model_->geom_size[3 * foot_geom_[k]]);
+      mju_cross(w_x_d, vel, d);
+      mju_addTo3(f.velocity, w_x_d);
     }
   }
 }

@@ -421,7 +421,7 @@ class MujocoPlant {
     }
     const FootReading& f = biped_.foot(tracker_.stance());
     if (f.contact) slip_m_ += std::hypot(f.velocity[0], f.velocity[1]) / o_.rate_hz;
-    if (!fallen_ && !unstable_ && biped_.torso_height() < o_.min_torso_height) fall("torso COM below " + num(o_.min_torso_height) + " m");
+    if (!fallen_ && biped_.torso_height() < o_.min_torso_height) fall("torso COM below " + num(o_.min_torso_height) + " m");
     ++ticks_in_period_;
     publish();
   }
