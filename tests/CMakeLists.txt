@@ -238,6 +238,11 @@ set_tests_properties(Bridge.FiftyClientsOnEveryTopicLeaveTheTickRate PROPERTIES 
 add_test(NAME Urdf.MatchesRobotYaml COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_urdf.py)
 set_tests_properties(Urdf.MatchesRobotYaml PROPERTIES LABELS "unit" TIMEOUT 60)
 
+# JointCommand's liveliness lease: asserted by each command, lost when they stop (domain 212).
+add_executable(command_liveliness_test dds/command_liveliness_test.cpp)
+target_link_libraries(command_liveliness_test PRIVATE pivot_test_support pivot_dds)
+pivot_gtest(command_liveliness_test "unit;dds" 60)
+
 # Issue 11's decisions: delivery and placement keys, placement's skip-and-say, the per-hop
 # table, the input pump in both deliveries (domains 147, 148).
 add_executable(latency_plumbing_test dds/latency_plumbing_test.cpp)
@@ -337,6 +342,9 @@ set_tests_properties(Deploy.FaultBenchReadsEverySwitchLine PROPERTIES LABELS "un
 # Its latency figure: alternating pairs of walks without and with the standby lane, medians.
 add_test(NAME Deploy.FaultBenchLatencyIsTheMedianOfAlternatingRounds COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/fault_bench_latency_test.py)
 set_tests_properties(Deploy.FaultBenchLatencyIsTheMedianOfAlternatingRounds PROPERTIES LABELS "unit;faults" TIMEOUT 30)
+# How deploy/tools/wake_latency.py reads a scheduler trace (what held a core while a stage waited).
+add_test(NAME Deploy.WakeLatencyReadsASchedulerTrace COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/wake_latency_test.py)
+set_tests_properties(Deploy.WakeLatencyReadsASchedulerTrace PROPERTIES LABELS "unit" TIMEOUT 30)
 # What the MPC answers each paired sample with (the MPC service's decisions).
 add_executable(mpc_responder_test controller/mpc_responder_test.cpp)
 target_link_libraries(mpc_responder_test PRIVATE pivot_test_support)

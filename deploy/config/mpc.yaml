@@ -14,7 +14,8 @@ reference_timeout_s: 0.5      # a state without its GaitReference this long gets
 damping_gain: 10.0            # of the safe damping command [N m s/rad]
 async_qp: false               # true for real time: closed form at once, Ipopt in a worker thread
 ownership_strength: 10        # declared on JointCommand, and ignored: the plant ranks a writer by its partition (docs/security.md)
-liveliness_lease_s: 0.02      # automatic liveliness lease of the command writer: a dead MPC loses the topic this fast
+liveliness_lease_s: 0.02      # the command writer's liveliness lease, asserted by each command (manual by topic): an MPC that
+                              #   has written nothing this long is not alive to DDS tools; the plant decides by the answers
 reference_pairing: step_start  # the planner off the critical path, the same math (docs/performance.md):
                                # same_sample | step_start | previous_sample ($PIVOT_REFERENCE_PAIRING overrides)
 impact_anticipation_s: 0.005  # a state whose swing foot reaches the ground within this long: the command also carries the

@@ -257,6 +257,8 @@ def main():
     ap.add_argument("--latency-seconds", type=float, default=30, help="each latency walk")
     ap.add_argument("--latency-rounds", type=int, default=3, help="pairs of latency walks without and with the standby lane")
     ap.add_argument("--insecure", action="store_true", help="the walks without DDS Security (by default each is secured)")
+    ap.add_argument("--latency-only", action="store_true", help="only the latency walks without and with the standby lane and the "
+                    "machine's floor (the standby lane's cost; no faults): DIR/standby_cost.json")
     ap.add_argument("--rejudge", metavar="DIR", help="judge a run's faults again from its plant logs (DIR/fault_bench.json and "
                     "DIR/{separate,composed,partition}/logs), rewrite its table and print it; nothing is run")
     a = ap.parse_args()
@@ -279,6 +281,8 @@ def main():
         keys = os.path.join(a.out, "keys")
         subprocess.run([sys.executable, os.path.join(ROOT, "deploy", "tools", "pivot_keys.py"), "init", "--force", "--dir", keys],
                        check=True, stdout=subprocess.DEVNULL, env=env)
+    if a.latency_only:
+        return report_cost(latency_rounds(a, env, keys), machine_floor(a.out, env), a.out)
     rows, walks = [], []
     plan = [("separate", SEPARATE, a.rounds, False), ("composed", COMPOSED, a.rounds + 1, True)]
     total = sum(len(stages) * len(KINDS) * r for _, stages, r, _ in plan)
@@ -313,14 +317,19 @@ def main():
     print(f"  {json.dumps(stall)}", flush=True)
     print("pivot bench --faults: latency without and with the standby lane, and the machine's floor", flush=True)
     lat = latency_rounds(a, env, keys)
-    jitter_json = os.path.join(a.out, "jitter.json")
-    subprocess.run([os.path.join(BIN, "pivot_jitter"), "--seconds", "20", "--cores", "0,1", "--json", jitter_json], check=True, env=env,
-                   stdout=subprocess.DEVNULL)
-    with open(jitter_json) as f:
-        floor = json.load(f)
+    floor = machine_floor(a.out, env)
     result = {"faults": len(rows), "walks": walks, "table": table(rows), "rows": rows, "latency": lat, "core0_stalls": stall,
               "machine_floor": floor}
     return report(result, a.out)
+
+
+def machine_floor(out, env):
+    """The machine's own lateness beside the walks: pivot_jitter --cores 0,1 for 20 s."""
+    jitter_json = os.path.join(out, "jitter.json")
+    subprocess.run([os.path.join(BIN, "pivot_jitter"), "--seconds", "20", "--cores", "0,1", "--json", jitter_json], check=True, env=env,
+                   stdout=subprocess.DEVNULL)
+    with open(jitter_json) as f:
+        return json.load(f)
 
 
 WIRING_DIRS = {"separate": "separate", "composed": "composed", "hosts": "partition"}
@@ -357,6 +366,24 @@ def report(result, out):
     print(f"\n{len(rows)} faults: {sum(w['fallen'] for w in walks)} falls, {sum(w['damping_ticks'] for w in walks)} damping ticks "
           f"in {sum(r['damping'] for r in rows)} events ({sum(r.get('damping_uncovered', 0) for r in rows)} with every source stalled or failed); "
           f"switch p50 {statistics.median(sw) if sw else 0:.1f} ms, max {max(sw, default=0):.1f} ms over {len(sw)} switches of an owning lane")
+    print_latency(lat)
+    print(f"core 0 stalled 20 x 50 ms: {json.dumps(stall)}")
+    print(f"machine floor (pivot_jitter --cores 0,1): {json.dumps(floor)[:300]}")
+    print(f"wrote {os.path.join(out, 'fault_bench.json')}")
+    return 0
+
+
+def report_cost(lat, floor, out):
+    """--latency-only: writes OUT/standby_cost.json and prints the latency lines."""
+    with open(os.path.join(out, "standby_cost.json"), "w") as f:
+        json.dump({"latency": lat, "machine_floor": floor}, f, indent=2)
+    print_latency(lat)
+    print(f"machine floor (pivot_jitter --cores 0,1): {json.dumps(floor)[:300]}")
+    print(f"wrote {os.path.join(out, 'standby_cost.json')}")
+    return 0
+
+
+def print_latency(lat):
     for name, v in lat.items():
         e = v["end_to_end_us"]
         rounds = ", ".join(f"{r['p50']:.0f}/{r['p99']:.0f}" for r in v.get("rounds", []))
@@ -365,10 +392,6 @@ def report(result, out):
     if "without standby" in lat and "with standby" in lat:
         w, s = lat["without standby"]["end_to_end_us"], lat["with standby"]["end_to_end_us"]
         print(f"the standby lane's cost: p50 {100 * (s['p50'] / w['p50'] - 1):+.1f} %, p99 {100 * (s['p99'] / w['p99'] - 1):+.1f} %")
-    print(f"core 0 stalled 20 x 50 ms: {json.dumps(stall)}")
-    print(f"machine floor (pivot_jitter --cores 0,1): {json.dumps(floor)[:300]}")
-    print(f"wrote {os.path.join(out, 'fault_bench.json')}")
-    return 0
 
 
 if __name__ == "__main__":

@@ -42,6 +42,15 @@ if [r["p50"] for r in s["rounds"]] != [230, 260, 215]:
     bad.append(f"with: rounds {s['rounds']}")
 if w["deadline_misses"] != 3 or w["minutes"] != 1.5:
     bad.append(f"without: {w['deadline_misses']} misses in {w['minutes']} min, want 3 in 1.5")
+# --latency-only: the same figures into standby_cost.json, with the machine's floor beside them.
+import json  # noqa: E402
+import tempfile  # noqa: E402
+with tempfile.TemporaryDirectory() as d:
+    fault_bench.report_cost(lat, {"timer_late_us_p99": 42.0}, d)
+    with open(os.path.join(d, "standby_cost.json")) as f:
+        cost = json.load(f)
+    if cost["latency"]["with standby"]["end_to_end_us"]["p99"] != 460 or cost["machine_floor"]["timer_late_us_p99"] != 42.0:
+        bad.append(f"standby_cost.json: {cost}")
 for b in bad:
     print("FAIL:", b)
 print(f"latency rounds: {'as expected' if not bad else f'{len(bad)} failures'}")

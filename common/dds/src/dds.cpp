@@ -55,7 +55,10 @@ Qos command_stream_writer(const std::string& partition, double liveliness_lease_
   Qos q = partitioned(stream(), {partition});
   if (declared_strength != 0) dds_qset_ownership_strength(q.get(), declared_strength);
   dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);  // the plant arbitrates itself (pivot::SourceArbitration)
-  dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(liveliness_lease_s * 1e9));
+  // Asserted by each command written, so it costs no message of its own: an automatic lease
+  // has the writer's participant send a liveliness message to every participant of the domain
+  // at a fraction of the lease (docs/operations.md "The liveliness lease that cost the standby lane").
+  dds_qset_liveliness(q.get(), DDS_LIVELINESS_MANUAL_BY_TOPIC, static_cast<dds_duration_t>(liveliness_lease_s * 1e9));
   return q;
 }
 Qos command_stream_reader(int depth) { return command_stream_reader(depth, {kPrimaryPartition, kStandbyPartition}); }

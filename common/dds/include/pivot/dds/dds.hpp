@@ -80,8 +80,9 @@ Qos monitor();
 constexpr int kCommandQueueDepth = 64;
 Qos command();
 Qos command_reader();
-// JointCommand, the one topic with several candidate writers: SHARED ownership and an
-// automatic liveliness lease. Who may drive the joints is bound to identities, not to a number
+// JointCommand, the one topic with several candidate writers: SHARED ownership and a
+// liveliness lease asserted by each command (manual by topic: a writer that has written
+// nothing for the lease is not alive to DDS tools; nothing decides by it). Who may drive the joints is bound to identities, not to a number
 // a writer declares: a controller writes in its lane's authority partition (command_partition:
 // "primary" or "standby"), DDS Security grants each partition to the identities topics.yaml
 // names, and the plant ranks a writer by the partition it matched in (pivot/dds/authority.hpp,
