@@ -17,6 +17,7 @@
 #include "pivot/dds/service.hpp"
 #include "pivot/log.hpp"
 #include "pivot/plant/command_ring.hpp"
+#include "pivot/realtime/cpu_placement.hpp"
 
 using namespace pivot;
 
@@ -62,8 +63,11 @@ int main(int argc, char** argv) {
     dds::place_receive_threads(place);
     log::info("second intake: JointCommand into the plant's ring (", ring.capacity(), " records) from receive threads on core ",
               cpu >= 0 ? std::to_string(cpu) : std::string("any"));
-    while (!dds::stop_requested() && getppid() == parent) {
+    HandshakeThreadWatch handshake_thread;  // DDS Security's, made at SCHED_FIFO: back to the normal scheduler
+    for (unsigned beat = 0; !dds::stop_requested() && getppid() == parent; ++beat) {
       ring.beat(dds::wall_ns());
+      if (!participant.identity().empty() && beat % 25 == 0)
+        for (const std::string& line : handshake_thread.check().applied) log::info("placement: ", line);
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     const auto lock = intake.lock();

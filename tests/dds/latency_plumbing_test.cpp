@@ -3,11 +3,14 @@
 // (pivot::HopTiming), and dds::InputPump delivering in a listener or after a waitset wait.
 #include <gtest/gtest.h>
 #include <pthread.h>
+#include <sched.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
@@ -128,6 +131,79 @@ TEST(CpuPlacement, ThreadsFoundByNameAreRaisedOrSaidSkipped) {
   EXPECT_EQ(none.threads_found, 0u);
   ASSERT_EQ(none.skipped.size(), 1u);
   EXPECT_NE(none.skipped[0].find("no thread named no-such-thread"), std::string::npos);
+}
+
+namespace {
+// A parked thread with a name; its scheduling policy read from outside.
+struct NamedThread {
+  explicit NamedThread(const char* name) {
+    t = std::thread([this, name] {
+      pthread_setname_np(pthread_self(), name);
+      std::unique_lock<std::mutex> l(m);
+      tid = gettid();
+      named = true;
+      cv.notify_all();
+      cv.wait(l, [&] { return done; });
+    });
+    std::unique_lock<std::mutex> l(m);
+    cv.wait(l, [&] { return named; });
+  }
+  ~NamedThread() {
+    {
+      std::lock_guard<std::mutex> l(m);
+      done = true;
+    }
+    cv.notify_all();
+    t.join();
+  }
+  int policy() const { return sched_getscheduler(tid); }  // the kernel's (glibc caches pthread_getschedparam)
+  std::mutex m;
+  std::condition_variable cv;
+  bool named = false, done = false;
+  pid_t tid = 0;
+  std::thread t;
+};
+void every_thread_back_to_normal() {
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    sched_param sp{};
+    sched_setscheduler(static_cast<pid_t>(std::stol(task.path().filename().string())), SCHED_OTHER, &sp);
+  }
+}
+}  // namespace
+
+// DDS Security's handshake thread ("fsm") is not raised with the rest of a service's threads,
+// and one that inherited SCHED_FIFO is put back (docs/operations.md "Handshakes at the stages'
+// priority").
+TEST(CpuPlacement, TheSecurityHandshakeThreadStaysAtTheNormalScheduler) {
+  EXPECT_TRUE(stays_at_normal_scheduler("fsm"));
+  EXPECT_FALSE(stays_at_normal_scheduler("recvUC"));
+  EXPECT_FALSE(stays_at_normal_scheduler("tev"));
+  NamedThread fsm("fsm"), work("pvtestwork");
+  CpuPlacement p;
+  p.fifo_priority = 10;
+  const PlacementOutcome o = enter_fifo(p);
+  const bool permitted = o.skipped.empty();
+  const int fsm_policy = fsm.policy(), work_policy = work.policy();
+  const PlacementOutcome raised = set_thread_priority({"fsm"}, 10);  // as if inherited from a SCHED_FIFO creator
+  const int fsm_raised = fsm.policy();
+  const PlacementOutcome back = keep_off_fifo();
+  const int fsm_back = fsm.policy();
+  every_thread_back_to_normal();  // this test process at the normal scheduler again
+  EXPECT_EQ(fsm_policy, SCHED_OTHER);
+  if (!permitted) GTEST_SKIP() << "SCHED_FIFO not permitted here: " << o.skipped[0];
+  EXPECT_EQ(work_policy, SCHED_FIFO);
+  ASSERT_EQ(fsm_raised, SCHED_FIFO) << (raised.skipped.empty() ? "" : raised.skipped[0]);
+  EXPECT_EQ(fsm_back, SCHED_OTHER);
+  ASSERT_EQ(back.applied.size(), 1u);
+  EXPECT_NE(back.applied[0].find("fsm"), std::string::npos);
+  HandshakeThreadWatch watch;  // a heartbeat's look: until it has seen one, then no more
+  EXPECT_EQ(watch.check().threads_found, 1u);
+  EXPECT_TRUE(watch.seen());
+  EXPECT_EQ(watch.check().threads_found, 0u);
+  const PlacementOutcome again = keep_off_fifo();
+  EXPECT_EQ(again.threads_found, 1u);  // seen, and nothing left to move
+  EXPECT_TRUE(again.applied.empty());
 }
 
 TEST(ServiceSection, TheReceiveThreadsPriorityAndItsOverride) {

@@ -616,7 +616,8 @@ TEST(Stack, LockstepWithSensorNoise) {
 
 TEST(Stack, LockstepOnTheModelPlant) {
   // The second plant (the paper's hybrid model: RK4 + impact map) with the stack unchanged.
-  constexpr int kDomain = 143;
+  // Domain 213: 143 is the late-lane walk's, and ctest runs the two at once.
+  constexpr int kDomain = 213;
   const std::string d = std::to_string(kDomain);
   dds::Participant p(kDomain);
   dds::Topic t(p, &pivot_msg_GroundTruth_desc, "GroundTruth", dds::qos::stream());

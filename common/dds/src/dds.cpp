@@ -7,6 +7,7 @@
 
 #include "pivot/dds/authority.hpp"
 #include "pivot/dds/security.hpp"
+#include "pivot/realtime/cpu_placement.hpp"
 #include "pivot/log.hpp"
 
 #ifndef PIVOT_DEFAULT_DDS_CONFIG
@@ -131,6 +132,9 @@ Participant::Participant(int domain) : domain_(domain) {
   if (p < 0) throw DdsError("create participant on domain " + std::to_string(domain), p);
   e_ = Entity(p);
   identity_ = id ? id->name : "";
+  // DDS Security's handshake thread, made by a SCHED_FIFO service's thread, inherits its policy:
+  // back to the normal scheduler (pivot/realtime/cpu_placement.hpp; the heartbeat looks again).
+  for (const std::string& line : keep_off_fifo().applied) log::info("placement: ", line);
   if (id) log::info("DDS Security: participant on domain ", domain, " as identity '", id->name, "' of ", id->keystore);
 }
 

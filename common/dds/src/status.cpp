@@ -2,6 +2,7 @@
 
 #include "pivot/dds/delay_line.hpp"
 #include "pivot/log.hpp"
+#include "pivot/realtime/cpu_placement.hpp"
 
 #include <unistd.h>
 
@@ -13,12 +14,18 @@ StatusPublisher::StatusPublisher(const Participant& p, const std::string& name, 
       name_(name),
       period_(std::chrono::nanoseconds(static_cast<long long>(period_s * 1e9))),
       start_(std::chrono::steady_clock::now()),
-      last_(start_) {}
+      last_(start_),
+      secured_(!p.identity().empty()) {}
 
 void StatusPublisher::tick(pivot_msg_ServiceState state, const ServiceCounters& c, bool force) {
   const auto now = std::chrono::steady_clock::now();
   if (!force && now - last_ < period_) return;
   const double dt = std::chrono::duration<double>(now - last_).count();
+  if (secured_) {  // made at the first handshake, inheriting its maker's SCHED_FIFO
+    const PlacementOutcome o = handshake_thread_.check();
+    for (const std::string& line : o.applied) log::info("placement: ", line);
+    for (const std::string& line : o.skipped) log::warn("placement: ", line);
+  }
   if (const InjectedFault f = injected_fault(); f != fault_) {  // pivot fault STAGE garbage|mute
     fault_ = f;
     if (f == InjectedFault::None)

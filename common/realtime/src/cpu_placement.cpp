@@ -57,6 +57,28 @@ PlacementOutcome apply_cpu_placement(const CpuPlacement& p, FifoAt fifo) {
   return out;
 }
 
+bool stays_at_normal_scheduler(const std::string& thread_name) { return thread_name == "fsm"; }
+
+PlacementOutcome keep_off_fifo() {
+  PlacementOutcome out;
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    std::string comm;
+    std::getline(std::ifstream(task.path() / "comm"), comm);
+    if (!stays_at_normal_scheduler(comm)) continue;
+    ++out.threads_found;
+    const pid_t tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
+    if (sched_getscheduler(tid) == SCHED_OTHER) continue;
+    sched_param sp{};
+    sp.sched_priority = 0;
+    if (sched_setscheduler(tid, SCHED_OTHER, &sp) == 0)
+      out.applied.push_back("thread " + comm + " (" + std::to_string(tid) + ") at the normal scheduler");
+    else
+      out.skipped.push_back("thread " + comm + " (" + std::to_string(tid) + ") stays SCHED_FIFO (" + std::strerror(errno) + ")");
+  }
+  return out;
+}
+
 PlacementOutcome enter_fifo(const CpuPlacement& p) {
   PlacementOutcome out;
   if (p.fifo_priority <= 0) return out;
@@ -66,6 +88,7 @@ PlacementOutcome enter_fifo(const CpuPlacement& p) {
     if (sched_getscheduler(tid) != SCHED_OTHER) continue;
     std::string comm;
     std::getline(std::ifstream(task.path() / "comm"), comm);
+    if (stays_at_normal_scheduler(comm)) continue;
     const bool receive = comm == "recv" || comm == "recvUC" || comm == "recvMC";
     sched_param sp{};
     sp.sched_priority = receive && p.receive_fifo_priority > 0 ? p.receive_fifo_priority : p.fifo_priority;

@@ -8,6 +8,7 @@
 #include "ServiceStatus.h"
 #include "pivot/dds/dds.hpp"
 #include "pivot/dds/fault_switch.hpp"
+#include "pivot/realtime/cpu_placement.hpp"
 
 namespace pivot::dds {
 
@@ -58,6 +59,10 @@ class StatusPublisher {
   std::uint64_t last_loops_ = 0;
   std::string last_error_;
   InjectedFault fault_ = InjectedFault::None;
+  // Secured: DDS Security's handshake thread is put back to the normal scheduler at the first
+  // heartbeat that finds it (pivot/realtime/cpu_placement.hpp keep_off_fifo).
+  bool secured_ = false;
+  HandshakeThreadWatch handshake_thread_;
 };
 
 }  // namespace pivot::dds

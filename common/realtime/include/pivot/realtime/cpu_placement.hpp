@@ -28,6 +28,33 @@ PlacementOutcome apply_cpu_placement(const CpuPlacement& placement, FifoAt fifo 
 // threads at receive_fifo_priority when that is set.
 PlacementOutcome enter_fifo(const CpuPlacement& placement);
 
+// Threads that stay at the normal scheduler whatever the placement: DDS Security's handshake
+// state machine ("fsm"). Its authentication of a participant that joins (a restarted stage:
+// signatures and key agreement) ran up to 1.7 ms at a time at the stage's SCHED_FIFO priority,
+// several in a row, and held lane a's chain on core 0 while another lane's stages restarted
+// (docs/operations.md "Handshakes at the stages' priority"). It is not on the data path.
+bool stays_at_normal_scheduler(const std::string& thread_name);
+// Those threads of this process back to SCHED_OTHER: a thread created by a SCHED_FIFO thread
+// inherits its policy (Cyclone makes the handshake thread at the first handshake, in a receive
+// thread). threads_found: such threads seen, whatever their policy; applied: the ones moved.
+// Lowering needs no privilege.
+PlacementOutcome keep_off_fifo();
+// keep_off_fifo() at each check() until it has seen a handshake thread, then nothing: called
+// from a service's periodic work (its heartbeat) while it is secured.
+class HandshakeThreadWatch {
+ public:
+  PlacementOutcome check() {
+    if (seen_) return {};
+    PlacementOutcome o = keep_off_fifo();
+    seen_ = o.threads_found > 0;
+    return o;
+  }
+  bool seen() const { return seen_; }
+
+ private:
+  bool seen_ = false;
+};
+
 // SCHED_FIFO `priority` for this process's threads whose name (comm) is one of `names`, e.g.
 // Cyclone's receive threads "recv" and "recvUC" once the participant exists. No such thread,
 // or not permitted: skipped, and said so.
