@@ -30,6 +30,7 @@ def quantile(v, q):
 
 def analyse(lines, cpu=0):
     """{class: {"waits_us": [...], "share": fraction of the traced span, "worst": [(us, first, last line index)]}},
+    a wait ending at the thread's switch-in or at its first event on the core, whichever comes first;
     the span [s], and the softirq share; a class is "comm/pPRIO" (the kernel's prio: 99 - SCHED_FIFO priority,
     120 the normal scheduler)."""
     want = f"{cpu:03d}"
@@ -41,10 +42,14 @@ def analyse(lines, cpu=0):
         m = LINE.match(line)
         if not m or m.group(3) != want:
             continue
-        _, _, _, t, event, rest = m.groups()
+        _, pid, _, t, event, rest = m.groups()
         t = float(t)
         first = t if first is None else first
         last = t
+        if pid in waking and event != "sched_waking":  # it runs already (woken while still on the core, or switched in unseen)
+            t0, i0, cls = waking.pop(pid)
+            waits[cls].append((t - t0) * 1e6)
+            worst[cls].append(((t - t0) * 1e6, i0, i))
         if event == "sched_waking":
             w = WAKING.search(rest)
             if w and w.group(4) == want:
