@@ -1,4 +1,4 @@
-// Faults and bad input, each bounded in time, each on its own DDS domain (170-175, 189-191, 197):
+// Faults and bad input, each bounded in time, each on its own DDS domain (170-173, 189-191, 216-218; fault_kill_test.sh has 174-188):
 // NaN / Inf / out-of-range values in every message type a service consumes are rejected,
 // counted in ServiceStatus.rejected and logged, and the service keeps running; a second
 // second JointCommand writer is counted by the plant, and a standby's declared strength
@@ -260,7 +260,7 @@ TEST(Faults, ARepublishedSampleIsAnsweredAgainUnchanged) {
 // primary is live (without security any program may claim the primary partition too:
 // docs/security.md says what that allows; Security.AStandbyIdentity... is the secured case).
 TEST(Faults, AStandbyDeclaringStrength1000IsNeverObeyedWhileThePrimaryIsLive) {
-  constexpr int kDomain = 197;
+  constexpr int kDomain = 218;
   const std::string d = std::to_string(kDomain);
   dds::Participant p(kDomain);
   StatusWatch status(p);
@@ -408,7 +408,7 @@ TEST(Faults, MalformedConfigsStopEveryServiceWithAClearError) {
     for (const Case& c : cases) {
       const std::string path = (dir / (std::string(svc) + "_" + c.name)).string();
       std::ofstream(path) << c.text;
-      test::ChildProcess p({std::string(PIVOT_BIN_DIR) + "/" + svc, "--config", path, "--domain", "174"},
+      test::ChildProcess p({std::string(PIVOT_BIN_DIR) + "/" + svc, "--config", path, "--domain", "216"},
                            log_path(std::string(svc) + "_" + c.name + ".log"));
       const int rc = p.wait(10s);
       EXPECT_EQ(rc, 3) << svc << " with " << c.name << ":\n" << p.log();
@@ -422,7 +422,7 @@ TEST(Faults, MalformedConfigsStopEveryServiceWithAClearError) {
 TEST(Faults, MonitorLeavesOutNonFiniteSamples) {
   // The monitor (pivot walk's statistics) consumes GroundTruth, MpcDiagnostics and
   // GaitReference: non-finite samples are counted and left out, the summary stays valid JSON.
-  constexpr int kDomain = 175;
+  constexpr int kDomain = 217;
   const auto out = std::filesystem::temp_directory_path() / "pivot_fault_test" / "monitor";
   std::filesystem::remove_all(out);
   dds::Participant p(kDomain);

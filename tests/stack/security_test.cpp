@@ -391,12 +391,12 @@ TEST(Security, TheComposedChainWalksAsOneIdentity) {
 // Secure by default: a Pivot process without an identity refuses to join the domain, with a
 // message saying what to do; told --insecure it joins and warns.
 TEST(Security, AProcessWithoutAnIdentityRefusesTheDomain) {
-  test::ChildProcess refused({PIVOT_BIN_DIR "/pivot_estimator", "--domain", "192", "--max-seconds", "5"},
+  test::ChildProcess refused({PIVOT_BIN_DIR "/pivot_estimator", "--domain", "219", "--max-seconds", "5"},
                              (work_dir() / "no_identity.log").string(), {{"PIVOT_IDENTITY", ""}, {"PIVOT_INSECURE", ""}});
   EXPECT_NE(refused.wait(20s), 0) << refused.log();
-  EXPECT_NE(refused.log().find("no DDS Security identity: this process would join domain 192 unsecured"), std::string::npos)
+  EXPECT_NE(refused.log().find("no DDS Security identity: this process would join domain 219 unsecured"), std::string::npos)
       << refused.log();
-  test::ChildProcess insecure({PIVOT_BIN_DIR "/pivot_estimator", "--domain", "192", "--max-seconds", "1", "--insecure"},
+  test::ChildProcess insecure({PIVOT_BIN_DIR "/pivot_estimator", "--domain", "219", "--max-seconds", "1", "--insecure"},
                               (work_dir() / "insecure.log").string(), {{"PIVOT_IDENTITY", ""}, {"PIVOT_INSECURE", ""}});
   EXPECT_EQ(insecure.wait(20s), 0) << insecure.log();
   EXPECT_NE(insecure.log().find("INSECURE: DDS Security is off"), std::string::npos) << insecure.log();
